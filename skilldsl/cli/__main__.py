@@ -1,0 +1,5 @@
+import sys
+
+from skilldsl.cli import main
+
+sys.exit(main())

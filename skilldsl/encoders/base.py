@@ -1,0 +1,234 @@
+"""The encoder protocol, its registry and the model file format.
+
+An encoder learns a skill from demonstrations and generates trajectories for new start and goal poses::
+
+    enc = make_encoder("dmp", n_basis=50).fit(demos)
+    traj = enc.generate(start, goal, dt=0.02)
+    enc.save("skills/pick/models/dmp.npz")
+    same = load_encoder("skills/pick/models/dmp.npz")
+
+Subclasses follow scikit-learn conventions: the constructor takes hyperparameters only (keyword arguments
+stored under the same names), ``fit`` returns self, learned state ends in ``_``. They implement
+``_fit(states, demos)``, ``_generate(start, goal, duration, dt, **params) -> Rollout`` and list the
+learned arrays in ``_learned``. Everything works in the 6-D state [x, y, z, rx, ry, rz] with rotation vectors
+relative to ``reference_quaternion_`` (the mean demonstrated orientation).
+"""
+
+from __future__ import annotations
+
+import inspect
+import io
+import json
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import ClassVar
+
+import numpy as np
+
+from skilldsl.demos import DEFAULT_DT, Trajectory, from_state, mean_quaternion, preprocess, to_state
+from skilldsl.errors import ModelError, UserError
+from skilldsl.geometry import Pose
+
+FORMAT_VERSION = 1
+GRIPPER_PROFILE_SAMPLES = 101
+_REGISTRY: dict[str, type[Encoder]] = {}
+
+
+class NotFittedError(RuntimeError):
+    """generate() or save() called before fit()."""
+
+
+@dataclass
+class Rollout:
+    """What an encoder's ``_generate`` returns: times [s], 6-D states, the phase in [0, 1] of each sample
+    (drives the gripper profile) and an optional per-sample (M, 6) variance."""
+
+    t: np.ndarray
+    state: np.ndarray
+    phase: np.ndarray
+    variance: np.ndarray | None = None
+
+
+class Encoder:
+    """Base class of motion encoders."""
+
+    name: ClassVar[str] = ""
+    #: per-call parameters ``generate`` accepts besides start, goal, duration and dt
+    generate_params: ClassVar[frozenset[str]] = frozenset()
+    #: names of learned attributes (ending in ``_``) saved in model files, besides the shared ones
+    _learned: ClassVar[tuple[str, ...]] = ()
+    _shared_learned: ClassVar[tuple[str, ...]] = ("reference_quaternion_", "gripper_profile_", "mean_duration_")
+
+    # hyperparameters shared by all encoders; subclasses repeat them in their own signature
+    def __init__(self, dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
+        self.dt = dt
+        self.smoothing_s = smoothing_s
+
+    # --- scikit-learn style parameter access -------------------------------------------------------------
+    @classmethod
+    def _param_names(cls) -> list[str]:
+        """Hyperparameter names: the keyword parameters of the class's own ``__init__`` (as scikit-learn)."""
+        params = inspect.signature(cls.__init__).parameters.values()
+        return [p.name for p in params if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+
+    def get_params(self) -> dict:
+        return {name: getattr(self, name) for name in self._param_names()}
+
+    def set_params(self, **params) -> Encoder:
+        valid = self._param_names()
+        for key, value in params.items():
+            if key not in valid:
+                raise UserError(f"encoder {self.name!r} has no hyperparameter {key!r} (has: {', '.join(valid)})")
+            setattr(self, key, value)
+        return self
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
+        return f"{type(self).__name__}({args})"
+
+    # --- fitting ------------------------------------------------------------------------------------------
+    def fit(self, demos: list[Trajectory]) -> Encoder:
+        """Learn the skill from demonstrations (raw Trajectories; the shared preprocessing runs here)."""
+        if not demos:
+            raise UserError(f"encoder {self.name!r}: fit needs at least one demonstration")
+        processed = [preprocess(d, self.dt, self.smoothing_s) for d in demos]
+        self.reference_quaternion_ = mean_quaternion(np.vstack([d.quaternion for d in processed]))
+        self.gripper_profile_ = mean_gripper_profile(processed)
+        self.mean_duration_ = float(np.mean([d.duration for d in processed]))
+        states = [to_state(d, self.reference_quaternion_) for d in processed]
+        self._fit(states, processed)
+        return self
+
+    def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
+        raise NotImplementedError
+
+    # --- generation ---------------------------------------------------------------------------------------
+    def generate(self, start: Pose, goal: Pose, duration: float | None = None, dt: float = DEFAULT_DT,
+                 **skill_params) -> Trajectory:
+        """Trajectory from ``start`` to ``goal`` sampled every ``dt`` [s].
+
+        ``duration`` [s] defaults to the mean demonstrated duration; ``skill_params`` are the encoder's
+        per-call parameters (``generate_params``).
+        """
+        self._check_fitted()
+        unknown = set(skill_params) - self.generate_params
+        if unknown:
+            accepted = ", ".join(sorted(self.generate_params)) or "none"
+            raise UserError(f"encoder {self.name!r} does not take {', '.join(sorted(unknown))} (accepts: {accepted})")
+        if duration is not None and not duration > 0:
+            raise UserError(f"duration must be positive, got {duration}")
+        if not dt > 0:
+            raise UserError(f"dt must be positive, got {dt}")
+        ref = self.reference_quaternion_
+        rollout = self._generate(start.as_vector(ref), goal.as_vector(ref), duration, dt, **skill_params)
+        gripper = np.interp(rollout.phase, np.linspace(0, 1, GRIPPER_PROFILE_SAMPLES), self.gripper_profile_)
+        return from_state(rollout.t, rollout.state, gripper, ref, rollout.variance)
+
+    def _generate(self, start: np.ndarray, goal: np.ndarray, duration: float | None, dt: float,
+                  **params) -> Rollout:
+        raise NotImplementedError
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "reference_quaternion_"):
+            raise NotFittedError(f"this {type(self).__name__} is not fitted yet: call fit(demos) first")
+
+    # --- persistence --------------------------------------------------------------------------------------
+    def _learned_state(self) -> dict[str, np.ndarray]:
+        """Learned arrays to save; override to add e.g. network weights."""
+        return {name: np.asarray(getattr(self, name)) for name in self._shared_learned + self._learned}
+
+    def _restore_learned_state(self, arrays: dict[str, np.ndarray]) -> None:
+        for name in self._shared_learned + self._learned:
+            value = arrays[name]
+            setattr(self, name, value.item() if value.ndim == 0 else value)
+
+    def save(self, path) -> None:
+        """Write the fitted model to ``path`` (a zip of .npy arrays plus a JSON header; no pickle)."""
+        self._check_fitted()
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        meta = {"format": "skilldsl-encoder", "format_version": FORMAT_VERSION, "encoder": self.name,
+                "params": _jsonable(self.get_params())}
+        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+            archive.writestr("meta.json", json.dumps(meta, indent=1))
+            for key, value in self._learned_state().items():
+                buffer = io.BytesIO()
+                np.save(buffer, value, allow_pickle=False)
+                archive.writestr(f"{key}.npy", buffer.getvalue())
+
+
+def mean_gripper_profile(demos: list[Trajectory], samples: int = GRIPPER_PROFILE_SAMPLES) -> np.ndarray:
+    """Mean demonstrated gripper opening at ``samples`` equally spaced phases."""
+    grid = np.linspace(0.0, 1.0, samples)
+    return np.mean([np.interp(grid, d.phase(), d.gripper) for d in demos], axis=0)
+
+
+def register_encoder(cls: type[Encoder]) -> type[Encoder]:
+    """Class decorator adding an encoder to the registry under ``cls.name`` (users may register their own)."""
+    if not cls.name:
+        raise ValueError(f"{cls.__name__} needs a non-empty class attribute 'name'")
+    _REGISTRY[cls.name] = cls
+    return cls
+
+
+def available_encoders() -> list[str]:
+    return list(_REGISTRY)
+
+
+def encoder_class(name: str) -> type[Encoder]:
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise UserError(f"unknown encoder {name!r} (available: {', '.join(_REGISTRY)})") from None
+
+
+def make_encoder(name: str, **hyperparameters) -> Encoder:
+    """A new, unfitted encoder ``name`` with ``hyperparameters`` (unknown names are an error)."""
+    cls = encoder_class(name)
+    valid = cls._param_names()
+    unknown = [k for k in hyperparameters if k not in valid]
+    if unknown:
+        raise UserError(f"encoder {name!r} has no hyperparameter {', '.join(map(repr, unknown))} "
+                        f"(has: {', '.join(valid)})")
+    return cls(**hyperparameters)
+
+
+def load_encoder(path) -> Encoder:
+    """Read a model written by :meth:`Encoder.save`; a corrupted or foreign file raises :class:`ModelError`."""
+    path = Path(path)
+    if not path.is_file():
+        raise ModelError("model file not found", str(path))
+    try:
+        with zipfile.ZipFile(path) as archive:
+            meta = json.loads(archive.read("meta.json"))
+            arrays = {n[:-4]: np.load(io.BytesIO(archive.read(n)), allow_pickle=False)
+                      for n in archive.namelist() if n.endswith(".npy")}
+    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError) as exc:
+        raise ModelError(f"not a skilldsl model file or corrupted ({exc})", str(path)) from None
+    if not isinstance(meta, dict) or meta.get("format") != "skilldsl-encoder":
+        raise ModelError("not a skilldsl model file", str(path))
+    if meta.get("format_version") != FORMAT_VERSION:
+        raise ModelError(f"model format version {meta.get('format_version')!r} is not supported "
+                         f"(this skilldsl reads version {FORMAT_VERSION}); retrain with `skilldsl train`", str(path))
+    name = meta.get("encoder")
+    if name not in _REGISTRY:
+        raise ModelError(f"model was written by unknown encoder {name!r}", str(path))
+    try:
+        encoder = make_encoder(name, **meta.get("params", {}))
+        encoder._restore_learned_state(arrays)
+    except (KeyError, ValueError, TypeError, UserError) as exc:
+        raise ModelError(f"model file is incomplete or inconsistent ({exc})", str(path)) from None
+    return encoder
+
+
+def _jsonable(value):
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value
