@@ -57,9 +57,15 @@ def quaternion_exp(r: np.ndarray, reference: np.ndarray | None = None) -> np.nda
 
 
 def angle_between_deg(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
-    """Geodesic angle [deg] between quaternions (broadcasting over leading axes)."""
-    dots = np.abs(np.sum(normalize_quaternions(q1) * normalize_quaternions(q2), axis=-1))
-    return np.degrees(2.0 * np.arccos(np.clip(dots, -1.0, 1.0)))
+    """Geodesic angle [deg] between quaternions (broadcasting over leading axes).
+
+    Computed as the magnitude of the relative rotation, which stays accurate for tiny angles (an arccos
+    of the dot product loses half the digits there).
+    """
+    a, b = np.broadcast_arrays(np.asarray(q1, dtype=float), np.asarray(q2, dtype=float))
+    shape = a.shape[:-1]
+    relative = Rotation.from_quat(a.reshape(-1, 4)).inv() * Rotation.from_quat(b.reshape(-1, 4))
+    return np.degrees(relative.magnitude()).reshape(shape)
 
 
 @dataclass(frozen=True)

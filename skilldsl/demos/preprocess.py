@@ -38,7 +38,8 @@ def resample(trajectory: Trajectory, dt: float = DEFAULT_DT) -> Trajectory:
 
 def normalize(trajectory: Trajectory) -> Trajectory:
     """Unit-norm quaternions (compensates drift from sensors and interpolation)."""
-    return Trajectory(trajectory.t, trajectory.position, normalize_quaternions(trajectory.quaternion), trajectory.gripper)
+    quaternion = normalize_quaternions(trajectory.quaternion)
+    return Trajectory(trajectory.t, trajectory.position, quaternion, trajectory.gripper)
 
 
 def hemisphere_continuity(trajectory: Trajectory, reference: np.ndarray | None = None) -> Trajectory:
@@ -78,7 +79,8 @@ def to_state(trajectory: Trajectory, reference: np.ndarray) -> np.ndarray:
     return np.hstack([trajectory.position, quaternion_log(trajectory.quaternion, reference)])
 
 
-def from_state(t: np.ndarray, state: np.ndarray, gripper: np.ndarray, reference: np.ndarray, variance=None) -> Trajectory:
+def from_state(t: np.ndarray, state: np.ndarray, gripper: np.ndarray, reference: np.ndarray,
+               variance: np.ndarray | None = None) -> Trajectory:
     """Inverse of :func:`to_state`: exp map of the rotation vectors back to unit quaternions."""
     state = np.asarray(state, dtype=float)
     return Trajectory(t, state[:, :3], quaternion_exp(state[:, 3:], reference), gripper, variance)

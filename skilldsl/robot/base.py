@@ -120,5 +120,5 @@ class Robot(abc.ABC):
     def home_pose(self) -> Pose:
         """The pose that ``move home`` goes to."""
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027 - optional hook, a no-op by default
         """Release resources (simulator connections)."""

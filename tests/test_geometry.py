@@ -1,0 +1,81 @@
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from skilldsl.geometry import (
+    Pose,
+    angle_between_deg,
+    enforce_hemisphere,
+    quaternion_exp,
+    quaternion_log,
+)
+
+RNG = np.random.default_rng(0)
+
+
+def random_quaternions(n):
+    return Rotation.random(n, random_state=1).as_quat()
+
+
+def test_log_exp_round_trip_relative_to_reference():
+    q = random_quaternions(50)
+    ref = random_quaternions(1)[0]
+    r = quaternion_log(q, ref)
+    assert np.all(np.linalg.norm(r, axis=1) <= np.pi + 1e-9)
+    back = quaternion_exp(r, ref)
+    assert np.allclose(angle_between_deg(back, q), 0.0, atol=1e-6)
+
+
+def test_log_of_reference_is_zero():
+    ref = random_quaternions(1)[0]
+    assert np.allclose(quaternion_log(ref, ref), 0.0)
+
+
+def test_hemisphere_continuity_removes_sign_flips():
+    q = Rotation.from_euler("z", np.linspace(0, 3, 40)[:, None]).as_quat()
+    flipped = q.copy()
+    flipped[10:20] *= -1
+    flipped[25] *= -1
+    fixed = enforce_hemisphere(flipped)
+    assert np.all(np.einsum("ij,ij->i", fixed[1:], fixed[:-1]) > 0)
+    assert np.allclose(np.abs(np.einsum("ij,ij->i", fixed, q)), 1.0)
+
+
+def test_pose_compose_inverse_is_identity():
+    a = Pose(RNG.normal(size=3), random_quaternions(1)[0])
+    identity = a * a.inverse()
+    assert np.allclose(identity.position, 0, atol=1e-12)
+    assert angle_between_deg(identity.quaternion, [0, 0, 0, 1]) < 1e-6
+
+
+def test_pose_matches_homogeneous_matrices():
+    a = Pose(RNG.normal(size=3), random_quaternions(1)[0])
+    b = Pose(RNG.normal(size=3), random_quaternions(2)[1])
+    assert np.allclose((a * b).as_matrix(), a.as_matrix() @ b.as_matrix())
+    assert np.allclose(Pose.from_matrix(a.as_matrix()).as_matrix(), a.as_matrix())
+
+
+def test_translated_local_follows_own_axes():
+    tag = Pose([1.0, 0.0, 0.0], Rotation.from_euler("z", 90, degrees=True).as_quat())
+    assert np.allclose(tag.translated([0.2, 0, 0]).position, [1.0, 0.2, 0.0])
+    assert np.allclose(tag.translated([0.2, 0, 0], frame="world").position, [1.2, 0.0, 0.0])
+    with pytest.raises(ValueError):
+        tag.translated([0, 0, 0], frame="tool")
+
+
+def test_rotated_about_own_z():
+    tag = Pose([0, 0, 0], Rotation.from_euler("x", 90, degrees=True).as_quat())
+    turned = tag.rotated([0, 0, 1], np.radians(-120))
+    expected = Rotation.from_euler("x", 90, degrees=True) * Rotation.from_euler("z", -120, degrees=True)
+    assert angle_between_deg(turned.quaternion, expected.as_quat()) < 1e-6
+
+
+def test_vector_round_trip():
+    ref = random_quaternions(1)[0]
+    a = Pose([0.1, 0.2, 0.3], random_quaternions(3)[2])
+    assert a.distance_to(Pose.from_vector(a.as_vector(ref), ref))[1] < 1e-6
+
+
+def test_invalid_quaternion_rejected():
+    with pytest.raises(ValueError):
+        Pose([0, 0, 0], [0, 0, 0, 0])
