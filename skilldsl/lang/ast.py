@@ -1,0 +1,520 @@
+"""The abstract syntax tree of a task file, shared by the YAML and the grammar front ends.
+
+Every node is a frozen dataclass. Each carries an optional :class:`Span` (keyword-only, excluded from
+equality, hashing and repr), so two ASTs parsed from the YAML and the ``.task`` form of the same task compare
+equal although their positions differ::
+
+    >>> Number(3) == Number(3, span=Span("a.task", 1, 5))
+    True
+
+Sequences are tuples so that nodes stay immutable and hashable. Values are expressions (:class:`Expr`),
+evaluated later against perception, the blackboard and the parameters (see :mod:`skilldsl.lang.evaluate`).
+
+Layout:
+
+- expressions: :class:`Number`, :class:`String`, :class:`Bool`, :class:`Name`, :class:`Blackboard`,
+  :class:`Vector`, :class:`ListExpr`, :class:`Call`, :class:`Method`, :class:`Attribute`, :class:`Unary`,
+  :class:`Binary`;
+- tree nodes: composites (:class:`Sequence`, :class:`Fallback`, :class:`Parallel`), decorators
+  (:class:`Retry`, :class:`Repeat`, :class:`Timeout`, :class:`Invert`, :class:`ForceSuccess`,
+  :class:`ForceFailure`, :class:`Guard`, :class:`Learn`), leaves (:class:`Condition`, :class:`SkillCall`,
+  :class:`Gripper`, :class:`MoveHome`, :class:`Wait`, :class:`Look`, :class:`SetBlackboard`,
+  :class:`Predict`, :class:`ActionCall`, :class:`SubtreeCall`);
+- declarations: :class:`Param`, :class:`Marker`, :class:`Skill`, :class:`Subtree`, :class:`Policy`,
+  :class:`Include`, and the whole :class:`Task`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field, fields
+
+# --------------------------------------------------------------------------------------------- spans
+
+
+@dataclass(frozen=True)
+class Span:
+    """A source range: ``path``, 1-based ``line`` and ``column`` of the first character, optional end."""
+
+    path: str
+    line: int
+    column: int
+    end_line: int | None = None
+    end_column: int | None = None
+
+    def __str__(self) -> str:
+        return f"{self.path}:{self.line}:{self.column}"
+
+
+def _span():
+    return field(default=None, compare=False, repr=False, kw_only=True)
+
+
+@dataclass(frozen=True)
+class Node:
+    """Base of every AST node (expressions, tree nodes, declarations)."""
+
+    span: Span | None = _span()
+
+    def children_nodes(self) -> Iterator[Node]:
+        """Every direct AST child (in field order), flattening tuples."""
+        for f in fields(self):
+            if f.name == "span":
+                continue
+            value = getattr(self, f.name)
+            if isinstance(value, Node):
+                yield value
+            elif isinstance(value, tuple):
+                yield from (v for v in value if isinstance(v, Node))
+
+    def walk(self) -> Iterator[Node]:
+        """This node and all its descendants, depth first, iteratively (safe for deep trees)."""
+        stack: list[Node] = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(list(node.children_nodes())))
+
+
+# --------------------------------------------------------------------------------------- expressions
+
+#: Value types of the expression language.
+TYPES = ("number", "vector", "pose", "marker", "string", "bool")
+#: Types a declared parameter may have (the same as the value types).
+PARAM_TYPES = TYPES
+
+#: Units accepted after a number literal, with their factor to SI (m, rad, s, N).
+UNITS: dict[str, float] = {
+    "m": 1.0,
+    "cm": 0.01,
+    "mm": 0.001,
+    "rad": 1.0,
+    "deg": math.pi / 180.0,
+    "s": 1.0,
+    "ms": 0.001,
+    "N": 1.0,
+}
+
+
+@dataclass(frozen=True)
+class Expr(Node):
+    """Base of expressions."""
+
+
+@dataclass(frozen=True)
+class Number(Expr):
+    """A number literal, optionally with a unit (``-120 deg``); :attr:`si` is its value in SI units."""
+
+    value: int | float
+    unit: str | None = None
+
+    @property
+    def si(self) -> float:
+        return float(self.value) * (UNITS[self.unit] if self.unit else 1.0)
+
+
+@dataclass(frozen=True)
+class String(Expr):
+    """A string literal."""
+
+    value: str
+
+
+@dataclass(frozen=True)
+class Bool(Expr):
+    """``true`` or ``false``."""
+
+    value: bool
+
+
+@dataclass(frozen=True)
+class Name(Expr):
+    """A bare identifier: a parameter, a marker, or an axis name (``x``, ``y``, ``z``) in ``rotate``."""
+
+    name: str
+
+
+@dataclass(frozen=True)
+class Blackboard(Expr):
+    """A blackboard read, ``bb.name``."""
+
+    name: str
+
+
+@dataclass(frozen=True)
+class Vector(Expr):
+    """A 3-vector literal ``(x, y, z)``; elements are number expressions."""
+
+    items: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class ListExpr(Expr):
+    """A list ``[a, b, ...]``: hyperparameter values (``hidden: [64, 64]``) and policy inputs/outputs."""
+
+    items: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class Call(Expr):
+    """A function call ``f(a, b)``: ``pose(m)``, ``tcp()``, predicates (``marker_visible(m)``) and more."""
+
+    function: str
+    args: tuple[Expr, ...] = ()
+
+
+@dataclass(frozen=True)
+class Method(Expr):
+    """A method call ``receiver.method(args)``: ``.offset``, ``.offset_world``, ``.rotate``, ``.rotate_world``."""
+
+    receiver: Expr
+    method: str
+    args: tuple[Expr, ...] = ()
+
+
+@dataclass(frozen=True)
+class Attribute(Expr):
+    """An attribute ``receiver.name``: ``pose.position`` (vector), ``vector.x`` (number), ..."""
+
+    receiver: Expr
+    name: str
+
+
+@dataclass(frozen=True)
+class Unary(Expr):
+    """``-a`` or ``not a``."""
+
+    op: str
+    operand: Expr
+
+
+@dataclass(frozen=True)
+class Binary(Expr):
+    """``a op b`` with op one of ``+ - * / == != < <= > >= and or``."""
+
+    op: str
+    left: Expr
+    right: Expr
+
+
+#: Binary operators from lowest to highest precedence group.
+BINARY_PRECEDENCE: tuple[tuple[str, ...], ...] = (
+    ("or",),
+    ("and",),
+    ("==", "!=", "<", "<=", ">", ">="),
+    ("+", "-"),
+    ("*", "/"),
+)
+
+
+@dataclass(frozen=True)
+class Option(Node):
+    """A named value ``name: value`` (hyperparameters, per-call skill parameters, call arguments)."""
+
+    name: str
+    value: Expr
+
+
+# ------------------------------------------------------------------------------------------ tree nodes
+
+
+@dataclass(frozen=True)
+class TreeNode(Node):
+    """Base of behaviour-tree nodes."""
+
+
+@dataclass(frozen=True)
+class Composite(TreeNode):
+    """A node with an ordered list of children and an optional display ``name``."""
+
+    children: tuple[TreeNode, ...] = ()
+    name: str | None = None
+
+
+@dataclass(frozen=True)
+class Sequence(Composite):
+    """Ticks children in order until one fails. ``memory=True`` resumes at the running child;
+    ``memory=False`` (reactive) re-ticks from the first child every tick."""
+
+    memory: bool = True
+
+
+@dataclass(frozen=True)
+class Fallback(Composite):
+    """Ticks children in order until one succeeds (selector); ``memory`` as for :class:`Sequence`."""
+
+    memory: bool = True
+
+
+#: Parallel policies: all children must succeed, one suffices, or explicit thresholds.
+PARALLEL_POLICIES = ("all", "one", "threshold")
+
+
+@dataclass(frozen=True)
+class Parallel(Composite):
+    """Ticks all children every tick. ``policy``: ``all`` (SUCCESS when all succeed, FAILURE on the first
+    failure), ``one`` (SUCCESS on the first success, FAILURE when all failed) or ``threshold`` (SUCCESS when
+    at least ``success`` children succeeded, FAILURE when at least ``failure`` failed)."""
+
+    policy: str = "all"
+    success: Expr | None = None
+    failure: Expr | None = None
+
+
+@dataclass(frozen=True)
+class Decorator(TreeNode):
+    """A node with exactly one child. ``child`` is ``None`` only in an invalid (reported) tree."""
+
+    child: TreeNode | None = None
+
+
+@dataclass(frozen=True)
+class Retry(Decorator):
+    """Re-runs the child after a FAILURE, up to ``times`` attempts in total."""
+
+    times: Expr | None = None
+
+
+@dataclass(frozen=True)
+class Repeat(Decorator):
+    """Runs the child ``times`` times in a row while it succeeds."""
+
+    times: Expr | None = None
+
+
+@dataclass(frozen=True)
+class Timeout(Decorator):
+    """FAILURE (and the child halted) when the child runs longer than ``seconds`` of robot-clock time."""
+
+    seconds: Expr | None = None
+
+
+@dataclass(frozen=True)
+class Invert(Decorator):
+    """SUCCESS <-> FAILURE."""
+
+
+@dataclass(frozen=True)
+class ForceSuccess(Decorator):
+    """FAILURE becomes SUCCESS."""
+
+
+@dataclass(frozen=True)
+class ForceFailure(Decorator):
+    """SUCCESS becomes FAILURE."""
+
+
+@dataclass(frozen=True)
+class Guard(Decorator):
+    """Precondition: ticks ``condition`` first; runs ``child`` only while it succeeds, else FAILURE."""
+
+    condition: TreeNode | None = None
+
+
+#: Relabelling modes of :class:`Learn`.
+RELABEL_MODES = ("none", "success_offset")
+
+
+@dataclass(frozen=True)
+class Learn(Decorator):
+    """Learn on success (BLS, issue 5). Every :class:`Predict` of ``policy`` inside ``child`` records a
+    sample (inputs, outputs and the value of ``point`` at that time). When ``child`` succeeds the samples
+    are labelled and the policy is updated incrementally: ``relabel="success_offset"`` labels sample i
+    with ``point_at_success - point_i`` (first n_outputs components); ``"none"`` keeps the outputs read
+    from the blackboard at success."""
+
+    policy: str = ""
+    relabel: str = "none"
+    point: Expr | None = None
+
+
+@dataclass(frozen=True)
+class Leaf(TreeNode):
+    """Base of leaves."""
+
+
+@dataclass(frozen=True)
+class Condition(Leaf):
+    """SUCCESS when the boolean expression holds, else FAILURE; never RUNNING."""
+
+    expr: Expr
+
+
+@dataclass(frozen=True)
+class SkillCall(Leaf):
+    """Runs a declared skill towards ``goal`` (a pose); ``start`` defaults to the current TCP pose;
+    ``params`` are per-call parameters (``duration``, ``temporal_scale``, ``shape_scale``, ...)."""
+
+    skill: str
+    goal: Expr | None = None
+    start: Expr | None = None
+    params: tuple[Option, ...] = ()
+
+
+#: Gripper commands.
+GRIPPER_COMMANDS = ("open", "close")
+
+
+@dataclass(frozen=True)
+class Gripper(Leaf):
+    """Opens or closes the gripper (``command`` ``open``/``close``)."""
+
+    command: str
+
+
+@dataclass(frozen=True)
+class MoveHome(Leaf):
+    """Moves the TCP to the robot's home pose, in ``duration`` seconds if given."""
+
+    duration: Expr | None = None
+
+
+@dataclass(frozen=True)
+class Wait(Leaf):
+    """RUNNING for ``seconds`` of robot-clock time, then SUCCESS."""
+
+    seconds: Expr
+
+
+@dataclass(frozen=True)
+class Look(Leaf):
+    """Refreshes perception; SUCCESS when every marker of ``markers`` (all declared when empty) is seen."""
+
+    markers: tuple[Expr, ...] = ()
+
+
+@dataclass(frozen=True)
+class SetBlackboard(Leaf):
+    """Writes the value of ``value`` to blackboard variable ``key``; SUCCESS."""
+
+    key: str
+    value: Expr
+
+
+@dataclass(frozen=True)
+class Predict(Leaf):
+    """Evaluates the inputs of BLS ``policy``, predicts and writes each output to the blackboard."""
+
+    policy: str
+
+
+@dataclass(frozen=True)
+class ActionCall(Leaf):
+    """A user-registered action (see :mod:`skilldsl.lang.registry`) with keyword arguments."""
+
+    action: str
+    args: tuple[Option, ...] = ()
+
+
+@dataclass(frozen=True)
+class SubtreeCall(Leaf):
+    """An instance of a declared subtree with keyword arguments for its parameters."""
+
+    subtree: str
+    args: tuple[Option, ...] = ()
+
+
+# --------------------------------------------------------------------------------------- declarations
+
+
+@dataclass(frozen=True)
+class Param(Node):
+    """A typed parameter (task or subtree) with an optional default expression."""
+
+    name: str
+    type: str
+    default: Expr | None = None
+
+
+@dataclass(frozen=True)
+class Marker(Node):
+    """A named ArUco marker."""
+
+    name: str
+    marker_id: int
+
+
+@dataclass(frozen=True)
+class Skill(Node):
+    """A skill: its folder (relative to the task file), encoder, hyperparameter overrides, and default
+    per-call parameters (``params``: duration, temporal_scale, shape_scale, ...)."""
+
+    name: str
+    path: str
+    encoder: str | None = None
+    hyperparameters: tuple[Option, ...] = ()
+    params: tuple[Option, ...] = ()
+
+
+@dataclass(frozen=True)
+class Subtree(Node):
+    """A reusable tree with typed parameters, instantiated by :class:`SubtreeCall`."""
+
+    name: str
+    params: tuple[Param, ...] = ()
+    body: TreeNode | None = None
+
+
+@dataclass(frozen=True)
+class Policy(Node):
+    """A Broad Learning System policy: ``inputs`` are expressions (numbers or vectors, concatenated),
+    ``outputs`` the blackboard variables a :class:`Predict` writes, ``hyperparameters`` those of
+    :class:`skilldsl.learning.bls.BroadLearningSystem`, ``data`` an initial data set file (relative)."""
+
+    name: str
+    inputs: tuple[Expr, ...] = ()
+    outputs: tuple[str, ...] = ()
+    hyperparameters: tuple[Option, ...] = ()
+    data: str | None = None
+
+
+@dataclass(frozen=True)
+class Include(Node):
+    """Declarations of another task file (path relative to this one) made available here."""
+
+    path: str
+
+
+@dataclass(frozen=True)
+class Task(Node):
+    """A whole task file. ``path`` (not compared) is the file it came from. After
+    :func:`skilldsl.lang.loader.load_task` the declarations of included files are merged in."""
+
+    name: str
+    params: tuple[Param, ...] = ()
+    markers: tuple[Marker, ...] = ()
+    skills: tuple[Skill, ...] = ()
+    subtrees: tuple[Subtree, ...] = ()
+    policies: tuple[Policy, ...] = ()
+    includes: tuple[Include, ...] = ()
+    tree: TreeNode | None = None
+    path: str | None = field(default=None, compare=False, repr=False)
+
+    def param(self, name: str) -> Param | None:
+        return _by_name(self.params, name)
+
+    def marker(self, name: str) -> Marker | None:
+        return _by_name(self.markers, name)
+
+    def skill(self, name: str) -> Skill | None:
+        return _by_name(self.skills, name)
+
+    def subtree(self, name: str) -> Subtree | None:
+        return _by_name(self.subtrees, name)
+
+    def policy(self, name: str) -> Policy | None:
+        return _by_name(self.policies, name)
+
+    @property
+    def marker_ids(self) -> dict[str, int]:
+        """Marker name -> ArUco id."""
+        return {m.name: m.marker_id for m in self.markers}
+
+
+def _by_name(items, name):
+    return next((item for item in items if item.name == name), None)
+
+
+#: Leaves that take time on the robot (RUNNING over several ticks); at most one per reactive composite.
+LONG_RUNNING = (SkillCall, MoveHome, Wait, ActionCall)
