@@ -1,0 +1,236 @@
+"""Goal-conditioned behavioural cloning (GCBC): an MLP policy (state, goal) -> one-step state delta.
+
+Section III-C of the comparative study: every preprocessed demonstration gives triplets (s_t, g, a_t) with
+s_t the 6-D state [x, y, z, rx, ry, rz], g the demonstration's final state and a_t = s_t+1 - s_t. Inputs
+(12-D) and outputs (6-D) are z-scored per column (eq. 5; the statistics are stored with the model) and an
+MLP (hidden 128/128/128/64, ReLU, Table I) is trained on the MSE with Adam. Generation rolls the policy out
+from the start with the goal fixed until the state is within tolerance of the goal or a horizon is hit::
+
+    enc = make_encoder("gcbc", epochs=4000, seed=0).fit(demos)
+    traj = enc.generate(start, goal)
+
+Training uses torch (imported only inside :meth:`GCBC._fit`) and is deterministic for a given ``seed`` on
+CPU. The rollout is a plain numpy forward pass over the stored weights, so loading and generating need no
+torch and a loaded model gives exactly the same output.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from skilldsl.demos import DEFAULT_DT
+from skilldsl.encoders.base import Encoder, Rollout, register_encoder
+
+ACTIVATIONS = ("relu", "tanh")
+#: floor of the input z-score scale [m or rad]: an input (nearly) constant in the demonstrations, e.g. a goal
+#: orientation shared by all of them, must not turn a small new deviation into a huge network input
+INPUT_STD_FLOOR = 1e-3
+#: floor of the output scale: a constant output column (e.g. no rotation about x) is predicted as its mean
+OUTPUT_STD_FLOOR = 1e-12
+
+
+@register_encoder
+class GCBC(Encoder):
+    """Goal-conditioned behavioural cloning.
+
+    Hyperparameters (defaults from Table I of the comparative study):
+
+    - ``hidden``: sizes of the hidden layers; ``activation``: ``"relu"`` or ``"tanh"``.
+    - ``learning_rate`` (Adam), ``epochs``, ``batch_size``, ``weight_decay``, ``seed`` (initialisation and
+      shuffling).
+    - ``position_tolerance`` [m] and ``orientation_tolerance_deg`` [deg]: the rollout stops when both are met,
+      but not before ``min_phase`` of the expected number of steps (so motions whose start is near their goal
+      are not cut short); ``horizon_factor``: the rollout never exceeds this many times the longest
+      demonstration's number of steps.
+    - ``verbose``: a tqdm progress bar on stderr during training (shown only when stderr is a terminal).
+    """
+
+    name = "gcbc"
+    _learned = ("input_mean_", "input_std_", "output_mean_", "output_std_", "expected_steps_", "horizon_steps_",
+                "loss_history_")
+
+    def __init__(self, hidden=(128, 128, 128, 64), activation: str = "relu", learning_rate: float = 1e-3,
+                 epochs: int = 4000, batch_size: int = 128, weight_decay: float = 0.0, seed: int = 0,
+                 position_tolerance: float = 0.002, orientation_tolerance_deg: float = 1.0,
+                 horizon_factor: float = 3.0, min_phase: float = 0.5, verbose: bool = True,
+                 dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
+        super().__init__(dt=dt, smoothing_s=smoothing_s)
+        self.hidden = hidden
+        self.activation = activation
+        self.learning_rate = learning_rate
+        self.epochs = epochs
+        self.batch_size = batch_size
+        self.weight_decay = weight_decay
+        self.seed = seed
+        self.position_tolerance = position_tolerance
+        self.orientation_tolerance_deg = orientation_tolerance_deg
+        self.horizon_factor = horizon_factor
+        self.min_phase = min_phase
+        self.verbose = verbose
+
+    # --- training -----------------------------------------------------------------------------------------
+    def _fit(self, states: list[np.ndarray], demos) -> None:
+        self._check_hyperparameters()
+        inputs, outputs = training_pairs(states)
+        self.input_mean_, self.input_std_ = _zscore_stats(inputs, INPUT_STD_FLOOR)
+        self.output_mean_, self.output_std_ = _zscore_stats(outputs, OUTPUT_STD_FLOOR)
+        x = (inputs - self.input_mean_) / self.input_std_
+        y = (outputs - self.output_mean_) / self.output_std_
+        self.weights_, self.biases_, self.loss_history_ = self._train(x, y)
+        lengths = [len(s) - 1 for s in states]
+        self.expected_steps_ = int(round(np.mean(lengths)))
+        self.horizon_steps_ = int(np.ceil(self.horizon_factor * max(lengths)))
+
+    def _check_hyperparameters(self) -> None:
+        if self.activation not in ACTIVATIONS:
+            raise ValueError(f"gcbc: activation must be one of {ACTIVATIONS}, got {self.activation!r}")
+        if not all(int(h) > 0 for h in self.hidden):
+            raise ValueError(f"gcbc: hidden layer sizes must be positive, got {self.hidden!r}")
+        for name in ("epochs", "batch_size"):
+            if int(getattr(self, name)) < 1:
+                raise ValueError(f"gcbc: {name} must be at least 1, got {getattr(self, name)!r}")
+        if not self.horizon_factor >= 1:
+            raise ValueError(f"gcbc: horizon_factor must be at least 1, got {self.horizon_factor!r}")
+
+    def _train(self, x: np.ndarray, y: np.ndarray):
+        """Adam on the MSE; returns per-layer weights and biases (float32 numpy) and the per-epoch loss."""
+        import torch
+        from tqdm import tqdm
+
+        previous_threads = torch.get_num_threads()
+        previous_deterministic = torch.are_deterministic_algorithms_enabled()
+        torch.set_num_threads(1)  # tiny network: one thread is fastest and makes reductions reproducible
+        torch.use_deterministic_algorithms(True)
+        try:
+            with torch.random.fork_rng(devices=[]):
+                torch.manual_seed(int(self.seed))
+                network = self._build_network(torch, x.shape[1], y.shape[1])
+            generator = torch.Generator().manual_seed(int(self.seed))
+            inputs = torch.as_tensor(x, dtype=torch.float32)
+            targets = torch.as_tensor(y, dtype=torch.float32)
+            optimiser = torch.optim.Adam(network.parameters(), lr=float(self.learning_rate),
+                                         weight_decay=float(self.weight_decay))
+            losses = np.empty(int(self.epochs))
+            progress = tqdm(range(int(self.epochs)), desc="gcbc training", unit="epoch", file=sys.stderr,
+                            disable=None if self.verbose else True, leave=False)
+            for epoch in progress:
+                losses[epoch] = _train_epoch(torch, network, optimiser, inputs, targets, int(self.batch_size),
+                                             generator)
+                if epoch % 50 == 0:
+                    progress.set_postfix(loss=f"{losses[epoch]:.3g}")
+            progress.close()
+            linears = [m for m in network if isinstance(m, torch.nn.Linear)]
+            weights = [m.weight.detach().numpy().copy() for m in linears]
+            biases = [m.bias.detach().numpy().copy() for m in linears]
+        finally:
+            torch.set_num_threads(previous_threads)
+            torch.use_deterministic_algorithms(previous_deterministic)
+        return weights, biases, losses
+
+    def _build_network(self, torch, n_in: int, n_out: int):
+        layers, width = [], n_in
+        activation = torch.nn.ReLU if self.activation == "relu" else torch.nn.Tanh
+        for size in self.hidden:
+            layers += [torch.nn.Linear(width, int(size)), activation()]
+            width = int(size)
+        layers.append(torch.nn.Linear(width, n_out))
+        return torch.nn.Sequential(*layers)
+
+    # --- generation ---------------------------------------------------------------------------------------
+    def predict_delta(self, state: np.ndarray, goal: np.ndarray) -> np.ndarray:
+        """The policy's one-step state delta (6,) for a 6-D ``state`` and ``goal`` (training dt per step)."""
+        self._check_fitted()
+        x = (np.concatenate([state, goal]) - self.input_mean_) / self.input_std_
+        for k, (weight, bias) in enumerate(zip(self.weights_, self.biases_, strict=True)):
+            x = weight.astype(float) @ x + bias
+            if k < len(self.weights_) - 1:
+                x = np.maximum(x, 0.0) if self.activation == "relu" else np.tanh(x)
+        return x * self.output_std_ + self.output_mean_
+
+    def rollout(self, start: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, bool]:
+        """States (K, 6) of the policy rolled out from ``start`` at the training dt with ``goal`` fixed, and
+        whether the goal tolerance was reached before the horizon."""
+        tolerance_rad = np.radians(self.orientation_tolerance_deg)
+        earliest_stop = self.min_phase * self.expected_steps_
+        states = [np.asarray(start, dtype=float)]
+        for step in range(1, int(self.horizon_steps_) + 1):
+            state = states[-1] + self.predict_delta(states[-1], goal)
+            if not np.all(np.isfinite(state)):
+                break
+            states.append(state)
+            if step >= earliest_stop and _within(state, goal, self.position_tolerance, tolerance_rad):
+                return np.array(states), True
+        return np.array(states), False
+
+    def _generate(self, start: np.ndarray, goal: np.ndarray, duration: float | None, dt: float) -> Rollout:
+        states, _ = self.rollout(start, goal)
+        steps = np.arange(len(states), dtype=float)
+        # Phase of the gripper profile: step / expected steps, reaching 1 at the end of a rollout that
+        # converged early and held at 1 while a slow rollout keeps going.
+        phase = np.minimum(1.0, steps / max(1.0, min(len(states) - 1, self.expected_steps_)))
+        natural = steps * self.dt
+        if duration is None:
+            duration = float(natural[-1]) if len(states) > 1 else self.dt
+        scaled = natural * (duration / natural[-1]) if natural[-1] > 0 else natural
+        t = np.arange(0.0, duration, dt)
+        if t.size == 0 or duration - t[-1] > 1e-9:
+            t = np.append(t, duration)
+        if len(states) == 1:
+            return Rollout(t, np.repeat(states, len(t), axis=0), np.ones_like(t))
+        state = np.column_stack([np.interp(t, scaled, states[:, k]) for k in range(states.shape[1])])
+        return Rollout(t, state, np.interp(t, scaled, phase))
+
+    # --- persistence --------------------------------------------------------------------------------------
+    def _learned_state(self) -> dict[str, np.ndarray]:
+        arrays = super()._learned_state()
+        for k, (weight, bias) in enumerate(zip(self.weights_, self.biases_, strict=True)):
+            arrays[f"layer{k}_weight"] = weight
+            arrays[f"layer{k}_bias"] = bias
+        return arrays
+
+    def _restore_learned_state(self, arrays: dict[str, np.ndarray]) -> None:
+        super()._restore_learned_state(arrays)
+        n_layers = len(self.hidden) + 1
+        self.weights_ = [arrays[f"layer{k}_weight"] for k in range(n_layers)]
+        self.biases_ = [arrays[f"layer{k}_bias"] for k in range(n_layers)]
+        widths = [len(self.input_mean_), *map(int, self.hidden), len(self.output_mean_)]
+        for k, (weight, bias) in enumerate(zip(self.weights_, self.biases_, strict=True)):
+            if weight.shape != (widths[k + 1], widths[k]) or bias.shape != (widths[k + 1],):
+                raise ValueError(f"gcbc layer {k} has shape {weight.shape}, expected {(widths[k + 1], widths[k])}")
+
+
+def training_pairs(states: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Stack (state, goal) inputs (M, 12) and one-step deltas (M, 6) of every demonstration (goal = last state)."""
+    inputs, outputs = [], []
+    for state in states:
+        goal = np.broadcast_to(state[-1], state[:-1].shape)
+        inputs.append(np.hstack([state[:-1], goal]))
+        outputs.append(np.diff(state, axis=0))
+    return np.vstack(inputs), np.vstack(outputs)
+
+
+def _zscore_stats(data: np.ndarray, floor: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per-column mean and standard deviation (at least ``floor``) for the z-score of eq. 5."""
+    return data.mean(axis=0), np.maximum(data.std(axis=0), floor)
+
+
+def _within(state: np.ndarray, goal: np.ndarray, position_tolerance: float, rotation_tolerance: float) -> bool:
+    """Position within ``position_tolerance`` [m] and rotation vectors within ``rotation_tolerance`` [rad]."""
+    return bool(np.linalg.norm(state[:3] - goal[:3]) <= position_tolerance
+                and np.linalg.norm(state[3:] - goal[3:]) <= rotation_tolerance)
+
+
+def _train_epoch(torch, network, optimiser, inputs, targets, batch_size: int, generator) -> float:
+    """One pass over shuffled mini-batches; returns the sample-weighted mean MSE [z-scored units^2]."""
+    order = torch.randperm(inputs.shape[0], generator=generator)
+    total = 0.0
+    for begin in range(0, inputs.shape[0], batch_size):
+        index = order[begin:begin + batch_size]
+        optimiser.zero_grad()
+        loss = torch.nn.functional.mse_loss(network(inputs[index]), targets[index])
+        loss.backward()
+        optimiser.step()
+        total += float(loss.detach()) * len(index)
+    return total / inputs.shape[0]

@@ -1,0 +1,324 @@
+"""Skill folders: demonstrations, encoder settings and the trained models cached next to them.
+
+A skill lives in ``skills/<name>/``::
+
+    skills/pick/
+        skill.yaml          settings (below)
+        demos/*.csv         demonstrations (t,x,y,z,qx,qy,qz,qw,gripper)
+        models/gmr.npz      trained models, written on first use (and their fingerprints, models/gmr.json)
+
+``skill.yaml``::
+
+    name: pick                      # defaults to the folder name
+    description: grasp an object from above
+    encoder: gmr                    # default encoder of the skill
+    encoders:                       # per-encoder hyperparameter overrides
+      gmr: {n_components: 4}
+      gcbc: {epochs: 2000}
+    gripper_scale: unit             # "unit" (0..1) or "xarm" (0..850) in the demonstration files
+    demos: demos                    # demonstration folder, relative to the skill folder
+    duration: 3.0                   # default duration of a generated motion [s] (optional)
+    dt: 0.02                        # default sampling period of a generated motion [s]
+
+Use::
+
+    skill = Skill.load("skills/pick")
+    encoder = skill.encoder()                 # trains on first use, then loads the cached model
+    trajectory = skill.generate(start, goal)
+
+A model is retrained when its fingerprint (hash of the demonstration files, the encoder name, its
+hyperparameters and the gripper scale) no longer matches the one recorded when it was trained.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from skilldsl.demos import DEFAULT_DT, Trajectory, load_demos
+from skilldsl.encoders import Encoder, available_encoders, encoder_class, load_encoder, make_encoder
+from skilldsl.errors import ModelError, SkillError, UserError
+from skilldsl.geometry import Pose
+
+SKILL_FILE = "skill.yaml"
+MODELS_FOLDER = "models"
+GRIPPER_SCALES = ("unit", "xarm")
+#: hyperparameters that change how training looks, not what it learns (left out of fingerprints)
+NON_LEARNING_PARAMS = frozenset({"verbose"})
+_KEYS = ("name", "description", "encoder", "encoders", "gripper_scale", "demos", "duration", "dt")
+
+
+@dataclass
+class Skill:
+    """A skill folder: where it is, its settings and (after loading) its cached encoders."""
+
+    folder: Path
+    name: str
+    description: str = ""
+    default_encoder: str = "gmr"
+    hyperparameters: dict[str, dict[str, Any]] = field(default_factory=dict)
+    gripper_scale: str = "unit"
+    demos_folder: str = "demos"
+    duration: float | None = None
+    dt: float = DEFAULT_DT
+    #: encoder name -> (fingerprint, fitted encoder)
+    _cache: dict[str, tuple[str, Encoder]] = field(default_factory=dict, repr=False, compare=False)
+
+    # --- loading ------------------------------------------------------------------------------------------
+    @classmethod
+    def load(cls, path) -> Skill:
+        """Read ``path`` (a skill folder or its skill.yaml); raises :class:`SkillError` with path:line:col."""
+        path = Path(path)
+        file = path if path.name == SKILL_FILE or path.suffix in (".yaml", ".yml") else path / SKILL_FILE
+        if not file.parent.is_dir():
+            raise SkillError("skill folder not found", str(file.parent))
+        if not file.is_file():
+            raise SkillError(f"no {SKILL_FILE} in skill folder", str(file.parent))
+        return _SkillReader(file).read()
+
+    def demos(self) -> list[Trajectory]:
+        """The demonstrations, sorted by file name (raises DemoError for a missing folder or a bad file)."""
+        return load_demos(self.folder / self.demos_folder, gripper_scale=self.gripper_scale)
+
+    def demo_files(self) -> list[Path]:
+        return sorted((self.folder / self.demos_folder).glob("*.csv"))
+
+    # --- models -------------------------------------------------------------------------------------------
+    def model_path(self, encoder: str | None = None) -> Path:
+        """Where the trained model of ``encoder`` (default: the skill's) is cached."""
+        return self.folder / MODELS_FOLDER / f"{encoder or self.default_encoder}.npz"
+
+    def encoder_params(self, name: str | None = None, overrides: dict | None = None) -> dict[str, Any]:
+        """Hyperparameters of ``name``: the skill's overrides from skill.yaml, then ``overrides``."""
+        name = name or self.default_encoder
+        params = dict(self.hyperparameters.get(name, {}))
+        for key, value in (overrides or {}).items():
+            check_hyperparameter(name, key, value)
+            params[key] = value
+        return params
+
+    def fingerprint(self, name: str | None = None, overrides: dict | None = None) -> str:
+        """SHA-256 of the demonstration files, encoder name, learning hyperparameters and gripper scale."""
+        name = name or self.default_encoder
+        params = {k: v for k, v in make_encoder(name, **self.encoder_params(name, overrides)).get_params().items()
+                  if k not in NON_LEARNING_PARAMS}
+        digest = hashlib.sha256()
+        header = {"encoder": name, "params": params, "gripper_scale": self.gripper_scale}
+        digest.update(json.dumps(header, sort_keys=True, default=str).encode())
+        files = self.demo_files()
+        if not files:
+            self.demos()  # raises the DemoError that explains what is missing
+        for file in files:
+            digest.update(file.name.encode() + b"\0" + file.read_bytes() + b"\0")
+        return digest.hexdigest()
+
+    def encoder(self, name: str | None = None, overrides: dict | None = None,
+                train_if_missing: bool = True) -> Encoder:
+        """The fitted encoder ``name``: cached in memory, else loaded from the skill folder if its model is
+        up to date, else trained (when ``train_if_missing``) and saved. Raises SkillError otherwise."""
+        name = name or self.default_encoder
+        encoder_class(name)
+        fingerprint = self.fingerprint(name, overrides)
+        cached = self._cache.get(name)
+        if cached is not None and cached[0] == fingerprint:
+            return cached[1]
+        path = self.model_path(name)
+        encoder = None
+        if self.recorded_fingerprint(name) == fingerprint and path.is_file():
+            try:
+                encoder = load_encoder(path)
+            except ModelError:
+                if not train_if_missing:
+                    raise
+        if encoder is None:
+            if not train_if_missing:
+                state = "out of date" if path.is_file() else "missing"
+                raise SkillError(f"model of encoder {name!r} is {state}; run `skilldsl train {self.folder} "
+                                 f"--encoder {name}`", str(path))
+            encoder, _ = self.train(name, overrides)
+        self._cache[name] = (fingerprint, encoder)
+        return encoder
+
+    def train(self, name: str | None = None, overrides: dict | None = None) -> tuple[Encoder, Path]:
+        """Fit encoder ``name`` on the demonstrations, save it into the skill folder; returns (encoder, path)."""
+        name = name or self.default_encoder
+        params = self.encoder_params(name, overrides)
+        fingerprint = self.fingerprint(name, overrides)
+        try:
+            encoder = make_encoder(name, **params).fit(self.demos())
+        except (ValueError, TypeError) as exc:
+            raise SkillError(f"cannot train encoder {name!r} with {params}: {exc}", str(self.folder)) from None
+        path = self.model_path(name)
+        encoder.save(path)
+        record = {"encoder": name, "fingerprint": fingerprint, "params": params,
+                  "demos": [f.name for f in self.demo_files()]}
+        path.with_suffix(".json").write_text(json.dumps(record, indent=1, default=str) + "\n")
+        self._cache[name] = (fingerprint, encoder)
+        return encoder, path
+
+    def recorded_fingerprint(self, name: str) -> str | None:
+        """The fingerprint stored when the model of ``name`` was trained (None when there is none)."""
+        sidecar = self.model_path(name).with_suffix(".json")
+        try:
+            return json.loads(sidecar.read_text()).get("fingerprint")
+        except (OSError, ValueError, AttributeError):
+            return None
+
+    def generate(self, start: Pose, goal: Pose, encoder: str | None = None, duration: float | None = None,
+                 dt: float | None = None, **skill_params) -> Trajectory:
+        """A motion from ``start`` to ``goal`` with the skill's (or the given) encoder and default timing."""
+        return self.encoder(encoder).generate(start, goal, duration=duration or self.duration,
+                                              dt=dt or self.dt, **skill_params)
+
+
+def check_hyperparameter(encoder: str, key: str, value: Any) -> None:
+    """Raise UserError when ``key`` is not a hyperparameter of ``encoder`` or ``value`` has the wrong type.
+
+    The expected type is that of the default value: int accepts integers, float accepts numbers, tuples
+    accept lists, strings and booleans only themselves; a default of None accepts anything.
+    """
+    cls = encoder_class(encoder)
+    parameters = {p.name: p for p in inspect.signature(cls.__init__).parameters.values() if p.name != "self"}
+    if key not in parameters:
+        raise UserError(f"encoder {encoder!r} has no hyperparameter {key!r} (has: {', '.join(cls._param_names())})")
+    default = parameters[key].default
+    if default is inspect.Parameter.empty or default is None:
+        return
+    expected = _expected_type(default)
+    if not _matches(value, default):
+        raise UserError(f"hyperparameter {key!r} of encoder {encoder!r} must be {expected}, got {value!r}")
+
+
+def _expected_type(default: Any) -> str:
+    if isinstance(default, bool):
+        return "true or false"
+    if isinstance(default, int):
+        return "an integer"
+    if isinstance(default, float):
+        return "a number"
+    if isinstance(default, (tuple, list)):
+        return "a list"
+    return f"a {type(default).__name__}"
+
+
+def _matches(value: Any, default: Any) -> bool:
+    if isinstance(default, bool):
+        return isinstance(value, bool)
+    if isinstance(value, bool):
+        return False
+    if isinstance(default, int):
+        return isinstance(value, int)
+    if isinstance(default, float):
+        return isinstance(value, (int, float))
+    if isinstance(default, (tuple, list)):
+        return isinstance(value, (tuple, list))
+    return isinstance(value, type(default))
+
+
+class _SkillReader:
+    """Parse and validate one skill.yaml, reporting errors at the offending YAML node."""
+
+    def __init__(self, file: Path):
+        self.file = file
+
+    def error(self, message: str, node: yaml.Node | None = None) -> SkillError:
+        if node is None:
+            return SkillError(message, str(self.file))
+        mark = node.start_mark
+        return SkillError(message, str(self.file), mark.line + 1, mark.column + 1)
+
+    def read(self) -> Skill:
+        try:
+            loader = yaml.SafeLoader(self.file.read_text())
+            try:
+                root = loader.get_single_node()
+                data = loader.construct_document(root) if root is not None else None
+            finally:
+                loader.dispose()
+        except yaml.MarkedYAMLError as exc:
+            mark = exc.problem_mark
+            line, column = (mark.line + 1, mark.column + 1) if mark else (None, None)
+            raise SkillError(f"invalid YAML: {exc.problem}", str(self.file), line, column) from None
+        except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+            raise SkillError(f"cannot read skill file: {exc}", str(self.file)) from None
+        if not isinstance(data, dict) or not isinstance(root, yaml.MappingNode):
+            raise self.error("skill.yaml must be a mapping of settings (name, encoder, demos, ...)", root)
+        nodes = self.key_nodes(root)
+        return self.build(data, nodes)
+
+    def key_nodes(self, mapping: yaml.MappingNode) -> dict[Any, tuple[yaml.Node, yaml.Node]]:
+        return {key.value: (key, value) for key, value in mapping.value}
+
+    def build(self, data: dict, nodes: dict) -> Skill:
+        for key in data:
+            if key not in _KEYS:
+                raise self.error(f"unknown key {key!r} (expected one of: {', '.join(_KEYS)})", nodes[str(key)][0])
+        kwargs: dict[str, Any] = {"folder": self.file.parent, "name": self.file.parent.name}
+        for key, target in (("name", "name"), ("description", "description"), ("demos", "demos_folder")):
+            if key in data:
+                kwargs[target] = self.string(data[key], nodes[key][1], key)
+        if "gripper_scale" in data:
+            value = data["gripper_scale"]
+            if value not in GRIPPER_SCALES:
+                raise self.error(f"gripper_scale must be one of {', '.join(GRIPPER_SCALES)}, got {value!r}",
+                                 nodes["gripper_scale"][1])
+            kwargs["gripper_scale"] = value
+        for key in ("duration", "dt"):
+            if key in data and data[key] is not None:
+                kwargs[key] = self.positive(data[key], nodes[key][1], key)
+        if "encoder" in data:
+            kwargs["default_encoder"] = self.encoder_name(data["encoder"], nodes["encoder"][1])
+        if "encoders" in data:
+            kwargs["hyperparameters"] = self.overrides(data["encoders"], nodes["encoders"][1])
+        return Skill(**kwargs)
+
+    def string(self, value: Any, node: yaml.Node, key: str) -> str:
+        if not isinstance(value, str) or (key != "description" and not value.strip()):
+            raise self.error(f"{key} must be a non-empty string, got {value!r}", node)
+        return value
+
+    def positive(self, value: Any, node: yaml.Node, key: str) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+            raise self.error(f"{key} must be a positive number of seconds, got {value!r}", node)
+        return float(value)
+
+    def encoder_name(self, value: Any, node: yaml.Node) -> str:
+        if value not in available_encoders():
+            raise self.error(f"unknown encoder {value!r} (available: {', '.join(available_encoders())})", node)
+        return value
+
+    def overrides(self, value: Any, node: yaml.Node) -> dict[str, dict[str, Any]]:
+        if value is None:
+            return {}
+        if not isinstance(value, dict) or not isinstance(node, yaml.MappingNode):
+            raise self.error("encoders must map encoder names to hyperparameter mappings", node)
+        result = {}
+        for name, (key_node, value_node) in self.key_nodes(node).items():
+            self.encoder_name(name, key_node)
+            params = value[name] or {}
+            if not isinstance(params, dict) or not isinstance(value_node, (yaml.MappingNode, yaml.ScalarNode)):
+                raise self.error(f"hyperparameters of {name!r} must be a mapping", value_node)
+            param_nodes = self.key_nodes(value_node) if isinstance(value_node, yaml.MappingNode) else {}
+            for key, param in params.items():
+                key_node, param_node = param_nodes.get(str(key), (value_node, value_node))
+                try:
+                    check_hyperparameter(name, key, param)
+                except UserError as exc:
+                    known = key in encoder_class(name)._param_names()
+                    raise self.error(exc.message, param_node if known else key_node) from None
+            result[name] = params
+        return result
+
+
+def load_skill(path) -> Skill:
+    """Shorthand for :meth:`Skill.load`."""
+    return Skill.load(path)
+
+
+__all__ = ["GRIPPER_SCALES", "Skill", "check_hyperparameter", "load_skill"]
