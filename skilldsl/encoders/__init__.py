@@ -28,3 +28,4 @@ __all__ = [
     "make_encoder",
     "register_encoder",
 ]
+from skilldsl.encoders import gcbc  # noqa: F401, E402, I001
