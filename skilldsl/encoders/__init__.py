@@ -29,3 +29,4 @@ __all__ = [
     "register_encoder",
 ]
 from skilldsl.encoders import gcbc  # noqa: F401, E402, I001
+from skilldsl.encoders import gmr, tpgmm  # noqa: F401
