@@ -28,5 +28,6 @@ __all__ = [
     "make_encoder",
     "register_encoder",
 ]
+from skilldsl.encoders import dmp, rdmp  # noqa: F401, E402, I001
 from skilldsl.encoders import gcbc  # noqa: F401, E402, I001
 from skilldsl.encoders import gmr, tpgmm  # noqa: F401

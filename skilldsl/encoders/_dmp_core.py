@@ -1,0 +1,171 @@
+"""The numerical core shared by the ``dmp`` and ``rdmp`` encoders (Ijspeert et al. 2013).
+
+Per dimension, with phase s, goal g, temporal scaling tau [s]::
+
+    tau v' = alpha_z (beta_z (g - x) - v) + f(s),   tau x' = v,   tau s' = -alpha_s s
+    f(s)   = s * sum_i psi_i(s) w_i / sum_i psi_i(s),   psi_i(s) = exp(-h_i (s - c_i)^2)
+
+The forcing term carries **no amplitude factor** (g - x0): weights are learned in the units of the state
+(m or rad), so a dimension whose demonstrated start equals its goal needs no division and the weights of
+several demonstrations can be averaged even when their displacements differ in size or sign. Generalising
+the *shape* to a new start/goal is the job of the attractor (``dmp``) or of an explicit geometric transform
+of the forcing term (``rdmp``).
+
+Everything is vectorised over dimensions: fitting is one locally weighted regression per basis function,
+done as two matrix products; integration uses the exact discretisation of the linear spring-damper (zero-
+order hold of the forcing term sampled at mid-step) and runs as a single IIR filter (``scipy.signal.lfilter``)
+over all dimensions at once, so a rollout has no Python loop over time.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import expm
+from scipy.signal import lfilter
+
+#: samples at rest prepended to a demonstration before differentiating it
+_REST_BEFORE = 2
+#: rest appended after the goal, in units of tau
+REST_AFTER = 0.5
+
+
+def phase(t: np.ndarray, tau: float, alpha_s: float) -> np.ndarray:
+    """Canonical system solution s(t) = exp(-alpha_s t / tau) (t [s], tau [s])."""
+    return np.exp(-alpha_s * np.asarray(t, dtype=float) / tau)
+
+
+def basis_functions(n_basis: int, alpha_s: float, overlap: float) -> tuple[np.ndarray, np.ndarray]:
+    """Centres c_i and widths h_i of ``n_basis`` Gaussians in phase.
+
+    Centres are equally spaced in time over [0, tau] (so exponentially in phase, from s = 1 down to
+    s = exp(-alpha_s)); each width is chosen so that a basis function has the value ``overlap`` at the next
+    centre: h_i = -ln(overlap) / (c_{i+1} - c_i)^2 (the last one repeats its neighbour's width).
+    """
+    centres = np.exp(-alpha_s * np.linspace(0.0, 1.0, n_basis))
+    if n_basis == 1:
+        return centres, np.array([-np.log(overlap) / (1.0 - np.exp(-alpha_s)) ** 2])
+    spacing = np.diff(centres)
+    widths = -np.log(overlap) / spacing**2
+    return centres, np.append(widths, widths[-1])
+
+
+def _log_activations(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """log psi_i(s), shape (M, N)."""
+    return -widths * (s[:, None] - centres) ** 2
+
+
+def normalized_activations(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """psi_i(s) / sum_j psi_j(s), shape (M, N), computed as a softmax so that it never underflows to 0/0
+    (far past the last centre the nearest basis function takes all the weight)."""
+    logits = _log_activations(s, centres, widths)
+    logits -= logits.max(axis=1, keepdims=True)
+    psi = np.exp(logits)
+    psi /= psi.sum(axis=1, keepdims=True)
+    return psi
+
+
+def forcing(s: np.ndarray, weights: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """Forcing term f(s) for every phase sample and dimension, shape (M, D); ``weights`` is (N, D)."""
+    return s[:, None] * (normalized_activations(s, centres, widths) @ weights)
+
+
+def forcing_targets(t: np.ndarray, states: np.ndarray, tau: float, alpha_z: float, beta_z: float) -> np.ndarray:
+    """f_target = tau^2 x'' - alpha_z (beta_z (g - x) - tau x') of one demonstration, shape (M, D).
+
+    Derivatives by finite differences on the (possibly non-uniform) time grid ``t`` [s]; g is the last sample.
+    """
+    velocity = np.gradient(states, t, axis=0)
+    acceleration = np.gradient(velocity, t, axis=0)
+    goal = states[-1]
+    return tau**2 * acceleration - alpha_z * (beta_z * (goal - states) - tau * velocity)
+
+
+def pad_at_rest(t: np.ndarray, states: np.ndarray, before: int, after: int) -> tuple[np.ndarray, np.ndarray]:
+    """The demonstration extended by ``before`` / ``after`` samples at rest at its start / goal (same step)."""
+    step = float(np.median(np.diff(t)))
+    t_before = t[0] - step * np.arange(before, 0, -1)
+    t_after = t[-1] + step * np.arange(1, after + 1)
+    padded = np.vstack([np.repeat(states[:1], before, axis=0), states, np.repeat(states[-1:], after, axis=0)])
+    return np.concatenate([t_before, t, t_after]), padded
+
+
+def fit_weights(t: np.ndarray, states: np.ndarray, tau: float, alpha_z: float, beta_z: float, alpha_s: float,
+                centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """Locally weighted regression of the forcing weights of one demonstration, shape (N, D).
+
+    For every basis i independently: w_i = sum_t a_i s f_target / sum_t a_i s^2 (the closed form of
+    Ijspeert et al. 2013, eq. 2.14, with the amplitude factor taken as 1), where the regression weights
+    a_i = psi_i / sum_j psi_j are the normalised activations, i.e. the share basis i has in f at each sample.
+
+    The demonstration is taken to start and end at rest, as rollouts do: before differentiating, it is
+    padded with a few samples at rest before the start, and with ``REST_AFTER`` x tau at rest after the goal,
+    which also enter the regression. The reason: with alpha_s = 1 the phase is still exp(-1) = 0.37 at
+    t = tau, and past the last centre the last basis function takes all of f(s) = w_N s. Fitted on the
+    demonstration alone, w_N would carry the final deceleration and push the rollout up to a millimetre
+    away from the goal after tau; fitted on the rest that follows too, w_N is close to 0 and the rollout
+    settles at the goal.
+    """
+    step = float(np.median(np.diff(t)))
+    after = max(math.ceil(REST_AFTER * tau / step), 2)
+    t_pad, x_pad = pad_at_rest(t, states, _REST_BEFORE, after)
+    targets = forcing_targets(t_pad, x_pad, tau, alpha_z, beta_z)[_REST_BEFORE:]
+    s = phase(t_pad[_REST_BEFORE:] - t[0], tau, alpha_s)
+    psi = normalized_activations(s, centres, widths)
+    numerator = psi.T @ (s[:, None] * targets)
+    denominator = psi.T @ (s * s)
+    return numerator / denominator[:, None]
+
+
+def discretize(tau: float, alpha_z: float, beta_z: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact zero-order-hold discretisation (Phi, Gamma) of the error dynamics z = [x - g, x'] [m, m/s]::
+
+        z' = [[0, 1], [-alpha_z beta_z / tau^2, -alpha_z / tau]] z + [0, 1 / tau^2] f
+        z_{k+1} = Phi z_k + Gamma f_k
+    """
+    a = np.array([[0.0, 1.0], [-alpha_z * beta_z / tau**2, -alpha_z / tau]])
+    block = np.zeros((3, 3))
+    block[:2, :2] = a
+    block[1, 2] = 1.0 / tau**2
+    exp_block = expm(block * dt)
+    return exp_block[:2, :2], exp_block[:2, 2]
+
+
+def integrate(start: np.ndarray, goal: np.ndarray, force: np.ndarray, tau: float, alpha_z: float, beta_z: float,
+              dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Positions and DMP velocities v = tau x' at M = len(force) samples, both (M, D), starting at rest.
+
+    ``force[k]`` is the forcing term held over the step k -> k+1 (the last row is unused). The recursion
+    z_{k+1} = Phi z_k + Gamma f_k, output e_k = x_k - g, is the IIR filter
+    E(q) = (Gamma_0 q^-1 + (Phi_01 Gamma_1 - Phi_11 Gamma_0) q^-2) / (1 - tr(Phi) q^-1 + det(Phi) q^-2);
+    the start state enters as the free response extended to k = -1, -2 (Cayley-Hamilton), i.e. as the
+    filter's initial conditions.
+    """
+    phi, gamma = discretize(tau, alpha_z, beta_z, dt)
+    b = np.array([0.0, gamma[0], phi[0, 1] * gamma[1] - phi[1, 1] * gamma[0]])
+    a = np.array([1.0, -np.trace(phi), np.linalg.det(phi)])
+    z0 = np.vstack([start - goal, np.zeros_like(start)])  # (2, D)
+    phi_inv = np.linalg.inv(phi)
+    e_m1 = (phi_inv @ z0)[0]
+    e_m2 = (phi_inv @ phi_inv @ z0)[0]
+    zi = np.vstack([-a[1] * e_m1 - a[2] * e_m2, -a[2] * e_m1])  # lfilter initial state for past outputs
+    error = lfilter(b, a, force, axis=0, zi=zi)[0]
+    # x' of the same recursion, from its first row e_{k+1} = Phi_00 e_k + Phi_01 x'_k + Gamma_0 f_k
+    xdot = np.zeros_like(error)
+    xdot[:-1] = (error[1:] - phi[0, 0] * error[:-1] - gamma[0] * force[:-1]) / phi[0, 1]
+    if len(error) > 1:
+        xdot[-1] = phi[1, 0] * error[-2] + phi[1, 1] * xdot[-2] + gamma[1] * force[-2]
+    return goal + error, tau * xdot
+
+
+def converged_length(position: np.ndarray, velocity: np.ndarray, goal: np.ndarray, min_length: int,
+                     tol: float) -> int:
+    """Number of samples to keep: the first index >= ``min_length`` - 1 from which on |x - g| < tol and
+    |v| < tol in every dimension (all samples when that never happens within the horizon)."""
+    ok = (np.abs(position - goal) < tol).all(axis=1) & (np.abs(velocity) < tol).all(axis=1)
+    # ok_from[k]: converged at k and at every later sample of the horizon
+    ok_from = np.flip(np.logical_and.accumulate(np.flip(ok)))
+    start = max(min_length - 1, 0)
+    hits = np.flatnonzero(ok_from[start:])
+    return len(position) if hits.size == 0 else start + int(hits[0]) + 1

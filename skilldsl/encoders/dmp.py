@@ -1,0 +1,118 @@
+"""The ``dmp`` encoder: a discrete dynamic movement primitive per state dimension (Ijspeert et al. 2013).
+
+>>> enc = make_encoder("dmp").fit(demos)                       # doctest: +SKIP
+>>> traj = enc.generate(start, goal, duration=3.0, dt=0.02)    # doctest: +SKIP
+
+The 6-D state is [x, y, z, rx, ry, rz] (rotation vectors relative to ``reference_quaternion_``). One DMP is
+fitted per demonstration by locally weighted regression, with tau equal to that demonstration's duration;
+the weights, starts and goals are averaged over demonstrations (the comparative study, eq. 7). The forcing
+term has no (g - x0) amplitude factor (see :mod:`skilldsl.encoders._dmp_core`): a dimension whose start
+equals its goal is handled like any other, and the learned shape is reproduced unchanged, in absolute
+units, for a new start and goal; the attractor alone moves the motion to the new goal.
+
+Generation integrates from the requested start at rest, with tau = ``duration`` (default:
+``temporal_scaling`` x the mean demonstrated duration), for at least tau and then on until the motion has
+converged (|x - g| < ``convergence_tol`` and |v| = |tau x'| < ``convergence_tol`` in every dimension) or
+``max_duration_factor`` x tau has passed. The returned trajectory can therefore be longer than ``duration``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from skilldsl.demos import DEFAULT_DT, Trajectory
+from skilldsl.encoders import _dmp_core as core
+from skilldsl.encoders.base import Encoder, Rollout, register_encoder
+from skilldsl.errors import UserError
+
+
+@register_encoder
+class DMP(Encoder):
+    """Discrete DMP over the 6-D pose state.
+
+    Parameters (defaults: the comparative study, Table I)
+    ----------
+    n_basis : number N of Gaussian basis functions per dimension.
+    alpha_z : spring-damper gain alpha_z of the transformation system.
+    beta_z : stiffness ratio beta_z; ``None`` means alpha_z / 4 (critical damping).
+    alpha_s : decay rate alpha_s of the canonical system (phase s = exp(-alpha_s t / tau)).
+    temporal_scaling : tau at generation = temporal_scaling x mean demonstrated duration, when no duration
+        is given.
+    basis_overlap : value in (0, 1) of a basis function at its neighbour's centre (sets the widths).
+    convergence_tol : |x - g| and |v| below which the rollout counts as converged [m, rad].
+    max_duration_factor : rollouts stop at this many tau even when not converged.
+    dt, smoothing_s : shared preprocessing (resampling step [s], Gaussian smoothing [s]).
+    """
+
+    name = "dmp"
+    _learned = ("weights_", "start_", "goal_")
+
+    def __init__(self, n_basis: int = 100, alpha_z: float = 25.0, beta_z: float | None = None,
+                 alpha_s: float = 1.0, temporal_scaling: float = 1.0, basis_overlap: float = 0.5,
+                 convergence_tol: float = 1e-4, max_duration_factor: float = 4.0, dt: float = DEFAULT_DT,
+                 smoothing_s: float = 0.0):
+        super().__init__(dt=dt, smoothing_s=smoothing_s)
+        self.n_basis = n_basis
+        self.alpha_z = alpha_z
+        self.beta_z = beta_z
+        self.alpha_s = alpha_s
+        self.temporal_scaling = temporal_scaling
+        self.basis_overlap = basis_overlap
+        self.convergence_tol = convergence_tol
+        self.max_duration_factor = max_duration_factor
+
+    # --- hyperparameters ----------------------------------------------------------------------------------
+    @property
+    def beta_z_(self) -> float:
+        """The stiffness ratio in use (alpha_z / 4 unless given)."""
+        return self.alpha_z / 4.0 if self.beta_z is None else float(self.beta_z)
+
+    def _validate_hyperparameters(self) -> None:
+        if not (isinstance(self.n_basis, (int, np.integer)) and self.n_basis >= 1):
+            raise UserError(f"{self.name}: n_basis must be a positive integer, got {self.n_basis!r}")
+        positive = {"alpha_z": self.alpha_z, "beta_z": self.beta_z_, "alpha_s": self.alpha_s,
+                    "temporal_scaling": self.temporal_scaling, "convergence_tol": self.convergence_tol}
+        for key, value in positive.items():
+            if not (np.isfinite(value) and value > 0):
+                raise UserError(f"{self.name}: {key} must be positive, got {value!r}")
+        if not 0.0 < self.basis_overlap < 1.0:
+            raise UserError(f"{self.name}: basis_overlap must be in (0, 1), got {self.basis_overlap!r}")
+        if not self.max_duration_factor >= 1.0:
+            raise UserError(f"{self.name}: max_duration_factor must be >= 1, got {self.max_duration_factor!r}")
+
+    def _basis(self) -> tuple[np.ndarray, np.ndarray]:
+        return core.basis_functions(self.n_basis, self.alpha_s, self.basis_overlap)
+
+    # --- fitting ------------------------------------------------------------------------------------------
+    def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
+        self._validate_hyperparameters()
+        centres, widths = self._basis()
+        weights = [core.fit_weights(d.t, x, d.duration, self.alpha_z, self.beta_z_, self.alpha_s, centres, widths)
+                   for x, d in zip(states, demos, strict=True)]
+        self.weights_ = np.mean(weights, axis=0)
+        self.start_ = np.mean([x[0] for x in states], axis=0)
+        self.goal_ = np.mean([x[-1] for x in states], axis=0)
+
+    # --- generation ---------------------------------------------------------------------------------------
+    def _forcing_weights(self, start: np.ndarray, goal: np.ndarray, **params) -> np.ndarray:
+        """The (N, 6) weights used for this start and goal (the plain DMP uses the learned ones as they are)."""
+        return self.weights_
+
+    def _generate(self, start: np.ndarray, goal: np.ndarray, duration: float | None, dt: float,
+                  **params) -> Rollout:
+        tau = float(duration) if duration is not None else self.temporal_scaling * self.mean_duration_
+        weights = self._forcing_weights(start, goal, **params)
+        return self._rollout(start, goal, weights, tau, dt)
+
+    def _rollout(self, start: np.ndarray, goal: np.ndarray, weights: np.ndarray, tau: float, dt: float) -> Rollout:
+        """Integrate at ``dt`` for at least tau, then until converged (at most max_duration_factor x tau)."""
+        n_tau = math.ceil(tau / dt - 1e-9) + 1
+        n_max = max(math.ceil(self.max_duration_factor * tau / dt - 1e-9) + 1, n_tau)
+        t = np.arange(n_max) * dt
+        centres, widths = self._basis()
+        force = core.forcing(core.phase(t + 0.5 * dt, tau, self.alpha_s), weights, centres, widths)
+        position, velocity = core.integrate(start, goal, force, tau, self.alpha_z, self.beta_z_, dt)
+        n = core.converged_length(position, velocity, goal, n_tau, self.convergence_tol)
+        return Rollout(t=t[:n], state=position[:n], phase=np.minimum(t[:n] / tau, 1.0))
