@@ -120,17 +120,24 @@ class Skill:
 
     def encoder(self, name: str | None = None, overrides: dict | None = None,
                 train_if_missing: bool = True) -> Encoder:
-        """The fitted encoder ``name``: cached in memory, else loaded from the skill folder if its model is
-        up to date, else trained (when ``train_if_missing``) and saved. Raises SkillError otherwise."""
+        """The fitted encoder ``name`` (default: the skill's).
+
+        Returned from memory, else loaded from the skill folder when its model is up to date, else trained
+        (when ``train_if_missing``; SkillError otherwise) and saved. Up to date means trained on the current
+        demonstration files with the current hyperparameters: skill.yaml's plus ``overrides``, or, when
+        ``overrides`` is None, the overrides the model was trained with (``skilldsl train --set``).
+        """
         name = name or self.default_encoder
         encoder_class(name)
+        if overrides is None:
+            overrides = self.recorded(name).get("overrides") or {}
         fingerprint = self.fingerprint(name, overrides)
         cached = self._cache.get(name)
         if cached is not None and cached[0] == fingerprint:
             return cached[1]
         path = self.model_path(name)
         encoder = None
-        if self.recorded_fingerprint(name) == fingerprint and path.is_file():
+        if self.recorded(name).get("fingerprint") == fingerprint and path.is_file():
             try:
                 encoder = load_encoder(path)
             except ModelError:
@@ -156,19 +163,21 @@ class Skill:
             raise SkillError(f"cannot train encoder {name!r} with {params}: {exc}", str(self.folder)) from None
         path = self.model_path(name)
         encoder.save(path)
-        record = {"encoder": name, "fingerprint": fingerprint, "params": params,
+        record = {"encoder": name, "fingerprint": fingerprint, "params": params, "overrides": overrides or {},
                   "demos": [f.name for f in self.demo_files()]}
         path.with_suffix(".json").write_text(json.dumps(record, indent=1, default=str) + "\n")
         self._cache[name] = (fingerprint, encoder)
         return encoder, path
 
-    def recorded_fingerprint(self, name: str) -> str | None:
-        """The fingerprint stored when the model of ``name`` was trained (None when there is none)."""
+    def recorded(self, name: str) -> dict:
+        """What was recorded when the model of ``name`` was trained (fingerprint, params, overrides, demos);
+        empty when there is no (readable) record."""
         sidecar = self.model_path(name).with_suffix(".json")
         try:
-            return json.loads(sidecar.read_text()).get("fingerprint")
-        except (OSError, ValueError, AttributeError):
-            return None
+            record = json.loads(sidecar.read_text())
+        except (OSError, ValueError):
+            return {}
+        return record if isinstance(record, dict) else {}
 
     def generate(self, start: Pose, goal: Pose, encoder: str | None = None, duration: float | None = None,
                  dt: float | None = None, **skill_params) -> Trajectory:

@@ -43,7 +43,9 @@ class GCBC(Encoder):
     - ``position_tolerance`` [m] and ``orientation_tolerance_deg`` [deg]: the rollout stops when both are met,
       but not before ``min_phase`` of the expected number of steps (so motions whose start is near their goal
       are not cut short); ``horizon_factor``: the rollout never exceeds this many times the longest
-      demonstration's number of steps.
+      demonstration's number of steps. With ``trim_to_closest`` a rollout that never meets the tolerance is
+      cut at its sample closest to the goal (in units of the tolerances) instead of wandering on to the
+      horizon; set it to False for the plain rollout of the study.
     - ``verbose``: a tqdm progress bar on stderr during training (shown only when stderr is a terminal).
     """
 
@@ -54,7 +56,8 @@ class GCBC(Encoder):
     def __init__(self, hidden=(128, 128, 128, 64), activation: str = "relu", learning_rate: float = 1e-3,
                  epochs: int = 4000, batch_size: int = 128, weight_decay: float = 0.0, seed: int = 0,
                  position_tolerance: float = 0.002, orientation_tolerance_deg: float = 1.0,
-                 horizon_factor: float = 3.0, min_phase: float = 0.5, verbose: bool = True,
+                 horizon_factor: float = 3.0, min_phase: float = 0.5, trim_to_closest: bool = True,
+                 verbose: bool = True,
                  dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
         super().__init__(dt=dt, smoothing_s=smoothing_s)
         self.hidden = hidden
@@ -68,6 +71,7 @@ class GCBC(Encoder):
         self.orientation_tolerance_deg = orientation_tolerance_deg
         self.horizon_factor = horizon_factor
         self.min_phase = min_phase
+        self.trim_to_closest = trim_to_closest
         self.verbose = verbose
 
     # --- training -----------------------------------------------------------------------------------------
@@ -91,6 +95,8 @@ class GCBC(Encoder):
         for name in ("epochs", "batch_size"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"gcbc: {name} must be at least 1, got {getattr(self, name)!r}")
+        if not (self.position_tolerance > 0 and self.orientation_tolerance_deg > 0):
+            raise ValueError("gcbc: position_tolerance and orientation_tolerance_deg must be positive")
         if not self.horizon_factor >= 1:
             raise ValueError(f"gcbc: horizon_factor must be at least 1, got {self.horizon_factor!r}")
 
@@ -152,16 +158,21 @@ class GCBC(Encoder):
     def rollout(self, start: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, bool]:
         """States (K, 6) of the policy rolled out from ``start`` at the training dt with ``goal`` fixed, and
         whether the goal tolerance was reached before the horizon."""
-        tolerance_rad = np.radians(self.orientation_tolerance_deg)
-        earliest_stop = self.min_phase * self.expected_steps_
+        tolerances = np.array([self.position_tolerance, np.radians(self.orientation_tolerance_deg)])
+        earliest_stop = int(np.ceil(self.min_phase * self.expected_steps_))
         states = [np.asarray(start, dtype=float)]
+        misses = [_tolerance_ratio(states[0], goal, tolerances)]
         for step in range(1, int(self.horizon_steps_) + 1):
             state = states[-1] + self.predict_delta(states[-1], goal)
             if not np.all(np.isfinite(state)):
                 break
             states.append(state)
-            if step >= earliest_stop and _within(state, goal, self.position_tolerance, tolerance_rad):
+            misses.append(_tolerance_ratio(state, goal, tolerances))
+            if step >= earliest_stop and misses[-1] <= 1.0:
                 return np.array(states), True
+        if self.trim_to_closest and len(states) > earliest_stop + 1:
+            closest = earliest_stop + int(np.argmin(misses[earliest_stop:]))
+            states = states[:closest + 1]
         return np.array(states), False
 
     def _generate(self, start: np.ndarray, goal: np.ndarray, duration: float | None, dt: float) -> Rollout:
@@ -216,10 +227,11 @@ def _zscore_stats(data: np.ndarray, floor: float) -> tuple[np.ndarray, np.ndarra
     return data.mean(axis=0), np.maximum(data.std(axis=0), floor)
 
 
-def _within(state: np.ndarray, goal: np.ndarray, position_tolerance: float, rotation_tolerance: float) -> bool:
-    """Position within ``position_tolerance`` [m] and rotation vectors within ``rotation_tolerance`` [rad]."""
-    return bool(np.linalg.norm(state[:3] - goal[:3]) <= position_tolerance
-                and np.linalg.norm(state[3:] - goal[3:]) <= rotation_tolerance)
+def _tolerance_ratio(state: np.ndarray, goal: np.ndarray, tolerances: np.ndarray) -> float:
+    """Distance to the goal in units of the tolerances: max(position error / position tolerance [m],
+    rotation-vector error / orientation tolerance [rad]); the goal is reached when this is <= 1."""
+    errors = np.array([np.linalg.norm(state[:3] - goal[:3]), np.linalg.norm(state[3:] - goal[3:])])
+    return float(np.max(errors / tolerances))
 
 
 def _train_epoch(torch, network, optimiser, inputs, targets, batch_size: int, generator) -> float:

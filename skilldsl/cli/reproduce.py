@@ -1,0 +1,47 @@
+"""``skilldsl reproduce SKILL_DIR [--encoder NAME|all] [--json] [--plot PATH]``: reproduction table.
+
+Every demonstration is reproduced from its own start and goal with each encoder (trained on first use and
+cached in the skill folder); the table gives RMSE of position [m] and orientation [deg], Hausdorff
+distance [m] and integrated squared jerk [m^2/s^5], each the mean over the demonstrations, like Tables
+II-IV of the comparative study. ``--json`` prints the same numbers (and the per-demonstration ones) as JSON;
+``--plot`` writes a PNG of the demonstrations against the reproductions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from skilldsl.cli.train import selected_encoders
+from skilldsl.errors import UserError
+from skilldsl.reproduction import format_table, plot_reproductions, reproduce
+from skilldsl.skill import Skill
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("reproduce", help="reproduce a skill's demonstrations and print the metrics",
+                                   description=__doc__.split("\n\n")[0].strip("`"))
+    parser.add_argument("skill_dir", metavar="SKILL_DIR", help="skill folder (with skill.yaml and demos/)")
+    parser.add_argument("--encoder", default=None, metavar="NAME|all",
+                        help="encoder (default: the skill's encoder; 'all' for every encoder)")
+    parser.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    parser.add_argument("--plot", type=Path, default=None, metavar="PATH",
+                        help="write a PNG of demonstrations vs reproductions")
+    parser.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    skill = Skill.load(args.skill_dir)
+    report = reproduce(skill, selected_encoders(args.encoder, skill))
+    if args.json:
+        print(json.dumps(report.as_dict(), indent=2))
+    else:
+        print(format_table(report))
+    if args.plot is not None:
+        if not args.plot.parent.is_dir():
+            raise UserError("folder of the plot does not exist", str(args.plot.parent))
+        plot_reproductions(report, args.plot)
+        print(f"plot written to {args.plot}", file=sys.stderr if args.json else sys.stdout)
+    return 0
