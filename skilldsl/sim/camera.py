@@ -1,0 +1,159 @@
+"""The eye-in-hand RGB-D camera: a pinhole model rendered by PyBullet's TinyRenderer.
+
+Conventions
+-----------
+The camera frame follows OpenCV: x right, y down, z forward along the optical axis. OpenGL (which PyBullet's
+view and projection matrices use) looks along -z with y up, so the OpenGL eye frame is the OpenCV frame
+turned by pi about x. Pixel (u, v) = (0, 0) is the *centre* of the top-left pixel (OpenCV). An ideal
+rasteriser sampling pixel centres would put the principal point at ((W - 1) / 2, (H - 1) / 2); TinyRenderer
+samples at integer viewport coordinates and flips rows, which moves the image by (+0.5, -0.5) px. This offset
+(:data:`TINY_RENDERER_PIXEL_OFFSET`) was measured by rendering squares at random known positions and
+comparing mask centroids with their projections (tests/perception/test_camera.py keeps it checked), and it
+is part of the intrinsics the camera reports: ignoring it biases marker positions by about 1 mm per metre.
+
+``fov_deg`` is the vertical field of view (PyBullet's convention); pixels are square, so
+fx = fy = (H / 2) / tan(fov / 2). The default 42 deg is the vertical field of view of the Intel RealSense D435
+colour camera the study mounts on the xArm wrist.
+
+Depth is metric z-depth along the optical axis (not the distance along the ray), linearised from the
+non-linear OpenGL z-buffer: z = f n / (f - (f - n) d). Pixels that see nothing read ``far``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from skilldsl.geometry import Pose
+from skilldsl.robot.base import CameraFrame
+from skilldsl.sim.markers import MarkerHandle, sync_markers
+
+#: OpenCV camera frame -> OpenGL eye frame (flip y and z).
+_CV_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
+
+#: Camera frame in the TCP frame: 7 cm to the side of the gripper axis and 12 cm behind the TCP (on the
+#: wrist flange), looking along the TCP z axis, tilted 10 deg towards the fingers' workspace.
+DEFAULT_HAND_EYE = Pose([0.0, -0.07, -0.12]).rotated([1.0, 0.0, 0.0], np.radians(-10.0))
+
+
+#: Shift [px] of TinyRenderer's image relative to an ideal pixel-centre-sampling pinhole camera.
+TINY_RENDERER_PIXEL_OFFSET = (0.5, -0.5)
+
+
+def intrinsics_from_fov(width: int, height: int, fov_deg: float,
+                        pixel_offset: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    """3x3 pinhole matrix K of a ``width`` x ``height`` image with vertical field of view ``fov_deg``.
+
+    ``pixel_offset`` shifts the principal point from the ideal ((W - 1) / 2, (H - 1) / 2).
+    """
+    f = (height / 2.0) / np.tan(np.radians(fov_deg) / 2.0)
+    cx = (width - 1) / 2.0 + pixel_offset[0]
+    cy = (height - 1) / 2.0 + pixel_offset[1]
+    return np.array([[f, 0.0, cx], [0.0, f, cy], [0.0, 0.0, 1.0]])
+
+
+def linearize_depth(zbuffer: np.ndarray, near: float, far: float) -> np.ndarray:
+    """Metric z-depth [m] from PyBullet's z-buffer values in [0, 1]."""
+    zbuffer = np.asarray(zbuffer, dtype=np.float64)
+    return far * near / (far - (far - near) * zbuffer)
+
+
+def view_matrix(camera_pose: Pose) -> np.ndarray:
+    """4x4 OpenGL view matrix (world -> eye) of a camera whose OpenCV frame is ``camera_pose`` in the world."""
+    return np.linalg.inv(camera_pose.as_matrix() @ _CV_TO_GL)
+
+
+def projection_matrix(width: int, height: int, fov_deg: float, near: float, far: float) -> np.ndarray:
+    """4x4 OpenGL perspective projection of the pinhole model (same as ``computeProjectionMatrixFOV``)."""
+    t = 1.0 / np.tan(np.radians(fov_deg) / 2.0)
+    aspect = width / height
+    return np.array([
+        [t / aspect, 0.0, 0.0, 0.0],
+        [0.0, t, 0.0, 0.0],
+        [0.0, 0.0, (far + near) / (near - far), 2.0 * far * near / (near - far)],
+        [0.0, 0.0, -1.0, 0.0],
+    ])
+
+
+def project_points(points_camera: np.ndarray, intrinsics: np.ndarray) -> np.ndarray:
+    """Pixel coordinates (N, 2) of points (N, 3) given in the OpenCV camera frame [m]."""
+    points = np.atleast_2d(points_camera)
+    uvw = points @ np.asarray(intrinsics).T
+    return uvw[:, :2] / uvw[:, 2:3]
+
+
+class WristCamera:
+    """An RGB-D camera fixed to the TCP through the hand-eye transform ``hand_eye`` (camera in TCP frame).
+
+    Parameters
+    ----------
+    client : PyBullet physics client id.
+    width, height : image size [px]; 640x480 by default, 320x240 is about 4x cheaper (see benchmarks/).
+    fov_deg : vertical field of view [deg].
+    near, far : clipping planes [m]; depth is clipped to this range.
+    hand_eye : camera frame (OpenCV convention) in the TCP frame.
+    markers : attached tags to move onto their parents before each image (see :func:`sync_markers`).
+    light_direction : direction towards the light in the world frame (TinyRenderer's single light).
+    rgb_noise_std : standard deviation of Gaussian pixel noise [intensity levels, 0..255]; 0 = none.
+    depth_noise_std_m : standard deviation of Gaussian depth noise [m] (a D435 at 0.4 m: about 1 mm).
+    seed : seed of the noise generator (the image sequence is deterministic per seed).
+    """
+
+    def __init__(self, client: int, width: int = 640, height: int = 480, fov_deg: float = 42.0,
+                 near: float = 0.02, far: float = 3.0, hand_eye: Pose = DEFAULT_HAND_EYE,
+                 markers: list[MarkerHandle] | None = None,
+                 light_direction: tuple[float, float, float] = (0.3, 0.2, 1.0), rgb_noise_std: float = 0.0,
+                 depth_noise_std_m: float = 0.0, seed: int = 0) -> None:
+        if width <= 0 or height <= 0:
+            raise ValueError(f"image size must be positive, got {width}x{height}")
+        if not 0.0 < near < far:
+            raise ValueError(f"need 0 < near < far, got near={near}, far={far}")
+        if not 0.0 < fov_deg < 180.0:
+            raise ValueError(f"fov_deg must be in (0, 180), got {fov_deg}")
+        self.client = client
+        self.width, self.height = int(width), int(height)
+        self.fov_deg, self.near, self.far = float(fov_deg), float(near), float(far)
+        self.hand_eye = hand_eye
+        self.markers: list[MarkerHandle] = list(markers or [])
+        self.light_direction = list(light_direction)
+        if rgb_noise_std < 0 or depth_noise_std_m < 0:
+            raise ValueError("noise standard deviations must be >= 0")
+        self.rgb_noise_std, self.depth_noise_std_m = float(rgb_noise_std), float(depth_noise_std_m)
+        self._rng = np.random.default_rng(seed)
+        self._projection = projection_matrix(self.width, self.height, self.fov_deg, self.near, self.far)
+
+    @property
+    def intrinsics(self) -> np.ndarray:
+        """3x3 pinhole matrix K [px]."""
+        return intrinsics_from_fov(self.width, self.height, self.fov_deg, TINY_RENDERER_PIXEL_OFFSET)
+
+    def camera_pose(self, tcp_pose: Pose) -> Pose:
+        """Camera frame in the base frame for a TCP at ``tcp_pose``."""
+        return tcp_pose * self.hand_eye
+
+    def capture(self, tcp_pose: Pose, time: float = 0.0) -> CameraFrame:
+        """Render an RGB-D image from the camera carried by a TCP at ``tcp_pose`` (base = world frame)."""
+        return self.render(self.camera_pose(tcp_pose), time)
+
+    def render(self, camera_pose: Pose, time: float = 0.0) -> CameraFrame:
+        """Render an RGB-D image from a camera at ``camera_pose`` (OpenCV frame in the world)."""
+        sync_markers(self.markers)
+        _, _, rgba, zbuffer, _ = p.getCameraImage(
+            self.width, self.height,
+            viewMatrix=view_matrix(camera_pose).flatten(order="F").tolist(),
+            projectionMatrix=self._projection.flatten(order="F").tolist(),
+            renderer=p.ER_TINY_RENDERER, shadow=0, lightDirection=self.light_direction,
+            flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+        rgb = np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
+        depth = linearize_depth(np.asarray(zbuffer).reshape(self.height, self.width), self.near, self.far)
+        rgb, depth = self._add_noise(rgb, depth)
+        return CameraFrame(rgb=np.ascontiguousarray(rgb), depth=np.clip(depth, self.near, self.far),
+                           intrinsics=self.intrinsics, camera_pose=camera_pose, time=time)
+
+    def _add_noise(self, rgb: np.ndarray, depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if self.rgb_noise_std > 0:
+            noisy = rgb + self._rng.normal(0.0, self.rgb_noise_std, rgb.shape)
+            rgb = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
+        if self.depth_noise_std_m > 0:
+            depth = depth + self._rng.normal(0.0, self.depth_noise_std_m, depth.shape)
+        return rgb, depth
