@@ -1,0 +1,238 @@
+"""Things on the table: containers with particles (cup, bottle, glass), the receiving box, and grasp help.
+
+Every object's frame is at the centre of its bottom face, z up: a container standing upright on the table at
+(x, y) has pose ((x, y, 0), yaw about z). Bodies are created with their centre of mass at that frame, so
+``getBasePositionAndOrientation`` returns the object frame itself.
+
+Containers are compound bodies (a floor disc and a ring of wall slabs) with a horizontal *tag tab* at the
+rim, a flat plate outside the wall where an ArUco tag can be read by a camera looking down. Particles are
+small spheres (continuous collision detection on) dropped inside.
+
+:class:`GraspAssist` holds an object in the gripper where friction alone is not stable (a container tilted
+to pour): it welds the object to the gripper only while the gripper is closing and both finger pads touch
+that same object, and lets go as soon as the gripper opens. It never moves anything the fingers do not hold.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as p
+
+from skilldsl.geometry import Pose
+from skilldsl.sim.world import World
+
+
+@dataclass(frozen=True)
+class ContainerShape:
+    """Geometry [m] of a cylindrical container made of ``segments`` wall slabs."""
+
+    inner_radius: float
+    height: float
+    wall: float = 0.006
+    floor: float = 0.006
+    segments: int = 16
+    mass: float = 0.15            # kg, without particles
+    tab: float = 0.046            # side of the square tag tab [m]; 0 for none
+    color: tuple[float, float, float, float] = (0.85, 0.3, 0.25, 1.0)
+
+    @property
+    def outer_radius(self) -> float:
+        return self.inner_radius + self.wall
+
+
+CUP = ContainerShape(inner_radius=0.028, height=0.09)
+BOTTLE = ContainerShape(inner_radius=0.024, height=0.14, mass=0.2, color=(0.25, 0.55, 0.3, 1.0))
+GLASS = ContainerShape(inner_radius=0.028, height=0.10, mass=0.12, color=(0.6, 0.75, 0.9, 1.0))
+CONTAINER_SHAPES = {"cup": CUP, "bottle": BOTTLE, "glass": GLASS}
+
+
+@dataclass(frozen=True)
+class BoxShape:
+    """An open receiving box: ``size`` (x, y, z) outer dimensions [m], ``wall`` thickness [m]."""
+
+    size: tuple[float, float, float] = (0.16, 0.20, 0.06)
+    wall: float = 0.008
+    tab: float = 0.046
+    color: tuple[float, float, float, float] = (0.3, 0.4, 0.75, 1.0)
+
+
+@dataclass(frozen=True)
+class ParticleSpec:
+    """Small spheres: ``radius`` [m], ``mass`` [kg] each."""
+
+    radius: float = 0.0065
+    mass: float = 0.003
+    friction: float = 0.3
+    color: tuple[float, float, float, float] = (0.95, 0.8, 0.2, 1.0)
+
+
+@dataclass
+class SimObject:
+    """A body in the scene. ``tag_pose`` is where the tag lies (z out of the face) in the object frame."""
+
+    name: str
+    kind: str
+    body: int
+    tag_pose: Pose | None = None
+    graspable: bool = False
+    assist_grasp: bool = False
+    particles: list[int] = field(default_factory=list)
+    size: tuple[float, float, float] = (0.0, 0.0, 0.0)   # bounding box (x, y, z) [m]
+
+
+def _compound(world: World, boxes: list[tuple[tuple, tuple, tuple]], cylinders: list[tuple[float, float, tuple]],
+              color) -> tuple[int, int]:
+    """Collision and visual shapes of boxes (half extents, position, quaternion) and z cylinders
+    (radius, length, position)."""
+    kinds = [p.GEOM_BOX] * len(boxes) + [p.GEOM_CYLINDER] * len(cylinders)
+    half = [b[0] for b in boxes] + [(0, 0, 0)] * len(cylinders)
+    radii = [0.0] * len(boxes) + [c[0] for c in cylinders]
+    lengths = [0.0] * len(boxes) + [c[1] for c in cylinders]
+    positions = [b[1] for b in boxes] + [c[2] for c in cylinders]
+    orientations = [b[2] for b in boxes] + [(0, 0, 0, 1)] * len(cylinders)
+    kw = dict(shapeTypes=kinds, halfExtents=half, radii=radii, lengths=lengths, physicsClientId=world.client)
+    collision = p.createCollisionShapeArray(collisionFramePositions=positions,
+                                            collisionFrameOrientations=orientations, **kw)
+    visual = p.createVisualShapeArray(visualFramePositions=positions, visualFrameOrientations=orientations,
+                                      rgbaColors=[color] * len(kinds), **kw)
+    return collision, visual
+
+
+def _yaw_quaternion(angle: float) -> tuple[float, float, float, float]:
+    return (0.0, 0.0, float(np.sin(angle / 2)), float(np.cos(angle / 2)))
+
+
+def make_container(world: World, name: str, kind: str, pose: Pose, tab_yaw: float = np.pi) -> SimObject:
+    """A container of ``kind`` (cup, bottle, glass) standing at ``pose``; the tag tab points along
+    ``tab_yaw`` [rad] in the object frame (pi: towards -x)."""
+    shape = CONTAINER_SHAPES[kind]
+    r_mid = shape.inner_radius + shape.wall / 2
+    slab = r_mid * np.tan(np.pi / shape.segments) * 1.08 + shape.wall / 2
+    wall_h = shape.height - shape.floor
+    boxes = []
+    for k in range(shape.segments):
+        angle = 2 * np.pi * k / shape.segments
+        position = (r_mid * np.cos(angle), r_mid * np.sin(angle), shape.floor + wall_h / 2)
+        boxes.append(((shape.wall / 2, slab, wall_h / 2), position, _yaw_quaternion(angle)))
+    tag_pose = None
+    if shape.tab > 0:
+        reach = shape.outer_radius + shape.tab / 2 - 0.002
+        thickness = 0.003
+        centre = (reach * np.cos(tab_yaw), reach * np.sin(tab_yaw), shape.height - thickness / 2)
+        boxes.append(((shape.tab / 2, shape.tab / 2, thickness / 2), centre, _yaw_quaternion(tab_yaw)))
+        # Tag frame: on the tab's top face, x along the tab's outward direction turned so the tag reads
+        # upright from the robot side, z up.
+        tag_pose = Pose([centre[0], centre[1], shape.height], _yaw_quaternion(tab_yaw + np.pi / 2))
+    floor = [(shape.outer_radius, shape.floor, (0.0, 0.0, shape.floor / 2))]
+    collision, visual = _compound(world, boxes, floor, shape.color)
+    body = p.createMultiBody(shape.mass, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
+                             physicsClientId=world.client)
+    p.changeDynamics(body, -1, lateralFriction=0.9, spinningFriction=0.003, rollingFriction=0.0005,
+                     physicsClientId=world.client)
+    d = 2 * shape.outer_radius
+    return SimObject(name, kind, body, tag_pose, graspable=True, assist_grasp=True, size=(d, d, shape.height))
+
+
+def fill_particles(world: World, container: SimObject, count: int, spec: ParticleSpec | None = None) -> list[int]:
+    """Drop ``count`` spheres inside an upright ``container``, in layers of a hexagonal ring pattern."""
+    if count <= 0:
+        return []
+    spec = spec or ParticleSpec()
+    shape = CONTAINER_SHAPES[container.kind]
+    base, _ = world.base_pose(container.body)
+    pitch = 2.0 * spec.radius + 0.0015
+    ring = shape.inner_radius - spec.radius - 0.001
+    local = []
+    layer = 0
+    while len(local) < count:
+        z = shape.floor + spec.radius + 0.001 + layer * pitch
+        n_ring = max(1, int(2 * np.pi * ring / pitch))
+        angles = 2 * np.pi * (np.arange(n_ring) + 0.5 * (layer % 2)) / n_ring
+        candidates = [(0.0, 0.0)] + [(ring * np.cos(a), ring * np.sin(a)) for a in angles]
+        if ring > 2 * pitch:
+            inner = ring / 2
+            n_in = max(1, int(2 * np.pi * inner / pitch))
+            candidates += [(inner * np.cos(a), inner * np.sin(a)) for a in 2 * np.pi * np.arange(n_in) / n_in]
+        local += [(x, y, z) for x, y in candidates]
+        layer += 1
+    positions = [(base + np.array(xyz)).tolist() for xyz in local[:count]]
+    sphere = p.createCollisionShape(p.GEOM_SPHERE, radius=spec.radius, physicsClientId=world.client)
+    visual = p.createVisualShape(p.GEOM_SPHERE, radius=spec.radius, rgbaColor=spec.color,
+                                 physicsClientId=world.client)
+    bodies = p.createMultiBody(spec.mass, sphere, visual, batchPositions=positions, physicsClientId=world.client)
+    bodies = list(bodies) if isinstance(bodies, list | tuple) else [bodies]
+    for body in bodies:
+        p.changeDynamics(body, -1, lateralFriction=spec.friction, rollingFriction=0.0002,
+                         ccdSweptSphereRadius=0.8 * spec.radius, physicsClientId=world.client)
+    return bodies
+
+
+def make_box(world: World, name: str, pose: Pose, shape: BoxShape | None = None) -> SimObject:
+    """A fixed open box at ``pose`` (bottom centre); its tag tab sticks out of the -x wall at the rim."""
+    shape = shape or BoxShape()
+    sx, sy, sz = (s / 2 for s in shape.size)
+    w = shape.wall / 2
+    q0 = (0.0, 0.0, 0.0, 1.0)
+    boxes = [
+        ((sx, sy, w), (0, 0, w), q0),
+        ((w, sy, sz), (sx - w, 0, sz), q0), ((w, sy, sz), (-sx + w, 0, sz), q0),
+        ((sx, w, sz), (0, sy - w, sz), q0), ((sx, w, sz), (0, -sy + w, sz), q0),
+    ]
+    tag_pose = None
+    if shape.tab > 0:
+        thickness = 0.003
+        centre = (-sx - shape.tab / 2 + 0.001, 0.0, 2 * sz - thickness / 2)
+        boxes.append(((shape.tab / 2, shape.tab / 2, thickness / 2), centre, q0))
+        tag_pose = Pose([centre[0], centre[1], 2 * sz], _yaw_quaternion(-np.pi / 2))
+    collision, visual = _compound(world, boxes, [], shape.color)
+    body = p.createMultiBody(0.0, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
+                             physicsClientId=world.client)
+    p.changeDynamics(body, -1, lateralFriction=0.6, physicsClientId=world.client)
+    return SimObject(name, "box", body, tag_pose, size=tuple(shape.size))
+
+
+class GraspAssist:
+    """Welds an ``assist_grasp`` object to the gripper while both fingers touch it and the gripper closes.
+
+    ``update(closing, left, right)`` is called every control step with whether the gripper is commanded
+    to close and the bodies each finger pad touches (the arm's own contact sensing).
+    """
+
+    def __init__(self, world: World, robot_body: int, flange_link: int, max_force: float = 300.0) -> None:
+        self.world, self.robot_body, self.flange_link = world, robot_body, flange_link
+        self.max_force = max_force
+        self.assisted: set[int] = set()
+        self.constraint: int | None = None
+        self.held_body: int | None = None
+
+    def update(self, closing: bool, left: set[int], right: set[int]) -> None:
+        if self.constraint is not None:
+            if not closing:
+                self.release()
+            return
+        if not closing:
+            return
+        common = sorted(left & right & self.assisted)
+        if common:
+            self._weld(common[0])
+
+    def _weld(self, body: int) -> None:
+        c = self.world.client
+        state = p.getLinkState(self.robot_body, self.flange_link, computeForwardKinematics=True, physicsClientId=c)
+        link_com = Pose(state[0], state[1])     # constraint frames are relative to centres of mass
+        obj = Pose(*self.world.base_pose(body))
+        relative = link_com.inverse() * obj
+        self.constraint = p.createConstraint(
+            self.robot_body, self.flange_link, body, -1, p.JOINT_FIXED, [0, 0, 0],
+            parentFramePosition=relative.position.tolist(), childFramePosition=[0, 0, 0],
+            parentFrameOrientation=relative.quaternion.tolist(), childFrameOrientation=[0, 0, 0, 1],
+            physicsClientId=c)
+        p.changeConstraint(self.constraint, maxForce=self.max_force, physicsClientId=c)
+        self.held_body = body
+
+    def release(self) -> None:
+        if self.constraint is not None:
+            p.removeConstraint(self.constraint, physicsClientId=self.world.client)
+        self.constraint, self.held_body = None, None

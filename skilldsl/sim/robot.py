@@ -1,0 +1,307 @@
+"""The PyBullet xArm6 cell as a :class:`skilldsl.robot.Robot`.
+
+Clock: the robot's time is simulation time (physics steps of ``time_step``). ``advance`` steps the physics;
+the active joint plan is interpolated at every physics step (the servo loop) from IK solved at the plan
+rate; monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period``.
+
+Sensing is the robot's own: joint encoders (TCP by forward kinematics), finger joint angles and finger pad
+contacts (``holding``), the wrist F/T sensor (``wrench``), and the wrist RGB-D camera whose images
+perception turns into marker poses (``observe_markers``). Nothing here reads object poses for control;
+ground truth for scoring lives in :mod:`skilldsl.sim.scoring`.
+
+>>> robot = PyBulletRobot(seed=0)
+>>> robot.advance(0.1); round(robot.time, 6)
+0.1
+>>> robot.close()
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from skilldsl.demos import Trajectory
+from skilldsl.geometry import Pose
+from skilldsl.robot.base import CameraFrame, MarkerObservation, MotionRefused, MotionState, MotionStatus, Robot
+from skilldsl.sim.objects import GraspAssist
+from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_motion
+from skilldsl.sim.scene import Scene, SceneSpec, build_scene
+from skilldsl.sim.world import World, WorldConfig
+from skilldsl.sim.wrench import WrenchSensor
+from skilldsl.sim.xarm import HOME_Q, ArmGains, XArm, XArmKinematics, gripper_opening, gripper_q
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """Settings of the simulated robot.
+
+    ``control_period`` [s] (a multiple of the physics step); ``tracking_abort_m`` aborts a motion whose TCP
+    falls this far behind the plan; ``settle_*`` decide when a finished trajectory has arrived;
+    ``camera_width``/``camera_height`` [px] and ``observation_frames`` set perception's images;
+    ``force_noise``/``torque_noise`` are the F/T sensor's noise standard deviations [N, N m].
+    """
+
+    time_step: float = 0.004
+    control_period: float = 0.02
+    tracking_abort_m: float = 0.04
+    settle_position_m: float = 0.0015
+    settle_angle_deg: float = 0.5
+    settle_timeout_s: float = 1.0
+    arrive_tolerance_m: float = 0.01
+    gripper_timeout_s: float = 3.0
+    camera_width: int = 640
+    camera_height: int = 480
+    observation_frames: int = 2
+    force_noise: float = 0.05
+    torque_noise: float = 0.003
+    gains: ArmGains = ArmGains()
+    safety: SafetyLimits = SafetyLimits()
+
+
+class PyBulletRobot(Robot):
+    """xArm6 + gripper + wrist camera + wrist F/T sensor in a PyBullet cell built from ``scene``.
+
+    ``scene`` is a :class:`~skilldsl.sim.scene.SceneSpec` (None: an empty table). Everything is a pure
+    function of (scene, seed, config): the same inputs give the same episode.
+    """
+
+    def __init__(self, scene: SceneSpec | None = None, seed: int = 0, config: RobotConfig | None = None,
+                 gui: bool = False, q0: np.ndarray = HOME_Q) -> None:
+        self.config = config or RobotConfig()
+        steps = self.config.control_period / self.config.time_step
+        if abs(steps - round(steps)) > 1e-6 or round(steps) < 1:
+            raise ValueError("control_period must be a whole number of physics steps")
+        self._steps_per_control = int(round(steps))
+        self.control_period = self.config.control_period
+        self.seed = int(seed)
+        self.world = World(WorldConfig(time_step=self.config.time_step, seed=self.seed, gui=gui))
+        self.arm = XArm(self.world, q0, self.config.gains)
+        self.kinematics = XArmKinematics(rest_q=HOME_Q)
+        self._home = self.kinematics.fk(HOME_Q)
+        self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link)
+        self.scene: Scene = build_scene(self.world, scene or SceneSpec(), self.world.rng)
+        self.grasp.assisted = {o.body for o in self.scene.objects.values() if o.assist_grasp}
+        self.wrench_sensor = WrenchSensor(self.arm, self.config.force_noise, self.config.torque_noise,
+                                          np.random.default_rng([self.seed, 1]))
+        self._callbacks: list[Callable[[PyBulletRobot], None]] = []
+        self._camera = None
+        self._detector = None
+        self._target_steps = 0
+        self._settle()
+        self._reset_motion_state()
+
+    # -- setup ----------------------------------------------------------------------------------------------
+    def _settle(self, seconds: float = 0.3) -> None:
+        """Let objects and particles come to rest before the clock starts (setup, not episode time)."""
+        self.world.step(int(round(seconds / self.config.time_step)))
+        self._time_origin = self.world.steps
+
+    def _reset_motion_state(self) -> None:
+        q, _, grip = self.arm.joint_state()
+        self._hold_q = q
+        self._plan: JointPlan | None = None
+        self._path: CartesianPath | None = None
+        self._plan_start = 0.0
+        self._gripper_target = grip
+        self.arm.command_gripper(grip)
+        self._grip_previous = grip
+        self._gripper_kind = False
+        self._gripper_started = 0.0
+        self._still_ticks = 0
+        self._motion = MotionState(MotionStatus.IDLE)
+        self.tracking_error = (0.0, 0.0)     # current (position [m], angle [deg]) error of the active motion
+        self.max_tracking_error = (0.0, 0.0)
+
+    def add_step_callback(self, callback: Callable[[PyBulletRobot], None]) -> None:
+        """Call ``callback(robot)`` after every control step (scoring monitors, recorders, GUIs)."""
+        self._callbacks.append(callback)
+
+    # -- clock --------------------------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return (self.world.steps - self._time_origin) * self.config.time_step
+
+    def advance(self, seconds: float) -> None:
+        """Step the physics for ``seconds`` [s], tracking the active motion at the servo rate."""
+        if seconds < 0:
+            raise ValueError("cannot advance by a negative time")
+        self._target_steps += seconds / self.config.time_step
+        goal = int(round(self._target_steps))
+        while self.world.steps - self._time_origin < goal:
+            self._servo()
+            self.world.step()
+            if (self.world.steps - self._time_origin) % self._steps_per_control == 0:
+                self._control_tick()
+
+    def _servo(self) -> None:
+        if self._plan is not None:
+            q, qd = self._plan.joints_at(self.time - self._plan_start)
+            self.arm.command_arm(q, qd)
+
+    # -- arm --------------------------------------------------------------------------------------------------
+    def tcp_pose(self) -> Pose:
+        return self.arm.tcp_pose()
+
+    @property
+    def home_pose(self) -> Pose:
+        return self._home
+
+    def execute(self, trajectory: Trajectory) -> None:
+        """Check ``trajectory`` (see :mod:`skilldsl.sim.safety`) and start tracking it; refuse it unmoved."""
+        q, _, _ = self.arm.joint_state()
+        try:
+            plan = plan_motion(trajectory, self.kinematics, q, self.tcp_pose(), self.config.safety)
+        except MotionRefused as refusal:
+            self._motion = MotionState(MotionStatus.FAILED, str(refusal))
+            raise
+        self._plan, self._path, self._plan_start = plan, CartesianPath(plan.trajectory), self.time
+        self._gripper_kind = False
+        self._motion = MotionState(MotionStatus.RUNNING)
+        self.tracking_error = self.max_tracking_error = (0.0, 0.0)
+        self._follow_gripper_channel(0.0)
+
+    def motion(self) -> MotionState:
+        return self._motion
+
+    def stop(self) -> None:
+        """Halt now: the arm holds its measured joints, the fingers stay where they are."""
+        q, _, grip = self.arm.joint_state()
+        self._plan, self._path = None, None
+        self._hold_q = q
+        self.arm.command_arm(q)
+        self._command_gripper(grip)
+        self._gripper_kind = False
+        self._motion = MotionState(MotionStatus.IDLE)
+
+    def _finish_plan(self, status: MotionStatus, message: str = "") -> None:
+        q, _, _ = self.arm.joint_state()
+        if status is MotionStatus.SUCCEEDED:
+            self._hold_q = self._plan.q[-1]
+        else:
+            self._hold_q = q
+        self.arm.command_arm(self._hold_q)
+        self._plan, self._path = None, None
+        self._motion = MotionState(status, message)
+
+    def _track(self) -> None:
+        elapsed = self.time - self._plan_start
+        target = self._path.pose(min(elapsed, self._plan.duration))
+        pos_err, ang_err = self.tcp_pose().distance_to(target)
+        self.tracking_error = (pos_err, ang_err)
+        self.max_tracking_error = (max(self.max_tracking_error[0], pos_err), max(self.max_tracking_error[1], ang_err))
+        self._follow_gripper_channel(elapsed)
+        cfg = self.config
+        if pos_err > cfg.tracking_abort_m:
+            self._finish_plan(MotionStatus.FAILED, f"tracking lost: the TCP is {pos_err * 100:.1f} cm from the "
+                                                   f"plan at t={elapsed:.2f} s (blocked or in collision)")
+        elif elapsed >= self._plan.duration:
+            settled = pos_err < cfg.settle_position_m and ang_err < cfg.settle_angle_deg
+            if settled and self._gripper_settled():
+                self._finish_plan(MotionStatus.SUCCEEDED)
+            elif elapsed >= self._plan.duration + cfg.settle_timeout_s:
+                if pos_err < cfg.arrive_tolerance_m:
+                    self._finish_plan(MotionStatus.SUCCEEDED)
+                else:
+                    self._finish_plan(MotionStatus.FAILED, f"did not reach the goal: {pos_err * 100:.1f} cm away")
+
+    # -- gripper ------------------------------------------------------------------------------------------------
+    def set_gripper(self, opening: float) -> None:
+        """Move the fingers towards ``opening`` in [0, 1] (1 = open) with the gripper force; ends the arm
+        motion (the arm holds its pose). Succeeds when the fingers stop (at the target or on an object)."""
+        if not 0.0 <= opening <= 1.0:
+            raise MotionRefused(f"refused: gripper opening must be in [0, 1], got {opening}")
+        if self._plan is not None:
+            self._finish_plan(MotionStatus.IDLE)
+        self._command_gripper(gripper_q(opening))
+        self._gripper_kind = True
+        self._gripper_started = self.time
+        self._still_ticks = 0
+        self._motion = MotionState(MotionStatus.RUNNING)
+
+    def _command_gripper(self, q: float) -> None:
+        if abs(q - self._gripper_target) > 1e-4:
+            self.arm.command_gripper(q)
+        self._gripper_target = q
+
+    def _follow_gripper_channel(self, elapsed: float) -> None:
+        self._command_gripper(gripper_q(self._path.gripper_at(elapsed)))
+
+    def _gripper_settled(self) -> bool:
+        return self._still_ticks >= 3
+
+    def _update_gripper_motion(self, grip_q: float, grip_speed: float) -> None:
+        reached = abs(grip_q - self._gripper_target) < 0.01
+        self._still_ticks = self._still_ticks + 1 if (reached or grip_speed < 0.02) else 0
+        if not self._gripper_kind or self._motion.status is not MotionStatus.RUNNING:
+            return
+        if self._gripper_settled() or self.time - self._gripper_started > self.config.gripper_timeout_s:
+            self._motion = MotionState(MotionStatus.SUCCEEDED)
+            self._gripper_kind = False
+
+    def gripper_opening(self) -> float:
+        return gripper_opening(self.arm.joint_state()[2])
+
+    def holding(self) -> bool:
+        """Closed on something: commanded to close, fingers stopped short of closed, both pads in contact."""
+        grip = self.arm.joint_state()[2]
+        closing = self._gripper_target > 0.5 * (gripper_q(0.0) + gripper_q(1.0))
+        if not closing or grip > gripper_q(0.0) - 0.03:
+            return False
+        left, right = self.arm.finger_contacts()
+        return bool(left and right)
+
+    # -- control tick -----------------------------------------------------------------------------------------
+    def _control_tick(self) -> None:
+        _, _, grip = self.arm.joint_state()
+        grip_speed = abs(grip - self._grip_previous) / self.control_period
+        self._grip_previous = grip
+        self._update_gripper_motion(grip, grip_speed)
+        closing = self._gripper_target >= grip - 0.02 and self._gripper_target > 0.3
+        if closing or self.grasp.constraint is not None:
+            left, right = self.arm.finger_contacts()
+            self.grasp.update(closing, left, right)
+        if self._plan is not None:
+            self._track()
+        for callback in self._callbacks:
+            callback(self)
+
+    # -- sensors ------------------------------------------------------------------------------------------------
+    def wrench(self) -> np.ndarray:
+        """External wrench on the tool [Fx, Fy, Fz, Tx, Ty, Tz] (N, N m) in the base frame, about the flange,
+        gravity- and tool-compensated (see :class:`skilldsl.sim.wrench.WrenchSensor`)."""
+        return self.wrench_sensor.read()
+
+    @property
+    def camera(self):
+        """The wrist :class:`~skilldsl.sim.camera.WristCamera` (created on first use)."""
+        if self._camera is None:
+            from skilldsl.sim.camera import WristCamera
+
+            self._camera = WristCamera(self.world.client, self.config.camera_width, self.config.camera_height,
+                                       markers=list(self.scene.markers.values()), seed=self.seed)
+        return self._camera
+
+    def camera_frame(self) -> CameraFrame:
+        """An RGB-D image from the wrist camera at the current TCP pose (from the joint encoders)."""
+        return self.camera.capture(self.tcp_pose(), self.time)
+
+    def observe_markers(self) -> dict[int, MarkerObservation]:
+        """Markers detected in ``observation_frames`` fresh wrist images (perception only, never ground truth)."""
+        if self._detector is None:
+            from skilldsl.perception.aruco import MarkerDetector
+
+            self._detector = MarkerDetector(marker_sizes=self.scene.marker_sizes())
+        frames = [self.camera_frame() for _ in range(self.config.observation_frames)]
+        return self._detector.observe(frames)
+
+    def close(self) -> None:
+        self.world.close()
+        self.kinematics.close()
+
+    def __enter__(self) -> PyBulletRobot:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,196 @@
+"""Safety before motion: a trajectory is checked, and turned into a joint plan, before the arm moves.
+
+:func:`plan_motion` refuses (raises :class:`~skilldsl.robot.base.MotionRefused` with a message that says what
+and where) a trajectory that
+
+* is empty, has non-finite values or times that do not increase;
+* starts away from the current TCP pose (a jump the arm would have to make at once);
+* leaves the cell's workspace box, or comes closer to the robot's base column than ``min_radius``;
+* asks for more than the Cartesian speed limits (linear [m/s], angular [rad/s]);
+* is unreachable: inverse kinematics within the joint limits (solved sequentially at the plan rate, seeded
+  with the current joints) does not land on the pose, as checked by forward kinematics;
+* needs joint speeds above ``joint_speed_fraction`` of the arm's rated speeds.
+
+Otherwise it returns the :class:`JointPlan` the controller then tracks, so what was checked is exactly what
+runs. A diverging rollout (a learned policy that wanders off) is therefore refused before anything moves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
+
+from skilldsl.demos import Trajectory
+from skilldsl.geometry import Pose
+from skilldsl.robot.base import MotionRefused
+from skilldsl.sim.xarm import ARM_JOINTS, XArmKinematics
+
+
+@dataclass(frozen=True)
+class SafetyLimits:
+    """Limits of the simulated cell. Positions in the base frame [m], speeds [m/s] and [rad/s]."""
+
+    workspace_min: tuple[float, float, float] = (0.12, -0.55, -0.01)
+    workspace_max: tuple[float, float, float] = (0.80, 0.55, 0.70)
+    min_radius: float = 0.15              # TCP distance from the base's vertical axis [m]
+    max_linear_speed: float = 0.6
+    max_angular_speed: float = 3.0
+    joint_speed_fraction: float = 0.8     # of the URDF's rated joint speeds
+    max_start_offset: float = 0.02        # first pose vs current TCP [m]
+    max_start_angle_deg: float = 10.0
+    ik_position_tol: float = 0.002        # [m]
+    ik_angle_tol_deg: float = 1.0
+    plan_period: float = 0.04             # joint plan sample period [s]
+
+
+@dataclass(frozen=True)
+class JointPlan:
+    """Arm joint angles ``q`` (K, 6) [rad] at times ``t`` (K,) [s] from the motion's start, with the
+    Cartesian ``trajectory`` they realise and the worst IK errors (position [m], angle [rad])."""
+
+    t: np.ndarray
+    q: np.ndarray
+    trajectory: Trajectory
+    ik_error: tuple[float, float]
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    def joints_at(self, time: float) -> tuple[np.ndarray, np.ndarray]:
+        """Linearly interpolated joint angles [rad] and the segment's joint speeds [rad/s] at ``time``."""
+        if time >= self.t[-1] or len(self.t) == 1:
+            return self.q[-1], np.zeros(6)
+        k = int(np.clip(np.searchsorted(self.t, time, side="right") - 1, 0, len(self.t) - 2))
+        span = self.t[k + 1] - self.t[k]
+        s = (time - self.t[k]) / span
+        velocity = (self.q[k + 1] - self.q[k]) / span
+        return self.q[k] + s * (self.q[k + 1] - self.q[k]), velocity
+
+
+class CartesianPath:
+    """Pose of a trajectory at any time: linear in position, SLERP in orientation (times from 0)."""
+
+    def __init__(self, trajectory: Trajectory) -> None:
+        self.t = trajectory.t - trajectory.t[0]
+        self.position = trajectory.position
+        self.gripper = trajectory.gripper
+        self._slerp = Slerp(self.t, Rotation.from_quat(trajectory.quaternion)) if len(self.t) > 1 else None
+        self._q0 = trajectory.quaternion[0]
+
+    def positions(self, times: np.ndarray) -> np.ndarray:
+        times = np.clip(times, 0.0, self.t[-1])
+        return np.column_stack([np.interp(times, self.t, self.position[:, k]) for k in range(3)])
+
+    def quaternions(self, times: np.ndarray) -> np.ndarray:
+        if self._slerp is None:
+            return np.tile(self._q0, (len(times), 1))
+        return self._slerp(np.clip(times, 0.0, self.t[-1])).as_quat()
+
+    def pose(self, time: float) -> Pose:
+        return Pose(self.positions(np.array([time]))[0], self.quaternions(np.array([time]))[0])
+
+    def gripper_at(self, time: float) -> float:
+        return float(np.interp(time, self.t, self.gripper))
+
+
+def _check_shape(trajectory: Trajectory) -> None:
+    if len(trajectory) == 0:
+        raise MotionRefused("refused: the trajectory is empty")
+    arrays = (trajectory.t, trajectory.position, trajectory.quaternion, trajectory.gripper)
+    if not all(np.all(np.isfinite(a)) for a in arrays):
+        raise MotionRefused("refused: the trajectory contains non-finite values (NaN or inf)")
+    if np.any(np.diff(trajectory.t) <= 0):
+        raise MotionRefused("refused: trajectory times are not strictly increasing")
+
+
+def _check_start(trajectory: Trajectory, tcp_now: Pose, limits: SafetyLimits) -> None:
+    distance, angle = trajectory.start.distance_to(tcp_now)
+    if distance > limits.max_start_offset or angle > limits.max_start_angle_deg:
+        raise MotionRefused(
+            f"refused: the trajectory starts {distance * 100:.1f} cm / {angle:.1f} deg away from the current "
+            f"TCP pose (limit {limits.max_start_offset * 100:.1f} cm / {limits.max_start_angle_deg:.0f} deg)")
+
+
+def _check_workspace(trajectory: Trajectory, limits: SafetyLimits) -> None:
+    low, high = np.asarray(limits.workspace_min), np.asarray(limits.workspace_max)
+    pos = trajectory.position
+    outside = np.any((pos < low) | (pos > high), axis=1) | (np.hypot(pos[:, 0], pos[:, 1]) < limits.min_radius)
+    if np.any(outside):
+        i = int(np.argmax(outside))
+        where = ", ".join(f"{v:.3f}" for v in pos[i])
+        raise MotionRefused(
+            f"refused: the trajectory leaves the workspace at t={trajectory.t[i] - trajectory.t[0]:.2f} s "
+            f"(TCP at [{where}] m; box {list(limits.workspace_min)} .. {list(limits.workspace_max)} m, "
+            f"at least {limits.min_radius:.2f} m from the base axis)")
+
+
+def _check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None:
+    if len(trajectory) < 2:
+        return
+    dt = np.diff(trajectory.t)
+    linear = np.linalg.norm(np.diff(trajectory.position, axis=0), axis=1) / dt
+    rotations = Rotation.from_quat(trajectory.quaternion)
+    angular = (rotations[:-1].inv() * rotations[1:]).magnitude() / dt
+    for name, speed, limit, unit in (("linear", linear, limits.max_linear_speed, "m/s"),
+                                     ("angular", angular, limits.max_angular_speed, "rad/s")):
+        if np.max(speed) > limit:
+            i = int(np.argmax(speed))
+            when = trajectory.t[i] - trajectory.t[0]
+            raise MotionRefused(f"refused: too fast: {name} TCP speed {speed[i]:.2f} {unit} at t={when:.2f} s "
+                                f"(limit {limit:.2f} {unit})")
+
+
+def _plan_times(duration: float, period: float) -> np.ndarray:
+    n = max(1, int(np.ceil(duration / period - 1e-9)))
+    return np.linspace(0.0, duration, n + 1) if duration > 0 else np.zeros(1)
+
+
+def _solve_joints(path: CartesianPath, times: np.ndarray, kin: XArmKinematics, q_now: np.ndarray,
+                  limits: SafetyLimits) -> tuple[np.ndarray, float, float]:
+    positions, quaternions = path.positions(times), path.quaternions(times)
+    q = np.empty((len(times), 6))
+    seed, worst_pos, worst_ang = np.asarray(q_now, dtype=float), 0.0, 0.0
+    angle_tol = np.radians(limits.ik_angle_tol_deg)
+    for k in range(len(times)):
+        seed, pos_err, ang_err = kin.ik(Pose(positions[k], quaternions[k]), seed)
+        if pos_err > limits.ik_position_tol or ang_err > angle_tol:
+            where = ", ".join(f"{v:.3f}" for v in positions[k])
+            raise MotionRefused(
+                f"refused: unreachable pose at t={times[k]:.2f} s (TCP [{where}] m): within the joint limits "
+                f"the arm gets no closer than {pos_err * 1000:.1f} mm / {np.degrees(ang_err):.1f} deg")
+        q[k] = seed
+        worst_pos, worst_ang = max(worst_pos, pos_err), max(worst_ang, ang_err)
+    return q, worst_pos, worst_ang
+
+
+def _check_joint_speed(times: np.ndarray, q: np.ndarray, q_now: np.ndarray, kin: XArmKinematics,
+                       limits: SafetyLimits) -> None:
+    allowed = limits.joint_speed_fraction * kin.joints.max_velocity
+    full_q = np.vstack([q_now, q])
+    full_t = np.concatenate([[-limits.plan_period], times])
+    speed = np.abs(np.diff(full_q, axis=0)) / np.diff(full_t)[:, None]
+    ratio = speed / allowed
+    if np.max(ratio) > 1.0:
+        k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+        raise MotionRefused(
+            f"refused: too fast for the joints: {ARM_JOINTS[j]} would turn at {speed[k, j]:.2f} rad/s at "
+            f"t={max(full_t[k + 1], 0.0):.2f} s (limit {allowed[j]:.2f} rad/s)")
+
+
+def plan_motion(trajectory: Trajectory, kin: XArmKinematics, q_now: np.ndarray, tcp_now: Pose,
+                limits: SafetyLimits | None = None) -> JointPlan:
+    """Check ``trajectory`` (times relative to its first sample) and return its joint plan, or refuse."""
+    limits = limits or SafetyLimits()
+    _check_shape(trajectory)
+    _check_start(trajectory, tcp_now, limits)
+    _check_workspace(trajectory, limits)
+    _check_cartesian_speed(trajectory, limits)
+    trajectory = trajectory.with_time_offset(0.0)
+    path = CartesianPath(trajectory)
+    times = _plan_times(trajectory.duration, limits.plan_period)
+    q, pos_err, ang_err = _solve_joints(path, times, kin, q_now, limits)
+    _check_joint_speed(times, q, q_now, kin, limits)
+    return JointPlan(times, q, trajectory, (pos_err, ang_err))

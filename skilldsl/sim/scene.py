@@ -1,0 +1,183 @@
+"""Scene descriptions of the cell: which objects stand where, and which ArUco tag marks each object or spot.
+
+A :class:`SceneSpec` is plain data (it round-trips through :meth:`SceneSpec.to_dict` / :meth:`from_dict`, so
+scenes can live in YAML or JSON); :func:`build_scene` creates it in a :class:`~skilldsl.sim.world.World`.
+Positions are in the robot base frame [m], on the table plane (z = 0); yaws in degrees.
+
+Tags (DICT_6X6_50, 30 mm black square, see :mod:`skilldsl.sim.markers`) lie flat, face up, on each object's
+tag tab at the rim (containers, box) or on the table (spots). A tag's frame has z up and its x axis along
+the object's +y... precisely: the tag frame is ``object_pose * SimObject.tag_pose``; for every object the
+object origin (bottom centre) is at ``tag_pose.inverse()`` from the tag, so a task can go from a perceived
+tag to the object (see :func:`object_from_tag`).
+
+The four scenarios of the comparative study (its Figure 5 shows four starting configurations of the
+container and the receiving box; the exact positions are not given) are :func:`study_scenarios`, chosen to
+span the cell the same way: container left/right, box near/far. :func:`random_scene` draws new ones.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from skilldsl.geometry import Pose
+from skilldsl.sim.objects import CONTAINER_SHAPES, ParticleSpec, SimObject, fill_particles, make_box, make_container
+from skilldsl.sim.world import World
+
+#: Tag ids used by the standard scenes.
+CONTAINER_MARKER = 1
+BOX_MARKER = 2
+GLASS_MARKER = 3
+SPOT_MARKERS = (10, 11, 12, 13)
+MARKER_SIZE_M = 0.030
+DEFAULT_PARTICLES = 24
+
+
+@dataclass(frozen=True)
+class ObjectSpec:
+    """An object: ``kind`` is cup, bottle, glass or box; ``xy`` [m]; ``yaw_deg``; its tag id (None: no tag);
+    ``particles`` the number of spheres inside (containers only)."""
+
+    name: str
+    kind: str
+    xy: tuple[float, float]
+    yaw_deg: float = 0.0
+    marker_id: int | None = None
+    particles: int = 0
+
+    def pose(self) -> Pose:
+        return Pose([self.xy[0], self.xy[1], 0.0], Rotation.from_euler("z", self.yaw_deg, degrees=True).as_quat())
+
+
+@dataclass(frozen=True)
+class SpotSpec:
+    """A tag fixed on the table at ``xy`` [m] with ``yaw_deg``: a place to put things."""
+
+    name: str
+    xy: tuple[float, float]
+    marker_id: int
+    yaw_deg: float = 0.0
+
+    def pose(self) -> Pose:
+        return ObjectSpec(self.name, "spot", self.xy, self.yaw_deg).pose()
+
+
+@dataclass(frozen=True)
+class SceneSpec:
+    """Objects and spots of a scene."""
+
+    name: str = "empty"
+    objects: tuple[ObjectSpec, ...] = ()
+    spots: tuple[SpotSpec, ...] = ()
+    marker_size_m: float = MARKER_SIZE_M
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> SceneSpec:
+        known = {"name", "objects", "spots", "marker_size_m"}
+        unknown = set(data) - known
+        if unknown:
+            raise ValueError(f"unknown scene keys {sorted(unknown)} (known: {sorted(known)})")
+        objects = tuple(ObjectSpec(**{**o, "xy": tuple(o["xy"])}) for o in data.get("objects", ()))
+        spots = tuple(SpotSpec(**{**s, "xy": tuple(s["xy"])}) for s in data.get("spots", ()))
+        return cls(data.get("name", "scene"), objects, spots, float(data.get("marker_size_m", MARKER_SIZE_M)))
+
+    def marker_ids(self) -> dict[str, int]:
+        """Tag id of every tagged object and spot, by name."""
+        ids = {o.name: o.marker_id for o in self.objects if o.marker_id is not None}
+        ids.update({s.name: s.marker_id for s in self.spots})
+        return ids
+
+
+@dataclass
+class Scene:
+    """A scene built in a world: its objects by name and the tag handles by id."""
+
+    spec: SceneSpec
+    objects: dict[str, SimObject] = field(default_factory=dict)
+    markers: dict = field(default_factory=dict)       # marker id -> skilldsl.sim.markers.MarkerHandle
+    tag_in_object: dict[int, Pose] = field(default_factory=dict)
+
+    def marker_sizes(self) -> dict[int, float]:
+        return {marker_id: self.spec.marker_size_m for marker_id in self.markers}
+
+    def particles(self) -> list[int]:
+        return [b for o in self.objects.values() for b in o.particles]
+
+
+def object_from_tag(tag_pose: Pose, tag_in_object: Pose) -> Pose:
+    """Object frame (bottom centre) from a perceived tag pose and the tag's pose in the object frame."""
+    return tag_pose * tag_in_object.inverse()
+
+
+def build_scene(world: World, spec: SceneSpec, rng: np.random.Generator | None = None,
+                particle: ParticleSpec | None = None) -> Scene:
+    """Create ``spec``'s objects, particles and tags in ``world``."""
+    from skilldsl.sim import markers
+
+    scene = Scene(spec)
+    for o in spec.objects:
+        if o.name in scene.objects:
+            raise ValueError(f"scene {spec.name!r} has two objects called {o.name!r}")
+        if o.kind == "box":
+            obj = make_box(world, o.name, o.pose())
+        elif o.kind in CONTAINER_SHAPES:
+            obj = make_container(world, o.name, o.kind, o.pose())
+            obj.particles = fill_particles(world, obj, o.particles, particle)
+        else:
+            raise ValueError(f"unknown object kind {o.kind!r} (cup, bottle, glass, box)")
+        scene.objects[o.name] = obj
+        if o.marker_id is not None and obj.tag_pose is not None:
+            _check_new_marker(scene, o.marker_id)
+            scene.markers[o.marker_id] = markers.attach_marker(world.client, obj.body, o.marker_id,
+                                                               spec.marker_size_m, obj.tag_pose)
+            scene.tag_in_object[o.marker_id] = obj.tag_pose
+    for s in spec.spots:
+        _check_new_marker(scene, s.marker_id)
+        scene.markers[s.marker_id] = markers.add_fixed_marker(world.client, s.marker_id, spec.marker_size_m,
+                                                              s.pose())
+        scene.tag_in_object[s.marker_id] = Pose(np.zeros(3))
+    return scene
+
+
+def _check_new_marker(scene: Scene, marker_id: int) -> None:
+    if marker_id in scene.markers:
+        raise ValueError(f"scene {scene.spec.name!r} uses tag {marker_id} twice")
+
+
+def pour_scene(name: str, cup_xy, box_xy, cup_yaw_deg: float = 0.0, box_yaw_deg: float = 0.0,
+               particles: int = DEFAULT_PARTICLES, kind: str = "cup") -> SceneSpec:
+    """The POUR_DRINK cell: a container with particles, the receiving box, and the four table spots."""
+    return SceneSpec(name, (
+        ObjectSpec("container", kind, tuple(cup_xy), cup_yaw_deg, CONTAINER_MARKER, particles),
+        ObjectSpec("drop_box", "box", tuple(box_xy), box_yaw_deg, BOX_MARKER),
+    ), tuple(SpotSpec(f"spot{i}", xy, m) for i, (xy, m) in enumerate(zip(
+        ((0.25, 0.33), (0.25, -0.33), (0.55, 0.33), (0.55, -0.33)), SPOT_MARKERS, strict=True))))
+
+
+def study_scenarios(particles: int = DEFAULT_PARTICLES) -> list[SceneSpec]:
+    """The four starting configurations of container and box (our stand-ins for the study's Figure 5)."""
+    return [
+        pour_scene("scenario1", (0.34, 0.16), (0.42, -0.14), particles=particles),
+        pour_scene("scenario2", (0.40, -0.17), (0.36, 0.15), particles=particles),
+        pour_scene("scenario3", (0.30, 0.05), (0.50, -0.02), box_yaw_deg=90.0, particles=particles),
+        pour_scene("scenario4", (0.46, 0.14), (0.32, -0.18), cup_yaw_deg=20.0, box_yaw_deg=-20.0,
+                   particles=particles),
+    ]
+
+
+def random_scene(seed: int, particles: int = DEFAULT_PARTICLES, min_separation: float = 0.24) -> SceneSpec:
+    """A POUR_DRINK scene with container and box drawn uniformly in the reachable part of the table."""
+    rng = np.random.default_rng([seed, 7])
+    low, high = np.array([0.30, -0.22]), np.array([0.48, 0.22])
+    while True:
+        cup, box = rng.uniform(low, high), rng.uniform(low, high)
+        if np.linalg.norm(cup - box) >= min_separation:
+            break
+    cup_yaw, box_yaw = rng.uniform(-25.0, 25.0), rng.uniform(-30.0, 30.0)
+    return pour_scene(f"random{seed}", tuple(np.round(cup, 4)), tuple(np.round(box, 4)),
+                      round(float(cup_yaw), 2), round(float(box_yaw), 2), particles)

@@ -1,0 +1,58 @@
+"""The wrist force/torque sensor: PyBullet's joint F/T sensing on the flange joint, compensated and noisy.
+
+PyBullet reports the reaction wrench of the fixed flange joint (link6 -> gripper base): the force and torque
+the arm applies to the tool, in the flange frame, torque about the flange origin. At rest with nothing
+touching, that reaction only carries the tool's weight. The sensor returns the *external* wrench on the tool
+(what the environment and any held object apply), in the robot base frame, about the flange origin:
+
+    F_ext = -R F_reaction - sum_i m_i g
+    T_ext = -R T_reaction - sum_i (c_i - o) x m_i g
+
+with R the flange orientation, o its origin, m_i and c_i the masses and current centres of mass of the tool
+links (gripper base and fingers; the fingers move, so the centres are read each time from the robot's own
+model). Pressing the tool down on the table reads Fz > 0 (the table pushes up); a held 0.2 kg object reads
+Fz = -1.96 N. Gaussian noise of ``force_noise`` [N] and ``torque_noise`` [N m] per axis is added.
+Inertial forces of an accelerating tool are not compensated (as on a real sensor without a model of motion).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from skilldsl.sim.xarm import XArm
+
+
+class WrenchSensor:
+    """External tool wrench from the flange joint's reaction (see the module docstring)."""
+
+    def __init__(self, arm: XArm, force_noise: float = 0.0, torque_noise: float = 0.0,
+                 rng: np.random.Generator | None = None) -> None:
+        if force_noise < 0 or torque_noise < 0:
+            raise ValueError("noise standard deviations must be >= 0")
+        self.arm = arm
+        self.force_noise, self.torque_noise = float(force_noise), float(torque_noise)
+        self.rng = rng or np.random.default_rng(0)
+        self._links = arm.tool_links()
+        self._gravity = np.array([0.0, 0.0, -arm.world.config.gravity])
+
+    def tool_load(self) -> tuple[np.ndarray, np.ndarray]:
+        """Weight of the tool [N] and its torque about the flange origin [N m], base frame."""
+        masses, coms = self.arm.link_masses_and_coms(self._links)
+        origin = self.arm.flange_pose().position
+        weights = masses[:, None] * self._gravity
+        return weights.sum(axis=0), np.cross(coms - origin, weights).sum(axis=0)
+
+    def read_noiseless(self) -> np.ndarray:
+        """Compensated external wrench [N, N m] without noise."""
+        rotation = self.arm.flange_pose().rotation.as_matrix()
+        reaction = self.arm.flange_reaction()
+        weight, weight_torque = self.tool_load()
+        force = -rotation @ reaction[:3] - weight
+        torque = -rotation @ reaction[3:] - weight_torque
+        return np.concatenate([force, torque])
+
+    def read(self) -> np.ndarray:
+        """Compensated external wrench [Fx, Fy, Fz, Tx, Ty, Tz] with the sensor noise."""
+        noise = np.concatenate([self.rng.normal(0.0, self.force_noise, 3),
+                                self.rng.normal(0.0, self.torque_noise, 3)])
+        return self.read_noiseless() + noise

@@ -1,0 +1,290 @@
+"""The UFACTORY xArm6 with its parallel gripper (``xarm/xarm6_with_gripper.urdf`` from pybullet_data).
+
+Two objects: :class:`XArmKinematics` is a private, physics-free copy of the arm in its own DIRECT client, for
+inverse and forward kinematics that never disturb the simulated world (IK with joint limits and a null-space
+rest pose, refined until forward kinematics confirms the pose); :class:`XArm` is the arm loaded in a
+:class:`~skilldsl.sim.world.World`, driven by joint position motors, with the gripper, finger contact sensing
+and the wrist force/torque sensor on the flange joint.
+
+Joints and links are discovered by name. The tool centre point (TCP) sits :data:`TCP_OFFSET` [m] along the
+flange z axis, between the finger pads; the flange z axis points out of the gripper.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+import pybullet_data
+
+from skilldsl.geometry import Pose
+from skilldsl.sim.world import World, quiet_stderr
+
+URDF_PATH = "xarm/xarm6_with_gripper.urdf"
+ARM_JOINTS = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6")
+GRIPPER_JOINTS = (
+    "drive_joint",
+    "left_finger_joint",
+    "left_inner_knuckle_joint",
+    "right_outer_knuckle_joint",
+    "right_finger_joint",
+    "right_inner_knuckle_joint",
+)
+FINGER_LINKS = ("left_finger", "right_finger")
+FLANGE_JOINT = "gripper_fix"          # fixed joint link6 -> gripper base: the wrist F/T sensor
+FLANGE_LINK = "xarm_gripper_base_link"
+#: TCP in the flange frame [m]: between the finger pads.
+TCP_OFFSET = Pose([0.0, 0.0, 0.16])
+#: Gripper joint angle [rad] fully open and fully closed (the mimic joints all take the same value).
+GRIPPER_OPEN_Q = 0.0
+GRIPPER_CLOSED_Q = 0.85
+#: Finger pad gap [m] at the open and closed joint angles (measured from the finger collision hulls).
+GRIPPER_MAX_GAP = 0.083
+#: Joint configuration [rad] of the home pose: TCP about 0.3 m in front of the base, 0.3 m up, pointing down.
+HOME_Q = np.array([0.0, -0.55, -0.55, 0.0, 1.1, 0.0])
+
+
+def gripper_q(opening: float) -> float:
+    """Gripper joint angle [rad] for an opening in [0, 1] (1 = open)."""
+    opening = float(np.clip(opening, 0.0, 1.0))
+    return GRIPPER_CLOSED_Q + opening * (GRIPPER_OPEN_Q - GRIPPER_CLOSED_Q)
+
+
+def gripper_opening(q: float) -> float:
+    """Opening in [0, 1] for a gripper joint angle [rad]."""
+    return float(np.clip((q - GRIPPER_CLOSED_Q) / (GRIPPER_OPEN_Q - GRIPPER_CLOSED_Q), 0.0, 1.0))
+
+
+@dataclass(frozen=True)
+class JointInfo:
+    """Indices and limits of the arm, found by joint name in a loaded body."""
+
+    arm: tuple[int, ...]             # PyBullet joint indices of joint1..joint6
+    gripper: tuple[int, ...]         # the six gripper joints (drive + mimics)
+    movable: tuple[int, ...]         # every non-fixed joint, in index order (the IK's DOF order)
+    flange_joint: int
+    flange_link: int
+    finger_links: tuple[int, int]
+    lower: np.ndarray                # arm joint limits [rad]
+    upper: np.ndarray
+    max_velocity: np.ndarray         # arm joint speed limits [rad/s]
+    max_effort: np.ndarray           # arm joint torque limits [N m]
+
+    @classmethod
+    def discover(cls, body: int, client: int) -> JointInfo:
+        names, kinds, lower, upper, vmax, effort = {}, {}, {}, {}, {}, {}
+        links = {}
+        for j in range(p.getNumJoints(body, physicsClientId=client)):
+            info = p.getJointInfo(body, j, physicsClientId=client)
+            name = info[1].decode()
+            names[name], kinds[j] = j, info[2]
+            lower[j], upper[j], effort[j], vmax[j] = info[8], info[9], info[10], info[11]
+            links[info[12].decode()] = j
+        missing = [n for n in (*ARM_JOINTS, *GRIPPER_JOINTS, FLANGE_JOINT) if n not in names]
+        if missing:
+            raise RuntimeError(f"{URDF_PATH} lacks joints {missing}")
+        arm = tuple(names[n] for n in ARM_JOINTS)
+        return cls(
+            arm=arm,
+            gripper=tuple(names[n] for n in GRIPPER_JOINTS),
+            movable=tuple(j for j in sorted(kinds) if kinds[j] != p.JOINT_FIXED),
+            flange_joint=names[FLANGE_JOINT],
+            flange_link=links[FLANGE_LINK],
+            finger_links=(links[FINGER_LINKS[0]], links[FINGER_LINKS[1]]),
+            lower=np.array([lower[j] for j in arm]),
+            upper=np.array([upper[j] for j in arm]),
+            max_velocity=np.array([vmax[j] for j in arm]),
+            max_effort=np.array([effort[j] for j in arm]),
+        )
+
+
+class XArmKinematics:
+    """Inverse and forward kinematics of the TCP on a private copy of the arm (its own DIRECT client).
+
+    ``ik`` calls PyBullet's damped-least-squares solver with the joint limits, joint ranges and the
+    null-space rest pose (``rest_q``), seeded with ``seed``; it repeats from its own answer until the forward
+    kinematics match the target within ``tol_m`` / ``tol_rad`` or ``refinements`` run out, and clips to the
+    joint limits. Position errors [m] and orientation errors [rad] of the answer are returned with it.
+    """
+
+    def __init__(self, rest_q: np.ndarray = HOME_Q, tcp_offset: Pose = TCP_OFFSET, max_iterations: int = 20,
+                 refinements: int = 3, tol_m: float = 1e-4, tol_rad: float = 1e-3) -> None:
+        self.client = p.connect(p.DIRECT)
+        p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
+        with quiet_stderr():
+            self.body = p.loadURDF(URDF_PATH, useFixedBase=True, physicsClientId=self.client)
+        self.joints = JointInfo.discover(self.body, self.client)
+        self.tcp_offset = tcp_offset
+        self._flange_from_tcp = tcp_offset.inverse()
+        self.rest_q = np.asarray(rest_q, dtype=float)
+        self.max_iterations, self.refinements = max_iterations, refinements
+        self.tol_m, self.tol_rad = tol_m, tol_rad
+        n = len(self.joints.movable)
+        self._arm_slots = [self.joints.movable.index(j) for j in self.joints.arm]
+        self._lower, self._upper = np.full(n, -np.pi), np.full(n, np.pi)
+        self._lower[self._arm_slots], self._upper[self._arm_slots] = self.joints.lower, self.joints.upper
+        gripper_slots = [self.joints.movable.index(j) for j in self.joints.gripper]
+        self._lower[gripper_slots], self._upper[gripper_slots] = GRIPPER_OPEN_Q, GRIPPER_CLOSED_Q
+        self._ranges = self._upper - self._lower
+        self._rest = np.zeros(n)
+        self._rest[self._arm_slots] = self.rest_q
+
+    def fk(self, q: np.ndarray) -> Pose:
+        """TCP pose in the base frame for arm joint angles ``q`` (6,) [rad]."""
+        for j, angle in zip(self.joints.arm, q, strict=True):
+            p.resetJointState(self.body, j, float(angle), physicsClientId=self.client)
+        state = p.getLinkState(self.body, self.joints.flange_link, computeForwardKinematics=True,
+                               physicsClientId=self.client)
+        return Pose(state[4], state[5]) * self.tcp_offset
+
+    def ik(self, target: Pose, seed: np.ndarray) -> tuple[np.ndarray, float, float]:
+        """Arm joint angles (6,) reaching the TCP ``target``, and their (position [m], angle [rad]) errors.
+
+        One null-space solve (limits + rest pose) chooses the posture near ``seed``; its answer carries a
+        small bias from the null-space term, so plain damped-least-squares solves seeded with it polish the
+        solution until forward kinematics agree with the target.
+        """
+        flange = target * self._flange_from_tcp
+        goal = (flange.position.tolist(), flange.quaternion.tolist())
+        current = self._rest.copy()
+        current[self._arm_slots] = seed
+        q = self._solve(goal, current, null_space=True)
+        best = (q, *self.error(q, target))
+        for _ in range(self.refinements):
+            if best[1] < self.tol_m and best[2] < self.tol_rad:
+                break
+            current[self._arm_slots] = best[0]
+            q = self._solve(goal, current, null_space=False)
+            pos_err, ang_err = self.error(q, target)
+            if pos_err + 0.1 * ang_err >= best[1] + 0.1 * best[2]:
+                break
+            best = (q, pos_err, ang_err)
+        return best
+
+    def _solve(self, goal: tuple[list, list], current: np.ndarray, null_space: bool) -> np.ndarray:
+        extra = {}
+        if null_space:
+            extra = dict(lowerLimits=self._lower.tolist(), upperLimits=self._upper.tolist(),
+                         jointRanges=self._ranges.tolist(), restPoses=self._rest.tolist())
+        solution = p.calculateInverseKinematics(
+            self.body, self.joints.flange_link, goal[0], goal[1], currentPositions=current.tolist(),
+            maxNumIterations=self.max_iterations, residualThreshold=1e-7, physicsClientId=self.client, **extra,
+        )
+        return np.clip(np.asarray(solution)[self._arm_slots], self.joints.lower, self.joints.upper)
+
+    def error(self, q: np.ndarray, target: Pose) -> tuple[float, float]:
+        """(position [m], angle [rad]) between FK(``q``) and ``target``."""
+        dist, angle_deg = self.fk(q).distance_to(target)
+        return dist, float(np.radians(angle_deg))
+
+    def close(self) -> None:
+        if self.client >= 0:
+            p.disconnect(physicsClientId=self.client)
+        self.client = -1
+
+
+@dataclass(frozen=True)
+class ArmGains:
+    """Joint position motor settings: ``kp`` and ``kd`` are PyBullet's normalised position and velocity
+    gains; ``gripper_force`` [N m] the torque of each gripper joint motor (sets the finger force)."""
+
+    kp: float = 0.6
+    kd: float = 1.0
+    gripper_force: float = 20.0
+    gripper_speed: float = 1.5         # rad/s of the gripper joints
+    finger_friction: float = 1.2
+
+
+class XArm:
+    """The xArm6 + gripper in a :class:`World`: motors, joint sensing, finger contacts, wrist F/T sensor."""
+
+    def __init__(self, world: World, q0: np.ndarray = HOME_Q, gains: ArmGains | None = None,
+                 tcp_offset: Pose = TCP_OFFSET) -> None:
+        self.world, self.client = world, world.client
+        self.gains = gains or ArmGains()
+        self.tcp_offset = tcp_offset
+        self.body = world.load_urdf(URDF_PATH, useFixedBase=True)
+        self.joints = JointInfo.discover(self.body, self.client)
+        self._all = list(self.joints.arm) + list(self.joints.gripper)
+        for j in self.joints.finger_links:
+            p.changeDynamics(self.body, j, lateralFriction=self.gains.finger_friction, spinningFriction=0.002,
+                             frictionAnchor=True, physicsClientId=self.client)
+        p.enableJointForceTorqueSensor(self.body, self.joints.flange_joint, True, physicsClientId=self.client)
+        self.reset(q0, GRIPPER_OPEN_Q)
+
+    # -- state ------------------------------------------------------------------------------------------------
+    def reset(self, q: np.ndarray, grip_q: float = GRIPPER_OPEN_Q) -> None:
+        """Teleport the joints (setup only, before the episode starts) and hold them there."""
+        for j, angle in zip(self.joints.arm, q, strict=True):
+            p.resetJointState(self.body, j, float(angle), physicsClientId=self.client)
+        for j in self.joints.gripper:
+            p.resetJointState(self.body, j, grip_q, physicsClientId=self.client)
+        self.command_arm(np.asarray(q, dtype=float))
+        self.command_gripper(grip_q)
+
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """(arm angles (6,) [rad], arm speeds (6,) [rad/s], mean gripper angle [rad]) in one query."""
+        states = p.getJointStates(self.body, self._all, physicsClientId=self.client)
+        q = np.array([s[0] for s in states[:6]])
+        qd = np.array([s[1] for s in states[:6]])
+        grip = float(np.mean([s[0] for s in states[6:]]))
+        return q, qd, grip
+
+    def flange_pose(self) -> Pose:
+        state = p.getLinkState(self.body, self.joints.flange_link, computeForwardKinematics=True,
+                               physicsClientId=self.client)
+        return Pose(state[4], state[5])
+
+    def tcp_pose(self) -> Pose:
+        """TCP pose from the joint encoders (forward kinematics of the measured joints)."""
+        return self.flange_pose() * self.tcp_offset
+
+    # -- commands ------------------------------------------------------------------------------------------
+    def command_arm(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
+        """Joint position targets [rad] (with optional feed-forward speeds [rad/s]) for the six arm motors."""
+        qd = np.zeros(6) if qd is None else qd
+        p.setJointMotorControlArray(
+            self.body, self.joints.arm, p.POSITION_CONTROL, targetPositions=q.tolist(),
+            targetVelocities=qd.tolist(), forces=(self.joints.max_effort * 4.0).tolist(),
+            positionGains=[self.gains.kp] * 6, velocityGains=[self.gains.kd] * 6, physicsClientId=self.client,
+        )
+
+    def command_gripper(self, q: float) -> None:
+        """Target angle [rad] for every gripper joint, at the gripper force and speed limit."""
+        n = len(self.joints.gripper)
+        p.setJointMotorControlArray(
+            self.body, self.joints.gripper, p.POSITION_CONTROL, targetPositions=[q] * n,
+            forces=[self.gains.gripper_force] * n, physicsClientId=self.client,
+        )
+        for j in self.joints.gripper:
+            p.changeDynamics(self.body, j, maxJointVelocity=self.gains.gripper_speed, physicsClientId=self.client)
+
+    # -- sensing -------------------------------------------------------------------------------------------
+    def finger_contacts(self) -> tuple[set[int], set[int]]:
+        """Bodies touched by the left and right finger (contact sensing in the finger pads)."""
+        left, right = self.joints.finger_links
+        touching = []
+        for link in (left, right):
+            points = p.getContactPoints(bodyA=self.body, linkIndexA=link, physicsClientId=self.client)
+            touching.append({c[2] for c in points if c[2] != self.body and c[9] > 0.0})
+        return touching[0], touching[1]
+
+    def contact_bodies(self, exclude_links: tuple[int, ...] = ()) -> set[tuple[int, int]]:
+        """(body, arm link) pairs in contact with any other body."""
+        points = p.getContactPoints(bodyA=self.body, physicsClientId=self.client)
+        return {(c[2], c[3]) for c in points if c[2] != self.body and c[3] not in exclude_links}
+
+    def flange_reaction(self) -> np.ndarray:
+        """Raw reaction wrench [N, N m] of the flange joint, in the flange frame (PyBullet's convention)."""
+        return np.asarray(p.getJointState(self.body, self.joints.flange_joint, physicsClientId=self.client)[2])
+
+    def tool_links(self) -> list[int]:
+        """Links beyond the F/T sensor: the gripper base and fingers."""
+        return [self.joints.flange_link, *self.joints.gripper]
+
+    def link_masses_and_coms(self, links: list[int]) -> tuple[np.ndarray, np.ndarray]:
+        """Masses [kg] and world-frame centres of mass [m] of ``links``."""
+        masses = np.array([p.getDynamicsInfo(self.body, j, physicsClientId=self.client)[0] for j in links])
+        states = p.getLinkStates(self.body, links, computeForwardKinematics=True, physicsClientId=self.client)
+        return masses, np.array([s[0] for s in states])
