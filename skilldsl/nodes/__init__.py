@@ -1,0 +1,67 @@
+"""The leaves (and the few composites/decorators py_trees lacks) that skilldsl trees are made of.
+
+All are :class:`py_trees.behaviour.Behaviour` subclasses that receive the run's
+:class:`~skilldsl.nodes.context.RunContext` through ``setup(context=...)``.
+"""
+
+from skilldsl.nodes.base import Leaf
+from skilldsl.nodes.conditions import (
+    BlackboardCompare,
+    Condition,
+    ForceAbove,
+    Holding,
+    MarkerVisible,
+    Near,
+    UserCondition,
+)
+from skilldsl.nodes.context import (
+    BlackboardKeyMissing,
+    Environment,
+    MarkerNotVisible,
+    RunContext,
+    Value,
+    constant,
+)
+from skilldsl.nodes.decorators import RobotClockTimeout
+from skilldsl.nodes.parallel import SuccessOnThreshold, ThresholdParallel
+from skilldsl.nodes.primitives import (
+    Gripper,
+    Look,
+    MotionLeaf,
+    MoveHome,
+    SetBlackboard,
+    UserAction,
+    Wait,
+    min_jerk_line,
+)
+from skilldsl.nodes.skill_action import SkillAction, SkillBinding
+
+__all__ = [
+    "BlackboardCompare",
+    "BlackboardKeyMissing",
+    "Condition",
+    "Environment",
+    "ForceAbove",
+    "Gripper",
+    "Holding",
+    "Leaf",
+    "Look",
+    "MarkerNotVisible",
+    "MarkerVisible",
+    "MotionLeaf",
+    "MoveHome",
+    "Near",
+    "RobotClockTimeout",
+    "RunContext",
+    "SetBlackboard",
+    "SkillAction",
+    "SkillBinding",
+    "SuccessOnThreshold",
+    "ThresholdParallel",
+    "UserAction",
+    "UserCondition",
+    "Value",
+    "Wait",
+    "constant",
+    "min_jerk_line",
+]

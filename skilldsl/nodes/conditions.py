@@ -1,0 +1,168 @@
+"""Condition leaves: they answer SUCCESS (true) or FAILURE (false) at once, never RUNNING (Table I).
+
+Each condition evaluates its arguments (:data:`~skilldsl.nodes.context.Value` callables built by the
+compiler from expressions) against the run's environment at every tick. A marker that is not seen or a
+blackboard variable that is not set makes the condition false, with the reason in ``feedback_message``.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import py_trees
+
+from skilldsl.geometry import Pose
+from skilldsl.nodes.base import Leaf
+from skilldsl.nodes.context import BlackboardKeyMissing, Environment, MarkerNotVisible, Value
+
+Status = py_trees.common.Status
+
+COMPARISONS: dict[str, Callable[[Any, Any], bool]] = {
+    "==": operator.eq, "!=": operator.ne, "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
+}
+
+
+class Condition(Leaf):
+    """Base class: subclasses implement ``check(env) -> bool`` and may set ``feedback_message``."""
+
+    kind = "condition"
+
+    def update(self) -> Status:
+        env = self.context.environment()
+        try:
+            result = self.check(env)
+        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+            return self.fail(str(missing))
+        if not isinstance(result, (bool, np.bool_)):
+            raise TypeError(f"condition '{self.name}' returned {type(result).__name__}, not bool")
+        if not self.feedback_message or result:
+            self.feedback_message = "true" if result else "false"
+        return Status.SUCCESS if result else Status.FAILURE
+
+    def initialise(self) -> None:
+        self.feedback_message = ""
+
+    def check(self, env: Environment) -> bool:
+        raise NotImplementedError
+
+
+class MarkerVisible(Condition):
+    """True when perception sees marker ``marker`` now (a remembered earlier sighting does not count)."""
+
+    def __init__(self, name: str, marker: Value, source: str | None = None):
+        super().__init__(name, source)
+        self.marker = marker
+
+    def check(self, env: Environment) -> bool:
+        wanted = self.marker(env)
+        seen = self.context.look()
+        marker_id = self.context.marker_id(wanted)
+        if marker_id not in seen:
+            self.feedback_message = f"marker '{wanted}' not visible"
+            return False
+        return True
+
+
+class Holding(Condition):
+    """True when the gripper is closed on an object (the robot's own gripper sensing)."""
+
+    def check(self, env: Environment) -> bool:
+        return bool(self.robot.holding())
+
+
+class Near(Condition):
+    """True when pose ``a`` is within ``position_tol`` [m] and ``angle_tol_deg`` [deg] of pose ``b``.
+
+    ``a`` defaults to the TCP pose; ``angle_tol_deg`` None ignores orientation.
+    """
+
+    def __init__(self, name: str, b: Value, a: Value | None = None, position_tol: Value | float = 0.01,
+                 angle_tol_deg: Value | float | None = None, source: str | None = None):
+        super().__init__(name, source)
+        self.a, self.b = a, b
+        self.position_tol, self.angle_tol_deg = position_tol, angle_tol_deg
+
+    def check(self, env: Environment) -> bool:
+        a = self.a(env) if self.a is not None else env.tcp_pose()
+        b = self.b(env)
+        if not isinstance(a, Pose) or not isinstance(b, Pose):
+            raise TypeError(f"near '{self.name}' compares poses")
+        distance, angle = a.distance_to(b)
+        position_tol = _value(self.position_tol, env)
+        angle_tol = _value(self.angle_tol_deg, env)
+        self.feedback_message = f"{distance * 1000:.1f} mm, {angle:.1f} deg apart"
+        return distance <= position_tol and (angle_tol is None or angle <= angle_tol)
+
+
+class ForceAbove(Condition):
+    """True when the wrist force exceeds ``threshold`` [N]: its norm, or one ``axis`` ('x', 'y', 'z', in
+    absolute value). With ``torque=True`` the torque [N m] is tested instead."""
+
+    AXES = {"x": 0, "y": 1, "z": 2}
+
+    def __init__(self, name: str, threshold: Value | float, axis: str | None = None, torque: bool = False,
+                 source: str | None = None):
+        super().__init__(name, source)
+        if axis is not None and axis not in self.AXES:
+            raise ValueError(f"force axis must be x, y or z, not {axis!r}")
+        self.threshold, self.axis, self.torque = threshold, axis, torque
+
+    def check(self, env: Environment) -> bool:
+        wrench = np.asarray(self.robot.wrench(), dtype=float)
+        vector = wrench[3:] if self.torque else wrench[:3]
+        magnitude = float(np.linalg.norm(vector)) if self.axis is None else abs(float(vector[self.AXES[self.axis]]))
+        threshold = float(_value(self.threshold, env))
+        self.feedback_message = f"{magnitude:.2f} {'N m' if self.torque else 'N'} (threshold {threshold:g})"
+        return magnitude > threshold
+
+
+class BlackboardCompare(Condition):
+    """True when blackboard variable ``key`` compares true with ``value`` under ``op`` (==, !=, <, <=, >, >=).
+
+    With ``op`` None the condition is "the variable is set and truthy".
+    """
+
+    def __init__(self, name: str, key: str, op: str | None = None, value: Value | None = None,
+                 source: str | None = None):
+        super().__init__(name, source)
+        if op is not None and op not in COMPARISONS:
+            raise ValueError(f"unknown comparison {op!r} (known: {', '.join(COMPARISONS)})")
+        self.key, self.op, self.value = key, op, value
+
+    def check(self, env: Environment) -> bool:
+        current = env.blackboard(self.key)
+        if self.op is None:
+            return bool(current)
+        expected = self.value(env)
+        try:
+            return bool(COMPARISONS[self.op](current, expected))
+        except TypeError:
+            self.feedback_message = f"cannot compare {type(current).__name__} {self.op} {type(expected).__name__}"
+            return False
+
+
+class UserCondition(Condition):
+    """A condition registered from Python: ``function(robot, **arguments) -> bool``."""
+
+    def __init__(self, name: str, function: Callable[..., bool], arguments: dict[str, Value] | None = None,
+                 source: str | None = None):
+        super().__init__(name, source)
+        self.function = function
+        self.arguments = dict(arguments or {})
+
+    def check(self, env: Environment) -> bool:
+        values = {key: value(env) for key, value in self.arguments.items()}
+        try:
+            return bool(self.function(self.robot, **values))
+        except (MarkerNotVisible, BlackboardKeyMissing):
+            raise
+        except Exception as error:  # user code: its failure is the condition's, with the reason
+            self.feedback_message = f"raised {type(error).__name__}: {error}"
+            return False
+
+
+def _value(value, env: Environment):
+    return value(env) if callable(value) else value

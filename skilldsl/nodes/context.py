@@ -1,0 +1,188 @@
+"""What the leaves of a running tree share: the robot, the task's parameters, perception and the blackboard.
+
+The runtime makes one :class:`RunContext` per run and hands it to every behaviour through
+``BehaviourTree.setup(context=...)``. Leaves evaluate their expressions against
+:meth:`RunContext.environment`, the only view of the world that expressions get (never the simulator's
+ground truth): markers from perception (``robot.observe_markers``), task parameters, blackboard values and
+the TCP pose.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import py_trees
+
+from skilldsl.geometry import Pose
+from skilldsl.robot.base import MarkerObservation, Robot
+
+#: an argument of a leaf: evaluated against the environment each time the leaf starts
+Value = Callable[["Environment"], Any]
+
+
+def constant(value: Any) -> Value:
+    """A :data:`Value` that always evaluates to ``value``."""
+    return lambda env: value
+
+
+class MarkerNotVisible(LookupError):
+    """A goal expression needs a marker that perception does not see."""
+
+    def __init__(self, name: str):
+        super().__init__(f"marker '{name}' not visible")
+        self.name = name
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+class BlackboardKeyMissing(KeyError):
+    """An expression reads a blackboard variable that nothing has written yet."""
+
+    def __str__(self) -> str:
+        return f"blackboard variable '{self.args[0]}' is not set"
+
+
+@dataclass
+class RunContext:
+    """Shared state of one run.
+
+    ``params`` are the task parameters' values; ``marker_ids`` maps marker names used in expressions to
+    ArUco ids (names that are integers are ids themselves). ``markers`` is the memory of the latest
+    observation of each marker: refreshed by ``look`` and by every skill start, so that a goal can use a
+    marker seen earlier and now out of view.
+    """
+
+    robot: Robot
+    params: dict[str, Any] = field(default_factory=dict)
+    marker_ids: dict[str, int] = field(default_factory=dict)
+    markers: dict[int, MarkerObservation] = field(default_factory=dict)
+    predicates: dict[str, Callable[..., bool]] = field(default_factory=dict)
+    services: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self._writer = py_trees.blackboard.Client(name="skilldsl")
+
+    # perception ---------------------------------------------------------------------------------------
+    def look(self) -> dict[int, MarkerObservation]:
+        """Observe the markers now, remember them, and return what is currently seen."""
+        seen = self.robot.observe_markers()
+        self.markers.update(seen)
+        return seen
+
+    def marker_id(self, name: str | int) -> int:
+        """The ArUco id of a marker name (a declared marker, a marker parameter or a literal id)."""
+        if isinstance(name, int) and not isinstance(name, bool):
+            return name
+        if name in self.marker_ids:
+            return self.marker_ids[name]
+        value = self.params.get(name)
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+        try:
+            return int(name)
+        except (TypeError, ValueError):
+            raise MarkerNotVisible(str(name)) from None
+
+    def marker_name(self, marker_id: int) -> str:
+        for name, known in self.marker_ids.items():
+            if known == marker_id:
+                return name
+        return str(marker_id)
+
+    # blackboard ---------------------------------------------------------------------------------------
+    def read(self, key: str) -> Any:
+        absolute = py_trees.blackboard.Blackboard.absolute_name("/", key)
+        if not py_trees.blackboard.Blackboard.exists(absolute):
+            raise BlackboardKeyMissing(key)
+        return py_trees.blackboard.Blackboard.get(absolute)
+
+    def write(self, key: str, value: Any, writer: str = "skilldsl") -> None:
+        """Write a blackboard variable through a client named ``writer`` (shows in the activity stream)."""
+        client = py_trees.blackboard.Client(name=writer)
+        client.register_key(key=key, access=py_trees.common.Access.WRITE)
+        client.set(key, value, overwrite=True)
+        client.unregister(clear=False)
+
+    def environment(self) -> Environment:
+        return Environment(self)
+
+
+class Environment:
+    """What an expression may read, evaluated lazily: the contract of :func:`skilldsl.lang.evaluate`.
+
+    ``scope`` maps names (a subtree's parameters) to :data:`Value` callables evaluated in ``parent``, the
+    environment of the caller; they shadow the task's parameters.
+    """
+
+    def __init__(self, context: RunContext, scope: Mapping[str, Value] | None = None,
+                 parent: Environment | None = None):
+        self.context = context
+        self.scope = scope or {}
+        self.parent = parent
+        self._looked = parent._looked if parent is not None else None
+
+    def scoped(self, scope: Mapping[str, Value]) -> Environment:
+        """An environment in which the names of ``scope`` (evaluated here) are parameters."""
+        return Environment(self.context, scope, self)
+
+    def _observe(self) -> None:
+        if self._looked is None:
+            self._looked = self.context.look()
+
+    def marker_pose(self, name: str | int) -> Pose:
+        """Pose (base frame) of marker ``name`` from perception: seen now, else the last time it was seen."""
+        self._observe()
+        marker_id = self.context.marker_id(name)
+        observation = self.context.markers.get(marker_id)
+        if observation is None:
+            raise MarkerNotVisible(str(name))
+        return observation.pose
+
+    def marker_visible(self, name: str | int) -> bool:
+        """Whether perception sees marker ``name`` now (a remembered sighting does not count)."""
+        self._observe()
+        try:
+            return self.context.marker_id(name) in self._looked
+        except MarkerNotVisible:
+            return False
+
+    def holding(self) -> bool:
+        return bool(self.context.robot.holding())
+
+    def force(self) -> np.ndarray:
+        """Wrist force [N] (3,)."""
+        return np.asarray(self.context.robot.wrench(), dtype=float)[:3]
+
+    def torque(self) -> np.ndarray:
+        """Wrist torque [N m] (3,)."""
+        return np.asarray(self.context.robot.wrench(), dtype=float)[3:]
+
+    def param(self, name: str) -> Any:
+        if name in self.scope:
+            return self.scope[name](self.parent if self.parent is not None else self)
+        if self.parent is not None:
+            return self.parent.param(name)
+        try:
+            return self.context.params[name]
+        except KeyError:
+            raise KeyError(f"unknown parameter '{name}'") from None
+
+    def blackboard(self, key: str) -> Any:
+        return self.context.read(key)
+
+    def predicate(self, name: str, args: list) -> bool:
+        """A user-registered predicate ``name(robot, *args)``."""
+        function = self.context.predicates.get(name)
+        if function is None:
+            raise KeyError(f"unknown predicate '{name}'")
+        return bool(function(self.context.robot, *args))
+
+    def tcp_pose(self) -> Pose:
+        return self.context.robot.tcp_pose()
+
+    def home_pose(self) -> Pose:
+        return self.context.robot.home_pose

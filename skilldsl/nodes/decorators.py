@@ -1,0 +1,51 @@
+"""Decorators that py_trees does not have in the form a robot needs.
+
+py_trees' own :class:`py_trees.decorators.Timeout` measures wall time; a task's timeout is in robot-clock
+time (simulation time in simulation), so that a run is the same however fast the computer is.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import py_trees
+
+from skilldsl.nodes.context import RunContext
+
+Status = py_trees.common.Status
+
+
+class RobotClockTimeout(py_trees.decorators.Decorator):
+    """FAILURE, with the child halted, when the child is still RUNNING ``duration`` seconds of robot time
+    after it started; otherwise the child's status. The clock comes from ``setup(context=...)``."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, duration: float):
+        super().__init__(name=name, child=child)
+        if not duration > 0:
+            raise ValueError(f"timeout must be positive, got {duration}")
+        self.duration = float(duration)
+        self.deadline = float("inf")
+        self.context: RunContext | None = None
+
+    def setup(self, **kwargs: Any) -> None:
+        context = kwargs.get("context")
+        if not isinstance(context, RunContext):
+            raise RuntimeError(f"timeout '{self.name}' needs setup(context=RunContext(...)) for the robot clock")
+        self.context = context
+
+    def initialise(self) -> None:
+        self.deadline = self.context.robot.time + self.duration
+        self.feedback_message = ""
+
+    def update(self) -> Status:
+        child_status = self.decorated.status
+        now = self.context.robot.time
+        if child_status is Status.RUNNING and now >= self.deadline - 1e-9:
+            self.feedback_message = f"timed out after {self.duration:g} s"
+            self.decorated.stop(Status.INVALID)
+            return Status.FAILURE
+        if child_status is Status.RUNNING:
+            self.feedback_message = f"{self.deadline - now:.2f} s left"
+        else:
+            self.feedback_message = ""
+        return child_status

@@ -1,0 +1,201 @@
+"""Primitive action leaves: gripper, move home, wait, look, set a blackboard variable, user actions.
+
+Motions (gripper, move home) are RUNNING while the robot reports its motion RUNNING, SUCCESS when it
+succeeded and FAILURE when it failed or was refused; halting one (``terminate(INVALID)``) stops the robot.
+Waiting uses the robot's clock, never wall time.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import py_trees
+from scipy.spatial.transform import Rotation
+
+from skilldsl.demos import Trajectory
+from skilldsl.errors import UserError
+from skilldsl.geometry import Pose
+from skilldsl.nodes.base import Leaf
+from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, Value
+from skilldsl.robot.base import MotionRefused, MotionStatus
+
+Status = py_trees.common.Status
+
+#: speed limits of generated straight-line motions (peak TCP speed [m/s], peak angular speed [rad/s])
+MAX_SPEED, MAX_ANGULAR_SPEED, MIN_DURATION = 0.25, np.radians(90.0), 0.5
+
+
+def min_jerk_line(start: Pose, goal: Pose, duration: float | None = None, dt: float = 0.02,
+                  gripper: float = 1.0) -> Trajectory:
+    """Straight line from ``start`` to ``goal`` with a minimum-jerk time law (SLERP for orientation).
+
+    ``duration`` [s] defaults to the shortest one that keeps the peak speeds under :data:`MAX_SPEED` and
+    :data:`MAX_ANGULAR_SPEED` (the min-jerk peak speed is 1.875 times the mean), at least
+    :data:`MIN_DURATION`.
+    """
+    delta = start.rotation.inv() * goal.rotation
+    if duration is None:
+        distance = float(np.linalg.norm(goal.position - start.position))
+        angle = float(np.linalg.norm(delta.as_rotvec()))
+        duration = max(MIN_DURATION, 1.875 * distance / MAX_SPEED, 1.875 * angle / MAX_ANGULAR_SPEED)
+    steps = max(1, int(np.ceil(duration / dt - 1e-9)))
+    t = np.linspace(0.0, steps * dt, steps + 1)
+    s = t / t[-1]
+    s = 10 * s**3 - 15 * s**4 + 6 * s**5
+    position = start.position + s[:, None] * (goal.position - start.position)
+    quaternion = (start.rotation * Rotation.from_rotvec(s[:, None] * delta.as_rotvec())).as_quat()
+    return Trajectory(t, position, quaternion, np.full(t.shape, float(gripper)))
+
+
+class MotionLeaf(Leaf):
+    """Base of leaves that start one robot motion in ``initialise`` and follow it in ``update``."""
+
+    def initialise(self) -> None:
+        self.feedback_message = ""
+        self._error: str | None = None
+        self._started = False
+        try:
+            self.start_motion(self.context.environment())
+            self._started = True
+        except MotionRefused as refused:
+            self._error = f"motion refused: {refused}"
+        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+            self._error = str(missing)
+        except UserError as error:  # bad value at run time: wrong type, unknown per-call parameter
+            self._error = error.message
+
+    def start_motion(self, env) -> None:
+        raise NotImplementedError
+
+    def update(self) -> Status:
+        if self._error is not None:
+            return self.fail(self._error)
+        state = self.robot.motion()
+        if state.status is MotionStatus.RUNNING:
+            return Status.RUNNING
+        if state.status is MotionStatus.SUCCEEDED:
+            self.feedback_message = self.feedback_message or "done"
+            return Status.SUCCESS
+        return self.fail(state.message or f"motion {state.status.value}")
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status is Status.INVALID and getattr(self, "_started", False):
+            self.robot.stop()
+        self._started = False
+
+
+class Gripper(MotionLeaf):
+    """Open (opening 1), close (0) or set the gripper to an opening in [0, 1]."""
+
+    def __init__(self, name: str, opening: Value | float, source: str | None = None):
+        super().__init__(name, source)
+        self.opening = opening
+
+    def start_motion(self, env) -> None:
+        opening = float(self.opening(env) if callable(self.opening) else self.opening)
+        self.robot.set_gripper(opening)
+
+
+class MoveHome(MotionLeaf):
+    """Move the TCP to the robot's home pose along a straight min-jerk line (``duration`` [s] optional)."""
+
+    def __init__(self, name: str, duration: Value | float | None = None, source: str | None = None):
+        super().__init__(name, source)
+        self.duration = duration
+
+    def start_motion(self, env) -> None:
+        duration = self.duration(env) if callable(self.duration) else self.duration
+        robot = self.robot
+        trajectory = min_jerk_line(robot.tcp_pose(), robot.home_pose, duration, robot.control_period,
+                                   robot.gripper_opening())
+        robot.execute(trajectory)
+
+
+class Wait(Leaf):
+    """RUNNING for ``seconds`` of robot time, then SUCCESS."""
+
+    def __init__(self, name: str, seconds: Value | float, source: str | None = None):
+        super().__init__(name, source)
+        self.seconds = seconds
+
+    def initialise(self) -> None:
+        seconds = float(self.seconds(self.context.environment()) if callable(self.seconds) else self.seconds)
+        self.deadline = self.robot.time + seconds
+        self.feedback_message = f"until t={self.deadline:.2f} s"
+
+    def update(self) -> Status:
+        return Status.SUCCESS if self.robot.time >= self.deadline - 1e-9 else Status.RUNNING
+
+
+class Look(Leaf):
+    """Refresh perception; SUCCESS if every marker in ``markers`` (names) is seen now, else FAILURE."""
+
+    def __init__(self, name: str, markers: list[str] | tuple[str, ...] = (), source: str | None = None):
+        super().__init__(name, source)
+        self.markers = tuple(markers)
+
+    def update(self) -> Status:
+        seen = self.context.look()
+        missing = [m for m in self.markers if self._id(m) not in seen]
+        if missing:
+            return self.fail(", ".join(f"marker '{m}' not visible" for m in missing))
+        self.feedback_message = f"{len(seen)} marker(s) seen"
+        return Status.SUCCESS
+
+    def _id(self, name: str) -> int | None:
+        try:
+            return self.context.marker_id(name)
+        except MarkerNotVisible:
+            return None
+
+
+class SetBlackboard(Leaf):
+    """Write ``value`` (evaluated when the node runs) to blackboard variable ``key``; SUCCESS."""
+
+    def __init__(self, name: str, key: str, value: Value, source: str | None = None):
+        super().__init__(name, source)
+        self.key, self.value = key, value
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.blackboard = self.attach_blackboard_client(name=self.name)
+        self.blackboard.register_key(key=self.key, access=py_trees.common.Access.WRITE)
+
+    def update(self) -> Status:
+        try:
+            value = self.value(self.context.environment())
+        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+            return self.fail(str(missing))
+        self.blackboard.set(self.key, value, overwrite=True)
+        self.feedback_message = f"{self.key} = {value!r}"
+        return Status.SUCCESS
+
+
+class UserAction(Leaf):
+    """An action registered from Python: ``function(robot, **arguments)`` returning True/False (one-shot)
+    or a :class:`py_trees.common.Status`; called at every tick while it answers RUNNING."""
+
+    def __init__(self, name: str, function: Callable[..., Any], arguments: dict[str, Value] | None = None,
+                 source: str | None = None):
+        super().__init__(name, source)
+        self.function = function
+        self.arguments = dict(arguments or {})
+
+    def update(self) -> Status:
+        env = self.context.environment()
+        try:
+            values = {key: value(env) for key, value in self.arguments.items()}
+            result = self.function(self.robot, **values)
+        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+            return self.fail(str(missing))
+        except Exception as error:  # user code: it fails the action, with the reason
+            return self.fail(f"raised {type(error).__name__}: {error}")
+        if isinstance(result, Status):
+            return result
+        return Status.SUCCESS if result is None or result else Status.FAILURE
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status is Status.INVALID and self.status is Status.RUNNING:
+            self.robot.stop()

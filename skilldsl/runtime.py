@@ -1,0 +1,288 @@
+"""The tick loop: a compiled tree run against a robot on the robot's own clock, with a JSON-lines trace.
+
+:func:`run` ticks a py_trees :class:`~py_trees.trees.BehaviourTree` from the root at a fixed frequency of
+robot time: tick, then ``robot.advance(period)``, until the root is SUCCESS or FAILURE or a time limit is
+reached (the tree is then halted: running skills stop the robot). Ctrl-C halts the tree the same way and
+re-raises ``KeyboardInterrupt``. The trace records, one JSON object per line:
+
+- ``{"event": "start", ...}``, then for each tick in which something happened:
+- ``{"event": "status", "t": robot time [s], "tick": n, "node": "root/pick", "from": "INVALID",
+  "to": "RUNNING", "message": ...}`` for every status change of every node (and every completion of an
+  action, even when it ends with the same status as its previous run);
+- ``{"event": "halted", "node": ..., "reason": "preempted by ...", ...}`` when a running node is stopped;
+- ``{"event": "blackboard", "key": ..., "value": ..., "writer": ...}`` for every blackboard write;
+- ``{"event": "summary", "status": ..., "duration": ..., "ticks": ..., "outcomes": [...]}`` at the end.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time as wall
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import py_trees
+
+from skilldsl.geometry import Pose
+from skilldsl.nodes.base import Leaf
+from skilldsl.nodes.context import RunContext
+from skilldsl.robot.base import Robot
+
+Status = py_trees.common.Status
+DEFAULT_TICK_HZ = 50.0
+DEFAULT_MAX_TIME = 600.0
+
+
+@dataclass
+class NodeOutcome:
+    """How one run of an action or skill leaf ended: ``status`` is SUCCESS, FAILURE or HALTED; times are
+    robot-clock seconds from the start of the run."""
+
+    node: str
+    kind: str
+    status: str
+    start: float
+    end: float
+    message: str = ""
+    source: str | None = None
+
+
+@dataclass
+class RunResult:
+    """The result of :func:`run`: ``status`` SUCCESS or FAILURE (a time limit or an interruption is a
+    FAILURE, with ``reason``), ``duration`` [s of robot time], ``ticks``, per-run ``outcomes`` of the action
+    leaves, the final status of every node, and where the trace was written."""
+
+    status: str
+    duration: float
+    ticks: int
+    reason: str = ""
+    outcomes: list[NodeOutcome] = field(default_factory=list)
+    node_status: dict[str, str] = field(default_factory=dict)
+    trace_path: str | None = None
+    wall_time: float = 0.0
+
+    @property
+    def succeeded(self) -> bool:
+        return self.status == "SUCCESS"
+
+    def skills(self) -> list[NodeOutcome]:
+        """Outcomes of the skill actions only, in the order they ended."""
+        return [o for o in self.outcomes if o.kind == "skill"]
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+class _Recorder(py_trees.visitors.VisitorBase):
+    """Sees every node as it is ticked; turns status changes, completions and halts into trace events."""
+
+    def __init__(self, root: py_trees.behaviour.Behaviour, context: RunContext, sink):
+        super().__init__(full=False)
+        self.context = context
+        self.sink = sink
+        self.paths = _node_paths(root)
+        self.nodes = {node.id: node for node in root.iterate()}
+        self.last = {node_id: Status.INVALID for node_id in self.nodes}
+        self.started: dict[Any, float] = {}
+        self.outcomes: list[NodeOutcome] = []
+        self.t0 = context.robot.time
+        self.tick = 0
+        self.halt_reason: str | None = None  # set by the runtime for halts it causes itself
+
+    @property
+    def now(self) -> float:
+        return round(self.context.robot.time - self.t0, 9)
+
+    def run(self, node: py_trees.behaviour.Behaviour) -> None:
+        before, after = self.last[node.id], node.status
+        is_action = isinstance(node, Leaf) and node.kind != "condition"
+        if after == Status.RUNNING and before != Status.RUNNING:
+            self.started[node.id] = self.now
+        completed = is_action and after in (Status.SUCCESS, Status.FAILURE)
+        if after != before or completed:
+            self.status_event(node, before, after)
+        if completed:
+            self.outcome(node, after.name)
+        self.last[node.id] = after
+
+    def finalise(self) -> None:
+        """After a tick: nodes not ticked whose status changed were halted (or reset by their parent)."""
+        for node_id, node in self.nodes.items():
+            if node.status == self.last[node_id]:
+                continue
+            before = self.last[node_id]
+            self.status_event(node, before, node.status)
+            if before == Status.RUNNING and node.status == Status.INVALID:
+                reason = self.halt_reason or _halt_reason(node)
+                self.sink({"event": "halted", "t": self.now, "tick": self.tick, "node": self.paths[node_id],
+                           "reason": reason})
+                if isinstance(node, Leaf) and node.kind != "condition":
+                    self.outcome(node, "HALTED", reason)
+            self.last[node_id] = node.status
+
+    def status_event(self, node, before: Status, after: Status) -> None:
+        event = {"event": "status", "t": self.now, "tick": self.tick, "node": self.paths[node.id],
+                 "from": before.name, "to": after.name}
+        if node.feedback_message:
+            event["message"] = node.feedback_message
+        self.sink(event)
+
+    def outcome(self, node: Leaf, status: str, message: str | None = None) -> None:
+        start = self.started.pop(node.id, self.now)
+        self.outcomes.append(NodeOutcome(self.paths[node.id], node.kind, status, start, self.now,
+                                         message if message is not None else node.feedback_message,
+                                         node.source))
+
+
+def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot: Robot | RunContext,
+        tick_hz: float = DEFAULT_TICK_HZ, max_time: float | None = DEFAULT_MAX_TIME,
+        trace: str | Path | None = None, metadata: dict[str, Any] | None = None) -> RunResult:
+    """Tick ``tree`` against ``robot`` (or a prepared :class:`RunContext`) until it ends; see the module doc.
+
+    ``tick_hz`` [Hz] of robot time; ``max_time`` [s] of robot time (None: no limit); ``trace`` a path for
+    the JSON-lines trace; ``metadata`` goes into the trace's start event.
+    """
+    if not tick_hz > 0:
+        raise ValueError(f"tick_hz must be positive, got {tick_hz}")
+    context = robot if isinstance(robot, RunContext) else RunContext(robot)
+    tree = tree if isinstance(tree, py_trees.trees.BehaviourTree) else py_trees.trees.BehaviourTree(tree)
+    period = 1.0 / tick_hz
+    py_trees.blackboard.Blackboard.storage.clear()
+    py_trees.blackboard.Blackboard.activity_stream = None
+    py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
+    started_wall = wall.perf_counter()
+    with _TraceSink(trace) as sink:
+        tree.setup(context=context)
+        recorder = _Recorder(tree.root, context, sink)
+        tree.add_visitor(recorder)
+        sink({"event": "start", "t": 0.0, "robot": type(context.robot).__name__, "tick_hz": tick_hz,
+              "max_time": max_time, **(metadata or {})})
+        reason = ""
+        try:
+            while True:
+                recorder.tick = tree.count
+                tree.tick()
+                _drain_blackboard(sink, recorder)
+                if tree.root.status in (Status.SUCCESS, Status.FAILURE):
+                    reason = tree.root.feedback_message
+                    break
+                if max_time is not None and recorder.now >= max_time - 1e-9:
+                    reason = f"time limit of {max_time:g} s reached"
+                    _halt(tree, recorder, sink, reason)
+                    break
+                context.robot.advance(period)
+        except KeyboardInterrupt:
+            _halt(tree, recorder, sink, "interrupted (Ctrl-C)")
+            _summary(sink, recorder, tree, "FAILURE", "interrupted (Ctrl-C)", trace, started_wall)
+            raise
+        status = "SUCCESS" if tree.root.status == Status.SUCCESS else "FAILURE"
+        return _summary(sink, recorder, tree, status, reason, trace, started_wall)
+
+
+def _halt(tree, recorder: _Recorder, sink, reason: str) -> None:
+    """Stop the whole tree (running skills stop the robot) and record why."""
+    recorder.halt_reason = reason
+    tree.root.stop(Status.INVALID)
+    recorder.finalise()
+    recorder.halt_reason = None
+    _drain_blackboard(sink, recorder)
+
+
+def _summary(sink, recorder: _Recorder, tree, status: str, reason: str, trace, started_wall: float) -> RunResult:
+    node_status = {recorder.paths[n.id]: recorder.last[n.id].name for n in tree.root.iterate()}
+    result = RunResult(status=status, duration=recorder.now, ticks=tree.count, reason=reason,
+                       outcomes=list(recorder.outcomes), node_status=node_status,
+                       trace_path=None if trace is None else str(trace),
+                       wall_time=wall.perf_counter() - started_wall)
+    sink({"event": "summary", "t": result.duration, "status": status, "reason": reason,
+          "duration": result.duration, "ticks": result.ticks,
+          "outcomes": [asdict(o) for o in result.outcomes]})
+    return result
+
+
+def _drain_blackboard(sink, recorder: _Recorder) -> None:
+    stream = py_trees.blackboard.Blackboard.activity_stream
+    if stream is None:
+        return
+    for item in stream.data:
+        if item.activity_type in (py_trees.blackboard.ActivityType.WRITE.value,
+                                  py_trees.blackboard.ActivityType.INITIALISED.value):
+            sink({"event": "blackboard", "t": recorder.now, "tick": recorder.tick, "key": item.key,
+                  "value": to_json(item.current_value), "writer": item.client_name})
+    stream.clear()
+
+
+def _halt_reason(node: py_trees.behaviour.Behaviour) -> str:
+    """Why ``node`` was stopped: the nearest ancestor that ended (and how), or the sibling that took over."""
+    child, parent = node, node.parent
+    while parent is not None and parent.status == Status.INVALID:
+        child, parent = parent, parent.parent
+    if parent is None:
+        return "tree halted"
+    if parent.status == Status.RUNNING:
+        current = getattr(parent, "current_child", None)
+        if current is not None and current is not child:
+            return f"preempted by '{current.name}' ({current.status.name}) in '{parent.name}'"
+        return f"restarted by '{parent.name}'"
+    detail = f": {parent.feedback_message}" if parent.feedback_message else ""
+    return f"'{parent.name}' ended with {parent.status.name}{detail}"
+
+
+def _node_paths(root: py_trees.behaviour.Behaviour) -> dict[Any, str]:
+    """Unique slash-separated paths of node names (``#2`` etc. for repeated sibling names)."""
+    paths = {root.id: root.name}
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        seen: dict[str, int] = {}
+        for child in node.children:
+            seen[child.name] = seen.get(child.name, 0) + 1
+            suffix = f"#{seen[child.name]}" if seen[child.name] > 1 else ""
+            paths[child.id] = f"{paths[node.id]}/{child.name}{suffix}"
+            stack.append(child)
+    return paths
+
+
+def to_json(value: Any) -> Any:
+    """A JSON-compatible rendering of blackboard values (poses, arrays, numbers, containers)."""
+    if isinstance(value, Pose):
+        return {"position": value.position.tolist(), "quaternion": value.quaternion.tolist()}
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, (str, int, float, bool)) or value is None:
+        return value
+    if isinstance(value, dict):
+        return {str(k): to_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_json(v) for v in value]
+    return repr(value)
+
+
+class _TraceSink:
+    """Writes events as JSON lines to ``path`` (or discards them when there is no path)."""
+
+    def __init__(self, path: str | Path | None):
+        self.path = None if path is None else Path(path)
+        self.file = None
+
+    def __enter__(self) -> _TraceSink:
+        if self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self.file = self.path.open("w", encoding="utf-8")
+        return self
+
+    def __call__(self, event: dict[str, Any]) -> None:
+        if self.file is not None:
+            self.file.write(json.dumps(event, default=repr) + "\n")
+
+    def __exit__(self, *exc) -> None:
+        if self.file is not None:
+            self.file.close()
