@@ -1,0 +1,234 @@
+"""Tree nodes of the raw document -> AST tree nodes (one function per node kind)."""
+
+from __future__ import annotations
+
+from skilldsl.lang import ast
+from skilldsl.lang.raw import Entry, RawList, RawMap, RawScalar, span_of
+
+COMPOSITES = {"sequence": ast.Sequence, "fallback": ast.Fallback}
+MODES = {"memory": True, "reactive": False}
+DECORATORS = {"retry": ast.Retry, "repeat": ast.Repeat, "timeout": ast.Timeout, "invert": ast.Invert,
+              "force_success": ast.ForceSuccess, "force_failure": ast.ForceFailure}
+NODE_KINDS = ("sequence", "fallback", "parallel", *DECORATORS, "guard", "learn", "condition", "skill",
+              "gripper", "home", "wait", "look", "set", "predict", "action", "subtree")
+#: Options accepted by each node kind besides its kind key ("*" = any name: call arguments).
+NODE_OPTIONS = {
+    "sequence": ("name", "children"), "fallback": ("name", "children"),
+    "parallel": ("name", "children", "success", "failure"),
+    "retry": ("child",), "repeat": ("child",), "timeout": ("child",), "invert": ("child",),
+    "force_success": ("child",), "force_failure": ("child",), "guard": ("child",),
+    "learn": ("child", "relabel", "point"), "condition": (), "skill": ("*",), "gripper": (),
+    "home": ("duration",), "wait": (), "look": (), "set": ("value",), "predict": (), "action": ("*",),
+    "subtree": ("*",),
+}
+_CALL_FIELDS = ("goal", "start")
+
+
+def build_node(b, kind: Entry, options: dict[str, Entry], span, depth: int) -> ast.TreeNode | None:
+    """Build the node whose kind entry is ``kind``; ``b`` is the :class:`~skilldsl.lang.build.Builder`."""
+    return _BUILDERS[kind.key](b, kind, options, span, depth)
+
+
+def _none(raw) -> bool:
+    return raw is None or (isinstance(raw, RawScalar) and raw.value is None)
+
+
+def _children(b, options, depth) -> tuple[ast.TreeNode, ...]:
+    if "children" not in options:
+        return ()
+    raw = options["children"].value
+    items = raw.items if isinstance(raw, RawList) else None
+    if items is None:
+        b.r.error("children must be a list of nodes", span_of(raw))
+        return ()
+    nodes = [b.node(item, depth + 1) for item in items]
+    return tuple(n for n in nodes if n is not None)
+
+
+def _label(b, options) -> str | None:
+    return b.text(options["name"].value, "a node name") if "name" in options else None
+
+
+def _composite(b, kind, options, span, depth):
+    mode = None if _none(kind.value) else b.name(kind.value, f"the mode of a {kind.key}")
+    if mode is None:
+        b.r.error(f"{kind.key} needs its semantics: memory or reactive", kind.key_span,
+                  f"write '{kind.key} memory' (resume the running child) or '{kind.key} reactive' (re-tick all)")
+    elif mode not in MODES:
+        b.r.unknown(f"{kind.key} mode", mode, span_of(kind.value), MODES)
+    return COMPOSITES[kind.key](children=_children(b, options, depth), name=_label(b, options),
+                                memory=mode != "reactive", span=span)
+
+
+def _parallel(b, kind, options, span, depth):
+    policy = None if _none(kind.value) else b.name(kind.value, "a parallel policy")
+    if policy is None:
+        b.r.error("parallel needs a policy: all, one or threshold", kind.key_span)
+        policy = "all"
+    elif policy not in ast.PARALLEL_POLICIES:
+        b.r.unknown("parallel policy", policy, span_of(kind.value), ast.PARALLEL_POLICIES)
+    success = b.expr(options["success"].value, "success") if "success" in options else None
+    failure = b.expr(options["failure"].value, "failure") if "failure" in options else None
+    return ast.Parallel(children=_children(b, options, depth), name=_label(b, options), policy=policy,
+                        success=success, failure=failure, span=span)
+
+
+def _child(b, kind, options, depth, value_is_child=False) -> ast.TreeNode | None:
+    raws = []
+    if value_is_child and isinstance(kind.value, RawMap):
+        raws.append(kind.value)
+    if "child" in options:
+        raws.append(options["child"].value)
+    if "children" in options:
+        raw = options["children"].value
+        raws.extend(raw.items if isinstance(raw, RawList) else [raw])
+    if len(raws) > 1:
+        b.r.error(f"{kind.key} takes exactly one child, not {len(raws)}", span_of(raws[1]),
+                  "wrap the children in a sequence or fallback")
+    return b.node(raws[0], depth + 1) if raws else None
+
+
+def _decorator(b, kind, options, span, depth):
+    cls = DECORATORS[kind.key]
+    if kind.key in ("invert", "force_success", "force_failure"):
+        if not _none(kind.value) and not isinstance(kind.value, RawMap):
+            b.r.error(f"{kind.key} takes no argument", span_of(kind.value))
+        return cls(child=_child(b, kind, options, depth, value_is_child=True), span=span)
+    value = None
+    if _none(kind.value):
+        what = "seconds" if kind.key == "timeout" else "a number of times"
+        b.r.error(f"{kind.key} needs {what}", kind.key_span)
+    else:
+        value = b.expr(kind.value, f"the argument of {kind.key}")
+    child = _child(b, kind, options, depth)
+    if kind.key == "timeout":
+        return ast.Timeout(child=child, seconds=value, span=span)
+    return cls(child=child, times=value, span=span)
+
+
+def _guard(b, kind, options, span, depth):
+    condition = None
+    if isinstance(kind.value, RawMap):
+        condition = b.node(kind.value, depth + 1)
+    elif _none(kind.value):
+        b.r.error("guard needs a condition", kind.key_span, "guard(marker_visible(box)) { ... }")
+    else:
+        expr = b.expr(kind.value, "a guard condition")
+        condition = ast.Condition(expr, span=expr.span) if expr is not None else None
+    return ast.Guard(child=_child(b, kind, options, depth), condition=condition, span=span)
+
+
+def _learn(b, kind, options, span, depth):
+    policy = b.name(kind.value, "the policy of learn") if not _none(kind.value) else None
+    if policy is None:
+        b.r.error("learn needs a policy name", kind.key_span)
+    relabel = "none"
+    if "relabel" in options:
+        relabel = b.name(options["relabel"].value, "relabel") or "none"
+        if relabel not in ast.RELABEL_MODES:
+            b.r.unknown("relabel mode", relabel, span_of(options["relabel"].value), ast.RELABEL_MODES)
+    point = b.expr(options["point"].value, "point") if "point" in options else None
+    return ast.Learn(child=_child(b, kind, options, depth), policy=policy or "", relabel=relabel, point=point,
+                     span=span)
+
+
+def _condition(b, kind, options, span, depth):
+    expr = b.expr(kind.value, "a condition") if not _none(kind.value) else None
+    if expr is None:
+        if _none(kind.value):
+            b.r.error("condition needs an expression", kind.key_span)
+        return None
+    return ast.Condition(expr, span=span)
+
+
+def _args(b, options, what) -> tuple[ast.Option, ...]:
+    out = []
+    for key, e in options.items():
+        value = b.expr(e.value, f"argument '{key}' of {what}")
+        if value is not None:
+            out.append(ast.Option(key, value, span=e.key_span))
+    return tuple(out)
+
+
+def _named(b, kind, what):
+    name = None if _none(kind.value) else b.name(kind.value, what)
+    if name is None and _none(kind.value):
+        b.r.error(f"{kind.key} needs {what}", kind.key_span)
+    return name
+
+
+def _skill(b, kind, options, span, depth):
+    name = _named(b, kind, "a skill name")
+    fields = {k: b.expr(options[k].value, k) for k in _CALL_FIELDS if k in options}
+    params = _args(b, {k: v for k, v in options.items() if k not in _CALL_FIELDS}, f"skill '{name}'")
+    if name is None:
+        return None
+    return ast.SkillCall(name, fields.get("goal"), fields.get("start"), params, span=span)
+
+
+def _gripper(b, kind, options, span, depth):
+    command = _named(b, kind, "a command (open or close)")
+    if command is not None and command not in ast.GRIPPER_COMMANDS:
+        b.r.unknown("gripper command", command, span_of(kind.value), ast.GRIPPER_COMMANDS)
+    return ast.Gripper(command or "open", span=span)
+
+
+def _home(b, kind, options, span, depth):
+    if not _none(kind.value):
+        b.r.error("home takes no value; write its duration as an option", span_of(kind.value))
+    duration = b.expr(options["duration"].value, "duration") if "duration" in options else None
+    return ast.MoveHome(duration, span=span)
+
+
+def _wait(b, kind, options, span, depth):
+    if _none(kind.value):
+        b.r.error("wait needs a duration in seconds", kind.key_span)
+        return None
+    seconds = b.expr(kind.value, "the duration of wait")
+    return ast.Wait(seconds, span=span) if seconds is not None else None
+
+
+def _look(b, kind, options, span, depth):
+    markers = [b.expr(item, "a marker") for item in b.items(kind.value, "look")]
+    return ast.Look(tuple(m for m in markers if m is not None), span=span)
+
+
+def _set(b, kind, options, span, depth):
+    raw, key = kind.value, None
+    if _none(raw):
+        b.r.error("set needs a blackboard variable", kind.key_span)
+    else:
+        if isinstance(raw, RawScalar) and isinstance(raw.value, str) and raw.value.startswith("bb."):
+            raw = RawScalar(raw.value[3:], raw.span)
+        key = b.name(raw, "a blackboard variable")
+    if "value" not in options:
+        b.r.error("set needs a value", kind.key_span)
+        return None
+    value = b.expr(options["value"].value, "the value of set")
+    if key is None or value is None:
+        return None
+    return ast.SetBlackboard(key, value, span=span)
+
+
+def _predict(b, kind, options, span, depth):
+    name = _named(b, kind, "a policy name")
+    return ast.Predict(name, span=span) if name else None
+
+
+def _action(b, kind, options, span, depth):
+    name = _named(b, kind, "an action name")
+    return ast.ActionCall(name, _args(b, options, f"action '{name}'"), span=span) if name else None
+
+
+def _subtree(b, kind, options, span, depth):
+    name = _named(b, kind, "a subtree name")
+    return ast.SubtreeCall(name, _args(b, options, f"subtree '{name}'"), span=span) if name else None
+
+
+_BUILDERS = {
+    "sequence": _composite, "fallback": _composite, "parallel": _parallel,
+    **{k: _decorator for k in ("retry", "repeat", "timeout", "invert", "force_success", "force_failure")},
+    "guard": _guard, "learn": _learn, "condition": _condition, "skill": _skill, "gripper": _gripper,
+    "home": _home, "wait": _wait, "look": _look, "set": _set, "predict": _predict, "action": _action,
+    "subtree": _subtree,
+}

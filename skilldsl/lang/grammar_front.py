@@ -1,0 +1,270 @@
+"""The ``.task`` front end: Lark parse of ``grammar/skilltask.lark`` -> raw document -> AST.
+
+The transformer maps each declaration and node of the grammar to the mapping the YAML form would have
+(``sequence memory { a b }`` -> ``{sequence: memory, children: [a, b]}``), so one builder serves both.
+"""
+
+from __future__ import annotations
+
+from lark import Token, v_args
+from lark.exceptions import UnexpectedInput, VisitError
+
+from skilldsl.lang import ast
+from skilldsl.lang.errors import Reporter
+from skilldsl.lang.raw import RawList, RawMap, RawScalar
+from skilldsl.lang.syntax import (
+    MAX_NESTING,
+    ExpressionTransformer,
+    Positions,
+    check_nesting,
+    parser,
+    syntax_diagnostic,
+)
+
+_SECTIONS = {
+    "param_decl": "params",
+    "marker_decl": "markers",
+    "skill_decl": "skills",
+    "policy_decl": "policies",
+    "subtree_decl": "subtrees",
+}
+
+
+class _Kwarg:
+    def __init__(self, name: Token, value, span):
+        self.name, self.value, self.span = name, value, span
+
+
+@v_args(meta=True)
+class TaskTransformer(ExpressionTransformer):
+    """Builds the raw document of a ``.task`` file (expressions become AST nodes right away)."""
+
+    def __init__(self, positions: Positions, reporter: Reporter):
+        super().__init__(positions)
+        self.reporter = reporter
+
+    def _tok(self, token: Token | None) -> RawScalar | None:
+        if token is None:
+            return None
+        return RawScalar(str(token), self.positions.token_span(token))
+
+    # ----------------------------------------------------------------------------- declarations
+    def start(self, meta, items):
+        doc = RawMap(span=self._s(meta) or ast.Span(self.positions.path, 1, 1))
+        sections: dict[str, RawMap] = {}
+        for kind, key, value, span in items:
+            if kind in _SECTIONS:
+                name = _SECTIONS[kind]
+                if name not in sections:
+                    sections[name] = RawMap(span=span)
+                    doc.add(name, sections[name], span)
+                sections[name].add(key, value, span)
+            else:
+                doc.add(kind, value, span)
+        return doc
+
+    def task_decl(self, meta, children):
+        return ("task", None, self._tok(children[0]), self._s(meta))
+
+    def include_decl(self, meta, children):
+        return ("include", None, self.string(meta, children), self._s(meta))
+
+    def param_decl(self, meta, children):
+        name, value = children[0]
+        return ("param_decl", name, value, self._s(meta))
+
+    def param(self, meta, children):
+        name, type_name, default = children
+        value = RawMap(span=self._s(meta)).add("type", self._tok(type_name), self.positions.token_span(type_name))
+        if default is not None:
+            value.add("default", default, default.span)
+        return (str(name), value)
+
+    def marker_decl(self, meta, children):
+        name, marker_id = children
+        return ("marker_decl", str(name), RawScalar(int(marker_id), self.positions.token_span(marker_id)),
+                self._s(meta))
+
+    def skill_decl(self, meta, children):
+        return ("skill_decl", str(children[0]), children[1], self._s(meta))
+
+    def policy_decl(self, meta, children):
+        return ("policy_decl", str(children[0]), children[1], self._s(meta))
+
+    def subtree_decl(self, meta, children):
+        name, *params, body = children
+        value = RawMap(span=self._s(meta))
+        declared = RawMap(span=self._s(meta))
+        for item in params:
+            if item is not None:
+                declared.add(item[0], item[1], item[1].span)
+        value.add("params", declared, self._s(meta))
+        value.add("tree", _single(body), body.span)
+        return ("subtree_decl", str(name), value, self._s(meta))
+
+    def tree_decl(self, meta, children):
+        return ("tree", None, _single(children[0]), self._s(meta))
+
+    def block(self, meta, entries):
+        block = RawMap(span=self._s(meta))
+        for key, value in entries:
+            block.add(str(key), value, self.positions.token_span(key))
+        return block
+
+    def entry(self, meta, children):
+        return (children[0], children[1])
+
+    # ----------------------------------------------------------------------------------- nodes
+    def body(self, meta, nodes):
+        return RawList(list(nodes), self._s(meta))
+
+    def _node(self, meta, kind: str, value, kind_span=None) -> RawMap:
+        span = self._s(meta)
+        return RawMap(span=span).add(kind, value, kind_span or span)
+
+    def _args(self, node: RawMap, args, first_positional: bool, what: str):
+        """Adds keyword arguments as entries; returns the positional ones."""
+        positional = []
+        for arg in args or ():
+            if isinstance(arg, _Kwarg):
+                node.add(str(arg.name), arg.value, self.positions.token_span(arg.name))
+            else:
+                positional.append(arg)
+        if positional and not first_positional:
+            self.reporter.error(f"arguments of {what} must be named (name = value)", positional[0].span)
+        return positional
+
+    def _children(self, node: RawMap, body: RawList, single: bool) -> RawMap:
+        if single and len(body.items) == 1:
+            node.add("child", body.items[0], body.span)
+        else:
+            node.add("children", body, body.span)
+        return node
+
+    def composite(self, meta, children):
+        kind, mode, label, body = children
+        node = self._node(meta, str(kind), self._tok(mode), self.positions.token_span(kind))
+        if label is not None:
+            node.add("name", self.string(meta, [label]), self.positions.token_span(label))
+        return self._children(node, body, single=False)
+
+    def parallel(self, meta, children):
+        policy, args, label, body = children
+        node = self._node(meta, "parallel", self._tok(policy))
+        self._args(node, args, False, "parallel")
+        if label is not None:
+            node.add("name", self.string(meta, [label]), self.positions.token_span(label))
+        return self._children(node, body, single=False)
+
+    def decorator(self, meta, children):
+        kind, args, body = children
+        node = RawMap(span=self._s(meta))
+        positional = [a for a in (args or ()) if not isinstance(a, _Kwarg)]
+        node.add(str(kind), _one(positional, self._s(meta)), self.positions.token_span(kind))
+        self._args(node, [a for a in (args or ()) if isinstance(a, _Kwarg)], True, str(kind))
+        return self._children(node, body, single=True)
+
+    def guard(self, meta, children):
+        args, body = children
+        node = RawMap(span=self._s(meta))
+        positional = [a for a in (args or ()) if not isinstance(a, _Kwarg)]
+        if args is None and len(body.items) == 2:
+            node.add("guard", body.items[0], self._s(meta))
+            node.add("child", body.items[1], body.span)
+            return node
+        node.add("guard", _one(positional, self._s(meta)), self._s(meta))
+        self._args(node, [a for a in (args or ()) if isinstance(a, _Kwarg)], True, "guard")
+        return self._children(node, body, single=True)
+
+    def learn(self, meta, children):
+        policy, args, body = children
+        node = self._node(meta, "learn", self._tok(policy))
+        self._args(node, args, False, "learn")
+        return self._children(node, body, single=True)
+
+    def condition(self, meta, children):
+        return self._node(meta, "condition", children[0])
+
+    def _named_leaf(self, meta, kind: str, name, args=None) -> RawMap:
+        node = self._node(meta, kind, self._tok(name))
+        self._args(node, args, False, kind)
+        return node
+
+    def skill_call(self, meta, children):
+        return self._named_leaf(meta, "skill", children[0], children[1])
+
+    def gripper(self, meta, children):
+        return self._named_leaf(meta, "gripper", children[0])
+
+    def predict(self, meta, children):
+        return self._named_leaf(meta, "predict", children[0])
+
+    def action(self, meta, children):
+        return self._named_leaf(meta, "action", children[0], children[1])
+
+    def subtree_call(self, meta, children):
+        return self._named_leaf(meta, "subtree", children[0], children[1])
+
+    def home(self, meta, children):
+        node = self._node(meta, "home", RawScalar(None, self._s(meta)))
+        self._args(node, children[0], False, "home")
+        return node
+
+    def wait(self, meta, children):
+        node = RawMap(span=self._s(meta))
+        positional = [a for a in children[0] if not isinstance(a, _Kwarg)]
+        node.add("wait", _one(positional, self._s(meta)), self._s(meta))
+        self._args(node, [a for a in children[0] if isinstance(a, _Kwarg)], True, "wait")
+        return node
+
+    def look(self, meta, children):
+        node = RawMap(span=self._s(meta))
+        positional = [a for a in (children[0] or ()) if not isinstance(a, _Kwarg)]
+        node.add("look", RawList(positional, self._s(meta)) if children[0] else RawScalar(None, self._s(meta)),
+                 self._s(meta))
+        self._args(node, [a for a in (children[0] or ()) if isinstance(a, _Kwarg)], True, "look")
+        return node
+
+    def set(self, meta, children):
+        name, value = children
+        node = self._node(meta, "set", self._tok(name))
+        node.add("value", value, value.span)
+        return node
+
+    def args(self, meta, children):
+        return [c for c in children if c is not None]
+
+    def kwarg(self, meta, children):
+        return _Kwarg(children[0], children[1], self._s(meta))
+
+
+def _single(body: RawList):
+    return body.items[0] if len(body.items) == 1 else body
+
+
+def _one(positional: list, span):
+    if not positional:
+        return RawScalar(None, span)
+    return positional[0] if len(positional) == 1 else RawList(positional, span)
+
+
+def parse_task_text(text: str, path: str, reporter: Reporter) -> RawMap | None:
+    """The raw document of ``.task`` source ``text``; None (with a diagnostic) on a syntax error."""
+    positions = Positions(path)
+    if check_nesting(text) > MAX_NESTING:
+        reporter.error(f"nesting deeper than {MAX_NESTING} levels", ast.Span(path, 1, 1))
+        return None
+    try:
+        tree = parser().parse(text, start="start")
+        return TaskTransformer(positions, reporter).transform(tree)
+    except UnexpectedInput as error:
+        d = syntax_diagnostic(error, positions)
+        reporter.error(d.message, d.span, d.hint)
+    except RecursionError:
+        reporter.error("input too deeply nested", ast.Span(path, 1, 1))
+    except VisitError as error:
+        if isinstance(error.orig_exc, RecursionError):
+            reporter.error("input too deeply nested", ast.Span(path, 1, 1))
+        else:
+            raise
+    return None
