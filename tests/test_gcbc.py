@@ -1,0 +1,174 @@
+"""Goal-conditioned behavioural cloning: training data, determinism, rollout, reproduction, persistence."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from analytic_demos import make_demos
+
+from skilldsl.demos import preprocess, to_state
+from skilldsl.encoders import load_encoder, make_encoder
+from skilldsl.encoders.gcbc import GCBC, training_pairs
+from skilldsl.geometry import Pose
+from skilldsl.metrics import hausdorff, rmse_orientation_deg, rmse_position
+
+FAST = {"epochs": 300, "hidden": (64, 64, 64, 32), "verbose": False}
+
+
+@pytest.fixture(scope="module")
+def demos():
+    return make_demos(3)
+
+
+@pytest.fixture(scope="module")
+def fitted(demos):
+    return make_encoder("gcbc", **FAST).fit(demos)
+
+
+def test_defaults_are_the_studys_hyperparameters():
+    params = GCBC().get_params()
+    assert params["hidden"] == (128, 128, 128, 64)
+    assert (params["learning_rate"], params["epochs"], params["batch_size"], params["weight_decay"]) == \
+        (1e-3, 4000, 128, 0.0)
+    assert params["activation"] == "relu"
+
+
+def test_training_pairs_are_state_goal_and_one_step_delta():
+    rng = np.random.default_rng(0)
+    states = [rng.normal(size=(7, 6)), rng.normal(size=(5, 6))]
+    inputs, outputs = training_pairs(states)
+    assert inputs.shape == (10, 12) and outputs.shape == (10, 6)
+    np.testing.assert_array_equal(inputs[:6, :6], states[0][:-1])
+    np.testing.assert_array_equal(inputs[:6, 6:], np.tile(states[0][-1], (6, 1)))
+    np.testing.assert_array_equal(inputs[6:, 6:], np.tile(states[1][-1], (4, 1)))
+    np.testing.assert_allclose(inputs[:, :6] + outputs, np.vstack([states[0][1:], states[1][1:]]))
+
+
+def test_normalisation_statistics_are_those_of_the_training_data(fitted, demos):
+    states = [to_state(preprocess(d), fitted.reference_quaternion_) for d in demos]
+    inputs, outputs = training_pairs(states)
+    np.testing.assert_allclose(fitted.input_mean_, inputs.mean(axis=0))
+    np.testing.assert_allclose(fitted.output_mean_, outputs.mean(axis=0))
+    moving = outputs.std(axis=0) > 1e-9
+    np.testing.assert_allclose(fitted.output_std_[moving], outputs.std(axis=0)[moving])
+
+
+def test_training_reduces_the_loss(fitted):
+    assert fitted.loss_history_.shape == (300,)
+    assert fitted.loss_history_[-1] < 0.05 * fitted.loss_history_[0]
+
+
+def test_training_is_deterministic_for_a_seed_and_restores_torch_settings(demos):
+    import torch
+
+    threads, deterministic = torch.get_num_threads(), torch.are_deterministic_algorithms_enabled()
+    a = make_encoder("gcbc", epochs=15, hidden=(16, 16), verbose=False, seed=3).fit(demos)
+    torch.manual_seed(12345)  # the global RNG must not matter
+    b = make_encoder("gcbc", epochs=15, hidden=(16, 16), verbose=False, seed=3).fit(demos)
+    c = make_encoder("gcbc", epochs=15, hidden=(16, 16), verbose=False, seed=4).fit(demos)
+    for wa, wb in zip(a.weights_, b.weights_, strict=True):
+        np.testing.assert_array_equal(wa, wb)
+    assert not np.array_equal(a.weights_[0], c.weights_[0])
+    assert (torch.get_num_threads(), torch.are_deterministic_algorithms_enabled()) == (threads, deterministic)
+
+
+def test_reproduces_each_demonstration_from_its_start_and_goal(fitted, demos):
+    for demo in demos:
+        generated = fitted.generate(demo.start, demo.goal, duration=demo.duration)
+        assert generated.t[-1] == pytest.approx(demo.duration)
+        end_error = np.linalg.norm(generated.position[-1] - demo.position[-1])
+        assert end_error < 3e-3
+        assert hausdorff(demo, generated) < 6e-3
+        assert rmse_position(demo, generated) < 0.03
+        assert rmse_orientation_deg(demo, generated) < 3.0
+        # gripper profile by phase: open at the start, closed at the end like the demonstrations
+        assert generated.gripper[0] == pytest.approx(1.0) and generated.gripper[-1] < 0.05
+
+
+def test_rollout_stops_within_tolerance_before_the_horizon(fitted, demos):
+    ref = fitted.reference_quaternion_
+    start, goal = demos[0].start.as_vector(ref), demos[0].goal.as_vector(ref)
+    states, converged = fitted.rollout(start, goal)
+    assert converged
+    assert np.linalg.norm(states[-1, :3] - goal[:3]) <= fitted.position_tolerance
+    assert np.degrees(np.linalg.norm(states[-1, 3:] - goal[3:])) <= fitted.orientation_tolerance_deg
+    assert fitted.min_phase * fitted.expected_steps_ <= len(states) - 1 < fitted.horizon_steps_
+    np.testing.assert_array_equal(states[0], start)
+
+
+def test_unreachable_tolerance_runs_to_the_horizon_or_is_trimmed_at_the_closest_state(fitted, demos):
+    ref = fitted.reference_quaternion_
+    start, goal = demos[0].start.as_vector(ref), demos[0].goal.as_vector(ref)
+    plain = GCBC(**{**fitted.get_params(), "position_tolerance": 1e-9, "trim_to_closest": False})
+    plain._restore_learned_state(fitted._learned_state())
+    states, converged = plain.rollout(start, goal)
+    assert not converged and len(states) == plain.horizon_steps_ + 1
+    trimmed = GCBC(**{**plain.get_params(), "trim_to_closest": True})
+    trimmed._restore_learned_state(fitted._learned_state())
+    cut, _ = trimmed.rollout(start, goal)
+    np.testing.assert_array_equal(cut, states[:len(cut)])
+    distances = np.linalg.norm(states[:, :3] - goal[:3], axis=1)
+    assert distances[len(cut) - 1] == pytest.approx(distances[int(np.ceil(0.5 * plain.expected_steps_)):].min())
+
+
+def test_generation_timing_follows_duration_and_dt(fitted, demos):
+    natural = fitted.generate(demos[0].start, demos[0].goal)
+    assert np.allclose(np.diff(natural.t)[:-1], 0.02)
+    slow = fitted.generate(demos[0].start, demos[0].goal, duration=5.0, dt=0.05)
+    assert slow.t[-1] == pytest.approx(5.0) and np.allclose(np.diff(slow.t)[:-1], 0.05)
+    # the same rollout whatever the timing: equal end points, equal positions at equal phases (up to the
+    # linear interpolation of two different samplings of the same polyline)
+    np.testing.assert_allclose(slow.position[-1], natural.position[-1], atol=1e-12)
+    assert rmse_position(natural, slow) < 5e-4
+
+
+def test_reaches_a_goal_between_the_demonstrated_ones(fitted, demos):
+    start = Pose((demos[0].start.position + demos[1].start.position) / 2, demos[0].start.quaternion)
+    goal = Pose((demos[0].goal.position + demos[1].goal.position) / 2, demos[0].goal.quaternion)
+    generated = fitted.generate(start, goal)
+    position_error, angle_error = generated.goal.distance_to(goal)
+    assert position_error < 0.01 and angle_error < 3.0
+
+
+def test_save_load_round_trip_gives_identical_output_without_torch(fitted, demos, tmp_path):
+    path = tmp_path / "gcbc.npz"
+    fitted.save(path)
+    loaded = load_encoder(path)
+    assert isinstance(loaded, GCBC) and loaded.get_params()["hidden"] == [64, 64, 64, 32]
+    a = fitted.generate(demos[1].start, demos[1].goal, duration=2.0)
+    b = loaded.generate(demos[1].start, demos[1].goal, duration=2.0)
+    np.testing.assert_array_equal(a.position, b.position)
+    np.testing.assert_array_equal(a.quaternion, b.quaternion)
+    np.testing.assert_array_equal(a.gripper, b.gripper)
+    code = ("import sys; from skilldsl.encoders import load_encoder; e = load_encoder(sys.argv[1]); "
+            "from skilldsl.geometry import Pose; e.generate(Pose((0.3, -0.1, 0.2), (1, 0, 0, 0)), "
+            "Pose((0.45, 0.1, 0.05), (1, 0, 0, 0))); print('torch' in sys.modules)")
+    result = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True, timeout=60)
+    assert result.stdout.strip() == "False", result.stderr
+
+
+def test_a_model_with_inconsistent_layers_is_rejected(fitted, tmp_path):
+    from skilldsl.errors import ModelError
+
+    broken = GCBC(**{**fitted.get_params(), "hidden": (64, 64, 64, 16)})
+    for name in ("reference_quaternion_", *GCBC._learned, "gripper_profile_", "mean_duration_",
+                 "weights_", "biases_"):
+        setattr(broken, name, getattr(fitted, name))
+    broken.save(tmp_path / "broken.npz")
+    with pytest.raises(ModelError, match="layer"):
+        load_encoder(tmp_path / "broken.npz")
+
+
+@pytest.mark.parametrize("bad", [{"activation": "sigmoid"}, {"hidden": (0, 4)}, {"epochs": 0},
+                                 {"position_tolerance": 0.0}, {"horizon_factor": 0.5}])
+def test_invalid_hyperparameters_are_rejected_at_fit(bad, demos):
+    with pytest.raises(ValueError):
+        make_encoder("gcbc", **{**FAST, **bad}).fit(demos[:1])
+
+
+def test_tanh_activation_trains_and_generates(demos):
+    enc = make_encoder("gcbc", epochs=100, hidden=(32, 32), activation="tanh", verbose=False).fit(demos[:1])
+    generated = enc.generate(demos[0].start, demos[0].goal)
+    assert np.all(np.isfinite(generated.position))
+    assert np.linalg.norm(generated.position[-1] - demos[0].position[-1]) < 0.02
