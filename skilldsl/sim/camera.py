@@ -92,6 +92,7 @@ class WristCamera:
     fov_deg : vertical field of view [deg].
     near, far : clipping planes [m]; depth is clipped to this range.
     hand_eye : camera frame (OpenCV convention) in the TCP frame.
+    base_pose : the robot base frame in the world (TCP and camera poses are in the base frame).
     markers : attached tags to move onto their parents before each image (see :func:`sync_markers`).
     light_direction : direction towards the light in the world frame (TinyRenderer's single light).
     rgb_noise_std : standard deviation of Gaussian pixel noise [intensity levels, 0..255]; 0 = none.
@@ -101,6 +102,7 @@ class WristCamera:
 
     def __init__(self, client: int, width: int = 640, height: int = 480, fov_deg: float = 42.0,
                  near: float = 0.02, far: float = 3.0, hand_eye: Pose = DEFAULT_HAND_EYE,
+                 base_pose: Pose | None = None,
                  markers: list[MarkerHandle] | None = None,
                  light_direction: tuple[float, float, float] = (0.3, 0.2, 1.0), rgb_noise_std: float = 0.0,
                  depth_noise_std_m: float = 0.0, seed: int = 0) -> None:
@@ -114,6 +116,7 @@ class WristCamera:
         self.width, self.height = int(width), int(height)
         self.fov_deg, self.near, self.far = float(fov_deg), float(near), float(far)
         self.hand_eye = hand_eye
+        self.base_pose = base_pose if base_pose is not None else Pose(np.zeros(3))
         self.markers: list[MarkerHandle] = list(markers or [])
         self.light_direction = list(light_direction)
         if rgb_noise_std < 0 or depth_noise_std_m < 0:
@@ -132,15 +135,18 @@ class WristCamera:
         return tcp_pose * self.hand_eye
 
     def capture(self, tcp_pose: Pose, time: float = 0.0) -> CameraFrame:
-        """Render an RGB-D image from the camera carried by a TCP at ``tcp_pose`` (base = world frame)."""
+        """Render an RGB-D image from the camera carried by a TCP at ``tcp_pose`` (base frame) at ``time`` [s].
+
+        The frame's ``camera_pose`` is ``tcp_pose * hand_eye``, in the base frame.
+        """
         return self.render(self.camera_pose(tcp_pose), time)
 
     def render(self, camera_pose: Pose, time: float = 0.0) -> CameraFrame:
-        """Render an RGB-D image from a camera at ``camera_pose`` (OpenCV frame in the world)."""
+        """Render an RGB-D image from a camera at ``camera_pose`` (OpenCV frame in the base frame)."""
         sync_markers(self.markers)
         _, _, rgba, zbuffer, _ = p.getCameraImage(
             self.width, self.height,
-            viewMatrix=view_matrix(camera_pose).flatten(order="F").tolist(),
+            viewMatrix=view_matrix(self.base_pose * camera_pose).flatten(order="F").tolist(),
             projectionMatrix=self._projection.flatten(order="F").tolist(),
             renderer=p.ER_TINY_RENDERER, shadow=0, lightDirection=self.light_direction,
             flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
