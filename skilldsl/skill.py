@@ -35,6 +35,7 @@ from __future__ import annotations
 import hashlib
 import inspect
 import json
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -51,6 +52,24 @@ MODELS_FOLDER = "models"
 GRIPPER_SCALES = ("unit", "xarm")
 #: hyperparameters that change how training looks, not what it learns (left out of fingerprints)
 NON_LEARNING_PARAMS = frozenset({"verbose"})
+
+
+class SkillYamlLoader(yaml.SafeLoader):
+    """YAML's safe loader that also reads ``1e-3`` as a number (YAML 1.2 floats; PyYAML's 1.1 needs ``1.0e-3``)."""
+
+
+SkillYamlLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
+def yaml_value(text: str) -> Any:
+    """``text`` parsed as a YAML value the way skill.yaml is (raises yaml.YAMLError)."""
+    return yaml.load(text, Loader=SkillYamlLoader)
+
+
 _KEYS = ("name", "description", "encoder", "encoders", "gripper_scale", "demos", "duration", "dt")
 
 
@@ -244,7 +263,7 @@ class _SkillReader:
 
     def read(self) -> Skill:
         try:
-            loader = yaml.SafeLoader(self.file.read_text())
+            loader = SkillYamlLoader(self.file.read_text())
             try:
                 root = loader.get_single_node()
                 data = loader.construct_document(root) if root is not None else None
@@ -330,4 +349,4 @@ def load_skill(path) -> Skill:
     return Skill.load(path)
 
 
-__all__ = ["GRIPPER_SCALES", "Skill", "check_hyperparameter", "load_skill"]
+__all__ = ["GRIPPER_SCALES", "Skill", "SkillYamlLoader", "check_hyperparameter", "load_skill", "yaml_value"]

@@ -18,6 +18,7 @@ encoders:
   gcbc:
     epochs: 40
     hidden: [16, 16]
+    learning_rate: 5e-4
     verbose: false
 gripper_scale: xarm
 demos: recordings
@@ -34,7 +35,9 @@ def test_load_reads_every_setting(tmp_path):
         skill = Skill.load(path)
         assert (skill.name, skill.default_encoder) == ("pick_cube", "gcbc")
         assert skill.description == "grasp a cube from above"
-        assert skill.hyperparameters == {"gcbc": {"epochs": 40, "hidden": [16, 16], "verbose": False}}
+        # 5e-4 is a number (YAML 1.2 style floats), not the string PyYAML's 1.1 rules would make of it
+        assert skill.hyperparameters == {"gcbc": {"epochs": 40, "hidden": [16, 16], "learning_rate": 5e-4,
+                                                  "verbose": False}}
         assert (skill.gripper_scale, skill.demos_folder, skill.duration, skill.dt) == ("xarm", "recordings", 2.5, 0.04)
         assert skill.folder == folder
         assert skill.model_path() == folder / "models" / "gcbc.npz"

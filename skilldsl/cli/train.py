@@ -14,7 +14,7 @@ import yaml
 
 from skilldsl.encoders import available_encoders, encoder_class
 from skilldsl.errors import UserError
-from skilldsl.skill import Skill, check_hyperparameter
+from skilldsl.skill import Skill, check_hyperparameter, yaml_value
 
 
 def register(subparsers) -> None:
@@ -78,7 +78,7 @@ def _split(setting: str):
     if not sep or not key:
         raise UserError(f"--set {setting!r}: expected KEY=VALUE")
     try:
-        value = yaml.safe_load(text) if text.strip() else None
+        value = yaml_value(text) if text.strip() else None
     except yaml.YAMLError as exc:
         problem = getattr(exc, "problem", None) or str(exc)
         raise UserError(f"--set {setting}: value is not valid YAML ({problem})") from None
