@@ -8,11 +8,11 @@ from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.conditions import (
     BlackboardCompare,
     Condition,
+    ExpressionCondition,
     ForceAbove,
     Holding,
     MarkerVisible,
     Near,
-    UserCondition,
 )
 from skilldsl.nodes.context import (
     BlackboardKeyMissing,
@@ -32,6 +32,7 @@ from skilldsl.nodes.primitives import (
     SetBlackboard,
     UserAction,
     Wait,
+    action_from_function,
     min_jerk_line,
 )
 from skilldsl.nodes.skill_action import SkillAction, SkillBinding
@@ -41,6 +42,7 @@ __all__ = [
     "BlackboardKeyMissing",
     "Condition",
     "Environment",
+    "ExpressionCondition",
     "ForceAbove",
     "Gripper",
     "Holding",
@@ -59,9 +61,9 @@ __all__ = [
     "SuccessOnThreshold",
     "ThresholdParallel",
     "UserAction",
-    "UserCondition",
     "Value",
     "Wait",
+    "action_from_function",
     "constant",
     "min_jerk_line",
 ]

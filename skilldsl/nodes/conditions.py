@@ -144,24 +144,16 @@ class BlackboardCompare(Condition):
             return False
 
 
-class UserCondition(Condition):
-    """A condition registered from Python: ``function(robot, **arguments) -> bool``."""
+class ExpressionCondition(Condition):
+    """True when a boolean expression (a :data:`Value`, e.g. ``near(tcp(), pose(box), 1 cm, 10 deg) and not
+    holding()``) evaluates to true."""
 
-    def __init__(self, name: str, function: Callable[..., bool], arguments: dict[str, Value] | None = None,
-                 source: str | None = None):
+    def __init__(self, name: str, expression: Value, source: str | None = None):
         super().__init__(name, source)
-        self.function = function
-        self.arguments = dict(arguments or {})
+        self.expression = expression
 
     def check(self, env: Environment) -> bool:
-        values = {key: value(env) for key, value in self.arguments.items()}
-        try:
-            return bool(self.function(self.robot, **values))
-        except (MarkerNotVisible, BlackboardKeyMissing):
-            raise
-        except Exception as error:  # user code: its failure is the condition's, with the reason
-            self.feedback_message = f"raised {type(error).__name__}: {error}"
-            return False
+        return bool(self.expression(env))
 
 
 def _value(value, env: Environment):

@@ -123,15 +123,25 @@ class Environment:
         self.context = context
         self.scope = scope or {}
         self.parent = parent
-        self._looked = parent._looked if parent is not None else None
+        self._looked: dict[int, MarkerObservation] | None = None
+
+    def root(self) -> Environment:
+        """The task-level environment (outside every subtree instance)."""
+        env = self
+        while env.parent is not None:
+            env = env.parent
+        return env
 
     def scoped(self, scope: Mapping[str, Value]) -> Environment:
         """An environment in which the names of ``scope`` (evaluated here) are parameters."""
         return Environment(self.context, scope, self)
 
-    def _observe(self) -> None:
-        if self._looked is None:
-            self._looked = self.context.look()
+    def _observe(self) -> dict[int, MarkerObservation]:
+        """Markers seen now: perception runs once per environment (one node evaluation)."""
+        root = self.root()
+        if root._looked is None:
+            root._looked = self.context.look()
+        return root._looked
 
     def marker_pose(self, name: str | int) -> Pose:
         """Pose (base frame) of marker ``name`` from perception: seen now, else the last time it was seen."""
@@ -144,9 +154,9 @@ class Environment:
 
     def marker_visible(self, name: str | int) -> bool:
         """Whether perception sees marker ``name`` now (a remembered sighting does not count)."""
-        self._observe()
+        seen = self._observe()
         try:
-            return self.context.marker_id(name) in self._looked
+            return self.context.marker_id(name) in seen
         except MarkerNotVisible:
             return False
 
@@ -163,7 +173,7 @@ class Environment:
 
     def param(self, name: str) -> Any:
         if name in self.scope:
-            return self.scope[name](self.parent if self.parent is not None else self)
+            return self.scope[name](self)
         if self.parent is not None:
             return self.parent.param(name)
         try:
@@ -175,11 +185,15 @@ class Environment:
         return self.context.read(key)
 
     def predicate(self, name: str, args: list) -> bool:
-        """A user-registered predicate ``name(robot, *args)``."""
+        """A user-registered condition: ``function(env, *args) -> bool`` (see :mod:`skilldsl.lang.registry`)."""
         function = self.context.predicates.get(name)
         if function is None:
-            raise KeyError(f"unknown predicate '{name}'")
-        return bool(function(self.context.robot, *args))
+            raise KeyError(f"unknown condition '{name}'")
+        return bool(function(self, *args))
+
+    @property
+    def robot(self) -> Robot:
+        return self.context.robot
 
     def tcp_pose(self) -> Pose:
         return self.context.robot.tcp_pose()

@@ -130,21 +130,26 @@ class Wait(Leaf):
 
 
 class Look(Leaf):
-    """Refresh perception; SUCCESS if every marker in ``markers`` (names) is seen now, else FAILURE."""
+    """Refresh perception; SUCCESS if every marker of ``markers`` is seen now, else FAILURE.
 
-    def __init__(self, name: str, markers: list[str] | tuple[str, ...] = (), source: str | None = None):
+    ``markers`` are marker names or ids, or :data:`Value` callables giving one (marker parameters).
+    """
+
+    def __init__(self, name: str, markers=(), source: str | None = None):
         super().__init__(name, source)
         self.markers = tuple(markers)
 
     def update(self) -> Status:
         seen = self.context.look()
-        missing = [m for m in self.markers if self._id(m) not in seen]
+        env = self.context.environment()
+        wanted = [m(env) if callable(m) else m for m in self.markers]
+        missing = [m for m in wanted if self._id(m) not in seen]
         if missing:
             return self.fail(", ".join(f"marker '{m}' not visible" for m in missing))
         self.feedback_message = f"{len(seen)} marker(s) seen"
         return Status.SUCCESS
 
-    def _id(self, name: str) -> int | None:
+    def _id(self, name) -> int | None:
         try:
             return self.context.marker_id(name)
         except MarkerNotVisible:
@@ -199,3 +204,16 @@ class UserAction(Leaf):
     def terminate(self, new_status: Status) -> None:
         if new_status is Status.INVALID and self.status is Status.RUNNING:
             self.robot.stop()
+
+
+def action_from_function(function: Callable[..., Any], name: str | None = None) -> Callable[..., UserAction]:
+    """An action factory (for :func:`skilldsl.lang.registry.register_action`) from a plain function
+    ``function(robot, **arguments)`` called at every tick while the action runs: it returns True/None
+    (SUCCESS), False (FAILURE) or a :class:`py_trees.common.Status` (RUNNING to be called again)."""
+    from skilldsl.nodes.context import constant
+
+    def factory(**arguments: Any) -> UserAction:
+        values = {key: constant(value) for key, value in arguments.items()}
+        return UserAction(name or function.__name__, function, values)
+
+    return factory

@@ -1,0 +1,454 @@
+"""Task AST -> a py_trees tree.
+
+Composites and decorators are py_trees' own (Sequence/Selector with memory or reactive, Parallel, Retry,
+Repeat, Inverter, FailureIsSuccess, SuccessIsFailure), plus the two py_trees lacks in the form a robot
+needs (:class:`~skilldsl.nodes.ThresholdParallel`, :class:`~skilldsl.nodes.RobotClockTimeout`); leaves are
+skilldsl's (:mod:`skilldsl.nodes`). A guard is a reactive ``Sequence(condition, child)``: the condition is
+re-checked every tick and the child halted as soon as it is false. Subtree instances are expanded in place
+with their arguments in scope.
+
+Expressions stay expressions: each leaf argument becomes a :data:`~skilldsl.nodes.Value` that calls
+:func:`skilldsl.lang.evaluate` when the leaf starts (literals are folded here). Counts, durations and
+thresholds of composites and decorators are evaluated once, here, from the task's parameters.
+
+    compiled = compile_task(load_task("tasks/pour_drink.task"), params={"drink": 3})
+    result = skilldsl.runtime.run(compiled.tree, compiled.context(robot))
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import py_trees
+
+from skilldsl import nodes
+from skilldsl.errors import UserError
+from skilldsl.lang import ast
+from skilldsl.lang.errors import Reporter
+from skilldsl.nodes.context import Environment, MarkerNotVisible, RunContext, Value
+
+#: per-call skill parameters every skill accepts (the encoder's own generate_params come on top)
+COMMON_SKILL_PARAMS = frozenset({"duration", "dt", "temporal_scale"})
+#: compile functions for AST node types defined by extensions (the BLS nodes of issue 5 register here):
+#: ``EXTENSIONS[ast.Predict] = fn(compiler, node) -> py_trees.behaviour.Behaviour``
+EXTENSIONS: dict[type, Callable[[Compiler, ast.TreeNode], py_trees.behaviour.Behaviour]] = {}
+_BUILTIN_CONDITIONS = {"marker_visible", "holding", "force_above", "near"}
+
+
+@dataclass
+class CompiledTask:
+    """A compiled task: the py_trees tree plus what a run needs to make its :class:`RunContext`."""
+
+    task: ast.Task
+    root: py_trees.behaviour.Behaviour
+    params: dict[str, Any]
+    predicates: dict[str, Callable[..., bool]] = field(default_factory=dict)
+
+    @property
+    def tree(self) -> py_trees.trees.BehaviourTree:
+        return py_trees.trees.BehaviourTree(self.root)
+
+    def context(self, robot) -> RunContext:
+        return RunContext(robot, params=dict(self.params), marker_ids=self.task.marker_ids,
+                          predicates=dict(self.predicates))
+
+
+def evaluate(expr: ast.Expr, env) -> Any:
+    """:func:`skilldsl.lang.evaluate.evaluate`, imported on first use."""
+    from skilldsl.lang.evaluate import evaluate as lang_evaluate
+
+    return lang_evaluate(expr, env)
+
+
+def compile_task(task: ast.Task, params: Mapping[str, Any] | None = None,
+                 actions: Mapping[str, Callable] | None = None,
+                 predicates: Mapping[str, Callable] | None = None) -> CompiledTask:
+    """Compile ``task`` (validated) with parameter values ``params`` (already typed; defaults fill the rest).
+
+    ``actions`` and ``predicates`` are the user-registered functions (default: skilldsl.lang's registry).
+    Raises :class:`~skilldsl.lang.errors.TaskError` for what only shows now (e.g. a skill folder's settings).
+    """
+    compiler = Compiler(task, params or {}, actions, predicates)
+    root = compiler.compile()
+    return CompiledTask(task, root, compiler.params, compiler.predicates)
+
+
+class _StaticEnvironment:
+    """What compile-time evaluation sees: the task's parameters only."""
+
+    def __init__(self, params: Mapping[str, Any]):
+        self.params = params
+
+    def param(self, name: str) -> Any:
+        if name not in self.params:
+            raise KeyError(f"unknown parameter '{name}'")
+        return self.params[name]
+
+    def root(self):
+        return self
+
+    def scoped(self, scope):
+        return self
+
+    def __getattr__(self, name: str):
+        raise _NotStatic(name)
+
+
+class _NotStatic(Exception):
+    """An expression that needs the robot, perception or the blackboard where a constant is required."""
+
+
+class Compiler:
+    """One compilation: walks the AST, collects diagnostics, builds behaviours."""
+
+    def __init__(self, task: ast.Task, params: Mapping[str, Any], actions, predicates):
+        self.task = task
+        self.reporter = Reporter()
+        self.base = Path(task.path).parent if task.path else Path(".")
+        self.actions, self.predicates = _registry(actions, predicates)
+        self.params = self._bind_params(params)
+        self.scopes: tuple[dict[str, Value], ...] = ()
+        self.bindings: dict[str, nodes.SkillBinding] = {}
+
+    def compile(self) -> py_trees.behaviour.Behaviour:
+        if self.task.tree is None:
+            self.reporter.error("the task has no tree", self.task.span)
+            self.reporter.raise_if_errors()
+        root = self.node(self.task.tree)
+        self.reporter.raise_if_errors()
+        return root
+
+    # --- values -------------------------------------------------------------------------------------------
+    def _bind_params(self, overrides: Mapping[str, Any]) -> dict[str, Any]:
+        values: dict[str, Any] = {}
+        for param in self.task.params:
+            if param.name in overrides:
+                values[param.name] = overrides[param.name]
+            elif param.default is not None:
+                values[param.name] = self.static(param.default, f"default of parameter '{param.name}'")
+            else:
+                self.reporter.error(f"parameter '{param.name}' has no default: give it with --param "
+                                    f"{param.name}=VALUE", param.span)
+        for name in overrides:
+            if self.task.param(name) is None:
+                self.reporter.unknown("parameter", name, self.task.span, [p.name for p in self.task.params])
+        self.reporter.raise_if_errors()
+        return values
+
+    def static(self, expr: ast.Expr | None, what: str) -> Any:
+        """Value of ``expr`` from the parameters alone (None and a diagnostic when it needs more)."""
+        if expr is None:
+            return None
+        folded = _literal(expr)
+        if folded is not _NOT_LITERAL:
+            return folded
+        try:
+            return evaluate(expr, _StaticEnvironment(getattr(self, "params", {})))
+        except (_NotStatic, MarkerNotVisible, KeyError) as error:
+            self.reporter.error(f"{what} must be known before the run ({error})", expr.span)
+        except UserError as error:
+            self.reporter.error(f"{what}: {error.message}", expr.span)
+        return None
+
+    def value(self, expr: ast.Expr | None) -> Value | None:
+        """A run-time :data:`Value` for ``expr`` in the current subtree scope."""
+        if expr is None:
+            return None
+        folded = _literal(expr)
+        if folded is not _NOT_LITERAL:
+            return nodes.constant(folded)
+        scopes = self.scopes
+        if not scopes:
+            return lambda env: evaluate(expr, env)
+
+        def scoped_value(env: Environment) -> Any:
+            env = env.root()
+            for scope in scopes:
+                env = env.scoped(scope)
+            return evaluate(expr, env)
+
+        return scoped_value
+
+    def count(self, expr: ast.Expr | None, what: str, span, minimum: int = 1) -> int:
+        value = self.static(expr, what)
+        if value is None:
+            return minimum
+        if isinstance(value, bool) or not float(value).is_integer() or value < minimum:
+            self.reporter.error(f"{what} must be an integer >= {minimum}, got {value!r}", span)
+            return minimum
+        return int(value)
+
+    # --- tree nodes ---------------------------------------------------------------------------------------
+    def node(self, node: ast.TreeNode | None) -> py_trees.behaviour.Behaviour:
+        if node is None:  # only in an invalid tree: reported by validation already
+            self.reporter.error("missing child", None)
+            return py_trees.behaviours.Failure("missing")
+        method = getattr(self, "_" + type(node).__name__.lower(), None)
+        extension = EXTENSIONS.get(type(node))
+        if extension is not None:
+            return extension(self, node)
+        if method is None:
+            self.reporter.error(f"'{type(node).__name__}' nodes are not supported by this interpreter", node.span)
+            return py_trees.behaviours.Failure("unsupported")
+        return method(node)
+
+    def children(self, node: ast.Composite) -> list[py_trees.behaviour.Behaviour]:
+        return [self.node(child) for child in node.children]
+
+    def _sequence(self, node: ast.Sequence):
+        return py_trees.composites.Sequence(node.name or "sequence", memory=node.memory,
+                                            children=self.children(node))
+
+    def _fallback(self, node: ast.Fallback):
+        return py_trees.composites.Selector(node.name or "fallback", memory=node.memory,
+                                            children=self.children(node))
+
+    def _parallel(self, node: ast.Parallel):
+        name, children = node.name or "parallel", self.children(node)
+        if node.policy == "all":
+            return py_trees.composites.Parallel(name, py_trees.common.ParallelPolicy.SuccessOnAll(), children)
+        if node.policy == "one":
+            return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(1, len(children)), children)
+        success = self.count(node.success, "parallel success threshold", node.span)
+        failure = None if node.failure is None else self.count(node.failure, "parallel failure threshold",
+                                                                node.span)
+        if success > len(children):
+            self.reporter.error(f"success threshold {success} exceeds the {len(children)} children", node.span)
+            success = max(1, len(children))
+        return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(success, failure), children)
+
+    def _retry(self, node: ast.Retry):
+        times = self.count(node.times, "retry count", node.span)
+        return py_trees.decorators.Retry(f"retry {times}", self.node(node.child), num_failures=times)
+
+    def _repeat(self, node: ast.Repeat):
+        times = self.count(node.times, "repeat count", node.span)
+        return py_trees.decorators.Repeat(f"repeat {times}", self.node(node.child), num_success=times)
+
+    def _timeout(self, node: ast.Timeout):
+        seconds = self.static(node.seconds, "timeout")
+        if seconds is None or isinstance(seconds, bool) or not float(seconds) > 0:
+            if seconds is not None:
+                self.reporter.error(f"timeout must be a positive duration, got {seconds!r}", node.span)
+            seconds = 1.0
+        return nodes.RobotClockTimeout(f"timeout {float(seconds):g} s", self.node(node.child), float(seconds))
+
+    def _invert(self, node: ast.Invert):
+        return py_trees.decorators.Inverter("invert", self.node(node.child))
+
+    def _forcesuccess(self, node: ast.ForceSuccess):
+        return py_trees.decorators.FailureIsSuccess("force_success", self.node(node.child))
+
+    def _forcefailure(self, node: ast.ForceFailure):
+        return py_trees.decorators.SuccessIsFailure("force_failure", self.node(node.child))
+
+    def _guard(self, node: ast.Guard):
+        return py_trees.composites.Sequence("guard", memory=False,
+                                            children=[self.node(node.condition), self.node(node.child)])
+
+    def _subtreecall(self, node: ast.SubtreeCall):
+        subtree = self.task.subtree(node.subtree)
+        if subtree is None or subtree.body is None:
+            self.reporter.error(f"unknown subtree '{node.subtree}'", node.span)
+            return py_trees.behaviours.Failure(node.subtree)
+        if any(s.get("__subtree__") == node.subtree for s in self.scopes):
+            self.reporter.error(f"subtree '{node.subtree}' instantiates itself", node.span)
+            return py_trees.behaviours.Failure(node.subtree)
+        args = {option.name: option.value for option in node.args}
+        scope: dict[str, Any] = {"__subtree__": node.subtree}
+        for param in subtree.params:
+            expr = args.get(param.name, param.default)
+            if expr is None:
+                self.reporter.error(f"subtree '{node.subtree}' needs argument '{param.name}'", node.span)
+                continue
+            scope[param.name] = self.value(expr)
+        outer = self.scopes
+        self.scopes = (*outer, scope)
+        try:
+            body = self.node(subtree.body)
+        finally:
+            self.scopes = outer
+        return py_trees.composites.Sequence(node.subtree, memory=True, children=[body])
+
+    # --- leaves -------------------------------------------------------------------------------------------
+    def _condition(self, node: ast.Condition):
+        expr, source, name = node.expr, _where(node), _describe(node.expr)
+        if isinstance(expr, ast.Call) and expr.function in _BUILTIN_CONDITIONS:
+            args = [self.value(arg) for arg in expr.args]
+            if expr.function == "marker_visible" and len(args) == 1:
+                return nodes.MarkerVisible(name, args[0], source=source)
+            if expr.function == "holding" and not args:
+                return nodes.Holding(name, source=source)
+            if expr.function == "force_above" and len(args) == 1:
+                return nodes.ForceAbove(name, args[0], source=source)
+            if expr.function == "near" and len(args) == 4:
+                return nodes.Near(name, b=args[1], a=args[0], position_tol=args[2], angle_tol_deg=_degrees(args[3]),
+                                  source=source)
+        return nodes.ExpressionCondition(name, self.value(expr), source=source)
+
+    def _skillcall(self, node: ast.SkillCall):
+        declaration = self.task.skill(node.skill)
+        if declaration is None:
+            self.reporter.unknown("skill", node.skill, node.span, [s.name for s in self.task.skills])
+            return py_trees.behaviours.Failure(node.skill)
+        binding = self.binding(declaration)
+        if node.goal is None:
+            self.reporter.error(f"skill '{node.skill}' needs a goal", node.span)
+        params = {option.name: self.value(option.value) for option in node.params}
+        if binding is not None:
+            self.check_skill_params(binding, node.params)
+        return nodes.SkillAction(node.skill, binding, goal=self.value(node.goal), start=self.value(node.start),
+                                 params=params, source=_where(node))
+
+    def binding(self, declaration: ast.Skill) -> nodes.SkillBinding | None:
+        """The (cached) skill binding of a declaration: its skill.yaml is read now, training waits."""
+        if declaration.name in self.bindings:
+            return self.bindings[declaration.name]
+        from skilldsl.encoders import encoder_class
+        from skilldsl.skill import Skill
+
+        folder = self.base / declaration.path
+        outer, self.scopes = self.scopes, ()
+        try:
+            skill = Skill.load(folder)
+            encoder = declaration.encoder or skill.default_encoder
+            encoder_class(encoder)
+            hyperparameters = {o.name: self.static(o.value, f"hyperparameter '{o.name}'")
+                               for o in declaration.hyperparameters}
+            defaults = {o.name: self.value(o.value) for o in declaration.params}
+        except UserError as error:
+            self.reporter.error(f"skill '{declaration.name}': {error}", declaration.span)
+            return None
+        finally:
+            self.scopes = outer
+        binding = nodes.SkillBinding(declaration.name, folder, encoder, hyperparameters, defaults, _skill=skill)
+        self.bindings[declaration.name] = binding
+        self.check_skill_params(binding, declaration.params)
+        return binding
+
+    def check_skill_params(self, binding: nodes.SkillBinding, options: tuple[ast.Option, ...]) -> None:
+        from skilldsl.encoders import encoder_class
+
+        accepted = COMMON_SKILL_PARAMS | encoder_class(binding.encoder_name).generate_params
+        for option in options:
+            if option.name not in accepted:
+                self.reporter.unknown(f"parameter of skill '{binding.name}' (encoder {binding.encoder_name})",
+                                      option.name, option.span, accepted)
+
+    def _gripper(self, node: ast.Gripper):
+        opening = {"open": 1.0, "close": 0.0}.get(node.command)
+        if opening is None:
+            self.reporter.unknown("gripper command", node.command, node.span, ["open", "close"])
+            opening = 1.0
+        return nodes.Gripper(f"gripper {node.command}", opening, source=_where(node))
+
+    def _movehome(self, node: ast.MoveHome):
+        return nodes.MoveHome("home", self.value(node.duration), source=_where(node))
+
+    def _wait(self, node: ast.Wait):
+        seconds = self.value(node.seconds)
+        literal = _literal(node.seconds)
+        label = f"wait {literal:g} s" if isinstance(literal, (int, float)) else "wait"
+        return nodes.Wait(label, seconds, source=_where(node))
+
+    def _look(self, node: ast.Look):
+        markers = [self.value(m) if not isinstance(m, ast.Name) or self.task.marker(m.name) is None else m.name
+                   for m in node.markers] or [m.name for m in self.task.markers]
+        return nodes.Look("look", markers, source=_where(node))
+
+    def _setblackboard(self, node: ast.SetBlackboard):
+        return nodes.SetBlackboard(f"set {node.key}", node.key, self.value(node.value), source=_where(node))
+
+    def _actioncall(self, node: ast.ActionCall):
+        spec = self.actions.get(node.action)
+        if spec is None:
+            self.reporter.unknown("action", node.action, node.span, self.actions)
+            return py_trees.behaviours.Failure(node.action)
+        factory = getattr(spec, "factory", spec)
+        arguments = {o.name: self.static(o.value, f"argument '{o.name}' of action '{node.action}'")
+                     for o in node.args}
+        try:
+            behaviour = factory(**arguments)
+        except Exception as error:  # user code: report it at the call site
+            self.reporter.error(f"action '{node.action}' could not be built: {type(error).__name__}: {error}",
+                                node.span)
+            return py_trees.behaviours.Failure(node.action)
+        if not isinstance(behaviour, py_trees.behaviour.Behaviour):
+            self.reporter.error(f"the factory of action '{node.action}' returned {type(behaviour).__name__}, "
+                                "not a py_trees Behaviour", node.span)
+            return py_trees.behaviours.Failure(node.action)
+        if isinstance(behaviour, nodes.Leaf) and behaviour.source is None:
+            behaviour.source = _where(node)
+        return behaviour
+
+
+_NOT_LITERAL = object()
+
+
+def _literal(expr: ast.Expr) -> Any:
+    """The value of a literal expression (numbers in SI units), else ``_NOT_LITERAL``."""
+    if isinstance(expr, ast.Number):
+        return expr.value if expr.unit is None and isinstance(expr.value, int) else expr.si
+    if isinstance(expr, (ast.String, ast.Bool)):
+        return expr.value
+    if isinstance(expr, ast.Vector):
+        items = [_literal(item) for item in expr.items]
+        if all(isinstance(item, (int, float)) and not isinstance(item, bool) for item in items):
+            return np.array(items, dtype=float)
+    if isinstance(expr, ast.ListExpr):
+        items = [_literal(item) for item in expr.items]
+        if all(item is not _NOT_LITERAL for item in items):
+            return items
+    return _NOT_LITERAL
+
+
+def _registry(actions, predicates) -> tuple[dict[str, Callable], dict[str, Callable]]:
+    """User-registered actions (name -> ActionSpec or factory) and conditions (name -> function(env, *args)):
+    the given ones, else skilldsl.lang.registry's."""
+    if actions is None or predicates is None:
+        try:
+            from skilldsl.lang import registry
+        except ImportError:
+            registry = None
+        if actions is None:
+            actions = registry.actions() if registry is not None else {}
+        if predicates is None:
+            specs = registry.conditions() if registry is not None else {}
+            predicates = {name: spec.function for name, spec in specs.items() if spec.function is not None}
+    return dict(actions), dict(predicates)
+
+
+
+
+def _where(node: ast.Node) -> str | None:
+    return str(node.span) if node.span is not None else None
+
+
+def _degrees(value: Value) -> Value:
+    """Angles are radians inside; :class:`~skilldsl.nodes.Near` takes its angular tolerance in degrees."""
+    return lambda env: float(np.degrees(value(env)))
+
+
+def _describe(expr: ast.Expr) -> str:
+    """A short label of a condition for displays and traces: ``marker_visible(box)``, ``bb.done``."""
+    if isinstance(expr, ast.Call):
+        return f"{expr.function}({', '.join(_describe(a) for a in expr.args)})"
+    if isinstance(expr, ast.Name):
+        return expr.name
+    if isinstance(expr, ast.Blackboard):
+        return f"bb.{expr.name}"
+    if isinstance(expr, ast.Number):
+        return f"{expr.value:g}{' ' + expr.unit if expr.unit else ''}"
+    if isinstance(expr, (ast.String, ast.Bool)):
+        return repr(expr.value)
+    if isinstance(expr, ast.Unary):
+        return f"{expr.op}{' ' if expr.op == 'not' else ''}{_describe(expr.operand)}"
+    if isinstance(expr, ast.Binary):
+        return f"{_describe(expr.left)} {expr.op} {_describe(expr.right)}"
+    if isinstance(expr, (ast.Method, ast.Attribute)):
+        return f"{_describe(expr.receiver)}.{getattr(expr, 'method', getattr(expr, 'name', ''))}(...)"
+    return "condition"
