@@ -228,7 +228,7 @@ class MarkerDetector:
             "frames_total": n_frames,
             "position_std_m": float(np.linalg.norm(positions[keep].std(axis=0))),
             "reprojection_error_px": float(np.mean([d.reprojection_error_px for d in kept])),
-            "depth_refined": sum(d.depth_refined for d in kept),
+            "depth_refined_frames": sum(d.depth_refined for d in kept),
             "outliers": int((~keep).sum()),
         }
         return MarkerObservation(marker_id, pose, max(d.time for d in kept), len(kept), extra)

@@ -158,8 +158,8 @@ class WristCamera:
 
     def _add_noise(self, rgb: np.ndarray, depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if self.rgb_noise_std > 0:
-            noisy = rgb + self._rng.normal(0.0, self.rgb_noise_std, rgb.shape)
+            noisy = rgb + self.rgb_noise_std * self._rng.standard_normal(rgb.shape, dtype=np.float32)
             rgb = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
         if self.depth_noise_std_m > 0:
-            depth = depth + self._rng.normal(0.0, self.depth_noise_std_m, depth.shape)
+            depth = depth + self.depth_noise_std_m * self._rng.standard_normal(depth.shape)
         return rgb, depth
