@@ -36,31 +36,24 @@ import inspect
 import io
 import json
 import zipfile
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve, solve_triangular
-from scipy.linalg.lapack import dtpqrt
-from scipy.special import expit
+from scipy.linalg import solve_triangular
 
 from skilldsl.errors import ModelError, UserError
+from skilldsl.learning._bls_layers import (
+    ACTIVATIONS,
+    TINY,
+    append_rows,
+    enhancement_weights,
+    feature_weights,
+    ridge_factor,
+    with_bias,
+)
 
 FORMAT = "skilldsl-bls"
 FORMAT_VERSION = 1
-#: lasso penalty and ADMM iterations of the optional sparse-autoencoder refinement of the feature weights
-SPARSE_PENALTY = 1e-3
-SPARSE_ITERATIONS = 50
-#: Householder block size handed to LAPACK tpqrt
-_QR_BLOCK = 32
-_TINY = 1e-12
-
-ACTIVATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
-    "linear": lambda v: v,
-    "tanh": np.tanh,
-    "sigmoid": expit,
-    "relu": lambda v: np.maximum(v, 0.0),
-}
 SCALINGS = ("zscore", "minmax", "none")
 _LEARNED = ("n_features_in_", "n_outputs_", "output_ndim_", "n_samples_seen_", "input_offset_", "input_scale_",
             "output_offset_", "output_scale_", "feature_weights_", "enhancement_weights_", "enhancement_groups_",
@@ -168,16 +161,16 @@ class BroadLearningSystem:
         self.output_offset_, self.output_scale_ = _scaler(Y, self.output_scaling)
         Xs, Ys = self._scale(X, Y)
         self.feature_weights_ = np.hstack([
-            _feature_weights(np.random.default_rng([self.seed, 0, i]), Xs, self.nodes_per_group,
+            feature_weights(np.random.default_rng([self.seed, 0, i]), Xs, self.nodes_per_group,
                              self.sparse_autoencoder)
             for i in range(self.n_feature_groups)])
         Z = self._features(Xs)
-        self.enhancement_weights_ = _enhancement_weights(np.random.default_rng([self.seed, 1, 0]), Z,
+        self.enhancement_weights_ = enhancement_weights(np.random.default_rng([self.seed, 1, 0]), Z,
                                                          self.n_enhancement, self.shrinkage)
         self.enhancement_groups_ = np.array([self.n_enhancement], dtype=np.int64)
         self.training_inputs_, self.training_outputs_ = Xs, Ys
         self.n_samples_seen_ = X.shape[0]
-        self.factor_ = _append_rows(_ridge_factor(self._layer_size(), self.n_outputs_, self.ridge),
+        self.factor_ = append_rows(ridge_factor(self._layer_size(), self.n_outputs_, self.ridge),
                                     np.hstack([self._layer(Xs, Z), Ys]))
         self._solve()
         return self
@@ -192,7 +185,7 @@ class BroadLearningSystem:
             return self.fit(X, Y)
         X, Y = self._check_new_data(X, Y)
         Xs, Ys = self._scale(X, Y)
-        self.factor_ = _append_rows(self.factor_, np.hstack([self._layer(Xs), Ys]))
+        self.factor_ = append_rows(self.factor_, np.hstack([self._layer(Xs), Ys]))
         self.training_inputs_ = np.vstack([self.training_inputs_, Xs])
         self.training_outputs_ = np.vstack([self.training_outputs_, Ys])
         self.n_samples_seen_ += X.shape[0]
@@ -210,11 +203,11 @@ class BroadLearningSystem:
             raise BLSInputError(f"add_enhancement_nodes needs a positive integer, got {n!r}")
         Z = self._features(self.training_inputs_)
         group = len(self.enhancement_groups_)
-        new = _enhancement_weights(np.random.default_rng([self.seed, 1, group]), Z, int(n), self.shrinkage)
+        new = enhancement_weights(np.random.default_rng([self.seed, 1, group]), Z, int(n), self.shrinkage)
         self.enhancement_weights_ = np.hstack([self.enhancement_weights_, new])
         self.enhancement_groups_ = np.append(self.enhancement_groups_, int(n))
         A = self._layer(self.training_inputs_, Z)
-        self.factor_ = _append_rows(_ridge_factor(A.shape[1], self.n_outputs_, self.ridge),
+        self.factor_ = append_rows(ridge_factor(A.shape[1], self.n_outputs_, self.ridge),
                                     np.hstack([A, self.training_outputs_]))
         self._solve()
         return self
@@ -301,12 +294,12 @@ class BroadLearningSystem:
 
     def _features(self, Xs: np.ndarray) -> np.ndarray:
         """Z (N, n*k) for scaled inputs (eq. 14)."""
-        return ACTIVATIONS[self.feature_activation](_with_bias(Xs) @ self.feature_weights_)
+        return ACTIVATIONS[self.feature_activation](with_bias(Xs) @ self.feature_weights_)
 
     def _layer(self, Xs: np.ndarray, Z: np.ndarray | None = None) -> np.ndarray:
         """A = [Z | H] (N, L) for scaled inputs (eqs. 14-16); Z may be passed if already computed."""
         Z = self._features(Xs) if Z is None else Z
-        H = ACTIVATIONS[self.enhancement_activation](_with_bias(Z) @ self.enhancement_weights_)
+        H = ACTIVATIONS[self.enhancement_activation](with_bias(Z) @ self.enhancement_weights_)
         return np.hstack([Z, H])
 
     def _layer_size(self) -> int:
@@ -402,69 +395,5 @@ def _scaler(data: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray]:
         offset, scale = (low + high) / 2.0, (high - low) / 2.0
     else:
         offset, scale = np.zeros(data.shape[1]), np.ones(data.shape[1])
-    degenerate = scale <= _TINY * np.maximum(1.0, np.abs(offset))
+    degenerate = scale <= TINY * np.maximum(1.0, np.abs(offset))
     return offset, np.where(degenerate, 1.0, scale)
-
-
-def _with_bias(M: np.ndarray) -> np.ndarray:
-    return np.hstack([M, np.ones((M.shape[0], 1))])
-
-
-# --- node weights ---------------------------------------------------------------------------------------
-def _feature_weights(rng: np.random.Generator, Xs: np.ndarray, nodes: int, sparse: bool) -> np.ndarray:
-    """One group's weights (d+1, nodes), biases in the last row: uniform in [-1, 1], optionally refined by
-    a sparse autoencoder, then rescaled so each node's pre-activation spans [-1, 1] on ``Xs``."""
-    X1 = _with_bias(Xs)
-    W = rng.uniform(-1.0, 1.0, size=(X1.shape[1], nodes))
-    if sparse:
-        W = _sparse_autoencoder(X1 @ W, X1).T
-    pre = X1 @ W
-    low, high = pre.min(axis=0), pre.max(axis=0)
-    half, mid = (high - low) / 2.0, (high + low) / 2.0
-    flat = half <= _TINY * np.maximum(1.0, np.abs(mid))
-    half, mid = np.where(flat, 1.0, half), np.where(flat, 0.0, mid)
-    W = W / half
-    W[-1] -= mid / half
-    return W
-
-
-def _sparse_autoencoder(A: np.ndarray, X1: np.ndarray) -> np.ndarray:
-    """beta (nodes, d+1) minimising 0.5 ||A beta - X1||^2 + SPARSE_PENALTY |beta|_1, by ADMM (rho = 1)."""
-    factor = cho_factor(A.T @ A + np.eye(A.shape[1]))
-    target = A.T @ X1
-    sparse = dual = np.zeros((A.shape[1], X1.shape[1]))
-    for _ in range(SPARSE_ITERATIONS):
-        beta = cho_solve(factor, target + sparse - dual)
-        sparse = np.sign(beta + dual) * np.maximum(np.abs(beta + dual) - SPARSE_PENALTY, 0.0)
-        dual = dual + beta - sparse
-    return sparse
-
-
-def _orthogonal(rng: np.random.Generator, rows: int, cols: int) -> np.ndarray:
-    """A random (rows, cols) matrix with orthonormal columns (or rows, if rows < cols)."""
-    M = rng.uniform(-1.0, 1.0, size=(rows, cols))
-    return np.linalg.qr(M)[0] if rows >= cols else np.linalg.qr(M.T)[0].T
-
-
-def _enhancement_weights(rng: np.random.Generator, Z: np.ndarray, m: int, shrinkage: float) -> np.ndarray:
-    """Orthogonal enhancement weights (n*k+1, m), biases last row, scaled by s / max|[Z | 1] W_e| on ``Z``."""
-    W = _orthogonal(rng, Z.shape[1] + 1, m)
-    peak = float(np.abs(_with_bias(Z) @ W).max())
-    return W * (shrinkage / peak if peak > _TINY else 1.0)
-
-
-# --- the triangular factor of the ridge-augmented least-squares problem ------------------------------------
-def _ridge_factor(n_nodes: int, n_outputs: int, ridge: float) -> np.ndarray:
-    """R of [[sqrt(ridge) I, 0]]: the factor before any data, (L+p, L+p)."""
-    R = np.zeros((n_nodes + n_outputs, n_nodes + n_outputs), order="F")
-    R[np.arange(n_nodes), np.arange(n_nodes)] = np.sqrt(ridge)
-    return R
-
-
-def _append_rows(R: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """The triangular factor of [R; rows] by Householder reflections (LAPACK tpqrt), O(k n^2) for k rows."""
-    n = R.shape[0]
-    upper, _, _, info = dtpqrt(0, min(_QR_BLOCK, n), R, np.asfortranarray(rows))
-    if info != 0:
-        raise np.linalg.LinAlgError(f"LAPACK dtpqrt failed (info={info})")
-    return upper
