@@ -8,4 +8,10 @@
 from skilldsl.errors import DemoError, ModelError, SkillError, UserError
 
 __version__ = "0.1.0"
-__all__ = ["DemoError", "ModelError", "SkillError", "UserError", "__version__"]
+
+from skilldsl.api import load_task, run_task  # noqa: E402  (after __version__: api imports the package)
+from skilldsl.lang.errors import TaskError  # noqa: E402
+from skilldsl.runtime import RunResult  # noqa: E402
+
+__all__ = ["DemoError", "ModelError", "RunResult", "SkillError", "TaskError", "UserError", "__version__",
+           "load_task", "run_task"]

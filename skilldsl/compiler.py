@@ -86,7 +86,10 @@ class _StaticEnvironment:
     def param(self, name: str) -> Any:
         if name not in self.params:
             raise KeyError(f"unknown parameter '{name}'")
-        return self.params[name]
+        value = self.params[name]
+        if isinstance(value, nodes.LazyValue):
+            raise _NotStatic(f"parameter '{name}' depends on perception")
+        return value
 
     def root(self):
         return self
@@ -95,7 +98,7 @@ class _StaticEnvironment:
         return self
 
     def __getattr__(self, name: str):
-        raise _NotStatic(name)
+        raise _NotStatic(f"{name}() is only known at run time")
 
 
 class _NotStatic(Exception):
@@ -124,12 +127,19 @@ class Compiler:
 
     # --- values -------------------------------------------------------------------------------------------
     def _bind_params(self, overrides: Mapping[str, Any]) -> dict[str, Any]:
+        """Parameter values: ``overrides``, else the defaults; a default that needs perception (a pose of a
+        marker) stays an expression, evaluated at run time wherever it is used."""
         values: dict[str, Any] = {}
         for param in self.task.params:
             if param.name in overrides:
                 values[param.name] = overrides[param.name]
             elif param.default is not None:
-                values[param.name] = self.static(param.default, f"default of parameter '{param.name}'")
+                try:
+                    values[param.name] = self._evaluate_static(param.default, values)
+                except (_NotStatic, MarkerNotVisible):
+                    values[param.name] = nodes.LazyValue(self.value(param.default))
+                except UserError as error:
+                    self.reporter.error(f"default of parameter '{param.name}': {error.message}", param.span)
             else:
                 self.reporter.error(f"parameter '{param.name}' has no default: give it with --param "
                                     f"{param.name}=VALUE", param.span)
@@ -139,15 +149,18 @@ class Compiler:
         self.reporter.raise_if_errors()
         return values
 
+    def _evaluate_static(self, expr: ast.Expr, params: Mapping[str, Any]) -> Any:
+        folded = _literal(expr)
+        if folded is not _NOT_LITERAL:
+            return folded
+        return evaluate(expr, _StaticEnvironment(params))
+
     def static(self, expr: ast.Expr | None, what: str) -> Any:
         """Value of ``expr`` from the parameters alone (None and a diagnostic when it needs more)."""
         if expr is None:
             return None
-        folded = _literal(expr)
-        if folded is not _NOT_LITERAL:
-            return folded
         try:
-            return evaluate(expr, _StaticEnvironment(getattr(self, "params", {})))
+            return self._evaluate_static(expr, self.params)
         except (_NotStatic, MarkerNotVisible, KeyError) as error:
             self.reporter.error(f"{what} must be known before the run ({error})", expr.span)
         except UserError as error:

@@ -17,6 +17,7 @@ from skilldsl.nodes.conditions import (
 from skilldsl.nodes.context import (
     BlackboardKeyMissing,
     Environment,
+    LazyValue,
     MarkerNotVisible,
     RunContext,
     Value,
@@ -46,6 +47,7 @@ __all__ = [
     "ForceAbove",
     "Gripper",
     "Holding",
+    "LazyValue",
     "Leaf",
     "Look",
     "MarkerNotVisible",

@@ -28,6 +28,16 @@ def constant(value: Any) -> Value:
     return lambda env: value
 
 
+class LazyValue:
+    """A task parameter whose value needs the run (e.g. a pose of a marker): evaluated where it is used."""
+
+    def __init__(self, value: Value):
+        self.value = value
+
+    def __call__(self, env: Environment) -> Any:
+        return self.value(env)
+
+
 class MarkerNotVisible(LookupError):
     """A goal expression needs a marker that perception does not see."""
 
@@ -39,7 +49,7 @@ class MarkerNotVisible(LookupError):
         return self.args[0]
 
 
-class BlackboardKeyMissing(KeyError):
+class BlackboardKeyMissing(LookupError):
     """An expression reads a blackboard variable that nothing has written yet."""
 
     def __str__(self) -> str:
@@ -177,9 +187,10 @@ class Environment:
         if self.parent is not None:
             return self.parent.param(name)
         try:
-            return self.context.params[name]
+            value = self.context.params[name]
         except KeyError:
             raise KeyError(f"unknown parameter '{name}'") from None
+        return value(self) if isinstance(value, LazyValue) else value
 
     def blackboard(self, key: str) -> Any:
         return self.context.read(key)

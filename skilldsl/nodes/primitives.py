@@ -69,6 +69,9 @@ class MotionLeaf(Leaf):
     def start_motion(self, env) -> None:
         raise NotImplementedError
 
+    def success_message(self) -> str:
+        return "done"
+
     def update(self) -> Status:
         if self._error is not None:
             return self.fail(self._error)
@@ -76,7 +79,7 @@ class MotionLeaf(Leaf):
         if state.status is MotionStatus.RUNNING:
             return Status.RUNNING
         if state.status is MotionStatus.SUCCEEDED:
-            self.feedback_message = self.feedback_message or "done"
+            self.feedback_message = self.success_message()
             return Status.SUCCESS
         return self.fail(state.message or f"motion {state.status.value}")
 

@@ -54,6 +54,8 @@ class SkillBinding:
 class SkillAction(MotionLeaf):
     """Run skill ``binding`` towards ``goal`` (a pose expression); see the module docstring."""
 
+    kind = "skill"
+
     def __init__(self, name: str, binding: SkillBinding, goal: Value, start: Value | None = None,
                  params: dict[str, Value] | None = None, source: str | None = None):
         super().__init__(name, source)
@@ -62,6 +64,7 @@ class SkillAction(MotionLeaf):
         self.start = start
         self.params = dict(params or {})
         self.trajectory = None
+        self.goal_pose: Pose | None = None
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
@@ -89,8 +92,13 @@ class SkillAction(MotionLeaf):
         if scale is not None and "temporal_scale" not in encoder.generate_params:
             params.pop("temporal_scale")
             duration = (duration or encoder.mean_duration_) * float(scale)
+        self.goal_pose = goal
         self.trajectory = encoder.generate(start, goal, duration, dt, **params)
         robot.execute(self.trajectory)
         distance, angle = tcp.distance_to(goal)
         self.feedback_message = (f"{self.binding.name} to goal {distance * 1000:.0f} mm / {angle:.0f} deg away, "
                                  f"{self.trajectory.duration:.2f} s")
+
+    def success_message(self) -> str:
+        distance, angle = self.robot.tcp_pose().distance_to(self.goal_pose)
+        return f"reached the goal to {distance * 1000:.1f} mm / {angle:.1f} deg in {self.trajectory.duration:.2f} s"

@@ -1,0 +1,107 @@
+"""The library entry points: load a task file, run it on a robot.
+
+    import skilldsl
+    task = skilldsl.load_task("tasks/pour_drink.task")           # raises skilldsl.TaskError
+    result = skilldsl.run_task(task, robot="kinematic", scene="tasks/scenes/pour.yaml",
+                               params={"container": "drink"}, trace="run.jsonl")
+    print(result.status, [(o.node, o.status) for o in result.skills()])
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from skilldsl.errors import UserError
+from skilldsl.robot.base import Robot
+from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, RunResult, run
+
+ROBOTS = ("kinematic", "pybullet")
+
+
+def load_task(path: str | Path):
+    """Parse and validate a task file (``.task``, ``.yaml``, ``.yml``) with its includes -> ``Task`` AST.
+
+    Raises :class:`skilldsl.TaskError` carrying every diagnostic of the file(s).
+    """
+    from skilldsl.lang.loader import load_task as lang_load_task
+
+    return lang_load_task(path)
+
+
+def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0) -> Robot:
+    """A robot by name (``kinematic`` or ``pybullet``) with ``scene``; a :class:`Robot` passes through.
+
+    The kinematic robot reads a scene of marker poses (a YAML path or a dict, see
+    :mod:`skilldsl.robot.kinematic`); the PyBullet cell a :class:`skilldsl.sim.scene.SceneSpec`, a dict or a
+    YAML path of one.
+    """
+    if isinstance(robot, Robot):
+        return robot
+    if robot == "kinematic":
+        from skilldsl.robot.kinematic import KinematicRobot
+
+        return KinematicRobot(scene)
+    if robot == "pybullet":
+        return _pybullet_robot(scene, seed)
+    raise UserError(f"unknown robot {robot!r} (available: {', '.join(ROBOTS)}, or a skilldsl.robot.Robot)")
+
+
+def _pybullet_robot(scene: Any, seed: int) -> Robot:
+    try:
+        from skilldsl.sim import PyBulletRobot
+        from skilldsl.sim.scene import SceneSpec
+    except ImportError as error:
+        raise UserError(f"the PyBullet robot is not available ({error}); use --robot kinematic") from None
+    if isinstance(scene, (str, Path)):
+        import yaml
+
+        path = Path(scene)
+        try:
+            scene = yaml.safe_load(path.read_text())
+        except (OSError, yaml.YAMLError) as error:
+            raise UserError(f"cannot read scene file: {error}", str(path)) from None
+    if isinstance(scene, dict):
+        try:
+            scene = SceneSpec.from_dict(scene)
+        except (TypeError, ValueError, KeyError) as error:
+            raise UserError(f"invalid PyBullet scene: {error}") from None
+    return PyBulletRobot(scene=scene, seed=seed)
+
+
+def compile(task, params: Mapping[str, Any] | None = None):  # noqa: A001 - the library's verb
+    """Compile a loaded ``task`` with parameter values (strings are parsed as on the command line)."""
+    from skilldsl.compiler import compile_task
+    from skilldsl.lang.loader import apply_overrides
+
+    params = dict(params or {})
+    text = {name: value for name, value in params.items() if isinstance(value, str)}
+    typed = {name: value for name, value in params.items() if not isinstance(value, str)}
+    if text:
+        task = apply_overrides(task, text)
+    return compile_task(task, params=typed)
+
+
+def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,
+             trace: str | Path | None = None, scene: Any = None, tick_hz: float = DEFAULT_TICK_HZ,
+             max_time: float | None = DEFAULT_MAX_TIME) -> RunResult:
+    """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.RunResult`.
+
+    ``robot`` is ``"kinematic"``, ``"pybullet"`` or a :class:`~skilldsl.robot.Robot` instance (not closed
+    here); ``params`` override the task's parameter defaults (values, or strings as with ``--param``);
+    ``seed`` makes the simulated robot deterministic; ``trace`` a JSON-lines trace path; ``tick_hz`` and
+    ``max_time`` [s] are in robot time. A skill whose model is missing is trained first.
+    """
+    if isinstance(task, (str, Path)):
+        task = load_task(task)
+    compiled = compile(task, params)
+    owned = not isinstance(robot, Robot)
+    instance = make_robot(robot, scene, seed)
+    try:
+        metadata = {"task": task.name, "path": task.path, "seed": seed}
+        return run(compiled.tree, compiled.context(instance), tick_hz=tick_hz, max_time=max_time, trace=trace,
+                   metadata=metadata)
+    finally:
+        if owned:
+            instance.close()
