@@ -9,7 +9,11 @@ Trajectory metrics compare a generated trajectory with a demonstration started f
 
 Trajectories of different lengths are aligned by phase: the generated trajectory is resampled (linear
 position, SLERP orientation) at the demonstration's phases ``(t - t0) / (tN - t0)``, so both are compared
-sample by sample over their whole motion whatever their durations and sampling periods.
+sample by sample over their whole motion whatever their durations and sampling periods. With
+``align="time"`` the generated trajectory is instead resampled at the demonstration's times since its start
+(held at its last sample if it is shorter), eq. 11 taken literally; this suits encoders whose output runs
+on past the requested duration while it converges (DMP), where phase alignment would compare the
+demonstration with a time-compressed copy of the reproduction.
 
 ``tsr`` and ``ssr`` (eqs. 14-15) are success rates of task and skill executions.
 """
@@ -26,7 +30,10 @@ from skilldsl.demos import Trajectory
 from skilldsl.geometry import angle_between_deg
 
 __all__ = [
+    "ALIGNMENTS",
     "align_by_phase",
+    "align_by_time",
+    "aligned",
     "hausdorff",
     "jerk",
     "rmse_orientation_deg",
@@ -36,38 +43,59 @@ __all__ = [
 ]
 
 
+ALIGNMENTS = ("phase", "time")
+
+
 def align_by_phase(reference: Trajectory, trajectory: Trajectory) -> Trajectory:
     """``trajectory`` resampled at the phases of ``reference``, on ``reference``'s time stamps.
 
     Position and gripper are interpolated linearly in phase, orientation by SLERP.
     """
-    source_phase = trajectory.phase()
-    target_phase = reference.phase()
-    if len(trajectory) == 1 or source_phase[-1] == 0:
-        index = np.zeros(len(reference), dtype=int)
-        return Trajectory(reference.t, trajectory.position[index], trajectory.quaternion[index],
-                          trajectory.gripper[index])
-    position = np.column_stack([np.interp(target_phase, source_phase, trajectory.position[:, k]) for k in range(3)])
-    gripper = np.interp(target_phase, source_phase, trajectory.gripper)
-    quaternion = Slerp(source_phase, Rotation.from_quat(trajectory.quaternion))(target_phase).as_quat()
-    return Trajectory(reference.t, position, quaternion, gripper)
+    return _resample(trajectory, trajectory.phase(), reference.phase(), reference.t)
 
 
-def rmse_position(demo: Trajectory, generated: Trajectory) -> float:
-    """Root mean square position error [m] over the demonstration's samples (eq. 11)."""
-    aligned = align_by_phase(demo, generated)
-    squared = np.sum((demo.position - aligned.position) ** 2, axis=1)
+def align_by_time(reference: Trajectory, trajectory: Trajectory) -> Trajectory:
+    """``trajectory`` resampled at ``reference``'s times since its first sample (each measured from its own
+    start); held at its first/last sample outside its time span."""
+    source = trajectory.t - trajectory.t[0]
+    target = np.clip(reference.t - reference.t[0], source[0], source[-1])
+    return _resample(trajectory, source, target, reference.t)
+
+
+def aligned(reference: Trajectory, trajectory: Trajectory, align: str = "phase") -> Trajectory:
+    """``trajectory`` sampled like ``reference`` by ``align`` = ``"phase"`` or ``"time"``."""
+    if align == "phase":
+        return align_by_phase(reference, trajectory)
+    if align == "time":
+        return align_by_time(reference, trajectory)
+    raise ValueError(f"align must be one of {ALIGNMENTS}, got {align!r}")
+
+
+def _resample(trajectory: Trajectory, source: np.ndarray, target: np.ndarray, t: np.ndarray) -> Trajectory:
+    """``trajectory`` (parameterised by the increasing ``source``) at ``target``, stamped with times ``t``."""
+    if len(trajectory) == 1 or source[-1] == source[0]:
+        index = np.zeros(len(t), dtype=int)
+        return Trajectory(t, trajectory.position[index], trajectory.quaternion[index], trajectory.gripper[index])
+    position = np.column_stack([np.interp(target, source, trajectory.position[:, k]) for k in range(3)])
+    gripper = np.interp(target, source, trajectory.gripper)
+    quaternion = Slerp(source, Rotation.from_quat(trajectory.quaternion))(target).as_quat()
+    return Trajectory(t, position, quaternion, gripper)
+
+
+def rmse_position(demo: Trajectory, generated: Trajectory, align: str = "phase") -> float:
+    """Root mean square position error [m] over the demonstration's samples (eq. 11), ``generated`` aligned
+    to them by ``align`` (``"phase"`` or ``"time"``)."""
+    squared = np.sum((demo.position - aligned(demo, generated, align).position) ** 2, axis=1)
     return float(np.sqrt(np.mean(squared)))
 
 
-def rmse_orientation_deg(demo: Trajectory, generated: Trajectory) -> float:
+def rmse_orientation_deg(demo: Trajectory, generated: Trajectory, align: str = "phase") -> float:
     """Root mean square geodesic orientation error [deg] over the demonstration's samples (eq. 11).
 
     The per-sample error is the angle of the relative rotation between the two orientations (in [0, 180]),
-    so it does not depend on quaternion signs or on a reference frame.
+    so it does not depend on quaternion signs or on a reference frame. ``align`` as :func:`rmse_position`.
     """
-    aligned = align_by_phase(demo, generated)
-    angles = angle_between_deg(demo.quaternion, aligned.quaternion)
+    angles = angle_between_deg(demo.quaternion, aligned(demo, generated, align).quaternion)
     return float(np.sqrt(np.mean(angles**2)))
 
 

@@ -16,7 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from skilldsl.demos import Trajectory
-from skilldsl.metrics import hausdorff, jerk, rmse_orientation_deg, rmse_position
+from skilldsl.errors import UserError
+from skilldsl.metrics import ALIGNMENTS, hausdorff, jerk, rmse_orientation_deg, rmse_position
 from skilldsl.skill import Skill
 
 #: (key, label, unit) of each reported metric, in table order
@@ -49,12 +50,14 @@ class ReproductionReport:
     demos: list[Trajectory]
     demo_names: list[str]
     encoders: list[EncoderReproduction] = field(default_factory=list)
+    align: str = "phase"
 
     def as_dict(self) -> dict:
         """JSON-ready summary: per encoder the mean and per-demonstration metrics, plus units."""
         return {
             "skill": self.skill,
             "demos": self.demo_names,
+            "align": self.align,
             "units": {key: unit for key, _, unit in METRICS},
             "demo_jerk": [jerk(d) for d in self.demos],
             "encoders": {
@@ -65,28 +68,32 @@ class ReproductionReport:
         }
 
 
-def reproduction_metrics(demo: Trajectory, generated: Trajectory) -> dict[str, float]:
-    """The four reproduction metrics of ``generated`` against ``demo`` (J is that of the reproduction)."""
+def reproduction_metrics(demo: Trajectory, generated: Trajectory, align: str = "phase") -> dict[str, float]:
+    """The four reproduction metrics of ``generated`` against ``demo`` (J is that of the reproduction);
+    ``align`` (``"phase"`` or ``"time"``) pairs the samples of the RMSEs (see :mod:`skilldsl.metrics`)."""
     return {
-        "rmse_pos": rmse_position(demo, generated),
-        "rmse_ori": rmse_orientation_deg(demo, generated),
+        "rmse_pos": rmse_position(demo, generated, align),
+        "rmse_ori": rmse_orientation_deg(demo, generated, align),
         "d_h": hausdorff(demo, generated),
         "jerk": jerk(generated),
     }
 
 
 def reproduce(skill: Skill, encoders: list[str], overrides: dict[str, dict] | None = None,
-              train_if_missing: bool = True) -> ReproductionReport:
+              train_if_missing: bool = True, align: str = "phase") -> ReproductionReport:
     """Regenerate every demonstration of ``skill`` with each encoder (trained on first use).
 
-    ``overrides`` optionally maps encoder names to hyperparameters used instead of the skill's.
+    ``overrides`` optionally maps encoder names to hyperparameters used instead of the skill's; ``align``
+    is how generated and demonstrated samples are paired for the RMSEs (``"phase"`` or ``"time"``).
     """
+    if align not in ALIGNMENTS:
+        raise UserError(f"align must be one of {', '.join(ALIGNMENTS)}, got {align!r}")
     demos = skill.demos()
-    report = ReproductionReport(skill.name, demos, [f.name for f in skill.demo_files()])
+    report = ReproductionReport(skill.name, demos, [f.name for f in skill.demo_files()], align=align)
     for name in encoders:
         encoder = skill.encoder(name, (overrides or {}).get(name), train_if_missing=train_if_missing)
         trajectories = [encoder.generate(d.start, d.goal, duration=d.duration, dt=skill.dt) for d in demos]
-        metrics = [reproduction_metrics(d, g) for d, g in zip(demos, trajectories, strict=True)]
+        metrics = [reproduction_metrics(d, g, align) for d, g in zip(demos, trajectories, strict=True)]
         report.encoders.append(EncoderReproduction(name, trajectories, metrics))
     return report
 
@@ -98,7 +105,8 @@ def format_table(report: ReproductionReport) -> str:
     header = ["", "Unit", *names]
     rows = [[label, f"[{unit}]", *(_number(m[key]) for m in means)] for key, label, unit in METRICS]
     widths = [max(len(row[i]) for row in [header, *rows]) for i in range(len(header))]
-    lines = [f"{report.skill} - reproduction metrics (mean over {len(report.demos)} demonstrations)"]
+    lines = [f"{report.skill} - reproduction metrics (mean over {len(report.demos)} demonstrations, "
+             f"aligned by {report.align})"]
     for row in [header, *rows]:
         cells = [row[0].ljust(widths[0]), row[1].ljust(widths[1])]
         cells += [cell.rjust(width) for cell, width in zip(row[2:], widths[2:], strict=True)]

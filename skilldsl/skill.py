@@ -208,45 +208,47 @@ class Skill:
 def check_hyperparameter(encoder: str, key: str, value: Any) -> None:
     """Raise UserError when ``key`` is not a hyperparameter of ``encoder`` or ``value`` has the wrong type.
 
-    The expected type is that of the default value: int accepts integers, float accepts numbers, tuples
-    accept lists, strings and booleans only themselves; a default of None accepts anything.
+    The accepted types are those of the parameter's annotation (``int | str``, ``float | None``, ...), or
+    without one that of its default value. int accepts integers, float any number, tuple and list accept
+    lists; booleans are never numbers. Unannotated parameters whose default is None accept anything.
     """
     cls = encoder_class(encoder)
     parameters = {p.name: p for p in inspect.signature(cls.__init__).parameters.values() if p.name != "self"}
     if key not in parameters:
         raise UserError(f"encoder {encoder!r} has no hyperparameter {key!r} (has: {', '.join(cls._param_names())})")
-    default = parameters[key].default
-    if default is inspect.Parameter.empty or default is None:
-        return
-    expected = _expected_type(default)
-    if not _matches(value, default):
+    kinds = _accepted_kinds(parameters[key])
+    if kinds is not None and not any(_is_kind(value, kind) for kind in kinds):
+        expected = " or ".join(_KIND_NAMES.get(kind, f"a {kind}") for kind in kinds)
         raise UserError(f"hyperparameter {key!r} of encoder {encoder!r} must be {expected}, got {value!r}")
 
 
-def _expected_type(default: Any) -> str:
-    if isinstance(default, bool):
-        return "true or false"
-    if isinstance(default, int):
-        return "an integer"
-    if isinstance(default, float):
-        return "a number"
-    if isinstance(default, (tuple, list)):
-        return "a list"
-    return f"a {type(default).__name__}"
+_KIND_NAMES = {"bool": "true or false", "int": "an integer", "float": "a number", "str": "a string",
+               "list": "a list", "tuple": "a list", "None": "null"}
 
 
-def _matches(value: Any, default: Any) -> bool:
-    if isinstance(default, bool):
+def _accepted_kinds(parameter: inspect.Parameter) -> list[str] | None:
+    """Type names a hyperparameter accepts, or None for anything."""
+    annotation = parameter.annotation
+    if isinstance(annotation, str) and annotation:
+        kinds = [part.strip() for part in annotation.split("|")]
+        return kinds if all(kind in _KIND_NAMES for kind in kinds) else None
+    if isinstance(annotation, type) and annotation.__name__ in _KIND_NAMES:
+        return [annotation.__name__]
+    default = parameter.default
+    if default is inspect.Parameter.empty or default is None:
+        return None
+    return [type(default).__name__] if type(default).__name__ in _KIND_NAMES else None
+
+
+def _is_kind(value: Any, kind: str) -> bool:
+    if kind == "None":
+        return value is None
+    if kind == "bool":
         return isinstance(value, bool)
     if isinstance(value, bool):
         return False
-    if isinstance(default, int):
-        return isinstance(value, int)
-    if isinstance(default, float):
-        return isinstance(value, (int, float))
-    if isinstance(default, (tuple, list)):
-        return isinstance(value, (tuple, list))
-    return isinstance(value, type(default))
+    checks = {"int": int, "float": (int, float), "str": str, "list": (list, tuple), "tuple": (list, tuple)}
+    return isinstance(value, checks[kind])
 
 
 class _SkillReader:

@@ -114,6 +114,7 @@ def test_reproduce_json_and_plot(skill_dir, tmp_path, capsys):
     code, out, err = run(capsys, "reproduce", skill_dir, "--encoder", "gcbc", "--json", "--plot", plot)
     assert code == 0 and str(plot) in err
     report = json.loads(out)
+    assert report["align"] == "phase"
     assert report["skill"] == "pick" and report["demos"] == ["demo_00.csv", "demo_01.csv", "demo_02.csv"]
     assert report["units"] == {"rmse_pos": "m", "rmse_ori": "deg", "d_h": "m", "jerk": "m^2/s^5"}
     gcbc = report["encoders"]["gcbc"]
@@ -132,3 +133,18 @@ def test_reproduce_all_covers_every_encoder(tmp_path, capsys):
     code, out, _ = run(capsys, "reproduce", folder, "--encoder", "all", "--json")
     assert code == 0
     assert list(json.loads(out)["encoders"]) == available_encoders()
+
+
+def test_reproduce_can_align_by_time(skill_dir, capsys):
+    code, out, _ = run(capsys, "reproduce", skill_dir, "--encoder", "gcbc", "--align", "time", "--json")
+    assert code == 0
+    report = json.loads(out)
+    skill = Skill.load(skill_dir)
+    encoder = skill.encoder("gcbc", train_if_missing=False)
+    demo = skill.demos()[0]
+    generated = encoder.generate(demo.start, demo.goal, duration=demo.duration)
+    first = report["encoders"]["gcbc"]["per_demo"][0]
+    assert report["align"] == "time"
+    assert first["rmse_pos"] == pytest.approx(rmse_position(demo, generated, align="time"))
+    code, _, err = run(capsys, "reproduce", skill_dir, "--align", "arc")
+    assert code == 2 and "invalid choice" in err

@@ -10,6 +10,7 @@ from analytic_demos import make_demos
 from skilldsl.demos import preprocess, to_state
 from skilldsl.encoders import load_encoder, make_encoder
 from skilldsl.encoders.gcbc import GCBC, training_pairs
+from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.metrics import hausdorff, rmse_orientation_deg, rmse_position
 
@@ -163,7 +164,7 @@ def test_a_model_with_inconsistent_layers_is_rejected(fitted, tmp_path):
 @pytest.mark.parametrize("bad", [{"activation": "sigmoid"}, {"hidden": (0, 4)}, {"epochs": 0},
                                  {"position_tolerance": 0.0}, {"horizon_factor": 0.5}])
 def test_invalid_hyperparameters_are_rejected_at_fit(bad, demos):
-    with pytest.raises(ValueError):
+    with pytest.raises(UserError, match="gcbc: "):
         make_encoder("gcbc", **{**FAST, **bad}).fit(demos[:1])
 
 

@@ -5,7 +5,16 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from skilldsl.demos import Trajectory
-from skilldsl.metrics import align_by_phase, hausdorff, jerk, rmse_orientation_deg, rmse_position, ssr, tsr
+from skilldsl.metrics import (
+    align_by_phase,
+    align_by_time,
+    hausdorff,
+    jerk,
+    rmse_orientation_deg,
+    rmse_position,
+    ssr,
+    tsr,
+)
 
 
 def curve(t, offset=(0.0, 0.0, 0.0), rotation=None):
@@ -104,3 +113,20 @@ def test_success_rates():
     assert rates == {"PICK": 0.75, "PLACE": 0.25, "POUR": 0.0}
     with pytest.raises(ValueError):
         tsr([])
+
+
+def test_time_alignment_ignores_a_convergence_tail_that_phase_alignment_compresses():
+    demo = curve(np.linspace(0.0, 2.0, 101))
+    tail_t = np.linspace(2.02, 2.8, 40)
+    with_tail = Trajectory(np.concatenate([demo.t, tail_t]),
+                           np.vstack([demo.position, np.tile(demo.position[-1], (40, 1))]),
+                           np.vstack([demo.quaternion, np.tile(demo.quaternion[-1], (40, 1))]), np.ones(141))
+    assert rmse_position(demo, with_tail, align="time") == pytest.approx(0.0, abs=1e-12)
+    assert rmse_orientation_deg(demo, with_tail, align="time") == pytest.approx(0.0, abs=1e-6)
+    assert rmse_position(demo, with_tail) > 0.01  # by phase the motion part is compressed into 2/2.8
+    # a shorter generated trajectory is held at its last sample
+    short = Trajectory(demo.t[:51] + 7.0, demo.position[:51], demo.quaternion[:51], demo.gripper[:51])
+    held = align_by_time(demo, short)
+    np.testing.assert_array_equal(held.position[51:], np.tile(demo.position[50], (50, 1)))
+    with pytest.raises(ValueError, match="align"):
+        rmse_position(demo, demo, align="arc")

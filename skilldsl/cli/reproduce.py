@@ -1,9 +1,11 @@
-"""``skilldsl reproduce SKILL_DIR [--encoder NAME|all] [--json] [--plot PATH]``: reproduction table.
+"""``skilldsl reproduce SKILL_DIR [--encoder NAME|all] [--align phase|time] [--json] [--plot PATH]``.
 
 Every demonstration is reproduced from its own start and goal with each encoder (trained on first use and
 cached in the skill folder); the table gives RMSE of position [m] and orientation [deg], Hausdorff
 distance [m] and integrated squared jerk [m^2/s^5], each the mean over the demonstrations, like Tables
-II-IV of the comparative study. ``--json`` prints the same numbers (and the per-demonstration ones) as JSON;
+II-IV of the comparative study. The RMSEs pair the samples by phase (default) or, with ``--align time``,
+by time since the start (for encoders whose output runs on past the duration while converging, e.g. DMP).
+``--json`` prints the same numbers (and the per-demonstration ones) as JSON;
 ``--plot`` writes a PNG of the demonstrations against the reproductions.
 """
 
@@ -26,6 +28,8 @@ def register(subparsers) -> None:
     parser.add_argument("skill_dir", metavar="SKILL_DIR", help="skill folder (with skill.yaml and demos/)")
     parser.add_argument("--encoder", default=None, metavar="NAME|all",
                         help="encoder (default: the skill's encoder; 'all' for every encoder)")
+    parser.add_argument("--align", choices=("phase", "time"), default="phase",
+                        help="pair demonstrated and generated samples by phase (default) or by time")
     parser.add_argument("--json", action="store_true", help="print the metrics as JSON")
     parser.add_argument("--plot", type=Path, default=None, metavar="PATH",
                         help="write a PNG of demonstrations vs reproductions")
@@ -34,7 +38,7 @@ def register(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     skill = Skill.load(args.skill_dir)
-    report = reproduce(skill, selected_encoders(args.encoder, skill))
+    report = reproduce(skill, selected_encoders(args.encoder, skill), align=args.align)
     if args.json:
         print(json.dumps(report.as_dict(), indent=2))
     else:

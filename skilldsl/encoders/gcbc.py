@@ -22,6 +22,7 @@ import numpy as np
 
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
+from skilldsl.errors import UserError
 
 ACTIVATIONS = ("relu", "tanh")
 #: floor of the input z-score scale [m or rad]: an input (nearly) constant in the demonstrations, e.g. a goal
@@ -89,16 +90,16 @@ class GCBC(Encoder):
 
     def _check_hyperparameters(self) -> None:
         if self.activation not in ACTIVATIONS:
-            raise ValueError(f"gcbc: activation must be one of {ACTIVATIONS}, got {self.activation!r}")
+            raise UserError(f"gcbc: activation must be one of {ACTIVATIONS}, got {self.activation!r}")
         if not all(int(h) > 0 for h in self.hidden):
-            raise ValueError(f"gcbc: hidden layer sizes must be positive, got {self.hidden!r}")
+            raise UserError(f"gcbc: hidden layer sizes must be positive, got {self.hidden!r}")
         for name in ("epochs", "batch_size"):
             if int(getattr(self, name)) < 1:
-                raise ValueError(f"gcbc: {name} must be at least 1, got {getattr(self, name)!r}")
+                raise UserError(f"gcbc: {name} must be at least 1, got {getattr(self, name)!r}")
         if not (self.position_tolerance > 0 and self.orientation_tolerance_deg > 0):
-            raise ValueError("gcbc: position_tolerance and orientation_tolerance_deg must be positive")
+            raise UserError("gcbc: position_tolerance and orientation_tolerance_deg must be positive")
         if not self.horizon_factor >= 1:
-            raise ValueError(f"gcbc: horizon_factor must be at least 1, got {self.horizon_factor!r}")
+            raise UserError(f"gcbc: horizon_factor must be at least 1, got {self.horizon_factor!r}")
 
     def _train(self, x: np.ndarray, y: np.ndarray):
         """Adam on the MSE; returns per-layer weights and biases (float32 numpy) and the per-epoch loss."""
