@@ -128,8 +128,6 @@ class Builder:
         name = None
         if "task" in sections:
             name = self.name(sections["task"][0].value, "the task name")
-        else:
-            self.r.error("missing 'task' (the task's name)", doc.span)
         tree = None
         if "tree" in sections:
             tree = self.node(sections["tree"][0].value, 0)

@@ -15,9 +15,9 @@ NODE_KINDS = ("sequence", "fallback", "parallel", *DECORATORS, "guard", "learn",
 NODE_OPTIONS = {
     "sequence": ("name", "children"), "fallback": ("name", "children"),
     "parallel": ("name", "children", "success", "failure"),
-    "retry": ("child",), "repeat": ("child",), "timeout": ("child",), "invert": ("child",),
-    "force_success": ("child",), "force_failure": ("child",), "guard": ("child",),
-    "learn": ("child", "relabel", "point"), "condition": (), "skill": ("*",), "gripper": (),
+    **{k: ("child", "children") for k in ("retry", "repeat", "timeout", "invert", "force_success",
+                                          "force_failure", "guard")},
+    "learn": ("child", "children", "relabel", "point"), "condition": (), "skill": ("*",), "gripper": (),
     "home": ("duration",), "wait": (), "look": (), "set": ("value",), "predict": (), "action": ("*",),
     "subtree": ("*",),
 }

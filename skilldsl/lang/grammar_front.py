@@ -137,6 +137,8 @@ class TaskTransformer(ExpressionTransformer):
     def _children(self, node: RawMap, body: RawList, single: bool) -> RawMap:
         if single and len(body.items) == 1:
             node.add("child", body.items[0], body.span)
+        elif single and not body.items:
+            pass
         else:
             node.add("children", body, body.span)
         return node

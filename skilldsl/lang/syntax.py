@@ -119,7 +119,7 @@ class ExpressionTransformer(Transformer):
     def neg(self, meta, children):
         (operand,) = children
         # Normal form: "-3" is the literal -3, not a negation (see docs/language.md, "Numbers").
-        if isinstance(operand, ast.Number) and _nonnegative(operand.value) and _bare(operand, meta):
+        if isinstance(operand, ast.Number) and _nonnegative(operand.value) and _bare(operand, self._s(meta)):
             return ast.Number(-operand.value, operand.unit, span=self._s(meta))
         return ast.Unary("-", operand, span=self._s(meta))
 
@@ -147,12 +147,11 @@ def _nonnegative(value) -> bool:
     return value >= 0 and not (isinstance(value, float) and str(value).startswith("-"))
 
 
-def _bare(operand: ast.Number, meta) -> bool:
+def _bare(operand: ast.Number, span: ast.Span | None) -> bool:
     """True when the number literal directly follows the minus sign (not parenthesised)."""
-    span = operand.span
-    if span is None or getattr(meta, "empty", True):
+    if operand.span is None or span is None:
         return True
-    return (span.end_line, span.end_column) == (meta.end_line, meta.end_column) or span.end_column is None
+    return (operand.span.end_line, operand.span.end_column) == (span.end_line, span.end_column)
 
 
 def check_nesting(text: str) -> int:

@@ -1,0 +1,36 @@
+"""``skilldsl fmt FILE [--to yaml|task] [-o OUT]``: print a task file in either syntax.
+
+Converting there and back gives the same AST. Without ``--to`` the file is re-printed in its own syntax.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from skilldsl.errors import UserError
+from skilldsl.lang.format import to_task, to_yaml
+from skilldsl.lang.loader import parse_file, syntax_of
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("fmt", help="format or convert a task file (.task <-> .yaml)",
+                                   description="Print a task file in the grammar (task) or YAML syntax.")
+    parser.add_argument("file", metavar="FILE", help="task file (.task, .yaml or .yml)")
+    parser.add_argument("--to", choices=("yaml", "task"), default=None,
+                        help="output syntax (default: the syntax of FILE)")
+    parser.add_argument("-o", "--output", metavar="OUT", default=None, help="write here instead of stdout")
+    parser.set_defaults(handler=run)
+
+
+def run(args) -> int:
+    task = parse_file(args.file)
+    target = args.to or syntax_of(args.file) or "task"
+    text = to_yaml(task) if target == "yaml" else to_task(task)
+    if args.output is None:
+        print(text, end="")
+        return 0
+    try:
+        Path(args.output).write_text(text, encoding="utf-8")
+    except OSError as error:
+        raise UserError(f"cannot write {args.output}: {error.strerror or error}") from None
+    return 0

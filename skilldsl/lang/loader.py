@@ -1,0 +1,181 @@
+"""Loading task files: dispatch on the extension, merge includes, validate, raise every diagnostic at once.
+
+    task = load_task("tasks/pour_drink.task")          # .task, .yaml or .yml
+    task = apply_overrides(task, ["container=drink"])  # command-line --param values
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+
+from skilldsl.errors import UserError
+from skilldsl.lang import ast
+from skilldsl.lang.build import build_task
+from skilldsl.lang.errors import Reporter, TaskError
+from skilldsl.lang.grammar_front import parse_task_text
+from skilldsl.lang.validate import validate
+from skilldsl.lang.yaml_front import parse_yaml_text
+
+SUFFIXES = {".task": "task", ".yaml": "yaml", ".yml": "yaml"}
+#: Largest task file read [bytes]; larger ones are refused rather than parsed.
+MAX_BYTES = 4_000_000
+#: Deepest chain of includes.
+MAX_INCLUDE_DEPTH = 16
+
+
+def syntax_of(path: str | Path) -> str | None:
+    """``task`` or ``yaml`` from the file name, None when the extension is not a task file's."""
+    return SUFFIXES.get(Path(path).suffix.lower())
+
+
+def _read(path: Path, reporter: Reporter, span: ast.Span | None = None) -> str | None:
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        reporter.error(f"file not found: {path}", span)
+        return None
+    except OSError as error:
+        reporter.error(f"cannot read {path}: {error.strerror or error}", span)
+        return None
+    if len(data) > MAX_BYTES:
+        reporter.error(f"file larger than {MAX_BYTES} bytes", ast.Span(str(path), 1, 1))
+        return None
+    if b"\0" in data:
+        reporter.error("not a text file (contains NUL bytes)", ast.Span(str(path), 1, 1))
+        return None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        line = data[: error.start].count(b"\n") + 1
+        reporter.error("not UTF-8 text", ast.Span(str(path), line, 1))
+        return None
+    reporter.sources[str(path)] = text
+    return text
+
+
+def parse_text(text: str, path: str, reporter: Reporter, syntax: str | None = None) -> ast.Task | None:
+    """The Task of source ``text`` (no includes, no validation); None when it could not be parsed."""
+    syntax = syntax or syntax_of(path) or "task"
+    reporter.sources.setdefault(path, text)
+    raw = parse_yaml_text(text, path, reporter) if syntax == "yaml" else parse_task_text(text, path, reporter)
+    if raw is None:
+        return None
+    return build_task(raw, reporter, path)
+
+
+def parse_file(path: str | Path, reporter: Reporter | None = None) -> ast.Task:
+    """One file's Task as written (includes not merged, not validated); raises TaskError on parse errors."""
+    reporter = reporter or Reporter()
+    task = _parse_path(Path(path), reporter)
+    reporter.raise_if_errors()
+    return task
+
+
+def _parse_path(path: Path, reporter: Reporter, span: ast.Span | None = None) -> ast.Task | None:
+    syntax = syntax_of(path)
+    if syntax is None:
+        reporter.error(f"unknown task file type '{path.suffix}' (expected .task, .yaml or .yml)",
+                       span or ast.Span(str(path), 1, 1))
+        return None
+    text = _read(path, reporter, span)
+    return None if text is None else parse_text(text, str(path), reporter, syntax)
+
+
+def load_task(path: str | Path) -> ast.Task:
+    """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files."""
+    reporter = Reporter()
+    path = Path(path)
+    task = _parse_path(path, reporter)
+    if task is not None:
+        task = _merge_includes(task, path, reporter, [path.resolve()])
+        validate(task, reporter, path.parent)
+    reporter.raise_if_errors()
+    if task is None:
+        raise TaskError(reporter.diagnostics, reporter.sources)
+    return task
+
+
+_DECLARATIONS = ("params", "markers", "skills", "subtrees", "policies")
+
+
+def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[Path]) -> ast.Task:
+    """``task`` with the declarations of its includes (recursively) prepended, paths made relative to
+    ``stack[0]``'s folder; reports missing files and include cycles at the include."""
+    merged = {name: [] for name in _DECLARATIONS}
+    for include in task.includes:
+        target = (path.parent / include.path)
+        resolved = target.resolve()
+        if resolved in stack:
+            chain = " -> ".join(p.name for p in [*stack[stack.index(resolved):], resolved])
+            reporter.error(f"include cycle: {chain}", include.span)
+            continue
+        if len(stack) >= MAX_INCLUDE_DEPTH:
+            reporter.error(f"includes nested deeper than {MAX_INCLUDE_DEPTH}", include.span)
+            continue
+        if not target.is_file():
+            reporter.error(f"included file not found: {include.path}", include.span)
+            continue
+        included = _parse_path(target, reporter, include.span)
+        if included is None:
+            continue
+        included = _merge_includes(included, target, reporter, [*stack, resolved])
+        included = _rebase(included, target.parent, stack[0].parent)
+        for name in _DECLARATIONS:
+            merged[name].extend(getattr(included, name))
+    if not task.includes:
+        return task
+    return dataclasses.replace(task, **{n: (*merged[n], *getattr(task, n)) for n in _DECLARATIONS})
+
+
+def _rebase(task: ast.Task, folder: Path, base: Path) -> ast.Task:
+    """Skill folders and data files of an included task, relative to ``base`` instead of ``folder``."""
+    def rel(p: str) -> str:
+        return os.path.relpath(folder / p, base) if not os.path.isabs(p) else p
+
+    skills = tuple(dataclasses.replace(s, path=rel(s.path)) for s in task.skills)
+    policies = tuple(dataclasses.replace(p, data=rel(p.data)) if p.data else p for p in task.policies)
+    return dataclasses.replace(task, skills=skills, policies=policies)
+
+
+def check_file(path: str | Path) -> list:
+    """Every diagnostic of ``path`` (empty when the task is valid); never raises for bad input."""
+    try:
+        load_task(path)
+    except TaskError as error:
+        return error.diagnostics
+    return []
+
+
+def parse_param_override(text: str, task: ast.Task) -> tuple[str, ast.Expr]:
+    """``name=value`` from the command line -> (name, typed expression) for parameter ``name``.
+
+    Numbers accept units (``0.5``, ``10 s``); bools ``true/false/yes/no/1/0``; strings are taken as
+    written; markers are a declared marker's name or ArUco id; vectors ``x,y,z`` or ``(x, y, z)``; poses
+    any pose expression (``pose(box).offset(0, 0, 0.1)``) or ``x,y,z`` for a position.
+    Raises UserError with a precise message.
+    """
+    from skilldsl.lang.overrides import convert_override
+
+    if "=" not in text:
+        raise UserError(f"--param expects name=value, not {text!r}")
+    name, value = (part.strip() for part in text.split("=", 1))
+    param = task.param(name)
+    if param is None:
+        from skilldsl.lang.errors import did_you_mean
+
+        hint = did_you_mean(name, [p.name for p in task.params])
+        known = ", ".join(p.name for p in task.params) or "none"
+        raise UserError(f"--param: task '{task.name}' has no parameter '{name}'"
+                        + (f"; {hint}" if hint else f" (parameters: {known})"))
+    return name, convert_override(param, value, task)
+
+
+def apply_overrides(task: ast.Task, overrides) -> ast.Task:
+    """``task`` with parameter defaults replaced by ``overrides`` (``["name=value", ...]`` or a dict)."""
+    if isinstance(overrides, dict):
+        overrides = [f"{k}={v}" for k, v in overrides.items()]
+    values = dict(parse_param_override(item, task) for item in overrides)
+    params = tuple(dataclasses.replace(p, default=values[p.name]) if p.name in values else p for p in task.params)
+    return dataclasses.replace(task, params=params)

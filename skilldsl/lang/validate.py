@@ -1,0 +1,134 @@
+"""Semantic validation of a Task before the first tick: names, types, arities, files, cycles, reactivity.
+
+Every problem is reported to a :class:`~skilldsl.lang.errors.Reporter`; nothing stops at the first one.
+"""
+
+from __future__ import annotations
+
+import inspect
+from pathlib import Path
+
+from skilldsl.lang import ast
+from skilldsl.lang.errors import Reporter
+from skilldsl.lang.expressions import Scope, TypeChecker
+from skilldsl.lang.registry import actions, conditions
+from skilldsl.lang.validate_tree import TreeValidator
+
+#: Per-call skill parameters every encoder accepts (see :meth:`skilldsl.encoders.base.Encoder.generate`).
+COMMON_SKILL_PARAMS = ("duration", "dt")
+
+
+def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -> None:
+    """Check ``task`` (includes already merged); ``base_dir`` resolves relative file paths (skills, data)."""
+    had_errors = reporter.has_errors
+    base_dir = base_dir or (Path(task.path).parent if task.path else Path("."))
+    if not task.name:
+        reporter.error("missing 'task' (the task's name)", task.span)
+    _duplicates(task, reporter)
+    scope = Scope({}, frozenset(m.name for m in task.markers), {n: c.params for n, c in conditions().items()})
+    checker = TypeChecker(scope, reporter)
+    params: dict[str, str] = {}
+    for param in task.params:
+        if param.default is not None and param.type:
+            checker.scope = Scope(dict(params), scope.markers, scope.predicates)
+            checker.check(param.default, param.type, f"the default of parameter '{param.name}'")
+        if param.type:
+            params[param.name] = param.type
+    scope = Scope(params, scope.markers, scope.predicates)
+    checker.scope = scope
+    for skill in task.skills:
+        _skill(skill, checker, reporter, base_dir)
+    for policy in task.policies:
+        _policy(policy, checker, reporter, base_dir)
+    tree = TreeValidator(task, scope, reporter, actions())
+    for subtree in task.subtrees:
+        tree.subtree(subtree)
+    if task.tree is None and not had_errors:
+        reporter.error("missing 'tree' (the behaviour tree to run)", task.span)
+    if task.tree is not None:
+        tree.check(task.tree, scope)
+    tree.subtree_cycles()
+
+
+def _duplicates(task: ast.Task, reporter: Reporter) -> None:
+    for what, items in (("parameter", task.params), ("marker", task.markers), ("skill", task.skills),
+                        ("subtree", task.subtrees), ("policy", task.policies)):
+        seen: dict[str, ast.Node] = {}
+        for item in items:
+            if item.name in seen:
+                reporter.error(f"duplicate {what} '{item.name}' (first declared at {seen[item.name].span})",
+                               item.span)
+            else:
+                seen[item.name] = item
+    ids: dict[int, ast.Marker] = {}
+    for marker in task.markers:
+        if marker.marker_id in ids and ids[marker.marker_id].name != marker.name:
+            reporter.error(f"markers '{ids[marker.marker_id].name}' and '{marker.name}' have the same id "
+                           f"{marker.marker_id}", marker.span)
+        ids.setdefault(marker.marker_id, marker)
+    markers = {m.name for m in task.markers}
+    for param in task.params:
+        if param.name in markers:
+            reporter.error(f"parameter '{param.name}' has the name of a marker", param.span)
+    for name in ("bb", "true", "false", "and", "or", "not", "x", "y", "z"):
+        for item in (*task.params, *task.markers):
+            if item.name == name:
+                reporter.error(f"'{name}' is reserved and cannot name a parameter or marker", item.span)
+
+
+def _encoder_class(name: str):
+    try:
+        from skilldsl.encoders import available_encoders, encoder_class
+    except Exception:  # noqa: BLE001 - encoders unavailable: skip encoder-specific checks
+        return None, None
+    names = available_encoders()
+    return (encoder_class(name) if name in names else None), names
+
+
+def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:
+    if skill.path and not (base_dir / skill.path).is_dir():
+        reporter.error(f"skill folder '{skill.path}' of skill '{skill.name}' not found "
+                       f"(relative to {base_dir})", skill.span)
+    accepted_params = set(COMMON_SKILL_PARAMS)
+    hyper_names = None
+    if skill.encoder is not None:
+        cls, names = _encoder_class(skill.encoder)
+        if names is not None and cls is None:
+            reporter.unknown("encoder", skill.encoder, skill.span, names)
+        if cls is not None:
+            accepted_params |= set(cls.generate_params)
+            hyper_names = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
+    else:
+        accepted_params = None
+    for option in skill.hyperparameters:
+        if hyper_names is not None and option.name not in hyper_names:
+            reporter.unknown(f"hyperparameter of encoder '{skill.encoder}'", option.name, option.span, hyper_names)
+        checker.infer(option.value)
+    for option in skill.params:
+        if accepted_params is not None and option.name not in accepted_params:
+            reporter.unknown(f"parameter of skill '{skill.name}'", option.name, option.span, accepted_params)
+        checker.check(option.value, "number", f"skill parameter '{option.name}'")
+
+
+def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:
+    if not policy.inputs:
+        reporter.error(f"policy '{policy.name}' has no inputs", policy.span)
+    if not policy.outputs:
+        reporter.error(f"policy '{policy.name}' has no outputs", policy.span)
+    for expr in policy.inputs:
+        checker.check(expr, "number|vector", "a policy input")
+    if len(set(policy.outputs)) != len(policy.outputs):
+        reporter.error(f"policy '{policy.name}' lists an output twice", policy.span)
+    try:
+        from skilldsl.learning.bls import BroadLearningSystem
+
+        names = [p for p in inspect.signature(BroadLearningSystem.__init__).parameters if p != "self"]
+    except Exception:  # noqa: BLE001 - BLS unavailable: no hyperparameter name check
+        names = None
+    for option in policy.hyperparameters:
+        if names is not None and option.name not in names:
+            reporter.unknown("BLS hyperparameter", option.name, option.span, names)
+        checker.infer(option.value)
+    if policy.data is not None and not (base_dir / policy.data).is_file():
+        reporter.error(f"data file '{policy.data}' of policy '{policy.name}' not found (relative to {base_dir})",
+                       policy.span)

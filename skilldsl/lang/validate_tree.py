@@ -1,0 +1,264 @@
+"""Validation of the behaviour tree and subtrees: node arguments, child counts, calls, cycles, reactivity."""
+
+from __future__ import annotations
+
+from skilldsl.lang import ast
+from skilldsl.lang.errors import Reporter
+from skilldsl.lang.expressions import Scope, TypeChecker
+from skilldsl.lang.registry import ActionSpec
+
+_KIND = {
+    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Retry: "retry",
+    ast.Repeat: "repeat", ast.Timeout: "timeout", ast.Invert: "invert", ast.ForceSuccess: "force_success",
+    ast.ForceFailure: "force_failure", ast.Guard: "guard", ast.Learn: "learn", ast.SkillCall: "skill",
+    ast.MoveHome: "home", ast.Wait: "wait", ast.ActionCall: "action", ast.SubtreeCall: "subtree",
+}
+
+
+def kind_of(node: ast.TreeNode) -> str:
+    """The keyword of a node (``sequence``, ``retry``, ``skill`` ...)."""
+    return _KIND.get(type(node), type(node).__name__.lower())
+
+
+class TreeValidator:
+    """Checks tree nodes against the task's declarations and the registered actions."""
+
+    def __init__(self, task: ast.Task, scope: Scope, reporter: Reporter, registered: dict[str, ActionSpec]):
+        self.task, self.scope, self.r, self.actions = task, scope, reporter, registered
+        self.calls: dict[str, list[ast.SubtreeCall]] = {}  # subtree name -> the calls in its body
+        self._current: str | None = None
+        self._long: dict[int, bool] = {}
+
+    # ------------------------------------------------------------------------------- entry points
+    def subtree(self, subtree: ast.Subtree) -> None:
+        params = dict(self.scope.params)
+        checker = TypeChecker(self.scope, self.r)
+        seen = set()
+        for p in subtree.params:
+            if p.name in seen:
+                self.r.error(f"duplicate parameter '{p.name}' of subtree '{subtree.name}'", p.span)
+            seen.add(p.name)
+            if p.default is not None and p.type:
+                checker.check(p.default, p.type, f"the default of parameter '{p.name}'")
+            if p.type:
+                params[p.name] = p.type
+        self._current = subtree.name
+        self.calls.setdefault(subtree.name, [])
+        if subtree.body is None:
+            self.r.error(f"subtree '{subtree.name}' has no tree", subtree.span)
+        else:
+            self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates))
+        self._current = None
+
+    def check(self, root: ast.TreeNode, scope: Scope) -> None:
+        """Check ``root`` and everything below it (iteratively: deep trees cannot overflow the stack)."""
+        checker = TypeChecker(scope, self.r)
+        stack = [root]
+        while stack:
+            node = stack.pop()
+            getattr(self, "_" + kind_of(node), self._leaf)(node, checker)
+            stack.extend(reversed([c for c in node.children_nodes() if isinstance(c, ast.TreeNode)]))
+
+    def subtree_cycles(self) -> None:
+        """Report each cycle of subtrees calling each other once, at a call that closes it."""
+        state: dict[str, int] = {}  # 1 = on the current path, 2 = done
+
+        def visit(name: str, path: list[str]) -> None:
+            state[name] = 1
+            for call in self.calls.get(name, []):
+                if state.get(call.subtree) == 1:
+                    cycle = " -> ".join([*path[path.index(call.subtree):], call.subtree])
+                    self.r.error(f"subtrees call each other in a cycle: {cycle}", call.span)
+                elif call.subtree in self.calls and state.get(call.subtree) is None:
+                    visit(call.subtree, [*path, call.subtree])
+            state[name] = 2
+
+        for name in list(self.calls):
+            if state.get(name) is None:
+                visit(name, [name])
+
+    # ----------------------------------------------------------------------------------- nodes
+    def _composite(self, node: ast.Composite, checker: TypeChecker) -> None:
+        kind = kind_of(node)
+        if not node.children:
+            self.r.error(f"{kind} has no children", node.span)
+        reactive = (isinstance(node, ast.Sequence | ast.Fallback) and not node.memory)
+        if reactive or isinstance(node, ast.Parallel):
+            long = [c for c in node.children if self.long_running(c)]
+            if len(long) > 1 and reactive:
+                self.r.error(
+                    f"reactive {kind} has {len(long)} long-running children (e.g. {kind_of(long[0])} at "
+                    f"{long[0].span}); a reactive composite re-ticks them every tick",
+                    long[1].span, f"use '{kind} memory', or move all but one long-running action out")
+
+    _sequence = _fallback = _composite
+
+    def _parallel(self, node: ast.Parallel, checker: TypeChecker) -> None:
+        self._composite(node, checker)
+        if node.policy == "threshold":
+            if node.success is None and node.failure is None:
+                self.r.error("parallel threshold needs success = N and/or failure = N", node.span)
+            for value, what in ((node.success, "success"), (node.failure, "failure")):
+                if value is not None:
+                    self._count(value, checker, f"parallel {what} threshold", len(node.children))
+        else:
+            for value in (node.success, node.failure):
+                if value is not None:
+                    self.r.error(f"thresholds only apply to 'parallel threshold', not '{node.policy}'",
+                                 value.span)
+
+    def _count(self, expr: ast.Expr, checker: TypeChecker, what: str, most: int | None = None) -> None:
+        checker.check(expr, "number", what)
+        if isinstance(expr, ast.Number):
+            value = expr.value
+            if expr.unit is not None or value != int(value) or value < 1:
+                self.r.error(f"{what} must be a whole number of at least 1, not {value}", expr.span)
+            elif most is not None and value > most:
+                self.r.error(f"{what} {value} is more than the {most} children", expr.span)
+
+    def _decorator(self, node: ast.Decorator, checker: TypeChecker) -> None:
+        if node.child is None:
+            self.r.error(f"{kind_of(node)} has no child", node.span)
+
+    _invert = _force_success = _force_failure = _decorator
+
+    def _retry(self, node, checker) -> None:
+        self._decorator(node, checker)
+        if node.times is not None:
+            self._count(node.times, checker, f"the count of {kind_of(node)}")
+
+    _repeat = _retry
+
+    def _timeout(self, node: ast.Timeout, checker) -> None:
+        self._decorator(node, checker)
+        if node.seconds is not None:
+            self._seconds(node.seconds, checker, "the timeout")
+
+    def _seconds(self, expr, checker, what) -> None:
+        checker.check(expr, "number", what)
+        if isinstance(expr, ast.Number):
+            if expr.unit not in (None, "s", "ms"):
+                self.r.error(f"{what} is a time: use s or ms, not {expr.unit}", expr.span)
+            elif expr.value <= 0 and what == "the timeout":
+                self.r.error(f"{what} must be positive", expr.span)
+            elif expr.value < 0:
+                self.r.error(f"{what} cannot be negative", expr.span)
+
+    def _guard(self, node: ast.Guard, checker) -> None:
+        self._decorator(node, checker)
+        if node.condition is None:
+            self.r.error("guard has no condition", node.span)
+        elif self.long_running(node.condition):
+            self.r.error("a guard's condition must not be a long-running action", node.condition.span)
+
+    def _learn(self, node: ast.Learn, checker) -> None:
+        self._decorator(node, checker)
+        self._policy_name(node.policy, node.span)
+        if node.point is not None:
+            checker.check(node.point, "vector", "the point of learn")
+        if node.relabel == "success_offset" and node.point is None:
+            self.r.error("relabel = success_offset needs point = <vector expression>", node.span)
+
+    def _policy_name(self, name: str, span) -> None:
+        if name and self.task.policy(name) is None:
+            self.r.unknown("policy", name, span, [p.name for p in self.task.policies])
+
+    def _leaf(self, node, checker) -> None:
+        if isinstance(node, ast.Condition):
+            checker.check(node.expr, "bool", "a condition")
+        elif isinstance(node, ast.Look):
+            for marker in node.markers:
+                checker.check(marker, "marker", "what look looks for")
+        elif isinstance(node, ast.SetBlackboard):
+            checker.infer(node.value)
+        elif isinstance(node, ast.Predict):
+            self._policy_name(node.policy, node.span)
+        elif isinstance(node, ast.Gripper) and node.command not in ast.GRIPPER_COMMANDS:
+            self.r.unknown("gripper command", node.command, node.span, ast.GRIPPER_COMMANDS)
+
+    def _skill(self, node: ast.SkillCall, checker) -> None:
+        skill = self.task.skill(node.skill)
+        if skill is None:
+            self.r.unknown("skill", node.skill, node.span, [s.name for s in self.task.skills])
+        if node.goal is None:
+            self.r.error(f"skill '{node.skill}' needs a goal (goal = <pose>)", node.span)
+        else:
+            checker.check(node.goal, "pose", "the goal")
+        if node.start is not None:
+            checker.check(node.start, "pose", "the start")
+        for option in node.params:
+            checker.check(option.value, "number", f"skill parameter '{option.name}'")
+        if skill is not None and skill.encoder is not None:
+            from skilldsl.lang.validate import COMMON_SKILL_PARAMS, _encoder_class
+
+            cls, _ = _encoder_class(skill.encoder)
+            if cls is not None:
+                accepted = {*COMMON_SKILL_PARAMS, *cls.generate_params}
+                for option in node.params:
+                    if option.name not in accepted:
+                        self.r.unknown(f"parameter of skill '{node.skill}'", option.name, option.span, accepted)
+
+    def _home(self, node: ast.MoveHome, checker) -> None:
+        if node.duration is not None:
+            self._seconds(node.duration, checker, "the duration of home")
+
+    def _wait(self, node: ast.Wait, checker) -> None:
+        self._seconds(node.seconds, checker, "the duration of wait")
+
+    def _action(self, node: ast.ActionCall, checker) -> None:
+        spec = self.actions.get(node.action)
+        if spec is None:
+            self.r.unknown("action", node.action, node.span, self.actions)
+            for option in node.args:
+                checker.infer(option.value)
+            return
+        self._arguments(node, node.args, dict(spec.params), set(spec.required), checker, f"action '{node.action}'")
+
+    def _subtree(self, node: ast.SubtreeCall, checker) -> None:
+        if self._current is not None:
+            self.calls.setdefault(self._current, []).append(node)
+        subtree = self.task.subtree(node.subtree)
+        if subtree is None:
+            self.r.unknown("subtree", node.subtree, node.span, [s.name for s in self.task.subtrees])
+            for option in node.args:
+                checker.infer(option.value)
+            return
+        params = {p.name: p.type for p in subtree.params}
+        required = {p.name for p in subtree.params if p.default is None}
+        self._arguments(node, node.args, params, required, checker, f"subtree '{node.subtree}'")
+
+    def _arguments(self, node, args, params: dict[str, str], required: set[str], checker, what: str) -> None:
+        given = set()
+        for option in args:
+            if option.name in given:
+                self.r.error(f"argument '{option.name}' given twice", option.span)
+            given.add(option.name)
+            if option.name not in params:
+                self.r.unknown(f"argument of {what}", option.name, option.span, params)
+                checker.infer(option.value)
+            else:
+                checker.check(option.value, params[option.name] or None, f"argument '{option.name}'")
+        missing = sorted(required - given)
+        if missing:
+            self.r.error(f"{what} needs argument{'s' if len(missing) > 1 else ''} {', '.join(missing)}", node.span)
+
+    # ------------------------------------------------------------------------------- long-running
+    def long_running(self, node: ast.TreeNode, depth: int = 0) -> bool:
+        """Whether ``node`` may stay RUNNING over several ticks (contains a motion, a wait, a user action)."""
+        key = id(node)
+        if key in self._long:
+            return self._long[key]
+        result = False
+        for n in node.walk():
+            if isinstance(n, ast.SkillCall | ast.MoveHome | ast.Wait):
+                result = True
+            elif isinstance(n, ast.ActionCall):
+                spec = self.actions.get(n.action)
+                result = spec is None or spec.long_running
+            elif isinstance(n, ast.SubtreeCall) and depth < 20:
+                subtree = self.task.subtree(n.subtree)
+                result = bool(subtree and subtree.body and self.long_running(subtree.body, depth + 1))
+            if result:
+                break
+        self._long[key] = result
+        return result
