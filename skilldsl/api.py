@@ -85,13 +85,14 @@ def compile(task, params: Mapping[str, Any] | None = None):  # noqa: A001 - the 
 
 def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,
              trace: str | Path | None = None, scene: Any = None, tick_hz: float = DEFAULT_TICK_HZ,
-             max_time: float | None = DEFAULT_MAX_TIME) -> RunResult:
+             max_time: float | None = DEFAULT_MAX_TIME, listener=None) -> RunResult:
     """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.RunResult`.
 
     ``robot`` is ``"kinematic"``, ``"pybullet"`` or a :class:`~skilldsl.robot.Robot` instance (not closed
     here); ``params`` override the task's parameter defaults (values, or strings as with ``--param``);
     ``seed`` makes the simulated robot deterministic; ``trace`` a JSON-lines trace path; ``tick_hz`` and
-    ``max_time`` [s] are in robot time. A skill whose model is missing is trained first.
+    ``max_time`` [s] are in robot time; ``listener(outcome)`` hears each action's outcome as it happens.
+    A skill whose model is missing is trained first.
     """
     if isinstance(task, (str, Path)):
         task = load_task(task)
@@ -101,7 +102,7 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     try:
         metadata = {"task": task.name, "path": task.path, "seed": seed}
         return run(compiled.tree, compiled.context(instance), tick_hz=tick_hz, max_time=max_time, trace=trace,
-                   metadata=metadata)
+                   metadata=metadata, listener=listener)
     finally:
         if owned:
             instance.close()

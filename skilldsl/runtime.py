@@ -19,6 +19,7 @@ from __future__ import annotations
 import json
 import math
 import time as wall
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -80,8 +81,9 @@ class RunResult:
 class _Recorder(py_trees.visitors.VisitorBase):
     """Sees every node as it is ticked; turns status changes, completions and halts into trace events."""
 
-    def __init__(self, root: py_trees.behaviour.Behaviour, context: RunContext, sink):
+    def __init__(self, root: py_trees.behaviour.Behaviour, context: RunContext, sink, listener=None):
         super().__init__(full=False)
+        self.listener = listener
         self.context = context
         self.sink = sink
         self.paths = _node_paths(root)
@@ -133,18 +135,22 @@ class _Recorder(py_trees.visitors.VisitorBase):
 
     def outcome(self, node: Leaf, status: str, message: str | None = None) -> None:
         start = self.started.pop(node.id, self.now)
-        self.outcomes.append(NodeOutcome(self.paths[node.id], node.kind, status, start, self.now,
-                                         message if message is not None else node.feedback_message,
-                                         node.source))
+        outcome = NodeOutcome(self.paths[node.id], node.kind, status, start, self.now,
+                              message if message is not None else node.feedback_message, node.source)
+        self.outcomes.append(outcome)
+        if self.listener is not None:
+            self.listener(outcome)
 
 
 def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot: Robot | RunContext,
         tick_hz: float = DEFAULT_TICK_HZ, max_time: float | None = DEFAULT_MAX_TIME,
-        trace: str | Path | None = None, metadata: dict[str, Any] | None = None) -> RunResult:
+        trace: str | Path | None = None, metadata: dict[str, Any] | None = None,
+        listener: Callable[[NodeOutcome], None] | None = None) -> RunResult:
     """Tick ``tree`` against ``robot`` (or a prepared :class:`RunContext`) until it ends; see the module doc.
 
     ``tick_hz`` [Hz] of robot time; ``max_time`` [s] of robot time (None: no limit); ``trace`` a path for
-    the JSON-lines trace; ``metadata`` goes into the trace's start event.
+    the JSON-lines trace; ``metadata`` goes into the trace's start event; ``listener`` is called with each
+    :class:`NodeOutcome` as it happens (the CLI prints skills' outcomes with it).
     """
     if not tick_hz > 0:
         raise ValueError(f"tick_hz must be positive, got {tick_hz}")
@@ -157,7 +163,7 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     started_wall = wall.perf_counter()
     with _TraceSink(trace) as sink:
         tree.setup(context=context)
-        recorder = _Recorder(tree.root, context, sink)
+        recorder = _Recorder(tree.root, context, sink, listener)
         tree.add_visitor(recorder)
         sink({"event": "start", "t": 0.0, "robot": type(context.robot).__name__, "tick_hz": tick_hz,
               "max_time": max_time, **(metadata or {})})

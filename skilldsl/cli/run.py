@@ -1,0 +1,84 @@
+"""``skilldsl run FILE``: compile a task and tick it against a robot, printing each skill's outcome.
+
+Exit code 0 when the tree ends in SUCCESS, 1 in FAILURE (or at the time limit), 2 for invalid input, 130
+when interrupted (the tree is halted first: running skills stop the robot).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from skilldsl.api import ROBOTS, load_task, run_task
+from skilldsl.errors import UserError
+from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, NodeOutcome
+
+EXIT_OK, EXIT_FAILED = 0, 1
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("run", help="run a task on a robot",
+                                   description="Compile a task file and tick it against a robot.")
+    parser.add_argument("file", metavar="FILE", help="task file (.task or .yaml)")
+    parser.add_argument("--robot", choices=ROBOTS, default="kinematic",
+                        help="robot to run on (default: kinematic, a dry run without physics)")
+    parser.add_argument("--scene", metavar="SCENE.yaml", help="scene file of the robot's world")
+    parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a task parameter (repeatable)")
+    parser.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")
+    parser.add_argument("--trace", metavar="PATH", help="write a JSON-lines trace of the run here")
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    parser.add_argument("--max-time", type=_positive, default=DEFAULT_MAX_TIME, metavar="S",
+                        help=f"halt the tree after S seconds of robot time (default {DEFAULT_MAX_TIME:g})")
+    parser.add_argument("--tick-hz", type=_positive, default=DEFAULT_TICK_HZ, metavar="HZ",
+                        help=f"tick frequency in robot time (default {DEFAULT_TICK_HZ:g})")
+    parser.set_defaults(handler=run)
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, not {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, not {text!r}")
+    return value
+
+
+def _print_outcome(outcome: NodeOutcome) -> None:
+    """One line per skill (and per failed or halted action) as it ends."""
+    if outcome.kind != "skill" and outcome.status == "SUCCESS":
+        return
+    name = outcome.node.rsplit("/", 1)[-1]
+    print(f"  {name:<24} {outcome.status:<8} {outcome.start:7.2f}-{outcome.end:.2f} s  {outcome.message}",
+          flush=True)
+
+
+def run(args) -> int:
+    from skilldsl.lang.loader import apply_overrides
+
+    task = load_task(args.file)
+    if args.param:
+        task = apply_overrides(task, args.param)
+    if not args.json:
+        print(f"task {task.name} on the {args.robot} robot", flush=True)
+    try:
+        result = run_task(task, robot=args.robot, seed=args.seed, trace=args.trace, scene=args.scene,
+                          tick_hz=args.tick_hz, max_time=args.max_time,
+                          listener=None if args.json else _print_outcome)
+    except KeyboardInterrupt:
+        if args.trace:
+            print(f"trace: {args.trace}", file=sys.stderr)
+        raise
+    except (OSError, ValueError) as error:  # e.g. an unwritable trace path
+        raise UserError(str(error)) from None
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=1))
+    else:
+        reason = f" ({result.reason})" if result.reason else ""
+        print(f"task {task.name}: {result.status}{reason} after {result.duration:.2f} s of robot time, "
+              f"{result.ticks} ticks, {result.wall_time:.2f} s wall time")
+        if args.trace:
+            print(f"trace: {args.trace}")
+    return EXIT_OK if result.succeeded else EXIT_FAILED
