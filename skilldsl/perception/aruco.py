@@ -74,6 +74,25 @@ def fit_plane(points: np.ndarray, inlier_tol_m: float = 0.002) -> tuple[np.ndarr
     return centroid, normal, float(np.sqrt(np.mean(residual[inliers] ** 2)))
 
 
+def grow_quad(corners: np.ndarray, offset_px: float) -> np.ndarray:
+    """Corners (4, 2) of the quad whose four edge lines are moved ``offset_px`` outwards.
+
+    Contour refinement fits the edges through the centres of the outermost dark pixels, half a pixel inside
+    the true edge of the square; growing the quad by 0.5 px removes that scale bias (about 2 % of the
+    distance for a 45 px tag).
+    """
+    centre = corners.mean(axis=0)
+    edges = np.roll(corners, -1, axis=0) - corners           # edge i runs from corner i to corner i + 1
+    normals = np.column_stack([edges[:, 1], -edges[:, 0]]) / np.linalg.norm(edges, axis=1, keepdims=True)
+    outward = np.sign(np.einsum("ij,ij->i", normals, corners - centre))[:, None] * normals
+    grown = np.empty_like(corners)
+    for i in range(4):
+        # Corner i joins edge i - 1 and edge i: move it so that it is offset_px from both lines.
+        n = np.vstack([outward[i - 1], outward[i]])
+        grown[i] = corners[i] + np.linalg.solve(n, np.full(2, offset_px))
+    return grown
+
+
 def kabsch(model: np.ndarray, measured: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rotation R and translation t minimising ||R model + t - measured|| (rows are points)."""
     model_c, measured_c = model.mean(axis=0), measured.mean(axis=0)
@@ -94,11 +113,13 @@ class MarkerDetector:
     use_depth : refine poses with the depth image (else IPPE only).
     max_reprojection_error_px : detections whose IPPE fit is worse than this are dropped.
     outlier_distance_m : across frames, detections this far from the median position are dropped.
+    edge_offset_px : the detected quad is grown by this much to undo the contour fit's inward bias.
     """
 
     def __init__(self, dictionary: str = DEFAULT_DICTIONARY, marker_size_m: float = DEFAULT_MARKER_SIZE_M,
                  *, marker_sizes: dict[int, float] | None = None, use_depth: bool = True,
-                 max_reprojection_error_px: float = 2.0, outlier_distance_m: float = 0.01) -> None:
+                 max_reprojection_error_px: float = 2.0, outlier_distance_m: float = 0.01,
+                 edge_offset_px: float = 0.5) -> None:
         if not marker_size_m > 0:
             raise ValueError(f"marker_size_m must be positive, got {marker_size_m}")
         try:
@@ -110,6 +131,7 @@ class MarkerDetector:
         self.use_depth = use_depth
         self.max_reprojection_error_px = float(max_reprojection_error_px)
         self.outlier_distance_m = float(outlier_distance_m)
+        self.edge_offset_px = float(edge_offset_px)
         params = cv2.aruco.DetectorParameters()
         # Contour refinement fits lines to the whole edges of the square. On 30 mm tags at 0.3-0.5 m it was
         # about 10x more accurate than SUBPIX (corner windows of 1-2 px) and than no refinement, and
@@ -138,7 +160,8 @@ class MarkerDetector:
         for marker_corners, marker_id in zip(corners, ids, strict=True):
             if ids.count(marker_id) > 1:
                 continue
-            detection = self._estimate(frame, int(marker_id), marker_corners.reshape(4, 2).astype(float))
+            quad = grow_quad(marker_corners.reshape(4, 2).astype(float), self.edge_offset_px)
+            detection = self._estimate(frame, int(marker_id), quad)
             if detection is not None:
                 detections.append(detection)
         return detections

@@ -1,10 +1,11 @@
 """Marker pose estimation against ground truth, blind and empty images, averaging over frames.
 
-Errors measured when this file was written (30 mm tags, 36 viewpoints per case below): at 640x480 mean
-0.02 mm / 0.06 deg, max 0.08 mm / 0.2 deg without noise; with pixel noise (4 levels) and 1 mm depth noise
-over 3 frames mean 0.02 mm / 0.4 deg, max 0.08 mm / 0.7 deg; at 320x240 mean 0.05 mm / 0.23 deg, max
-0.18 mm / 0.7 deg (one of 36 views, 0.5 m at 45 deg, not detected). IPPE alone (no depth) is off by
-8-17 mm in distance: a 30 mm tag is ~45 px wide and the corners' half-pixel convention changes its scale.
+Errors measured when this file was written (30 mm tags, 36 viewpoints at 0.3/0.4/0.5 m, 0-45 deg off the
+tag normal): at 640x480 mean 0.014 mm / 0.06 deg, max 0.06 mm / 0.2 deg without noise; with pixel noise
+(4 levels) and 1 mm depth noise over 3 frames mean 0.02 mm / 0.4 deg, max 0.08 mm / 0.7 deg; at 320x240
+mean 0.05 mm / 0.23 deg, max 0.19 mm / 0.7 deg (one view, 0.5 m at 45 deg, not detected). IPPE alone (no
+depth): 0.9 mm / 0.36 deg mean, 3.4 mm / 1.1 deg max at 640x480; 2.9 mm mean, 14 mm max at 320x240.
+The tests below assert the issue's bounds (5 mm / 3 deg) and print the errors (pytest -s).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from skilldsl.geometry import Pose
 from skilldsl.perception import MarkerDetector
+from skilldsl.perception.aruco import fit_plane, grow_quad, kabsch, square_model
 from skilldsl.robot.base import CameraFrame
 from skilldsl.sim.camera import WristCamera
 from skilldsl.sim.markers import marker_pose_ground_truth
@@ -150,3 +152,46 @@ def test_detector_settings_are_validated():
     with pytest.raises(ValueError, match="marker_size_m"):
         MarkerDetector(marker_size_m=0.0)
     assert MarkerDetector(marker_sizes={4: 0.05}).size_of(4) == 0.05
+
+
+def test_unusable_depth_falls_back_to_the_image_alone(cell):
+    """Depth that sees nothing (all far) is not trusted: the IPPE pose is kept, and marked as such."""
+    camera = WristCamera(cell.client, 640, 480, markers=[cell.top])
+    truth = marker_pose_ground_truth(cell.client, cell.top)
+    frame = camera.render(view_pose(truth.position, 0.35, 15.0, 40.0))
+    far = CameraFrame(frame.rgb, np.full_like(frame.depth, camera.far), frame.intrinsics, frame.camera_pose)
+    seen = MarkerDetector().observe([far])[7]
+    assert seen.extra["depth_refined_frames"] == 0
+    assert MarkerDetector().observe([frame])[7].extra["depth_refined_frames"] == 1
+    position_error, angle_error = seen.pose.distance_to(truth)
+    assert position_error < 0.03 and angle_error < 5.0
+
+
+def test_grow_quad_moves_every_edge_outwards_by_the_offset():
+    square = np.array([[10.0, 10.0], [30.0, 10.0], [30.0, 30.0], [10.0, 30.0]])
+    np.testing.assert_allclose(grow_quad(square, 0.5), [[9.5, 9.5], [30.5, 9.5], [30.5, 30.5], [9.5, 30.5]])
+    turn = Rotation.from_euler("z", 33, degrees=True).as_matrix()[:2, :2]
+    rhombus = np.array([[0.0, 0.0], [20.0, 0.0], [28.0, 12.0], [8.0, 12.0]]) @ turn.T
+    grown = grow_quad(rhombus, 1.0)
+    for i in range(4):  # each grown edge is parallel to the original one, 1 px further from the centre
+        a, b = rhombus[i], rhombus[(i + 1) % 4]
+        normal = np.array([b[1] - a[1], a[0] - b[0]]) / np.linalg.norm(b - a)
+        np.testing.assert_allclose(abs((grown[i] - a) @ normal), 1.0)
+        np.testing.assert_allclose(abs((grown[(i + 1) % 4] - a) @ normal), 1.0)
+
+
+def test_kabsch_and_plane_fit_recover_known_transforms():
+    rng = np.random.default_rng(5)
+    rotation = Rotation.from_rotvec([0.3, -0.5, 1.1]).as_matrix()
+    model = square_model(0.03)
+    R, t = kabsch(model, model @ rotation.T + [0.1, -0.2, 0.4])
+    np.testing.assert_allclose(R, rotation, atol=1e-12)
+    np.testing.assert_allclose(t, [0.1, -0.2, 0.4], atol=1e-12)
+    normal = np.array([0.2, -0.1, 1.0]) / np.linalg.norm([0.2, -0.1, 1.0])
+    basis = np.linalg.svd(normal[None])[2][1:]
+    points = rng.uniform(-0.02, 0.02, (200, 2)) @ basis + [0.0, 0.0, 0.4]
+    points[:10] += 0.05 * normal  # outliers (something in front of the tag)
+    centroid, fitted, rms = fit_plane(points)
+    assert abs(abs(fitted @ normal) - 1.0) < 1e-9 and rms < 1e-9
+    assert abs((centroid - [0.0, 0.0, 0.4]) @ normal) < 1e-9
+    assert fit_plane(points[:5]) is None
