@@ -32,7 +32,7 @@ class ContainerShape:
     height: float
     wall: float = 0.006
     floor: float = 0.006
-    segments: int = 16
+    segments: int = 12           # at most 14: a compound shape holds 16 children (walls + floor + tab)
     mass: float = 0.15            # kg, without particles
     tab: float = 0.046            # side of the square tag tab [m]; 0 for none
     color: tuple[float, float, float, float] = (0.85, 0.3, 0.25, 1.0)
@@ -42,9 +42,9 @@ class ContainerShape:
         return self.inner_radius + self.wall
 
 
-CUP = ContainerShape(inner_radius=0.028, height=0.09)
+CUP = ContainerShape(inner_radius=0.026, height=0.09)
 BOTTLE = ContainerShape(inner_radius=0.024, height=0.14, mass=0.2, color=(0.25, 0.55, 0.3, 1.0))
-GLASS = ContainerShape(inner_radius=0.028, height=0.10, mass=0.12, color=(0.6, 0.75, 0.9, 1.0))
+GLASS = ContainerShape(inner_radius=0.026, height=0.10, mass=0.12, color=(0.6, 0.75, 0.9, 1.0))
 CONTAINER_SHAPES = {"cup": CUP, "bottle": BOTTLE, "glass": GLASS}
 
 
@@ -82,8 +82,8 @@ class SimObject:
     size: tuple[float, float, float] = (0.0, 0.0, 0.0)   # bounding box (x, y, z) [m]
 
 
-def _compound(world: World, boxes: list[tuple[tuple, tuple, tuple]], cylinders: list[tuple[float, float, tuple]],
-              color) -> tuple[int, int]:
+def _compound(world: World, boxes: list[tuple[tuple, tuple, tuple]],
+              cylinders: list[tuple[float, float, tuple]]) -> tuple[int, int]:
     """Collision and visual shapes of boxes (half extents, position, quaternion) and z cylinders
     (radius, length, position)."""
     kinds = [p.GEOM_BOX] * len(boxes) + [p.GEOM_CYLINDER] * len(cylinders)
@@ -95,9 +95,16 @@ def _compound(world: World, boxes: list[tuple[tuple, tuple, tuple]], cylinders: 
     kw = dict(shapeTypes=kinds, halfExtents=half, radii=radii, lengths=lengths, physicsClientId=world.client)
     collision = p.createCollisionShapeArray(collisionFramePositions=positions,
                                             collisionFrameOrientations=orientations, **kw)
-    visual = p.createVisualShapeArray(visualFramePositions=positions, visualFrameOrientations=orientations,
-                                      rgbaColors=[color] * len(kinds), **kw)
+    if len(kinds) > 16:
+        raise ValueError(f"a compound shape holds at most 16 children, not {len(kinds)}")
+    # Colours are set on the body afterwards: createVisualShapeArray crashes (pybullet 3.2.7) when given
+    # rgbaColors for more than 16 shapes.
+    visual = p.createVisualShapeArray(visualFramePositions=positions, visualFrameOrientations=orientations, **kw)
     return collision, visual
+
+
+def _paint(world: World, body: int, color) -> None:
+    p.changeVisualShape(body, -1, rgbaColor=color, physicsClientId=world.client)
 
 
 def _yaw_quaternion(angle: float) -> tuple[float, float, float, float]:
@@ -126,9 +133,10 @@ def make_container(world: World, name: str, kind: str, pose: Pose, tab_yaw: floa
         # upright from the robot side, z up.
         tag_pose = Pose([centre[0], centre[1], shape.height], _yaw_quaternion(tab_yaw + np.pi / 2))
     floor = [(shape.outer_radius, shape.floor, (0.0, 0.0, shape.floor / 2))]
-    collision, visual = _compound(world, boxes, floor, shape.color)
+    collision, visual = _compound(world, boxes, floor)
     body = p.createMultiBody(shape.mass, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
                              physicsClientId=world.client)
+    _paint(world, body, shape.color)
     p.changeDynamics(body, -1, lateralFriction=0.9, spinningFriction=0.003, rollingFriction=0.0005,
                      physicsClientId=world.client)
     d = 2 * shape.outer_radius
@@ -161,7 +169,8 @@ def fill_particles(world: World, container: SimObject, count: int, spec: Particl
     sphere = p.createCollisionShape(p.GEOM_SPHERE, radius=spec.radius, physicsClientId=world.client)
     visual = p.createVisualShape(p.GEOM_SPHERE, radius=spec.radius, rgbaColor=spec.color,
                                  physicsClientId=world.client)
-    bodies = p.createMultiBody(spec.mass, sphere, visual, batchPositions=positions, physicsClientId=world.client)
+    bodies = p.createMultiBody(spec.mass, sphere, visual, batchPositions=positions, useMaximalCoordinates=True,
+                               physicsClientId=world.client)
     bodies = list(bodies) if isinstance(bodies, list | tuple) else [bodies]
     for body in bodies:
         p.changeDynamics(body, -1, lateralFriction=spec.friction, rollingFriction=0.0002,
@@ -186,9 +195,10 @@ def make_box(world: World, name: str, pose: Pose, shape: BoxShape | None = None)
         centre = (-sx - shape.tab / 2 + 0.001, 0.0, 2 * sz - thickness / 2)
         boxes.append(((shape.tab / 2, shape.tab / 2, thickness / 2), centre, q0))
         tag_pose = Pose([centre[0], centre[1], 2 * sz], _yaw_quaternion(-np.pi / 2))
-    collision, visual = _compound(world, boxes, [], shape.color)
+    collision, visual = _compound(world, boxes, [])
     body = p.createMultiBody(0.0, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
                              physicsClientId=world.client)
+    _paint(world, body, shape.color)
     p.changeDynamics(body, -1, lateralFriction=0.6, physicsClientId=world.client)
     return SimObject(name, "box", body, tag_pose, size=tuple(shape.size))
 

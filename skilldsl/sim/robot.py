@@ -54,6 +54,7 @@ class RobotConfig:
     camera_width: int = 640
     camera_height: int = 480
     observation_frames: int = 2
+    grasp_squeeze: float = 0.02       # rad the fingers close past first contact on a welded grasp
     force_noise: float = 0.05
     torque_noise: float = 0.003
     gains: ArmGains = ArmGains()
@@ -261,7 +262,12 @@ class PyBulletRobot(Robot):
         closing = self._gripper_target >= grip - 0.02 and self._gripper_target > 0.3
         if closing or self.grasp.constraint is not None:
             left, right = self.arm.finger_contacts()
+            welded_before = self.grasp.constraint is not None
             self.grasp.update(closing, left, right)
+            if self.grasp.constraint is not None and not welded_before:
+                # Like a force-limited gripper stopping on contact: hold the fingers just past where they met
+                # the object instead of squeezing on through its walls.
+                self.arm.command_gripper(min(self._gripper_target, grip + self.config.grasp_squeeze))
         if self._plan is not None:
             self._track()
         for callback in self._callbacks:

@@ -38,7 +38,7 @@ class WorldConfig:
 
     time_step: float = 1.0 / 240.0
     gravity: float = 9.81
-    solver_iterations: int = 50
+    solver_iterations: int = 20
     seed: int = 0
     gui: bool = False
     table_friction: float = 0.8

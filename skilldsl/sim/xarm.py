@@ -109,7 +109,7 @@ class XArmKinematics:
     """
 
     def __init__(self, rest_q: np.ndarray = HOME_Q, tcp_offset: Pose = TCP_OFFSET, max_iterations: int = 20,
-                 refinements: int = 3, tol_m: float = 1e-4, tol_rad: float = 1e-3) -> None:
+                 refinements: int = 4, tol_m: float = 1e-4, tol_rad: float = 1e-3) -> None:
         self.client = p.connect(p.DIRECT)
         p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
         with quiet_stderr():
@@ -129,6 +129,9 @@ class XArmKinematics:
         self._ranges = self._upper - self._lower
         self._rest = np.zeros(n)
         self._rest[self._arm_slots] = self.rest_q
+        dyn = p.getDynamicsInfo(self.body, self.joints.flange_link, physicsClientId=self.client)
+        inertial = Pose(dyn[3], dyn[4])    # link inertial frame in the link frame
+        self._tcp_in_com = (inertial.inverse() * tcp_offset).position.tolist()
 
     def fk(self, q: np.ndarray) -> Pose:
         """TCP pose in the base frame for arm joint angles ``q`` (6,) [rad]."""
@@ -141,37 +144,44 @@ class XArmKinematics:
     def ik(self, target: Pose, seed: np.ndarray) -> tuple[np.ndarray, float, float]:
         """Arm joint angles (6,) reaching the TCP ``target``, and their (position [m], angle [rad]) errors.
 
-        One null-space solve (limits + rest pose) chooses the posture near ``seed``; its answer carries a
-        small bias from the null-space term, so plain damped-least-squares solves seeded with it polish the
-        solution until forward kinematics agree with the target.
+        One PyBullet null-space solve (joint limits, joint ranges, rest pose) chooses the posture near
+        ``seed``. Its answer carries a bias from the null-space term and PyBullet's fixed damping converges
+        slowly near stretched postures, so damped Gauss-Newton steps on the TCP Jacobian, clipped to the
+        joint limits, polish it until forward kinematics agree with the target.
         """
         flange = target * self._flange_from_tcp
-        goal = (flange.position.tolist(), flange.quaternion.tolist())
         current = self._rest.copy()
         current[self._arm_slots] = seed
-        q = self._solve(goal, current, null_space=True)
-        best = (q, *self.error(q, target))
-        for _ in range(self.refinements):
-            if best[1] < self.tol_m and best[2] < self.tol_rad:
-                break
-            current[self._arm_slots] = best[0]
-            q = self._solve(goal, current, null_space=False)
-            pos_err, ang_err = self.error(q, target)
-            if pos_err + 0.1 * ang_err >= best[1] + 0.1 * best[2]:
-                break
-            best = (q, pos_err, ang_err)
-        return best
-
-    def _solve(self, goal: tuple[list, list], current: np.ndarray, null_space: bool) -> np.ndarray:
-        extra = {}
-        if null_space:
-            extra = dict(lowerLimits=self._lower.tolist(), upperLimits=self._upper.tolist(),
-                         jointRanges=self._ranges.tolist(), restPoses=self._rest.tolist())
         solution = p.calculateInverseKinematics(
-            self.body, self.joints.flange_link, goal[0], goal[1], currentPositions=current.tolist(),
-            maxNumIterations=self.max_iterations, residualThreshold=1e-7, physicsClientId=self.client, **extra,
-        )
-        return np.clip(np.asarray(solution)[self._arm_slots], self.joints.lower, self.joints.upper)
+            self.body, self.joints.flange_link, flange.position.tolist(), flange.quaternion.tolist(),
+            lowerLimits=self._lower.tolist(), upperLimits=self._upper.tolist(), jointRanges=self._ranges.tolist(),
+            restPoses=self._rest.tolist(), currentPositions=current.tolist(), maxNumIterations=self.max_iterations,
+            residualThreshold=1e-7, physicsClientId=self.client)
+        q = np.clip(np.asarray(solution)[self._arm_slots], self.joints.lower, self.joints.upper)
+        return self._polish(q, target)
+
+    def _polish(self, q: np.ndarray, target: Pose) -> tuple[np.ndarray, float, float]:
+        damping = 1e-4
+        for _ in range(self.refinements + 1):
+            pose = self.fk(q)
+            error = np.concatenate([target.position - pose.position,
+                                    (target.rotation * pose.rotation.inv()).as_rotvec()])
+            pos_err, ang_err = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
+            if (pos_err < self.tol_m and ang_err < self.tol_rad) or _ == self.refinements:
+                break
+            jac = self.jacobian(q)
+            step = jac.T @ np.linalg.solve(jac @ jac.T + damping * np.eye(6), error)
+            q = np.clip(q + step, self.joints.lower, self.joints.upper)
+        return q, pos_err, ang_err
+
+    def jacobian(self, q: np.ndarray) -> np.ndarray:
+        """6x6 TCP Jacobian [linear; angular] at ``q``, base frame (valid after :meth:`fk` at ``q``)."""
+        full = self._rest.copy()
+        full[self._arm_slots] = q
+        zeros = [0.0] * len(full)
+        linear, angular = p.calculateJacobian(self.body, self.joints.flange_link, self._tcp_in_com,
+                                              full.tolist(), zeros, zeros, physicsClientId=self.client)
+        return np.vstack([np.asarray(linear)[:, self._arm_slots], np.asarray(angular)[:, self._arm_slots]])
 
     def error(self, q: np.ndarray, target: Pose) -> tuple[float, float]:
         """(position [m], angle [rad]) between FK(``q``) and ``target``."""
@@ -191,7 +201,7 @@ class ArmGains:
 
     kp: float = 0.6
     kd: float = 1.0
-    gripper_force: float = 20.0
+    gripper_force: float = 1.0
     gripper_speed: float = 1.5         # rad/s of the gripper joints
     finger_friction: float = 1.2
 
