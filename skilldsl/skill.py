@@ -87,7 +87,7 @@ class Skill:
     duration: float | None = None
     dt: float = DEFAULT_DT
     #: encoder name -> (fingerprint, fitted encoder)
-    _cache: dict[str, tuple[str, Encoder]] = field(default_factory=dict, repr=False, compare=False)
+    _cache: dict[str, tuple[str, Encoder]] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     # --- loading ------------------------------------------------------------------------------------------
     @classmethod
@@ -100,6 +100,15 @@ class Skill:
         if not file.is_file():
             raise SkillError(f"no {SKILL_FILE} in skill folder", str(file.parent))
         return _SkillReader(file).read()
+
+    @classmethod
+    def find(cls, name: str, roots=("skills",)) -> Skill:
+        """The skill folder ``<root>/<name>`` in the first of ``roots`` that has one (SkillError if none)."""
+        for root in roots:
+            if (Path(root) / name / SKILL_FILE).is_file():
+                return cls.load(Path(root) / name)
+        searched = ", ".join(str(Path(root) / name) for root in roots)
+        raise SkillError(f"skill {name!r} not found (looked for {SKILL_FILE} in {searched})")
 
     def demos(self) -> list[Trajectory]:
         """The demonstrations, sorted by file name (raises DemoError for a missing folder or a bad file)."""

@@ -196,3 +196,12 @@ def test_check_hyperparameter_types():
     for key, value in [("epochs", 1.5), ("epochs", True), ("verbose", 1), ("activation", 3), ("nope", 1)]:
         with pytest.raises(Exception, match="gcbc"):
             check_hyperparameter("gcbc", key, value)
+
+
+def test_find_looks_through_the_roots_in_order(tmp_path):
+    write_skill(tmp_path / "b" / "pick", make_demos(1), "description: second\n")
+    write_skill(tmp_path / "c" / "pick", make_demos(1), "description: third\n")
+    roots = [tmp_path / "a", tmp_path / "b", tmp_path / "c"]
+    assert Skill.find("pick", roots).description == "second"
+    with pytest.raises(SkillError, match="skill 'pour' not found"):
+        Skill.find("pour", roots)
