@@ -31,9 +31,11 @@ from skilldsl.sim.markers import MarkerHandle, sync_markers
 #: OpenCV camera frame -> OpenGL eye frame (flip y and z).
 _CV_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
 
-#: Camera frame in the TCP frame: 7 cm to the side of the gripper axis and 12 cm behind the TCP (on the
-#: wrist flange), looking along the TCP z axis, tilted 10 deg towards the fingers' workspace.
-DEFAULT_HAND_EYE = Pose([0.0, -0.07, -0.12]).rotated([1.0, 0.0, 0.0], np.radians(-10.0))
+#: Camera frame in the TCP frame: 8 cm beside the gripper axis along TCP x (across the fingers' closing
+#: direction, so the fingers do not block the view) and 15 cm behind the TCP (1 cm in front of the xArm
+#: flange), looking along the TCP z axis tilted 10 deg towards that axis. Checked on
+#: ``xarm6_with_gripper.urdf`` at the home pose: the finger tips only touch the image's left border.
+DEFAULT_HAND_EYE = Pose([0.08, 0.0, -0.15]).rotated([0.0, 1.0, 0.0], np.radians(-10.0))
 
 
 #: Shift [px] of TinyRenderer's image relative to an ideal pixel-centre-sampling pinhole camera.
