@@ -63,6 +63,15 @@ def test_500_single_updates_from_5_samples_stay_bounded_and_equal_batch():
     assert np.sqrt(np.mean((model.predict(X) - Y) ** 2)) < 0.5 * Y.std()
 
 
+def test_a_single_first_sample_is_enough():
+    X, Y = make_data(40)
+    model = BroadLearningSystem(n_enhancement=30).fit(X[:1], Y[:1])
+    np.testing.assert_allclose(model.predict(X[:1]), Y[:1], atol=1e-4)    # near-interpolation, tiny ridge
+    for i in range(1, 40):
+        model.partial_fit(X[i:i + 1], Y[i:i + 1])
+    assert relative_error(model.coef_, batch_ridge(model, X, Y)) < EXACT
+
+
 def test_chunked_updates_in_any_order_give_the_same_weights():
     X, Y = make_data(400)
     rng = np.random.default_rng(3)
@@ -287,6 +296,8 @@ def test_invalid_inputs_give_clear_errors():
         BroadLearningSystem(feature_activation="swish").fit(X, Y)
     with pytest.raises(BLSInputError, match="ridge must be a positive number"):
         BroadLearningSystem(ridge=0.0).fit(X, Y)
+    with pytest.raises(BLSInputError, match="Y must be a numeric array"):
+        BroadLearningSystem().fit(X, np.array(["a"] * 30))
     with pytest.raises(BLSInputError, match="n_enhancement must be an integer >= 1"):
         BroadLearningSystem(n_enhancement=2.5).fit(X, Y)
     model = BroadLearningSystem(n_enhancement=10).fit(X, Y)

@@ -80,8 +80,9 @@ class BroadLearningSystem:
     ridge:
         the L2 penalty lambda > 0 of the output weights (in the units of the scaled outputs). The default
         1e-6 is small next to the scale of the layer A (entries of order 1) so the fit is nearly the
-        least-squares one, while keeping ``cond(A^T A + lambda I)`` below ~1e10 so weights stay of moderate
-        size and reproducible to 1e-9 between batch and incremental solutions (see docs/bls.md).
+        least-squares one, while keeping the condition number of the triangular factor near 1e5 (that of
+        ``A^T A + lambda I`` near 1e10) so weights stay of moderate size and batch and incremental solutions
+        agree to ~1e-10 (see docs/bls.md).
     shrinkage:
         s in (0, inf): the enhancement pre-activations are scaled by ``s / max|[Z | 1] W_e|`` on the data
         present when the nodes are created.
@@ -126,7 +127,7 @@ class BroadLearningSystem:
         return {name: getattr(self, name) for name in self._param_names()}
 
     def set_params(self, **params) -> BroadLearningSystem:
-        """Change hyperparameters (takes effect at the next :meth:`fit`)."""
+        """Change hyperparameters; they take effect at the next :meth:`fit` (refit after changing them)."""
         for name, value in params.items():
             if name not in self._param_names():
                 raise BLSInputError(f"BroadLearningSystem has no hyperparameter {name!r}")
@@ -263,6 +264,8 @@ class BroadLearningSystem:
             value = getattr(self, name)
             if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) or value <= 0:
                 raise BLSInputError(f"{name} must be a positive number, got {value!r}")
+        if not isinstance(self.sparse_autoencoder, (bool, np.bool_)):
+            raise BLSInputError(f"sparse_autoencoder must be True or False, got {self.sparse_autoencoder!r}")
         for name in ("feature_activation", "enhancement_activation"):
             if getattr(self, name) not in ACTIVATIONS:
                 raise BLSInputError(f"{name} must be one of {', '.join(ACTIVATIONS)}, got {getattr(self, name)!r}")
@@ -376,11 +379,8 @@ def _as_matrix(X, name: str) -> np.ndarray:
 def _check_data(X, Y) -> tuple[np.ndarray, np.ndarray, int]:
     """(X (N, d), Y (N, p), ndim of the Y given) with clear errors for bad shapes or values."""
     X = _as_matrix(X, "X")
-    Y = np.asarray(Y, dtype=float) if not isinstance(Y, np.ndarray) else Y.astype(float, copy=False)
-    ndim = Y.ndim
-    if ndim == 1:
-        Y = Y[:, None]
-    Y = _as_matrix(Y, "Y")
+    ndim = np.ndim(Y)
+    Y = _as_matrix(np.reshape(Y, (-1, 1)) if ndim == 1 else Y, "Y")
     if Y.shape[0] != X.shape[0]:
         raise BLSInputError(f"X has {X.shape[0]} samples but Y has {Y.shape[0]}")
     return X, Y, ndim
