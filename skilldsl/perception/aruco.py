@@ -136,7 +136,7 @@ class MarkerDetector:
         # Contour refinement fits lines to the whole edges of the square. On 30 mm tags at 0.3-0.5 m it was
         # about 10x more accurate than SUBPIX (corner windows of 1-2 px) and than no refinement, and
         # unbiased, unlike APRILTAG (0.4 mm offset): mean 0.02 mm / 0.06 deg against 0.1 mm / 0.4 deg at
-        # 640x480 on 36 viewpoints (recorded in tests/perception/test_aruco.py).
+        # 640x480 on 36 viewpoints (figures in tests/perception/test_perception_aruco.py).
         params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_CONTOUR
         # Tags of 30 mm at 0.5 m are only ~40 px around in a 640x480 image: accept small perimeters.
         params.minMarkerPerimeterRate = 0.02
