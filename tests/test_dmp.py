@@ -100,6 +100,19 @@ def test_weights_start_and_goal_are_averaged_over_demonstrations():
     assert both.weights_.shape == (100, 6)
 
 
+def test_demonstrations_on_one_time_grid_are_fitted_as_one_batch_with_the_same_result():
+    demos = [demo(), demo(goal=(0.5, 0.2, 0.1), lift=0.03), demo(start=(0.25, 0.0, 0.3), duration=2.5)]
+    both = DMP().fit(demos)
+    separate = [DMP().fit([d]).weights_[:, :3] for d in demos]
+    assert np.allclose(both.weights_[:, :3], np.mean(separate, axis=0), atol=1e-12)
+    t = np.linspace(0.0, 1.0, 51)
+    states = np.random.default_rng(1).normal(size=(4, 51, 2))
+    centres, widths = core.basis_functions(20, 1.0, 0.5)
+    batch = core.fit_weights(t, states, 1.0, 25.0, 6.25, 1.0, centres, widths)
+    single = [core.fit_weights(t, x, 1.0, 25.0, 6.25, 1.0, centres, widths) for x in states]
+    assert batch.shape == (4, 20, 2) and np.allclose(batch, single, rtol=1e-12, atol=1e-12)
+
+
 def test_save_load_round_trip_gives_identical_output(tmp_path):
     d = demo()
     enc = make_encoder("dmp", n_basis=40, alpha_z=30.0).fit([d, demo(duration=2.4)])

@@ -28,7 +28,7 @@ from scipy.signal import lfilter
 #: samples at rest prepended to a demonstration before differentiating it
 _REST_BEFORE = 2
 #: rest appended after the goal, in units of tau
-REST_AFTER = 0.5
+REST_AFTER = 0.25
 
 
 def phase(t: np.ndarray, tau: float, alpha_s: float) -> np.ndarray:
@@ -56,34 +56,44 @@ def _log_activations(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> 
     return -widths * (s[:, None] - centres) ** 2
 
 
-def normalized_activations(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
-    """psi_i(s) / sum_j psi_j(s), shape (M, N), computed as a softmax so that it never underflows to 0/0
-    (far past the last centre the nearest basis function takes all the weight)."""
+def _shifted_activations(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """psi_i(s) / max_j psi_j(s), shape (M, N), and its row sums (M,): the normalised activations are their
+    ratio. Shifting by the row maximum (a softmax) keeps them from underflowing to 0/0 far past the last
+    centre, where the nearest basis function takes all the weight."""
     logits = _log_activations(s, centres, widths)
     logits -= logits.max(axis=1, keepdims=True)
-    psi = np.exp(logits)
-    psi /= psi.sum(axis=1, keepdims=True)
-    return psi
+    psi = np.exp(logits, out=logits)
+    return psi, psi.sum(axis=1)
+
+
+def normalized_activations(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """psi_i(s) / sum_j psi_j(s), shape (M, N)."""
+    psi, total = _shifted_activations(s, centres, widths)
+    return psi / total[:, None]
 
 
 def forcing(s: np.ndarray, weights: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
     """Forcing term f(s) for every phase sample and dimension, shape (M, D); ``weights`` is (N, D)."""
-    return s[:, None] * (normalized_activations(s, centres, widths) @ weights)
+    psi, total = _shifted_activations(s, centres, widths)
+    return (s / total)[:, None] * (psi @ weights)
 
 
 def forcing_targets(t: np.ndarray, states: np.ndarray, tau: float, alpha_z: float, beta_z: float) -> np.ndarray:
-    """f_target = tau^2 x'' - alpha_z (beta_z (g - x) - tau x') of one demonstration, shape (M, D).
+    """f_target = tau^2 x'' - alpha_z (beta_z (g - x) - tau x') of a demonstration ``states`` (M, D).
 
-    Derivatives by finite differences on the (possibly non-uniform) time grid ``t`` [s]; g is the last sample.
+    Derivatives by finite differences on the (possibly non-uniform) time grid ``t`` (M,) [s]; g is the
+    last sample.
     """
-    velocity = np.gradient(states, t, axis=0)
-    acceleration = np.gradient(velocity, t, axis=0)
-    goal = states[-1]
-    return tau**2 * acceleration - alpha_z * (beta_z * (goal - states) - tau * velocity)
+    steps = np.diff(t)
+    spacing = steps[0] if np.allclose(steps, steps[0], rtol=1e-9, atol=0.0) else t  # a scalar is faster
+    velocity = np.gradient(states, spacing, axis=0)
+    acceleration = np.gradient(velocity, spacing, axis=0)
+    return tau**2 * acceleration - alpha_z * (beta_z * (states[-1] - states) - tau * velocity)
 
 
 def pad_at_rest(t: np.ndarray, states: np.ndarray, before: int, after: int) -> tuple[np.ndarray, np.ndarray]:
-    """The demonstration extended by ``before`` / ``after`` samples at rest at its start / goal (same step)."""
+    """A demonstration ``states`` (M, D) extended by ``before`` / ``after`` samples at rest at its start /
+    goal, with the grid ``t`` extended at its median step."""
     step = float(np.median(np.diff(t)))
     t_before = t[0] - step * np.arange(before, 0, -1)
     t_after = t[-1] + step * np.arange(1, after + 1)
@@ -93,7 +103,11 @@ def pad_at_rest(t: np.ndarray, states: np.ndarray, before: int, after: int) -> t
 
 def fit_weights(t: np.ndarray, states: np.ndarray, tau: float, alpha_z: float, beta_z: float, alpha_s: float,
                 centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
-    """Locally weighted regression of the forcing weights of one demonstration, shape (N, D).
+    """Locally weighted regression of the forcing weights, one set per demonstration.
+
+    ``states`` is one demonstration (M, D) or K demonstrations sharing the time grid ``t`` (K, M, D); the
+    result is (N, D) or (K, N, D). The basis activations depend only on the grid, so K demonstrations on one
+    grid cost one evaluation of them and one matrix product.
 
     For every basis i independently: w_i = sum_t a_i s f_target / sum_t a_i s^2 (the closed form of
     Ijspeert et al. 2013, eq. 2.14, with the amplitude factor taken as 1), where the regression weights
@@ -109,13 +123,16 @@ def fit_weights(t: np.ndarray, states: np.ndarray, tau: float, alpha_z: float, b
     """
     step = float(np.median(np.diff(t)))
     after = max(math.ceil(REST_AFTER * tau / step), 2)
-    t_pad, x_pad = pad_at_rest(t, states, _REST_BEFORE, after)
+    n_basis, shape = len(centres), states.shape
+    columns = np.moveaxis(states, -2, 0).reshape(shape[-2], -1)  # (M, K * D): demonstrations side by side
+    t_pad, x_pad = pad_at_rest(t, columns, _REST_BEFORE, after)
     targets = forcing_targets(t_pad, x_pad, tau, alpha_z, beta_z)[_REST_BEFORE:]
     s = phase(t_pad[_REST_BEFORE:] - t[0], tau, alpha_s)
-    psi = normalized_activations(s, centres, widths)
-    numerator = psi.T @ (s[:, None] * targets)
-    denominator = psi.T @ (s * s)
-    return numerator / denominator[:, None]
+    psi, total = _shifted_activations(s, centres, widths)  # normalised activations: psi / total
+    numerator = psi.T @ ((s / total)[:, None] * targets)
+    denominator = psi.T @ (s * s / total)
+    weights = (numerator / denominator[:, None]).reshape(n_basis, *shape[:-2], shape[-1])
+    return np.moveaxis(weights, 0, -2)
 
 
 def discretize(tau: float, alpha_z: float, beta_z: float, dt: float) -> tuple[np.ndarray, np.ndarray]:

@@ -27,6 +27,9 @@ from skilldsl.encoders import _dmp_core as core
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
 from skilldsl.errors import UserError
 
+#: first rollout horizon tried, in units of tau (then max_duration_factor)
+_FIRST_HORIZON = 1.6
+
 
 @register_encoder
 class DMP(Encoder):
@@ -89,9 +92,18 @@ class DMP(Encoder):
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
         self._validate_hyperparameters()
         centres, widths = self._basis()
-        weights = [core.fit_weights(d.t, x, d.duration, self.alpha_z, self.beta_z_, self.alpha_s, centres, widths)
-                   for x, d in zip(states, demos, strict=True)]
-        self.weights_ = np.mean(weights, axis=0)
+        # demonstrations on the same time grid are fitted together (one evaluation of the basis functions)
+        groups: dict[bytes, list[int]] = {}
+        for k, demo in enumerate(demos):
+            groups.setdefault(demo.t.tobytes(), []).append(k)
+        weights = np.zeros((self.n_basis, states[0].shape[1]))
+        for members in groups.values():
+            t = demos[members[0]].t
+            batch = np.stack([states[k] for k in members])
+            fitted = core.fit_weights(t, batch, float(t[-1] - t[0]), self.alpha_z, self.beta_z_, self.alpha_s,
+                                      centres, widths)
+            weights += fitted.sum(axis=0)
+        self.weights_ = weights / len(demos)
         self.start_ = np.mean([x[0] for x in states], axis=0)
         self.goal_ = np.mean([x[-1] for x in states], axis=0)
 
@@ -107,12 +119,20 @@ class DMP(Encoder):
         return self._rollout(start, goal, weights, tau, dt)
 
     def _rollout(self, start: np.ndarray, goal: np.ndarray, weights: np.ndarray, tau: float, dt: float) -> Rollout:
-        """Integrate at ``dt`` for at least tau, then until converged (at most max_duration_factor x tau)."""
+        """Integrate at ``dt`` for at least tau, then until converged (at most max_duration_factor x tau).
+
+        The horizon is tried first at ``_FIRST_HORIZON`` x tau, where most rollouts have converged, and only
+        if needed at the cap (the forcing term over the horizon is most of the cost).
+        """
         n_tau = math.ceil(tau / dt - 1e-9) + 1
-        n_max = max(math.ceil(self.max_duration_factor * tau / dt - 1e-9) + 1, n_tau)
-        t = np.arange(n_max) * dt
+        n_cap = max(math.ceil(self.max_duration_factor * tau / dt - 1e-9) + 1, n_tau)
+        n_first = min(math.ceil(_FIRST_HORIZON * tau / dt) + 1, n_cap)
         centres, widths = self._basis()
-        force = core.forcing(core.phase(t + 0.5 * dt, tau, self.alpha_s), weights, centres, widths)
-        position, velocity = core.integrate(start, goal, force, tau, self.alpha_z, self.beta_z_, dt)
-        n = core.converged_length(position, velocity, goal, n_tau, self.convergence_tol)
+        for n_max in dict.fromkeys((n_first, n_cap)):
+            t = np.arange(n_max) * dt
+            force = core.forcing(core.phase(t + 0.5 * dt, tau, self.alpha_s), weights, centres, widths)
+            position, velocity = core.integrate(start, goal, force, tau, self.alpha_z, self.beta_z_, dt)
+            n = core.converged_length(position, velocity, goal, n_tau, self.convergence_tol)
+            if n < n_max:
+                break
         return Rollout(t=t[:n], state=position[:n], phase=np.minimum(t[:n] / tau, 1.0))
