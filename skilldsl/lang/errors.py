@@ -123,7 +123,8 @@ class Reporter:
         hint = did_you_mean(name, candidates)
         if hint is None and candidates and len(candidates) <= 8:
             hint = "expected one of: " + ", ".join(candidates)
-        self.error(f"unknown {what} '{name}'", span, hint)
+        noun, _, owner = what.partition(" of ")
+        self.error(f"unknown {noun} '{name}'" + (f" of {owner}" if owner else ""), span, hint)
 
     @property
     def has_errors(self) -> bool:

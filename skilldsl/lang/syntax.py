@@ -203,7 +203,7 @@ def syntax_diagnostic(error: UnexpectedInput, positions: Positions) -> Diagnosti
         found = "input"
     message = f"syntax error: unexpected {found}"
     if expected:
-        shown = ", ".join(expected[:12]) + (", ..." if len(expected) > 12 else "")
+        shown = ", ".join(expected[:24]) + (", ..." if len(expected) > 24 else "")
         message += f"; expected {shown}"
     return Diagnostic(message, span, hint=hint)
 

@@ -19,10 +19,13 @@ COMMON_SKILL_PARAMS = ("duration", "dt")
 
 
 def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -> None:
-    """Check ``task`` (includes already merged); ``base_dir`` resolves relative file paths (skills, data)."""
+    """Check ``task`` (includes already merged); ``base_dir`` resolves relative file paths (skills, data).
+
+    A file with neither a task name nor a tree is a library: it only declares things for others to include.
+    """
     had_errors = reporter.has_errors
     base_dir = base_dir or (Path(task.path).parent if task.path else Path("."))
-    if not task.name:
+    if not task.name and task.tree is not None:
         reporter.error("missing 'task' (the task's name)", task.span)
     _duplicates(task, reporter)
     scope = Scope({}, frozenset(m.name for m in task.markers), {n: c.params for n, c in conditions().items()})
@@ -43,7 +46,7 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -
     tree = TreeValidator(task, scope, reporter, actions())
     for subtree in task.subtrees:
         tree.subtree(subtree)
-    if task.tree is None and not had_errors:
+    if task.tree is None and task.name and not had_errors:  # no name and no tree: a library file
         reporter.error("missing 'tree' (the behaviour tree to run)", task.span)
     if task.tree is not None:
         tree.check(task.tree, scope)
