@@ -163,16 +163,16 @@ class BroadLearningSystem:
         Xs, Ys = self._scale(X, Y)
         self.feature_weights_ = np.hstack([
             feature_weights(np.random.default_rng([self.seed, 0, i]), Xs, self.nodes_per_group,
-                             self.sparse_autoencoder)
+                            self.sparse_autoencoder)
             for i in range(self.n_feature_groups)])
         Z = self._features(Xs)
         self.enhancement_weights_ = enhancement_weights(np.random.default_rng([self.seed, 1, 0]), Z,
-                                                         self.n_enhancement, self.shrinkage)
+                                                        self.n_enhancement, self.shrinkage)
         self.enhancement_groups_ = np.array([self.n_enhancement], dtype=np.int64)
         self.training_inputs_, self.training_outputs_ = Xs, Ys
         self.n_samples_seen_ = X.shape[0]
         self.factor_ = append_rows(ridge_factor(self._layer_size(), self.n_outputs_, self.ridge),
-                                    np.hstack([self._layer(Xs, Z), Ys]))
+                                   np.hstack([self._layer(Xs, Z), Ys]))
         self._solve()
         return self
 
@@ -209,7 +209,7 @@ class BroadLearningSystem:
         self.enhancement_groups_ = np.append(self.enhancement_groups_, int(n))
         A = self._layer(self.training_inputs_, Z)
         self.factor_ = append_rows(ridge_factor(A.shape[1], self.n_outputs_, self.ridge),
-                                    np.hstack([A, self.training_outputs_]))
+                                   np.hstack([A, self.training_outputs_]))
         self._solve()
         return self
 
