@@ -1,5 +1,6 @@
 """Goal-conditioned behavioural cloning: training data, determinism, rollout, reproduction, persistence."""
 
+import io
 import subprocess
 import sys
 
@@ -173,3 +174,16 @@ def test_tanh_activation_trains_and_generates(demos):
     generated = enc.generate(demos[0].start, demos[0].goal)
     assert np.all(np.isfinite(generated.position))
     assert np.linalg.norm(generated.position[-1] - demos[0].position[-1]) < 0.02
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+@pytest.mark.parametrize("verbose", [True, False])
+def test_training_progress_goes_to_a_terminal_stderr_only_when_verbose(demos, monkeypatch, verbose):
+    terminal = _Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    make_encoder("gcbc", epochs=20, hidden=(8,), verbose=verbose).fit(demos[:1])
+    assert ("gcbc training" in terminal.getvalue()) == verbose

@@ -21,10 +21,13 @@ from skilldsl.errors import UserError
 from skilldsl.reproduction import format_table, plot_reproductions, reproduce
 from skilldsl.skill import Skill
 
+DESCRIPTION = ("Reproduce every demonstration of a skill from its "
+               "own start and goal and print the reproduction metrics.")
+
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("reproduce", help="reproduce a skill's demonstrations and print the metrics",
-                                   description=__doc__.split("\n\n")[0].strip("`"))
+                                   description=DESCRIPTION)
     parser.add_argument("skill_dir", metavar="SKILL_DIR", help="skill folder (with skill.yaml and demos/)")
     parser.add_argument("--encoder", default=None, metavar="NAME|all",
                         help="encoder (default: the skill's encoder; 'all' for every encoder)")

@@ -16,10 +16,13 @@ from skilldsl.encoders import available_encoders, encoder_class
 from skilldsl.errors import UserError
 from skilldsl.skill import Skill, check_hyperparameter, yaml_value
 
+DESCRIPTION = ("Train a skill's motion encoders on its demonstrations "
+               "and save the models into the skill folder.")
+
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("train", help="train a skill's motion encoders and save the models",
-                                   description=__doc__.split("\n\n")[0].strip("`"))
+                                   description=DESCRIPTION)
     parser.add_argument("skill_dir", metavar="SKILL_DIR", help="skill folder (with skill.yaml and demos/)")
     parser.add_argument("--encoder", default=None, metavar="NAME|all",
                         help="encoder to train (default: the skill's encoder; 'all' for every encoder)")
