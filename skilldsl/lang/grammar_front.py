@@ -70,26 +70,26 @@ class TaskTransformer(ExpressionTransformer):
         return ("include", None, self.string(meta, children), self._s(meta))
 
     def param_decl(self, meta, children):
-        name, value = children[0]
-        return ("param_decl", name, value, self._s(meta))
+        name, value, span = children[0]
+        return ("param_decl", name, value, span)
 
     def param(self, meta, children):
         name, type_name, default = children
         value = RawMap(span=self._s(meta)).add("type", self._tok(type_name), self.positions.token_span(type_name))
         if default is not None:
             value.add("default", default, default.span)
-        return (str(name), value)
+        return (str(name), value, self.positions.token_span(name))
 
     def marker_decl(self, meta, children):
         name, marker_id = children
         return ("marker_decl", str(name), RawScalar(int(marker_id), self.positions.token_span(marker_id)),
-                self._s(meta))
+                self.positions.token_span(name))
 
     def skill_decl(self, meta, children):
-        return ("skill_decl", str(children[0]), children[1], self._s(meta))
+        return ("skill_decl", str(children[0]), children[1], self.positions.token_span(children[0]))
 
     def policy_decl(self, meta, children):
-        return ("policy_decl", str(children[0]), children[1], self._s(meta))
+        return ("policy_decl", str(children[0]), children[1], self.positions.token_span(children[0]))
 
     def subtree_decl(self, meta, children):
         name, *params, body = children
@@ -97,10 +97,10 @@ class TaskTransformer(ExpressionTransformer):
         declared = RawMap(span=self._s(meta))
         for item in params:
             if item is not None:
-                declared.add(item[0], item[1], item[1].span)
+                declared.add(item[0], item[1], item[2])
         value.add("params", declared, self._s(meta))
         value.add("tree", _single(body), body.span)
-        return ("subtree_decl", str(name), value, self._s(meta))
+        return ("subtree_decl", str(name), value, self.positions.token_span(name))
 
     def tree_decl(self, meta, children):
         return ("tree", None, _single(children[0]), self._s(meta))
