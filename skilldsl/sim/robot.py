@@ -30,7 +30,7 @@ from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_mot
 from skilldsl.sim.scene import Scene, SceneSpec, build_scene
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
-from skilldsl.sim.xarm import HOME_Q, ArmGains, XArm, XArmKinematics, gripper_opening, gripper_q
+from skilldsl.sim.xarm import CAMERA_IN_TCP, HOME_Q, ArmGains, XArm, XArmKinematics, gripper_opening, gripper_q
 
 
 @dataclass(frozen=True)
@@ -54,9 +54,12 @@ class RobotConfig:
     camera_width: int = 640
     camera_height: int = 480
     observation_frames: int = 2
+    camera_rgb_noise: float = 2.0        # std of pixel noise [intensity levels]
+    camera_depth_noise: float = 0.0005   # std of depth noise [m]
     grasp_squeeze: float = 0.02       # rad the fingers close past first contact on a welded grasp
     force_noise: float = 0.05
     torque_noise: float = 0.003
+    hand_eye: Pose = CAMERA_IN_TCP
     gains: ArmGains = ArmGains()
     safety: SafetyLimits = SafetyLimits()
 
@@ -247,7 +250,7 @@ class PyBulletRobot(Robot):
     def holding(self) -> bool:
         """Closed on something: commanded to close, fingers stopped short of closed, both pads in contact."""
         grip = self.arm.joint_state()[2]
-        closing = self._gripper_target > 0.5 * (gripper_q(0.0) + gripper_q(1.0))
+        closing = self._gripper_target > gripper_q(0.5)
         if not closing or grip > gripper_q(0.0) - 0.03:
             return False
         left, right = self.arm.finger_contacts()
@@ -259,7 +262,7 @@ class PyBulletRobot(Robot):
         grip_speed = abs(grip - self._grip_previous) / self.control_period
         self._grip_previous = grip
         self._update_gripper_motion(grip, grip_speed)
-        closing = self._gripper_target >= grip - 0.02 and self._gripper_target > 0.3
+        closing = self._gripper_target >= grip - 0.02 and self._gripper_target > gripper_q(0.5)
         if closing or self.grasp.constraint is not None:
             left, right = self.arm.finger_contacts()
             welded_before = self.grasp.constraint is not None
@@ -286,7 +289,9 @@ class PyBulletRobot(Robot):
             from skilldsl.sim.camera import WristCamera
 
             self._camera = WristCamera(self.world.client, self.config.camera_width, self.config.camera_height,
-                                       markers=list(self.scene.markers.values()), seed=self.seed)
+                                       hand_eye=self.config.hand_eye, markers=list(self.scene.markers.values()),
+                                       rgb_noise_std=self.config.camera_rgb_noise,
+                                       depth_noise_std_m=self.config.camera_depth_noise, seed=self.seed)
         return self._camera
 
     def camera_frame(self) -> CameraFrame:

@@ -1,18 +1,21 @@
 """The wrist force/torque sensor: PyBullet's joint F/T sensing on the flange joint, compensated and noisy.
 
 PyBullet reports the reaction wrench of the fixed flange joint (link6 -> gripper base): the force and torque
-the arm applies to the tool, in the flange frame, torque about the flange origin. At rest with nothing
-touching, that reaction only carries the tool's weight. The sensor returns the *external* wrench on the tool
-(what the environment and any held object apply), in the robot base frame, about the flange origin:
+the arm applies to the tool, in the flange frame, the torque taken about the gripper base's centre of mass
+(measured: that is the point that makes the static balance close); it is moved to the flange origin here.
+At rest with nothing touching, that reaction only carries the tool's weight. The sensor returns the
+*external* wrench on the tool (what the environment and any held object apply), in the robot base frame,
+about the flange origin:
 
     F_ext = -R F_reaction - sum_i m_i g
-    T_ext = -R T_reaction - sum_i (c_i - o) x m_i g
+    T_ext = -(R T_reaction + (b - o) x R F_reaction) - sum_i (c_i - o) x m_i g
 
-with R the flange orientation, o its origin, m_i and c_i the masses and current centres of mass of the tool
-links (gripper base and fingers; the fingers move, so the centres are read each time from the robot's own
-model). Pressing the tool down on the table reads Fz > 0 (the table pushes up); a held 0.2 kg object reads
-Fz = -1.96 N. Gaussian noise of ``force_noise`` [N] and ``torque_noise`` [N m] per axis is added.
-Inertial forces of an accelerating tool are not compensated (as on a real sensor without a model of motion).
+with R the flange orientation, o its origin, b the gripper base's centre of mass, m_i and c_i the masses
+and current centres of mass of the tool links (gripper base and fingers; the fingers move, so the centres
+are read each time from the robot's own model). Pressing the tool down on the table reads Fz > 0 (the table
+pushes up); a held 0.2 kg object reads Fz = -1.96 N. Gaussian noise of ``force_noise`` [N] and
+``torque_noise`` [N m] per axis is added. Inertial forces of an accelerating tool are not compensated (as on
+a real sensor without a model of motion).
 """
 
 from __future__ import annotations
@@ -44,11 +47,15 @@ class WrenchSensor:
 
     def read_noiseless(self) -> np.ndarray:
         """Compensated external wrench [N, N m] without noise."""
-        rotation = self.arm.flange_pose().rotation.as_matrix()
+        flange = self.arm.flange_pose()
+        rotation = flange.rotation.as_matrix()
         reaction = self.arm.flange_reaction()
+        support = rotation @ reaction[:3]
+        base_com = self.arm.link_masses_and_coms([self.arm.joints.flange_link])[1][0]
+        support_torque = rotation @ reaction[3:] + np.cross(base_com - flange.position, support)
         weight, weight_torque = self.tool_load()
-        force = -rotation @ reaction[:3] - weight
-        torque = -rotation @ reaction[3:] - weight_torque
+        force = -support - weight
+        torque = -support_torque - weight_torque
         return np.concatenate([force, torque])
 
     def read(self) -> np.ndarray:

@@ -41,6 +41,10 @@ GRIPPER_OPEN_Q = 0.0
 GRIPPER_CLOSED_Q = 0.85
 #: Finger pad gap [m] at the open and closed joint angles (measured from the finger collision hulls).
 GRIPPER_MAX_GAP = 0.083
+#: Wrist camera (OpenCV frame) in the TCP frame: on the side of the gripper base, 7.5 cm off the gripper axis
+#: across the finger plane (so the fingers do not block the view), 13 cm behind the TCP, looking along the
+#: TCP z axis tilted 10 deg towards the fingertips.
+CAMERA_IN_TCP = Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-10.0))
 #: Joint configuration [rad] of the home pose: TCP about 0.3 m in front of the base, 0.3 m up, pointing down.
 HOME_Q = np.array([0.0, -0.55, -0.55, 0.0, 1.1, 0.0])
 

@@ -1,0 +1,67 @@
+"""Safety before motion: refused trajectories raise MotionRefused with a reason, and nothing moves."""
+
+import numpy as np
+import pytest
+from sim_helpers import above, line
+
+from skilldsl.demos import Trajectory
+from skilldsl.robot import MotionRefused, MotionStatus
+
+
+def _refused(robot, trajectory, words):
+    before = robot.arm.joint_state()[0]
+    with pytest.raises(MotionRefused) as refusal:
+        robot.execute(trajectory)
+    message = str(refusal.value)
+    assert all(word in message for word in words), message
+    assert robot.motion().status is MotionStatus.FAILED
+    robot.advance(0.3)
+    after = robot.arm.joint_state()[0]
+    assert np.abs(after - before).max() < 1e-3, "a refused trajectory must not move the arm"
+    return message
+
+
+def test_out_of_workspace_is_refused(empty_robot):
+    start = empty_robot.tcp_pose()
+    under_table = start.translated([0.0, 0.0, -0.3], frame="world")
+    _refused(empty_robot, line(start, under_table, 3.0), ["workspace", "t="])
+
+
+def test_unreachable_pose_inside_the_box_is_refused(empty_robot):
+    start = empty_robot.tcp_pose()
+    far = above(0.78, 0.0, 0.6)         # inside the workspace box, beyond the arm's reach
+    _refused(empty_robot, line(start, far, 6.0), ["unreachable"])
+
+
+def test_too_fast_cartesian_motion_is_refused(empty_robot):
+    start = empty_robot.tcp_pose()
+    _refused(empty_robot, line(start, start.translated([0.3, 0.0, 0.0], frame="world"), 0.3), ["too fast", "m/s"])
+
+
+def test_too_fast_for_the_joints_is_refused(empty_robot):
+    # 80 deg about the tool axis in 1 s (min-jerk peak 2.6 rad/s): within the Cartesian angular limit of
+    # 3 rad/s, beyond 80% of joint6's rated 3.14 rad/s
+    start = empty_robot.tcp_pose()
+    _refused(empty_robot, line(start, start.rotated([0, 0, 1], np.radians(80)), 1.0), ["joint6", "rad/s"])
+
+
+def test_start_far_from_the_tcp_and_nan_are_refused(empty_robot):
+    start = empty_robot.tcp_pose()
+    elsewhere = start.translated([0.1, 0.0, 0.0], frame="world")
+    _refused(empty_robot, line(elsewhere, elsewhere.translated([0, 0.05, 0], frame="world"), 2.0), ["starts"])
+    good = line(start, start.translated([0, 0.05, 0], frame="world"), 2.0)
+    position = good.position.copy()
+    position[5, 1] = np.inf
+    _refused(empty_robot, Trajectory(good.t, position, good.quaternion, good.gripper), ["non-finite"])
+
+
+def test_an_accepted_trajectory_after_a_refusal_runs(empty_robot):
+    start = empty_robot.tcp_pose()
+    with pytest.raises(MotionRefused):
+        empty_robot.execute(line(start, start.translated([0.3, 0, 0], frame="world"), 0.2))
+    goal = start.translated([0.05, 0.0, 0.0], frame="world")
+    empty_robot.execute(line(start, goal, 1.0))
+    while empty_robot.motion().status is MotionStatus.RUNNING:
+        empty_robot.advance(0.02)
+    assert empty_robot.motion().status is MotionStatus.SUCCEEDED
+    assert empty_robot.tcp_pose().distance_to(goal)[0] < 0.002
