@@ -42,17 +42,22 @@ def fit_gmm(data: np.ndarray, n_components: int, *, reg_covar: float = 1e-6, max
     ``reg_covar`` is added to the diagonal in z-scored units. Returns ``(weights, means, covariances,
     log_likelihood)`` with means and covariances mapped back to the units of ``data`` and the total
     log-likelihood of the z-scored data [nats] (the quantity compared across K by the elbow rule).
+    EM runs with one BLAS thread: its matrices are tiny (D x D), and threaded BLAS on them only adds
+    synchronisation (on a loaded 2-core machine a 13 x 13 triangular solve took 27 ms instead of 0.08 ms).
     """
     from sklearn.mixture import GaussianMixture  # imported here: sklearn is slow to import
+    from threadpoolctl import threadpool_limits  # a dependency of scikit-learn
 
     center, scale = zscore(data)
     z = (data - center) / scale
     gmm = GaussianMixture(n_components=n_components, covariance_type="full", reg_covar=reg_covar,
                           max_iter=max_iter, tol=tol, random_state=seed, n_init=n_init)
-    gmm.fit(z)
+    with threadpool_limits(limits=1):
+        gmm.fit(z)
+        log_likelihood = float(gmm.score(z) * len(z))
     means = gmm.means_ * scale + center
     covariances = symmetrize(gmm.covariances_ * scale[None, :, None] * scale[None, None, :])
-    return gmm.weights_.copy(), means, covariances, float(gmm.score(z) * len(z))
+    return gmm.weights_.copy(), means, covariances, log_likelihood
 
 
 def elbow_index(values: np.ndarray) -> int:
