@@ -8,11 +8,19 @@ import zipfile
 
 import numpy as np
 import pytest
+from threadpoolctl import threadpool_limits
 
 from skilldsl.errors import ModelError, UserError
 from skilldsl.learning import BLSInputError, BroadLearningSystem, NotFittedError, load_bls
 
 EXACT = 1e-8
+
+
+@pytest.fixture(autouse=True)
+def one_blas_thread():
+    """Small matrices on a shared 2-core machine: BLAS threads only add contention."""
+    with threadpool_limits(limits=1):
+        yield
 
 
 def make_data(n: int, d: int = 6, seed: int = 1) -> tuple[np.ndarray, np.ndarray]:
@@ -50,13 +58,14 @@ def test_partial_fit_equals_batch_overdetermined():
 
 def test_500_single_updates_from_5_samples_stay_bounded_and_equal_batch():
     X, Y = make_data(505)
+    unseen, _ = make_data(20, seed=7)
     model = BroadLearningSystem().fit(X[:5], Y[:5])
     assert model.n_samples_seen_ < model.n_nodes_            # starts underdetermined
     largest = 0.0
     for i in range(5, 505):
         model.partial_fit(X[i:i + 1], Y[i:i + 1])
-        if i % 25 == 0:
-            largest = max(largest, float(np.abs(model.predict(X)).max()))
+        largest = max(largest, float(np.abs(model.predict(unseen)).max()))
+        if i % 100 == 0:
             assert relative_error(model.coef_, batch_ridge(model, X[:i + 1], Y[:i + 1])) < EXACT
     assert largest < 10.0 * np.abs(Y).max()                   # a naive Greville update reaches 1e11 here
     assert relative_error(model.coef_, batch_ridge(model, X, Y)) < EXACT
