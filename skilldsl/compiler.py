@@ -301,6 +301,9 @@ class Compiler:
             if expr.function == "near" and len(args) == 4:
                 return nodes.Near(name, b=args[1], a=args[0], position_tol=args[2], angle_tol_deg=_degrees(args[3]),
                                   source=source)
+        if (isinstance(expr, ast.Binary) and isinstance(expr.left, ast.Blackboard)
+                and expr.op in nodes.COMPARISONS and _literal(expr.right) is not _NOT_LITERAL):
+            return nodes.BlackboardCompare(name, expr.left.name, expr.op, self.value(expr.right), source=source)
         return nodes.ExpressionCondition(name, self.value(expr), source=source)
 
     def _skillcall(self, node: ast.SkillCall):

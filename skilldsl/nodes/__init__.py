@@ -6,6 +6,7 @@ All are :class:`py_trees.behaviour.Behaviour` subclasses that receive the run's
 
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.conditions import (
+    COMPARISONS,
     BlackboardCompare,
     Condition,
     ExpressionCondition,
@@ -39,6 +40,7 @@ from skilldsl.nodes.primitives import (
 from skilldsl.nodes.skill_action import SkillAction, SkillBinding
 
 __all__ = [
+    "COMPARISONS",
     "BlackboardCompare",
     "BlackboardKeyMissing",
     "Condition",

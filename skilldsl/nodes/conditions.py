@@ -137,6 +137,9 @@ class BlackboardCompare(Condition):
         if self.op is None:
             return bool(current)
         expected = self.value(env)
+        if self.op in ("==", "!=") and _numeric(current) and _numeric(expected):
+            equal = bool(np.all(np.isclose(current, expected)))  # as the expression language compares
+            return equal if self.op == "==" else not equal
         try:
             return bool(COMPARISONS[self.op](current, expected))
         except TypeError:
@@ -158,3 +161,7 @@ class ExpressionCondition(Condition):
 
 def _value(value, env: Environment):
     return value(env) if callable(value) else value
+
+
+def _numeric(value) -> bool:
+    return isinstance(value, (int, float, np.ndarray, np.number)) and not isinstance(value, bool)
