@@ -163,6 +163,19 @@ def test_integrator_matches_a_fine_ode_solution():
     assert np.allclose(x_free, g + (x0 - g) * ((1 + omega * t) * np.exp(-omega * t))[:, None], atol=1e-12)
 
 
+@pytest.mark.parametrize("tau", [0.005, 0.3])  # far shorter than dt, and a normal case
+def test_integrator_follows_its_recursion_step_by_step_even_when_stiff(tau):
+    dt, rng = 0.02, np.random.default_rng(2)
+    force = rng.normal(size=(40, 3))
+    x0, g = rng.normal(size=3), rng.normal(size=3)
+    x, v = core.integrate(x0, g, force, tau, 25.0, 6.25, dt)
+    phi, gamma = core.discretize(tau, 25.0, 6.25, dt)
+    z = np.vstack([x0 - g, np.zeros(3)])
+    for k in range(len(force)):
+        assert np.allclose(x[k], g + z[0], atol=1e-9) and np.allclose(v[k], tau * z[1], atol=1e-9)
+        z = phi @ z + gamma[:, None] * force[k]
+
+
 def test_basis_functions_overlap_and_cover_the_phase():
     centres, widths = core.basis_functions(10, 2.0, 0.5)
     assert np.isclose(centres[0], 1.0) and np.isclose(centres[-1], np.exp(-2.0))

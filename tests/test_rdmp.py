@@ -87,6 +87,17 @@ def test_rotated_goal_gives_the_rotated_shape_and_plain_dmp_distorts_it(d, fitte
     assert dmp_error > 100 * rdmp_error
 
 
+@pytest.mark.parametrize("shape_scale", [(1.0, 1.0), (0.3, 2.5)])
+def test_converges_to_a_new_goal_within_a_millimetre(d, fitted, shape_scale):
+    rdmp, _ = fitted
+    start = Pose(X0 + [0.1, 0.05, -0.02], d.start.quaternion)
+    goal = Pose(X0 + [-0.15, 0.3, 0.1], Rotation.from_euler("xz", [170, 40], degrees=True).as_quat())
+    traj = rdmp.generate(start, goal, duration=1.2, shape_scale=shape_scale)
+    assert np.linalg.norm(traj.position[-1] - goal.position) < 1e-3
+    assert np.allclose(traj.position[0], start.position, atol=1e-12)
+    assert 1.2 <= traj.t[-1] < rdmp.max_duration_factor * 1.2
+
+
 def test_longer_displacement_scales_the_shape_uniformly(d, fitted):
     rdmp, _ = fitted
     start = X0 - [0.1, 0.0, 0.0]

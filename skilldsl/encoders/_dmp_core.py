@@ -11,10 +11,11 @@ several demonstrations can be averaged even when their displacements differ in s
 the *shape* to a new start/goal is the job of the attractor (``dmp``) or of an explicit geometric transform
 of the forcing term (``rdmp``).
 
-Everything is vectorised over dimensions: fitting is one locally weighted regression per basis function,
-done as two matrix products; integration uses the exact discretisation of the linear spring-damper (zero-
-order hold of the forcing term sampled at mid-step) and runs as a single IIR filter (``scipy.signal.lfilter``)
-over all dimensions at once, so a rollout has no Python loop over time.
+Everything is vectorised over dimensions (and over demonstrations that share a time grid): fitting is one
+locally weighted regression per basis function, done as two matrix products; integration uses the exact
+discretisation of the linear spring-damper (zero-order hold of the forcing term sampled at mid-step) and
+runs as IIR filters (``scipy.signal.lfilter``) over all dimensions at once, so a rollout has no Python loop
+over time.
 """
 
 from __future__ import annotations
@@ -153,27 +154,25 @@ def integrate(start: np.ndarray, goal: np.ndarray, force: np.ndarray, tau: float
               dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Positions and DMP velocities v = tau x' at M = len(force) samples, both (M, D), starting at rest.
 
-    ``force[k]`` is the forcing term held over the step k -> k+1 (the last row is unused). The recursion
-    z_{k+1} = Phi z_k + Gamma f_k, output e_k = x_k - g, is the IIR filter
-    E(q) = (Gamma_0 q^-1 + (Phi_01 Gamma_1 - Phi_11 Gamma_0) q^-2) / (1 - tr(Phi) q^-1 + det(Phi) q^-2);
-    the start state enters as the free response extended to k = -1, -2 (Cayley-Hamilton), i.e. as the
-    filter's initial conditions.
+    ``force[k]`` is the forcing term held over the step k -> k+1 (the last row is unused). Each component
+    of the recursion z_{k+1} = Phi z_k + Gamma f_k is an IIR filter of f with the denominator
+    det(I - Phi q^-1) = 1 - tr(Phi) q^-1 + det(Phi) q^-2; the filters start at k = 2 from the first two
+    states, computed directly, so no step runs backwards in time (which would be unstable when dt >> tau).
     """
     phi, gamma = discretize(tau, alpha_z, beta_z, dt)
-    b = np.array([0.0, gamma[0], phi[0, 1] * gamma[1] - phi[1, 1] * gamma[0]])
     a = np.array([1.0, -np.trace(phi), np.linalg.det(phi)])
-    z0 = np.vstack([start - goal, np.zeros_like(start)])  # (2, D)
-    phi_inv = np.linalg.inv(phi)
-    e_m1 = (phi_inv @ z0)[0]
-    e_m2 = (phi_inv @ phi_inv @ z0)[0]
-    zi = np.vstack([-a[1] * e_m1 - a[2] * e_m2, -a[2] * e_m1])  # lfilter initial state for past outputs
-    error = lfilter(b, a, force, axis=0, zi=zi)[0]
-    # x' of the same recursion, from its first row e_{k+1} = Phi_00 e_k + Phi_01 x'_k + Gamma_0 f_k
-    xdot = np.zeros_like(error)
-    xdot[:-1] = (error[1:] - phi[0, 0] * error[:-1] - gamma[0] * force[:-1]) / phi[0, 1]
-    if len(error) > 1:
-        xdot[-1] = phi[1, 0] * error[-2] + phi[1, 1] * xdot[-2] + gamma[1] * force[-2]
-    return goal + error, tau * xdot
+    states = np.empty((2, *force.shape))  # [x - g, x'] at every sample
+    states[:, 0] = np.vstack([start - goal, np.zeros_like(start)])
+    if len(force) > 1:
+        states[:, 1] = phi @ states[:, 0] + gamma[:, None] * force[0]
+    if len(force) > 2:
+        for row, other in ((0, 1), (1, 0)):
+            # numerator of component `row` of (qI - Phi)^-1 Gamma, in powers of q^-1
+            b = np.array([0.0, gamma[row], phi[row, other] * gamma[other] - phi[other, other] * gamma[row]])
+            y0, y1 = states[row, 0], states[row, 1]
+            zi = np.vstack([b[1] * force[1] + b[2] * force[0] - a[1] * y1 - a[2] * y0, b[2] * force[1] - a[2] * y1])
+            states[row, 2:] = lfilter(b, a, force[2:], axis=0, zi=zi)[0]
+    return goal + states[0], tau * states[1]
 
 
 def converged_length(position: np.ndarray, velocity: np.ndarray, goal: np.ndarray, min_length: int,
