@@ -30,4 +30,4 @@ __all__ = [
 ]
 from skilldsl.encoders import dmp, rdmp  # noqa: F401, E402, I001
 from skilldsl.encoders import gcbc  # noqa: F401, E402, I001
-from skilldsl.encoders import gmr, tpgmm  # noqa: F401
+from skilldsl.encoders import gmr, tpgmm  # noqa: F401, E402, I001
