@@ -8,7 +8,8 @@ Run: ``python benchmarks/bench_bls.py [--samples 1000] [--repeats 7] [--threads 
 2. Exactness and stability: 500 one-sample updates from a 5-sample start (fewer samples than nodes), for
    skilldsl's QR update and for the naive Greville update of eqs. 17-20 applied to the ridge pseudo-inverse
    A^+ = (A^T A + lambda I)^-1 A^T (with the reference code's element-wise ``C == 0`` test, and with a norm
-   tolerance); prints the largest prediction seen and the distance of the final weights from the batch fit.
+   tolerance); prints the largest (scaled) prediction for a sample before it is learnt and the distance of the
+   final weights from the batch fit.
 """
 
 from __future__ import annotations
@@ -67,6 +68,7 @@ def naive_greville(A0: np.ndarray, Y0: np.ndarray, rows, ridge: float, tolerance
     W = A_plus @ Y0
     largest = 0.0
     for a, y in rows:
+        largest = max(largest, float(np.abs(a @ W).max()))       # prediction for the sample before learning it
         D = a @ A_plus
         C = a - D @ A
         nonzero = not (C == 0).any() if tolerance is None else np.linalg.norm(C) > tolerance * np.linalg.norm(a)
@@ -74,7 +76,6 @@ def naive_greville(A0: np.ndarray, Y0: np.ndarray, rows, ridge: float, tolerance
         W = W + B @ (y - a @ W)
         A_plus = np.hstack([A_plus - B @ D, B])
         A = np.vstack([A, a])
-        largest = max(largest, float(np.abs(a @ W).max()))
     return W, largest
 
 
@@ -88,8 +89,8 @@ def bench_stability(ridge: float) -> None:
                             rcond=None)[0]
     largest = 0.0
     for i in range(5, 505):
-        model.partial_fit(X[i:i + 1], Y[i:i + 1])
         largest = max(largest, float(np.abs(model.transform(X[i:i + 1]) @ model.coef_).max()))
+        model.partial_fit(X[i:i + 1], Y[i:i + 1])
     rows = [(A[i:i + 1], Ys[i:i + 1]) for i in range(5, 505)]
     print(f"500 one-sample updates from 5 samples ({L} nodes), ridge = {ridge:g}, scaled targets |Y| <= "
           f"{np.abs(Ys).max():.1f}:")
