@@ -132,8 +132,9 @@ def test_unknown_generate_parameter_is_a_user_error():
         enc.generate(d.start, d.goal, shape_scale=(1.0, 2.0))
 
 
-@pytest.mark.parametrize("params", [{"n_basis": 0}, {"alpha_z": -1.0}, {"basis_overlap": 1.5},
-                                    {"max_duration_factor": 0.5}])
+@pytest.mark.parametrize("params", [{"n_basis": 0}, {"n_basis": 2.5}, {"alpha_z": -1.0}, {"alpha_z": "fast"},
+                                    {"beta_z": float("nan")}, {"basis_overlap": 1.5},
+                                    {"max_duration_factor": 0.5}, {"convergence_tol": 0}])
 def test_invalid_hyperparameters_are_user_errors(params):
     with pytest.raises(UserError):
         DMP(**params).fit([demo()])

@@ -209,6 +209,12 @@ def test_save_load_round_trip_with_shape_scale(d, fitted, tmp_path):
     assert np.array_equal(a.quaternion, b.quaternion)
 
 
+@pytest.mark.parametrize("min_span", [0.0, -1.0, "1 mm"])
+def test_invalid_min_span_is_a_user_error(d, min_span):
+    with pytest.raises(UserError, match="min_span"):
+        RotationDMP(min_span=min_span).fit([d])
+
+
 @pytest.mark.parametrize("params", [{"speed": 2.0}, {"shape_scale": (1.0,)}, {"shape_scale": "11"},
                                     {"shape_scale": (1.0, float("nan"))}])
 def test_bad_generate_parameters_are_user_errors(d, fitted, params):

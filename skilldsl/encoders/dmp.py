@@ -68,22 +68,24 @@ class DMP(Encoder):
 
     # --- hyperparameters ----------------------------------------------------------------------------------
     @property
-    def beta_z_(self) -> float:
+    def _beta_z(self) -> float:
         """The stiffness ratio in use (alpha_z / 4 unless given)."""
         return self.alpha_z / 4.0 if self.beta_z is None else float(self.beta_z)
 
     def _validate_hyperparameters(self) -> None:
-        if not (isinstance(self.n_basis, (int, np.integer)) and self.n_basis >= 1):
+        """UserError naming the first hyperparameter that is out of range (checked at fit time)."""
+        if isinstance(self.n_basis, bool) or not (isinstance(self.n_basis, (int, np.integer)) and self.n_basis >= 1):
             raise UserError(f"{self.name}: n_basis must be a positive integer, got {self.n_basis!r}")
-        positive = {"alpha_z": self.alpha_z, "beta_z": self.beta_z_, "alpha_s": self.alpha_s,
-                    "temporal_scaling": self.temporal_scaling, "convergence_tol": self.convergence_tol}
-        for key, value in positive.items():
-            if not (np.isfinite(value) and value > 0):
-                raise UserError(f"{self.name}: {key} must be positive, got {value!r}")
-        if not 0.0 < self.basis_overlap < 1.0:
+        checks = {"alpha_z": (self.alpha_z, 0.0), "alpha_s": (self.alpha_s, 0.0),
+                  "temporal_scaling": (self.temporal_scaling, 0.0), "convergence_tol": (self.convergence_tol, 0.0),
+                  "beta_z": (1.0 if self.beta_z is None else self.beta_z, 0.0),  # None: alpha_z / 4
+                  "max_duration_factor": (self.max_duration_factor, 1.0)}
+        for key, (value, lower) in checks.items():
+            if not _real_above(value, lower, inclusive=key == "max_duration_factor"):
+                raise UserError(f"{self.name}: {key} must be a number {'>=' if lower else '>'} {lower:g}, "
+                                f"got {value!r}")
+        if not (_real_above(self.basis_overlap, 0.0) and self.basis_overlap < 1.0):
             raise UserError(f"{self.name}: basis_overlap must be in (0, 1), got {self.basis_overlap!r}")
-        if not self.max_duration_factor >= 1.0:
-            raise UserError(f"{self.name}: max_duration_factor must be >= 1, got {self.max_duration_factor!r}")
 
     def _basis(self) -> tuple[np.ndarray, np.ndarray]:
         return core.basis_functions(self.n_basis, self.alpha_s, self.basis_overlap)
@@ -100,7 +102,7 @@ class DMP(Encoder):
         for members in groups.values():
             t = demos[members[0]].t
             batch = np.stack([states[k] for k in members])
-            fitted = core.fit_weights(t, batch, float(t[-1] - t[0]), self.alpha_z, self.beta_z_, self.alpha_s,
+            fitted = core.fit_weights(t, batch, float(t[-1] - t[0]), self.alpha_z, self._beta_z, self.alpha_s,
                                       centres, widths)
             weights += fitted.sum(axis=0)
         self.weights_ = weights / len(demos)
@@ -131,8 +133,15 @@ class DMP(Encoder):
         for n_max in dict.fromkeys((n_first, n_cap)):
             t = np.arange(n_max) * dt
             force = core.forcing(core.phase(t + 0.5 * dt, tau, self.alpha_s), weights, centres, widths)
-            position, velocity = core.integrate(start, goal, force, tau, self.alpha_z, self.beta_z_, dt)
+            position, velocity = core.integrate(start, goal, force, tau, self.alpha_z, self._beta_z, dt)
             n = core.converged_length(position, velocity, goal, n_tau, self.convergence_tol)
             if n < n_max:
                 break
         return Rollout(t=t[:n], state=position[:n], phase=np.minimum(t[:n] / tau, 1.0))
+
+
+def _real_above(value, lower: float, inclusive: bool = False) -> bool:
+    """True when ``value`` is a finite real number above (or, inclusive, at least) ``lower``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        return False
+    return bool(np.isfinite(value) and (value >= lower if inclusive else value > lower))

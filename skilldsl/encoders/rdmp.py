@@ -39,7 +39,7 @@ from scipy.spatial.transform import Rotation
 
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import register_encoder
-from skilldsl.encoders.dmp import DMP
+from skilldsl.encoders.dmp import DMP, _real_above
 from skilldsl.errors import UserError
 
 _WORLD_UP = np.array([0.0, 0.0, 1.0])
@@ -130,7 +130,7 @@ class RotationDMP(DMP):
 
     def _validate_hyperparameters(self) -> None:
         super()._validate_hyperparameters()
-        if not (np.isfinite(self.min_span) and self.min_span > 0):
+        if not _real_above(self.min_span, 0.0):
             raise UserError(f"{self.name}: min_span must be positive, got {self.min_span!r}")
 
     def _forcing_weights(self, start: np.ndarray, goal: np.ndarray, shape_scale=(1.0, 1.0)) -> np.ndarray:
