@@ -2,9 +2,11 @@
 
 The scene is a cell like the real one: floor, table, the xArm6 with gripper from pybullet_data (its meshes
 dominate the rendering cost when in view), a box with a 30 mm tag on top and one on a side, and a table tag.
-For each resolution the camera looks at the top tag from 12 viewpoints (0.3-0.5 m, 0-40 deg off the tag
+For each resolution the camera looks at the top tag from 16 viewpoints (0.3-0.5 m, 0-40 deg off the tag
 normal) and we print the median render time, detection time, and the mean / max position and angle error
-against ground truth; then the same with pixel and depth noise over 3 averaged frames. Run::
+against ground truth; then the same with pixel and depth noise over 3 averaged frames. Times are CPU times
+of this process (TinyRenderer and the detector are single-threaded), so other load on a shared machine does
+not inflate them. Run::
 
     python benchmarks/bench_camera.py [--sizes 640x480 424x240 320x240] [--repeats 3]
 """
@@ -64,12 +66,12 @@ def measure(camera: WristCamera, truth: Pose, marker_id: int, frames: int, repea
     for view in VIEWS:
         pose = view_pose(truth.position, *view)
         for _ in range(repeats):
-            start = time.perf_counter()
+            start = time.process_time()
             images = [camera.render(pose) for _ in range(frames)]
-            render_s.append((time.perf_counter() - start) / frames)
-            start = time.perf_counter()
+            render_s.append((time.process_time() - start) / frames)
+            start = time.process_time()
             seen = detector.observe(images)
-            detect_s.append((time.perf_counter() - start) / frames)
+            detect_s.append((time.process_time() - start) / frames)
         if marker_id in seen:
             errors.append(seen[marker_id].pose.distance_to(truth))
         else:
@@ -87,7 +89,8 @@ def main() -> None:
     client = p.connect(p.DIRECT)
     top, side = build_cell(client)
     truth = marker_pose_ground_truth(client, top)
-    print(f"{len(VIEWS)} viewpoints at 0.3-0.5 m, 30 mm tag; times are medians per frame")
+    print(f"{len(VIEWS)} viewpoints at 0.3-0.5 m, 30 mm tag; times: median CPU time per frame "
+          "(process_time, so other load on the machine does not inflate them)")
     print(f"{'size':>8} {'noise':>6} {'render ms':>10} {'detect ms':>10} {'total ms':>9} {'missed':>6} "
           f"{'pos mean/max mm':>16} {'ang mean/max deg':>17}")
     for size in args.sizes:
