@@ -138,7 +138,7 @@ class BlackboardCompare(Condition):
             return bool(current)
         expected = self.value(env)
         if self.op in ("==", "!=") and _numeric(current) and _numeric(expected):
-            equal = bool(np.all(np.isclose(current, expected)))  # as the expression language compares
+            equal = _close(current, expected)  # numbers compare as in the expression language
             return equal if self.op == "==" else not equal
         try:
             return bool(COMPARISONS[self.op](current, expected))
@@ -165,3 +165,10 @@ def _value(value, env: Environment):
 
 def _numeric(value) -> bool:
     return isinstance(value, (int, float, np.ndarray, np.number)) and not isinstance(value, bool)
+
+
+def _close(a, b) -> bool:
+    """``np.isclose`` semantics (rtol 1e-5, atol 1e-8), without numpy's overhead for plain numbers."""
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return abs(a - b) <= 1e-8 + 1e-5 * abs(b)
+    return bool(np.all(np.isclose(a, b)))
