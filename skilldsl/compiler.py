@@ -22,21 +22,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import py_trees
 
 from skilldsl import nodes
+from skilldsl.compiler_leaves import _NOT_LITERAL, LeafCompiler, _literal
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.nodes.context import Environment, MarkerNotVisible, RunContext, Value
 
-#: per-call skill parameters every skill accepts (the encoder's own generate_params come on top)
-COMMON_SKILL_PARAMS = frozenset({"duration", "dt", "temporal_scale"})
 #: compile functions for AST node types defined by extensions (the BLS nodes of issue 5 register here):
 #: ``EXTENSIONS[ast.Predict] = fn(compiler, node) -> py_trees.behaviour.Behaviour``
 EXTENSIONS: dict[type, Callable[[Compiler, ast.TreeNode], py_trees.behaviour.Behaviour]] = {}
-_BUILTIN_CONDITIONS = {"marker_visible", "holding", "force_above", "near"}
 
 
 @dataclass
@@ -105,7 +102,7 @@ class _NotStatic(Exception):
     """An expression that needs the robot, perception or the blackboard where a constant is required."""
 
 
-class Compiler:
+class Compiler(LeafCompiler):
     """One compilation: walks the AST, collects diagnostics, builds behaviours."""
 
     def __init__(self, task: ast.Task, params: Mapping[str, Any], actions, predicates):
@@ -287,140 +284,6 @@ class Compiler:
             self.scopes = outer
         return py_trees.composites.Sequence(node.subtree, memory=True, children=[body])
 
-    # --- leaves -------------------------------------------------------------------------------------------
-    def _condition(self, node: ast.Condition):
-        expr, source, name = node.expr, _where(node), _describe(node.expr)
-        if isinstance(expr, ast.Call) and expr.function in _BUILTIN_CONDITIONS:
-            args = [self.value(arg) for arg in expr.args]
-            if expr.function == "marker_visible" and len(args) == 1:
-                return nodes.MarkerVisible(name, args[0], source=source)
-            if expr.function == "holding" and not args:
-                return nodes.Holding(name, source=source)
-            if expr.function == "force_above" and len(args) == 1:
-                return nodes.ForceAbove(name, args[0], source=source)
-            if expr.function == "near" and len(args) == 4:
-                return nodes.Near(name, b=args[1], a=args[0], position_tol=args[2], angle_tol_deg=_degrees(args[3]),
-                                  source=source)
-        if (isinstance(expr, ast.Binary) and isinstance(expr.left, ast.Blackboard)
-                and expr.op in nodes.COMPARISONS and _literal(expr.right) is not _NOT_LITERAL):
-            return nodes.BlackboardCompare(name, expr.left.name, expr.op, self.value(expr.right), source=source)
-        return nodes.ExpressionCondition(name, self.value(expr), source=source)
-
-    def _skillcall(self, node: ast.SkillCall):
-        declaration = self.task.skill(node.skill)
-        if declaration is None:
-            self.reporter.unknown("skill", node.skill, node.span, [s.name for s in self.task.skills])
-            return py_trees.behaviours.Failure(node.skill)
-        binding = self.binding(declaration)
-        if node.goal is None:
-            self.reporter.error(f"skill '{node.skill}' needs a goal", node.span)
-        params = {option.name: self.value(option.value) for option in node.params}
-        if binding is not None:
-            self.check_skill_params(binding, node.params)
-        return nodes.SkillAction(node.skill, binding, goal=self.value(node.goal), start=self.value(node.start),
-                                 params=params, source=_where(node))
-
-    def binding(self, declaration: ast.Skill) -> nodes.SkillBinding | None:
-        """The (cached) skill binding of a declaration: its skill.yaml is read now, training waits."""
-        if declaration.name in self.bindings:
-            return self.bindings[declaration.name]
-        from skilldsl.encoders import encoder_class
-        from skilldsl.skill import Skill
-
-        folder = self.base / declaration.path
-        outer, self.scopes = self.scopes, ()
-        try:
-            skill = Skill.load(folder)
-            encoder = declaration.encoder or skill.default_encoder
-            encoder_class(encoder)
-            hyperparameters = {o.name: self.static(o.value, f"hyperparameter '{o.name}'")
-                               for o in declaration.hyperparameters}
-            defaults = {o.name: self.value(o.value) for o in declaration.params}
-        except UserError as error:
-            self.reporter.error(f"skill '{declaration.name}': {error}", declaration.span)
-            return None
-        finally:
-            self.scopes = outer
-        binding = nodes.SkillBinding(declaration.name, folder, encoder, hyperparameters, defaults, _skill=skill)
-        self.bindings[declaration.name] = binding
-        self.check_skill_params(binding, declaration.params)
-        return binding
-
-    def check_skill_params(self, binding: nodes.SkillBinding, options: tuple[ast.Option, ...]) -> None:
-        from skilldsl.encoders import encoder_class
-
-        accepted = COMMON_SKILL_PARAMS | encoder_class(binding.encoder_name).generate_params
-        for option in options:
-            if option.name not in accepted:
-                self.reporter.unknown(f"parameter of skill '{binding.name}' (encoder {binding.encoder_name})",
-                                      option.name, option.span, accepted)
-
-    def _gripper(self, node: ast.Gripper):
-        opening = {"open": 1.0, "close": 0.0}.get(node.command)
-        if opening is None:
-            self.reporter.unknown("gripper command", node.command, node.span, ["open", "close"])
-            opening = 1.0
-        return nodes.Gripper(f"gripper {node.command}", opening, source=_where(node))
-
-    def _movehome(self, node: ast.MoveHome):
-        return nodes.MoveHome("home", self.value(node.duration), source=_where(node))
-
-    def _wait(self, node: ast.Wait):
-        seconds = self.value(node.seconds)
-        literal = _literal(node.seconds)
-        label = f"wait {literal:g} s" if isinstance(literal, (int, float)) else "wait"
-        return nodes.Wait(label, seconds, source=_where(node))
-
-    def _look(self, node: ast.Look):
-        markers = [self.value(m) if not isinstance(m, ast.Name) or self.task.marker(m.name) is None else m.name
-                   for m in node.markers] or [m.name for m in self.task.markers]
-        return nodes.Look("look", markers, source=_where(node))
-
-    def _setblackboard(self, node: ast.SetBlackboard):
-        return nodes.SetBlackboard(f"set {node.key}", node.key, self.value(node.value), source=_where(node))
-
-    def _actioncall(self, node: ast.ActionCall):
-        spec = self.actions.get(node.action)
-        if spec is None:
-            self.reporter.unknown("action", node.action, node.span, self.actions)
-            return py_trees.behaviours.Failure(node.action)
-        factory = getattr(spec, "factory", spec)
-        arguments = {o.name: self.static(o.value, f"argument '{o.name}' of action '{node.action}'")
-                     for o in node.args}
-        try:
-            behaviour = factory(**arguments)
-        except Exception as error:  # user code: report it at the call site
-            self.reporter.error(f"action '{node.action}' could not be built: {type(error).__name__}: {error}",
-                                node.span)
-            return py_trees.behaviours.Failure(node.action)
-        if not isinstance(behaviour, py_trees.behaviour.Behaviour):
-            self.reporter.error(f"the factory of action '{node.action}' returned {type(behaviour).__name__}, "
-                                "not a py_trees Behaviour", node.span)
-            return py_trees.behaviours.Failure(node.action)
-        if isinstance(behaviour, nodes.Leaf) and behaviour.source is None:
-            behaviour.source = _where(node)
-        return behaviour
-
-
-_NOT_LITERAL = object()
-
-
-def _literal(expr: ast.Expr) -> Any:
-    """The value of a literal expression (numbers in SI units), else ``_NOT_LITERAL``."""
-    if isinstance(expr, ast.Number):
-        return expr.value if expr.unit is None and isinstance(expr.value, int) else expr.si
-    if isinstance(expr, (ast.String, ast.Bool)):
-        return expr.value
-    if isinstance(expr, ast.Vector):
-        items = [_literal(item) for item in expr.items]
-        if all(isinstance(item, (int, float)) and not isinstance(item, bool) for item in items):
-            return np.array(items, dtype=float)
-    if isinstance(expr, ast.ListExpr):
-        items = [_literal(item) for item in expr.items]
-        if all(item is not _NOT_LITERAL for item in items):
-            return items
-    return _NOT_LITERAL
-
 
 def _registry(actions, predicates) -> tuple[dict[str, Callable], dict[str, Callable]]:
     """User-registered actions (name -> ActionSpec or factory) and conditions (name -> function(env, *args)):
@@ -436,35 +299,3 @@ def _registry(actions, predicates) -> tuple[dict[str, Callable], dict[str, Calla
             specs = registry.conditions() if registry is not None else {}
             predicates = {name: spec.function for name, spec in specs.items() if spec.function is not None}
     return dict(actions), dict(predicates)
-
-
-
-
-def _where(node: ast.Node) -> str | None:
-    return str(node.span) if node.span is not None else None
-
-
-def _degrees(value: Value) -> Value:
-    """Angles are radians inside; :class:`~skilldsl.nodes.Near` takes its angular tolerance in degrees."""
-    return lambda env: float(np.degrees(value(env)))
-
-
-def _describe(expr: ast.Expr) -> str:
-    """A short label of a condition for displays and traces: ``marker_visible(box)``, ``bb.done``."""
-    if isinstance(expr, ast.Call):
-        return f"{expr.function}({', '.join(_describe(a) for a in expr.args)})"
-    if isinstance(expr, ast.Name):
-        return expr.name
-    if isinstance(expr, ast.Blackboard):
-        return f"bb.{expr.name}"
-    if isinstance(expr, ast.Number):
-        return f"{expr.value:g}{' ' + expr.unit if expr.unit else ''}"
-    if isinstance(expr, (ast.String, ast.Bool)):
-        return repr(expr.value)
-    if isinstance(expr, ast.Unary):
-        return f"{expr.op}{' ' if expr.op == 'not' else ''}{_describe(expr.operand)}"
-    if isinstance(expr, ast.Binary):
-        return f"{_describe(expr.left)} {expr.op} {_describe(expr.right)}"
-    if isinstance(expr, (ast.Method, ast.Attribute)):
-        return f"{_describe(expr.receiver)}.{getattr(expr, 'method', getattr(expr, 'name', ''))}(...)"
-    return "condition"
