@@ -85,7 +85,13 @@ class _Converter:
 
 def parse_yaml_text(text: str, path: str, reporter: Reporter):
     """The raw document of YAML source ``text`` (None with a diagnostic if it is not valid YAML)."""
-    loader = MarkedLoader(text)
+    try:
+        loader = MarkedLoader(text)
+    except yaml.reader.ReaderError as error:
+        line = text[: error.position].count("\n") + 1
+        column = error.position - (text.rfind("\n", 0, error.position) + 1) + 1
+        reporter.error(f"character {error.character:#06x} is not allowed in YAML", ast.Span(path, line, column))
+        return None
     try:
         node = loader.get_single_node()
         if node is None:

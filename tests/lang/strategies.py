@@ -1,0 +1,114 @@
+"""Hypothesis strategies for random task ASTs (in the parser's normal form)."""
+
+from __future__ import annotations
+
+from hypothesis import strategies as st
+
+from skilldsl.lang import ast as A
+
+KEYWORDS = {
+    "bb", "true", "false", "and", "or", "not", "task", "include", "param", "marker", "skill", "policy", "subtree",
+    "tree", "sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",
+    "force_failure", "guard", "learn", "condition", "gripper", "home", "wait", "look", "set", "predict", "action",
+    "goal", "start", "name", "children", "child",
+}
+
+names = st.from_regex(r"[a-z_][a-z0-9_]{0,7}", fullmatch=True).filter(lambda s: s not in KEYWORDS)
+texts = st.text(st.characters(min_codepoint=32, max_codepoint=0x24F, exclude_categories=("Cc", "Cs")), max_size=12)
+numbers = st.one_of(st.integers(-10**6, 10**6), st.floats(allow_nan=False, allow_infinity=False, width=64))
+units = st.sampled_from([None, None, *A.UNITS])
+
+leaf_exprs = st.one_of(
+    st.builds(A.Number, numbers, units),
+    st.builds(A.String, texts),
+    st.builds(A.Bool, st.booleans()),
+    st.builds(A.Name, names),
+    st.builds(A.Blackboard, names),
+)
+
+
+def _compound(children):
+    args = st.lists(children, max_size=3).map(tuple)
+    return st.one_of(
+        st.builds(A.Vector, st.tuples(children, children, children)),
+        st.builds(A.ListExpr, args),
+        st.builds(A.Call, names, args),
+        st.builds(A.Method, children, names, args),
+        st.builds(A.Attribute, children, names),
+        st.builds(A.Unary, st.sampled_from(["-", "not"]), children),
+        st.builds(A.Binary, st.sampled_from([op for group in A.BINARY_PRECEDENCE for op in group]), children,
+                  children),
+    )
+
+
+exprs = st.recursive(leaf_exprs, _compound, max_leaves=12)
+
+
+def options(max_size=3):
+    return st.lists(st.tuples(names, exprs), max_size=max_size, unique_by=lambda p: p[0]).map(
+        lambda pairs: tuple(A.Option(n, v) for n, v in pairs))
+
+
+leaf_nodes = st.one_of(
+    st.builds(A.Condition, exprs),
+    st.builds(A.SkillCall, names, st.none() | exprs, st.none() | exprs, options()),
+    st.builds(A.Gripper, st.sampled_from(A.GRIPPER_COMMANDS)),
+    st.builds(A.MoveHome, st.none() | exprs),
+    st.builds(A.Wait, exprs),
+    st.builds(A.Look, st.lists(exprs, max_size=3).map(tuple)),
+    st.builds(A.SetBlackboard, names, exprs),
+    st.builds(A.Predict, names),
+    st.builds(A.ActionCall, names, options()),
+    st.builds(A.SubtreeCall, names, options()),
+)
+
+
+def _tree(children):
+    kids = st.lists(children, max_size=3).map(tuple)
+    label = st.none() | texts
+    maybe_child = st.none() | children
+    return st.one_of(
+        st.builds(A.Sequence, children=kids, name=label, memory=st.booleans()),
+        st.builds(A.Fallback, children=kids, name=label, memory=st.booleans()),
+        st.builds(A.Parallel, children=kids, name=label, policy=st.sampled_from(A.PARALLEL_POLICIES),
+                  success=st.none() | exprs, failure=st.none() | exprs),
+        st.builds(A.Retry, child=maybe_child, times=exprs),
+        st.builds(A.Repeat, child=maybe_child, times=exprs),
+        st.builds(A.Timeout, child=maybe_child, seconds=exprs),
+        st.builds(A.Invert, child=maybe_child),
+        st.builds(A.ForceSuccess, child=maybe_child),
+        st.builds(A.ForceFailure, child=maybe_child),
+        st.builds(A.Guard, child=maybe_child, condition=st.builds(A.Condition, exprs)),
+        st.builds(A.Guard, child=children, condition=children),
+        st.builds(A.Learn, child=maybe_child, policy=names, relabel=st.sampled_from(A.RELABEL_MODES),
+                  point=st.none() | exprs),
+    )
+
+
+tree_nodes = st.recursive(leaf_nodes, _tree, max_leaves=10)
+
+
+def _unique(items, key=lambda x: x.name):
+    seen, out = set(), []
+    for item in items:
+        if key(item) not in seen:
+            seen.add(key(item))
+            out.append(item)
+    return tuple(out)
+
+
+params = st.lists(st.builds(A.Param, names, st.sampled_from(A.PARAM_TYPES), st.none() | exprs), max_size=3)
+tasks = st.builds(
+    A.Task,
+    name=names,
+    params=params.map(_unique),
+    markers=st.lists(st.builds(A.Marker, names, st.integers(0, 1000)), max_size=3).map(_unique),
+    skills=st.lists(st.builds(A.Skill, names, texts, st.none() | names, options(), options()), max_size=2)
+    .map(_unique),
+    subtrees=st.lists(st.builds(A.Subtree, names, params.map(_unique), tree_nodes), max_size=2).map(_unique),
+    policies=st.lists(st.builds(A.Policy, names, st.lists(exprs, max_size=2).map(tuple),
+                                st.lists(names, max_size=2, unique=True).map(tuple), options(),
+                                st.none() | texts), max_size=2).map(_unique),
+    includes=st.lists(st.builds(A.Include, texts), max_size=2).map(tuple),
+    tree=st.none() | tree_nodes,
+)
