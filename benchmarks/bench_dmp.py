@@ -6,7 +6,8 @@ with nine different durations (640..760 samples), where demonstrations cannot sh
 of one time grid. Both fit one DMP per demonstration and average the weights, starts and goals; both roll
 out one trajectory at dt = 0.02 s.
 
-Timed (medians of ``--repeats`` runs, BLAS pinned to one thread with threadpoolctl):
+Timed (median CPU times of ``--repeats`` rounds, all variants round-robin in each round, BLAS pinned to one
+thread with threadpoolctl):
 
 * ours, core:   the 6-D arrays in, weights out / start+goal in, 6-D states out (what movement_primitives does);
 * ours, public: ``fit(trajectories)`` including the shared preprocessing (resampling, SLERP, mean
@@ -53,15 +54,21 @@ def demonstrations(lengths: list[int], seed: int = 0) -> list[Trajectory]:
     return demos
 
 
-def median_time(fn: Callable[[], object], repeats: int) -> float:
-    """Median wall time [s] of ``repeats`` calls after one warm-up call."""
-    fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
+def median_times(fns: dict[str, Callable[[], object]], repeats: int) -> dict[str, float]:
+    """Median CPU time [s] of each function over ``repeats`` rounds, after one warm-up call each.
+
+    CPU time of the process (BLAS is pinned to one thread) rather than wall time, so that other work on a
+    shared machine does not count; the functions run round-robin so that what remains of load effects
+    (caches, frequency) hits all of them alike."""
+    times: dict[str, list[float]] = {name: [] for name in fns}
+    for fn in fns.values():
         fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    for _ in range(repeats):
+        for name, fn in fns.items():
+            t0 = time.process_time()
+            fn()
+            times[name].append(time.process_time() - t0)
+    return {name: float(np.median(values)) for name, values in times.items()}
 
 
 def theirs(states: list[np.ndarray], grids: list[np.ndarray]):
@@ -101,13 +108,16 @@ def compare(title: str, demos: list[Trajectory], repeats: int) -> None:
 
     mp_fit, mp_rollout, mp_rollout_euler = theirs(states, [d.t for d in processed])
     with threadpool_limits(limits=1):
-        core_fit = median_time(lambda: ours._fit(states, processed), repeats)
-        public_fit = median_time(lambda: make_encoder("dmp", n_basis=N_BASIS, dt=DT).fit(demos), repeats)
-        core_rollout = median_time(lambda: ours._generate(start_vec, goal_vec, None, DT), repeats)
-        public_rollout = median_time(lambda: ours.generate(start, goal, dt=DT), repeats)
-        their_fit = median_time(mp_fit, repeats)
-        their_rollout = median_time(mp_rollout, repeats)
-        their_rollout_euler = median_time(mp_rollout_euler, repeats)
+        m = median_times({
+            "core_fit": lambda: ours._fit(states, processed),
+            "public_fit": lambda: make_encoder("dmp", n_basis=N_BASIS, dt=DT).fit(demos),
+            "preprocess": lambda: [to_state(preprocess(d, DT), ours.reference_quaternion_) for d in demos],
+            "their_fit": mp_fit,
+            "core_rollout": lambda: ours._generate(start_vec, goal_vec, None, DT),
+            "public_rollout": lambda: ours.generate(start, goal, dt=DT),
+            "their_rollout": mp_rollout,
+            "their_rollout_euler": mp_rollout_euler,
+        }, repeats)
 
     rollout = ours._generate(start_vec, goal_vec, None, DT)
     _, their_states = mp_rollout()
@@ -119,8 +129,8 @@ def compare(title: str, demos: list[Trajectory], repeats: int) -> None:
         print(f"max |rollout - mean demonstration| over tau [mm or mrad]: ours "
               f"{np.abs(rollout.state[:len(mean_demo)] - mean_demo).max() * 1000:.3f}, movement_primitives "
               f"{np.abs(their_states - mean_demo).max() * 1000:.3f}")
-    rows = [("fit", core_fit, public_fit, their_fit, None),
-            ("rollout", core_rollout, public_rollout, their_rollout, their_rollout_euler)]
+    rows = [("fit", m["core_fit"], m["public_fit"], m["their_fit"], None),
+            ("rollout", m["core_rollout"], m["public_rollout"], m["their_rollout"], m["their_rollout_euler"])]
     print(f"{'':8} {'ours core':>10} {'ours public':>12} {'mp':>10} {'mp/ours core':>13} {'mp/ours public':>15}")
     for name, core, public, mp, mp_euler in rows:
         print(f"{name:8} {core * 1e3:8.2f}ms {public * 1e3:10.2f}ms {mp * 1e3:8.2f}ms {mp / core:12.1f}x "
@@ -128,6 +138,8 @@ def compare(title: str, demos: list[Trajectory], repeats: int) -> None:
         if mp_euler is not None:
             print(f"{'':8} {'':10} {'':12} {mp_euler * 1e3:8.2f}ms {mp_euler / core:12.1f}x "
                   f"{mp_euler / public:14.1f}x   (mp Euler-Cython at dt)")
+    print(f"(of ours public fit: {m['preprocess'] * 1e3:.2f} ms are the shared preprocessing and log map, "
+          f"skilldsl.demos.preprocess + to_state)")
 
 
 def main() -> None:
@@ -135,7 +147,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=15)
     args = parser.parse_args()
     print(f"{N_DEMOS} demonstrations, 6-D, {N_BASIS} basis functions, dt {DT} s; medians of {args.repeats} "
-          f"runs, 1 BLAS thread; mp = movement_primitives")
+          f"runs (CPU time), 1 BLAS thread; mp = movement_primitives")
     compare(f"A. {N_DEMOS} x {N_SAMPLES} samples (one shared time grid)", demonstrations([N_SAMPLES] * N_DEMOS),
             args.repeats)
     lengths = list(np.linspace(N_SAMPLES - 60, N_SAMPLES + 60, N_DEMOS).astype(int))

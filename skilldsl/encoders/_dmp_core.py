@@ -54,7 +54,10 @@ def basis_functions(n_basis: int, alpha_s: float, overlap: float) -> tuple[np.nd
 
 def _log_activations(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
     """log psi_i(s), shape (M, N)."""
-    return -widths * (s[:, None] - centres) ** 2
+    logits = s[:, None] - centres
+    logits *= logits  # in place: several times faster than ``** 2`` on a new array
+    logits *= -widths
+    return logits
 
 
 def _shifted_activations(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
