@@ -30,12 +30,13 @@ def load_task(path: str | Path):
     return lang_load_task(path)
 
 
-def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0) -> Robot:
+def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0, task=None) -> Robot:
     """A robot by name (``kinematic`` or ``pybullet``) with ``scene``; a :class:`Robot` passes through.
 
     The kinematic robot reads a scene of marker poses (a YAML path or a dict, see
     :mod:`skilldsl.robot.kinematic`); the PyBullet cell a :class:`skilldsl.sim.scene.SceneSpec`, a dict or a
-    YAML path of one.
+    YAML path of one; without a scene, ``skilldsl.sim.scene.default_scene(task)`` if the simulation
+    provides one (the cell a task is written for), else the empty cell.
     """
     if isinstance(robot, Robot):
         return robot
@@ -44,16 +45,18 @@ def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 
 
         return KinematicRobot(scene)
     if robot == "pybullet":
-        return _pybullet_robot(scene, seed)
+        return _pybullet_robot(scene, seed, task)
     raise UserError(f"unknown robot {robot!r} (available: {', '.join(ROBOTS)}, or a skilldsl.robot.Robot)")
 
 
-def _pybullet_robot(scene: Any, seed: int) -> Robot:
+def _pybullet_robot(scene: Any, seed: int, task=None) -> Robot:
     try:
         from skilldsl.sim import PyBulletRobot
-        from skilldsl.sim.scene import SceneSpec
+        from skilldsl.sim import scene as scenes
     except ImportError as error:
         raise UserError(f"the PyBullet robot is not available ({error}); use --robot kinematic") from None
+    if scene is None and task is not None and callable(getattr(scenes, "default_scene", None)):
+        scene = scenes.default_scene(task)
     if isinstance(scene, (str, Path)):
         import yaml
 
@@ -64,7 +67,7 @@ def _pybullet_robot(scene: Any, seed: int) -> Robot:
             raise UserError(f"cannot read scene file: {error}", str(path)) from None
     if isinstance(scene, dict):
         try:
-            scene = SceneSpec.from_dict(scene)
+            scene = scenes.SceneSpec.from_dict(scene)
         except (TypeError, ValueError, KeyError) as error:
             raise UserError(f"invalid PyBullet scene: {error}") from None
     return PyBulletRobot(scene=scene, seed=seed)
@@ -98,7 +101,7 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
         task = load_task(task)
     compiled = compile(task, params)
     owned = not isinstance(robot, Robot)
-    instance = make_robot(robot, scene, seed)
+    instance = make_robot(robot, scene, seed, task)
     try:
         metadata = {"task": task.name, "path": task.path, "seed": seed}
         return run(compiled.tree, compiled.context(instance), tick_hz=tick_hz, max_time=max_time, trace=trace,

@@ -21,8 +21,9 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("run", help="run a task on a robot",
                                    description="Compile a task file and tick it against a robot.")
     parser.add_argument("file", metavar="FILE", help="task file (.task or .yaml)")
-    parser.add_argument("--robot", choices=ROBOTS, default="kinematic",
-                        help="robot to run on (default: kinematic, a dry run without physics)")
+    parser.add_argument("--robot", choices=ROBOTS, default="pybullet",
+                        help="pybullet (default: the simulated xArm6 cell, headless) or kinematic (a dry run "
+                             "without physics in a scene of marker poses)")
     parser.add_argument("--scene", metavar="SCENE.yaml", help="scene file of the robot's world")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="override a task parameter (repeatable)")

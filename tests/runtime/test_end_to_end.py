@@ -56,6 +56,10 @@ def workspace(tmp_path_factory):
     return root
 
 
+def run_kinematic(workspace, args):
+    return main(["run", str(workspace / "pick_place.task"), "--robot", "kinematic", *args])
+
+
 @pytest.mark.parametrize("syntax", ["task", "yaml"])
 def test_library_run_carries_the_cup_to_the_box(workspace, syntax):
     robot = KinematicRobot(workspace / "scene.yaml")
@@ -92,8 +96,7 @@ def test_a_hidden_marker_fails_the_skill_with_not_visible(workspace):
 
 def test_cli_run_prints_skill_outcomes_and_exits_with_the_tree_status(workspace, capsys):
     trace = workspace / "trace.jsonl"
-    code = main(["run", str(workspace / "pick_place.task"), "--scene", str(workspace / "scene.yaml"),
-                 "--trace", str(trace)])
+    code = run_kinematic(workspace, ["--scene", str(workspace / "scene.yaml"), "--trace", str(trace)])
     out = capsys.readouterr().out
     assert code == 0
     assert "pick" in out and "place" in out and "task pick_place: SUCCESS" in out
@@ -105,23 +108,22 @@ def test_cli_run_failure_json_and_bad_input(workspace, capsys, tmp_path):
     hidden = tmp_path / "hidden.yaml"
     hidden.write_text(SCENE.replace("7: {position: [0.30, -0.10, 0.0]}",
                                     "7: {position: [0.30, -0.10, 0.0], visible: false}"))
-    code = main(["run", str(workspace / "pick_place.task"), "--scene", str(hidden), "--json"])
+    code = run_kinematic(workspace, ["--scene", str(hidden), "--json"])
     assert code == 1
     result = json.loads(capsys.readouterr().out)
     assert result["status"] == "FAILURE" and "not visible" in result["outcomes"][0]["message"]
-    assert main(["run", str(workspace / "pick_place.task"), "--param", "lfit=3"]) == 2
+    assert run_kinematic(workspace, ["--param", "lfit=3"]) == 2
     assert "did you mean 'lift'" in capsys.readouterr().err
     bad = tmp_path / "bad.task"
     bad.write_text(TASK.replace("skill pick(goal", "skill pikc(goal"))
-    assert main(["run", str(bad)]) == 2
+    assert main(["run", str(bad), "--robot", "kinematic"]) == 2
     err = capsys.readouterr().err
     assert "bad.task:10:" in err and "pikc" in err and "Traceback" not in err
-    assert main(["run", str(workspace / "pick_place.task"), "--scene", str(tmp_path / "none.yaml")]) == 2
+    assert run_kinematic(workspace, ["--scene", str(tmp_path / "none.yaml")]) == 2
 
 
 def test_cli_run_time_limit_and_interrupt(workspace, capsys, monkeypatch):
-    assert main(["run", str(workspace / "pick_place.task"), "--scene", str(workspace / "scene.yaml"),
-                 "--max-time", "1"]) == 1
+    assert run_kinematic(workspace, ["--scene", str(workspace / "scene.yaml"), "--max-time", "1"]) == 1
     assert "time limit of 1 s reached" in capsys.readouterr().out
 
     def interrupted(*args, **kwargs):
@@ -146,3 +148,10 @@ def test_cli_show_png(workspace, tmp_path, monkeypatch):
     monkeypatch.setattr("shutil.which", lambda name: None)
     assert main(["show", str(workspace / "pick_place.task"), "--format", "png", "-o", str(out)]) == 2
     assert main(["show", str(workspace / "pick_place.task"), "--format", "png"]) == 2
+
+
+def test_cli_run_on_the_pybullet_cell_goes_through_perception(workspace, capsys):
+    # the empty cell has no tags: the task fails at its first look, as a blind run must, and exits 1
+    code = main(["run", str(workspace / "pick_place.task"), "--robot", "pybullet", "--max-time", "5"])
+    out = capsys.readouterr().out
+    assert code == 1 and "not visible" in out and "on the pybullet robot" in out
