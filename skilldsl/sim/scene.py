@@ -5,10 +5,12 @@ scenes can live in YAML or JSON); :func:`build_scene` creates it in a :class:`~s
 Positions are in the robot base frame [m], on the table plane (z = 0); yaws in degrees.
 
 Tags (DICT_6X6_50, 30 mm black square, see :mod:`skilldsl.sim.markers`) lie flat, face up, on each object's
-tag tab at the rim (containers, box) or on the table (spots). A tag's frame has z up and its x axis along
-the object's +y... precisely: the tag frame is ``object_pose * SimObject.tag_pose``; for every object the
-object origin (bottom centre) is at ``tag_pose.inverse()`` from the tag, so a task can go from a perceived
-tag to the object (see :func:`object_from_tag`).
+tag tab at the rim (containers, box) or on the table (spots). The tag frame is ``object_pose * tag_pose``
+with ``tag_pose`` the object's :attr:`~skilldsl.sim.objects.SimObject.tag_pose` (also in
+``Scene.tag_in_object``), so a task can go from a perceived tag to the object (:func:`object_from_tag`).
+Containers (cup, bottle, glass) carry the tab on their -x side at the rim, 5.4 cm (cup) from the axis,
+top face at rim height; the box carries it outside its -x wall at the rim, centre 10.5 cm from the box
+centre.
 
 The four scenarios of the comparative study (its Figure 5 shows four starting configurations of the
 container and the receiving box; the exact positions are not given) are :func:`study_scenarios`, chosen to
@@ -135,12 +137,12 @@ def build_scene(world: World, spec: SceneSpec, rng: np.random.Generator | None =
             _check_new_marker(scene, o.marker_id)
             scene.markers[o.marker_id] = markers.attach_marker(world.client, obj.body, o.marker_id,
                                                                spec.marker_size_m, obj.tag_pose)
-            scene.tag_in_object[o.marker_id] = obj.tag_pose
+            scene.tag_in_object[o.marker_id] = scene.markers[o.marker_id].local_pose   # includes the quad's lift
     for s in spec.spots:
         _check_new_marker(scene, s.marker_id)
         scene.markers[s.marker_id] = markers.add_fixed_marker(world.client, s.marker_id, spec.marker_size_m,
                                                               s.pose())
-        scene.tag_in_object[s.marker_id] = Pose(np.zeros(3))
+        scene.tag_in_object[s.marker_id] = s.pose().inverse() * scene.markers[s.marker_id].local_pose
     return scene
 
 
@@ -175,9 +177,9 @@ def random_scene(seed: int, particles: int = DEFAULT_PARTICLES, min_separation: 
     rng = np.random.default_rng([seed, 7])
     low, high = np.array([0.30, -0.22]), np.array([0.48, 0.22])
     while True:
-        cup, box = rng.uniform(low, high), rng.uniform(low, high)
-        if np.linalg.norm(cup - box) >= min_separation:
+        cup = tuple(round(float(v), 4) for v in rng.uniform(low, high))
+        box = tuple(round(float(v), 4) for v in rng.uniform(low, high))
+        if np.hypot(cup[0] - box[0], cup[1] - box[1]) >= min_separation:
             break
-    cup_yaw, box_yaw = rng.uniform(-25.0, 25.0), rng.uniform(-30.0, 30.0)
-    return pour_scene(f"random{seed}", tuple(np.round(cup, 4)), tuple(np.round(box, 4)),
-                      round(float(cup_yaw), 2), round(float(box_yaw), 2), particles)
+    cup_yaw, box_yaw = round(float(rng.uniform(-25.0, 25.0)), 2), round(float(rng.uniform(-30.0, 30.0)), 2)
+    return pour_scene(f"random{seed}", cup, box, cup_yaw, box_yaw, particles)

@@ -1,0 +1,92 @@
+"""Scenes: the study's four configurations, random scenes, round trips, tags, and determinism per seed."""
+
+import numpy as np
+from sim_helpers import above, move_to
+
+from skilldsl.geometry import Pose
+from skilldsl.sim import markers, scoring
+from skilldsl.sim.robot import PyBulletRobot
+from skilldsl.sim.scene import (
+    BOX_MARKER,
+    CONTAINER_MARKER,
+    SceneSpec,
+    object_from_tag,
+    pour_scene,
+    random_scene,
+    study_scenarios,
+)
+
+
+def test_four_study_scenarios_with_container_and_box_tags():
+    scenarios = study_scenarios()
+    assert len(scenarios) == 4 and len({s.name for s in scenarios}) == 4
+    layouts = {(s.objects[0].xy, s.objects[1].xy) for s in scenarios}
+    assert len(layouts) == 4
+    for spec in scenarios:
+        ids = spec.marker_ids()
+        assert ids["container"] == CONTAINER_MARKER and ids["drop_box"] == BOX_MARKER
+        assert spec.objects[0].particles >= 20
+
+
+def test_random_scenes_are_deterministic_separated_and_round_trip():
+    assert random_scene(5) == random_scene(5)
+    assert random_scene(5) != random_scene(6)
+    for seed in range(30):
+        spec = random_scene(seed)
+        cup, box = (np.array(o.xy) for o in spec.objects)
+        assert np.linalg.norm(cup - box) >= 0.24
+        assert SceneSpec.from_dict(spec.to_dict()) == spec
+
+
+def test_built_scene_has_tags_where_the_spec_says():
+    spec = pour_scene("t", (0.35, 0.12), (0.42, -0.15), particles=20)
+    robot = PyBulletRobot(spec)
+    try:
+        assert set(robot.scene.markers) == set(spec.marker_ids().values())
+        assert len(robot.scene.particles()) == 20
+        for name in ("container", "drop_box"):
+            marker_id = spec.marker_ids()[name]
+            tag = markers.marker_pose_ground_truth(robot.world.client, robot.scene.markers[marker_id])
+            recovered = object_from_tag(tag, robot.scene.tag_in_object[marker_id])
+            distance, angle = recovered.distance_to(scoring.object_pose(robot, name))
+            assert distance < 1e-6 and angle < 1e-3
+            assert abs(tag.rotation.apply([0, 0, 1])[2] - 1.0) < 1e-6, "tags lie flat, face up"
+    finally:
+        robot.close()
+
+
+def test_wrist_camera_sees_the_tags_from_a_look_pose():
+    robot = PyBulletRobot(study_scenarios()[2])
+    try:
+        assert move_to(robot, above(0.36, 0.0, 0.36), 2.0).status.value == "succeeded"
+        seen = robot.observe_markers()
+        assert {CONTAINER_MARKER, BOX_MARKER} <= set(seen)
+        for marker_id in (CONTAINER_MARKER, BOX_MARKER):
+            truth = markers.marker_pose_ground_truth(robot.world.client, robot.scene.markers[marker_id])
+            distance, angle = seen[marker_id].pose.distance_to(truth)
+            assert distance < 0.005 and angle < 3.0
+    finally:
+        robot.close()
+
+
+def _episode(seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    robot = PyBulletRobot(pour_scene("d", (0.40, 0.10), (0.40, -0.16), particles=20), seed=seed)
+    try:
+        move_to(robot, above(0.40, 0.10, 0.055), 2.0)
+        robot.set_gripper(0.0)
+        robot.advance(1.0)
+        move_to(robot, above(0.40, 0.0, 0.2), 2.0, gripper=0.0)
+        particles = scoring.particle_positions(robot, "container")
+        return particles, robot.arm.joint_state()[0], np.array([robot.wrench() for _ in range(3)])
+    finally:
+        robot.close()
+
+
+def test_same_seed_same_episode_and_seeded_sensor_noise():
+    first, second, other = _episode(3), _episode(3), _episode(4)
+    for a, b in zip(first, second, strict=True):
+        np.testing.assert_array_equal(a, b)
+    # the physics does not depend on the seed for a given scene; the sensor noise does
+    np.testing.assert_array_equal(first[0], other[0])
+    assert not np.allclose(first[2], other[2])
+    assert Pose(np.zeros(3)) == Pose(np.zeros(3))
