@@ -3,7 +3,8 @@
 :func:`run` ticks a py_trees :class:`~py_trees.trees.BehaviourTree` from the root at a fixed frequency of
 robot time: tick, then ``robot.advance(period)``, until the root is SUCCESS or FAILURE or a time limit is
 reached (the tree is then halted: running skills stop the robot). Ctrl-C halts the tree the same way and
-re-raises ``KeyboardInterrupt``. The trace records, one JSON object per line:
+re-raises ``KeyboardInterrupt`` (an exception raised by a behaviour halts the tree the same way). The trace
+records, one JSON object per line:
 
 - ``{"event": "start", ...}``, then for each tick in which something happened:
 - ``{"event": "status", "t": robot time [s], "tick": n, "node": "root/pick", "from": "INVALID",
@@ -181,10 +182,14 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
                     _halt(tree, recorder, sink, reason)
                     break
                 context.robot.advance(period)
-        except KeyboardInterrupt:
-            _halt(tree, recorder, sink, "interrupted (Ctrl-C)")
-            _summary(sink, recorder, tree, "FAILURE", "interrupted (Ctrl-C)", trace, started_wall)
+        except BaseException as error:  # Ctrl-C, or an error in a behaviour: stop the robot, then re-raise
+            reason = "interrupted (Ctrl-C)" if isinstance(error, KeyboardInterrupt) else \
+                f"error: {type(error).__name__}: {error}"
+            _halt(tree, recorder, sink, reason)
+            _summary(sink, recorder, tree, "FAILURE", reason, trace, started_wall)
             raise
+        finally:
+            py_trees.blackboard.Blackboard.activity_stream = None
         status = "SUCCESS" if tree.root.status == Status.SUCCESS else "FAILURE"
         return _summary(sink, recorder, tree, status, reason, trace, started_wall)
 

@@ -73,9 +73,6 @@ class RunContext:
     predicates: dict[str, Callable[..., bool]] = field(default_factory=dict)
     services: dict[str, Any] = field(default_factory=dict)
 
-    def __post_init__(self) -> None:
-        self._writer = py_trees.blackboard.Client(name="skilldsl")
-
     # perception ---------------------------------------------------------------------------------------
     def look(self) -> dict[int, MarkerObservation]:
         """Observe the markers now, remember them, and return what is currently seen."""

@@ -198,3 +198,19 @@ def test_subtree_arguments_are_scoped(monkeypatch):
     assert first_set.value(env) == 5 and second_set.value(env) == 7  # the call's argument, not the task's
     result = run(compiled.tree, compiled.context(KinematicRobot()))
     assert result.status == "SUCCESS" and py_trees.blackboard.Blackboard.get("/out") == 7
+
+
+def test_an_error_in_a_behaviour_stops_the_robot_and_propagates():
+    robot = KinematicRobot({"start": {"position": [0.6, 0.3, 0.2], "rpy_deg": [180, 0, 0]}})
+
+    class Broken(nodes.Leaf):
+        def update(self):
+            if self.robot.time > 0.2:
+                raise RuntimeError("sensor unplugged")
+            return R
+
+    tree = ast.Parallel((ast.MoveHome(duration=num(2.0)), act("broken")), policy="all")
+    compiled = compile_tree(tree, {"broken": lambda: Broken("broken")})
+    with pytest.raises(RuntimeError, match="sensor unplugged"):
+        run(compiled.tree, compiled.context(robot))
+    assert robot.motion().status is MotionStatus.IDLE
