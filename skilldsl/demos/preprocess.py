@@ -30,6 +30,8 @@ def resample(trajectory: Trajectory, dt: float = DEFAULT_DT) -> Trajectory:
     grid = t0 + np.arange(0.0, t1 - t0, dt)
     if grid.size == 0 or t1 - grid[-1] > 1e-9:
         grid = np.append(grid, t1)
+    if grid.shape == trajectory.t.shape and np.allclose(grid, trajectory.t, rtol=0.0, atol=1e-9):
+        return trajectory  # already on the grid (recorded at the target rate): nothing to interpolate
     position = np.column_stack([np.interp(grid, trajectory.t, trajectory.position[:, k]) for k in range(3)])
     gripper = np.interp(grid, trajectory.t, trajectory.gripper)
     quaternion = Slerp(trajectory.t, Rotation.from_quat(trajectory.quaternion))(grid).as_quat()
