@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
-from lark.exceptions import UnexpectedInput
+from lark.exceptions import UnexpectedInput, VisitError
 
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
@@ -36,9 +36,11 @@ def parse_expression(text: str, reporter: Reporter, span: ast.Span | None = None
         tree = parser().parse(text, start="expr")
         return ExpressionTransformer(positions).transform(tree)
     except UnexpectedInput as error:
-        d = syntax_diagnostic(error, positions)
+        d = syntax_diagnostic(error, positions, text)
         reporter.error(d.message, d.span, d.hint)
-    except RecursionError:
+    except (RecursionError, VisitError) as error:
+        if isinstance(error, VisitError) and not isinstance(error.orig_exc, RecursionError):
+            raise
         reporter.error("expression too deeply nested", span)
     return None
 

@@ -19,6 +19,7 @@ from skilldsl.lang.syntax import (
     check_nesting,
     parser,
     syntax_diagnostic,
+    unescape,
 )
 
 _SECTIONS = {
@@ -67,7 +68,9 @@ class TaskTransformer(ExpressionTransformer):
         return ("task", None, self._tok(children[0]), self._s(meta))
 
     def include_decl(self, meta, children):
-        return ("include", None, self.string(meta, children), self._s(meta))
+        token = children[0]
+        return ("include", None, ast.String(unescape(str(token)), span=self.positions.token_span(token)),
+                self._s(meta))
 
     def param_decl(self, meta, children):
         name, value, span = children[0]
@@ -260,7 +263,7 @@ def parse_task_text(text: str, path: str, reporter: Reporter) -> RawMap | None:
         tree = parser().parse(text, start="start")
         return TaskTransformer(positions, reporter).transform(tree)
     except UnexpectedInput as error:
-        d = syntax_diagnostic(error, positions)
+        d = syntax_diagnostic(error, positions, text)
         reporter.error(d.message, d.span, d.hint)
     except RecursionError:
         reporter.error("input too deeply nested", ast.Span(path, 1, 1))

@@ -185,9 +185,16 @@ _READABLE = {
 }
 
 
-def syntax_diagnostic(error: UnexpectedInput, positions: Positions) -> Diagnostic:
-    """A readable diagnostic for a Lark parse error, with what was expected and a did-you-mean hint."""
-    line, column = positions._at(getattr(error, "line", 1) or 1, getattr(error, "column", 1) or 1)
+def syntax_diagnostic(error: UnexpectedInput, positions: Positions, text: str | None = None) -> Diagnostic:
+    """A readable diagnostic for a Lark parse error, with what was expected and a did-you-mean hint.
+    With the source ``text``, an unexpected end of input is placed at the end of the text."""
+    line, column = getattr(error, "line", 1) or 1, getattr(error, "column", 1) or 1
+    at_end = isinstance(error, UnexpectedEOF) or getattr(getattr(error, "token", None), "type", "") == "$END"
+    if at_end and text is not None:
+        body = text.rstrip()
+        line = body.count("\n") + 1
+        column = len(body) - (body.rfind("\n") + 1) + 1
+    line, column = positions._at(line, column)
     span = ast.Span(positions.path, max(1, line), max(1, column))
     expected = sorted(_expected_names(error))
     hint = None
