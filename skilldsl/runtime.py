@@ -175,7 +175,7 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
                 tree.tick()
                 _drain_blackboard(sink, recorder)
                 if tree.root.status in (Status.SUCCESS, Status.FAILURE):
-                    reason = tree.root.feedback_message
+                    reason = _end_reason(tree.root)
                     break
                 if max_time is not None and recorder.now >= max_time - 1e-9:
                     reason = f"time limit of {max_time:g} s reached"
@@ -225,6 +225,22 @@ def _drain_blackboard(sink, recorder: _Recorder) -> None:
             sink({"event": "blackboard", "t": recorder.now, "tick": recorder.tick, "key": item.key,
                   "value": to_json(item.current_value), "writer": item.client_name})
     stream.clear()
+
+
+def _end_reason(root: py_trees.behaviour.Behaviour) -> str:
+    """Why the tree failed: the deepest node on the failing path and its message ("" on success)."""
+    if root.status != Status.FAILURE:
+        return root.feedback_message
+    node = root
+    while node.children:
+        failed = getattr(node, "current_child", None)
+        if failed is None or failed.status != Status.FAILURE:
+            failed = next((c for c in reversed(node.children) if c.status == Status.FAILURE), None)
+        if failed is None:
+            break
+        node = failed
+    message = f": {node.feedback_message}" if node.feedback_message else ""
+    return f"'{node.name}' failed{message}"
 
 
 def _halt_reason(node: py_trees.behaviour.Behaviour) -> str:

@@ -155,3 +155,25 @@ def test_time_limit_halts_the_tree():
     result = run_tree(seq(child), max_time=0.5)
     assert result.status == "FAILURE" and "time limit" in result.reason
     assert child.halts == 1 and child.status == INVALID
+
+
+def test_trace_names_the_reason_of_each_halt(tmp_path):
+    import json
+
+    high, low = Scripted("high", F, R, kind="condition"), Scripted("low", R)
+    trace = tmp_path / "t.jsonl"
+    result = run(sel(high, low, memory=False), KinematicRobot(), max_time=0.1, trace=trace)
+    events = [json.loads(line) for line in trace.read_text().splitlines()]
+    halts = [(e["node"], e["reason"]) for e in events if e["event"] == "halted"]
+    assert halts[0] == ("sel/low", "preempted by 'high' (RUNNING) in 'sel'")
+    assert halts[1] == ("sel/high", "time limit of 0.1 s reached") and result.status == "FAILURE"
+
+
+def test_a_failure_reports_the_failing_leaf():
+    class Failing(Scripted):
+        def update(self):
+            self.feedback_message = "gripper jammed"
+            return F
+
+    result = run_tree(seq(Scripted("a", S), sel(Scripted("b", F), Failing("c", F))))
+    assert result.reason == "'c' failed: gripper jammed"
