@@ -93,6 +93,17 @@ ATTRIBUTES: dict[tuple[str, str], str] = {
 }
 
 
+#: Dimension of literal arguments: (function, index) -> (allowed units, whether a unit is required).
+_LENGTH, _ANGLE = ("m", "cm", "mm"), ("deg", "rad")
+LITERAL_UNITS: dict[tuple[str, int], tuple[tuple[str, ...], bool]] = {
+    ("near", 2): (_LENGTH, False),
+    ("near", 3): (_ANGLE, True),
+    (".rotate", 1): (_ANGLE, True),
+    (".rotate_world", 1): (_ANGLE, True),
+    **{(f".{m}", i): (_LENGTH, False) for m in ("offset", "offset_world") for i in range(3)},
+}
+
+
 def _accepts(param: str, actual: str) -> bool:
     return actual == ANY or actual in param.split("|")
 
@@ -255,6 +266,7 @@ class TypeChecker:
             for arg in args:
                 self._arg_type(arg, None)
             return None
+        self._literal_units(name, args)
         candidates = [s for s in signatures if len(s.params) == len(args)]
         types = [self._arg_type(arg, candidates[0].params[i] if len(candidates) == 1 else None)
                  for i, arg in enumerate(args)]
@@ -272,6 +284,19 @@ class TypeChecker:
             options = "; ".join(f"({', '.join(s.params)})" for s in candidates)
             self.reporter.error(f"{name}() accepts {options}, not ({', '.join(types)})", e.span)
         return candidates[0].result
+
+    def _literal_units(self, name: str, args) -> None:
+        for index, arg in enumerate(args):
+            rule = LITERAL_UNITS.get((name, index))
+            if rule is None or not isinstance(arg, ast.Number):
+                continue
+            units, required = rule
+            if arg.unit is None and required:
+                self.reporter.error(f"the angle given to {name}() needs a unit", arg.span,
+                                    f"write {arg.value} deg (or rad)")
+            elif arg.unit is not None and arg.unit not in units:
+                self.reporter.error(f"argument {index + 1} of {name}() takes {' or '.join(units)}, not {arg.unit}",
+                                    arg.span)
 
     def _arg_type(self, arg: ast.Expr, param: str | None) -> str | None:
         if param == "axis" or (param is None and isinstance(arg, ast.Name) and arg.name in AXES
