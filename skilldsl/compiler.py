@@ -282,7 +282,9 @@ class Compiler(LeafCompiler):
             body = self.node(subtree.body)
         finally:
             self.scopes = outer
-        return py_trees.composites.Sequence(node.subtree, memory=True, children=[body])
+        if isinstance(subtree.body, ast.Composite) and subtree.body.name is None:
+            body.name = node.subtree  # the instance shows under the subtree's name in displays and traces
+        return body
 
 
 def _registry(actions, predicates) -> tuple[dict[str, Callable], dict[str, Callable]]:

@@ -179,7 +179,9 @@ def _describe(expr: ast.Expr) -> str:
         return f"bb.{expr.name}"
     if isinstance(expr, ast.Number):
         return f"{expr.value:g}{' ' + expr.unit if expr.unit else ''}"
-    if isinstance(expr, (ast.String, ast.Bool)):
+    if isinstance(expr, ast.Bool):
+        return "true" if expr.value else "false"
+    if isinstance(expr, ast.String):
         return repr(expr.value)
     if isinstance(expr, ast.Unary):
         return f"{expr.op}{' ' if expr.op == 'not' else ''}{_describe(expr.operand)}"

@@ -193,7 +193,8 @@ def test_subtree_arguments_are_scoped(monkeypatch):
     task = ast.Task("t", params=(ast.Param("p", "number", num(2)),), subtrees=(sub,), tree=tree)
     compiled = compile_task(task, params={"p": 5}, actions={}, predicates={})
     first, second = compiled.root.children
-    first_set, second_set = first.children[0].children[0], second.children[0].children[0]
+    assert first.name == second.name == "store"  # each instance is named after the subtree
+    first_set, second_set = first.children[0], second.children[0]
     env = compiled.context(KinematicRobot()).environment()
     assert first_set.value(env) == 5 and second_set.value(env) == 7  # the call's argument, not the task's
     result = run(compiled.tree, compiled.context(KinematicRobot()))
