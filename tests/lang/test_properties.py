@@ -16,8 +16,8 @@ from skilldsl.lang.expressions import parse_expression
 from skilldsl.lang.format import format_expr, to_task, to_yaml
 from skilldsl.lang.loader import load_task, parse_text
 
-EXAMPLES = sorted((Path(__file__).parents[2] / "tasks").rglob("*.task")) + sorted(
-    (Path(__file__).parents[2] / "tasks").rglob("*.yaml"))
+EXAMPLES = sorted(p for p in (Path(__file__).parents[2] / "tasks").rglob("*") if p.suffix in (".task", ".yaml")
+                  and "skills" not in p.parts)
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 

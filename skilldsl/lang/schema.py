@@ -1,0 +1,120 @@
+"""The JSON Schema of the YAML form of task files, built from the language's own tables.
+
+``skilldsl/schema/task.schema.json`` is this schema written out (``python -m skilldsl.lang.schema``
+regenerates it; a test checks they agree). Editors that understand JSON Schema (e.g. VS Code with the
+YAML extension: ``# yaml-language-server: $schema=.../task.schema.json``) then validate task files as they
+are typed. The schema checks the shape; names, types of expressions and files are checked by
+``skilldsl check``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from skilldsl.lang import ast
+from skilldsl.lang.build_nodes import NODE_OPTIONS
+
+SCHEMA_PATH = Path(__file__).parents[1] / "schema" / "task.schema.json"
+IDENT = "^[A-Za-z_][A-Za-z0-9_]*$"
+
+_EXPR = {"description": "an expression, e.g. pose(box).offset(0.2, 0.08, -0.06) or 10 s",
+         "type": ["string", "number", "boolean"]}
+_VALUE = {"description": "an expression or a list of values",
+          "anyOf": [{"$ref": "#/$defs/expr"}, {"type": "array", "items": {"$ref": "#/$defs/value"}}]}
+
+
+def _name(description: str) -> dict:
+    return {"type": "string", "pattern": IDENT, "description": description}
+
+
+def _map(values: dict, description: str = "") -> dict:
+    return {"type": "object", "propertyNames": {"pattern": IDENT}, "additionalProperties": values,
+            **({"description": description} if description else {})}
+
+
+def _node_kind(kind: str) -> dict:
+    """Schema of one node kind: its kind key (with the value it takes) plus its options."""
+    node = {"$ref": "#/$defs/node"}
+    main = {
+        "sequence": {"enum": ["memory", "reactive"]}, "fallback": {"enum": ["memory", "reactive"]},
+        "parallel": {"enum": list(ast.PARALLEL_POLICIES)},
+        "retry": {"$ref": "#/$defs/expr"}, "repeat": {"$ref": "#/$defs/expr"}, "timeout": {"$ref": "#/$defs/expr"},
+        "invert": {"anyOf": [node, {"type": "null"}]}, "force_success": {"anyOf": [node, {"type": "null"}]},
+        "force_failure": {"anyOf": [node, {"type": "null"}]},
+        "guard": {"anyOf": [{"$ref": "#/$defs/expr"}, node]},
+        "learn": _name("a policy"), "condition": {"$ref": "#/$defs/expr"}, "skill": _name("a skill"),
+        "gripper": {"enum": list(ast.GRIPPER_COMMANDS)}, "home": {"type": "null"},
+        "wait": {"$ref": "#/$defs/expr"},
+        "look": {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/expr"},
+                           {"type": "array", "items": {"$ref": "#/$defs/expr"}}]},
+        "set": {"type": "string", "pattern": "^(bb\\.)?[A-Za-z_][A-Za-z0-9_]*$"},
+        "predict": _name("a policy"), "action": _name("a registered action"), "subtree": _name("a subtree"),
+    }[kind]
+    options = {
+        "name": {"type": "string"}, "children": {"type": "array", "items": node}, "child": node,
+        "success": {"$ref": "#/$defs/expr"}, "failure": {"$ref": "#/$defs/expr"},
+        "relabel": {"enum": list(ast.RELABEL_MODES)}, "point": {"$ref": "#/$defs/expr"},
+        "duration": {"$ref": "#/$defs/expr"}, "value": {"$ref": "#/$defs/expr"},
+    }
+    allowed = NODE_OPTIONS[kind]
+    properties = {kind: main}
+    if "*" in allowed:
+        additional = {"$ref": "#/$defs/expr"}
+    else:
+        properties.update({o: options[o] for o in allowed})
+        additional = False
+    return {"type": "object", "required": [kind], "properties": properties, "additionalProperties": additional}
+
+
+def task_schema() -> dict:
+    """The JSON Schema (draft 2020-12) of a YAML task file."""
+    kinds = list(NODE_OPTIONS)
+    param = {"anyOf": [{"enum": list(ast.PARAM_TYPES)}, {
+        "type": "object", "required": ["type"], "additionalProperties": False,
+        "properties": {"type": {"enum": list(ast.PARAM_TYPES)}, "default": {"$ref": "#/$defs/expr"}}}]}
+    options = _map({"$ref": "#/$defs/value"})
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "https://skilldsl.dev/schema/task.schema.json",
+        "title": "skilldsl task file (YAML form)",
+        "description": "A behaviour tree of robot skills learned from demonstration. See docs/language.md.",
+        "type": "object",
+        "additionalProperties": False,
+        "properties": {
+            "task": _name("the task's name"),
+            "include": {"anyOf": [{"type": "string"}, {"type": "array", "items": {"type": "string"}}],
+                        "description": "task files whose declarations are used here (relative paths)"},
+            "params": _map({"$ref": "#/$defs/param"}, "typed parameters, overridable with --param name=value"),
+            "markers": _map({"type": "integer", "minimum": 0}, "marker name -> ArUco id"),
+            "skills": _map({"type": "object", "required": ["path"], "additionalProperties": False,
+                            "properties": {"path": {"type": "string"}, "encoder": _name("an encoder"),
+                                           "hyperparameters": options, "params": options}}),
+            "subtrees": _map({"type": "object", "required": ["tree"], "additionalProperties": False,
+                              "properties": {"params": _map({"$ref": "#/$defs/param"}),
+                                             "tree": {"$ref": "#/$defs/node"}}}),
+            "policies": _map({"type": "object", "required": ["inputs", "outputs"], "additionalProperties": False,
+                              "properties": {
+                                  "inputs": {"type": "array", "items": {"$ref": "#/$defs/expr"}},
+                                  "outputs": {"type": "array", "items": _name("a blackboard variable")},
+                                  "hyperparameters": options, "data": {"type": "string"}}}),
+            "tree": {"$ref": "#/$defs/node"},
+        },
+        "$defs": {
+            "expr": _EXPR,
+            "value": _VALUE,
+            "param": param,
+            "node": {"description": "one behaviour-tree node: exactly one of the node kinds",
+                     "oneOf": [{"$ref": f"#/$defs/{kind}"} for kind in kinds]},
+            **{kind: _node_kind(kind) for kind in kinds},
+        },
+    }
+
+
+def write_schema(path: Path = SCHEMA_PATH) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(task_schema(), indent=2) + "\n", encoding="utf-8")
+
+
+if __name__ == "__main__":
+    write_schema()
