@@ -24,7 +24,7 @@ from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.robot import MotionStatus
 from skilldsl.sim import scoring
-from skilldsl.sim.robot import PyBulletRobot
+from skilldsl.sim.robot import PyBulletRobot, RobotConfig
 from skilldsl.sim.safety import plan_motion
 from skilldsl.sim.scene import BOX_MARKER, CONTAINER_MARKER, object_from_tag, study_scenarios
 
@@ -72,12 +72,12 @@ def move(robot: PyBulletRobot, goal: Pose, duration: float, gripper: float) -> N
         raise RuntimeError(f"motion failed: {robot.motion().message}")
 
 
-def episode(scenario: int, particles: int) -> dict:
+def episode(scenario: int, particles: int, config: RobotConfig | None = None) -> dict:
     """Run the scripted POUR_DRINK on one of the study's scenarios; returns the timings and outcome."""
     spec = study_scenarios(particles)[scenario - 1]
     timers = Timers()
     wall0, cpu0 = time.perf_counter(), time.process_time()
-    robot = PyBulletRobot(spec, seed=scenario)
+    robot = PyBulletRobot(spec, seed=scenario, config=config)
     setup = time.perf_counter() - wall0
     timers.wrap(robot.world, "step", "physics")
     timers.wrap(robot, "camera_frame", "render")
@@ -126,9 +126,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", type=int, default=0, help="1..4; 0 runs all four")
     parser.add_argument("--particles", type=int, default=24)
+    parser.add_argument("--time-step", type=float, default=None, help="physics step [s] (default: RobotConfig's)")
+    parser.add_argument("--solver-iterations", type=int, default=None)
     args = parser.parse_args()
+    overrides = {k: v for k, v in (("time_step", args.time_step), ("solver_iterations", args.solver_iterations))
+                 if v is not None}
+    config = RobotConfig(**overrides)
+    print(f"physics step {config.time_step} s, {config.solver_iterations} solver iterations, control period "
+          f"{config.control_period} s, camera {config.camera_width}x{config.camera_height}, "
+          f"{config.observation_frames} frames per observation\n")
     scenarios = [args.scenario] if args.scenario else [1, 2, 3, 4]
-    rows = [episode(s, args.particles) for s in scenarios]
+    rows = [episode(s, args.particles, config) for s in scenarios]
     keys = ["scenario", "sim_s", "wall_s", "cpu_s", "setup_s", "physics_s", "planning_s", "render_s", "observe_s",
             "picked", "in_box"]
     print("| " + " | ".join(keys) + " | x real time (wall) | x real time (cpu) |")

@@ -184,8 +184,10 @@ def make_box(world: World, name: str, pose: Pose, shape: BoxShape | None = None)
     sx, sy, sz = (s / 2 for s in shape.size)
     w = shape.wall / 2
     q0 = (0.0, 0.0, 0.0, 1.0)
+    sink = 0.05    # the (fixed) floor reaches 5 cm into the table: thick enough that falling particles never
+    #                cross it within a physics step; fixed bodies do not collide with the table
     boxes = [
-        ((sx, sy, w), (0, 0, w), q0),
+        ((sx, sy, w + sink / 2), (0, 0, w - sink / 2), q0),
         ((w, sy, sz), (sx - w, 0, sz), q0), ((w, sy, sz), (-sx + w, 0, sz), q0),
         ((sx, w, sz), (0, sy - w, sz), q0), ((sx, w, sz), (0, -sy + w, sz), q0),
     ]

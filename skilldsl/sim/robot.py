@@ -43,7 +43,8 @@ class RobotConfig:
     ``force_noise``/``torque_noise`` are the F/T sensor's noise standard deviations [N, N m].
     """
 
-    time_step: float = 0.004
+    time_step: float = 0.01
+    solver_iterations: int = 10
     control_period: float = 0.02
     tracking_abort_m: float = 0.04
     settle_position_m: float = 0.0015
@@ -80,7 +81,8 @@ class PyBulletRobot(Robot):
         self._steps_per_control = int(round(steps))
         self.control_period = self.config.control_period
         self.seed = int(seed)
-        self.world = World(WorldConfig(time_step=self.config.time_step, seed=self.seed, gui=gui))
+        self.world = World(WorldConfig(time_step=self.config.time_step, solver_iterations=self.config.solver_iterations,
+                                       seed=self.seed, gui=gui))
         self.arm = XArm(self.world, q0, self.config.gains)
         self.kinematics = XArmKinematics(rest_q=HOME_Q)
         self._home = self.kinematics.fk(HOME_Q)

@@ -22,8 +22,9 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-#: Half extents [m] of the table top; its top face is the plane z = 0.
-TABLE_HALF_EXTENTS = (0.6, 0.75, 0.02)
+#: Half extents [m] of the table top; its top face is the plane z = 0. It is 10 cm thick so that a particle
+#: falling at a few m/s cannot cross its mid-plane within one physics step (which would push it out below).
+TABLE_HALF_EXTENTS = (0.6, 0.75, 0.05)
 #: Centre [m] of the table in the base frame (x, y); the arm stands near the back edge.
 TABLE_CENTER_XY = (0.35, 0.0)
 

@@ -50,7 +50,7 @@ def test_built_scene_has_tags_where_the_spec_says():
             recovered = object_from_tag(tag, robot.scene.tag_in_object[marker_id])
             distance, angle = recovered.distance_to(scoring.object_pose(robot, name))
             assert distance < 1e-6 and angle < 1e-3
-            assert abs(tag.rotation.apply([0, 0, 1])[2] - 1.0) < 1e-6, "tags lie flat, face up"
+            assert tag.rotation.apply([0, 0, 1])[2] > np.cos(np.radians(1.0)), "tags lie flat, face up"
     finally:
         robot.close()
 

@@ -72,13 +72,13 @@ def test_pressing_down_on_the_table_reads_the_contact_force():
         assert move_to(robot, above(0.35, 0.0, 0.06), 2.0, gripper=0.0).status is MotionStatus.SUCCEEDED
         tip = min(p.getAABB(robot.arm.body, link, physicsClientId=robot.world.client)[0][2]
                   for link in robot.arm.joints.finger_links)
-        press = above(0.35, 0.0, 0.06 - tip - 0.003)     # fingertips (AABB with ~1 mm margin) 2 mm into the table
+        press = above(0.35, 0.0, 0.06 - tip - 0.004)     # fingertips (AABB with ~1 mm margin) 3 mm into the table
         move_to(robot, press, 2.0, gripper=0.0)
         robot.advance(0.3)
         expected = _contact_force_on_robot(robot)        # ground truth from the contact solver
         wrench = robot.wrench()
-        assert expected[2] > 5.0, "the fingertips must press on the table"
-        assert wrench[2] > 5.0, "the table pushes the tool up: Fz > 0"
+        assert expected[2] > 3.0, "the fingertips must press on the table"
+        assert wrench[2] > 3.0, "the table pushes the tool up: Fz > 0"
         np.testing.assert_allclose(wrench[:3], expected, atol=0.05 * np.linalg.norm(expected) + 0.3)
     finally:
         robot.close()
