@@ -91,6 +91,7 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
              max_time: float | None = DEFAULT_MAX_TIME, listener=None) -> RunResult:
     """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.RunResult`.
 
+    ``task`` is a path, a loaded ``Task`` or an already compiled one (:func:`compile`; ``params`` unused).
     ``robot`` is ``"kinematic"``, ``"pybullet"`` or a :class:`~skilldsl.robot.Robot` instance (not closed
     here); ``params`` override the task's parameter defaults (values, or strings as with ``--param``);
     ``seed`` makes the simulated robot deterministic; ``trace`` a JSON-lines trace path; ``tick_hz`` and
@@ -99,7 +100,8 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     """
     if isinstance(task, (str, Path)):
         task = load_task(task)
-    compiled = compile(task, params)
+    compiled = task if hasattr(task, "root") and hasattr(task, "context") else compile(task, params)
+    task = compiled.task
     owned = not isinstance(robot, Robot)
     instance = make_robot(robot, scene, seed, task)
     try:

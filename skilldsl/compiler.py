@@ -44,6 +44,8 @@ class CompiledTask:
     root: py_trees.behaviour.Behaviour
     params: dict[str, Any]
     predicates: dict[str, Callable[..., bool]] = field(default_factory=dict)
+    #: skill name -> binding, for every skill the tree uses
+    skills: dict[str, nodes.SkillBinding] = field(default_factory=dict)
 
     @property
     def tree(self) -> py_trees.trees.BehaviourTree:
@@ -71,7 +73,7 @@ def compile_task(task: ast.Task, params: Mapping[str, Any] | None = None,
     """
     compiler = Compiler(task, params or {}, actions, predicates)
     root = compiler.compile()
-    return CompiledTask(task, root, compiler.params, compiler.predicates)
+    return CompiledTask(task, root, compiler.params, compiler.predicates, dict(compiler.bindings))
 
 
 class _StaticEnvironment:

@@ -10,7 +10,7 @@ import argparse
 import json
 import sys
 
-from skilldsl.api import ROBOTS, load_task, run_task
+from skilldsl.api import ROBOTS, compile, load_task, run_task
 from skilldsl.errors import UserError
 from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, NodeOutcome
 
@@ -62,10 +62,18 @@ def run(args) -> int:
     task = load_task(args.file)
     if args.param:
         task = apply_overrides(task, args.param)
+    compiled = compile(task)
+    announced = set()
+    for name, binding in compiled.skills.items():
+        model = (binding.folder.resolve(), binding.encoder_name)
+        if model not in announced and binding.needs_training():
+            announced.add(model)
+            print(f"skill {name}: training {binding.encoder_name} on first use (cached in "
+                  f"{binding.folder})", file=sys.stderr, flush=True)
     if not args.json:
         print(f"task {task.name} on the {args.robot} robot", flush=True)
     try:
-        result = run_task(task, robot=args.robot, seed=args.seed, trace=args.trace, scene=args.scene,
+        result = run_task(compiled, robot=args.robot, seed=args.seed, trace=args.trace, scene=args.scene,
                           tick_hz=args.tick_hz, max_time=args.max_time,
                           listener=None if args.json else _print_outcome)
     except KeyboardInterrupt:

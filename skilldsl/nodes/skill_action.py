@@ -44,6 +44,20 @@ class SkillBinding:
             self._skill = Skill.load(self.folder)
         return self._skill
 
+    def needs_training(self) -> bool:
+        """Whether the first use will train the model (none cached, or one older than the demonstrations);
+        an up-to-date model is loaded now."""
+        if self._encoder is not None:
+            return False
+        from skilldsl.errors import SkillError
+
+        try:
+            self._encoder = self.skill.encoder(self.encoder_name, self.hyperparameters or None,
+                                               train_if_missing=False)
+        except SkillError:
+            return True
+        return False
+
     def encoder(self) -> Encoder:
         """The fitted encoder (trains and saves it when the cached model is missing or stale)."""
         if self._encoder is None:

@@ -155,3 +155,14 @@ def test_cli_run_on_the_pybullet_cell_goes_through_perception(workspace, capsys)
     code = main(["run", str(workspace / "pick_place.task"), "--robot", "pybullet", "--max-time", "5"])
     out = capsys.readouterr().out
     assert code == 1 and "not visible" in out and "on the pybullet robot" in out
+
+
+def test_cli_run_says_when_a_skill_trains_on_first_use(workspace, capsys):
+    import shutil
+
+    shutil.rmtree(workspace / "skills" / "carry" / "models", ignore_errors=True)
+    assert run_kinematic(workspace, ["--scene", str(workspace / "scene.yaml")]) == 0
+    err = capsys.readouterr().err
+    assert "skill place: training dmp on first use" in err and "skill pick" not in err
+    assert run_kinematic(workspace, ["--scene", str(workspace / "scene.yaml")]) == 0
+    assert "training" not in capsys.readouterr().err
