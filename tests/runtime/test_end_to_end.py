@@ -160,7 +160,9 @@ def test_cli_run_on_the_pybullet_cell_goes_through_perception(workspace, capsys)
 def test_cli_run_says_when_a_skill_trains_on_first_use(workspace, capsys):
     import shutil
 
-    shutil.rmtree(workspace / "skills" / "carry" / "models", ignore_errors=True)
+    assert run_kinematic(workspace, ["--scene", str(workspace / "scene.yaml")]) == 0  # both models trained
+    capsys.readouterr()
+    shutil.rmtree(workspace / "skills" / "carry" / "models")
     assert run_kinematic(workspace, ["--scene", str(workspace / "scene.yaml")]) == 0
     err = capsys.readouterr().err
     assert "skill place: training dmp on first use" in err and "skill pick" not in err
