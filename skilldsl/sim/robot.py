@@ -27,7 +27,7 @@ from skilldsl.geometry import Pose
 from skilldsl.robot.base import CameraFrame, MarkerObservation, MotionRefused, MotionState, MotionStatus, Robot
 from skilldsl.sim.objects import GraspAssist
 from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_motion
-from skilldsl.sim.scene import Scene, SceneSpec, build_scene
+from skilldsl.sim.scene import Scene, SceneSpec, build_scene, load_scene
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
 from skilldsl.sim.xarm import CAMERA_IN_TCP, HOME_Q, ArmGains, XArm, XArmKinematics, gripper_opening, gripper_q
@@ -68,11 +68,13 @@ class RobotConfig:
 class PyBulletRobot(Robot):
     """xArm6 + gripper + wrist camera + wrist F/T sensor in a PyBullet cell built from ``scene``.
 
-    ``scene`` is a :class:`~skilldsl.sim.scene.SceneSpec` (None: an empty table). Everything is a pure
-    function of (scene, seed, config): the same inputs give the same episode.
+    ``scene`` is anything :func:`~skilldsl.sim.scene.load_scene` takes: a
+    :class:`~skilldsl.sim.scene.SceneSpec`, a dict, ``"scenario1"``..``"scenario4"``, ``"random<seed>"``, a scene
+    file, or None for an empty table. Everything is a pure function of (scene, seed, config): the same inputs
+    give the same episode. ``gui=True`` opens PyBullet's window (needs a display).
     """
 
-    def __init__(self, scene: SceneSpec | None = None, seed: int = 0, config: RobotConfig | None = None,
+    def __init__(self, scene: SceneSpec | dict | str | None = None, seed: int = 0, config: RobotConfig | None = None,
                  gui: bool = False, q0: np.ndarray = HOME_Q) -> None:
         self.config = config or RobotConfig()
         steps = self.config.control_period / self.config.time_step
@@ -87,7 +89,7 @@ class PyBulletRobot(Robot):
         self.kinematics = XArmKinematics(rest_q=HOME_Q)
         self._home = self.kinematics.fk(HOME_Q)
         self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link)
-        self.scene: Scene = build_scene(self.world, scene or SceneSpec(), self.world.rng)
+        self.scene: Scene = build_scene(self.world, load_scene(scene), self.world.rng)
         self.grasp.assisted = {o.body for o in self.scene.objects.values() if o.assist_grasp}
         self.wrench_sensor = WrenchSensor(self.arm, self.config.force_noise, self.config.torque_noise,
                                           np.random.default_rng([self.seed, 1]))

@@ -35,6 +35,9 @@ GLASS_MARKER = 3
 SPOT_MARKERS = (10, 11, 12, 13)
 MARKER_SIZE_M = 0.030
 DEFAULT_PARTICLES = 24
+#: A TCP pose from which the wrist camera sees the tags of every standard and random scene: 42 cm above the
+#: table over its middle, pointing down, turned 90 deg so that the image's long side spans the table's width.
+LOOK_POSE = Pose([0.38, 0.0, 0.42], [1.0, 0.0, 0.0, 0.0]).rotated([0.0, 0.0, 1.0], np.pi / 2, frame="world")
 
 
 @dataclass(frozen=True)
@@ -183,3 +186,32 @@ def random_scene(seed: int, particles: int = DEFAULT_PARTICLES, min_separation: 
             break
     cup_yaw, box_yaw = round(float(rng.uniform(-25.0, 25.0)), 2), round(float(rng.uniform(-30.0, 30.0)), 2)
     return pour_scene(f"random{seed}", cup, box, cup_yaw, box_yaw, particles)
+
+
+def load_scene(scene) -> SceneSpec:
+    """A :class:`SceneSpec` from a spec, a dict, ``"empty"``, ``"scenario1"``..``"scenario4"``,
+    ``"random<seed>"`` (e.g. ``"random12"``), or the path of a YAML/JSON file holding :meth:`SceneSpec.to_dict`."""
+    if scene is None:
+        return SceneSpec()
+    if isinstance(scene, SceneSpec):
+        return scene
+    if isinstance(scene, dict):
+        return SceneSpec.from_dict(scene)
+    text = str(scene)
+    if text == "empty":
+        return SceneSpec()
+    if text.startswith("scenario") and text[8:].isdigit() and 1 <= int(text[8:]) <= 4:
+        return study_scenarios()[int(text[8:]) - 1]
+    if text.startswith("random") and text[6:].isdigit():
+        return random_scene(int(text[6:]))
+    from pathlib import Path
+
+    import yaml
+
+    path = Path(text)
+    if not path.is_file():
+        raise ValueError(f"unknown scene {text!r}: not scenario1..4, random<seed>, empty, or a scene file")
+    data = yaml.safe_load(path.read_text())     # JSON is YAML
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: a scene file holds a mapping (name, objects, spots)")
+    return SceneSpec.from_dict(data)

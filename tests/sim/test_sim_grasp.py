@@ -7,6 +7,7 @@ from sim_helpers import above, move_to, run
 from skilldsl.geometry import Pose
 from skilldsl.robot import MotionStatus
 from skilldsl.sim import scoring
+from skilldsl.sim.objects import CUP
 from skilldsl.sim.robot import PyBulletRobot
 from skilldsl.sim.scene import ObjectSpec, SceneSpec
 
@@ -44,6 +45,10 @@ def test_grasp_lifts_the_cup_and_release_leaves_it_upright(cup_robot):
     assert scoring.lifted_between_fingers(robot, "cup")
     assert scoring.object_pose(robot, "cup").position[2] > 0.12
     assert robot.holding()
+    robot.advance(0.3)
+    # the wrist sensor feels the cup's weight (0.15 kg), and only that
+    weight = np.mean([robot.wrench() for _ in range(20)], axis=0)
+    assert abs(weight[2] + CUP.mass * 9.81) < 0.3 and np.linalg.norm(weight[:2]) < 0.3, weight
     target = Pose([0.45, -0.05, 0.0])
     assert move_to(robot, above(0.45, -0.05, GRASP_Z + 0.004), 3.0, gripper=0.0).status is MotionStatus.SUCCEEDED
     robot.set_gripper(1.0)

@@ -1,6 +1,7 @@
 """Scenes: the study's four configurations, random scenes, round trips, tags, and determinism per seed."""
 
 import numpy as np
+import pytest
 from sim_helpers import above, move_to
 
 from skilldsl.geometry import Pose
@@ -9,7 +10,10 @@ from skilldsl.sim.robot import PyBulletRobot
 from skilldsl.sim.scene import (
     BOX_MARKER,
     CONTAINER_MARKER,
+    LOOK_POSE,
+    ObjectSpec,
     SceneSpec,
+    load_scene,
     object_from_tag,
     pour_scene,
     random_scene,
@@ -51,6 +55,49 @@ def test_built_scene_has_tags_where_the_spec_says():
             distance, angle = recovered.distance_to(scoring.object_pose(robot, name))
             assert distance < 1e-6 and angle < 1e-3
             assert tag.rotation.apply([0, 0, 1])[2] > np.cos(np.radians(1.0)), "tags lie flat, face up"
+    finally:
+        robot.close()
+
+
+def test_load_scene_accepts_names_dicts_and_files(tmp_path):
+    import yaml
+
+    assert load_scene("scenario2") == study_scenarios()[1]
+    assert load_scene("random7") == random_scene(7)
+    assert load_scene(None) == load_scene("empty") == SceneSpec()
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(random_scene(3).to_dict()))
+    assert load_scene(str(path)) == random_scene(3)
+    with pytest.raises(ValueError, match="unknown scene"):
+        load_scene("scenario9")
+
+
+def test_bottle_and_glass_stand_and_keep_their_particles():
+    spec = SceneSpec("b", (ObjectSpec("bottle", "bottle", (0.35, 0.15), 0.0, 4, 20),
+                           ObjectSpec("glass", "glass", (0.40, -0.15), 30.0, 3, 0)))
+    robot = PyBulletRobot(spec)
+    try:
+        robot.advance(0.5)
+        assert scoring.fraction_in_container(robot, "bottle") == 1.0
+        for name, obj in zip(("bottle", "glass"), spec.objects, strict=True):
+            pose = scoring.object_pose(robot, name)
+            assert scoring.tilt_deg(pose) < 1.0
+            assert np.linalg.norm(pose.position[:2] - obj.xy) < 1e-3
+    finally:
+        robot.close()
+
+
+@pytest.mark.parametrize("scene", ["random0", "random1", "scenario3"])
+def test_look_pose_sees_container_and_box_tags_within_5_mm_and_3_deg(scene):
+    robot = PyBulletRobot(scene)
+    try:
+        assert move_to(robot, LOOK_POSE, 2.0).status.value == "succeeded"
+        seen = robot.observe_markers()
+        assert {CONTAINER_MARKER, BOX_MARKER} <= set(seen)
+        for marker_id in (CONTAINER_MARKER, BOX_MARKER):
+            truth = markers.marker_pose_ground_truth(robot.world.client, robot.scene.markers[marker_id])
+            distance, angle = seen[marker_id].pose.distance_to(truth)
+            assert distance < 0.005 and angle < 3.0
     finally:
         robot.close()
 
