@@ -159,3 +159,18 @@ def test_skill_per_call_parameters(reach):
     robot = KinematicRobot(SCENE)
     _, result = skill_run(reach, robot, params={"shape_scale": nodes.constant(2.0)})
     assert result.status == "FAILURE" and "does not take shape_scale" in result.outcomes[0].message
+
+
+def test_preempting_a_running_skill_stops_the_robot(reach):
+    robot = KinematicRobot(SCENE)
+    done = nodes.ExpressionCondition("t > 0.51 s", lambda env: env.robot.time > 0.51)
+    action = nodes.SkillAction("reach", reach, goal=cup_goal)
+    selector = py_trees.composites.Selector("until", memory=False, children=[done, action])
+    result = run(selector, nodes.RunContext(robot, marker_ids={"cup": 3}))
+    assert result.status == "SUCCESS" and result.duration == pytest.approx(0.52)
+    halted = result.outcomes[-1]
+    assert halted.status == "HALTED" and halted.message == "'until' ended with SUCCESS: true"
+    assert robot.motion().status is MotionStatus.IDLE
+    frozen = robot.tcp_pose()
+    robot.advance(1.0)
+    assert robot.tcp_pose() == frozen
