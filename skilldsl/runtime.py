@@ -255,7 +255,13 @@ def _halt_reason(node: py_trees.behaviour.Behaviour) -> str:
         if current is not None and current is not child:
             return f"preempted by '{current.name}' ({current.status.name}) in '{parent.name}'"
         return f"restarted by '{parent.name}'"
-    detail = f": {parent.feedback_message}" if parent.feedback_message else ""
+    current = getattr(parent, "current_child", None)
+    if parent.feedback_message:
+        detail = f": {parent.feedback_message}"
+    elif current is not None and current is not child:
+        detail = f" ('{current.name}' {current.status.name})"
+    else:
+        detail = ""
     return f"'{parent.name}' ended with {parent.status.name}{detail}"
 
 

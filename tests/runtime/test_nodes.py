@@ -169,7 +169,7 @@ def test_preempting_a_running_skill_stops_the_robot(reach):
     result = run(selector, nodes.RunContext(robot, marker_ids={"cup": 3}))
     assert result.status == "SUCCESS" and result.duration == pytest.approx(0.52)
     halted = result.outcomes[-1]
-    assert halted.status == "HALTED" and halted.message == "'until' ended with SUCCESS: true"
+    assert halted.status == "HALTED" and halted.message == "'until' ended with SUCCESS ('t > 0.51 s' SUCCESS)"
     assert robot.motion().status is MotionStatus.IDLE
     frozen = robot.tcp_pose()
     robot.advance(1.0)
