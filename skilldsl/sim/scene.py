@@ -215,3 +215,24 @@ def load_scene(scene) -> SceneSpec:
     if not isinstance(data, dict):
         raise ValueError(f"{path}: a scene file holds a mapping (name, objects, spots)")
     return SceneSpec.from_dict(data)
+
+
+#: Default cells by task-name prefix, for ``skilldsl run`` without ``--scene`` (see :func:`default_scene`).
+_DEFAULT_SCENES: dict[str, object] = {"pour": lambda: study_scenarios()[0]}
+
+
+def register_default_scene(name_prefix: str, factory) -> None:
+    """Make ``factory()`` (returning a :class:`SceneSpec`) the default cell of tasks named ``name_prefix...``."""
+    _DEFAULT_SCENES[name_prefix] = factory
+
+
+def default_scene(task) -> SceneSpec:
+    """The cell a task is written for, by its name (``pour_drink*``: the study's scenario 1); else empty.
+
+    The longest registered prefix of ``task.name`` (or of ``task`` itself when it is a string) wins.
+    """
+    name = str(getattr(task, "name", task) or "")
+    matches = [prefix for prefix in _DEFAULT_SCENES if name.startswith(prefix)]
+    if not matches:
+        return SceneSpec()
+    return _DEFAULT_SCENES[max(matches, key=len)]()

@@ -6,6 +6,7 @@ from sim_helpers import above, move_to
 
 from skilldsl.geometry import Pose
 from skilldsl.sim import markers, scoring
+from skilldsl.sim import scene as scene_module
 from skilldsl.sim.robot import PyBulletRobot
 from skilldsl.sim.scene import (
     BOX_MARKER,
@@ -13,10 +14,12 @@ from skilldsl.sim.scene import (
     LOOK_POSE,
     ObjectSpec,
     SceneSpec,
+    default_scene,
     load_scene,
     object_from_tag,
     pour_scene,
     random_scene,
+    register_default_scene,
     study_scenarios,
 )
 
@@ -70,6 +73,16 @@ def test_load_scene_accepts_names_dicts_and_files(tmp_path):
     assert load_scene(str(path)) == random_scene(3)
     with pytest.raises(ValueError, match="unknown scene"):
         load_scene("scenario9")
+
+
+def test_default_scene_by_task_name():
+    assert default_scene("pour_drink_robust") == study_scenarios()[0]
+    assert default_scene("something_else") == SceneSpec()
+    register_default_scene("pour_drink_r", lambda: random_scene(1))
+    try:
+        assert default_scene("pour_drink_robust") == random_scene(1)     # the longest prefix wins
+    finally:
+        scene_module._DEFAULT_SCENES.pop("pour_drink_r")
 
 
 def test_bottle_and_glass_stand_and_keep_their_particles():
