@@ -10,7 +10,8 @@ import argparse
 import json
 import sys
 
-from skilldsl.api import ROBOTS, compile, load_task, run_task
+from skilldsl import api
+from skilldsl.api import ROBOTS
 from skilldsl.errors import UserError
 from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, NodeOutcome
 
@@ -59,10 +60,10 @@ def _print_outcome(outcome: NodeOutcome) -> None:
 def run(args) -> int:
     from skilldsl.lang.loader import apply_overrides
 
-    task = load_task(args.file)
+    task = api.load_task(args.file)
     if args.param:
         task = apply_overrides(task, args.param)
-    compiled = compile(task)
+    compiled = api.compile(task)
     announced = set()
     for name, binding in compiled.skills.items():
         model = (binding.folder.resolve(), binding.encoder_name)
@@ -73,7 +74,7 @@ def run(args) -> int:
     if not args.json:
         print(f"task {task.name} on the {args.robot} robot", flush=True)
     try:
-        result = run_task(compiled, robot=args.robot, seed=args.seed, trace=args.trace, scene=args.scene,
+        result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=args.trace, scene=args.scene,
                           tick_hz=args.tick_hz, max_time=args.max_time,
                           listener=None if args.json else _print_outcome)
     except KeyboardInterrupt:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import py_trees
 
-from skilldsl.api import compile, load_task
+from skilldsl import api
 from skilldsl.errors import UserError
 
 FORMATS = ("ascii", "unicode", "dot", "png")
@@ -45,8 +45,8 @@ def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
 def run(args) -> int:
     if args.format == "png" and not args.output:
         raise UserError("--format png needs -o OUT.png")
-    task = load_task(args.file)
-    output = render(compile(task).root, args.format)
+    task = api.load_task(args.file)
+    output = render(api.compile(task).root, args.format)
     if args.output:
         path = Path(args.output)
         try:
