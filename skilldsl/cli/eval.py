@@ -1,0 +1,158 @@
+"""``skilldsl eval TARGET``: run evaluation campaigns and write their tables, JSON and figures.
+
+TARGET is a task file (every campaign that fits it runs: for tasks/pour_drink.task the generalisation
+campaign of Table V and the task campaign of Table VI) or a skill folder (its skill is evaluated in place of
+the same-named skill of a reference task, ``--task``, default tasks/pour_drink.task). Results go to
+``--out`` (default ``eval/``): ``<campaign>.md``, ``<campaign>.json`` (every outcome and the summary) and
+PNGs. The markdown is printed, or with ``--json`` the summaries as one JSON object.
+
+Exit code 0 when every episode ran (whatever it scored), 1 when some episode raised or crashed (recorded
+in the outcomes), 2 for invalid input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from skilldsl.errors import UserError
+
+EXIT_OK, EXIT_EPISODE_ERRORS = 0, 1
+DEFAULT_OUT = "eval"
+REFERENCE_TASK = Path("tasks") / "pour_drink.task"
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "eval", help="run evaluation campaigns (generalisation, high-level task, ...)",
+        description="Run evaluation campaigns of episodes on the simulated cell and write markdown tables "
+                    "like the study's Tables V-VI, JSON and PNG figures.")
+    parser.add_argument("target", metavar="TARGET", help="a task file or a skill folder")
+    parser.add_argument("--campaign", default="all", metavar="NAME",
+                        help="campaign to run: generalisation, task, ... or all that fit TARGET (default)")
+    parser.add_argument("--encoders", metavar="LIST", help="comma-separated encoders (default: all available)")
+    parser.add_argument("--trials", type=_count, default=50, metavar="N",
+                        help="trials per skill and encoder (generalisation; default 50)")
+    parser.add_argument("--scenes", type=_count, default=50, metavar="N",
+                        help="random scenes besides the study's four (task campaign; default 50)")
+    parser.add_argument("--workers", type=_count, default=1, metavar="N", help="parallel processes (default 1)")
+    parser.add_argument("--seed", type=int, default=0, help="base seed of scenes and episodes (default 0)")
+    parser.add_argument("--max-time", type=float, metavar="S", help="robot-time limit per episode [s]")
+    parser.add_argument("--task", metavar="FILE", help="reference task when TARGET is a skill folder")
+    parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
+    parser.add_argument("--json", action="store_true", help="print the summaries as one JSON object")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.set_defaults(handler=run)
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, not {text!r}")
+    return value
+
+
+def resolve_target(path: str, task: str | None = None):
+    """A :class:`~skilldsl.evaluation.Target` for a task file or a skill folder (UserError otherwise)."""
+    from skilldsl.evaluation import Target
+
+    target = Path(path)
+    if target.is_dir() or target.name == "skill.yaml":
+        from skilldsl.skill import Skill
+
+        skill = Skill.load(target)
+        folder = target if target.is_dir() else target.parent
+        candidates = [Path(task)] if task else [folder.resolve().parent.parent / REFERENCE_TASK, REFERENCE_TASK]
+        reference = next((c for c in candidates if c.is_file()), None)
+        if reference is None:
+            raise UserError(f"no reference task for skill {skill.name!r} (looked for "
+                            f"{', '.join(map(str, candidates))}); pass --task FILE")
+        return Target(str(reference), skill.name, str(folder.resolve()))
+    if not target.is_file():
+        raise UserError("no such task file or skill folder", str(target))
+    return Target(str(target))
+
+
+def _encoders(text: str | None) -> tuple[str, ...]:
+    from skilldsl.encoders import available_encoders
+
+    known = available_encoders()
+    if not text:
+        return tuple(known)
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    unknown = [n for n in names if n not in known]
+    if unknown or not names:
+        raise UserError(f"unknown encoder(s) {', '.join(unknown) or '(none given)'} (available: {', '.join(known)})")
+    return names
+
+
+def _chosen(name: str, target):
+    from skilldsl.evaluation import campaigns, load_builtin_campaigns
+
+    load_builtin_campaigns()
+    registry = campaigns()
+    if name != "all":
+        if name not in registry:
+            raise UserError(f"unknown campaign {name!r} (available: {', '.join(registry)}, all)")
+        return [registry[name]]
+    chosen = [c for c in registry.values() if c.applies(target)]
+    if not chosen:
+        raise UserError(f"no evaluation campaign fits {target.task}", target.task)
+    return chosen
+
+
+def run(args) -> int:
+    from skilldsl.api import load_task
+    from skilldsl.evaluation import Settings, run_campaign
+    from skilldsl.evaluation.report import write_json
+
+    target = resolve_target(args.target, args.task)
+    if target.skill is not None and load_task(target.task).skill(target.skill) is None:
+        raise UserError(f"task {target.task} declares no skill {target.skill!r}", target.task)
+    load_task(target.task)   # a TaskError (a UserError) with every diagnostic, before any episode
+    settings = Settings(_encoders(args.encoders), args.trials, args.scenes, args.seed, args.max_time)
+    out = Path(args.out)
+    summaries, errors = {}, 0
+    for campaign in _chosen(args.campaign, target):
+        try:
+            specs = campaign.build(target, settings)
+        except ValueError as error:
+            raise UserError(f"campaign {campaign.name}: {error}") from None
+        outcomes = run_campaign(specs, campaign.episode, workers=args.workers,
+                                progress=False if args.no_progress else None, description=campaign.name)
+        errors += sum(o["status"] != "ok" for o in outcomes)
+        summary = campaign.summarise(outcomes)
+        markdown = campaign.render(summary)
+        (out / f"{campaign.name}.md").parent.mkdir(parents=True, exist_ok=True)
+        (out / f"{campaign.name}.md").write_text(markdown)
+        figures = campaign.plot(outcomes, summary, out) if campaign.plot else []
+        write_json(out / f"{campaign.name}.json", {"settings": settings.__dict__, "target": target.__dict__,
+                                                   "summary": summary, "outcomes": outcomes})
+        summaries[campaign.name] = summary
+        if not args.json:
+            print(markdown)
+            for path in [out / f"{campaign.name}.md", out / f"{campaign.name}.json", *figures]:
+                print(f"wrote {path}")
+    figure = _demonstrations(target, out)
+    if figure is not None and not args.json:
+        print(f"wrote {figure}")
+    if args.json:
+        json.dump(summaries, sys.stdout, indent=1)
+        print()
+    if errors:
+        print(f"skilldsl eval: {errors} episode(s) raised or crashed; see the outcomes in {out}", file=sys.stderr)
+    return EXIT_EPISODE_ERRORS if errors else EXIT_OK
+
+
+def _demonstrations(target, out: Path):
+    """demonstrations.png of the task's skill folders (like the study's Figure 4), None without demos."""
+    from skilldsl.evaluation.plots import demonstrations_figure
+
+    task = target.load()
+    base = Path(task.path).parent if task.path else Path(".")
+    return demonstrations_figure([base / s.path for s in task.skills], out / "demonstrations.png")

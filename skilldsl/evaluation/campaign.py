@@ -1,0 +1,258 @@
+"""Campaigns: many independent episodes, run serially or in parallel processes, gathered in a fixed order.
+
+An *episode* is a pure function of its :class:`EpisodeSpec` (task, scene, encoder, seed, options): it builds
+its own world, runs, scores and returns a JSON-able outcome dict. :func:`run_campaign` runs a list of specs
+
+- in this process (``workers <= 1``), or in ``workers`` processes of a ``forkserver`` (else ``spawn``)
+  :class:`~concurrent.futures.ProcessPoolExecutor` -- each PyBullet client is created inside the episode,
+  i.e. inside its worker;
+- and returns one outcome per spec **in the order of the specs**, whatever the order of completion, so a
+  parallel campaign gives exactly the results of a serial one;
+- with a tqdm progress bar on stderr (off when stderr is not a terminal or when ``progress=False``);
+- isolating failures: an episode that raises is recorded as an outcome with ``status: "error"`` and the
+  exception; a worker process that dies (a segfault in a native library) breaks the pool, after which the
+  unfinished episodes are re-run one process each, so only the episode that kills its process is recorded
+  as ``"worker crashed"``.
+
+Every outcome carries ``index`` (position in the campaign), ``spec`` (the spec as a dict), ``status``
+(``"ok"`` or ``"error"``), ``error`` (None or a message) and ``wall_time`` [s], plus whatever the episode
+function returned.
+
+>>> specs = [EpisodeSpec("demo", seed=s) for s in range(3)]
+>>> [o["seed_squared"] for o in run_campaign(specs, square_seed_episode, progress=False)]
+[0, 1, 4]
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import sys
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+#: an episode: a picklable top-level function of a spec dict -> JSON-able outcome dict
+EpisodeFunction = Callable[[dict[str, Any]], dict[str, Any]]
+
+#: native thread pools pinned to one thread in workers (two cores are shared by the whole campaign)
+_SINGLE_THREAD_ENV = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """What one episode is a function of.
+
+    ``kind`` names the campaign (``"generalisation"``, ``"task"``, ...); ``task`` a task file path;
+    ``scene`` a scene as a plain dict (:meth:`skilldsl.sim.scene.SceneSpec.to_dict`); ``encoder`` the
+    motion encoder under test; ``seed`` the episode's seed; ``options`` anything else the episode reads
+    (JSON-able values only).
+    """
+
+    kind: str
+    task: str | None = None
+    scene: dict | None = None
+    encoder: str | None = None
+    seed: int = 0
+    options: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> EpisodeSpec:
+        return cls(**data)
+
+
+def square_seed_episode(spec: dict[str, Any]) -> dict[str, Any]:
+    """A trivial episode (the square of the seed), for the docstring example and smoke checks."""
+    return {"seed_squared": spec["seed"] ** 2}
+
+
+def run_episode(function: EpisodeFunction, spec: dict[str, Any], index: int) -> dict[str, Any]:
+    """Run one episode and wrap its result: never raises for an exception inside the episode."""
+    started = time.perf_counter()
+    try:
+        result = function(spec)
+        if not isinstance(result, dict):
+            raise TypeError(f"an episode must return a dict, got {type(result).__name__}")
+        json.dumps(result)  # JSON-able or an error now, not when the report is written
+        outcome: dict[str, Any] = {"status": "ok", "error": None, **result}
+    except Exception as error:  # noqa: BLE001 - isolating episodes is the point
+        frames = traceback.extract_tb(error.__traceback__)
+        where = f" (at {frames[-1].filename.rsplit('/', 1)[-1]}:{frames[-1].lineno})" if frames else ""
+        outcome = {"status": "error", "error": f"{type(error).__name__}: {error}{where}"}
+    outcome.update(index=index, spec=spec, wall_time=round(time.perf_counter() - started, 4))
+    return outcome
+
+
+def _crash_outcome(spec: dict[str, Any], index: int, detail: str) -> dict[str, Any]:
+    return {"status": "error", "error": f"worker crashed: {detail}", "index": index, "spec": spec,
+            "wall_time": 0.0}
+
+
+def _context() -> multiprocessing.context.BaseContext:
+    """forkserver where available (cheap, no inherited PyBullet state), else spawn; never plain fork."""
+    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+    return multiprocessing.get_context(method)
+
+
+def _progress(total: int, enabled: bool | None, description: str):
+    from tqdm import tqdm
+
+    disable = (not sys.stderr.isatty()) if enabled is None else not enabled
+    return tqdm(total=total, desc=description, unit="episode", file=sys.stderr, disable=disable,
+                dynamic_ncols=True)
+
+
+def run_campaign(specs: Sequence[EpisodeSpec | dict[str, Any]], function: EpisodeFunction, workers: int = 1,
+                 progress: bool | None = None, description: str = "episodes") -> list[dict[str, Any]]:
+    """Run ``function`` on every spec; outcomes in spec order (see the module docstring).
+
+    ``workers`` <= 1 runs in this process; more runs that many worker processes. ``progress`` None shows
+    the bar only on a terminal. ``function`` must be importable by name (a module-level function) when
+    ``workers > 1``.
+    """
+    dicts = [s.to_dict() if isinstance(s, EpisodeSpec) else dict(s) for s in specs]
+    outcomes: list[dict[str, Any] | None] = [None] * len(dicts)
+    with _progress(len(dicts), progress, description) as bar:
+        if workers <= 1:
+            for index, spec in enumerate(dicts):
+                outcomes[index] = run_episode(function, spec, index)
+                bar.update(1)
+        else:
+            _run_parallel(function, dicts, outcomes, workers, bar)
+    return [o for o in outcomes if o is not None]
+
+
+def _run_parallel(function: EpisodeFunction, specs: list[dict], outcomes: list, workers: int, bar) -> None:
+    for name in _SINGLE_THREAD_ENV:
+        os.environ.setdefault(name, "1")
+    pending = list(range(len(specs)))
+    try:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=_context()) as pool:
+            futures = {pool.submit(run_episode, function, specs[i], i): i for i in pending}
+            _collect(futures, outcomes, bar)
+    except BrokenProcessPool:
+        unfinished = [i for i in pending if outcomes[i] is None]
+        _run_isolated(function, specs, unfinished, outcomes, workers, bar)
+
+
+def _collect(futures: dict[Future, int], outcomes: list, bar) -> None:
+    """Store results as they complete; a broken pool propagates (BrokenProcessPool)."""
+    remaining = set(futures)
+    while remaining:
+        done, remaining = wait(remaining, return_when=FIRST_COMPLETED)
+        broken = None
+        for future in done:
+            try:
+                outcomes[futures[future]] = future.result()
+                bar.update(1)
+            except BrokenProcessPool as error:
+                broken = error
+        if broken is not None:
+            raise broken
+
+
+def _run_isolated(function: EpisodeFunction, specs: list[dict], indices: list[int], outcomes: list,
+                  workers: int, bar) -> None:
+    """After a crash: each remaining episode in its own single-worker pool, ``workers`` at a time."""
+    context = _context()
+    queue = list(indices)
+    running: dict[Future, tuple[int, ProcessPoolExecutor]] = {}
+    while queue or running:
+        while queue and len(running) < workers:
+            index = queue.pop(0)
+            pool = ProcessPoolExecutor(max_workers=1, mp_context=context)
+            running[pool.submit(run_episode, function, specs[index], index)] = (index, pool)
+        done, _ = wait(set(running), return_when=FIRST_COMPLETED)
+        for future in done:
+            index, pool = running.pop(future)
+            try:
+                outcomes[index] = future.result()
+            except BrokenProcessPool as error:
+                outcomes[index] = _crash_outcome(specs[index], index, str(error) or "the process died")
+            pool.shutdown(wait=True)
+            bar.update(1)
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A kind of campaign the ``skilldsl eval`` command can run.
+
+    ``build(target, settings) -> list[EpisodeSpec]`` makes the episodes for a target (a task file or a
+    skill folder) and the command's settings (``encoders``, ``trials``, ``scenes``, ``seed``, ...);
+    ``episode(spec_dict) -> dict`` runs one (module level, picklable); ``summarise(outcomes) -> dict``
+    aggregates (JSON-able); ``render(summary) -> str`` writes the markdown tables; ``plot(outcomes, summary,
+    folder) -> list[paths]`` the figures; ``applies(target) -> bool`` says whether it fits a target.
+    """
+
+    name: str
+    description: str
+    build: Callable[..., list[EpisodeSpec]]
+    episode: EpisodeFunction
+    summarise: Callable[[list[dict]], dict]
+    render: Callable[[dict], str]
+    plot: Callable[..., list] | None = None
+    applies: Callable[[Any], bool] = lambda target: True
+
+
+_CAMPAIGNS: dict[str, Campaign] = {}
+
+
+def register_campaign(campaign: Campaign) -> Campaign:
+    """Make ``campaign`` available to ``skilldsl eval --campaign NAME`` (later registrations replace)."""
+    _CAMPAIGNS[campaign.name] = campaign
+    return campaign
+
+
+def campaigns() -> dict[str, Campaign]:
+    """Every registered campaign by name (the built-in ones are registered on import of
+    :mod:`skilldsl.evaluation`)."""
+    return dict(_CAMPAIGNS)
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What ``skilldsl eval`` asks of a campaign: ``encoders`` under test, ``trials`` per skill and encoder
+    (generalisation), ``scenes`` random scenes (task campaign), base ``seed``, robot-time ``max_time`` [s]
+    per episode (None: the campaign's default)."""
+
+    encoders: tuple[str, ...]
+    trials: int = 50
+    scenes: int = 50
+    seed: int = 0
+    max_time: float | None = None
+
+
+@dataclass(frozen=True)
+class Target:
+    """What a campaign evaluates: a task file, optionally with skill ``skill`` read from ``skill_folder``
+    (when ``skilldsl eval`` was given a skill folder, the reference task supplies goals and the tree)."""
+
+    task: str
+    skill: str | None = None
+    skill_folder: str | None = None
+
+    def load(self):
+        """The task AST, with the skill folder swapped in."""
+        from skilldsl.api import load_task
+        from skilldsl.evaluation.episode import with_skill_folder
+
+        task = load_task(self.task)
+        if self.skill_folder is not None:
+            task = with_skill_folder(task, self.skill, self.skill_folder)
+        return task
+
+    def to_options(self) -> dict[str, Any]:
+        return {"skill_folder": self.skill_folder, "folder_skill": self.skill}
+
+    @classmethod
+    def from_spec(cls, spec: dict[str, Any]) -> Target:
+        options = spec.get("options", {})
+        return cls(spec["task"], options.get("folder_skill"), options.get("skill_folder"))

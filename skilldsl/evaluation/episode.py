@@ -1,0 +1,136 @@
+"""One scored run of a task tree on the PyBullet cell: the building block of both campaigns.
+
+:func:`run_scored` builds the cell for a scene and seed, optionally moves the arm to a start pose, runs the
+task's tree (or a replacement tree built from the task's own skill calls) through the normal compiler and
+runtime -- goals from perception of rendered images -- while a :class:`~skilldsl.evaluation.judge.Judge`
+scores each skill run from ground truth, and returns a JSON-able dict.
+
+Helpers here edit the task AST, never the files: :func:`with_encoders` swaps the encoder of each skill,
+:func:`direct_skill_calls` finds the skill calls of the task's tree (outside subtrees), and
+:func:`skill_sequence` makes a memory sequence of some of them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from skilldsl.evaluation.judge import Judge
+from skilldsl.geometry import Pose
+from skilldsl.lang import ast
+
+#: robot-time limit of one episode [s] unless the spec says otherwise
+DEFAULT_EPISODE_MAX_TIME = 300.0
+
+
+def with_encoders(task: ast.Task, encoders: dict[str, str]) -> ast.Task:
+    """``task`` with the encoder of each skill named in ``encoders`` (skill name -> encoder) replaced."""
+    unknown = set(encoders) - {s.name for s in task.skills}
+    if unknown:
+        raise ValueError(f"task {task.name} declares no skill {sorted(unknown)}")
+    skills = tuple(dataclasses.replace(s, encoder=encoders.get(s.name, s.encoder)) for s in task.skills)
+    return dataclasses.replace(task, skills=skills)
+
+
+def with_skill_folder(task: ast.Task, skill: str, folder: str | Path) -> ast.Task:
+    """``task`` with skill ``skill`` read from ``folder`` (absolute) instead of its declared path."""
+    if task.skill(skill) is None:
+        raise ValueError(f"task {task.name} declares no skill {skill!r}")
+    skills = tuple(dataclasses.replace(s, path=str(Path(folder).resolve())) if s.name == skill else s
+                   for s in task.skills)
+    return dataclasses.replace(task, skills=skills)
+
+
+def direct_skill_calls(task: ast.Task) -> dict[str, ast.SkillCall]:
+    """The first call of each skill in the task's tree, outside subtree bodies, by skill name."""
+    calls: dict[str, ast.SkillCall] = {}
+    if task.tree is not None:
+        for node in task.tree.walk():
+            if isinstance(node, ast.SkillCall):
+                calls.setdefault(node.skill, node)
+    return calls
+
+
+def skill_sequence(task: ast.Task, skills: list[str], name: str = "evaluation") -> ast.Task:
+    """``task`` whose tree is a memory sequence of its own calls of ``skills`` (in that order)."""
+    calls = direct_skill_calls(task)
+    missing = [s for s in skills if s not in calls]
+    if missing:
+        raise ValueError(f"the tree of task {task.name} does not call {missing} directly (outside subtrees)")
+    tree = ast.Sequence(children=tuple(calls[s] for s in skills), name=name, memory=True)
+    return dataclasses.replace(task, tree=tree)
+
+
+def move_to(robot, goal: Pose, duration: float, gripper: float) -> str:
+    """Scripted minimum-jerk move of the TCP to ``goal`` (episode setup or scoring, not a skill under test);
+    returns '' on arrival, else why not."""
+    from skilldsl.robot import MotionRefused, MotionStatus
+    from skilldsl.teaching.motion import via_point_motion
+
+    trajectory = via_point_motion([robot.tcp_pose(), goal], duration, gripper=(gripper, gripper))
+    try:
+        robot.execute(trajectory)
+    except MotionRefused as refusal:
+        return f"refused: {refusal}"
+    while robot.motion().status is MotionStatus.RUNNING:
+        robot.advance(robot.control_period)
+    state = robot.motion()
+    return "" if state.status is MotionStatus.SUCCEEDED else state.message or state.status.value
+
+
+def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None,
+               after: Callable[[Any, Judge], None] | None = None,
+               max_time: float = DEFAULT_EPISODE_MAX_TIME, params: dict | None = None) -> dict[str, Any]:
+    """Run ``task`` on the cell built from ``scene`` (a SceneSpec dict) with ``seed``; score it.
+
+    ``start``: first move the TCP there (a scripted setup motion); ``after(robot, judge)`` runs once the
+    tree has ended, before the final scoring (e.g. a scripted lift that checks a grasp). Returns the tree's
+    status and reason, every skill run scored (:class:`~skilldsl.evaluation.judge.SkillRun` dicts),
+    perception errors, robot time [s] and wall time [s].
+    """
+    from skilldsl.api import compile as compile_task
+    from skilldsl.runtime import _node_paths, run
+    from skilldsl.sim import PyBulletRobot
+    from skilldsl.sim.scene import SceneSpec
+
+    started = time.perf_counter()
+    compiled = compile_task(task, params)
+    robot = PyBulletRobot(SceneSpec.from_dict(scene), seed=seed)
+    try:
+        setup = move_to(robot, start, 2.0, 1.0) if start is not None else ""
+        if setup:
+            return _result("setup failed", f"could not reach the start pose: {setup}", None, robot, started)
+        judge = Judge(robot, compiled.params, task.marker_ids)
+        paths = _node_paths(compiled.root)
+        by_path = {paths[node.id]: node for node in compiled.root.iterate()}
+
+        def listener(outcome) -> None:
+            node = by_path.get(outcome.node)
+            if outcome.kind == "skill" and node is not None:
+                judge.skill_ended(node, outcome)
+
+        result = run(compiled.root, compiled.context(robot), max_time=max_time, listener=listener,
+                     metadata={"task": task.name, "seed": seed})
+        if after is not None:
+            after(robot, judge)
+        judge.finish()
+        return _result(result.status, result.reason, judge, robot, started)
+    finally:
+        robot.close()
+
+
+def _result(status: str, reason: str, judge: Judge | None, robot, started: float) -> dict[str, Any]:
+    return {
+        "tree_status": status,
+        "tree_reason": reason,
+        "runs": [r.to_dict() for r in judge.runs] if judge else [],
+        "skill_success": judge.skill_success() if judge else {},
+        "first_failure": judge.first_failure() if judge else reason,
+        "collisions": len(judge.collisions.collisions) if judge else 0,
+        "perception": judge.perception.summary() if judge else {},
+        "sim_time": round(robot.time, 3),
+        "episode_wall_time": round(time.perf_counter() - started, 3),
+    }

@@ -1,0 +1,151 @@
+"""Campaign figures (PNG, matplotlib's Agg backend: no display needed).
+
+- :func:`trajectories_figure`: the TCP paths each encoder generated (top view and side view), one panel
+  per encoder, coloured by skill, solid when the run succeeded and dotted when it failed;
+- :func:`scenario_figure`: per study scenario, how far each encoder got with each task variant, and the
+  TSR on random scenes;
+- :func:`demonstrations_figure`: the demonstrations of each skill folder, x/y/z against time (like the
+  study's Figure 4).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402 - after selecting the backend
+import numpy as np  # noqa: E402
+
+SKILL_COLOURS = {"pick": "tab:blue", "place": "tab:orange", "pour": "tab:green", "other": "tab:gray"}
+
+
+def _runs_by_encoder(outcomes: list[dict]) -> dict[str, list[dict]]:
+    runs: dict[str, list[dict]] = {}
+    for o in outcomes:
+        if o.get("status") != "ok":
+            continue
+        for run in o.get("runs", []):
+            if run.get("trajectory"):
+                runs.setdefault(o["spec"]["encoder"], []).append(run)
+    return runs
+
+
+def trajectories_figure(outcomes: list[dict], path: Path, title: str, max_runs: int = 60) -> Path | None:
+    """Generated TCP paths per encoder (top view x-y above, side view x-z below); None if there are none."""
+    runs = _runs_by_encoder(outcomes)
+    if not runs:
+        return None
+    encoders = list(runs)
+    figure, axes = plt.subplots(2, len(encoders), figsize=(3.6 * len(encoders), 6.4), squeeze=False)
+    for column, encoder in enumerate(encoders):
+        top, side = axes[0][column], axes[1][column]
+        for run in runs[encoder][:max_runs]:
+            xyz = np.asarray(run["trajectory"])
+            style = dict(color=SKILL_COLOURS.get(run["kind"], "tab:gray"), lw=0.9,
+                         ls="-" if run["success"] else ":", alpha=0.8)
+            top.plot(xyz[:, 0], xyz[:, 1], **style)
+            side.plot(xyz[:, 0], xyz[:, 2], **style)
+        top.set_title(encoder)
+        top.set_xlabel("x [m]")
+        top.set_ylabel("y [m]")
+        top.set_aspect("equal", adjustable="datalim")
+        side.set_xlabel("x [m]")
+        side.set_ylabel("z [m]")
+    handles = [plt.Line2D([], [], color=c, label=k) for k, c in SKILL_COLOURS.items() if k != "other"]
+    handles += [plt.Line2D([], [], color="k", ls=":", label="failed")]
+    figure.legend(handles=handles, loc="upper right", fontsize=8)
+    figure.suptitle(title)
+    return _save(figure, path)
+
+
+def scenario_figure(summary: dict, path: Path) -> Path | None:
+    """Left: how far each (task, encoder) got in each study scenario; right: TSR on random scenes."""
+    from skilldsl.evaluation.tasks import PROGRESS
+
+    scenarios = summary.get("study_scenarios") or {}
+    random_cells = summary.get("cells", {}).get("random", {})
+    if not scenarios and not random_cells:
+        return None
+    figure, (grid_axis, bar_axis) = plt.subplots(1, 2, figsize=(12, 4.2), gridspec_kw={"width_ratios": [3, 2]})
+    if scenarios:
+        names = list(scenarios)
+        columns: list[str] = []
+        for by_key in scenarios.values():
+            columns += [k for k in by_key if k not in columns]
+        grid = np.array([[scenarios[n].get(c, 0) for c in columns] for n in names], dtype=float)
+        colours = matplotlib.colors.ListedColormap(["#777777", "#d73027", "#fc8d59", "#fee08b", "#c2a5cf",
+                                                    "#1a9850"])
+        grid_axis.imshow(grid, cmap=colours, vmin=-0.5, vmax=len(PROGRESS) - 0.5, aspect="auto")
+        grid_axis.set_xticks(range(len(columns)), columns, rotation=60, ha="right", fontsize=7)
+        grid_axis.set_yticks(range(len(names)), names)
+        for (row, column), value in np.ndenumerate(grid):
+            grid_axis.text(column, row, PROGRESS[int(value)].split()[0], ha="center", va="center", fontsize=6)
+        grid_axis.set_title("study scenarios: first failed skill")
+    else:
+        grid_axis.axis("off")
+    if random_cells:
+        variants = list(random_cells)
+        encoders = sorted({e for v in random_cells.values() for e in v})
+        width = 0.8 / len(variants)
+        for i, variant in enumerate(variants):
+            rates = [random_cells[variant][e]["tsr"] / random_cells[variant][e]["total"]
+                     if e in random_cells[variant] and random_cells[variant][e]["total"] else 0.0 for e in encoders]
+            bar_axis.bar(np.arange(len(encoders)) + i * width, rates, width, label=variant)
+        bar_axis.set_xticks(np.arange(len(encoders)) + width * (len(variants) - 1) / 2, encoders)
+        bar_axis.set_ylim(0, 1)
+        bar_axis.set_ylabel("TSR")
+        bar_axis.set_title("random scenes")
+        bar_axis.legend(fontsize=8)
+    else:
+        bar_axis.axis("off")
+    return _save(figure, path)
+
+
+def demonstrations_figure(skill_folders: list[Path], path: Path) -> Path | None:
+    """x, y, z [m] of every demonstration against time, one column per skill folder."""
+    from skilldsl.skill import Skill
+
+    skills = []
+    for folder in skill_folders:
+        try:
+            skill = Skill.load(folder)
+            skills.append((skill.name, skill.demos()))
+        except Exception:  # noqa: BLE001 - a folder without readable demonstrations is left out
+            continue
+    if not skills:
+        return None
+    figure, axes = plt.subplots(3, len(skills), figsize=(4 * len(skills), 6.5), squeeze=False, sharex="col")
+    for column, (name, demos) in enumerate(skills):
+        for demo in demos:
+            for row in range(3):
+                axes[row][column].plot(demo.t, demo.position[:, row], lw=0.9)
+        axes[0][column].set_title(f"{name.upper()} ({len(demos)} demonstrations)")
+        axes[2][column].set_xlabel("t [s]")
+        for row, label in enumerate("xyz"):
+            axes[row][column].set_ylabel(f"{label} [m]")
+    return _save(figure, path)
+
+
+def generalisation_plots(outcomes: list[dict], summary: dict, folder: Path) -> list[Path]:
+    paths = [trajectories_figure(outcomes, Path(folder) / "generalisation_trajectories.png",
+                                 "generated TCP paths from unseen start and goal poses")]
+    return [p for p in paths if p is not None]
+
+
+def task_plots(outcomes: list[dict], summary: dict, folder: Path) -> list[Path]:
+    folder = Path(folder)
+    paths = [scenario_figure(summary, folder / "task_scenarios.png")]
+    study = [o for o in outcomes if o.get("spec", {}).get("options", {}).get("scene_set") == "study"]
+    paths.append(trajectories_figure(study, folder / "task_trajectories.png", "POUR_DRINK on the study scenarios"))
+    return [p for p in paths if p is not None]
+
+
+def _save(figure, path: Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
