@@ -1,0 +1,35 @@
+"""POUR_DRINK (plain and robust) as a dry run on the kinematic robot: the tree, the goal expressions and the
+skills' models work together before any physics. Skipped until the taught skills (skills/pick, place, pour
+with demonstrations) are in the repository."""
+
+from pathlib import Path
+
+import pytest
+
+import skilldsl
+from skilldsl.robot.kinematic import KinematicRobot
+
+ROOT = Path(__file__).resolve().parents[2]
+SKILLS = [ROOT / "skills" / name / "demos" for name in ("pick", "place", "pour")]
+# the container's tag (drink = 1) on a graspable object, the drop box's tag (box = 2) on the table
+SCENE = {"markers": {1: {"position": [0.45, -0.15, 0.06], "rpy_deg": [0, 0, 0], "graspable": True},
+                     2: {"position": [0.45, 0.15, 0.0], "rpy_deg": [0, 0, 0]}}}
+
+pytestmark = pytest.mark.skipif(not all(folder.is_dir() and any(folder.glob("*.csv")) for folder in SKILLS),
+                                reason="taught skills (skills/pick, place, pour) not generated yet")
+
+
+@pytest.mark.parametrize("name", ["pour_drink.task", "pour_drink_robust.yaml"])
+def test_pour_drink_dry_run_succeeds(name):
+    robot = KinematicRobot(SCENE)
+    result = skilldsl.run_task(ROOT / "tasks" / name, robot=robot, max_time=200)
+    assert result.status == "SUCCESS", (result.reason, [(o.node, o.status, o.message) for o in result.outcomes])
+    assert [o.node.rsplit("/", 1)[-1] for o in result.skills()][-1] == "pour"
+    assert robot.holding()  # POUR_DRINK ends with the container still in the hand
+
+
+def test_pour_drink_without_the_drop_box_fails_with_not_visible():
+    robot = KinematicRobot(SCENE)
+    robot.set_marker_visible(2, False)
+    result = skilldsl.run_task(ROOT / "tasks" / "pour_drink.task", robot=robot, max_time=200)
+    assert result.status == "FAILURE" and "marker 'box' not visible" in result.reason, result.reason
