@@ -77,12 +77,19 @@ def compile_task(task: ast.Task, params: Mapping[str, Any] | None = None,
 
 
 class _StaticEnvironment:
-    """What compile-time evaluation sees: the task's parameters only."""
+    """What compile-time evaluation sees: the task's parameters, and inside a subtree instance its own
+    parameters (those whose arguments are known before the run)."""
 
-    def __init__(self, params: Mapping[str, Any]):
+    def __init__(self, params: Mapping[str, Any], scope: Mapping[str, Any] | None = None):
         self.params = params
+        self.scope = scope or {}
 
     def param(self, name: str) -> Any:
+        if name in self.scope:
+            value = self.scope[name]
+            if value is _RUN_TIME:
+                raise _NotStatic(f"subtree parameter '{name}' is only known at run time")
+            return value
         if name not in self.params:
             raise KeyError(f"unknown parameter '{name}'")
         value = self.params[name]
@@ -100,6 +107,9 @@ class _StaticEnvironment:
         raise _NotStatic(f"{name}() is only known at run time")
 
 
+_RUN_TIME = object()
+
+
 class _NotStatic(Exception):
     """An expression that needs the robot, perception or the blackboard where a constant is required."""
 
@@ -114,6 +124,7 @@ class Compiler(LeafCompiler):
         self.actions, self.predicates = _registry(actions, predicates)
         self.params = self._bind_params(params)
         self.scopes: tuple[dict[str, Value], ...] = ()
+        self.static_scope: dict[str, Any] = {}  # the current subtree's parameters known before the run
         self.bindings: dict[str, nodes.SkillBinding] = {}
 
     def compile(self) -> py_trees.behaviour.Behaviour:
@@ -152,7 +163,7 @@ class Compiler(LeafCompiler):
         folded = _literal(expr)
         if folded is not _NOT_LITERAL:
             return folded
-        return evaluate(expr, _StaticEnvironment(params))
+        return evaluate(expr, _StaticEnvironment(params, getattr(self, "static_scope", None)))
 
     def static(self, expr: ast.Expr | None, what: str) -> Any:
         """Value of ``expr`` from the parameters alone (None and a diagnostic when it needs more)."""
@@ -189,7 +200,8 @@ class Compiler(LeafCompiler):
         value = self.static(expr, what)
         if value is None:
             return minimum
-        if isinstance(value, bool) or not float(value).is_integer() or value < minimum:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not float(value).is_integer() \
+                or value < minimum:
             self.reporter.error(f"{what} must be an integer >= {minimum}, got {value!r}", span)
             return minimum
         return int(value)
@@ -272,18 +284,23 @@ class Compiler(LeafCompiler):
             return py_trees.behaviours.Failure(node.subtree)
         args = {option.name: option.value for option in node.args}
         scope: dict[str, Any] = {"__subtree__": node.subtree}
+        static_scope: dict[str, Any] = {}
         for param in subtree.params:
             expr = args.get(param.name, param.default)
             if expr is None:
                 self.reporter.error(f"subtree '{node.subtree}' needs argument '{param.name}'", node.span)
                 continue
             scope[param.name] = self.value(expr)
-        outer = self.scopes
-        self.scopes = (*outer, scope)
+            try:
+                static_scope[param.name] = self._evaluate_static(expr, self.params)
+            except (_NotStatic, MarkerNotVisible, KeyError, UserError):
+                static_scope[param.name] = _RUN_TIME
+        outer, outer_static = self.scopes, self.static_scope
+        self.scopes, self.static_scope = (*outer, scope), static_scope
         try:
             body = self.node(subtree.body)
         finally:
-            self.scopes = outer
+            self.scopes, self.static_scope = outer, outer_static
         if isinstance(subtree.body, ast.Composite) and subtree.body.name is None:
             body.name = node.subtree  # the instance shows under the subtree's name in displays and traces
         return body

@@ -121,8 +121,9 @@ class RunContext:
 class Environment:
     """What an expression may read, evaluated lazily: the contract of :func:`skilldsl.lang.evaluate`.
 
-    ``scope`` maps names (a subtree's parameters) to :data:`Value` callables evaluated in ``parent``, the
-    environment of the caller; they shadow the task's parameters.
+    ``scope`` maps names (a subtree's parameters) to :data:`Value` callables (the call's arguments, which
+    evaluate themselves in the caller's scope); they shadow the task's parameters. Scoping is lexical: a
+    subtree body sees its own parameters and the task's, never its caller's.
     """
 
     def __init__(self, context: RunContext, scope: Mapping[str, Value] | None = None,
@@ -181,8 +182,8 @@ class Environment:
     def param(self, name: str) -> Any:
         if name in self.scope:
             return self.scope[name](self)
-        if self.parent is not None:
-            return self.parent.param(name)
+        if self.parent is not None:  # lexical scoping: a subtree sees its own parameters and the task's
+            return self.root().param(name)
         try:
             value = self.context.params[name]
         except KeyError:

@@ -215,3 +215,22 @@ def test_an_error_in_a_behaviour_stops_the_robot_and_propagates():
     with pytest.raises(RuntimeError, match="sensor unplugged"):
         run(compiled.tree, compiled.context(robot))
     assert robot.motion().status is MotionStatus.IDLE
+
+
+def test_subtree_scoping_is_lexical_and_counts_can_use_subtree_parameters(monkeypatch):
+    def evaluate(expr, env):  # stands in for skilldsl.lang.evaluate: a Name reads a parameter
+        return env.param(expr.name)
+
+    monkeypatch.setattr("skilldsl.compiler.evaluate", evaluate)
+    inner = ast.Subtree("inner", body=ast.SetBlackboard("seen", ast.Name("m")))  # m: the task's parameter
+    outer = ast.Subtree("outer", params=(ast.Param("m", "number"), ast.Param("tries", "number")),
+                        body=ast.Retry(ast.Sequence((ast.SetBlackboard("own", ast.Name("m")),
+                                                     ast.SubtreeCall("inner"))), times=ast.Name("tries")))
+    tree = ast.SubtreeCall("outer", (ast.Option("m", num(1)), ast.Option("tries", ast.Name("n"))))
+    task = ast.Task("t", params=(ast.Param("m", "number", num(9)), ast.Param("n", "number", num(4))),
+                    subtrees=(inner, outer), tree=tree)
+    compiled = compile_task(task, actions={}, predicates={})
+    assert isinstance(compiled.root, py_trees.decorators.Retry) and compiled.root.num_failures == 4
+    assert run(compiled.tree, compiled.context(KinematicRobot())).status == "SUCCESS"
+    storage = py_trees.blackboard.Blackboard.storage
+    assert (storage["/own"], storage["/seen"]) == (1, 9)
