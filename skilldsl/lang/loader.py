@@ -62,7 +62,28 @@ def parse_text(text: str, path: str, reporter: Reporter, syntax: str | None = No
     raw = parse_yaml_text(text, path, reporter) if syntax == "yaml" else parse_task_text(text, path, reporter)
     if raw is None:
         return None
-    return build_task(raw, reporter, path)
+    task = build_task(raw, reporter, path)
+    deep = _too_deep(task) if task is not None else None
+    if deep is not None:
+        reporter.error(f"nested deeper than {MAX_AST_DEPTH} levels", deep.span or ast.Span(path, 1, 1),
+                       "split the expression or the tree into parameters or subtrees")
+        return None
+    return task
+
+
+#: Deepest AST accepted (expressions and tree together); deeper ones are refused before validation.
+MAX_AST_DEPTH = 200
+
+
+def _too_deep(task: ast.Task) -> ast.Node | None:
+    """The first node deeper than MAX_AST_DEPTH, found iteratively, or None."""
+    stack = [(task, 0)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_AST_DEPTH:
+            return node
+        stack.extend((child, depth + 1) for child in node.children_nodes())
+    return None
 
 
 def parse_file(path: str | Path, reporter: Reporter | None = None) -> ast.Task:

@@ -110,7 +110,7 @@ def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir:
     for option in skill.params:
         if accepted_params is not None and option.name not in accepted_params:
             reporter.unknown(f"parameter of skill '{skill.name}'", option.name, option.span, accepted_params)
-        checker.check(option.value, "number", f"skill parameter '{option.name}'")
+        checker.check(option.value, "number|list", f"skill parameter '{option.name}'")
 
 
 def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:

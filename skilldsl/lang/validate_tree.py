@@ -187,7 +187,7 @@ class TreeValidator:
         if node.start is not None:
             checker.check(node.start, "pose", "the start")
         for option in node.params:
-            checker.check(option.value, "number", f"skill parameter '{option.name}'")
+            checker.check(option.value, "number|list", f"skill parameter '{option.name}'")
         if skill is not None and skill.encoder is not None:
             from skilldsl.lang.validate import COMMON_SKILL_PARAMS, _encoder_class
 

@@ -33,5 +33,6 @@ tree:
       condition: holding()
   - force_success:
       condition: force_above(15)
-  - force_failure:
-      wait: 0 s
+  - invert:
+      force_failure:
+        wait: 0 s

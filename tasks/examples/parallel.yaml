@@ -9,6 +9,8 @@ skills:
 tree:
   sequence: memory
   children:
+  - set: attempts
+    value: 0
   - parallel: one
     name: reach, but give up after 10 s
     children:

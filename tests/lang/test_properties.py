@@ -94,3 +94,22 @@ def test_binary_garbage_gives_diagnostics(data):
             except TaskError as error:
                 assert error.diagnostics
                 error.render()
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.text(alphabet=st.sampled_from(list("task tree{}()[]:=,.\"'#\n -+*/<>!sequence memory skill wait 0123")),
+               max_size=120))
+def test_random_text_never_raises_anything_but_diagnostics(text):
+    for syntax in ("task", "yaml"):
+        parse_text(text, f"random.{syntax}", Reporter(), syntax)
+
+
+def test_long_operator_chains_are_refused_not_crashing(tmp_path):
+    path = tmp_path / "chain.task"
+    path.write_text("task t\ntree { condition " + "1 + " * 450 + "1 > 0 }")
+    try:
+        load_task(path)
+    except TaskError as error:
+        assert "deeper than" in error.diagnostics[0].message
+    else:
+        raise AssertionError("a 450-deep expression was accepted")
