@@ -230,7 +230,7 @@ def _drain_blackboard(sink, recorder: _Recorder) -> None:
 def _end_reason(root: py_trees.behaviour.Behaviour) -> str:
     """Why the tree failed: the deepest node on the failing path and its message ("" on success)."""
     if root.status != Status.FAILURE:
-        return root.feedback_message
+        return ""
     node = root
     while node.children:
         failed = getattr(node, "current_child", None)
