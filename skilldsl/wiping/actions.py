@@ -1,0 +1,100 @@
+"""The wiping task's actions and conditions, registered in the task language on import.
+
+* ``action wipe_plan(start = (x, y), end = (x, y), rows = 3, spacing = 8 cm)`` starts a pass over the rows
+  of a :class:`~skilldsl.wiping.plan.WipePlan` (row 0 next) and writes skill 1's first goal
+  (``bb.wipe_resume``), skill 2's goals (``bb.wipe_leave``) and the camera's look-out pose
+  (``bb.wipe_lookout``) to the blackboard.
+* ``action wipe_row(force = 10 N, tolerance = 2 cm, skill = "wipe")``: skill 3 (:mod:`skilldsl.wiping.wipe_row`).
+* ``condition off_track()``: the pad is farther than the tolerance from the current row's path, or it lost
+  contact (normal force below a quarter of the setpoint) while a row is in progress.
+* ``condition table_clear()``: perception (the wrist camera, now) sees no part outside the target zone.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import py_trees
+
+from skilldsl.lang.registry import register_action, register_condition
+from skilldsl.nodes.base import Leaf
+from skilldsl.wiping.perception import detect_parts
+from skilldsl.wiping.plan import WipePlan
+from skilldsl.wiping.state import get_state
+from skilldsl.wiping.tool import tcp_to_pad
+from skilldsl.wiping.wipe_row import WipeRow
+
+Status = py_trees.common.Status
+
+
+class WipePlanAction(Leaf):
+    """Start a pass over the rows (see the module docstring); SUCCESS at once."""
+
+    def __init__(self, plan: WipePlan, name: str = "wipe_plan", source: str | None = None):
+        super().__init__(name, source)
+        self.plan = plan
+
+    def update(self) -> Status:
+        state = get_state(self.context)
+        state.start_pass(self.plan)
+        self.context.write("wipe_resume", state.resume_pose())
+        self.context.write("wipe_lookout", self.plan.lookout())
+        self.feedback_message = f"pass {state.passes}: {self.plan.rows} rows"
+        return Status.SUCCESS
+
+
+def _vector2(value, what: str) -> tuple[float, float]:
+    array = np.asarray(value, dtype=float).ravel()
+    if array.size not in (2, 3) or not np.all(np.isfinite(array)):
+        raise ValueError(f"{what} must be a point (x, y) on the table, got {value!r}")
+    return float(array[0]), float(array[1])
+
+
+def make_wipe_plan(start, end, rows: float = 3, spacing: float = 0.08) -> Leaf:
+    """Factory of ``action wipe_plan``."""
+    if float(rows) != int(rows) or int(rows) < 1:
+        raise ValueError(f"rows must be a whole number >= 1, got {rows}")
+    plan = WipePlan(_vector2(start, "start"), _vector2(end, "end"), int(rows), float(spacing))
+    return WipePlanAction(plan)
+
+
+def make_wipe_row(force: float = 10.0, tolerance: float = 0.02, skill: str = "wipe") -> Leaf:
+    """Factory of ``action wipe_row`` (skill 3)."""
+    return WipeRow("wipe", skill, force, tolerance)
+
+
+def off_track(env) -> bool:
+    """``condition off_track()``: see the module docstring."""
+    state = get_state(env.context)
+    if state.track is None:
+        return False
+    pad = tcp_to_pad(env.robot.tcp_pose()).position
+    if state.track.deviation(pad) > state.tolerance:
+        return True
+    bias = state.bias if state.bias is not None else np.zeros(3)
+    normal = float((np.asarray(env.robot.wrench(), dtype=float)[:3] - bias)[2])
+    return normal < 0.25 * state.setpoint
+
+
+def table_clear(env) -> bool:
+    """``condition table_clear()``: no part seen outside the target zone (wrist camera, now)."""
+    state = get_state(env.context)
+    frame = env.robot.camera_frame()
+    if frame is None or state.plan is None:
+        return False
+    parts = detect_parts(frame)
+    outside = int(np.count_nonzero(~state.plan.in_zone(parts))) if len(parts) else 0
+    env.context.write("wipe_parts_left", outside)
+    state.parts_seen = (len(parts), outside)
+    return outside == 0
+
+
+def register() -> None:
+    """Register the actions and conditions above (idempotent)."""
+    register_action("wipe_plan", {"start": "vector", "end": "vector", "rows": "number", "spacing": "number"},
+                    factory=make_wipe_plan, required=("start", "end"), long_running=False,
+                    doc="start a pass over the wiping rows")
+    register_action("wipe_row", {"force": "number", "tolerance": "number", "skill": "string"},
+                    factory=make_wipe_row, required=(), long_running=True,
+                    doc="skill 3: wipe the current row holding a contact force")
+    register_condition("off_track", (), function=off_track, doc="the tool left the wiping track")
+    register_condition("table_clear", (), function=table_clear, doc="no part outside the target zone")

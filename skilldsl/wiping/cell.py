@@ -1,0 +1,99 @@
+"""The wiping cell: the simulated xArm6 with the wiper, small cubes scattered on the table, a target zone.
+
+:func:`make_cell` builds a :class:`~skilldsl.sim.PyBulletRobot` (empty table), welds the wiper to it, paints
+the target zone of a :class:`~skilldsl.wiping.plan.WipePlan` on the table (a flat visual patch, no
+collision) and scatters ``parts`` cubes over the rows' band, at least ``min_gap`` apart, deterministically
+from ``seed``. The cubes are bright red so that perception (:mod:`skilldsl.wiping.perception`) can find
+them in the wrist camera's images.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as p
+
+from skilldsl.wiping.plan import WipePlan
+from skilldsl.wiping.tool import Wiper, WiperSpec
+
+CUBE_SIZE = 0.02
+CUBE_MASS = 0.01
+CUBE_COLOR = (0.9, 0.08, 0.08, 1.0)
+ZONE_COLOR = (0.35, 0.75, 0.35, 1.0)
+
+
+@dataclass
+class WipeCell:
+    """A robot with its wiper, the cube bodies and the plan whose zone is painted on the table."""
+
+    robot: object
+    wiper: Wiper
+    plan: WipePlan
+    cubes: list[int] = field(default_factory=list)
+
+
+def scatter(plan: WipePlan, parts: int, rng: np.random.Generator, min_gap: float = 0.035,
+            margin: float = 0.03) -> np.ndarray:
+    """(parts, 2) cube positions [m] in the band swept by the rows, clear of the start and end lines."""
+    start, _ = plan.row_points(0)
+    length = float(np.linalg.norm(np.subtract(plan.end, plan.start)))
+    width = (plan.rows - 1) * plan.spacing + 0.06
+    points: list[np.ndarray] = []
+    for _ in range(20000):
+        if len(points) == parts:
+            break
+        s = rng.uniform(0.06, length - margin - CUBE_SIZE)
+        w = rng.uniform(-0.03, width - 0.03)
+        candidate = start[:2] + s * plan.direction[:2] + w * plan.lateral[:2]
+        if all(np.linalg.norm(candidate - q) >= min_gap for q in points):
+            points.append(candidate)
+    if len(points) < parts:
+        raise ValueError(f"cannot place {parts} parts {min_gap} m apart in the wiping area")
+    return np.array(points)
+
+
+def _zone_patch(client: int, plan: WipePlan, depth: float = 0.12) -> int:
+    first, last = plan.row_points(0)[1], plan.row_points(plan.rows - 1)[1]
+    width = (plan.rows - 1) * plan.spacing + 0.16
+    centre = (first + last) / 2 + (plan.zone_margin + depth / 2) * plan.direction
+    visual = p.createVisualShape(p.GEOM_BOX, halfExtents=[depth / 2, width / 2, 0.0005], rgbaColor=ZONE_COLOR,
+                                 physicsClientId=client)
+    return p.createMultiBody(0.0, -1, visual, (centre + [0, 0, 0.0005]).tolist(), plan.orientation.tolist(),
+                             physicsClientId=client)
+
+
+def add_cubes(client: int, positions: np.ndarray, yaw: np.ndarray) -> list[int]:
+    """Cubes of :data:`CUBE_SIZE` resting on the table at ``positions`` (N, 2) with yaws [rad]."""
+    half = [CUBE_SIZE / 2] * 3
+    shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
+    visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=CUBE_COLOR, physicsClientId=client)
+    bodies = []
+    for (x, y), a in zip(positions, yaw, strict=True):
+        body = p.createMultiBody(CUBE_MASS, shape, visual, [float(x), float(y), CUBE_SIZE / 2],
+                                 [0.0, 0.0, float(np.sin(a / 2)), float(np.cos(a / 2))], physicsClientId=client)
+        p.changeDynamics(body, -1, lateralFriction=0.4, spinningFriction=0.001, physicsClientId=client)
+        bodies.append(body)
+    return bodies
+
+
+def make_cell(plan: WipePlan, parts: int = 12, seed: int = 0, wiper: WiperSpec | None = None,
+              robot_config=None) -> WipeCell:
+    """A fresh cell for ``plan`` with ``parts`` cubes (see the module docstring); deterministic per seed."""
+    from skilldsl.sim import PyBulletRobot
+
+    robot = PyBulletRobot(seed=seed, config=robot_config)
+    tool = Wiper(robot, wiper)
+    rng = np.random.default_rng([seed, 61])
+    client = robot.world.client
+    _zone_patch(client, plan)
+    positions = scatter(plan, parts, rng) if parts else np.zeros((0, 2))
+    cubes = add_cubes(client, positions, rng.uniform(-np.pi, np.pi, len(positions)))
+    robot.advance(0.2)
+    return WipeCell(robot, tool, plan, cubes)
+
+
+def part_positions(cell: WipeCell) -> np.ndarray:
+    """True cube positions (N, 3) [m]: GROUND TRUTH, for scoring only (control uses perception)."""
+    client = cell.robot.world.client
+    return np.array([p.getBasePositionAndOrientation(b, physicsClientId=client)[0] for b in cell.cubes])

@@ -1,0 +1,130 @@
+"""One wiping episode in the simulated cell: build the cell, run tasks/wipe_table, score it.
+
+:func:`run_episode` compiles the task with the episode's parameters, runs it on a fresh
+:class:`~skilldsl.wiping.cell.WipeCell` with the given disturbances, records the TCP path (every control
+step) and scores the result from ground truth (:func:`~skilldsl.wiping.cell.part_positions`, scoring only):
+parts in the target zone, contact-force errors while wiping, recoveries (returns to the track after leaving
+it), and which skill was running when (for the path figure).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from skilldsl.wiping.cell import make_cell, part_positions
+from skilldsl.wiping.disturbance import Disturbance, DisturbanceInjector
+from skilldsl.wiping.plan import WipePlan
+from skilldsl.wiping.state import SERVICE, WipeState
+from skilldsl.wiping.tool import tcp_to_pad
+
+TASK = Path(__file__).resolve().parents[2] / "tasks" / "wipe_table.task"
+
+
+@dataclass
+class EpisodeSpec:
+    """Task parameters of an episode (row 0's start and end (x, y) [m], rows, spacing [m], force [N]), the
+    number of parts, the seed and the disturbances."""
+
+    name: str
+    start: tuple[float, float] = (0.32, -0.08)
+    end: tuple[float, float] = (0.52, -0.08)
+    rows: int = 3
+    spacing: float = 0.08
+    force: float = 10.0
+    parts: int = 12
+    seed: int = 0
+    disturbances: tuple[Disturbance, ...] = ()
+    max_time: float = 240.0
+
+    def plan(self) -> WipePlan:
+        return WipePlan(tuple(self.start), tuple(self.end), self.rows, self.spacing)
+
+    def params(self) -> dict:
+        return {"start": np.array([*self.start, 0.0]), "end": np.array([*self.end, 0.0]),
+                "rows": float(self.rows), "spacing": self.spacing, "force": self.force}
+
+
+@dataclass
+class EpisodeResult:
+    """Scores of one episode (see the module docstring); ``path`` and ``segments`` feed the figure."""
+
+    name: str
+    success: bool
+    status: str
+    reason: str
+    duration: float
+    parts: int
+    parts_in_zone: int
+    force_rms_error: float
+    force_max_error: float
+    force_samples: int
+    recoveries: int
+    off_track: int
+    disturbances: list = field(default_factory=list)
+    skill_runs: dict = field(default_factory=dict)
+    path: np.ndarray | None = field(default=None, repr=False)
+    segments: list = field(default_factory=list, repr=False)
+
+    def summary(self) -> dict:
+        keep = {k: v for k, v in asdict(self).items() if k not in ("path", "segments")}
+        return keep
+
+
+class PathRecorder:
+    """Robot time [s] and pad position (3,) [m] at every control step."""
+
+    def __init__(self) -> None:
+        self.samples: list[tuple[float, float, float, float]] = []
+
+    def __call__(self, robot) -> None:
+        self.samples.append((robot.time, *tcp_to_pad(robot.tcp_pose()).position))
+
+    def array(self) -> np.ndarray:
+        return np.array(self.samples) if self.samples else np.zeros((0, 4))
+
+
+def run_episode(spec: EpisodeSpec, task_path: str | Path = TASK, trace: str | Path | None = None) -> EpisodeResult:
+    """Run one episode (see the module docstring)."""
+    import skilldsl.wiping  # noqa: F401 - registers the actions and conditions
+    from skilldsl.api import compile as compile_task
+    from skilldsl.api import load_task
+    from skilldsl.runtime import run
+
+    plan = spec.plan()
+    compiled = compile_task(load_task(task_path), spec.params())
+    cell = make_cell(plan, spec.parts, spec.seed)
+    try:
+        robot = cell.robot
+        injector = DisturbanceInjector(robot, cell.wiper.body, list(spec.disturbances)).attach()
+        recorder = PathRecorder()
+        robot.add_step_callback(recorder)
+        context = compiled.context(robot)
+        state = WipeState()
+        context.services[SERVICE] = state
+        result = run(compiled.tree, context, max_time=spec.max_time, trace=trace,
+                     metadata={"episode": spec.name, "seed": spec.seed})
+        in_zone = int(np.count_nonzero(plan.in_zone(part_positions(cell)))) if cell.cubes else 0
+        return _score(spec, result, state, injector, recorder, in_zone)
+    finally:
+        cell.robot.close()
+
+
+def _score(spec, result, state: WipeState, injector, recorder, in_zone: int) -> EpisodeResult:
+    errors = np.array([s.force - s.setpoint for s in state.forces])
+    rms = float(np.sqrt(np.mean(errors**2))) if errors.size else float("nan")
+    worst = float(np.max(np.abs(errors))) if errors.size else float("nan")
+    segments = [(o.node, o.start, o.end, o.status) for o in result.outcomes if o.kind in ("skill", "action")]
+    runs: dict[str, int] = {}
+    for node, *_ in segments:
+        runs[node] = runs.get(node, 0) + 1
+    recoveries = sum(1 for node, start, end, status in segments if node == "wipe_reach"
+                     and any(abs(start - t) < 0.5 for t, _ in state.off_track_events))
+    return EpisodeResult(
+        name=spec.name, success=result.status == "SUCCESS" and in_zone == spec.parts, status=result.status,
+        reason=result.reason, duration=result.duration, parts=spec.parts, parts_in_zone=in_zone,
+        force_rms_error=rms, force_max_error=worst, force_samples=int(errors.size), recoveries=recoveries,
+        off_track=len(state.off_track_events), disturbances=[list(d) for d in injector.log], skill_runs=runs,
+        path=recorder.array(), segments=segments)
