@@ -89,6 +89,8 @@ class RunContext:
         value = self.params.get(name)
         if isinstance(value, int) and not isinstance(value, bool):
             return value
+        if isinstance(value, str) and value in self.marker_ids:  # a marker parameter naming a marker
+            return self.marker_ids[value]
         try:
             return int(name)
         except (TypeError, ValueError):
