@@ -34,6 +34,9 @@ GRIPPER_JOINTS = (
 FINGER_LINKS = ("left_finger", "right_finger")
 FLANGE_JOINT = "gripper_fix"          # fixed joint link6 -> gripper base: the wrist F/T sensor
 FLANGE_LINK = "xarm_gripper_base_link"
+#: Motor torque limit as a multiple of the URDF's joint efforts: 1x cannot hold the stretched arm in PyBullet
+#: (its link inertias differ from the real arm's), 2x can, and still lets an obstacle stop the arm.
+EFFORT_MARGIN = 2.0
 #: TCP in the flange frame [m]: between the finger pads.
 TCP_OFFSET = Pose([0.0, 0.0, 0.16])
 #: Gripper joint angle [rad] fully open and fully closed (the mimic joints all take the same value).
@@ -45,8 +48,11 @@ GRIPPER_MAX_GAP = 0.083
 #: across the finger plane (so the fingers do not block the view), 13 cm behind the TCP, looking along the
 #: TCP z axis tilted 10 deg towards the fingertips.
 CAMERA_IN_TCP = Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-10.0))
-#: Joint configuration [rad] of the home pose: TCP about 0.3 m in front of the base, 0.3 m up, pointing down.
-HOME_Q = np.array([0.0, -0.55, -0.55, 0.0, 1.1, 0.0])
+#: Joint configuration [rad] of the home pose, the cell's observation pose: TCP at (0.36, 0, 0.46) m pointing
+#: down, turned 90 deg about the vertical so that the wrist camera's image spans the table's width; from
+#: here the camera sees the tags of every object in the reachable part of the table (x 0.28-0.50 m, |y| <=
+#: 0.24 m), so a task can read its goals from the start.
+HOME_Q = np.array([0.0, -0.2816, -1.5455, 0.0, 1.8271, -1.5708])
 
 
 def gripper_q(opening: float) -> float:
@@ -260,7 +266,7 @@ class XArm:
         qd = np.zeros(6) if qd is None else qd
         p.setJointMotorControlArray(
             self.body, self.joints.arm, p.POSITION_CONTROL, targetPositions=q.tolist(),
-            targetVelocities=qd.tolist(), forces=(self.joints.max_effort * 4.0).tolist(),
+            targetVelocities=qd.tolist(), forces=(self.joints.max_effort * EFFORT_MARGIN).tolist(),
             positionGains=[self.gains.kp] * 6, velocityGains=[self.gains.kd] * 6, physicsClientId=self.client,
         )
 

@@ -23,7 +23,7 @@ def _refused(robot, trajectory, words):
 
 def test_out_of_workspace_is_refused(empty_robot):
     start = empty_robot.tcp_pose()
-    under_table = start.translated([0.0, 0.0, -0.3], frame="world")
+    under_table = start.translated([0.0, 0.0, -start.position[2] - 0.1], frame="world")
     _refused(empty_robot, line(start, under_table, 3.0), ["workspace", "t="])
 
 
@@ -65,3 +65,30 @@ def test_an_accepted_trajectory_after_a_refusal_runs(empty_robot):
         empty_robot.advance(0.02)
     assert empty_robot.motion().status is MotionStatus.SUCCEEDED
     assert empty_robot.tcp_pose().distance_to(goal)[0] < 0.002
+
+
+def test_a_blocked_motion_fails_with_tracking_lost_and_is_recorded_as_a_collision():
+    from skilldsl.sim import scoring
+    from skilldsl.sim.robot import PyBulletRobot
+    from skilldsl.sim.scene import ObjectSpec, SceneSpec
+
+    robot = PyBulletRobot(SceneSpec("wall", (ObjectSpec("box", "box", (0.40, -0.15)),)))
+    try:
+        monitor = scoring.CollisionMonitor.attach(robot)
+        start = above(0.24, -0.15, 0.04)
+        robot.execute(line(robot.tcp_pose(), start, 2.0))
+        while robot.motion().status is MotionStatus.RUNNING:
+            robot.advance(0.02)
+        assert robot.motion().status is MotionStatus.SUCCEEDED and not monitor.collided
+        # straight through the box's -x wall (across the finger plane: the stiff direction of the gripper)
+        robot.execute(line(start, above(0.40, -0.15, 0.04), 3.0))
+        while robot.motion().status is MotionStatus.RUNNING:
+            robot.advance(0.02)
+        state = robot.motion()
+        assert state.status is MotionStatus.FAILED and "tracking lost" in state.message
+        assert monitor.collided and monitor.collisions[0].other == "box"
+        held = robot.tcp_pose()
+        robot.advance(0.5)
+        assert robot.tcp_pose().distance_to(held)[0] < 0.005, "after the abort the arm holds where it is"
+    finally:
+        robot.close()

@@ -18,7 +18,7 @@ def _track(robot, trajectory):
 
 def test_ten_second_min_jerk_line_is_tracked_within_5_mm_and_2_deg(empty_robot):
     start = empty_robot.tcp_pose()
-    goal = start.translated([0.15, 0.2, 0.1], frame="world").rotated([0, 1, 0], np.radians(30), frame="world")
+    goal = start.translated([0.15, 0.2, -0.1], frame="world").rotated([1, 0, 0], np.radians(30), frame="world")
     state, errors = _track(empty_robot, line(start, goal, 10.0))
     assert state.status is MotionStatus.SUCCEEDED, state.message
     assert errors[:, 0].max() < 0.005 and errors[:, 1].max() < 2.0
