@@ -53,7 +53,7 @@ class BoxShape:
     """An open receiving box: ``size`` (x, y, z) outer dimensions [m], ``wall`` thickness [m]."""
 
     size: tuple[float, float, float] = (0.16, 0.20, 0.06)
-    wall: float = 0.008
+    wall: float = 0.015
     tab: float = 0.046
     color: tuple[float, float, float, float] = (0.3, 0.4, 0.75, 1.0)
 

@@ -9,8 +9,8 @@ perception of rendered images. The success checks follow the issue:
 * PLACE: the object is within 1.5 cm and 10 deg of the target pose, upright (tilt below 10 deg), standing on
   something and released (no finger touches it);
 * POUR: at least 80% of the particles are inside the receiving box;
-* any skill fails on an arm collision: a contact of an arm link with the table or an object (the finger pads
-  may touch objects; they may not touch the table). :class:`CollisionMonitor` records them during a run.
+* any skill fails on an arm collision: a contact of an arm link with the table or an object (the fingers may
+  touch graspable objects, nothing else). :class:`CollisionMonitor` records them during a run.
 """
 
 from __future__ import annotations
@@ -124,7 +124,9 @@ class CollisionMonitor:
     """Records arm collisions with the table and objects at every control step of a robot.
 
     ``monitor = CollisionMonitor.attach(robot)``; ``monitor.collisions`` lists first contacts per
-    (link, body) pair. Finger pads touching objects are grasps, not collisions; particles are ignored.
+    (link, body) pair. The gripper's fingers touching a graspable object (a container) are grasps, not
+    collisions; anything else touching the table (except the arm's base), the box or an object is;
+    particles are ignored.
     """
 
     collisions: list[Collision] = field(default_factory=list)
@@ -136,6 +138,7 @@ class CollisionMonitor:
         names = {o.body: name for name, o in robot.scene.objects.items()}
         names[robot.world.table] = "table"
         particles = set(robot.scene.particles())
+        graspable = {o.body for o in robot.scene.objects.values() if o.graspable}
         fingers = set(robot.arm.joints.finger_links) | set(robot.arm.joints.gripper)
         base_links = {-1, 0}
         link_names = {j: p.getJointInfo(robot.arm.body, j, physicsClientId=robot.world.client)[12].decode()
@@ -145,8 +148,8 @@ class CollisionMonitor:
             for body, link in r.arm.contact_bodies():
                 if body in particles or body not in names:
                     continue
-                if link in fingers and body != r.world.table:
-                    continue
+                if link in fingers and body in graspable:
+                    continue   # fingers on something they may grasp: not a collision
                 if link in base_links and body == r.world.table:
                     continue   # the base stands on the table
                 key = (link, body)

@@ -12,9 +12,11 @@ if _TESTS not in sys.path:
 
 @pytest.fixture
 def empty_robot():
-    """A PyBulletRobot on an empty table, closed after the test."""
+    """A PyBulletRobot on an empty table, its arm in the working configuration, closed after the test."""
+    from sim_helpers import WORK_Q
+
     from skilldsl.sim.robot import PyBulletRobot
 
-    robot = PyBulletRobot(seed=0)
+    robot = PyBulletRobot(seed=0, q0=WORK_Q)
     yield robot
     robot.close()

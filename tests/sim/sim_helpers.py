@@ -9,6 +9,9 @@ from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.robot import MotionState, MotionStatus
 
+#: A working configuration: TCP at (0.313, 0, 0.194) m pointing down, elbow up (tests start here rather than at
+#: the home pose, which is the cell's observation pose and may move).
+WORK_Q = np.array([0.0, -0.55, -0.55, 0.0, 1.1, 0.0])
 #: Gripper pointing straight down (TCP z along -z of the base), fingers closing along the base y axis.
 DOWN = np.array([1.0, 0.0, 0.0, 0.0])
 

@@ -2,14 +2,14 @@
 
 import numpy as np
 import pybullet as p
-from sim_helpers import above, move_to, run
+from sim_helpers import WORK_Q, above, move_to, run
 
 from skilldsl.robot import MotionStatus
 from skilldsl.sim.robot import PyBulletRobot, RobotConfig
 
 
 def _quiet_robot() -> PyBulletRobot:
-    return PyBulletRobot(config=RobotConfig(force_noise=0.0, torque_noise=0.0))
+    return PyBulletRobot(config=RobotConfig(force_noise=0.0, torque_noise=0.0), q0=WORK_Q)
 
 
 def test_wrench_is_about_zero_at_rest_in_several_orientations():
