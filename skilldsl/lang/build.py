@@ -116,6 +116,8 @@ class Builder:
         if not isinstance(doc, RawMap):
             self.r.error("a task file is a mapping with 'task' and 'tree'", span_of(doc))
             return None
+        if not doc.entries:
+            self.r.error("empty task file: expected 'task' and 'tree' (or declarations to include)", doc.span)
         sections: dict[str, list] = {}
         for e in doc.entries:
             if e.key not in SECTIONS:

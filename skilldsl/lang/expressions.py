@@ -164,7 +164,7 @@ class TypeChecker:
             return self.scope.params[e.name]
         if e.name in self.scope.markers:
             return "marker"
-        self.reporter.unknown("name", e.name, e.span, self.scope.names())
+        self.reporter.unknown("parameter or marker", e.name, e.span, self.scope.names())
         return None
 
     def _vector(self, e: ast.Vector) -> str:

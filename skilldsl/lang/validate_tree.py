@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from skilldsl.lang import ast
+from skilldsl.lang.build_nodes import NODE_KINDS
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import ActionSpec
@@ -37,6 +38,8 @@ class TreeValidator:
         for p in subtree.params:
             if p.name in seen:
                 self.r.error(f"duplicate parameter '{p.name}' of subtree '{subtree.name}'", p.span)
+            if p.name in NODE_KINDS:
+                self.r.error(f"'{p.name}' is a node keyword and cannot name a subtree parameter", p.span)
             seen.add(p.name)
             if p.default is not None and p.type:
                 checker.check(p.default, p.type, f"the default of parameter '{p.name}'")

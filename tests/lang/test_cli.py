@@ -36,7 +36,7 @@ def test_check_reports_all_errors(tmp_path, capsys):
     bad.write_text("task: t\ntree:\n  sequence: memory\n  children:\n    - look: drnk\n    - wait: true\n")
     assert main(["check", str(bad)]) == 2
     err = capsys.readouterr().err
-    assert f"{bad}:5:13: error: unknown name 'drnk'" in err
+    assert f"{bad}:5:13: error: unknown parameter or marker 'drnk'" in err
     assert f"{bad}:6:13: error: the duration of wait must be a number, not a bool" in err
     assert err.rstrip().endswith("2 errors")
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import parse
+from lang_helpers import parse
 
 from skilldsl.lang import ast as A
 

@@ -6,7 +6,7 @@ import re
 from pathlib import Path
 
 import pytest
-from conftest import parse
+from lang_helpers import parse
 
 DOC = Path(__file__).parents[2] / "docs" / "language.md"
 NODE_KEYWORDS = ("sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",

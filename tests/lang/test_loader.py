@@ -46,7 +46,7 @@ def test_include_cycle_and_missing_file_are_reported_at_the_include(tmp_path):
 def test_errors_inside_an_included_file_carry_its_path(tmp_path):
     write(tmp_path, "lib.task", "marker m = 1\nsubtree s() { look(q) }\n")
     main = write(tmp_path, "main.task", 'task t\ninclude "lib.task"\ntree { subtree s() }\n')
-    assert ("lib.task", 2, 20, "unknown name 'q'") in messages(main)
+    assert ("lib.task", 2, 20, "unknown parameter or marker 'q'") in messages(main)
 
 
 def test_duplicate_across_files(tmp_path):
@@ -60,6 +60,7 @@ def test_duplicate_across_files(tmp_path):
     ("x.task", b"task t\x00", "not a text file"),
     ("x.task", b"task \xff\xfe", "not UTF-8 text"),
     ("x.yaml", b"", "empty task file"),
+    ("x.task", b"  # nothing\n", "empty task file"),
     ("x.yaml", b"- a\n- b\n", "a task file is a mapping"),
     ("x.yaml", b"task: [unclosed\n", "YAML syntax error"),
     ("x.task", b"(" * 5000, "nesting deeper than"),
@@ -128,7 +129,7 @@ def test_param_override_converts_by_type(tmp_path, text, expected):
     ("on=maybe", "expected true or false"),
     ("target=7", "no marker '7'"),
     ("offset=1,2", "a vector has 3 components"),
-    ("goal=pose(nothing)", "unknown name 'nothing'"),
+    ("goal=pose(nothing)", "unknown parameter or marker 'nothing'"),
     ("n=1 +", "syntax error"),
 ])
 def test_param_override_errors(tmp_path, text, fragment):

@@ -6,10 +6,10 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from conftest import parse
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from strategies import exprs, tasks
+from lang_helpers import parse
+from lang_strategies import exprs, tasks
 
 from skilldsl.lang.errors import Reporter, TaskError
 from skilldsl.lang.expressions import parse_expression

@@ -31,7 +31,7 @@ def run(check, tmp_path):
 TREE_CASES = [
     # (tree line 8, expected line, column, message fragment)
     ("tree { skill pik(goal = pose(drink)) }", 8, 8, "unknown skill 'pik'"),
-    ("tree { skill pick(goal = pose(drnk)) }", 8, 31, "unknown name 'drnk'"),
+    ("tree { skill pick(goal = pose(drnk)) }", 8, 31, "unknown parameter or marker 'drnk'"),
     ("tree { skill pick(goal = pose(drink).ofset(1, 2, 3)) }", 8, 26, "unknown method 'ofset' of a pose"),
     ("tree { skill pick(goal = pose(drink).offset(1, 2)) }", 8, 26, ".offset() takes 1 or 3 arguments, not 2"),
     ("tree { skill pick(goal = (1, 2, 3)) }", 8, 26, "the goal must be a pose, not a vector"),
@@ -104,6 +104,8 @@ DECLARATION_CASES = [
     ("subtree a(m: marker) { look(m) }\nsubtree a() { look }\ntree { subtree a(m = box) }", 9, 9,
      "duplicate subtree 'a'"),
     ("tree { wait(1) }\ntree { wait(2) }", 9, 1, "duplicate section 'tree'"),
+    ("subtree a(look: marker) { look(look) }\ntree { subtree a(look = box) }", 8, 11,
+     "'look' is a node keyword and cannot name a subtree parameter"),
     ("bogus x\ntree { wait(1) }", 8, 1, "syntax error: unexpected 'bogus'"),
 ]
 
@@ -128,7 +130,7 @@ def test_did_you_mean_hints(check, tmp_path):
     found = check(HEAD + "tree { skill pik(goal = pose(drnk)) }\n")
     hints = {d.message: d.hint for d in found}
     assert hints["unknown skill 'pik'"] == "did you mean 'pick'?"
-    assert hints["unknown name 'drnk'"] == "did you mean 'drink'?"
+    assert hints["unknown parameter or marker 'drnk'"] == "did you mean 'drink'?"
 
 
 def test_yaml_errors_located(run):
@@ -146,7 +148,7 @@ tree:
 """
     errors = run(text, "yaml")
     assert (7, 3, "unknown option 'childs' of sequence") in errors
-    assert (10, 18, "unknown name 'drnk'") in errors
+    assert (10, 18, "unknown parameter or marker 'drnk'") in errors
     assert (11, 7, "unknown node kind 'wiat'") in errors
 
 
@@ -164,7 +166,7 @@ def test_render_shows_line_and_caret(check, tmp_path):
     diags = check(HEAD + "tree { skill pick(goal = pose(drnk)) }\n")
     text = TaskError(diags).render()
     lines = text.splitlines()
-    assert lines[0].endswith("t.task:8:31: error: unknown name 'drnk'")
+    assert lines[0].endswith("t.task:8:31: error: unknown parameter or marker 'drnk'")
     assert lines[1] == "    tree { skill pick(goal = pose(drnk)) }"
     assert lines[2] == "    " + " " * 30 + "^~~~"
     assert lines[3] == "  hint: did you mean 'drink'?"
