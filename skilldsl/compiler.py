@@ -17,6 +17,7 @@ thresholds of composites and decorators are evaluated once, here, from the task'
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -34,6 +35,8 @@ from skilldsl.nodes.context import Environment, MarkerNotVisible, RunContext, Va
 #: compile functions for AST node types defined by extensions (the BLS nodes of issue 5 register here):
 #: ``EXTENSIONS[ast.Predict] = fn(compiler, node) -> py_trees.behaviour.Behaviour``
 EXTENSIONS: dict[type, Callable[[Compiler, ast.TreeNode], py_trees.behaviour.Behaviour]] = {}
+#: modules imported before the first compilation, which register their EXTENSIONS (absent ones are skipped)
+EXTENSION_MODULES = ["skilldsl.nodes.bls"]
 
 
 @dataclass
@@ -71,9 +74,19 @@ def compile_task(task: ast.Task, params: Mapping[str, Any] | None = None,
     ``actions`` and ``predicates`` are the user-registered functions (default: skilldsl.lang's registry).
     Raises :class:`~skilldsl.lang.errors.TaskError` for what only shows now (e.g. a skill folder's settings).
     """
+    _load_extensions()
     compiler = Compiler(task, params or {}, actions, predicates)
     root = compiler.compile()
     return CompiledTask(task, root, compiler.params, compiler.predicates, dict(compiler.bindings))
+
+
+def _load_extensions() -> None:
+    for module in EXTENSION_MODULES:
+        try:
+            importlib.import_module(module)
+        except ModuleNotFoundError as error:
+            if error.name != module:
+                raise
 
 
 class _StaticEnvironment:
