@@ -97,10 +97,19 @@ class Builder:
             if e.key in seen:
                 self.r.error(f"duplicate {what} '{e.key}'", e.key_span)
             seen.add(e.key)
+            if not self.valid_key(e, f"a {what}"):
+                continue
             value = self.expr(e.value, f"{what} '{e.key}'")
             if value is not None:
                 options.append(ast.Option(e.key, value, span=e.key_span))
         return tuple(options)
+
+    def valid_key(self, entry, what: str) -> bool:
+        """Whether a mapping key that declares a name is an identifier (reported when not)."""
+        if _IDENT.match(entry.key):
+            return True
+        self.r.error(f"{entry.key!r} is not a valid name for {what} (letters, digits and _)", entry.key_span)
+        return False
 
     def check_keys(self, block: RawMap, allowed, what: str) -> None:
         seen: set[str] = set()
@@ -165,6 +174,8 @@ class Builder:
             return ()
         out = []
         for e in block.entries:
+            if not self.valid_key(e, "a parameter"):
+                continue
             spec = e.value
             if isinstance(spec, RawScalar) and isinstance(spec.value, str):
                 spec = RawMap(span=spec.span).add("type", spec, spec.span)
@@ -189,6 +200,8 @@ class Builder:
     def markers(self, block: RawMap | None) -> tuple[ast.Marker, ...]:
         out = []
         for e in block.entries if block else ():
+            if not self.valid_key(e, "a marker"):
+                continue
             marker_id = self.integer(e.value, f"the id of marker '{e.key}'")
             if marker_id is not None:
                 out.append(ast.Marker(e.key, marker_id, span=e.key_span))
@@ -197,6 +210,8 @@ class Builder:
     def declarations(self, block: RawMap | None, build) -> tuple:
         out = []
         for e in block.entries if block else ():
+            if not self.valid_key(e, "a declaration"):
+                continue
             spec = self.mapping(e.value, f"'{e.key}'")
             if spec is not None:
                 out.append(build(e.key, spec, e.key_span))

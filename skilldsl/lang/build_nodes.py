@@ -144,6 +144,8 @@ def _condition(b, kind, options, span, depth):
 def _args(b, options, what) -> tuple[ast.Option, ...]:
     out = []
     for key, e in options.items():
+        if not b.valid_key(e, f"an argument of {what}"):
+            continue
         value = b.expr(e.value, f"argument '{key}' of {what}")
         if value is not None:
             out.append(ast.Option(key, value, span=e.key_span))

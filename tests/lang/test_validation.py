@@ -152,6 +152,14 @@ tree:
     assert (11, 7, "unknown node kind 'wiat'") in errors
 
 
+def test_yaml_keys_must_be_names(run):
+    errors = run("task: t\nmarkers: {1: 3, ok: 4}\nparams: {a b: number}\ntree: {skill: pick, goal: pose(ok), 2x: 1}\n",
+                 "yaml")
+    assert (2, 11, "'1' is not a valid name for a marker (letters, digits and _)") in errors
+    assert (3, 10, "'a b' is not a valid name for a parameter (letters, digits and _)") in errors
+    assert (4, 37, "'2x' is not a valid name for an argument of skill 'pick' (letters, digits and _)") in errors
+
+
 def test_yaml_duplicate_keys_and_aliases(run):
     errors = run("task: t\ntask: u\ntree: {wait: 1}\n", "yaml")
     assert (2, 1, "duplicate section 'task'") in errors
