@@ -5,9 +5,9 @@ the same motions with the gripper kept closed (carrying), each learned by a DMP 
 """
 
 import json
+import shutil
 
 import numpy as np
-import py_trees
 import pytest
 from analytic_demos import make_demos, write_skill
 
@@ -142,7 +142,7 @@ def test_cli_show_text_formats(workspace, capsys, fmt, marker):
 
 def test_cli_show_png(workspace, tmp_path, monkeypatch):
     out = tmp_path / "tree.png"
-    if py_trees.display and __import__("shutil").which("dot"):
+    if shutil.which("dot"):  # graphviz is installed by .ci/run
         assert main(["show", str(workspace / "pick_place.task"), "--format", "png", "-o", str(out)]) == 0
         assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     monkeypatch.setattr("shutil.which", lambda name: None)
@@ -158,8 +158,6 @@ def test_cli_run_on_the_pybullet_cell_goes_through_perception(workspace, capsys)
 
 
 def test_cli_run_says_when_a_skill_trains_on_first_use(workspace, capsys):
-    import shutil
-
     assert run_kinematic(workspace, ["--scene", str(workspace / "scene.yaml")]) == 0  # both models trained
     capsys.readouterr()
     shutil.rmtree(workspace / "skills" / "carry" / "models")
