@@ -4,9 +4,11 @@ Every object's frame is at the centre of its bottom face, z up: a container stan
 (x, y) has pose ((x, y, 0), yaw about z). Bodies are created with their centre of mass at that frame, so
 ``getBasePositionAndOrientation`` returns the object frame itself.
 
-Containers are compound bodies (a floor disc and a ring of wall slabs) with a horizontal *tag tab* at the
-rim, a flat plate outside the wall where an ArUco tag can be read by a camera looking down. Particles are
-small spheres (continuous collision detection on) dropped inside.
+Containers and particles are single rigid bodies in maximal coordinates (about 10% cheaper to simulate
+than one-link multibodies). Containers are compound bodies (a floor disc and a ring of wall slabs) with a
+horizontal *tag tab* at the rim, a flat plate outside the wall where an ArUco tag can be read by a camera
+looking down. Particles are small spheres dropped inside. The fixed box's floor reaches into the table and
+the table is 10 cm thick, so that falling particles cannot tunnel through either within a physics step.
 
 :class:`GraspAssist` holds an object in the gripper where friction alone is not stable (a container tilted
 to pour): it welds the object to the gripper only while the gripper is closing and both finger pads touch
@@ -135,7 +137,7 @@ def make_container(world: World, name: str, kind: str, pose: Pose, tab_yaw: floa
     floor = [(shape.outer_radius, shape.floor, (0.0, 0.0, shape.floor / 2))]
     collision, visual = _compound(world, boxes, floor)
     body = p.createMultiBody(shape.mass, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
-                             physicsClientId=world.client)
+                             useMaximalCoordinates=True, physicsClientId=world.client)
     _paint(world, body, shape.color)
     p.changeDynamics(body, -1, lateralFriction=0.9, spinningFriction=0.003, rollingFriction=0.0005,
                      physicsClientId=world.client)

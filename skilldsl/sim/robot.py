@@ -252,11 +252,14 @@ class PyBulletRobot(Robot):
         return gripper_opening(self.arm.joint_state()[2])
 
     def holding(self) -> bool:
-        """Closed on something: commanded to close, fingers stopped short of closed, both pads in contact."""
+        """Closed on something: commanded to close, fingers stopped short of closed, and both pads in contact
+        (or the grip made when they were still holds)."""
         grip = self.arm.joint_state()[2]
         closing = self._gripper_target > gripper_q(0.5)
         if not closing or grip > gripper_q(0.0) - 0.03:
             return False
+        if self.grasp.constraint is not None:
+            return True      # the gripper's grip (made when both pads touched the object) still holds
         left, right = self.arm.finger_contacts()
         return bool(left and right)
 
