@@ -6,7 +6,7 @@ the kinematic robot's clock (50 Hz ticks).
 
 import py_trees
 import pytest
-from scripted import INVALID, F, Outcomes, R, S, Scripted
+from runtime_scripted import INVALID, F, Outcomes, R, S, Scripted
 
 from skilldsl.nodes import RobotClockTimeout, SuccessOnThreshold, ThresholdParallel
 from skilldsl.robot.kinematic import KinematicRobot

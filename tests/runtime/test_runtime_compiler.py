@@ -6,7 +6,7 @@ import json
 import numpy as np
 import py_trees
 import pytest
-from scripted import F, Outcomes, R, S, Scripted
+from runtime_scripted import F, Outcomes, R, S, Scripted
 
 from skilldsl import nodes
 from skilldsl.compiler import compile_task
