@@ -116,12 +116,14 @@ def _score(spec, result, state: WipeState, injector, recorder, in_zone: int) -> 
     errors = np.array([s.force - s.setpoint for s in state.forces])
     rms = float(np.sqrt(np.mean(errors**2))) if errors.size else float("nan")
     worst = float(np.max(np.abs(errors))) if errors.size else float("nan")
-    segments = [(o.node, o.start, o.end, o.status) for o in result.outcomes if o.kind in ("skill", "action")]
+    segments = [(o.node.rsplit("/", 1)[-1], o.start, o.end, o.status) for o in result.outcomes
+                if o.kind in ("skill", "action")]
     runs: dict[str, int] = {}
     for node, *_ in segments:
         runs[node] = runs.get(node, 0) + 1
-    recoveries = sum(1 for node, start, end, status in segments if node == "wipe_reach"
-                     and any(abs(start - t) < 0.5 for t, _ in state.off_track_events))
+    # a recovery: skill 1 started right after the tool left its track, and the arm got back onto it
+    recoveries = sum(1 for node, start, end, status in segments if node == "wipe_reach" and status == "SUCCESS"
+                     and any(-0.05 <= start - t < 0.5 for t, _ in state.off_track_events))
     return EpisodeResult(
         name=spec.name, success=result.status == "SUCCESS" and in_zone == spec.parts, status=result.status,
         reason=result.reason, duration=result.duration, parts=spec.parts, parts_in_zone=in_zone,

@@ -28,8 +28,8 @@ class ContactForceController:
     """PI admittance on the normal force; see the module docstring. Forces [N], offsets [m], rates [m/s]."""
 
     setpoint: float = 10.0
-    k_i: float = 0.005          # m / (N s)
-    k_p: float = 0.0002         # m / N
+    k_i: float = 0.008          # m / (N s)
+    k_p: float = 0.0             # m / N
     max_speed: float = 0.05     # m/s of the normal offset
     max_depth: float = 0.02     # m below the plan
     max_lift: float = 0.02      # m above the plan

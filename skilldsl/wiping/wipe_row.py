@@ -155,7 +155,7 @@ class WipeRow(Leaf):
         return self.fail(why)
 
     def terminate(self, new_status: Status) -> None:
-        if new_status is Status.INVALID and self.context is not None:
-            self.robot.stop()
+        if new_status is Status.INVALID and self.status is Status.RUNNING and self.context is not None:
+            self.robot.stop()       # halted mid-row (a FAILURE has stopped the arm already)
         if self.context is not None and getattr(self, "state", None) is not None:
             self.context.write("wipe_resume", self.state.resume_pose())
