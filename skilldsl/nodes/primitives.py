@@ -60,7 +60,8 @@ class MotionLeaf(Leaf):
             self.start_motion(self.context.environment())
             self._started = True
         except MotionRefused as refused:
-            self._error = f"motion refused: {refused}"
+            reason = str(refused)
+            self._error = reason if reason.startswith("refused") else f"motion refused: {reason}"
         except (MarkerNotVisible, BlackboardKeyMissing) as missing:
             self._error = str(missing)
         except UserError as error:  # bad value at run time: wrong type, unknown per-call parameter
