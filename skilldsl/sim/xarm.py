@@ -55,6 +55,30 @@ CAMERA_IN_TCP = Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-1
 HOME_Q = np.array([0.0, -0.2816, -1.5455, 0.0, 1.8271, -1.5708])
 
 
+def _multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product a * b of xyzw quaternions (the IK hot path avoids scipy's per-call overhead)."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return np.array([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz])
+
+
+def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Vector ``v`` rotated by the unit xyzw quaternion ``q``."""
+    u, w = q[:3], q[3]
+    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
+
+
+def _log(q: np.ndarray) -> np.ndarray:
+    """Rotation vector [rad] of a unit xyzw quaternion (shortest rotation)."""
+    if q[3] < 0:
+        q = -q
+    norm = np.linalg.norm(q[:3])
+    if norm < 1e-12:
+        return 2.0 * q[:3]
+    return 2.0 * np.arctan2(norm, q[3]) * q[:3] / norm
+
+
 def gripper_q(opening: float) -> float:
     """Gripper joint angle [rad] for an opening in [0, 1] (1 = open)."""
     opening = float(np.clip(opening, 0.0, 1.0))
@@ -118,7 +142,7 @@ class XArmKinematics:
     joint limits. Position errors [m] and orientation errors [rad] of the answer are returned with it.
     """
 
-    def __init__(self, rest_q: np.ndarray = HOME_Q, tcp_offset: Pose = TCP_OFFSET, max_iterations: int = 20,
+    def __init__(self, rest_q: np.ndarray = HOME_Q, tcp_offset: Pose = TCP_OFFSET, max_iterations: int = 8,
                  refinements: int = 4, tol_m: float = 1e-4, tol_rad: float = 1e-3) -> None:
         self.client = p.connect(p.DIRECT)
         p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
@@ -126,7 +150,6 @@ class XArmKinematics:
             self.body = p.loadURDF(URDF_PATH, useFixedBase=True, physicsClientId=self.client)
         self.joints = JointInfo.discover(self.body, self.client)
         self.tcp_offset = tcp_offset
-        self._flange_from_tcp = tcp_offset.inverse()
         self.rest_q = np.asarray(rest_q, dtype=float)
         self.max_iterations, self.refinements = max_iterations, refinements
         self.tol_m, self.tol_rad = tol_m, tol_rad
@@ -142,14 +165,19 @@ class XArmKinematics:
         dyn = p.getDynamicsInfo(self.body, self.joints.flange_link, physicsClientId=self.client)
         inertial = Pose(dyn[3], dyn[4])    # link inertial frame in the link frame
         self._tcp_in_com = (inertial.inverse() * tcp_offset).position.tolist()
+        self._tcp_position, self._tcp_quaternion = tcp_offset.position, tcp_offset.quaternion
 
     def fk(self, q: np.ndarray) -> Pose:
         """TCP pose in the base frame for arm joint angles ``q`` (6,) [rad]."""
-        for j, angle in zip(self.joints.arm, q, strict=True):
-            p.resetJointState(self.body, j, float(angle), physicsClientId=self.client)
+        return Pose(*self._fk(q))
+
+    def _fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(TCP position, TCP quaternion xyzw) for ``q``: the IK's hot path, in plain numpy."""
+        p.resetJointStatesMultiDof(self.body, self.joints.arm, [[float(a)] for a in q], physicsClientId=self.client)
         state = p.getLinkState(self.body, self.joints.flange_link, computeForwardKinematics=True,
                                physicsClientId=self.client)
-        return Pose(state[4], state[5]) * self.tcp_offset
+        position, quaternion = np.asarray(state[4]), np.asarray(state[5])
+        return position + _rotate(quaternion, self._tcp_position), _multiply(quaternion, self._tcp_quaternion)
 
     def ik(self, target: Pose, seed: np.ndarray) -> tuple[np.ndarray, float, float]:
         """Arm joint angles (6,) reaching the TCP ``target``, and their (position [m], angle [rad]) errors.
@@ -159,30 +187,34 @@ class XArmKinematics:
         slowly near stretched postures, so damped Gauss-Newton steps on the TCP Jacobian, clipped to the
         joint limits, polish it until forward kinematics agree with the target.
         """
-        flange = target * self._flange_from_tcp
+        flange_q = _multiply(target.quaternion, self._tcp_quaternion * [-1.0, -1.0, -1.0, 1.0])
+        flange_p = target.position - _rotate(flange_q, self._tcp_position)
         current = self._rest.copy()
         current[self._arm_slots] = seed
         solution = p.calculateInverseKinematics(
-            self.body, self.joints.flange_link, flange.position.tolist(), flange.quaternion.tolist(),
+            self.body, self.joints.flange_link, flange_p.tolist(), flange_q.tolist(),
             lowerLimits=self._lower.tolist(), upperLimits=self._upper.tolist(), jointRanges=self._ranges.tolist(),
             restPoses=self._rest.tolist(), currentPositions=current.tolist(), maxNumIterations=self.max_iterations,
             residualThreshold=1e-7, physicsClientId=self.client)
         q = np.clip(np.asarray(solution)[self._arm_slots], self.joints.lower, self.joints.upper)
-        return self._polish(q, target)
+        return self._polish(q, target.position, target.quaternion)
 
-    def _polish(self, q: np.ndarray, target: Pose) -> tuple[np.ndarray, float, float]:
-        damping = 1e-4
-        for _ in range(self.refinements + 1):
-            pose = self.fk(q)
-            error = np.concatenate([target.position - pose.position,
-                                    (target.rotation * pose.rotation.inv()).as_rotvec()])
+    def _polish(self, q: np.ndarray, position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarray, float, float]:
+        damping = 1e-4 * np.eye(6)
+        for iteration in range(self.refinements + 1):
+            error = self._pose_error(q, position, quaternion)
             pos_err, ang_err = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
-            if (pos_err < self.tol_m and ang_err < self.tol_rad) or _ == self.refinements:
+            if (pos_err < self.tol_m and ang_err < self.tol_rad) or iteration == self.refinements:
                 break
             jac = self.jacobian(q)
-            step = jac.T @ np.linalg.solve(jac @ jac.T + damping * np.eye(6), error)
+            step = jac.T @ np.linalg.solve(jac @ jac.T + damping, error)
             q = np.clip(q + step, self.joints.lower, self.joints.upper)
         return q, pos_err, ang_err
+
+    def _pose_error(self, q: np.ndarray, position: np.ndarray, quaternion: np.ndarray) -> np.ndarray:
+        """[target - FK position; rotation vector of target * FK^-1] (base frame) at ``q``."""
+        pos, quat = self._fk(q)
+        return np.concatenate([position - pos, _log(_multiply(quaternion, quat * [-1.0, -1.0, -1.0, 1.0]))])
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
         """6x6 TCP Jacobian [linear; angular] at ``q``, base frame (valid after :meth:`fk` at ``q``)."""
@@ -195,8 +227,8 @@ class XArmKinematics:
 
     def error(self, q: np.ndarray, target: Pose) -> tuple[float, float]:
         """(position [m], angle [rad]) between FK(``q``) and ``target``."""
-        dist, angle_deg = self.fk(q).distance_to(target)
-        return dist, float(np.radians(angle_deg))
+        error = self._pose_error(q, target.position, target.quaternion)
+        return float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
 
     def close(self) -> None:
         if self.client >= 0:
