@@ -46,14 +46,16 @@ def plan_pick(start: Pose, grasp: Pose, style: TeacherStyle, rng: np.random.Gene
                                         tremor_deg=style.tremor_deg, rng=rng), style, closing=True)
 
 
-def plan_place(start: Pose, place: Pose, style: TeacherStyle, rng: np.random.Generator) -> Trajectory:
-    """Lift the held object, carry it over the target, lower it onto the place pose and let go."""
+def plan_place(start: Pose, place: Pose, style: TeacherStyle, rng: np.random.Generator,
+               release: bool = True) -> Trajectory:
+    """Lift the held object, carry it over the target, lower it onto the place pose and let go (or, with
+    ``release=False``, keep holding it there: PLACE_TO_ALIGN)."""
     lift = start.translated([0, 0, style.approach_height_m], frame="world")
     above = place.translated([0, 0, style.approach_height_m], frame="world")
     via = [start, lift, _bowed_midpoint(lift, above, style.bow_m), above, place]
     motion = via_point_motion(via, style.duration_s - style.dwell_s, gripper=(0.0, 0.0),
                               tremor_m=style.tremor_m, tremor_deg=style.tremor_deg, rng=rng)
-    return _with_dwell(motion, style, closing=False)
+    return _with_dwell(motion, style, closing=False if release else None)
 
 
 def plan_pour(start: Pose, pour: Pose, style: TeacherStyle, rng: np.random.Generator) -> Trajectory:
@@ -69,12 +71,16 @@ def plan_pour(start: Pose, pour: Pose, style: TeacherStyle, rng: np.random.Gener
 PLANNERS = {"pick": plan_pick, "place": plan_place, "pour": plan_pour}
 
 
-def record(robot, plan: Trajectory, rate_hz: float = RECORD_RATE_HZ) -> Trajectory:
+def record(robot, plan: Trajectory, rate_hz: float = RECORD_RATE_HZ, gripper: str = "measured") -> Trajectory:
     """Execute ``plan`` on ``robot`` (a :class:`skilldsl.robot.Robot`) and record its TCP and gripper.
 
     The gripper is commanded from the plan's gripper profile; samples are taken every 1/``rate_hz`` seconds
-    of robot time until the motion has ended.
+    of robot time until the motion has ended. ``gripper`` chooses the recorded gripper channel:
+    ``"measured"`` the finger opening (it stops at the object's width on a grasp), ``"command"`` the
+    opening the teacher commanded (0 = close), which is what a skill must replay to grasp again.
     """
+    if gripper not in ("measured", "command"):
+        raise ValueError(f"gripper must be 'measured' or 'command', not {gripper!r}")
     from skilldsl.robot import MotionStatus
 
     period = 1.0 / rate_hz
@@ -87,7 +93,8 @@ def record(robot, plan: Trajectory, rate_hz: float = RECORD_RATE_HZ) -> Trajecto
             robot.set_gripper(float(plan.gripper[-1]))
             gripper_sent = True
         pose = robot.tcp_pose()
-        samples.append((now, pose.position, pose.quaternion, robot.gripper_opening()))
+        opening = robot.gripper_opening() if gripper == "measured" else float(np.interp(now, plan.t, plan.gripper))
+        samples.append((now, pose.position, pose.quaternion, opening))
         if now >= plan.t[-1] and robot.motion().status is not MotionStatus.RUNNING:
             break
         robot.advance(period)

@@ -1,0 +1,78 @@
+"""``skilldsl demos generate SKILL``: the virtual teacher demonstrates a skill in the simulated cell.
+
+Writes ``--count`` demonstrations (default: as many as the comparative study collected: 9 PICK, 5 PLACE,
+6 POUR) recorded at 50 Hz into ``skills/<skill>/demos/demo_NN.csv`` (or ``--out``), replacing the CSV
+files already there. Deterministic for a given ``--seed``. Progress goes to stderr on a terminal.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from skilldsl.errors import UserError
+
+EXIT_OK = 0
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("demos", help="generate demonstrations with the simulated teacher",
+                                   description="Demonstrations of the skills by a simulated teacher in the "
+                                               "PyBullet cell, recorded at 50 Hz as CSV files.")
+    commands = parser.add_subparsers(dest="demos_command", metavar="COMMAND", required=True)
+    generate = commands.add_parser("generate", help="demonstrate a skill and record it",
+                                   description="Demonstrate SKILL (pick, place or pour) COUNT times in random "
+                                               "scenes and write the recordings as CSV files.")
+    generate.add_argument("skill", metavar="SKILL", help="pick, place or pour")
+    generate.add_argument("--count", type=_count, default=None, metavar="N",
+                          help="number of demonstrations (default: the study's 9 pick, 5 place, 6 pour)")
+    generate.add_argument("--seed", type=int, default=0, help="seed of the teacher and the scenes (default 0)")
+    generate.add_argument("--out", metavar="DIR", help="output folder (default: skills/SKILL/demos)")
+    generate.add_argument("--particles", type=int, default=None, metavar="N",
+                          help="particles in the container (default: the cell's)")
+    generate.add_argument("--quiet", action="store_true", help="no progress bar")
+    generate.set_defaults(handler=run)
+
+
+def _count(text: str) -> int:
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1, not {value}")
+    return value
+
+
+def run(args) -> int:
+    from tqdm import tqdm
+
+    from skilldsl.demos import save_demo
+    from skilldsl.teaching.scenarios import SKILLS, STUDY_COUNTS, DemonstrationFailed, demonstrate
+
+    if args.skill not in SKILLS:
+        raise UserError(f"no teaching scenario for skill {args.skill!r} (known: {', '.join(SKILLS)})")
+    count = args.count or STUDY_COUNTS[args.skill]
+    out = Path(args.out) if args.out else Path("skills") / args.skill / "demos"
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UserError(f"cannot create the output folder: {error}", str(out)) from None
+    demos = []
+    bar = tqdm(range(count), desc=f"demonstrating {args.skill}", unit="demo", file=sys.stderr,
+               disable=args.quiet or not sys.stderr.isatty())
+    for index in bar:
+        try:
+            demos.append(demonstrate(args.skill, args.seed, index, particles=args.particles))
+        except DemonstrationFailed as error:
+            raise UserError(str(error)) from None
+    for old in out.glob("*.csv"):
+        old.unlink()
+    for index, demo in enumerate(demos):
+        path = out / f"demo_{index + 1:02d}.csv"
+        save_demo(demo.trajectory, path)
+        print(f"{path}: {demo.trajectory.duration:5.2f} s, {len(demo.trajectory.t)} samples, scene {demo.scene}"
+              f"{'' if demo.attempts == 1 else f' ({demo.attempts} attempts)'}")
+    return EXIT_OK

@@ -1,0 +1,207 @@
+"""Teaching scenarios: the virtual teacher demonstrates PICK, PLACE and POUR in the simulated cell.
+
+Each demonstration happens in a cell of its own, built from a random POUR_DRINK scene
+(:func:`skilldsl.sim.scene.random_scene` with seeds of their own, so no demonstration shares a scene with
+an evaluation): a container with particles and the receiving box somewhere on the table. Like a person
+guiding the arm, the teacher knows where the objects really are (the teacher is not control code, so the
+true object poses are allowed here) and brings the arm to the skill's start without recording; then the
+skill itself is planned (:mod:`skilldsl.teaching.teacher`) and recorded at 50 Hz from the robot's own
+joint encoders, with the gripper channel the teacher commanded. A demonstration that did not do its job
+(judged from ground truth: nothing grasped, container tilted, particles spilled) is thrown away and
+demonstrated again in a new scene, as a person would.
+
+The skills' start and goal poses, which the task files express relative to the ArUco tags:
+
+* PICK: from around the home pose (the observation pose) to :data:`GRASP_IN_CONTAINER`, the TCP on the
+  container's axis 5.5 cm above its bottom, pointing down, fingers closing across the container's y axis
+  (away from the tag tab on its -x side); the gripper closes at the end.
+* PLACE (PLACE_TO_ALIGN in POUR_DRINK): holding the container from the grasp, lift, carry and lower it to
+  :data:`ALIGN_IN_BOX`, upright 16 cm above the box rim, 5 cm off the box centre along the box's +y axis,
+  without letting go.
+* POUR: from the aligned pose, tilt the container about the box's x axis by about :data:`POUR_TILT_DEG` so
+  its rim swings over the box centre, and hold it there.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from skilldsl.demos import Trajectory
+from skilldsl.geometry import Pose
+from skilldsl.teaching.motion import via_point_motion
+from skilldsl.teaching.teacher import TeacherStyle, plan_pick, plan_place, plan_pour, record
+
+#: TCP pointing down (z along -z of the base), x along the base x axis.
+DOWN = np.array([1.0, 0.0, 0.0, 0.0])
+#: TCP at the grasp, in the container frame (bottom centre, z up) [m].
+GRASP_IN_CONTAINER = Pose([0.0, 0.0, 0.055], DOWN)
+#: TCP holding the container aligned for pouring, in the box frame (bottom centre, z up) [m].
+ALIGN_IN_BOX = Pose([0.0, 0.05, 0.22], DOWN)
+#: Tilt [deg] of the pour about the TCP's (= the box's) x axis; the teacher varies it by +-POUR_TILT_SPREAD.
+POUR_TILT_DEG = 115.0
+POUR_TILT_SPREAD_DEG = 6.0
+#: Seeds of teaching scenes (far from those of the evaluation campaigns).
+TEACHING_SEED_OFFSET = 900_000
+#: How far [m] and how much [deg] about the vertical a PICK starts from the home pose.
+START_RANGE_M = (0.05, 0.05, 0.04)
+START_YAW_DEG = 20.0
+SKILLS = ("pick", "place", "pour")
+#: demonstrations per skill in the comparative study
+STUDY_COUNTS = {"pick": 9, "place": 5, "pour": 6}
+
+
+def pour_in_box(tilt_deg: float = POUR_TILT_DEG) -> Pose:
+    """TCP at the end of the pour, in the box frame: the aligned pose tilted ``tilt_deg`` about its x axis."""
+    return ALIGN_IN_BOX.rotated([1.0, 0.0, 0.0], np.radians(tilt_deg))
+
+
+@dataclass(frozen=True)
+class Demonstration:
+    """One recorded demonstration and where it was made: ``scene`` name, ``start`` and ``goal`` TCP poses,
+    the number of ``attempts`` the teacher needed and what the last one achieved (``outcome``)."""
+
+    skill: str
+    trajectory: Trajectory
+    scene: str
+    start: Pose
+    goal: Pose
+    attempts: int
+    outcome: str
+
+
+class DemonstrationFailed(RuntimeError):
+    """The teacher could not demonstrate a skill successfully in the allowed number of attempts."""
+
+
+def _move(robot, goal: Pose, duration: float, gripper: float, via: tuple[Pose, ...] = ()) -> None:
+    """A scripted, unrecorded motion of the teacher (bringing the arm to a skill's start)."""
+    from skilldsl.robot import MotionStatus
+
+    motion = via_point_motion([robot.tcp_pose(), *via, goal], duration, gripper=(gripper, gripper))
+    robot.execute(motion)
+    while robot.motion().status is MotionStatus.RUNNING:
+        robot.advance(robot.control_period)
+    if robot.motion().status is not MotionStatus.SUCCEEDED:
+        raise DemonstrationFailed(f"setup motion failed: {robot.motion().message}")
+
+
+def _close(robot) -> None:
+    from skilldsl.robot import MotionStatus
+
+    robot.set_gripper(0.0)
+    while robot.motion().status is MotionStatus.RUNNING:
+        robot.advance(robot.control_period)
+
+
+def _truth(robot, name: str) -> Pose:
+    from skilldsl.sim import scoring
+
+    return scoring.object_pose(robot, name)
+
+
+def _grasp_container(robot) -> None:
+    """Teacher's setup: bring the open gripper around the container and close it."""
+    grasp = _truth(robot, "container") * GRASP_IN_CONTAINER
+    above = grasp.translated([0.0, 0.0, 0.12], frame="world")
+    _move(robot, above, 3.0, 1.0)
+    _move(robot, grasp, 2.0, 1.0)
+    _close(robot)
+
+
+def _pick_start(robot, rng: np.random.Generator) -> Pose:
+    offset = rng.uniform(-1.0, 1.0, 3) * START_RANGE_M
+    yaw = np.radians(rng.uniform(-START_YAW_DEG, START_YAW_DEG))
+    start = robot.home_pose.translated(offset, frame="world").rotated([0.0, 0.0, 1.0], yaw, frame="world")
+    _move(robot, start, 2.0, 1.0)
+    return robot.tcp_pose()
+
+
+def _demonstrate_pick(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
+    from skilldsl.sim import scoring
+
+    start = _pick_start(robot, rng)
+    goal = _truth(robot, "container") * GRASP_IN_CONTAINER
+    demo = record(robot, plan_pick(start, goal, dataclasses.replace(style, dwell_s=1.5), rng), gripper="command")
+    _move(robot, robot.tcp_pose().translated([0.0, 0.0, 0.05], frame="world"), 1.5, 0.0)  # does it hold?
+    if not scoring.lifted_between_fingers(robot, "container"):
+        return demo, goal, "the container was not lifted between the fingers"
+    return demo, goal, ""
+
+
+def _demonstrate_place(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
+    from skilldsl.sim import scoring
+
+    _grasp_container(robot)
+    goal = _truth(robot, "drop_box") * ALIGN_IN_BOX
+    demo = record(robot, plan_place(robot.tcp_pose(), goal, style, rng, release=False), gripper="command")
+    tilt = scoring.tilt_deg(_truth(robot, "container"))
+    distance, _ = robot.tcp_pose().distance_to(goal)
+    if not scoring.lifted_between_fingers(robot, "container"):
+        return demo, goal, "the container slipped out of the gripper"
+    if tilt > 10.0 or distance > 0.015:
+        return demo, goal, f"not aligned: {distance * 100:.1f} cm from the goal, tilted {tilt:.1f} deg"
+    return demo, goal, ""
+
+
+def _demonstrate_pour(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
+    from skilldsl.sim import scoring
+
+    _grasp_container(robot)
+    box = _truth(robot, "drop_box")
+    align = box * ALIGN_IN_BOX
+    lift = robot.tcp_pose().translated([0.0, 0.0, 0.15], frame="world")
+    _move(robot, align, 5.0, 0.0, via=(lift, align.translated([0.0, 0.0, 0.08], frame="world")))
+    tilt = POUR_TILT_DEG + rng.uniform(-POUR_TILT_SPREAD_DEG, POUR_TILT_SPREAD_DEG)
+    goal = box * pour_in_box(tilt)
+    demo = record(robot, plan_pour(robot.tcp_pose(), goal, style, rng), gripper="command")
+    robot.advance(1.5)   # let the particles settle before judging
+    fraction = scoring.fraction_in_box(robot, "drop_box", "container")
+    if fraction < scoring.POUR_SUCCESS_FRACTION:
+        return demo, goal, f"only {fraction:.0%} of the particles in the box"
+    return demo, goal, ""
+
+
+DEMONSTRATORS: dict[str, Callable] = {"pick": _demonstrate_pick, "place": _demonstrate_place,
+                                      "pour": _demonstrate_pour}
+
+
+def teaching_scene(skill: str, seed: int, index: int, attempt: int = 0, particles: int | None = None):
+    """The random POUR_DRINK scene of demonstration ``index`` (attempt ``attempt``) of ``skill``."""
+    from skilldsl.sim.scene import DEFAULT_PARTICLES, random_scene
+
+    scene_seed = TEACHING_SEED_OFFSET + 10_000 * SKILLS.index(skill) + 100 * seed + 10 * index + attempt
+    return random_scene(scene_seed, particles=DEFAULT_PARTICLES if particles is None else particles)
+
+
+def demonstrate(skill: str, seed: int = 0, index: int = 0, max_attempts: int = 5,
+                particles: int | None = None) -> Demonstration:
+    """Demonstration ``index`` of ``skill`` (pick, place or pour) by the teacher of ``seed``.
+
+    A pure function of its arguments. Raises :class:`DemonstrationFailed` when ``max_attempts`` scenes in a
+    row did not give a successful demonstration, and ValueError for an unknown skill.
+    """
+    from skilldsl.robot import MotionRefused
+    from skilldsl.sim import PyBulletRobot
+
+    if skill not in DEMONSTRATORS:
+        raise ValueError(f"no teaching scenario for skill {skill!r} (known: {', '.join(SKILLS)})")
+    reasons = []
+    for attempt in range(max_attempts):
+        rng = np.random.default_rng([seed, SKILLS.index(skill), index, attempt])
+        style = TeacherStyle.draw(rng)
+        spec = teaching_scene(skill, seed, index, attempt, particles)
+        with PyBulletRobot(spec, seed=seed * 1000 + index) as robot:
+            try:
+                demo, goal, failure = DEMONSTRATORS[skill](robot, style, rng)
+            except (DemonstrationFailed, MotionRefused) as error:
+                reasons.append(str(error))
+                continue
+        if not failure:
+            return Demonstration(skill, demo, spec.name, demo.start, goal, attempt + 1, "ok")
+        reasons.append(failure)
+    raise DemonstrationFailed(f"{skill}: no successful demonstration in {max_attempts} attempts: "
+                              + "; ".join(reasons))
