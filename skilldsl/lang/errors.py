@@ -47,7 +47,8 @@ class Diagnostic:
         if self.span is not None and source is not None:
             text_lines = source.splitlines()
             if 1 <= self.span.line <= len(text_lines):
-                text = text_lines[self.span.line - 1].replace("\t", " ")
+                text = "".join(c if c.isprintable() else " " if c == "\t" else "?"
+                               for c in text_lines[self.span.line - 1])
                 width = 1
                 if self.span.end_line == self.span.line and self.span.end_column:
                     width = max(1, self.span.end_column - self.span.column)
@@ -87,7 +88,8 @@ class TaskError(UserError):
     def _source(self, path: str) -> str | None:
         if path not in self.sources:
             try:
-                self.sources[path] = Path(path).read_text(encoding="utf-8", errors="replace")
+                text = Path(path).read_text(encoding="utf-8", errors="replace")
+                self.sources[path] = None if "\0" in text else text
             except OSError:
                 self.sources[path] = None
         return self.sources[path]

@@ -229,7 +229,10 @@ class TypeChecker:
 
     def _method(self, e: ast.Method) -> str | None:
         receiver = self.infer(e.receiver)
-        if receiver is None:
+        if receiver is None:  # already reported: still check the arguments against any method of that name
+            signatures = [s for (t, m), sigs in METHODS.items() if m == e.method for s in sigs]
+            if signatures:
+                self._overload(e, f".{e.method}", signatures, e.args)
             return None
         receiver = "pose" if receiver == ANY else receiver
         signatures = METHODS.get((receiver, e.method))

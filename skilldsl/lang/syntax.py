@@ -172,6 +172,12 @@ def check_nesting(text: str) -> int:
     return deepest
 
 
+#: Keywords that start a tree node (syntax errors list them as "a node").
+NODE_KEYWORDS = frozenset({
+    "sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success", "force_failure",
+    "guard", "learn", "condition", "skill", "gripper", "home", "wait", "look", "set", "predict", "action", "subtree",
+})
+
 _READABLE = {
     "NAME": "a name",
     "NUMBER": "a number",
@@ -208,6 +214,9 @@ def syntax_diagnostic(error: UnexpectedInput, positions: Positions, text: str | 
         found = "end of input"
     else:
         found = "input"
+    nodes = [e for e in expected if e.strip("'") in NODE_KEYWORDS]
+    if len(nodes) >= 5:
+        expected = sorted(set(expected) - set(nodes)) + ["a node (sequence, fallback, skill, condition, ...)"]
     message = f"syntax error: unexpected {found}"
     if expected:
         shown = ", ".join(expected[:24]) + (", ..." if len(expected) > 24 else "")
@@ -217,6 +226,12 @@ def syntax_diagnostic(error: UnexpectedInput, positions: Positions, text: str | 
 
 def _expected_names(error: UnexpectedInput) -> set[str]:
     names = getattr(error, "expected", None) or getattr(error, "allowed", None) or set()
+    interactive = getattr(error, "interactive_parser", None)
+    if interactive is not None:
+        try:
+            names = interactive.accepts() or names  # exact for this state (LALR lookaheads are merged)
+        except Exception:  # noqa: BLE001 - fall back to the table's lookaheads
+            pass
     lark = parser()
     out = set()
     for name in names:
