@@ -1,8 +1,12 @@
 """The PyBullet xArm6 cell as a :class:`skilldsl.robot.Robot`.
 
-Clock: the robot's time is simulation time (physics steps of ``time_step``). ``advance`` steps the physics;
-the active joint plan is interpolated at every physics step (the servo loop) from IK solved at the plan
-rate; monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period``.
+Clock: the robot's time is simulation time (physics steps of ``time_step``, 10 ms by default). ``advance``
+steps the physics. A trajectory is checked and solved into a joint plan before it runs (IK every
+``SafetyLimits.plan_period``, 40 ms); the joint targets are interpolated at every physics step (the servo
+loop); monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period`` (20 ms).
+Defaults were chosen for speed with fidelity: 100 Hz physics with 10 solver iterations keeps grasps, pours
+and tracking (0.1 mm) intact and runs a POUR_DRINK episode, camera included, over 10x faster than real time
+(see benchmarks/bench_sim.py).
 
 Sensing is the robot's own: joint encoders (TCP by forward kinematics), finger joint angles and finger pad
 contacts (``holding``), the wrist F/T sensor (``wrench``), and the wrist RGB-D camera whose images
@@ -94,6 +98,11 @@ class PyBulletRobot(Robot):
         self.wrench_sensor = WrenchSensor(self.arm, self.config.force_noise, self.config.torque_noise,
                                           np.random.default_rng([self.seed, 1]))
         self._callbacks: list[Callable[[PyBulletRobot], None]] = []
+        self._physics_callbacks: list[Callable[[PyBulletRobot], None]] = []
+        if gui:
+            from skilldsl.sim.markers import sync_markers
+
+            self._callbacks.append(lambda robot: sync_markers(robot.scene.markers.values()))
         self._camera = None
         self._detector = None
         self._target_steps = 0
@@ -122,9 +131,16 @@ class PyBulletRobot(Robot):
         self.tracking_error = (0.0, 0.0)     # current (position [m], angle [deg]) error of the active motion
         self.max_tracking_error = (0.0, 0.0)
 
-    def add_step_callback(self, callback: Callable[[PyBulletRobot], None]) -> None:
-        """Call ``callback(robot)`` after every control step (scoring monitors, recorders, GUIs)."""
-        self._callbacks.append(callback)
+    def add_step_callback(self, callback: Callable[[PyBulletRobot], None], every: str = "control") -> None:
+        """Call ``callback(robot)`` after every control step (scoring monitors, recorders, GUIs), or with
+        ``every="physics"`` before every physics step (disturbances: ``pybullet.applyExternalForce`` lasts one
+        step)."""
+        if every == "control":
+            self._callbacks.append(callback)
+        elif every == "physics":
+            self._physics_callbacks.append(callback)
+        else:
+            raise ValueError(f"every must be 'control' or 'physics', not {every!r}")
 
     # -- clock --------------------------------------------------------------------------------------------------
     @property
@@ -139,6 +155,8 @@ class PyBulletRobot(Robot):
         goal = int(round(self._target_steps))
         while self.world.steps - self._time_origin < goal:
             self._servo()
+            for callback in self._physics_callbacks:
+                callback(self)
             self.world.step()
             if (self.world.steps - self._time_origin) % self._steps_per_control == 0:
                 self._control_tick()

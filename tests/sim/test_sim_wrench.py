@@ -39,11 +39,16 @@ def test_a_known_external_force_is_read_back():
         robot.advance(0.2)
         force = np.array([3.0, -2.0, -10.0])
         arm, client = robot.arm, robot.world.client
-        for _ in range(100):      # PyBullet clears external forces after each step
-            com = p.getLinkState(arm.body, arm.joints.flange_link, physicsClientId=client)[0]
-            p.applyExternalForce(arm.body, arm.joints.flange_link, force.tolist(), com, p.WORLD_FRAME,
+        applied = []
+
+        def push(r) -> None:      # PyBullet clears external forces after each step: apply before every one
+            applied.append(p.getLinkState(arm.body, arm.joints.flange_link, physicsClientId=client)[0])
+            p.applyExternalForce(arm.body, arm.joints.flange_link, force.tolist(), applied[-1], p.WORLD_FRAME,
                                  physicsClientId=client)
-            robot.advance(robot.config.time_step)
+
+        robot.add_step_callback(push, every="physics")
+        robot.advance(1.0)
+        com = applied[-1]
         wrench = robot.wrench()
         lever = np.asarray(com) - robot.arm.flange_pose().position
         np.testing.assert_allclose(wrench[:3], force, atol=0.3)
