@@ -33,7 +33,7 @@ class WipeCell:
     cubes: list[int] = field(default_factory=list)
 
 
-def scatter(plan: WipePlan, parts: int, rng: np.random.Generator, min_gap: float = 0.035,
+def scatter(plan: WipePlan, parts: int, rng: np.random.Generator, min_gap: float = 0.03,
             margin: float = 0.03) -> np.ndarray:
     """(parts, 2) cube positions [m] in the band swept by the rows, clear of the start and end lines."""
     start, _ = plan.row_points(0)

@@ -95,7 +95,8 @@ def parse_disturbance(text: str) -> Disturbance:
 class DisturbanceInjector:
     """Applies ``disturbances`` to ``body`` (the wiper) of a PyBullet robot; call :meth:`attach` once.
 
-    ``log`` keeps (start, end) robot times of the pushes that actually happened.
+    Times are counted from :meth:`attach` (the start of the run); ``log`` keeps (start, end) of the pushes
+    that actually happened, on that clock.
     """
 
     def __init__(self, robot, body: int, disturbances: list[Disturbance] | tuple = ()) -> None:
@@ -105,13 +106,15 @@ class DisturbanceInjector:
         self._active: Disturbance | None = None
         self._constraint: int | None = None
         self.log: list[tuple[float, float]] = []
+        self.time_origin = 0.0
 
     def attach(self) -> DisturbanceInjector:
+        self.time_origin = self.robot.time
         self.robot.add_step_callback(self._step)
         return self
 
     def _step(self, robot) -> None:
-        now = robot.time
+        now = robot.time - self.time_origin
         current = next((d for d in self.disturbances if d.active(now)), None)
         if current is not self._active:
             self._release()

@@ -76,11 +76,12 @@ class EpisodeResult:
 class PathRecorder:
     """Robot time [s] and pad position (3,) [m] at every control step."""
 
-    def __init__(self) -> None:
+    def __init__(self, time_origin: float = 0.0) -> None:
         self.samples: list[tuple[float, float, float, float]] = []
+        self.time_origin = time_origin
 
     def __call__(self, robot) -> None:
-        self.samples.append((robot.time, *tcp_to_pad(robot.tcp_pose()).position))
+        self.samples.append((robot.time - self.time_origin, *tcp_to_pad(robot.tcp_pose()).position))
 
     def array(self) -> np.ndarray:
         return np.array(self.samples) if self.samples else np.zeros((0, 4))
@@ -99,7 +100,7 @@ def run_episode(spec: EpisodeSpec, task_path: str | Path = TASK, trace: str | Pa
     try:
         robot = cell.robot
         injector = DisturbanceInjector(robot, cell.wiper.body, list(spec.disturbances)).attach()
-        recorder = PathRecorder()
+        recorder = PathRecorder(robot.time)       # run-relative times, like the run's outcomes
         robot.add_step_callback(recorder)
         context = compiled.context(robot)
         state = WipeState()
@@ -107,12 +108,12 @@ def run_episode(spec: EpisodeSpec, task_path: str | Path = TASK, trace: str | Pa
         result = run(compiled.tree, context, max_time=spec.max_time, trace=trace,
                      metadata={"episode": spec.name, "seed": spec.seed})
         in_zone = int(np.count_nonzero(plan.in_zone(part_positions(cell)))) if cell.cubes else 0
-        return _score(spec, result, state, injector, recorder, in_zone)
+        return _score(spec, result, state, injector, recorder, in_zone, recorder.time_origin)
     finally:
         cell.robot.close()
 
 
-def _score(spec, result, state: WipeState, injector, recorder, in_zone: int) -> EpisodeResult:
+def _score(spec, result, state: WipeState, injector, recorder, in_zone: int, t0: float) -> EpisodeResult:
     errors = np.array([s.force - s.setpoint for s in state.forces])
     rms = float(np.sqrt(np.mean(errors**2))) if errors.size else float("nan")
     worst = float(np.max(np.abs(errors))) if errors.size else float("nan")
@@ -123,7 +124,7 @@ def _score(spec, result, state: WipeState, injector, recorder, in_zone: int) -> 
         runs[node] = runs.get(node, 0) + 1
     # a recovery: skill 1 started right after the tool left its track, and the arm got back onto it
     recoveries = sum(1 for node, start, end, status in segments if node == "wipe_reach" and status == "SUCCESS"
-                     and any(-0.05 <= start - t < 0.5 for t, _ in state.off_track_events))
+                     and any(-0.05 <= start - (t - t0) < 0.5 for t, _ in state.off_track_events))
     return EpisodeResult(
         name=spec.name, success=result.status == "SUCCESS" and in_zone == spec.parts, status=result.status,
         reason=result.reason, duration=result.duration, parts=spec.parts, parts_in_zone=in_zone,

@@ -55,7 +55,7 @@ def random_episodes(episodes: int, seed: int = 0, force: float = 10.0) -> list[E
             pushes.append(Disturbance(round(float(rng.uniform(4.0, 30.0)), 2), round(float(rng.uniform(1.0, 2.0)), 2),
                                       (size * np.cos(angle), size * np.sin(angle), 0.0)))
         specs.append(EpisodeSpec(f"random {k}", start=start, end=end, seed=seed * 1000 + k, force=force,
-                                 parts=int(rng.integers(10, 15)), disturbances=tuple(pushes)))
+                                 parts=int(rng.integers(10, 13)), disturbances=tuple(pushes)))
     return specs
 
 

@@ -1,0 +1,58 @@
+"""Skill 3's force controller holds the set contact force while wiping a flat, empty table."""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pybullet")
+
+from skilldsl.nodes.context import RunContext  # noqa: E402
+from skilldsl.nodes.primitives import min_jerk_line  # noqa: E402
+from skilldsl.robot.base import MotionStatus  # noqa: E402
+from skilldsl.runtime import run  # noqa: E402
+from skilldsl.wiping.cell import make_cell  # noqa: E402
+from skilldsl.wiping.force import ContactForceController  # noqa: E402
+from skilldsl.wiping.plan import WipePlan  # noqa: E402
+from skilldsl.wiping.state import get_state  # noqa: E402
+from skilldsl.wiping.tool import tcp_to_pad  # noqa: E402
+from skilldsl.wiping.wipe_row import WipeRow  # noqa: E402
+
+
+def test_controller_integrates_towards_the_setpoint_on_a_linear_spring():
+    # analytic plant: force = K * offset (pad pressed `offset` into a spring of K N/m), one step delay
+    controller, stiffness, force = ContactForceController(10.0), 2000.0, 0.0
+    for _ in range(300):
+        offset = controller.update(force, 0.02)
+        force = stiffness * max(offset, 0.0)
+    assert force == pytest.approx(10.0, abs=0.05)
+    assert controller.offset == pytest.approx(10.0 / stiffness, rel=0.01)
+
+
+def test_controller_refuses_a_non_positive_setpoint():
+    with pytest.raises(ValueError):
+        ContactForceController(0.0)
+
+
+@pytest.mark.parametrize("setpoint", [10.0, 15.0])
+def test_wipe_row_holds_the_force_on_a_flat_table(setpoint):
+    plan = WipePlan((0.32, -0.04), (0.50, -0.04), rows=1)
+    cell = make_cell(plan, parts=0, seed=1)
+    robot = cell.robot
+    try:
+        robot.execute(min_jerk_line(robot.tcp_pose(), plan.approach(0), 2.0))
+        while robot.motion().status is MotionStatus.RUNNING:
+            robot.advance(0.02)
+        context = RunContext(robot)
+        state = get_state(context)
+        state.start_pass(plan)
+        result = run(WipeRow(force=setpoint), context, max_time=20.0)
+        assert result.status == "SUCCESS", result.reason
+        forces = np.array([s.force for s in state.forces])
+        settled = forces[len(forces) // 4:]            # after the first quarter of the stroke
+        assert abs(np.mean(settled) - setpoint) < 0.05 * setpoint
+        assert np.sqrt(np.mean((settled - setpoint) ** 2)) < 0.1 * setpoint
+        # the pad went all the way along the row, at the table (pressed in by the sponge's compression only)
+        pad = tcp_to_pad(robot.tcp_pose()).position
+        assert np.linalg.norm(pad[:2] - np.array(plan.end)) < 0.01
+        assert -0.015 < pad[2] < 0.0
+    finally:
+        robot.close()
