@@ -1,0 +1,335 @@
+"""Broad Learning System nodes: ``predict`` writes a policy's outputs to the blackboard, ``learn`` updates it.
+
+A task declares a policy (inputs are expressions, outputs blackboard variables, BLS hyperparameters and an
+optional initial data set)::
+
+    policy ring {
+        inputs: [force(), torque()]
+        outputs: [dx, dy]
+        hyperparameters: { n_feature_groups: 4, nodes_per_group: 8, n_enhancement: 40, ridge: 1e-2 }
+        data: "peg_ring_init.csv"
+    }
+
+:class:`BLSPredict` (``predict ring``) evaluates the inputs against the run's environment (the wrist wrench,
+the TCP, the blackboard...), concatenates them into one row x, predicts y = BLS(x) and writes each output
+variable; it answers SUCCESS at once. :class:`BLSLearnOnSuccess` (``learn ring(relabel = success_offset,
+point = tcp().position) { ... }``) decorates a subtree: every ``predict`` of the same policy inside it records
+(x, y, point_i); when the subtree succeeds the n recorded samples are relabelled and learnt incrementally
+(:meth:`~skilldsl.learning.bls.BroadLearningSystem.partial_fit`, paper eqs. 17-20); when it fails they are
+dropped. Relabelling ``success_offset`` is the paper's rule for the peg-in-ring task: the success point p* is
+taken as the true target, so sample i is labelled ``p* - point_i`` (first n_outputs components).
+
+Models live in a :class:`PolicyStore` shared through ``RunContext.services["bls"]`` so that one policy keeps
+learning across runs (pass the same store to every run's context); a run without one creates its own from
+the declarations. A policy with no data yet predicts zeros (no correction) until its first success.
+
+The compile hooks (:func:`compile_predict`, :func:`compile_learn`) register themselves in
+:data:`skilldsl.compiler.EXTENSIONS` when this module is imported (:func:`register`).
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import py_trees
+
+from skilldsl.errors import UserError
+from skilldsl.learning.bls import BroadLearningSystem
+from skilldsl.nodes.base import Leaf
+from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, RunContext, Value
+
+Status = py_trees.common.Status
+SERVICE = "bls"
+
+
+# ------------------------------------------------------------------------------------------------ data
+
+
+def relabel_success_offsets(points: np.ndarray, success_point: np.ndarray, n_outputs: int) -> np.ndarray:
+    """Labels of the paper's relabelling: row i is ``success_point - points[i]`` in its first ``n_outputs``
+    components (the offset that would have led from the i-th insertion point straight to the success)."""
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    success_point = np.asarray(success_point, dtype=float).ravel()
+    if points.shape[1] < n_outputs or success_point.size < n_outputs:
+        raise ValueError(f"points need at least {n_outputs} components to label {n_outputs} outputs")
+    return success_point[None, :n_outputs] - points[:, :n_outputs]
+
+
+def save_policy_data(path: str | Path, X: np.ndarray, Y: np.ndarray, outputs: list[str]) -> None:
+    """Write a policy data set: a CSV with columns ``x0..x{d-1}`` (inputs) then the output names."""
+    X, Y = np.atleast_2d(X), np.atleast_2d(Y)
+    header = [f"x{i}" for i in range(X.shape[1])] + list(outputs)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        writer.writerows(np.hstack([X, Y]).tolist())
+
+
+def load_policy_data(path: str | Path, outputs: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Read a policy data set written by :func:`save_policy_data`: (X (N, d), Y (N, len(outputs))).
+
+    The output columns are found by name; every other column is an input, in file order.
+    """
+    path = Path(path)
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as error:
+        raise UserError(f"cannot read policy data: {error.strerror}", str(path)) from None
+    if len(rows) < 2:
+        raise UserError("policy data needs a header and at least one row", str(path))
+    header = [name.strip() for name in rows[0]]
+    missing = [name for name in outputs if name not in header]
+    if missing:
+        raise UserError(f"policy data has no column(s) {', '.join(missing)} (header: {', '.join(header)})",
+                        str(path), 1)
+    try:
+        values = np.array([[float(v) for v in row] for row in rows[1:]], dtype=float)
+    except ValueError as error:
+        raise UserError(f"policy data: {error}", str(path)) from None
+    out = [header.index(name) for name in outputs]
+    inputs = [i for i in range(len(header)) if i not in out]
+    return values[:, inputs], values[:, out]
+
+
+# ------------------------------------------------------------------------------------------------ models
+
+
+@dataclass(frozen=True)
+class PolicySpec:
+    """What a node needs to find or create its policy's model: name, outputs, BLS hyperparameters, and the
+    initial data set file (absolute path or None)."""
+
+    name: str
+    outputs: tuple[str, ...]
+    hyperparameters: tuple[tuple[str, Any], ...] = ()
+    data: Path | None = None
+
+
+@dataclass
+class PolicyUpdate:
+    """One learning step: the samples learnt (inputs X, labels Y, the points they were predicted at) and the
+    success point p*."""
+
+    policy: str
+    X: np.ndarray
+    Y: np.ndarray
+    points: np.ndarray | None
+    success_point: np.ndarray | None
+
+
+@dataclass
+class PolicyStore:
+    """The BLS models of a run (or of many runs: share one store), by policy name, and their updates."""
+
+    models: dict[str, BroadLearningSystem] = field(default_factory=dict)
+    updates: list[PolicyUpdate] = field(default_factory=list)
+
+    def model(self, spec: PolicySpec) -> BroadLearningSystem:
+        """The model of ``spec`` (created on first use, and fitted on its initial data set if it has one)."""
+        if spec.name not in self.models:
+            model = BroadLearningSystem(**dict(spec.hyperparameters))
+            if spec.data is not None:
+                X, Y = load_policy_data(spec.data, list(spec.outputs))
+                model.fit(X, Y)
+            self.models[spec.name] = model
+        return self.models[spec.name]
+
+    def predict(self, spec: PolicySpec, x: np.ndarray) -> np.ndarray:
+        """Outputs (n_outputs,) for one input row; zeros while the model has no data."""
+        model = self.model(spec)
+        if not model.is_fitted:
+            return np.zeros(len(spec.outputs))
+        return np.asarray(model.predict(np.atleast_2d(x)), dtype=float).reshape(-1)[: len(spec.outputs)]
+
+    def learn(self, spec: PolicySpec, update: PolicyUpdate) -> None:
+        """Learn ``update``'s samples: incrementally (eqs. 17-20), or a first fit for a model with no data."""
+        model = self.model(spec)
+        if model.is_fitted:
+            model.partial_fit(update.X, update.Y)
+        else:
+            model.fit(update.X, update.Y)
+        self.updates.append(update)
+
+
+def _store(context: RunContext) -> PolicyStore:
+    return context.services.setdefault(SERVICE, PolicyStore())
+
+
+def _row(values: list[Any]) -> np.ndarray:
+    """Concatenate evaluated inputs (numbers and vectors) into one row."""
+    parts = [np.atleast_1d(np.asarray(v, dtype=float)).ravel() for v in values]
+    return np.concatenate(parts) if parts else np.zeros(0)
+
+
+# ------------------------------------------------------------------------------------------------ nodes
+
+
+class BLSPredict(Leaf):
+    """``predict <policy>``: evaluate the inputs, predict, write each output to the blackboard; SUCCESS.
+
+    FAILURE (with the reason) when an input cannot be evaluated (a marker not seen, a blackboard variable not
+    set). Every enclosing :class:`BLSLearnOnSuccess` of the same policy records the sample.
+    """
+
+    def __init__(self, name: str, spec: PolicySpec, inputs: list[Value], source: str | None = None):
+        super().__init__(name, source)
+        self.spec = spec
+        self.inputs = list(inputs)
+        self.recorders: list[BLSLearnOnSuccess] = []
+        self.last_input: np.ndarray | None = None
+        self.last_output: np.ndarray | None = None
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.store = _store(self.context)
+        self.store.model(self.spec)  # reads and fits the initial data now, so a bad file shows before motion
+
+    def update(self) -> Status:
+        env = self.context.environment()
+        try:
+            x = _row([value(env) for value in self.inputs])
+        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+            return self.fail(str(missing))
+        y = self.store.predict(self.spec, x)
+        for key, value in zip(self.spec.outputs, y, strict=True):
+            self.context.write(key, float(value), writer=self.name)
+        for recorder in self.recorders:
+            recorder.record(x, y, env)
+        self.last_input, self.last_output = x, y
+        self.feedback_message = ", ".join(f"{k} = {v:.4g}" for k, v in zip(self.spec.outputs, y, strict=True))
+        return Status.SUCCESS
+
+
+class BLSLearnOnSuccess(py_trees.decorators.Decorator):
+    """``learn <policy>(relabel = ..., point = ...) { child }``: learn the child's predictions on success.
+
+    ``relabel`` is ``"success_offset"`` (label_i = point* - point_i, ``point`` evaluated at each prediction
+    and at the success) or ``"none"`` (label_i = the output variables' values on the blackboard at success).
+    The decorator's status is its child's.
+    """
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, spec: PolicySpec,
+                 relabel: str = "none", point: Value | None = None):
+        super().__init__(name=name, child=child)
+        if relabel not in ("none", "success_offset"):
+            raise ValueError(f"unknown relabel mode {relabel!r}")
+        if relabel == "success_offset" and point is None:
+            raise ValueError("relabel = success_offset needs a point")
+        self.spec, self.relabel, self.point = spec, relabel, point
+        self.context: RunContext | None = None
+        self.samples: list[tuple[np.ndarray, np.ndarray, np.ndarray | None]] = []
+
+    def setup(self, **kwargs: Any) -> None:
+        self.context = kwargs.get("context")
+        if not isinstance(self.context, RunContext):
+            raise RuntimeError(f"learn '{self.name}' needs setup(context=RunContext(...))")
+        self.store = _store(self.context)
+
+    def initialise(self) -> None:
+        self.samples = []
+        self.feedback_message = ""
+
+    def record(self, x: np.ndarray, y: np.ndarray, env) -> None:
+        """Called by a :class:`BLSPredict` inside: remember (x, y, point now)."""
+        point = None if self.point is None else np.asarray(self.point(env), dtype=float).ravel()
+        self.samples.append((np.asarray(x, dtype=float), np.asarray(y, dtype=float), point))
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        if status == Status.SUCCESS:
+            self._learn()
+        elif status == Status.FAILURE:
+            self.feedback_message = f"failed: {len(self.samples)} sample(s) dropped"
+            self.samples = []
+        return status
+
+    def _learn(self) -> None:
+        if not self.samples:
+            self.feedback_message = "succeeded with no prediction to learn"
+            return
+        env = self.context.environment()
+        X = np.vstack([s[0] for s in self.samples])
+        n_out = len(self.spec.outputs)
+        points = success = None
+        if self.relabel == "success_offset":
+            points = np.vstack([s[2] for s in self.samples])
+            success = np.asarray(self.point(env), dtype=float).ravel()
+            Y = relabel_success_offsets(points, success, n_out)
+        else:
+            Y = np.tile([float(self.context.read(k)) for k in self.spec.outputs], (len(self.samples), 1))
+        self.store.learn(self.spec, PolicyUpdate(self.spec.name, X, Y, points, success))
+        self.feedback_message = f"learnt {len(self.samples)} sample(s)"
+        self.samples = []
+
+
+# ------------------------------------------------------------------------------------------------ compiling
+
+
+def _spec(compiler, name: str, span) -> PolicySpec | None:
+    declaration = compiler.task.policy(name)
+    if declaration is None:
+        compiler.reporter.unknown("policy", name, span, [p.name for p in compiler.task.policies])
+        return None
+    hyperparameters = tuple((o.name, compiler.static(o.value, f"hyperparameter '{o.name}'"))
+                            for o in declaration.hyperparameters)
+    data = None if declaration.data is None else (compiler.base / declaration.data).resolve()
+    return PolicySpec(name, tuple(declaration.outputs), hyperparameters, data)
+
+
+def _learn_stack(compiler) -> list[BLSLearnOnSuccess]:
+    return compiler.__dict__.setdefault("_bls_learn_stack", [])
+
+
+def compile_predict(compiler, node) -> py_trees.behaviour.Behaviour:
+    """``EXTENSIONS[ast.Predict]``: a :class:`BLSPredict` linked to the enclosing ``learn`` nodes."""
+    spec = _spec(compiler, node.policy, node.span)
+    if spec is None:
+        return py_trees.behaviours.Failure(node.policy)
+    declaration = compiler.task.policy(node.policy)
+    inputs = [compiler.value(expr) for expr in declaration.inputs]
+    behaviour = BLSPredict(f"predict {node.policy}", spec, inputs,
+                           source=str(node.span) if node.span is not None else None)
+    behaviour.recorders = [learn for learn in _learn_stack(compiler) if learn.spec.name == spec.name]
+    return behaviour
+
+
+def compile_learn(compiler, node) -> py_trees.behaviour.Behaviour:
+    """``EXTENSIONS[ast.Learn]``: a :class:`BLSLearnOnSuccess` around the compiled child."""
+    spec = _spec(compiler, node.policy, node.span)
+    if spec is None:
+        return compiler.node(node.child)
+    point = compiler.value(node.point)
+    try:
+        learn = BLSLearnOnSuccess(f"learn {node.policy}", py_trees.behaviours.Success("placeholder"), spec,
+                                  node.relabel, point)
+    except ValueError as error:
+        compiler.reporter.error(str(error), node.span)
+        return compiler.node(node.child)
+    stack = _learn_stack(compiler)
+    stack.append(learn)
+    try:
+        child = compiler.node(node.child)
+    finally:
+        stack.pop()
+    learn.children = [child]
+    learn.decorated = child
+    child.parent = learn
+    return learn
+
+
+def register() -> None:
+    """Install the compile hooks for ``predict`` and ``learn`` in :data:`skilldsl.compiler.EXTENSIONS`."""
+    from skilldsl import compiler
+    from skilldsl.lang import ast
+
+    compiler.EXTENSIONS[ast.Predict] = compile_predict
+    compiler.EXTENSIONS[ast.Learn] = compile_learn
+
+
+register()
