@@ -21,7 +21,7 @@ Layout:
   :class:`Gripper`, :class:`MoveHome`, :class:`Wait`, :class:`Look`, :class:`SetBlackboard`,
   :class:`Predict`, :class:`ActionCall`, :class:`SubtreeCall`);
 - declarations: :class:`Param`, :class:`Marker`, :class:`Skill`, :class:`Subtree`, :class:`Policy`,
-  :class:`Include`, and the whole :class:`Task`.
+  :class:`Include`, :class:`Import`, and the whole :class:`Task`.
 """
 
 from __future__ import annotations
@@ -477,6 +477,14 @@ class Include(Node):
 
 
 @dataclass(frozen=True)
+class Import(Node):
+    """A Python module (dotted name) imported before validation, for the conditions and actions it registers
+    (see :mod:`skilldsl.lang.registry`), e.g. ``import skilldsl.wiping``."""
+
+    module: str
+
+
+@dataclass(frozen=True)
 class Task(Node):
     """A whole task file. ``path`` (not compared) is the file it came from. After
     :func:`skilldsl.lang.loader.load_task` the declarations of included files are merged in."""
@@ -490,6 +498,7 @@ class Task(Node):
     includes: tuple[Include, ...] = ()
     tree: TreeNode | None = None
     path: str | None = field(default=None, compare=False, repr=False)
+    imports: tuple[Import, ...] = ()
 
     def param(self, name: str) -> Param | None:
         return _by_name(self.params, name)

@@ -15,12 +15,13 @@ from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import parse_expression
 from skilldsl.lang.raw import RawList, RawMap, RawScalar, span_of
 
-SECTIONS = ("task", "include", "params", "markers", "skills", "subtrees", "policies", "tree")
+SECTIONS = ("task", "include", "import", "params", "markers", "skills", "subtrees", "policies", "tree")
 SKILL_KEYS = ("path", "encoder", "hyperparameters", "params")
 POLICY_KEYS = ("inputs", "outputs", "hyperparameters", "data")
 #: Deepest tree nesting accepted.
 MAX_DEPTH = 100
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_MODULE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*\Z")
 
 
 class Builder:
@@ -132,7 +133,7 @@ class Builder:
             if e.key not in SECTIONS:
                 self.r.unknown("section", e.key, e.key_span, SECTIONS)
                 continue
-            if e.key in sections and e.key != "include":
+            if e.key in sections and e.key not in ("include", "import"):
                 self.r.error(f"duplicate section '{e.key}'", e.key_span)
                 continue
             sections.setdefault(e.key, []).append(e)
@@ -150,6 +151,7 @@ class Builder:
             subtrees=self.declarations(self._section(sections, "subtrees"), self.subtree),
             policies=self.declarations(self._section(sections, "policies"), self.policy),
             includes=self.includes(sections.get("include", [])),
+            imports=self.imports(sections.get("import", [])),
             tree=tree,
             path=self.path,
             span=doc.span,
@@ -167,6 +169,17 @@ class Builder:
                 path = self.text(item, "an include")
                 if path is not None:
                     out.append(ast.Include(path, span=span_of(item) or e.key_span))
+        return tuple(out)
+
+    def imports(self, entries) -> tuple[ast.Import, ...]:
+        out = []
+        for e in entries:
+            for item in self.items(e.value, "import"):
+                module = self.text(item, "an import")
+                if module is not None and not _MODULE.match(module):
+                    self.r.error(f"'{module}' is not a Python module name", span_of(item) or e.key_span)
+                elif module is not None:
+                    out.append(ast.Import(module, span=span_of(item) or e.key_span))
         return tuple(out)
 
     def params(self, block: RawMap | None) -> tuple[ast.Param, ...]:

@@ -102,6 +102,7 @@ def to_task(task: ast.Task) -> str:
     if task.name:
         out.append(f"task {task.name}")
     out += [f"include {quote(i.path)}" for i in task.includes]
+    out += [f"import {i.module}" for i in task.imports]
     blocks: list[list[str]] = [out]
     if task.params:
         blocks.append([f"param {_param(p)}" for p in task.params])
@@ -223,6 +224,8 @@ def to_yaml(task: ast.Task) -> str:
         doc["task"] = task.name
     if task.includes:
         doc["include"] = [i.path for i in task.includes]
+    if task.imports:
+        doc["import"] = [i.module for i in task.imports]
     if task.params:
         doc["params"] = {p.name: _yaml_param(p) for p in task.params}
     if task.markers:

@@ -72,6 +72,10 @@ class TaskTransformer(ExpressionTransformer):
         return ("include", None, ast.String(unescape(str(token)), span=self.positions.token_span(token)),
                 self._s(meta))
 
+    def import_decl(self, meta, children):
+        module = ".".join(str(c) for c in children)
+        return ("import", None, RawScalar(module, self._s(meta)), self._s(meta))
+
     def param_decl(self, meta, children):
         name, value, span = children[0]
         return ("param_decl", name, value, span)

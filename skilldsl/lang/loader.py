@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import os
 from pathlib import Path
 
@@ -111,6 +112,7 @@ def load_task(path: str | Path) -> ast.Task:
     task = _parse_path(path, reporter)
     if task is not None:
         task = _merge_includes(task, path, reporter, [path.resolve()])
+        import_modules(task, reporter)
         validate(task, reporter, path.parent)
     reporter.raise_if_errors()
     if task is None:
@@ -118,7 +120,7 @@ def load_task(path: str | Path) -> ast.Task:
     return task
 
 
-_DECLARATIONS = ("params", "markers", "skills", "subtrees", "policies")
+_DECLARATIONS = ("params", "markers", "skills", "subtrees", "policies", "imports")
 
 
 def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[Path]) -> ast.Task:
@@ -148,6 +150,20 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
     if not task.includes:
         return task
     return dataclasses.replace(task, **{n: (*merged[n], *getattr(task, n)) for n in _DECLARATIONS})
+
+
+def import_modules(task: ast.Task, reporter: Reporter) -> None:
+    """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics."""
+    for item in task.imports:
+        try:
+            importlib.import_module(item.module)
+        except ModuleNotFoundError as error:
+            if error.name and item.module.startswith(error.name):
+                reporter.error(f"module '{item.module}' not found", item.span)
+            else:
+                reporter.error(f"importing module '{item.module}' failed: {error}", item.span)
+        except Exception as error:  # noqa: BLE001 - user code: report, never a traceback
+            reporter.error(f"importing module '{item.module}' failed: {type(error).__name__}: {error}", item.span)
 
 
 def _rebase(task: ast.Task, folder: Path, base: Path) -> ast.Task:

@@ -85,6 +85,8 @@ def task_schema() -> dict:
             "task": _name("the task's name"),
             "include": {"anyOf": [{"type": "string"}, {"type": "array", "items": {"type": "string"}}],
                         "description": "task files whose declarations are used here (relative paths)"},
+            "import": {"anyOf": [{"type": "string"}, {"type": "array", "items": {"type": "string"}}],
+                       "description": "Python modules imported first, for the conditions and actions they register"},
             "params": _map({"$ref": "#/$defs/param"}, "typed parameters, overridable with --param name=value"),
             "markers": _map({"type": "integer", "minimum": 0}, "marker name -> ArUco id"),
             "skills": _map({"type": "object", "required": ["path"], "additionalProperties": False,

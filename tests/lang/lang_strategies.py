@@ -111,4 +111,6 @@ tasks = st.builds(
                                 st.none() | texts), max_size=2).map(_unique),
     includes=st.lists(st.builds(A.Include, texts), max_size=2).map(tuple),
     tree=st.none() | tree_nodes,
+    imports=st.lists(st.builds(A.Import, st.lists(names, min_size=1, max_size=3).map(".".join)), max_size=2)
+    .map(tuple),
 )

@@ -137,3 +137,28 @@ def test_param_override_errors(tmp_path, text, fragment):
     with pytest.raises(UserError) as info:
         parse_param_override(text, task)
     assert fragment in str(info.value)
+
+
+def test_import_registers_conditions_before_validation(tmp_path, monkeypatch):
+    from skilldsl.lang import registry
+
+    write(tmp_path, "my_ext_for_test.py", "from skilldsl.lang.registry import register_condition\n"
+                                          "register_condition('cup_full', ('marker',))\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    main = write(tmp_path, "main.task", "task t\nimport my_ext_for_test\nmarker cup = 1\n"
+                                        "tree { condition cup_full(cup) }\n")
+    try:
+        task = load_task(main)
+        assert task.imports == (A.Import("my_ext_for_test"),)
+    finally:
+        registry.unregister("cup_full")
+
+
+def test_import_failures_are_diagnostics(tmp_path, monkeypatch):
+    write(tmp_path, "broken_ext_for_test.py", "raise RuntimeError('boom')\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    main = write(tmp_path, "main.yaml", "task: t\nimport: [no_such_module_xyz, broken_ext_for_test]\n"
+                                        "tree: {wait: 1}\n")
+    found = messages(main)
+    assert ("main.yaml", 2, 10, "module 'no_such_module_xyz' not found") in found
+    assert ("main.yaml", 2, 30, "importing module 'broken_ext_for_test' failed: RuntimeError: boom") in found
