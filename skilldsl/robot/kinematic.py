@@ -14,17 +14,19 @@ perception would (the held ones where the TCP has carried them), nothing more. A
     workspace: {min: [-1, -1, 0], max: [1, 1, 1.2]}               # optional: refuse motions outside it
     wrench: [0, 0, 0, 0, 0, 0]                                    # optional constant F/T reading
     markers:
-      3: {position: [0.4, 0.1, 0.05], rpy_deg: [0, 0, 90], graspable: true, width: 0.4}
+      3: {position: [0.4, 0.1, 0.05], rpy_deg: [0, 0, 90], graspable: true, width: 0.4,
+          grasp_point: [0, 0.053, -0.035]}                        # in the tag's axes [m], default origin
       7: {position: [0.5, -0.2, 0.0], quaternion: [0, 0, 0, 1], visible: false}
 
 Orientations are given either as ``rpy_deg`` (roll, pitch, yaw in degrees about the fixed x, y, z axes) or as
 a unit ``quaternion`` in x, y, z, w order. ``width`` is the gripper opening (0..1) at which the fingers stop
-on that object.
+on that object; ``grasp_point`` is where on the object the TCP must be to grasp it, in the marker's own
+axes (a tag on a tab at a container's rim is a few centimetres from the container's axis).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +53,11 @@ class SceneMarker:
     visible: bool = True
     graspable: bool = False
     width: float = 0.4
+    grasp_point: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    def grasp_position(self) -> np.ndarray:
+        """The grasp point in the base frame [m]."""
+        return self.pose.position + self.pose.rotation.apply(self.grasp_point)
 
 
 class KinematicRobot(Robot):
@@ -211,7 +218,7 @@ class KinematicRobot(Robot):
         best, best_distance = None, self.grasp_radius
         for marker in self.markers.values():
             if marker.graspable:
-                distance = float(np.linalg.norm(marker.pose.position - self._pose.position))
+                distance = float(np.linalg.norm(marker.grasp_position() - self._pose.position))
                 if distance <= best_distance:
                     best, best_distance = marker, distance
         return best
@@ -323,12 +330,15 @@ def _parse_markers(spec, source: str | None) -> dict[int, SceneMarker]:
         except (TypeError, ValueError):
             raise UserError(f"scene: marker ids are integers (ArUco ids), got {key!r}", source) from None
         pose = _parse_pose(entry, source, f"markers.{marker_id}")
-        extra = sorted(set(entry) - {"position", "rpy_deg", "quaternion", "visible", "graspable", "width"})
+        extra = sorted(set(entry) - {"position", "rpy_deg", "quaternion", "visible", "graspable", "width",
+                                     "grasp_point"})
         if extra:
             raise UserError(f"scene: marker {marker_id} has unknown key(s) {', '.join(extra)}", source)
         width = float(entry.get("width", 0.4))
         if not 0.0 <= width < CLOSED_BELOW:
             raise UserError(f"scene: marker {marker_id} width must be in [0, {CLOSED_BELOW}), got {width}", source)
+        grasp_point = _parse_vector(entry.get("grasp_point", [0.0, 0.0, 0.0]), 3, source,
+                                    f"markers.{marker_id}.grasp_point")
         markers[marker_id] = SceneMarker(marker_id, pose, bool(entry.get("visible", True)),
-                                         bool(entry.get("graspable", False)), width)
+                                         bool(entry.get("graspable", False)), width, grasp_point)
     return markers

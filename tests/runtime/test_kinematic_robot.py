@@ -98,3 +98,24 @@ def test_scene_file_and_errors(tmp_path):
         KinematicRobot(tmp_path / "typo.yaml")
     with pytest.raises(UserError, match="not found"):
         KinematicRobot(tmp_path / "missing.yaml")
+
+
+def test_a_grasp_point_away_from_the_tag_is_where_the_object_is_taken():
+    # a tag on a tab 5 cm from the container's axis (along the tag's y axis, rotated 90 deg about z)
+    scene = {"markers": {1: {"position": [0.4, 0.0, 0.05], "rpy_deg": [0, 0, 90], "graspable": True,
+                             "grasp_point": [0, 0.05, 0]}}}
+    robot = KinematicRobot(scene)
+    at_tag = Pose([0.4, 0.0, 0.05], robot.home_pose.quaternion)
+    robot.execute(straight_trajectory(robot.tcp_pose(), at_tag, 1.0, 0.02, 1.0))
+    robot.advance(1.1)
+    robot.set_gripper(0.0)
+    robot.advance(1.0)
+    assert not robot.holding()  # the tag is 5 cm from the grasp point: nothing between the fingers
+    robot.set_gripper(1.0)
+    robot.advance(1.0)
+    on_axis = Pose([0.35, 0.0, 0.05], robot.home_pose.quaternion)  # tag y axis = world -x
+    robot.execute(straight_trajectory(at_tag, on_axis, 1.0, 0.02, 1.0))
+    robot.advance(1.1)
+    robot.set_gripper(0.0)
+    robot.advance(1.0)
+    assert robot.holding() and robot.held_marker() == 1
