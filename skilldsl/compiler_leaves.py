@@ -7,6 +7,8 @@ compiler provides ``value`` (run-time Values), ``static`` (compile-time values),
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -65,7 +67,7 @@ class LeafCompiler:
         from skilldsl.encoders import encoder_class
         from skilldsl.skill import Skill
 
-        folder = self.base / declaration.path
+        folder = Path(os.path.normpath(self.base / declaration.path))
         outer, self.scopes = self.scopes, ()
         try:
             skill = Skill.load(folder)
