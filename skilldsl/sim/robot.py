@@ -248,7 +248,11 @@ class PyBulletRobot(Robot):
 
     def _command_gripper(self, q: float) -> None:
         if abs(q - self._gripper_target) > 1e-4:
-            self.arm.command_gripper(q)
+            # On a welded grasp the fingers stay where they stopped on the object while the command still
+            # says close (a trajectory's gripper channel ramping towards closed must not squeeze them on
+            # through the object's walls); a command to open moves them (and releases the weld).
+            if self.grasp.constraint is None or q <= gripper_q(0.5):
+                self.arm.command_gripper(q)
         self._gripper_target = q
 
     def _follow_gripper_channel(self, elapsed: float) -> None:

@@ -16,10 +16,12 @@ The skills' start and goal poses, which the task files express relative to the A
   container's axis 5.5 cm above its bottom, pointing down, fingers closing across the container's y axis
   (away from the tag tab on its -x side); the gripper closes at the end.
 * PLACE (PLACE_TO_ALIGN in POUR_DRINK): holding the container from the grasp, lift, carry and lower it to
-  :data:`ALIGN_IN_BOX`, upright 16 cm above the box rim, 5 cm off the box centre along the box's +y axis,
-  without letting go.
-* POUR: from the aligned pose, tilt the container about the box's x axis by about :data:`POUR_TILT_DEG` so
-  its rim swings over the box centre, and hold it there.
+  :func:`align_pose`: the TCP :data:`ALIGN_ABOVE_BOX` from the box's bottom centre along the base axes
+  (the container upright, 16 cm above the rim, 5 cm off the centre towards +y), pointing down with its x
+  axis along the base x axis, without letting go.
+* POUR: from the aligned pose, tilt the container about the base x axis by about :data:`POUR_TILT_DEG`
+  (rim towards -y, over the box centre: the xArm's comfortable pouring direction, whatever the box's yaw),
+  and hold it there.
 """
 
 from __future__ import annotations
@@ -39,9 +41,9 @@ from skilldsl.teaching.teacher import TeacherStyle, plan_pick, plan_place, plan_
 DOWN = np.array([1.0, 0.0, 0.0, 0.0])
 #: TCP at the grasp, in the container frame (bottom centre, z up) [m].
 GRASP_IN_CONTAINER = Pose([0.0, 0.0, 0.055], DOWN)
-#: TCP holding the container aligned for pouring, in the box frame (bottom centre, z up) [m].
-ALIGN_IN_BOX = Pose([0.0, 0.05, 0.22], DOWN)
-#: Tilt [deg] of the pour about the TCP's (= the box's) x axis; the teacher varies it by +-POUR_TILT_SPREAD.
+#: TCP holding the container aligned for pouring: offset [m] from the box's bottom centre, base axes.
+ALIGN_ABOVE_BOX = np.array([0.0, 0.05, 0.22])
+#: Tilt [deg] of the pour about the base x axis; the teacher varies it by +-POUR_TILT_SPREAD.
 POUR_TILT_DEG = 115.0
 POUR_TILT_SPREAD_DEG = 6.0
 #: Seeds of teaching scenes (far from those of the evaluation campaigns).
@@ -54,9 +56,14 @@ SKILLS = ("pick", "place", "pour")
 STUDY_COUNTS = {"pick": 9, "place": 5, "pour": 6}
 
 
-def pour_in_box(tilt_deg: float = POUR_TILT_DEG) -> Pose:
-    """TCP at the end of the pour, in the box frame: the aligned pose tilted ``tilt_deg`` about its x axis."""
-    return ALIGN_IN_BOX.rotated([1.0, 0.0, 0.0], np.radians(tilt_deg))
+def align_pose(box: Pose) -> Pose:
+    """TCP holding the container aligned for pouring into the box standing at ``box`` (base frame)."""
+    return Pose(box.position + ALIGN_ABOVE_BOX, DOWN)
+
+
+def pour_pose(box: Pose, tilt_deg: float = POUR_TILT_DEG) -> Pose:
+    """TCP at the end of the pour: the aligned pose tilted ``tilt_deg`` about the base x axis."""
+    return align_pose(box).rotated([1.0, 0.0, 0.0], np.radians(tilt_deg), frame="world")
 
 
 @dataclass(frozen=True)
@@ -136,7 +143,7 @@ def _demonstrate_place(robot, style: TeacherStyle, rng: np.random.Generator) -> 
     from skilldsl.sim import scoring
 
     _grasp_container(robot)
-    goal = _truth(robot, "drop_box") * ALIGN_IN_BOX
+    goal = align_pose(_truth(robot, "drop_box"))
     demo = record(robot, plan_place(robot.tcp_pose(), goal, style, rng, release=False), gripper="command")
     tilt = scoring.tilt_deg(_truth(robot, "container"))
     distance, _ = robot.tcp_pose().distance_to(goal)
@@ -152,11 +159,11 @@ def _demonstrate_pour(robot, style: TeacherStyle, rng: np.random.Generator) -> t
 
     _grasp_container(robot)
     box = _truth(robot, "drop_box")
-    align = box * ALIGN_IN_BOX
+    align = align_pose(box)
     lift = robot.tcp_pose().translated([0.0, 0.0, 0.15], frame="world")
     _move(robot, align, 5.0, 0.0, via=(lift, align.translated([0.0, 0.0, 0.08], frame="world")))
     tilt = POUR_TILT_DEG + rng.uniform(-POUR_TILT_SPREAD_DEG, POUR_TILT_SPREAD_DEG)
-    goal = box * pour_in_box(tilt)
+    goal = pour_pose(box, tilt)
     demo = record(robot, plan_pour(robot.tcp_pose(), goal, style, rng), gripper="command")
     robot.advance(1.5)   # let the particles settle before judging
     fraction = scoring.fraction_in_box(robot, "drop_box", "container")

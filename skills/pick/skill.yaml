@@ -5,3 +5,7 @@ description: >-
   end. Demonstrated in the simulated cell by `skilldsl demos generate pick` (9 demonstrations, 50 Hz).
 encoder: gmr
 dt: 0.02
+encoders:
+  # six components (the study's Table I has three) keep the final descent sharp enough that the gripper
+  # closes only once the TCP is within a few millimetres of the grasp pose
+  gmr: {n_components: 6}
