@@ -69,19 +69,21 @@ def _progress(iterable, total: int, desc: str, enabled: bool | None):
 
 
 def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path = DEFAULT_TASK,
-                        store=None, progress: bool | None = None, max_time: float = 400.0) -> list[TrialResult]:
+                        store=None, progress: bool | None = None, max_time: float = 400.0,
+                        learning: bool = True) -> list[TrialResult]:
     """Run ``trials`` insertions with the task's tree, one BLS learning across them (see the module docstring).
 
     ``store`` (a :class:`~skilldsl.nodes.bls.PolicyStore`) is created from the task when None; pass one to
-    continue learning. Deterministic for a given seed.
+    continue learning. ``learning=False`` keeps the initial BLS frozen (the ablation). Deterministic for a
+    given seed.
     """
     import skilldsl
     from skilldsl.compiler import compile_task
-    from skilldsl.nodes.bls import PolicyStore
     from skilldsl.runtime import run
 
     task = skilldsl.load_task(task_path)
-    store = PolicyStore() if store is None else store
+    if store is None:
+        store = _store(learning)
     results = []
     for i, offset in _progress(enumerate(start_offsets(trials, seed)), trials, "peg-ring (BLS)", progress):
         compiled = compile_task(task)
@@ -105,7 +107,19 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
     return results
 
 
-def spiral_points(pitch: float = 0.0012, step: float = 0.0012, radius: float = 0.0065) -> np.ndarray:
+def _store(learning: bool):
+    from skilldsl.nodes.bls import PolicyStore
+
+    class FrozenPolicyStore(PolicyStore):
+        """Records the updates a learning run would make, never applies them."""
+
+        def learn(self, spec, update) -> None:
+            self.updates.append(update)
+
+    return PolicyStore() if learning else FrozenPolicyStore()
+
+
+def spiral_points(pitch: float = 0.0010, step: float = 0.0009, radius: float = 0.0065) -> np.ndarray:
     """(K, 2) points [m] along the Archimedean spiral r = pitch * phi / (2 pi), ``step`` apart along the arc,
     out to ``radius``; the first is the centre."""
     points, phi = [np.zeros(2)], 0.0
@@ -146,7 +160,7 @@ def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attemp
 
 
 def run_blind_baseline(trials: int = 100, seed: int = 0, task_path: str | Path = DEFAULT_TASK,
-                       progress: bool | None = None, max_attempts: int = 80) -> list[TrialResult]:
+                       progress: bool | None = None, max_attempts: int = 150) -> list[TrialResult]:
     """The same start positions, no BLS: a blind spiral search from the estimate (see the module docstring)."""
     from skilldsl.compiler import compile_task
     from skilldsl.lang.loader import load_task
