@@ -1,6 +1,6 @@
 # pour_drink.yaml: the same task as pour_drink.task, in YAML (written by: skilldsl fmt pour_drink.task --to yaml).
 # POUR_DRINK, Algorithm 1 of the comparative study: PICK(container) -> PLACE_TO_ALIGN(drop_box) -> POUR(drop_box).
-# Offsets are in the tags' own axes [m]; see pour_drink.task for the frames of the tags and the TCP.
+# See pour_drink.task for the frames of the tags and the TCP behind the offsets, and why PICK uses DMP.
 task: pour_drink
 params:
   container:
@@ -12,9 +12,15 @@ params:
   grasp_offset:
     type: vector
     default: (0, 0.053, -0.0355)
-  align_offset:
+  box_centre:
     type: vector
-    default: (-0.05, 0.102, 0.1595)
+    default: (0, 0.102, -0.0605)
+  align_above:
+    type: vector
+    default: (0, 0.05, 0.22)
+  down:
+    type: vector
+    default: (180 deg, 0 deg, 0 deg)
   pour_angle:
     type: number
     default: 115 deg
@@ -25,7 +31,7 @@ markers:
 skills:
   pick:
     path: ../skills/pick
-    encoder: gmr
+    encoder: dmp
   place:
     path: ../skills/place
     encoder: gmr
@@ -39,6 +45,6 @@ tree:
   - skill: pick
     goal: pose(container).offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg)
   - skill: place
-    goal: pose(drop_box).offset(align_offset).rotate(z, 90 deg).rotate(x, 180 deg)
+    goal: pose(pose(drop_box).offset(box_centre).offset_world(align_above).position, down)
   - skill: pour
-    goal: pose(drop_box).offset(align_offset).rotate(z, 90 deg).rotate(x, 180 deg).rotate(x, pour_angle)
+    goal: pose(pose(drop_box).offset(box_centre).offset_world(align_above).position, down).rotate_world(x, pour_angle)
