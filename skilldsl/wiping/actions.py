@@ -5,8 +5,8 @@
   (``bb.wipe_resume``), skill 2's goals (``bb.wipe_leave``) and the camera's look-out pose
   (``bb.wipe_lookout``) to the blackboard.
 * ``action wipe_row(force = 10 N, tolerance = 2 cm, skill = "wipe")``: skill 3 (:mod:`skilldsl.wiping.wipe_row`).
-* ``condition off_track()``: the pad is farther than the tolerance from the current row's path, or it lost
-  contact (normal force below a quarter of the setpoint) while a row is in progress.
+* ``condition off_track()``: while a row is in progress, the pad is farther than the tolerance (in the table
+  plane) from where the row's path has it, or it lost contact (normal force below a quarter of the setpoint).
 * ``condition table_clear()``: perception (the wrist camera, now) sees no part outside the target zone.
 """
 
@@ -65,10 +65,10 @@ def make_wipe_row(force: float = 10.0, tolerance: float = 0.02, skill: str = "wi
 def off_track(env) -> bool:
     """``condition off_track()``: see the module docstring."""
     state = get_state(env.context)
-    if state.track is None:
+    if state.track is None or state.expected is None:
         return False
     pad = tcp_to_pad(env.robot.tcp_pose()).position
-    if state.track.deviation(pad) > state.tolerance:
+    if np.linalg.norm((pad - state.expected)[:2]) > state.tolerance:
         return True
     bias = state.bias if state.bias is not None else np.zeros(3)
     normal = float((np.asarray(env.robot.wrench(), dtype=float)[:3] - bias)[2])

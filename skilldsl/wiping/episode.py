@@ -58,6 +58,7 @@ class EpisodeResult:
     duration: float
     parts: int
     parts_in_zone: int
+    setpoint: float
     force_rms_error: float
     force_max_error: float
     force_samples: int
@@ -89,31 +90,56 @@ class PathRecorder:
 
 def run_episode(spec: EpisodeSpec, task_path: str | Path = TASK, trace: str | Path | None = None) -> EpisodeResult:
     """Run one episode (see the module docstring)."""
+    return run_wipe_task(task_path, spec.params(), seed=spec.seed, disturbances=spec.disturbances,
+                         parts=spec.parts, trace=trace, max_time=spec.max_time, name=spec.name)
+
+
+def plan_from_params(params: dict) -> WipePlan:
+    """The :class:`WipePlan` of a compiled wiping task's parameters (start, end, rows, spacing)."""
+    return WipePlan((float(params["start"][0]), float(params["start"][1])),
+                    (float(params["end"][0]), float(params["end"][1])),
+                    int(params.get("rows", 3)), float(params.get("spacing", 0.08)))
+
+
+def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed: int = 0,
+                  disturbances=(), parts: int = 12, trace: str | Path | None = None, max_time: float = 240.0,
+                  name: str = "run") -> EpisodeResult:
+    """Run the wiping task at ``task_path`` in a fresh wiping cell and score it.
+
+    ``params`` override the task's parameters (values, or strings as with ``--param``); the cell (zone, where
+    the parts lie) follows the task's effective start, end, rows and spacing. ``disturbances`` are
+    :class:`~skilldsl.wiping.disturbance.Disturbance` (times from the start of the run). This is what
+    ``skilldsl run tasks/wipe_table.task --disturb ...`` needs.
+    """
     import skilldsl.wiping  # noqa: F401 - registers the actions and conditions
     from skilldsl.api import compile as compile_task
     from skilldsl.api import load_task
     from skilldsl.runtime import run
 
-    plan = spec.plan()
-    compiled = compile_task(load_task(task_path), spec.params())
-    cell = make_cell(plan, spec.parts, spec.seed)
+    compiled = compile_task(load_task(task_path), params or {})
+    plan = plan_from_params(compiled.params)
+    setpoint = float(compiled.params.get("force", 10.0))
+    cell = make_cell(plan, parts, seed)
     try:
         robot = cell.robot
-        injector = DisturbanceInjector(robot, cell.wiper.body, list(spec.disturbances)).attach()
+        injector = DisturbanceInjector(robot, cell.wiper.body, list(disturbances)).attach()
         recorder = PathRecorder(robot.time)       # run-relative times, like the run's outcomes
         robot.add_step_callback(recorder)
         context = compiled.context(robot)
         state = WipeState()
         context.services[SERVICE] = state
-        result = run(compiled.tree, context, max_time=spec.max_time, trace=trace,
-                     metadata={"episode": spec.name, "seed": spec.seed})
+        result = run(compiled.tree, context, max_time=max_time, trace=trace,
+                     metadata={"task": compiled.task.name, "episode": name, "seed": seed,
+                               "disturbances": [d.to_dict() for d in disturbances]})
         in_zone = int(np.count_nonzero(plan.in_zone(part_positions(cell)))) if cell.cubes else 0
-        return _score(spec, result, state, injector, recorder, in_zone, recorder.time_origin)
+        return _score(name, parts, setpoint, result, state, injector, recorder, in_zone)
     finally:
         cell.robot.close()
 
 
-def _score(spec, result, state: WipeState, injector, recorder, in_zone: int, t0: float) -> EpisodeResult:
+def _score(name: str, parts: int, setpoint: float, result, state: WipeState, injector, recorder,
+           in_zone: int) -> EpisodeResult:
+    t0 = recorder.time_origin
     errors = np.array([s.force - s.setpoint for s in state.forces])
     rms = float(np.sqrt(np.mean(errors**2))) if errors.size else float("nan")
     worst = float(np.max(np.abs(errors))) if errors.size else float("nan")
@@ -126,8 +152,8 @@ def _score(spec, result, state: WipeState, injector, recorder, in_zone: int, t0:
     recoveries = sum(1 for node, start, end, status in segments if node == "wipe_reach" and status == "SUCCESS"
                      and any(-0.05 <= start - (t - t0) < 0.5 for t, _ in state.off_track_events))
     return EpisodeResult(
-        name=spec.name, success=result.status == "SUCCESS" and in_zone == spec.parts, status=result.status,
-        reason=result.reason, duration=result.duration, parts=spec.parts, parts_in_zone=in_zone,
+        name=name, success=result.status == "SUCCESS" and in_zone == parts, status=result.status,
+        reason=result.reason, duration=result.duration, parts=parts, parts_in_zone=in_zone, setpoint=setpoint,
         force_rms_error=rms, force_max_error=worst, force_samples=int(errors.size), recoveries=recoveries,
         off_track=len(state.off_track_events), disturbances=[list(d) for d in injector.log], skill_runs=runs,
         path=recorder.array(), segments=segments)

@@ -85,7 +85,7 @@ class WipePlan:
         offset compensated roughly by standing back along the direction)."""
         first, last = self.row_points(0), self.row_points(self.rows - 1)
         centre = (first[0] + first[1] + last[0] + last[1]) / 4 + 0.04 * self.direction
-        return Pose(centre + [0.0, 0.0, height], self.orientation) * Pose(np.zeros(3))
+        return Pose(centre + [0.0, 0.0, height], self.orientation)
 
     def along(self, xy: np.ndarray) -> np.ndarray:
         """Signed distance [m] of points (N, 2|3) beyond the end line, along the direction."""

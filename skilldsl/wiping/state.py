@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from skilldsl.geometry import Pose
-
 from skilldsl.wiping.plan import APPROACH_HEIGHT, WipePlan
 from skilldsl.wiping.track import Track
 
@@ -45,10 +44,12 @@ class WipeState:
     forces: list[ForceSample] = field(default_factory=list)
     off_track_events: list[tuple[float, str]] = field(default_factory=list)
     rows_done: int = 0
+    expected: np.ndarray | None = None      # where the path has the pad now (while a row is wiped) [m]
     parts_seen: tuple[int, int] = (0, 0)   # (seen, outside the zone) at the last look
 
     def start_pass(self, plan: WipePlan) -> None:
         self.plan, self.row, self.path, self.track, self.resume = plan, 0, None, None, 0
+        self.expected = None
         self.passes += 1
 
     def resume_pose(self):
@@ -61,7 +62,7 @@ class WipeState:
     def finish_row(self) -> None:
         self.rows_done += 1
         self.row += 1
-        self.path, self.track, self.resume = None, None, 0
+        self.path, self.track, self.resume, self.expected = None, None, 0, None
 
 
 def get_state(context) -> WipeState:

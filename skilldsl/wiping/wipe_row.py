@@ -5,7 +5,8 @@ rotated to the row's direction) and streams it to the robot one control step at 
 position follows the taught path (plus the compliance offset a push causes), the normal position follows
 :class:`~skilldsl.wiping.force.ContactForceController` on the wrist F/T sensor's normal force (tared out of
 contact). It first lowers the pad until contact (the path waits), then wipes. It FAILS when the tool leaves
-its track (pad farther than the tolerance from the path) or loses contact, keeping where it was so that the
+its track (pad farther than the tolerance, in the table plane, from where the path has it now: pushed
+sideways, ahead or back) or loses contact, keeping where it was so that the
 next run continues from there (``bb.wipe_resume``, skill 1's goal); it SUCCEEDS at the end of the row.
 """
 
@@ -101,9 +102,11 @@ class WipeRow(Leaf):
         force = wrench[:3] - (state.bias if state.bias is not None else 0.0)
         normal = float(force @ NORMAL)
         pad = tcp_to_pad(robot.tcp_pose()).position
-        k, deviation = state.track.nearest(pad)
+        k, _ = state.track.nearest(pad)
         if self.contact.made:
             state.resume = max(0, min(int(self.index), k) - int(RESUME_BACK / dt))
+        state.expected = state.track.points[int(self.index)]
+        deviation = float(np.linalg.norm((pad - state.expected)[:2]))
         if deviation > self.tolerance:
             return self._leave(f"off track: the tool is {deviation * 100:.1f} cm from the wiping path "
                                f"(tolerance {self.tolerance * 100:.1f} cm)")

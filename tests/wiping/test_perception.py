@@ -1,0 +1,35 @@
+"""table_clear()'s perception: red parts found in a wrist-camera image where they really are."""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pybullet")
+
+from skilldsl.nodes.primitives import min_jerk_line  # noqa: E402
+from skilldsl.robot.base import MotionStatus  # noqa: E402
+from skilldsl.wiping.cell import make_cell, part_positions  # noqa: E402
+from skilldsl.wiping.perception import detect_parts, part_mask  # noqa: E402
+from skilldsl.wiping.plan import WipePlan  # noqa: E402
+
+
+def test_mask_keeps_red_only():
+    rgb = np.array([[[230, 20, 20], [158, 140, 115], [50, 150, 230], [240, 240, 240]]], dtype=np.uint8)
+    assert part_mask(rgb).tolist() == [[True, False, False, False]]
+
+
+def test_every_part_is_seen_from_the_lookout_within_5_mm():
+    plan = WipePlan((0.48, -0.12), (0.48, 0.10), rows=3)        # the rotated set-up of experiment 3
+    cell = make_cell(plan, parts=10, seed=4)
+    robot = cell.robot
+    try:
+        robot.execute(min_jerk_line(robot.tcp_pose(), plan.lookout(), 3.0))
+        while robot.motion().status is MotionStatus.RUNNING:
+            robot.advance(0.02)
+        seen = detect_parts(robot.camera_frame())
+        truth = part_positions(cell)
+        assert len(seen) == len(truth) == 10
+        gaps = [np.min(np.linalg.norm(truth[:, :2] - s[:2], axis=1)) for s in seen]
+        assert max(gaps) < 0.005
+        assert not plan.in_zone(seen).any()       # scattered in the rows' band, none in the zone yet
+    finally:
+        robot.close()
