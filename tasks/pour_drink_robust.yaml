@@ -7,15 +7,21 @@ params:
   drop_box:
     type: marker
     default: box
-  align_offset:
+  grasp_offset:
     type: vector
-    default: (0.2, 0.08, -0.06)
-  pour_shift:
-    type: number
-    default: 0.02
+    default: (0, 0.053, -0.0355)
+  box_centre:
+    type: vector
+    default: (0, 0.102, -0.0605)
+  align_above:
+    type: vector
+    default: (0, 0.05, 0.22)
+  down:
+    type: vector
+    default: (180 deg, 0 deg, 0 deg)
   pour_angle:
     type: number
-    default: -120 deg
+    default: 115 deg
   attempts:
     type: number
     default: 3
@@ -26,7 +32,7 @@ markers:
 skills:
   pick:
     path: ../skills/pick
-    encoder: gmr
+    encoder: dmp
   place:
     path: ../skills/place
     encoder: gmr
@@ -74,26 +80,20 @@ subtrees:
             m: obj
           - gripper: open
           - skill: pick
-            goal: pose(obj)
+            goal: pose(obj).offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg)
           - condition: holding()
   align:
     params:
       target:
         type: marker
-      offset:
-        type: vector
     tree:
       fallback: memory
       name: aligned
       children:
-      - condition: near(tcp(), pose(target).offset(offset), 1.5 cm, 10 deg)
-      - sequence: memory
-        name: align
-        children:
-        - subtree: see
-          m: target
-        - skill: place
-          goal: pose(target).offset(offset)
+      - condition: near(tcp(), pose(pose(target).offset(box_centre).offset_world(align_above).position, down), 1.5
+          cm, 10 deg)
+      - skill: place
+        goal: pose(pose(target).offset(box_centre).offset_world(align_above).position, down)
 tree:
   retry: attempts
   child:
@@ -104,12 +104,10 @@ tree:
       obj: container
     - subtree: align
       target: drop_box
-      offset: align_offset
     - condition: holding()
     - subtree: align
       target: drop_box
-      offset: align_offset
     - guard: holding()
       child:
         skill: pour
-        goal: pose(drop_box).offset(0, pour_shift, 0).rotate(z, pour_angle)
+        goal: pose(pose(drop_box).offset(box_centre).offset_world(align_above).position, down).rotate_world(x, pour_angle)
