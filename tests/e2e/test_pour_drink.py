@@ -1,0 +1,122 @@
+"""The main job end to end: POUR_DRINK on the PyBullet xArm6 with goals from ArUco perception.
+
+* the README's first command, ``skilldsl run tasks/pour_drink.task``, on a fresh copy of the task and the
+  skills (no trained models): it trains what is missing, prints each skill's outcome and succeeds;
+* the same episode scored from ground truth (container lifted between the fingers, aligned upright over
+  the box, at least 80% of the particles in the box);
+* a blind camera (all-black frames) makes the task fail with "marker not visible" before anything moves;
+* the task files' goal expressions, evaluated on the true tag poses, are the teacher's grasp, align and
+  pour poses (:mod:`skilldsl.teaching.scenarios`), and the .task and .yaml files are the same task.
+
+About 1 minute in all on one core (three episodes of ~45 s robot time at >= 10x real time, plus training).
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+TASK = ROOT / "tasks" / "pour_drink.task"
+SKILLS = ("pick", "place", "pour")
+
+
+def _fresh_checkout(tmp_path: Path) -> Path:
+    """tasks/pour_drink.task and the three skill folders (settings and demonstrations only) under tmp_path."""
+    (tmp_path / "tasks").mkdir()
+    shutil.copy(TASK, tmp_path / "tasks" / TASK.name)
+    for skill in SKILLS:
+        source, target = ROOT / "skills" / skill, tmp_path / "skills" / skill
+        target.mkdir(parents=True)
+        shutil.copy(source / "skill.yaml", target / "skill.yaml")
+        shutil.copytree(source / "demos", target / "demos")
+    return tmp_path / "tasks" / TASK.name
+
+
+def test_main_job_trains_what_is_missing_and_succeeds(tmp_path):
+    task = _fresh_checkout(tmp_path)
+    done = subprocess.run([sys.executable, "-m", "skilldsl.cli", "run", str(task), "--robot", "pybullet"],
+                          capture_output=True, text=True, timeout=170, cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    lines = done.stdout.splitlines()
+    for skill in SKILLS:
+        assert any(line.split()[:2] == [skill, "SUCCESS"] for line in lines), done.stdout
+        assert (tmp_path / "skills" / skill / "models").is_dir()     # trained on first use
+    assert "task pour_drink: SUCCESS" in done.stdout
+    assert "training" in done.stderr
+
+
+def test_pour_drink_scored_from_ground_truth_succeeds():
+    from skilldsl.api import load_task
+    from skilldsl.evaluation.episode import run_scored
+    from skilldsl.sim.scene import study_scenarios
+
+    result = run_scored(load_task(TASK), study_scenarios()[1].to_dict(), seed=1)
+    assert result["tree_status"] == "SUCCESS", result["tree_reason"]
+    assert result["skill_success"] == {"pick": True, "place": True, "pour": True}, result["first_failure"]
+    pour = next(r for r in result["runs"] if r["kind"] == "pour")
+    assert pour["details"]["fraction_in_box"] >= 0.8
+    assert result["collisions"] == 0
+    # perception, not ground truth, gave the goals: their errors are small but not zero
+    assert 0.0 < result["perception"]["position_mm_max"] < 5.0
+
+
+def test_blind_camera_fails_with_marker_not_visible():
+    from skilldsl.api import run_task
+    from skilldsl.robot.base import CameraFrame
+    from skilldsl.sim import PyBulletRobot
+    from skilldsl.sim.scene import study_scenarios
+
+    with PyBulletRobot(study_scenarios()[0], seed=0) as robot:
+        camera = robot.camera
+        real = camera.capture
+
+        def black(tcp_pose, time=0.0) -> CameraFrame:
+            frame = real(tcp_pose, time)
+            return CameraFrame(np.zeros_like(frame.rgb), frame.depth, frame.intrinsics, frame.camera_pose, frame.time)
+
+        camera.capture = black
+        start = robot.tcp_pose()
+        result = run_task(TASK, robot=robot)
+        assert result.status == "FAILURE"
+        pick = result.skills()[0]
+        assert pick.status == "FAILURE" and "not visible" in pick.message, pick.message
+        assert len(result.skills()) == 1                  # nothing after PICK ran
+        assert robot.tcp_pose().distance_to(start)[0] < 1e-3   # and the arm never moved
+
+
+@pytest.mark.parametrize("name", ["pour_drink", "pour_drink_robust"])
+def test_task_and_yaml_are_the_same_task(name):
+    from skilldsl.api import load_task
+    from skilldsl.lang.format import to_task
+
+    task, yaml = (load_task(ROOT / "tasks" / f"{name}.{ext}") for ext in ("task", "yaml"))
+    assert to_task(task) == to_task(yaml)
+
+
+def test_goal_expressions_are_the_teachers_frames():
+    """The goals of pour_drink's three skill calls on the true tag poses are the poses the teacher used."""
+    from skilldsl.api import compile as compile_task
+    from skilldsl.api import load_task
+    from skilldsl.evaluation.judge import _TruthRobot
+    from skilldsl.nodes import SkillAction
+    from skilldsl.nodes.context import RunContext
+    from skilldsl.sim import PyBulletRobot, scoring
+    from skilldsl.sim.scene import random_scene
+    from skilldsl.teaching.scenarios import GRASP_IN_CONTAINER, align_pose, pour_pose
+
+    task = load_task(TASK)
+    compiled = compile_task(task)
+    leaves = {n.binding.name: n for n in compiled.root.iterate() if isinstance(n, SkillAction)}
+    with PyBulletRobot(random_scene(3, particles=0), seed=0) as robot:
+        context = RunContext(_TruthRobot(robot), params=dict(compiled.params), marker_ids=dict(task.marker_ids))
+        container, box = scoring.object_pose(robot, "container"), scoring.object_pose(robot, "drop_box")
+        expected = {"pick": container * GRASP_IN_CONTAINER, "place": align_pose(box), "pour": pour_pose(box)}
+        for skill, pose in expected.items():
+            distance, angle = leaves[skill].goal(context.environment()).distance_to(pose)
+            assert distance < 1e-3 and angle < 0.5, (skill, distance, angle)
