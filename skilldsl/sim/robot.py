@@ -4,9 +4,9 @@ Clock: the robot's time is simulation time (physics steps of ``time_step``, 10 m
 steps the physics. A trajectory is checked and solved into a joint plan before it runs (IK every
 ``SafetyLimits.plan_period``, 40 ms); the joint targets are interpolated at every physics step (the servo
 loop); monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period`` (20 ms).
-Defaults were chosen for speed with fidelity: 100 Hz physics with 10 solver iterations keeps grasps, pours
-and tracking (0.1 mm) intact and runs a POUR_DRINK episode, camera included, over 10x faster than real time
-(see benchmarks/bench_sim.py).
+Defaults were chosen for speed with fidelity: 100 Hz physics with 10 solver iterations keeps grasps and
+pours intact, tracks 10 s lines and circles within about 2 mm / 0.6 deg (1 mm RMS), and runs a POUR_DRINK
+episode, camera included, over 10x faster than real time (see benchmarks/bench_sim.py).
 
 Sensing is the robot's own: joint encoders (TCP by forward kinematics), finger joint angles and finger pad
 contacts (``holding``), the wrist F/T sensor (``wrench``), and the wrist RGB-D camera whose images
