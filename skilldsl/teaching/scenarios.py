@@ -35,7 +35,7 @@ import numpy as np
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.teaching.motion import via_point_motion
-from skilldsl.teaching.teacher import TeacherStyle, plan_pick, plan_place, plan_pour, record
+from skilldsl.teaching.teacher import TeacherStyle, _bowed_midpoint, _with_dwell, plan_pour, record
 
 #: TCP pointing down (z along -z of the base), x along the base x axis.
 DOWN = np.array([1.0, 0.0, 0.0, 0.0])
@@ -51,6 +51,9 @@ TEACHING_SEED_OFFSET = 900_000
 #: How far [m] and how much [deg] about the vertical a PICK starts from the home pose.
 START_RANGE_M = (0.05, 0.05, 0.04)
 START_YAW_DEG = 20.0
+#: Share of a PICK or PLACE demonstration spent still at the goal (closing the gripper): a fixed share, so
+#: every demonstration arrives at the same phase.
+DWELL_FRACTION = 0.15
 SKILLS = ("pick", "place", "pour")
 #: demonstrations per skill in the comparative study
 STUDY_COUNTS = {"pick": 9, "place": 5, "pour": 6}
@@ -127,12 +130,38 @@ def _pick_start(robot, rng: np.random.Generator) -> Pose:
     return robot.tcp_pose()
 
 
+def segmented_motion(segments: list[list[Pose]], fractions: list[float], style: TeacherStyle,
+                     rng: np.random.Generator, gripper: float, closing: bool | None) -> Trajectory:
+    """A teacher's motion in stages that each end at rest (go above the object, pause, go down), each
+    stage taking its ``fractions`` share of the motion time, then the dwell that switches the gripper.
+
+    Every demonstration of a skill then reaches the same stage at the same phase, so phase-indexed
+    encoders (GMR) average like with like: the final descent stays vertical instead of mixing the
+    descent of one demonstration with the transfer of another.
+    """
+    moving = style.duration_s - style.dwell_s
+    parts, t0 = [], 0.0
+    for via, fraction in zip(segments, fractions, strict=True):
+        part = via_point_motion(via, moving * fraction, gripper=(gripper, gripper), tremor_m=style.tremor_m,
+                                tremor_deg=style.tremor_deg, rng=rng)
+        keep = slice(1, None) if parts else slice(None)
+        parts.append(Trajectory(part.t[keep] + t0, part.position[keep], part.quaternion[keep], part.gripper[keep]))
+        t0 = parts[-1].t[-1]
+    motion = Trajectory(*(np.concatenate([getattr(p, k) for p in parts]) for k in ("t", "position", "quaternion",
+                                                                                    "gripper")))
+    return _with_dwell(motion, style, closing=closing)
+
+
 def _demonstrate_pick(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
     from skilldsl.sim import scoring
 
     start = _pick_start(robot, rng)
     goal = _truth(robot, "container") * GRASP_IN_CONTAINER
-    demo = record(robot, plan_pick(start, goal, dataclasses.replace(style, dwell_s=1.5), rng), gripper="command")
+    above = goal.translated([0.0, 0.0, style.approach_height_m], frame="world")
+    style = dataclasses.replace(style, dwell_s=DWELL_FRACTION * style.duration_s)
+    plan = segmented_motion([[start, _bowed_midpoint(start, above, style.bow_m), above], [above, goal]],
+                            [0.7, 0.3], style, rng, gripper=1.0, closing=True)
+    demo = record(robot, plan, gripper="command")
     _move(robot, robot.tcp_pose().translated([0.0, 0.0, 0.05], frame="world"), 1.5, 0.0)  # does it hold?
     if not scoring.lifted_between_fingers(robot, "container"):
         return demo, goal, "the container was not lifted between the fingers"
@@ -144,7 +173,13 @@ def _demonstrate_place(robot, style: TeacherStyle, rng: np.random.Generator) -> 
 
     _grasp_container(robot)
     goal = align_pose(_truth(robot, "drop_box"))
-    demo = record(robot, plan_place(robot.tcp_pose(), goal, style, rng, release=False), gripper="command")
+    style = dataclasses.replace(style, dwell_s=DWELL_FRACTION * style.duration_s)
+    start = robot.tcp_pose()
+    lift = start.translated([0.0, 0.0, style.approach_height_m], frame="world")
+    above = goal.translated([0.0, 0.0, style.approach_height_m], frame="world")
+    plan = segmented_motion([[start, lift], [lift, _bowed_midpoint(lift, above, style.bow_m), above],
+                             [above, goal]], [0.2, 0.55, 0.25], style, rng, gripper=0.0, closing=None)
+    demo = record(robot, plan, gripper="command")
     tilt = scoring.tilt_deg(_truth(robot, "container"))
     distance, _ = robot.tcp_pose().distance_to(goal)
     if not scoring.lifted_between_fingers(robot, "container"):
