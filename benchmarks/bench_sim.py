@@ -26,7 +26,7 @@ from skilldsl.robot import MotionStatus
 from skilldsl.sim import scoring
 from skilldsl.sim.robot import PyBulletRobot, RobotConfig
 from skilldsl.sim.safety import plan_motion
-from skilldsl.sim.scene import BOX_MARKER, CONTAINER_MARKER, object_from_tag, study_scenarios
+from skilldsl.sim.scene import BOX_MARKER, CONTAINER_MARKER, LOOK_POSE, object_from_tag, study_scenarios
 
 DOWN = np.array([1.0, 0.0, 0.0, 0.0])
 GRASP_HEIGHT = 0.055      # TCP above the container's bottom [m]
@@ -84,7 +84,7 @@ def episode(scenario: int, particles: int, config: RobotConfig | None = None) ->
     timers.wrap(robot_module, "plan_motion", "planning")
     try:
         # look at the whole table: the image's long side along the table's width (base y)
-        move(robot, Pose([0.38, 0.0, 0.42], DOWN).rotated([0, 0, 1], np.pi / 2, frame="world"), 2.0, 1.0)
+        move(robot, LOOK_POSE, 2.0, 1.0)
         start = time.perf_counter()
         seen = robot.observe_markers()
         detect = time.perf_counter() - start

@@ -35,9 +35,10 @@ GLASS_MARKER = 3
 SPOT_MARKERS = (10, 11, 12, 13)
 MARKER_SIZE_M = 0.030
 DEFAULT_PARTICLES = 24
-#: A TCP pose from which the wrist camera sees the tags of every standard and random scene: 42 cm above the
-#: table over its middle, pointing down, turned 90 deg so that the image's long side spans the table's width.
-LOOK_POSE = Pose([0.38, 0.0, 0.42], [1.0, 0.0, 0.0, 0.0]).rotated([0.0, 0.0, 1.0], np.pi / 2, frame="world")
+#: A TCP pose from which the wrist camera sees the tags of every standard and random scene (checked on the
+#: four scenarios and random scenes 0-19): 46 cm above the table over its middle, pointing down, turned
+#: 90 deg so that the image's long side spans the table's width. The arm's home pose is this pose.
+LOOK_POSE = Pose([0.36, 0.0, 0.46], [1.0, 0.0, 0.0, 0.0]).rotated([0.0, 0.0, 1.0], np.pi / 2, frame="world")
 
 
 @dataclass(frozen=True)
