@@ -2,6 +2,12 @@
 # see peg_ring.task for the commented version.
 task: peg_ring
 params:
+  estimate:
+    type: vector
+    default: (0.4, 0, 0)
+  search_radius:
+    type: number
+    default: 8 mm
   approach_z:
     type: number
     default: 58 mm
@@ -46,7 +52,7 @@ policies:
       n_feature_groups: 6
       nodes_per_group: 8
       n_enhancement: 60
-      ridge: 0.001
+      ridge: 0.0001
       input_scaling: '"none"'
       seed: 0
     data: peg_ring_init.csv
@@ -68,7 +74,8 @@ tree:
             skill: move
             goal: tcp().offset_world(0, 0, -insert_depth)
             duration: insert_time
-        - condition: tcp().z < inserted_z or norm(force() - f_d) < h2
+        - condition: tcp().z < inserted_z and norm(force() - f_d) < h2 and distance(tcp().position, (estimate.x,
+            estimate.y, tcp().z)) < search_radius
       - force_failure:
           sequence: memory
           name: correct

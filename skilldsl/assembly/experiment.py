@@ -86,8 +86,9 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
         store = _store(learning)
     results = []
     for i, offset in _progress(enumerate(start_offsets(trials, seed)), trials, "peg-ring (BLS)", progress):
-        compiled = compile_task(task)
-        robot = PegRingRobot(np.asarray(RING_XY) + offset, seed=seed * 100_003 + i)
+        estimate = np.asarray(RING_XY) + offset
+        compiled = compile_task(task, params={"estimate": np.array([estimate[0], estimate[1], 0.0])})
+        robot = PegRingRobot(estimate, seed=seed * 100_003 + i)
         points: list[list[float]] = []
 
         def listener(outcome, robot=robot, points=points):

@@ -53,7 +53,8 @@ def evaluate_peg_ring(task_path: str | Path = DEFAULT_TASK, trials: int = 100, s
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    jobs = [(name, str(task_path), trials, seed) for name in campaigns]
+    # the slowest campaign (the blind search) first, so that it overlaps with the others
+    jobs = [(name, str(task_path), trials, seed) for name in sorted(campaigns, key=lambda n: n != "spiral")]
     if workers > 1:
         with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
             done = dict(pool.map(_campaign, *zip(*jobs, strict=True)))
