@@ -62,6 +62,7 @@ class RobotConfig:
     camera_rgb_noise: float = 2.0        # std of pixel noise [intensity levels]
     camera_depth_noise: float = 0.0005   # std of depth noise [m]
     grasp_squeeze: float = 0.02       # rad the fingers close past first contact on a welded grasp
+    release_margin: float = 0.05      # rad a request must open beyond the fingers to release a welded grasp
     force_noise: float = 0.05
     torque_noise: float = 0.003
     hand_eye: Pose = CAMERA_IN_TCP
@@ -121,7 +122,7 @@ class PyBulletRobot(Robot):
         self._plan: JointPlan | None = None
         self._path: CartesianPath | None = None
         self._plan_start = 0.0
-        self._gripper_target = grip
+        self._gripper_target = self._motor_q = grip
         self.arm.command_gripper(grip)
         self._grip_previous = grip
         self._gripper_kind = False
@@ -247,13 +248,19 @@ class PyBulletRobot(Robot):
         self._motion = MotionState(MotionStatus.RUNNING)
 
     def _command_gripper(self, q: float) -> None:
-        if abs(q - self._gripper_target) > 1e-4:
-            # On a welded grasp the fingers stay where they stopped on the object while the command still
-            # says close (a trajectory's gripper channel ramping towards closed must not squeeze them on
-            # through the object's walls); a command to open moves them (and releases the weld).
-            if self.grasp.constraint is None or q <= gripper_q(0.5):
-                self.arm.command_gripper(q)
+        """Request gripper angle ``q`` [rad]. On a welded grasp the fingers stay where they stopped on the
+        object unless the request opens them by more than ``release_margin`` beyond where they are: a
+        trajectory's gripper channel still ramping towards closed must not squeeze them on through the
+        object's walls, and one that carries the measured opening (``move home`` while holding) keeps the
+        grip. A request that opens them releases the weld."""
         self._gripper_target = q
+        if self.grasp.constraint is not None:
+            if q >= self.arm.joint_state()[2] - self.config.release_margin:
+                return
+            self.grasp.release()
+        if abs(q - self._motor_q) > 1e-4:
+            self.arm.command_gripper(q)
+            self._motor_q = q
 
     def _follow_gripper_channel(self, elapsed: float) -> None:
         self._command_gripper(gripper_q(self._path.gripper_at(elapsed)))
@@ -274,14 +281,14 @@ class PyBulletRobot(Robot):
         return gripper_opening(self.arm.joint_state()[2])
 
     def holding(self) -> bool:
-        """Closed on something: commanded to close, fingers stopped short of closed, and both pads in contact
-        (or the grip made when they were still holds)."""
-        grip = self.arm.joint_state()[2]
-        closing = self._gripper_target > gripper_q(0.5)
-        if not closing or grip > gripper_q(0.0) - 0.03:
-            return False
+        """Closed on something: the grip made when both pads touched the object still holds, or the fingers
+        are commanded to squeeze, stopped short of closed, with both pads in contact."""
         if self.grasp.constraint is not None:
-            return True      # the gripper's grip (made when both pads touched the object) still holds
+            return True
+        grip = self.arm.joint_state()[2]
+        squeezing = self._gripper_target > grip + 0.02
+        if not squeezing or grip > gripper_q(0.0) - 0.03:
+            return False
         left, right = self.arm.finger_contacts()
         return bool(left and right)
 
@@ -291,15 +298,15 @@ class PyBulletRobot(Robot):
         grip_speed = abs(grip - self._grip_previous) / self.control_period
         self._grip_previous = grip
         self._update_gripper_motion(grip, grip_speed)
-        closing = self._gripper_target >= grip - 0.02 and self._gripper_target > gripper_q(0.5)
-        if closing or self.grasp.constraint is not None:
+        squeezing = self._gripper_target > grip + 0.02
+        if squeezing and self.grasp.constraint is None:
             left, right = self.arm.finger_contacts()
-            welded_before = self.grasp.constraint is not None
-            self.grasp.update(closing, left, right)
-            if self.grasp.constraint is not None and not welded_before:
+            self.grasp.update(True, left, right)
+            if self.grasp.constraint is not None:
                 # Like a force-limited gripper stopping on contact: hold the fingers just past where they met
                 # the object instead of squeezing on through its walls.
-                self.arm.command_gripper(min(self._gripper_target, grip + self.config.grasp_squeeze))
+                self._motor_q = min(self._gripper_target, grip + self.config.grasp_squeeze)
+                self.arm.command_gripper(self._motor_q)
         if self._plan is not None:
             self._track()
         for callback in self._callbacks:

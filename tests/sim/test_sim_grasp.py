@@ -49,6 +49,10 @@ def test_grasp_lifts_the_cup_and_release_leaves_it_upright(cup_robot):
     # the wrist sensor feels the cup's weight (0.15 kg), and only that
     weight = np.mean([robot.wrench() for _ in range(20)], axis=0)
     assert abs(weight[2] + CUP.mass * 9.81) < 0.3 and np.linalg.norm(weight[:2]) < 0.3, weight
+    # a motion whose gripper channel carries the measured opening (as "move home" does) keeps the grip
+    opening = robot.gripper_opening()
+    assert move_to(robot, above(0.42, 0.0, 0.22), 2.0, gripper=opening).status is MotionStatus.SUCCEEDED
+    assert robot.holding() and scoring.lifted_between_fingers(robot, "cup")
     target = Pose([0.45, -0.05, 0.0])
     assert move_to(robot, above(0.45, -0.05, GRASP_Z + 0.004), 3.0, gripper=0.0).status is MotionStatus.SUCCEEDED
     robot.set_gripper(1.0)
