@@ -81,7 +81,7 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
     from skilldsl.compiler import compile_task
     from skilldsl.runtime import run
 
-    task = skilldsl.load_task(task_path)
+    task = task_path if hasattr(task_path, "policies") else skilldsl.load_task(task_path)
     if store is None:
         store = _store(learning)
     results = []
@@ -106,6 +106,24 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
         finally:
             robot.close()
     return results
+
+
+def wrench_only_task(task, data_path: str | Path, seed: int = 0):
+    """The paper's exact policy: the task with the ring policy's inputs cut to the wrench (its first two input
+    expressions), with an initial data set for those inputs collected now into ``data_path``."""
+    import dataclasses
+
+    from skilldsl.assembly.dataset import collect_initial_dataset
+    from skilldsl.compiler import compile_task
+    from skilldsl.nodes.bls import save_policy_data
+
+    policy = task.policy("ring")
+    lean = dataclasses.replace(policy, inputs=policy.inputs[:2], data=str(Path(data_path).resolve()))
+    variant = dataclasses.replace(task, policies=tuple(lean if p.name == "ring" else p for p in task.policies))
+    variant = dataclasses.replace(variant, path=task.path)
+    X, Y = collect_initial_dataset(variant, compile_task(variant).params, seed=seed)
+    save_policy_data(data_path, X, Y, list(lean.outputs))
+    return variant
 
 
 def _store(learning: bool):

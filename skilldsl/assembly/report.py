@@ -5,6 +5,7 @@
 - ``bls``: the task's tree with one BLS learning across all trials (the paper's experiment);
 - ``bls_frozen``: the same tree and initial BLS, never updated (what learning adds);
 - ``spiral``: the blind baseline, no BLS, a spiral search around the estimate;
+- ``bls_wrench_only`` (on request): the paper's exact BLS input, the wrench alone, with its own initial data;
 
 and writes to ``out_dir``: ``peg_ring_report.json`` (every trial), ``peg_ring_table.md`` (attempts per block
 of 10 trials), ``peg_ring_attempts.png`` (attempts per trial) and ``peg_ring_points.png`` (the paper's
@@ -34,8 +35,14 @@ CAMPAIGNS = ("bls", "bls_frozen", "spiral")
 PAPER = {"first": 11.7, "after_20": 3.4}
 
 
-def _campaign(name: str, task_path: str, trials: int, seed: int) -> tuple[str, list[dict]]:
-    if name == "bls":
+def _campaign(name: str, task_path: str, trials: int, seed: int, out_dir: str = ".") -> tuple[str, list[dict]]:
+    if name == "bls_wrench_only":
+        import skilldsl
+        from skilldsl.assembly.experiment import wrench_only_task
+
+        variant = wrench_only_task(skilldsl.load_task(task_path), Path(out_dir) / "peg_ring_init_wrench.csv")
+        results = run_peg_ring_trials(trials, seed, variant, progress=False)
+    elif name == "bls":
         results = run_peg_ring_trials(trials, seed, task_path, progress=False)
     elif name == "bls_frozen":
         results = run_peg_ring_trials(trials, seed, task_path, progress=False, learning=False)
@@ -54,7 +61,7 @@ def evaluate_peg_ring(task_path: str | Path = DEFAULT_TASK, trials: int = 100, s
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     # the slowest campaign (the blind search) first, so that it overlaps with the others
-    jobs = [(name, str(task_path), trials, seed) for name in sorted(campaigns, key=lambda n: n != "spiral")]
+    jobs = [(name, str(task_path), trials, seed, str(out)) for name in sorted(campaigns, key=lambda n: n != "spiral")]
     if workers > 1:
         with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
             done = dict(pool.map(_campaign, *zip(*jobs, strict=True)))
