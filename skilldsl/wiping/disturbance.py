@@ -15,7 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
 
 from skilldsl.errors import UserError
 
@@ -125,6 +124,8 @@ class DisturbanceInjector:
             self._pull(current)
 
     def _pull(self, disturbance: Disturbance) -> None:
+        import pybullet as p
+
         force = np.asarray(disturbance.force, dtype=float)
         size = float(np.linalg.norm(force))
         if size == 0:
@@ -137,6 +138,8 @@ class DisturbanceInjector:
         p.changeConstraint(self._constraint, jointChildPivot=target, maxForce=size, physicsClientId=self.client)
 
     def _release(self) -> None:
+        import pybullet as p
+
         if self._constraint is not None:
             p.removeConstraint(self._constraint, physicsClientId=self.client)
             self._constraint = None

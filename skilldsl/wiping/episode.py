@@ -65,6 +65,7 @@ class EpisodeResult:
     recoveries: int
     off_track: int
     disturbances: list = field(default_factory=list)
+    pushed_during: list = field(default_factory=list)   # the skill running when each push began
     skill_runs: dict = field(default_factory=dict)
     path: np.ndarray | None = field(default=None, repr=False)
     segments: list = field(default_factory=list, repr=False)
@@ -156,4 +157,13 @@ def _score(name: str, parts: int, setpoint: float, result, state: WipeState, inj
         reason=result.reason, duration=result.duration, parts=parts, parts_in_zone=in_zone, setpoint=setpoint,
         force_rms_error=rms, force_max_error=worst, force_samples=int(errors.size), recoveries=recoveries,
         off_track=len(state.off_track_events), disturbances=[list(d) for d in injector.log], skill_runs=runs,
+        pushed_during=[_running_at(segments, start) for start, _ in injector.log],
         path=recorder.array(), segments=segments)
+
+
+def _running_at(segments, time: float) -> str:
+    """The skill or action (last path component) that was running at ``time`` [s], or "" between them."""
+    for node, start, end, _ in segments:
+        if start <= time < end and node != "wipe_plan":
+            return node
+    return ""

@@ -29,7 +29,7 @@ SUCCESS_GOAL, FORCE_RMS_GOAL = 0.95, 0.20
 
 def paper_experiments(seed: int = 0, force: float = 10.0) -> list[EpisodeSpec]:
     """Experiments 1-3 (see the module docstring)."""
-    pushes = (Disturbance(5.5, 1.5, (0.0, 40.0, 0.0)), Disturbance(17.5, 1.5, (-20.0, -35.0, 0.0)))
+    pushes = (Disturbance(5.5, 1.5, (0.0, 40.0, 0.0)), Disturbance(19.5, 1.5, (-20.0, -35.0, 0.0)))
     return [
         EpisodeSpec("experiment 1", seed=seed, force=force),
         EpisodeSpec("experiment 2", seed=seed, force=force, disturbances=pushes),

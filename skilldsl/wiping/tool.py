@@ -16,8 +16,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import pybullet as p
-
 from skilldsl.geometry import Pose
 
 #: Pad bottom face in the TCP frame [m]: 3.5 cm beyond the TCP (3 cm below the fingertips of the open hand).
@@ -53,6 +51,8 @@ class Wiper:
     """A wiper bar of ``spec`` welded to ``robot``'s gripper base (a :class:`~skilldsl.sim.PyBulletRobot`)."""
 
     def __init__(self, robot, spec: WiperSpec | None = None) -> None:
+        import pybullet as p
+
         self.spec = spec or WiperSpec()
         self.client = robot.world.client
         s = self.spec
