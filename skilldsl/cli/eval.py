@@ -99,6 +99,9 @@ def _chosen(name: str, target):
     if name != "all":
         if name not in registry:
             raise UserError(f"unknown campaign {name!r} (available: {', '.join(registry)}, all)")
+        if not registry[name].applies(target):
+            raise UserError(f"campaign {name!r} ({registry[name].description}) does not fit this target",
+                            target.task)
         return [registry[name]]
     chosen = [c for c in registry.values() if c.applies(target)]
     if not chosen:
@@ -117,6 +120,7 @@ def run(args) -> int:
     load_task(target.task)   # a TaskError (a UserError) with every diagnostic, before any episode
     settings = Settings(_encoders(args.encoders), args.trials, args.scenes, args.seed, args.max_time)
     out = Path(args.out)
+    _prepare(target, settings.encoders, not args.no_progress)
     summaries, errors = {}, 0
     for campaign in _chosen(args.campaign, target):
         try:
@@ -156,3 +160,12 @@ def _demonstrations(target, out: Path):
     task = target.load()
     base = Path(task.path).parent if task.path else Path(".")
     return demonstrations_figure([base / s.path for s in task.skills], out / "demonstrations.png")
+
+
+def _prepare(target, encoders, progress: bool) -> None:
+    """Train missing models before any episode (episodes in parallel processes then only load them)."""
+    from skilldsl.evaluation.episode import prepare_models
+    from skilldsl.evaluation.tasks import variants
+
+    for _, variant in variants(target):
+        prepare_models(variant.load(), encoders, progress=None if progress else False)

@@ -25,6 +25,7 @@ function returned.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import multiprocessing
 import os
@@ -96,6 +97,29 @@ def _crash_outcome(spec: dict[str, Any], index: int, detail: str) -> dict[str, A
             "wall_time": 0.0}
 
 
+@contextlib.contextmanager
+def _stdout_to_stderr():
+    """Send whatever episodes print (PyBullet's C-level banner included) to stderr: stdout is the report's."""
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:   # no real stdout (embedded interpreters): nothing to protect
+        yield
+        return
+    os.dup2(2, 1)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _worker_init() -> None:
+    """Worker processes write nothing to stdout (see :func:`_stdout_to_stderr`)."""
+    os.dup2(2, 1)
+
+
 def _context() -> multiprocessing.context.BaseContext:
     """forkserver where available (cheap, no inherited PyBullet state), else spawn; never plain fork."""
     method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
@@ -120,7 +144,7 @@ def run_campaign(specs: Sequence[EpisodeSpec | dict[str, Any]], function: Episod
     """
     dicts = [s.to_dict() if isinstance(s, EpisodeSpec) else dict(s) for s in specs]
     outcomes: list[dict[str, Any] | None] = [None] * len(dicts)
-    with _progress(len(dicts), progress, description) as bar:
+    with _progress(len(dicts), progress, description) as bar, _stdout_to_stderr():
         if workers <= 1:
             for index, spec in enumerate(dicts):
                 outcomes[index] = run_episode(function, spec, index)
@@ -135,7 +159,7 @@ def _run_parallel(function: EpisodeFunction, specs: list[dict], outcomes: list, 
         os.environ.setdefault(name, "1")
     pending = list(range(len(specs)))
     try:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=_context()) as pool:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=_context(), initializer=_worker_init) as pool:
             futures = {pool.submit(run_episode, function, specs[i], i): i for i in pending}
             _collect(futures, outcomes, bar)
     except BrokenProcessPool:
@@ -168,7 +192,7 @@ def _run_isolated(function: EpisodeFunction, specs: list[dict], indices: list[in
     while queue or running:
         while queue and len(running) < workers:
             index = queue.pop(0)
-            pool = ProcessPoolExecutor(max_workers=1, mp_context=context)
+            pool = ProcessPoolExecutor(max_workers=1, mp_context=context, initializer=_worker_init)
             running[pool.submit(run_episode, function, specs[index], index)] = (index, pool)
         done, _ = wait(set(running), return_when=FIRST_COMPLETED)
         for future in done:

@@ -27,12 +27,46 @@ DEFAULT_EPISODE_MAX_TIME = 300.0
 
 
 def with_encoders(task: ast.Task, encoders: dict[str, str]) -> ast.Task:
-    """``task`` with the encoder of each skill named in ``encoders`` (skill name -> encoder) replaced."""
+    """``task`` with the encoder of each skill named in ``encoders`` (skill name -> encoder) replaced.
+
+    A skill whose encoder changes loses the task's hyperparameter overrides (they belong to the declared
+    encoder); it trains with its skill.yaml's settings for the new encoder.
+    """
     unknown = set(encoders) - {s.name for s in task.skills}
     if unknown:
         raise ValueError(f"task {task.name} declares no skill {sorted(unknown)}")
-    skills = tuple(dataclasses.replace(s, encoder=encoders.get(s.name, s.encoder)) for s in task.skills)
-    return dataclasses.replace(task, skills=skills)
+
+    def swap(skill: ast.Skill) -> ast.Skill:
+        encoder = encoders.get(skill.name, skill.encoder)
+        if encoder == skill.encoder:
+            return skill
+        return dataclasses.replace(skill, encoder=encoder, hyperparameters=())
+
+    return dataclasses.replace(task, skills=tuple(swap(s) for s in task.skills))
+
+
+def prepare_models(task: ast.Task, encoders, progress: bool | None = None) -> int:
+    """Load or train, once and here, the model of every skill of ``task`` with its declared encoder and with
+    each of ``encoders`` -- the bindings the episodes will compile -- so that parallel episodes only load
+    them (and never race to write the same model file). Returns how many models were prepared."""
+    import sys
+
+    from tqdm import tqdm
+
+    from skilldsl.api import compile as compile_task
+    from skilldsl.nodes import SkillAction
+
+    variants = [task] + [with_encoders(task, {s.name: e for s in task.skills}) for e in encoders]
+    disable = (not sys.stderr.isatty()) if progress is None else not progress
+    prepared = set()
+    for variant in tqdm(variants, desc="models", unit="encoder", file=sys.stderr, disable=disable):
+        for node in compile_task(variant).root.iterate():
+            if isinstance(node, SkillAction):
+                key = (node.binding.name, node.binding.encoder_name)
+                if key not in prepared:
+                    node.binding.encoder()
+                    prepared.add(key)
+    return len(prepared)
 
 
 def with_skill_folder(task: ast.Task, skill: str, folder: str | Path) -> ast.Task:
