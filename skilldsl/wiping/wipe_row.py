@@ -80,6 +80,7 @@ class WipeRow(Leaf):
         self.contact = ContactWatch(self.setpoint)
         self.tare = Tare()
         self.started = self.robot.time
+        self._last_time: float | None = None
         tcp = self.robot.tcp_pose()
         plan_pad = state.track.points[int(self.index)]
         self.force.offset = -(tcp_to_pad(tcp).position[2] - plan_pad[2])   # start where the pad is now
@@ -94,7 +95,10 @@ class WipeRow(Leaf):
             return self.fail(self._error)
         robot, state = self.robot, self.state
         now = robot.time
-        dt = robot.control_period if hasattr(robot, "control_period") else 0.02
+        dt = now - self._last_time if self._last_time is not None else getattr(robot, "control_period", 0.02)
+        if dt <= 0:                 # ticked again without the robot's clock moving: nothing new to do
+            return Status.RUNNING
+        self._last_time = now
         wrench = np.asarray(robot.wrench(), dtype=float)
         if self.tare.count < TARE_STEPS and not self.contact.made:
             self.tare.add(wrench[:3])
