@@ -6,7 +6,9 @@ an evaluation): a container with particles and the receiving box somewhere on th
 guiding the arm, the teacher knows where the objects really are (the teacher is not control code, so the
 true object poses are allowed here) and brings the arm to the skill's start without recording; then the
 skill itself is planned (:mod:`skilldsl.teaching.teacher`) and recorded at 50 Hz from the robot's own
-joint encoders, with the gripper channel the teacher commanded. A demonstration that did not do its job
+joint encoders, with the gripper channel the teacher commanded. PICK and PLACE are demonstrated in
+stages that end at rest (:func:`segmented_motion`), each taking a fixed share of the demonstration's
+duration, so that all demonstrations of a skill are at the same stage at the same phase. A demonstration that did not do its job
 (judged from ground truth: nothing grasped, container tilted, particles spilled) is thrown away and
 demonstrated again in a new scene, as a person would.
 
