@@ -60,7 +60,7 @@ def _node_kind(kind: str) -> dict:
     allowed = NODE_OPTIONS[kind]
     properties = {kind: main}
     if "*" in allowed:
-        additional = {"$ref": "#/$defs/expr"}
+        additional = {"$ref": "#/$defs/value"}
     else:
         properties.update({o: options[o] for o in allowed})
         additional = False
@@ -106,8 +106,13 @@ def task_schema() -> dict:
             "expr": _EXPR,
             "value": _VALUE,
             "param": param,
+            # Discriminated by the kind key with if/then, so that only the matching kind's schema descends
+            # into the children (a oneOf over all kinds would validate every subtree once per kind).
             "node": {"description": "one behaviour-tree node: exactly one of the node kinds",
-                     "oneOf": [{"$ref": f"#/$defs/{kind}"} for kind in kinds]},
+                     "type": "object",
+                     "anyOf": [{"required": [kind]} for kind in kinds],
+                     "allOf": [{"if": {"required": [kind]}, "then": {"$ref": f"#/$defs/{kind}"}}
+                               for kind in kinds]},
             **{kind: _node_kind(kind) for kind in kinds},
         },
     }

@@ -8,6 +8,7 @@ from __future__ import annotations
 import inspect
 from pathlib import Path
 
+from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker
@@ -39,11 +40,11 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -
             params[param.name] = param.type
     scope = Scope(params, scope.markers, scope.predicates)
     checker.scope = scope
-    for skill in task.skills:
-        _skill(skill, checker, reporter, base_dir)
+    encoders = {skill.name: _skill(skill, checker, reporter, base_dir) for skill in task.skills}
     for policy in task.policies:
         _policy(policy, checker, reporter, base_dir)
     tree = TreeValidator(task, scope, reporter, actions())
+    tree.encoders = {name: encoder for name, encoder in encoders.items() if encoder}
     for subtree in task.subtrees:
         tree.subtree(subtree)
     if task.tree is None and task.name and not had_errors:  # no name and no tree: a library file
@@ -88,16 +89,35 @@ def _encoder_class(name: str):
     return (encoder_class(name) if name in names else None), names
 
 
-def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:
-    if skill.path and not (base_dir / skill.path).is_dir():
+def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
+    """The loaded skill folder (:class:`skilldsl.skill.Skill`), or None with a diagnostic."""
+    folder = base_dir / skill.path
+    if not skill.path or not folder.is_dir():
         reporter.error(f"skill folder '{skill.path}' of skill '{skill.name}' not found "
                        f"(relative to {base_dir})", skill.span)
+        return None
+    try:
+        from skilldsl.skill import Skill
+
+        return Skill.load(folder)
+    except UserError as error:
+        span = ast.Span(error.path, error.line, error.column or 1) if error.path and error.line else skill.span
+        reporter.error(f"skill '{skill.name}': {error.message}", span)
+    except ImportError:  # skill folders unavailable: only the folder's existence is checked
+        pass
+    return None
+
+
+def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> str | None:
+    """Check a skill declaration; the encoder it will use (declared, else the skill folder's default)."""
+    loaded = _skill_folder(skill, reporter, base_dir)
+    encoder = skill.encoder or getattr(loaded, "default_encoder", None)
     accepted_params = set(COMMON_SKILL_PARAMS)
     hyper_names = None
-    if skill.encoder is not None:
-        cls, names = _encoder_class(skill.encoder)
+    if encoder is not None:
+        cls, names = _encoder_class(encoder)
         if names is not None and cls is None:
-            reporter.unknown("encoder", skill.encoder, skill.span, names)
+            reporter.unknown("encoder", encoder, skill.span, names)
         if cls is not None:
             accepted_params |= set(cls.generate_params)
             hyper_names = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
@@ -105,12 +125,13 @@ def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir:
         accepted_params = None
     for option in skill.hyperparameters:
         if hyper_names is not None and option.name not in hyper_names:
-            reporter.unknown(f"hyperparameter of encoder '{skill.encoder}'", option.name, option.span, hyper_names)
+            reporter.unknown(f"hyperparameter of encoder '{encoder}'", option.name, option.span, hyper_names)
         checker.infer(option.value)
     for option in skill.params:
         if accepted_params is not None and option.name not in accepted_params:
             reporter.unknown(f"parameter of skill '{skill.name}'", option.name, option.span, accepted_params)
-        checker.check(option.value, "number|list", f"skill parameter '{option.name}'")
+        checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
+    return encoder
 
 
 def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:

@@ -29,6 +29,7 @@ class TreeValidator:
         self.calls: dict[str, list[ast.SubtreeCall]] = {}  # subtree name -> the calls in its body
         self._current: str | None = None
         self._long: dict[int, bool] = {}
+        self.encoders: dict[str, str] = {}  # skill name -> the encoder it uses (declared or the folder's)
 
     # ------------------------------------------------------------------------------- entry points
     def subtree(self, subtree: ast.Subtree) -> None:
@@ -190,11 +191,12 @@ class TreeValidator:
         if node.start is not None:
             checker.check(node.start, "pose", "the start")
         for option in node.params:
-            checker.check(option.value, "number|list", f"skill parameter '{option.name}'")
-        if skill is not None and skill.encoder is not None:
+            checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
+        encoder = self.encoders.get(node.skill) or (skill.encoder if skill is not None else None)
+        if encoder is not None:
             from skilldsl.lang.validate import COMMON_SKILL_PARAMS, _encoder_class
 
-            cls, _ = _encoder_class(skill.encoder)
+            cls, _ = _encoder_class(encoder)
             if cls is not None:
                 accepted = {*COMMON_SKILL_PARAMS, *cls.generate_params}
                 for option in node.params:

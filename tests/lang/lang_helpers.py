@@ -25,3 +25,10 @@ def diagnostics(text: str, syntax: str = "task", tmp_path=None, name: str | None
     with pytest.raises(TaskError) as info:
         load_task(path)
     return info.value.diagnostics
+
+
+def make_skill(folder, encoder: str = "gmr"):
+    """A minimal skill folder (skill.yaml only) at ``folder``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "skill.yaml").write_text(f"encoder: {encoder}\n")
+    return folder

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from lang_helpers import make_skill
 
 from skilldsl.errors import UserError
 from skilldsl.lang import ast as A
@@ -24,7 +25,7 @@ def messages(path):
 
 
 def test_include_merges_declarations_with_paths_relative_to_the_includer(tmp_path):
-    (tmp_path / "lib" / "skills" / "reach").mkdir(parents=True)
+    make_skill(tmp_path / "lib" / "skills" / "reach")
     write(tmp_path, "lib/common.yaml", "markers: {box: 2}\nskills:\n  reach: {path: skills/reach}\n")
     main = write(tmp_path, "main.task", 'task m\ninclude "lib/common.yaml"\n'
                  "tree { skill reach(goal = pose(box)) }\n")

@@ -26,7 +26,7 @@ def test_yaml_tasks_match_the_schema(path):
 
 
 @pytest.mark.parametrize("document, fragment", [
-    ({"task": "t", "tree": {"sequence": "sometimes", "children": []}}, "is not valid"),
+    ({"task": "t", "tree": {"sequence": "sometimes", "children": []}}, "is not one of ['memory', 'reactive']"),
     ({"task": "t", "tree": {"wiat": 1}}, "is not valid"),
     ({"task": "t", "skills": {"pick": {"encoder": "gmr"}}}, "'path' is a required property"),
     ({"task": "t", "markers": {"box": -1}}, "less than the minimum"),

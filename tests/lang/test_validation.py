@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from lang_helpers import make_skill
 
 HEAD = """task t
 marker drink = 1
@@ -20,7 +21,7 @@ def located(diagnostics):
 
 @pytest.fixture
 def run(check, tmp_path):
-    (tmp_path / "skills" / "pick").mkdir(parents=True)
+    make_skill(tmp_path / "skills" / "pick")
 
     def go(text, syntax="task"):
         return located(check(text, syntax))
@@ -84,6 +85,7 @@ DECLARATION_CASES = [
     ("marker cup = 1\ntree { wait(1) }", 8, 8, "markers 'drink' and 'cup' have the same id 1"),
     ("skill pick { path: \"skills/pick\" }\ntree { wait(1) }", 8, 7, "duplicate skill 'pick'"),
     ("skill place { path: \"skills/place\" }\ntree { wait(1) }", 8, 7, "skill folder 'skills/place'"),
+    ("skill place { path: \"skills\" }\ntree { wait(1) }", 8, 7, "skill 'place': no skill.yaml in skill folder"),
     ("skill place { encoder: gmr }\ntree { wait(1) }", 8, 7, "skill 'place' needs a path"),
     ("skill place { path: \"skills/pick\", encodr: gmr }\ntree { wait(1) }", 8, 36, "unknown key 'encodr'"),
     ("skill place { path: \"skills/pick\", encoder: gmmr }\ntree { wait(1) }", 8, 7, "unknown encoder 'gmmr'"),
@@ -126,7 +128,7 @@ def test_all_errors_at_once_in_order(run):
 
 
 def test_did_you_mean_hints(check, tmp_path):
-    (tmp_path / "skills" / "pick").mkdir(parents=True)
+    make_skill(tmp_path / "skills" / "pick")
     found = check(HEAD + "tree { skill pik(goal = pose(drnk)) }\n")
     hints = {d.message: d.hint for d in found}
     assert hints["unknown skill 'pik'"] == "did you mean 'pick'?"
@@ -170,7 +172,7 @@ def test_yaml_duplicate_keys_and_aliases(run):
 def test_render_shows_line_and_caret(check, tmp_path):
     from skilldsl.lang.errors import TaskError
 
-    (tmp_path / "skills" / "pick").mkdir(parents=True)
+    make_skill(tmp_path / "skills" / "pick")
     diags = check(HEAD + "tree { skill pick(goal = pose(drnk)) }\n")
     text = TaskError(diags).render()
     lines = text.splitlines()
