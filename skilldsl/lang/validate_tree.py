@@ -248,8 +248,9 @@ class TreeValidator:
             self.r.error(f"{what} needs argument{'s' if len(missing) > 1 else ''} {', '.join(missing)}", node.span)
 
     # ------------------------------------------------------------------------------- long-running
-    def long_running(self, node: ast.TreeNode, depth: int = 0) -> bool:
-        """Whether ``node`` may stay RUNNING over several ticks (contains a motion, a wait, a user action)."""
+    def long_running(self, node: ast.TreeNode, visiting: frozenset[str] = frozenset()) -> bool:
+        """Whether ``node`` may stay RUNNING over several ticks (contains a motion, a wait, a user action).
+        Subtree bodies are looked into once each (cached by name; cycles are cut and reported elsewhere)."""
         key = id(node)
         if key in self._long:
             return self._long[key]
@@ -260,9 +261,10 @@ class TreeValidator:
             elif isinstance(n, ast.ActionCall):
                 spec = self.actions.get(n.action)
                 result = spec is None or spec.long_running
-            elif isinstance(n, ast.SubtreeCall) and depth < 20:
+            elif isinstance(n, ast.SubtreeCall) and n.subtree not in visiting:
                 subtree = self.task.subtree(n.subtree)
-                result = bool(subtree and subtree.body and self.long_running(subtree.body, depth + 1))
+                result = bool(subtree and subtree.body
+                              and self.long_running(subtree.body, visiting | {n.subtree}))
             if result:
                 break
         self._long[key] = result

@@ -181,3 +181,10 @@ def test_render_shows_line_and_caret(check, tmp_path):
     assert lines[2] == "    " + " " * 30 + "^~~~"
     assert lines[3] == "  hint: did you mean 'drink'?"
     assert lines[-1] == "1 error"
+
+
+def test_self_calling_subtrees_are_reported_quickly(check):
+    calls = " ".join(["subtree a()"] * 8)
+    text = f"task t\nsubtree a() {{ sequence reactive {{ {calls} wait(1) }} }}\ntree {{ subtree a() }}\n"
+    messages = [d.message for d in check(text)]
+    assert any("cycle: a -> a" in m for m in messages)
