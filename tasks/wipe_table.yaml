@@ -1,6 +1,8 @@
 # Table wiping (the skill-transfer paper's first experiment); the same task as wipe_table.task (see there and
-# docs/wiping.md). Needs `import skilldsl.wiping` for its actions and conditions.
+# docs/wiping.md).
 task: wipe_table
+import:
+- skilldsl.wiping
 params:
   start:
     type: vector
