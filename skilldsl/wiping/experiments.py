@@ -8,20 +8,22 @@
   shifts of start and end) and one or two random pushes (time, duration 1-2 s, 30-50 N, any horizontal
   direction).
 
-:func:`evaluate_wipe_table` runs them all (in ``workers`` processes), writes ``report.json``, ``report.md``
-and one path figure per experiment (:mod:`skilldsl.wiping.figure`) to ``out_dir`` and returns the report.
+Episodes run through :func:`skilldsl.evaluation.run_campaign` (parallel, results in a fixed order); the same
+functions back the ``wiping`` campaign of ``skilldsl eval`` (:mod:`skilldsl.evaluation.wiping`).
+:func:`evaluate_wipe_table` runs them all, writes ``report.json``, ``report.md`` and the path figure
+(:mod:`skilldsl.wiping.figure`) to ``out_dir`` and returns the report.
 """
 
 from __future__ import annotations
 
 import json
-from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
 from skilldsl.wiping.disturbance import Disturbance
-from skilldsl.wiping.episode import TASK, EpisodeResult, EpisodeSpec, run_episode
+from skilldsl.wiping.episode import TASK, EpisodeSpec, run_episode
 
 #: the goals of issue 6
 SUCCESS_GOAL, FORCE_RMS_GOAL = 0.95, 0.20
@@ -59,60 +61,133 @@ def random_episodes(episodes: int, seed: int = 0, force: float = 10.0) -> list[E
     return specs
 
 
-def _run(args) -> EpisodeResult:
-    spec, task_path = args
-    return run_episode(spec, task_path)
+# -- campaign plumbing (JSON-able specs and outcomes) -----------------------------------------------------------
+def spec_options(spec: EpisodeSpec, keep_path: bool = False) -> dict:
+    """``spec`` as JSON-able options (and whether the outcome keeps the path, for the figure)."""
+    options = asdict(spec)
+    options["disturbances"] = [d.to_dict() for d in spec.disturbances]
+    options["keep_path"] = keep_path
+    return options
 
 
-def _table_row(r: EpisodeResult, force: float) -> str:
-    return (f"| {r.name} | {'yes' if r.success else 'no'} | {r.parts_in_zone}/{r.parts} | "
-            f"{r.force_rms_error:.2f} ({100 * r.force_rms_error / force:.1f}%) | {r.force_max_error:.2f} | "
-            f"{len(r.disturbances)} | {r.recoveries} | {r.duration:.1f} |")
+def spec_from_options(options: dict) -> tuple[EpisodeSpec, bool]:
+    options = dict(options)
+    keep_path = bool(options.pop("keep_path", False))
+    options["disturbances"] = tuple(Disturbance(d["at"], d["duration"], tuple(d["force"]))
+                                    for d in options.get("disturbances", ()))
+    options["start"], options["end"] = tuple(options["start"]), tuple(options["end"])
+    return EpisodeSpec(**options), keep_path
+
+
+def episode(spec: dict) -> dict:
+    """One campaign episode (:func:`skilldsl.evaluation.run_campaign` calls it in a worker)."""
+    episode_spec, keep_path = spec_from_options(spec["options"])
+    result = run_episode(episode_spec, spec.get("task") or TASK)
+    outcome = json.loads(json.dumps(result.summary(), default=float))
+    outcome["task_status"] = outcome.pop("status")    # "status" is the campaign runner's ("ok" / "error")
+    if keep_path:
+        outcome["path"] = np.round(result.path, 5).tolist()
+        outcome["segments"] = [list(s) for s in result.segments]
+    return outcome
+
+
+def build_specs(task: str | Path, episodes: int, seed: int = 0, force: float = 10.0) -> list:
+    """Campaign specs: experiments 1-3 (keeping their paths for the figure), then the random episodes."""
+    from skilldsl.evaluation import EpisodeSpec as CampaignSpec
+
+    specs = [(s, True) for s in paper_experiments(seed, force)] + [(s, False) for s in
+                                                                   random_episodes(episodes, seed, force)]
+    return [CampaignSpec("wiping", task=str(task), seed=s.seed, options=spec_options(s, keep))
+            for s, keep in specs]
+
+
+def _failed(outcome: dict) -> dict:
+    return {"name": outcome["spec"]["options"]["name"], "success": False, "task_status": "error",
+            "reason": outcome.get("error"), "parts": outcome["spec"]["options"]["parts"], "parts_in_zone": 0,
+            "force_rms_error": float("nan"), "force_max_error": float("nan"), "disturbances": [],
+            "pushed_during": [], "recoveries": 0, "off_track": 0, "skill_runs": {}, "duration": 0.0}
+
+
+def summarise(outcomes: list[dict]) -> dict:
+    """The report of a campaign's outcomes (experiments first, as built by :func:`build_specs`)."""
+    rows = [o if o.get("status") == "ok" else _failed(o) for o in outcomes]
+    rows = [{k: v for k, v in r.items() if k not in ("path", "segments", "spec", "index", "wall_time", "status",
+                                                     "error")} for r in rows]
+    experiments = [r for r in rows if r["name"].startswith("experiment")]
+    campaign = [r for r in rows if not r["name"].startswith("experiment")]
+    force = float(outcomes[0]["spec"]["options"]["force"]) if outcomes else 10.0
+    rms = np.array([r["force_rms_error"] for r in campaign], dtype=float)
+    summary = {
+        "force_setpoint": force,
+        "experiments": experiments,
+        "campaign": {
+            "episodes": len(campaign),
+            "success_rate": float(np.mean([r["success"] for r in campaign])) if campaign else float("nan"),
+            "parts_in_zone": int(sum(r["parts_in_zone"] for r in campaign)),
+            "parts": int(sum(r["parts"] for r in campaign)),
+            "force_rms_error_mean": float(np.nanmean(rms)) if rms.size else float("nan"),
+            "force_rms_error_worst": float(np.nanmax(rms)) if rms.size else float("nan"),
+            "force_max_error_worst": float(np.nanmax([r["force_max_error"] for r in campaign]))
+            if campaign else float("nan"),
+            "disturbances": int(sum(len(r["disturbances"]) for r in campaign)),
+            "disturbances_during_wiping": int(sum(r["pushed_during"].count("wipe") for r in campaign)),
+            "recoveries": int(sum(r["recoveries"] for r in campaign)),
+            "episodes_detail": campaign,
+        },
+    }
+    c = summary["campaign"]
+    summary["goals"] = {
+        "experiments_succeed": bool(experiments) and all(r["success"] for r in experiments),
+        "campaign_success_rate_at_least_95%": bool(c["success_rate"] >= SUCCESS_GOAL),
+        "force_rms_within_20%": bool(rows) and all(r["force_rms_error"] <= FORCE_RMS_GOAL * force for r in rows),
+    }
+    return summary
+
+
+def render(summary: dict) -> str:
+    """Markdown: the goals, then one row per episode."""
+    force = summary["force_setpoint"]
+    c = summary["campaign"]
+    lines = [f"Contact force set-point {force:g} N. Random episodes: {c['episodes']}, success rate "
+             f"{100 * c['success_rate']:.1f}%, parts in zone {c['parts_in_zone']}/{c['parts']}, force RMS error "
+             f"mean {c['force_rms_error_mean']:.2f} N, worst {c['force_rms_error_worst']:.2f} N; "
+             f"{c['disturbances']} pushes ({c['disturbances_during_wiping']} during wiping), "
+             f"{c['recoveries']} recoveries.", "",
+             "Goals: " + ", ".join(f"{k}: {'met' if v else 'NOT met'}" for k, v in summary["goals"].items()), "",
+             "| episode | success | parts in zone | force RMS error N (% of set) | max error N | pushes (during) | "
+             "off track | recoveries | duration s |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in [*summary["experiments"], *c["episodes_detail"]]:
+        during = ", ".join(r["pushed_during"]) or "-"
+        lines.append(f"| {r['name']} | {'yes' if r['success'] else 'no'} | {r['parts_in_zone']}/{r['parts']} | "
+                     f"{r['force_rms_error']:.2f} ({100 * r['force_rms_error'] / force:.1f}%) | "
+                     f"{r['force_max_error']:.2f} | {len(r['disturbances'])} ({during}) | {r['off_track']} | "
+                     f"{r['recoveries']} | {r['duration']:.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(outcomes: list[dict], summary: dict, folder: str | Path) -> list[Path]:
+    """The path figure of the episodes that kept their path (experiments 1-3)."""
+    from skilldsl.wiping.figure import PathRecord, plot_paths
+
+    records = [PathRecord(o["name"], o["success"], o["parts_in_zone"], o["parts"], np.asarray(o["path"]),
+                          [tuple(s) for s in o["segments"]], [tuple(d) for d in o["disturbances"]])
+               for o in outcomes if o.get("status") == "ok" and "path" in o]
+    return [plot_paths(records, Path(folder) / "wipe_paths.png")] if records else []
 
 
 def evaluate_wipe_table(task_path: str | Path = TASK, episodes: int = 20, seed: int = 0, workers: int = 1,
-                        out_dir: str | Path = "out/wipe_table", force: float = 10.0) -> dict:
+                        out_dir: str | Path = "out/wipe_table", force: float = 10.0,
+                        progress: bool | None = None) -> dict:
     """Run experiments 1-3 and ``episodes`` random episodes; write and return the report (module docs)."""
-    from skilldsl.wiping.figure import plot_paths
+    from skilldsl.evaluation import run_campaign
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    specs = paper_experiments(seed, force) + random_episodes(episodes, seed, force)
-    jobs = [(spec, str(task_path)) for spec in specs]
-    if workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
-            results = list(pool.map(_run, jobs))
-    else:
-        results = [_run(job) for job in jobs]
-    experiments, campaign = results[:3], results[3:]
-    figure = plot_paths(experiments, out / "wipe_paths.png")
-    rms = np.array([r.force_rms_error for r in campaign]) if campaign else np.zeros(0)
-    report = {
-        "task": str(task_path), "seed": seed, "force_setpoint": force,
-        "experiments": [r.summary() for r in experiments],
-        "campaign": {
-            "episodes": len(campaign),
-            "success_rate": float(np.mean([r.success for r in campaign])) if campaign else float("nan"),
-            "parts_in_zone": int(sum(r.parts_in_zone for r in campaign)),
-            "parts": int(sum(r.parts for r in campaign)),
-            "force_rms_error_mean": float(np.mean(rms)) if rms.size else float("nan"),
-            "force_rms_error_worst": float(np.max(rms)) if rms.size else float("nan"),
-            "force_max_error_worst": float(max((r.force_max_error for r in campaign), default=float("nan"))),
-            "disturbances": int(sum(len(r.disturbances) for r in campaign)),
-            "recoveries": int(sum(r.recoveries for r in campaign)),
-            "episodes_detail": [r.summary() for r in campaign],
-        },
-        "figure": str(figure),
-    }
-    c = report["campaign"]
-    report["goals"] = {
-        "experiments_succeed": all(r.success for r in experiments),
-        "campaign_success_rate_at_least_95%": bool(c["success_rate"] >= SUCCESS_GOAL),
-        "force_rms_within_20%": bool(all(r.force_rms_error <= FORCE_RMS_GOAL * force for r in results)),
-    }
+    outcomes = run_campaign(build_specs(task_path, episodes, seed, force), episode, workers=workers,
+                            progress=progress, description="wipe_table")
+    report = {"task": str(task_path), "seed": seed, **summarise(outcomes)}
+    figures = plot(outcomes, report, out)
+    report["figure"] = str(figures[0]) if figures else None
     (out / "report.json").write_text(json.dumps(report, indent=2, default=float))
-    lines = ["| episode | success | parts in zone | force RMS error N (% of set) | max error N | pushes | "
-             "recoveries | duration s |", "|---|---|---|---|---|---|---|---|"]
-    lines += [_table_row(r, force) for r in results]
-    (out / "report.md").write_text("\n".join(lines) + "\n")
+    (out / "report.md").write_text(render(report))
     return report

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -14,6 +15,20 @@ import numpy as np  # noqa: E402
 COLORS = {"wipe_reach": "0.55", "wipe_leave": "#e6b800", "wipe": "#1f5fbf"}
 
 
+@dataclass
+class PathRecord:
+    """What the figure needs of an episode: ``path`` (N, 4) [t, x, y, z], ``segments`` (node, start, end,
+    status) and ``disturbances`` (start, end) [s from the start of the run]."""
+
+    name: str
+    success: bool
+    parts_in_zone: int
+    parts: int
+    path: np.ndarray
+    segments: list
+    disturbances: list
+
+
 def _label_at(segments, times: np.ndarray) -> np.ndarray:
     labels = np.full(len(times), "", dtype=object)
     for node, start, end, _ in segments:
@@ -23,7 +38,7 @@ def _label_at(segments, times: np.ndarray) -> np.ndarray:
 
 
 def plot_paths(results, path: str | Path) -> Path:
-    """One 3-D panel per episode result (pad path [m]); saves a PNG at ``path`` and returns it."""
+    """One 3-D panel per :class:`PathRecord` (or episode result; pad path [m]); saves a PNG at ``path``."""
     fig = plt.figure(figsize=(5 * len(results), 4.6))
     for k, result in enumerate(results):
         ax = fig.add_subplot(1, len(results), k + 1, projection="3d")

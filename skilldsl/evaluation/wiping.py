@@ -1,0 +1,29 @@
+"""The ``wiping`` campaign of ``skilldsl eval``: table wiping experiments 1-3 and random disturbed episodes.
+
+Fits a task named ``wipe_table...`` (tasks/wipe_table.task, .yaml). ``--scenes N`` is the number of random
+episodes (besides experiments 1-3), ``--seed`` the base seed. Everything else is
+:mod:`skilldsl.wiping.experiments`.
+"""
+
+from __future__ import annotations
+
+from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign
+from skilldsl.wiping.experiments import build_specs, episode, plot, render, summarise
+
+
+def build(target: Target, settings: Settings) -> list:
+    """Experiments 1-3, then ``settings.scenes`` random episodes, for ``target.task``."""
+    return build_specs(target.task, settings.scenes, settings.seed)
+
+
+def _applies(target: Target) -> bool:
+    try:
+        return target.load().name.startswith("wipe_table")
+    except Exception:  # noqa: BLE001 - a target that does not load does not fit; the CLI reports it
+        return False
+
+
+CAMPAIGN = register_campaign(Campaign(
+    "wiping", "table wiping (skill-transfer paper, experiments 1-3 and random pushes): task success, parts "
+    "swept into the zone, contact-force RMS/max error, recoveries, Figure 7", build, episode, summarise,
+    render, plot, _applies))
