@@ -123,6 +123,29 @@ def plot_attempts(report: dict, path: str | Path) -> None:
     plt.close(fig)
 
 
+def plot_learning_curves(curves: dict[str, list[float]], path: str | Path, block: int = BLOCK,
+                         paper: dict | None = None) -> None:
+    """Average attempts per block of trials, one line per named curve (several campaigns or seeds)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name, means in curves.items():
+        ax.plot(np.arange(1, len(means) + 1) * block, means, "o-", label=name)
+    if paper:
+        ax.plot([block], [paper["first"]], "k*", markersize=10, label="paper: first experiments")
+        ax.axhline(paper["after_20"], color="k", linestyle=":", label="paper: after 20 experiments")
+    ax.set_xlabel("trials")
+    ax.set_ylabel(f"mean attempts per block of {block}")
+    ax.set_title("Peg-in-ring learning curve")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def plot_points(report: dict, task_path: str | Path, path: str | Path) -> None:
     """The paper's Figure 12: initial data points (blue), start points (red), the success region (green)."""
     import matplotlib
@@ -140,7 +163,8 @@ def plot_points(report: dict, task_path: str | Path, path: str | Path) -> None:
     geometry = PegRingGeometry()
     fig, ax = plt.subplots(figsize=(5.5, 5.5))
     clearance = geometry.ring.inner_radius - geometry.peg.radius
-    ax.add_patch(plt.Circle((0, 0), clearance * 1e3, color="tab:green", alpha=0.3, label="insertion succeeds"))
+    ax.add_patch(plt.Circle((0, 0), clearance * 1e3, color="tab:green", alpha=0.3,
+                            label="within the 1 mm clearance"))
     trials = report["campaigns"].get("bls", next(iter(report["campaigns"].values())))["trials"]
     later = np.array([p for t in trials for p in t["points"][1:]]) * 1e3
     if len(later):
