@@ -12,8 +12,9 @@ by perception -- are not those of any demonstration):
 2. ``S`` runs with ``E`` through the task's own skill call (its goal expression);
 3. scoring (:mod:`skilldsl.evaluation.judge`): after PICK, a scripted 5 cm lift tests the grasp.
 
-A trial whose setup fails (scored from ground truth) says nothing about ``S``: it is counted as *invalid*
-and left out of the success rate; the table shows how many there were. The trials of every encoder use the
+A trial whose setup fails (scored from ground truth), or in which the tags of the goal of ``S`` are not in
+view (``S`` ends before generating any motion, whatever the encoder), says nothing about ``E``: it is counted
+as *invalid* and left out of the success rate; the table shows how many there were. The trials of every encoder use the
 same scenes and start poses (paired comparison).
 """
 
@@ -94,8 +95,12 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
     valid = result["tree_status"] != "setup failed" and all(
         any(r["success"] for r in runs if r["skill"] == s) for s in setup)
     tested = [r for r in runs if r["skill"] == skill]
+    unseen = _goal_not_seen(tested) if valid else ""
+    valid = valid and not unseen
     success = valid and any(r["success"] for r in tested)
-    if not valid:
+    if unseen:
+        reason = f"goal not visible: {unseen}"
+    elif not valid:
         reason = "setup: " + (result["first_failure"] or result["tree_reason"])
     elif success:
         reason = ""
@@ -104,6 +109,14 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
             f"{skill} did not run"
     return {"campaign": "generalisation", "skill": skill, "encoder": spec["encoder"], "trial": options["trial"],
             "valid": valid, "success": success, "reason": reason, **result}
+
+
+def _goal_not_seen(runs: list[dict]) -> str:
+    """The message when every run of the tested skill ended before generating a motion because a tag of its
+    goal was not seen (the same for every encoder: it says nothing about the encoder), else ''."""
+    if runs and all(r["trajectory"] is None and "not visible" in r["message"] for r in runs):
+        return runs[0]["message"]
+    return ""
 
 
 def _start_pose(offset, yaw_deg: float):

@@ -56,7 +56,7 @@ def generalisation_markdown(summary: dict) -> str:
             cell = by_encoder.get(encoder)
             row.append(fraction(cell["success"], cell["valid"]) if cell else "-")
             if cell and (cell["invalid"] or cell["errors"]):
-                notes.append(f"{skill}/{encoder}: {cell['invalid']} invalid (setup failed), {cell['errors']} errors")
+                notes.append(f"{skill}/{encoder}: {cell['invalid']} invalid, {cell['errors']} errors")
             if cell:
                 details.append([skill.upper(), encoder, fraction(cell["success"], cell["valid"]),
                                 _fmt(cell["sim_time_mean"]), _fmt(cell["wall_time_mean"]),
@@ -66,7 +66,8 @@ def generalisation_markdown(summary: dict) -> str:
     parts = ["### Generalisation: success rate from unseen start and goal poses (cf. the study's Table V)", "",
              table(["Skill"] + encoders, rows)]
     if notes:
-        parts += ["", "Trials whose setup failed are left out of the rate: " + "; ".join(notes) + "."]
+        parts += ["", "Invalid trials (the setup failed, or the goal's tags were not in view) are left out of "
+                  "the rate: " + "; ".join(notes) + "."]
     parts += ["", _study_v(), "", "#### Details", "",
               table(["Skill", "Encoder", "Success", "Sim time [s]", "Wall time [s]", "Perception [mm]",
                      "Perception [deg]", "Most frequent failures"], details)]

@@ -52,7 +52,7 @@ def test_generalisation_summary_counts_only_valid_trials():
     assert "| PICK | 2/3 (67%) | 0/0" not in markdown   # no trials is '-', not 0/0
     assert "| PICK | 2/3 (67%) | - |" in markdown
     assert "| PLACE | 1/1 (100%) | - |" in markdown
-    assert "place/gmr: 1 invalid (setup failed), 0 errors" in markdown
+    assert "place/gmr: 1 invalid, 0 errors" in markdown
     assert "| PICK | 9/15 (60%) | 15/15 (100%) | 14/15 (93%) |" in markdown   # the study's Table V beside ours
     json.dumps(summary)
 
