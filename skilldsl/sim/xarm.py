@@ -48,11 +48,11 @@ GRIPPER_MAX_GAP = 0.083
 #: across the finger plane (so the fingers do not block the view), 13 cm behind the TCP, looking along the
 #: TCP z axis tilted 10 deg towards the fingertips.
 CAMERA_IN_TCP = Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-10.0))
-#: Joint configuration [rad] of the home pose, the cell's observation pose: TCP at (0.36, 0, 0.46) m pointing
+#: Joint configuration [rad] of the home pose, the cell's observation pose: TCP at (0.37, 0, 0.53) m pointing
 #: down, turned 90 deg about the vertical so that the wrist camera's image spans the table's width; from
-#: here the camera sees the tags of every object in the reachable part of the table (x 0.28-0.50 m, |y| <=
-#: 0.24 m), so a task can read its goals from the start.
-HOME_Q = np.array([0.0, -0.2816, -1.5455, 0.0, 1.8271, -1.5708])
+#: here the camera sees the tags of the objects of random scenes (x 0.30-0.48 m, |y| <= 0.22 m; 63 of 64
+#: checked, the miss a box tag at y = 0.25 m), so a task can read its goals from the start.
+HOME_Q = np.array([0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708])
 
 
 def _multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:

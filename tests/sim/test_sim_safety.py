@@ -76,7 +76,7 @@ def test_a_blocked_motion_fails_with_tracking_lost_and_is_recorded_as_a_collisio
     try:
         monitor = scoring.CollisionMonitor.attach(robot)
         start = above(0.24, -0.15, 0.04)
-        robot.execute(line(robot.tcp_pose(), start, 2.0))
+        robot.execute(line(robot.tcp_pose(), start, 4.0))
         while robot.motion().status is MotionStatus.RUNNING:
             robot.advance(0.02)
         assert robot.motion().status is MotionStatus.SUCCEEDED and not monitor.collided
