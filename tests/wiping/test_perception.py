@@ -33,3 +33,32 @@ def test_every_part_is_seen_from_the_lookout_within_5_mm():
         assert not plan.in_zone(seen).any()       # scattered in the rows' band, none in the zone yet
     finally:
         robot.close()
+
+
+def test_table_clear_is_false_until_every_part_is_in_the_zone():
+    import pybullet as p
+
+    from skilldsl.nodes.context import RunContext
+    from skilldsl.wiping.actions import table_clear
+    from skilldsl.wiping.state import get_state
+
+    plan = WipePlan((0.32, -0.08), (0.52, -0.08), rows=3)
+    cell = make_cell(plan, parts=6, seed=2)
+    robot = cell.robot
+    try:
+        robot.execute(min_jerk_line(robot.tcp_pose(), plan.lookout(), 3.0))
+        while robot.motion().status is MotionStatus.RUNNING:
+            robot.advance(0.02)
+        context = RunContext(robot)
+        get_state(context).start_pass(plan)
+        assert not table_clear(context.environment())
+        assert context.read("wipe_parts_left") == 6
+        # test set-up (not control): put the parts where a finished wipe leaves them, just beyond the end line
+        for k, body in enumerate(cell.cubes):
+            xy = np.array(plan.end) + [0.03, -0.02 + 0.035 * k]
+            p.resetBasePositionAndOrientation(body, [*xy, 0.01], [0, 0, 0, 1], physicsClientId=robot.world.client)
+        robot.advance(0.2)
+        assert table_clear(context.environment())
+        assert context.read("wipe_parts_left") == 0
+    finally:
+        robot.close()
