@@ -21,6 +21,9 @@ CUBE_SIZE = 0.02
 CUBE_MASS = 0.01
 CUBE_COLOR = (0.9, 0.08, 0.08, 1.0)
 ZONE_COLOR = (0.35, 0.75, 0.35, 1.0)
+#: Joint angles [rad] the arm starts a wiping episode in: the tool pointing down 19 cm over the table at
+#: (0.31, 0, 0), its bar across +x (independent of the robot's home pose, which serves perception tasks)
+START_Q = np.array([0.0, -0.55, -0.55, 0.0, 1.1, 0.0])
 
 
 @dataclass
@@ -82,7 +85,7 @@ def make_cell(plan: WipePlan, parts: int = 12, seed: int = 0, wiper: WiperSpec |
     """A fresh cell for ``plan`` with ``parts`` cubes (see the module docstring); deterministic per seed."""
     from skilldsl.sim import PyBulletRobot
 
-    robot = PyBulletRobot(seed=seed, config=robot_config)
+    robot = PyBulletRobot(seed=seed, config=robot_config, q0=START_Q)
     tool = Wiper(robot, wiper)
     rng = np.random.default_rng([seed, 61])
     client = robot.world.client

@@ -25,6 +25,7 @@ from skilldsl.geometry import Pose
 from skilldsl.nodes.primitives import min_jerk_line
 from skilldsl.robot.base import MotionStatus
 from skilldsl.teaching import record, via_point_motion
+from skilldsl.wiping.cell import START_Q
 from skilldsl.wiping.plan import WipePlan
 
 DEMOS = 3
@@ -82,7 +83,7 @@ def record_demos(root: Path, seed: int = 0) -> dict[str, list[Path]]:
 
     rng = np.random.default_rng([seed, 6])
     written: dict[str, list[Path]] = {}
-    with PyBulletRobot(seed=seed) as robot:
+    with PyBulletRobot(seed=seed, q0=START_Q) as robot:
         for name, motions in plans(rng).items():
             folder = Path(root) / name
             (folder / "demos").mkdir(parents=True, exist_ok=True)
