@@ -19,22 +19,28 @@ import matplotlib.pyplot as plt  # noqa: E402 - after selecting the backend
 import numpy as np  # noqa: E402
 
 SKILL_COLOURS = {"pick": "tab:blue", "place": "tab:orange", "pour": "tab:green", "other": "tab:gray"}
+#: axis limits [m]: the cell's workspace (a diverging rollout leaves the panel instead of rescaling it)
+LIMITS = {"x": (0.1, 0.7), "y": (-0.4, 0.4), "z": (-0.02, 0.6)}
 
 
-def _runs_by_encoder(outcomes: list[dict]) -> dict[str, list[dict]]:
+def _runs_by_encoder(outcomes: list[dict], tested_only: bool) -> dict[str, list[dict]]:
+    """Runs with a trajectory by encoder; ``tested_only`` keeps the runs of the skill under test (a
+    generalisation trial's ``options.skill``), not its setup skills, which ran with the task's encoders."""
     runs: dict[str, list[dict]] = {}
     for o in outcomes:
         if o.get("status") != "ok":
             continue
+        tested = o["spec"].get("options", {}).get("skill") if tested_only else None
         for run in o.get("runs", []):
-            if run.get("trajectory"):
+            if run.get("trajectory") and (tested is None or run["skill"] == tested):
                 runs.setdefault(o["spec"]["encoder"], []).append(run)
     return runs
 
 
-def trajectories_figure(outcomes: list[dict], path: Path, title: str, max_runs: int = 60) -> Path | None:
+def trajectories_figure(outcomes: list[dict], path: Path, title: str, max_runs: int = 60,
+                        tested_only: bool = False) -> Path | None:
     """Generated TCP paths per encoder (top view x-y above, side view x-z below); None if there are none."""
-    runs = _runs_by_encoder(outcomes)
+    runs = _runs_by_encoder(outcomes, tested_only)
     if not runs:
         return None
     encoders = list(runs)
@@ -48,11 +54,8 @@ def trajectories_figure(outcomes: list[dict], path: Path, title: str, max_runs: 
             top.plot(xyz[:, 0], xyz[:, 1], **style)
             side.plot(xyz[:, 0], xyz[:, 2], **style)
         top.set_title(encoder)
-        top.set_xlabel("x [m]")
-        top.set_ylabel("y [m]")
-        top.set_aspect("equal", adjustable="datalim")
-        side.set_xlabel("x [m]")
-        side.set_ylabel("z [m]")
+        top.set(xlabel="x [m]", ylabel="y [m]", xlim=LIMITS["x"], ylim=LIMITS["y"])
+        side.set(xlabel="x [m]", ylabel="z [m]", xlim=LIMITS["x"], ylim=LIMITS["z"])
     handles = [plt.Line2D([], [], color=c, label=k) for k, c in SKILL_COLOURS.items() if k != "other"]
     handles += [plt.Line2D([], [], color="k", ls=":", label="failed")]
     figure.legend(handles=handles, loc="upper right", fontsize=8)
@@ -130,7 +133,7 @@ def demonstrations_figure(skill_folders: list[Path], path: Path) -> Path | None:
 
 def generalisation_plots(outcomes: list[dict], summary: dict, folder: Path) -> list[Path]:
     paths = [trajectories_figure(outcomes, Path(folder) / "generalisation_trajectories.png",
-                                 "generated TCP paths from unseen start and goal poses")]
+                                 "generated TCP paths from unseen start and goal poses", tested_only=True)]
     return [p for p in paths if p is not None]
 
 
