@@ -51,7 +51,8 @@ class TrialResult:
 
 
 def start_offsets(trials: int, seed: int, low: float = 0.001, high: float = 0.005) -> np.ndarray:
-    """(trials, 2) offsets [m] of the prior estimate from the true centre: radius uniform in [low, high]."""
+    """(trials, 2) offsets [m] of the prior estimate from the true centre: radius uniform in [low, high], direction
+    uniform. All radii are drawn before the directions, so trial i's offset depends on ``trials`` too."""
     rng = np.random.default_rng([seed, 5])
     radius = rng.uniform(low, high, trials)
     angle = rng.uniform(0.0, 2 * np.pi, trials)
