@@ -28,6 +28,9 @@ SOLVER_ITERATIONS = 150
 TOOL_DOWN = np.array([1.0, 0.0, 0.0, 0.0])
 #: where the experiment puts the ring [m]
 RING_XY = (0.40, 0.0)
+#: joint angles [rad] that seed the IK of the start pose: fixed here (not the sim's home, which may move) so the
+#: arm's posture over the ring, hence every episode, stays the same
+IK_SEED = np.array([0.0, -0.2816, -1.5455, 0.0, 1.8271, -1.5708])
 
 
 @dataclass(frozen=True)
@@ -81,7 +84,7 @@ class PegRingRobot(PyBulletRobot):
         client = self.world.client
         p.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client)
         start = geometry.tcp_above(start_xy)
-        q, pos_err, _ = self.kinematics.ik(start, self.arm.joint_state()[0])
+        q, pos_err, _ = self.kinematics.ik(start, IK_SEED)
         if pos_err > 1e-4:
             raise ValueError(f"start pose {start.position} unreachable ({pos_err * 1000:.2f} mm)")
         self.arm.reset(q)
