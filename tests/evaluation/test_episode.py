@@ -67,3 +67,17 @@ def test_a_real_episode_is_scored_from_ground_truth_and_repeats_exactly(tmp_path
     second = run_scored(load_task(path), scene, seed=0, max_time=30)
     drop = ("episode_wall_time",)
     assert {k: v for k, v in first.items() if k not in drop} == {k: v for k, v in second.items() if k not in drop}
+
+
+def test_a_pick_that_never_closes_is_scored_a_failure_although_its_motion_succeeded(tmp_path):
+    from skilldsl.sim.scene import study_scenarios
+
+    path = tmp_path / "fake_pick.task"
+    text = PROBE.format(reach=REACH).replace("skill reach {", "skill pick {").replace("skill reach(", "skill pick(")
+    path.write_text(text)
+    result = run_scored(load_task(path), study_scenarios()[0].to_dict(), seed=0, max_time=30)
+    assert result["tree_status"] == "SUCCESS"           # the tree is satisfied: both motions arrived
+    runs = result["runs"]
+    assert [r["kind"] for r in runs] == ["pick", "pick"] and not any(r["success"] for r in runs)
+    assert runs[0]["reason"] == "pick: the container is not between the fingers"
+    assert result["skill_success"] == {"pick": False}
