@@ -83,4 +83,5 @@ tree:
           goal: bb.wipe_leave
     - skill: wipe_leave
       goal: bb.wipe_lookout
+      duration: 4 s
     - condition: table_clear()

@@ -7,7 +7,9 @@
 * ``action wipe_row(force = 10 N, tolerance = 2 cm, skill = "wipe")``: skill 3 (:mod:`skilldsl.wiping.wipe_row`).
 * ``condition off_track()``: while a row is in progress, the pad is farther than the tolerance (in the table
   plane) from where the row's path has it, or it lost contact (normal force below a quarter of the setpoint).
-* ``condition table_clear()``: perception (the wrist camera, now) sees no part outside the target zone.
+* ``condition table_clear()``: perception (the wrist camera, now) sees no part outside the target zone (with
+  a margin for perception's error). The parts it sees outside are remembered: the next ``wipe_plan`` (a
+  further pass) lays its rows through them, starting behind the rearmost.
 """
 
 from __future__ import annotations
@@ -24,6 +26,9 @@ from skilldsl.wiping.tool import tcp_to_pad
 from skilldsl.wiping.wipe_row import WipeRow
 
 Status = py_trees.common.Status
+#: a part counts as in the zone for ``table_clear()`` only this far [m] past the zone line (perception
+#: places parts to about 3 mm); scoring uses the line itself
+PERCEPTION_MARGIN = 0.008
 
 
 class WipePlanAction(Leaf):
@@ -35,11 +40,19 @@ class WipePlanAction(Leaf):
 
     def update(self) -> Status:
         state = get_state(self.context)
-        state.start_pass(self.plan)
+        plan = self.plan.covering(state.parts_left)   # a further pass: rows through the parts left
+        state.start_pass(plan)
         self.context.write("wipe_resume", state.resume_pose())
-        self.context.write("wipe_lookout", self.plan.lookout())
-        self.feedback_message = f"pass {state.passes}: {self.plan.rows} rows"
+        self.context.write("wipe_lookout", plan.lookout(hand_eye=self._hand_eye()))
+        shift = np.linalg.norm(np.subtract(plan.start, self.plan.start))
+        self.feedback_message = f"pass {state.passes}: {plan.rows} rows" + (
+            f", starting {shift * 100:.1f} cm further back" if shift > 0 else "")
         return Status.SUCCESS
+
+    def _hand_eye(self):
+        """The wrist camera in the TCP frame, from one camera frame (None without a camera)."""
+        frame = self.robot.camera_frame()
+        return None if frame is None else self.robot.tcp_pose().inverse() * frame.camera_pose
 
 
 def _vector2(value, what: str) -> tuple[float, float]:
@@ -82,9 +95,11 @@ def table_clear(env) -> bool:
     if frame is None or state.plan is None:
         return False
     parts = detect_parts(frame)
-    outside = int(np.count_nonzero(~state.plan.in_zone(parts))) if len(parts) else 0
+    inside = state.plan.along(parts) >= state.plan.zone_margin + PERCEPTION_MARGIN if len(parts) else np.zeros(0, bool)
+    outside = int(np.count_nonzero(~inside))
     env.context.write("wipe_parts_left", outside)
     state.parts_seen = (len(parts), outside)
+    state.parts_left = parts[~inside] if len(parts) else np.zeros((0, 3))
     return outside == 0
 
 

@@ -42,6 +42,7 @@ class WipePlan:
     rows: int = 3
     spacing: float = 0.08
     zone_margin: float = 0.0
+    offsets: tuple[float, ...] | None = None    # lateral offsets [m] of the rows (default: i * spacing)
 
     def __post_init__(self) -> None:
         if self.rows < 1:
@@ -64,7 +65,8 @@ class WipePlan:
 
     def row_points(self, row: int) -> tuple[np.ndarray, np.ndarray]:
         """(start, end) of row ``row`` on the table plane (z = 0) [m]."""
-        shift = (row % self.rows) * self.spacing * self.lateral
+        offset = self.offsets[row % len(self.offsets)] if self.offsets else (row % self.rows) * self.spacing
+        shift = offset * self.lateral
         return np.array([*self.start, 0.0]) + shift, np.array([*self.end, 0.0]) + shift
 
     def pad_pose(self, point: np.ndarray, height: float = 0.0) -> Pose:
@@ -80,12 +82,59 @@ class WipePlan:
         end = self.row_points(row)[1] - 0.02 * self.direction
         return self.pad_pose(end, LEAVE_HEIGHT)
 
-    def lookout(self, height: float = 0.40) -> Pose:
-        """Where the wrist camera sees the whole wiping area: TCP ``height`` [m] over its centre (camera
-        offset compensated roughly by standing back along the direction)."""
-        first, last = self.row_points(0), self.row_points(self.rows - 1)
-        centre = (first[0] + first[1] + last[0] + last[1]) / 4 + 0.04 * self.direction
-        return Pose(centre + [0.0, 0.0, height], self.orientation)
+    def area_centre(self, zone_depth: float = 0.12) -> np.ndarray:
+        """Centre [m] (table plane) of the rows' band together with the target zone."""
+        laterals = [(self.row_points(k)[0][:2] - np.asarray(self.start)) @ self.lateral[:2] for k in range(self.rows)]
+        middle = np.asarray(self.start) + (min(laterals) + max(laterals)) / 2 * self.lateral[:2]
+        length = float(np.linalg.norm(np.subtract(self.end, self.start)))
+        return np.array([*middle, 0.0]) + (length + zone_depth) / 2 * self.direction
+
+    def lookout(self, height: float = 0.48, hand_eye: Pose | None = None, aim_ahead: float = 0.08) -> Pose:
+        """Where the wrist camera sees the rows' band and the zone: TCP ``height`` [m] up, placed so that the
+        optical axis of a camera at ``hand_eye`` (camera frame in the TCP frame, OpenCV: z forward) meets the
+        table ``aim_ahead`` [m] past the rows' start (mid-band; without ``hand_eye``: the TCP over that
+        point). The wiper hides a strip of the image on the camera's -x side (behind the aim point along the
+        rows); aiming near the start keeps that strip off the area (measured: tests/wiping/test_perception.py)."""
+        aim = self.area_centre()
+        aim = aim - ((aim[:2] - np.asarray(self.start)) @ self.direction[:2] - aim_ahead) * self.direction
+        tcp = Pose(aim + [0.0, 0.0, height], self.orientation)
+        if hand_eye is None:
+            return tcp
+        camera = tcp * hand_eye
+        axis = camera.rotation.apply([0.0, 0.0, 1.0])
+        if axis[2] > -1e-3:
+            return tcp
+        hit = camera.position + axis * (-camera.position[2] / axis[2])
+        return tcp.translated([aim[0] - hit[0], aim[1] - hit[1], 0.0], frame="world")
+
+    def covering(self, points: np.ndarray, clearance: float = 0.04) -> WipePlan:
+        """The plan of a further pass over parts left at ``points`` (N, 2|3): rows through them (as many as
+        this plan has, nearest first, a repeated last row filling up) starting behind the rearmost one.
+        Unchanged for no points."""
+        if len(points) == 0:
+            return self
+        start = np.asarray(self.start)
+        lateral = np.sort((np.atleast_2d(points)[:, :2] - start) @ self.lateral[:2])
+        rows: list[float] = []
+        for offset in lateral:
+            if not rows or offset - rows[-1] > 0.5 * self.spacing:
+                rows.append(float(offset))
+        rows = (rows + [rows[-1]] * self.rows)[: self.rows]
+        plan = WipePlan(self.start, self.end, self.rows, self.spacing, self.zone_margin, tuple(rows))
+        return plan.starting_behind(points, clearance)
+
+    def starting_behind(self, points: np.ndarray, clearance: float = 0.04) -> WipePlan:
+        """This plan with its rows starting ``clearance`` [m] behind the rearmost of ``points`` (N, 2|3) if
+        any lies behind the start line (parts left behind by a pass); otherwise unchanged."""
+        if len(points) == 0:
+            return self
+        behind = float(np.min((np.atleast_2d(points)[:, :2] - np.asarray(self.start)) @ self.direction[:2]))
+        if behind >= clearance:
+            return self
+        shift = (behind - clearance) * self.direction[:2]
+        start = tuple(float(v) for v in np.asarray(self.start) + shift)
+        end = tuple(float(v) for v in np.asarray(self.end))
+        return WipePlan(start, end, self.rows, self.spacing, self.zone_margin, self.offsets)
 
     def along(self, xy: np.ndarray) -> np.ndarray:
         """Signed distance [m] of points (N, 2|3) beyond the end line, along the direction."""

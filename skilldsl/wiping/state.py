@@ -46,6 +46,7 @@ class WipeState:
     rows_done: int = 0
     expected: np.ndarray | None = None      # where the path has the pad now (while a row is wiped) [m]
     parts_seen: tuple[int, int] = (0, 0)   # (seen, outside the zone) at the last look
+    parts_left: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))   # positions seen outside [m]
 
     def start_pass(self, plan: WipePlan) -> None:
         self.plan, self.row, self.path, self.track, self.resume = plan, 0, None, None, 0
