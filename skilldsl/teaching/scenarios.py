@@ -8,9 +8,9 @@ true object poses are allowed here) and brings the arm to the skill's start with
 skill itself is planned (:mod:`skilldsl.teaching.teacher`) and recorded at 50 Hz from the robot's own
 joint encoders, with the gripper channel the teacher commanded. PICK and PLACE are demonstrated in
 stages that end at rest (:func:`segmented_motion`), each taking a fixed share of the demonstration's
-duration, so that all demonstrations of a skill are at the same stage at the same phase. A demonstration that did not do its job
-(judged from ground truth: nothing grasped, container tilted, particles spilled) is thrown away and
-demonstrated again in a new scene, as a person would.
+duration, so that all demonstrations of a skill are at the same stage at the same phase. A
+demonstration that did not do its job (judged from ground truth: nothing grasped, container tilted,
+particles spilled) is thrown away and demonstrated again in a new scene, as a person would.
 
 The skills' start and goal poses, which the task files express relative to the ArUco tags:
 
@@ -19,8 +19,8 @@ The skills' start and goal poses, which the task files express relative to the A
   (away from the tag tab on its -x side); the gripper closes at the end.
 * PLACE (PLACE_TO_ALIGN in POUR_DRINK): holding the container from the grasp, lift, carry and lower it to
   :func:`align_pose`: the TCP :data:`ALIGN_ABOVE_BOX` from the box's bottom centre along the base axes
-  (the container upright, 16 cm above the rim, 5 cm off the centre towards +y), pointing down with its x
-  axis along the base x axis, without letting go.
+  (the TCP 22 cm above the table, the container upright with its bottom 10 cm above the rim, 5 cm off the
+  centre towards +y), pointing down with its x axis along the base x axis, without letting go.
 * POUR: from the aligned pose, tilt the container about the base x axis by about :data:`POUR_TILT_DEG`
   (rim towards -y, over the box centre: the xArm's comfortable pouring direction, whatever the box's yaw),
   and hold it there.
