@@ -19,6 +19,26 @@ from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, RunResult, run
 
 ROBOTS = ("kinematic", "pybullet")
 
+#: Task-specific simulated cells: a plugin module that a task imports (``import skilldsl.wiping``) may
+#: register a runner that builds its own world (tool, parts, zone) for ``skilldsl run``. The runner is called
+#: as ``runner(task_path, params=..., seed=..., trace=..., max_time=..., disturbances=[...])``, the
+#: disturbances being the ``--disturb`` texts ("at=4,duration=1.5,force=30"), parsed by the runner; it returns an
+#: object with ``status`` (str), ``success`` (bool), ``reason`` and ``duration`` and ``summary()`` (a dict).
+CELL_RUNNERS: dict[str, Any] = {}
+
+
+def register_cell(module: str, runner) -> None:
+    """Run tasks that import ``module`` in the cell ``runner`` builds (see :data:`CELL_RUNNERS`)."""
+    CELL_RUNNERS[module] = runner
+
+
+def cell_runner(task):
+    """The registered cell runner of the first module ``task`` imports that has one, or None."""
+    for declaration in getattr(task, "imports", ()):
+        if declaration.module in CELL_RUNNERS:
+            return CELL_RUNNERS[declaration.module]
+    return None
+
 
 def load_task(path: str | Path):
     """Parse and validate a task file (``.task``, ``.yaml``, ``.yml``) with its includes -> ``Task`` AST.

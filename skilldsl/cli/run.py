@@ -35,6 +35,10 @@ def register(subparsers) -> None:
                         help=f"halt the tree after S seconds of robot time (default {DEFAULT_MAX_TIME:g})")
     parser.add_argument("--tick-hz", type=_positive, default=DEFAULT_TICK_HZ, metavar="HZ",
                         help=f"tick frequency in robot time (default {DEFAULT_TICK_HZ:g})")
+    parser.add_argument("--disturb", action="append", default=[], metavar="at=S,duration=S,force=N",
+                        help="push the end effector during the run (repeatable): at=4.0,duration=1.5,force=30"
+                             "[,direction=DEG] or force=FX,FY,FZ [N]; needs a task whose cell supports it, "
+                             "e.g. tasks/wipe_table.task")
     parser.set_defaults(handler=run)
 
 
@@ -61,6 +65,12 @@ def run(args) -> int:
     from skilldsl.lang.loader import apply_overrides
 
     task = api.load_task(args.file)
+    runner = api.cell_runner(task)
+    if runner is not None:
+        return _run_in_own_cell(runner, task, args)
+    if args.disturb:
+        raise UserError("--disturb needs a task whose simulated cell injects disturbances "
+                        "(one that imports such a plugin, e.g. tasks/wipe_table.task)")
     if args.param:
         task = apply_overrides(task, args.param)
     compiled = api.compile(task)
@@ -92,3 +102,24 @@ def run(args) -> int:
         if args.trace:
             print(f"trace: {args.trace}")
     return EXIT_OK if result.succeeded else EXIT_FAILED
+
+
+def _run_in_own_cell(runner, task, args) -> int:
+    """Tasks whose plugin brings its own simulated cell (e.g. table wiping): run and score them there."""
+    if args.robot != "pybullet" or args.scene:
+        raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic and --scene do not "
+                        "apply to it")
+    params = dict(p.split("=", 1) for p in args.param if "=" in p)
+    if len(params) != len(args.param):
+        raise UserError("--param expects NAME=VALUE")
+    if not args.json:
+        print(f"task {task.name} in its own simulated cell", flush=True)
+    result = runner(args.file, params=params, seed=args.seed, trace=args.trace, max_time=args.max_time,
+                    disturbances=args.disturb)
+    if args.json:
+        print(json.dumps(result.summary(), indent=1, default=str))
+    else:
+        reason = f" ({result.reason})" if result.reason else ""
+        print(f"task {task.name}: {result.status}{reason} after {result.duration:.2f} s of robot time; "
+              f"{'succeeded' if result.success else 'did not succeed'} by the cell's scoring")
+    return EXIT_OK if result.success else EXIT_FAILED
