@@ -1,0 +1,73 @@
+"""The ``peg_ring`` campaign of ``skilldsl eval``: the peg-in-ring assembly learning experiment.
+
+Fits a task named ``peg_ring...`` (tasks/peg_ring.task, .yaml). ``--trials N`` is the number of insertions
+(default 50 here, the paper's experiment uses 100), ``--seed`` draws the start offsets. A learning run is one
+episode (the BLS learns across its trials): ``bls`` (the paper's experiment), ``bls_frozen`` (the same BLS,
+never updated) and ``spiral`` (the blind baseline). Everything else is :mod:`skilldsl.assembly.report`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from skilldsl.assembly.experiment import summarise as summarise_trials
+from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, _campaign, markdown_table, plot_attempts, plot_points
+from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign
+
+
+def build(target: Target, settings: Settings) -> list[dict]:
+    """One learning run per variant, all on the same start offsets."""
+    return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": settings.seed}
+            for name in CAMPAIGNS]
+
+
+def episode(spec: dict) -> dict:
+    name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"])
+    return {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
+
+
+def _report(outcomes: list[dict]) -> dict:
+    from skilldsl.assembly.experiment import TrialResult
+
+    runs = [o for o in outcomes if "variant" in o]
+    report = {"task": runs[0]["task"] if runs else "", "trials": len(runs[0]["trials"]) if runs else 0,
+              "seed": runs[0]["seed"] if runs else 0, "block": BLOCK, "paper": PAPER, "campaigns": {}}
+    for run in runs:
+        results = [TrialResult(**{k: v for k, v in r.items() if k != "insertions"}) for r in run["trials"]]
+        report["campaigns"][run["variant"]] = {"summary": summarise_trials(results), "trials": run["trials"]}
+    return report
+
+
+def summarise(outcomes: list[dict]) -> dict:
+    report = _report(outcomes)
+    return {name: c["summary"] for name, c in report["campaigns"].items()} | {"paper": PAPER}
+
+
+def render(summary: dict) -> str:
+    campaigns = {name: {"summary": s} for name, s in summary.items() if name != "paper"}
+    return "## Peg-in-ring: average attempts per block of trials\n\n" + markdown_table(
+        {"campaigns": campaigns, "block": BLOCK, "paper": PAPER})
+
+
+def plot(outcomes: list[dict], summary: dict, folder) -> list:
+    report = _report(outcomes)
+    if not report["campaigns"]:
+        return []
+    folder = Path(folder)
+    paths = [folder / "peg_ring_attempts.png", folder / "peg_ring_points.png"]
+    plot_attempts(report, paths[0])
+    plot_points(report, report["task"], paths[1])
+    return paths
+
+
+def _applies(target: Target) -> bool:
+    try:
+        return target.load().name.startswith("peg_ring")
+    except Exception:  # noqa: BLE001 - a target that does not load does not fit; the CLI reports it
+        return False
+
+
+CAMPAIGN = register_campaign(Campaign(
+    "peg_ring", "peg-in-ring assembly (skill-transfer paper, experiment B): attempts per trial with a BLS "
+    "learning online, the same BLS frozen, and a blind spiral search", build, episode, summarise, render, plot,
+    _applies))
