@@ -61,7 +61,7 @@ class RobotConfig:
     observation_frames: int = 2
     camera_rgb_noise: float = 2.0        # std of pixel noise [intensity levels]
     camera_depth_noise: float = 0.0005   # std of depth noise [m]
-    grasp_squeeze: float = 0.02       # rad the fingers close past first contact on a welded grasp
+    grasp_squeeze: float = 0.0        # rad each finger joint closes past where it stopped on a welded grasp
     release_margin: float = 0.05      # rad a request must open beyond the fingers to release a welded grasp
     force_noise: float = 0.05
     torque_noise: float = 0.003
@@ -303,10 +303,9 @@ class PyBulletRobot(Robot):
             left, right = self.arm.finger_contacts()
             self.grasp.update(True, left, right)
             if self.grasp.constraint is not None:
-                # Like a force-limited gripper stopping on contact: hold the fingers just past where they met
-                # the object instead of squeezing on through its walls.
-                self._motor_q = min(self._gripper_target, grip + self.config.grasp_squeeze)
-                self.arm.command_gripper(self._motor_q)
+                # Like a force-limited gripper stopping on contact: hold each finger joint where it met the
+                # object (the weld holds the object) instead of squeezing on through its walls.
+                self._motor_q = float(np.mean(self.arm.hold_gripper(self.config.grasp_squeeze)))
         if self._plan is not None:
             self._track()
         for callback in self._callbacks:

@@ -304,9 +304,23 @@ class XArm:
 
     def command_gripper(self, q: float) -> None:
         """Target angle [rad] for every gripper joint, at the gripper force and speed limit."""
+        self.command_gripper_joints([q] * len(self.joints.gripper))
+
+    def hold_gripper(self, squeeze: float = 0.0) -> np.ndarray:
+        """Hold each gripper joint at its own measured angle plus ``squeeze`` [rad] (towards closed); returns
+        the targets. The six joints of PyBullet's gripper are independent motors (its mimic joints and
+        closed four-bar chains are not enforced), so after the fingers stop on an object each joint sits at
+        a slightly different angle: one common target would go on driving some of them into the object."""
+        states = p.getJointStates(self.body, self.joints.gripper, physicsClientId=self.client)
+        targets = np.clip([s[0] + squeeze for s in states], GRIPPER_OPEN_Q, GRIPPER_CLOSED_Q)
+        self.command_gripper_joints(targets.tolist())
+        return targets
+
+    def command_gripper_joints(self, targets: list[float]) -> None:
+        """Target angles [rad] of the six gripper joints (drive + mimics), at the gripper force and speed."""
         n = len(self.joints.gripper)
         p.setJointMotorControlArray(
-            self.body, self.joints.gripper, p.POSITION_CONTROL, targetPositions=[q] * n,
+            self.body, self.joints.gripper, p.POSITION_CONTROL, targetPositions=list(targets),
             forces=[self.gains.gripper_force] * n, physicsClientId=self.client,
         )
         for j in self.joints.gripper:
