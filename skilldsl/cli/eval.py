@@ -93,6 +93,7 @@ def _encoders(text: str | None) -> tuple[str, ...]:
 
 def _chosen(name: str, target):
     from skilldsl.evaluation import campaigns, load_builtin_campaigns
+    from skilldsl.evaluation.campaign import campaigns_for
 
     load_builtin_campaigns()
     registry = campaigns()
@@ -103,7 +104,7 @@ def _chosen(name: str, target):
             raise UserError(f"campaign {name!r} ({registry[name].description}) does not fit this target",
                             target.task)
         return [registry[name]]
-    chosen = [c for c in registry.values() if c.applies(target)]
+    chosen = campaigns_for(target)
     if not chosen:
         raise UserError(f"no evaluation campaign fits {target.task}", target.task)
     return chosen

@@ -214,6 +214,8 @@ class Campaign:
     ``episode(spec_dict) -> dict`` runs one (module level, picklable); ``summarise(outcomes) -> dict``
     aggregates (JSON-able); ``render(summary) -> str`` writes the markdown tables; ``plot(outcomes, summary,
     folder) -> list[paths]`` the figures; ``applies(target) -> bool`` says whether it fits a target.
+    An ``exclusive`` campaign is made for one experiment (peg-in-ring, wiping): when one fits a target,
+    ``--campaign all`` runs only the exclusive campaigns that fit, not the generic ones.
     """
 
     name: str
@@ -224,6 +226,7 @@ class Campaign:
     render: Callable[[dict], str]
     plot: Callable[..., list] | None = None
     applies: Callable[[Any], bool] = lambda target: True
+    exclusive: bool = False
 
 
 _CAMPAIGNS: dict[str, Campaign] = {}
@@ -233,6 +236,13 @@ def register_campaign(campaign: Campaign) -> Campaign:
     """Make ``campaign`` available to ``skilldsl eval --campaign NAME`` (later registrations replace)."""
     _CAMPAIGNS[campaign.name] = campaign
     return campaign
+
+
+def campaigns_for(target) -> list[Campaign]:
+    """The campaigns ``--campaign all`` runs for ``target``: the exclusive ones that fit, else all that fit."""
+    fitting = [c for c in _CAMPAIGNS.values() if c.applies(target)]
+    exclusive = [c for c in fitting if c.exclusive]
+    return exclusive or fitting
 
 
 def campaigns() -> dict[str, Campaign]:

@@ -189,14 +189,11 @@ def plot(outcomes: list[dict], summary: dict, folder: Path) -> list[Path]:
 
 def _applies(target: Target) -> bool:
     from skilldsl.evaluation.episode import direct_skill_calls
-    from skilldsl.evaluation.judge import skill_kind
 
     try:
-        calls = direct_skill_calls(target.load())
+        return bool(direct_skill_calls(target.load()))
     except Exception:  # noqa: BLE001 - a target that does not load does not fit; the CLI reports it
         return False
-    # the judge scores PICK, PLACE and POUR only: a task of other skills (wiping, peg-in-ring) does not fit
-    return bool(calls) and any(skill_kind(name) != "other" for name in calls)
 
 
 CAMPAIGN = register_campaign(Campaign(

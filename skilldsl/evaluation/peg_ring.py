@@ -70,4 +70,4 @@ def _applies(target: Target) -> bool:
 CAMPAIGN = register_campaign(Campaign(
     "peg_ring", "peg-in-ring assembly (skill-transfer paper, experiment B): attempts per trial with a BLS "
     "learning online, the same BLS frozen, and a blind spiral search", build, episode, summarise, render, plot,
-    _applies))
+    _applies, exclusive=True))

@@ -26,4 +26,4 @@ def _applies(target: Target) -> bool:
 CAMPAIGN = register_campaign(Campaign(
     "wiping", "table wiping (skill-transfer paper, experiments 1-3 and random pushes): task success, parts "
     "swept into the zone, contact-force RMS/max error, recoveries, Figure 7", build, episode, summarise,
-    render, plot, _applies))
+    render, plot, _applies, exclusive=True))

@@ -1,11 +1,11 @@
-"""Which campaigns `skilldsl eval` runs for which task: each experiment's own, never a meaningless one."""
+"""Which campaigns `skilldsl eval TASK` runs: an experiment's own campaign, not the generic ones besides it."""
 
 from pathlib import Path
 
 import pytest
 
 from skilldsl.evaluation import load_builtin_campaigns
-from skilldsl.evaluation.campaign import Target, campaigns
+from skilldsl.evaluation.campaign import Target, campaigns_for
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 
@@ -18,5 +18,4 @@ TASKS = Path(__file__).resolve().parents[2] / "tasks"
 def test_campaigns_that_fit_each_experiment(task, expected):
     load_builtin_campaigns()
     target = Target(str(TASKS / task))
-    fitting = {name for name, campaign in campaigns().items() if campaign.applies(target)}
-    assert fitting == expected
+    assert {campaign.name for campaign in campaigns_for(target)} == expected
