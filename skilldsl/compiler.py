@@ -246,8 +246,8 @@ class Compiler(LeafCompiler):
 
     def _parallel(self, node: ast.Parallel):
         name, children = node.name or "parallel", self.children(node)
-        if node.policy == "all":
-            return py_trees.composites.Parallel(name, py_trees.common.ParallelPolicy.SuccessOnAll(), children)
+        if node.policy == "all":  # py_trees' SuccessOnAll, with conditions re-evaluated at every tick
+            return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(max(1, len(children)), 1), children)
         if node.policy == "one":
             return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(1, len(children)), children)
         success = self.count(node.success, "parallel success threshold", node.span)

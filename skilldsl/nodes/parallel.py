@@ -3,8 +3,11 @@
 py_trees' :class:`~py_trees.composites.Parallel` knows three policies (all, one, a selected set) and fails
 on the first failing child. :class:`ThresholdParallel` adds the general form: SUCCESS once at least
 ``success`` children succeeded, FAILURE once at least ``failure`` children failed (default: as soon as
-``success`` can no longer be reached). Children that finished are not ticked again until the parallel
-itself finishes; the ones still running are then halted.
+``success`` can no longer be reached). Actions that finished are not ticked again until the parallel
+itself finishes; the ones still running are then halted. Conditions are re-evaluated at every tick while the
+parallel runs (a condition never returns RUNNING, Table I of the skill-transfer paper), so a watching
+condition such as ``not force_above(5 N)`` beside a running skill fails the parallel, and halts the skill,
+the moment it turns false.
 """
 
 from __future__ import annotations
@@ -55,7 +58,7 @@ class ThresholdParallel(py_trees.composites.Parallel):
             self.current_child = None
             self.initialise()
         for child in self.children:
-            if child.status in (Status.SUCCESS, Status.FAILURE):
+            if child.status in (Status.SUCCESS, Status.FAILURE) and not _watches(child):
                 continue
             yield from child.tick()
         successes = sum(child.status == Status.SUCCESS for child in self.children)
@@ -71,3 +74,8 @@ class ThresholdParallel(py_trees.composites.Parallel):
             self.stop(new_status)
         self.status = new_status
         yield self
+
+
+def _watches(child: py_trees.behaviour.Behaviour) -> bool:
+    """Whether ``child`` is a condition leaf, evaluated afresh at every tick of a running parallel."""
+    return getattr(child, "kind", None) == "condition"

@@ -48,7 +48,7 @@ def test_parallel_policies():
     kids = (act("a"), act("b"), act("c"))
     leaves = {k: (lambda k=k: Scripted(k, S)) for k in "abc"}
     every = compile_tree(ast.Parallel(kids, policy="all"), leaves).root
-    assert isinstance(every.policy, py_trees.common.ParallelPolicy.SuccessOnAll)
+    assert isinstance(every, nodes.ThresholdParallel) and (every.policy.success, every.policy.failure) == (3, 1)
     one = compile_tree(ast.Parallel(kids, policy="one"), leaves).root
     assert isinstance(one, nodes.ThresholdParallel) and (one.policy.success, one.policy.failure) == (1, 3)
     some = compile_tree(ast.Parallel(kids, policy="threshold", success=num(2), failure=num(1)), leaves).root

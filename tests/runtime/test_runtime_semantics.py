@@ -97,6 +97,21 @@ def test_parallel_one_succeeds_on_a_success_and_fails_only_when_all_failed():
                     ).status == "FAILURE"
 
 
+def test_a_condition_in_a_running_parallel_is_re_evaluated_every_tick_and_halts_the_action():
+    # Table I: a condition never returns RUNNING; beside a running skill it watches at every tick
+    skill = Scripted("insert", R)
+    watch = Scripted("no contact", S, S, F, kind="condition")
+    result = run_tree(ThresholdParallel("par", SuccessOnThreshold(2, 1), [skill, watch]))
+    assert result.status == "FAILURE" and result.ticks == 3
+    assert watch.ticks == 3 and skill.runs == 1 and skill.halts == 1
+
+
+def test_a_finished_action_in_a_running_parallel_is_not_restarted():
+    done, busy = Scripted("done", S), Scripted("busy", R, R, S)
+    result = run_tree(ThresholdParallel("par", SuccessOnThreshold(2, 1), [done, busy]))
+    assert result.status == "SUCCESS" and done.runs == 1 and done.ticks == 1
+
+
 @pytest.mark.parametrize("scripts, expected, ticks", [
     ((("a", S), ("b", R, S), ("c", R)), "SUCCESS", 2),     # 2 of 3 succeeded; c is halted
     ((("a", F), ("b", R, F), ("c", R)), "FAILURE", 2),     # 2 failed: 2 successes out of reach
