@@ -21,13 +21,8 @@ pytestmark = pytest.mark.skipif(not all(folder.is_dir() and any(folder.glob("*.c
                                 reason="taught skills (skills/pick, place, pour) not generated yet")
 
 
-ROBUST_PICKS_AT_THE_TAG = pytest.mark.xfail(
-    strict=False, reason="pour_drink_robust still picks at pose(obj), the tag on the rim, not at the grasp "
-                         "frame pour_drink uses (pose(container).offset(grasp_offset)...)")
-
-
-@pytest.mark.parametrize("name", ["pour_drink.task", "pour_drink.yaml",
-                                  pytest.param("pour_drink_robust.task", marks=ROBUST_PICKS_AT_THE_TAG)])
+@pytest.mark.parametrize("name", ["pour_drink.task", "pour_drink.yaml", "pour_drink_robust.task",
+                                  "pour_drink_robust.yaml"])
 def test_pour_drink_dry_run_succeeds(name):
     robot = KinematicRobot(SCENE)
     result = skilldsl.run_task(ROOT / "tasks" / name, robot=robot, max_time=200)
