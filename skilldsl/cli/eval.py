@@ -119,11 +119,15 @@ def run(args) -> int:
     if target.skill is not None and load_task(target.task).skill(target.skill) is None:
         raise UserError(f"task {target.task} declares no skill {target.skill!r}", target.task)
     load_task(target.task)   # a TaskError (a UserError) with every diagnostic, before any episode
-    settings = Settings(_encoders(args.encoders), args.trials, args.scenes, args.seed, args.max_time)
+    chosen = _chosen(args.campaign, target)
+    # experiment-specific campaigns run the task with the encoders it declares, unless told otherwise
+    own_encoders = args.encoders is None and all(campaign.exclusive for campaign in chosen)
+    encoders = () if own_encoders else _encoders(args.encoders)
+    settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time)
     out = Path(args.out)
     _prepare(target, settings.encoders, not args.no_progress)
     summaries, errors = {}, 0
-    for campaign in _chosen(args.campaign, target):
+    for campaign in chosen:
         try:
             specs = campaign.build(target, settings)
         except ValueError as error:

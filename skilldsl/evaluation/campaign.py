@@ -215,7 +215,8 @@ class Campaign:
     aggregates (JSON-able); ``render(summary) -> str`` writes the markdown tables; ``plot(outcomes, summary,
     folder) -> list[paths]`` the figures; ``applies(target) -> bool`` says whether it fits a target.
     An ``exclusive`` campaign is made for one experiment (peg-in-ring, wiping): when one fits a target,
-    ``--campaign all`` runs only the exclusive campaigns that fit, not the generic ones.
+    ``--campaign all`` runs only the exclusive campaigns that fit, not the generic ones; they run the task with
+    the encoders it declares unless ``--encoders`` says otherwise.
     """
 
     name: str
