@@ -17,19 +17,17 @@ relative to ``reference_quaternion_`` (the mean demonstrated orientation).
 from __future__ import annotations
 
 import inspect
-import io
-import json
-import zipfile
 from dataclasses import dataclass
-from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
 
+from skilldsl.archive import read_archive, write_archive
 from skilldsl.demos import DEFAULT_DT, Trajectory, from_state, mean_quaternion, preprocess, to_state
 from skilldsl.errors import ModelError, UserError
 from skilldsl.geometry import Pose
 
+FORMAT = "skilldsl-encoder"
 FORMAT_VERSION = 1
 GRIPPER_PROFILE_SAMPLES = 101
 _REGISTRY: dict[str, type[Encoder]] = {}
@@ -146,16 +144,9 @@ class Encoder:
     def save(self, path) -> None:
         """Write the fitted model to ``path`` (a zip of .npy arrays plus a JSON header; no pickle)."""
         self._check_fitted()
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        meta = {"format": "skilldsl-encoder", "format_version": FORMAT_VERSION, "encoder": self.name,
+        meta = {"format": FORMAT, "format_version": FORMAT_VERSION, "encoder": self.name,
                 "params": _jsonable(self.get_params())}
-        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as archive:
-            archive.writestr("meta.json", json.dumps(meta, indent=1))
-            for key, value in self._learned_state().items():
-                buffer = io.BytesIO()
-                np.save(buffer, value, allow_pickle=False)
-                archive.writestr(f"{key}.npy", buffer.getvalue())
+        write_archive(path, meta, self._learned_state())
 
 
 def mean_gripper_profile(demos: list[Trajectory], samples: int = GRIPPER_PROFILE_SAMPLES) -> np.ndarray:
@@ -196,21 +187,7 @@ def make_encoder(name: str, **hyperparameters) -> Encoder:
 
 def load_encoder(path) -> Encoder:
     """Read a model written by :meth:`Encoder.save`; a corrupted or foreign file raises :class:`ModelError`."""
-    path = Path(path)
-    if not path.is_file():
-        raise ModelError("model file not found", str(path))
-    try:
-        with zipfile.ZipFile(path) as archive:
-            meta = json.loads(archive.read("meta.json"))
-            arrays = {n[:-4]: np.load(io.BytesIO(archive.read(n)), allow_pickle=False)
-                      for n in archive.namelist() if n.endswith(".npy")}
-    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError) as exc:
-        raise ModelError(f"not a skilldsl model file or corrupted ({exc})", str(path)) from None
-    if not isinstance(meta, dict) or meta.get("format") != "skilldsl-encoder":
-        raise ModelError("not a skilldsl model file", str(path))
-    if meta.get("format_version") != FORMAT_VERSION:
-        raise ModelError(f"model format version {meta.get('format_version')!r} is not supported "
-                         f"(this skilldsl reads version {FORMAT_VERSION}); retrain with `skilldsl train`", str(path))
+    meta, arrays = read_archive(path, FORMAT, FORMAT_VERSION)
     name = meta.get("encoder")
     if name not in _REGISTRY:
         raise ModelError(f"model was written by unknown encoder {name!r}", str(path))

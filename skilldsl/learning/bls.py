@@ -33,14 +33,11 @@ True
 from __future__ import annotations
 
 import inspect
-import io
-import json
-import zipfile
-from pathlib import Path
 
 import numpy as np
 from scipy.linalg import solve_triangular
 
+from skilldsl.archive import read_archive, write_archive
 from skilldsl.errors import ModelError, UserError
 from skilldsl.learning._bls_layers import (
     ACTIVATIONS,
@@ -238,15 +235,8 @@ class BroadLearningSystem:
     def save(self, path) -> None:
         """Write the fitted model to ``path``: a zip of .npy arrays and a JSON header (no pickle)."""
         self._check_fitted()
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
         meta = {"format": FORMAT, "format_version": FORMAT_VERSION, "params": self.get_params()}
-        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as archive:
-            archive.writestr("meta.json", json.dumps(meta, indent=1))
-            for name in _LEARNED:
-                buffer = io.BytesIO()
-                np.save(buffer, np.asarray(getattr(self, name)), allow_pickle=False)
-                archive.writestr(f"{name}.npy", buffer.getvalue())
+        write_archive(path, meta, {name: getattr(self, name) for name in _LEARNED})
 
     @classmethod
     def load(cls, path) -> BroadLearningSystem:
@@ -316,21 +306,7 @@ class BroadLearningSystem:
 
 def load_bls(path) -> BroadLearningSystem:
     """Read a model written by :meth:`BroadLearningSystem.save`; a corrupt or foreign file raises ModelError."""
-    path = Path(path)
-    if not path.is_file():
-        raise ModelError("BLS model file not found", str(path))
-    try:
-        with zipfile.ZipFile(path) as archive:
-            meta = json.loads(archive.read("meta.json"))
-            arrays = {n[:-4]: np.load(io.BytesIO(archive.read(n)), allow_pickle=False)
-                      for n in archive.namelist() if n.endswith(".npy")}
-    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError) as exc:
-        raise ModelError(f"not a skilldsl BLS model file or corrupted ({exc})", str(path)) from None
-    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
-        raise ModelError("not a skilldsl BLS model file", str(path))
-    if meta.get("format_version") != FORMAT_VERSION:
-        raise ModelError(f"BLS model format version {meta.get('format_version')!r} is not supported "
-                         f"(this skilldsl reads version {FORMAT_VERSION})", str(path))
+    meta, arrays = read_archive(path, FORMAT, FORMAT_VERSION, what="BLS model")
     try:
         model = BroadLearningSystem(**meta.get("params", {}))
         model._check_hyperparameters()
