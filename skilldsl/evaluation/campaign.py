@@ -239,6 +239,17 @@ def register_campaign(campaign: Campaign) -> Campaign:
     return campaign
 
 
+def task_named(prefix: str) -> Callable[[Any], bool]:
+    """An ``applies`` test for a campaign made for one experiment: the target's task name starts with ``prefix``."""
+    def applies(target) -> bool:
+        try:
+            return target.load().name.startswith(prefix)
+        except Exception:  # noqa: BLE001 - a target that does not load does not fit; the CLI reports it
+            return False
+
+    return applies
+
+
 def campaigns_for(target) -> list[Campaign]:
     """The campaigns ``--campaign all`` runs for ``target``: the exclusive ones that fit, else all that fit."""
     fitting = [c for c in _CAMPAIGNS.values() if c.applies(target)]

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from skilldsl.assembly.experiment import summarise as summarise_trials
 from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, _campaign, markdown_table, plot_attempts, plot_points
-from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign
+from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign, task_named
 
 
 def build(target: Target, settings: Settings) -> list[dict]:
@@ -60,14 +60,7 @@ def plot(outcomes: list[dict], summary: dict, folder) -> list:
     return paths
 
 
-def _applies(target: Target) -> bool:
-    try:
-        return target.load().name.startswith("peg_ring")
-    except Exception:  # noqa: BLE001 - a target that does not load does not fit; the CLI reports it
-        return False
-
-
 CAMPAIGN = register_campaign(Campaign(
     "peg_ring", "peg-in-ring assembly (skill-transfer paper, experiment B): attempts per trial with a BLS "
     "learning online, the same BLS frozen, and a blind spiral search", build, episode, summarise, render, plot,
-    _applies, exclusive=True))
+    task_named("peg_ring"), exclusive=True))

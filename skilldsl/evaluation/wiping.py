@@ -7,7 +7,7 @@ episodes (besides experiments 1-3), ``--seed`` the base seed. Everything else is
 
 from __future__ import annotations
 
-from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign
+from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign, task_named
 from skilldsl.wiping.experiments import build_specs, episode, plot, render, summarise
 
 
@@ -16,14 +16,7 @@ def build(target: Target, settings: Settings) -> list:
     return build_specs(target.task, settings.scenes, settings.seed)
 
 
-def _applies(target: Target) -> bool:
-    try:
-        return target.load().name.startswith("wipe_table")
-    except Exception:  # noqa: BLE001 - a target that does not load does not fit; the CLI reports it
-        return False
-
-
 CAMPAIGN = register_campaign(Campaign(
     "wiping", "table wiping (skill-transfer paper, experiments 1-3 and random pushes): task success, parts "
     "swept into the zone, contact-force RMS/max error, recoveries, Figure 7", build, episode, summarise,
-    render, plot, _applies, exclusive=True))
+    render, plot, task_named("wipe_table"), exclusive=True))
