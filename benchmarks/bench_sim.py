@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import argparse
 import time
-from collections import defaultdict
 
 import numpy as np
+from _timing import Timers  # benchmarks/ is on sys.path when a script runs
 
 import skilldsl.sim.robot as robot_module
 from skilldsl.demos import Trajectory
@@ -31,25 +31,6 @@ from skilldsl.sim.scene import BOX_MARKER, CONTAINER_MARKER, LOOK_POSE, object_f
 DOWN = np.array([1.0, 0.0, 0.0, 0.0])
 GRASP_HEIGHT = 0.055      # TCP above the container's bottom [m]
 CARRY_HEIGHT = 0.22
-
-
-class Timers:
-    """Accumulated wall seconds per label for wrapped callables."""
-
-    def __init__(self) -> None:
-        self.seconds: dict[str, float] = defaultdict(float)
-
-    def wrap(self, owner, name: str, label: str) -> None:
-        original = getattr(owner, name)
-
-        def timed(*args, **kwargs):
-            start = time.perf_counter()
-            try:
-                return original(*args, **kwargs)
-            finally:
-                self.seconds[label] += time.perf_counter() - start
-
-        setattr(owner, name, timed)
 
 
 def min_jerk_line(start: Pose, goal: Pose, duration: float, gripper: float, dt: float = 0.02) -> Trajectory:
