@@ -37,7 +37,7 @@ def register(subparsers) -> None:
                         help="trials per skill and encoder (generalisation; default 50)")
     parser.add_argument("--scenes", type=_count, default=50, metavar="N",
                         help="random scenes besides the study's four (task campaign; default 50)")
-    parser.add_argument("--workers", type=_count, default=1, metavar="N", help="parallel processes (default 1)")
+    parser.add_argument("--workers", type=_workers, default=1, metavar="N", help="parallel processes (default 1)")
     parser.add_argument("--seed", type=int, default=0, help="base seed of scenes and episodes (default 0)")
     parser.add_argument("--max-time", type=float, metavar="S", help="robot-time limit per episode [s]")
     parser.add_argument("--task", metavar="FILE", help="reference task when TARGET is a skill folder")
@@ -54,6 +54,13 @@ def _count(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
     if value < 0:
         raise argparse.ArgumentTypeError(f"expected a number >= 0, not {text!r}")
+    return value
+
+
+def _workers(text: str) -> int:
+    value = _count(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1 worker, not {text!r}")
     return value
 
 
