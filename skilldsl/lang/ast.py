@@ -526,4 +526,4 @@ def _by_name(items, name):
 
 
 #: Leaves that take time on the robot (RUNNING over several ticks); at most one per reactive composite.
-LONG_RUNNING = (SkillCall, MoveHome, Wait, ActionCall)
+LONG_RUNNING = (SkillCall, MoveHome, Wait, Gripper, ActionCall)  # each takes robot time

@@ -256,7 +256,7 @@ class TreeValidator:
             return self._long[key]
         result = False
         for n in node.walk():
-            if isinstance(n, ast.SkillCall | ast.MoveHome | ast.Wait):
+            if isinstance(n, ast.SkillCall | ast.MoveHome | ast.Wait | ast.Gripper):  # each takes robot time
                 result = True
             elif isinstance(n, ast.ActionCall):
                 spec = self.actions.get(n.action)

@@ -67,6 +67,8 @@ TREE_CASES = [
     ("tree { look(3) }", 8, 13, "what look looks for must be a marker, not a number"),
     ("tree { sequence reactive { skill pick(goal = pose(box)) wait(2 s) } }", 8, 57,
      "reactive sequence has 2 long-running children"),
+    ("tree { sequence reactive { skill pick(goal = pose(box)) gripper close } }", 8, 57,
+     "reactive sequence has 2 long-running children"),   # a gripper motion takes robot time too
     ("tree { condition bb.a > 1 (1, 2) }", 8, 27, "syntax error: unexpected '('"),
 ]
 
