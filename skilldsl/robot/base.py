@@ -37,6 +37,17 @@ class MotionRefused(Exception):
     """A trajectory failed the safety check (workspace, joint limits, velocity) and was not executed."""
 
 
+def check_trajectory_shape(trajectory: Trajectory) -> None:
+    """Refuse a trajectory no robot can run: empty, with NaN or inf values, or with times not increasing."""
+    if len(trajectory) == 0:
+        raise MotionRefused("the trajectory is empty")
+    arrays = (trajectory.t, trajectory.position, trajectory.quaternion, trajectory.gripper)
+    if not all(np.all(np.isfinite(a)) for a in arrays):
+        raise MotionRefused("the trajectory contains non-finite values (NaN or inf)")
+    if np.any(np.diff(trajectory.t) <= 0):
+        raise MotionRefused("trajectory times are not strictly increasing")
+
+
 @dataclass
 class CameraFrame:
     """One wrist-camera image: ``rgb`` (H, W, 3) uint8, ``depth`` (H, W) metres, ``intrinsics`` 3x3, and

@@ -36,7 +36,14 @@ from scipy.spatial.transform import Rotation, Slerp
 from skilldsl.demos import Trajectory
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
-from skilldsl.robot.base import MarkerObservation, MotionRefused, MotionState, MotionStatus, Robot
+from skilldsl.robot.base import (
+    MarkerObservation,
+    MotionRefused,
+    MotionState,
+    MotionStatus,
+    Robot,
+    check_trajectory_shape,
+)
 
 DEFAULT_HOME = Pose([0.3, 0.0, 0.4], Rotation.from_euler("xyz", [180, 0, 0], degrees=True).as_quat())
 GRIPPER_SPEED = 2.0  # opening units per second: a full stroke takes 0.5 s
@@ -129,13 +136,7 @@ class KinematicRobot(Robot):
         self._follow_trajectory()
 
     def _check(self, trajectory: Trajectory) -> None:
-        if len(trajectory) == 0:
-            raise MotionRefused("empty trajectory")
-        arrays = (trajectory.t, trajectory.position, trajectory.quaternion, trajectory.gripper)
-        if not all(np.all(np.isfinite(a)) for a in arrays):
-            raise MotionRefused("trajectory contains non-finite values")
-        if np.any(np.diff(trajectory.t) <= 0):
-            raise MotionRefused("trajectory times are not strictly increasing")
+        check_trajectory_shape(trajectory)
         if self._workspace is not None:
             low, high = self._workspace
             outside = np.any((trajectory.position < low - _EPS) | (trajectory.position > high + _EPS), axis=1)

@@ -24,7 +24,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
-from skilldsl.robot.base import MotionRefused
+from skilldsl.robot.base import MotionRefused, check_trajectory_shape
 from skilldsl.sim.xarm import ARM_JOINTS, XArmKinematics
 
 
@@ -97,13 +97,10 @@ class CartesianPath:
 
 
 def _check_shape(trajectory: Trajectory) -> None:
-    if len(trajectory) == 0:
-        raise MotionRefused("refused: the trajectory is empty")
-    arrays = (trajectory.t, trajectory.position, trajectory.quaternion, trajectory.gripper)
-    if not all(np.all(np.isfinite(a)) for a in arrays):
-        raise MotionRefused("refused: the trajectory contains non-finite values (NaN or inf)")
-    if np.any(np.diff(trajectory.t) <= 0):
-        raise MotionRefused("refused: trajectory times are not strictly increasing")
+    try:
+        check_trajectory_shape(trajectory)
+    except MotionRefused as refusal:
+        raise MotionRefused(f"refused: {refusal}") from None
 
 
 def _check_start(trajectory: Trajectory, tcp_now: Pose, limits: SafetyLimits) -> None:
