@@ -38,7 +38,7 @@ def episode(task_path: Path, scenario: int) -> dict:
     wall0, cpu0 = time.perf_counter(), time.process_time()
     robot = PyBulletRobot(study_scenarios()[scenario - 1], seed=scenario)
     timers.wrap(robot.world, "step", "physics")
-    timers.wrap(robot, "camera_frame", "render")
+    timers.wrap(robot.camera, "_render_clean", "render")
     timers.wrap(robot_module, "plan_motion", "planning")
     for binding in _bindings(compiled.root):
         timers.wrap(binding.encoder(), "generate", "generate")

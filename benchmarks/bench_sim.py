@@ -61,7 +61,7 @@ def episode(scenario: int, particles: int, config: RobotConfig | None = None) ->
     robot = PyBulletRobot(spec, seed=scenario, config=config)
     setup = time.perf_counter() - wall0
     timers.wrap(robot.world, "step", "physics")
-    timers.wrap(robot, "camera_frame", "render")
+    timers.wrap(robot.camera, "_render_clean", "render")
     timers.wrap(robot_module, "plan_motion", "planning")
     try:
         # look at the whole table: the image's long side along the table's width (base y)

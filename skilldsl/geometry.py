@@ -2,7 +2,9 @@
 
 Quaternions are xyzw (scipy order) everywhere. This module owns the conversions: the log map from a unit
 quaternion to a rotation vector relative to a reference orientation, its inverse, hemisphere continuity and
-pose composition. Rotations are delegated to :class:`scipy.spatial.transform.Rotation`.
+pose composition. Rotations are delegated to :class:`scipy.spatial.transform.Rotation`, except for the few
+operations on single poses that run in the simulator's control loop (product, rotation of a vector, relative
+angle): scipy's per-call overhead (~25 us) made them a third of an episode's run time, so they are plain numpy.
 """
 
 from __future__ import annotations
@@ -56,16 +58,66 @@ def quaternion_exp(r: np.ndarray, reference: np.ndarray | None = None) -> np.nda
     return enforce_hemisphere(rot.as_quat())
 
 
+def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a * b`` of xyzw quaternions (broadcasting over leading axes)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.ndim == 1 and b.ndim == 1:             # the control loop's case: Python floats beat array ops
+        ax, ay, az, aw = a.tolist()
+        bx, by, bz, bw = b.tolist()
+        return np.array([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+                         aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz])
+    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    return np.stack([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz], axis=-1)
+
+
+def quaternion_conjugate(q: np.ndarray) -> np.ndarray:
+    """Conjugate (the inverse of a unit quaternion) of xyzw quaternions."""
+    return np.asarray(q, dtype=float) * np.array([-1.0, -1.0, -1.0, 1.0])
+
+
+def quaternion_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Vector ``v`` (3,) rotated by the unit xyzw quaternion ``q`` (4,): v + w t + u x t with t = 2 u x v."""
+    x, y, z, w = np.asarray(q, dtype=float).tolist()
+    vx, vy, vz = np.asarray(v, dtype=float).tolist()
+    tx, ty, tz = 2.0 * (y * vz - z * vy), 2.0 * (z * vx - x * vz), 2.0 * (x * vy - y * vx)
+    return np.array([vx + w * tx + y * tz - z * ty, vy + w * ty + z * tx - x * tz, vz + w * tz + x * ty - y * tx])
+
+
+def rotation_vector(q: np.ndarray) -> np.ndarray:
+    """Rotation vector [rad] of one unit xyzw quaternion (the shortest rotation, norm <= pi)."""
+    q = np.asarray(q, dtype=float)
+    if q[3] < 0:
+        q = -q
+    norm = np.linalg.norm(q[:3])
+    if norm < 1e-12:
+        return 2.0 * q[:3]
+    return 2.0 * np.arctan2(norm, q[3]) * q[:3] / norm
+
+
+def slerp(q0: np.ndarray, q1: np.ndarray, fraction: float) -> np.ndarray:
+    """The unit quaternion ``fraction`` of the way from ``q0`` to ``q1`` along the shortest rotation (one
+    pair; what :class:`scipy.spatial.transform.Slerp` does between two neighbouring key rotations)."""
+    relative = quaternion_multiply(quaternion_conjugate(q0), q1)
+    vector = rotation_vector(relative) * fraction
+    angle = np.linalg.norm(vector)
+    step = np.array([0.0, 0.0, 0.0, 1.0]) if angle < 1e-12 else np.append(
+        vector / angle * np.sin(angle / 2.0), np.cos(angle / 2.0))
+    return quaternion_multiply(q0, step)
+
+
 def angle_between_deg(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
     """Geodesic angle [deg] between quaternions (broadcasting over leading axes).
 
-    Computed as the magnitude of the relative rotation, which stays accurate for tiny angles (an arccos
-    of the dot product loses half the digits there).
+    Computed from the relative rotation as 2 atan2(|xyz|, |w|), which stays accurate for tiny angles (an
+    arccos of the dot product loses half the digits there).
     """
-    a, b = np.broadcast_arrays(np.asarray(q1, dtype=float), np.asarray(q2, dtype=float))
-    shape = a.shape[:-1]
-    relative = Rotation.from_quat(a.reshape(-1, 4)).inv() * Rotation.from_quat(b.reshape(-1, 4))
-    return np.degrees(relative.magnitude()).reshape(shape)
+    q1, q2 = np.asarray(q1, dtype=float), np.asarray(q2, dtype=float)
+    q1 = q1 / np.linalg.norm(q1, axis=-1, keepdims=True)
+    q2 = q2 / np.linalg.norm(q2, axis=-1, keepdims=True)
+    relative = quaternion_multiply(quaternion_conjugate(q1), q2)
+    return np.degrees(2.0 * np.arctan2(np.linalg.norm(relative[..., :3], axis=-1), np.abs(relative[..., 3])))
 
 
 @dataclass(frozen=True)
@@ -107,20 +159,21 @@ class Pose:
 
     def compose(self, other: Pose) -> Pose:
         """``self * other``: ``other`` expressed in this pose's frame, returned in the parent frame."""
-        return Pose(self.position + self.rotation.apply(other.position), (self.rotation * other.rotation).as_quat())
+        return Pose(self.position + quaternion_rotate(self.quaternion, other.position),
+                    quaternion_multiply(self.quaternion, other.quaternion))
 
     def __mul__(self, other: Pose) -> Pose:
         return self.compose(other)
 
     def inverse(self) -> Pose:
-        inv = self.rotation.inv()
-        return Pose(-inv.apply(self.position), inv.as_quat())
+        inverse = quaternion_conjugate(self.quaternion)
+        return Pose(-quaternion_rotate(inverse, self.position), inverse)
 
     def translated(self, offset, frame: str = "local") -> Pose:
         """Pose moved by ``offset`` [m] along this pose's own axes (``frame="local"``) or the world axes."""
         offset = np.asarray(offset, dtype=float).reshape(3)
         if frame == "local":
-            offset = self.rotation.apply(offset)
+            offset = quaternion_rotate(self.quaternion, offset)
         elif frame != "world":
             raise ValueError(f"frame must be 'local' or 'world', not {frame!r}")
         return Pose(self.position + offset, self.quaternion)

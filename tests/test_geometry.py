@@ -1,13 +1,18 @@
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
+from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.geometry import (
     Pose,
     angle_between_deg,
     enforce_hemisphere,
+    quaternion_conjugate,
     quaternion_exp,
     quaternion_log,
+    quaternion_multiply,
+    quaternion_rotate,
+    rotation_vector,
+    slerp,
 )
 
 RNG = np.random.default_rng(0)
@@ -79,3 +84,36 @@ def test_vector_round_trip():
 def test_invalid_quaternion_rejected():
     with pytest.raises(ValueError):
         Pose([0, 0, 0], [0, 0, 0, 0])
+
+
+def test_numpy_quaternion_helpers_agree_with_scipy():
+    a, b = Rotation.random(40, random_state=5), Rotation.random(40, random_state=6)
+    vectors = RNG.normal(size=(40, 3))
+    np.testing.assert_allclose(quaternion_multiply(a.as_quat(), b.as_quat()), (a * b).as_quat(), atol=1e-15)
+    for qa, qb, v in zip(a.as_quat(), b.as_quat(), vectors, strict=True):
+        np.testing.assert_allclose(quaternion_multiply(qa, qb), (Rotation.from_quat(qa) * Rotation.from_quat(qb))
+                                   .as_quat(), atol=1e-15)
+        np.testing.assert_allclose(quaternion_rotate(qa, v), Rotation.from_quat(qa).apply(v), atol=1e-14)
+        np.testing.assert_allclose(quaternion_rotate(quaternion_conjugate(qa), quaternion_rotate(qa, v)), v,
+                                   atol=1e-14)
+        np.testing.assert_allclose(rotation_vector(qa), Rotation.from_quat(qa).as_rotvec(), atol=1e-12)
+
+
+def test_slerp_of_a_pair_matches_scipy_slerp():
+    pairs = Rotation.random(60, random_state=7).as_quat().reshape(30, 2, 4)
+    for (q0, q1), fraction in zip(pairs, RNG.uniform(0.0, 1.0, 30), strict=True):
+        expected = Slerp([0.0, 1.0], Rotation.from_quat([q0, q1]))([fraction]).as_quat()[0]
+        assert angle_between_deg(slerp(q0, q1, fraction), expected) < 1e-9
+    q = random_quaternions(1)[0]
+    np.testing.assert_allclose(slerp(q, q, 0.3), q, atol=1e-15)
+    np.testing.assert_allclose(angle_between_deg(slerp(q, -q, 0.7), q), 0.0, atol=1e-9)   # same rotation
+
+
+def test_angle_between_is_the_relative_rotation_magnitude_and_exact_for_tiny_angles():
+    a, b = Rotation.random(30, random_state=8), Rotation.random(30, random_state=9)
+    np.testing.assert_allclose(angle_between_deg(a.as_quat(), b.as_quat()),
+                               np.degrees((a.inv() * b).magnitude()), atol=1e-12)
+    tiny = Rotation.from_rotvec([1e-9, 0.0, 0.0]).as_quat()
+    assert angle_between_deg(np.array([0.0, 0.0, 0.0, 1.0]), tiny) == pytest.approx(np.degrees(1e-9), rel=1e-6)
+    q = random_quaternions(1)[0]
+    assert angle_between_deg(q, -q) == pytest.approx(0.0, abs=1e-12)

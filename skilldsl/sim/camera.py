@@ -141,10 +141,22 @@ class WristCamera:
 
         The frame's ``camera_pose`` is ``tcp_pose * hand_eye``, in the base frame.
         """
-        return self.render(self.camera_pose(tcp_pose), time)
+        return self.capture_frames(tcp_pose, 1, time)[0]
+
+    def capture_frames(self, tcp_pose: Pose, count: int, time: float = 0.0) -> list[CameraFrame]:
+        """``count`` images taken at one instant from a TCP at ``tcp_pose``: the scene is rendered once (the
+        renderer is deterministic, so a second render of the same instant is the same image) and each frame
+        gets its own sensor noise, exactly as ``count`` calls of :meth:`capture` would give."""
+        camera_pose = self.camera_pose(tcp_pose)
+        rgb, depth = self._render_clean(camera_pose)
+        return [self._frame(rgb, depth, camera_pose, time) for _ in range(count)]
 
     def render(self, camera_pose: Pose, time: float = 0.0) -> CameraFrame:
         """Render an RGB-D image from a camera at ``camera_pose`` (OpenCV frame in the base frame)."""
+        rgb, depth = self._render_clean(camera_pose)
+        return self._frame(rgb, depth, camera_pose, time)
+
+    def _render_clean(self, camera_pose: Pose) -> tuple[np.ndarray, np.ndarray]:
         sync_markers(self.markers)
         _, _, rgba, zbuffer, _ = p.getCameraImage(
             self.width, self.height,
@@ -154,6 +166,9 @@ class WristCamera:
             flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
         depth = linearize_depth(np.asarray(zbuffer).reshape(self.height, self.width), self.near, self.far)
+        return rgb, depth
+
+    def _frame(self, rgb: np.ndarray, depth: np.ndarray, camera_pose: Pose, time: float) -> CameraFrame:
         rgb, depth = self._add_noise(rgb, depth)
         return CameraFrame(rgb=np.ascontiguousarray(rgb), depth=np.clip(depth, self.near, self.far),
                            intrinsics=self.intrinsics, camera_pose=camera_pose, time=time)

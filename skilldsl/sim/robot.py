@@ -339,7 +339,7 @@ class PyBulletRobot(Robot):
             from skilldsl.perception.aruco import MarkerDetector
 
             self._detector = MarkerDetector(marker_sizes=self.scene.marker_sizes())
-        frames = [self.camera_frame() for _ in range(self.config.observation_frames)]
+        frames = self.camera.capture_frames(self.tcp_pose(), self.config.observation_frames, self.time)
         return self._detector.observe(frames)
 
     def close(self) -> None:

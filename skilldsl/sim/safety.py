@@ -23,7 +23,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos import Trajectory
-from skilldsl.geometry import Pose
+from skilldsl.geometry import Pose, slerp
 from skilldsl.robot.base import MotionRefused, check_trajectory_shape
 from skilldsl.sim.xarm import ARM_JOINTS, XArmKinematics
 
@@ -79,6 +79,7 @@ class CartesianPath:
         self.gripper = trajectory.gripper
         self._slerp = Slerp(self.t, Rotation.from_quat(trajectory.quaternion)) if len(self.t) > 1 else None
         self._q0 = trajectory.quaternion[0]
+        self._quaternion = trajectory.quaternion
 
     def positions(self, times: np.ndarray) -> np.ndarray:
         times = np.clip(times, 0.0, self.t[-1])
@@ -90,7 +91,15 @@ class CartesianPath:
         return self._slerp(np.clip(times, 0.0, self.t[-1])).as_quat()
 
     def pose(self, time: float) -> Pose:
-        return Pose(self.positions(np.array([time]))[0], self.quaternions(np.array([time]))[0])
+        """The pose at one ``time`` (the control loop's query: numpy on the two neighbouring samples, the
+        same interpolation as :meth:`positions` and :meth:`quaternions` without scipy's per-call cost)."""
+        time = min(max(float(time), 0.0), float(self.t[-1]))
+        k = int(np.clip(np.searchsorted(self.t, time, side="right") - 1, 0, max(len(self.t) - 2, 0)))
+        if len(self.t) == 1:
+            return Pose(self.position[0], self._q0)
+        fraction = (time - self.t[k]) / (self.t[k + 1] - self.t[k])
+        position = self.position[k] + fraction * (self.position[k + 1] - self.position[k])
+        return Pose(position, slerp(self._quaternion[k], self._quaternion[k + 1], fraction))
 
     def gripper_at(self, time: float) -> float:
         return float(np.interp(time, self.t, self.gripper))

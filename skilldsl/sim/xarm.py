@@ -18,7 +18,7 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from skilldsl.geometry import Pose
+from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, quaternion_rotate, rotation_vector
 from skilldsl.sim.world import World, quiet_stderr
 
 URDF_PATH = "xarm/xarm6_with_gripper.urdf"
@@ -53,30 +53,6 @@ CAMERA_IN_TCP = Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-1
 #: here the camera sees the tags of the objects of random scenes (x 0.30-0.48 m, |y| <= 0.22 m; 63 of 64
 #: checked, the miss a box tag at y = 0.25 m), so a task can read its goals from the start.
 HOME_Q = np.array([0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708])
-
-
-def _multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product a * b of xyzw quaternions (the IK hot path avoids scipy's per-call overhead)."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return np.array([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz])
-
-
-def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Vector ``v`` rotated by the unit xyzw quaternion ``q``."""
-    u, w = q[:3], q[3]
-    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
-
-
-def _log(q: np.ndarray) -> np.ndarray:
-    """Rotation vector [rad] of a unit xyzw quaternion (shortest rotation)."""
-    if q[3] < 0:
-        q = -q
-    norm = np.linalg.norm(q[:3])
-    if norm < 1e-12:
-        return 2.0 * q[:3]
-    return 2.0 * np.arctan2(norm, q[3]) * q[:3] / norm
 
 
 def gripper_q(opening: float) -> float:
@@ -177,7 +153,8 @@ class XArmKinematics:
         state = p.getLinkState(self.body, self.joints.flange_link, computeForwardKinematics=True,
                                physicsClientId=self.client)
         position, quaternion = np.asarray(state[4]), np.asarray(state[5])
-        return position + _rotate(quaternion, self._tcp_position), _multiply(quaternion, self._tcp_quaternion)
+        tcp_position = position + quaternion_rotate(quaternion, self._tcp_position)
+        return tcp_position, quaternion_multiply(quaternion, self._tcp_quaternion)
 
     def ik(self, target: Pose, seed: np.ndarray) -> tuple[np.ndarray, float, float]:
         """Arm joint angles (6,) reaching the TCP ``target``, and their (position [m], angle [rad]) errors.
@@ -187,8 +164,8 @@ class XArmKinematics:
         slowly near stretched postures, so damped Gauss-Newton steps on the TCP Jacobian, clipped to the
         joint limits, polish it until forward kinematics agree with the target.
         """
-        flange_q = _multiply(target.quaternion, self._tcp_quaternion * [-1.0, -1.0, -1.0, 1.0])
-        flange_p = target.position - _rotate(flange_q, self._tcp_position)
+        flange_q = quaternion_multiply(target.quaternion, quaternion_conjugate(self._tcp_quaternion))
+        flange_p = target.position - quaternion_rotate(flange_q, self._tcp_position)
         current = self._rest.copy()
         current[self._arm_slots] = seed
         solution = p.calculateInverseKinematics(
@@ -214,7 +191,8 @@ class XArmKinematics:
     def _pose_error(self, q: np.ndarray, position: np.ndarray, quaternion: np.ndarray) -> np.ndarray:
         """[target - FK position; rotation vector of target * FK^-1] (base frame) at ``q``."""
         pos, quat = self._fk(q)
-        return np.concatenate([position - pos, _log(_multiply(quaternion, quat * [-1.0, -1.0, -1.0, 1.0]))])
+        rotation_error = rotation_vector(quaternion_multiply(quaternion, quaternion_conjugate(quat)))
+        return np.concatenate([position - pos, rotation_error])
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
         """6x6 TCP Jacobian [linear; angular] at ``q``, base frame (valid after :meth:`fk` at ``q``)."""

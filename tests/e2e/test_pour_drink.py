@@ -74,13 +74,13 @@ def test_blind_camera_fails_with_marker_not_visible():
 
     with PyBulletRobot(study_scenarios()[0], seed=0) as robot:
         camera = robot.camera
-        real = camera.capture
+        real = camera.capture_frames
 
-        def black(tcp_pose, time=0.0) -> CameraFrame:
-            frame = real(tcp_pose, time)
-            return CameraFrame(np.zeros_like(frame.rgb), frame.depth, frame.intrinsics, frame.camera_pose, frame.time)
+        def black(tcp_pose, count, time=0.0) -> list[CameraFrame]:
+            return [CameraFrame(np.zeros_like(f.rgb), f.depth, f.intrinsics, f.camera_pose, f.time)
+                    for f in real(tcp_pose, count, time)]
 
-        camera.capture = black
+        camera.capture_frames = black
         start = robot.tcp_pose()
         result = run_task(TASK, robot=robot)
         assert result.status == "FAILURE"

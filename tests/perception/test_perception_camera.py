@@ -135,6 +135,18 @@ def test_noise_is_deterministic_per_seed(empty_world):
     assert not np.array_equal(a[0].depth, c[0].depth)
 
 
+def test_a_burst_of_frames_is_the_same_as_successive_captures(empty_world):
+    tcp = Pose([0.0, 0.0, 1.0], DOWN.as_quat())
+    burst = WristCamera(empty_world, 32, 24, rgb_noise_std=5.0, depth_noise_std_m=0.001, seed=11)
+    one_by_one = WristCamera(empty_world, 32, 24, rgb_noise_std=5.0, depth_noise_std_m=0.001, seed=11)
+    frames = burst.capture_frames(tcp, 3, time=0.5)
+    for frame, expected in zip(frames, [one_by_one.capture(tcp, time=0.5) for _ in range(3)], strict=True):
+        np.testing.assert_array_equal(frame.rgb, expected.rgb)
+        np.testing.assert_array_equal(frame.depth, expected.depth)
+        assert frame.time == 0.5 and frame.camera_pose == expected.camera_pose
+    assert not np.array_equal(frames[0].rgb, frames[1].rgb)     # each frame has its own noise
+
+
 @pytest.mark.parametrize("kwargs", [dict(width=0), dict(near=0.0), dict(near=1.0, far=0.5), dict(fov_deg=0.0),
                                     dict(rgb_noise_std=-1.0)])
 def test_invalid_settings_are_refused(empty_world, kwargs):

@@ -92,3 +92,21 @@ def test_a_blocked_motion_fails_with_tracking_lost_and_is_recorded_as_a_collisio
         assert robot.tcp_pose().distance_to(held)[0] < 0.005, "after the abort the arm holds where it is"
     finally:
         robot.close()
+
+
+def test_the_paths_single_pose_query_matches_its_batch_interpolation():
+    from scipy.spatial.transform import Rotation
+
+    from skilldsl.geometry import angle_between_deg
+    from skilldsl.sim.safety import CartesianPath
+
+    t = np.linspace(0.0, 2.0, 21)
+    rotations = Rotation.from_rotvec(np.outer(t, [0.4, -0.9, 1.3]))
+    trajectory = Trajectory(t + 5.0, np.column_stack([t, t ** 2, np.sin(t)]), rotations.as_quat(), np.zeros(21))
+    path = CartesianPath(trajectory)
+    times = np.concatenate([[-1.0, 0.0, 2.0, 3.0], np.random.default_rng(0).uniform(0.0, 2.0, 40)])
+    positions, quaternions = path.positions(times), path.quaternions(times)
+    for time, position, quaternion in zip(times, positions, quaternions, strict=True):
+        pose = path.pose(time)
+        np.testing.assert_allclose(pose.position, position, atol=1e-12)
+        assert angle_between_deg(pose.quaternion, quaternion) < 1e-9
