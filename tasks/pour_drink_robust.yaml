@@ -49,10 +49,14 @@ subtrees:
       name: see
       children:
       - condition: marker_visible(m)
-      - retry: 2
+      - retry: 3
         child:
-          look:
-          - m
+          sequence: memory
+          name: look again
+          children:
+          - wait: 1 s
+          - look:
+            - m
       - sequence: memory
         name: look from home
         children:
@@ -76,9 +80,10 @@ subtrees:
           sequence: memory
           name: grasp
           children:
+          - gripper: open
+          - home: null
           - subtree: see
             m: obj
-          - gripper: open
           - skill: pick
             goal: pose(obj).offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg)
           - condition: holding()

@@ -37,6 +37,9 @@ def register(subparsers) -> None:
                         help="trials per skill and encoder (generalisation; default 50)")
     parser.add_argument("--scenes", type=_count, default=50, metavar="N",
                         help="random scenes besides the study's four (task campaign; default 50)")
+    parser.add_argument("--disturbed", type=_count, default=20, metavar="N",
+                        help="random scenes with a scripted disturbance: camera covered or container moved "
+                             "(task campaign; default 20)")
     parser.add_argument("--workers", type=_workers, default=1, metavar="N", help="parallel processes (default 1)")
     parser.add_argument("--seed", type=int, default=0, help="base seed of scenes and episodes (default 0)")
     parser.add_argument("--max-time", type=float, metavar="S", help="robot-time limit per episode [s]")
@@ -130,7 +133,7 @@ def run(args) -> int:
     # experiment-specific campaigns run the task with the encoders it declares, unless told otherwise
     own_encoders = args.encoders is None and all(campaign.exclusive for campaign in chosen)
     encoders = () if own_encoders else _encoders(args.encoders)
-    settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time)
+    settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time, args.disturbed)
     out = Path(args.out)
     _prepare(target, settings.encoders, not args.no_progress)
     summaries, errors = {}, 0

@@ -266,14 +266,15 @@ def campaigns() -> dict[str, Campaign]:
 @dataclass(frozen=True)
 class Settings:
     """What ``skilldsl eval`` asks of a campaign: ``encoders`` under test, ``trials`` per skill and encoder
-    (generalisation), ``scenes`` random scenes (task campaign), base ``seed``, robot-time ``max_time`` [s]
-    per episode (None: the campaign's default)."""
+    (generalisation), ``scenes`` random scenes and ``disturbed`` random scenes with a scripted disturbance
+    (task campaign), base ``seed``, robot-time ``max_time`` [s] per episode (None: the campaign's default)."""
 
     encoders: tuple[str, ...]
     trials: int = 50
     scenes: int = 50
     seed: int = 0
     max_time: float | None = None
+    disturbed: int = 20
 
 
 @dataclass(frozen=True)

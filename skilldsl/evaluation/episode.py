@@ -18,6 +18,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from skilldsl.evaluation.disturbances import Disturbance
 from skilldsl.evaluation.judge import Judge
 from skilldsl.geometry import Pose
 from skilldsl.lang import ast
@@ -117,11 +118,13 @@ def move_to(robot, goal: Pose, duration: float, gripper: float) -> str:
 
 def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None,
                after: Callable[[Any, Judge], None] | None = None,
-               max_time: float = DEFAULT_EPISODE_MAX_TIME, params: dict | None = None) -> dict[str, Any]:
+               max_time: float = DEFAULT_EPISODE_MAX_TIME, params: dict | None = None,
+               disturbances: list[dict] = ()) -> dict[str, Any]:
     """Run ``task`` on the cell built from ``scene`` (a SceneSpec dict) with ``seed``; score it.
 
     ``start``: first move the TCP there (a scripted setup motion); ``after(robot, judge)`` runs once the
-    tree has ended, before the final scoring (e.g. a scripted lift that checks a grasp). Returns the tree's
+    tree has ended, before the final scoring (e.g. a scripted lift that checks a grasp); ``disturbances``:
+    :class:`~skilldsl.evaluation.disturbances.Disturbance` dicts, installed after the setup. Returns the tree's
     status and reason, every skill run scored (:class:`~skilldsl.evaluation.judge.SkillRun` dicts),
     perception errors, robot time [s] and wall time [s].
     """
@@ -138,6 +141,8 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
         if setup:
             return _result("setup failed", f"could not reach the start pose: {setup}", None, robot, started)
         judge = Judge(robot, compiled.params, task.marker_ids)
+        for disturbance in disturbances:
+            Disturbance.from_dict(disturbance).install(robot)
         paths = _node_paths(compiled.root)
         by_path = {paths[node.id]: node for node in compiled.root.iterate()}
 

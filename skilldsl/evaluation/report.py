@@ -83,7 +83,8 @@ def _study_v() -> str:
 def task_markdown(summary: dict) -> str:
     """Table VI: TSR and SSR per encoder, plain and robust task side by side, per scene set."""
     parts = []
-    titles = {"study": "the study's four scenarios", "random": "random scenes"}
+    titles = {"study": "the study's four scenarios", "random": "random scenes",
+              "disturbed": "random scenes with a disturbance (camera covered, or container moved)"}
     for scene_set, by_variant in summary["cells"].items():
         variants = list(by_variant)
         encoders = _encoders(by_variant)

@@ -6,6 +6,11 @@ scenarios (:func:`skilldsl.sim.scene.study_scenarios`) and on ``scenes`` random 
 ``tasks/pour_drink.task`` and ``tasks/pour_drink_robust.task`` (the sibling is found by adding or removing
 ``_robust`` in the file name, same folder and syntax).
 
+A third scene set, *disturbed*, draws ``disturbed`` more random scenes (seeds from
+:data:`DISTURBED_SEED_OFFSET`) and gives each one scripted disturbance
+(:mod:`skilldsl.evaluation.disturbances`: the camera covered at the start, or the container moved while PICK
+approaches it): the events the robust task's fallbacks are written for.
+
 Per episode (ground truth, :mod:`skilldsl.evaluation.judge`): SSR_sigma counts an episode for skill sigma
 when some run of sigma succeeded; TSR counts it when PICK, PLACE and POUR all succeeded and the arm never
 collided. As in the study, a skill that never ran (an earlier one failed) counts as failed. The tree's own
@@ -26,7 +31,9 @@ from skilldsl.evaluation.judge import SKILL_KINDS
 
 DEFAULT_MAX_TIME = 300.0
 ROBUST_SUFFIX = "_robust"
-SCENE_SETS = ("study", "random")
+SCENE_SETS = ("study", "random", "disturbed")
+#: seeds of the disturbed scene set start here (the random set's start at 0, the generalisation's at 500000)
+DISTURBED_SEED_OFFSET = 200_000
 
 
 def sibling(task_path: str | Path) -> Path | None:
@@ -48,16 +55,23 @@ def variants(target: Target) -> list[tuple[str, Target]]:
 
 
 def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
-    """Episodes: variant x encoder x (four study scenarios + ``settings.scenes`` random scenes)."""
+    """Episodes: variant x encoder x (four study scenarios + ``settings.scenes`` random scenes +
+    ``settings.disturbed`` disturbed random scenes)."""
+    from skilldsl.evaluation.disturbances import random_disturbance
     from skilldsl.sim.scene import random_scene, study_scenarios
 
-    scenes = [("study", s) for s in study_scenarios()]
-    scenes += [("random", random_scene(1000 * settings.seed + i)) for i in range(settings.scenes)]
+    scenes = [("study", s, None) for s in study_scenarios()]
+    scenes += [("random", random_scene(1000 * settings.seed + i), None) for i in range(settings.scenes)]
+    for i in range(settings.disturbed):
+        seed = DISTURBED_SEED_OFFSET + 1000 * settings.seed + i
+        scene = random_scene(seed)
+        scenes.append(("disturbed", scene, random_disturbance(scene, seed).to_dict()))
     specs = []
     for label, variant in variants(target):
         for encoder in settings.encoders:
-            for index, (scene_set, scene) in enumerate(scenes):
+            for index, (scene_set, scene, disturbance) in enumerate(scenes):
                 options = {"variant": label, "scene_set": scene_set, "scene_name": scene.name,
+                           "disturbances": [disturbance] if disturbance else [],
                            "max_time": settings.max_time or DEFAULT_MAX_TIME, **variant.to_options()}
                 specs.append(EpisodeSpec("task", variant.task, scene.to_dict(), encoder,
                                          1000 * settings.seed + index, options))
@@ -70,7 +84,9 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
 
     task = Target.from_spec(spec).load()
     task = with_encoders(task, {s.name: spec["encoder"] for s in task.skills})
-    result = run_scored(task, spec["scene"], spec["seed"], max_time=spec["options"]["max_time"])
+    options = spec["options"]
+    result = run_scored(task, spec["scene"], spec["seed"], max_time=options["max_time"],
+                        disturbances=options.get("disturbances", []))
     ssr = {kind: bool(result["skill_success"].get(kind, False)) for kind in SKILL_KINDS}
     success = all(ssr.values()) and result["collisions"] == 0
     reason = "" if success else (result["first_failure"] or result["tree_reason"] or "collision")

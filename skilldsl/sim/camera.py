@@ -126,6 +126,17 @@ class WristCamera:
         self.rgb_noise_std, self.depth_noise_std_m = float(rgb_noise_std), float(depth_noise_std_m)
         self._rng = np.random.default_rng(seed)
         self._projection = projection_matrix(self.width, self.height, self.fov_deg, self.near, self.far)
+        self._occlusions: list[tuple[float, float]] = []
+
+    def occlude(self, start: float, end: float) -> None:
+        """Cover the lens from ``start`` to ``end`` (times [s] as given to :meth:`capture`): the images taken
+        then are black and read ``near`` everywhere, like a hand held in front of the camera."""
+        if end < start:
+            raise ValueError(f"an occlusion must end after it starts, got {start} .. {end}")
+        self._occlusions.append((float(start), float(end)))
+
+    def occluded(self, time: float) -> bool:
+        return any(start <= time < end for start, end in self._occlusions)
 
     @property
     def intrinsics(self) -> np.ndarray:
@@ -148,7 +159,10 @@ class WristCamera:
         renderer is deterministic, so a second render of the same instant is the same image) and each frame
         gets its own sensor noise, exactly as ``count`` calls of :meth:`capture` would give."""
         camera_pose = self.camera_pose(tcp_pose)
-        rgb, depth = self._render_clean(camera_pose)
+        if self.occluded(time):
+            rgb, depth = np.zeros((self.height, self.width, 3), np.uint8), np.full((self.height, self.width), self.near)
+        else:
+            rgb, depth = self._render_clean(camera_pose)
         return [self._frame(rgb, depth, camera_pose, time) for _ in range(count)]
 
     def render(self, camera_pose: Pose, time: float = 0.0) -> CameraFrame:

@@ -5,6 +5,7 @@
 * the same episode scored from ground truth (container lifted between the fingers, aligned upright over
   the box, at least 80% of the particles in the box);
 * a blind camera (all-black frames) makes the task fail with "marker not visible" before anything moves;
+  covered for the first 1.5 s, it fails the plain task and the robust one looks again and succeeds;
 * the task files' goal expressions, evaluated on the true tag poses, are the teacher's grasp, align and
   pour poses (:mod:`skilldsl.teaching.scenarios`), and the .task and .yaml files are the same task.
 
@@ -88,6 +89,21 @@ def test_blind_camera_fails_with_marker_not_visible():
         assert pick.status == "FAILURE" and "not visible" in pick.message, pick.message
         assert len(result.skills()) == 1                  # nothing after PICK ran
         assert robot.tcp_pose().distance_to(start)[0] < 1e-3   # and the arm never moved
+
+
+def test_the_robust_task_looks_again_after_the_camera_was_covered():
+    from skilldsl.api import load_task
+    from skilldsl.evaluation.disturbances import Disturbance
+    from skilldsl.evaluation.episode import run_scored
+    from skilldsl.sim.scene import study_scenarios
+
+    covered = Disturbance("occlusion", 0.0, 1.5).to_dict()
+    robust = run_scored(load_task(ROOT / "tasks" / "pour_drink_robust.task"), study_scenarios()[0].to_dict(), 0,
+                        disturbances=[covered])
+    assert robust["skill_success"] == {"pick": True, "place": True, "pour": True}, robust["first_failure"]
+    assert robust["runs"][0]["start"] >= 1.5              # PICK started once the camera saw again
+    plain = run_scored(load_task(TASK), study_scenarios()[0].to_dict(), 0, disturbances=[covered])
+    assert not plain["skill_success"].get("pick") and "not visible" in plain["first_failure"]
 
 
 @pytest.mark.parametrize("name", ["pour_drink", "pour_drink_robust"])

@@ -1,0 +1,86 @@
+"""Scripted disturbances of the task campaign: a covered camera sees nothing, a moved container moves with
+its particles (and only when it is not held), draws are deterministic and the disturbed scene set is built."""
+
+import numpy as np
+import pybullet as p
+import pytest
+
+from skilldsl.evaluation.campaign import Settings, Target
+from skilldsl.evaluation.disturbances import (
+    CONTAINER_REGION,
+    MIN_BOX_DISTANCE,
+    MOVE_DISTANCE_RANGE,
+    Disturbance,
+    random_disturbance,
+)
+from skilldsl.sim import PyBulletRobot
+from skilldsl.sim.scene import CONTAINER_MARKER, random_scene, study_scenarios
+
+
+def _true_position(robot, body):
+    return np.asarray(p.getBasePositionAndOrientation(body, physicsClientId=robot.world.client)[0])
+
+
+def test_a_covered_camera_sees_no_tag_until_it_is_uncovered():
+    with PyBulletRobot(study_scenarios()[0], seed=0) as robot:
+        Disturbance("occlusion", 0.0, 0.3).install(robot)
+        assert robot.observe_markers() == {}
+        frame = robot.camera.capture(robot.tcp_pose(), robot.time)
+        assert frame.rgb.mean() < 5.0 and np.allclose(frame.depth, robot.camera.near, atol=0.01)
+        robot.advance(0.3)
+        assert CONTAINER_MARKER in robot.observe_markers()
+
+
+def test_a_moved_container_moves_with_its_particles_at_the_given_time():
+    with PyBulletRobot(study_scenarios()[0], seed=0) as robot:
+        container = robot.scene.objects["container"]
+        robot.advance(0.5)                               # let the particles settle
+        seen_before = robot.observe_markers()[CONTAINER_MARKER].pose.position
+        before = _true_position(robot, container.body)
+        particles_before = np.array([_true_position(robot, b) for b in container.particles])
+        Disturbance("move", 1.0, offset=(0.1, -0.05)).install(robot)
+        robot.advance(0.4)
+        np.testing.assert_allclose(_true_position(robot, container.body), before, atol=1e-3)
+        robot.advance(0.6)
+        np.testing.assert_allclose(_true_position(robot, container.body), before + [0.1, -0.05, 0.0], atol=2e-3)
+        particles = np.array([_true_position(robot, b) for b in container.particles])
+        np.testing.assert_allclose(np.median(particles - particles_before, axis=0), [0.1, -0.05, 0.0], atol=5e-3)
+        seen = robot.observe_markers()[CONTAINER_MARKER].pose.position   # perception finds it at the new place
+        assert np.linalg.norm(seen - seen_before) == pytest.approx(np.hypot(0.1, 0.05), abs=0.003)
+
+
+def test_random_disturbances_are_deterministic_and_keep_the_container_in_the_region():
+    kinds = set()
+    for seed in range(40):
+        scene = random_scene(seed)
+        disturbance = random_disturbance(scene, seed)
+        assert disturbance == random_disturbance(scene, seed)
+        assert Disturbance.from_dict(disturbance.to_dict()) == disturbance
+        kinds.add(disturbance.kind)
+        if disturbance.kind == "move":
+            objects = {o.name: o for o in scene.objects}
+            moved = np.asarray(objects["container"].xy) + disturbance.offset
+            assert MOVE_DISTANCE_RANGE[0] - 1e-3 <= np.hypot(*disturbance.offset) <= MOVE_DISTANCE_RANGE[1] + 1e-3
+            assert np.all(moved >= np.asarray(CONTAINER_REGION[0]) - 1e-3)
+            assert np.all(moved <= np.asarray(CONTAINER_REGION[1]) + 1e-3)
+            assert np.hypot(*(moved - objects["drop_box"].xy)) >= MIN_BOX_DISTANCE - 1e-3
+    assert kinds == {"occlusion", "move"}
+
+
+def test_unknown_or_negative_disturbances_are_refused():
+    with pytest.raises(ValueError, match="unknown disturbance"):
+        Disturbance("earthquake", 1.0)
+    with pytest.raises(ValueError):
+        Disturbance("occlusion", -1.0, 1.0)
+
+
+def test_the_task_campaign_builds_the_disturbed_scene_set():
+    from skilldsl.evaluation import tasks
+
+    specs = tasks.build(Target("tasks/pour_drink.task"), Settings(("dmp",), scenes=2, disturbed=3))
+    by_set = {}
+    for spec in specs:
+        by_set.setdefault(spec.options["scene_set"], []).append(spec)
+    assert {k: len(v) for k, v in by_set.items()} == {"study": 8, "random": 4, "disturbed": 6}   # x 2 variants
+    assert all(len(s.options["disturbances"]) == 1 for s in by_set["disturbed"])
+    assert all(s.options["disturbances"] == [] for s in by_set["study"] + by_set["random"])
