@@ -8,6 +8,8 @@ they share (gcbc, dmp, gmr).
 from __future__ import annotations
 
 import json
+import re
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -40,9 +42,20 @@ def _encoders(cells: dict[str, dict[str, Any]]) -> list[str]:
     return seen
 
 
+def reason_kind(reason: str) -> str:
+    """A failure reason without its numbers, so that failures of one kind count together: "place failure:
+    refused: unreachable pose at t=7.36 s (TCP [...])" -> "place failure: refused: unreachable pose",
+    "pour: 71% of the particles in the box" -> "pour: #% of the particles in the box"."""
+    kind = reason.split(" at t=")[0].split(" at ")[0] if " at t=" in reason or " hit " in reason else reason
+    kind = re.sub(r"\[[^\]]*\]", "[...]", kind)
+    return re.sub(r"-?\d+(\.\d+)?", "#", kind)
+
+
 def _reasons(reasons: dict[str, int], top: int = 3) -> str:
-    items = list(reasons.items())[:top]
-    return "; ".join(f"{count}x {text}" for text, count in items) or "-"
+    kinds: Counter = Counter()
+    for text, count in reasons.items():
+        kinds[reason_kind(text)] += count
+    return "; ".join(f"{count}x {text}" for text, count in kinds.most_common(top)) or "-"
 
 
 def generalisation_markdown(summary: dict) -> str:

@@ -101,3 +101,18 @@ def test_plots_write_pngs(tmp_path):
                                _task("gmr", "pour_drink", "random", "random0", (True, True, True))])
     assert plots.scenario_figure(summary, tmp_path / "s.png").stat().st_size > 1000
     assert plots.trajectories_figure([], tmp_path / "none.png", "x") is None
+
+
+def test_failure_reasons_of_one_kind_count_together():
+    from skilldsl.evaluation.report import _reasons, reason_kind
+
+    assert reason_kind("place failure: refused: unreachable pose at t=7.36 s (TCP [0.577, 0.317, 0.284] m): "
+                       "within the joint limits the arm gets no closer than 2.9 mm") == \
+        "place failure: refused: unreachable pose"
+    assert reason_kind("pour: 71% of the particles in the box") == "pour: #% of the particles in the box"
+    assert reason_kind("collision during pick: xarm_gripper_base_link hit container at 6.42 s") == \
+        "collision during pick: xarm_gripper_base_link hit container"
+    assert reason_kind("goal not visible: marker 'box' not visible") == "goal not visible: marker 'box' not visible"
+    reasons = {"pour: 71% of the particles in the box": 1, "pour: 42% of the particles in the box": 2,
+               "goal not visible: marker 'box' not visible": 1}
+    assert _reasons(reasons) == "3x pour: #% of the particles in the box; 1x goal not visible: marker 'box' not visible"
