@@ -48,7 +48,7 @@ def reason_kind(reason: str) -> str:
     "pour: 71% of the particles in the box" -> "pour: #% of the particles in the box"."""
     kind = reason.split(" at t=")[0].split(" at ")[0] if " at t=" in reason or " hit " in reason else reason
     kind = re.sub(r"\[[^\]]*\]", "[...]", kind)
-    return re.sub(r"-?\d+(\.\d+)?", "#", kind)
+    return re.sub(r"(?<![A-Za-z_\d])-?\d+(\.\d+)?", "#", kind)
 
 
 def _reasons(reasons: dict[str, int], top: int = 3) -> str:

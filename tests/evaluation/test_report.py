@@ -112,6 +112,8 @@ def test_failure_reasons_of_one_kind_count_together():
     assert reason_kind("pour: 71% of the particles in the box") == "pour: #% of the particles in the box"
     assert reason_kind("collision during pick: xarm_gripper_base_link hit container at 6.42 s") == \
         "collision during pick: xarm_gripper_base_link hit container"
+    assert reason_kind("collision during pour: link6 hit drop_box at 3.1 s") == \
+        "collision during pour: link6 hit drop_box"
     assert reason_kind("goal not visible: marker 'box' not visible") == "goal not visible: marker 'box' not visible"
     reasons = {"pour: 71% of the particles in the box": 1, "pour: 42% of the particles in the box": 2,
                "goal not visible: marker 'box' not visible": 1}
