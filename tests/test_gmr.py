@@ -230,3 +230,55 @@ def test_invalid_hyperparameters_are_user_errors(demos, params):
 def test_unknown_generate_parameter_is_user_error(fitted, demos):
     with pytest.raises(UserError, match="shape_scale"):
         fitted.generate(demos[0].start, demos[0].goal, shape_scale=(1, 1))
+
+
+def descend_and_hold(start, goal, duration: float, n: int = 201) -> Trajectory:
+    """A grasp-like demo: min-jerk descent to ``goal`` over 75% of the time, then a hold while the gripper
+    closes (at 90% of the time)."""
+    t = np.linspace(0.0, duration, n)
+    s = minimum_jerk(np.clip(t / (0.75 * duration), 0.0, 1.0))
+    position = np.asarray(start) + np.outer(s, np.subtract(goal, start))
+    quaternion = np.tile(Rotation.from_euler("x", np.pi).as_quat(), (n, 1))
+    return Trajectory(t, position, quaternion, np.where(t / duration < 0.9, 1.0, 0.0))
+
+
+@pytest.mark.parametrize("k", [3, 6, 8])
+def test_phase_initialised_mixture_keeps_the_hold_at_the_goal(k):
+    rng = np.random.default_rng(3)
+    demos = [descend_and_hold(rng.uniform([0.3, -0.1, 0.45], [0.4, 0.1, 0.55]),
+                              rng.uniform([0.3, -0.1, 0.05], [0.4, 0.1, 0.06]), rng.uniform(8.0, 14.0))
+             for _ in range(6)]
+    start, goal = Pose([0.35, 0.0, 0.5], demos[0].quaternion[0]), Pose([0.42, -0.05, 0.055], demos[0].quaternion[0])
+    rollout = make_encoder("gmr", n_components=k, init="phase").fit(demos).generate(start, goal)
+    closing = np.argmax(rollout.gripper < 0.5)
+    # the demonstrations hold still at their goal while the gripper closes: so must the rollout
+    assert np.linalg.norm(rollout.position[closing] - goal.position) < 0.003
+    assert rollout.position[:, 2].min() > goal.position[2] - 0.015
+
+
+@pytest.mark.parametrize("name", ["gmr", "tpgmm"])
+def test_the_shipped_pick_closes_the_gripper_at_the_grasp_pose(name):
+    from pathlib import Path
+
+    from skilldsl.skill import load_skill
+
+    skill = load_skill(Path(__file__).resolve().parents[1] / "skills" / "pick")
+    demos = skill.demos()
+    encoder = make_encoder(name, **skill.encoder_params(name)).fit(demos)
+    start = Pose(demos[0].position[0], demos[0].quaternion[0])
+    goal = Pose(demos[0].position[-1] + [0.05, -0.08, 0.0], demos[0].quaternion[-1])   # an unseen goal
+    rollout = encoder.generate(start, goal)
+    closing = np.argmax(rollout.gripper < 0.5)
+    assert np.linalg.norm(rollout.position[closing] - goal.position) < 0.006
+
+
+def test_phase_slices_start_components_in_phase_order():
+    z = np.column_stack([np.linspace(0.0, 1.0, 300), np.sin(np.linspace(0.0, 3.0, 300))])
+    start = _gaussian._phase_slices(z, 4, 1e-6)
+    assert np.all(np.diff(start["means_init"][:, 0]) > 0) and start["weights_init"].sum() == pytest.approx(1.0)
+    assert np.all(np.linalg.eigvalsh(start["precisions_init"]) > 0)
+
+
+def test_unknown_init_is_a_user_error(demos):
+    with pytest.raises(UserError, match="init"):
+        make_encoder("gmr", init="random").fit(demos)

@@ -36,9 +36,15 @@ def zscore(data: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def fit_gmm(data: np.ndarray, n_components: int, *, reg_covar: float = 1e-6, max_iter: int = 300,
-            tol: float = 1e-4, seed: int = 0, n_init: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+            tol: float = 1e-4, seed: int = 0, n_init: int = 1,
+            init: str = "kmeans") -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """Fit a full-covariance GMM to ``data`` (N, D) by EM on z-scored columns.
 
+    ``init`` chooses EM's starting point: ``"kmeans"`` (scikit-learn's default) or ``"phase"``, one
+    component per equal slice of the first column (the phase), started from that slice's mean and
+    covariance -- the time-based initialisation of GMR practice (Calinon's ``init_GMM_timeBased``), which
+    keeps components local in time so that a sharp stop (a descent ending in a hold) is not averaged
+    into one slanted component.
     ``reg_covar`` is added to the diagonal in z-scored units. Returns ``(weights, means, covariances,
     log_likelihood)`` with means and covariances mapped back to the units of ``data`` and the total
     log-likelihood of the z-scored data [nats] (the quantity compared across K by the elbow rule).
@@ -50,14 +56,36 @@ def fit_gmm(data: np.ndarray, n_components: int, *, reg_covar: float = 1e-6, max
 
     center, scale = zscore(data)
     z = (data - center) / scale
+    if init not in ("kmeans", "phase"):
+        raise ValueError(f"init must be 'kmeans' or 'phase', got {init!r}")
+    start = _phase_slices(z, n_components, reg_covar) if init == "phase" else {}
     gmm = GaussianMixture(n_components=n_components, covariance_type="full", reg_covar=reg_covar,
-                          max_iter=max_iter, tol=tol, random_state=seed, n_init=n_init)
+                          max_iter=max_iter, tol=tol, random_state=seed, n_init=n_init, **start)
     with threadpool_limits(limits=1):
         gmm.fit(z)
         log_likelihood = float(gmm.score(z) * len(z))
     means = gmm.means_ * scale + center
     covariances = symmetrize(gmm.covariances_ * scale[None, :, None] * scale[None, None, :])
     return gmm.weights_.copy(), means, covariances, log_likelihood
+
+
+def _phase_slices(z: np.ndarray, n_components: int, reg_covar: float) -> dict[str, np.ndarray]:
+    """Initial weights, means and precisions of one component per equal slice of column 0 of ``z``."""
+    edges = np.linspace(z[:, 0].min(), z[:, 0].max(), n_components + 1)
+    slot = np.clip(np.searchsorted(edges, z[:, 0], side="right") - 1, 0, n_components - 1)
+    dim = z.shape[1]
+    weights, means, precisions = [], [], []
+    for k in range(n_components):
+        members = z[slot == k]
+        if len(members) < 2:                  # an empty slice (phases with a gap): start from all data
+            members = z
+        weights.append(len(members))
+        means.append(members.mean(axis=0))
+        covariance = np.cov(members, rowvar=False).reshape(dim, dim) + max(reg_covar, 1e-6) * np.eye(dim)
+        precisions.append(np.linalg.inv(covariance))
+    weights = np.asarray(weights, dtype=float)
+    return {"weights_init": weights / weights.sum(), "means_init": np.asarray(means),
+            "precisions_init": np.asarray(precisions)}
 
 
 def elbow_index(values: np.ndarray) -> int:

@@ -45,7 +45,9 @@ class GMREncoder(Encoder):
     ``n_components`` K, an int or ``"auto"`` (elbow of the log-likelihood over K = 1..``max_components``,
     see :func:`skilldsl.encoders._gaussian.elbow_index`); ``reg_covar`` added to the covariance diagonal in
     z-scored units; ``max_iter`` and ``tol`` of EM; ``n_init`` EM restarts; ``seed`` for the EM
-    initialisation; ``dt`` [s] and ``smoothing_s`` [s] of the shared preprocessing.
+    initialisation; ``init`` EM's starting point, ``"phase"`` (one component per equal phase slice, the
+    default) or ``"kmeans"`` (see :func:`skilldsl.encoders._gaussian.fit_gmm`); ``dt`` [s] and
+    ``smoothing_s`` [s] of the shared preprocessing.
 
     Learned: ``weights_`` (K,), ``means_`` (K, 7), ``covariances_`` (K, 7, 7) over [phase, pose] in SI units
     (rotation vectors relative to ``reference_quaternion_``), ``n_components_`` and, for ``"auto"``,
@@ -57,7 +59,7 @@ class GMREncoder(Encoder):
     _learned = ("weights_", "means_", "covariances_", "n_components_", "log_likelihood_curve_")
 
     def __init__(self, n_components: int | str = 3, max_components: int = 8, reg_covar: float = 1e-6,
-                 max_iter: int = 300, tol: float = 1e-4, n_init: int = 1, seed: int = 0,
+                 max_iter: int = 300, tol: float = 1e-4, n_init: int = 1, seed: int = 0, init: str = "phase",
                  dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
         super().__init__(dt=dt, smoothing_s=smoothing_s)
         self.n_components = n_components
@@ -67,6 +69,7 @@ class GMREncoder(Encoder):
         self.tol = tol
         self.n_init = n_init
         self.seed = seed
+        self.init = init
 
     # --- fitting ------------------------------------------------------------------------------------------
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
@@ -101,7 +104,8 @@ def fit_mixture(encoder, data: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.n
     """
     kwargs = dict(reg_covar=_check_number(encoder, "reg_covar", minimum=0.0),
                   max_iter=_check_int(encoder, "max_iter", 1), tol=_check_number(encoder, "tol", minimum=0.0),
-                  seed=_check_int(encoder, "seed", 0), n_init=_check_int(encoder, "n_init", 1))
+                  seed=_check_int(encoder, "seed", 0), n_init=_check_int(encoder, "n_init", 1),
+                  init=_check_choice(encoder, "init", ("phase", "kmeans")))
     curve = np.empty(0)
     if isinstance(encoder.n_components, str):
         if encoder.n_components != "auto":
@@ -159,3 +163,11 @@ def _check_number(encoder, name: str, minimum: float) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value) or value < minimum:
         raise UserError(f"encoder {encoder.name!r}: {name} must be a finite number >= {minimum}, got {value!r}")
     return float(value)
+
+
+def _check_choice(encoder, name: str, choices: tuple[str, ...]) -> str:
+    value = getattr(encoder, name)
+    if value not in choices:
+        raise UserError(f"encoder {encoder.name!r}: {name} must be one of {', '.join(map(repr, choices))}, "
+                        f"got {value!r}")
+    return value

@@ -64,7 +64,7 @@ class TPGMMEncoder(Encoder):
     """Task-parameterised GMM with a start frame and a goal frame; product of Gaussians at reproduction.
 
     Hyperparameters as the ``gmr`` encoder (``n_components`` int or ``"auto"``, ``max_components``,
-    ``reg_covar``, ``max_iter``, ``tol``, ``n_init``, ``seed``, ``dt``, ``smoothing_s``) plus
+    ``reg_covar``, ``max_iter``, ``tol``, ``n_init``, ``seed``, ``init``, ``dt``, ``smoothing_s``) plus
     ``exact_endpoints``. Learned: ``weights_`` (K,), ``means_`` (K, 13), ``covariances_`` (K, 13, 13) over
     [phase, x in start frame, x in goal frame], ``n_components_``, ``log_likelihood_curve_``.
     """
@@ -74,7 +74,7 @@ class TPGMMEncoder(Encoder):
     _learned = ("weights_", "means_", "covariances_", "n_components_", "log_likelihood_curve_")
 
     def __init__(self, n_components: int | str = 3, max_components: int = 8, reg_covar: float = 1e-6,
-                 max_iter: int = 300, tol: float = 1e-4, n_init: int = 1, seed: int = 0,
+                 max_iter: int = 300, tol: float = 1e-4, n_init: int = 1, seed: int = 0, init: str = "phase",
                  exact_endpoints: bool = True, dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
         super().__init__(dt=dt, smoothing_s=smoothing_s)
         self.n_components = n_components
@@ -84,6 +84,7 @@ class TPGMMEncoder(Encoder):
         self.tol = tol
         self.n_init = n_init
         self.seed = seed
+        self.init = init
         self.exact_endpoints = exact_endpoints
 
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:

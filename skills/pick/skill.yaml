@@ -6,7 +6,8 @@ description: >-
 encoder: dmp
 dt: 0.02
 encoders:
-  # more components than the study's three (Table I) for a motion in stages (transfer, stop above, descent).
-  # Even so GMR's phase mean closes the gripper ~3 cm above the grasp pose; DMP (the default here, and in
-  # tasks/pour_drink.task) converges onto the goal along a vertical descent.
+  # more components than the study's three (Table I) for a motion in stages (transfer, stop above, descent,
+  # hold while the gripper closes); with EM started per phase slice (init: phase, the default) the mixture
+  # keeps the hold at the grasp pose.
   gmr: {n_components: 6}
+  tpgmm: {n_components: 6}
