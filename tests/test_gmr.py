@@ -282,3 +282,27 @@ def test_phase_slices_start_components_in_phase_order():
 def test_unknown_init_is_a_user_error(demos):
     with pytest.raises(UserError, match="init"):
         make_encoder("gmr", init="random").fit(demos)
+
+
+def test_the_goal_offset_is_complete_when_the_demonstrations_come_to_rest():
+    rng = np.random.default_rng(4)
+    demos = [descend_and_hold(rng.uniform([0.3, -0.1, 0.45], [0.4, 0.1, 0.55]),
+                              rng.uniform([0.3, -0.1, 0.05], [0.4, 0.1, 0.06]), rng.uniform(8.0, 14.0))
+             for _ in range(6)]
+    encoder = make_encoder("gmr", n_components=6).fit(demos)
+    # the descents end at 75% of each demonstration (within 5 mm a little earlier)
+    assert 0.6 < encoder.rest_phase_ <= 0.76
+    start = Pose([0.35, 0.0, 0.5], demos[0].quaternion[0])
+    goal = Pose([0.55, -0.25, 0.055], demos[0].quaternion[0])        # 25-30 cm from every demonstrated goal
+    rollout = encoder.generate(start, goal)
+    low = rollout.position[:, 2] < goal.position[2] + 0.03
+    assert np.linalg.norm(rollout.position[low, :2] - goal.position[:2], axis=1).max() < 0.005
+
+
+def test_rest_phase_of_demonstrations_moving_at_constant_speed_to_the_end():
+    t = np.linspace(0.0, 2.0, 101)
+    position = np.column_stack([t * 0.1, np.zeros_like(t), np.zeros_like(t)])
+    quaternion = np.tile([0.0, 0.0, 0.0, 1.0], (101, 1))
+    demos = [Trajectory(t, position + [0.0, 0.01 * k, 0.0], quaternion, np.ones(101)) for k in range(3)]
+    # 20 cm at constant speed: within 5 mm of the end for the last 5 / 200 of the phase
+    assert make_encoder("gmr", n_components=2).fit(demos).rest_phase_ == pytest.approx(0.975, abs=0.006)

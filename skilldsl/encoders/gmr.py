@@ -12,9 +12,13 @@ demonstrated duration and gamma the per-call ``temporal_scale`` in [0.5, 2]; the
 
 Generalisation: the regression alone always returns the demonstrated endpoints mu(0), mu(1). For a new
 start s and goal g the offsets are blended over the phase,
-offset(T) = (1 - w(T)) (s - mu(0)) + w(T) (g - mu(1)) with the minimum-jerk ramp w = 10T^3 - 15T^4 + 6T^5,
-so the trajectory begins exactly at s, ends exactly at g, and keeps the demonstrated shape in between
-(w has zero velocity and acceleration at both ends, so no jerk is added there).
+offset(T) = (1 - w(T)) (s - mu(0)) + w(T) (g - mu(1)) with the minimum-jerk ramp w(u) = 10u^3 - 15u^4 + 6u^5
+of u = min(T / T_rest, 1), so the trajectory begins exactly at s, ends exactly at g, and keeps the
+demonstrated shape in between (w has zero velocity and acceleration at both ends, so no jerk is added
+there). T_rest (``rest_phase_``) is the phase from which the demonstrations' mean pose stays within 5 mm /
+2 deg of its end: the goal offset is complete when the demonstrations come to rest. Without it a grasp
+that descends and then holds still (PICK) would still be sliding sideways by the unblended remainder of
+the offset -- 4 cm for a goal 30 cm from the demonstrated ones -- while its fingers reach the object.
 
 >>> from skilldsl.encoders import make_encoder
 >>> enc = make_encoder("gmr", n_components=3)            # doctest: +SKIP
@@ -56,7 +60,7 @@ class GMREncoder(Encoder):
 
     name = "gmr"
     generate_params = frozenset({"temporal_scale"})
-    _learned = ("weights_", "means_", "covariances_", "n_components_", "log_likelihood_curve_")
+    _learned = ("weights_", "means_", "covariances_", "n_components_", "log_likelihood_curve_", "rest_phase_")
 
     def __init__(self, n_components: int | str = 3, max_components: int = 8, reg_covar: float = 1e-6,
                  max_iter: int = 300, tol: float = 1e-4, n_init: int = 1, seed: int = 0, init: str = "phase",
@@ -78,6 +82,7 @@ class GMREncoder(Encoder):
         self.weights_, self.means_, self.covariances_ = weights, means, covariances
         self.n_components_ = len(weights)
         self.log_likelihood_curve_ = curve
+        self.rest_phase_ = rest_phase(states, demos)
 
     # --- regression ---------------------------------------------------------------------------------------
     def regress(self, phase) -> tuple[np.ndarray, np.ndarray]:
@@ -91,7 +96,7 @@ class GMREncoder(Encoder):
                   temporal_scale: float = 1.0) -> Rollout:
         t, phase = time_grid(self.mean_duration_ if duration is None else duration, dt, temporal_scale)
         mean, cov = self.regress(phase)
-        state = mean + blend_offsets(phase, start - mean[0], goal - mean[-1])
+        state = mean + blend_offsets(phase, start - mean[0], goal - mean[-1], self.rest_phase_)
         return Rollout(t, state, phase, np.diagonal(cov, axis1=1, axis2=2).copy())
 
 
@@ -145,10 +150,32 @@ def minimum_jerk(phase: np.ndarray) -> np.ndarray:
     return s ** 3 * (10.0 + s * (-15.0 + 6.0 * s))
 
 
-def blend_offsets(phase: np.ndarray, start_offset: np.ndarray, goal_offset: np.ndarray) -> np.ndarray:
-    """(M, 6) offsets (1 - w) start_offset + w goal_offset with the minimum-jerk ramp w of the phase."""
-    w = minimum_jerk(phase)[:, None]
+def blend_offsets(phase: np.ndarray, start_offset: np.ndarray, goal_offset: np.ndarray,
+                  rest: float = 1.0) -> np.ndarray:
+    """(M, 6) offsets (1 - w) start_offset + w goal_offset with the minimum-jerk ramp w of phase / ``rest``
+    (complete from phase ``rest`` on)."""
+    w = minimum_jerk(np.asarray(phase) / rest)[:, None]
     return (1.0 - w) * start_offset[None, :] + w * goal_offset[None, :]
+
+
+#: a demonstration is at rest once its mean pose stays this close to its end [m, rad]
+REST_TOLERANCE = (0.005, np.radians(2.0))
+#: the blend of the start and goal offsets takes at least this much of the phase
+MIN_REST_PHASE = 0.5
+
+
+def rest_phase(states: list[np.ndarray], demos: list[Trajectory], samples: int = 201) -> float:
+    """The phase from which the demonstrations' mean state (position, rotation vector) stays within
+    :data:`REST_TOLERANCE` of its final value, at least :data:`MIN_REST_PHASE`."""
+    grid = np.linspace(0.0, 1.0, samples)
+    mean = np.mean([np.column_stack([np.interp(grid, d.phase(), x[:, k]) for k in range(x.shape[1])])
+                    for d, x in zip(demos, states, strict=True)], axis=0)
+    deviation = mean - mean[-1]
+    moving = (np.linalg.norm(deviation[:, :3], axis=1) > REST_TOLERANCE[0]) | \
+             (np.linalg.norm(deviation[:, 3:], axis=1) > REST_TOLERANCE[1])
+    last_moving = np.flatnonzero(moving)
+    rest = grid[last_moving[-1] + 1] if last_moving.size and last_moving[-1] + 1 < samples else 1.0
+    return float(max(rest, MIN_REST_PHASE))
 
 
 def _check_int(encoder, name: str, minimum: int) -> int:
