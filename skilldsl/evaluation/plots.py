@@ -3,7 +3,7 @@
 - :func:`trajectories_figure`: the TCP paths each encoder generated (top view and side view), one panel
   per encoder, coloured by skill, solid when the run succeeded and dotted when it failed;
 - :func:`scenario_figure`: per study scenario, how far each encoder got with each task variant, and the
-  TSR on random scenes;
+  TSR on each other scene set (random, disturbed);
 - :func:`demonstrations_figure`: the demonstrations of each skill folder, x/y/z against time (like the
   study's Figure 4).
 """
@@ -64,46 +64,55 @@ def trajectories_figure(outcomes: list[dict], path: Path, title: str, max_runs: 
 
 
 def scenario_figure(summary: dict, path: Path) -> Path | None:
-    """Left: how far each (task, encoder) got in each study scenario; right: TSR on random scenes."""
+    """Left: how far each (task, encoder) got in each study scenario; right: TSR per encoder and task on
+    each other scene set (random scenes, disturbed scenes)."""
+    scenarios = summary.get("study_scenarios") or {}
+    bar_sets = {name: cells for name, cells in summary.get("cells", {}).items() if name != "study" and cells}
+    if not scenarios and not bar_sets:
+        return None
+    figure, axes = plt.subplots(1, 1 + max(1, len(bar_sets)), figsize=(7 + 4.5 * max(1, len(bar_sets)), 4.2),
+                                gridspec_kw={"width_ratios": [3] + [2] * max(1, len(bar_sets))})
+    _scenario_grid(axes[0], scenarios)
+    if not bar_sets:
+        axes[1].axis("off")
+    for axis, (name, cells) in zip(axes[1:], bar_sets.items(), strict=False):
+        _tsr_bars(axis, cells, f"{name} scenes")
+    return _save(figure, path)
+
+
+def _scenario_grid(axis, scenarios: dict) -> None:
     from skilldsl.evaluation.tasks import PROGRESS
 
-    scenarios = summary.get("study_scenarios") or {}
-    random_cells = summary.get("cells", {}).get("random", {})
-    if not scenarios and not random_cells:
-        return None
-    figure, (grid_axis, bar_axis) = plt.subplots(1, 2, figsize=(12, 4.2), gridspec_kw={"width_ratios": [3, 2]})
-    if scenarios:
-        names = list(scenarios)
-        columns: list[str] = []
-        for by_key in scenarios.values():
-            columns += [k for k in by_key if k not in columns]
-        grid = np.array([[scenarios[n].get(c, 0) for c in columns] for n in names], dtype=float)
-        colours = matplotlib.colors.ListedColormap(["#777777", "#d73027", "#fc8d59", "#fee08b", "#c2a5cf",
-                                                    "#1a9850"])
-        grid_axis.imshow(grid, cmap=colours, vmin=-0.5, vmax=len(PROGRESS) - 0.5, aspect="auto")
-        grid_axis.set_xticks(range(len(columns)), columns, rotation=60, ha="right", fontsize=7)
-        grid_axis.set_yticks(range(len(names)), names)
-        for (row, column), value in np.ndenumerate(grid):
-            grid_axis.text(column, row, PROGRESS[int(value)].split()[0], ha="center", va="center", fontsize=6)
-        grid_axis.set_title("study scenarios: first failed skill")
-    else:
-        grid_axis.axis("off")
-    if random_cells:
-        variants = list(random_cells)
-        encoders = sorted({e for v in random_cells.values() for e in v})
-        width = 0.8 / len(variants)
-        for i, variant in enumerate(variants):
-            rates = [random_cells[variant][e]["tsr"] / random_cells[variant][e]["total"]
-                     if e in random_cells[variant] and random_cells[variant][e]["total"] else 0.0 for e in encoders]
-            bar_axis.bar(np.arange(len(encoders)) + i * width, rates, width, label=variant)
-        bar_axis.set_xticks(np.arange(len(encoders)) + width * (len(variants) - 1) / 2, encoders)
-        bar_axis.set_ylim(0, 1)
-        bar_axis.set_ylabel("TSR")
-        bar_axis.set_title("random scenes")
-        bar_axis.legend(fontsize=8)
-    else:
-        bar_axis.axis("off")
-    return _save(figure, path)
+    if not scenarios:
+        axis.axis("off")
+        return
+    names = list(scenarios)
+    columns: list[str] = []
+    for by_key in scenarios.values():
+        columns += [k for k in by_key if k not in columns]
+    grid = np.array([[scenarios[n].get(c, 0) for c in columns] for n in names], dtype=float)
+    colours = matplotlib.colors.ListedColormap(["#777777", "#d73027", "#fc8d59", "#fee08b", "#c2a5cf", "#1a9850"])
+    axis.imshow(grid, cmap=colours, vmin=-0.5, vmax=len(PROGRESS) - 0.5, aspect="auto")
+    axis.set_xticks(range(len(columns)), columns, rotation=60, ha="right", fontsize=7)
+    axis.set_yticks(range(len(names)), names)
+    for (row, column), value in np.ndenumerate(grid):
+        axis.text(column, row, PROGRESS[int(value)].split()[0], ha="center", va="center", fontsize=6)
+    axis.set_title("study scenarios: first failed skill")
+
+
+def _tsr_bars(axis, cells: dict, title: str) -> None:
+    variants = list(cells)
+    encoders = sorted({e for v in cells.values() for e in v})
+    width = 0.8 / len(variants)
+    for i, variant in enumerate(variants):
+        rates = [cells[variant][e]["tsr"] / cells[variant][e]["total"]
+                 if e in cells[variant] and cells[variant][e]["total"] else 0.0 for e in encoders]
+        axis.bar(np.arange(len(encoders)) + i * width, rates, width, label=variant)
+    axis.set_xticks(np.arange(len(encoders)) + width * (len(variants) - 1) / 2, encoders)
+    axis.set_ylim(0, 1)
+    axis.set_ylabel("TSR")
+    axis.set_title(title)
+    axis.legend(fontsize=8)
 
 
 def demonstrations_figure(skill_folders: list[Path], path: Path) -> Path | None:
