@@ -69,8 +69,8 @@ def test_converges_to_new_goal_within_a_millimetre(offset):
     assert np.linalg.norm(traj.position[-1] - goal.position) < 1e-3
     assert angle_between_deg(traj.quaternion[-1], goal.quaternion) < 0.05
     assert np.allclose(traj.position[0], start.position, atol=1e-12)
-    # integrated past tau until converged, but stopped well before the cap
-    assert 1.5 <= traj.t[-1] < enc.max_duration_factor * 1.5
+    # integrated past tau until converged or the cap, never beyond
+    assert 1.5 <= traj.t[-1] <= enc.max_duration_factor * 1.5 + 1e-9
 
 
 def test_start_equal_to_goal_in_some_dimensions_stays_finite_and_correct():
@@ -183,3 +183,29 @@ def test_basis_functions_overlap_and_cover_the_phase():
     assert np.allclose(np.exp(-widths[:-1] * np.diff(centres) ** 2), 0.5)
     psi = core.normalized_activations(np.array([1e-6, 0.5, 1.0]), centres, widths)
     assert np.allclose(psi.sum(axis=1), 1.0) and np.all(np.isfinite(psi))
+
+
+@pytest.mark.parametrize("encoder", ["dmp", "rdmp"])
+def test_rollout_keeps_to_the_requested_duration_on_noisy_demonstrations(encoder):
+    # 0.5 mm of recording noise, as a real robot's TCP log has: the forcing term fitted on it never quite
+    # vanishes, so a rollout waiting for 0.1 mm convergence would run on to the cap
+    rng = np.random.default_rng(7)
+    demos = []
+    for k in range(3):
+        d = demo(start=START + [0.01 * k, 0.0, 0.0], duration=2.0 + 0.1 * k)
+        demos.append(Trajectory(d.t, d.position + rng.normal(0.0, 5e-4, d.position.shape), d.quaternion,
+                                d.gripper))
+    enc = make_encoder(encoder).fit(demos)
+    for duration in (1.5, 2.0, 3.0):
+        goal = Pose(GOAL + [0.0, 0.05, 0.0], demos[0].quaternion[-1])
+        traj = enc.generate(Pose(START, demos[0].quaternion[0]), goal, duration=duration, dt=0.02)
+        assert duration <= traj.t[-1] <= 1.1 * duration + 1e-9
+        # the end error stays below the noise of the recorded goal
+        assert np.linalg.norm(traj.position[-1] - goal.position) < 5e-4
+
+
+def test_clean_rollout_ends_within_a_tenth_of_a_millimetre_by_the_cap():
+    d = demo()
+    traj = DMP().fit([d]).generate(d.start, d.goal, duration=d.duration, dt=0.02)
+    assert traj.t[-1] <= 1.1 * d.duration + 1e-9
+    assert np.linalg.norm(traj.position[-1] - d.goal.position) < 1e-4

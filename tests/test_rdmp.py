@@ -95,7 +95,7 @@ def test_converges_to_a_new_goal_within_a_millimetre(d, fitted, shape_scale):
     traj = rdmp.generate(start, goal, duration=1.2, shape_scale=shape_scale)
     assert np.linalg.norm(traj.position[-1] - goal.position) < 1e-3
     assert np.allclose(traj.position[0], start.position, atol=1e-12)
-    assert 1.2 <= traj.t[-1] < rdmp.max_duration_factor * 1.2
+    assert 1.2 <= traj.t[-1] <= rdmp.max_duration_factor * 1.2 + 1e-9
 
 
 def test_longer_displacement_scales_the_shape_uniformly(d, fitted):

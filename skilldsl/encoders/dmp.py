@@ -13,7 +13,10 @@ units, for a new start and goal; the attractor alone moves the motion to the new
 Generation integrates from the requested start at rest, with tau = ``duration`` (default:
 ``temporal_scaling`` x the mean demonstrated duration), for at least tau and then on until the motion has
 converged (|x - g| < ``convergence_tol`` and |v| = |tau x'| < ``convergence_tol`` in every dimension) or
-``max_duration_factor`` x tau has passed. The returned trajectory can therefore be longer than ``duration``.
+``max_duration_factor`` x tau has passed (default 1.1: a requested duration is kept to within 10 %). The
+attractor settles at the end of the demonstrated motion within a fraction of a millimetre by tau; what it
+would still gain by waiting (tenths of a millimetre on noisy demonstrations, whose forcing term never quite
+vanishes) is not worth the robot standing still for up to several tau.
 """
 
 from __future__ import annotations
@@ -54,7 +57,7 @@ class DMP(Encoder):
 
     def __init__(self, n_basis: int = 100, alpha_z: float = 25.0, beta_z: float | None = None,
                  alpha_s: float = 1.0, temporal_scaling: float = 1.0, basis_overlap: float = 0.5,
-                 convergence_tol: float = 1e-4, max_duration_factor: float = 4.0, dt: float = DEFAULT_DT,
+                 convergence_tol: float = 1e-4, max_duration_factor: float = 1.1, dt: float = DEFAULT_DT,
                  smoothing_s: float = 0.0):
         super().__init__(dt=dt, smoothing_s=smoothing_s)
         self.n_basis = n_basis
@@ -127,7 +130,7 @@ class DMP(Encoder):
         if needed at the cap (the forcing term over the horizon is most of the cost).
         """
         n_tau = math.ceil(tau / dt - 1e-9) + 1
-        n_cap = max(math.ceil(self.max_duration_factor * tau / dt - 1e-9) + 1, n_tau)
+        n_cap = max(math.floor(self.max_duration_factor * tau / dt + 1e-9) + 1, n_tau)
         n_first = min(math.ceil(_FIRST_HORIZON * tau / dt) + 1, n_cap)
         centres, widths = self._basis()
         for n_max in dict.fromkeys((n_first, n_cap)):

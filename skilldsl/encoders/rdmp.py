@@ -120,7 +120,7 @@ class RotationDMP(DMP):
 
     def __init__(self, n_basis: int = 100, alpha_z: float = 25.0, beta_z: float | None = None,
                  alpha_s: float = 1.0, temporal_scaling: float = 1.0, basis_overlap: float = 0.5,
-                 convergence_tol: float = 1e-4, max_duration_factor: float = 4.0, min_span: float = 1e-3,
+                 convergence_tol: float = 1e-4, max_duration_factor: float = 1.1, min_span: float = 1e-3,
                  dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
         super().__init__(n_basis=n_basis, alpha_z=alpha_z, beta_z=beta_z, alpha_s=alpha_s,
                          temporal_scaling=temporal_scaling, basis_overlap=basis_overlap,
