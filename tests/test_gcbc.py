@@ -28,11 +28,10 @@ def fitted(demos):
     return make_encoder("gcbc", **FAST).fit(demos)
 
 
-def test_defaults_are_the_studys_hyperparameters():
+def test_defaults_are_the_studys_network_and_optimiser():
     params = GCBC().get_params()
     assert params["hidden"] == (128, 128, 128, 64)
-    assert (params["learning_rate"], params["epochs"], params["batch_size"], params["weight_decay"]) == \
-        (1e-3, 4000, 128, 0.0)
+    assert (params["learning_rate"], params["batch_size"], params["weight_decay"]) == (1e-3, 128, 0.0)
     assert params["activation"] == "relu"
 
 
@@ -47,10 +46,12 @@ def test_training_pairs_are_state_goal_and_one_step_delta():
     np.testing.assert_allclose(inputs[:, :6] + outputs, np.vstack([states[0][1:], states[1][1:]]))
 
 
-def test_normalisation_statistics_are_those_of_the_training_data(fitted, demos):
+def test_normalisation_statistics_are_those_of_the_training_data(demos):
+    # without corrective copies the training data are the demonstrated pairs, the state relative to the goal
+    fitted = make_encoder("gcbc", **{**FAST, "epochs": 5, "corrective_copies": 0}).fit(demos)
     states = [to_state(preprocess(d), fitted.reference_quaternion_) for d in demos]
     inputs, outputs = training_pairs(states)
-    np.testing.assert_allclose(fitted.input_mean_, inputs.mean(axis=0))
+    np.testing.assert_allclose(fitted.input_mean_, (inputs[:, :6] - inputs[:, 6:]).mean(axis=0))
     np.testing.assert_allclose(fitted.output_mean_, outputs.mean(axis=0))
     moving = outputs.std(axis=0) > 1e-9
     np.testing.assert_allclose(fitted.output_std_[moving], outputs.std(axis=0)[moving])
@@ -58,7 +59,8 @@ def test_normalisation_statistics_are_those_of_the_training_data(fitted, demos):
 
 def test_training_reduces_the_loss(fitted):
     assert fitted.loss_history_.shape == (300,)
-    assert fitted.loss_history_[-1] < 0.05 * fitted.loss_history_[0]
+    # the corrective copies' targets carry noise the network cannot predict: the loss levels off higher
+    assert fitted.loss_history_[-1] < 0.1 * fitted.loss_history_[0]
 
 
 def test_training_is_deterministic_for_a_seed_and_restores_torch_settings(demos):
@@ -81,7 +83,8 @@ def test_reproduces_each_demonstration_from_its_start_and_goal(fitted, demos):
         assert generated.t[-1] == pytest.approx(demo.duration)
         end_error = np.linalg.norm(generated.position[-1] - demo.position[-1])
         assert end_error < 3e-3
-        assert hausdorff(demo, generated) < 6e-3
+        # the corrective flow rounds the path a little: within 1 cm (the study's plain GCBC: 6 mm here)
+        assert hausdorff(demo, generated) < 1e-2
         assert rmse_position(demo, generated) < 0.03
         assert rmse_orientation_deg(demo, generated) < 3.0
         # gripper profile by phase: open at the start, closed at the end like the demonstrations
@@ -187,3 +190,44 @@ def test_training_progress_goes_to_a_terminal_stderr_only_when_verbose(demos, mo
     monkeypatch.setattr(sys, "stderr", terminal)
     make_encoder("gcbc", epochs=20, hidden=(8,), verbose=verbose).fit(demos[:1])
     assert ("gcbc training" in terminal.getvalue()) == verbose
+
+
+def test_corrective_pairs_pull_perturbed_states_back_by_the_gain():
+    from skilldsl.encoders.gcbc import corrective_pairs
+
+    rng = np.random.default_rng(0)
+    inputs, outputs = rng.normal(size=(20, 12)), rng.normal(size=(20, 6))
+    augmented_in, augmented_out = corrective_pairs(inputs, outputs, (0.01, 0.1), 3, 0.25, 0.5,
+                                                   np.random.default_rng(1))
+    assert augmented_in.shape == (20 * 7, 12) and augmented_out.shape == (20 * 7, 6)
+    np.testing.assert_array_equal(augmented_in[:20], inputs)
+    for copy in range(1, 7):
+        block = slice(20 * copy, 20 * (copy + 1))
+        noise = augmented_in[block, :6] - inputs[:, :6]
+        np.testing.assert_array_equal(augmented_in[block, 6:], inputs[:, 6:])   # the goal is never perturbed
+        np.testing.assert_allclose(augmented_out[block], outputs - 0.25 * noise)
+    position_spread = [np.std(augmented_in[20 * c:20 * (c + 1), :3] - inputs[:, :3]) for c in (1, 4)]
+    assert position_spread[0] < 0.03 < position_spread[1]                     # the two scales, 1 cm and 10 cm
+
+
+@pytest.mark.parametrize("offset", [(0.1, 0.0, 0.0), (0.0, 0.1, 0.0), (0.0, -0.07, 0.07)])
+def test_reaches_a_goal_moved_by_ten_centimetres(offset):
+    # trained on four demonstrations, tested from the fifth's start with its goal moved by 10 cm
+    demos = make_demos(5)
+    encoder = make_encoder("gcbc", epochs=60, hidden=(64, 64, 64, 32), verbose=False).fit(demos[:4])
+    held_out = demos[4]
+    goal = Pose(held_out.position[-1] + np.array(offset), held_out.quaternion[-1])
+    trajectory = encoder.generate(Pose(held_out.position[0], held_out.quaternion[0]), goal)
+    assert np.linalg.norm(trajectory.position[-1] - goal.position) < 0.05
+
+
+def test_the_studys_plain_gcbc_misses_a_moved_goal():
+    # the independent expectation behind the departure: without relative inputs and corrective copies the
+    # same training misses the same goal by far more than 5 cm
+    demos = make_demos(5)
+    plain = make_encoder("gcbc", epochs=60, hidden=(64, 64, 64, 32), verbose=False, goal_relative=False,
+                         corrective_copies=0).fit(demos[:4])
+    held_out = demos[4]
+    goal = Pose(held_out.position[-1] + np.array([0.0, 0.1, 0.0]), held_out.quaternion[-1])
+    trajectory = plain.generate(Pose(held_out.position[0], held_out.quaternion[0]), goal)
+    assert np.linalg.norm(trajectory.position[-1] - goal.position) > 0.05

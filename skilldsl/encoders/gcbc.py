@@ -6,7 +6,20 @@ s_t the 6-D state [x, y, z, rx, ry, rz], g the demonstration's final state and a
 MLP (hidden 128/128/128/64, ReLU, Table I) is trained on the MSE with Adam. Generation rolls the policy out
 from the start with the goal fixed until the state is within tolerance of the goal or a horizon is hit::
 
-    enc = make_encoder("gcbc", epochs=4000, seed=0).fit(demos)
+    enc = make_encoder("gcbc", epochs=600, seed=0).fit(demos)
+
+Two departures from the study make the policy generalise beyond the demonstrated goals (with the study's
+inputs and data it missed a goal moved by 10 cm by up to half a metre: the rollout leaves the few
+demonstrated states and its errors compound):
+
+* ``goal_relative``: the network sees the state relative to the goal, s_t - g (6-D), instead of (s_t, g);
+  a goal moved as a whole is then no extrapolation, only the start's offset is new;
+* corrective noise (as in DART, Laskey et al. 2017): besides the demonstrated triplets, ``corrective_copies``
+  copies of every state perturbed by each scale of ``corrective_noise`` [m] (rotation vectors by
+  ``rotation_noise_per_m`` x that, [rad]), labelled with the demonstrated delta plus a pull
+  ``-corrective_gain`` x the perturbation back towards the demonstrated state. The policy learns a flow
+  that returns to the demonstrated path from wherever the rollout drifted, instead of a path it can only
+  follow exactly.
     traj = enc.generate(start, goal)
 
 Training uses torch (imported only inside :meth:`GCBC._fit`) and is deterministic for a given ``seed`` on
@@ -55,10 +68,11 @@ class GCBC(Encoder):
                 "loss_history_")
 
     def __init__(self, hidden=(128, 128, 128, 64), activation: str = "relu", learning_rate: float = 1e-3,
-                 epochs: int = 4000, batch_size: int = 128, weight_decay: float = 0.0, seed: int = 0,
+                 epochs: int = 600, batch_size: int = 128, weight_decay: float = 0.0, seed: int = 0,
                  position_tolerance: float = 0.002, orientation_tolerance_deg: float = 1.0,
                  horizon_factor: float = 3.0, min_phase: float = 0.5, trim_to_closest: bool = True,
-                 verbose: bool = True,
+                 goal_relative: bool = True, corrective_noise=(0.01, 0.04, 0.1), corrective_copies: int = 2,
+                 corrective_gain: float = 0.06, rotation_noise_per_m: float = 0.5, verbose: bool = True,
                  dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
         super().__init__(dt=dt, smoothing_s=smoothing_s)
         self.hidden = hidden
@@ -73,12 +87,20 @@ class GCBC(Encoder):
         self.horizon_factor = horizon_factor
         self.min_phase = min_phase
         self.trim_to_closest = trim_to_closest
+        self.goal_relative = goal_relative
+        self.corrective_noise = corrective_noise
+        self.corrective_copies = corrective_copies
+        self.corrective_gain = corrective_gain
+        self.rotation_noise_per_m = rotation_noise_per_m
         self.verbose = verbose
 
     # --- training -----------------------------------------------------------------------------------------
     def _fit(self, states: list[np.ndarray], demos) -> None:
         self._check_hyperparameters()
-        inputs, outputs = training_pairs(states)
+        inputs, outputs = corrective_pairs(*training_pairs(states), self.corrective_noise,
+                                           int(self.corrective_copies), float(self.corrective_gain),
+                                           float(self.rotation_noise_per_m), np.random.default_rng([int(self.seed), 7]))
+        inputs = self._features(inputs)
         self.input_mean_, self.input_std_ = _zscore_stats(inputs, INPUT_STD_FLOOR)
         self.output_mean_, self.output_std_ = _zscore_stats(outputs, OUTPUT_STD_FLOOR)
         x = (inputs - self.input_mean_) / self.input_std_
@@ -87,6 +109,13 @@ class GCBC(Encoder):
         lengths = [len(s) - 1 for s in states]
         self.expected_steps_ = int(round(np.mean(lengths)))
         self.horizon_steps_ = int(np.ceil(self.horizon_factor * max(lengths)))
+
+    def _features(self, state_goal: np.ndarray) -> np.ndarray:
+        """Network inputs of (..., 12) [state, goal] rows: the state relative to the goal (..., 6) when
+        ``goal_relative``, else both as they are (the study's input)."""
+        if self.goal_relative:
+            return state_goal[..., :6] - state_goal[..., 6:]
+        return state_goal
 
     def _check_hyperparameters(self) -> None:
         if self.activation not in ACTIVATIONS:
@@ -98,6 +127,10 @@ class GCBC(Encoder):
                 raise UserError(f"gcbc: {name} must be at least 1, got {getattr(self, name)!r}")
         if not (self.position_tolerance > 0 and self.orientation_tolerance_deg > 0):
             raise UserError("gcbc: position_tolerance and orientation_tolerance_deg must be positive")
+        if not (all(float(v) >= 0 for v in self.corrective_noise) and int(self.corrective_copies) >= 0
+                and 0 <= float(self.corrective_gain) <= 1 and float(self.rotation_noise_per_m) >= 0):
+            raise UserError("gcbc: corrective_noise scales, corrective_copies and rotation_noise_per_m must be >= 0 "
+                            "and corrective_gain in [0, 1]")
         if not self.horizon_factor >= 1:
             raise UserError(f"gcbc: horizon_factor must be at least 1, got {self.horizon_factor!r}")
 
@@ -149,7 +182,7 @@ class GCBC(Encoder):
     def predict_delta(self, state: np.ndarray, goal: np.ndarray) -> np.ndarray:
         """The policy's one-step state delta (6,) for a 6-D ``state`` and ``goal`` (training dt per step)."""
         self._check_fitted()
-        x = (np.concatenate([state, goal]) - self.input_mean_) / self.input_std_
+        x = (self._features(np.concatenate([state, goal])) - self.input_mean_) / self.input_std_
         for k, (weight, bias) in enumerate(zip(self.weights_, self.biases_, strict=True)):
             x = weight.astype(float) @ x + bias
             if k < len(self.weights_) - 1:
@@ -221,6 +254,25 @@ def training_pairs(states: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         inputs.append(np.hstack([state[:-1], goal]))
         outputs.append(np.diff(state, axis=0))
     return np.vstack(inputs), np.vstack(outputs)
+
+
+def corrective_pairs(inputs: np.ndarray, outputs: np.ndarray, scales, copies: int, gain: float,
+                     rotation_per_m: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """The training pairs plus ``copies`` perturbed copies per noise scale (see the module docstring).
+
+    A copy moves the state part of each input (M, 12) by e ~ N(0, scale^2) per position coordinate and
+    N(0, (rotation_per_m scale)^2) per rotation-vector coordinate, and its target is delta - gain e.
+    """
+    all_inputs, all_outputs = [inputs], [outputs]
+    per_column = np.array([1.0, 1.0, 1.0, rotation_per_m, rotation_per_m, rotation_per_m])
+    for scale in scales:
+        for _ in range(copies):
+            noise = rng.normal(0.0, 1.0, (len(inputs), 6)) * (float(scale) * per_column)
+            perturbed = inputs.copy()
+            perturbed[:, :6] += noise
+            all_inputs.append(perturbed)
+            all_outputs.append(outputs - gain * noise)
+    return np.vstack(all_inputs), np.vstack(all_outputs)
 
 
 def _zscore_stats(data: np.ndarray, floor: float) -> tuple[np.ndarray, np.ndarray]:
