@@ -12,7 +12,7 @@ A third scene set, *disturbed*, draws ``disturbed`` more random scenes (seeds fr
 approaches it): the events the robust task's fallbacks are written for.
 
 Per episode (ground truth, :mod:`skilldsl.evaluation.judge`): SSR_sigma counts an episode for skill sigma
-when some run of sigma succeeded; TSR counts it when PICK, PLACE and POUR all succeeded and the arm never
+when some run of sigma succeeded and so did every skill before it (:func:`study_ssr`); TSR counts it when PICK, PLACE and POUR all succeeded and the arm never
 collided. As in the study, a skill that never ran (an earlier one failed) counts as failed. The tree's own
 verdict is kept beside it (``tree_status``): a tree that reports SUCCESS on a failed pour is a *false
 success*, reported separately.
@@ -87,13 +87,27 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
     options = spec["options"]
     result = run_scored(task, spec["scene"], spec["seed"], max_time=options["max_time"],
                         disturbances=options.get("disturbances", []))
-    ssr = {kind: bool(result["skill_success"].get(kind, False)) for kind in SKILL_KINDS}
+    ssr = study_ssr(result["skill_success"])
     success = all(ssr.values()) and result["collisions"] == 0
     reason = "" if success else (result["first_failure"] or result["tree_reason"] or "collision")
     return {"campaign": "task", "variant": spec["options"]["variant"], "encoder": spec["encoder"],
             "scene_set": spec["options"]["scene_set"], "scene_name": spec["options"]["scene_name"],
             "success": success, "ssr": ssr, "reason": reason,
             "false_success": result["tree_status"] == "SUCCESS" and not success, **result}
+
+
+def study_ssr(skill_success: dict[str, bool]) -> dict[str, bool]:
+    """SSR per skill kind as the study counts it: a skill succeeded when some run of it succeeded *and*
+    every skill before it did (a PLACE that reaches its goal after a failed PICK is no success).
+
+    >>> study_ssr({"pick": False, "place": True, "pour": True})
+    {'pick': False, 'place': False, 'pour': False}
+    """
+    ssr, chain = {}, True
+    for kind in SKILL_KINDS:
+        chain = chain and bool(skill_success.get(kind, False))
+        ssr[kind] = chain
+    return ssr
 
 
 def summarise(outcomes: list[dict]) -> dict[str, Any]:

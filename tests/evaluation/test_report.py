@@ -118,3 +118,12 @@ def test_failure_reasons_of_one_kind_count_together():
     reasons = {"pour: 71% of the particles in the box": 1, "pour: 42% of the particles in the box": 2,
                "goal not visible: marker 'box' not visible": 1}
     assert _reasons(reasons) == "3x pour: #% of the particles in the box; 1x goal not visible: marker 'box' not visible"
+
+
+def test_study_ssr_counts_no_skill_after_an_earlier_failure():
+    from skilldsl.evaluation.tasks import study_ssr
+
+    assert study_ssr({"pick": True, "place": True, "pour": True}) == {"pick": True, "place": True, "pour": True}
+    assert study_ssr({"pick": True, "place": False, "pour": True}) == {"pick": True, "place": False, "pour": False}
+    assert study_ssr({"pick": False, "place": True, "pour": True}) == {"pick": False, "place": False, "pour": False}
+    assert study_ssr({"pick": True}) == {"pick": True, "place": False, "pour": False}
