@@ -123,6 +123,7 @@ def _chosen(name: str, target):
 def run(args) -> int:
     from skilldsl.api import load_task
     from skilldsl.evaluation import Settings, run_campaign
+    from skilldsl.evaluation.provenance import provenance, provenance_markdown
     from skilldsl.evaluation.report import write_json
 
     target = resolve_target(args.target, args.task)
@@ -135,6 +136,7 @@ def run(args) -> int:
     encoders = () if own_encoders else _encoders(args.encoders)
     settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time, args.disturbed)
     out = Path(args.out)
+    record = provenance(canonical_command(args, settings))
     _prepare(target, settings.encoders, not args.no_progress)
     summaries, errors = {}, 0
     for campaign in chosen:
@@ -146,12 +148,13 @@ def run(args) -> int:
                                 progress=False if args.no_progress else None, description=campaign.name)
         errors += sum(o["status"] != "ok" for o in outcomes)
         summary = campaign.summarise(outcomes)
-        markdown = campaign.render(summary)
+        markdown = provenance_markdown(record) + "\n" + campaign.render(summary)
         (out / f"{campaign.name}.md").parent.mkdir(parents=True, exist_ok=True)
         (out / f"{campaign.name}.md").write_text(markdown)
         figures = campaign.plot(outcomes, summary, out) if campaign.plot else []
-        write_json(out / f"{campaign.name}.json", {"settings": settings.__dict__, "target": target.__dict__,
-                                                   "summary": summary, "outcomes": outcomes})
+        write_json(out / f"{campaign.name}.json", {"provenance": record, "settings": settings.__dict__,
+                                                   "target": target.__dict__, "summary": summary,
+                                                   "outcomes": outcomes})
         summaries[campaign.name] = summary
         if not args.json:
             print(markdown)
@@ -166,6 +169,21 @@ def run(args) -> int:
     if errors:
         print(f"skilldsl eval: {errors} episode(s) raised or crashed; see the outcomes in {out}", file=sys.stderr)
     return EXIT_EPISODE_ERRORS if errors else EXIT_OK
+
+
+def canonical_command(args, settings) -> list[str]:
+    """The arguments of this campaign with every setting explicit (a later change of a default does not
+    change what the recorded command means); ``--out``, ``--json`` and progress are left out."""
+    command = ["eval", args.target, "--campaign", args.campaign]
+    if settings.encoders:
+        command += ["--encoders", ",".join(settings.encoders)]
+    command += ["--trials", str(settings.trials), "--scenes", str(settings.scenes), "--disturbed",
+                str(settings.disturbed), "--seed", str(settings.seed), "--workers", str(args.workers)]
+    if settings.max_time is not None:
+        command += ["--max-time", f"{settings.max_time:g}"]
+    if args.task:
+        command += ["--task", args.task]
+    return command
 
 
 def _demonstrations(target, out: Path):

@@ -48,3 +48,27 @@ def test_a_tiny_campaign_end_to_end(probe, tmp_path, capsys):
     assert outcome["status"] == "ok" and outcome["runs"][0]["skill"] == "reach"
     assert "| REACH | 1/1 (100%) |" in (out / "generalisation.md").read_text()
     assert (out / "generalisation_trajectories.png").stat().st_size > 1000
+    # the report says how to regenerate it, with every setting explicit, and from which commit
+    report = (out / "generalisation.md").read_text()
+    assert "skilldsl eval " in report and "--encoders dmp --trials 1 --scenes 50 --disturbed 20 --seed 0" in report
+    assert saved["provenance"]["command"] in report and saved["provenance"]["machine"]["cores"] >= 1
+    assert saved["provenance"]["commit"] in report
+
+
+def test_the_recorded_command_parses_back_to_the_same_settings(probe):
+    import shlex
+
+    from skilldsl.cli import build_parser
+    from skilldsl.cli.eval import canonical_command
+    from skilldsl.evaluation import Settings
+
+    def settings(args):
+        return Settings(tuple(args.encoders.split(",")), args.trials, args.scenes, args.seed, args.max_time,
+                        args.disturbed)
+
+    parser = build_parser()
+    given = parser.parse_args(["eval", str(probe), "--encoders", "gmr,dmp", "--scenes", "3", "--max-time", "40"])
+    command = canonical_command(given, settings(given))
+    again = parser.parse_args(shlex.split(shlex.join(command)))
+    assert settings(again) == settings(given) and again.workers == given.workers
+    assert again.campaign == given.campaign and again.target == given.target
