@@ -12,10 +12,10 @@ A third scene set, *disturbed*, draws ``disturbed`` more random scenes (seeds fr
 approaches it): the events the robust task's fallbacks are written for.
 
 Per episode (ground truth, :mod:`skilldsl.evaluation.judge`): SSR_sigma counts an episode for skill sigma
-when some run of sigma succeeded and so did every skill before it (:func:`study_ssr`); TSR counts it when PICK, PLACE and POUR all succeeded and the arm never
-collided. As in the study, a skill that never ran (an earlier one failed) counts as failed. The tree's own
-verdict is kept beside it (``tree_status``): a tree that reports SUCCESS on a failed pour is a *false
-success*, reported separately.
+when some run of sigma succeeded and so did every skill before it (:func:`study_ssr`); TSR counts it
+when PICK, PLACE and POUR all succeeded and the arm never collided. As in the study, a skill that never ran
+(an earlier one failed) counts as failed. The tree's own verdict is kept beside it (``tree_status``): a tree
+that reports SUCCESS on a failed pour is a *false success*, reported separately.
 """
 
 from __future__ import annotations
