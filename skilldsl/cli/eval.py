@@ -18,6 +18,11 @@ import sys
 from pathlib import Path
 
 from skilldsl.errors import UserError
+from skilldsl.evaluation.splits import DEFAULT_SPLIT, SPLITS
+
+#: what a report says about the scenes it ran on
+SPLIT_NOTE = {"dev": "the development split (scenes used to look for failures and tune; not for reporting).",
+              "test": "the test split (scenes never used in development)."}
 
 EXIT_OK, EXIT_EPISODE_ERRORS = 0, 1
 DEFAULT_OUT = "eval"
@@ -42,6 +47,9 @@ def register(subparsers) -> None:
                              "(task campaign; default 20)")
     parser.add_argument("--workers", type=_workers, default=1, metavar="N", help="parallel processes (default 1)")
     parser.add_argument("--seed", type=int, default=0, help="base seed of scenes and episodes (default 0)")
+    parser.add_argument("--split", choices=SPLITS, default=DEFAULT_SPLIT,
+                        help="random scenes to run on: dev (to look for failures and tune) or test (to report; "
+                             f"never used in development; default {DEFAULT_SPLIT})")
     parser.add_argument("--max-time", type=float, metavar="S", help="robot-time limit per episode [s]")
     parser.add_argument("--task", metavar="FILE", help="reference task when TARGET is a skill folder")
     parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
@@ -134,7 +142,7 @@ def run(args) -> int:
     # experiment-specific campaigns run the task with the encoders it declares, unless told otherwise
     own_encoders = args.encoders is None and all(campaign.exclusive for campaign in chosen)
     encoders = () if own_encoders else _encoders(args.encoders)
-    settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time, args.disturbed)
+    settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time, args.disturbed, args.split)
     out = Path(args.out)
     record = provenance(canonical_command(args, settings))
     _prepare(target, settings.encoders, not args.no_progress)
@@ -148,7 +156,8 @@ def run(args) -> int:
                                 progress=False if args.no_progress else None, description=campaign.name)
         errors += sum(o["status"] != "ok" for o in outcomes)
         summary = campaign.summarise(outcomes)
-        markdown = provenance_markdown(record) + "\n" + campaign.render(summary)
+        markdown = provenance_markdown(record) + f"\nScenes: {SPLIT_NOTE[settings.split]}\n\n" + \
+            campaign.render(summary)
         (out / f"{campaign.name}.md").parent.mkdir(parents=True, exist_ok=True)
         (out / f"{campaign.name}.md").write_text(markdown)
         figures = campaign.plot(outcomes, summary, out) if campaign.plot else []
@@ -178,7 +187,8 @@ def canonical_command(args, settings) -> list[str]:
     if settings.encoders:
         command += ["--encoders", ",".join(settings.encoders)]
     command += ["--trials", str(settings.trials), "--scenes", str(settings.scenes), "--disturbed",
-                str(settings.disturbed), "--seed", str(settings.seed), "--workers", str(args.workers)]
+                str(settings.disturbed), "--seed", str(settings.seed), "--split", settings.split,
+                "--workers", str(args.workers)]
     if settings.max_time is not None:
         command += ["--max-time", f"{settings.max_time:g}"]
     if args.task:

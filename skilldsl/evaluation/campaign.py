@@ -38,6 +38,8 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from skilldsl.evaluation.splits import DEFAULT_SPLIT
+
 #: an episode: a picklable top-level function of a spec dict -> JSON-able outcome dict
 EpisodeFunction = Callable[[dict[str, Any]], dict[str, Any]]
 
@@ -267,7 +269,9 @@ def campaigns() -> dict[str, Campaign]:
 class Settings:
     """What ``skilldsl eval`` asks of a campaign: ``encoders`` under test, ``trials`` per skill and encoder
     (generalisation), ``scenes`` random scenes and ``disturbed`` random scenes with a scripted disturbance
-    (task campaign), base ``seed``, robot-time ``max_time`` [s] per episode (None: the campaign's default)."""
+    (task campaign), base ``seed``, robot-time ``max_time`` [s] per episode (None: the campaign's default),
+    and the ``split`` of random scenes (:mod:`skilldsl.evaluation.splits`: ``dev`` to tune, ``test`` to
+    report)."""
 
     encoders: tuple[str, ...]
     trials: int = 50
@@ -275,6 +279,7 @@ class Settings:
     seed: int = 0
     max_time: float | None = None
     disturbed: int = 20
+    split: str = DEFAULT_SPLIT
 
 
 @dataclass(frozen=True)

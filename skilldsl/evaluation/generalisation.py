@@ -26,19 +26,19 @@ from typing import Any
 
 import numpy as np
 
+from skilldsl.evaluation import splits
 from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target, register_campaign
 from skilldsl.evaluation.judge import skill_kind
 
-#: seeds of the generalisation scenes start here (the task campaign's random scenes start at 0)
-SCENE_SEED_OFFSET = 500_000
 START_RANGE_M = (0.04, 0.04, 0.03)
 START_YAW_DEG = 15.0
 LIFT_CHECK_M = 0.05
 DEFAULT_MAX_TIME = 200.0
 
 
-def scene_seed(seed: int, trial: int) -> int:
-    return SCENE_SEED_OFFSET + 1000 * seed + trial
+def scene_seed(settings: Settings, trial: int) -> int:
+    """The seed of trial ``trial``'s scene (and start pose) in the settings' scene split."""
+    return splits.scene_seed(settings.split, "generalisation", settings.seed, trial)
 
 
 def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
@@ -58,7 +58,7 @@ def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
         setup = order[: order.index(skill)] if skill in order else []
         for encoder in settings.encoders:
             for trial in range(settings.trials):
-                seed = scene_seed(settings.seed, trial)
+                seed = scene_seed(settings, trial)
                 rng = np.random.default_rng([seed, 3])
                 options = {
                     "skill": skill, "trial": trial, "setup": setup,

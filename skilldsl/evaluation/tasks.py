@@ -6,8 +6,7 @@ scenarios (:func:`skilldsl.sim.scene.study_scenarios`) and on ``scenes`` random 
 ``tasks/pour_drink.task`` and ``tasks/pour_drink_robust.task`` (the sibling is found by adding or removing
 ``_robust`` in the file name, same folder and syntax).
 
-A third scene set, *disturbed*, draws ``disturbed`` more random scenes (seeds from
-:data:`DISTURBED_SEED_OFFSET`) and gives each one scripted disturbance
+A third scene set, *disturbed*, draws ``disturbed`` more random scenes and gives each one scripted disturbance
 (:mod:`skilldsl.evaluation.disturbances`: the camera covered at the start, or the container moved while PICK
 approaches it): the events the robust task's fallbacks are written for.
 
@@ -28,12 +27,11 @@ import numpy as np
 
 from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target, register_campaign
 from skilldsl.evaluation.judge import SKILL_KINDS
+from skilldsl.evaluation.splits import scene_seed
 
 DEFAULT_MAX_TIME = 300.0
 ROBUST_SUFFIX = "_robust"
 SCENE_SETS = ("study", "random", "disturbed")
-#: seeds of the disturbed scene set start here (the random set's start at 0, the generalisation's at 500000)
-DISTURBED_SEED_OFFSET = 200_000
 
 
 def sibling(task_path: str | Path) -> Path | None:
@@ -61,9 +59,10 @@ def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
     from skilldsl.sim.scene import random_scene, study_scenarios
 
     scenes = [("study", s, None) for s in study_scenarios()]
-    scenes += [("random", random_scene(1000 * settings.seed + i), None) for i in range(settings.scenes)]
+    scenes += [("random", random_scene(scene_seed(settings.split, "random", settings.seed, i)), None)
+               for i in range(settings.scenes)]
     for i in range(settings.disturbed):
-        seed = DISTURBED_SEED_OFFSET + 1000 * settings.seed + i
+        seed = scene_seed(settings.split, "disturbed", settings.seed, i)
         scene = random_scene(seed)
         scenes.append(("disturbed", scene, random_disturbance(scene, seed).to_dict()))
     specs = []

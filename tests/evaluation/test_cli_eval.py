@@ -50,7 +50,9 @@ def test_a_tiny_campaign_end_to_end(probe, tmp_path, capsys):
     assert (out / "generalisation_trajectories.png").stat().st_size > 1000
     # the report says how to regenerate it, with every setting explicit, and from which commit
     report = (out / "generalisation.md").read_text()
-    assert "skilldsl eval " in report and "--encoders dmp --trials 1 --scenes 50 --disturbed 20 --seed 0" in report
+    assert "skilldsl eval " in report and \
+        "--encoders dmp --trials 1 --scenes 50 --disturbed 20 --seed 0 --split test" in report
+    assert "the test split (scenes never used in development)" in report
     assert saved["provenance"]["command"] in report and saved["provenance"]["machine"]["cores"] >= 1
     assert saved["provenance"]["commit"] in report
 
@@ -64,10 +66,11 @@ def test_the_recorded_command_parses_back_to_the_same_settings(probe):
 
     def settings(args):
         return Settings(tuple(args.encoders.split(",")), args.trials, args.scenes, args.seed, args.max_time,
-                        args.disturbed)
+                        args.disturbed, args.split)
 
     parser = build_parser()
-    given = parser.parse_args(["eval", str(probe), "--encoders", "gmr,dmp", "--scenes", "3", "--max-time", "40"])
+    given = parser.parse_args(["eval", str(probe), "--encoders", "gmr,dmp", "--scenes", "3", "--max-time", "40",
+                               "--split", "dev"])
     command = canonical_command(given, settings(given))
     again = parser.parse_args(shlex.split(shlex.join(command)))
     assert settings(again) == settings(given) and again.workers == given.workers

@@ -9,8 +9,11 @@ When a change is meant to alter outcomes, regenerate the file and commit it with
 
     python tests/golden/golden_episodes.py --write
 
-The specs are built by the campaigns' own ``build`` functions with small settings and a base seed of their
-own (:data:`GOLDEN_SEED`), so the golden scenes are neither development nor report scenes.
+GCBC is left out: training it on a shipped skill takes minutes of CPU, more than the whole suite may spend
+on it (tests/test_gcbc.py covers it on small data).
+
+The specs are built by the campaigns' own ``build`` functions with small settings, on the development split
+with a base seed of their own (:data:`GOLDEN_SEED`): never on the test scenes that reports use.
 """
 
 from __future__ import annotations
@@ -52,13 +55,13 @@ def golden_specs() -> list[tuple[str, dict]]:
     chosen: list[tuple[str, dict]] = []
 
     gen = [s.to_dict() for s in registry["generalisation"].build(
-        pour, Settings(("dmp", "gmr", "rdmp", "gcbc"), trials=2, seed=GOLDEN_SEED))]
-    for skill, encoder, trial in (("pick", "dmp", 0), ("pick", "gcbc", 1), ("place", "gmr", 0),
+        pour, Settings(("dmp", "gmr", "rdmp", "tpgmm"), trials=2, seed=GOLDEN_SEED, split="dev"))]
+    for skill, encoder, trial in (("pick", "dmp", 0), ("pick", "tpgmm", 1), ("place", "gmr", 0),
                                   ("place", "rdmp", 1), ("pour", "gmr", 1)):
         chosen.append(("generalisation", _pick(gen, skill=skill, encoder=encoder, trial=trial)))
 
     task = [s.to_dict() for s in registry["task"].build(
-        pour, Settings(("dmp", "gmr"), scenes=1, disturbed=2, seed=GOLDEN_SEED))]
+        pour, Settings(("dmp", "gmr"), scenes=1, disturbed=2, seed=GOLDEN_SEED, split="dev"))]
     for variant, encoder, scene_set, nth in (("pour_drink", "gmr", "study", 0),
                                              ("pour_drink_robust", "dmp", "random", 0),
                                              ("pour_drink", "gmr", "disturbed", 0),

@@ -1,0 +1,42 @@
+"""Development and test scenes: tune on the one, report on the other.
+
+Every random scene of a campaign is drawn from a seed (:func:`skilldsl.sim.scene.random_scene`). The seeds
+of a *split* never meet those of the other:
+
+* ``dev``: the scenes the first two rounds developed and tuned on (random scenes ``1000 s + i``, disturbed
+  scenes ``200000 + 1000 s + i``, generalisation scenes ``500000 + 1000 s + i`` for base seed ``s``). Use them
+  to look for failures, to tune and to check fixes.
+* ``test``: scenes used only to report: seeds at or above 2**31 (the dev seeds stay below it), drawn from a
+  hash of the scene set, base seed and index, so no dev seed can ever name a test scene.
+
+``skilldsl eval --split dev|test`` picks one (``test`` by default: reports are made on test scenes); every
+report says which split it ran on.
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+SPLITS = ("dev", "test")
+DEFAULT_SPLIT = "test"
+#: first seed of each scene set in the dev split (per base seed, 1000 scenes apart)
+DEV_OFFSETS = {"random": 0, "disturbed": 200_000, "generalisation": 500_000}
+#: every test seed is at least this; every dev seed is below it
+TEST_SEED_BASE = 2**31
+
+
+def scene_seed(split: str, scene_set: str, base_seed: int, index: int) -> int:
+    """The seed of scene ``index`` of ``scene_set`` (random, disturbed, generalisation) in ``split``."""
+    if split not in SPLITS:
+        raise ValueError(f"unknown scene split {split!r} (splits: {', '.join(SPLITS)})")
+    if scene_set not in DEV_OFFSETS:
+        raise ValueError(f"unknown scene set {scene_set!r} (sets: {', '.join(DEV_OFFSETS)})")
+    if split == "dev":
+        return DEV_OFFSETS[scene_set] + 1000 * base_seed + index
+    digest = hashlib.sha256(f"test/{scene_set}/{base_seed}/{index}".encode()).digest()
+    return TEST_SEED_BASE + (int.from_bytes(digest[:8], "big") % TEST_SEED_BASE)
+
+
+def split_of(seed: int) -> str:
+    """Which split a scene seed belongs to."""
+    return "test" if seed >= TEST_SEED_BASE else "dev"

@@ -1,0 +1,46 @@
+"""Development and test scene splits: disjoint, deterministic, the dev split is the scenes of earlier rounds."""
+
+from __future__ import annotations
+
+import pytest
+
+from skilldsl.evaluation import Settings
+from skilldsl.evaluation.splits import DEV_OFFSETS, TEST_SEED_BASE, scene_seed, split_of
+
+
+def test_dev_seeds_are_the_scenes_earlier_rounds_developed_on():
+    assert [scene_seed("dev", "random", 0, i) for i in (0, 49)] == [0, 49]
+    assert scene_seed("dev", "disturbed", 0, 18) == 200_018
+    assert scene_seed("dev", "generalisation", 1, 3) == 501_003
+
+
+def test_test_seeds_never_meet_dev_seeds_and_are_reproducible():
+    test = {scene_seed("test", s, base, i) for s in DEV_OFFSETS for base in range(3) for i in range(200)}
+    dev = {scene_seed("dev", s, base, i) for s in DEV_OFFSETS for base in range(3) for i in range(200)}
+    assert len(test) == 3 * 3 * 200 and not test & dev
+    assert min(test) >= TEST_SEED_BASE > max(dev)
+    assert {split_of(s) for s in test} == {"test"} and {split_of(s) for s in dev} == {"dev"}
+    assert scene_seed("test", "random", 2, 5) == scene_seed("test", "random", 2, 5)
+
+
+@pytest.mark.parametrize("split, scene_set", [("train", "random"), ("dev", "study")])
+def test_unknown_split_or_scene_set_is_an_error(split, scene_set):
+    with pytest.raises(ValueError):
+        scene_seed(split, scene_set, 0, 0)
+
+
+def test_campaigns_draw_their_random_scenes_from_the_split():
+    from pathlib import Path
+
+    from skilldsl.evaluation import Target
+    from skilldsl.evaluation.generalisation import build as build_generalisation
+    from skilldsl.evaluation.tasks import build as build_task
+
+    task = Target(str(Path(__file__).resolve().parents[2] / "tasks" / "pour_drink.task"))
+    for split in ("dev", "test"):
+        settings = Settings(("dmp",), trials=2, scenes=2, disturbed=1, split=split)
+        generalisation = {s.seed for s in build_generalisation(task, settings)}
+        assert {split_of(seed) for seed in generalisation} == {split}
+        scenes = {s.options["scene_name"] for s in build_task(task, settings) if s.options["scene_set"] != "study"}
+        assert {split_of(int(name.removeprefix("random"))) for name in scenes} == {split}
+    assert Settings(("dmp",)).split == "test"
