@@ -72,7 +72,8 @@ def golden_specs() -> list[tuple[str, dict]]:
 
     peg = registry["peg_ring"].build(Target(str(ROOT / "tasks" / "peg_ring.task")),
                                      Settings((), trials=3, seed=GOLDEN_SEED))
-    chosen += [("peg_ring", _pick(peg, variant="bls")), ("peg_ring", _pick(peg, variant="spiral"))]
+    # the blind spiral needs dozens of insertions a trial: one trial of it
+    chosen += [("peg_ring", _pick(peg, variant="bls")), ("peg_ring", {**_pick(peg, variant="spiral"), "trials": 1})]
 
     wipe = [s.to_dict() for s in registry["wiping"].build(Target(str(ROOT / "tasks" / "wipe_table.task")),
                                                           Settings((), scenes=1, seed=GOLDEN_SEED))]
@@ -142,6 +143,7 @@ def main(argv: list[str] | None = None) -> int:
                             text=True).stdout.strip()
     episodes = []
     for campaign, spec in golden_specs():
+        spec = json.loads(json.dumps(spec, default=float))   # run exactly what the test will read back
         started = time.perf_counter()
         episodes.append({"campaign": campaign, "spec": spec, "facts": run_golden(campaign, spec)})
         print(f"{label(campaign, spec)}: {time.perf_counter() - started:.1f} s", file=sys.stderr)
