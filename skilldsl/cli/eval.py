@@ -6,20 +6,29 @@ the same-named skill of a reference task, ``--task``, default tasks/pour_drink.t
 ``--out`` (default ``eval/``): ``<campaign>.md``, ``<campaign>.json`` (every outcome and the summary) and
 PNGs. The markdown is printed, or with ``--json`` the summaries as one JSON object.
 
+Every finished episode is appended to ``<campaign>.episodes.jsonl`` in ``--out`` as it completes; a
+campaign interrupted (Ctrl-C, SIGTERM, a lost machine) and started again with the same arguments runs only
+the episodes it had not finished, and ends with the same report. ``--fresh`` starts over. ``--backend ray``
+runs the episodes on a Ray cluster (``--address``, else a local one; docs/evaluation.md).
+
 Exit code 0 when every episode ran (whatever it scored), 1 when some episode raised or crashed (recorded
-in the outcomes), 2 for invalid input.
+in the outcomes), 2 for invalid input, 130 when interrupted (143 for SIGTERM).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import signal
 import sys
 from pathlib import Path
 
 from skilldsl.errors import UserError
 
 EXIT_OK, EXIT_EPISODE_ERRORS = 0, 1
+#: 128 + the signal's number, as a shell reports a command the signal ended
+EXIT_INTERRUPTED, EXIT_TERMINATED = 128 + signal.SIGINT, 128 + signal.SIGTERM
 DEFAULT_OUT = "eval"
 REFERENCE_TASK = Path("tasks") / "pour_drink.task"
 
@@ -40,7 +49,14 @@ def register(subparsers) -> None:
     parser.add_argument("--disturbed", type=_count, default=20, metavar="N",
                         help="random scenes with a scripted disturbance: camera covered or container moved "
                              "(task campaign; default 20)")
-    parser.add_argument("--workers", type=_workers, default=1, metavar="N", help="parallel processes (default 1)")
+    parser.add_argument("--workers", type=_workers, default=1, metavar="N",
+                        help="parallel processes, or the CPUs of the local Ray cluster (default 1)")
+    parser.add_argument("--backend", choices=("local", "ray"), default="local",
+                        help="where episodes run: this machine's processes (default) or a Ray cluster")
+    parser.add_argument("--address", metavar="ADDR",
+                        help="Ray cluster to run on (HOST:PORT of its head, or 'auto'); default: a local one")
+    parser.add_argument("--fresh", action="store_true",
+                        help="start over: forget the episodes a previous run left in --out")
     parser.add_argument("--seed", type=int, default=0, help="base seed of scenes and episodes (default 0)")
     parser.add_argument("--max-time", type=float, metavar="S", help="robot-time limit per episode [s]")
     parser.add_argument("--task", metavar="FILE", help="reference task when TARGET is a skill folder")
@@ -125,6 +141,8 @@ def run(args) -> int:
     from skilldsl.evaluation import Settings, run_campaign
     from skilldsl.evaluation.report import write_json
 
+    if args.address and args.backend != "ray":
+        raise UserError("--address names a Ray cluster: use it with --backend ray")
     target = resolve_target(args.target, args.task)
     if target.skill is not None and load_task(target.task).skill(target.skill) is None:
         raise UserError(f"task {target.task} declares no skill {target.skill!r}", target.task)
@@ -142,8 +160,17 @@ def run(args) -> int:
             specs = campaign.build(target, settings)
         except ValueError as error:
             raise UserError(f"campaign {campaign.name}: {error}") from None
-        outcomes = run_campaign(specs, campaign.episode, workers=args.workers,
-                                progress=False if args.no_progress else None, description=campaign.name)
+        results = episode_log_path(out, campaign.name)
+        try:
+            with _sigterm_interrupts():
+                outcomes = run_campaign(specs, campaign.episode, workers=args.workers,
+                                        progress=False if args.no_progress else None, description=campaign.name,
+                                        backend=args.backend, address=args.address, results=results,
+                                        fresh=args.fresh)
+        except (KeyboardInterrupt, Terminated) as stop:
+            print(f"skilldsl eval: interrupted; the finished episodes of {campaign.name} are in {results}: run the "
+                  "same command again to resume", file=sys.stderr)
+            return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
         errors += sum(o["status"] != "ok" for o in outcomes)
         summary = campaign.summarise(outcomes)
         markdown = campaign.render(summary)
@@ -166,6 +193,32 @@ def run(args) -> int:
     if errors:
         print(f"skilldsl eval: {errors} episode(s) raised or crashed; see the outcomes in {out}", file=sys.stderr)
     return EXIT_EPISODE_ERRORS if errors else EXIT_OK
+
+
+def episode_log_path(out: Path, campaign: str) -> Path:
+    """The results file of ``campaign`` in ``out`` (:mod:`skilldsl.evaluation.episode_log`)."""
+    return out / f"{campaign}.episodes.jsonl"
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived during a campaign (not an Exception: no episode may catch it as its own error)."""
+
+
+@contextlib.contextmanager
+def _sigterm_interrupts():
+    """SIGTERM stops the campaign like Ctrl-C does (in the main thread; elsewhere signals are not ours)."""
+    def terminate(signum, frame):
+        raise Terminated()
+
+    try:
+        previous = signal.signal(signal.SIGTERM, terminate)
+    except ValueError:     # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _demonstrations(target, out: Path):

@@ -1,18 +1,23 @@
-"""Campaigns: many independent episodes, run serially or in parallel processes, gathered in a fixed order.
+"""Campaigns: many independent episodes, run serially, in parallel processes or on a Ray cluster, gathered in a
+fixed order.
 
 An *episode* is a pure function of its :class:`EpisodeSpec` (task, scene, encoder, seed, options): it builds
-its own world, runs, scores and returns a JSON-able outcome dict. :func:`run_campaign` runs a list of specs
+its own world, runs, scores and returns a JSON-able outcome dict. Every episode runs single-threaded
+(:mod:`~skilldsl.evaluation.threads`), so its outcome does not depend on where it ran. :func:`run_campaign`
+runs a list of specs
 
 - in this process (``workers <= 1``), or in ``workers`` processes of a ``forkserver`` (else ``spawn``)
   :class:`~concurrent.futures.ProcessPoolExecutor` -- each PyBullet client is created inside the episode,
-  i.e. inside its worker;
+  i.e. inside its worker -- or, with ``backend="ray"``, as Ray tasks (:mod:`~skilldsl.evaluation.ray_backend`);
 - and returns one outcome per spec **in the order of the specs**, whatever the order of completion, so a
   parallel campaign gives exactly the results of a serial one;
 - with a tqdm progress bar on stderr (off when stderr is not a terminal or when ``progress=False``);
 - isolating failures: an episode that raises is recorded as an outcome with ``status: "error"`` and the
   exception; a worker process that dies (a segfault in a native library) breaks the pool, after which the
   unfinished episodes are re-run one process each, so only the episode that kills its process is recorded
-  as ``"worker crashed"``.
+  as ``"worker crashed"`` (Ray re-runs an episode whose worker died once, likewise);
+- resumably, given a results file (:mod:`~skilldsl.evaluation.episode_log`): each outcome is appended as it
+  completes, and a campaign started again skips the episodes the file holds.
 
 Every outcome carries ``index`` (position in the campaign), ``spec`` (the spec as a dict), ``status``
 (``"ok"`` or ``"error"``), ``error`` (None or a message) and ``wall_time`` [s], plus whatever the episode
@@ -29,6 +34,7 @@ import contextlib
 import json
 import multiprocessing
 import os
+import signal
 import sys
 import time
 import traceback
@@ -40,10 +46,6 @@ from typing import Any
 
 #: an episode: a picklable top-level function of a spec dict -> JSON-able outcome dict
 EpisodeFunction = Callable[[dict[str, Any]], dict[str, Any]]
-
-#: native thread pools pinned to one thread in workers (two cores are shared by the whole campaign)
-_SINGLE_THREAD_ENV = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
-
 
 @dataclass(frozen=True)
 class EpisodeSpec:
@@ -76,10 +78,14 @@ def square_seed_episode(spec: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_episode(function: EpisodeFunction, spec: dict[str, Any], index: int) -> dict[str, Any]:
-    """Run one episode and wrap its result: never raises for an exception inside the episode."""
+    """Run one episode, single-threaded (:mod:`~skilldsl.evaluation.threads`), and wrap its result: never
+    raises for an exception inside the episode."""
+    from skilldsl.evaluation.threads import one_thread
+
     started = time.perf_counter()
     try:
-        result = function(spec)
+        with one_thread():
+            result = function(spec)
         if not isinstance(result, dict):
             raise TypeError(f"an episode must return a dict, got {type(result).__name__}")
         json.dumps(result)  # JSON-able or an error now, not when the report is written
@@ -92,7 +98,8 @@ def run_episode(function: EpisodeFunction, spec: dict[str, Any], index: int) -> 
     return outcome
 
 
-def _crash_outcome(spec: dict[str, Any], index: int, detail: str) -> dict[str, Any]:
+def crash_outcome(spec: dict[str, Any], index: int, detail: str) -> dict[str, Any]:
+    """The outcome of an episode whose process died (twice: every backend runs it again once first)."""
     return {"status": "error", "error": f"worker crashed: {detail}", "index": index, "spec": spec,
             "wall_time": 0.0}
 
@@ -116,8 +123,10 @@ def _stdout_to_stderr():
 
 
 def _worker_init() -> None:
-    """Worker processes write nothing to stdout (see :func:`_stdout_to_stderr`)."""
+    """Worker processes write nothing to stdout (see :func:`_stdout_to_stderr`) and leave Ctrl-C to the
+    campaign's process, which stops them."""
     os.dup2(2, 1)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _context() -> multiprocessing.context.BaseContext:
@@ -134,75 +143,129 @@ def _progress(total: int, enabled: bool | None, description: str):
                 dynamic_ncols=True)
 
 
+#: where :func:`run_campaign` runs episodes: this machine's processes, or a Ray cluster
+BACKENDS = ("local", "ray")
+
+
 def run_campaign(specs: Sequence[EpisodeSpec | dict[str, Any]], function: EpisodeFunction, workers: int = 1,
-                 progress: bool | None = None, description: str = "episodes") -> list[dict[str, Any]]:
+                 progress: bool | None = None, description: str = "episodes", backend: str = "local",
+                 address: str | None = None, results: str | os.PathLike | None = None,
+                 fresh: bool = False) -> list[dict[str, Any]]:
     """Run ``function`` on every spec; outcomes in spec order (see the module docstring).
 
-    ``workers`` <= 1 runs in this process; more runs that many worker processes. ``progress`` None shows
-    the bar only on a terminal. ``function`` must be importable by name (a module-level function) when
-    ``workers > 1``.
+    ``workers`` <= 1 runs in this process; more runs that many worker processes. ``backend`` ``"ray"`` runs
+    the episodes as Ray tasks (:mod:`~skilldsl.evaluation.ray_backend`) on the cluster at ``address``, or
+    on a local one of ``workers`` CPUs. ``results``: the campaign's results file
+    (:mod:`~skilldsl.evaluation.episode_log`): episodes it already holds are not run again, the others are
+    appended as they finish; ``fresh`` empties it first. ``progress`` None shows the bar only on a terminal.
+    ``function`` must be importable by name (a module-level function) when ``workers > 1``.
     """
+    from skilldsl.evaluation.episode_log import EpisodeLog
+
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r} (available: {', '.join(BACKENDS)})")
     dicts = [s.to_dict() if isinstance(s, EpisodeSpec) else dict(s) for s in specs]
     outcomes: list[dict[str, Any] | None] = [None] * len(dicts)
-    with _progress(len(dicts), progress, description) as bar, _stdout_to_stderr():
-        if workers <= 1:
-            for index, spec in enumerate(dicts):
-                outcomes[index] = run_episode(function, spec, index)
-                bar.update(1)
+    name = f"{function.__module__}.{function.__qualname__}"
+    with EpisodeLog(results, name, dicts, fresh) as log, _progress(len(dicts), progress, description) as bar, \
+            _stdout_to_stderr():
+        for index, outcome in log.finished().items():
+            outcomes[index] = outcome
+        bar.update(len(log.finished()))
+
+        def finish(index: int, outcome: dict[str, Any]) -> None:
+            outcomes[index] = log.append(outcome)
+            bar.update(1)
+
+        todo = [i for i, outcome in enumerate(outcomes) if outcome is None]
+        if backend == "ray":
+            from skilldsl.evaluation.ray_backend import run_on_ray
+
+            run_on_ray(function, dicts, todo, finish, workers, address)
+        elif workers <= 1:
+            for index in todo:
+                finish(index, run_episode(function, dicts[index], index))
         else:
-            _run_parallel(function, dicts, outcomes, workers, bar)
+            _run_parallel(function, dicts, todo, finish, workers)
     return [o for o in outcomes if o is not None]
 
 
-def _run_parallel(function: EpisodeFunction, specs: list[dict], outcomes: list, workers: int, bar) -> None:
-    for name in _SINGLE_THREAD_ENV:
-        os.environ.setdefault(name, "1")
-    pending = list(range(len(specs)))
+def _run_parallel(function: EpisodeFunction, specs: list[dict], indices: list[int], finish, workers: int) -> None:
+    finished: set[int] = set()
+
+    def finish_once(index: int, outcome: dict[str, Any]) -> None:
+        finished.add(index)
+        finish(index, outcome)
+
     try:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=_context(), initializer=_worker_init) as pool:
-            futures = {pool.submit(run_episode, function, specs[i], i): i for i in pending}
-            _collect(futures, outcomes, bar)
+        with _stopped_on_interrupt(ProcessPoolExecutor(max_workers=workers, mp_context=_context(),
+                                                       initializer=_worker_init)) as pool:
+            futures = {pool.submit(run_episode, function, specs[i], i): i for i in indices}
+            _collect(futures, finish_once)
     except BrokenProcessPool:
-        unfinished = [i for i in pending if outcomes[i] is None]
-        _run_isolated(function, specs, unfinished, outcomes, workers, bar)
+        unfinished = [i for i in indices if i not in finished]
+        _run_isolated(function, specs, unfinished, finish, workers)
 
 
-def _collect(futures: dict[Future, int], outcomes: list, bar) -> None:
-    """Store results as they complete; a broken pool propagates (BrokenProcessPool)."""
+@contextlib.contextmanager
+def _stopped_on_interrupt(pool: ProcessPoolExecutor):
+    """``pool``, shut down at the end; on Ctrl-C or SIGTERM (any exception) its workers are terminated at once
+    instead of being left to finish the queue."""
+    try:
+        yield pool
+    except BaseException:
+        _terminate(pool)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        process.terminate()   # no public way to stop a running worker before Python 3.14
+
+
+def _collect(futures: dict[Future, int], finish) -> None:
+    """Report results as they complete; a broken pool propagates (BrokenProcessPool)."""
     remaining = set(futures)
     while remaining:
         done, remaining = wait(remaining, return_when=FIRST_COMPLETED)
         broken = None
         for future in done:
             try:
-                outcomes[futures[future]] = future.result()
-                bar.update(1)
+                outcome = future.result()
             except BrokenProcessPool as error:
                 broken = error
+                continue
+            finish(futures[future], outcome)
         if broken is not None:
             raise broken
 
 
-def _run_isolated(function: EpisodeFunction, specs: list[dict], indices: list[int], outcomes: list,
-                  workers: int, bar) -> None:
+def _run_isolated(function: EpisodeFunction, specs: list[dict], indices: list[int], finish, workers: int) -> None:
     """After a crash: each remaining episode in its own single-worker pool, ``workers`` at a time."""
     context = _context()
     queue = list(indices)
     running: dict[Future, tuple[int, ProcessPoolExecutor]] = {}
-    while queue or running:
-        while queue and len(running) < workers:
-            index = queue.pop(0)
-            pool = ProcessPoolExecutor(max_workers=1, mp_context=context, initializer=_worker_init)
-            running[pool.submit(run_episode, function, specs[index], index)] = (index, pool)
-        done, _ = wait(set(running), return_when=FIRST_COMPLETED)
-        for future in done:
-            index, pool = running.pop(future)
-            try:
-                outcomes[index] = future.result()
-            except BrokenProcessPool as error:
-                outcomes[index] = _crash_outcome(specs[index], index, str(error) or "the process died")
-            pool.shutdown(wait=True)
-            bar.update(1)
+    try:
+        while queue or running:
+            while queue and len(running) < workers:
+                index = queue.pop(0)
+                pool = ProcessPoolExecutor(max_workers=1, mp_context=context, initializer=_worker_init)
+                running[pool.submit(run_episode, function, specs[index], index)] = (index, pool)
+            done, _ = wait(set(running), return_when=FIRST_COMPLETED)
+            for future in done:
+                index, pool = running.pop(future)
+                try:
+                    outcome = future.result()
+                except BrokenProcessPool as error:
+                    outcome = crash_outcome(specs[index], index, str(error) or "the process died")
+                pool.shutdown(wait=True)
+                finish(index, outcome)
+    except BaseException:
+        for _, pool in running.values():
+            _terminate(pool)
+        raise
 
 
 @dataclass(frozen=True)

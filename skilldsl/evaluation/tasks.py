@@ -11,6 +11,10 @@ A third scene set, *disturbed*, draws ``disturbed`` more random scenes (seeds fr
 (:mod:`skilldsl.evaluation.disturbances`: the camera covered at the start, or the container moved while PICK
 approaches it): the events the robust task's fallbacks are written for.
 
+Every episode on a scene has the seed of that scene (:func:`episode_seed`, from its name and ``--seed``),
+whatever the other scenes of the campaign: ``--disturbed 2`` runs the first two scenes of ``--disturbed 20``
+exactly as the larger campaign does.
+
 Per episode (ground truth, :mod:`skilldsl.evaluation.judge`): SSR_sigma counts an episode for skill sigma
 when some run of sigma succeeded; TSR counts it when PICK, PLACE and POUR all succeeded and the arm never
 collided. As in the study, a skill that never ran (an earlier one failed) counts as failed. The tree's own
@@ -20,6 +24,7 @@ success*, reported separately.
 
 from __future__ import annotations
 
+import hashlib
 from collections import Counter
 from pathlib import Path
 from typing import Any
@@ -69,13 +74,21 @@ def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
     specs = []
     for label, variant in variants(target):
         for encoder in settings.encoders:
-            for index, (scene_set, scene, disturbance) in enumerate(scenes):
+            for scene_set, scene, disturbance in scenes:
                 options = {"variant": label, "scene_set": scene_set, "scene_name": scene.name,
                            "disturbances": [disturbance] if disturbance else [],
                            "max_time": settings.max_time or DEFAULT_MAX_TIME, **variant.to_options()}
                 specs.append(EpisodeSpec("task", variant.task, scene.to_dict(), encoder,
-                                         1000 * settings.seed + index, options))
+                                         episode_seed(settings.seed, scene.name), options))
     return specs
+
+
+def episode_seed(base_seed: int, scene_name: str) -> int:
+    """The seed of the episodes on scene ``scene_name``: a function of the scene's identity and the base seed
+    only, not of the scene's place in the campaign, so that a small campaign (``--disturbed 2``) runs its
+    scenes exactly as a large one does (every encoder and variant gets the same seed: paired comparison)."""
+    digest = hashlib.sha256(f"{base_seed}/{scene_name}".encode()).digest()
+    return int.from_bytes(digest[:4], "big") >> 1      # in [0, 2**31)
 
 
 def episode(spec: dict[str, Any]) -> dict[str, Any]:

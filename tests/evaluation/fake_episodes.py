@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import time
 
 import numpy as np
@@ -36,3 +37,42 @@ def dying(spec: dict) -> dict:
 
 def not_json(spec: dict) -> dict:
     return {"value": {1, 2}}
+
+
+def _first_time(marker: str) -> bool:
+    """True the first time it is asked about ``marker`` (a file path), on any process of this machine."""
+    try:
+        with open(marker, "x"):
+            return True
+    except FileExistsError:
+        return False
+
+
+def killed(spec: dict) -> dict:
+    """Killed mid-episode (SIGKILL, as the OOM killer does): ``options["kill"]`` ``"always"``, or ``"once"``
+    (only the first run, marked by the file ``options["marker"]``); else :func:`noisy`."""
+    kill = spec["options"].get("kill")
+    if kill == "always" or (kill == "once" and _first_time(spec["options"]["marker"])):
+        time.sleep(0.1)
+        os.kill(os.getpid(), signal.SIGKILL)
+    return noisy(spec)
+
+
+def interrupted_once(spec: dict) -> dict:
+    """Ctrl-C during the episode with seed ``options["stop_at"]`` the first time (marker file
+    ``options["marker"]``); every run is counted in the file ``options["calls"]``."""
+    with open(spec["options"]["calls"], "a") as calls:
+        calls.write(f"{spec['seed']}\n")
+    if spec["seed"] == spec["options"]["stop_at"] and _first_time(spec["options"]["marker"]):
+        raise KeyboardInterrupt
+    return noisy(spec)
+
+
+def reads_task(spec: dict) -> dict:
+    """The text of the spec's task file, and whether it was read at the path the campaign was given (whose
+    SHA-256 is ``options["given_path_sha"]``, a digest so that no backend takes it for a path)."""
+    import hashlib
+
+    read_at = hashlib.sha256(os.path.realpath(spec["task"]).encode()).hexdigest()
+    with open(spec["task"]) as file:
+        return {"text": file.read(), "read_at_given_path": read_at == spec["options"]["given_path_sha"]}
