@@ -1,7 +1,7 @@
 """The files a campaign's episodes read, packed for workers that do not share this machine's file system.
 
 A spec names files by path: a task file, a skill folder, a data file. :meth:`FileBundle.of_specs` finds
-every such path in the specs (any string that names an existing file or folder and looks like a path), adds
+every such path in the specs (any string that looks like a path and names a file or a skill folder), adds
 what each task file reads -- its includes, skill folders (with their trained models) and data sets -- and
 packs them into one zip, keeping their places relative to one another (a task's ``"../skills/pick"`` still
 leads to the skill). A worker unpacks the bundle once into a cache folder named by its digest
@@ -103,9 +103,13 @@ def _strings(value: Any):
 
 
 def _names_a_path(text: str) -> bool:
-    """A string is taken for a path when it looks like one (a separator or a file suffix) and exists."""
-    looks = os.sep in text or "/" in text or bool(Path(text).suffix)
-    return looks and len(text) < 4096 and os.path.exists(text)
+    """A string is taken for a path when it looks like one (a separator or a file suffix) and names a file or
+    a skill folder (never any other folder: ``"/"`` is no request to ship the disk)."""
+    from skilldsl.skill import SKILL_FILE
+
+    if len(text) >= 4096 or not (os.sep in text or "/" in text or Path(text).suffix):
+        return False
+    return os.path.isfile(text) or os.path.isfile(os.path.join(text, SKILL_FILE))
 
 
 def _task_dependencies(path: Path) -> set[Path]:

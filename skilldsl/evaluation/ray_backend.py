@@ -37,6 +37,9 @@ LOCAL_NODE_ADDRESS = "127.0.0.1"
 #: setting meant for macOS and Windows, where Ray runs on one machine only); read by Ray and its processes
 LOOPBACK_ONLY_ENV = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"
 
+#: the driver's session: no dashboard, the workers' output left in their log files (stdout is the report's)
+SESSION_OPTIONS = {"include_dashboard": False, "log_to_driver": False, "logging_level": logging.WARNING}
+
 INSTALL_HINT = "the Ray backend needs Ray: pip install 'skilldsl[ray]'"
 
 
@@ -101,18 +104,26 @@ def _session(ray, workers: int, address: str | None):
     """Connected to the cluster for the body: the caller's session, the one at ``address``, or a local one."""
     if ray.is_initialized():
         yield
-        return
-    options = {"include_dashboard": False, "log_to_driver": False, "logging_level": logging.WARNING}
-    with contextlib.ExitStack() as stack:
+    elif not address:
+        with local_cluster(workers):
+            yield
+    else:
         try:
-            if address:
-                ray.init(address=address, **options)
-            else:
-                stack.enter_context(_loopback_only(ray))
-                ray.init(address="local", num_cpus=max(1, workers), _node_ip_address=LOCAL_NODE_ADDRESS,
-                         **options)
+            ray.init(address=address, **SESSION_OPTIONS)
         except ConnectionError as error:
             raise UserError(f"cannot connect to the Ray cluster at {address}: {error}") from None
+        try:
+            yield
+        finally:
+            ray.shutdown()
+
+
+@contextlib.contextmanager
+def local_cluster(cpus: int):
+    """A Ray cluster of ``cpus`` CPUs on this machine, reachable on the loopback address only, for the body."""
+    ray = _import_ray()
+    with _loopback_only(ray):
+        ray.init(address="local", num_cpus=max(1, cpus), _node_ip_address=LOCAL_NODE_ADDRESS, **SESSION_OPTIONS)
         try:
             yield
         finally:
