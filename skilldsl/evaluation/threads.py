@@ -3,7 +3,8 @@
 A dense solve or a matrix product sums in another order with another thread count, and a simulated episode
 amplifies the last-bit difference into another outcome. So every episode runs single-threaded, wherever it
 runs -- in this process, a pool worker or a Ray worker, on any machine -- and its outcome depends on its
-spec only. (Campaigns get their parallelism from running many episodes at once.)
+spec only. (Campaigns get their parallelism from running many episodes at once.) A library first loaded
+during an episode keeps its single thread afterwards.
 
 >>> from threadpoolctl import threadpool_info
 >>> with one_thread():

@@ -1,0 +1,48 @@
+"""Deterministic campaigns: every episode single-threaded wherever it runs, and task-campaign seeds that belong
+to the scene, not to its place in the campaign."""
+
+from __future__ import annotations
+
+import os
+
+from threadpoolctl import threadpool_info
+
+from skilldsl.evaluation import tasks
+from skilldsl.evaluation.campaign import Settings, Target, run_episode
+from skilldsl.evaluation.threads import THREAD_ENV
+
+
+def thread_counts(spec: dict) -> dict:
+    import torch
+
+    return {"pools": sorted({pool["num_threads"] for pool in threadpool_info()}), "torch": torch.get_num_threads(),
+            "env": [os.environ.get(name) for name in THREAD_ENV]}
+
+
+def test_an_episode_in_this_process_runs_single_threaded_and_the_settings_come_back():
+    before = {pool["filepath"]: pool["num_threads"] for pool in threadpool_info()}
+    env_before = [os.environ.get(name) for name in THREAD_ENV]
+    outcome = run_episode(thread_counts, {"seed": 0}, 0)
+    assert outcome["status"] == "ok", outcome["error"]
+    assert outcome["pools"] == [1] and outcome["torch"] == 1 and outcome["env"] == ["1"] * len(THREAD_ENV)
+    after = {pool["filepath"]: pool["num_threads"] for pool in threadpool_info()}
+    assert {path: after[path] for path in before} == before     # (torch, loaded by the episode, keeps 1)
+    assert [os.environ.get(name) for name in THREAD_ENV] == env_before
+
+
+def _by_scene(settings: Settings) -> dict[tuple, tuple]:
+    specs = tasks.build(Target("tasks/pour_drink.task"), settings)
+    return {(s.options["variant"], s.encoder, s.options["scene_set"], s.options["scene_name"]):
+            (s.scene, s.seed, s.options["disturbances"]) for s in specs}
+
+
+def test_a_small_task_campaign_runs_its_scenes_as_the_large_one_does():
+    small = _by_scene(Settings(("dmp", "gmr"), scenes=1, disturbed=2))
+    large = _by_scene(Settings(("dmp", "gmr"), scenes=5, disturbed=20))
+    assert len(small) == 2 * 2 * (4 + 1 + 2) and len(large) == 2 * 2 * (4 + 5 + 20)
+    assert all(large[key] == value for key, value in small.items())        # same scenes, seeds, disturbances
+    seeds = {key[2:]: value[1] for key, value in large.items()}
+    assert len(set(seeds.values())) == len(seeds)                           # one seed per scene...
+    assert all(value[1] == seeds[key[2:]] for key, value in large.items())  # ... for every encoder and variant
+    other = _by_scene(Settings(("dmp",), scenes=1, disturbed=0, seed=1))
+    assert {v[1] for v in other.values()}.isdisjoint(seeds.values())         # --seed changes them
