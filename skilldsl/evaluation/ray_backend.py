@@ -33,9 +33,10 @@ from skilldsl.errors import UserError
 RETRIES_AFTER_A_CRASH = 1
 #: the address of a local cluster: loopback only, nothing is exposed to the network
 LOCAL_NODE_ADDRESS = "127.0.0.1"
-#: Ray advertises a node given 127.0.0.1 under the machine's network address unless "clusters" are off (the
-#: setting meant for macOS and Windows, where Ray runs on one machine only); read by Ray and its processes
-LOOPBACK_ONLY_ENV = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"
+#: the environment of a local cluster's processes: Ray advertises a node given 127.0.0.1 under the machine's
+#: network address unless "clusters" are off (the setting meant for macOS and Windows, where Ray runs on one
+#: machine only), and reports usage statistics over the network unless told not to
+LOCAL_CLUSTER_ENV = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0", "RAY_USAGE_STATS_ENABLED": "0"}
 
 #: the driver's session: no dashboard, the workers' output left in their log files (stdout is the report's)
 SESSION_OPTIONS = {"include_dashboard": False, "log_to_driver": False, "logging_level": logging.WARNING}
@@ -132,18 +133,21 @@ def local_cluster(cpus: int):
 
 @contextlib.contextmanager
 def _loopback_only(ray):
-    """A local cluster kept on the loopback address (see :data:`LOOPBACK_ONLY_ENV`) while it runs."""
+    """A local cluster kept on the loopback address (see :data:`LOCAL_CLUSTER_ENV`) while it runs."""
     constants = ray._private.ray_constants
-    saved = os.environ.get(LOOPBACK_ONLY_ENV), constants.ENABLE_RAY_CLUSTER
-    os.environ[LOOPBACK_ONLY_ENV], constants.ENABLE_RAY_CLUSTER = "0", False
+    saved_env = {name: os.environ.get(name) for name in LOCAL_CLUSTER_ENV}
+    saved_constant = constants.ENABLE_RAY_CLUSTER
+    os.environ.update(LOCAL_CLUSTER_ENV)
+    constants.ENABLE_RAY_CLUSTER = False       # read by this process before it starts Ray's processes
     try:
         yield
     finally:
-        if saved[0] is None:
-            os.environ.pop(LOOPBACK_ONLY_ENV, None)
-        else:
-            os.environ[LOOPBACK_ONLY_ENV] = saved[0]
-        constants.ENABLE_RAY_CLUSTER = saved[1]
+        constants.ENABLE_RAY_CLUSTER = saved_constant
+        for name, value in saved_env.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
 
 
 def _ship_by_value_unless_installed(ray, function) -> None:
