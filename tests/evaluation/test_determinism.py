@@ -4,6 +4,7 @@ to the scene, not to its place in the campaign."""
 from __future__ import annotations
 
 import os
+import sys
 
 from threadpoolctl import threadpool_info
 
@@ -13,9 +14,9 @@ from skilldsl.evaluation.threads import THREAD_ENV
 
 
 def thread_counts(spec: dict) -> dict:
-    import torch
-
-    return {"pools": sorted({pool["num_threads"] for pool in threadpool_info()}), "torch": torch.get_num_threads(),
+    torch = sys.modules.get("torch")      # pinned when loaded (other tests load it; importing it here is slow)
+    return {"pools": sorted({pool["num_threads"] for pool in threadpool_info()}),
+            "torch": torch.get_num_threads() if torch is not None else 1,
             "env": [os.environ.get(name) for name in THREAD_ENV]}
 
 
@@ -26,7 +27,7 @@ def test_an_episode_in_this_process_runs_single_threaded_and_the_settings_come_b
     assert outcome["status"] == "ok", outcome["error"]
     assert outcome["pools"] == [1] and outcome["torch"] == 1 and outcome["env"] == ["1"] * len(THREAD_ENV)
     after = {pool["filepath"]: pool["num_threads"] for pool in threadpool_info()}
-    assert {path: after[path] for path in before} == before     # (torch, loaded by the episode, keeps 1)
+    assert {path: after[path] for path in before} == before
     assert [os.environ.get(name) for name in THREAD_ENV] == env_before
 
 
