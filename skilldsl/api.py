@@ -108,15 +108,16 @@ def compile(task, params: Mapping[str, Any] | None = None):  # noqa: A001 - the 
 
 def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,
              trace: str | Path | None = None, scene: Any = None, tick_hz: float = DEFAULT_TICK_HZ,
-             max_time: float | None = DEFAULT_MAX_TIME, listener=None) -> RunResult:
+             max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None) -> RunResult:
     """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.RunResult`.
 
     ``task`` is a path, a loaded ``Task`` or an already compiled one (:func:`compile`; ``params`` unused).
     ``robot`` is ``"kinematic"``, ``"pybullet"`` or a :class:`~skilldsl.robot.Robot` instance (not closed
     here); ``params`` override the task's parameter defaults (values, or strings as with ``--param``);
     ``seed`` makes the simulated robot deterministic; ``trace`` a JSON-lines trace path; ``tick_hz`` and
-    ``max_time`` [s] are in robot time; ``listener(outcome)`` hears each action's outcome as it happens.
-    A skill whose model is missing is trained first.
+    ``max_time`` [s] are in robot time; ``listener(outcome)`` hears each action's outcome as it happens;
+    ``recorder(robot)`` (e.g. a :class:`skilldsl.replay.RunRecorder`) is given the robot before the run and
+    returns the ``monitor`` the runtime calls after every tick. A skill whose model is missing is trained first.
     """
     if isinstance(task, (str, Path)):
         task = load_task(task)
@@ -126,8 +127,9 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     instance = make_robot(robot, scene, seed, task)
     try:
         metadata = {"task": task.name, "path": task.path, "seed": seed}
+        monitor = recorder(instance) if recorder is not None else None
         return run(compiled.tree, compiled.context(instance), tick_hz=tick_hz, max_time=max_time, trace=trace,
-                   metadata=metadata, listener=listener)
+                   metadata=metadata, listener=listener, monitor=monitor)
     finally:
         if owned:
             instance.close()

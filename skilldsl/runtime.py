@@ -6,10 +6,13 @@ reached (the tree is then halted: running skills stop the robot). Ctrl-C halts t
 re-raises ``KeyboardInterrupt`` (an exception raised by a behaviour halts the tree the same way). The trace
 records, one JSON object per line:
 
-- ``{"event": "start", ...}``, then for each tick in which something happened:
+- ``{"event": "start", "tree": [{"node": "root/pick", "depth": 1, "type": "SkillAction", "kind": "skill"}, ...],
+  ...}`` (every node in depth-first order, children in order), then for each tick in which something happened:
 - ``{"event": "status", "t": robot time [s], "tick": n, "node": "root/pick", "from": "INVALID",
   "to": "RUNNING", "message": ...}`` for every status change of every node (and every completion of an
   action, even when it ends with the same status as its previous run);
+- ``{"event": "feedback", "node": ..., "message": ...}`` when a ticked node's feedback message changes while
+  its status does not;
 - ``{"event": "halted", "node": ..., "reason": "preempted by ...", ...}`` when a running node is stopped;
 - ``{"event": "blackboard", "key": ..., "value": ..., "writer": ...}`` for every blackboard write;
 - ``{"event": "summary", "status": ..., "duration": ..., "ticks": ..., "outcomes": [...]}`` at the end.
@@ -90,6 +93,7 @@ class _Recorder(py_trees.visitors.VisitorBase):
         self.paths = _node_paths(root)
         self.nodes = {node.id: node for node in root.iterate()}
         self.last = {node_id: Status.INVALID for node_id in self.nodes}
+        self.messages = {node_id: "" for node_id in self.nodes}
         self.started: dict[Any, float] = {}
         self.outcomes: list[NodeOutcome] = []
         self.t0 = context.robot.time
@@ -108,6 +112,10 @@ class _Recorder(py_trees.visitors.VisitorBase):
         completed = is_action and after in (Status.SUCCESS, Status.FAILURE)
         if after != before or completed:
             self.status_event(node, before, after)
+        elif node.feedback_message != self.messages[node.id]:
+            self.sink({"event": "feedback", "t": self.now, "tick": self.tick, "node": self.paths[node.id],
+                       "message": node.feedback_message})
+        self.messages[node.id] = node.feedback_message
         if completed:
             self.outcome(node, after.name)
         self.last[node.id] = after
@@ -132,6 +140,7 @@ class _Recorder(py_trees.visitors.VisitorBase):
                  "from": before.name, "to": after.name}
         if node.feedback_message:
             event["message"] = node.feedback_message
+        self.messages[node.id] = node.feedback_message
         self.sink(event)
 
     def outcome(self, node: Leaf, status: str, message: str | None = None) -> None:
@@ -146,12 +155,14 @@ class _Recorder(py_trees.visitors.VisitorBase):
 def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot: Robot | RunContext,
         tick_hz: float = DEFAULT_TICK_HZ, max_time: float | None = DEFAULT_MAX_TIME,
         trace: str | Path | None = None, metadata: dict[str, Any] | None = None,
-        listener: Callable[[NodeOutcome], None] | None = None) -> RunResult:
+        listener: Callable[[NodeOutcome], None] | None = None,
+        monitor: Callable[[float], None] | None = None) -> RunResult:
     """Tick ``tree`` against ``robot`` (or a prepared :class:`RunContext`) until it ends; see the module doc.
 
     ``tick_hz`` [Hz] of robot time; ``max_time`` [s] of robot time (None: no limit); ``trace`` a path for
     the JSON-lines trace; ``metadata`` goes into the trace's start event; ``listener`` is called with each
-    :class:`NodeOutcome` as it happens (the CLI prints skills' outcomes with it).
+    :class:`NodeOutcome` as it happens (the CLI prints skills' outcomes with it); ``monitor(t)`` is called
+    after every tick with the run's time [s] (recorders sample the robot with it; it must not command it).
     """
     if not tick_hz > 0:
         raise ValueError(f"tick_hz must be positive, got {tick_hz}")
@@ -167,13 +178,15 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
         recorder = _Recorder(tree.root, context, sink, listener)
         tree.add_visitor(recorder)
         sink({"event": "start", "t": 0.0, "robot": type(context.robot).__name__, "tick_hz": tick_hz,
-              "max_time": max_time, **(metadata or {})})
+              "max_time": max_time, **(metadata or {}), "tree": _tree_outline(tree.root, recorder.paths)})
         reason = ""
         try:
             while True:
                 recorder.tick = tree.count
                 tree.tick()
                 _drain_blackboard(sink, recorder)
+                if monitor is not None:
+                    monitor(recorder.now)
                 if tree.root.status in (Status.SUCCESS, Status.FAILURE):
                     reason = _end_reason(tree.root)
                     break
@@ -278,6 +291,20 @@ def _node_paths(root: py_trees.behaviour.Behaviour) -> dict[Any, str]:
             paths[child.id] = f"{paths[node.id]}/{child.name}{suffix}"
             stack.append(child)
     return paths
+
+
+def _tree_outline(root: py_trees.behaviour.Behaviour, paths: dict[Any, str]) -> list[dict[str, Any]]:
+    """Every node depth-first, children in order: its path, depth (the root's is 0), class and (for leaves)
+    kind."""
+    outline, stack = [], [(root, 0)]
+    while stack:
+        node, depth = stack.pop()
+        entry = {"node": paths[node.id], "depth": depth, "type": type(node).__name__}
+        if isinstance(node, Leaf):
+            entry["kind"] = node.kind
+        outline.append(entry)
+        stack.extend((child, depth + 1) for child in reversed(node.children))
+    return outline
 
 
 def to_json(value: Any) -> Any:

@@ -14,7 +14,7 @@ import sys
 from skilldsl.errors import UserError
 
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
-SUBCOMMAND_MODULES = ("check", "show", "fmt", "train", "reproduce", "run", "demos", "eval")
+SUBCOMMAND_MODULES = ("check", "show", "fmt", "train", "reproduce", "run", "demos", "eval", "view")
 
 
 class _Parser(argparse.ArgumentParser):

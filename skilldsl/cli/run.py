@@ -39,6 +39,12 @@ def register(subparsers) -> None:
                         help="push the end effector during the run (repeatable): at=4.0,duration=1.5,force=30"
                              "[,direction=DEG] or force=FX,FY,FZ [N]; needs a task whose cell supports it, "
                              "e.g. tasks/wipe_table.task")
+    parser.add_argument("--record", metavar="DIR",
+                        help="record the run into DIR: the trace, time series of the TCP, gripper and wrench, and "
+                             "on the simulated cell an MP4 of an overview camera and the wrist images with the "
+                             "tags found (replay it with `skilldsl view DIR`)")
+    parser.add_argument("--record-fps", type=_positive, default=5.0, metavar="FPS",
+                        help="overview video frames per second of robot time (default 5)")
     parser.set_defaults(handler=run)
 
 
@@ -68,6 +74,8 @@ def run(args) -> int:
     runner = api.cell_runner(task)
     if runner is not None:
         return _run_in_own_cell(runner, task, args)
+    if args.record and args.trace:
+        raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
     if args.disturb:
         raise UserError("--disturb needs a task whose simulated cell injects disturbances "
                         "(one that imports such a plugin, e.g. tasks/wipe_table.task)")
@@ -83,16 +91,22 @@ def run(args) -> int:
                   f"{binding.folder})", file=sys.stderr, flush=True)
     if not args.json:
         print(f"task {task.name} on the {args.robot} robot", flush=True)
+    recorder = _recorder(args)
+    trace = recorder.trace_path if recorder is not None else args.trace
     try:
-        result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=args.trace, scene=args.scene,
+        result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=trace, scene=args.scene,
                           tick_hz=args.tick_hz, max_time=args.max_time,
-                          listener=None if args.json else _print_outcome)
+                          listener=None if args.json else _print_outcome,
+                          recorder=None if recorder is None else recorder.attach)
     except KeyboardInterrupt:
-        if args.trace:
-            print(f"trace: {args.trace}", file=sys.stderr)
+        if trace:
+            print(f"trace: {trace}", file=sys.stderr)
         raise
     except (OSError, ValueError) as error:  # e.g. an unwritable trace path
         raise UserError(str(error)) from None
+    finally:
+        if recorder is not None:
+            recorder.close()
     if args.json:
         print(json.dumps(result.to_dict(), indent=1))
     else:
@@ -101,11 +115,25 @@ def run(args) -> int:
               f"{result.ticks} ticks, {result.wall_time:.2f} s wall time")
         if args.trace:
             print(f"trace: {args.trace}")
+        if recorder is not None:
+            print(f"recording: {recorder.folder} (replay it with `skilldsl view {recorder.folder}`)")
     return EXIT_OK if result.succeeded else EXIT_FAILED
+
+
+def _recorder(args):
+    """The recorder of ``--record DIR``, or None."""
+    if not args.record:
+        return None
+    from skilldsl.replay import RunRecorder
+
+    return RunRecorder(args.record, fps=args.record_fps)
 
 
 def _run_in_own_cell(runner, task, args) -> int:
     """Tasks whose plugin brings its own simulated cell (e.g. table wiping): run and score them there."""
+    if args.record:
+        raise UserError(f"task {task.name} runs in its own simulated cell, which --record does not film yet; "
+                        "use --trace and `skilldsl view TRACE`")
     if args.robot != "pybullet" or args.scene:
         raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic and --scene do not "
                         "apply to it")

@@ -24,6 +24,9 @@ def register(subparsers) -> None:
     parser.add_argument("file", metavar="FILE", help="task file (.task or .yaml)")
     parser.add_argument("--format", choices=FORMATS, default="unicode", help="output format (default unicode)")
     parser.add_argument("-o", "--output", metavar="OUT", help="write here (required for png)")
+    parser.add_argument("--status", metavar="TRACE",
+                        help="print the tree with each node's final status and message in this run's trace "
+                             "(a JSON-lines trace or a recording folder)")
     parser.set_defaults(handler=run)
 
 
@@ -46,7 +49,8 @@ def run(args) -> int:
     if args.format == "png" and not args.output:
         raise UserError("--format png needs -o OUT.png")
     task = api.load_task(args.file)
-    output = render(api.compile(task).root, args.format)
+    root = api.compile(task).root
+    output = _with_status(root, args.status) if args.status else render(root, args.format)
     if args.output:
         path = Path(args.output)
         try:
@@ -59,3 +63,11 @@ def run(args) -> int:
     else:
         sys.stdout.write(output if output.endswith("\n") else output + "\n")
     return 0
+
+
+def _with_status(root, source: str) -> str:
+    from skilldsl.replay.page import load_source
+    from skilldsl.replay.status_tree import status_tree
+
+    trace, _ = load_source(source)
+    return status_tree(root, trace)

@@ -100,6 +100,7 @@ class PyBulletRobot(Robot):
                                           np.random.default_rng([self.seed, 1]))
         self._callbacks: list[Callable[[PyBulletRobot], None]] = []
         self._physics_callbacks: list[Callable[[PyBulletRobot], None]] = []
+        self._observation_callbacks: list[Callable[[list[CameraFrame], dict[int, MarkerObservation]], None]] = []
         if gui:
             from skilldsl.sim.markers import sync_markers
 
@@ -142,6 +143,12 @@ class PyBulletRobot(Robot):
             self._physics_callbacks.append(callback)
         else:
             raise ValueError(f"every must be 'control' or 'physics', not {every!r}")
+
+    def add_observation_callback(self, callback: Callable[[list[CameraFrame], dict[int, MarkerObservation]], None]
+                                 ) -> None:
+        """Call ``callback(frames, markers)`` after every :meth:`observe_markers` with the wrist images it took
+        and what perception made of them (recorders; the callback must not change either)."""
+        self._observation_callbacks.append(callback)
 
     # -- clock --------------------------------------------------------------------------------------------------
     @property
@@ -340,7 +347,10 @@ class PyBulletRobot(Robot):
 
             self._detector = MarkerDetector(marker_sizes=self.scene.marker_sizes())
         frames = self.camera.capture_frames(self.tcp_pose(), self.config.observation_frames, self.time)
-        return self._detector.observe(frames)
+        markers = self._detector.observe(frames)
+        for callback in self._observation_callbacks:
+            callback(frames, markers)
+        return markers
 
     def close(self) -> None:
         self.world.close()

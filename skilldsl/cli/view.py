@@ -1,0 +1,41 @@
+"""``skilldsl view DIR|TRACE``: write the HTML replay of a recorded run (or of a bare trace) and say where.
+
+The page is one self-contained file (no network, every asset inline): the tree coloured by status at the
+slider's time, the blackboard, the events, plots of the TCP and the wrench and, for recordings of the
+simulated cell, the overview video and the wrist images. Default output: DIR/replay.html, or TRACE's
+name with ``.html``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from skilldsl.errors import UserError
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("view", help="write the HTML replay of a recorded run",
+                                   description="Write one self-contained HTML page that replays a run recorded "
+                                               "with `skilldsl run --record DIR` (or a bare --trace file).")
+    parser.add_argument("source", metavar="DIR|TRACE", help="a recording folder or a JSON-lines trace")
+    parser.add_argument("-o", "--output", metavar="OUT.html", help="where to write the page")
+    parser.set_defaults(handler=run)
+
+
+def default_output(source: Path) -> Path:
+    return source / "replay.html" if source.is_dir() else source.with_suffix(".html")
+
+
+def run(args) -> int:
+    from skilldsl.replay import write_page
+
+    source = Path(args.source)
+    output = Path(args.output) if args.output else default_output(source)
+    if output.exists() and output.resolve() == source.resolve():
+        raise UserError("the page would overwrite its own input; give -o OUT.html", str(output))
+    try:
+        written = write_page(source, output)
+    except OSError as error:
+        raise UserError(f"cannot write the page: {error.strerror or error}", str(output)) from None
+    print(f"wrote {written}")
+    return 0
