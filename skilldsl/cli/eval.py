@@ -47,6 +47,11 @@ def register(subparsers) -> None:
     parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--json", action="store_true", help="print the summaries as one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    record = parser.add_mutually_exclusive_group()
+    record.add_argument("--record-failures", action="store_true",
+                        help="record every failed episode (video, wrist images, trace) into OUT/replays/ with "
+                             "its replay page; the report links each failure to it")
+    record.add_argument("--record-all", action="store_true", help="record every episode, like --record-failures")
     parser.set_defaults(handler=run)
 
 
@@ -124,6 +129,7 @@ def run(args) -> int:
     from skilldsl.api import load_task
     from skilldsl.evaluation import Settings, run_campaign
     from skilldsl.evaluation.report import write_json
+    from skilldsl.replay.episodes import keep_replays, replay_section, with_recording
 
     target = resolve_target(args.target, args.task)
     if target.skill is not None and load_task(target.task).skill(target.skill) is None:
@@ -142,11 +148,17 @@ def run(args) -> int:
             specs = campaign.build(target, settings)
         except ValueError as error:
             raise UserError(f"campaign {campaign.name}: {error}") from None
+        recording = args.record_failures or args.record_all
+        if recording:
+            specs = with_recording(specs, out / "replays" / campaign.name)
         outcomes = run_campaign(specs, campaign.episode, workers=args.workers,
                                 progress=False if args.no_progress else None, description=campaign.name)
         errors += sum(o["status"] != "ok" for o in outcomes)
         summary = campaign.summarise(outcomes)
         markdown = campaign.render(summary)
+        if recording:
+            kept = keep_replays(outcomes, only_failures=args.record_failures)
+            markdown += replay_section(kept, out / f"{campaign.name}.md", only_failures=args.record_failures)
         (out / f"{campaign.name}.md").parent.mkdir(parents=True, exist_ok=True)
         (out / f"{campaign.name}.md").write_text(markdown)
         figures = campaign.plot(outcomes, summary, out) if campaign.plot else []

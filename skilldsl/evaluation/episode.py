@@ -12,6 +12,7 @@ Helpers here edit the task AST, never the files: :func:`with_encoders` swaps the
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import time
 from collections.abc import Callable
@@ -119,13 +120,14 @@ def move_to(robot, goal: Pose, duration: float, gripper: float) -> str:
 def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None,
                after: Callable[[Any, Judge], None] | None = None,
                max_time: float = DEFAULT_EPISODE_MAX_TIME, params: dict | None = None,
-               disturbances: list[dict] = ()) -> dict[str, Any]:
+               disturbances: list[dict] = (), record: str | None = None) -> dict[str, Any]:
     """Run ``task`` on the cell built from ``scene`` (a SceneSpec dict) with ``seed``; score it.
 
     ``start``: first move the TCP there (a scripted setup motion); ``after(robot, judge)`` runs once the
     tree has ended, before the final scoring (e.g. a scripted lift that checks a grasp); ``disturbances``:
-    :class:`~skilldsl.evaluation.disturbances.Disturbance` dicts, installed after the setup. Returns the tree's
-    status and reason, every skill run scored (:class:`~skilldsl.evaluation.judge.SkillRun` dicts),
+    :class:`~skilldsl.evaluation.disturbances.Disturbance` dicts, installed after the setup; ``record``: a
+    folder to record the tree's run into (:class:`~skilldsl.replay.RunRecorder`; it does not change the run).
+    Returns the tree's status and reason, every skill run scored (:class:`~skilldsl.evaluation.judge.SkillRun` dicts),
     perception errors, robot time [s] and wall time [s].
     """
     from skilldsl.api import compile as compile_task
@@ -151,14 +153,32 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
             if outcome.kind == "skill" and node is not None:
                 judge.skill_ended(node, outcome)
 
-        result = run(compiled.root, compiled.context(robot), max_time=max_time, listener=listener,
-                     metadata={"task": task.name, "seed": seed})
+        with _recording(record, robot) as recorder:
+            result = run(compiled.root, compiled.context(robot), max_time=max_time, listener=listener,
+                         metadata={"task": task.name, "seed": seed},
+                         trace=recorder and recorder.trace_path, monitor=recorder and recorder.monitor)
         if after is not None:
             after(robot, judge)
         judge.finish()
         return _result(result.status, result.reason, judge, robot, started)
     finally:
         robot.close()
+
+
+@contextlib.contextmanager
+def _recording(folder: str | None, robot):
+    """A :class:`~skilldsl.replay.RunRecorder` attached to ``robot`` (None without a folder), closed after."""
+    if folder is None:
+        yield None
+        return
+    from skilldsl.replay import RunRecorder
+
+    recorder = RunRecorder(folder)
+    recorder.attach(robot)
+    try:
+        yield recorder
+    finally:
+        recorder.close()
 
 
 def _result(status: str, reason: str, judge: Judge | None, robot, started: float) -> dict[str, Any]:
