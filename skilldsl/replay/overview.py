@@ -1,8 +1,7 @@
 """A fixed camera that films the whole simulated cell for the run's video (not a sensor of the robot).
 
-It looks at the table from the front right, high enough to keep the arm in the picture at its home pose.
-Rendering reads the scene and moves nothing that has physics: the only bodies it touches are the
-visual-only tag quads, put back onto their parents as the wrist camera does before each image.
+It looks at the table from the front right, high enough to keep the arm in the picture at its home pose,
+and films a :class:`~skilldsl.replay.mirror.SceneMirror` of the cell, never the recorded client itself.
 """
 
 from __future__ import annotations
@@ -10,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pybullet as p
 
-from skilldsl.sim.markers import sync_markers
+from skilldsl.replay.mirror import SceneMirror
 
 #: where the camera is and what it looks at [m], in the world (= robot base) frame
 DEFAULT_EYE = (1.25, -0.95, 0.95)
@@ -20,20 +19,24 @@ DEFAULT_SIZE = (512, 288)
 
 
 class OverviewCamera:
-    """Renders RGB images (H, W, 3) of a PyBullet client from a fixed viewpoint with TinyRenderer."""
+    """Renders RGB images (H, W, 3) of ``robot``'s cell (a PyBulletRobot) from a fixed viewpoint with
+    TinyRenderer."""
 
-    def __init__(self, client: int, markers=(), size: tuple[int, int] = DEFAULT_SIZE,
-                 eye=DEFAULT_EYE, target=DEFAULT_TARGET, fov_deg: float = 45.0) -> None:
-        self.client = client
-        self.markers = list(markers)
+    def __init__(self, robot, size: tuple[int, int] = DEFAULT_SIZE, eye=DEFAULT_EYE, target=DEFAULT_TARGET,
+                 fov_deg: float = 45.0) -> None:
+        self.mirror = SceneMirror(robot)
         self.width, self.height = size
         self._view = p.computeViewMatrix(list(eye), list(target), [0.0, 0.0, 1.0])
         self._projection = p.computeProjectionMatrixFOV(fov_deg, self.width / self.height, 0.05, 6.0)
 
     def render(self) -> np.ndarray:
-        sync_markers(self.markers)
+        """The cell as it is now."""
+        self.mirror.sync()
         _, _, rgba, _, _ = p.getCameraImage(
             self.width, self.height, viewMatrix=self._view, projectionMatrix=self._projection,
             renderer=p.ER_TINY_RENDERER, shadow=0, lightDirection=[0.4, -0.3, 1.0],
-            flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+            flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.mirror.client)
         return np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
+
+    def close(self) -> None:
+        self.mirror.close()

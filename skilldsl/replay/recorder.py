@@ -1,11 +1,13 @@
 """Recording a run while it happens, without changing it.
 
 :class:`RunRecorder` is handed the robot before the run (:meth:`RunRecorder.attach`) and returns the
-runtime's per-tick ``monitor``: each tick it samples the robot's state (:mod:`skilldsl.replay.series`) and,
-on the simulated cell, renders the overview camera whenever robot time passes the next frame of the video
+runtime's per-tick ``monitor``: at ``series_hz`` of robot time it samples the robot's state
+(:mod:`skilldsl.replay.series`; the simulated F/T sensor's compensation costs about 2 ms a reading) and, on
+the simulated cell, renders the overview camera whenever robot time passes the next frame of the video
 (``fps`` frames per second of robot time, so the video plays at the robot's pace); the wrist images come
-from the cell's observation callback. Nothing here commands the robot or draws from its random generators,
-so a run with a recorder is the run without one (tests/replay/test_recorder.py checks the traces match).
+from the cell's observation callback. Nothing here commands the robot, draws from its random generators or
+moves anything in its PyBullet client (the camera films a mirror of the cell), so a run with a recorder is
+the run without one (tests/replay/test_recorder.py and benchmarks/bench_record.py check the traces match).
 """
 
 from __future__ import annotations
@@ -20,20 +22,23 @@ from skilldsl.replay.series import RobotSeries
 from skilldsl.robot.base import Robot
 
 DEFAULT_FPS = 5.0
+DEFAULT_SERIES_HZ = 25.0
 
 
 class RunRecorder:
     """Writes a recording of one run into ``folder`` (layout: :mod:`skilldsl.replay.recording`).
 
-    ``fps``: overview video frames per second of robot time; ``video=False`` records no video (nor wrist
-    images) even on the simulated cell.
+    ``fps``: overview video frames per second of robot time; ``series_hz``: state samples per second of robot
+    time (at most one per tick); ``video=False`` records no video (nor wrist images) even on the simulated cell.
     """
 
-    def __init__(self, folder: str | Path, fps: float = DEFAULT_FPS, video: bool = True) -> None:
-        if not fps > 0:
-            raise ValueError(f"the video rate must be positive, got {fps}")
+    def __init__(self, folder: str | Path, fps: float = DEFAULT_FPS, video: bool = True,
+                 series_hz: float = DEFAULT_SERIES_HZ) -> None:
+        if not fps > 0 or not series_hz > 0:
+            raise ValueError(f"recording rates must be positive, got {fps} fps and {series_hz} Hz")
         self.folder = prepare_folder(folder)
         self.fps = float(fps)
+        self.series_hz = float(series_hz)
         self.with_video = video
         self.series = RobotSeries()
         self.robot: Robot | None = None
@@ -58,15 +63,16 @@ class RunRecorder:
         from skilldsl.replay.video import Mp4Writer
         from skilldsl.replay.wrist import WristImages
 
-        self._camera = OverviewCamera(robot.world.client, robot.scene.markers.values())
+        self._camera = OverviewCamera(robot)
         self._writer = Mp4Writer(self.folder / VIDEO, self.fps, (self._camera.width, self._camera.height))
         detector = MarkerDetector(marker_sizes=robot.scene.marker_sizes())
         self._wrist = WristImages(self.folder / WRIST, detector, lambda: robot.time - self._start)
         robot.add_observation_callback(self._wrist)
 
     def monitor(self, t: float) -> None:
-        """After a tick at run time ``t`` [s]: one state sample, and the video frames now due."""
-        self.series.sample(self.robot, t)
+        """After a tick at run time ``t`` [s]: the state sample and the video frames now due."""
+        if len(self.series) / self.series_hz <= t + 1e-9:
+            self.series.sample(self.robot, t)
         if self._writer is None:
             return
         image = None
@@ -79,6 +85,7 @@ class RunRecorder:
         video = None
         if self._writer is not None:
             self._writer.close()
+            self._camera.close()
             video = {"file": VIDEO, "fps": self.fps, "frames": self._writer.frames,
                      "size": [self._camera.width, self._camera.height]}
         self.series.save(self.folder / SERIES)

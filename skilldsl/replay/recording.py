@@ -2,7 +2,7 @@
 
     DIR/recording.json   what is there: the video's rate and size, the wrist images' index
     DIR/trace.jsonl      the runtime's trace (see :mod:`skilldsl.runtime`)
-    DIR/series.json      TCP pose, gripper and wrench per tick (see :mod:`skilldsl.replay.series`)
+    DIR/series.json      TCP pose, gripper and wrench at 25 Hz of robot time (see :mod:`skilldsl.replay.series`)
     DIR/overview.mp4     the fixed overview camera (simulated cells only)
     DIR/wrist/NNNN.jpg   the wrist camera at each observation, tags drawn (simulated cells only)
 """

@@ -27,7 +27,7 @@ def test_the_page_carries_the_trace_the_series_and_the_wrist_images(pybullet_rec
     assert data["events"] == trace.events
     assert data["duration"] == trace.summary["duration"]
     assert [n["node"] for n in data["outline"]] == [n["node"] for n in trace.outline()]
-    assert len(data["series"]["t"]) == trace.summary["ticks"]
+    assert len(data["series"]["t"]) == (trace.summary["ticks"] + 1) // 2  # 25 Hz of a 50 Hz tick
     assert len(data["wrist"]) == 1 and data["wrist"][0]["src"].startswith("data:image/jpeg;base64,")
 
 

@@ -13,13 +13,14 @@ from skilldsl.replay.series import COLUMNS, load_series
 from skilldsl.robot.kinematic import GRIPPER_SPEED, KinematicRobot
 
 
-def test_kinematic_recording_samples_every_tick_without_video(kinematic_recording):
+def test_kinematic_recording_samples_at_25_hz_without_video(kinematic_recording):
     recording = Recording.load(kinematic_recording)
     trace = read_trace(recording.trace)
     series = load_series(recording.series)
     assert list(series) == list(COLUMNS)
+    # every other tick of 50 Hz, from the first tick to the last
     ticks = trace.summary["ticks"]
-    assert series["t"] == pytest.approx([k / 50.0 for k in range(ticks)], abs=1e-9)
+    assert series["t"] == pytest.approx([k / 25.0 for k in range((ticks + 1) // 2)], abs=1e-9)
     # the gripper closes at GRIPPER_SPEED from the tick `gripper close` starts (0.9 s) until it is shut
     t, gripper = np.array(series["t"]), np.array(series["gripper"])
     expected = np.clip(1.0 - GRIPPER_SPEED * (t - 0.9), 0.0, 1.0)
@@ -57,26 +58,40 @@ def test_pybullet_recording_has_the_video_and_the_wrist_images(pybullet_recordin
     assert recording.wrist[0]["t"] == pytest.approx(0.0)
 
 
-def test_recording_does_not_change_the_run(fixture_task, pybullet_recording, tmp_path):
+def test_recording_does_not_change_the_run(fixture_task, tmp_path):
     from skilldsl.sim import PyBulletRobot
 
-    with PyBulletRobot("scenario1", seed=3) as robot:
-        result = skilldsl.run_task(fixture_task, robot=robot, trace=tmp_path / "plain.jsonl")
-        final_pose, next_wrench = robot.tcp_pose(), robot.wrench()
-        gripper = robot.gripper_opening()
-    recorded = (pybullet_recording / "trace.jsonl").read_text().splitlines()
-    plain = (tmp_path / "plain.jsonl").read_text().splitlines()
-    assert plain == recorded
-    assert result.succeeded
-    # the robot's state at the end too: same joints (TCP, fingers) and same draws of the F/T sensor's noise
-    series = load_series(pybullet_recording / "series.json")
-    assert [series[c][-1] for c in ("x", "y", "z")] == pytest.approx(final_pose.position, abs=1e-6)
-    assert series["gripper"][-1] == pytest.approx(gripper, abs=1e-6)
-    with PyBulletRobot("scenario1", seed=3) as robot:
-        recorder = RunRecorder(tmp_path / "again")
-        skilldsl.run_task(fixture_task, robot=robot, recorder=recorder.attach)
-        recorder.close()
-        assert np.array_equal(robot.wrench(), next_wrench)
+    def run(recorder):
+        with PyBulletRobot("scenario1", seed=3) as robot:
+            trace = recorder.trace_path if recorder else tmp_path / "plain.jsonl"
+            result = skilldsl.run_task(fixture_task, robot=robot, trace=trace,
+                                       recorder=recorder.attach if recorder else None)
+            if recorder:
+                recorder.close()
+            # the state at the end: joints (TCP, fingers), the next draw of the F/T sensor's noise, and (ground
+            # truth, read for the test) every body's pose: the particles settling in the cup diverge at once
+            state = (robot.tcp_pose().position, robot.tcp_pose().quaternion, robot.gripper_opening(), robot.wrench(),
+                     body_poses(robot))
+            return result, trace.read_text().splitlines(), state
+
+    plain, plain_trace, plain_state = run(None)
+    recorded, recorded_trace, recorded_state = run(RunRecorder(tmp_path / "rec"))
+    assert plain.succeeded and recorded.succeeded
+    assert Recording.load(tmp_path / "rec").manifest["video"]["frames"] > 5
+    assert recorded_trace == plain_trace
+    for plain_value, recorded_value in zip(plain_state, recorded_state, strict=True):
+        assert np.array_equal(plain_value, recorded_value)
+
+
+def body_poses(robot):
+    """Poses of every body with physics (the tags' visual-only quads left out)."""
+    import pybullet as p
+
+    client = robot.world.client
+    quads = {handle.quad_body for handle in robot.scene.markers.values()}
+    bodies = [p.getBodyUniqueId(i, physicsClientId=client) for i in range(p.getNumBodies(physicsClientId=client))]
+    return np.array([np.concatenate(p.getBasePositionAndOrientation(b, physicsClientId=client))
+                     for b in bodies if b not in quads])
 
 
 def test_a_folder_with_other_files_is_refused_and_an_old_recording_replaced(fixture_task, tmp_path):

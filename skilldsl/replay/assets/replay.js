@@ -163,16 +163,17 @@ function showWrist(t) {
 
 // -- plots: TCP path seen from above, and curves over time with a cursor --------------------------------------
 const cursors = [];
-const W = 260, H = 150, PAD = 28;
+const W = 270, H = 150, PAD = 36;
 
-function extent(values) {
+// the range of values, at least minSpan wide (sensor noise on a still robot should not fill a plot)
+function extent(values, minSpan) {
   let low = Math.min(...values), high = Math.max(...values);
-  if (!(high - low > 1e-9)) { low -= 0.5; high += 0.5; }
-  return [low, high];
+  const grow = Math.max(minSpan - (high - low), 0) / 2;
+  return [low - grow, high + grow];
 }
 
 function axisLabels(svg, xr, yr) {
-  const fmt = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : v.toPrecision(3));
+  const fmt = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) < 1e-3 ? "0" : v.toPrecision(3));
   const style = {"font-size": "9", fill: "#666"};
   svg.append(Object.assign(svgElement("text", {x: PAD, y: H - 4, ...style}), {textContent: fmt(xr[0])}));
   svg.append(Object.assign(svgElement("text", {x: W - 4, y: H - 4, "text-anchor": "end", ...style}),
@@ -194,17 +195,17 @@ function scaler(range, from, to) {
   return (v) => from + (v - range[0]) / (range[1] - range[0]) * (to - from);
 }
 
-function timePlot(title, columns, colours) {
+function timePlot(title, columns, colours, minSpan) {
   const series = data.series;
   const t = series.t;
   const svg = plotFrame(title);
   const all = [].concat(...columns.map((c) => series[c]));
-  const xr = [0, Math.max(duration, 1e-6)], yr = extent(all);
+  const xr = [0, Math.max(duration, 1e-6)], yr = extent(all, minSpan);
   const sx = scaler(xr, PAD, W - 4), sy = scaler(yr, H - PAD, 6);
   columns.forEach((column, i) => {
     const points = t.map((time, k) => `${sx(time).toFixed(1)},${sy(series[column][k]).toFixed(1)}`).join(" ");
     svg.append(svgElement("polyline", {points, fill: "none", stroke: colours[i], "stroke-width": "1.2"}));
-    svg.append(Object.assign(svgElement("text", {x: W - 4 - 22 * (columns.length - i), y: 10, "font-size": "9",
+    svg.append(Object.assign(svgElement("text", {x: PAD + 40 + 44 * i, y: 10, "font-size": "10",
                                                   fill: colours[i]}), {textContent: column}));
   });
   axisLabels(svg, xr, yr);
@@ -216,7 +217,7 @@ function timePlot(title, columns, colours) {
 function pathPlot() {
   const series = data.series;
   const svg = plotFrame("TCP path from above (x, y) [m]");
-  const xr = extent(series.x), yr = extent(series.y);
+  const xr = extent(series.x, 0.1), yr = extent(series.y, 0.1);
   const span = Math.max(xr[1] - xr[0], yr[1] - yr[0]);
   const mid = [(xr[0] + xr[1]) / 2, (yr[0] + yr[1]) / 2];
   const xs = [mid[0] - span / 2, mid[0] + span / 2], ys = [mid[1] - span / 2, mid[1] + span / 2];
@@ -225,6 +226,9 @@ function pathPlot() {
   const points = series.t.map((_, k) => `${px(series.y[k]).toFixed(1)},${py(series.x[k]).toFixed(1)}`).join(" ");
   svg.append(svgElement("polyline", {points, fill: "none", stroke: "#1565c0", "stroke-width": "1.2"}));
   axisLabels(svg, [ys[1], ys[0]], xs);
+  svg.append(Object.assign(svgElement("text", {x: W / 2, y: H - 4, "font-size": "9", fill: "#666"}),
+                           {textContent: "y"}));
+  svg.append(Object.assign(svgElement("text", {x: 4, y: H / 2, "font-size": "9", fill: "#666"}), {textContent: "x"}));
   const dot = svgElement("circle", {r: 4, fill: "#e65100"});
   svg.append(dot);
   cursors.push((time) => {
@@ -247,9 +251,9 @@ function sampleAt(time) {
 function buildPlots() {
   if (!data.series || !data.series.t || !data.series.t.length) return;
   pathPlot();
-  timePlot("TCP height z [m] and gripper opening", ["z", "gripper"], ["#1565c0", "#6a1b9a"]);
-  timePlot("force [N]", ["fx", "fy", "fz"], ["#c62828", "#2e7d32", "#1565c0"]);
-  timePlot("torque [N m]", ["tx", "ty", "tz"], ["#c62828", "#2e7d32", "#1565c0"]);
+  timePlot("TCP height z [m] and gripper opening", ["z", "gripper"], ["#1565c0", "#6a1b9a"], 0.1);
+  timePlot("force [N]", ["fx", "fy", "fz"], ["#c62828", "#2e7d32", "#1565c0"], 1.0);
+  timePlot("torque [N m]", ["tx", "ty", "tz"], ["#c62828", "#2e7d32", "#1565c0"], 0.1);
 }
 
 // -- time: the slider, play/pause and the video ----------------------------------------------------------------
