@@ -71,6 +71,11 @@ def register(subparsers) -> None:
     parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--json", action="store_true", help="print the summaries as one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    record = parser.add_mutually_exclusive_group()
+    record.add_argument("--record-failures", action="store_true",
+                        help="record every failed episode (video, wrist images, trace) into OUT/replays/ with "
+                             "its replay page; the report links each failure to it")
+    record.add_argument("--record-all", action="store_true", help="record every episode, like --record-failures")
     parser.set_defaults(handler=run)
 
 
@@ -149,6 +154,7 @@ def run(args) -> int:
     from skilldsl.evaluation import Settings, run_campaign
     from skilldsl.evaluation.provenance import provenance, provenance_markdown
     from skilldsl.evaluation.report import write_json
+    from skilldsl.replay.episodes import keep_replays, replay_section, with_recording
 
     if args.address and args.backend != "ray":
         raise UserError("--address names a Ray cluster: use it with --backend ray")
@@ -162,7 +168,7 @@ def run(args) -> int:
     encoders = () if own_encoders else _encoders(args.encoders)
     settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time, args.disturbed, args.split)
     out = Path(args.out)
-    record = provenance(canonical_command(args, settings))
+    made_by = provenance(canonical_command(args, settings))
     _prepare(target, settings.encoders, not args.no_progress)
     summaries, errors = {}, 0
     for campaign in chosen:
@@ -170,6 +176,9 @@ def run(args) -> int:
             specs = campaign.build(target, settings)
         except ValueError as error:
             raise UserError(f"campaign {campaign.name}: {error}") from None
+        recording = args.record_failures or args.record_all
+        if recording:
+            specs = with_recording(specs, out / "replays" / campaign.name)
         results = episode_log_path(out, campaign.name)
         try:
             with _sigterm_interrupts():
@@ -183,12 +192,15 @@ def run(args) -> int:
             return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
         errors += sum(o["status"] != "ok" for o in outcomes)
         summary = campaign.summarise(outcomes)
-        markdown = provenance_markdown(record) + f"\nScenes: {SPLIT_NOTE[settings.split]}\n\n" + \
+        markdown = provenance_markdown(made_by) + f"\nScenes: {SPLIT_NOTE[settings.split]}\n\n" + \
             campaign.render(summary)
+        if recording:
+            kept = keep_replays(outcomes, only_failures=args.record_failures)
+            markdown += replay_section(kept, out / f"{campaign.name}.md", only_failures=args.record_failures)
         (out / f"{campaign.name}.md").parent.mkdir(parents=True, exist_ok=True)
         (out / f"{campaign.name}.md").write_text(markdown)
         figures = campaign.plot(outcomes, summary, out) if campaign.plot else []
-        write_json(out / f"{campaign.name}.json", {"provenance": record, "settings": settings.__dict__,
+        write_json(out / f"{campaign.name}.json", {"provenance": made_by, "settings": settings.__dict__,
                                                    "target": target.__dict__, "summary": summary,
                                                    "outcomes": outcomes})
         summaries[campaign.name] = summary
