@@ -11,18 +11,35 @@ from pathlib import Path
 import numpy as np
 
 from skilldsl.errors import ModelError
+from skilldsl.outputs import write_atomic
+
+#: the date of every member (the zip format's earliest): retraining on the same data gives the same file
+FIXED_TIMESTAMP = (1980, 1, 1, 0, 0, 0)
 
 
 def write_archive(path, meta: dict, arrays: dict[str, np.ndarray]) -> None:
-    """Write ``meta`` (JSON-able) and ``arrays`` to ``path``, creating its folder."""
+    """Write ``meta`` (JSON-able) and ``arrays`` to ``path``, creating its folder.
+
+    The file is replaced atomically (a link at ``path`` is replaced, never written through) and is the same
+    byte for byte for the same content: its members carry a fixed timestamp.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as archive:
-        archive.writestr("meta.json", json.dumps(meta, indent=1))
+    content = io.BytesIO()
+    with zipfile.ZipFile(content, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+        _add_member(archive, "meta.json", json.dumps(meta, indent=1).encode())
         for key, value in arrays.items():
             buffer = io.BytesIO()
             np.save(buffer, np.asarray(value), allow_pickle=False)
-            archive.writestr(f"{key}.npy", buffer.getvalue())
+            _add_member(archive, f"{key}.npy", buffer.getvalue())
+    write_atomic(path, content.getvalue())
+
+
+def _add_member(archive: zipfile.ZipFile, name: str, data: bytes) -> None:
+    info = zipfile.ZipInfo(name, date_time=FIXED_TIMESTAMP)
+    info.compress_type = zipfile.ZIP_DEFLATED
+    info.external_attr = 0o644 << 16
+    archive.writestr(info, data)
 
 
 def read_archive(path, fmt: str, version: int, what: str = "model") -> tuple[dict, dict[str, np.ndarray]]:

@@ -36,3 +36,9 @@ class ModelError(UserError):
 
 class SkillError(UserError):
     """A skill folder or skill.yaml that is missing or invalid."""
+
+
+class Terminated(KeyboardInterrupt):
+    """Not a user error: SIGTERM (``docker stop``, systemd, CI timeouts), raised by the handler the CLI
+    installs. An interruption like Ctrl-C, so a running task is halted (the robot stops) and its trace
+    completed the same way."""

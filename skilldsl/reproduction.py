@@ -18,6 +18,7 @@ import numpy as np
 from skilldsl.demos import Trajectory
 from skilldsl.errors import UserError
 from skilldsl.metrics import ALIGNMENTS, hausdorff, jerk, rmse_orientation_deg, rmse_position
+from skilldsl.outputs import AtomicFile
 from skilldsl.skill import Skill
 
 #: (key, label, unit) of each reported metric, in table order
@@ -145,7 +146,8 @@ def plot_reproductions(report: ReproductionReport, path) -> None:
         axes.grid(True, alpha=0.3)
     axes_xy.legend(loc="best", fontsize="small")
     figure.tight_layout()
-    figure.savefig(path, format="png")
+    with AtomicFile(path) as handle:
+        figure.savefig(handle, format="png")
 
 
 def _draw(axes_3d, axes_xy, axes_xz, position: np.ndarray, colour: str, style: str, label: str | None) -> None:

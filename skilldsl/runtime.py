@@ -2,8 +2,9 @@
 
 :func:`run` ticks a py_trees :class:`~py_trees.trees.BehaviourTree` from the root at a fixed frequency of
 robot time: tick, then ``robot.advance(period)``, until the root is SUCCESS or FAILURE or a time limit is
-reached (the tree is then halted: running skills stop the robot). Ctrl-C halts the tree the same way and
-re-raises ``KeyboardInterrupt`` (an exception raised by a behaviour halts the tree the same way). The trace
+reached (the tree is then halted: running skills stop the robot). Ctrl-C (and SIGTERM in the CLI) halts the
+tree the same way and re-raises ``KeyboardInterrupt`` (an exception raised by a behaviour halts the tree the
+same way); the re-raised exception carries the :class:`RunResult` so far as ``run_result``. The trace
 records, one JSON object per line:
 
 - ``{"event": "start", ...}``, then for each tick in which something happened:
@@ -28,14 +29,19 @@ from typing import Any
 import numpy as np
 import py_trees
 
+from skilldsl.errors import Terminated
 from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import RunContext
+from skilldsl.outputs import AtomicFile, check_output
 from skilldsl.robot.base import Robot
 
 Status = py_trees.common.Status
 DEFAULT_TICK_HZ = 50.0
 DEFAULT_MAX_TIME = 600.0
+#: tick frequencies accepted [Hz]: a tick period of ms to s (0 would never advance the clock, hours
+#: would run past any time limit in one step)
+TICK_HZ_RANGE = (0.1, 1000.0)
 
 
 @dataclass
@@ -153,8 +159,11 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     the JSON-lines trace; ``metadata`` goes into the trace's start event; ``listener`` is called with each
     :class:`NodeOutcome` as it happens (the CLI prints skills' outcomes with it).
     """
-    if not tick_hz > 0:
-        raise ValueError(f"tick_hz must be positive, got {tick_hz}")
+    low, high = TICK_HZ_RANGE
+    if not low <= tick_hz <= high:
+        raise ValueError(f"tick_hz must be between {low:g} and {high:g} Hz, got {tick_hz}")
+    if max_time is not None and not 0 < max_time < math.inf:
+        raise ValueError(f"max_time must be a positive number of seconds, got {max_time}")
     context = robot if isinstance(robot, RunContext) else RunContext(robot)
     tree = tree if isinstance(tree, py_trees.trees.BehaviourTree) else py_trees.trees.BehaviourTree(tree)
     period = 1.0 / tick_hz
@@ -183,15 +192,22 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
                     break
                 context.robot.advance(period)
         except BaseException as error:  # Ctrl-C, or an error in a behaviour: stop the robot, then re-raise
-            reason = "interrupted (Ctrl-C)" if isinstance(error, KeyboardInterrupt) else \
-                f"error: {type(error).__name__}: {error}"
+            reason = _interruption_reason(error)
             _halt(tree, recorder, sink, reason)
-            _summary(sink, recorder, tree, "FAILURE", reason, trace, started_wall)
+            error.run_result = _summary(sink, recorder, tree, "FAILURE", reason, trace, started_wall)
             raise
         finally:
             py_trees.blackboard.Blackboard.activity_stream = None
         status = "SUCCESS" if tree.root.status == Status.SUCCESS else "FAILURE"
         return _summary(sink, recorder, tree, status, reason, trace, started_wall)
+
+
+def _interruption_reason(error: BaseException) -> str:
+    if isinstance(error, Terminated):
+        return "interrupted (SIGTERM)"
+    if isinstance(error, KeyboardInterrupt):
+        return "interrupted (Ctrl-C)"
+    return f"error: {type(error).__name__}: {error}"
 
 
 def _halt(tree, recorder: _Recorder, sink, reason: str) -> None:
@@ -299,23 +315,42 @@ def to_json(value: Any) -> Any:
     return repr(value)
 
 
+def strict_json(value: Any) -> Any:
+    """``value`` with every non-finite float replaced by its name ("inf", "-inf", "nan"): strict JSON
+    parsers (jq, browsers) reject the ``Infinity`` and ``NaN`` that :func:`json.dumps` writes by default."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, dict):
+        return {k: strict_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict_json(v) for v in value]
+    return value
+
+
 class _TraceSink:
-    """Writes events as JSON lines to ``path`` (or discards them when there is no path)."""
+    """Writes events as JSON lines to ``path`` (or discards them when there is no path).
+
+    The file appears when the run ends, also when it ends with an exception (the summary is written first):
+    until then the events go to a temporary file next to it (:class:`skilldsl.outputs.AtomicFile`).
+    """
 
     def __init__(self, path: str | Path | None):
         self.path = None if path is None else Path(path)
+        self.output = None
         self.file = None
 
     def __enter__(self) -> _TraceSink:
         if self.path is not None:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            self.file = self.path.open("w", encoding="utf-8")
+            check_output(self.path, make_parents=True)
+            self.output = AtomicFile(self.path, keep_partial=True)
+            self.file = self.output.__enter__()
         return self
 
     def __call__(self, event: dict[str, Any]) -> None:
         if self.file is not None:
-            self.file.write(json.dumps(event, default=repr) + "\n")
+            line = json.dumps(strict_json(event), default=repr, allow_nan=False)
+            self.file.write(line.encode("utf-8") + b"\n")
 
     def __exit__(self, *exc) -> None:
-        if self.file is not None:
-            self.file.close()
+        if self.output is not None:
+            self.output.__exit__(*exc)

@@ -46,6 +46,7 @@ from skilldsl.demos import DEFAULT_DT, Trajectory, load_demos
 from skilldsl.encoders import Encoder, available_encoders, encoder_class, load_encoder, make_encoder
 from skilldsl.errors import ModelError, SkillError, UserError
 from skilldsl.geometry import Pose
+from skilldsl.outputs import check_output, write_atomic
 
 SKILL_FILE = "skill.yaml"
 MODELS_FOLDER = "models"
@@ -117,6 +118,12 @@ class Skill:
     def demo_files(self) -> list[Path]:
         return sorted((self.folder / self.demos_folder).glob("*.csv"))
 
+    def input_files(self) -> list[Path]:
+        """Every file of the skill a command reads: skill.yaml, the demonstrations, the models."""
+        models = self.folder / MODELS_FOLDER
+        cached = sorted(models.iterdir()) if models.is_dir() else []
+        return [self.folder / SKILL_FILE, *self.demo_files(), *cached]
+
     # --- models -------------------------------------------------------------------------------------------
     def model_path(self, encoder: str | None = None) -> Path:
         """Where the trained model of ``encoder`` (default: the skill's) is cached."""
@@ -185,17 +192,34 @@ class Skill:
         name = name or self.default_encoder
         params = self.encoder_params(name, overrides)
         fingerprint = self.fingerprint(name, overrides)
+        path = self._writable_model_path(name)
         try:
             encoder = make_encoder(name, **params).fit(self.demos())
         except (ValueError, TypeError) as exc:
             raise SkillError(f"cannot train encoder {name!r} with {params}: {exc}", str(self.folder)) from None
-        path = self.model_path(name)
         encoder.save(path)
         record = {"encoder": name, "fingerprint": fingerprint, "params": params, "overrides": overrides or {},
                   "demos": [f.name for f in self.demo_files()]}
-        path.with_suffix(".json").write_text(json.dumps(record, indent=1, default=str) + "\n")
+        write_atomic(path.with_suffix(".json"), json.dumps(record, indent=1, default=str) + "\n")
         self._cache[name] = (fingerprint, encoder)
         return encoder, path
+
+    def _writable_model_path(self, name: str) -> Path:
+        """Where to save the model of ``name``, checked before training: the models folder must be a real
+        folder inside the skill folder (a link elsewhere would write outside it), the model not a folder."""
+        folder = self.folder / MODELS_FOLDER
+        if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
+            what = "a symbolic link" if folder.is_symlink() else "not a folder"
+            raise SkillError(f"{MODELS_FOLDER} is {what}; models are written only into a {MODELS_FOLDER} folder "
+                             "inside the skill folder", str(folder))
+        try:
+            folder.mkdir(exist_ok=True)
+        except OSError as error:
+            raise SkillError(f"cannot create the models folder: {error.strerror or error}", str(folder)) from None
+        path = self.model_path(name)
+        for target in (path, path.with_suffix(".json")):
+            check_output(target)
+        return path
 
     def recorded(self, name: str) -> dict:
         """What was recorded when the model of ``name`` was trained (fingerprint, params, overrides, demos);

@@ -2,18 +2,22 @@
 
 Each subcommand lives in its own module of this package and exposes ``register(subparsers)``, which adds
 its parser and sets ``handler`` (a function of the parsed arguments returning an exit code).
-Exit codes: 0 success, 1 the task ran and failed, 2 invalid input, 130 interrupted.
+Exit codes: 0 success, 1 the task ran and failed, 2 invalid input, 130 interrupted (Ctrl-C), 143 terminated
+(SIGTERM, handled like Ctrl-C: a running task halts, stopping the robot, and completes its trace).
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
+import threading
 
-from skilldsl.errors import UserError
+from skilldsl.errors import Terminated, UserError
 
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_TERMINATED = 128 + signal.SIGTERM
 SUBCOMMAND_MODULES = ("check", "show", "fmt", "train", "reproduce", "run", "demos", "eval")
 
 
@@ -40,22 +44,32 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def main(argv: list[str] | None = None) -> int:
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None
     try:
         args = build_parser().parse_args(argv)
         return int(args.handler(args) or 0)
     except UserError as error:
         _print_error(error)
         return EXIT_INVALID
-    except KeyboardInterrupt:
-        print("skilldsl: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    except KeyboardInterrupt as interruption:
+        terminated = isinstance(interruption, Terminated)
+        print(f"skilldsl: {'terminated (SIGTERM)' if terminated else 'interrupted'}", file=sys.stderr)
+        return EXIT_TERMINATED if terminated else EXIT_INTERRUPTED
     except BrokenPipeError:
         # The reader went away (`skilldsl ... | head`): not an error of ours; silence the final flush.
         import os
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous if previous is not None else signal.SIG_DFL)
 
 
 def _print_error(error: UserError) -> None:

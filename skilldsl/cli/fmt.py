@@ -5,11 +5,9 @@ Converting there and back gives the same AST. Without ``--to`` the file is re-pr
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from skilldsl.errors import UserError
 from skilldsl.lang.format import to_task, to_yaml
 from skilldsl.lang.loader import parse_file, syntax_of
+from skilldsl.outputs import check_output, write_atomic
 
 
 def register(subparsers) -> None:
@@ -23,14 +21,13 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    if args.output is not None:
+        check_output(args.output, inputs=[args.file])
     task = parse_file(args.file)
     target = args.to or syntax_of(args.file) or "task"
     text = to_yaml(task) if target == "yaml" else to_task(task)
     if args.output is None:
         print(text, end="")
         return 0
-    try:
-        Path(args.output).write_text(text, encoding="utf-8")
-    except OSError as error:
-        raise UserError(f"cannot write {args.output}: {error.strerror or error}") from None
+    write_atomic(args.output, text)
     return 0

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from skilldsl.cli.train import selected_encoders
-from skilldsl.errors import UserError
+from skilldsl.outputs import check_output
 from skilldsl.reproduction import format_table, plot_reproductions, reproduce
 from skilldsl.skill import Skill
 
@@ -41,14 +41,14 @@ def register(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     skill = Skill.load(args.skill_dir)
+    if args.plot is not None:
+        check_output(args.plot, inputs=skill.input_files())
     report = reproduce(skill, selected_encoders(args.encoder, skill), align=args.align)
     if args.json:
         print(json.dumps(report.as_dict(), indent=2))
     else:
         print(format_table(report))
     if args.plot is not None:
-        if not args.plot.parent.is_dir():
-            raise UserError("folder of the plot does not exist", str(args.plot.parent))
         plot_reproductions(report, args.plot)
         print(f"plot written to {args.plot}", file=sys.stderr if args.json else sys.stdout)
     return 0

@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from skilldsl import api
 from skilldsl.api import ROBOTS
 from skilldsl.errors import UserError
-from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, NodeOutcome
+from skilldsl.outputs import check_output
+from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, TICK_HZ_RANGE, NodeOutcome
 
 EXIT_OK, EXIT_FAILED = 0, 1
 
@@ -33,8 +35,9 @@ def register(subparsers) -> None:
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--max-time", type=_positive, default=DEFAULT_MAX_TIME, metavar="S",
                         help=f"halt the tree after S seconds of robot time (default {DEFAULT_MAX_TIME:g})")
-    parser.add_argument("--tick-hz", type=_positive, default=DEFAULT_TICK_HZ, metavar="HZ",
-                        help=f"tick frequency in robot time (default {DEFAULT_TICK_HZ:g})")
+    parser.add_argument("--tick-hz", type=_tick_hz, default=DEFAULT_TICK_HZ, metavar="HZ",
+                        help=f"tick frequency in robot time (default {DEFAULT_TICK_HZ:g}, "
+                             f"{TICK_HZ_RANGE[0]:g} to {TICK_HZ_RANGE[1]:g})")
     parser.add_argument("--disturb", action="append", default=[], metavar="at=S,duration=S,force=N",
                         help="push the end effector during the run (repeatable): at=4.0,duration=1.5,force=30"
                              "[,direction=DEG] or force=FX,FY,FZ [N]; needs a task whose cell supports it, "
@@ -47,8 +50,16 @@ def _positive(text: str) -> float:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, not {text!r}") from None
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"expected a positive number, not {text!r}")
+    if not 0 < value < math.inf:
+        raise argparse.ArgumentTypeError(f"expected a positive finite number, not {text!r}")
+    return value
+
+
+def _tick_hz(text: str) -> float:
+    value = _positive(text)
+    low, high = TICK_HZ_RANGE
+    if not low <= value <= high:
+        raise argparse.ArgumentTypeError(f"expected {low:g} to {high:g} Hz, not {text!r}")
     return value
 
 
@@ -62,9 +73,11 @@ def _print_outcome(outcome: NodeOutcome) -> None:
 
 
 def run(args) -> int:
-    from skilldsl.lang.loader import apply_overrides
+    from skilldsl.lang.loader import apply_overrides, source_files
 
     task = api.load_task(args.file)
+    if args.trace:
+        check_output(args.trace, [*source_files(task), args.scene], make_parents=True)
     runner = api.cell_runner(task)
     if runner is not None:
         return _run_in_own_cell(runner, task, args)
@@ -74,6 +87,9 @@ def run(args) -> int:
     if args.param:
         task = apply_overrides(task, args.param)
     compiled = api.compile(task)
+    if args.trace:
+        skill_files = [file for binding in compiled.skills.values() for file in binding.skill.input_files()]
+        check_output(args.trace, skill_files, make_parents=True)
     announced = set()
     for name, binding in compiled.skills.items():
         model = (binding.folder.resolve(), binding.encoder_name)
@@ -87,9 +103,11 @@ def run(args) -> int:
         result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=args.trace, scene=args.scene,
                           tick_hz=args.tick_hz, max_time=args.max_time,
                           listener=None if args.json else _print_outcome)
-    except KeyboardInterrupt:
-        if args.trace:
-            print(f"trace: {args.trace}", file=sys.stderr)
+    except KeyboardInterrupt as interruption:
+        halted = getattr(interruption, "run_result", None)
+        if halted is not None:
+            print(f"task {task.name}: halted after {halted.duration:.2f} s of robot time, robot stopped"
+                  + (f"; trace: {args.trace}" if args.trace else ""), file=sys.stderr)
         raise
     except (OSError, ValueError) as error:  # e.g. an unwritable trace path
         raise UserError(str(error)) from None

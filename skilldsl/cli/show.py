@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import shutil
 import sys
-from pathlib import Path
 
 import py_trees
 
 from skilldsl import api
 from skilldsl.errors import UserError
+from skilldsl.lang.loader import source_files
+from skilldsl.outputs import check_output, write_atomic
 
 FORMATS = ("ascii", "unicode", "dot", "png")
 
@@ -46,16 +47,11 @@ def run(args) -> int:
     if args.format == "png" and not args.output:
         raise UserError("--format png needs -o OUT.png")
     task = api.load_task(args.file)
+    if args.output:
+        check_output(args.output, inputs=source_files(task))
     output = render(api.compile(task).root, args.format)
     if args.output:
-        path = Path(args.output)
-        try:
-            if isinstance(output, bytes):
-                path.write_bytes(output)
-            else:
-                path.write_text(output if output.endswith("\n") else output + "\n", encoding="utf-8")
-        except OSError as error:
-            raise UserError(f"cannot write {path}: {error.strerror or error}") from None
+        write_atomic(args.output, output if isinstance(output, bytes) or output.endswith("\n") else output + "\n")
     else:
         sys.stdout.write(output if output.endswith("\n") else output + "\n")
     return 0

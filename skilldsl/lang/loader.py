@@ -176,6 +176,17 @@ def _rebase(task: ast.Task, folder: Path, base: Path) -> ast.Task:
     return dataclasses.replace(task, skills=skills, policies=policies)
 
 
+def source_files(task: ast.Task) -> list[str]:
+    """The files a loaded ``task`` was read from: its own and those of its includes."""
+    files = [task.path] if task.path else []
+    for name in _DECLARATIONS:
+        for declaration in getattr(task, name):
+            path = declaration.span.path if declaration.span is not None else None
+            if path and path not in files:
+                files.append(path)
+    return files
+
+
 def check_file(path: str | Path) -> list:
     """Every diagnostic of ``path`` (empty when the task is valid); never raises for bad input."""
     try:
