@@ -80,10 +80,12 @@ def _pybullet_robot(scene: Any, seed: int, task=None) -> Robot:
     if isinstance(scene, (str, Path)):
         import yaml
 
+        from skilldsl.inputs import load_yaml_file
+
         path = Path(scene)
         try:
-            scene = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as error:
+            scene = load_yaml_file(path)
+        except (OSError, UnicodeDecodeError, yaml.YAMLError) as error:
             raise UserError(f"cannot read scene file: {error}", str(path)) from None
     if isinstance(scene, dict):
         try:

@@ -46,17 +46,20 @@ def read_archive(path, fmt: str, version: int, what: str = "model") -> tuple[dic
     """(meta, arrays) of the archive at ``path``, checked to be of format ``fmt`` at ``version``.
 
     A missing, corrupted or foreign file, or another format version, raises :class:`ModelError` naming
-    ``what`` the file should have been.
+    ``what`` the file should have been. Sizes are checked before anything is decompressed or allocated
+    (a zip bomb or an ``.npy`` header claiming billions of values is refused); arrays must be numeric.
     """
     path = Path(path)
     if not path.is_file():
-        raise ModelError(f"{what} file not found", str(path))
+        raise ModelError(f"{what} file not found" if not path.exists() else f"{what} file is not a regular file",
+                         str(path))
     try:
         with zipfile.ZipFile(path) as archive:
-            meta = json.loads(archive.read("meta.json"))
-            arrays = {n[:-4]: np.load(io.BytesIO(archive.read(n)), allow_pickle=False)
-                      for n in archive.namelist() if n.endswith(".npy")}
-    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError) as exc:
+            members = _checked_members(archive, path, what)
+            meta = json.loads(_read_member(archive, members["meta.json"]))
+            arrays = {name[:-4]: _load_array(archive, info, path)
+                      for name, info in members.items() if name.endswith(".npy")}
+    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError, RecursionError) as exc:
         raise ModelError(f"not a skilldsl {what} file or corrupted ({exc})", str(path)) from None
     if not isinstance(meta, dict) or meta.get("format") != fmt:
         raise ModelError(f"not a skilldsl {what} file", str(path))
@@ -64,3 +67,47 @@ def read_archive(path, fmt: str, version: int, what: str = "model") -> tuple[dic
         raise ModelError(f"{what} format version {meta.get('format_version')!r} is not supported "
                          f"(this skilldsl reads version {version}); retrain it", str(path))
     return meta, arrays
+
+
+#: Largest member of an archive [bytes, uncompressed] and largest archive in total.
+MAX_MEMBER_BYTES = 256 * 2**20
+MAX_TOTAL_BYTES = 1024 * 2**20
+MAX_MEMBERS = 1000
+
+
+def _checked_members(archive: zipfile.ZipFile, path: Path, what: str) -> dict[str, zipfile.ZipInfo]:
+    infos = archive.infolist()
+    if len(infos) > MAX_MEMBERS:
+        raise ModelError(f"{what} file has {len(infos)} members (at most {MAX_MEMBERS})", str(path))
+    total = 0
+    for info in infos:
+        total += info.file_size
+        if info.file_size > MAX_MEMBER_BYTES or total > MAX_TOTAL_BYTES:
+            raise ModelError(f"{what} file member {info.filename} is too large ({info.file_size} bytes "
+                             f"uncompressed; at most {MAX_MEMBER_BYTES} per member, {MAX_TOTAL_BYTES} in all)",
+                             str(path))
+    return {info.filename: info for info in infos}
+
+
+def _read_member(archive: zipfile.ZipFile, info: zipfile.ZipInfo) -> bytes:
+    return archive.read(info)  # stops at the size in the member's header (checked above), whatever the data
+
+
+def _load_array(archive: zipfile.ZipFile, info: zipfile.ZipInfo, path: Path) -> np.ndarray:
+    """The ``.npy`` member ``info``, after checking that its header's shape fits the member's size."""
+    data = _read_member(archive, info)
+    buffer = io.BytesIO(data)
+    major, _ = np.lib.format.read_magic(buffer)
+    read_header = np.lib.format.read_array_header_1_0 if major == 1 else np.lib.format.read_array_header_2_0
+    shape, _, dtype = read_header(buffer, max_header_size=10_000)
+    if dtype.kind not in "biuf" or dtype.hasobject:
+        raise ModelError(f"array {info.filename} has data type {dtype}; a model holds numbers only", str(path))
+    count = 1
+    for size in shape:
+        count *= size
+    if count * dtype.itemsize != len(data) - buffer.tell():
+        raise ModelError(f"array {info.filename}: its header claims shape {shape} of {dtype}, "
+                         f"{count * dtype.itemsize} bytes, the member holds {len(data) - buffer.tell()}",
+                         str(path))
+    buffer.seek(0)
+    return np.load(buffer, allow_pickle=False)

@@ -40,12 +40,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 from skilldsl.demos import DEFAULT_DT, Trajectory, load_demos
+from skilldsl.demos.io import read_demo_bytes
 from skilldsl.encoders import Encoder, available_encoders, encoder_class, load_encoder, make_encoder
 from skilldsl.errors import ModelError, SkillError, UserError
 from skilldsl.geometry import Pose
+from skilldsl.inputs import MAX_YAML_BYTES, NoAliasLoader, read_regular_file
 from skilldsl.outputs import check_output, write_atomic
 
 SKILL_FILE = "skill.yaml"
@@ -55,8 +58,9 @@ GRIPPER_SCALES = ("unit", "xarm")
 NON_LEARNING_PARAMS = frozenset({"verbose"})
 
 
-class SkillYamlLoader(yaml.SafeLoader):
-    """YAML's safe loader that also reads ``1e-3`` as a number (YAML 1.2 floats; PyYAML's 1.1 needs ``1.0e-3``)."""
+class SkillYamlLoader(NoAliasLoader):
+    """YAML's safe loader without aliases that also reads ``1e-3`` as a number (YAML 1.2 floats; PyYAML's 1.1
+    needs ``1.0e-3``)."""
 
 
 SkillYamlLoader.add_implicit_resolver(
@@ -150,7 +154,7 @@ class Skill:
         if not files:
             self.demos()  # raises the DemoError that explains what is missing
         for file in files:
-            digest.update(file.name.encode() + b"\0" + file.read_bytes() + b"\0")
+            digest.update(file.name.encode() + b"\0" + read_demo_bytes(file) + b"\0")
         return digest.hexdigest()
 
     def encoder(self, name: str | None = None, overrides: dict | None = None,
@@ -174,7 +178,7 @@ class Skill:
         encoder = None
         if self.recorded(name).get("fingerprint") == fingerprint and path.is_file():
             try:
-                encoder = load_encoder(path)
+                encoder = load_encoder(path, expected=name)
             except ModelError:
                 if not train_if_missing:
                     raise
@@ -197,6 +201,10 @@ class Skill:
             encoder = make_encoder(name, **params).fit(self.demos())
         except (ValueError, TypeError) as exc:
             raise SkillError(f"cannot train encoder {name!r} with {params}: {exc}", str(self.folder)) from None
+        not_finite = [key for key, array in encoder._learned_state().items() if not np.all(np.isfinite(array))]
+        if not_finite:
+            raise SkillError(f"training encoder {name!r} gave non-finite values ({', '.join(not_finite)}); the "
+                             "demonstrations are degenerate (too short, or without motion)", str(self.folder))
         encoder.save(path)
         record = {"encoder": name, "fingerprint": fingerprint, "params": params, "overrides": overrides or {},
                   "demos": [f.name for f in self.demo_files()]}
@@ -234,8 +242,8 @@ class Skill:
     def generate(self, start: Pose, goal: Pose, encoder: str | None = None, duration: float | None = None,
                  dt: float | None = None, **skill_params) -> Trajectory:
         """A motion from ``start`` to ``goal`` with the skill's (or the given) encoder and default timing."""
-        return self.encoder(encoder).generate(start, goal, duration=duration or self.duration,
-                                              dt=dt or self.dt, **skill_params)
+        return self.encoder(encoder).generate(start, goal, duration=self.duration if duration is None else duration,
+                                              dt=self.dt if dt is None else dt, **skill_params)
 
 
 def check_hyperparameter(encoder: str, key: str, value: Any) -> None:
@@ -298,7 +306,7 @@ class _SkillReader:
 
     def read(self) -> Skill:
         try:
-            loader = SkillYamlLoader(self.file.read_text())
+            loader = SkillYamlLoader(read_regular_file(self.file, MAX_YAML_BYTES).decode("utf-8-sig"))
             try:
                 root = loader.get_single_node()
                 data = loader.construct_document(root) if root is not None else None

@@ -10,9 +10,13 @@ import numpy as np
 
 from skilldsl.demos.trajectory import Trajectory
 from skilldsl.errors import DemoError
+from skilldsl.inputs import NotARegularFile, read_regular_file
+from skilldsl.limits import MAX_DEMO_ROWS, MAX_DEMO_SPAN, MIN_DEMO_SPAN
 
 COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw", "gripper")
 MIN_SAMPLES = 10
+#: largest demonstration file read [bytes] (a million rows of nine full-precision numbers is ~200 MB)
+MAX_DEMO_BYTES = 256 * 2**20
 QUATERNION_NORM_TOLERANCE = 0.05
 GRIPPER_SCALES = {"unit": 1.0, "xarm": 850.0}
 
@@ -25,18 +29,36 @@ def load_demo(path, gripper_scale: str | float = "unit") -> Trajectory:
     """
     path = Path(path)
     full_open = _gripper_full_scale(gripper_scale, path)
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise DemoError("demonstration file not found", str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DemoError(f"cannot read demonstration: {exc}", str(path)) from None
-    rows = list(csv.reader(text.splitlines()))
+    text = _read_text(path)
+    lines = text.splitlines()
+    if len(lines) > MAX_DEMO_ROWS + 1:
+        raise DemoError(f"{len(lines) - 1} rows; a demonstration has at most {MAX_DEMO_ROWS}", str(path))
+    rows = list(csv.reader(lines))
     if not rows:
         raise DemoError("empty file: expected header " + ",".join(COLUMNS), str(path), 1)
     _check_header([c.strip() for c in rows[0]], path)
     values = _parse_rows(rows[1:], path)
     return _validated_trajectory(values, path, full_open)
+
+
+def read_demo_bytes(path) -> bytes:
+    """The content of demonstration file ``path``; DemoError for a missing, non-regular or too large file."""
+    try:
+        return read_regular_file(path, MAX_DEMO_BYTES)
+    except FileNotFoundError:
+        raise DemoError("demonstration file not found", str(path)) from None
+    except NotARegularFile as exc:
+        raise DemoError(f"cannot read demonstration: {exc.args[0]}", str(path)) from None
+    except OSError as exc:
+        raise DemoError(f"cannot read demonstration: {exc.strerror or exc}", str(path)) from None
+
+
+def _read_text(path: Path) -> str:
+    # utf-8-sig: spreadsheets save CSV with a byte-order mark, which is not part of the header's first name
+    try:
+        return read_demo_bytes(path).decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise DemoError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", str(path)) from None
 
 
 def load_demos(folder, gripper_scale: str | float = "unit") -> list[Trajectory]:
@@ -114,6 +136,10 @@ def _validated_trajectory(values, path: Path, full_open: float) -> Trajectory:
     t = data[:, 0]
     for i in np.nonzero(np.diff(t) <= 0)[0]:
         raise DemoError(f"time {t[i + 1]} is not after the previous sample's {t[i]}", str(path), lines[i + 1])
+    span = t[-1] - t[0]
+    if not MIN_DEMO_SPAN <= span <= MAX_DEMO_SPAN:
+        raise DemoError(f"the samples span {span:g} s; a demonstration spans {MIN_DEMO_SPAN:g} to "
+                        f"{MAX_DEMO_SPAN:g} s", str(path), lines[-1])
     norms = np.linalg.norm(data[:, 4:8], axis=1)
     for i in np.nonzero(np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE)[0]:
         raise DemoError(f"quaternion norm {norms[i]:.3f} is far from 1", str(path), lines[i])

@@ -26,7 +26,12 @@ from skilldsl.archive import read_archive, write_archive
 from skilldsl.demos import DEFAULT_DT, Trajectory, from_state, mean_quaternion, preprocess, to_state
 from skilldsl.errors import ModelError, UserError
 from skilldsl.geometry import Pose
+from skilldsl.limits import MAX_DT, MAX_DURATION, MAX_SAMPLES, MIN_DT, check_sampling
 
+#: a demonstration must last at least this many steps of the encoder's dt to be learned from
+MIN_RESAMPLED_STEPS = 5
+#: sampling period of the test motion that checks a loaded model [s]
+PROBE_DT = 0.05
 FORMAT = "skilldsl-encoder"
 FORMAT_VERSION = 1
 GRIPPER_PROFILE_SAMPLES = 101
@@ -57,6 +62,10 @@ class Encoder:
     #: names of learned attributes (ending in ``_``) saved in model files, besides the shared ones
     _learned: ClassVar[tuple[str, ...]] = ()
     _shared_learned: ClassVar[tuple[str, ...]] = ("reference_quaternion_", "gripper_profile_", "mean_duration_")
+    #: hyperparameter -> (low, high) a number must lie in (subclasses merge theirs, as scikit-learn's
+    #: ``_parameter_constraints``): sizes that would allocate gigabytes are refused before fitting
+    _parameter_bounds: ClassVar[dict[str, tuple[float, float]]] = {"dt": (MIN_DT, MAX_DT),
+                                                                   "smoothing_s": (0.0, MAX_DURATION)}
 
     # hyperparameters shared by all encoders; subclasses repeat them in their own signature
     def __init__(self, dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
@@ -69,6 +78,15 @@ class Encoder:
         """Hyperparameter names: the keyword parameters of the class's own ``__init__`` (as scikit-learn)."""
         params = inspect.signature(cls.__init__).parameters.values()
         return [p.name for p in params if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+
+    def _check_params(self) -> None:
+        """Raise UserError for a numeric hyperparameter outside :attr:`_parameter_bounds`."""
+        for key, (low, high) in self._parameter_bounds.items():
+            values = getattr(self, key)
+            for value in values if isinstance(values, (list, tuple)) else [values]:
+                if isinstance(value, (int, float)) and not isinstance(value, bool) and not low <= value <= high:
+                    raise UserError(f"{self.name}: hyperparameter {key!r} must be between {low:g} and {high:g}, "
+                                    f"got {value!r}")
 
     def get_params(self) -> dict:
         return {name: getattr(self, name) for name in self._param_names()}
@@ -90,6 +108,14 @@ class Encoder:
         """Learn the skill from demonstrations (raw Trajectories; the shared preprocessing runs here)."""
         if not demos:
             raise UserError(f"encoder {self.name!r}: fit needs at least one demonstration")
+        self._check_params()
+        for index, demo in enumerate(demos):
+            if not demo.duration / self.dt >= MIN_RESAMPLED_STEPS:
+                raise UserError(f"encoder {self.name!r}: demonstration {index + 1} lasts {demo.duration:g} s, "
+                                f"less than {MIN_RESAMPLED_STEPS} steps of dt = {self.dt:g} s: nothing to learn")
+            if demo.duration / self.dt > MAX_SAMPLES:
+                raise UserError(f"encoder {self.name!r}: demonstration {index + 1} lasts {demo.duration:g} s, "
+                                f"more than {MAX_SAMPLES} steps of dt = {self.dt:g} s")
         processed = [preprocess(d, self.dt, self.smoothing_s) for d in demos]
         self.reference_quaternion_ = mean_quaternion(np.vstack([d.quaternion for d in processed]))
         self.gripper_profile_ = mean_gripper_profile(processed)
@@ -114,10 +140,10 @@ class Encoder:
         if unknown:
             accepted = ", ".join(sorted(self.generate_params)) or "none"
             raise UserError(f"encoder {self.name!r} does not take {', '.join(sorted(unknown))} (accepts: {accepted})")
-        if duration is not None and not duration > 0:
-            raise UserError(f"duration must be positive, got {duration}")
-        if not dt > 0:
-            raise UserError(f"dt must be positive, got {dt}")
+        try:
+            check_sampling(duration, dt)
+        except ValueError as error:
+            raise UserError(str(error)) from None
         ref = self.reference_quaternion_
         rollout = self._generate(start.as_vector(ref), goal.as_vector(ref), duration, dt, **skill_params)
         gripper = np.interp(rollout.phase, np.linspace(0, 1, GRIPPER_PROFILE_SAMPLES), self.gripper_profile_)
@@ -185,18 +211,54 @@ def make_encoder(name: str, **hyperparameters) -> Encoder:
     return cls(**hyperparameters)
 
 
-def load_encoder(path) -> Encoder:
-    """Read a model written by :meth:`Encoder.save`; a corrupted or foreign file raises :class:`ModelError`."""
+def load_encoder(path, expected: str | None = None) -> Encoder:
+    """Read a model written by :meth:`Encoder.save`; a corrupted, foreign or inconsistent file raises
+    :class:`ModelError` naming it. ``expected``: the encoder the caller asked for (another one is an error).
+
+    Beyond the format, the file is checked to hold what its encoder needs: known hyperparameters of the
+    right types, finite arrays, a unit reference quaternion, and a test motion that generates.
+    """
     meta, arrays = read_archive(path, FORMAT, FORMAT_VERSION)
     name = meta.get("encoder")
-    if name not in _REGISTRY:
+    if not isinstance(name, str) or name not in _REGISTRY:
         raise ModelError(f"model was written by unknown encoder {name!r}", str(path))
+    if expected is not None and name != expected:
+        raise ModelError(f"model is of encoder {name!r}, not {expected!r}", str(path))
+    params = meta.get("params", {})
+    if not isinstance(params, dict):
+        raise ModelError("model file is inconsistent (params is not a mapping)", str(path))
+    for key, array in arrays.items():
+        if not np.all(np.isfinite(array)):
+            raise ModelError(f"model file is inconsistent (array {key} holds non-finite values)", str(path))
     try:
-        encoder = make_encoder(name, **meta.get("params", {}))
+        encoder = make_encoder(name, **params)
+        encoder._check_params()
         encoder._restore_learned_state(arrays)
-    except (KeyError, ValueError, TypeError, UserError) as exc:
-        raise ModelError(f"model file is incomplete or inconsistent ({exc})", str(path)) from None
+        _check_restored(encoder)
+    except (KeyError, ValueError, TypeError, IndexError, UserError) as exc:
+        message = exc.message if isinstance(exc, UserError) else f"{type(exc).__name__}: {exc}"
+        raise ModelError(f"model file is incomplete or inconsistent ({message})", str(path)) from None
     return encoder
+
+
+def _check_restored(encoder: Encoder) -> None:
+    """Raise ValueError unless ``encoder``'s shared state is well formed and it generates a finite motion."""
+    quaternion = np.asarray(encoder.reference_quaternion_, dtype=float)
+    if quaternion.shape != (4,) or abs(np.linalg.norm(quaternion) - 1.0) > 1e-6:
+        raise ValueError(f"reference_quaternion_ must be a unit quaternion of shape (4,), got {quaternion!r}")
+    if np.shape(encoder.gripper_profile_) != (GRIPPER_PROFILE_SAMPLES,):
+        raise ValueError(f"gripper_profile_ must have shape ({GRIPPER_PROFILE_SAMPLES},)")
+    duration = encoder.mean_duration_
+    if not isinstance(duration, (int, float)) or not 0 < duration <= MAX_DURATION:
+        raise ValueError(f"mean_duration_ must be a positive number of seconds, got {duration!r}")
+    start = Pose([0.3, 0.0, 0.3], quaternion)
+    goal = Pose([0.35, 0.05, 0.25], quaternion)
+    try:
+        probe = encoder.generate(start, goal, dt=max(encoder.dt, PROBE_DT))
+    except (ArithmeticError, RuntimeError) as exc:  # e.g. matmul of mis-shaped arrays: not a usable model
+        raise ValueError(f"a test motion failed: {exc}") from None
+    if not (np.all(np.isfinite(probe.position)) and np.all(np.isfinite(probe.quaternion))):
+        raise ValueError("a test motion is not finite")
 
 
 def _jsonable(value):

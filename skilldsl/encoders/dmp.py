@@ -26,6 +26,7 @@ from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _dmp_core as core
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
 from skilldsl.errors import UserError
+from skilldsl.limits import MAX_BASIS_FUNCTIONS
 
 #: first rollout horizon tried, in units of tau (then max_duration_factor)
 _FIRST_HORIZON = 1.6
@@ -51,6 +52,8 @@ class DMP(Encoder):
 
     name = "dmp"
     _learned = ("weights_", "start_", "goal_")
+    _parameter_bounds = {**Encoder._parameter_bounds, "n_basis": (1, MAX_BASIS_FUNCTIONS),
+                         "max_duration_factor": (1.0, 100.0)}
 
     def __init__(self, n_basis: int = 100, alpha_z: float = 25.0, beta_z: float | None = None,
                  alpha_s: float = 1.0, temporal_scaling: float = 1.0, basis_overlap: float = 0.5,

@@ -23,6 +23,7 @@ import numpy as np
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
 from skilldsl.errors import UserError
+from skilldsl.limits import MAX_ITERATIONS, MAX_LAYER_WIDTH, MAX_SAMPLES
 
 ACTIVATIONS = ("relu", "tanh")
 #: floor of the input z-score scale [m or rad]: an input (nearly) constant in the demonstrations, e.g. a goal
@@ -53,6 +54,8 @@ class GCBC(Encoder):
     name = "gcbc"
     _learned = ("input_mean_", "input_std_", "output_mean_", "output_std_", "expected_steps_", "horizon_steps_",
                 "loss_history_")
+    _parameter_bounds = {**Encoder._parameter_bounds, "hidden": (1, MAX_LAYER_WIDTH), "epochs": (1, MAX_ITERATIONS),
+                         "batch_size": (1, MAX_SAMPLES), "horizon_factor": (1.0, 100.0)}
 
     def __init__(self, hidden=(128, 128, 128, 64), activation: str = "relu", learning_rate: float = 1e-3,
                  epochs: int = 4000, batch_size: int = 128, weight_decay: float = 0.0, seed: int = 0,

@@ -37,6 +37,7 @@ from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _gaussian
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
 from skilldsl.errors import UserError
+from skilldsl.limits import MAX_COMPONENTS, MAX_ITERATIONS
 
 TEMPORAL_SCALE_RANGE = (0.5, 2.0)
 
@@ -61,6 +62,8 @@ class GMREncoder(Encoder):
     name = "gmr"
     generate_params = frozenset({"temporal_scale"})
     _learned = ("weights_", "means_", "covariances_", "n_components_", "log_likelihood_curve_", "rest_phase_")
+    _parameter_bounds = {**Encoder._parameter_bounds, "n_components": (1, MAX_COMPONENTS),
+                         "max_components": (1, MAX_COMPONENTS), "max_iter": (1, MAX_ITERATIONS), "n_init": (1, 100)}
 
     def __init__(self, n_components: int | str = 3, max_components: int = 8, reg_covar: float = 1e-6,
                  max_iter: int = 300, tol: float = 1e-4, n_init: int = 1, seed: int = 0, init: str = "phase",

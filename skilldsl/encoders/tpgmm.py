@@ -35,7 +35,7 @@ from scipy.spatial.transform import Rotation
 from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _gaussian
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
-from skilldsl.encoders.gmr import blend_offsets, fit_mixture, time_grid
+from skilldsl.encoders.gmr import GMREncoder, blend_offsets, fit_mixture, time_grid
 from skilldsl.errors import UserError
 
 N_FRAMES = 2
@@ -72,6 +72,7 @@ class TPGMMEncoder(Encoder):
     name = "tpgmm"
     generate_params = frozenset({"temporal_scale"})
     _learned = ("weights_", "means_", "covariances_", "n_components_", "log_likelihood_curve_")
+    _parameter_bounds = GMREncoder._parameter_bounds
 
     def __init__(self, n_components: int | str = 3, max_components: int = 8, reg_covar: float = 1e-6,
                  max_iter: int = 300, tol: float = 1e-4, n_init: int = 1, seed: int = 0, init: str = "phase",

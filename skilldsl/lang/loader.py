@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 
 from skilldsl.errors import UserError
+from skilldsl.inputs import NotARegularFile, read_regular_file
 from skilldsl.lang import ast
 from skilldsl.lang.build import build_task
 from skilldsl.lang.errors import Reporter, TaskError
@@ -33,15 +34,15 @@ def syntax_of(path: str | Path) -> str | None:
 
 def _read(path: Path, reporter: Reporter, span: ast.Span | None = None) -> str | None:
     try:
-        data = path.read_bytes()
+        data = read_regular_file(path, MAX_BYTES)
     except FileNotFoundError:
         reporter.error(f"file not found: {path}", span)
         return None
+    except NotARegularFile as error:
+        reporter.error(str(error), span or ast.Span(str(path), 1, 1))
+        return None
     except OSError as error:
         reporter.error(f"cannot read {path}: {error.strerror or error}", span)
-        return None
-    if len(data) > MAX_BYTES:
-        reporter.error(f"file larger than {MAX_BYTES} bytes", ast.Span(str(path), 1, 1))
         return None
     if b"\0" in data:
         reporter.error("not a text file (contains NUL bytes)", ast.Span(str(path), 1, 1))

@@ -49,12 +49,12 @@ class SkillBinding:
         an up-to-date model is loaded now."""
         if self._encoder is not None:
             return False
-        from skilldsl.errors import SkillError
+        from skilldsl.errors import ModelError, SkillError
 
         try:
             self._encoder = self.skill.encoder(self.encoder_name, self.hyperparameters or None,
                                                train_if_missing=False)
-        except SkillError:
+        except (SkillError, ModelError):  # missing, stale or unusable: the first use trains it
             return True
         return False
 
@@ -100,8 +100,10 @@ class SkillAction(MotionLeaf):
         params = {key: value(env) for key, value in {**self.binding.defaults, **self.params}.items()}
         encoder = self.binding.encoder()
         skill = self.binding.skill
-        duration = params.pop("duration", None) or skill.duration
-        dt = params.pop("dt", None) or skill.dt
+        duration = params.pop("duration", None)
+        duration = skill.duration if duration is None else duration
+        dt = params.pop("dt", None)
+        dt = skill.dt if dt is None else dt
         scale = params.get("temporal_scale")
         if scale is not None and "temporal_scale" not in encoder.generate_params:
             params.pop("temporal_scale")

@@ -36,6 +36,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from skilldsl.demos import Trajectory
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
+from skilldsl.inputs import load_yaml_file
 from skilldsl.robot.base import (
     MarkerObservation,
     MotionRefused,
@@ -261,7 +262,7 @@ def _read_scene(scene) -> tuple[dict, str | None]:
         return scene, None
     path = Path(scene)
     try:
-        spec = yaml.safe_load(path.read_text())
+        spec = load_yaml_file(path)
     except FileNotFoundError:
         raise UserError("scene file not found", str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:

@@ -207,12 +207,12 @@ def load_scene(scene) -> SceneSpec:
         return random_scene(int(text[6:]))
     from pathlib import Path
 
-    import yaml
+    from skilldsl.inputs import load_yaml_file
 
     path = Path(text)
     if not path.is_file():
         raise ValueError(f"unknown scene {text!r}: not scenario1..4, random<seed>, empty, or a scene file")
-    data = yaml.safe_load(path.read_text())     # JSON is YAML
+    data = load_yaml_file(path)     # JSON is YAML
     if not isinstance(data, dict):
         raise ValueError(f"{path}: a scene file holds a mapping (name, objects, spots)")
     return SceneSpec.from_dict(data)
