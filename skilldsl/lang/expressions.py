@@ -30,7 +30,7 @@ def parse_expression(text: str, reporter: Reporter, span: ast.Span | None = None
     if check_nesting(text) > MAX_NESTING:
         reporter.error(f"expression nested deeper than {MAX_NESTING} levels", span)
         return None
-    from skilldsl.lang.syntax import syntax_diagnostic
+    from skilldsl.lang.syntax import literal_error, syntax_diagnostic
 
     try:
         tree = parser().parse(text, start="expr")
@@ -39,6 +39,9 @@ def parse_expression(text: str, reporter: Reporter, span: ast.Span | None = None
         d = syntax_diagnostic(error, positions, text)
         reporter.error(d.message, d.span, d.hint)
     except (RecursionError, VisitError) as error:
+        if literal_error(error) is not None:
+            reporter.error(literal_error(error).message, literal_error(error).span or span)
+            return None
         if isinstance(error, VisitError) and not isinstance(error.orig_exc, RecursionError):
             raise
         reporter.error("expression too deeply nested", span)

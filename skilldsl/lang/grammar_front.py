@@ -17,6 +17,8 @@ from skilldsl.lang.syntax import (
     ExpressionTransformer,
     Positions,
     check_nesting,
+    literal_error,
+    number_literal,
     parser,
     syntax_diagnostic,
     unescape,
@@ -89,7 +91,8 @@ class TaskTransformer(ExpressionTransformer):
 
     def marker_decl(self, meta, children):
         name, marker_id = children
-        return ("marker_decl", str(name), RawScalar(int(marker_id), self.positions.token_span(marker_id)),
+        span = self.positions.token_span(marker_id)
+        return ("marker_decl", str(name), RawScalar(number_literal(str(marker_id), span), span),
                 self.positions.token_span(name))
 
     def skill_decl(self, meta, children):
@@ -274,6 +277,8 @@ def parse_task_text(text: str, path: str, reporter: Reporter) -> RawMap | None:
     except VisitError as error:
         if isinstance(error.orig_exc, RecursionError):
             reporter.error("input too deeply nested", ast.Span(path, 1, 1))
+        elif literal_error(error) is not None:
+            reporter.error(literal_error(error).message, literal_error(error).span)
         else:
             raise
     return None

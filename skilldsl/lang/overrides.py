@@ -46,7 +46,8 @@ def _parse(text: str, where: str) -> ast.Expr:
     expr = parse_expression(text, reporter)
     if expr is None:
         message = reporter.diagnostics[0].message if reporter.diagnostics else "invalid value"
-        raise UserError(f"{where}: {message} in {text!r}")
+        shown = text if len(text) <= 60 else f"{text[:40]}...{text[-10:]}"
+        raise UserError(f"{where}: {message} in {shown!r}")
     return expr
 
 

@@ -8,6 +8,7 @@ files (start symbol ``expr``), so both syntaxes share one expression language.
 from __future__ import annotations
 
 import functools
+import math
 from importlib import resources
 
 from lark import Lark, Token, Transformer, v_args
@@ -18,6 +19,36 @@ from skilldsl.lang.errors import Diagnostic, did_you_mean
 
 #: Deepest bracket nesting accepted before parsing (the transformer recurses per level).
 MAX_NESTING = 64
+#: Longest integer literal [digits]: beyond 64-bit integers a number in a task is a typo (and thousands of
+#: digits end in Python's integer-conversion limit, hundreds overflow a float)
+MAX_INTEGER_DIGITS = 18
+
+
+class LiteralError(ValueError):
+    """A number literal out of range (raised inside the transformer; the fronts report it at ``span``)."""
+
+    def __init__(self, message: str, span: ast.Span | None):
+        super().__init__(message)
+        self.message, self.span = message, span
+
+
+def number_literal(text: str, span: ast.Span | None = None) -> int | float:
+    """The value of number literal ``text``: an int without ``.``/exponent, else a float; LiteralError when
+    the integer is longer than MAX_INTEGER_DIGITS or the float is not finite."""
+    if not any(c in text for c in ".eE"):
+        if len(text.lstrip("+-")) > MAX_INTEGER_DIGITS:
+            raise LiteralError(f"integer of {len(text.lstrip('+-'))} digits (at most {MAX_INTEGER_DIGITS})", span)
+        return int(text)
+    value = float(text)
+    if not math.isfinite(value):
+        raise LiteralError(f"number {text[:20]}{'...' if len(text) > 20 else ''} is too large (not finite)", span)
+    return value
+
+
+def literal_error(error: Exception) -> LiteralError | None:
+    """The LiteralError behind a transformer's VisitError, if that is what it is."""
+    original = getattr(error, "orig_exc", None)
+    return original if isinstance(original, LiteralError) else None
 
 
 @functools.cache
@@ -83,7 +114,7 @@ class ExpressionTransformer(Transformer):
 
     def number(self, meta, children):
         text, unit = children
-        value = float(text) if any(c in text for c in ".eE") else int(text)
+        value = number_literal(str(text), self._s(meta))
         return ast.Number(value, str(unit) if unit is not None else None, span=self._s(meta))
 
     def string(self, meta, children):

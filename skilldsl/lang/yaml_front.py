@@ -8,15 +8,19 @@ Anchors and aliases are refused: they buy nothing in a task file and make "billi
 
 from __future__ import annotations
 
+import math
+
 import yaml
 from yaml.events import AliasEvent
 
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.raw import RawList, RawMap, RawScalar
+from skilldsl.lang.syntax import MAX_INTEGER_DIGITS
 
 #: Deepest YAML nesting accepted (the composer recurses per level).
 MAX_DEPTH = 100
+_INT_TAG = "tag:yaml.org,2002:int"
 
 
 class _Refused(Exception):
@@ -62,9 +66,23 @@ class _Converter:
     def __init__(self, loader: MarkedLoader, path: str, reporter: Reporter):
         self.loader, self.path, self.reporter = loader, path, reporter
 
+    def scalar(self, node: yaml.ScalarNode):
+        """The value of a scalar; a number out of range (see :func:`number_literal`) is reported, None."""
+        digits = len(node.value.replace("_", "").lstrip("+-"))
+        if node.tag == _INT_TAG and digits > MAX_INTEGER_DIGITS:
+            return self.out_of_range(f"integer of {digits} digits (at most {MAX_INTEGER_DIGITS})", node)
+        value = self.loader.construct_object(node, deep=True)
+        if isinstance(value, float) and not math.isfinite(value):
+            return self.out_of_range(f"number {node.value[:20]} is not finite", node)
+        return value
+
+    def out_of_range(self, message: str, node: yaml.Node) -> None:
+        self.reporter.error(message, _span(self.path, node))
+        return None
+
     def convert(self, node: yaml.Node):
         if isinstance(node, yaml.ScalarNode):
-            value = self.loader.construct_object(node, deep=True)
+            value = self.scalar(node)
             if not isinstance(value, str | int | float | bool | type(None)):
                 value = str(node.value)  # timestamps, binary: keep the text, the builder reports the type
             span = expression_start(self.path, node) if isinstance(value, str) else _span(self.path, node)
