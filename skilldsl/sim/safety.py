@@ -5,7 +5,8 @@ and where) a trajectory that
 
 * is empty, has non-finite values or times that do not increase;
 * starts away from the current TCP pose (a jump the arm would have to make at once);
-* leaves the cell's workspace box, or comes closer to the robot's base column than ``min_radius``;
+* leaves the cell's workspace box, or comes closer to the robot's base column than ``min_radius`` (at a
+  sample or between two, along the straight segment the controller interpolates);
 * asks for more than the Cartesian speed limits (linear [m/s], angular [rad/s]);
 * is unreachable: inverse kinematics within the joint limits (solved sequentially at the plan rate, seeded
   with the current joints) does not land on the pose, as checked by forward kinematics;
@@ -121,16 +122,39 @@ def _check_start(trajectory: Trajectory, tcp_now: Pose, limits: SafetyLimits) ->
 
 
 def _check_workspace(trajectory: Trajectory, limits: SafetyLimits) -> None:
+    """Every sample inside the box, and every straight segment between samples (what the controller
+    interpolates) outside the column around the base axis: the box is convex, the column's outside is not,
+    so two allowed samples can have a segment that cuts through the column."""
     low, high = np.asarray(limits.workspace_min), np.asarray(limits.workspace_max)
     pos = trajectory.position
     outside = np.any((pos < low) | (pos > high), axis=1) | (np.hypot(pos[:, 0], pos[:, 1]) < limits.min_radius)
     if np.any(outside):
         i = int(np.argmax(outside))
-        where = ", ".join(f"{v:.3f}" for v in pos[i])
-        raise MotionRefused(
-            f"refused: the trajectory leaves the workspace at t={trajectory.t[i] - trajectory.t[0]:.2f} s "
-            f"(TCP at [{where}] m; box {list(limits.workspace_min)} .. {list(limits.workspace_max)} m, "
-            f"at least {limits.min_radius:.2f} m from the base axis)")
+        _refuse_outside(trajectory.t[i] - trajectory.t[0], pos[i], limits)
+    closest, fraction = _closest_to_axis(pos)
+    if closest.size and np.min(closest) < limits.min_radius:
+        k = int(np.argmin(closest))
+        point = pos[k] + fraction[k] * (pos[k + 1] - pos[k])
+        when = trajectory.t[k] + fraction[k] * (trajectory.t[k + 1] - trajectory.t[k]) - trajectory.t[0]
+        _refuse_outside(when, point, limits)
+
+
+def _closest_to_axis(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For each segment between consecutive positions (N, 3): its smallest distance from the z axis [m] and
+    where along it (0..1) that is."""
+    a, b = pos[:-1, :2], pos[1:, :2]
+    d = b - a
+    length2 = np.einsum("ij,ij->i", d, d)
+    fraction = np.clip(-np.einsum("ij,ij->i", a, d) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
+    return np.linalg.norm(a + fraction[:, None] * d, axis=1), fraction
+
+
+def _refuse_outside(when: float, point: np.ndarray, limits: SafetyLimits) -> None:
+    where = ", ".join(f"{v:.3f}" for v in point)
+    raise MotionRefused(
+        f"refused: the trajectory leaves the workspace at t={when:.2f} s "
+        f"(TCP at [{where}] m; box {list(limits.workspace_min)} .. {list(limits.workspace_max)} m, "
+        f"at least {limits.min_radius:.2f} m from the base axis)")
 
 
 def _check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None:
