@@ -21,8 +21,9 @@ from skilldsl.lang.validate import validate
 from skilldsl.lang.yaml_front import parse_yaml_text
 
 SUFFIXES = {".task": "task", ".yaml": "yaml", ".yml": "yaml"}
-#: Largest task file read [bytes]; larger ones are refused rather than parsed.
-MAX_BYTES = 4_000_000
+#: Largest task file read [bytes]; larger ones are refused rather than parsed. The shipped tasks are 2-4 kB;
+#: parsing costs ~0.2 ms per tree node, so this bounds `check` to seconds (a 3.8 MB file took over a minute).
+MAX_BYTES = 512_000
 #: Deepest chain of includes.
 MAX_INCLUDE_DEPTH = 16
 

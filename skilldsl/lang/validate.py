@@ -11,6 +11,7 @@ from pathlib import Path
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
+from skilldsl.lang.expansion import check_expanded_size
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import actions, conditions
 from skilldsl.lang.validate_tree import TreeValidator
@@ -52,6 +53,7 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -
     if task.tree is not None:
         tree.check(task.tree, scope)
     tree.subtree_cycles()
+    check_expanded_size(task, reporter)
 
 
 def _duplicates(task: ast.Task, reporter: Reporter) -> None:

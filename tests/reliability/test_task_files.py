@@ -58,3 +58,51 @@ def test_non_finite_or_huge_param_values_are_invalid_input(tmp_path, capsys, mon
     outcome = cli(capsys, "run", "t.task", "--robot", "kinematic", "--param", value)
     assert outcome.code == 2
     assert outcome.err.startswith("error: --param") and len(outcome.err) < 300
+
+
+def _doubling_subtrees(levels: int) -> str:
+    lines = ["task bomb", "subtree s0() { wait(1 s) }"]
+    lines += [f"subtree s{i}() {{ sequence memory {{ subtree s{i - 1}()\n subtree s{i - 1}() }} }}"
+              for i in range(1, levels + 1)]
+    return "\n".join([*lines, f"tree {{ subtree s{levels}() }}"]) + "\n"
+
+
+def _chained_inverts(chain: int = 40, inverts: int = 50) -> str:
+    lines = ["task chain", "subtree c0() { wait(1 s) }"]
+    lines += [f"subtree c{i}() {{ " + "invert { " * inverts + f"subtree c{i - 1}()" + " }" * inverts + " }"
+              for i in range(1, chain + 1)]
+    return "\n".join([*lines, f"tree {{ subtree c{chain}() }}"]) + "\n"
+
+
+@pytest.mark.parametrize("text, message", [
+    (_doubling_subtrees(18), "the tree expands to 1048574 nodes"),
+    (_chained_inverts(), "the tree nests 2042 levels deep"),
+], ids=["doubling-subtrees", "chained-inverts"])
+def test_a_tree_that_expands_beyond_the_bounds_is_found_by_check_and_refused_by_show(tmp_path, capsys, text,
+                                                                                      message):
+    path = tmp_path / "t.task"
+    path.write_text(text)
+    outcome = cli(capsys, "check", path)
+    assert outcome.code == 2 and message in outcome.err
+    assert cli(capsys, "show", path).code == 2
+
+
+def test_a_small_tree_with_shared_subtrees_is_measured_exactly():
+    from skilldsl.lang.errors import Reporter
+    from skilldsl.lang.expansion import expanded_size
+    from skilldsl.lang.loader import parse_text
+
+    task = parse_text(_doubling_subtrees(3), "t.task", Reporter())
+    sizes = expanded_size(task)
+    # s0: 1 leaf; s(i): sequence + 2 x (call + expansion of s(i-1)); tree: its call + s3
+    assert sizes["s0"] == (1, 1) and sizes["s1"] == (5, 3) and sizes["s3"] == (29, 7)
+    assert sizes[""] == (30, 8)
+
+
+def test_a_task_file_over_the_size_limit_is_refused_before_parsing(tmp_path):
+    from skilldsl.lang.loader import MAX_BYTES
+
+    path = tmp_path / "big.task"
+    path.write_text("task big\ntree {\n  sequence memory {\n" + "    wait(1 s)\n" * (MAX_BYTES // 14) + "  }\n}\n")
+    diagnostics = check_file(path)
+    assert len(diagnostics) == 1 and f"larger than {MAX_BYTES} bytes" in diagnostics[0].message
