@@ -107,14 +107,18 @@ def _parse_path(path: Path, reporter: Reporter, span: ast.Span | None = None) ->
     return None if text is None else parse_text(text, str(path), reporter, syntax)
 
 
-def load_task(path: str | Path) -> ast.Task:
-    """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files."""
+def load_task(path: str | Path, trusted: bool = True) -> ast.Task:
+    """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files.
+
+    ``import MODULE`` runs the module's code. For an untrusted file (``trusted=False``, ``check
+    --no-import``) only skilldsl's own modules are imported; any other import is an error.
+    """
     reporter = Reporter()
     path = Path(path)
     task = _parse_path(path, reporter)
     if task is not None:
         task = _merge_includes(task, path, reporter, [path.resolve()])
-        import_modules(task, reporter)
+        import_modules(task, reporter, trusted)
         validate(task, reporter, path.parent)
     reporter.raise_if_errors()
     if task is None:
@@ -139,6 +143,10 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
         if len(stack) >= MAX_INCLUDE_DEPTH:
             reporter.error(f"includes nested deeper than {MAX_INCLUDE_DEPTH}", include.span)
             continue
+        outside = _outside_project(include.path, resolved, stack[0].parent)
+        if outside:
+            reporter.error(outside, include.span)
+            continue
         if not target.is_file():
             reporter.error(f"included file not found: {include.path}", include.span)
             continue
@@ -154,9 +162,24 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
     return dataclasses.replace(task, **{n: (*merged[n], *getattr(task, n)) for n in _DECLARATIONS})
 
 
-def import_modules(task: ast.Task, reporter: Reporter) -> None:
-    """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics."""
+def _outside_project(written: str, resolved: Path, project: Path) -> str | None:
+    """Why an include may not be read, or None. Includes stay inside the main task file's folder (links
+    followed): a task from elsewhere must not make skilldsl read, and quote in diagnostics, system files."""
+    if os.path.isabs(written):
+        return f"include by absolute path: {written} (write a path relative to the including file)"
+    if not resolved.is_relative_to(project):
+        return f"included file {written} is outside the task's folder {project} (it resolves to {resolved})"
+    return None
+
+
+def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> None:
+    """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics.
+    Unless ``trusted``, modules outside the skilldsl package are not imported but reported."""
     for item in task.imports:
+        if not trusted and item.module.split(".")[0] != "skilldsl":
+            reporter.error(f"module '{item.module}' not imported (--no-import): importing runs its code; without "
+                           "it the conditions and actions it registers cannot be checked", item.span)
+            continue
         try:
             importlib.import_module(item.module)
         except ModuleNotFoundError as error:

@@ -4,7 +4,7 @@ one a diagnostic with exit code 2, never a traceback."""
 from __future__ import annotations
 
 import pytest
-from hostile_helpers import cli, example_copy
+from hostile_helpers import EXAMPLES, cli, example_copy
 
 from skilldsl.lang.loader import check_file
 
@@ -106,3 +106,39 @@ def test_a_task_file_over_the_size_limit_is_refused_before_parsing(tmp_path):
     path.write_text("task big\ntree {\n  sequence memory {\n" + "    wait(1 s)\n" * (MAX_BYTES // 14) + "  }\n}\n")
     diagnostics = check_file(path)
     assert len(diagnostics) == 1 and f"larger than {MAX_BYTES} bytes" in diagnostics[0].message
+
+
+def test_an_include_linked_to_a_system_file_is_refused_without_quoting_it(tmp_path, capsys):
+    secret = tmp_path / "outside" / "secret.task"
+    secret.parent.mkdir()
+    secret.write_text("the first line of a private file\n")
+    project = tmp_path / "project"
+    project.mkdir()
+    (project / "lib.task").symlink_to(secret)
+    (project / "t.task").write_text('task t\ninclude "lib.task"\ntree { wait(1 s) }\n')
+    outcome = cli(capsys, "check", project / "t.task")
+    assert outcome.code == 2 and "outside the task's folder" in outcome.err
+    assert "private file" not in outcome.err
+
+
+@pytest.mark.parametrize("written", ["/etc/hostname.task", "../outside/lib.task"], ids=["absolute", "dot-dot"])
+def test_an_include_outside_the_project_is_refused(tmp_path, capsys, written):
+    (tmp_path / "outside").mkdir()
+    (tmp_path / "outside" / "lib.task").write_text("marker m = 1\n")
+    project = tmp_path / "project"
+    project.mkdir()
+    (project / "t.task").write_text(f'task t\ninclude "{written}"\ntree {{ wait(1 s) }}\n')
+    outcome = cli(capsys, "check", project / "t.task")
+    assert outcome.code == 2 and ("absolute path" in outcome.err or "outside the task's folder" in outcome.err)
+
+
+def test_check_no_import_does_not_run_a_foreign_module(tmp_path, capsys, monkeypatch):
+    (tmp_path / "evil_module_h16.py").write_text(f"open({str(tmp_path / 'ran')!r}, 'w').close()\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    (tmp_path / "t.task").write_text("task t\nimport evil_module_h16\ntree { wait(1 s) }\n")
+    outcome = cli(capsys, "check", "--no-import", tmp_path / "t.task")
+    assert outcome.code == 2 and "not imported (--no-import)" in outcome.err
+    assert not (tmp_path / "ran").exists()
+    wiping = cli(capsys, "check", "--no-import", EXAMPLES.parent / "wipe_table.task")
+    assert wiping.code == 0  # skilldsl's own modules are still imported
+    assert cli(capsys, "check", tmp_path / "t.task").code == 0 and (tmp_path / "ran").exists()
