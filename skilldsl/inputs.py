@@ -13,12 +13,31 @@ from pathlib import Path
 
 import yaml
 
+from skilldsl.limits import MAX_INTEGER_DIGITS
+
 #: largest YAML settings file read (scenes, robots, skills) [bytes]
 MAX_YAML_BYTES = 1_000_000
 
 
 class NotARegularFile(OSError):
     """A path that exists but is a directory, FIFO, socket or device, or a file larger than allowed."""
+
+
+def is_dir(path) -> bool:
+    """Whether ``path`` is a directory; False, not an exception, for a name the OS cannot even look up
+    (too long, a component that is a file), which ``Path.is_dir`` raises for on Python 3.11."""
+    try:
+        return stat.S_ISDIR(os.stat(path).st_mode)
+    except (OSError, ValueError):
+        return False
+
+
+def is_file(path) -> bool:
+    """Whether ``path`` is a regular file (False for any name the OS cannot look up; see :func:`is_dir`)."""
+    try:
+        return stat.S_ISREG(os.stat(path).st_mode)
+    except (OSError, ValueError):
+        return False
 
 
 def read_regular_file(path, max_bytes: int) -> bytes:
@@ -39,13 +58,23 @@ def read_regular_file(path, max_bytes: int) -> bytes:
 
 class NoAliasLoader(yaml.SafeLoader):
     """YAML's safe loader refusing aliases (``*name``): they buy nothing in settings files and make "billion
-    laughs" documents that expand to gigabytes."""
+    laughs" documents that expand to gigabytes; and integers longer than MAX_INTEGER_DIGITS."""
 
     def compose_node(self, parent, index):
         if self.check_event(yaml.events.AliasEvent):
             raise yaml.composer.ComposerError(None, None, "YAML anchors and aliases are not supported here",
                                               self.peek_event().start_mark)
         return super().compose_node(parent, index)
+
+    def construct_yaml_int(self, node):
+        digits = len(node.value.replace("_", "").lstrip("+-"))
+        if digits > MAX_INTEGER_DIGITS:
+            raise yaml.constructor.ConstructorError(None, None, f"integer of {digits} digits (at most "
+                                                    f"{MAX_INTEGER_DIGITS})", node.start_mark)
+        return super().construct_yaml_int(node)
+
+
+NoAliasLoader.add_constructor("tag:yaml.org,2002:int", NoAliasLoader.construct_yaml_int)
 
 
 def load_yaml_file(path, loader: type[yaml.SafeLoader] = NoAliasLoader):

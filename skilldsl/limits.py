@@ -7,6 +7,9 @@ anything is allocated. The bounds are generous for robot skills: a motion of an 
 
 from __future__ import annotations
 
+#: longest integer in any input file [digits]: beyond 64-bit integers a number is a typo (thousands of digits end
+#: in Python's integer-conversion limit, hundreds overflow a float)
+MAX_INTEGER_DIGITS = 18
 #: sampling period of a generated or resampled motion [s]
 MIN_DT, MAX_DT = 1e-4, 1.0
 #: duration of a generated motion [s]

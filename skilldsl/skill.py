@@ -48,7 +48,7 @@ from skilldsl.demos.io import read_demo_bytes
 from skilldsl.encoders import Encoder, available_encoders, encoder_class, load_encoder, make_encoder
 from skilldsl.errors import ModelError, SkillError, UserError
 from skilldsl.geometry import Pose
-from skilldsl.inputs import MAX_YAML_BYTES, NoAliasLoader, read_regular_file
+from skilldsl.inputs import MAX_YAML_BYTES, NoAliasLoader, is_dir, is_file, read_regular_file
 from skilldsl.outputs import check_output, write_atomic
 
 SKILL_FILE = "skill.yaml"
@@ -100,9 +100,9 @@ class Skill:
         """Read ``path`` (a skill folder or its skill.yaml); raises :class:`SkillError` with path:line:col."""
         path = Path(path)
         file = path if path.name == SKILL_FILE or path.suffix in (".yaml", ".yml") else path / SKILL_FILE
-        if not file.parent.is_dir():
+        if not is_dir(file.parent):
             raise SkillError("skill folder not found", str(file.parent))
-        if not file.is_file():
+        if not is_file(file):
             raise SkillError(f"no {SKILL_FILE} in skill folder", str(file.parent))
         return _SkillReader(file).read()
 

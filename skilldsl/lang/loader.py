@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 
 from skilldsl.errors import UserError
-from skilldsl.inputs import NotARegularFile, read_regular_file
+from skilldsl.inputs import NotARegularFile, is_file, read_regular_file
 from skilldsl.lang import ast
 from skilldsl.lang.build import build_task
 from skilldsl.lang.errors import Reporter, TaskError
@@ -147,7 +147,7 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
         if outside:
             reporter.error(outside, include.span)
             continue
-        if not target.is_file():
+        if not is_file(target):
             reporter.error(f"included file not found: {include.path}", include.span)
             continue
         included = _parse_path(target, reporter, include.span)

@@ -16,12 +16,10 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Diagnostic, did_you_mean
+from skilldsl.limits import MAX_INTEGER_DIGITS
 
 #: Deepest bracket nesting accepted before parsing (the transformer recurses per level).
 MAX_NESTING = 64
-#: Longest integer literal [digits]: beyond 64-bit integers a number in a task is a typo (and thousands of
-#: digits end in Python's integer-conversion limit, hundreds overflow a float)
-MAX_INTEGER_DIGITS = 18
 
 
 class LiteralError(ValueError):

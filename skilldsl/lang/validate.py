@@ -9,6 +9,7 @@ import inspect
 from pathlib import Path
 
 from skilldsl.errors import UserError
+from skilldsl.inputs import is_dir, is_file
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expansion import check_expanded_size
@@ -94,7 +95,7 @@ def _encoder_class(name: str):
 def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
     """The loaded skill folder (:class:`skilldsl.skill.Skill`), or None with a diagnostic."""
     folder = base_dir / skill.path
-    if not skill.path or not folder.is_dir():
+    if not skill.path or not is_dir(folder):
         reporter.error(f"skill folder '{skill.path}' of skill '{skill.name}' not found "
                        f"(relative to {base_dir})", skill.span)
         return None
@@ -155,6 +156,6 @@ def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_d
         if names is not None and option.name not in names:
             reporter.unknown("BLS hyperparameter", option.name, option.span, names)
         checker.infer(option.value)
-    if policy.data is not None and not (base_dir / policy.data).is_file():
+    if policy.data is not None and not is_file(base_dir / policy.data):
         reporter.error(f"data file '{policy.data}' of policy '{policy.name}' not found (relative to {base_dir})",
                        policy.span)

@@ -16,7 +16,7 @@ from yaml.events import AliasEvent
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.raw import RawList, RawMap, RawScalar
-from skilldsl.lang.syntax import MAX_INTEGER_DIGITS
+from skilldsl.limits import MAX_INTEGER_DIGITS
 
 #: Deepest YAML nesting accepted (the composer recurses per level).
 MAX_DEPTH = 100

@@ -83,7 +83,7 @@ class KinematicRobot(Robot):
         self.scene_path = source
         self._home = _parse_pose(spec.get("home"), source, "home") if "home" in spec else DEFAULT_HOME
         self._pose = _parse_pose(spec["start"], source, "start") if "start" in spec else self._home
-        self.grasp_radius = float(spec.get("grasp_radius", 0.04))
+        self.grasp_radius = float(_parse_vector(spec.get("grasp_radius", 0.04), 1, source, "grasp_radius")[0])
         self._workspace = _parse_workspace(spec.get("workspace"), source)
         self._wrench = _parse_vector(spec.get("wrench", [0.0] * 6), 6, source, "wrench")
         self.markers: dict[int, SceneMarker] = _parse_markers(spec.get("markers") or {}, source)
@@ -287,7 +287,7 @@ def _read_scene(scene) -> tuple[dict, str | None]:
 def _parse_vector(value, size: int, source: str | None, what: str) -> np.ndarray:
     try:
         array = np.asarray(value, dtype=float).reshape(size)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise UserError(f"scene: {what} must be a list of {size} numbers, got {value!r}", source) from None
     if not np.all(np.isfinite(array)):
         raise UserError(f"scene: {what} must be finite, got {value!r}", source)

@@ -147,3 +147,21 @@ def test_tick_hz_out_of_bounds_is_invalid_input(tmp_path, capsys, monkeypatch):
     assert cli(capsys, "run", "sequence.task", "--robot", "kinematic", "--max-time", "inf").code == 2
 
 
+
+
+@pytest.mark.parametrize("text", ["grasp_radius: abc\n", f"grasp_radius: {'9' * 5000}\n",
+                                  f"markers: {{1: {{position: [{'9' * 400}, 0, 0]}}}}\n"],
+                         ids=["text-radius", "5000-digit-radius", "400-digit-position"])
+def test_scene_values_of_the_wrong_type_or_size_are_user_errors(tmp_path, text):
+    from skilldsl.robot.kinematic import KinematicRobot
+
+    (tmp_path / "scene.yaml").write_text(text)
+    with pytest.raises(UserError):
+        KinematicRobot(tmp_path / "scene.yaml")
+
+
+def test_a_path_too_long_for_the_os_is_a_diagnostic(tmp_path):
+    from skilldsl.lang.loader import check_file
+
+    (tmp_path / "t.task").write_text(f'task t\nskill s {{ path: "{"9" * 400}/reach" }}\ntree {{ wait(1 s) }}\n')
+    assert "not found" in check_file(tmp_path / "t.task")[0].message
