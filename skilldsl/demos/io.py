@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 import math
 from pathlib import Path
 
@@ -12,6 +13,7 @@ from skilldsl.demos.trajectory import Trajectory
 from skilldsl.errors import DemoError
 from skilldsl.inputs import NotARegularFile, read_regular_file
 from skilldsl.limits import MAX_DEMO_ROWS, MAX_DEMO_SPAN, MIN_DEMO_SPAN
+from skilldsl.outputs import write_atomic
 
 COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw", "gripper")
 MIN_SAMPLES = 10
@@ -77,10 +79,11 @@ def save_demo(trajectory: Trajectory, path) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     data = np.column_stack([trajectory.t, trajectory.position, trajectory.quaternion, trajectory.gripper])
-    with path.open("w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(COLUMNS)
-        writer.writerows([[repr(float(v)) for v in row] for row in data])
+    text = io.StringIO(newline="")
+    writer = csv.writer(text)
+    writer.writerow(COLUMNS)
+    writer.writerows([[repr(float(v)) for v in row] for row in data])
+    write_atomic(path, text.getvalue())
 
 
 def _gripper_full_scale(gripper_scale, path: Path) -> float:
