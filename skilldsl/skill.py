@@ -40,12 +40,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 from skilldsl.demos import DEFAULT_DT, Trajectory, load_demos
+from skilldsl.demos.io import read_demo_bytes
 from skilldsl.encoders import Encoder, available_encoders, encoder_class, load_encoder, make_encoder
 from skilldsl.errors import ModelError, SkillError, UserError
 from skilldsl.geometry import Pose
+from skilldsl.inputs import MAX_YAML_BYTES, NoAliasLoader, is_dir, is_file, read_regular_file
+from skilldsl.outputs import check_output, write_atomic
 
 SKILL_FILE = "skill.yaml"
 MODELS_FOLDER = "models"
@@ -54,8 +58,9 @@ GRIPPER_SCALES = ("unit", "xarm")
 NON_LEARNING_PARAMS = frozenset({"verbose"})
 
 
-class SkillYamlLoader(yaml.SafeLoader):
-    """YAML's safe loader that also reads ``1e-3`` as a number (YAML 1.2 floats; PyYAML's 1.1 needs ``1.0e-3``)."""
+class SkillYamlLoader(NoAliasLoader):
+    """YAML's safe loader without aliases that also reads ``1e-3`` as a number (YAML 1.2 floats; PyYAML's 1.1
+    needs ``1.0e-3``)."""
 
 
 SkillYamlLoader.add_implicit_resolver(
@@ -95,9 +100,9 @@ class Skill:
         """Read ``path`` (a skill folder or its skill.yaml); raises :class:`SkillError` with path:line:col."""
         path = Path(path)
         file = path if path.name == SKILL_FILE or path.suffix in (".yaml", ".yml") else path / SKILL_FILE
-        if not file.parent.is_dir():
+        if not is_dir(file.parent):
             raise SkillError("skill folder not found", str(file.parent))
-        if not file.is_file():
+        if not is_file(file):
             raise SkillError(f"no {SKILL_FILE} in skill folder", str(file.parent))
         return _SkillReader(file).read()
 
@@ -116,6 +121,12 @@ class Skill:
 
     def demo_files(self) -> list[Path]:
         return sorted((self.folder / self.demos_folder).glob("*.csv"))
+
+    def input_files(self) -> list[Path]:
+        """Every file of the skill a command reads: skill.yaml, the demonstrations, the models."""
+        models = self.folder / MODELS_FOLDER
+        cached = sorted(models.iterdir()) if models.is_dir() else []
+        return [self.folder / SKILL_FILE, *self.demo_files(), *cached]
 
     # --- models -------------------------------------------------------------------------------------------
     def model_path(self, encoder: str | None = None) -> Path:
@@ -143,7 +154,7 @@ class Skill:
         if not files:
             self.demos()  # raises the DemoError that explains what is missing
         for file in files:
-            digest.update(file.name.encode() + b"\0" + file.read_bytes() + b"\0")
+            digest.update(file.name.encode() + b"\0" + read_demo_bytes(file) + b"\0")
         return digest.hexdigest()
 
     def encoder(self, name: str | None = None, overrides: dict | None = None,
@@ -167,7 +178,7 @@ class Skill:
         encoder = None
         if self.recorded(name).get("fingerprint") == fingerprint and path.is_file():
             try:
-                encoder = load_encoder(path)
+                encoder = load_encoder(path, expected=name)
             except ModelError:
                 if not train_if_missing:
                     raise
@@ -185,17 +196,38 @@ class Skill:
         name = name or self.default_encoder
         params = self.encoder_params(name, overrides)
         fingerprint = self.fingerprint(name, overrides)
+        path = self._writable_model_path(name)
         try:
             encoder = make_encoder(name, **params).fit(self.demos())
         except (ValueError, TypeError) as exc:
             raise SkillError(f"cannot train encoder {name!r} with {params}: {exc}", str(self.folder)) from None
-        path = self.model_path(name)
+        not_finite = [key for key, array in encoder._learned_state().items() if not np.all(np.isfinite(array))]
+        if not_finite:
+            raise SkillError(f"training encoder {name!r} gave non-finite values ({', '.join(not_finite)}); the "
+                             "demonstrations are degenerate (too short, or without motion)", str(self.folder))
         encoder.save(path)
         record = {"encoder": name, "fingerprint": fingerprint, "params": params, "overrides": overrides or {},
                   "demos": [f.name for f in self.demo_files()]}
-        path.with_suffix(".json").write_text(json.dumps(record, indent=1, default=str) + "\n")
+        write_atomic(path.with_suffix(".json"), json.dumps(record, indent=1, default=str) + "\n")
         self._cache[name] = (fingerprint, encoder)
         return encoder, path
+
+    def _writable_model_path(self, name: str) -> Path:
+        """Where to save the model of ``name``, checked before training: the models folder must be a real
+        folder inside the skill folder (a link elsewhere would write outside it), the model not a folder."""
+        folder = self.folder / MODELS_FOLDER
+        if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
+            what = "a symbolic link" if folder.is_symlink() else "not a folder"
+            raise SkillError(f"{MODELS_FOLDER} is {what}; models are written only into a {MODELS_FOLDER} folder "
+                             "inside the skill folder", str(folder))
+        try:
+            folder.mkdir(exist_ok=True)
+        except OSError as error:
+            raise SkillError(f"cannot create the models folder: {error.strerror or error}", str(folder)) from None
+        path = self.model_path(name)
+        for target in (path, path.with_suffix(".json")):
+            check_output(target)
+        return path
 
     def recorded(self, name: str) -> dict:
         """What was recorded when the model of ``name`` was trained (fingerprint, params, overrides, demos);
@@ -210,8 +242,8 @@ class Skill:
     def generate(self, start: Pose, goal: Pose, encoder: str | None = None, duration: float | None = None,
                  dt: float | None = None, **skill_params) -> Trajectory:
         """A motion from ``start`` to ``goal`` with the skill's (or the given) encoder and default timing."""
-        return self.encoder(encoder).generate(start, goal, duration=duration or self.duration,
-                                              dt=dt or self.dt, **skill_params)
+        return self.encoder(encoder).generate(start, goal, duration=self.duration if duration is None else duration,
+                                              dt=self.dt if dt is None else dt, **skill_params)
 
 
 def check_hyperparameter(encoder: str, key: str, value: Any) -> None:
@@ -274,7 +306,7 @@ class _SkillReader:
 
     def read(self) -> Skill:
         try:
-            loader = SkillYamlLoader(self.file.read_text())
+            loader = SkillYamlLoader(read_regular_file(self.file, MAX_YAML_BYTES).decode("utf-8-sig"))
             try:
                 root = loader.get_single_node()
                 data = loader.construct_document(root) if root is not None else None

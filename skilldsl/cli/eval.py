@@ -18,13 +18,12 @@ in the outcomes), 2 for invalid input, 130 when interrupted (143 for SIGTERM).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import signal
 import sys
 from pathlib import Path
 
-from skilldsl.errors import UserError
+from skilldsl.errors import Terminated, UserError
 from skilldsl.evaluation.splits import DEFAULT_SPLIT, SPLITS
 
 #: what a report says about the scenes it ran on
@@ -180,13 +179,12 @@ def run(args) -> int:
         if recording:
             specs = with_recording(specs, out / "replays" / campaign.name)
         results = episode_log_path(out, campaign.name)
-        try:
-            with _sigterm_interrupts():
-                outcomes = run_campaign(specs, campaign.episode, workers=args.workers,
-                                        progress=False if args.no_progress else None, description=campaign.name,
-                                        backend=args.backend, address=args.address, results=results,
-                                        fresh=args.fresh)
-        except (KeyboardInterrupt, Terminated) as stop:
+        try:   # SIGTERM arrives as Terminated, a KeyboardInterrupt (the handler of skilldsl.cli.main)
+            outcomes = run_campaign(specs, campaign.episode, workers=args.workers,
+                                    progress=False if args.no_progress else None, description=campaign.name,
+                                    backend=args.backend, address=args.address, results=results,
+                                    fresh=args.fresh)
+        except KeyboardInterrupt as stop:
             print(f"skilldsl eval: interrupted; the finished episodes of {campaign.name} are in {results}: run the "
                   "same command again to resume", file=sys.stderr)
             return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
@@ -238,27 +236,6 @@ def canonical_command(args, settings) -> list[str]:
 def episode_log_path(out: Path, campaign: str) -> Path:
     """The results file of ``campaign`` in ``out`` (:mod:`skilldsl.evaluation.episode_log`)."""
     return out / f"{campaign}.episodes.jsonl"
-
-
-class Terminated(BaseException):
-    """SIGTERM arrived during a campaign (not an Exception: no episode may catch it as its own error)."""
-
-
-@contextlib.contextmanager
-def _sigterm_interrupts():
-    """SIGTERM stops the campaign like Ctrl-C does (in the main thread; elsewhere signals are not ours)."""
-    def terminate(signum, frame):
-        raise Terminated()
-
-    try:
-        previous = signal.signal(signal.SIGTERM, terminate)
-    except ValueError:     # not the main thread
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 def _demonstrations(target, out: Path):

@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 
 from skilldsl.errors import UserError
+from skilldsl.inputs import NotARegularFile, is_file, read_regular_file
 from skilldsl.lang import ast
 from skilldsl.lang.build import build_task
 from skilldsl.lang.errors import Reporter, TaskError
@@ -20,8 +21,9 @@ from skilldsl.lang.validate import validate
 from skilldsl.lang.yaml_front import parse_yaml_text
 
 SUFFIXES = {".task": "task", ".yaml": "yaml", ".yml": "yaml"}
-#: Largest task file read [bytes]; larger ones are refused rather than parsed.
-MAX_BYTES = 4_000_000
+#: Largest task file read [bytes]; larger ones are refused rather than parsed. The shipped tasks are 2-4 kB;
+#: parsing costs ~0.2 ms per tree node, so this bounds `check` to seconds (a 3.8 MB file took over a minute).
+MAX_BYTES = 512_000
 #: Deepest chain of includes.
 MAX_INCLUDE_DEPTH = 16
 
@@ -33,15 +35,15 @@ def syntax_of(path: str | Path) -> str | None:
 
 def _read(path: Path, reporter: Reporter, span: ast.Span | None = None) -> str | None:
     try:
-        data = path.read_bytes()
+        data = read_regular_file(path, MAX_BYTES)
     except FileNotFoundError:
         reporter.error(f"file not found: {path}", span)
         return None
+    except NotARegularFile as error:
+        reporter.error(str(error), span or ast.Span(str(path), 1, 1))
+        return None
     except OSError as error:
         reporter.error(f"cannot read {path}: {error.strerror or error}", span)
-        return None
-    if len(data) > MAX_BYTES:
-        reporter.error(f"file larger than {MAX_BYTES} bytes", ast.Span(str(path), 1, 1))
         return None
     if b"\0" in data:
         reporter.error("not a text file (contains NUL bytes)", ast.Span(str(path), 1, 1))
@@ -105,14 +107,18 @@ def _parse_path(path: Path, reporter: Reporter, span: ast.Span | None = None) ->
     return None if text is None else parse_text(text, str(path), reporter, syntax)
 
 
-def load_task(path: str | Path) -> ast.Task:
-    """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files."""
+def load_task(path: str | Path, trusted: bool = True) -> ast.Task:
+    """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files.
+
+    ``import MODULE`` runs the module's code. For an untrusted file (``trusted=False``, ``check
+    --no-import``) only skilldsl's own modules are imported; any other import is an error.
+    """
     reporter = Reporter()
     path = Path(path)
     task = _parse_path(path, reporter)
     if task is not None:
         task = _merge_includes(task, path, reporter, [path.resolve()])
-        import_modules(task, reporter)
+        import_modules(task, reporter, trusted)
         validate(task, reporter, path.parent)
     reporter.raise_if_errors()
     if task is None:
@@ -137,7 +143,11 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
         if len(stack) >= MAX_INCLUDE_DEPTH:
             reporter.error(f"includes nested deeper than {MAX_INCLUDE_DEPTH}", include.span)
             continue
-        if not target.is_file():
+        outside = _outside_project(include.path, resolved, stack[0].parent)
+        if outside:
+            reporter.error(outside, include.span)
+            continue
+        if not is_file(target):
             reporter.error(f"included file not found: {include.path}", include.span)
             continue
         included = _parse_path(target, reporter, include.span)
@@ -152,9 +162,24 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
     return dataclasses.replace(task, **{n: (*merged[n], *getattr(task, n)) for n in _DECLARATIONS})
 
 
-def import_modules(task: ast.Task, reporter: Reporter) -> None:
-    """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics."""
+def _outside_project(written: str, resolved: Path, project: Path) -> str | None:
+    """Why an include may not be read, or None. Includes stay inside the main task file's folder (links
+    followed): a task from elsewhere must not make skilldsl read, and quote in diagnostics, system files."""
+    if os.path.isabs(written):
+        return f"include by absolute path: {written} (write a path relative to the including file)"
+    if not resolved.is_relative_to(project):
+        return f"included file {written} is outside the task's folder {project} (it resolves to {resolved})"
+    return None
+
+
+def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> None:
+    """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics.
+    Unless ``trusted``, modules outside the skilldsl package are not imported but reported."""
     for item in task.imports:
+        if not trusted and item.module.split(".")[0] != "skilldsl":
+            reporter.error(f"module '{item.module}' not imported (--no-import): importing runs its code; without "
+                           "it the conditions and actions it registers cannot be checked", item.span)
+            continue
         try:
             importlib.import_module(item.module)
         except ModuleNotFoundError as error:
@@ -174,6 +199,17 @@ def _rebase(task: ast.Task, folder: Path, base: Path) -> ast.Task:
     skills = tuple(dataclasses.replace(s, path=rel(s.path)) for s in task.skills)
     policies = tuple(dataclasses.replace(p, data=rel(p.data)) if p.data else p for p in task.policies)
     return dataclasses.replace(task, skills=skills, policies=policies)
+
+
+def source_files(task: ast.Task) -> list[str]:
+    """The files a loaded ``task`` was read from: its own and those of its includes."""
+    files = [task.path] if task.path else []
+    for name in _DECLARATIONS:
+        for declaration in getattr(task, name):
+            path = declaration.span.path if declaration.span is not None else None
+            if path and path not in files:
+                files.append(path)
+    return files
 
 
 def check_file(path: str | Path) -> list:

@@ -36,6 +36,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from skilldsl.demos import Trajectory
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
+from skilldsl.inputs import load_yaml_file
 from skilldsl.robot.base import (
     MarkerObservation,
     MotionRefused,
@@ -82,7 +83,7 @@ class KinematicRobot(Robot):
         self.scene_path = source
         self._home = _parse_pose(spec.get("home"), source, "home") if "home" in spec else DEFAULT_HOME
         self._pose = _parse_pose(spec["start"], source, "start") if "start" in spec else self._home
-        self.grasp_radius = float(spec.get("grasp_radius", 0.04))
+        self.grasp_radius = float(_parse_vector(spec.get("grasp_radius", 0.04), 1, source, "grasp_radius")[0])
         self._workspace = _parse_workspace(spec.get("workspace"), source)
         self._wrench = _parse_vector(spec.get("wrench", [0.0] * 6), 6, source, "wrench")
         self.markers: dict[int, SceneMarker] = _parse_markers(spec.get("markers") or {}, source)
@@ -261,7 +262,7 @@ def _read_scene(scene) -> tuple[dict, str | None]:
         return scene, None
     path = Path(scene)
     try:
-        spec = yaml.safe_load(path.read_text())
+        spec = load_yaml_file(path)
     except FileNotFoundError:
         raise UserError("scene file not found", str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -286,7 +287,7 @@ def _read_scene(scene) -> tuple[dict, str | None]:
 def _parse_vector(value, size: int, source: str | None, what: str) -> np.ndarray:
     try:
         array = np.asarray(value, dtype=float).reshape(size)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise UserError(f"scene: {what} must be a list of {size} numbers, got {value!r}", source) from None
     if not np.all(np.isfinite(array)):
         raise UserError(f"scene: {what} must be finite, got {value!r}", source)
