@@ -15,9 +15,8 @@ from typing import Any
 
 from skilldsl.errors import UserError
 from skilldsl.robot.base import Robot
+from skilldsl.run_defaults import ROBOTS
 from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, RunResult, run
-
-ROBOTS = ("kinematic", "pybullet")
 
 #: Task-specific simulated cells: a plugin module that a task imports (``import skilldsl.wiping``) may
 #: register a runner that builds its own world (tool, parts, zone) for ``skilldsl run``. The runner is called

@@ -10,9 +10,12 @@ angle): scipy's per-call overhead (~25 us) made them a third of an episode's run
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.spatial.transform import Rotation
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
 
 IDENTITY_QUATERNION = np.array([0.0, 0.0, 0.0, 1.0])
 
@@ -43,6 +46,8 @@ def quaternion_log(q: np.ndarray, reference: np.ndarray | None = None) -> np.nda
     The relative rotation is taken in the hemisphere of the identity so that the result is the shortest
     rotation (norm <= pi).
     """
+    from scipy.spatial.transform import Rotation
+
     q = np.atleast_2d(q)
     rel = Rotation.from_quat(q)
     if reference is not None:
@@ -52,6 +57,8 @@ def quaternion_log(q: np.ndarray, reference: np.ndarray | None = None) -> np.nda
 
 def quaternion_exp(r: np.ndarray, reference: np.ndarray | None = None) -> np.ndarray:
     """Inverse of :func:`quaternion_log`: unit quaternions ref * exp(r) for rotation vectors ``r`` (N, 3)."""
+    from scipy.spatial.transform import Rotation
+
     rot = Rotation.from_rotvec(np.atleast_2d(r))
     if reference is not None:
         rot = Rotation.from_quat(reference) * rot
@@ -143,11 +150,15 @@ class Pose:
     @classmethod
     def from_matrix(cls, matrix: np.ndarray) -> Pose:
         """Pose from a 4x4 homogeneous transform."""
+        from scipy.spatial.transform import Rotation
+
         matrix = np.asarray(matrix, dtype=float)
         return cls(matrix[:3, 3], Rotation.from_matrix(matrix[:3, :3]).as_quat())
 
     @property
     def rotation(self) -> Rotation:
+        from scipy.spatial.transform import Rotation
+
         return Rotation.from_quat(self.quaternion)
 
     def as_matrix(self) -> np.ndarray:
@@ -180,6 +191,8 @@ class Pose:
 
     def rotated(self, axis, angle_rad: float, frame: str = "local") -> Pose:
         """Pose rotated by ``angle_rad`` about ``axis``, an axis of its own frame (``local``) or of the world."""
+        from scipy.spatial.transform import Rotation
+
         axis = np.asarray(axis, dtype=float).reshape(3)
         delta = Rotation.from_rotvec(axis / np.linalg.norm(axis) * angle_rad)
         rotation = self.rotation * delta if frame == "local" else delta * self.rotation

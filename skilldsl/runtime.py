@@ -32,10 +32,9 @@ from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import RunContext
 from skilldsl.robot.base import Robot
+from skilldsl.run_defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ
 
 Status = py_trees.common.Status
-DEFAULT_TICK_HZ = 50.0
-DEFAULT_MAX_TIME = 600.0
 
 
 @dataclass

@@ -18,8 +18,6 @@ from pathlib import Path
 
 from skilldsl.cli.train import selected_encoders
 from skilldsl.errors import UserError
-from skilldsl.reproduction import format_table, plot_reproductions, reproduce
-from skilldsl.skill import Skill
 
 DESCRIPTION = ("Reproduce every demonstration of a skill from its "
                "own start and goal and print the reproduction metrics.")
@@ -40,6 +38,9 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from skilldsl.reproduction import format_table, plot_reproductions, reproduce
+    from skilldsl.skill import Skill
+
     skill = Skill.load(args.skill_dir)
     report = reproduce(skill, selected_encoders(args.encoder, skill), align=args.align)
     if args.json:

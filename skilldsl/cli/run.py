@@ -9,11 +9,13 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import TYPE_CHECKING
 
-from skilldsl import api
-from skilldsl.api import ROBOTS
 from skilldsl.errors import UserError
-from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, NodeOutcome
+from skilldsl.run_defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS
+
+if TYPE_CHECKING:
+    from skilldsl.runtime import NodeOutcome
 
 EXIT_OK, EXIT_FAILED = 0, 1
 
@@ -62,6 +64,7 @@ def _print_outcome(outcome: NodeOutcome) -> None:
 
 
 def run(args) -> int:
+    from skilldsl import api
     from skilldsl.lang.loader import apply_overrides
 
     task = api.load_task(args.file)

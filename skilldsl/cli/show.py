@@ -9,11 +9,12 @@ from __future__ import annotations
 import shutil
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import py_trees
-
-from skilldsl import api
 from skilldsl.errors import UserError
+
+if TYPE_CHECKING:
+    import py_trees
 
 FORMATS = ("ascii", "unicode", "dot", "png")
 
@@ -29,6 +30,8 @@ def register(subparsers) -> None:
 
 def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
     """The tree in format ``fmt``: text for ascii/unicode/dot, PNG bytes for png."""
+    import py_trees
+
     if fmt == "ascii":
         return py_trees.display.ascii_tree(root)
     if fmt == "unicode":
@@ -43,6 +46,8 @@ def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
 
 
 def run(args) -> int:
+    from skilldsl import api
+
     if args.format == "png" and not args.output:
         raise UserError("--format png needs -o OUT.png")
     task = api.load_task(args.file)

@@ -9,8 +9,6 @@ encoders work in.
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import gaussian_filter1d
-from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos.trajectory import Trajectory
 from skilldsl.geometry import enforce_hemisphere, normalize_quaternions, quaternion_exp, quaternion_log
@@ -34,6 +32,8 @@ def resample(trajectory: Trajectory, dt: float = DEFAULT_DT) -> Trajectory:
         return trajectory  # already on the grid (recorded at the target rate): nothing to interpolate
     position = np.column_stack([np.interp(grid, trajectory.t, trajectory.position[:, k]) for k in range(3)])
     gripper = np.interp(grid, trajectory.t, trajectory.gripper)
+    from scipy.spatial.transform import Rotation, Slerp
+
     quaternion = Slerp(trajectory.t, Rotation.from_quat(trajectory.quaternion))(grid).as_quat()
     return Trajectory(grid, position, quaternion, gripper)
 
@@ -55,6 +55,8 @@ def smooth(trajectory: Trajectory, sigma_s: float) -> Trajectory:
 
     End points are kept so that start and goal are not pulled inwards.
     """
+    from scipy.ndimage import gaussian_filter1d
+
     if sigma_s <= 0:
         return trajectory
     dt = float(np.median(np.diff(trajectory.t)))
@@ -90,4 +92,6 @@ def from_state(t: np.ndarray, state: np.ndarray, gripper: np.ndarray, reference:
 
 def mean_quaternion(quaternions: np.ndarray) -> np.ndarray:
     """Average orientation of unit quaternions (N, 4) (the chordal L2 mean, sign-invariant)."""
+    from scipy.spatial.transform import Rotation
+
     return Rotation.from_quat(np.atleast_2d(quaternions)).mean().as_quat()

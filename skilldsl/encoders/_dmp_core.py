@@ -23,8 +23,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import expm
-from scipy.signal import lfilter
 
 #: samples at rest prepended to a demonstration before differentiating it
 _REST_BEFORE = 2
@@ -145,6 +143,8 @@ def discretize(tau: float, alpha_z: float, beta_z: float, dt: float) -> tuple[np
         z' = [[0, 1], [-alpha_z beta_z / tau^2, -alpha_z / tau]] z + [0, 1 / tau^2] f
         z_{k+1} = Phi z_k + Gamma f_k
     """
+    from scipy.linalg import expm
+
     a = np.array([[0.0, 1.0], [-alpha_z * beta_z / tau**2, -alpha_z / tau]])
     block = np.zeros((3, 3))
     block[:2, :2] = a
@@ -162,6 +162,8 @@ def integrate(start: np.ndarray, goal: np.ndarray, force: np.ndarray, tau: float
     det(I - Phi q^-1) = 1 - tr(Phi) q^-1 + det(Phi) q^-2; the filters start at k = 2 from the first two
     states, computed directly, so no step runs backwards in time (which would be unstable when dt >> tau).
     """
+    from scipy.signal import lfilter  # imported here: scipy.signal takes a second to import
+
     phi, gamma = discretize(tau, alpha_z, beta_z, dt)
     a = np.array([1.0, -np.trace(phi), np.linalg.det(phi)])
     states = np.empty((2, *force.shape))  # [x - g, x'] at every sample

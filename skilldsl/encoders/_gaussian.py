@@ -19,7 +19,6 @@ Everything is vectorised over query points: a mixture of ``K`` Gaussians in ``D`
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import logsumexp
 
 #: smallest eigenvalue kept in covariances returned by this module (units of the data squared)
 EIGEN_FLOOR = 0.0
@@ -144,6 +143,8 @@ def log_responsibilities(weights: np.ndarray, means_in: np.ndarray, covariances_
 
     Never underflows to 0/0, even far from every component.
     """
+    from scipy.special import logsumexp
+
     with np.errstate(divide="ignore"):
         log_joint = np.log(weights)[None, :] + log_gaussian(x, means_in, covariances_in)
     return log_joint - logsumexp(log_joint, axis=1, keepdims=True)

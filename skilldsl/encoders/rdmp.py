@@ -35,7 +35,6 @@ Degenerate cases (all deterministic):
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import register_encoder
@@ -64,6 +63,8 @@ def minimal_rotation(n_from: np.ndarray, n_to: np.ndarray) -> np.ndarray:
 
     Parallel: identity. Antiparallel: a half turn about :func:`perpendicular_closest_to` ``n_from``.
     """
+    from scipy.spatial.transform import Rotation
+
     axis = np.cross(n_from, n_to)
     sin = np.linalg.norm(axis)
     cos = float(np.dot(n_from, n_to))

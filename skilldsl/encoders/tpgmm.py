@@ -30,7 +30,6 @@ start pose and ends exactly at the goal pose.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _gaussian
@@ -46,6 +45,8 @@ COVARIANCE_JITTER = 1e-12
 
 def frame_transform(pose_state: np.ndarray, reference_quaternion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Affine map (A (6, 6), b (6,)) of the task frame at the 6-D pose ``pose_state`` (see module docs)."""
+    from scipy.spatial.transform import Rotation
+
     relative = Rotation.from_rotvec(pose_state[3:])
     world = Rotation.from_quat(reference_quaternion) * relative
     a = np.zeros((STATE_DIM, STATE_DIM))

@@ -1,0 +1,12 @@
+"""Defaults of a run, shared by the interpreter and the command line.
+
+A module of its own so that ``skilldsl run --help`` can show them without importing the interpreter
+(py_trees, the encoders, the robots).
+"""
+
+#: Robots ``skilldsl run --robot`` and :func:`skilldsl.run_task` accept.
+ROBOTS = ("kinematic", "pybullet")
+#: Tick frequency of the tree [Hz of robot time].
+DEFAULT_TICK_HZ = 50.0
+#: Robot-time limit of a run [s]; the tree is halted when it is reached.
+DEFAULT_MAX_TIME = 600.0
