@@ -103,7 +103,7 @@ class GCBC(Encoder):
 
     def _train(self, x: np.ndarray, y: np.ndarray):
         """Adam on the MSE; returns per-layer weights and biases (float32 numpy) and the per-epoch loss."""
-        import torch
+        torch = _import_torch()
         from tqdm import tqdm
 
         previous_threads = torch.get_num_threads()
@@ -233,6 +233,18 @@ def _tolerance_ratio(state: np.ndarray, goal: np.ndarray, tolerances: np.ndarray
     rotation-vector error / orientation tolerance [rad]); the goal is reached when this is <= 1."""
     errors = np.array([np.linalg.norm(state[:3] - goal[:3]), np.linalg.norm(state[3:] - goal[3:])])
     return float(np.max(errors / tolerances))
+
+
+def _import_torch():
+    """torch, an optional dependency (``skilldsl[gcbc]``): only training needs it, not loading or rollouts."""
+    try:
+        import torch
+    except ModuleNotFoundError as error:
+        if error.name != "torch":
+            raise
+        raise UserError("training a gcbc model needs torch, which is not installed: "
+                        "pip install 'skilldsl[gcbc]' (or choose another encoder: dmp, rdmp, gmr, tpgmm)") from None
+    return torch
 
 
 def _train_epoch(torch, network, optimiser, inputs, targets, batch_size: int, generator) -> float:
