@@ -11,10 +11,12 @@ import argparse
 import importlib
 import sys
 
+from skilldsl.cli import console, options
 from skilldsl.errors import UserError
 
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
 SUBCOMMAND_MODULES = ("check", "show", "fmt", "train", "reproduce", "run", "demos", "eval")
+SUBCOMMAND_MODULES += ("init", "completion", "lsp")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -27,6 +29,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="skilldsl", description="Compose robot skills learned from demonstration into tasks.")
+    options.add_global_options(parser)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
     for name in SUBCOMMAND_MODULES:
@@ -37,12 +40,14 @@ def build_parser() -> argparse.ArgumentParser:
                 raise
             continue
         module.register(subparsers)
+        options.finish_subcommand(subparsers.choices[name], module)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
+        console.configure_logging(options.verbosity(args))
         return int(args.handler(args) or 0)
     except UserError as error:
         _print_error(error)
@@ -60,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _print_error(error: UserError) -> None:
     render = getattr(error, "render", None)
-    print(render() if callable(render) else str(error), file=sys.stderr)
+    print(console.paint_diagnostics(render() if callable(render) else str(error), sys.stderr), file=sys.stderr)
 
 
 if __name__ == "__main__":

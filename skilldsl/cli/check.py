@@ -6,18 +6,30 @@ exit code 0 when all are valid, 2 otherwise.
 
 from __future__ import annotations
 
+import json
 import sys
 
+from skilldsl.cli.console import paint, paint_diagnostics
+from skilldsl.cli.diagnostics_json import diagnostic_record, user_error_record
+from skilldsl.errors import UserError
 from skilldsl.lang.errors import TaskError
 from skilldsl.lang.loader import load_task
 
 EXIT_INVALID = 2
+EXAMPLES = """
+skilldsl check tasks/pour_drink.task                 # path: ok, or every error as path:line:col
+skilldsl check tasks/*.task tasks/*.yaml             # several files; exit 2 if any is invalid
+skilldsl check --format json tasks/pour_drink.task   # a JSON list of diagnostics (for editors, CI)
+"""
 
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("check", help="validate task files (.task, .yaml)",
                                    description="Validate task files: every error as path:line:col.")
     parser.add_argument("files", nargs="+", metavar="FILE", help="task files to check")
+    parser.add_argument("--format", choices=("text", "json"), default="text",
+                        help="text (default: path: ok, or each diagnostic with its line) or json (one list "
+                             "of diagnostics with path, line, column, end_line, end_column, severity, message)")
     parser.set_defaults(handler=run)
 
 
@@ -26,15 +38,30 @@ def check_one(path: str) -> bool:
     try:
         load_task(path)
     except TaskError as error:
-        print(error.render(), file=sys.stderr)
+        print(paint_diagnostics(error.render(), sys.stderr), file=sys.stderr)
         return False
     except (RecursionError, MemoryError):
         print(f"{path}: error: input too large or too deeply nested", file=sys.stderr)
         return False
-    print(f"{path}: ok")
+    print(f"{path}: {paint('ok', 'green', sys.stdout)}")
     return True
 
 
+def diagnostics_json(path: str) -> list[dict]:
+    """Every diagnostic of one file as a JSON record (see :mod:`skilldsl.cli.diagnostics_json`)."""
+    try:
+        load_task(path)
+    except TaskError as error:
+        return [diagnostic_record(d, path) for d in error.diagnostics]
+    except (RecursionError, MemoryError):
+        return [user_error_record(UserError("input too large or too deeply nested", path), path)]
+    return []
+
+
 def run(args) -> int:
+    if args.format == "json":
+        records = [record for path in args.files for record in diagnostics_json(path)]
+        print(json.dumps(records, indent=1))
+        return EXIT_INVALID if any(r["severity"] == "error" for r in records) else 0
     results = [check_one(path) for path in args.files]
     return 0 if all(results) else EXIT_INVALID

@@ -7,12 +7,17 @@ files already there. Deterministic for a given ``--seed``. Progress goes to stde
 
 from __future__ import annotations
 
+import json
 import sys
 from pathlib import Path
 
 from skilldsl.errors import UserError
 
 EXIT_OK = 0
+EXAMPLES = """
+skilldsl demos generate pick                         # the study's 9 demonstrations into skills/pick/demos
+skilldsl demos generate pour --count 3 --seed 1 --out /tmp/pour_demos
+"""
 
 
 def register(subparsers) -> None:
@@ -31,6 +36,8 @@ def register(subparsers) -> None:
     generate.add_argument("--particles", type=int, default=None, metavar="N",
                           help="particles in the container (default: the cell's)")
     generate.add_argument("--quiet", action="store_true", help="no progress bar")
+    generate.add_argument("--json", action="store_true",
+                          help="print one JSON list: path, duration, samples, scene and attempts per recording")
     generate.set_defaults(handler=run)
 
 
@@ -70,9 +77,16 @@ def run(args) -> int:
             raise UserError(str(error)) from None
     for old in out.glob("*.csv"):
         old.unlink()
+    records = []
     for index, demo in enumerate(demos):
         path = out / f"demo_{index + 1:02d}.csv"
         save_demo(demo.trajectory, path)
+        records.append({"path": str(path), "duration": demo.trajectory.duration, "samples": len(demo.trajectory.t),
+                        "scene": demo.scene, "attempts": demo.attempts})
+        if args.json:
+            continue
         print(f"{path}: {demo.trajectory.duration:5.2f} s, {len(demo.trajectory.t)} samples, scene {demo.scene}"
               f"{'' if demo.attempts == 1 else f' ({demo.attempts} attempts)'}")
+    if args.json:
+        print(json.dumps(records, indent=1, default=str))
     return EXIT_OK

@@ -22,6 +22,11 @@ from skilldsl.errors import UserError
 EXIT_OK, EXIT_EPISODE_ERRORS = 0, 1
 DEFAULT_OUT = "eval"
 REFERENCE_TASK = Path("tasks") / "pour_drink.task"
+EXAMPLES = """
+skilldsl eval tasks/pour_drink.task --trials 5 --scenes 5 --disturbed 2   # a small campaign
+skilldsl eval skills/pick --encoders dmp,gmr --campaign generalisation --workers 2
+skilldsl eval tasks/peg_ring.task --trials 100 --out eval/peg
+"""
 
 
 def register(subparsers) -> None:

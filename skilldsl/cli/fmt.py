@@ -11,6 +11,11 @@ from skilldsl.errors import UserError
 from skilldsl.lang.format import to_task, to_yaml
 from skilldsl.lang.loader import parse_file, syntax_of
 
+EXAMPLES = """
+skilldsl fmt tasks/pour_drink.task                   # re-print in the grammar syntax
+skilldsl fmt tasks/pour_drink.task --to yaml -o pour_drink.yaml   # convert to YAML
+"""
+
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("fmt", help="format or convert a task file (.task <-> .yaml)",

@@ -21,6 +21,11 @@ from skilldsl.errors import UserError
 
 DESCRIPTION = ("Reproduce every demonstration of a skill from its "
                "own start and goal and print the reproduction metrics.")
+EXAMPLES = """
+skilldsl reproduce skills/pick                       # the table for the skill's encoder
+skilldsl reproduce skills/pick --encoder all --plot pick.png
+skilldsl reproduce skills/pour --encoder dmp --align time --json
+"""
 
 
 def register(subparsers) -> None:

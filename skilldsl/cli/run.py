@@ -8,9 +8,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from typing import TYPE_CHECKING
 
+from skilldsl.cli.console import paint_status
 from skilldsl.errors import UserError
 from skilldsl.run_defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS
 
@@ -18,6 +20,13 @@ if TYPE_CHECKING:
     from skilldsl.runtime import NodeOutcome
 
 EXIT_OK, EXIT_FAILED = 0, 1
+log = logging.getLogger(__name__)
+EXAMPLES = """
+skilldsl run tasks/pour_drink.task                   # the simulated xArm6 cell, headless
+skilldsl run tasks/pour_drink.task --robot kinematic --scene scene.yaml   # a dry run, marker poses from a file
+skilldsl run tasks/pour_drink.task --param container=3 --seed 2 --trace run.jsonl
+skilldsl run tasks/wipe_table.task --disturb at=6,duration=1.5,force=40
+"""
 
 
 def register(subparsers) -> None:
@@ -59,8 +68,8 @@ def _print_outcome(outcome: NodeOutcome) -> None:
     if outcome.kind != "skill" and outcome.status == "SUCCESS":
         return
     name = outcome.node.rsplit("/", 1)[-1]
-    print(f"  {name:<24} {outcome.status:<8} {outcome.start:7.2f}-{outcome.end:.2f} s  {outcome.message}",
-          flush=True)
+    status = paint_status(outcome.status, sys.stdout, 8)
+    print(f"  {name:<24} {status} {outcome.start:7.2f}-{outcome.end:.2f} s  {outcome.message}", flush=True)
 
 
 def run(args) -> int:
@@ -82,8 +91,7 @@ def run(args) -> int:
         model = (binding.folder.resolve(), binding.encoder_name)
         if model not in announced and binding.needs_training():
             announced.add(model)
-            print(f"skill {name}: training {binding.encoder_name} on first use (cached in "
-                  f"{binding.folder})", file=sys.stderr, flush=True)
+            log.info(f"skill {name}: training {binding.encoder_name} on first use (cached in {binding.folder})")
     if not args.json:
         print(f"task {task.name} on the {args.robot} robot", flush=True)
     try:
@@ -92,7 +100,7 @@ def run(args) -> int:
                           listener=None if args.json else _print_outcome)
     except KeyboardInterrupt:
         if args.trace:
-            print(f"trace: {args.trace}", file=sys.stderr)
+            log.info(f"trace: {args.trace}")
         raise
     except (OSError, ValueError) as error:  # e.g. an unwritable trace path
         raise UserError(str(error)) from None
@@ -100,7 +108,8 @@ def run(args) -> int:
         print(json.dumps(result.to_dict(), indent=1))
     else:
         reason = f" ({result.reason})" if result.reason else ""
-        print(f"task {task.name}: {result.status}{reason} after {result.duration:.2f} s of robot time, "
+        status = paint_status(result.status, sys.stdout)
+        print(f"task {task.name}: {status}{reason} after {result.duration:.2f} s of robot time, "
               f"{result.ticks} ticks, {result.wall_time:.2f} s wall time")
         if args.trace:
             print(f"trace: {args.trace}")

@@ -17,6 +17,10 @@ if TYPE_CHECKING:
     import py_trees
 
 FORMATS = ("ascii", "unicode", "dot", "png")
+EXAMPLES = """
+skilldsl show tasks/pour_drink.task                  # the tree as unicode text
+skilldsl show tasks/pour_drink.task --format png -o tree.png   # rendered by Graphviz
+"""
 
 
 def register(subparsers) -> None:

@@ -9,6 +9,8 @@ command prints where. ``--set`` values are YAML scalars (``epochs=200``, ``hidde
 from __future__ import annotations
 
 import argparse
+import json
+import logging
 
 import yaml
 
@@ -16,8 +18,15 @@ from skilldsl.encoders import available_encoders, encoder_class
 from skilldsl.errors import UserError
 from skilldsl.skill import Skill, check_hyperparameter, yaml_value
 
+log = logging.getLogger(__name__)
 DESCRIPTION = ("Train a skill's motion encoders on its demonstrations "
                "and save the models into the skill folder.")
+EXAMPLES = """
+skilldsl train skills/pick                           # the skill's own encoder (skill.yaml)
+skilldsl train skills/pick --encoder all             # every encoder
+skilldsl train skills/pour --encoder gmr --set n_components=8
+skilldsl train skills/pick --encoder gcbc --set gcbc.epochs=200   # needs pip install 'skilldsl[gcbc]'
+"""
 
 
 def register(subparsers) -> None:
@@ -28,6 +37,8 @@ def register(subparsers) -> None:
                         help="encoder to train (default: the skill's encoder; 'all' for every encoder)")
     parser.add_argument("--set", dest="settings", action="append", default=[], metavar="KEY=VALUE",
                         help="override a hyperparameter (YAML value; KEY or ENCODER.KEY); repeatable")
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON list: encoder, skill, demonstrations and model path per model")
     parser.set_defaults(handler=run)
 
 
@@ -35,9 +46,16 @@ def run(args: argparse.Namespace) -> int:
     skill = Skill.load(args.skill_dir)
     names = selected_encoders(args.encoder, skill)
     overrides = parse_settings(args.settings, names)
+    trained = []
     for name in names:
+        log.debug(f"training {name} on {skill.folder} with overrides {overrides.get(name) or {}}")
         encoder, path = skill.train(name, overrides.get(name))
-        print(f"trained {name} for skill {skill.name!r} on {len(skill.demo_files())} demonstrations -> {path}")
+        trained.append({"encoder": name, "skill": skill.name, "demonstrations": len(skill.demo_files()),
+                        "model": str(path)})
+        if not args.json:
+            print(f"trained {name} for skill {skill.name!r} on {len(skill.demo_files())} demonstrations -> {path}")
+    if args.json:
+        print(json.dumps(trained, indent=1))
     return 0
 
 

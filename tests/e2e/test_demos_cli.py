@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -16,10 +17,13 @@ def _generate(*args, cwd):
 
 
 def test_generate_writes_valid_50_hz_demonstrations_deterministically(tmp_path):
-    runs = [_generate("pour", "--count", "1", "--seed", "4", "--out", str(tmp_path / name), cwd=tmp_path)
-            for name in ("a", "b")]
+    runs = [_generate("pour", "--count", "1", "--seed", "4", "--out", str(tmp_path / name), *options, cwd=tmp_path)
+            for name, options in (("a", ()), ("b", ("--json",)))]
     assert all(r.returncode == 0 for r in runs), runs[0].stderr
     (a,), (b,) = load_demos(tmp_path / "a"), load_demos(tmp_path / "b")
+    (record,) = json.loads(runs[1].stdout)
+    assert record["path"] == str(tmp_path / "b" / "demo_01.csv") and record["samples"] == len(b.t)
+    assert record["duration"] == b.duration and record["attempts"] >= 1
     assert np.array_equal(a.position, b.position) and np.array_equal(a.quaternion, b.quaternion)
     assert np.allclose(np.diff(a.t), 0.02)
     assert 8.0 <= a.duration <= 17.0
