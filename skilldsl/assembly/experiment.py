@@ -25,8 +25,9 @@ import numpy as np
 
 from skilldsl.assembly.cell import RING_XY, PegRingRobot
 from skilldsl.assembly.motions import MotionFailed, insert, move, move_to_height
+from skilldsl.shipped import TASKS
 
-DEFAULT_TASK = Path(__file__).resolve().parents[2] / "tasks" / "peg_ring.task"
+DEFAULT_TASK = TASKS / "peg_ring.task"
 BLOCK = 10
 
 

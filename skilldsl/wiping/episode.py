@@ -14,13 +14,14 @@ from pathlib import Path
 
 import numpy as np
 
+from skilldsl.shipped import TASKS
 from skilldsl.wiping.cell import make_cell, part_positions
 from skilldsl.wiping.disturbance import Disturbance, DisturbanceInjector
 from skilldsl.wiping.plan import WipePlan
 from skilldsl.wiping.state import SERVICE, WipeState
 from skilldsl.wiping.tool import tcp_to_pad
 
-TASK = Path(__file__).resolve().parents[2] / "tasks" / "wipe_table.task"
+TASK = TASKS / "wipe_table.task"
 
 
 @dataclass

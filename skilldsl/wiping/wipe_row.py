@@ -21,6 +21,7 @@ from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
 from skilldsl.robot.base import MotionRefused
+from skilldsl.shipped import SKILLS
 from skilldsl.wiping.force import ContactForceController, InPlaneCompliance, Tare
 from skilldsl.wiping.state import ForceSample, get_state
 from skilldsl.wiping.tool import tcp_to_pad
@@ -35,8 +36,8 @@ RESUME_BACK = 0.4
 
 
 def skill_roots() -> list[Path]:
-    """Where skill folders are looked up: ./skills, then the project's skills/."""
-    return [Path("skills"), Path(__file__).resolve().parents[2] / "skills"]
+    """Where skill folders are looked up: ./skills, then the shipped skills (skilldsl.shipped)."""
+    return [Path("skills"), SKILLS]
 
 
 class WipeRow(Leaf):
