@@ -105,11 +105,22 @@ def _parse_path(path: Path, reporter: Reporter, span: ast.Span | None = None) ->
     return None if text is None else parse_text(text, str(path), reporter, syntax)
 
 
-def load_task(path: str | Path) -> ast.Task:
-    """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files."""
+def _parse_source(text: str, path: Path, reporter: Reporter) -> ast.Task | None:
+    """Like :func:`_parse_path` for source text in hand (the same size limit as for a file)."""
+    if len(text) > MAX_BYTES:
+        reporter.error(f"file larger than {MAX_BYTES} bytes", ast.Span(str(path), 1, 1))
+        return None
+    return parse_text(text, str(path), reporter, syntax_of(path) or "task")
+
+
+def load_task(path: str | Path, text: str | None = None) -> ast.Task:
+    """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files.
+
+    ``text`` is the source of ``path`` when it is not read from disk (an editor's unsaved buffer).
+    """
     reporter = Reporter()
     path = Path(path)
-    task = _parse_path(path, reporter)
+    task = _parse_path(path, reporter) if text is None else _parse_source(text, path, reporter)
     if task is not None:
         task = _merge_includes(task, path, reporter, [path.resolve()])
         import_modules(task, reporter)

@@ -6,6 +6,7 @@ import argparse
 import io
 import json
 import logging
+import re
 from importlib.metadata import version
 from pathlib import Path
 
@@ -34,19 +35,25 @@ def test_every_subcommand_help_ends_with_examples_of_itself():
     parsers = subcommand_parsers()
     assert {"check", "run", "train", "demos", "fmt", "show", "reproduce", "eval"} <= set(parsers)
     for name, parser in parsers.items():
-        help_text = parser.format_help()
-        examples = help_text.split("examples:\n", 1)[1]
-        commands = [line.split("#")[0].split() for line in examples.splitlines() if line.strip()]
-        assert commands and all(c[:2] == ["skilldsl", name] for c in commands), name
+        commands = example_commands(parser)
+        assert commands and all(c[0] == name for c in commands), name
+
+
+def example_commands(parser: argparse.ArgumentParser) -> list[list[str]]:
+    """The arguments after ``skilldsl`` of each example line of ``parser``'s help (up to a shell operator)."""
+    examples = parser.format_help().split("examples:\n", 1)[1]
+    commands = []
+    for line in examples.splitlines():
+        command = re.split(r"#|&&|>|\)|\|", line.partition("skilldsl ")[2])[0].split()
+        if line.strip():
+            commands.append(command)
+    return commands
 
 
 def test_the_examples_parse(capsys):
     for parser in subcommand_parsers().values():
-        examples = parser.format_help().split("examples:\n", 1)[1]
-        for line in examples.splitlines():
-            words = line.split("#")[0].split("&&")[0].split(">")[0].split()
-            if words:
-                build_parser().parse_args(words[1:])  # raises UserError on a wrong example
+        for command in example_commands(parser):
+            build_parser().parse_args(command)  # raises UserError on a wrong example
 
 
 def test_quiet_and_verbose_after_the_subcommand_set_the_log_level(skill_dir, capsys):

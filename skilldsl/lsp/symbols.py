@@ -1,0 +1,96 @@
+"""What a name in a task file stands for, with the documentation hover shows and completion lists.
+
+Node kinds are documented by their AST classes' docstrings, expression functions by their signatures,
+declarations (parameters, markers, skills, subtrees, policies) by how they are declared.
+"""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass
+
+from skilldsl.lang import ast
+from skilldsl.lang.build_nodes import NODE_KINDS
+from skilldsl.lang.expressions import FUNCTIONS, METHODS, PREDICATES
+from skilldsl.lang.format import format_expr
+from skilldsl.lsp.analysis import blackboard_keys
+
+#: The AST class of each node kind (keyword of both syntaxes), whose docstring documents it.
+NODE_CLASSES: dict[str, type[ast.TreeNode]] = {
+    "sequence": ast.Sequence, "fallback": ast.Fallback, "parallel": ast.Parallel, "retry": ast.Retry,
+    "repeat": ast.Repeat, "timeout": ast.Timeout, "invert": ast.Invert, "force_success": ast.ForceSuccess,
+    "force_failure": ast.ForceFailure, "guard": ast.Guard, "learn": ast.Learn, "condition": ast.Condition,
+    "skill": ast.SkillCall, "gripper": ast.Gripper, "home": ast.MoveHome, "wait": ast.Wait, "look": ast.Look,
+    "set": ast.SetBlackboard, "predict": ast.Predict, "action": ast.ActionCall, "subtree": ast.SubtreeCall,
+}
+
+
+@dataclass(frozen=True)
+class Symbol:
+    """A name and what it is: ``kind`` (node kind, function, method, param, marker, skill, subtree,
+    policy, blackboard), a one-line ``detail`` and markdown ``doc``; ``span`` is where it is declared."""
+
+    name: str
+    kind: str
+    detail: str
+    doc: str = ""
+    span: ast.Span | None = None
+
+
+def node_kinds() -> list[Symbol]:
+    return [Symbol(kind, "node kind", f"{kind} (node)", inspect.cleandoc(NODE_CLASSES[kind].__doc__ or ""))
+            for kind in NODE_KINDS]
+
+
+def functions() -> list[Symbol]:
+    symbols = []
+    for name, signatures in FUNCTIONS.items():
+        overloads = [f"{name}({', '.join(s.params)}) -> {s.result}" for s in signatures]
+        what = "predicate (reads the robot)" if name in PREDICATES else "function"
+        symbols.append(Symbol(name, "function", overloads[0], f"{what}: " + "; ".join(f"`{o}`" for o in overloads)))
+    return symbols
+
+
+def methods() -> list[Symbol]:
+    symbols = []
+    for (receiver, name), signatures in METHODS.items():
+        overloads = [f"{receiver}.{name}({', '.join(s.params)}) -> {s.result}" for s in signatures]
+        symbols.append(Symbol(name, "method", overloads[0], "; ".join(f"`{o}`" for o in overloads)))
+    return symbols
+
+
+def declarations(task: ast.Task | None) -> list[Symbol]:
+    """Every name ``task`` declares (its includes' too when merged), subtree parameters last."""
+    if task is None:
+        return []
+    symbols = [_param(p, "param") for p in task.params]
+    symbols += [Symbol(m.name, "marker", f"marker {m.name} = {m.marker_id}", "ArUco marker", m.span)
+                for m in task.markers]
+    symbols += [Symbol(s.name, "skill", f"skill {s.name}: {s.path}" + (f" ({s.encoder})" if s.encoder else ""),
+                       f"skill folder `{s.path}`" + (f", encoder `{s.encoder}`" if s.encoder else ""), s.span)
+                for s in task.skills]
+    symbols += [Symbol(s.name, "subtree", f"subtree {s.name}({', '.join(_typed(p) for p in s.params)})",
+                       "subtree", s.span) for s in task.subtrees]
+    symbols += [Symbol(p.name, "policy", f"policy {p.name} -> {', '.join(p.outputs)}", "BLS policy", p.span)
+                for p in task.policies]
+    symbols += [_param(p, f"parameter of subtree {s.name}") for s in task.subtrees for p in s.params]
+    symbols += [Symbol(f"bb.{key}", "blackboard", f"bb.{key}", "blackboard variable", span)
+                for key, span in blackboard_keys(task).items()]
+    return symbols
+
+
+def lookup(name: str, task: ast.Task | None) -> Symbol | None:
+    """What ``name`` stands for: a declaration first (it may shadow a function), then a node kind, a
+    function or a method; None when it names nothing known."""
+    for symbol in (*declarations(task), *node_kinds(), *functions(), *methods()):
+        if symbol.name == name:
+            return symbol
+    return None
+
+
+def _typed(p: ast.Param) -> str:
+    return f"{p.name}: {p.type}" + (f" = {format_expr(p.default)}" if p.default is not None else "")
+
+
+def _param(p: ast.Param, what: str) -> Symbol:
+    return Symbol(p.name, "param", f"{what} {_typed(p)}", f"{what}, type `{p.type}`", p.span)
