@@ -10,10 +10,7 @@ import json
 import sys
 
 from skilldsl.cli.console import paint, paint_diagnostics
-from skilldsl.cli.diagnostics_json import diagnostic_record, user_error_record
 from skilldsl.errors import UserError
-from skilldsl.lang.errors import TaskError
-from skilldsl.lang.loader import load_task
 
 EXIT_INVALID = 2
 EXAMPLES = """
@@ -35,6 +32,9 @@ def register(subparsers) -> None:
 
 def check_one(path: str) -> bool:
     """Check one file, printing its outcome; True when it is valid."""
+    from skilldsl.lang.errors import TaskError
+    from skilldsl.lang.loader import load_task
+
     try:
         load_task(path)
     except TaskError as error:
@@ -49,6 +49,10 @@ def check_one(path: str) -> bool:
 
 def diagnostics_json(path: str) -> list[dict]:
     """Every diagnostic of one file as a JSON record (see :mod:`skilldsl.cli.diagnostics_json`)."""
+    from skilldsl.cli.diagnostics_json import diagnostic_record, user_error_record
+    from skilldsl.lang.errors import TaskError
+    from skilldsl.lang.loader import load_task
+
     try:
         load_task(path)
     except TaskError as error:

@@ -8,8 +8,6 @@ from __future__ import annotations
 from pathlib import Path
 
 from skilldsl.errors import UserError
-from skilldsl.lang.format import to_task, to_yaml
-from skilldsl.lang.loader import parse_file, syntax_of
 
 EXAMPLES = """
 skilldsl fmt tasks/pour_drink.task                   # re-print in the grammar syntax
@@ -28,6 +26,9 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    from skilldsl.lang.format import to_task, to_yaml
+    from skilldsl.lang.loader import parse_file, syntax_of
+
     task = parse_file(args.file)
     target = args.to or syntax_of(args.file) or "task"
     text = to_yaml(task) if target == "yaml" else to_task(task)

@@ -12,11 +12,7 @@ import argparse
 import json
 import logging
 
-import yaml
-
-from skilldsl.encoders import available_encoders, encoder_class
 from skilldsl.errors import UserError
-from skilldsl.skill import Skill, check_hyperparameter, yaml_value
 
 log = logging.getLogger(__name__)
 DESCRIPTION = ("Train a skill's motion encoders on its demonstrations "
@@ -43,6 +39,8 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from skilldsl.skill import Skill
+
     skill = Skill.load(args.skill_dir)
     names = selected_encoders(args.encoder, skill)
     overrides = parse_settings(args.settings, names)
@@ -59,8 +57,10 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def selected_encoders(choice: str | None, skill: Skill) -> list[str]:
+def selected_encoders(choice: str | None, skill) -> list[str]:
     """Encoder names for ``--encoder`` (None: the skill's default, 'all': every registered encoder)."""
+    from skilldsl.encoders import available_encoders, encoder_class
+
     if choice is None:
         return [skill.default_encoder]
     if choice == "all":
@@ -71,6 +71,9 @@ def selected_encoders(choice: str | None, skill: Skill) -> list[str]:
 
 def parse_settings(settings: list[str], encoders: list[str]) -> dict[str, dict]:
     """``["gcbc.epochs=200", "seed=1"]`` -> ``{"gcbc": {"epochs": 200, "seed": 1}, ...}`` (validated)."""
+    from skilldsl.encoders import encoder_class
+    from skilldsl.skill import check_hyperparameter
+
     result: dict[str, dict] = {name: {} for name in encoders}
     for setting in settings:
         key, value = _split(setting)
@@ -94,6 +97,10 @@ def parse_settings(settings: list[str], encoders: list[str]) -> dict[str, dict]:
 
 
 def _split(setting: str):
+    import yaml
+
+    from skilldsl.skill import yaml_value
+
     key, sep, text = setting.partition("=")
     key = key.strip()
     if not sep or not key:
