@@ -38,13 +38,9 @@ from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import RunContext
 from skilldsl.outputs import AtomicFile, check_output
 from skilldsl.robot.base import Robot
+from skilldsl.run_defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, TICK_HZ_RANGE
 
 Status = py_trees.common.Status
-DEFAULT_TICK_HZ = 50.0
-DEFAULT_MAX_TIME = 600.0
-#: tick frequencies accepted [Hz]: a tick period of ms to s (0 would never advance the clock, hours
-#: would run past any time limit in one step)
-TICK_HZ_RANGE = (0.1, 1000.0)
 
 
 @dataclass

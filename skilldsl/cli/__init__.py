@@ -14,11 +14,13 @@ import signal
 import sys
 import threading
 
+from skilldsl.cli import console, options
 from skilldsl.errors import Terminated, UserError
 
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
 EXIT_TERMINATED = 128 + signal.SIGTERM
-SUBCOMMAND_MODULES = ("check", "show", "fmt", "train", "reproduce", "run", "demos", "eval", "view")
+SUBCOMMAND_MODULES = ("check", "show", "fmt", "train", "reproduce", "run", "demos", "eval", "view", "init",
+                      "completion", "lsp")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -31,6 +33,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="skilldsl", description="Compose robot skills learned from demonstration into tasks.")
+    options.add_global_options(parser)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
     for name in SUBCOMMAND_MODULES:
@@ -41,6 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
                 raise
             continue
         module.register(subparsers)
+        options.finish_subcommand(subparsers.choices[name], module)
     return parser
 
 
@@ -53,6 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None
     try:
         args = build_parser().parse_args(argv)
+        console.configure_logging(options.verbosity(args))
         return int(args.handler(args) or 0)
     except UserError as error:
         _print_error(error)
@@ -78,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _print_error(error: UserError) -> None:
     render = getattr(error, "render", None)
-    print(render() if callable(render) else str(error), file=sys.stderr)
+    print(console.paint_diagnostics(render() if callable(render) else str(error), sys.stderr), file=sys.stderr)
 
 
 if __name__ == "__main__":

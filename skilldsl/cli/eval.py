@@ -35,6 +35,11 @@ EXIT_OK, EXIT_EPISODE_ERRORS = 0, 1
 EXIT_INTERRUPTED, EXIT_TERMINATED = 128 + signal.SIGINT, 128 + signal.SIGTERM
 DEFAULT_OUT = "eval"
 REFERENCE_TASK = Path("tasks") / "pour_drink.task"
+EXAMPLES = """
+skilldsl eval tasks/pour_drink.task --trials 5 --scenes 5 --disturbed 2   # a small campaign
+skilldsl eval skills/pick --encoders dmp,gmr --campaign generalisation --workers 2
+skilldsl eval tasks/peg_ring.task --trials 100 --out eval/peg
+"""
 
 
 def register(subparsers) -> None:

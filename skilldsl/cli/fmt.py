@@ -5,9 +5,10 @@ Converting there and back gives the same AST. Without ``--to`` the file is re-pr
 
 from __future__ import annotations
 
-from skilldsl.lang.format import to_task, to_yaml
-from skilldsl.lang.loader import parse_file, syntax_of
-from skilldsl.outputs import check_output, write_atomic
+EXAMPLES = """
+skilldsl fmt tasks/pour_drink.task                   # re-print in the grammar syntax
+skilldsl fmt tasks/pour_drink.task --to yaml -o pour_drink.yaml   # convert to YAML
+"""
 
 
 def register(subparsers) -> None:
@@ -21,6 +22,10 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    from skilldsl.lang.format import to_task, to_yaml
+    from skilldsl.lang.loader import parse_file, syntax_of
+    from skilldsl.outputs import check_output, write_atomic
+
     if args.output is not None:
         check_output(args.output, inputs=[args.file])
     task = parse_file(args.file)

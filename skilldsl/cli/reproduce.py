@@ -17,12 +17,14 @@ import sys
 from pathlib import Path
 
 from skilldsl.cli.train import selected_encoders
-from skilldsl.outputs import check_output
-from skilldsl.reproduction import format_table, plot_reproductions, reproduce
-from skilldsl.skill import Skill
 
 DESCRIPTION = ("Reproduce every demonstration of a skill from its "
                "own start and goal and print the reproduction metrics.")
+EXAMPLES = """
+skilldsl reproduce skills/pick                       # the table for the skill's encoder
+skilldsl reproduce skills/pick --encoder all --plot pick.png
+skilldsl reproduce skills/pour --encoder dmp --align time --json
+"""
 
 
 def register(subparsers) -> None:
@@ -40,6 +42,10 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from skilldsl.outputs import check_output
+    from skilldsl.reproduction import format_table, plot_reproductions, reproduce
+    from skilldsl.skill import Skill
+
     skill = Skill.load(args.skill_dir)
     if args.plot is not None:
         check_output(args.plot, inputs=skill.input_files())

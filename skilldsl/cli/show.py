@@ -8,15 +8,20 @@ from __future__ import annotations
 
 import shutil
 import sys
+from typing import TYPE_CHECKING
 
-import py_trees
-
-from skilldsl import api
 from skilldsl.errors import UserError
 from skilldsl.lang.loader import source_files
 from skilldsl.outputs import check_output, write_atomic
 
+if TYPE_CHECKING:
+    import py_trees
+
 FORMATS = ("ascii", "unicode", "dot", "png")
+EXAMPLES = """
+skilldsl show tasks/pour_drink.task                  # the tree as unicode text
+skilldsl show tasks/pour_drink.task --format png -o tree.png   # rendered by Graphviz
+"""
 
 
 def register(subparsers) -> None:
@@ -33,6 +38,8 @@ def register(subparsers) -> None:
 
 def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
     """The tree in format ``fmt``: text for ascii/unicode/dot, PNG bytes for png."""
+    import py_trees
+
     if fmt == "ascii":
         return py_trees.display.ascii_tree(root)
     if fmt == "unicode":
@@ -47,6 +54,8 @@ def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
 
 
 def run(args) -> int:
+    from skilldsl import api
+
     if args.format == "png" and not args.output:
         raise UserError("--format png needs -o OUT.png")
     task = api.load_task(args.file)

@@ -9,15 +9,20 @@ command prints where. ``--set`` values are YAML scalars (``epochs=200``, ``hidde
 from __future__ import annotations
 
 import argparse
+import json
+import logging
 
-import yaml
-
-from skilldsl.encoders import available_encoders, encoder_class
 from skilldsl.errors import UserError
-from skilldsl.skill import Skill, check_hyperparameter, yaml_value
 
+log = logging.getLogger(__name__)
 DESCRIPTION = ("Train a skill's motion encoders on its demonstrations "
                "and save the models into the skill folder.")
+EXAMPLES = """
+skilldsl train skills/pick                           # the skill's own encoder (skill.yaml)
+skilldsl train skills/pick --encoder all             # every encoder
+skilldsl train skills/pour --encoder gmr --set n_components=8
+skilldsl train skills/pick --encoder gcbc --set gcbc.epochs=200   # needs pip install 'skilldsl[gcbc]'
+"""
 
 
 def register(subparsers) -> None:
@@ -28,21 +33,34 @@ def register(subparsers) -> None:
                         help="encoder to train (default: the skill's encoder; 'all' for every encoder)")
     parser.add_argument("--set", dest="settings", action="append", default=[], metavar="KEY=VALUE",
                         help="override a hyperparameter (YAML value; KEY or ENCODER.KEY); repeatable")
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON list: encoder, skill, demonstrations and model path per model")
     parser.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from skilldsl.skill import Skill
+
     skill = Skill.load(args.skill_dir)
     names = selected_encoders(args.encoder, skill)
     overrides = parse_settings(args.settings, names)
+    trained = []
     for name in names:
+        log.debug(f"training {name} on {skill.folder} with overrides {overrides.get(name) or {}}")
         encoder, path = skill.train(name, overrides.get(name))
-        print(f"trained {name} for skill {skill.name!r} on {len(skill.demo_files())} demonstrations -> {path}")
+        trained.append({"encoder": name, "skill": skill.name, "demonstrations": len(skill.demo_files()),
+                        "model": str(path)})
+        if not args.json:
+            print(f"trained {name} for skill {skill.name!r} on {len(skill.demo_files())} demonstrations -> {path}")
+    if args.json:
+        print(json.dumps(trained, indent=1))
     return 0
 
 
-def selected_encoders(choice: str | None, skill: Skill) -> list[str]:
+def selected_encoders(choice: str | None, skill) -> list[str]:
     """Encoder names for ``--encoder`` (None: the skill's default, 'all': every registered encoder)."""
+    from skilldsl.encoders import available_encoders, encoder_class
+
     if choice is None:
         return [skill.default_encoder]
     if choice == "all":
@@ -53,6 +71,9 @@ def selected_encoders(choice: str | None, skill: Skill) -> list[str]:
 
 def parse_settings(settings: list[str], encoders: list[str]) -> dict[str, dict]:
     """``["gcbc.epochs=200", "seed=1"]`` -> ``{"gcbc": {"epochs": 200, "seed": 1}, ...}`` (validated)."""
+    from skilldsl.encoders import encoder_class
+    from skilldsl.skill import check_hyperparameter
+
     result: dict[str, dict] = {name: {} for name in encoders}
     for setting in settings:
         key, value = _split(setting)
@@ -76,6 +97,10 @@ def parse_settings(settings: list[str], encoders: list[str]) -> dict[str, dict]:
 
 
 def _split(setting: str):
+    import yaml
+
+    from skilldsl.skill import yaml_value
+
     key, sep, text = setting.partition("=")
     key = key.strip()
     if not sep or not key:
