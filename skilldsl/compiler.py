@@ -135,10 +135,10 @@ class Compiler(LeafCompiler):
         self.reporter = Reporter()
         self.base = Path(task.path).parent if task.path else Path(".")
         self.actions, self.predicates = _registry(actions, predicates)
-        self.params = self._bind_params(params)
         self.scopes: tuple[dict[str, Value], ...] = ()
         self.static_scope: dict[str, Any] = {}  # the current subtree's parameters known before the run
         self.bindings: dict[str, nodes.SkillBinding] = {}
+        self.params = self._bind_params(params)
 
     def compile(self) -> py_trees.behaviour.Behaviour:
         if self.task.tree is None:
@@ -176,7 +176,7 @@ class Compiler(LeafCompiler):
         folded = _literal(expr)
         if folded is not _NOT_LITERAL:
             return folded
-        return evaluate(expr, _StaticEnvironment(params, getattr(self, "static_scope", None)))
+        return evaluate(expr, _StaticEnvironment(params, self.static_scope))
 
     def static(self, expr: ast.Expr | None, what: str) -> Any:
         """Value of ``expr`` from the parameters alone (None and a diagnostic when it needs more)."""

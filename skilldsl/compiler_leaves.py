@@ -17,6 +17,8 @@ import py_trees
 from skilldsl import nodes
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
+from skilldsl.lang.constants import NOT_LITERAL as _NOT_LITERAL
+from skilldsl.lang.constants import literal as _literal
 from skilldsl.nodes.context import Value
 
 #: per-call skill parameters every skill accepts (the encoder's own generate_params come on top)
@@ -142,26 +144,6 @@ class LeafCompiler:
         return behaviour
 
 
-_NOT_LITERAL = object()
-
-
-def _literal(expr: ast.Expr) -> Any:
-    """The value of a literal expression (numbers in SI units), else ``_NOT_LITERAL``."""
-    if isinstance(expr, ast.Number):
-        return expr.value if expr.unit is None and isinstance(expr.value, int) else expr.si
-    if isinstance(expr, (ast.String, ast.Bool)):
-        return expr.value
-    if isinstance(expr, ast.Vector):
-        items = [_literal(item) for item in expr.items]
-        if all(isinstance(item, (int, float)) and not isinstance(item, bool) for item in items):
-            return np.array(items, dtype=float)
-    if isinstance(expr, ast.ListExpr):
-        items = [_literal(item) for item in expr.items]
-        if all(item is not _NOT_LITERAL for item in items):
-            return items
-    return _NOT_LITERAL
-
-
 def _where(node: ast.Node) -> str | None:
     return str(node.span) if node.span is not None else None
 
@@ -189,6 +171,8 @@ def _describe(expr: ast.Expr) -> str:
         return f"{expr.op}{' ' if expr.op == 'not' else ''}{_describe(expr.operand)}"
     if isinstance(expr, ast.Binary):
         return f"{_describe(expr.left)} {expr.op} {_describe(expr.right)}"
-    if isinstance(expr, (ast.Method, ast.Attribute)):
-        return f"{_describe(expr.receiver)}.{getattr(expr, 'method', getattr(expr, 'name', ''))}(...)"
+    if isinstance(expr, ast.Attribute):
+        return f"{_describe(expr.receiver)}.{expr.name}"
+    if isinstance(expr, ast.Method):
+        return f"{_describe(expr.receiver)}.{expr.method}(...)"
     return "condition"

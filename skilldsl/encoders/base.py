@@ -85,6 +85,10 @@ class Encoder:
         args = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
         return f"{type(self).__name__}({args})"
 
+    def check_hyperparameters(self) -> None:
+        """Raise UserError for a hyperparameter value that :meth:`fit` would refuse, without data
+        (``skilldsl check`` calls it, so a bad value is reported before any training)."""
+
     # --- fitting ------------------------------------------------------------------------------------------
     def fit(self, demos: list[Trajectory]) -> Encoder:
         """Learn the skill from demonstrations (raw Trajectories; the shared preprocessing runs here)."""

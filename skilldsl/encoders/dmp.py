@@ -72,6 +72,9 @@ class DMP(Encoder):
         """The stiffness ratio in use (alpha_z / 4 unless given)."""
         return self.alpha_z / 4.0 if self.beta_z is None else float(self.beta_z)
 
+    def check_hyperparameters(self) -> None:
+        self._validate_hyperparameters()
+
     def _validate_hyperparameters(self) -> None:
         """UserError naming the first hyperparameter that is out of range (checked at fit time)."""
         if isinstance(self.n_basis, bool) or not (isinstance(self.n_basis, (int, np.integer)) and self.n_basis >= 1):

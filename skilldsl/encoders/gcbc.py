@@ -88,6 +88,9 @@ class GCBC(Encoder):
         self.expected_steps_ = int(round(np.mean(lengths)))
         self.horizon_steps_ = int(np.ceil(self.horizon_factor * max(lengths)))
 
+    def check_hyperparameters(self) -> None:
+        self._check_hyperparameters()
+
     def _check_hyperparameters(self) -> None:
         if self.activation not in ACTIVATIONS:
             raise UserError(f"gcbc: activation must be one of {ACTIVATIONS}, got {self.activation!r}")

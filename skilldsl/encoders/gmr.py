@@ -75,6 +75,9 @@ class GMREncoder(Encoder):
         self.seed = seed
         self.init = init
 
+    def check_hyperparameters(self) -> None:
+        mixture_settings(self)
+
     # --- fitting ------------------------------------------------------------------------------------------
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
         data = np.vstack([np.column_stack([d.phase(), x]) for d, x in zip(demos, states, strict=True)])
@@ -107,22 +110,30 @@ def fit_mixture(encoder, data: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.n
     Returns weights, means, covariances (original units) and the log-likelihood curve (empty unless
     ``n_components="auto"``).
     """
-    kwargs = dict(reg_covar=_check_number(encoder, "reg_covar", minimum=0.0),
-                  max_iter=_check_int(encoder, "max_iter", 1), tol=_check_number(encoder, "tol", minimum=0.0),
-                  seed=_check_int(encoder, "seed", 0), n_init=_check_int(encoder, "n_init", 1),
-                  init=_check_choice(encoder, "init", ("phase", "kmeans")))
+    kwargs, k = mixture_settings(encoder)
     curve = np.empty(0)
-    if isinstance(encoder.n_components, str):
-        if encoder.n_components != "auto":
-            raise UserError(f"encoder {encoder.name!r}: n_components must be a positive integer or 'auto', "
-                            f"got {encoder.n_components!r}")
-        k, curve = _gaussian.select_n_components(data, _check_int(encoder, "max_components", 1), **kwargs)
-    else:
-        k = _check_int(encoder, "n_components", 1)
+    if k is None:
+        k, curve = _gaussian.select_n_components(data, encoder.max_components, **kwargs)
     if k > len(data):
         raise UserError(f"encoder {encoder.name!r}: n_components={k} exceeds the {len(data)} training samples")
     weights, means, covariances, _ = _gaussian.fit_gmm(data, k, **kwargs)
     return weights, means, covariances, curve
+
+
+def mixture_settings(encoder) -> tuple[dict, int | None]:
+    """The validated EM settings of ``encoder`` and its number of components (None for ``"auto"``);
+    UserError naming the first hyperparameter out of range. Needs no data: ``skilldsl check`` calls it."""
+    kwargs = dict(reg_covar=_check_number(encoder, "reg_covar", minimum=0.0),
+                  max_iter=_check_int(encoder, "max_iter", 1), tol=_check_number(encoder, "tol", minimum=0.0),
+                  seed=_check_int(encoder, "seed", 0), n_init=_check_int(encoder, "n_init", 1),
+                  init=_check_choice(encoder, "init", ("phase", "kmeans")))
+    if isinstance(encoder.n_components, str):
+        if encoder.n_components != "auto":
+            raise UserError(f"encoder {encoder.name!r}: n_components must be a positive integer or 'auto', "
+                            f"got {encoder.n_components!r}")
+        _check_int(encoder, "max_components", 1)
+        return kwargs, None
+    return kwargs, _check_int(encoder, "n_components", 1)
 
 
 def time_grid(base_duration: float, dt: float, temporal_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:

@@ -35,7 +35,7 @@ from scipy.spatial.transform import Rotation
 from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _gaussian
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
-from skilldsl.encoders.gmr import blend_offsets, fit_mixture, time_grid
+from skilldsl.encoders.gmr import blend_offsets, fit_mixture, mixture_settings, time_grid
 from skilldsl.errors import UserError
 
 N_FRAMES = 2
@@ -86,6 +86,9 @@ class TPGMMEncoder(Encoder):
         self.seed = seed
         self.init = init
         self.exact_endpoints = exact_endpoints
+
+    def check_hyperparameters(self) -> None:
+        mixture_settings(self)
 
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
         if not isinstance(self.exact_endpoints, bool):

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 from lark.exceptions import UnexpectedInput, VisitError
 
+from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.syntax import MAX_NESTING, ExpressionTransformer, Positions, check_nesting, parser
@@ -119,6 +120,8 @@ class Scope:
     params: Mapping[str, str] = field(default_factory=dict)
     markers: frozenset[str] = frozenset()
     predicates: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    #: default expressions of the parameters whose value is known before the run (for constant folding)
+    defaults: Mapping[str, ast.Expr | None] = field(default_factory=dict)
 
     def names(self) -> list[str]:
         return [*self.params, *self.markers]
@@ -209,7 +212,24 @@ class TypeChecker:
         result = _arithmetic(e.op, left, right)
         if result is None:
             self.reporter.error(f"unsupported operands for '{e.op}': {left} and {right}", e.span)
+        elif e.op == "/":
+            self._division(e)
         return result
+
+    def _division(self, e: ast.Binary) -> None:
+        """Report a division by a constant zero (the run would refuse it)."""
+        import numpy as np
+
+        from skilldsl.lang.constants import NotConstant, constant_value
+
+        try:
+            divisor = constant_value(e.right, self.scope.defaults)
+        except NotConstant:
+            return
+        except UserError:
+            return  # the divisor's own error is reported where it is
+        if np.any(np.asarray(divisor, dtype=float) == 0):
+            self.reporter.error("division by zero", e.span)
 
     def _expect(self, expr, actual: str, expected: str, what: str) -> str:
         if not _accepts(expected, actual):

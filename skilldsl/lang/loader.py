@@ -124,8 +124,9 @@ _DECLARATIONS = ("params", "markers", "skills", "subtrees", "policies", "imports
 
 
 def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[Path]) -> ast.Task:
-    """``task`` with the declarations of its includes (recursively) prepended, paths made relative to
-    ``stack[0]``'s folder; reports missing files and include cycles at the include."""
+    """``task`` with the declarations of its includes (recursively) prepended, their paths made relative
+    to ``path``'s folder (each level rebases onto its includer, so a path is always relative to the file
+    that declares it); reports missing files and include cycles at the include."""
     merged = {name: [] for name in _DECLARATIONS}
     for include in task.includes:
         target = (path.parent / include.path)
@@ -144,7 +145,7 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
         if included is None:
             continue
         included = _merge_includes(included, target, reporter, [*stack, resolved])
-        included = _rebase(included, target.parent, stack[0].parent)
+        included = _rebase(included, target.parent, path.parent)
         for name in _DECLARATIONS:
             merged[name].extend(getattr(included, name))
     if not task.includes:

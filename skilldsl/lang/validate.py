@@ -38,7 +38,7 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -
             checker.check(param.default, param.type, f"the default of parameter '{param.name}'")
         if param.type:
             params[param.name] = param.type
-    scope = Scope(params, scope.markers, scope.predicates)
+    scope = Scope(params, scope.markers, scope.predicates, {p.name: p.default for p in task.params})
     checker.scope = scope
     encoders = {skill.name: _skill(skill, checker, reporter, base_dir) for skill in task.skills}
     for policy in task.policies:
@@ -126,12 +126,36 @@ def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir:
     for option in skill.hyperparameters:
         if hyper_names is not None and option.name not in hyper_names:
             reporter.unknown(f"hyperparameter of encoder '{encoder}'", option.name, option.span, hyper_names)
-        checker.infer(option.value)
+        elif checker.infer(option.value) is not None and hyper_names is not None:
+            _hyperparameter_value(encoder, option, checker, reporter)
     for option in skill.params:
         if accepted_params is not None and option.name not in accepted_params:
             reporter.unknown(f"parameter of skill '{skill.name}'", option.name, option.span, accepted_params)
         checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
     return encoder
+
+
+def _hyperparameter_value(encoder: str, option: ast.Option, checker: TypeChecker, reporter: Reporter) -> None:
+    """Report a hyperparameter value the encoder would refuse when training (type, then range)."""
+    from skilldsl.lang.constants import NotConstant, constant_value
+
+    try:
+        value = constant_value(option.value, checker.scope.defaults)
+    except NotConstant:
+        return
+    except UserError as error:
+        reporter.error(error.message, option.value.span)
+        return
+    try:
+        from skilldsl.encoders import make_encoder
+        from skilldsl.skill import check_hyperparameter
+
+        check_hyperparameter(encoder, option.name, value)
+        make_encoder(encoder, **{option.name: value}).check_hyperparameters()
+    except UserError as error:
+        reporter.error(error.message, option.value.span)
+    except (TypeError, ValueError) as error:
+        reporter.error(f"hyperparameter '{option.name}' of encoder '{encoder}': {error}", option.value.span)
 
 
 def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:

@@ -51,7 +51,9 @@ class TreeValidator:
         if subtree.body is None:
             self.r.error(f"subtree '{subtree.name}' has no tree", subtree.span)
         else:
-            self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates))
+            own = {p.name for p in subtree.params}
+            defaults = {name: d for name, d in self.scope.defaults.items() if name not in own}
+            self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates, defaults))
         self._current = None
 
     def check(self, root: ast.TreeNode, scope: Scope) -> None:
@@ -112,13 +114,29 @@ class TreeValidator:
                                  value.span)
 
     def _count(self, expr: ast.Expr, checker: TypeChecker, what: str, most: int | None = None) -> None:
-        checker.check(expr, "number", what)
+        if checker.check(expr, "number", what) != "number":
+            return
         if isinstance(expr, ast.Number):
-            value = expr.value
-            if expr.unit is not None or value != int(value) or value < 1:
-                self.r.error(f"{what} must be a whole number of at least 1, not {value}", expr.span)
-            elif most is not None and value > most:
-                self.r.error(f"{what} {value} is more than the {most} children", expr.span)
+            value, unit = expr.value, expr.unit
+        else:  # a parameter or an expression of parameters: its value is known from the defaults
+            value, unit = self._constant(expr, checker), None
+            if not isinstance(value, int | float) or isinstance(value, bool):
+                return
+            value = int(value) if float(value).is_integer() else value
+        if unit is not None or value != int(value) or value < 1:
+            self.r.error(f"{what} must be a whole number of at least 1, not {value}", expr.span)
+        elif most is not None and value > most:
+            self.r.error(f"{what} {value} is more than the {most} children", expr.span)
+
+    def _constant(self, expr: ast.Expr, checker: TypeChecker):
+        """The value of ``expr`` known before the run, or None."""
+        from skilldsl.errors import UserError
+        from skilldsl.lang.constants import NotConstant, constant_value
+
+        try:
+            return constant_value(expr, checker.scope.defaults)
+        except (NotConstant, UserError):
+            return None
 
     def _decorator(self, node: ast.Decorator, checker: TypeChecker) -> None:
         if node.child is None:

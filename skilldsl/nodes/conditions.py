@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import py_trees
 
+from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import BlackboardKeyMissing, Environment, MarkerNotVisible, Value
@@ -36,6 +37,8 @@ class Condition(Leaf):
             result = self.check(env)
         except (MarkerNotVisible, BlackboardKeyMissing) as missing:
             return self.fail(str(missing))
+        except UserError as error:  # a value of the wrong type at run time: the condition fails, located
+            return self.fail(located(error, self.source))
         if not isinstance(result, (bool, np.bool_)):
             raise TypeError(f"condition '{self.name}' returned {type(result).__name__}, not bool")
         if not self.feedback_message or result:
@@ -140,9 +143,14 @@ class BlackboardCompare(Condition):
         if self.op in ("==", "!=") and _numeric(current) and _numeric(expected):
             equal = _close(current, expected)  # numbers compare as in the expression language
             return equal if self.op == "==" else not equal
+        if self.op not in ("==", "!=") and not (_real(current) and _real(expected)):
+            wrong = current if not _real(current) else expected
+            side = f"bb.{self.key}" if wrong is current else "the other side"
+            raise UserError(f"'{self.op}' compares numbers, but {side}"
+                            f" is {_show(wrong)}")
         try:
             return bool(COMPARISONS[self.op](current, expected))
-        except TypeError:
+        except (TypeError, ValueError):
             self.feedback_message = f"cannot compare {type(current).__name__} {self.op} {type(expected).__name__}"
             return False
 
@@ -157,6 +165,22 @@ class ExpressionCondition(Condition):
 
     def check(self, env: Environment) -> bool:
         return bool(self.expression(env))
+
+
+def located(error: UserError, source: str | None) -> str:
+    """``error``'s message prefixed with where it happened: its own location, else the node's ``source``."""
+    where = f"{error.path}:{error.line}:{error.column}" if error.path and error.line else source
+    return f"{where}: {error.message}" if where else error.message
+
+
+def _show(value) -> str:
+    if isinstance(value, np.ndarray):
+        return "the vector (" + ", ".join(f"{x:g}" for x in value.ravel()) + ")"
+    return f"{type(value).__name__} {value!r}"
+
+
+def _real(value) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
 
 
 def _value(value, env: Environment):

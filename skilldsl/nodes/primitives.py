@@ -18,6 +18,7 @@ from skilldsl.demos import Trajectory
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
+from skilldsl.nodes.conditions import located
 from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, Value
 from skilldsl.robot.base import MotionRefused, MotionStatus
 
@@ -177,6 +178,8 @@ class SetBlackboard(Leaf):
             value = self.value(self.context.environment())
         except (MarkerNotVisible, BlackboardKeyMissing) as missing:
             return self.fail(str(missing))
+        except UserError as error:  # e.g. a division by zero at run time
+            return self.fail(located(error, self.source))
         self.blackboard.set(self.key, value, overwrite=True)
         self.feedback_message = f"{self.key} = {value!r}"
         return Status.SUCCESS
