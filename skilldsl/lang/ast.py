@@ -445,6 +445,8 @@ class Skill(Node):
     encoder: str | None = None
     hyperparameters: tuple[Option, ...] = ()
     params: tuple[Option, ...] = ()
+    #: where the encoder's name is written (diagnostics point at it)
+    encoder_span: Span | None = _span()
 
 
 @dataclass(frozen=True)

@@ -243,7 +243,7 @@ class Builder:
             name, path or "", encoder,
             self.options(fields["hyperparameters"], "hyperparameter") if "hyperparameters" in fields else (),
             self.options(fields["params"], "skill parameter") if "params" in fields else (),
-            span=span,
+            span=span, encoder_span=span_of(fields["encoder"]) if "encoder" in fields else None,
         )
 
     def subtree(self, name: str, spec: RawMap, span) -> ast.Subtree:

@@ -96,9 +96,34 @@ class TaskError(UserError):
 
 
 def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
-    """A ``did you mean 'x'?`` hint for the candidate closest to ``name`` (difflib), or None."""
-    matches = difflib.get_close_matches(name, sorted(set(candidates)), n=1, cutoff=0.6)
+    """A ``did you mean 'x'?`` hint for the candidate closest to ``name``, or None.
+
+    Closest is the fewest edits (a typo: ``gmm`` -> ``gmr``, not ``tpgmm``), ties and longer names broken
+    by difflib's similarity; a candidate more than a third of the name's length away only counts when
+    difflib finds it close."""
+    candidates = sorted(set(candidates))
+    if not candidates:
+        return None
+    similarity = {c: difflib.SequenceMatcher(None, name, c).ratio() for c in candidates}
+    best = min(candidates, key=lambda c: (edit_distance(name, c), -similarity[c]))
+    if edit_distance(name, best) <= max(1, len(name) // 3):
+        return f"did you mean '{best}'?"
+    matches = difflib.get_close_matches(name, candidates, n=1, cutoff=0.6)
     return f"did you mean '{matches[0]}'?" if matches else None
+
+
+def edit_distance(a: str, b: str) -> int:
+    """Levenshtein distance (insertions, deletions, substitutions), with adjacent swaps counting one."""
+    previous2: list[int] = []
+    previous = list(range(len(b) + 1))
+    for i, ca in enumerate(a, start=1):
+        row = [i] + [0] * len(b)
+        for j, cb in enumerate(b, start=1):
+            row[j] = min(previous[j] + 1, row[j - 1] + 1, previous[j - 1] + (ca != cb))
+            if i > 1 and j > 1 and ca == b[j - 2] and a[i - 2] == cb:
+                row[j] = min(row[j], previous2[j - 2] + 1)
+        previous2, previous = previous, row
+    return previous[-1]
 
 
 class Reporter:
@@ -127,6 +152,16 @@ class Reporter:
             hint = "expected one of: " + ", ".join(candidates)
         noun, _, owner = what.partition(" of ")
         self.error(f"unknown {noun} '{name}'" + (f" of {owner}" if owner else ""), span, hint)
+
+    def reported_within(self, span: Span | None) -> bool:
+        """Whether an error was reported inside ``span`` already (a node whose own problem is known gets no
+        cascading "has no child" or "unknown command" on top)."""
+        if span is None:
+            return False
+        end = (span.end_line or span.line, span.end_column or span.column)
+        return any(d.span is not None and d.span.path == span.path
+                   and (span.line, span.column) <= (d.span.line, d.span.column) <= end
+                   for d in self.diagnostics if d.severity == "error")
 
     @property
     def has_errors(self) -> bool:

@@ -19,7 +19,7 @@ from lark.exceptions import UnexpectedInput, VisitError
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
-from skilldsl.lang.syntax import MAX_NESTING, ExpressionTransformer, Positions, check_nesting, parser
+from skilldsl.lang.syntax import MAX_NESTING, ExpressionTransformer, Positions, nesting_overflow, parser
 
 ANY = "any"
 AXES = ("x", "y", "z")
@@ -28,8 +28,10 @@ AXES = ("x", "y", "z")
 def parse_expression(text: str, reporter: Reporter, span: ast.Span | None = None) -> ast.Expr | None:
     """Parse one expression; ``span`` is where ``text`` starts in its file. None (and a diagnostic) if bad."""
     positions = Positions(span.path if span else "<expr>", span.line if span else 1, span.column if span else 1)
-    if check_nesting(text) > MAX_NESTING:
-        reporter.error(f"expression nested deeper than {MAX_NESTING} levels", span)
+    overflow = nesting_overflow(text)
+    if overflow is not None:
+        line, column = positions._at(*overflow)
+        reporter.error(f"expression nested deeper than {MAX_NESTING} levels", ast.Span(positions.path, line, column))
         return None
     from skilldsl.lang.syntax import syntax_diagnostic
 
@@ -122,6 +124,8 @@ class Scope:
     predicates: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     #: default expressions of the parameters whose value is known before the run (for constant folding)
     defaults: Mapping[str, ast.Expr | None] = field(default_factory=dict)
+    #: False when an ``import`` failed: unknown predicates are then not reported (it may have defined them)
+    registry_complete: bool = True
 
     def names(self) -> list[str]:
         return [*self.params, *self.markers]
@@ -242,7 +246,8 @@ class TypeChecker:
         if e.function in self.scope.predicates:
             signature = Signature(tuple(self.scope.predicates[e.function]), "bool")
             return self._overload(e, e.function, (signature,), e.args)
-        self.reporter.unknown("function or predicate", e.function, e.span, [*FUNCTIONS, *self.scope.predicates])
+        if self.scope.registry_complete:
+            self.reporter.unknown("function or predicate", e.function, e.span, [*FUNCTIONS, *self.scope.predicates])
         for arg in e.args:
             self.infer(arg)
         return None

@@ -16,7 +16,7 @@ from skilldsl.lang.syntax import (
     MAX_NESTING,
     ExpressionTransformer,
     Positions,
-    check_nesting,
+    nesting_overflow,
     parser,
     syntax_diagnostic,
     unescape,
@@ -260,8 +260,9 @@ def _one(positional: list, span):
 def parse_task_text(text: str, path: str, reporter: Reporter) -> RawMap | None:
     """The raw document of ``.task`` source ``text``; None (with a diagnostic) on a syntax error."""
     positions = Positions(path)
-    if check_nesting(text) > MAX_NESTING:
-        reporter.error(f"nesting deeper than {MAX_NESTING} levels", ast.Span(path, 1, 1))
+    overflow = nesting_overflow(text)
+    if overflow is not None:
+        reporter.error(f"nesting deeper than {MAX_NESTING} levels", ast.Span(path, *overflow))
         return None
     try:
         tree = parser().parse(text, start="start")

@@ -112,8 +112,8 @@ def load_task(path: str | Path) -> ast.Task:
     task = _parse_path(path, reporter)
     if task is not None:
         task = _merge_includes(task, path, reporter, [path.resolve()])
-        import_modules(task, reporter)
-        validate(task, reporter, path.parent)
+        imported = import_modules(task, reporter)
+        validate(task, reporter, path.parent, registry_complete=imported)
     reporter.raise_if_errors()
     if task is None:
         raise TaskError(reporter.diagnostics, reporter.sources)
@@ -153,8 +153,10 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
     return dataclasses.replace(task, **{n: (*merged[n], *getattr(task, n)) for n in _DECLARATIONS})
 
 
-def import_modules(task: ast.Task, reporter: Reporter) -> None:
-    """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics."""
+def import_modules(task: ast.Task, reporter: Reporter) -> bool:
+    """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics.
+    Whether every module imported."""
+    failures = len(reporter.diagnostics)
     for item in task.imports:
         try:
             importlib.import_module(item.module)
@@ -165,6 +167,7 @@ def import_modules(task: ast.Task, reporter: Reporter) -> None:
                 reporter.error(f"importing module '{item.module}' failed: {error}", item.span)
         except Exception as error:  # noqa: BLE001 - user code: report, never a traceback
             reporter.error(f"importing module '{item.module}' failed: {type(error).__name__}: {error}", item.span)
+    return len(reporter.diagnostics) == failures
 
 
 def _rebase(task: ast.Task, folder: Path, base: Path) -> ast.Task:

@@ -19,17 +19,21 @@ from skilldsl.lang.validate_tree import TreeValidator
 COMMON_SKILL_PARAMS = ("duration", "dt")
 
 
-def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -> None:
+def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
+             registry_complete: bool = True) -> None:
     """Check ``task`` (includes already merged); ``base_dir`` resolves relative file paths (skills, data).
 
     A file with neither a task name nor a tree is a library: it only declares things for others to include.
+    ``registry_complete=False`` (an ``import`` failed, and was reported) leaves unknown actions and
+    conditions unreported: the module would have registered them.
     """
     had_errors = reporter.has_errors
     base_dir = base_dir or (Path(task.path).parent if task.path else Path("."))
     if not task.name and task.tree is not None:
         reporter.error("missing 'task' (the task's name)", task.span)
     _duplicates(task, reporter)
-    scope = Scope({}, frozenset(m.name for m in task.markers), {n: c.params for n, c in conditions().items()})
+    scope = Scope({}, frozenset(m.name for m in task.markers), {n: c.params for n, c in conditions().items()},
+                  registry_complete=registry_complete)
     checker = TypeChecker(scope, reporter)
     params: dict[str, str] = {}
     for param in task.params:
@@ -38,7 +42,8 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -
             checker.check(param.default, param.type, f"the default of parameter '{param.name}'")
         if param.type:
             params[param.name] = param.type
-    scope = Scope(params, scope.markers, scope.predicates, {p.name: p.default for p in task.params})
+    scope = Scope(params, scope.markers, scope.predicates, {p.name: p.default for p in task.params},
+                  registry_complete)
     checker.scope = scope
     encoders = {skill.name: _skill(skill, checker, reporter, base_dir) for skill in task.skills}
     for policy in task.policies:
@@ -91,8 +96,12 @@ def _encoder_class(name: str):
 
 def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
     """The loaded skill folder (:class:`skilldsl.skill.Skill`), or None with a diagnostic."""
+    if not skill.path:
+        if not reporter.reported_within(skill.span):  # "needs a path" comes from the builder
+            reporter.error(f"skill '{skill.name}' needs a path (its skill folder)", skill.span)
+        return None
     folder = base_dir / skill.path
-    if not skill.path or not folder.is_dir():
+    if not folder.is_dir():
         reporter.error(f"skill folder '{skill.path}' of skill '{skill.name}' not found "
                        f"(relative to {base_dir})", skill.span)
         return None
@@ -117,7 +126,7 @@ def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir:
     if encoder is not None:
         cls, names = _encoder_class(encoder)
         if names is not None and cls is None:
-            reporter.unknown("encoder", encoder, skill.span, names)
+            reporter.unknown("encoder", encoder, skill.encoder_span or skill.span, names)
         if cls is not None:
             accepted_params |= set(cls.generate_params)
             hyper_names = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]

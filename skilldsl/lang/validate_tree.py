@@ -53,7 +53,8 @@ class TreeValidator:
         else:
             own = {p.name for p in subtree.params}
             defaults = {name: d for name, d in self.scope.defaults.items() if name not in own}
-            self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates, defaults))
+            self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates, defaults,
+                                           self.scope.registry_complete))
         self._current = None
 
     def check(self, root: ast.TreeNode, scope: Scope) -> None:
@@ -84,10 +85,15 @@ class TreeValidator:
                 visit(name, [name])
 
     # ----------------------------------------------------------------------------------- nodes
+    def _missing(self, message: str, node: ast.TreeNode) -> None:
+        """A structural error, unless one was reported inside the node already (its cause)."""
+        if not self.r.reported_within(node.span):
+            self.r.error(message, node.span)
+
     def _composite(self, node: ast.Composite, checker: TypeChecker) -> None:
         kind = kind_of(node)
         if not node.children:
-            self.r.error(f"{kind} has no children", node.span)
+            self._missing(f"{kind} has no children", node)
         reactive = (isinstance(node, ast.Sequence | ast.Fallback) and not node.memory)
         if reactive or isinstance(node, ast.Parallel):
             long = [c for c in node.children if self.long_running(c)]
@@ -140,7 +146,7 @@ class TreeValidator:
 
     def _decorator(self, node: ast.Decorator, checker: TypeChecker) -> None:
         if node.child is None:
-            self.r.error(f"{kind_of(node)} has no child", node.span)
+            self._missing(f"{kind_of(node)} has no child", node)
 
     _invert = _force_success = _force_failure = _decorator
 
@@ -167,11 +173,11 @@ class TreeValidator:
                 self.r.error(f"{what} cannot be negative", expr.span)
 
     def _guard(self, node: ast.Guard, checker) -> None:
-        self._decorator(node, checker)
         if node.condition is None:
-            self.r.error("guard has no condition", node.span)
+            self._missing("guard has no condition", node)
         elif self.long_running(node.condition):
             self.r.error("a guard's condition must not be a long-running action", node.condition.span)
+        self._decorator(node, checker)
 
     def _learn(self, node: ast.Learn, checker) -> None:
         self._decorator(node, checker)
@@ -195,7 +201,8 @@ class TreeValidator:
             checker.infer(node.value)
         elif isinstance(node, ast.Predict):
             self._policy_name(node.policy, node.span)
-        elif isinstance(node, ast.Gripper) and node.command not in ast.GRIPPER_COMMANDS:
+        elif isinstance(node, ast.Gripper) and node.command not in ast.GRIPPER_COMMANDS \
+                and not self.r.reported_within(node.span):
             self.r.unknown("gripper command", node.command, node.span, ast.GRIPPER_COMMANDS)
 
     def _skill(self, node: ast.SkillCall, checker) -> None:
@@ -231,7 +238,8 @@ class TreeValidator:
     def _action(self, node: ast.ActionCall, checker) -> None:
         spec = self.actions.get(node.action)
         if spec is None:
-            self.r.unknown("action", node.action, node.span, self.actions)
+            if self.scope.registry_complete:
+                self.r.unknown("action", node.action, node.span, self.actions)
             for option in node.args:
                 checker.infer(option.value)
             return

@@ -90,7 +90,7 @@ DECLARATION_CASES = [
     ("skill place { path: \"skills\" }\ntree { wait(1) }", 8, 7, "skill 'place': no skill.yaml in skill folder"),
     ("skill place { encoder: gmr }\ntree { wait(1) }", 8, 7, "skill 'place' needs a path"),
     ("skill place { path: \"skills/pick\", encodr: gmr }\ntree { wait(1) }", 8, 36, "unknown key 'encodr'"),
-    ("skill place { path: \"skills/pick\", encoder: gmmr }\ntree { wait(1) }", 8, 7, "unknown encoder 'gmmr'"),
+    ("skill place { path: \"skills/pick\", encoder: gmmr }\ntree { wait(1) }", 8, 45, "unknown encoder 'gmmr'"),
     ("skill place { path: \"skills/pick\", encoder: gmr, hyperparameters: { n_comp: 3 } }\ntree { wait(1) }",
      8, 69, "unknown hyperparameter 'n_comp' of encoder 'gmr'"),
     ("policy p { inputs: [force()], outputs: [dx], hyperparameters: { rige: 1 } }\ntree { predict p }",
