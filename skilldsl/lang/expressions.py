@@ -33,8 +33,14 @@ def parse_expression(text: str, reporter: Reporter, span: ast.Span | None = None
         line, column = positions._at(*overflow)
         reporter.error(f"expression nested deeper than {MAX_NESTING} levels", ast.Span(positions.path, line, column))
         return None
+    from skilldsl.lang.brackets import match_brackets
     from skilldsl.lang.syntax import syntax_diagnostic
 
+    brackets = match_brackets(text)
+    for message, line, column in brackets.errors:  # at the opener, not where the text ends
+        reporter.error(message, ast.Span(positions.path, *positions._at(line, column)))
+    if brackets.errors:
+        return None
     try:
         tree = parser().parse(text, start="expr")
         return ExpressionTransformer(positions).transform(tree)

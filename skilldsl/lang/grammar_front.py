@@ -7,10 +7,11 @@ The transformer maps each declaration and node of the grammar to the mapping the
 from __future__ import annotations
 
 from lark import Token, v_args
-from lark.exceptions import UnexpectedInput, VisitError
+from lark.exceptions import UnexpectedInput, UnexpectedToken, VisitError
 
 from skilldsl.lang import ast
-from skilldsl.lang.errors import Reporter
+from skilldsl.lang.brackets import match_brackets
+from skilldsl.lang.errors import Diagnostic, Reporter
 from skilldsl.lang.raw import RawList, RawMap, RawScalar
 from skilldsl.lang.syntax import (
     MAX_NESTING,
@@ -264,12 +265,35 @@ def parse_task_text(text: str, path: str, reporter: Reporter) -> RawMap | None:
     if overflow is not None:
         reporter.error(f"nesting deeper than {MAX_NESTING} levels", ast.Span(path, *overflow))
         return None
+    brackets = match_brackets(text)
+    for message, line, column in brackets.errors:
+        reporter.error(message, ast.Span(path, line, column))
+    errors: list[tuple[int, Diagnostic]] = []
+
+    stuck: list[tuple] = [()]
+
+    def recover(error: UnexpectedInput) -> bool:
+        """Note the error and go on. An error inside a bracket error's region, on the line of the previous
+        one, or where the parser has not moved since the previous one, is a consequence: not reported."""
+        line, column = getattr(error, "line", 1) or 1, getattr(error, "column", 1) or 1
+        interactive = getattr(error, "interactive_parser", None)
+        state = tuple(interactive.parser_state.state_stack) if interactive is not None else ()
+        consequence = brackets.in_doubt(line, column) or (errors and errors[-1][0] == line) or state == stuck[0]
+        stuck[0] = state
+        if not consequence:
+            errors.append((line, syntax_diagnostic(error, positions, text)))  # now: recovery moves the parser
+        if len(errors) >= MAX_SYNTAX_ERRORS or getattr(getattr(error, "token", None), "type", "") == "$END":
+            return False
+        if isinstance(error, UnexpectedToken):
+            _insert_missing(error)
+        return True
+
     try:
-        tree = parser().parse(text, start="start")
-        return TaskTransformer(positions, reporter).transform(tree)
+        tree = parser().parse(brackets.text, start="start", on_error=recover)
+        if not errors and not brackets.errors:
+            return TaskTransformer(positions, reporter).transform(tree)
     except UnexpectedInput as error:
-        d = syntax_diagnostic(error, positions, text)
-        reporter.error(d.message, d.span, d.hint)
+        recover(error)
     except RecursionError:
         reporter.error("input too deeply nested", ast.Span(path, 1, 1))
     except VisitError as error:
@@ -277,4 +301,33 @@ def parse_task_text(text: str, path: str, reporter: Reporter) -> RawMap | None:
             reporter.error("input too deeply nested", ast.Span(path, 1, 1))
         else:
             raise
+    for _, d in errors:
+        reporter.error(d.message, d.span, d.hint)
     return None
+
+
+#: Syntax errors reported before giving up on a file.
+MAX_SYNTAX_ERRORS = 20
+#: Tokens tried, in order, as the missing one before an unexpected token (a name after `gripper`, ...).
+_PLACEHOLDERS = (("NAME", "_"), ("NUMBER", "0"), ("STRING", '""'), ("RPAR", ")"), ("RSQB", "]"),
+                 ("COMMA", ","), ("EQUAL", "="))
+
+
+def _insert_missing(error: UnexpectedToken) -> None:
+    """Feed the parser one placeholder token that lets the unexpected one through, if there is one; else
+    the unexpected token is dropped (Lark's resumption skips it)."""
+    parser_now = error.interactive_parser
+    accepted = parser_now.accepts()
+    for kind, text in _PLACEHOLDERS:
+        if kind not in accepted:
+            continue
+        trial = parser_now.copy()
+        placeholder = Token.new_borrow_pos(kind, text, error.token)
+        try:
+            trial.feed_token(placeholder)
+            trial.feed_token(error.token)
+        except UnexpectedInput:
+            continue
+        parser_now.feed_token(placeholder)
+        parser_now.feed_token(error.token)
+        return

@@ -65,7 +65,7 @@ def test_fmt_invalid_input_exit_2(tmp_path, capsys):
     bad = tmp_path / "bad.task"
     bad.write_text("task t\ntree { sequence memory {\n")
     assert main(["fmt", str(bad), "--to", "yaml"]) == 2
-    assert f"{bad}:2:25: error: syntax error: unexpected end of input" in capsys.readouterr().err
+    assert f"{bad}:2:24: error: '{{' is never closed" in capsys.readouterr().err
 
 
 def test_pour_drink_both_syntaxes_same_ast():
