@@ -20,6 +20,7 @@ from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.syntax import MAX_NESTING, ExpressionTransformer, Positions, nesting_overflow, parser
+from skilldsl.lang.units import DIMENSIONS, UNITS_OF, a, describe, dimension
 
 ANY = "any"
 AXES = ("x", "y", "z")
@@ -132,6 +133,8 @@ class Scope:
     defaults: Mapping[str, ast.Expr | None] = field(default_factory=dict)
     #: False when an ``import`` failed: unknown predicates are then not reported (it may have defined them)
     registry_complete: bool = True
+    #: parameter name -> dimension (length, angle, time, force) of its value, see :mod:`skilldsl.lang.units`
+    dimensions: Mapping[str, str] = field(default_factory=dict)
 
     def names(self) -> list[str]:
         return [*self.params, *self.markers]
@@ -322,7 +325,10 @@ class TypeChecker:
     def _literal_units(self, name: str, args) -> None:
         for index, arg in enumerate(args):
             rule = LITERAL_UNITS.get((name, index))
-            if rule is None or not isinstance(arg, ast.Number):
+            if rule is None:
+                continue
+            if not isinstance(arg, ast.Number):
+                self.check_dimension(arg, DIMENSIONS[rule[0][0]], f"argument {index + 1} of {name}()")
                 continue
             units, required = rule
             if arg.unit is None and required:
@@ -331,6 +337,13 @@ class TypeChecker:
             elif arg.unit is not None and arg.unit not in units:
                 self.reporter.error(f"argument {index + 1} of {name}() takes {' or '.join(units)}, not {arg.unit}",
                                     arg.span)
+
+    def check_dimension(self, expr: ast.Expr, expected: str, what: str) -> None:
+        """Report ``expr`` when its dimension is known and not ``expected`` (a length given as a time)."""
+        found = dimension(expr, self.scope.dimensions)
+        if found is not None and found != expected:
+            self.reporter.error(f"{what} is {a(expected)}, but "
+                                f"{describe(expr, self.scope.dimensions)}", expr.span, f"use {UNITS_OF[expected]}")
 
     def _arg_type(self, arg: ast.Expr, param: str | None) -> str | None:
         if param == "axis" or (param is None and isinstance(arg, ast.Name) and arg.name in AXES

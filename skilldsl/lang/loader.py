@@ -214,9 +214,18 @@ def parse_param_override(text: str, task: ast.Task) -> tuple[str, ast.Expr]:
 
 
 def apply_overrides(task: ast.Task, overrides) -> ast.Task:
-    """``task`` with parameter defaults replaced by ``overrides`` (``["name=value", ...]`` or a dict)."""
+    """``task`` with parameter defaults replaced by ``overrides`` (``["name=value", ...]`` or a dict).
+
+    The task is validated again with the new values (TaskError otherwise): ``--param settle=2 m`` is
+    refused where ``settle`` is used as a duration."""
     if isinstance(overrides, dict):
         overrides = [f"{k}={v}" for k, v in overrides.items()]
     values = dict(parse_param_override(item, task) for item in overrides)
+    if not values:
+        return task
     params = tuple(dataclasses.replace(p, default=values[p.name]) if p.name in values else p for p in task.params)
-    return dataclasses.replace(task, params=params)
+    task = dataclasses.replace(task, params=params)
+    reporter = Reporter()
+    validate(task, reporter)
+    reporter.raise_if_errors()
+    return task

@@ -6,6 +6,7 @@ from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker, parse_expression
+from skilldsl.lang.units import UNITS_OF, a, dimension, parameter_dimensions
 
 _TRUE, _FALSE = ("true", "yes", "on", "1"), ("false", "no", "off", "0")
 
@@ -31,6 +32,8 @@ def convert_override(param: ast.Param, text: str, task: ast.Task) -> ast.Expr:
     expr = _parse(text, where)
     if kind == "number" and not isinstance(expr, ast.Number):
         raise UserError(f"{where}: expected a number (optionally with a unit such as 10 s), not {text!r}")
+    if kind == "number":
+        _same_dimension(param, expr, task, where)
     reporter = Reporter()
     markers = frozenset(m.name for m in task.markers)
     actual = TypeChecker(Scope({}, markers), reporter).check(expr, kind, where)
@@ -59,3 +62,19 @@ def _marker(text: str, task: ast.Task, where: str) -> ast.Expr:
                 return ast.Name(marker.name)
     known = ", ".join(f"{m.name} (id {m.marker_id})" for m in task.markers) or "none"
     raise UserError(f"{where}: no marker {text!r}; declared markers: {known}")
+
+
+def _same_dimension(param: ast.Param, value: ast.Number, task: ast.Task, where: str) -> None:
+    """A value with a unit must have the dimension of the parameter's default (a length stays a length)."""
+    declared = parameter_dimensions(task.params).get(param.name)
+    given = dimension(value, {})
+    if declared is not None and given is not None and given != declared:
+        raise UserError(f"{where}: {format_value(value)} is {a(given)}, but "
+                        f"'{param.name}' is {a(declared)} (default {format_value(param.default)}); use "
+                        f"{UNITS_OF[declared]}")
+
+
+def format_value(expr: ast.Expr) -> str:
+    from skilldsl.lang.format import format_expr
+
+    return format_expr(expr)

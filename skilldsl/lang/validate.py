@@ -13,6 +13,7 @@ from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import actions, conditions
+from skilldsl.lang.units import parameter_dimensions
 from skilldsl.lang.validate_tree import TreeValidator
 
 #: Per-call skill parameters every encoder accepts (see :meth:`skilldsl.encoders.base.Encoder.generate`).
@@ -43,7 +44,7 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
         if param.type:
             params[param.name] = param.type
     scope = Scope(params, scope.markers, scope.predicates, {p.name: p.default for p in task.params},
-                  registry_complete)
+                  registry_complete, parameter_dimensions(task.params))
     checker.scope = scope
     encoders = {skill.name: _skill(skill, checker, reporter, base_dir) for skill in task.skills}
     for policy in task.policies:

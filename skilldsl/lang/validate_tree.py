@@ -7,6 +7,7 @@ from skilldsl.lang.build_nodes import NODE_KINDS
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import ActionSpec
+from skilldsl.lang.units import parameter_dimensions
 
 _KIND = {
     ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Retry: "retry",
@@ -53,8 +54,9 @@ class TreeValidator:
         else:
             own = {p.name for p in subtree.params}
             defaults = {name: d for name, d in self.scope.defaults.items() if name not in own}
+            dims = parameter_dimensions(subtree.params, self.scope.dimensions)
             self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates, defaults,
-                                           self.scope.registry_complete))
+                                           self.scope.registry_complete, dims))
         self._current = None
 
     def check(self, root: ast.TreeNode, scope: Scope) -> None:
@@ -164,6 +166,8 @@ class TreeValidator:
 
     def _seconds(self, expr, checker, what) -> None:
         checker.check(expr, "number", what)
+        if not isinstance(expr, ast.Number):
+            checker.check_dimension(expr, "time", what)
         if isinstance(expr, ast.Number):
             if expr.unit not in (None, "s", "ms"):
                 self.r.error(f"{what} is a time: use s or ms, not {expr.unit}", expr.span)
@@ -216,7 +220,10 @@ class TreeValidator:
         if node.start is not None:
             checker.check(node.start, "pose", "the start")
         for option in node.params:
-            checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
+            if option.name == "duration":
+                self._seconds(option.value, checker, "the duration of a skill")
+            else:
+                checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
         encoder = self.encoders.get(node.skill) or (skill.encoder if skill is not None else None)
         if encoder is not None:
             from skilldsl.lang.validate import COMMON_SKILL_PARAMS, _encoder_class
