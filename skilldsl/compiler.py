@@ -209,6 +209,12 @@ class Compiler(LeafCompiler):
 
         return scoped_value
 
+    def shown_arguments(self) -> dict[str, str]:
+        """The current subtree's arguments known before the run, as text for node labels (``m`` -> ``box``)."""
+        return {name: f"{value:g}" if isinstance(value, int | float) else value
+                for name, value in self.static_scope.items()
+                if isinstance(value, str | int | float) and not isinstance(value, bool)}
+
     def count(self, expr: ast.Expr | None, what: str, span, minimum: int = 1) -> int:
         value = self.static(expr, what)
         if value is None:
@@ -247,9 +253,9 @@ class Compiler(LeafCompiler):
     def _parallel(self, node: ast.Parallel):
         name, children = node.name or "parallel", self.children(node)
         if node.policy == "all":  # py_trees' SuccessOnAll, with conditions re-evaluated at every tick
-            return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(max(1, len(children)), 1), children)
+            return nodes.ThresholdParallel(name, nodes.SuccessOnAll(len(children)), children)
         if node.policy == "one":
-            return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(1, len(children)), children)
+            return nodes.ThresholdParallel(name, nodes.SuccessOnOne(len(children)), children)
         success = self.count(node.success, "parallel success threshold", node.span)
         failure = None if node.failure is None else self.count(node.failure, "parallel failure threshold",
                                                                 node.span)

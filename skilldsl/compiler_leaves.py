@@ -31,7 +31,7 @@ class LeafCompiler:
 
     # --- leaves -------------------------------------------------------------------------------------------
     def _condition(self, node: ast.Condition):
-        expr, source, name = node.expr, _where(node), _describe(node.expr)
+        expr, source, name = node.expr, _where(node), _describe(node.expr, self.shown_arguments())
         if isinstance(expr, ast.Call) and expr.function in _BUILTIN_CONDITIONS:
             args = [self.value(arg) for arg in expr.args]
             if expr.function == "marker_visible" and len(args) == 1:
@@ -141,6 +141,8 @@ class LeafCompiler:
             return py_trees.behaviours.Failure(node.action)
         if isinstance(behaviour, nodes.Leaf) and behaviour.source is None:
             behaviour.source = _where(node)
+        if isinstance(behaviour, nodes.UserAction):  # shown under the name the task uses, not the function's
+            behaviour.name = node.action
         return behaviour
 
 
@@ -153,12 +155,18 @@ def _degrees(value: Value) -> Value:
     return lambda env: float(np.degrees(value(env)))
 
 
-def _describe(expr: ast.Expr) -> str:
-    """A short label of a condition for displays and traces: ``marker_visible(box)``, ``bb.done``."""
+def _describe(expr: ast.Expr, shown: dict[str, str] | None = None) -> str:
+    """A short label of a condition for displays and traces: ``marker_visible(box)``, ``bb.done``.
+    ``shown`` gives the text of names known when compiling (a subtree's arguments)."""
+    shown = shown or {}
+
+    def text(e: ast.Expr) -> str:
+        return _describe(e, shown)
+
     if isinstance(expr, ast.Call):
-        return f"{expr.function}({', '.join(_describe(a) for a in expr.args)})"
+        return f"{expr.function}({', '.join(text(a) for a in expr.args)})"
     if isinstance(expr, ast.Name):
-        return expr.name
+        return shown.get(expr.name, expr.name)
     if isinstance(expr, ast.Blackboard):
         return f"bb.{expr.name}"
     if isinstance(expr, ast.Number):
@@ -168,11 +176,11 @@ def _describe(expr: ast.Expr) -> str:
     if isinstance(expr, ast.String):
         return repr(expr.value)
     if isinstance(expr, ast.Unary):
-        return f"{expr.op}{' ' if expr.op == 'not' else ''}{_describe(expr.operand)}"
+        return f"{expr.op}{' ' if expr.op == 'not' else ''}{text(expr.operand)}"
     if isinstance(expr, ast.Binary):
-        return f"{_describe(expr.left)} {expr.op} {_describe(expr.right)}"
+        return f"{text(expr.left)} {expr.op} {text(expr.right)}"
     if isinstance(expr, ast.Attribute):
-        return f"{_describe(expr.receiver)}.{expr.name}"
+        return f"{text(expr.receiver)}.{expr.name}"
     if isinstance(expr, ast.Method):
-        return f"{_describe(expr.receiver)}.{expr.method}(...)"
+        return f"{text(expr.receiver)}.{expr.method}(...)"
     return "condition"

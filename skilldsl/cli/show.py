@@ -13,6 +13,7 @@ from pathlib import Path
 import py_trees
 
 from skilldsl import api
+from skilldsl.display import text_tree
 from skilldsl.errors import UserError
 
 FORMATS = ("ascii", "unicode", "dot", "png")
@@ -29,10 +30,8 @@ def register(subparsers) -> None:
 
 def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
     """The tree in format ``fmt``: text for ascii/unicode/dot, PNG bytes for png."""
-    if fmt == "ascii":
-        return py_trees.display.ascii_tree(root)
-    if fmt == "unicode":
-        return py_trees.display.unicode_tree(root)
+    if fmt in ("ascii", "unicode"):
+        return text_tree(root, fmt)
     graph = py_trees.display.dot_tree(root)
     if fmt == "dot":
         return graph.to_string()

@@ -25,7 +25,7 @@ from skilldsl.nodes.context import (
     constant,
 )
 from skilldsl.nodes.decorators import RobotClockTimeout
-from skilldsl.nodes.parallel import SuccessOnThreshold, ThresholdParallel
+from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
 from skilldsl.nodes.primitives import (
     Gripper,
     Look,
@@ -62,6 +62,8 @@ __all__ = [
     "SetBlackboard",
     "SkillAction",
     "SkillBinding",
+    "SuccessOnAll",
+    "SuccessOnOne",
     "SuccessOnThreshold",
     "ThresholdParallel",
     "UserAction",

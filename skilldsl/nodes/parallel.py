@@ -35,6 +35,21 @@ class SuccessOnThreshold(py_trees.common.ParallelPolicy.Base):
         return self.failure if self.failure is not None else n_children - self.success + 1
 
 
+class SuccessOnAll(SuccessOnThreshold):
+    """``parallel all``: SUCCESS when all ``n_children`` succeeded, FAILURE at the first failure (named as
+    py_trees' own policy, which is what displays show)."""
+
+    def __init__(self, n_children: int):
+        super().__init__(max(1, n_children), 1)
+
+
+class SuccessOnOne(SuccessOnThreshold):
+    """``parallel one``: SUCCESS at the first success, FAILURE when all ``n_children`` failed."""
+
+    def __init__(self, n_children: int):
+        super().__init__(1, max(1, n_children))
+
+
 class ThresholdParallel(py_trees.composites.Parallel):
     """A :class:`~py_trees.composites.Parallel` ruled by a :class:`SuccessOnThreshold` policy."""
 
