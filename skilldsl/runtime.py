@@ -89,7 +89,12 @@ class _Recorder(py_trees.visitors.VisitorBase):
         self.sink = sink
         self.paths = _node_paths(root)
         self.nodes = {node.id: node for node in root.iterate()}
-        self.last = {node_id: Status.INVALID for node_id in self.nodes}
+        self.last = {node: Status.INVALID for node in self.nodes.values()}  # keyed by node: hashing is cheap
+        self.actions = {node for node in self.nodes.values() if isinstance(node, Leaf) and node.kind != "condition"}
+        self.order = {node: index for index, node in enumerate(self.nodes.values())}  # children before parents
+        self.stopped: list[py_trees.behaviour.Behaviour] = []  # nodes stopped since the last finalise
+        for node in self.nodes.values():
+            node.stop = self._watch_stop(node)
         self.started: dict[Any, float] = {}
         self.outcomes: list[NodeOutcome] = []
         self.t0 = context.robot.time
@@ -101,8 +106,10 @@ class _Recorder(py_trees.visitors.VisitorBase):
         return round(self.context.robot.time - self.t0, 9)
 
     def run(self, node: py_trees.behaviour.Behaviour) -> None:
-        before, after = self.last[node.id], node.status
-        is_action = isinstance(node, Leaf) and node.kind != "condition"
+        before, after = self.last[node], node.status
+        is_action = node in self.actions
+        if after is before and not is_action:  # the common case in a reactive tree: nothing to record
+            return
         if after == Status.RUNNING and before != Status.RUNNING:
             self.started[node.id] = self.now
         completed = is_action and after in (Status.SUCCESS, Status.FAILURE)
@@ -110,14 +117,29 @@ class _Recorder(py_trees.visitors.VisitorBase):
             self.status_event(node, before, after)
         if completed:
             self.outcome(node, after.name)
-        self.last[node.id] = after
+        self.last[node] = after
+
+    def _watch_stop(self, node: py_trees.behaviour.Behaviour):
+        """``node.stop`` that also notes the node: a node changes status without being ticked only by being
+        stopped (halted, or reset by its parent), so :meth:`finalise` looks at these nodes alone and a tick
+        costs what it ticks, not the size of the tree."""
+        stop, stopped = node.stop, self.stopped
+
+        def noted_stop(new_status: Status = Status.INVALID) -> None:
+            stopped.append(node)
+            stop(new_status)
+
+        return noted_stop
 
     def finalise(self) -> None:
         """After a tick: nodes not ticked whose status changed were halted (or reset by their parent)."""
-        for node_id, node in self.nodes.items():
-            if node.status == self.last[node_id]:
+        stopped = sorted(set(self.stopped), key=self.order.__getitem__)  # events in the tree's order
+        self.stopped.clear()
+        for node in stopped:
+            node_id = node.id
+            if node.status == self.last[node]:
                 continue
-            before = self.last[node_id]
+            before = self.last[node]
             self.status_event(node, before, node.status)
             if before == Status.RUNNING and node.status == Status.INVALID:
                 reason = self.halt_reason or _halt_reason(node)
@@ -125,7 +147,7 @@ class _Recorder(py_trees.visitors.VisitorBase):
                            "reason": reason})
                 if isinstance(node, Leaf) and node.kind != "condition":
                     self.outcome(node, "HALTED", reason)
-            self.last[node_id] = node.status
+            self.last[node] = node.status
 
     def status_event(self, node, before: Status, after: Status) -> None:
         event = {"event": "status", "t": self.now, "tick": self.tick, "node": self.paths[node.id],
@@ -165,14 +187,13 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     with _TraceSink(trace) as sink:
         tree.setup(context=context)
         recorder = _Recorder(tree.root, context, sink, listener)
-        tree.add_visitor(recorder)
         sink({"event": "start", "t": 0.0, "robot": type(context.robot).__name__, "tick_hz": tick_hz,
               "max_time": max_time, **(metadata or {})})
         reason = ""
         try:
             while True:
                 recorder.tick = tree.count
-                tree.tick()
+                _tick(tree, recorder)
                 _drain_blackboard(sink, recorder)
                 if tree.root.status in (Status.SUCCESS, Status.FAILURE):
                     reason = _end_reason(tree.root)
@@ -194,6 +215,21 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
         return _summary(sink, recorder, tree, status, reason, trace, started_wall)
 
 
+def _tick(tree: py_trees.trees.BehaviourTree, recorder: _Recorder) -> None:
+    """Tick the tree once, the recorder seeing every ticked node. py_trees' ``BehaviourTree.tick`` walks the
+    whole tree after each tick (for "full" visitors); without visitors or handlers of the caller's that walk
+    is skipped."""
+    if tree.visitors or tree.pre_tick_handlers or tree.post_tick_handlers:
+        if recorder not in tree.visitors:
+            tree.add_visitor(recorder)
+        tree.tick()
+        return
+    for node in tree.root.tick():
+        recorder.run(node)
+    recorder.finalise()
+    tree.count += 1
+
+
 def _halt(tree, recorder: _Recorder, sink, reason: str) -> None:
     """Stop the whole tree (running skills stop the robot) and record why."""
     recorder.halt_reason = reason
@@ -204,7 +240,7 @@ def _halt(tree, recorder: _Recorder, sink, reason: str) -> None:
 
 
 def _summary(sink, recorder: _Recorder, tree, status: str, reason: str, trace, started_wall: float) -> RunResult:
-    node_status = {recorder.paths[n.id]: recorder.last[n.id].name for n in tree.root.iterate()}
+    node_status = {recorder.paths[n.id]: recorder.last[n].name for n in tree.root.iterate()}
     result = RunResult(status=status, duration=recorder.now, ticks=tree.count, reason=reason,
                        outcomes=list(recorder.outcomes), node_status=node_status,
                        trace_path=None if trace is None else str(trace),

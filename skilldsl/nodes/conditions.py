@@ -31,6 +31,17 @@ class Condition(Leaf):
 
     kind = "condition"
 
+    def tick(self):
+        """py_trees' ``Behaviour.tick`` for a leaf that is never RUNNING, without its per-tick debug logging:
+        a reactive tree ticks every condition at every tick, so this is most of what a tick costs. Same
+        calls in the same order (initialise, update, terminate), same status."""
+        if self.status is not Status.RUNNING:
+            self.initialise()
+        new_status = self.update()
+        self.terminate(new_status)
+        self.status = new_status
+        yield self
+
     def update(self) -> Status:
         env = self.context.environment()
         try:
@@ -180,6 +191,8 @@ def _show(value) -> str:
 
 
 def _real(value) -> bool:
+    if type(value) in (int, float):  # the common case first: this runs at every tick of every comparison
+        return True
     return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
 
 

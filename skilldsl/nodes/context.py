@@ -56,6 +56,10 @@ class BlackboardKeyMissing(LookupError):
         return f"blackboard variable '{self.args[0]}' is not set"
 
 
+#: blackboard key -> its absolute name (computed once: conditions read the same keys at every tick)
+_ABSOLUTE: dict[str, str] = {}
+
+
 @dataclass
 class RunContext:
     """Shared state of one run.
@@ -104,10 +108,13 @@ class RunContext:
 
     # blackboard ---------------------------------------------------------------------------------------
     def read(self, key: str) -> Any:
-        absolute = py_trees.blackboard.Blackboard.absolute_name("/", key)
-        if not py_trees.blackboard.Blackboard.exists(absolute):
-            raise BlackboardKeyMissing(key)
-        return py_trees.blackboard.Blackboard.get(absolute)
+        absolute = _ABSOLUTE.get(key)
+        if absolute is None:
+            absolute = _ABSOLUTE.setdefault(key, py_trees.blackboard.Blackboard.absolute_name("/", key))
+        try:  # the storage itself: Blackboard.get checks and resolves the name again on every read
+            return py_trees.blackboard.Blackboard.storage[absolute]
+        except KeyError:
+            raise BlackboardKeyMissing(key) from None
 
     def write(self, key: str, value: Any, writer: str = "skilldsl") -> None:
         """Write a blackboard variable through a client named ``writer`` (shows in the activity stream)."""
