@@ -135,10 +135,10 @@ class Compiler(LeafCompiler):
         self.reporter = Reporter()
         self.base = Path(task.path).parent if task.path else Path(".")
         self.actions, self.predicates = _registry(actions, predicates)
-        self.params = self._bind_params(params)
         self.scopes: tuple[dict[str, Value], ...] = ()
         self.static_scope: dict[str, Any] = {}  # the current subtree's parameters known before the run
         self.bindings: dict[str, nodes.SkillBinding] = {}
+        self.params = self._bind_params(params)
 
     def compile(self) -> py_trees.behaviour.Behaviour:
         if self.task.tree is None:
@@ -176,7 +176,7 @@ class Compiler(LeafCompiler):
         folded = _literal(expr)
         if folded is not _NOT_LITERAL:
             return folded
-        return evaluate(expr, _StaticEnvironment(params, getattr(self, "static_scope", None)))
+        return evaluate(expr, _StaticEnvironment(params, self.static_scope))
 
     def static(self, expr: ast.Expr | None, what: str) -> Any:
         """Value of ``expr`` from the parameters alone (None and a diagnostic when it needs more)."""
@@ -208,6 +208,12 @@ class Compiler(LeafCompiler):
             return evaluate(expr, env)
 
         return scoped_value
+
+    def shown_arguments(self) -> dict[str, str]:
+        """The current subtree's arguments known before the run, as text for node labels (``m`` -> ``box``)."""
+        return {name: f"{value:g}" if isinstance(value, int | float) else value
+                for name, value in self.static_scope.items()
+                if isinstance(value, str | int | float) and not isinstance(value, bool)}
 
     def count(self, expr: ast.Expr | None, what: str, span, minimum: int = 1) -> int:
         value = self.static(expr, what)
@@ -247,9 +253,9 @@ class Compiler(LeafCompiler):
     def _parallel(self, node: ast.Parallel):
         name, children = node.name or "parallel", self.children(node)
         if node.policy == "all":  # py_trees' SuccessOnAll, with conditions re-evaluated at every tick
-            return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(max(1, len(children)), 1), children)
+            return nodes.ThresholdParallel(name, nodes.SuccessOnAll(len(children)), children)
         if node.policy == "one":
-            return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(1, len(children)), children)
+            return nodes.ThresholdParallel(name, nodes.SuccessOnOne(len(children)), children)
         success = self.count(node.success, "parallel success threshold", node.span)
         failure = None if node.failure is None else self.count(node.failure, "parallel failure threshold",
                                                                 node.span)

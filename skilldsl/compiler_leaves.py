@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import py_trees
@@ -17,6 +16,8 @@ import py_trees
 from skilldsl import nodes
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
+from skilldsl.lang.constants import NOT_LITERAL as _NOT_LITERAL
+from skilldsl.lang.constants import literal as _literal
 from skilldsl.nodes.context import Value
 
 #: per-call skill parameters every skill accepts (the encoder's own generate_params come on top)
@@ -29,7 +30,7 @@ class LeafCompiler:
 
     # --- leaves -------------------------------------------------------------------------------------------
     def _condition(self, node: ast.Condition):
-        expr, source, name = node.expr, _where(node), _describe(node.expr)
+        expr, source, name = node.expr, _where(node), _describe(node.expr, self.shown_arguments())
         if isinstance(expr, ast.Call) and expr.function in _BUILTIN_CONDITIONS:
             args = [self.value(arg) for arg in expr.args]
             if expr.function == "marker_visible" and len(args) == 1:
@@ -139,27 +140,9 @@ class LeafCompiler:
             return py_trees.behaviours.Failure(node.action)
         if isinstance(behaviour, nodes.Leaf) and behaviour.source is None:
             behaviour.source = _where(node)
+        if isinstance(behaviour, nodes.UserAction):  # shown under the name the task uses, not the function's
+            behaviour.name = node.action
         return behaviour
-
-
-_NOT_LITERAL = object()
-
-
-def _literal(expr: ast.Expr) -> Any:
-    """The value of a literal expression (numbers in SI units), else ``_NOT_LITERAL``."""
-    if isinstance(expr, ast.Number):
-        return expr.value if expr.unit is None and isinstance(expr.value, int) else expr.si
-    if isinstance(expr, (ast.String, ast.Bool)):
-        return expr.value
-    if isinstance(expr, ast.Vector):
-        items = [_literal(item) for item in expr.items]
-        if all(isinstance(item, (int, float)) and not isinstance(item, bool) for item in items):
-            return np.array(items, dtype=float)
-    if isinstance(expr, ast.ListExpr):
-        items = [_literal(item) for item in expr.items]
-        if all(item is not _NOT_LITERAL for item in items):
-            return items
-    return _NOT_LITERAL
 
 
 def _where(node: ast.Node) -> str | None:
@@ -171,12 +154,18 @@ def _degrees(value: Value) -> Value:
     return lambda env: float(np.degrees(value(env)))
 
 
-def _describe(expr: ast.Expr) -> str:
-    """A short label of a condition for displays and traces: ``marker_visible(box)``, ``bb.done``."""
+def _describe(expr: ast.Expr, shown: dict[str, str] | None = None) -> str:
+    """A short label of a condition for displays and traces: ``marker_visible(box)``, ``bb.done``.
+    ``shown`` gives the text of names known when compiling (a subtree's arguments)."""
+    shown = shown or {}
+
+    def text(e: ast.Expr) -> str:
+        return _describe(e, shown)
+
     if isinstance(expr, ast.Call):
-        return f"{expr.function}({', '.join(_describe(a) for a in expr.args)})"
+        return f"{expr.function}({', '.join(text(a) for a in expr.args)})"
     if isinstance(expr, ast.Name):
-        return expr.name
+        return shown.get(expr.name, expr.name)
     if isinstance(expr, ast.Blackboard):
         return f"bb.{expr.name}"
     if isinstance(expr, ast.Number):
@@ -186,9 +175,11 @@ def _describe(expr: ast.Expr) -> str:
     if isinstance(expr, ast.String):
         return repr(expr.value)
     if isinstance(expr, ast.Unary):
-        return f"{expr.op}{' ' if expr.op == 'not' else ''}{_describe(expr.operand)}"
+        return f"{expr.op}{' ' if expr.op == 'not' else ''}{text(expr.operand)}"
     if isinstance(expr, ast.Binary):
-        return f"{_describe(expr.left)} {expr.op} {_describe(expr.right)}"
-    if isinstance(expr, (ast.Method, ast.Attribute)):
-        return f"{_describe(expr.receiver)}.{getattr(expr, 'method', getattr(expr, 'name', ''))}(...)"
+        return f"{text(expr.left)} {expr.op} {text(expr.right)}"
+    if isinstance(expr, ast.Attribute):
+        return f"{text(expr.receiver)}.{expr.name}"
+    if isinstance(expr, ast.Method):
+        return f"{text(expr.receiver)}.{expr.method}(...)"
     return "condition"

@@ -40,10 +40,10 @@ def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
     """The tree in format ``fmt``: text for ascii/unicode/dot, PNG bytes for png."""
     import py_trees
 
-    if fmt == "ascii":
-        return py_trees.display.ascii_tree(root)
-    if fmt == "unicode":
-        return py_trees.display.unicode_tree(root)
+    from skilldsl.display import text_tree
+
+    if fmt in ("ascii", "unicode"):
+        return text_tree(root, fmt)
     graph = py_trees.display.dot_tree(root)
     if fmt == "dot":
         return graph.to_string()

@@ -120,6 +120,9 @@ class GCBC(Encoder):
             return state_goal[..., :6] - state_goal[..., 6:]
         return state_goal
 
+    def check_hyperparameters(self) -> None:
+        self._check_hyperparameters()
+
     def _check_hyperparameters(self) -> None:
         if self.activation not in ACTIVATIONS:
             raise UserError(f"gcbc: activation must be one of {ACTIVATIONS}, got {self.activation!r}")

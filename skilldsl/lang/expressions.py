@@ -16,9 +16,11 @@ from dataclasses import dataclass, field
 
 from lark.exceptions import UnexpectedInput, VisitError
 
+from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
-from skilldsl.lang.syntax import MAX_NESTING, ExpressionTransformer, Positions, check_nesting, parser
+from skilldsl.lang.syntax import MAX_NESTING, ExpressionTransformer, Positions, nesting_overflow, parser
+from skilldsl.lang.units import DIMENSIONS, UNITS_OF, a, describe, dimension
 
 ANY = "any"
 AXES = ("x", "y", "z")
@@ -27,11 +29,19 @@ AXES = ("x", "y", "z")
 def parse_expression(text: str, reporter: Reporter, span: ast.Span | None = None) -> ast.Expr | None:
     """Parse one expression; ``span`` is where ``text`` starts in its file. None (and a diagnostic) if bad."""
     positions = Positions(span.path if span else "<expr>", span.line if span else 1, span.column if span else 1)
-    if check_nesting(text) > MAX_NESTING:
-        reporter.error(f"expression nested deeper than {MAX_NESTING} levels", span)
+    overflow = nesting_overflow(text)
+    if overflow is not None:
+        line, column = positions._at(*overflow)
+        reporter.error(f"expression nested deeper than {MAX_NESTING} levels", ast.Span(positions.path, line, column))
         return None
+    from skilldsl.lang.brackets import match_brackets
     from skilldsl.lang.syntax import literal_error, syntax_diagnostic
 
+    brackets = match_brackets(text)
+    for message, line, column in brackets.errors:  # at the opener, not where the text ends
+        reporter.error(message, ast.Span(positions.path, *positions._at(line, column)))
+    if brackets.errors:
+        return None
     try:
         tree = parser().parse(text, start="expr")
         return ExpressionTransformer(positions).transform(tree)
@@ -122,6 +132,12 @@ class Scope:
     params: Mapping[str, str] = field(default_factory=dict)
     markers: frozenset[str] = frozenset()
     predicates: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    #: default expressions of the parameters whose value is known before the run (for constant folding)
+    defaults: Mapping[str, ast.Expr | None] = field(default_factory=dict)
+    #: False when an ``import`` failed: unknown predicates are then not reported (it may have defined them)
+    registry_complete: bool = True
+    #: parameter name -> dimension (length, angle, time, force) of its value, see :mod:`skilldsl.lang.units`
+    dimensions: Mapping[str, str] = field(default_factory=dict)
 
     def names(self) -> list[str]:
         return [*self.params, *self.markers]
@@ -212,7 +228,24 @@ class TypeChecker:
         result = _arithmetic(e.op, left, right)
         if result is None:
             self.reporter.error(f"unsupported operands for '{e.op}': {left} and {right}", e.span)
+        elif e.op == "/":
+            self._division(e)
         return result
+
+    def _division(self, e: ast.Binary) -> None:
+        """Report a division by a constant zero (the run would refuse it)."""
+        import numpy as np
+
+        from skilldsl.lang.constants import NotConstant, constant_value
+
+        try:
+            divisor = constant_value(e.right, self.scope.defaults)
+        except NotConstant:
+            return
+        except UserError:
+            return  # the divisor's own error is reported where it is
+        if np.any(np.asarray(divisor, dtype=float) == 0):
+            self.reporter.error("division by zero", e.span)
 
     def _expect(self, expr, actual: str, expected: str, what: str) -> str:
         if not _accepts(expected, actual):
@@ -225,7 +258,8 @@ class TypeChecker:
         if e.function in self.scope.predicates:
             signature = Signature(tuple(self.scope.predicates[e.function]), "bool")
             return self._overload(e, e.function, (signature,), e.args)
-        self.reporter.unknown("function or predicate", e.function, e.span, [*FUNCTIONS, *self.scope.predicates])
+        if self.scope.registry_complete:
+            self.reporter.unknown("function or predicate", e.function, e.span, [*FUNCTIONS, *self.scope.predicates])
         for arg in e.args:
             self.infer(arg)
         return None
@@ -294,7 +328,10 @@ class TypeChecker:
     def _literal_units(self, name: str, args) -> None:
         for index, arg in enumerate(args):
             rule = LITERAL_UNITS.get((name, index))
-            if rule is None or not isinstance(arg, ast.Number):
+            if rule is None:
+                continue
+            if not isinstance(arg, ast.Number):
+                self.check_dimension(arg, DIMENSIONS[rule[0][0]], f"argument {index + 1} of {name}()")
                 continue
             units, required = rule
             if arg.unit is None and required:
@@ -303,6 +340,13 @@ class TypeChecker:
             elif arg.unit is not None and arg.unit not in units:
                 self.reporter.error(f"argument {index + 1} of {name}() takes {' or '.join(units)}, not {arg.unit}",
                                     arg.span)
+
+    def check_dimension(self, expr: ast.Expr, expected: str, what: str) -> None:
+        """Report ``expr`` when its dimension is known and not ``expected`` (a length given as a time)."""
+        found = dimension(expr, self.scope.dimensions)
+        if found is not None and found != expected:
+            self.reporter.error(f"{what} is {a(expected)}, but "
+                                f"{describe(expr, self.scope.dimensions)}", expr.span, f"use {UNITS_OF[expected]}")
 
     def _arg_type(self, arg: ast.Expr, param: str | None) -> str | None:
         if param == "axis" or (param is None and isinstance(arg, ast.Name) and arg.name in AXES

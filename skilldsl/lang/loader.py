@@ -127,8 +127,8 @@ def load_task(path: str | Path, text: str | None = None, trusted: bool = True) -
     task = _parse_path(path, reporter) if text is None else _parse_source(text, path, reporter)
     if task is not None:
         task = _merge_includes(task, path, reporter, [path.resolve()])
-        import_modules(task, reporter, trusted)
-        validate(task, reporter, path.parent)
+        imported = import_modules(task, reporter, trusted)
+        validate(task, reporter, path.parent, registry_complete=imported)
     reporter.raise_if_errors()
     if task is None:
         raise TaskError(reporter.diagnostics, reporter.sources)
@@ -139,8 +139,9 @@ _DECLARATIONS = ("params", "markers", "skills", "subtrees", "policies", "imports
 
 
 def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[Path]) -> ast.Task:
-    """``task`` with the declarations of its includes (recursively) prepended, paths made relative to
-    ``stack[0]``'s folder; reports missing files and include cycles at the include."""
+    """``task`` with the declarations of its includes (recursively) prepended, their paths made relative
+    to ``path``'s folder (each level rebases onto its includer, so a path is always relative to the file
+    that declares it); reports missing files and include cycles at the include."""
     merged = {name: [] for name in _DECLARATIONS}
     for include in task.includes:
         target = (path.parent / include.path)
@@ -163,7 +164,7 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
         if included is None:
             continue
         included = _merge_includes(included, target, reporter, [*stack, resolved])
-        included = _rebase(included, target.parent, stack[0].parent)
+        included = _rebase(included, target.parent, path.parent)
         for name in _DECLARATIONS:
             merged[name].extend(getattr(included, name))
     if not task.includes:
@@ -181,9 +182,11 @@ def _outside_project(written: str, resolved: Path, project: Path) -> str | None:
     return None
 
 
-def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> None:
+def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> bool:
     """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics.
-    Unless ``trusted``, modules outside the skilldsl package are not imported but reported."""
+    Unless ``trusted``, modules outside the skilldsl package are not imported but reported. Whether every
+    module imported."""
+    failures = len(reporter.diagnostics)
     for item in task.imports:
         if not trusted and item.module.split(".")[0] != "skilldsl":
             reporter.error(f"module '{item.module}' not imported (--no-import): importing runs its code; without "
@@ -198,6 +201,7 @@ def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> 
                 reporter.error(f"importing module '{item.module}' failed: {error}", item.span)
         except Exception as error:  # noqa: BLE001 - user code: report, never a traceback
             reporter.error(f"importing module '{item.module}' failed: {type(error).__name__}: {error}", item.span)
+    return len(reporter.diagnostics) == failures
 
 
 def _rebase(task: ast.Task, folder: Path, base: Path) -> ast.Task:
@@ -255,9 +259,18 @@ def parse_param_override(text: str, task: ast.Task) -> tuple[str, ast.Expr]:
 
 
 def apply_overrides(task: ast.Task, overrides) -> ast.Task:
-    """``task`` with parameter defaults replaced by ``overrides`` (``["name=value", ...]`` or a dict)."""
+    """``task`` with parameter defaults replaced by ``overrides`` (``["name=value", ...]`` or a dict).
+
+    The task is validated again with the new values (TaskError otherwise): ``--param settle=2 m`` is
+    refused where ``settle`` is used as a duration."""
     if isinstance(overrides, dict):
         overrides = [f"{k}={v}" for k, v in overrides.items()]
     values = dict(parse_param_override(item, task) for item in overrides)
+    if not values:
+        return task
     params = tuple(dataclasses.replace(p, default=values[p.name]) if p.name in values else p for p in task.params)
-    return dataclasses.replace(task, params=params)
+    task = dataclasses.replace(task, params=params)
+    reporter = Reporter()
+    validate(task, reporter)
+    reporter.raise_if_errors()
+    return task

@@ -15,23 +15,28 @@ from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expansion import check_expanded_size
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import actions, conditions
+from skilldsl.lang.units import parameter_dimensions
 from skilldsl.lang.validate_tree import TreeValidator
 
 #: Per-call skill parameters every encoder accepts (see :meth:`skilldsl.encoders.base.Encoder.generate`).
 COMMON_SKILL_PARAMS = ("duration", "dt")
 
 
-def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -> None:
+def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
+             registry_complete: bool = True) -> None:
     """Check ``task`` (includes already merged); ``base_dir`` resolves relative file paths (skills, data).
 
     A file with neither a task name nor a tree is a library: it only declares things for others to include.
+    ``registry_complete=False`` (an ``import`` failed, and was reported) leaves unknown actions and
+    conditions unreported: the module would have registered them.
     """
     had_errors = reporter.has_errors
     base_dir = base_dir or (Path(task.path).parent if task.path else Path("."))
     if not task.name and task.tree is not None:
         reporter.error("missing 'task' (the task's name)", task.span)
     _duplicates(task, reporter)
-    scope = Scope({}, frozenset(m.name for m in task.markers), {n: c.params for n, c in conditions().items()})
+    scope = Scope({}, frozenset(m.name for m in task.markers), {n: c.params for n, c in conditions().items()},
+                  registry_complete=registry_complete)
     checker = TypeChecker(scope, reporter)
     params: dict[str, str] = {}
     for param in task.params:
@@ -40,7 +45,8 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None) -
             checker.check(param.default, param.type, f"the default of parameter '{param.name}'")
         if param.type:
             params[param.name] = param.type
-    scope = Scope(params, scope.markers, scope.predicates)
+    scope = Scope(params, scope.markers, scope.predicates, {p.name: p.default for p in task.params},
+                  registry_complete, parameter_dimensions(task.params))
     checker.scope = scope
     encoders = {skill.name: _skill(skill, checker, reporter, base_dir) for skill in task.skills}
     for policy in task.policies:
@@ -94,8 +100,12 @@ def _encoder_class(name: str):
 
 def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
     """The loaded skill folder (:class:`skilldsl.skill.Skill`), or None with a diagnostic."""
+    if not skill.path:
+        if not reporter.reported_within(skill.span):  # "needs a path" comes from the builder
+            reporter.error(f"skill '{skill.name}' needs a path (its skill folder)", skill.span)
+        return None
     folder = base_dir / skill.path
-    if not skill.path or not is_dir(folder):
+    if not is_dir(folder):
         reporter.error(f"skill folder '{skill.path}' of skill '{skill.name}' not found "
                        f"(relative to {base_dir})", skill.span)
         return None
@@ -120,7 +130,7 @@ def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir:
     if encoder is not None:
         cls, names = _encoder_class(encoder)
         if names is not None and cls is None:
-            reporter.unknown("encoder", encoder, skill.span, names)
+            reporter.unknown("encoder", encoder, skill.encoder_span or skill.span, names)
         if cls is not None:
             accepted_params |= set(cls.generate_params)
             hyper_names = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
@@ -129,12 +139,36 @@ def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir:
     for option in skill.hyperparameters:
         if hyper_names is not None and option.name not in hyper_names:
             reporter.unknown(f"hyperparameter of encoder '{encoder}'", option.name, option.span, hyper_names)
-        checker.infer(option.value)
+        elif checker.infer(option.value) is not None and hyper_names is not None:
+            _hyperparameter_value(encoder, option, checker, reporter)
     for option in skill.params:
         if accepted_params is not None and option.name not in accepted_params:
             reporter.unknown(f"parameter of skill '{skill.name}'", option.name, option.span, accepted_params)
         checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
     return encoder
+
+
+def _hyperparameter_value(encoder: str, option: ast.Option, checker: TypeChecker, reporter: Reporter) -> None:
+    """Report a hyperparameter value the encoder would refuse when training (type, then range)."""
+    from skilldsl.lang.constants import NotConstant, constant_value
+
+    try:
+        value = constant_value(option.value, checker.scope.defaults)
+    except NotConstant:
+        return
+    except UserError as error:
+        reporter.error(error.message, option.value.span)
+        return
+    try:
+        from skilldsl.encoders import make_encoder
+        from skilldsl.skill import check_hyperparameter
+
+        check_hyperparameter(encoder, option.name, value)
+        make_encoder(encoder, **{option.name: value}).check_hyperparameters()
+    except UserError as error:
+        reporter.error(error.message, option.value.span)
+    except (TypeError, ValueError) as error:
+        reporter.error(f"hyperparameter '{option.name}' of encoder '{encoder}': {error}", option.value.span)
 
 
 def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:

@@ -7,6 +7,7 @@ from skilldsl.lang.build_nodes import NODE_KINDS
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import ActionSpec
+from skilldsl.lang.units import parameter_dimensions
 
 _KIND = {
     ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Retry: "retry",
@@ -51,7 +52,11 @@ class TreeValidator:
         if subtree.body is None:
             self.r.error(f"subtree '{subtree.name}' has no tree", subtree.span)
         else:
-            self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates))
+            own = {p.name for p in subtree.params}
+            defaults = {name: d for name, d in self.scope.defaults.items() if name not in own}
+            dims = parameter_dimensions(subtree.params, self.scope.dimensions)
+            self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates, defaults,
+                                           self.scope.registry_complete, dims))
         self._current = None
 
     def check(self, root: ast.TreeNode, scope: Scope) -> None:
@@ -82,10 +87,15 @@ class TreeValidator:
                 visit(name, [name])
 
     # ----------------------------------------------------------------------------------- nodes
+    def _missing(self, message: str, node: ast.TreeNode) -> None:
+        """A structural error, unless one was reported inside the node already (its cause)."""
+        if not self.r.reported_within(node.span):
+            self.r.error(message, node.span)
+
     def _composite(self, node: ast.Composite, checker: TypeChecker) -> None:
         kind = kind_of(node)
         if not node.children:
-            self.r.error(f"{kind} has no children", node.span)
+            self._missing(f"{kind} has no children", node)
         reactive = (isinstance(node, ast.Sequence | ast.Fallback) and not node.memory)
         if reactive or isinstance(node, ast.Parallel):
             long = [c for c in node.children if self.long_running(c)]
@@ -112,17 +122,33 @@ class TreeValidator:
                                  value.span)
 
     def _count(self, expr: ast.Expr, checker: TypeChecker, what: str, most: int | None = None) -> None:
-        checker.check(expr, "number", what)
+        if checker.check(expr, "number", what) != "number":
+            return
         if isinstance(expr, ast.Number):
-            value = expr.value
-            if expr.unit is not None or value != int(value) or value < 1:
-                self.r.error(f"{what} must be a whole number of at least 1, not {value}", expr.span)
-            elif most is not None and value > most:
-                self.r.error(f"{what} {value} is more than the {most} children", expr.span)
+            value, unit = expr.value, expr.unit
+        else:  # a parameter or an expression of parameters: its value is known from the defaults
+            value, unit = self._constant(expr, checker), None
+            if not isinstance(value, int | float) or isinstance(value, bool):
+                return
+            value = int(value) if float(value).is_integer() else value
+        if unit is not None or value != int(value) or value < 1:
+            self.r.error(f"{what} must be a whole number of at least 1, not {value}", expr.span)
+        elif most is not None and value > most:
+            self.r.error(f"{what} {value} is more than the {most} children", expr.span)
+
+    def _constant(self, expr: ast.Expr, checker: TypeChecker):
+        """The value of ``expr`` known before the run, or None."""
+        from skilldsl.errors import UserError
+        from skilldsl.lang.constants import NotConstant, constant_value
+
+        try:
+            return constant_value(expr, checker.scope.defaults)
+        except (NotConstant, UserError):
+            return None
 
     def _decorator(self, node: ast.Decorator, checker: TypeChecker) -> None:
         if node.child is None:
-            self.r.error(f"{kind_of(node)} has no child", node.span)
+            self._missing(f"{kind_of(node)} has no child", node)
 
     _invert = _force_success = _force_failure = _decorator
 
@@ -140,6 +166,8 @@ class TreeValidator:
 
     def _seconds(self, expr, checker, what) -> None:
         checker.check(expr, "number", what)
+        if not isinstance(expr, ast.Number):
+            checker.check_dimension(expr, "time", what)
         if isinstance(expr, ast.Number):
             if expr.unit not in (None, "s", "ms"):
                 self.r.error(f"{what} is a time: use s or ms, not {expr.unit}", expr.span)
@@ -149,11 +177,11 @@ class TreeValidator:
                 self.r.error(f"{what} cannot be negative", expr.span)
 
     def _guard(self, node: ast.Guard, checker) -> None:
-        self._decorator(node, checker)
         if node.condition is None:
-            self.r.error("guard has no condition", node.span)
+            self._missing("guard has no condition", node)
         elif self.long_running(node.condition):
             self.r.error("a guard's condition must not be a long-running action", node.condition.span)
+        self._decorator(node, checker)
 
     def _learn(self, node: ast.Learn, checker) -> None:
         self._decorator(node, checker)
@@ -177,7 +205,8 @@ class TreeValidator:
             checker.infer(node.value)
         elif isinstance(node, ast.Predict):
             self._policy_name(node.policy, node.span)
-        elif isinstance(node, ast.Gripper) and node.command not in ast.GRIPPER_COMMANDS:
+        elif isinstance(node, ast.Gripper) and node.command not in ast.GRIPPER_COMMANDS \
+                and not self.r.reported_within(node.span):
             self.r.unknown("gripper command", node.command, node.span, ast.GRIPPER_COMMANDS)
 
     def _skill(self, node: ast.SkillCall, checker) -> None:
@@ -191,7 +220,10 @@ class TreeValidator:
         if node.start is not None:
             checker.check(node.start, "pose", "the start")
         for option in node.params:
-            checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
+            if option.name == "duration":
+                self._seconds(option.value, checker, "the duration of a skill")
+            else:
+                checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
         encoder = self.encoders.get(node.skill) or (skill.encoder if skill is not None else None)
         if encoder is not None:
             from skilldsl.lang.validate import COMMON_SKILL_PARAMS, _encoder_class
@@ -213,7 +245,8 @@ class TreeValidator:
     def _action(self, node: ast.ActionCall, checker) -> None:
         spec = self.actions.get(node.action)
         if spec is None:
-            self.r.unknown("action", node.action, node.span, self.actions)
+            if self.scope.registry_complete:
+                self.r.unknown("action", node.action, node.span, self.actions)
             for option in node.args:
                 checker.infer(option.value)
             return
