@@ -12,6 +12,10 @@ from pathlib import Path
 
 from skilldsl.errors import UserError
 
+EXAMPLES = """
+skilldsl view run/                                   # run/replay.html from `skilldsl run TASK --record run/`
+skilldsl view run.jsonl -o run.html                  # a kinematic or bare-trace run (no video)
+"""
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("view", help="write the HTML replay of a recorded run",
