@@ -32,6 +32,8 @@ def commit() -> str:
             return None
         return done.stdout.strip() if done.returncode == 0 else None
 
+    if not (SOURCE_ROOT / "pyproject.toml").is_file():   # an installed package, not a source checkout
+        return "unknown"
     head = git("rev-parse", "HEAD")
     if not head:
         return "unknown"
