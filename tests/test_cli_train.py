@@ -38,7 +38,7 @@ def test_set_values_are_yaml_scalars_and_override_the_skill(skill_dir, capsys):
     assert code == 0
     model = load_encoder(skill_dir / "models" / "gcbc.npz")
     assert (model.epochs, list(model.hidden), model.learning_rate, model.verbose) == (25, [8, 8], 2e-3, False)
-    assert model.weights_[0].shape == (8, 12)
+    assert model.weights_[0].shape == (8, 6)   # the state relative to the goal
 
 
 @pytest.mark.parametrize(
