@@ -6,7 +6,8 @@
 - *Files*: the task files, skill folders with their trained models and data sets that the specs name travel
   as one zip through Ray's object store (:mod:`~skilldsl.evaluation.bundle`); no shared file system is
   needed. The episode function travels by reference when it is skilldsl's (every node has skilldsl
-  installed), by value otherwise (a campaign defined in a script or a test).
+  installed), by value otherwise (a campaign defined in a script or a test; the modules it imports must be
+  installed on the nodes: an episode a worker cannot load is an error outcome ``"not run: <why>"``).
 - *Faults*: an exception inside an episode is an error outcome already (:func:`run_episode`), never
   retried. A worker that dies (killed, out of memory, its node gone) has its episode run once more,
   wherever Ray places it; a second death is an error outcome ``"worker crashed: <Ray's reason>"``. The
@@ -23,6 +24,7 @@ import contextlib
 import dataclasses
 import logging
 import os
+import re
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -89,15 +91,26 @@ def _collect(ray, pending: dict, specs: list[dict], finish) -> None:
             index = pending.pop(ref)
             try:
                 outcome = ray.get(ref)
-            except ray.exceptions.RayError as error:
-                outcome = crash_outcome(specs[index], index, _reason(error))
+            except ray.exceptions.RayTaskError as error:      # the worker could not run it (an import failed)
+                outcome = {**crash_outcome(specs[index], index, ""), "error": f"not run: {_last_line(error)}"}
+            except ray.exceptions.RayError as error:          # the worker died, twice
+                outcome = crash_outcome(specs[index], index, _first_line(error))
             finish(index, outcome)
 
 
-def _reason(error: Exception) -> str:
-    """Ray's reason in one line: its class and the first line of its message."""
-    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
-    return f"{type(error).__name__}: {lines[0]}" if lines else type(error).__name__
+def _lines(error: Exception) -> list[str]:
+    text = re.sub(r"\x1b\[[0-9;]*m", "", str(error))         # Ray colours its messages
+    return [line.strip() for line in text.splitlines() if line.strip()] or [type(error).__name__]
+
+
+def _first_line(error: Exception) -> str:
+    """Ray's reason for a dead worker: its class and the first line of its message."""
+    return f"{type(error).__name__}: {_lines(error)[0]}"
+
+
+def _last_line(error: Exception) -> str:
+    """The exception at the bottom of a task's error (after Ray's traceback)."""
+    return _lines(error)[-1]
 
 
 @contextlib.contextmanager
