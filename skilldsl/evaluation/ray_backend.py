@@ -7,7 +7,8 @@
   as one zip through Ray's object store (:mod:`~skilldsl.evaluation.bundle`); no shared file system is
   needed. The episode function travels by reference when it is skilldsl's (every node has skilldsl
   installed), by value otherwise (a campaign defined in a script or a test; the modules it imports must be
-  installed on the nodes: an episode a worker cannot load is an error outcome ``"not run: <why>"``).
+  installed on the nodes: an episode a worker cannot load is an error outcome ``"not run: <why>"``). A node
+  whose skilldsl differs from the driver's (:func:`skilldsl_digest`) runs no episode: each is ``"not run"``.
 - *Faults*: an exception inside an episode is an error outcome already (:func:`run_episode`), never
   retried. A worker that dies (killed, out of memory, its node gone) has its episode run once more,
   wherever Ray places it; a second death is an error outcome ``"worker crashed: <Ray's reason>"``. The
@@ -22,13 +23,17 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
+import hashlib
 import logging
 import os
 import re
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
+import skilldsl
 from skilldsl.errors import UserError
 
 #: how often a task whose worker died is run again before its episode is reported as crashed
@@ -59,7 +64,8 @@ def run_on_ray(function: Callable[[dict], dict], specs: list[dict[str, Any]], in
         _ship_by_value_unless_installed(ray, function)
         task = ray.remote(num_cpus=1, max_retries=RETRIES_AFTER_A_CRASH, retry_exceptions=False)(_remote_episode)
         files, manifest = ray.put(bundle.data), ray.put(dataclasses.replace(bundle, data=b""))
-        pending = {task.remote(function, specs[i], i, files, manifest): i for i in indices}
+        code = skilldsl_digest()
+        pending = {task.remote(function, specs[i], i, files, manifest, code): i for i in indices}
         try:
             _collect(ray, pending, specs, finish)
         except BaseException:
@@ -68,12 +74,15 @@ def run_on_ray(function: Callable[[dict], dict], specs: list[dict[str, Any]], in
             raise
 
 
-def _remote_episode(function, spec: dict, index: int, data: bytes, bundle) -> dict:
+def _remote_episode(function, spec: dict, index: int, data: bytes, bundle, code: str) -> dict:
     """Inside a Ray worker: unpack the files (once per node), run the episode on the localised spec, and
     return the outcome with the driver's paths and spec."""
     from skilldsl.evaluation.bundle import unpack
     from skilldsl.evaluation.campaign import run_episode
 
+    if skilldsl_digest() != code:
+        raise RuntimeError(f"the skilldsl installed on this node ({Path(skilldsl.__file__).parent}) is not the "
+                           "driver's: install the same version on every node")
     if not bundle.digest:
         return run_episode(function, spec, index)
     folder = unpack(data, bundle.digest)
@@ -96,6 +105,17 @@ def _collect(ray, pending: dict, specs: list[dict], finish) -> None:
             except ray.exceptions.RayError as error:          # the worker died, twice
                 outcome = crash_outcome(specs[index], index, _first_line(error))
             finish(index, outcome)
+
+
+@functools.cache
+def skilldsl_digest() -> str:
+    """SHA-256 of skilldsl's own files (code, grammar, schemas) as installed in this process: the same on the
+    driver and a worker, or the worker would not run the episodes as the driver's machine does."""
+    package = Path(skilldsl.__file__).parent
+    digest = hashlib.sha256()
+    for path in sorted(p for p in package.rglob("*") if p.suffix in (".py", ".lark", ".json") and p.is_file()):
+        digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()
 
 
 def _lines(error: Exception) -> list[str]:

@@ -70,3 +70,14 @@ def test_the_task_file_reaches_the_workers_as_a_copy(cluster, tmp_path):
     assert on_ray["text"] == here["text"] == task.read_text()
     assert here["read_at_given_path"] and not on_ray["read_at_given_path"]
     assert on_ray["spec"] == here["spec"]
+
+
+def test_a_node_whose_skilldsl_differs_from_the_drivers_runs_no_episode(cluster, monkeypatch):
+    from skilldsl.evaluation import ray_backend
+
+    assert len(ray_backend.skilldsl_digest()) == 64
+    monkeypatch.setattr(ray_backend, "skilldsl_digest", lambda: "another version")   # the driver's, only
+    [outcome] = run_campaign([EpisodeSpec("fake", encoder="enc")], fake_episodes.noisy, progress=False,
+                             backend="ray")
+    assert outcome["status"] == "error" and "value" not in outcome
+    assert outcome["error"].startswith("not run: RuntimeError: the skilldsl installed on this node")
