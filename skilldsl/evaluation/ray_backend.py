@@ -6,7 +6,9 @@
 - *Files*: the task files, skill folders with their trained models and data sets that the specs name travel
   as one zip through Ray's object store (:mod:`~skilldsl.evaluation.bundle`); no shared file system is
   needed. The episode function travels by reference when it is skilldsl's (every node has skilldsl
-  installed), by value otherwise (a campaign defined in a script or a test).
+  installed), by value otherwise (a campaign defined in a script or a test; the modules it imports must be
+  installed on the nodes: an episode a worker cannot load is an error outcome ``"not run: <why>"``). A node
+  whose skilldsl differs from the driver's (:func:`skilldsl_digest`) runs no episode: each is ``"not run"``.
 - *Faults*: an exception inside an episode is an error outcome already (:func:`run_episode`), never
   retried. A worker that dies (killed, out of memory, its node gone) has its episode run once more,
   wherever Ray places it; a second death is an error outcome ``"worker crashed: <Ray's reason>"``. The
@@ -21,12 +23,17 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
+import hashlib
 import logging
 import os
+import re
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
+import skilldsl
 from skilldsl.errors import UserError
 
 #: how often a task whose worker died is run again before its episode is reported as crashed
@@ -57,7 +64,8 @@ def run_on_ray(function: Callable[[dict], dict], specs: list[dict[str, Any]], in
         _ship_by_value_unless_installed(ray, function)
         task = ray.remote(num_cpus=1, max_retries=RETRIES_AFTER_A_CRASH, retry_exceptions=False)(_remote_episode)
         files, manifest = ray.put(bundle.data), ray.put(dataclasses.replace(bundle, data=b""))
-        pending = {task.remote(function, specs[i], i, files, manifest): i for i in indices}
+        code = skilldsl_digest()
+        pending = {task.remote(function, specs[i], i, files, manifest, code): i for i in indices}
         try:
             _collect(ray, pending, specs, finish)
         except BaseException:
@@ -66,12 +74,15 @@ def run_on_ray(function: Callable[[dict], dict], specs: list[dict[str, Any]], in
             raise
 
 
-def _remote_episode(function, spec: dict, index: int, data: bytes, bundle) -> dict:
+def _remote_episode(function, spec: dict, index: int, data: bytes, bundle, code: str) -> dict:
     """Inside a Ray worker: unpack the files (once per node), run the episode on the localised spec, and
     return the outcome with the driver's paths and spec."""
     from skilldsl.evaluation.bundle import unpack
     from skilldsl.evaluation.campaign import run_episode
 
+    if skilldsl_digest() != code:
+        raise RuntimeError(f"the skilldsl installed on this node ({Path(skilldsl.__file__).parent}) is not the "
+                           "driver's: install the same version on every node")
     if not bundle.digest:
         return run_episode(function, spec, index)
     folder = unpack(data, bundle.digest)
@@ -89,15 +100,37 @@ def _collect(ray, pending: dict, specs: list[dict], finish) -> None:
             index = pending.pop(ref)
             try:
                 outcome = ray.get(ref)
-            except ray.exceptions.RayError as error:
-                outcome = crash_outcome(specs[index], index, _reason(error))
+            except ray.exceptions.RayTaskError as error:      # the worker could not run it (an import failed)
+                outcome = {**crash_outcome(specs[index], index, ""), "error": f"not run: {_last_line(error)}"}
+            except ray.exceptions.RayError as error:          # the worker died, twice
+                outcome = crash_outcome(specs[index], index, _first_line(error))
             finish(index, outcome)
 
 
-def _reason(error: Exception) -> str:
-    """Ray's reason in one line: its class and the first line of its message."""
-    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
-    return f"{type(error).__name__}: {lines[0]}" if lines else type(error).__name__
+@functools.cache
+def skilldsl_digest() -> str:
+    """SHA-256 of skilldsl's own files (code, grammar, schemas) as installed in this process: the same on the
+    driver and a worker, or the worker would not run the episodes as the driver's machine does."""
+    package = Path(skilldsl.__file__).parent
+    digest = hashlib.sha256()
+    for path in sorted(p for p in package.rglob("*") if p.suffix in (".py", ".lark", ".json") and p.is_file()):
+        digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+def _lines(error: Exception) -> list[str]:
+    text = re.sub(r"\x1b\[[0-9;]*m", "", str(error))         # Ray colours its messages
+    return [line.strip() for line in text.splitlines() if line.strip()] or [type(error).__name__]
+
+
+def _first_line(error: Exception) -> str:
+    """Ray's reason for a dead worker: its class and the first line of its message."""
+    return f"{type(error).__name__}: {_lines(error)[0]}"
+
+
+def _last_line(error: Exception) -> str:
+    """The exception at the bottom of a task's error (after Ray's traceback)."""
+    return _lines(error)[-1]
 
 
 @contextlib.contextmanager
