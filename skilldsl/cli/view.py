@@ -23,7 +23,9 @@ def register(subparsers) -> None:
 
 
 def default_output(source: Path) -> Path:
-    return source / "replay.html" if source.is_dir() else source.with_suffix(".html")
+    from skilldsl.replay.recording import PAGE
+
+    return source / PAGE if source.is_dir() else source.with_suffix(".html")
 
 
 def run(args) -> int:

@@ -16,9 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from skilldsl.replay.page import write_page
-from skilldsl.replay.recording import MANIFEST
-
-PAGE = "replay.html"
+from skilldsl.replay.recording import MANIFEST, PAGE
 
 
 def with_recording(specs: list, folder: str | Path) -> list:

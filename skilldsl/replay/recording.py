@@ -5,6 +5,7 @@
     DIR/series.json      TCP pose, gripper and wrench at 25 Hz of robot time (see :mod:`skilldsl.replay.series`)
     DIR/overview.mp4     the fixed overview camera (simulated cells only)
     DIR/wrist/NNNN.jpg   the wrist camera at each observation, tags drawn (simulated cells only)
+    DIR/replay.html      the replay page, once ``skilldsl view DIR`` has written it
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ TRACE = "trace.jsonl"
 SERIES = "series.json"
 VIDEO = "overview.mp4"
 WRIST = "wrist"
+PAGE = "replay.html"
 
 
 class RecordingError(UserError):
@@ -36,7 +38,7 @@ def prepare_folder(folder: str | Path) -> Path:
     if folder.is_dir() and any(folder.iterdir()) and not (folder / MANIFEST).is_file():
         raise RecordingError("not empty and holds no recording; give a new or empty folder", str(folder))
     if (folder / MANIFEST).is_file():
-        for name in (MANIFEST, TRACE, SERIES, VIDEO):
+        for name in (MANIFEST, TRACE, SERIES, VIDEO, PAGE):
             (folder / name).unlink(missing_ok=True)
         for image in (folder / WRIST).glob("*.jpg"):
             image.unlink()

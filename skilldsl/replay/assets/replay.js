@@ -66,7 +66,7 @@ function buildTree() {
   for (const node of data.outline) {
     const row = element("div", {class: "node", "data-path": node.node, "data-status": "INVALID"});
     row.style.paddingLeft = (node.depth * 16) + "px";
-    const label = element("span", {class: "label"}, lastName(node.node));
+    const label = element("span", {class: "label", title: node.node}, lastName(node.node));
     const type = element("span", {class: "type"}, node.kind || node.type || "");
     const message = element("span", {class: "message"}, "");
     row.append(label, type, message);
@@ -87,6 +87,7 @@ function showTree(state) {
     parts.row.dataset.status = status;
     parts.label.style.background = COLOURS[status] || COLOURS.INVALID;
     parts.message.textContent = state.message[path] || "";
+    parts.message.title = parts.message.textContent;
   }
 }
 
