@@ -104,10 +104,7 @@ def run(args) -> int:
                           tick_hz=args.tick_hz, max_time=args.max_time,
                           listener=None if args.json else _print_outcome)
     except KeyboardInterrupt as interruption:
-        halted = getattr(interruption, "run_result", None)
-        if halted is not None:
-            print(f"task {task.name}: halted after {halted.duration:.2f} s of robot time, robot stopped"
-                  + (f"; trace: {args.trace}" if args.trace else ""), file=sys.stderr)
+        _report_halt(task, args, interruption)
         raise
     except (OSError, ValueError) as error:  # e.g. an unwritable trace path
         raise UserError(str(error)) from None
@@ -122,6 +119,14 @@ def run(args) -> int:
     return EXIT_OK if result.succeeded else EXIT_FAILED
 
 
+def _report_halt(task, args, interruption: KeyboardInterrupt) -> None:
+    """Say that an interrupted run halted its tree (stopping the robot), when it had started."""
+    halted = getattr(interruption, "run_result", None)
+    if halted is not None:
+        print(f"task {task.name}: halted after {halted.duration:.2f} s of robot time, robot stopped"
+              + (f"; trace: {args.trace}" if args.trace else ""), file=sys.stderr)
+
+
 def _run_in_own_cell(runner, task, args) -> int:
     """Tasks whose plugin brings its own simulated cell (e.g. table wiping): run and score them there."""
     if args.robot != "pybullet" or args.scene:
@@ -132,8 +137,12 @@ def _run_in_own_cell(runner, task, args) -> int:
         raise UserError("--param expects NAME=VALUE")
     if not args.json:
         print(f"task {task.name} in its own simulated cell", flush=True)
-    result = runner(args.file, params=params, seed=args.seed, trace=args.trace, max_time=args.max_time,
-                    disturbances=args.disturb)
+    try:
+        result = runner(args.file, params=params, seed=args.seed, trace=args.trace, max_time=args.max_time,
+                        disturbances=args.disturb)
+    except KeyboardInterrupt as interruption:
+        _report_halt(task, args, interruption)
+        raise
     if args.json:
         print(json.dumps(result.summary(), indent=1, default=str))
     else:
