@@ -7,6 +7,10 @@ from skilldsl.lang.build_nodes import NODE_KINDS
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import ActionSpec
+from skilldsl.limits import MAX_DT, MAX_DURATION, MIN_DT
+
+#: per-call timing parameters of skills: (low, high) [s]
+_TIMING_BOUNDS = {"duration": (0.0, MAX_DURATION), "dt": (MIN_DT, MAX_DT)}
 
 _KIND = {
     ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Retry: "retry",
@@ -192,6 +196,8 @@ class TreeValidator:
             checker.check(node.start, "pose", "the start")
         for option in node.params:
             checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
+            if option.name in _TIMING_BOUNDS and isinstance(option.value, ast.Number):
+                self._timing(option)
         encoder = self.encoders.get(node.skill) or (skill.encoder if skill is not None else None)
         if encoder is not None:
             from skilldsl.lang.validate import COMMON_SKILL_PARAMS, _encoder_class
@@ -202,6 +208,17 @@ class TreeValidator:
                 for option in node.params:
                     if option.name not in accepted:
                         self.r.unknown(f"parameter of skill '{node.skill}'", option.name, option.span, accepted)
+
+    def _timing(self, option: ast.Option) -> None:
+        """A constant per-call ``duration`` or ``dt`` outside what a motion may be (skilldsl.limits)."""
+        low, high = _TIMING_BOUNDS[option.name]
+        value = option.value.si
+        if option.name == "duration" and not 0 < value <= high:
+            self.r.error(f"skill parameter 'duration' must be positive and at most {high:g} s, got {value:g} s",
+                         option.value.span)
+        if option.name == "dt" and not low <= value <= high:
+            self.r.error(f"skill parameter 'dt' must be between {low:g} and {high:g} s, got {value:g} s",
+                         option.value.span)
 
     def _home(self, node: ast.MoveHome, checker) -> None:
         if node.duration is not None:

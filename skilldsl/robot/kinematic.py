@@ -332,11 +332,11 @@ def _parse_markers(spec, source: str | None) -> dict[int, SceneMarker]:
         except (TypeError, ValueError):
             raise UserError(f"scene: marker ids are integers (ArUco ids), got {key!r}", source) from None
         pose = _parse_pose(entry, source, f"markers.{marker_id}")
-        extra = sorted(set(entry) - {"position", "rpy_deg", "quaternion", "visible", "graspable", "width",
-                                     "grasp_point"})
+        extra = sorted(str(key) for key in set(entry) - {"position", "rpy_deg", "quaternion", "visible", "graspable",
+                                                         "width", "grasp_point"})
         if extra:
             raise UserError(f"scene: marker {marker_id} has unknown key(s) {', '.join(extra)}", source)
-        width = float(entry.get("width", 0.4))
+        width = float(_parse_vector(entry.get("width", 0.4), 1, source, f"markers.{marker_id}.width")[0])
         if not 0.0 <= width < CLOSED_BELOW:
             raise UserError(f"scene: marker {marker_id} width must be in [0, {CLOSED_BELOW}), got {width}", source)
         grasp_point = _parse_vector(entry.get("grasp_point", [0.0, 0.0, 0.0]), 3, source,

@@ -113,20 +113,30 @@ def test_unbounded_hyperparameters_are_refused_before_fitting(skill_dir, capsys,
 
 
 @pytest.mark.parametrize("call, message", [
-    ("duration = 0 s", "duration must be positive"),
-    ("dt = 0 s", "dt must be between"),
-    ("dt = 1e-7 s", "dt must be between"),
+    ("duration = 0 s", "must be positive"),
+    ("dt = 0 s", "must be between"),
+    ("dt = 1e-7 s", "must be between"),
     ("duration = 1e7 s", "at most 3600 s"),
 ], ids=["duration-0", "dt-0", "dt-1e-7", "duration-1e7"])
-def test_per_call_timing_out_of_bounds_fails_the_skill_instead_of_being_replaced(tmp_path, capsys, monkeypatch,
-                                                                                 call, message):
+def test_per_call_timing_out_of_bounds_is_found_by_check_not_replaced_by_defaults(tmp_path, capsys, monkeypatch,
+                                                                                  call, message):
     folder = example_copy(tmp_path)
     monkeypatch.chdir(folder)
     task = (folder / "sequence.task").read_text().replace("skill reach(goal", f"skill reach({call}, goal")
     (folder / "t.task").write_text(task)
-    outcome = cli(capsys, "run", "t.task", "--robot", "kinematic", "--scene", "scene.yaml")
-    assert outcome.code in (1, 2), outcome.out
-    assert message in outcome.out + outcome.err
+    outcome = cli(capsys, "check", "t.task")
+    assert outcome.code == 2 and message in outcome.err
+    assert cli(capsys, "run", "t.task", "--robot", "kinematic", "--scene", "scene.yaml").code == 2
+
+
+@pytest.mark.parametrize("value, message", [("0", "duration must be positive"), ("1e7", "at most 3600 s")])
+def test_per_call_timing_known_only_at_run_time_fails_the_skill(tmp_path, capsys, monkeypatch, value, message):
+    folder = example_copy(tmp_path)
+    monkeypatch.chdir(folder)
+    task = (folder / "sequence.task").read_text().replace("marker box = 2", "marker box = 2\nparam d: number = 2")
+    (folder / "t.task").write_text(task.replace("skill reach(goal", "skill reach(duration = d, goal"))
+    outcome = cli(capsys, "run", "t.task", "--robot", "kinematic", "--scene", "scene.yaml", "--param", f"d={value}")
+    assert outcome.code == 1 and message in outcome.out
 
 
 def test_generate_refuses_zero_duration_and_dt_directly(tmp_path):
@@ -165,3 +175,13 @@ def test_a_path_too_long_for_the_os_is_a_diagnostic(tmp_path):
 
     (tmp_path / "t.task").write_text(f'task t\nskill s {{ path: "{"9" * 400}/reach" }}\ntree {{ wait(1 s) }}\n')
     assert "not found" in check_file(tmp_path / "t.task")[0].message
+
+
+@pytest.mark.parametrize("entry", ["{position: [0.4, 0, 0], 0: 1}", "{position: [0.4, 0, 0], width: wide}"],
+                         ids=["number-key", "text-width"])
+def test_scene_marker_entries_found_by_the_fuzz_are_user_errors(tmp_path, entry):
+    from skilldsl.robot.kinematic import KinematicRobot
+
+    (tmp_path / "scene.yaml").write_text(f"markers:\n  1: {entry}\n")
+    with pytest.raises(UserError):
+        KinematicRobot(tmp_path / "scene.yaml")
