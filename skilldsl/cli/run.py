@@ -1,7 +1,8 @@
 """``skilldsl run FILE``: compile a task and tick it against a robot, printing each skill's outcome.
 
 Exit code 0 when the tree ends in SUCCESS, 1 in FAILURE (or at the time limit), 2 for invalid input, 130
-when interrupted (the tree is halted first: running skills stop the robot).
+when interrupted by Ctrl-C and 143 by SIGTERM (the tree is halted first: running skills stop the robot, and
+the trace ends with the halt and the summary). The trace path is checked before anything runs.
 """
 
 from __future__ import annotations
