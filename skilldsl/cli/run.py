@@ -1,7 +1,8 @@
 """``skilldsl run FILE``: compile a task and tick it against a robot, printing each skill's outcome.
 
 Exit code 0 when the tree ends in SUCCESS, 1 in FAILURE (or at the time limit), 2 for invalid input, 130
-when interrupted (the tree is halted first: running skills stop the robot).
+when interrupted by Ctrl-C and 143 by SIGTERM (the tree is halted first: running skills stop the robot, and
+the trace ends with the halt and the summary). The trace path is checked before anything runs.
 """
 
 from __future__ import annotations
@@ -126,10 +127,7 @@ def run(args) -> int:
                           listener=None if args.json else _print_outcome,
                           recorder=None if recorder is None else recorder.attach)
     except KeyboardInterrupt as interruption:
-        halted = getattr(interruption, "run_result", None)
-        if halted is not None:
-            log.warning(f"task {task.name}: halted after {halted.duration:.2f} s of robot time, robot stopped"
-                        + (f"; trace: {trace}" if trace else ""))
+        _report_halt(task, trace, interruption)
         raise
     except (OSError, ValueError) as error:  # e.g. an unwritable trace path
         raise UserError(str(error)) from None
@@ -159,6 +157,14 @@ def _recorder(args):
     return RunRecorder(args.record, fps=args.record_fps)
 
 
+def _report_halt(task, trace, interruption: KeyboardInterrupt) -> None:
+    """Say that an interrupted run halted its tree (stopping the robot), when it had started."""
+    halted = getattr(interruption, "run_result", None)
+    if halted is not None:
+        print(f"task {task.name}: halted after {halted.duration:.2f} s of robot time, robot stopped"
+              + (f"; trace: {trace}" if trace else ""), file=sys.stderr)
+
+
 def _run_in_own_cell(runner, task, args) -> int:
     """Tasks whose plugin brings its own simulated cell (e.g. table wiping): run and score them there."""
     if args.record:
@@ -172,8 +178,12 @@ def _run_in_own_cell(runner, task, args) -> int:
         raise UserError("--param expects NAME=VALUE")
     if not args.json:
         print(f"task {task.name} in its own simulated cell", flush=True)
-    result = runner(args.file, params=params, seed=args.seed, trace=args.trace, max_time=args.max_time,
-                    disturbances=args.disturb)
+    try:
+        result = runner(args.file, params=params, seed=args.seed, trace=args.trace, max_time=args.max_time,
+                        disturbances=args.disturb)
+    except KeyboardInterrupt as interruption:
+        _report_halt(task, args.trace, interruption)
+        raise
     if args.json:
         print(json.dumps(result.summary(), indent=1, default=str))
     else:
