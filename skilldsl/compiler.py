@@ -18,6 +18,7 @@ thresholds of composites and decorators are evaluated once, here, from the task'
 from __future__ import annotations
 
 import importlib
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -265,12 +266,31 @@ class Compiler(LeafCompiler):
         return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(success, failure), children)
 
     def _retry(self, node: ast.Retry):
+        if node.forever:  # py_trees counts failures against the limit: an infinite one never stops it
+            return py_trees.decorators.Retry("retry forever", self.node(node.child), num_failures=math.inf)
         times = self.count(node.times, "retry count", node.span)
         return py_trees.decorators.Retry(f"retry {times}", self.node(node.child), num_failures=times)
 
     def _repeat(self, node: ast.Repeat):
+        if node.forever:
+            return py_trees.decorators.Repeat("repeat forever", self.node(node.child), num_success=math.inf)
         times = self.count(node.times, "repeat count", node.span)
         return py_trees.decorators.Repeat(f"repeat {times}", self.node(node.child), num_success=times)
+
+    def _delay(self, node: ast.Delay):
+        seconds = self.static(node.seconds, "delay")
+        if seconds is None or isinstance(seconds, bool) or not float(seconds) >= 0:
+            if seconds is not None:
+                self.reporter.error(f"delay must be a duration of at least 0 s, got {seconds!r}", node.span)
+            seconds = 0.0
+        return nodes.RobotClockDelay(f"delay {float(seconds):g} s", self.node(node.child), float(seconds))
+
+    def _runonce(self, node: ast.RunOnce):
+        return py_trees.decorators.OneShot("run_once", self.node(node.child),
+                                           policy=py_trees.common.OneShotPolicy.ON_COMPLETION)
+
+    def _keeprunninguntilfailure(self, node: ast.KeepRunningUntilFailure):
+        return py_trees.decorators.SuccessIsRunning("keep_running_until_failure", self.node(node.child))
 
     def _timeout(self, node: ast.Timeout):
         seconds = self.static(node.seconds, "timeout")

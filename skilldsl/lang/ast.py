@@ -271,16 +271,35 @@ class Decorator(TreeNode):
 
 @dataclass(frozen=True)
 class Retry(Decorator):
-    """Re-runs the child after a FAILURE, up to ``times`` attempts in total."""
+    """Re-runs the child after a FAILURE, up to ``times`` attempts in total (``forever``: until it succeeds)."""
 
     times: Expr | None = None
+    forever: bool = False
 
 
 @dataclass(frozen=True)
 class Repeat(Decorator):
-    """Runs the child ``times`` times in a row while it succeeds."""
+    """Runs the child ``times`` times in a row while it succeeds (``forever``: until it fails)."""
 
     times: Expr | None = None
+    forever: bool = False
+
+
+@dataclass(frozen=True)
+class Delay(Decorator):
+    """RUNNING for ``seconds`` of robot-clock time, then ticks the child and answers its status."""
+
+    seconds: Expr | None = None
+
+
+@dataclass(frozen=True)
+class RunOnce(Decorator):
+    """Runs the child until it ends once; afterwards answers that result without ticking it again."""
+
+
+@dataclass(frozen=True)
+class KeepRunningUntilFailure(Decorator):
+    """Re-runs the child while it succeeds (RUNNING); FAILURE when it fails."""
 
 
 @dataclass(frozen=True)

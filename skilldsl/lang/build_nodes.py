@@ -8,15 +8,19 @@ from skilldsl.lang.raw import Entry, RawList, RawMap, RawScalar, span_of
 COMPOSITES = {"sequence": ast.Sequence, "fallback": ast.Fallback}
 MODES = {"memory": True, "reactive": False}
 DECORATORS = {"retry": ast.Retry, "repeat": ast.Repeat, "timeout": ast.Timeout, "invert": ast.Invert,
-              "force_success": ast.ForceSuccess, "force_failure": ast.ForceFailure}
+              "force_success": ast.ForceSuccess, "force_failure": ast.ForceFailure, "delay": ast.Delay,
+              "run_once": ast.RunOnce, "keep_running_until_failure": ast.KeepRunningUntilFailure}
+#: decorators without an argument (the child may be written as their value in YAML)
+PLAIN_DECORATORS = ("invert", "force_success", "force_failure", "run_once", "keep_running_until_failure")
+#: decorators whose argument is a duration in seconds
+TIMED_DECORATORS = {"timeout": "seconds", "delay": "seconds"}
 NODE_KINDS = ("sequence", "fallback", "parallel", *DECORATORS, "guard", "learn", "condition", "skill",
               "gripper", "home", "wait", "look", "set", "predict", "action", "subtree")
 #: Options accepted by each node kind besides its kind key ("*" = any name: call arguments).
 NODE_OPTIONS = {
     "sequence": ("name", "children"), "fallback": ("name", "children"),
     "parallel": ("name", "children", "success", "failure"),
-    **{k: ("child", "children") for k in ("retry", "repeat", "timeout", "invert", "force_success",
-                                          "force_failure", "guard")},
+    **{k: ("child", "children") for k in (*DECORATORS, "guard")},
     "learn": ("child", "children", "relabel", "point"), "condition": (), "skill": ("*",), "gripper": (),
     "home": ("duration",), "wait": (), "look": (), "set": ("value",), "predict": (), "action": ("*",),
     "subtree": ("*",),
@@ -90,19 +94,21 @@ def _child(b, kind, options, depth, value_is_child=False) -> ast.TreeNode | None
 
 def _decorator(b, kind, options, span, depth):
     cls = DECORATORS[kind.key]
-    if kind.key in ("invert", "force_success", "force_failure"):
+    if kind.key in PLAIN_DECORATORS:
         if not _none(kind.value) and not isinstance(kind.value, RawMap):
             b.r.error(f"{kind.key} takes no argument", span_of(kind.value))
         return cls(child=_child(b, kind, options, depth, value_is_child=True), span=span)
     value = None
     if _none(kind.value):
-        what = "seconds" if kind.key == "timeout" else "a number of times"
+        what = "seconds" if kind.key in TIMED_DECORATORS else "a number of times (or forever)"
         b.r.error(f"{kind.key} needs {what}", kind.key_span)
     else:
         value = b.expr(kind.value, f"the argument of {kind.key}")
     child = _child(b, kind, options, depth)
-    if kind.key == "timeout":
-        return ast.Timeout(child=child, seconds=value, span=span)
+    if kind.key in TIMED_DECORATORS:
+        return cls(child=child, seconds=value, span=span)
+    if isinstance(value, ast.Name) and value.name == "forever":
+        return cls(child=child, forever=True, span=span)
     return cls(child=child, times=value, span=span)
 
 
@@ -229,7 +235,7 @@ def _subtree(b, kind, options, span, depth):
 
 _BUILDERS = {
     "sequence": _composite, "fallback": _composite, "parallel": _parallel,
-    **{k: _decorator for k in ("retry", "repeat", "timeout", "invert", "force_success", "force_failure")},
+    **{k: _decorator for k in DECORATORS},
     "guard": _guard, "learn": _learn, "condition": _condition, "skill": _skill, "gripper": _gripper,
     "home": _home, "wait": _wait, "look": _look, "set": _set, "predict": _predict, "action": _action,
     "subtree": _subtree,

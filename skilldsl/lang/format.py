@@ -9,9 +9,12 @@ from __future__ import annotations
 import yaml
 
 from skilldsl.lang import ast
+from skilldsl.lang.build_nodes import DECORATORS
 from skilldsl.lang.syntax import quote
 
 INDENT = "    "
+#: AST class -> keyword of every decorator (guard and learn aside)
+DECORATOR_KEYWORDS = {cls: keyword for keyword, cls in DECORATORS.items()}
 
 # ------------------------------------------------------------------------------------- expressions
 _BINARY_LEVEL = {op: level for level, ops in enumerate(ast.BINARY_PRECEDENCE, start=1) for op in ops}
@@ -173,13 +176,14 @@ def _node(n: ast.TreeNode, depth: int) -> list[str]:
         named = [ast.Option(k, v) for k, v in (("success", n.success), ("failure", n.failure)) if v is not None]
         return _block(f"parallel {n.policy}{_args((), named)}{label}", n.children, depth)
     if isinstance(n, ast.Retry | ast.Repeat):
-        kind = "retry" if isinstance(n, ast.Retry) else "repeat"
-        return _block(f"{kind}{_args([n.times] if n.times is not None else [])}", [n.child], depth)
-    if isinstance(n, ast.Timeout):
-        return _block(f"timeout{_args([n.seconds] if n.seconds is not None else [])}", [n.child], depth)
-    if isinstance(n, ast.Invert | ast.ForceSuccess | ast.ForceFailure):
-        kind = {ast.Invert: "invert", ast.ForceSuccess: "force_success", ast.ForceFailure: "force_failure"}
-        return _block(kind[type(n)], [n.child], depth)
+        kind = DECORATOR_KEYWORDS[type(n)]
+        times = [ast.Name("forever")] if n.forever else [n.times] if n.times is not None else []
+        return _block(f"{kind}{_args(times)}", [n.child], depth)
+    if isinstance(n, ast.Timeout | ast.Delay):
+        seconds = [n.seconds] if n.seconds is not None else []
+        return _block(f"{DECORATOR_KEYWORDS[type(n)]}{_args(seconds)}", [n.child], depth)
+    if type(n) in DECORATOR_KEYWORDS:  # the decorators without an argument
+        return _block(DECORATOR_KEYWORDS[type(n)], [n.child], depth)
     if isinstance(n, ast.Guard):
         if isinstance(n.condition, ast.Condition):
             return _block(f"guard({format_expr(n.condition.expr)})", [n.child], depth)

@@ -7,7 +7,7 @@ from skilldsl.lang import ast
 
 def yaml_node(n: ast.TreeNode) -> dict:
     """A tree node as a YAML mapping: its kind key first (holding the main argument), then options."""
-    from skilldsl.lang.format import format_expr, yaml_expr
+    from skilldsl.lang.format import DECORATOR_KEYWORDS, format_expr, yaml_expr
 
     def with_child(out: dict, child) -> dict:
         if child is not None:
@@ -28,13 +28,13 @@ def yaml_node(n: ast.TreeNode) -> dict:
         out["children"] = [yaml_node(c) for c in n.children]
         return out
     if isinstance(n, ast.Retry | ast.Repeat):
-        kind = "retry" if isinstance(n, ast.Retry) else "repeat"
-        return with_child({kind: yaml_expr(n.times) if n.times is not None else None}, n.child)
-    if isinstance(n, ast.Timeout):
-        return with_child({"timeout": yaml_expr(n.seconds) if n.seconds is not None else None}, n.child)
-    if isinstance(n, ast.Invert | ast.ForceSuccess | ast.ForceFailure):
-        kind = {ast.Invert: "invert", ast.ForceSuccess: "force_success", ast.ForceFailure: "force_failure"}
-        return {kind[type(n)]: yaml_node(n.child) if n.child is not None else None}
+        times = "forever" if n.forever else yaml_expr(n.times) if n.times is not None else None
+        return with_child({DECORATOR_KEYWORDS[type(n)]: times}, n.child)
+    if isinstance(n, ast.Timeout | ast.Delay):
+        seconds = yaml_expr(n.seconds) if n.seconds is not None else None
+        return with_child({DECORATOR_KEYWORDS[type(n)]: seconds}, n.child)
+    if type(n) in DECORATOR_KEYWORDS:  # the decorators without an argument
+        return {DECORATOR_KEYWORDS[type(n)]: yaml_node(n.child) if n.child is not None else None}
     if isinstance(n, ast.Guard):
         if isinstance(n.condition, ast.Condition):
             condition = format_expr(n.condition.expr)

@@ -14,6 +14,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from skilldsl.lang import ast
+from skilldsl.lang.build_nodes import NODE_KINDS
 from skilldsl.lang.errors import Diagnostic, did_you_mean
 
 #: Deepest bracket nesting accepted before parsing (the transformer recurses per level).
@@ -183,10 +184,7 @@ def nesting_overflow(text: str, limit: int = MAX_NESTING) -> tuple[int, int] | N
 
 
 #: Keywords that start a tree node (syntax errors list them as "a node").
-NODE_KEYWORDS = frozenset({
-    "sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success", "force_failure",
-    "guard", "learn", "condition", "skill", "gripper", "home", "wait", "look", "set", "predict", "action", "subtree",
-})
+NODE_KEYWORDS = frozenset(NODE_KINDS)
 
 _READABLE = {
     "NAME": "a name",

@@ -80,7 +80,7 @@ def _duplicates(task: ast.Task, reporter: Reporter) -> None:
     for param in task.params:
         if param.name in markers:
             reporter.error(f"parameter '{param.name}' has the name of a marker", param.span)
-    for name in ("bb", "true", "false", "and", "or", "not", "x", "y", "z"):
+    for name in ("bb", "true", "false", "and", "or", "not", "x", "y", "z", "forever"):
         for item in (*task.params, *task.markers):
             if item.name == name:
                 reporter.error(f"'{name}' is reserved and cannot name a parameter or marker", item.span)

@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import NODE_KINDS
+from skilldsl.lang.build_nodes import DECORATORS, NODE_KINDS
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import ActionSpec
 from skilldsl.lang.units import parameter_dimensions
 
 _KIND = {
-    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Retry: "retry",
-    ast.Repeat: "repeat", ast.Timeout: "timeout", ast.Invert: "invert", ast.ForceSuccess: "force_success",
-    ast.ForceFailure: "force_failure", ast.Guard: "guard", ast.Learn: "learn", ast.SkillCall: "skill",
+    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel",
+    **{cls: keyword for keyword, cls in DECORATORS.items()},
+    ast.Guard: "guard", ast.Learn: "learn", ast.SkillCall: "skill",
     ast.MoveHome: "home", ast.Wait: "wait", ast.ActionCall: "action", ast.SubtreeCall: "subtree",
 }
 
@@ -150,12 +150,14 @@ class TreeValidator:
         if node.child is None:
             self._missing(f"{kind_of(node)} has no child", node)
 
-    _invert = _force_success = _force_failure = _decorator
+    _invert = _force_success = _force_failure = _run_once = _keep_running_until_failure = _decorator
 
     def _retry(self, node, checker) -> None:
         self._decorator(node, checker)
         if node.times is not None:
             self._count(node.times, checker, f"the count of {kind_of(node)}")
+        elif not node.forever:
+            self._missing(f"{kind_of(node)} needs a number of times (or forever)", node)
 
     _repeat = _retry
 
@@ -163,6 +165,11 @@ class TreeValidator:
         self._decorator(node, checker)
         if node.seconds is not None:
             self._seconds(node.seconds, checker, "the timeout")
+
+    def _delay(self, node: ast.Delay, checker) -> None:
+        self._decorator(node, checker)
+        if node.seconds is not None:
+            self._seconds(node.seconds, checker, "the delay")
 
     def _seconds(self, expr, checker, what) -> None:
         checker.check(expr, "number", what)

@@ -24,7 +24,7 @@ from skilldsl.nodes.context import (
     Value,
     constant,
 )
-from skilldsl.nodes.decorators import RobotClockTimeout
+from skilldsl.nodes.decorators import RobotClockDelay, RobotClockTimeout
 from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
 from skilldsl.nodes.primitives import (
     Gripper,
@@ -57,6 +57,7 @@ __all__ = [
     "MotionLeaf",
     "MoveHome",
     "Near",
+    "RobotClockDelay",
     "RobotClockTimeout",
     "RunContext",
     "SetBlackboard",

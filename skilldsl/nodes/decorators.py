@@ -15,6 +15,43 @@ from skilldsl.nodes.context import RunContext
 Status = py_trees.common.Status
 
 
+class RobotClockDelay(py_trees.decorators.Decorator):
+    """RUNNING for ``duration`` seconds of robot time after it starts, then ticks the child and answers its
+    status (BT.CPP's Delay). The child is not ticked during the delay."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, duration: float):
+        super().__init__(name=name, child=child)
+        if not duration >= 0:
+            raise ValueError(f"delay cannot be negative, got {duration}")
+        self.duration = float(duration)
+        self.start = 0.0
+        self.context: RunContext | None = None
+
+    def setup(self, **kwargs: Any) -> None:
+        context = kwargs.get("context")
+        if not isinstance(context, RunContext):
+            raise RuntimeError(f"delay '{self.name}' needs setup(context=RunContext(...)) for the robot clock")
+        self.context = context
+
+    def initialise(self) -> None:
+        self.start = self.context.robot.time
+        self.feedback_message = ""
+
+    def tick(self):
+        if self.status is not Status.RUNNING:
+            self.initialise()
+        if self.context.robot.time < self.start + self.duration - 1e-9:
+            self.feedback_message = f"{self.start + self.duration - self.context.robot.time:.2f} s to wait"
+            self.status = Status.RUNNING
+            yield self
+            return
+        self.feedback_message = ""
+        yield from super().tick()
+
+    def update(self) -> Status:
+        return self.decorated.status
+
+
 class RobotClockTimeout(py_trees.decorators.Decorator):
     """FAILURE, with the child halted, when the child is still RUNNING ``duration`` seconds of robot time
     after it started; otherwise the child's status. The clock comes from ``setup(context=...)``."""
