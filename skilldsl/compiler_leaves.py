@@ -119,7 +119,9 @@ class LeafCompiler:
         return nodes.Look("look", markers, source=_where(node))
 
     def _setblackboard(self, node: ast.SetBlackboard):
-        return nodes.SetBlackboard(f"set {node.key}", node.key, self.value(node.value), source=_where(node))
+        more = [(o.name, self.value(o.value)) for o in node.more]
+        label = "set " + ", ".join([node.key, *(key for key, _ in more)])
+        return nodes.SetBlackboard(label, node.key, self.value(node.value), source=_where(node), more=more)
 
     def _actioncall(self, node: ast.ActionCall):
         spec = self.actions.get(node.action)
@@ -179,6 +181,8 @@ def _describe(expr: ast.Expr, shown: dict[str, str] | None = None) -> str:
         return f"{expr.op}{' ' if expr.op == 'not' else ''}{text(expr.operand)}"
     if isinstance(expr, ast.Binary):
         return f"{text(expr.left)} {expr.op} {text(expr.right)}"
+    if isinstance(expr, ast.Conditional):
+        return f"{text(expr.then)} if {text(expr.condition)} else {text(expr.otherwise)}"
     if isinstance(expr, ast.Attribute):
         return f"{text(expr.receiver)}.{expr.name}"
     if isinstance(expr, ast.Method):

@@ -198,6 +198,15 @@ class Binary(Expr):
     right: Expr
 
 
+@dataclass(frozen=True)
+class Conditional(Expr):
+    """``then if condition else otherwise``: one of two values, chosen by a boolean when evaluated."""
+
+    condition: Expr
+    then: Expr
+    otherwise: Expr
+
+
 #: Binary operators from lowest to highest precedence group.
 BINARY_PRECEDENCE: tuple[tuple[str, ...], ...] = (
     ("or",),
@@ -405,10 +414,12 @@ class Look(Leaf):
 
 @dataclass(frozen=True)
 class SetBlackboard(Leaf):
-    """Writes the value of ``value`` to blackboard variable ``key``; SUCCESS."""
+    """Writes the value of ``value`` to blackboard variable ``key``, then each of ``more`` in order (each
+    sees the writes before it, as the statements of a BehaviorTree.CPP script); SUCCESS."""
 
     key: str
     value: Expr
+    more: tuple[Option, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -203,6 +203,8 @@ def _look(b, kind, options, span, depth):
 
 def _set(b, kind, options, span, depth):
     raw, key = kind.value, None
+    if isinstance(raw, RawMap):
+        return _set_several(b, kind, options, span)
     if _none(raw):
         b.r.error("set needs a blackboard variable", kind.key_span)
     else:
@@ -216,6 +218,25 @@ def _set(b, kind, options, span, depth):
     if key is None or value is None:
         return None
     return ast.SetBlackboard(key, value, span=span)
+
+
+def _set_several(b, kind, options, span):
+    """``set: {a: 1, b: bb.a + 1}`` (``set bb.a = 1, bb.b = bb.a + 1``): assignments in order."""
+    if "value" in options:
+        b.r.error("set with several assignments takes no 'value'", options["value"].key_span)
+    assignments = []
+    for e in kind.value.entries:
+        if not b.valid_key(e, "a blackboard variable"):
+            continue
+        value = b.expr(e.value, f"the value of bb.{e.key}")
+        if value is not None:
+            assignments.append(ast.Option(e.key, value, span=e.key_span))
+    if not assignments:
+        if not kind.value.entries:
+            b.r.error("set needs a blackboard variable", kind.key_span)
+        return None
+    first, *more = assignments
+    return ast.SetBlackboard(first.name, first.value, tuple(more), span=span)
 
 
 def _predict(b, kind, options, span, depth):

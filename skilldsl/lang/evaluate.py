@@ -119,6 +119,16 @@ def _call(e: ast.Call, env):
         return float(np.linalg.norm(a - b))
     if f == "abs":
         return abs(_as_float(args[0], e))
+    if f in ("min", "max"):
+        a, b = (_arith(x, e) for x in args)
+        result = np.minimum(a, b) if f == "min" else np.maximum(a, b)
+        return float(result) if np.ndim(result) == 0 else result
+    if f == "clip":
+        value, low, high = _arith(args[0], e), _as_float(args[1], e), _as_float(args[2], e)
+        if low > high:
+            raise EvaluationError(f"clip() bounds are reversed: {low:g} > {high:g}", e.span)
+        result = np.clip(value, low, high)
+        return float(result) if np.ndim(result) == 0 else result
     if f == "near":
         distance, angle = args[0].distance_to(args[1])
         return bool(distance <= args[2] and np.radians(angle) <= args[3])
@@ -129,6 +139,10 @@ def _call(e: ast.Call, env):
     if f == "marker_visible" and hasattr(env, "marker_visible"):
         return bool(env.marker_visible(args[0]))
     return bool(env.predicate(f, args))
+
+
+def _conditional(e: ast.Conditional, env):
+    return evaluate(e.then if bool(evaluate(e.condition, env)) else e.otherwise, env)
 
 
 def _pose(args, e, env) -> Pose:
@@ -192,4 +206,5 @@ _EVALUATORS = {
     ast.Attribute: _attribute,
     ast.Unary: _unary,
     ast.Binary: _binary,
+    ast.Conditional: _conditional,
 }

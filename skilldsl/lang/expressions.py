@@ -79,6 +79,9 @@ FUNCTIONS: dict[str, tuple[Signature, ...]] = {
     "norm": (Signature(("vector",), "number"),),
     "distance": (Signature(("pose|vector", "pose|vector"), "number"),),
     "abs": (Signature(("number",), "number"),),
+    "min": (Signature(("number", "number"), "number"), Signature(("vector", "vector"), "vector")),
+    "max": (Signature(("number", "number"), "number"), Signature(("vector", "vector"), "vector")),
+    "clip": (Signature(("number", "number", "number"), "number"), Signature(("vector", "number", "number"), "vector")),
     "marker_visible": (Signature(("marker",), "bool"),),
     "holding": (Signature((), "bool"),),
     "near": (Signature(("pose", "pose", "number", "number"), "bool"),),
@@ -243,6 +246,19 @@ class TypeChecker:
             return  # the divisor's own error is reported where it is
         if np.any(np.asarray(divisor, dtype=float) == 0):
             self.reporter.error("division by zero", e.span)
+
+    def _conditional(self, e: ast.Conditional) -> str | None:
+        condition, then, otherwise = self.infer(e.condition), self.infer(e.then), self.infer(e.otherwise)
+        if condition is not None:
+            self._expect(e.condition, condition, "bool", "the condition of 'if'")
+        if then is None or otherwise is None:
+            return then or otherwise
+        if ANY in (then, otherwise):
+            return otherwise if then == ANY else then
+        if then != otherwise:
+            self.reporter.error(f"both values of 'if ... else' must have one type, not a {then} and a {otherwise}",
+                                e.span)
+        return then
 
     def _expect(self, expr, actual: str, expected: str, what: str) -> str:
         if not _accepts(expected, actual):

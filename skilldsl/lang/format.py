@@ -35,6 +35,8 @@ def _number(value) -> str:
 
 
 def _level(e: ast.Expr) -> int:
+    if isinstance(e, ast.Conditional):
+        return 0
     if isinstance(e, ast.Binary):
         return _BINARY_LEVEL[e.op]
     if isinstance(e, ast.Unary):
@@ -81,6 +83,8 @@ def format_expr(e: ast.Expr) -> str:
         if isinstance(operand, ast.Number) and not _negative(operand.value):
             return f"-({format_expr(operand)})"
         return "-" + _wrap(operand, _UNARY)
+    if isinstance(e, ast.Conditional):  # the branches are or-expressions; else-branches chain
+        return f"{_wrap(e.then, 1)} if {_wrap(e.condition, 1)} else {_wrap(e.otherwise, 0)}"
     if isinstance(e, ast.Binary):
         level = _BINARY_LEVEL[e.op]
         left_min, right_min = (level, level + 1) if level != _COMPARE else (level + 1, level + 1)
@@ -210,7 +214,8 @@ def _leaf(n: ast.TreeNode) -> str:
     if isinstance(n, ast.Look):
         return "look" + _args(n.markers)
     if isinstance(n, ast.SetBlackboard):
-        return f"set bb.{n.key} = {format_expr(n.value)}"
+        assignments = [ast.Option(n.key, n.value), *n.more]
+        return "set " + ", ".join(f"bb.{o.name} = {format_expr(o.value)}" for o in assignments)
     if isinstance(n, ast.Predict):
         return f"predict {n.policy}"
     if isinstance(n, ast.ActionCall):

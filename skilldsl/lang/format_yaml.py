@@ -63,6 +63,8 @@ def yaml_node(n: ast.TreeNode) -> dict:
     if isinstance(n, ast.Look):
         return {"look": [yaml_expr(m) for m in n.markers] if n.markers else None}
     if isinstance(n, ast.SetBlackboard):
+        if n.more:
+            return {"set": options([ast.Option(n.key, n.value), *n.more])}
         return {"set": n.key, "value": yaml_expr(n.value)}
     if isinstance(n, ast.Predict):
         return {"predict": n.policy}

@@ -236,10 +236,18 @@ class TaskTransformer(ExpressionTransformer):
         return node
 
     def set(self, meta, children):
-        name, value = children
-        node = self._node(meta, "set", self._tok(name))
-        node.add("value", value, value.span)
-        return node
+        if len(children) == 1:  # set bb.name = value
+            name, value = children[0]
+            node = self._node(meta, "set", self._tok(name))
+            node.add("value", value, value.span)
+            return node
+        assignments = RawMap(span=self._s(meta))  # set bb.a = 1, bb.b = 2: as YAML's set: {a: 1, b: 2}
+        for name, value in children:
+            assignments.add(str(name), value, self.positions.token_span(name))
+        return self._node(meta, "set", assignments)
+
+    def assignment(self, meta, children):
+        return children[0], children[1]
 
     def args(self, meta, children):
         return [c for c in children if c is not None]

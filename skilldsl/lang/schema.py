@@ -49,7 +49,8 @@ def _node_kind(kind: str) -> dict:
         "wait": {"$ref": "#/$defs/expr"},
         "look": {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/expr"},
                            {"type": "array", "items": {"$ref": "#/$defs/expr"}}]},
-        "set": {"type": "string", "pattern": "^(bb\\.)?[A-Za-z_][A-Za-z0-9_]*$"},
+        "set": {"anyOf": [{"type": "string", "pattern": "^(bb\\.)?[A-Za-z_][A-Za-z0-9_]*$"},
+                          _map({"$ref": "#/$defs/expr"}, "several assignments, in order")]},
         "predict": _name("a policy"), "action": _name("a registered action"), "subtree": _name("a subtree"),
     }[kind]
     options = {

@@ -136,6 +136,10 @@ class ExpressionTransformer(Transformer):
     def and_(self, meta, children):
         return ast.Binary("and", children[0], children[1], span=self._s(meta))
 
+    def conditional(self, meta, children):
+        then, condition, otherwise = children
+        return ast.Conditional(condition, then, otherwise, span=self._s(meta))
+
     def or_(self, meta, children):
         return ast.Binary("or", children[0], children[1], span=self._s(meta))
 

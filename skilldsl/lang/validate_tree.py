@@ -210,6 +210,8 @@ class TreeValidator:
                 checker.check(marker, "marker", "what look looks for")
         elif isinstance(node, ast.SetBlackboard):
             checker.infer(node.value)
+            for option in node.more:
+                checker.infer(option.value)
         elif isinstance(node, ast.Predict):
             self._policy_name(node.policy, node.span)
         elif isinstance(node, ast.Gripper) and node.command not in ast.GRIPPER_COMMANDS \

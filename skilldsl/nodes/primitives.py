@@ -162,26 +162,34 @@ class Look(Leaf):
 
 
 class SetBlackboard(Leaf):
-    """Write ``value`` (evaluated when the node runs) to blackboard variable ``key``; SUCCESS."""
+    """Write ``value`` (evaluated when the node runs) to blackboard variable ``key``, then each ``(key,
+    value)`` of ``more`` in order, each evaluated after the writes before it; SUCCESS. A value that cannot be
+    evaluated fails the node (the writes before it are kept, as in a script)."""
 
-    def __init__(self, name: str, key: str, value: Value, source: str | None = None):
+    def __init__(self, name: str, key: str, value: Value, source: str | None = None,
+                 more: list[tuple[str, Value]] | None = None):
         super().__init__(name, source)
         self.key, self.value = key, value
+        self.assignments = [(key, value), *(more or [])]
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
         self.blackboard = self.attach_blackboard_client(name=self.name)
-        self.blackboard.register_key(key=self.key, access=py_trees.common.Access.WRITE)
+        for key in dict(self.assignments):
+            self.blackboard.register_key(key=key, access=py_trees.common.Access.WRITE)
 
     def update(self) -> Status:
-        try:
-            value = self.value(self.context.environment())
-        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
-            return self.fail(str(missing))
-        except UserError as error:  # e.g. a division by zero at run time
-            return self.fail(located(error, self.source))
-        self.blackboard.set(self.key, value, overwrite=True)
-        self.feedback_message = f"{self.key} = {value!r}"
+        written = []
+        for key, value in self.assignments:
+            try:
+                result = value(self.context.environment())
+            except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+                return self.fail(str(missing))
+            except UserError as error:  # e.g. a division by zero at run time
+                return self.fail(located(error, self.source))
+            self.blackboard.set(key, result, overwrite=True)
+            written.append(f"{key} = {result!r}")
+        self.feedback_message = ", ".join(written)
         return Status.SUCCESS
 
 

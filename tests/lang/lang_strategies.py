@@ -10,7 +10,8 @@ KEYWORDS = {
     "bb", "true", "false", "and", "or", "not", "task", "include", "param", "marker", "skill", "policy", "subtree",
     "tree", "sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",
     "force_failure", "guard", "learn", "condition", "gripper", "home", "wait", "look", "set", "predict", "action",
-    "goal", "start", "name", "children", "child",
+    "goal", "start", "name", "children", "child", "delay", "run_once", "keep_running_until_failure", "forever",
+    "if", "else",
 }
 
 names = st.from_regex(r"[a-z_][a-z0-9_]{0,7}", fullmatch=True).filter(lambda s: s not in KEYWORDS)
@@ -38,6 +39,7 @@ def _compound(children):
         st.builds(A.Unary, st.sampled_from(["-", "not"]), children),
         st.builds(A.Binary, st.sampled_from([op for group in A.BINARY_PRECEDENCE for op in group]), children,
                   children),
+        st.builds(A.Conditional, children, children, children),
     )
 
 
@@ -57,6 +59,7 @@ leaf_nodes = st.one_of(
     st.builds(A.Wait, exprs),
     st.builds(A.Look, st.lists(exprs, max_size=3).map(tuple)),
     st.builds(A.SetBlackboard, names, exprs),
+    options().filter(lambda o: len(o) >= 2).map(lambda o: A.SetBlackboard(o[0].name, o[0].value, o[1:])),
     st.builds(A.Predict, names),
     st.builds(A.ActionCall, names, options()),
     st.builds(A.SubtreeCall, names, options()),
@@ -78,6 +81,11 @@ def _tree(children):
         st.builds(A.Invert, child=maybe_child),
         st.builds(A.ForceSuccess, child=maybe_child),
         st.builds(A.ForceFailure, child=maybe_child),
+        st.builds(A.Retry, child=maybe_child, forever=st.just(True)),
+        st.builds(A.Repeat, child=maybe_child, forever=st.just(True)),
+        st.builds(A.Delay, child=maybe_child, seconds=exprs),
+        st.builds(A.RunOnce, child=maybe_child),
+        st.builds(A.KeepRunningUntilFailure, child=maybe_child),
         st.builds(A.Guard, child=maybe_child, condition=st.builds(A.Condition, exprs)),
         st.builds(A.Guard, child=children, condition=children),
         st.builds(A.Learn, child=maybe_child, policy=names, relabel=st.sampled_from(A.RELABEL_MODES),
