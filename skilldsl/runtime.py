@@ -93,6 +93,7 @@ class _Recorder(py_trees.visitors.VisitorBase):
         self.actions = {node for node in self.nodes.values() if isinstance(node, Leaf) and node.kind != "condition"}
         self.order = {node: index for index, node in enumerate(self.nodes.values())}  # children before parents
         self.stopped: list[py_trees.behaviour.Behaviour] = []  # nodes stopped since the last finalise
+        self._own_stops = {node: node.__dict__.get("stop") for node in self.nodes.values()}
         for node in self.nodes.values():
             node.stop = self._watch_stop(node)
         self.started: dict[Any, float] = {}
@@ -130,6 +131,14 @@ class _Recorder(py_trees.visitors.VisitorBase):
             stop(new_status)
 
         return noted_stop
+
+    def detach(self) -> None:
+        """Give the nodes their own ``stop`` back (a tree may be run again, by another recorder)."""
+        for node, own in self._own_stops.items():
+            if own is None:
+                node.__dict__.pop("stop", None)
+            else:
+                node.stop = own
 
     def finalise(self) -> None:
         """After a tick: nodes not ticked whose status changed were halted (or reset by their parent)."""
@@ -211,6 +220,7 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
             raise
         finally:
             py_trees.blackboard.Blackboard.activity_stream = None
+            recorder.detach()
         status = "SUCCESS" if tree.root.status == Status.SUCCESS else "FAILURE"
         return _summary(sink, recorder, tree, status, reason, trace, started_wall)
 

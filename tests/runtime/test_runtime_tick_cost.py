@@ -52,3 +52,11 @@ def test_finished_children_of_a_memory_sequence_are_not_walked_at_every_tick():
     done[0].iterate = lambda *args, **kwargs: walks.append(1) or original(*args, **kwargs)
     result = run(root, KinematicRobot(), max_time=0.4)
     assert result.ticks == 21 and len(walks) <= 3  # setup, the recorder's map, the summary: not per tick
+
+
+def test_a_tree_run_twice_is_recorded_by_its_own_run_only():
+    root = composites.Sequence("main", memory=True, children=[Scripted("a", S), Scripted("forever", R)])
+    first = run(root, KinematicRobot(), max_time=0.1)
+    assert "stop" not in root.children[0].__dict__  # the run gave the nodes their stop back
+    second = run(root, KinematicRobot(), max_time=0.1)
+    assert first.node_status == second.node_status and first.ticks == second.ticks
