@@ -198,6 +198,15 @@ class Binary(Expr):
     right: Expr
 
 
+@dataclass(frozen=True)
+class Conditional(Expr):
+    """``then if condition else otherwise``: one of two values, chosen by a boolean when evaluated."""
+
+    condition: Expr
+    then: Expr
+    otherwise: Expr
+
+
 #: Binary operators from lowest to highest precedence group.
 BINARY_PRECEDENCE: tuple[tuple[str, ...], ...] = (
     ("or",),
@@ -271,16 +280,35 @@ class Decorator(TreeNode):
 
 @dataclass(frozen=True)
 class Retry(Decorator):
-    """Re-runs the child after a FAILURE, up to ``times`` attempts in total."""
+    """Re-runs the child after a FAILURE, up to ``times`` attempts in total (``forever``: until it succeeds)."""
 
     times: Expr | None = None
+    forever: bool = False
 
 
 @dataclass(frozen=True)
 class Repeat(Decorator):
-    """Runs the child ``times`` times in a row while it succeeds."""
+    """Runs the child ``times`` times in a row while it succeeds (``forever``: until it fails)."""
 
     times: Expr | None = None
+    forever: bool = False
+
+
+@dataclass(frozen=True)
+class Delay(Decorator):
+    """RUNNING for ``seconds`` of robot-clock time, then ticks the child and answers its status."""
+
+    seconds: Expr | None = None
+
+
+@dataclass(frozen=True)
+class RunOnce(Decorator):
+    """Runs the child until it ends once; afterwards answers that result without ticking it again."""
+
+
+@dataclass(frozen=True)
+class KeepRunningUntilFailure(Decorator):
+    """Re-runs the child while it succeeds (RUNNING); FAILURE when it fails."""
 
 
 @dataclass(frozen=True)
@@ -386,10 +414,12 @@ class Look(Leaf):
 
 @dataclass(frozen=True)
 class SetBlackboard(Leaf):
-    """Writes the value of ``value`` to blackboard variable ``key``; SUCCESS."""
+    """Writes the value of ``value`` to blackboard variable ``key``, then each of ``more`` in order (each
+    sees the writes before it, as the statements of a BehaviorTree.CPP script); SUCCESS."""
 
     key: str
     value: Expr
+    more: tuple[Option, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -9,9 +9,12 @@ from __future__ import annotations
 import yaml
 
 from skilldsl.lang import ast
+from skilldsl.lang.build_nodes import DECORATORS
 from skilldsl.lang.syntax import quote
 
 INDENT = "    "
+#: AST class -> keyword of every decorator (guard and learn aside)
+DECORATOR_KEYWORDS = {cls: keyword for keyword, cls in DECORATORS.items()}
 
 # ------------------------------------------------------------------------------------- expressions
 _BINARY_LEVEL = {op: level for level, ops in enumerate(ast.BINARY_PRECEDENCE, start=1) for op in ops}
@@ -32,6 +35,8 @@ def _number(value) -> str:
 
 
 def _level(e: ast.Expr) -> int:
+    if isinstance(e, ast.Conditional):
+        return 0
     if isinstance(e, ast.Binary):
         return _BINARY_LEVEL[e.op]
     if isinstance(e, ast.Unary):
@@ -78,6 +83,8 @@ def format_expr(e: ast.Expr) -> str:
         if isinstance(operand, ast.Number) and not _negative(operand.value):
             return f"-({format_expr(operand)})"
         return "-" + _wrap(operand, _UNARY)
+    if isinstance(e, ast.Conditional):  # the branches are or-expressions; else-branches chain
+        return f"{_wrap(e.then, 1)} if {_wrap(e.condition, 1)} else {_wrap(e.otherwise, 0)}"
     if isinstance(e, ast.Binary):
         level = _BINARY_LEVEL[e.op]
         left_min, right_min = (level, level + 1) if level != _COMPARE else (level + 1, level + 1)
@@ -173,13 +180,14 @@ def _node(n: ast.TreeNode, depth: int) -> list[str]:
         named = [ast.Option(k, v) for k, v in (("success", n.success), ("failure", n.failure)) if v is not None]
         return _block(f"parallel {n.policy}{_args((), named)}{label}", n.children, depth)
     if isinstance(n, ast.Retry | ast.Repeat):
-        kind = "retry" if isinstance(n, ast.Retry) else "repeat"
-        return _block(f"{kind}{_args([n.times] if n.times is not None else [])}", [n.child], depth)
-    if isinstance(n, ast.Timeout):
-        return _block(f"timeout{_args([n.seconds] if n.seconds is not None else [])}", [n.child], depth)
-    if isinstance(n, ast.Invert | ast.ForceSuccess | ast.ForceFailure):
-        kind = {ast.Invert: "invert", ast.ForceSuccess: "force_success", ast.ForceFailure: "force_failure"}
-        return _block(kind[type(n)], [n.child], depth)
+        kind = DECORATOR_KEYWORDS[type(n)]
+        times = [ast.Name("forever")] if n.forever else [n.times] if n.times is not None else []
+        return _block(f"{kind}{_args(times)}", [n.child], depth)
+    if isinstance(n, ast.Timeout | ast.Delay):
+        seconds = [n.seconds] if n.seconds is not None else []
+        return _block(f"{DECORATOR_KEYWORDS[type(n)]}{_args(seconds)}", [n.child], depth)
+    if type(n) in DECORATOR_KEYWORDS:  # the decorators without an argument
+        return _block(DECORATOR_KEYWORDS[type(n)], [n.child], depth)
     if isinstance(n, ast.Guard):
         if isinstance(n.condition, ast.Condition):
             return _block(f"guard({format_expr(n.condition.expr)})", [n.child], depth)
@@ -206,7 +214,8 @@ def _leaf(n: ast.TreeNode) -> str:
     if isinstance(n, ast.Look):
         return "look" + _args(n.markers)
     if isinstance(n, ast.SetBlackboard):
-        return f"set bb.{n.key} = {format_expr(n.value)}"
+        assignments = [ast.Option(n.key, n.value), *n.more]
+        return "set " + ", ".join(f"bb.{o.name} = {format_expr(o.value)}" for o in assignments)
     if isinstance(n, ast.Predict):
         return f"predict {n.policy}"
     if isinstance(n, ast.ActionCall):

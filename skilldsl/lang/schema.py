@@ -41,14 +41,16 @@ def _node_kind(kind: str) -> dict:
         "parallel": {"enum": list(ast.PARALLEL_POLICIES)},
         "retry": {"$ref": "#/$defs/expr"}, "repeat": {"$ref": "#/$defs/expr"}, "timeout": {"$ref": "#/$defs/expr"},
         "invert": {"anyOf": [node, {"type": "null"}]}, "force_success": {"anyOf": [node, {"type": "null"}]},
-        "force_failure": {"anyOf": [node, {"type": "null"}]},
+        "force_failure": {"anyOf": [node, {"type": "null"}]}, "delay": {"$ref": "#/$defs/expr"},
+        "run_once": {"anyOf": [node, {"type": "null"}]}, "keep_running_until_failure": {"anyOf": [node, {"type": "null"}]},
         "guard": {"anyOf": [{"$ref": "#/$defs/expr"}, node]},
         "learn": _name("a policy"), "condition": {"$ref": "#/$defs/expr"}, "skill": _name("a skill"),
         "gripper": {"enum": list(ast.GRIPPER_COMMANDS)}, "home": {"type": "null"},
         "wait": {"$ref": "#/$defs/expr"},
         "look": {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/expr"},
                            {"type": "array", "items": {"$ref": "#/$defs/expr"}}]},
-        "set": {"type": "string", "pattern": "^(bb\\.)?[A-Za-z_][A-Za-z0-9_]*$"},
+        "set": {"anyOf": [{"type": "string", "pattern": "^(bb\\.)?[A-Za-z_][A-Za-z0-9_]*$"},
+                          _map({"$ref": "#/$defs/expr"}, "several assignments, in order")]},
         "predict": _name("a policy"), "action": _name("a registered action"), "subtree": _name("a subtree"),
     }[kind]
     options = {

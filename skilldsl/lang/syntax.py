@@ -19,6 +19,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from skilldsl.lang import ast
+from skilldsl.lang.build_nodes import NODE_KINDS
 from skilldsl.lang.errors import Diagnostic, did_you_mean
 from skilldsl.limits import MAX_INTEGER_DIGITS
 
@@ -182,6 +183,10 @@ class ExpressionTransformer(Transformer):
     def and_(self, meta, children):
         return ast.Binary("and", children[0], children[1], span=self._s(meta))
 
+    def conditional(self, meta, children):
+        then, condition, otherwise = children
+        return ast.Conditional(condition, then, otherwise, span=self._s(meta))
+
     def or_(self, meta, children):
         return ast.Binary("or", children[0], children[1], span=self._s(meta))
 
@@ -230,10 +235,7 @@ def nesting_overflow(text: str, limit: int = MAX_NESTING) -> tuple[int, int] | N
 
 
 #: Keywords that start a tree node (syntax errors list them as "a node").
-NODE_KEYWORDS = frozenset({
-    "sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success", "force_failure",
-    "guard", "learn", "condition", "skill", "gripper", "home", "wait", "look", "set", "predict", "action", "subtree",
-})
+NODE_KEYWORDS = frozenset(NODE_KINDS)
 
 _READABLE = {
     "NAME": "a name",

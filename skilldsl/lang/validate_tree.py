@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import NODE_KINDS
+from skilldsl.lang.build_nodes import DECORATORS, NODE_KINDS
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import ActionSpec
@@ -14,9 +14,9 @@ from skilldsl.limits import MAX_DT, MAX_DURATION, MIN_DT
 _TIMING_BOUNDS = {"duration": (0.0, MAX_DURATION), "dt": (MIN_DT, MAX_DT)}
 
 _KIND = {
-    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Retry: "retry",
-    ast.Repeat: "repeat", ast.Timeout: "timeout", ast.Invert: "invert", ast.ForceSuccess: "force_success",
-    ast.ForceFailure: "force_failure", ast.Guard: "guard", ast.Learn: "learn", ast.SkillCall: "skill",
+    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel",
+    **{cls: keyword for keyword, cls in DECORATORS.items()},
+    ast.Guard: "guard", ast.Learn: "learn", ast.SkillCall: "skill",
     ast.MoveHome: "home", ast.Wait: "wait", ast.ActionCall: "action", ast.SubtreeCall: "subtree",
 }
 
@@ -154,12 +154,14 @@ class TreeValidator:
         if node.child is None:
             self._missing(f"{kind_of(node)} has no child", node)
 
-    _invert = _force_success = _force_failure = _decorator
+    _invert = _force_success = _force_failure = _run_once = _keep_running_until_failure = _decorator
 
     def _retry(self, node, checker) -> None:
         self._decorator(node, checker)
         if node.times is not None:
             self._count(node.times, checker, f"the count of {kind_of(node)}")
+        elif not node.forever:
+            self._missing(f"{kind_of(node)} needs a number of times (or forever)", node)
 
     _repeat = _retry
 
@@ -167,6 +169,11 @@ class TreeValidator:
         self._decorator(node, checker)
         if node.seconds is not None:
             self._seconds(node.seconds, checker, "the timeout")
+
+    def _delay(self, node: ast.Delay, checker) -> None:
+        self._decorator(node, checker)
+        if node.seconds is not None:
+            self._seconds(node.seconds, checker, "the delay")
 
     def _seconds(self, expr, checker, what) -> None:
         checker.check(expr, "number", what)
@@ -207,6 +214,8 @@ class TreeValidator:
                 checker.check(marker, "marker", "what look looks for")
         elif isinstance(node, ast.SetBlackboard):
             checker.infer(node.value)
+            for option in node.more:
+                checker.infer(option.value)
         elif isinstance(node, ast.Predict):
             self._policy_name(node.policy, node.span)
         elif isinstance(node, ast.Gripper) and node.command not in ast.GRIPPER_COMMANDS \
