@@ -10,18 +10,18 @@ import inspect
 from dataclasses import dataclass
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import NODE_KINDS
+from skilldsl.lang.build_nodes import COMPOSITES, DECORATORS, NODE_KINDS
 from skilldsl.lang.expressions import FUNCTIONS, METHODS, PREDICATES
 from skilldsl.lang.format import format_expr
 from skilldsl.lsp.analysis import blackboard_keys
 
-#: The AST class of each node kind (keyword of both syntaxes), whose docstring documents it.
+#: The AST class of each node kind (keyword of both syntaxes), whose docstring documents it; composites and
+#: decorators come from the builder's own tables, so a new decorator is documented here by its class.
 NODE_CLASSES: dict[str, type[ast.TreeNode]] = {
-    "sequence": ast.Sequence, "fallback": ast.Fallback, "parallel": ast.Parallel, "retry": ast.Retry,
-    "repeat": ast.Repeat, "timeout": ast.Timeout, "invert": ast.Invert, "force_success": ast.ForceSuccess,
-    "force_failure": ast.ForceFailure, "guard": ast.Guard, "learn": ast.Learn, "condition": ast.Condition,
-    "skill": ast.SkillCall, "gripper": ast.Gripper, "home": ast.MoveHome, "wait": ast.Wait, "look": ast.Look,
-    "set": ast.SetBlackboard, "predict": ast.Predict, "action": ast.ActionCall, "subtree": ast.SubtreeCall,
+    **COMPOSITES, "parallel": ast.Parallel, **DECORATORS, "guard": ast.Guard, "learn": ast.Learn,
+    "condition": ast.Condition, "skill": ast.SkillCall, "gripper": ast.Gripper, "home": ast.MoveHome,
+    "wait": ast.Wait, "look": ast.Look, "set": ast.SetBlackboard, "predict": ast.Predict, "action": ast.ActionCall,
+    "subtree": ast.SubtreeCall,
 }
 
 
