@@ -10,8 +10,8 @@ from lang_helpers import parse
 
 DOC = Path(__file__).parents[2] / "docs" / "language.md"
 NODE_KEYWORDS = ("sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",
-                 "force_failure", "delay", "run_once", "keep_running_until_failure", "guard", "learn", "condition", "skill ", "gripper", "home", "wait", "look",
-                 "set", "predict", "action", "subtree ")
+                 "force_failure", "delay", "run_once", "keep_running_until_failure", "guard", "learn", "condition",
+                 "skill ", "gripper", "home", "wait", "look", "set", "predict", "action", "subtree ")
 
 
 def pairs():

@@ -68,7 +68,8 @@ def test_printing_keeps_the_structure(text):
 
 
 @pytest.mark.parametrize("body, message", [
-    ('condition (1 if true else "a") == 1', "both values of 'if ... else' must have one type, not a number and a string"),
+    ('condition (1 if true else "a") == 1',
+     "both values of 'if ... else' must have one type, not a number and a string"),
     ("condition (1 if 2 else 3) == 1", "the condition of 'if' must be a bool, not a number"),
     ("condition clip(1, 2) > 0", "clip() takes 3 arguments, not 2"),
     ("condition min(1, (1, 2, 3)) > 0", "min() accepts (number, number); (vector, vector), not (number, vector)"),
