@@ -18,19 +18,22 @@ OPENER = {v: k for k, v in CLOSER.items()}
 
 @dataclass
 class BracketReport:
-    """Bracket errors ``(message, line, column)``, the repaired text, and the regions
-    ``((line, column), (line, column))`` that bracket errors leave in doubt."""
+    """Bracket errors ``(message, line, column)``, the repaired text, the regions
+    ``((line, column), (line, column))`` that bracket errors leave in doubt, and ``too_deep``: the
+    ``(line, column)`` of the first bracket opened deeper than the nesting limit (None within it)."""
 
     errors: list[tuple[str, int, int]] = field(default_factory=list)
     text: str = ""
     regions: list[tuple[tuple[int, int], tuple[int, int]]] = field(default_factory=list)
+    too_deep: tuple[int, int] | None = None
 
     def in_doubt(self, line: int, column: int) -> bool:
         return any(start <= (line, column) <= end for start, end in self.regions)
 
 
-def match_brackets(text: str) -> BracketReport:
-    """Pair the brackets of ``.task`` source ``text`` (see the module docstring)."""
+def match_brackets(text: str, limit: int | None = None) -> BracketReport:
+    """Pair the brackets of ``.task`` source ``text`` (see the module docstring); with ``limit``, stop at the
+    first bracket opened deeper than ``limit`` (``too_deep``), before anything else is reported."""
     report = BracketReport()
     out: list[str] = []
     stack: list[tuple[str, int, int]] = []  # (opener, line, column)
@@ -55,6 +58,9 @@ def match_brackets(text: str) -> BracketReport:
             comment = True
         elif ch in CLOSER:
             stack.append((ch, line, column))
+            if limit is not None and len(stack) > limit:
+                report.too_deep = (line, column)
+                return report
         elif ch in OPENER:
             if any(opener == OPENER[ch] for opener, _, _ in stack):
                 while stack[-1][0] != OPENER[ch]:

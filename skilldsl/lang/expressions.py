@@ -19,7 +19,7 @@ from lark.exceptions import UnexpectedInput, VisitError
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
-from skilldsl.lang.syntax import MAX_NESTING, ExpressionTransformer, Positions, nesting_overflow, parser
+from skilldsl.lang.syntax import MAX_NESTING, ExpressionTransformer, Positions, parser
 from skilldsl.lang.units import DIMENSIONS, UNITS_OF, a, describe, dimension
 
 ANY = "any"
@@ -29,15 +29,14 @@ AXES = ("x", "y", "z")
 def parse_expression(text: str, reporter: Reporter, span: ast.Span | None = None) -> ast.Expr | None:
     """Parse one expression; ``span`` is where ``text`` starts in its file. None (and a diagnostic) if bad."""
     positions = Positions(span.path if span else "<expr>", span.line if span else 1, span.column if span else 1)
-    overflow = nesting_overflow(text)
-    if overflow is not None:
-        line, column = positions._at(*overflow)
-        reporter.error(f"expression nested deeper than {MAX_NESTING} levels", ast.Span(positions.path, line, column))
-        return None
     from skilldsl.lang.brackets import match_brackets
     from skilldsl.lang.syntax import literal_error, syntax_diagnostic
 
-    brackets = match_brackets(text)
+    brackets = match_brackets(text, MAX_NESTING)
+    if brackets.too_deep is not None:
+        line, column = positions._at(*brackets.too_deep)
+        reporter.error(f"expression nested deeper than {MAX_NESTING} levels", ast.Span(positions.path, line, column))
+        return None
     for message, line, column in brackets.errors:  # at the opener, not where the text ends
         reporter.error(message, ast.Span(positions.path, *positions._at(line, column)))
     if brackets.errors:

@@ -18,7 +18,6 @@ from skilldsl.lang.syntax import (
     ExpressionTransformer,
     Positions,
     literal_error,
-    nesting_overflow,
     number_literal,
     parser,
     syntax_diagnostic,
@@ -272,11 +271,10 @@ def _one(positional: list, span):
 def parse_task_text(text: str, path: str, reporter: Reporter) -> RawMap | None:
     """The raw document of ``.task`` source ``text``; None (with a diagnostic) on a syntax error."""
     positions = Positions(path)
-    overflow = nesting_overflow(text)
-    if overflow is not None:
-        reporter.error(f"nesting deeper than {MAX_NESTING} levels", ast.Span(path, *overflow))
+    brackets = match_brackets(text, MAX_NESTING)
+    if brackets.too_deep is not None:
+        reporter.error(f"nesting deeper than {MAX_NESTING} levels", ast.Span(path, *brackets.too_deep))
         return None
-    brackets = match_brackets(text)
     for message, line, column in brackets.errors:
         reporter.error(message, ast.Span(path, line, column))
     errors: list[tuple[int, Diagnostic]] = []

@@ -206,34 +206,6 @@ def _bare(operand: ast.Number, span: ast.Span | None) -> bool:
     return (operand.span.end_line, operand.span.end_column) == (span.end_line, span.end_column)
 
 
-def nesting_overflow(text: str, limit: int = MAX_NESTING) -> tuple[int, int] | None:
-    """(line, column), 1-based, of the first bracket opened deeper than ``limit`` (quotes and comments
-    ignored), or None when the nesting stays within it."""
-    depth, line, column = 0, 1, 0
-    quote_char, comment = None, False
-    for ch in text:
-        column += 1
-        if ch == "\n":
-            line, column, comment = line + 1, 0, False
-            continue
-        if comment:
-            continue
-        if quote_char:
-            if ch == quote_char:
-                quote_char = None
-        elif ch in "\"'":
-            quote_char = ch
-        elif ch == "#":
-            comment = True
-        elif ch in "([{":
-            depth += 1
-            if depth > limit:
-                return line, column
-        elif ch in ")]}":
-            depth = max(0, depth - 1)
-    return None
-
-
 #: Keywords that start a tree node (syntax errors list them as "a node").
 NODE_KEYWORDS = frozenset(NODE_KINDS)
 
