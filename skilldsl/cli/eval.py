@@ -195,8 +195,8 @@ def run(args) -> int:
             return EXIT_TERMINATED if isinstance(stop, Terminated) else EXIT_INTERRUPTED
         errors += sum(o["status"] != "ok" for o in outcomes)
         summary = campaign.summarise(outcomes)
-        markdown = provenance_markdown(made_by) + f"\nScenes: {SPLIT_NOTE[settings.split]}\n\n" + \
-            campaign.render(summary)
+        scenes = f"\nScenes: {SPLIT_NOTE[settings.split]}\n" if campaign.scenes else ""
+        markdown = provenance_markdown(made_by) + scenes + "\n" + campaign.render(summary)
         if recording:
             kept = keep_replays(outcomes, only_failures=args.record_failures)
             markdown += replay_section(kept, out / f"{campaign.name}.md", only_failures=args.record_failures)

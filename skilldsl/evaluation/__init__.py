@@ -29,7 +29,8 @@ __all__ = ["Campaign", "EpisodeSpec", "Settings", "Target", "campaigns", "regist
 
 #: modules that register campaigns on import (missing ones are skipped: issues 5 and 6 add theirs here)
 CAMPAIGN_MODULES = ("skilldsl.evaluation.generalisation", "skilldsl.evaluation.tasks",
-                    "skilldsl.evaluation.peg_ring", "skilldsl.evaluation.wiping")
+                    "skilldsl.evaluation.peg_ring", "skilldsl.evaluation.wiping",
+                    "skilldsl.evaluation.reproduction")
 
 
 def load_builtin_campaigns() -> None:

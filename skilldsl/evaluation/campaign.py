@@ -281,7 +281,9 @@ class Campaign:
     folder) -> list[paths]`` the figures; ``applies(target) -> bool`` says whether it fits a target.
     An ``exclusive`` campaign is made for one experiment (peg-in-ring, wiping): when one fits a target,
     ``--campaign all`` runs only the exclusive campaigns that fit, not the generic ones; they run the task with
-    the encoders it declares unless ``--encoders`` says otherwise.
+    the encoders it declares unless ``--encoders`` says otherwise. A campaign that is not an evaluation on
+    the cell (``in_all=False``, e.g. the reproduction tables) runs only when named; one that uses no scenes
+    (``scenes=False``) has no scene split in its report.
     """
 
     name: str
@@ -293,6 +295,8 @@ class Campaign:
     plot: Callable[..., list] | None = None
     applies: Callable[[Any], bool] = lambda target: True
     exclusive: bool = False
+    in_all: bool = True
+    scenes: bool = True
 
 
 _CAMPAIGNS: dict[str, Campaign] = {}
@@ -317,7 +321,7 @@ def task_named(prefix: str) -> Callable[[Any], bool]:
 
 def campaigns_for(target) -> list[Campaign]:
     """The campaigns ``--campaign all`` runs for ``target``: the exclusive ones that fit, else all that fit."""
-    fitting = [c for c in _CAMPAIGNS.values() if c.applies(target)]
+    fitting = [c for c in _CAMPAIGNS.values() if c.in_all and c.applies(target)]
     exclusive = [c for c in fitting if c.exclusive]
     return exclusive or fitting
 

@@ -188,7 +188,8 @@ def plot(outcomes: list[dict], summary: dict, folder: Path) -> list[Path]:
     return generalisation_plots(outcomes, summary, folder)
 
 
-def _applies(target: Target) -> bool:
+def calls_skills(target: Target) -> bool:
+    """Whether the target's task calls skills directly in its tree (outside subtrees)."""
     from skilldsl.evaluation.episode import direct_skill_calls
 
     try:
@@ -199,4 +200,4 @@ def _applies(target: Target) -> bool:
 
 CAMPAIGN = register_campaign(Campaign(
     "generalisation", "each skill with each encoder from unseen start and goal poses (the study's Table V)",
-    build, episode, summarise, render, plot, _applies))
+    build, episode, summarise, render, plot, calls_skills))
