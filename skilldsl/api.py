@@ -52,46 +52,38 @@ def load_task(path: str | Path):
 def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0, task=None) -> Robot:
     """A robot by name (``kinematic`` or ``pybullet``) with ``scene``; a :class:`Robot` passes through.
 
-    The kinematic robot reads a scene of marker poses (a YAML path or a dict, see
-    :mod:`skilldsl.robot.kinematic`); the PyBullet cell a :class:`skilldsl.sim.scene.SceneSpec`, a dict or a
-    YAML path of one; without a scene, ``skilldsl.sim.scene.default_scene(task)`` if the simulation
-    provides one (the cell a task is written for), else the empty cell.
+    Both robots read the same scenes (docs/scenes.md): a scene file, a scene name (``scenario1``), a
+    :class:`skilldsl.scenes.spec.SceneSpec` or its dict (the kinematic robot also takes a dict of marker
+    poses, see :mod:`skilldsl.robot.kinematic`). Without a scene, ``skilldsl.scenes.load.default_scene(task)``
+    (the cell a task is written for), else the empty cell.
     """
     if isinstance(robot, Robot):
         return robot
+    if robot not in ROBOTS:
+        raise UserError(f"unknown robot {robot!r} (available: {', '.join(ROBOTS)}, or a skilldsl.robot.Robot)")
+    from skilldsl.scenes.load import default_scene
+
+    if scene is None and task is not None:
+        scene = default_scene(task)
     if robot == "kinematic":
         from skilldsl.robot.kinematic import KinematicRobot
 
         return KinematicRobot(scene)
-    if robot == "pybullet":
-        return _pybullet_robot(scene, seed, task)
-    raise UserError(f"unknown robot {robot!r} (available: {', '.join(ROBOTS)}, or a skilldsl.robot.Robot)")
+    return _pybullet_robot(scene, seed)
 
 
-def _pybullet_robot(scene: Any, seed: int, task=None) -> Robot:
+def _pybullet_robot(scene: Any, seed: int) -> Robot:
     try:
         from skilldsl.sim import PyBulletRobot
-        from skilldsl.sim import scene as scenes
     except ImportError as error:
         raise UserError(f"the PyBullet robot is not available ({error}); use --robot kinematic") from None
-    if scene is None and task is not None and callable(getattr(scenes, "default_scene", None)):
-        scene = scenes.default_scene(task)
-    if isinstance(scene, (str, Path)):
-        import yaml
+    from skilldsl.scenes.load import load_scene
 
-        from skilldsl.inputs import load_yaml_file
-
-        path = Path(scene)
-        try:
-            scene = load_yaml_file(path)
-        except (OSError, UnicodeDecodeError, yaml.YAMLError) as error:
-            raise UserError(f"cannot read scene file: {error}", str(path)) from None
-    if isinstance(scene, dict):
-        try:
-            scene = scenes.SceneSpec.from_dict(scene)
-        except (TypeError, ValueError, KeyError) as error:
-            raise UserError(f"invalid PyBullet scene: {error}") from None
-    return PyBulletRobot(scene=scene, seed=seed)
+    source = str(scene) if isinstance(scene, (str, Path)) else None
+    try:
+        return PyBulletRobot(scene=load_scene(scene, "pybullet"), seed=seed)
+    except (TypeError, ValueError, KeyError) as error:
+        raise UserError(f"invalid PyBullet scene: {error}", source) from None
 
 
 def compile(task, params: Mapping[str, Any] | None = None):  # noqa: A001 - the library's verb

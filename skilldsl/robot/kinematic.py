@@ -30,13 +30,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos import Trajectory
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
-from skilldsl.inputs import load_yaml_file
 from skilldsl.robot.base import (
     MarkerObservation,
     MotionRefused,
@@ -71,7 +69,8 @@ class SceneMarker:
 class KinematicRobot(Robot):
     """Perfect-tracking robot in a scene of markers (see the module docstring for the scene format).
 
-    ``scene`` is None (no markers, default home), a path to a scene YAML file, or the same content as a dict.
+    ``scene`` is None (no markers, default home), a scene file (docs/scenes.md), a scene name
+    (``scenario1``), a :class:`~skilldsl.scenes.spec.SceneSpec`, or a dict of either form.
     ``control_period`` [s] is the robot's control step. Deterministic: no randomness anywhere.
     """
 
@@ -255,33 +254,26 @@ class KinematicRobot(Robot):
 
 
 # --- scene parsing --------------------------------------------------------------------------------------------
+_OWN_KEYS = {"markers", "home", "start", "grasp_radius", "workspace", "wrench"}
+
+
 def _read_scene(scene) -> tuple[dict, str | None]:
+    """The robot's own scene dict (options and markers by id) of a scene in the shared format
+    (docs/scenes.md: a file, a scene name, a SceneSpec or its dict), or of a dict of markers."""
+    from skilldsl.scenes.kinematic import kinematic_scene
+    from skilldsl.scenes.load import load_scene
+    from skilldsl.scenes.spec import SceneSpec
+
     if scene is None:
         return {}, None
-    if isinstance(scene, dict):
+    if isinstance(scene, dict) and set(scene) <= _OWN_KEYS:
         return scene, None
-    path = Path(scene)
+    source = str(scene) if isinstance(scene, (str, Path)) else None
     try:
-        spec = load_yaml_file(path)
-    except FileNotFoundError:
-        raise UserError("scene file not found", str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise UserError(f"cannot read scene file: {exc}", str(path)) from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line, column = (mark.line + 1, mark.column + 1) if mark is not None else (None, None)
-        raise UserError(f"scene file is not valid YAML: {getattr(exc, 'problem', exc)}", str(path),
-                        line, column) from None
-    if spec is None:
-        return {}, str(path)
-    if not isinstance(spec, dict):
-        raise UserError("a scene file must be a mapping (markers, home, start, ...)", str(path))
-    known = {"markers", "home", "start", "grasp_radius", "workspace", "wrench"}
-    unknown = sorted(set(spec) - known)
-    if unknown:
-        raise UserError(f"unknown scene key(s) {', '.join(map(str, unknown))} (known: {', '.join(sorted(known))})",
-                        str(path))
-    return spec, str(path)
+        spec = load_scene(scene) if not isinstance(scene, SceneSpec) else scene
+    except (TypeError, ValueError) as error:
+        raise UserError(f"invalid scene: {error}", source) from None
+    return kinematic_scene(spec), source
 
 
 def _parse_vector(value, size: int, source: str | None, what: str) -> np.ndarray:

@@ -45,6 +45,7 @@ import numpy as np
 import pybullet as p
 
 from skilldsl.geometry import Pose
+from skilldsl.scenes.shapes import TAG_LIFT_M
 
 #: OpenCV predefined dictionary used for every tag in the cell.
 DICTIONARY_NAME = "DICT_6X6_50"
@@ -57,7 +58,7 @@ QUIET_ZONE_CELLS = 1
 #: Texture pixels per cell (nearest-neighbour sampling keeps edges sharp).
 PIXELS_PER_CELL = 16
 #: Height of the quad above its parent's surface [m], so that the tag is not hidden in the surface.
-DEFAULT_LIFT_M = 0.0005
+DEFAULT_LIFT_M = TAG_LIFT_M
 
 
 def aruco_dictionary(name: str = DICTIONARY_NAME) -> cv2.aruco.Dictionary:

@@ -23,41 +23,21 @@ import numpy as np
 import pybullet as p
 
 from skilldsl.geometry import Pose
+from skilldsl.scenes.shapes import (  # noqa: F401 - the shapes are part of this module's interface
+    BOTTLE,
+    CONTAINER_SHAPES,
+    CUP,
+    GLASS,
+    TAB_THICKNESS,
+    BoxShape,
+    ContainerShape,
+    box_tab_centre,
+    box_tag_pose,
+    container_tab_centre,
+    container_tag_pose,
+    yaw_quaternion,
+)
 from skilldsl.sim.world import World
-
-
-@dataclass(frozen=True)
-class ContainerShape:
-    """Geometry [m] of a cylindrical container made of ``segments`` wall slabs."""
-
-    inner_radius: float
-    height: float
-    wall: float = 0.006
-    floor: float = 0.006
-    segments: int = 12           # at most 14: a compound shape holds 16 children (walls + floor + tab)
-    mass: float = 0.15            # kg, without particles
-    tab: float = 0.046            # side of the square tag tab [m]; 0 for none
-    color: tuple[float, float, float, float] = (0.85, 0.3, 0.25, 1.0)
-
-    @property
-    def outer_radius(self) -> float:
-        return self.inner_radius + self.wall
-
-
-CUP = ContainerShape(inner_radius=0.026, height=0.09)
-BOTTLE = ContainerShape(inner_radius=0.024, height=0.14, mass=0.2, color=(0.25, 0.55, 0.3, 1.0))
-GLASS = ContainerShape(inner_radius=0.026, height=0.10, mass=0.12, color=(0.6, 0.75, 0.9, 1.0))
-CONTAINER_SHAPES = {"cup": CUP, "bottle": BOTTLE, "glass": GLASS}
-
-
-@dataclass(frozen=True)
-class BoxShape:
-    """An open receiving box: ``size`` (x, y, z) outer dimensions [m], ``wall`` thickness [m]."""
-
-    size: tuple[float, float, float] = (0.16, 0.20, 0.06)
-    wall: float = 0.015
-    tab: float = 0.046
-    color: tuple[float, float, float, float] = (0.3, 0.4, 0.75, 1.0)
 
 
 @dataclass(frozen=True)
@@ -109,8 +89,7 @@ def _paint(world: World, body: int, color) -> None:
     p.changeVisualShape(body, -1, rgbaColor=color, physicsClientId=world.client)
 
 
-def _yaw_quaternion(angle: float) -> tuple[float, float, float, float]:
-    return (0.0, 0.0, float(np.sin(angle / 2)), float(np.cos(angle / 2)))
+_yaw_quaternion = yaw_quaternion
 
 
 def make_container(world: World, name: str, kind: str, pose: Pose, tab_yaw: float = np.pi) -> SimObject:
@@ -125,15 +104,10 @@ def make_container(world: World, name: str, kind: str, pose: Pose, tab_yaw: floa
         angle = 2 * np.pi * k / shape.segments
         position = (r_mid * np.cos(angle), r_mid * np.sin(angle), shape.floor + wall_h / 2)
         boxes.append(((shape.wall / 2, slab, wall_h / 2), position, _yaw_quaternion(angle)))
-    tag_pose = None
     if shape.tab > 0:
-        reach = shape.outer_radius + shape.tab / 2 - 0.002
-        thickness = 0.003
-        centre = (reach * np.cos(tab_yaw), reach * np.sin(tab_yaw), shape.height - thickness / 2)
-        boxes.append(((shape.tab / 2, shape.tab / 2, thickness / 2), centre, _yaw_quaternion(tab_yaw)))
-        # Tag frame: on the tab's top face, x along the tab's outward direction turned so the tag reads
-        # upright from the robot side, z up.
-        tag_pose = Pose([centre[0], centre[1], shape.height], _yaw_quaternion(tab_yaw + np.pi / 2))
+        centre = container_tab_centre(shape, tab_yaw)
+        boxes.append(((shape.tab / 2, shape.tab / 2, TAB_THICKNESS / 2), centre, _yaw_quaternion(tab_yaw)))
+    tag_pose = container_tag_pose(shape, tab_yaw)
     floor = [(shape.outer_radius, shape.floor, (0.0, 0.0, shape.floor / 2))]
     collision, visual = _compound(world, boxes, floor)
     body = p.createMultiBody(shape.mass, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
@@ -193,12 +167,9 @@ def make_box(world: World, name: str, pose: Pose, shape: BoxShape | None = None)
         ((w, sy, sz), (sx - w, 0, sz), q0), ((w, sy, sz), (-sx + w, 0, sz), q0),
         ((sx, w, sz), (0, sy - w, sz), q0), ((sx, w, sz), (0, -sy + w, sz), q0),
     ]
-    tag_pose = None
     if shape.tab > 0:
-        thickness = 0.003
-        centre = (-sx - shape.tab / 2 + 0.001, 0.0, 2 * sz - thickness / 2)
-        boxes.append(((shape.tab / 2, shape.tab / 2, thickness / 2), centre, q0))
-        tag_pose = Pose([centre[0], centre[1], 2 * sz], _yaw_quaternion(-np.pi / 2))
+        boxes.append(((shape.tab / 2, shape.tab / 2, TAB_THICKNESS / 2), box_tab_centre(shape), q0))
+    tag_pose = box_tag_pose(shape)
     collision, visual = _compound(world, boxes, [])
     body = p.createMultiBody(0.0, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
                              physicsClientId=world.client)
@@ -250,3 +221,47 @@ class GraspAssist:
         if self.constraint is not None:
             p.removeConstraint(self.constraint, physicsClientId=self.world.client)
         self.constraint, self.held_body = None, None
+
+
+def make_primitive(world: World, name: str, kind: str, pose: Pose, size: tuple[float, float, float],
+                   mass: float, color=None) -> SimObject:
+    """A ``block`` (``size`` x, y, z) or ``cylinder`` (``size`` = diameter, diameter, height) standing at
+    ``pose``; ``mass`` 0 fixes it in place."""
+    c = world.client
+    half = (size[0] / 2, size[1] / 2, size[2] / 2)
+    if kind == "block":
+        shape = dict(shapeType=p.GEOM_BOX, halfExtents=half)
+        visual = dict(shapeType=p.GEOM_BOX, halfExtents=half)
+    else:
+        shape = dict(shapeType=p.GEOM_CYLINDER, radius=half[0], height=size[2])
+        visual = dict(shapeType=p.GEOM_CYLINDER, radius=half[0], length=size[2])
+    collision = p.createCollisionShape(collisionFramePosition=[0, 0, half[2]], physicsClientId=c, **shape)
+    visual_id = p.createVisualShape(visualFramePosition=[0, 0, half[2]], physicsClientId=c,
+                                    rgbaColor=color or (0.8, 0.6, 0.3, 1.0), **visual)
+    body = p.createMultiBody(mass, collision, visual_id, pose.position.tolist(), pose.quaternion.tolist(),
+                             physicsClientId=c)
+    p.changeDynamics(body, -1, lateralFriction=0.9, physicsClientId=c)
+    return SimObject(name, kind, body, graspable=mass > 0, size=tuple(size))
+
+
+def load_file_object(world: World, name: str, kind: str, path: str, pose: Pose, scale: float = 1.0,
+                     mass: float | None = None, color=None) -> SimObject:
+    """A ``urdf`` file (``mass`` 0: fixed base; else the file's masses) or a ``mesh`` (.obj; ``mass``
+    default 0.1 kg, 0: fixed) at ``pose``."""
+    c = world.client
+    if kind == "urdf":
+        body = world.load_urdf(path, pose.position.tolist(), pose.quaternion.tolist(), globalScaling=scale,
+                               useFixedBase=mass == 0)
+    else:
+        mesh = dict(shapeType=p.GEOM_MESH, fileName=path, meshScale=[scale] * 3)
+        collision = p.createCollisionShape(physicsClientId=c, **mesh)
+        visual = p.createVisualShape(physicsClientId=c, rgbaColor=color or (0.7, 0.7, 0.7, 1.0), **mesh)
+        body = p.createMultiBody(0.1 if mass is None else mass, collision, visual, pose.position.tolist(),
+                                 pose.quaternion.tolist(), physicsClientId=c)
+    if body < 0:
+        raise ValueError(f"PyBullet could not load {path}")
+    if color is not None and kind == "urdf":
+        _paint(world, body, color)
+    low, high = p.getAABB(body, -1, physicsClientId=c)
+    return SimObject(name, kind, body, graspable=mass != 0,
+                     size=tuple(float(h - lo) for lo, h in zip(low, high, strict=True)))

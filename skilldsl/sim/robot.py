@@ -31,7 +31,7 @@ from skilldsl.geometry import Pose
 from skilldsl.robot.base import CameraFrame, MarkerObservation, MotionRefused, MotionState, MotionStatus, Robot
 from skilldsl.sim.objects import GraspAssist
 from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_motion
-from skilldsl.sim.scene import Scene, SceneSpec, build_scene, load_scene
+from skilldsl.sim.scene import Scene, SceneSpec, build_scene, load_scene, world_table
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
 from skilldsl.sim.xarm import CAMERA_IN_TCP, HOME_Q, ArmGains, XArm, XArmKinematics, gripper_opening, gripper_q
@@ -88,13 +88,14 @@ class PyBulletRobot(Robot):
         self._steps_per_control = int(round(steps))
         self.control_period = self.config.control_period
         self.seed = int(seed)
+        spec = load_scene(scene)
         self.world = World(WorldConfig(time_step=self.config.time_step, solver_iterations=self.config.solver_iterations,
-                                       seed=self.seed, gui=gui))
+                                       seed=self.seed, gui=gui, **world_table(spec)))
         self.arm = XArm(self.world, q0, self.config.gains)
         self.kinematics = XArmKinematics(rest_q=HOME_Q)
         self._home = self.kinematics.fk(HOME_Q)
         self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link)
-        self.scene: Scene = build_scene(self.world, load_scene(scene), self.world.rng)
+        self.scene: Scene = build_scene(self.world, spec, self.world.rng)
         self.grasp.assisted = {o.body for o in self.scene.objects.values() if o.assist_grasp}
         self.wrench_sensor = WrenchSensor(self.arm, self.config.force_noise, self.config.torque_noise,
                                           np.random.default_rng([self.seed, 1]))

@@ -43,6 +43,8 @@ class WorldConfig:
     seed: int = 0
     gui: bool = False
     table_friction: float = 0.8
+    table_half_extents: tuple[float, float, float] = TABLE_HALF_EXTENTS
+    table_center_xy: tuple[float, float] = TABLE_CENTER_XY
 
 
 @contextlib.contextmanager
@@ -109,8 +111,8 @@ class World:
 
     # -- building ---------------------------------------------------------------------------------------------
     def _make_table(self) -> int:
-        half = TABLE_HALF_EXTENTS
-        center = (TABLE_CENTER_XY[0], TABLE_CENTER_XY[1], -half[2])
+        half = self.config.table_half_extents
+        center = (self.config.table_center_xy[0], self.config.table_center_xy[1], -half[2])
         shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
         visual = p.createVisualShape(
             p.GEOM_BOX, halfExtents=half, rgbaColor=(0.62, 0.55, 0.45, 1.0), physicsClientId=self.client

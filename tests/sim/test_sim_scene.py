@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from sim_helpers import above, move_to
 
+from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.sim import markers, scoring
 from skilldsl.sim import scene as scene_module
@@ -71,7 +72,7 @@ def test_load_scene_accepts_names_dicts_and_files(tmp_path):
     path = tmp_path / "scene.yaml"
     path.write_text(yaml.safe_dump(random_scene(3).to_dict()))
     assert load_scene(str(path)) == random_scene(3)
-    with pytest.raises(ValueError, match="unknown scene"):
+    with pytest.raises(UserError, match="nor is it a scene name"):
         load_scene("scenario9")
 
 

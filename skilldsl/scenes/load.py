@@ -1,0 +1,141 @@
+"""Scene files: read and check one (:func:`load_scene_file`), or resolve anything naming a scene
+(:func:`load_scene`: a spec, a dict, ``empty``, ``scenario1``..``scenario4``, ``random<seed>``, a file)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from skilldsl.datafile import Locator, load_checked
+from skilldsl.errors import UserError
+from skilldsl.scenes.spec import FILE_KINDS, KINEMATIC_KEYS, SceneSpec
+
+
+def load_scene_file(path, robot: str | None = None) -> SceneSpec:
+    """The scene in the YAML (or JSON) file ``path``; a located :class:`UserError` if it is not valid (for
+    ``robot`` ``"pybullet"``: also if it uses what only the kinematic robot can do).
+
+    ``file`` entries of urdf/mesh objects are resolved against the scene file's folder (then pybullet_data).
+    """
+    data, locator = load_checked(path, "scene", "scene")
+    _check_names_and_tags(data, locator)
+    if robot == "pybullet":
+        _check_for_the_cell(data, locator)
+    folder = Path(path).resolve().parent
+    for index, item in enumerate(data.get("objects") or ()):
+        if item["kind"] in FILE_KINDS:
+            item["file"] = str(_resolve_file(item["file"], folder, locator, ("objects", index, "file")))
+            if item.get("marker_id") is not None and "tag" not in item:
+                raise locator.error(("objects", index, "marker_id"),
+                                    f"a {item['kind']} object needs 'tag' (where its tag lies) to carry one")
+    data.setdefault("name", Path(path).stem)
+    try:
+        return SceneSpec.from_dict(data)
+    except (TypeError, ValueError) as error:     # the schema admits nothing from_dict refuses; kept as a net
+        raise UserError(f"invalid scene: {error}", str(path)) from None
+
+
+def _check_for_the_cell(data: dict, locator: Locator) -> None:
+    for key in KINEMATIC_KEYS:
+        if key in data:
+            raise locator.error((key,), "applies only to --robot kinematic (the simulated cell's arm, workspace "
+                                        "and F/T sensor are its own)", key=True)
+    for key, marker in (data.get("markers") or {}).items():
+        if marker.get("graspable"):
+            raise locator.error(("markers", key, "graspable"), "the simulated cell grasps objects, not bare tags: "
+                                                                "put the tag on an object (objects: ... marker_id)")
+
+
+def _check_names_and_tags(data: dict, locator: Locator) -> None:
+    names: dict[str, tuple] = {}
+    tags: dict[int, tuple] = {}
+    for group in ("objects", "spots"):
+        for index, item in enumerate(data.get(group) or ()):
+            where = (group, index)
+            if item["name"] in names:
+                raise locator.error((*where, "name"), f"name {item['name']!r} is already used at "
+                                                      f"{_at(locator, names[item['name']])}")
+            names[item["name"]] = (*where, "name")
+            if item.get("marker_id") is not None:
+                _claim_tag(tags, int(item["marker_id"]), (*where, "marker_id"), locator)
+    for key in data.get("markers") or {}:
+        _claim_tag(tags, int(key), ("markers", key), locator, on_key=True)
+
+
+def _claim_tag(tags: dict, marker_id: int, where: tuple, locator: Locator, on_key: bool = False) -> None:
+    if marker_id in tags:
+        raise locator.error(where, f"tag {marker_id} is already used at {_at(locator, tags[marker_id])}",
+                            key=on_key)
+    tags[marker_id] = where
+
+
+def _at(locator: Locator, where: tuple) -> str:
+    line, column = locator.at(where)
+    return f"line {line}, column {column}"
+
+
+def _resolve_file(name: str, folder: Path, locator: Locator, where: tuple) -> Path:
+    import pybullet_data
+
+    for base in (folder, Path(pybullet_data.getDataPath())):
+        candidate = (base / name).resolve()
+        if candidate.is_file():
+            return candidate
+    raise locator.error(where, f"file {name!r} not found beside the scene file or in pybullet_data")
+
+
+def load_scene(scene, robot: str | None = None) -> SceneSpec:
+    """A :class:`SceneSpec` from a spec, a dict, ``"empty"``, ``"scenario1"``..``"scenario4"``,
+    ``"random<seed>"`` (e.g. ``"random12"``), or the path of a scene file (YAML or JSON)."""
+    from skilldsl.scenes.study import random_scene, study_scenarios
+
+    if scene is None:
+        return SceneSpec()
+    if isinstance(scene, SceneSpec):
+        return scene
+    if isinstance(scene, dict):
+        return SceneSpec.from_dict(scene)
+    text = str(scene)
+    if text == "empty":
+        return SceneSpec()
+    if text.startswith("scenario") and text[8:].isdigit() and 1 <= int(text[8:]) <= 4:
+        return study_scenarios()[int(text[8:]) - 1]
+    if text.startswith("random") and text[6:].isdigit():
+        return random_scene(int(text[6:]))
+    if not Path(text).exists():
+        raise UserError("scene file not found (nor is it a scene name: scenario1..4, random<seed>, empty)", text)
+    return load_scene_file(text, robot)
+
+
+#: Default cells by task-name prefix, for ``skilldsl run`` without ``--scene`` (see :func:`default_scene`).
+_DEFAULT_SCENES: dict[str, object] = {"pour": lambda: load_scene("scenario1")}
+
+
+def register_default_scene(name_prefix: str, factory) -> None:
+    """Make ``factory()`` (returning a :class:`SceneSpec`) the default cell of tasks named ``name_prefix...``."""
+    _DEFAULT_SCENES[name_prefix] = factory
+
+
+def default_scene(task) -> SceneSpec:
+    """The cell a task is written for: the scene file beside it (``scenes/<task file stem>.yaml``, else
+    ``scenes/default.yaml`` in its folder), else by its name (``pour_drink*``: the study's scenario 1), else empty.
+
+    The longest registered prefix of ``task.name`` (or of ``task`` itself when it is a string) wins.
+    """
+    beside = _scene_beside(getattr(task, "path", None))
+    if beside is not None:
+        return load_scene_file(beside)
+    name = str(getattr(task, "name", task) or "")
+    matches = [prefix for prefix in _DEFAULT_SCENES if name.startswith(prefix)]
+    if not matches:
+        return SceneSpec()
+    return _DEFAULT_SCENES[max(matches, key=len)]()
+
+
+def _scene_beside(task_path) -> Path | None:
+    if not task_path:
+        return None
+    path = Path(task_path)
+    for candidate in (path.parent / "scenes" / f"{path.stem}.yaml", path.parent / "scenes" / "default.yaml"):
+        if candidate.is_file():
+            return candidate
+    return None
