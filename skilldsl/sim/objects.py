@@ -230,18 +230,31 @@ def make_primitive(world: World, name: str, kind: str, pose: Pose, size: tuple[f
     c = world.client
     half = (size[0] / 2, size[1] / 2, size[2] / 2)
     if kind == "block":
-        shape = dict(shapeType=p.GEOM_BOX, halfExtents=half)
-        visual = dict(shapeType=p.GEOM_BOX, halfExtents=half)
+        collision, visual = _compound(world, [(half, (0.0, 0.0, half[2]), (0, 0, 0, 1))], [])
     else:
-        shape = dict(shapeType=p.GEOM_CYLINDER, radius=half[0], height=size[2])
-        visual = dict(shapeType=p.GEOM_CYLINDER, radius=half[0], length=size[2])
-    collision = p.createCollisionShape(collisionFramePosition=[0, 0, half[2]], physicsClientId=c, **shape)
-    visual_id = p.createVisualShape(visualFramePosition=[0, 0, half[2]], physicsClientId=c,
-                                    rgbaColor=color or (0.8, 0.6, 0.3, 1.0), **visual)
-    body = p.createMultiBody(mass, collision, visual_id, pose.position.tolist(), pose.quaternion.tolist(),
+        collision = p.createCollisionShape(p.GEOM_CYLINDER, radius=half[0], height=size[2],
+                                           collisionFramePosition=[0, 0, half[2]], physicsClientId=c)
+        visual = p.createVisualShape(p.GEOM_MESH, physicsClientId=c, **_cylinder_mesh(half[0], size[2]))
+    body = p.createMultiBody(mass, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
                              physicsClientId=c)
+    _paint(world, body, color or (0.8, 0.6, 0.3, 1.0))
     p.changeDynamics(body, -1, lateralFriction=0.9, physicsClientId=c)
     return SimObject(name, kind, body, graspable=mass > 0, size=tuple(size))
+
+
+def _cylinder_mesh(radius: float, height: float, segments: int = 32) -> dict:
+    """A flat-topped cylinder from z = 0 to ``height`` as a mesh (PyBullet's renderer draws GEOM_CYLINDER
+    visuals with rounded caps, which would hide a tag lying on the top face)."""
+    angles = 2 * np.pi * np.arange(segments) / segments
+    ring = [(radius * np.cos(a), radius * np.sin(a)) for a in angles]
+    vertices = [[0.0, 0.0, 0.0], [0.0, 0.0, height]] + [[x, y, z] for z in (0.0, height) for x, y in ring]
+    normals = [[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]] + [[x / radius, y / radius, 0.0] for _ in range(2) for x, y in ring]
+    indices = []
+    for k in range(segments):
+        b0, b1 = 2 + k, 2 + (k + 1) % segments
+        t0, t1 = b0 + segments, b1 + segments
+        indices += [0, b1, b0, 1, t0, t1, b0, b1, t1, b0, t1, t0]   # bottom, top, side (counter-clockwise out)
+    return {"vertices": vertices, "indices": indices, "normals": normals}
 
 
 def load_file_object(world: World, name: str, kind: str, path: str, pose: Pose, scale: float = 1.0,
