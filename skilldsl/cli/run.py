@@ -39,7 +39,9 @@ def register(subparsers) -> None:
     parser.add_argument("--robot", choices=ROBOTS, default="pybullet",
                         help="pybullet (default: the simulated xArm6 cell, headless) or kinematic (a dry run "
                              "without physics in a scene of marker poses)")
-    parser.add_argument("--scene", metavar="SCENE.yaml", help="scene file of the robot's world")
+    parser.add_argument("--scene", metavar="SCENE.yaml",
+                        help="scene file of the robot's world, for either robot (docs/scenes.md; default: "
+                             "scenes/<task>.yaml or scenes/default.yaml beside the task, else the task's cell)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="override a task parameter (repeatable)")
     parser.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")

@@ -1,6 +1,7 @@
 """Every example task (tasks/examples, both syntaxes) runs to SUCCESS on the kinematic robot.
 
-The scene puts the examples' markers (box = 2, drink = 1) where the example skill can reach them.
+Each runs in its documented scene, tasks/examples/scenes/default.yaml (the drink cup, tag 1, and the box,
+tag 2, where the example skill can reach them), which ``skilldsl run`` finds beside the task.
 Files without a tree (include-only libraries) have nothing to run; tasks whose nodes need an interpreter
 extension that is not installed (the BLS nodes of issue 5) are skipped with the reason.
 """
@@ -10,12 +11,9 @@ from pathlib import Path
 import pytest
 
 import skilldsl
-from skilldsl.robot.kinematic import KinematicRobot
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "tasks" / "examples"
 FILES = sorted(p for p in EXAMPLES.glob("*") if p.suffix in (".task", ".yaml"))
-SCENE = {"markers": {2: {"position": [0.45, 0.10, 0.05], "rpy_deg": [0, 0, 0]},
-                     1: {"position": [0.35, -0.15, 0.05], "rpy_deg": [0, 0, 0], "graspable": True}}}
 
 
 @pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
@@ -29,6 +27,6 @@ def test_example_runs_to_success_on_the_kinematic_robot(path):
         if "not supported by this interpreter" in str(error):
             pytest.skip(str(error))
         raise
-    result = skilldsl.run_task(task, robot=KinematicRobot(SCENE), max_time=120)
+    result = skilldsl.run_task(task, robot="kinematic", max_time=120)
     failed = [(o.node, o.status, o.message) for o in result.outcomes if o.status != "SUCCESS"]
     assert result.status == "SUCCESS", (result.reason, failed, result.node_status)
