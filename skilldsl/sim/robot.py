@@ -29,12 +29,13 @@ import numpy as np
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.robot.base import CameraFrame, MarkerObservation, MotionRefused, MotionState, MotionStatus, Robot
+from skilldsl.sim.description import RobotDescription, load_robot
 from skilldsl.sim.objects import GraspAssist
 from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_motion
 from skilldsl.sim.scene import Scene, SceneSpec, build_scene, load_scene, world_table
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
-from skilldsl.sim.xarm import CAMERA_IN_TCP, HOME_Q, ArmGains, XArm, XArmKinematics, gripper_opening, gripper_q
+from skilldsl.sim.xarm import CAMERA_IN_TCP, ArmGains, XArm, XArmKinematics
 
 
 @dataclass(frozen=True)
@@ -69,19 +70,32 @@ class RobotConfig:
     gains: ArmGains = ArmGains()
     safety: SafetyLimits = SafetyLimits()
 
+    @classmethod
+    def for_arm(cls, description: RobotDescription, **settings) -> RobotConfig:
+        """The settings of an arm's robot file (camera mount and image size, gripper force, speed and finger
+        friction) with ``settings`` on top; for the xArm6 the same as ``RobotConfig()``."""
+        gains = ArmGains(gripper_force=description.gripper_force, gripper_speed=description.gripper_speed,
+                         finger_friction=description.finger_friction)
+        return cls(**{"hand_eye": description.camera_mount, "camera_width": description.camera_width,
+                      "camera_height": description.camera_height, "gains": gains, **settings})
+
 
 class PyBulletRobot(Robot):
     """xArm6 + gripper + wrist camera + wrist F/T sensor in a PyBullet cell built from ``scene``.
 
     ``scene`` is anything :func:`~skilldsl.sim.scene.load_scene` takes: a
     :class:`~skilldsl.sim.scene.SceneSpec`, a dict, ``"scenario1"``..``"scenario4"``, ``"random<seed>"``, a scene
-    file, or None for an empty table. Everything is a pure function of (scene, seed, config): the same inputs
-    give the same episode. ``gui=True`` opens PyBullet's window (needs a display).
+    file, or None for an empty table. ``arm`` is the robot: a shipped name (default ``xarm6``), a robot file
+    or a :class:`~skilldsl.sim.description.RobotDescription` (docs/robots.md); ``config`` defaults to its
+    settings (:meth:`RobotConfig.for_arm`). Everything is a pure function of (scene, seed, arm, config): the
+    same inputs give the same episode. ``gui=True`` opens PyBullet's window (needs a display).
     """
 
     def __init__(self, scene: SceneSpec | dict | str | None = None, seed: int = 0, config: RobotConfig | None = None,
-                 gui: bool = False, q0: np.ndarray = HOME_Q) -> None:
-        self.config = config or RobotConfig()
+                 gui: bool = False, q0: np.ndarray | None = None, arm: str | RobotDescription | None = None) -> None:
+        self.description = load_robot(arm)
+        self.config = config or RobotConfig.for_arm(self.description)
+        q0 = self.description.home_q if q0 is None else q0
         steps = self.config.control_period / self.config.time_step
         if abs(steps - round(steps)) > 1e-6 or round(steps) < 1:
             raise ValueError("control_period must be a whole number of physics steps")
@@ -91,9 +105,9 @@ class PyBulletRobot(Robot):
         spec = load_scene(scene)
         self.world = World(WorldConfig(time_step=self.config.time_step, solver_iterations=self.config.solver_iterations,
                                        seed=self.seed, gui=gui, **world_table(spec)))
-        self.arm = XArm(self.world, q0, self.config.gains)
-        self.kinematics = XArmKinematics(rest_q=HOME_Q)
-        self._home = self.kinematics.fk(HOME_Q)
+        self.arm = XArm(self.world, q0, self.config.gains, description=self.description)
+        self.kinematics = XArmKinematics(rest_q=self.description.home_q, description=self.description)
+        self._home = self.kinematics.fk(self.description.home_q)
         self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link)
         self.scene: Scene = build_scene(self.world, spec, self.world.rng)
         self.grasp.assisted = {o.body for o in self.scene.objects.values() if o.assist_grasp}
@@ -249,7 +263,7 @@ class PyBulletRobot(Robot):
             raise MotionRefused(f"refused: gripper opening must be in [0, 1], got {opening}")
         if self._plan is not None:
             self._finish_plan(MotionStatus.IDLE)
-        self._command_gripper(gripper_q(opening))
+        self._command_gripper(self.description.gripper_q(opening))
         self._gripper_kind = True
         self._gripper_started = self.time
         self._still_ticks = 0
@@ -271,7 +285,7 @@ class PyBulletRobot(Robot):
             self._motor_q = q
 
     def _follow_gripper_channel(self, elapsed: float) -> None:
-        self._command_gripper(gripper_q(self._path.gripper_at(elapsed)))
+        self._command_gripper(self.description.gripper_q(self._path.gripper_at(elapsed)))
 
     def _gripper_settled(self) -> bool:
         return self._still_ticks >= 3
@@ -286,7 +300,7 @@ class PyBulletRobot(Robot):
             self._gripper_kind = False
 
     def gripper_opening(self) -> float:
-        return gripper_opening(self.arm.joint_state()[2])
+        return self.description.gripper_opening(self.arm.joint_state()[2])
 
     def holding(self) -> bool:
         """Closed on something: the grip made when both pads touched the object still holds, or the fingers
@@ -295,7 +309,7 @@ class PyBulletRobot(Robot):
             return True
         grip = self.arm.joint_state()[2]
         squeezing = self._gripper_target > grip + 0.02
-        if not squeezing or grip > gripper_q(0.0) - 0.03:
+        if not squeezing or grip > self.description.gripper_q(0.0) - 0.03:
             return False
         left, right = self.arm.finger_contacts()
         return bool(left and right)
@@ -332,6 +346,7 @@ class PyBulletRobot(Robot):
             from skilldsl.sim.camera import WristCamera
 
             self._camera = WristCamera(self.world.client, self.config.camera_width, self.config.camera_height,
+                                       fov_deg=self.description.camera_fov_deg,
                                        hand_eye=self.config.hand_eye, markers=list(self.scene.markers.values()),
                                        rgb_noise_std=self.config.camera_rgb_noise,
                                        depth_noise_std_m=self.config.camera_depth_noise, seed=self.seed)

@@ -26,7 +26,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose, slerp
 from skilldsl.robot.base import MotionRefused, check_trajectory_shape
-from skilldsl.sim.xarm import ARM_JOINTS, XArmKinematics
+from skilldsl.sim.xarm import XArmKinematics
 
 
 @dataclass(frozen=True)
@@ -206,7 +206,8 @@ def _check_joint_speed(times: np.ndarray, q: np.ndarray, q_now: np.ndarray, kin:
     if np.max(ratio) > 1.0:
         k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
         raise MotionRefused(
-            f"refused: too fast for the joints: {ARM_JOINTS[j]} would turn at {speed[k, j]:.2f} rad/s at "
+            f"refused: too fast for the joints: {kin.description.arm_joints[j]} would turn at {speed[k, j]:.2f} "
+            f"rad/s at "
             f"t={max(full_t[k + 1], 0.0):.2f} s (limit {allowed[j]:.2f} rad/s)")
 
 

@@ -1,4 +1,6 @@
-"""The UFACTORY xArm6 with its parallel gripper (``xarm/xarm6_with_gripper.urdf`` from pybullet_data).
+"""The arm of the simulated cell, described by a robot file (:mod:`skilldsl.sim.description`); by default
+the UFACTORY xArm6 with its parallel gripper (``skilldsl/robots/xarm6.yaml``, whose URDF is
+``xarm/xarm6_with_gripper.urdf`` from pybullet_data).
 
 Two objects: :class:`XArmKinematics` is a private, physics-free copy of the arm in its own DIRECT client, for
 inverse and forward kinematics that never disturb the simulated world (IK with joint limits and a null-space
@@ -6,8 +8,9 @@ rest pose, refined until forward kinematics confirms the pose); :class:`XArm` is
 :class:`~skilldsl.sim.world.World`, driven by joint position motors, with the gripper, finger contact sensing
 and the wrist force/torque sensor on the flange joint.
 
-Joints and links are discovered by name. The tool centre point (TCP) sits :data:`TCP_OFFSET` [m] along the
-flange z axis, between the finger pads; the flange z axis points out of the gripper.
+Joints and links are discovered by the names the description gives. The tool centre point (TCP) sits at
+the description's TCP offset in the TCP link's frame (the xArm6: 16 cm along the flange z axis, between
+the finger pads; the flange z axis points out of the gripper). The module's constants are the xArm6's.
 """
 
 from __future__ import annotations
@@ -19,51 +22,34 @@ import pybullet as p
 import pybullet_data
 
 from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, quaternion_rotate, rotation_vector
+from skilldsl.sim.description import DEFAULT_ARM, RobotDescription, load_robot
 from skilldsl.sim.world import World, quiet_stderr
 
-URDF_PATH = "xarm/xarm6_with_gripper.urdf"
-ARM_JOINTS = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6")
-GRIPPER_JOINTS = (
-    "drive_joint",
-    "left_finger_joint",
-    "left_inner_knuckle_joint",
-    "right_outer_knuckle_joint",
-    "right_finger_joint",
-    "right_inner_knuckle_joint",
-)
-FINGER_LINKS = ("left_finger", "right_finger")
-FLANGE_JOINT = "gripper_fix"          # fixed joint link6 -> gripper base: the wrist F/T sensor
-FLANGE_LINK = "xarm_gripper_base_link"
-#: Motor torque limit as a multiple of the URDF's joint efforts: 1x cannot hold the stretched arm in PyBullet
-#: (its link inertias differ from the real arm's), 2x can, and still lets an obstacle stop the arm.
-EFFORT_MARGIN = 2.0
-#: TCP in the flange frame [m]: between the finger pads.
-TCP_OFFSET = Pose([0.0, 0.0, 0.16])
-#: Gripper joint angle [rad] fully open and fully closed (the mimic joints all take the same value).
-GRIPPER_OPEN_Q = 0.0
-GRIPPER_CLOSED_Q = 0.85
-#: Finger pad gap [m] at the open and closed joint angles (measured from the finger collision hulls).
-GRIPPER_MAX_GAP = 0.083
-#: Wrist camera (OpenCV frame) in the TCP frame: on the side of the gripper base, 7.5 cm off the gripper axis
-#: across the finger plane (so the fingers do not block the view), 13 cm behind the TCP, looking along the
-#: TCP z axis tilted 10 deg towards the fingertips.
-CAMERA_IN_TCP = Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-10.0))
-#: Joint configuration [rad] of the home pose, the cell's observation pose: TCP at (0.37, 0, 0.53) m pointing
-#: down, turned 90 deg about the vertical so that the wrist camera's image spans the table's width; from
-#: here the camera sees the tags of the objects of random scenes (x 0.30-0.48 m, |y| <= 0.22 m; 63 of 64
-#: checked, the miss a box tag at y = 0.25 m), so a task can read its goals from the start.
-HOME_Q = np.array([0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708])
+#: The default arm's description; the constants below are its values (kept for the modules that use them).
+XARM6 = load_robot(DEFAULT_ARM)
+URDF_PATH = XARM6.urdf
+ARM_JOINTS = XARM6.arm_joints
+GRIPPER_JOINTS = XARM6.gripper_joints
+FINGER_LINKS = XARM6.finger_links
+FLANGE_JOINT = XARM6.ft_joint          # fixed joint link6 -> gripper base: the wrist F/T sensor
+FLANGE_LINK = XARM6.tcp_link
+EFFORT_MARGIN = XARM6.effort_margin
+TCP_OFFSET = XARM6.tcp_offset
+GRIPPER_OPEN_Q = XARM6.gripper_open
+GRIPPER_CLOSED_Q = XARM6.gripper_closed
+GRIPPER_MAX_GAP = XARM6.gripper_max_gap
+CAMERA_IN_TCP = XARM6.camera_mount
+HOME_Q = XARM6.home_q
 
 
 def gripper_q(opening: float) -> float:
-    """Gripper joint angle [rad] for an opening in [0, 1] (1 = open)."""
-    opening = float(np.clip(opening, 0.0, 1.0))
-    return GRIPPER_CLOSED_Q + opening * (GRIPPER_OPEN_Q - GRIPPER_CLOSED_Q)
+    """The xArm6's gripper joint angle [rad] for an opening in [0, 1] (1 = open)."""
+    return XARM6.gripper_q(opening)
 
 
 def gripper_opening(q: float) -> float:
-    """Opening in [0, 1] for a gripper joint angle [rad]."""
-    return float(np.clip((q - GRIPPER_CLOSED_Q) / (GRIPPER_OPEN_Q - GRIPPER_CLOSED_Q), 0.0, 1.0))
+    """The xArm6's opening in [0, 1] for a gripper joint angle [rad]."""
+    return XARM6.gripper_opening(q)
 
 
 @dataclass(frozen=True)
@@ -82,7 +68,7 @@ class JointInfo:
     max_effort: np.ndarray           # arm joint torque limits [N m]
 
     @classmethod
-    def discover(cls, body: int, client: int) -> JointInfo:
+    def discover(cls, body: int, client: int, description: RobotDescription = XARM6) -> JointInfo:
         names, kinds, lower, upper, vmax, effort = {}, {}, {}, {}, {}, {}
         links = {}
         for j in range(p.getNumJoints(body, physicsClientId=client)):
@@ -91,21 +77,23 @@ class JointInfo:
             names[name], kinds[j] = j, info[2]
             lower[j], upper[j], effort[j], vmax[j] = info[8], info[9], info[10], info[11]
             links[info[12].decode()] = j
-        missing = [n for n in (*ARM_JOINTS, *GRIPPER_JOINTS, FLANGE_JOINT) if n not in names]
+        d = description
+        missing = [n for n in (*d.arm_joints, *d.gripper_joints, d.ft_joint) if n not in names]
         if missing:
-            raise RuntimeError(f"{URDF_PATH} lacks joints {missing}")
-        arm = tuple(names[n] for n in ARM_JOINTS)
+            raise RuntimeError(f"{d.urdf} lacks joints {missing}")
+        arm = tuple(names[n] for n in d.arm_joints)
+        given = d.limits
         return cls(
             arm=arm,
-            gripper=tuple(names[n] for n in GRIPPER_JOINTS),
+            gripper=tuple(names[n] for n in d.gripper_joints),
             movable=tuple(j for j in sorted(kinds) if kinds[j] != p.JOINT_FIXED),
-            flange_joint=names[FLANGE_JOINT],
-            flange_link=links[FLANGE_LINK],
-            finger_links=(links[FINGER_LINKS[0]], links[FINGER_LINKS[1]]),
-            lower=np.array([lower[j] for j in arm]),
-            upper=np.array([upper[j] for j in arm]),
-            max_velocity=np.array([vmax[j] for j in arm]),
-            max_effort=np.array([effort[j] for j in arm]),
+            flange_joint=names[d.ft_joint],
+            flange_link=links[d.tcp_link],
+            finger_links=(links[d.finger_links[0]], links[d.finger_links[1]]),
+            lower=np.array(given.lower or [lower[j] for j in arm]),
+            upper=np.array(given.upper or [upper[j] for j in arm]),
+            max_velocity=np.array(given.velocity or [vmax[j] for j in arm]),
+            max_effort=np.array(given.effort or [effort[j] for j in arm]),
         )
 
 
@@ -118,13 +106,19 @@ class XArmKinematics:
     joint limits. Position errors [m] and orientation errors [rad] of the answer are returned with it.
     """
 
-    def __init__(self, rest_q: np.ndarray = HOME_Q, tcp_offset: Pose = TCP_OFFSET, max_iterations: int = 8,
-                 refinements: int = 4, tol_m: float = 1e-4, tol_rad: float = 1e-3) -> None:
+    def __init__(self, rest_q: np.ndarray | None = None, tcp_offset: Pose | None = None, max_iterations: int = 8,
+                 refinements: int = 4, tol_m: float = 1e-4, tol_rad: float = 1e-3,
+                 description: RobotDescription = XARM6) -> None:
+        self.description = description
+        rest_q = description.home_q if rest_q is None else rest_q
+        tcp_offset = description.tcp_offset if tcp_offset is None else tcp_offset
         self.client = p.connect(p.DIRECT)
         p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
         with quiet_stderr():
-            self.body = p.loadURDF(URDF_PATH, useFixedBase=True, physicsClientId=self.client)
-        self.joints = JointInfo.discover(self.body, self.client)
+            self.body = p.loadURDF(description.urdf, description.base.position.tolist(),
+                                   description.base.quaternion.tolist(), useFixedBase=True,
+                                   physicsClientId=self.client)
+        self.joints = JointInfo.discover(self.body, self.client, description)
         self.tcp_offset = tcp_offset
         self.rest_q = np.asarray(rest_q, dtype=float)
         self.max_iterations, self.refinements = max_iterations, refinements
@@ -134,7 +128,7 @@ class XArmKinematics:
         self._lower, self._upper = np.full(n, -np.pi), np.full(n, np.pi)
         self._lower[self._arm_slots], self._upper[self._arm_slots] = self.joints.lower, self.joints.upper
         gripper_slots = [self.joints.movable.index(j) for j in self.joints.gripper]
-        self._lower[gripper_slots], self._upper[gripper_slots] = GRIPPER_OPEN_Q, GRIPPER_CLOSED_Q
+        self._lower[gripper_slots], self._upper[gripper_slots] = description.gripper_range()
         self._ranges = self._upper - self._lower
         self._rest = np.zeros(n)
         self._rest[self._arm_slots] = self.rest_q
@@ -144,7 +138,7 @@ class XArmKinematics:
         self._tcp_position, self._tcp_quaternion = tcp_offset.position, tcp_offset.quaternion
 
     def fk(self, q: np.ndarray) -> Pose:
-        """TCP pose in the base frame for arm joint angles ``q`` (6,) [rad]."""
+        """TCP pose in the base frame for arm joint angles ``q`` (one per arm joint) [rad]."""
         return Pose(*self._fk(q))
 
     def _fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -177,7 +171,7 @@ class XArmKinematics:
         return self._polish(q, target.position, target.quaternion)
 
     def _polish(self, q: np.ndarray, position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarray, float, float]:
-        damping = 1e-4 * np.eye(6)
+        damping = 1e-4 * np.eye(6)     # of the 6 x 6 task-space system J J^T, whatever the arm's joints
         for iteration in range(self.refinements + 1):
             error = self._pose_error(q, position, quaternion)
             pos_err, ang_err = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
@@ -195,7 +189,7 @@ class XArmKinematics:
         return np.concatenate([position - pos, rotation_error])
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
-        """6x6 TCP Jacobian [linear; angular] at ``q``, base frame (valid after :meth:`fk` at ``q``)."""
+        """6 x n TCP Jacobian [linear; angular] at ``q``, base frame (valid after :meth:`fk` at ``q``)."""
         full = self._rest.copy()
         full[self._arm_slots] = q
         zeros = [0.0] * len(full)
@@ -229,23 +223,28 @@ class ArmGains:
 class XArm:
     """The xArm6 + gripper in a :class:`World`: motors, joint sensing, finger contacts, wrist F/T sensor."""
 
-    def __init__(self, world: World, q0: np.ndarray = HOME_Q, gains: ArmGains | None = None,
-                 tcp_offset: Pose = TCP_OFFSET) -> None:
+    def __init__(self, world: World, q0: np.ndarray | None = None, gains: ArmGains | None = None,
+                 tcp_offset: Pose | None = None, description: RobotDescription = XARM6) -> None:
         self.world, self.client = world, world.client
+        self.description = description
         self.gains = gains or ArmGains()
-        self.tcp_offset = tcp_offset
-        self.body = world.load_urdf(URDF_PATH, useFixedBase=True)
-        self.joints = JointInfo.discover(self.body, self.client)
+        self.tcp_offset = description.tcp_offset if tcp_offset is None else tcp_offset
+        q0 = description.home_q if q0 is None else q0
+        self.body = world.load_urdf(description.urdf, description.base.position.tolist(),
+                                    description.base.quaternion.tolist(), useFixedBase=True)
+        self.joints = JointInfo.discover(self.body, self.client, description)
+        self._dof = len(self.joints.arm)
         self._all = list(self.joints.arm) + list(self.joints.gripper)
         for j in self.joints.finger_links:
             p.changeDynamics(self.body, j, lateralFriction=self.gains.finger_friction, spinningFriction=0.002,
                              frictionAnchor=True, physicsClientId=self.client)
         p.enableJointForceTorqueSensor(self.body, self.joints.flange_joint, True, physicsClientId=self.client)
-        self.reset(q0, GRIPPER_OPEN_Q)
+        self.reset(q0, description.gripper_open)
 
     # -- state ------------------------------------------------------------------------------------------------
-    def reset(self, q: np.ndarray, grip_q: float = GRIPPER_OPEN_Q) -> None:
+    def reset(self, q: np.ndarray, grip_q: float | None = None) -> None:
         """Teleport the joints (setup only, before the episode starts) and hold them there."""
+        grip_q = self.description.gripper_open if grip_q is None else grip_q
         for j, angle in zip(self.joints.arm, q, strict=True):
             p.resetJointState(self.body, j, float(angle), physicsClientId=self.client)
         for j in self.joints.gripper:
@@ -254,11 +253,12 @@ class XArm:
         self.command_gripper(grip_q)
 
     def joint_state(self) -> tuple[np.ndarray, np.ndarray, float]:
-        """(arm angles (6,) [rad], arm speeds (6,) [rad/s], mean gripper angle [rad]) in one query."""
+        """(arm angles [rad], arm speeds [rad/s], mean gripper angle [rad]) in one query."""
         states = p.getJointStates(self.body, self._all, physicsClientId=self.client)
-        q = np.array([s[0] for s in states[:6]])
-        qd = np.array([s[1] for s in states[:6]])
-        grip = float(np.mean([s[0] for s in states[6:]]))
+        n = self._dof
+        q = np.array([s[0] for s in states[:n]])
+        qd = np.array([s[1] for s in states[:n]])
+        grip = float(np.mean([s[0] for s in states[n:]]))
         return q, qd, grip
 
     def flange_pose(self) -> Pose:
@@ -272,12 +272,13 @@ class XArm:
 
     # -- commands ------------------------------------------------------------------------------------------
     def command_arm(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
-        """Joint position targets [rad] (with optional feed-forward speeds [rad/s]) for the six arm motors."""
-        qd = np.zeros(6) if qd is None else qd
+        """Joint position targets [rad] (with optional feed-forward speeds [rad/s]) for the arm motors."""
+        qd = np.zeros(self._dof) if qd is None else qd
         p.setJointMotorControlArray(
             self.body, self.joints.arm, p.POSITION_CONTROL, targetPositions=q.tolist(),
-            targetVelocities=qd.tolist(), forces=(self.joints.max_effort * EFFORT_MARGIN).tolist(),
-            positionGains=[self.gains.kp] * 6, velocityGains=[self.gains.kd] * 6, physicsClientId=self.client,
+            targetVelocities=qd.tolist(), forces=(self.joints.max_effort * self.description.effort_margin).tolist(),
+            positionGains=[self.gains.kp] * self._dof, velocityGains=[self.gains.kd] * self._dof,
+            physicsClientId=self.client,
         )
 
     def command_gripper(self, q: float) -> None:
@@ -290,7 +291,9 @@ class XArm:
         closed four-bar chains are not enforced), so after the fingers stop on an object each joint sits at
         a slightly different angle: one common target would go on driving some of them into the object."""
         states = p.getJointStates(self.body, self.joints.gripper, physicsClientId=self.client)
-        targets = np.clip([s[0] + squeeze for s in states], GRIPPER_OPEN_Q, GRIPPER_CLOSED_Q)
+        low, high = self.description.gripper_range()
+        squeeze = squeeze if self.description.gripper_closed > self.description.gripper_open else -squeeze
+        targets = np.clip([s[0] + squeeze for s in states], low, high)
         self.command_gripper_joints(targets.tolist())
         return targets
 

@@ -1,0 +1,161 @@
+"""Robot descriptions as data: which URDF, which joints and links do what, and the poses and settings of an
+arm in the simulated cell (docs/robots.md; the format is ``skilldsl/schema/robot.schema.json``).
+
+:func:`load_robot` takes a shipped name (``xarm6``, the files of ``skilldsl/robots``) or the path of a robot
+file, checks it against the schema and then against its URDF (:mod:`skilldsl.sim.urdf_check`), so that a
+robot that cannot work (a missing link, a TCP outside the arm's chain, a camera that sees no table) is
+refused with a located error before anything moves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from skilldsl.datafile import Locator, load_checked
+from skilldsl.errors import UserError
+from skilldsl.geometry import Pose
+
+ROBOTS_DIR = Path(__file__).resolve().parents[1] / "robots"
+DEFAULT_ARM = "xarm6"
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """Per arm joint overrides of the URDF's limits (None: the URDF's)."""
+
+    lower: tuple[float, ...] | None = None
+    upper: tuple[float, ...] | None = None
+    velocity: tuple[float, ...] | None = None
+    effort: tuple[float, ...] | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class RobotDescription:
+    """An arm, its gripper, wrist camera and F/T sensor; see the robot file format in docs/robots.md."""
+
+    name: str
+    urdf: str                      # a pybullet_data path or an absolute file path
+    base: Pose
+    arm_joints: tuple[str, ...]
+    home_q: np.ndarray
+    observation_q: np.ndarray
+    tcp_link: str
+    tcp_offset: Pose
+    gripper_joints: tuple[str, ...]
+    finger_links: tuple[str, str]
+    gripper_open: float
+    gripper_closed: float
+    gripper_max_gap: float
+    ft_joint: str
+    camera_mount: Pose
+    effort_margin: float = 2.0
+    limits: JointLimits = JointLimits()
+    gripper_force: float = 1.0
+    gripper_speed: float = 1.5
+    finger_friction: float = 1.2
+    camera_width: int = 640
+    camera_height: int = 480
+    camera_fov_deg: float = 42.0
+    source: str | None = None      # the robot file
+
+    @property
+    def dof(self) -> int:
+        return len(self.arm_joints)
+
+    def gripper_q(self, opening: float) -> float:
+        """Gripper joint value for an opening in [0, 1] (1 = open)."""
+        opening = float(np.clip(opening, 0.0, 1.0))
+        return self.gripper_closed + opening * (self.gripper_open - self.gripper_closed)
+
+    def gripper_opening(self, q: float) -> float:
+        """Opening in [0, 1] for a gripper joint value."""
+        return float(np.clip((q - self.gripper_closed) / (self.gripper_open - self.gripper_closed), 0.0, 1.0))
+
+    def gripper_range(self) -> tuple[float, float]:
+        """(low, high) of the gripper joint values."""
+        return min(self.gripper_open, self.gripper_closed), max(self.gripper_open, self.gripper_closed)
+
+
+def pose_from_data(data: dict | None) -> Pose:
+    """A pose of a robot or scene file: ``position`` and ``rpy_deg`` (fixed x, y, z axes) or ``quaternion``."""
+    if not data:
+        return Pose(np.zeros(3))
+    if "quaternion" in data:
+        return Pose(data["position"], data["quaternion"])
+    rpy = data.get("rpy_deg", (0.0, 0.0, 0.0))
+    if not any(rpy):
+        return Pose(data["position"])
+    return Pose(data["position"], Rotation.from_euler("xyz", rpy, degrees=True).as_quat())
+
+
+def _tuple(values) -> tuple[float, ...] | None:
+    return None if values is None else tuple(float(v) for v in values)
+
+
+def description_from_data(data: dict, folder: Path | None = None, source: str | None = None) -> RobotDescription:
+    """The description of a robot file's (schema-valid) data; ``urdf`` resolved against ``folder`` first."""
+    arm, tcp, gripper, camera = data["arm"], data["tcp"], data["gripper"], data["camera"]
+    urdf = data["urdf"]
+    if folder is not None and (folder / urdf).is_file():
+        urdf = str((folder / urdf).resolve())
+    limits = arm.get("limits") or {}
+    home = np.asarray(arm["home_q"], dtype=float)
+    return RobotDescription(
+        name=data["name"], urdf=urdf, base=pose_from_data(data.get("base")), arm_joints=tuple(arm["joints"]),
+        home_q=home, observation_q=np.asarray(arm.get("observation_q", home), dtype=float),
+        tcp_link=tcp["link"], tcp_offset=pose_from_data(tcp["offset"]),
+        gripper_joints=tuple(gripper["joints"]), finger_links=tuple(gripper["finger_links"]),
+        gripper_open=float(gripper["open"]), gripper_closed=float(gripper["closed"]),
+        gripper_max_gap=float(gripper["max_gap_m"]), ft_joint=data["ft_sensor"]["joint"],
+        camera_mount=pose_from_data(camera["mount"]), effort_margin=float(arm.get("effort_margin", 2.0)),
+        limits=JointLimits(*(_tuple(limits.get(k)) for k in ("lower", "upper", "velocity", "effort"))),
+        gripper_force=float(gripper.get("force", 1.0)), gripper_speed=float(gripper.get("speed", 1.5)),
+        finger_friction=float(gripper.get("finger_friction", 1.2)),
+        camera_width=int(camera.get("width", 640)), camera_height=int(camera.get("height", 480)),
+        camera_fov_deg=float(camera.get("fov_deg", 42.0)), source=source)
+
+
+def shipped_arms() -> list[str]:
+    """Names of the robot files shipped in ``skilldsl/robots``."""
+    return sorted(p.stem for p in ROBOTS_DIR.glob("*.yaml"))
+
+
+def load_robot(arm: str | Path | RobotDescription | None = None) -> RobotDescription:
+    """The description of ``arm``: a shipped name (default ``xarm6``), a robot file, or a description."""
+    if isinstance(arm, RobotDescription):
+        return arm
+    text = str(arm or DEFAULT_ARM)
+    if text in shipped_arms():
+        return _load_file(str(ROBOTS_DIR / f"{text}.yaml"))
+    if not Path(text).is_file():
+        raise UserError(f"unknown arm {text!r}: not a robot file nor a shipped arm ({', '.join(shipped_arms())})")
+    return _load_file(str(Path(text).resolve()))
+
+
+@cache
+def _load_file(path: str) -> RobotDescription:
+    from skilldsl.sim.urdf_check import check_robot
+
+    data, locator = load_checked(path, "robot", "robot")
+    _check_lengths(data, locator)
+    description = description_from_data(data, Path(path).parent, path)
+    check_robot(description, locator)
+    return description
+
+
+def _check_lengths(data: dict, locator: Locator) -> None:
+    """Every per-joint list has one value per arm joint; open differs from closed."""
+    arm = data["arm"]
+    n = len(arm["joints"])
+    per_joint = [(("arm", "home_q"), arm["home_q"]), (("arm", "observation_q"), arm.get("observation_q"))]
+    per_joint += [(("arm", "limits", k), v) for k, v in (arm.get("limits") or {}).items()]
+    for where, values in per_joint:
+        if values is not None and len(values) != n:
+            raise locator.error(where, f"{len(values)} values for {n} arm joints")
+    if data["gripper"]["open"] == data["gripper"]["closed"]:
+        raise locator.error(("gripper", "closed"), "closed must differ from open")
