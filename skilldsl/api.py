@@ -49,13 +49,14 @@ def load_task(path: str | Path):
     return lang_load_task(path)
 
 
-def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0, task=None) -> Robot:
+def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0, task=None, arm: Any = None) -> Robot:
     """A robot by name (``kinematic`` or ``pybullet``) with ``scene``; a :class:`Robot` passes through.
 
     Both robots read the same scenes (docs/scenes.md): a scene file, a scene name (``scenario1``), a
     :class:`skilldsl.scenes.spec.SceneSpec` or its dict (the kinematic robot also takes a dict of marker
     poses, see :mod:`skilldsl.robot.kinematic`). Without a scene, ``skilldsl.scenes.load.default_scene(task)``
-    (the cell a task is written for), else the empty cell.
+    (the cell a task is written for), else the empty cell. ``arm`` is the PyBullet robot's arm: a shipped
+    name (default ``xarm6``) or a robot file (docs/robots.md), checked before anything moves.
     """
     if isinstance(robot, Robot):
         return robot
@@ -68,20 +69,24 @@ def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 
     if robot == "kinematic":
         from skilldsl.robot.kinematic import KinematicRobot
 
+        if arm is not None:
+            raise UserError("--arm chooses the simulated arm; the kinematic robot has none (use --robot pybullet)")
         return KinematicRobot(scene)
-    return _pybullet_robot(scene, seed)
+    return _pybullet_robot(scene, seed, arm)
 
 
-def _pybullet_robot(scene: Any, seed: int) -> Robot:
+def _pybullet_robot(scene: Any, seed: int, arm: Any = None) -> Robot:
     try:
         from skilldsl.sim import PyBulletRobot
     except ImportError as error:
         raise UserError(f"the PyBullet robot is not available ({error}); use --robot kinematic") from None
     from skilldsl.scenes.load import load_scene
+    from skilldsl.sim.description import load_robot
 
+    description = load_robot(arm)       # a located UserError for a robot file that cannot work
     source = str(scene) if isinstance(scene, (str, Path)) else None
     try:
-        return PyBulletRobot(scene=load_scene(scene, "pybullet"), seed=seed)
+        return PyBulletRobot(scene=load_scene(scene, "pybullet"), seed=seed, arm=description)
     except (TypeError, ValueError, KeyError) as error:
         raise UserError(f"invalid PyBullet scene: {error}", source) from None
 
@@ -101,7 +106,7 @@ def compile(task, params: Mapping[str, Any] | None = None):  # noqa: A001 - the 
 
 def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,
              trace: str | Path | None = None, scene: Any = None, tick_hz: float = DEFAULT_TICK_HZ,
-             max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None) -> RunResult:
+             max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None, arm: Any = None) -> RunResult:
     """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.RunResult`.
 
     ``task`` is a path, a loaded ``Task`` or an already compiled one (:func:`compile`; ``params`` unused).
@@ -110,14 +115,15 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     ``seed`` makes the simulated robot deterministic; ``trace`` a JSON-lines trace path; ``tick_hz`` and
     ``max_time`` [s] are in robot time; ``listener(outcome)`` hears each action's outcome as it happens;
     ``recorder(robot)`` (e.g. a :class:`skilldsl.replay.RunRecorder`) is given the robot before the run and
-    returns the ``monitor`` the runtime calls after every tick. A skill whose model is missing is trained first.
+    returns the ``monitor`` the runtime calls after every tick; ``arm`` the simulated arm (:func:`make_robot`).
+    A skill whose model is missing is trained first.
     """
     if isinstance(task, (str, Path)):
         task = load_task(task)
     compiled = task if hasattr(task, "root") and hasattr(task, "context") else compile(task, params)
     task = compiled.task
     owned = not isinstance(robot, Robot)
-    instance = make_robot(robot, scene, seed, task)
+    instance = make_robot(robot, scene, seed, task, arm)
     try:
         metadata = {"task": task.name, "path": task.path, "seed": seed}
         monitor = recorder(instance) if recorder is not None else None

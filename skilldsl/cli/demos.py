@@ -35,6 +35,9 @@ def register(subparsers) -> None:
     generate.add_argument("--out", metavar="DIR", help="output folder (default: skills/SKILL/demos)")
     generate.add_argument("--particles", type=int, default=None, metavar="N",
                           help="particles in the container (default: the cell's)")
+    generate.add_argument("--arm", metavar="NAME|FILE",
+                          help="the simulated arm: a shipped robot (xarm6, the default) "
+                             "or a robot file (docs/robots.md)")
     generate.add_argument("--quiet", action="store_true", help="no progress bar")
     generate.add_argument("--json", action="store_true",
                           help="print one JSON list: path, duration, samples, scene and attempts per recording")
@@ -62,6 +65,11 @@ def run(args) -> int:
     if args.skill not in SKILLS:
         raise UserError(f"no teaching scenario for skill {args.skill!r} (known: {', '.join(SKILLS)})")
     count = args.count or STUDY_COUNTS[args.skill]
+    arm = None
+    if args.arm:
+        from skilldsl.sim.description import load_robot
+
+        arm = load_robot(args.arm)      # checked before the first demonstration
     out = Path(args.out) if args.out else Path("skills") / args.skill / "demos"
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -72,7 +80,7 @@ def run(args) -> int:
                disable=args.quiet or not sys.stderr.isatty())
     for index in bar:
         try:
-            demos.append(demonstrate(args.skill, args.seed, index, particles=args.particles))
+            demos.append(demonstrate(args.skill, args.seed, index, particles=args.particles, arm=arm))
         except DemonstrationFailed as error:
             raise UserError(str(error)) from None
     for old in out.glob("*.csv"):

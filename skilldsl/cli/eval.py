@@ -18,6 +18,7 @@ in the outcomes), 2 for invalid input, 130 when interrupted (143 for SIGTERM).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import signal
 import sys
@@ -72,6 +73,9 @@ def register(subparsers) -> None:
                              f"never used in development; default {DEFAULT_SPLIT})")
     parser.add_argument("--max-time", type=float, metavar="S", help="robot-time limit per episode [s]")
     parser.add_argument("--task", metavar="FILE", help="reference task when TARGET is a skill folder")
+    parser.add_argument("--arm", metavar="NAME|FILE",
+                        help="the simulated arm of the task and generalisation campaigns: a shipped robot "
+                             "(xarm6, the default) or a robot file (docs/robots.md)")
     parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--json", action="store_true", help="print the summaries as one JSON object")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -167,6 +171,7 @@ def run(args) -> int:
         raise UserError(f"task {target.task} declares no skill {target.skill!r}", target.task)
     load_task(target.task)   # a TaskError (a UserError) with every diagnostic, before any episode
     chosen = _chosen(args.campaign, target)
+    arm = _arm(args.arm, chosen)
     # experiment-specific campaigns run the task with the encoders it declares, unless told otherwise
     own_encoders = args.encoders is None and all(campaign.exclusive for campaign in chosen)
     encoders = () if own_encoders else _encoders(args.encoders)
@@ -180,6 +185,8 @@ def run(args) -> int:
             specs = campaign.build(target, settings)
         except ValueError as error:
             raise UserError(f"campaign {campaign.name}: {error}") from None
+        if arm is not None:
+            specs = [_with_arm(spec, arm) for spec in specs]
         recording = args.record_failures or args.record_all
         if recording:
             specs = with_recording(specs, out / "replays" / campaign.name)
@@ -235,7 +242,29 @@ def canonical_command(args, settings) -> list[str]:
         command += ["--max-time", f"{settings.max_time:g}"]
     if args.task:
         command += ["--task", args.task]
+    if getattr(args, "arm", None):
+        command += ["--arm", args.arm]
     return command
+
+
+def _arm(arm: str | None, chosen) -> str | None:
+    """The robot file of ``--arm`` (checked now, before any episode), None for the default xArm6."""
+    if arm is None:
+        return None
+    from skilldsl.sim.description import DEFAULT_ARM, load_robot
+
+    own = [c.name for c in chosen if c.exclusive]
+    if own:
+        raise UserError(f"--arm does not apply to campaigns that run in their own cell ({', '.join(own)})")
+    description = load_robot(arm)
+    return None if description.source == load_robot(DEFAULT_ARM).source else description.source
+
+
+def _with_arm(spec, arm: str):
+    """An episode spec (or its dict) whose episode builds the cell with the robot file ``arm``."""
+    if isinstance(spec, dict):
+        return {**spec, "options": {**spec.get("options", {}), "arm": arm}}
+    return dataclasses.replace(spec, options={**spec.options, "arm": arm})
 
 
 def episode_log_path(out: Path, campaign: str) -> Path:

@@ -42,6 +42,9 @@ def register(subparsers) -> None:
     parser.add_argument("--scene", metavar="SCENE.yaml",
                         help="scene file of the robot's world, for either robot (docs/scenes.md; default: "
                              "scenes/<task>.yaml or scenes/default.yaml beside the task, else the task's cell)")
+    parser.add_argument("--arm", metavar="NAME|FILE",
+                        help="the simulated arm: a shipped robot (xarm6, the default) "
+                             "or a robot file (docs/robots.md)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="override a task parameter (repeatable)")
     parser.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")
@@ -98,7 +101,7 @@ def run(args) -> int:
 
     task = api.load_task(args.file)
     if args.trace:
-        check_output(args.trace, [*source_files(task), args.scene], make_parents=True)
+        check_output(args.trace, [*source_files(task), args.scene, args.arm], make_parents=True)
     runner = api.cell_runner(task)
     if runner is not None:
         return _run_in_own_cell(runner, task, args)
@@ -124,7 +127,7 @@ def run(args) -> int:
     recorder = _recorder(args)
     trace = recorder.trace_path if recorder is not None else args.trace
     try:
-        result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=trace, scene=args.scene,
+        result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=trace, scene=args.scene, arm=args.arm,
                           tick_hz=args.tick_hz, max_time=args.max_time,
                           listener=None if args.json else _print_outcome,
                           recorder=None if recorder is None else recorder.attach)
@@ -172,9 +175,9 @@ def _run_in_own_cell(runner, task, args) -> int:
     if args.record:
         raise UserError(f"task {task.name} runs in its own simulated cell, which --record does not film yet; "
                         "use --trace and `skilldsl view TRACE`")
-    if args.robot != "pybullet" or args.scene:
-        raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic and --scene do not "
-                        "apply to it")
+    if args.robot != "pybullet" or args.scene or args.arm:
+        raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic, --scene and --arm "
+                        "do not apply to it")
     params = dict(p.split("=", 1) for p in args.param if "=" in p)
     if len(params) != len(args.param):
         raise UserError("--param expects NAME=VALUE")

@@ -120,13 +120,14 @@ def move_to(robot, goal: Pose, duration: float, gripper: float) -> str:
 def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None,
                after: Callable[[Any, Judge], None] | None = None,
                max_time: float = DEFAULT_EPISODE_MAX_TIME, params: dict | None = None,
-               disturbances: list[dict] = (), record: str | None = None) -> dict[str, Any]:
+               disturbances: list[dict] = (), record: str | None = None, arm: str | None = None) -> dict[str, Any]:
     """Run ``task`` on the cell built from ``scene`` (a SceneSpec dict) with ``seed``; score it.
 
     ``start``: first move the TCP there (a scripted setup motion); ``after(robot, judge)`` runs once the
     tree has ended, before the final scoring (e.g. a scripted lift that checks a grasp); ``disturbances``:
     :class:`~skilldsl.evaluation.disturbances.Disturbance` dicts, installed after the setup; ``record``: a
-    folder to record the tree's run into (:class:`~skilldsl.replay.RunRecorder`; it does not change the run).
+    folder to record the tree's run into (:class:`~skilldsl.replay.RunRecorder`; it does not change the run);
+    ``arm``: the robot file or shipped arm (default the xArm6).
     Returns the tree's status and reason, every skill run scored (:class:`~skilldsl.evaluation.judge.SkillRun` dicts),
     perception errors, robot time [s] and wall time [s].
     """
@@ -137,7 +138,7 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
 
     started = time.perf_counter()
     compiled = compile_task(task, params)
-    robot = PyBulletRobot(SceneSpec.from_dict(scene), seed=seed)
+    robot = PyBulletRobot(SceneSpec.from_dict(scene), seed=seed, arm=arm)
     try:
         setup = move_to(robot, start, 2.0, 1.0) if start is not None else ""
         if setup:

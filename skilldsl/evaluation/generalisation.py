@@ -91,7 +91,7 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
             move_to(robot, robot.tcp_pose().translated([0.0, 0.0, LIFT_CHECK_M], frame="world"), 1.5, 0.0)
 
     result = run_scored(task, spec["scene"], spec["seed"], start=start, after=lift, max_time=options["max_time"],
-                        record=options.get("record"))
+                        record=options.get("record"), arm=options.get("arm"))
     runs = result["runs"]
     valid = result["tree_status"] != "setup failed" and all(
         any(r["success"] for r in runs if r["skill"] == s) for s in setup)

@@ -98,7 +98,8 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
     task = with_encoders(task, {s.name: spec["encoder"] for s in task.skills})
     options = spec["options"]
     result = run_scored(task, spec["scene"], spec["seed"], max_time=options["max_time"],
-                        disturbances=options.get("disturbances", []), record=options.get("record"))
+                        disturbances=options.get("disturbances", []), record=options.get("record"),
+                        arm=options.get("arm"))
     ssr = study_ssr(result["skill_success"])
     success = all(ssr.values()) and result["collisions"] == 0
     reason = "" if success else (result["first_failure"] or result["tree_reason"] or "collision")

@@ -22,7 +22,7 @@ class SceneMirror:
         from skilldsl.sim import PyBulletRobot
 
         self.source = robot.world.client
-        self.robot = PyBulletRobot(robot.scene.spec, seed=robot.seed, config=robot.config)
+        self.robot = PyBulletRobot(robot.scene.spec, seed=robot.seed, config=robot.config, arm=robot.description)
         self.client = self.robot.world.client
         self.markers = list(self.robot.scene.markers.values())
 

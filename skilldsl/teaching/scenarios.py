@@ -222,10 +222,11 @@ def teaching_scene(skill: str, seed: int, index: int, attempt: int = 0, particle
 
 
 def demonstrate(skill: str, seed: int = 0, index: int = 0, max_attempts: int = 5,
-                particles: int | None = None) -> Demonstration:
+                particles: int | None = None, arm=None) -> Demonstration:
     """Demonstration ``index`` of ``skill`` (pick, place or pour) by the teacher of ``seed``.
 
-    A pure function of its arguments. Raises :class:`DemonstrationFailed` when ``max_attempts`` scenes in a
+    ``arm``: the simulated arm (a shipped name, robot file or description; default the xArm6). A pure
+    function of its arguments. Raises :class:`DemonstrationFailed` when ``max_attempts`` scenes in a
     row did not give a successful demonstration, and ValueError for an unknown skill.
     """
     from skilldsl.robot import MotionRefused
@@ -238,7 +239,7 @@ def demonstrate(skill: str, seed: int = 0, index: int = 0, max_attempts: int = 5
         rng = np.random.default_rng([seed, SKILLS.index(skill), index, attempt])
         style = TeacherStyle.draw(rng)
         spec = teaching_scene(skill, seed, index, attempt, particles)
-        with PyBulletRobot(spec, seed=seed * 1000 + index) as robot:
+        with PyBulletRobot(spec, seed=seed * 1000 + index, arm=arm) as robot:
             try:
                 demo, goal, failure = DEMONSTRATORS[skill](robot, style, rng)
             except (DemonstrationFailed, MotionRefused) as error:

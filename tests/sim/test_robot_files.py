@@ -1,0 +1,123 @@
+"""Robot files (docs/robots.md): the shipped xArm6 holds what the cell was wired with, a user robot file in
+a temporary folder builds a working arm, and a robot file that cannot work is refused at its line."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pybullet_data
+import pytest
+
+import skilldsl
+from skilldsl.errors import UserError
+from skilldsl.geometry import Pose
+from skilldsl.sim.description import ROBOTS_DIR, load_robot
+from skilldsl.sim.robot import PyBulletRobot, RobotConfig
+
+XARM6_FILE = ROBOTS_DIR / "xarm6.yaml"
+TINY_TASK = """\
+task tiny
+tree {
+    sequence memory {
+        gripper close
+        gripper open
+        home(duration = 2 s)
+    }
+}
+"""
+
+
+def test_the_xarm6_file_holds_what_the_cell_was_wired_with():
+    xarm = load_robot("xarm6")
+    assert xarm.urdf == "xarm/xarm6_with_gripper.urdf"
+    assert xarm.arm_joints == tuple(f"joint{i}" for i in range(1, 7))
+    assert xarm.tcp_link == "xarm_gripper_base_link" and xarm.ft_joint == "gripper_fix"
+    assert xarm.tcp_offset == Pose([0.0, 0.0, 0.16])
+    assert (xarm.gripper_open, xarm.gripper_closed, xarm.gripper_max_gap) == (0.0, 0.85, 0.083)
+    assert xarm.camera_mount == Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-10.0))
+    assert np.array_equal(xarm.home_q, [0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708])
+    assert (xarm.camera_width, xarm.camera_height, xarm.camera_fov_deg) == (640, 480, 42.0)
+    assert RobotConfig.for_arm(xarm) == RobotConfig()
+    assert load_robot() is xarm and load_robot(str(XARM6_FILE)) is xarm
+
+
+def _user_arm(folder: Path, text: str | None = None, urdf: str = "xarm/xarm6_with_gripper.urdf") -> Path:
+    path = folder / "myarm.yaml"
+    text = text if text is not None else XARM6_FILE.read_text()
+    path.write_text(text.replace("name: xarm6", "name: myarm").replace("xarm/xarm6_with_gripper.urdf", urdf))
+    return path
+
+
+def test_a_user_robot_file_with_its_urdf_beside_it_runs_a_task(tmp_path):
+    shutil.copytree(Path(pybullet_data.getDataPath()) / "xarm", tmp_path / "xarm_copy")
+    text = XARM6_FILE.read_text().replace("offset: {position: [0, 0, 0.16]}", "offset: {position: [0, 0, 0.17]}")
+    arm = _user_arm(tmp_path, text, urdf="xarm_copy/xarm6_with_gripper.urdf")
+    description = load_robot(arm)
+    assert description.name == "myarm" and description.urdf == str(tmp_path / "xarm_copy" / "xarm6_with_gripper.urdf")
+    task = tmp_path / "tiny.task"
+    task.write_text(TINY_TASK)
+    with PyBulletRobot(arm=arm) as robot, PyBulletRobot() as xarm:
+        # the same joints, a TCP 1 cm further out along the flange's z axis
+        moved = robot.tcp_pose().position - xarm.tcp_pose().position
+        flange_z = xarm.tcp_pose().rotation.apply([0.0, 0.0, 1.0])
+        assert np.allclose(moved, 0.01 * flange_z, atol=2e-4)
+        result = skilldsl.run_task(str(task), robot=robot, max_time=20)
+    assert result.status == "SUCCESS", result.reason
+
+
+def _error_of(path: Path) -> UserError:
+    with pytest.raises(UserError) as caught:
+        load_robot(path)
+    return caught.value
+
+
+def _line_of(text: str, fragment: str) -> int:
+    return next(i for i, line in enumerate(text.splitlines(), 1) if fragment in line)
+
+
+BROKEN = [
+    # (replace this, with this, the line that holds it, what the message says)
+    ("link: xarm_gripper_base_link", "link: no_such_link", "has no link 'no_such_link'"),
+    ("link: xarm_gripper_base_link", "link: link3", "outside the arm's chain: joint(s) joint4, joint5, joint6"),
+    ("joint: gripper_fix", "joint: joint2", "joint 'joint2' moves"),
+    ("joints: [joint1, joint2,", "joints: [joint1, joint9,", "no joint 'joint9'"),
+    ("home_q: [0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708]", "home_q: [0.0, -0.0803, -1.9901, 0.0, 2.0704]",
+     "5 values for 6 arm joints"),
+    ("home_q: [0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708]", "home_q: [0.0, -0.0803, -1.9901, 0.0, 9.0, -1.5708]",
+     "outside the joint limits at joint5"),
+    ("mount: {position: [0.075, 0, -0.13], rpy_deg: [0, -10, 0]}",
+     "mount: {position: [0.075, 0, -0.13], rpy_deg: [0, 180, 0]}", "does not look down onto the table"),
+    ("fov_deg: 42", "fov_deg: 420", "420 is greater than or equal to the maximum of 180"),
+    ("finger_friction: 1.2", "finger_frictoin: 1.2", "unknown robot key"),
+]
+
+
+@pytest.mark.parametrize("old, new, message", BROKEN, ids=[b[2] for b in BROKEN])
+def test_a_robot_file_that_cannot_work_is_refused_at_its_line(tmp_path, old, new, message):
+    text = XARM6_FILE.read_text()
+    assert old in text
+    path = _user_arm(tmp_path, text.replace(old, new))
+    error = _error_of(path)
+    assert message in error.message
+    assert (error.path, error.line) == (str(path), _line_of(text.replace(old, new), new))
+
+
+def test_a_missing_urdf_is_refused_before_anything_moves(tmp_path):
+    path = _user_arm(tmp_path, urdf="nowhere/arm.urdf")
+    error = _error_of(path)
+    assert "cannot load 'nowhere/arm.urdf'" in error.message and error.line == _line_of(path.read_text(), "urdf:")
+
+
+def test_the_cli_takes_an_arm_and_refuses_a_broken_one(tmp_path):
+    task = tmp_path / "tiny.task"
+    task.write_text(TINY_TASK)
+    broken = _user_arm(tmp_path, XARM6_FILE.read_text().replace("link: xarm_gripper_base_link", "link: nope"))
+    run = subprocess.run([sys.executable, "-m", "skilldsl.cli", "run", str(task), "--arm", str(broken)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert f"{broken}:{_line_of(broken.read_text(), 'link: nope')}:" in run.stderr
+    kinematic = subprocess.run([sys.executable, "-m", "skilldsl.cli", "run", str(task), "--robot", "kinematic",
+                                "--arm", "xarm6"], capture_output=True, text=True, timeout=120)
+    assert kinematic.returncode == 2 and "the kinematic robot has none" in kinematic.stderr
