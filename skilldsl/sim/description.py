@@ -77,8 +77,8 @@ class RobotDescription:
         return float(np.clip((q - self.gripper_closed) / (self.gripper_open - self.gripper_closed), 0.0, 1.0))
 
     def gripper_range(self) -> tuple[float, float]:
-        """(low, high) of the gripper joint values."""
-        return min(self.gripper_open, self.gripper_closed), max(self.gripper_open, self.gripper_closed)
+        """(low, high) of the gripper joint values: (open, closed)."""
+        return self.gripper_open, self.gripper_closed
 
 
 def pose_from_data(data: dict | None) -> Pose:
@@ -149,7 +149,7 @@ def _load_file(path: str) -> RobotDescription:
 
 
 def _check_lengths(data: dict, locator: Locator) -> None:
-    """Every per-joint list has one value per arm joint; open differs from closed."""
+    """Every per-joint list has one value per arm joint; the gripper closes towards higher values."""
     arm = data["arm"]
     n = len(arm["joints"])
     per_joint = [(("arm", "home_q"), arm["home_q"]), (("arm", "observation_q"), arm.get("observation_q"))]
@@ -157,5 +157,7 @@ def _check_lengths(data: dict, locator: Locator) -> None:
     for where, values in per_joint:
         if values is not None and len(values) != n:
             raise locator.error(where, f"{len(values)} values for {n} arm joints")
-    if data["gripper"]["open"] == data["gripper"]["closed"]:
-        raise locator.error(("gripper", "closed"), "closed must differ from open")
+    if data["gripper"]["closed"] <= data["gripper"]["open"]:
+        # the cell's gripper control (squeeze and release margins, holding) counts closing as increasing
+        raise locator.error(("gripper", "closed"), "closed must be above open: the simulated cell drives grippers "
+                                                   "whose joint values grow as they close")

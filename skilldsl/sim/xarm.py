@@ -291,9 +291,8 @@ class XArm:
         closed four-bar chains are not enforced), so after the fingers stop on an object each joint sits at
         a slightly different angle: one common target would go on driving some of them into the object."""
         states = p.getJointStates(self.body, self.joints.gripper, physicsClientId=self.client)
-        low, high = self.description.gripper_range()
-        squeeze = squeeze if self.description.gripper_closed > self.description.gripper_open else -squeeze
-        targets = np.clip([s[0] + squeeze for s in states], low, high)
+        targets = np.clip([s[0] + squeeze for s in states], self.description.gripper_open,
+                          self.description.gripper_closed)
         self.command_gripper_joints(targets.tolist())
         return targets
 

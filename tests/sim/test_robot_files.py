@@ -89,6 +89,7 @@ BROKEN = [
      "outside the joint limits at joint5"),
     ("mount: {position: [0.075, 0, -0.13], rpy_deg: [0, -10, 0]}",
      "mount: {position: [0.075, 0, -0.13], rpy_deg: [0, 180, 0]}", "does not look down onto the table"),
+    ("closed: 0.85", "closed: -0.1", "closed must be above open"),
     ("fov_deg: 42", "fov_deg: 420", "420 is greater than or equal to the maximum of 180"),
     ("finger_friction: 1.2", "finger_frictoin: 1.2", "unknown robot key"),
 ]
