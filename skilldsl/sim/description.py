@@ -131,17 +131,19 @@ def load_robot(arm: str | Path | RobotDescription | None = None) -> RobotDescrip
         return arm
     text = str(arm or DEFAULT_ARM)
     if text in shipped_arms():
-        return _load_file(str(ROBOTS_DIR / f"{text}.yaml"))
+        return _load_file(str(ROBOTS_DIR / f"{text}.yaml"), None)
     if not Path(text).is_file():
         raise UserError(f"unknown arm {text!r}: not a robot file nor a shipped arm ({', '.join(shipped_arms())})")
-    return _load_file(str(Path(text).resolve()))
+    resolved = str(Path(text).resolve())
+    return _load_file(resolved, None if resolved == text else text)
 
 
 @cache
-def _load_file(path: str) -> RobotDescription:
+def _load_file(path: str, shown: str | None = None) -> RobotDescription:
+    """The checked description in the file ``path``; errors name it as ``shown`` (the path the user gave)."""
     from skilldsl.sim.urdf_check import check_robot
 
-    data, locator = load_checked(path, "robot", "robot")
+    data, locator = load_checked(shown or path, "robot", "robot")
     _check_lengths(data, locator)
     description = description_from_data(data, Path(path).parent, path)
     check_robot(description, locator)
