@@ -6,17 +6,20 @@ import subprocess
 import sys
 from pathlib import Path
 
+import jsonschema
 import numpy as np
 import pybullet_data
 import pytest
 
 import skilldsl
+from skilldsl.datafile import schema
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.sim.description import ROBOTS_DIR, load_robot
 from skilldsl.sim.robot import PyBulletRobot, RobotConfig
 
 XARM6_FILE = ROBOTS_DIR / "xarm6.yaml"
+ROOT_TASK = Path(__file__).resolve().parents[2] / "tasks" / "pour_drink.task"
 TINY_TASK = """\
 task tiny
 tree {
@@ -40,6 +43,7 @@ def test_the_xarm6_file_holds_what_the_cell_was_wired_with():
     assert np.array_equal(xarm.home_q, [0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708])
     assert (xarm.camera_width, xarm.camera_height, xarm.camera_fov_deg) == (640, 480, 42.0)
     assert RobotConfig.for_arm(xarm) == RobotConfig()
+    jsonschema.Draft202012Validator.check_schema(schema("robot"))
     assert load_robot() is xarm and load_robot(str(XARM6_FILE)) is xarm
 
 
@@ -122,3 +126,21 @@ def test_the_cli_takes_an_arm_and_refuses_a_broken_one(tmp_path):
     kinematic = subprocess.run([sys.executable, "-m", "skilldsl.cli", "run", str(task), "--robot", "kinematic",
                                 "--arm", "xarm6"], capture_output=True, text=True, timeout=120)
     assert kinematic.returncode == 2 and "the kinematic robot has none" in kinematic.stderr
+
+
+def test_eval_and_demos_check_the_arm_before_any_episode(tmp_path):
+    from skilldsl.cli.eval import _arm, _with_arm
+    from skilldsl.evaluation.campaign import EpisodeSpec
+
+    broken = _user_arm(tmp_path, XARM6_FILE.read_text().replace("joint: gripper_fix", "joint: nope"))
+    line = _line_of(broken.read_text(), "joint: nope")
+    for command in (["eval", str(ROOT_TASK), "--campaign", "task", "--scenes", "1", "--out", str(tmp_path / "o")],
+                    ["demos", "generate", "pick", "--count", "1", "--out", str(tmp_path / "demos")]):
+        run = subprocess.run([sys.executable, "-m", "skilldsl.cli", *command, "--arm", str(broken)],
+                             capture_output=True, text=True, timeout=300)
+        assert run.returncode == 2 and f"{broken}:{line}:" in run.stderr, run.stderr
+    assert not (tmp_path / "demos").exists() or not list((tmp_path / "demos").iterdir())
+    (tmp_path / "ok").mkdir()
+    user = _user_arm(tmp_path / "ok")
+    assert _arm(None, []) is None and _arm("xarm6", []) is None
+    assert _with_arm(EpisodeSpec("task", seed=3), _arm(str(user), [])).options == {"arm": str(user)}
