@@ -2,7 +2,7 @@
 
     import skilldsl
     task = skilldsl.load_task("tasks/pour_drink.task")           # raises skilldsl.TaskError
-    result = skilldsl.run_task(task, robot="kinematic", scene="tasks/scenes/pour.yaml",
+    result = skilldsl.run_task(task, robot="kinematic", scene="tasks/scenes/scenario1.yaml",
                                params={"container": "drink"}, trace="run.jsonl")
     print(result.status, [(o.node, o.status) for o in result.skills()])
 """

@@ -13,9 +13,12 @@ import json
 from functools import cache
 from pathlib import Path
 
+import numpy as np
 import yaml
+from scipy.spatial.transform import Rotation
 
 from skilldsl.errors import UserError
+from skilldsl.geometry import Pose
 from skilldsl.inputs import MAX_YAML_BYTES, NoAliasLoader, read_regular_file
 
 SCHEMA_DIR = Path(__file__).parent / "schema"
@@ -65,6 +68,17 @@ class Locator:
         line, column = self.at(where, key)
         label = dotted(where)
         return UserError(f"{label}: {message}" if label else message, self.path, line, column)
+
+
+def pose_from_data(data: dict | None) -> Pose:
+    """A pose as scene and robot files write one: ``position`` [m] and ``rpy_deg`` (roll, pitch, yaw about the
+    fixed x, y, z axes) or a ``quaternion`` (x, y, z, w); None or empty: the identity."""
+    if not data:
+        return Pose(np.zeros(3))
+    if data.get("quaternion") is not None:
+        return Pose(list(data["position"]), list(data["quaternion"]))
+    rpy = data.get("rpy_deg") or (0.0, 0.0, 0.0)
+    return Pose(list(data["position"]), Rotation.from_euler("xyz", list(rpy), degrees=True).as_quat())
 
 
 def dotted(where) -> str:

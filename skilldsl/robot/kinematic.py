@@ -6,7 +6,9 @@ from a file. Markers on graspable objects are picked up when the gripper closes 
 ``grasp_radius`` of them, and then move rigidly with the TCP until the gripper opens again.
 
 This is a dry-run world: :meth:`KinematicRobot.observe_markers` returns the scene's visible markers the way
-perception would (the held ones where the TCP has carried them), nothing more. A scene file::
+perception would (the held ones where the TCP has carried them), nothing more. Its scene is any scene of
+the shared format (docs/scenes.md: objects, spots and markers become markers where the simulated cell draws
+their tags, :mod:`skilldsl.scenes.kinematic`); the options below are the kinematic robot's own, e.g.::
 
     home: {position: [0.3, 0.0, 0.4], rpy_deg: [180, 0, 0]}
     start: {position: [0.3, 0.0, 0.3], rpy_deg: [180, 0, 0]}     # default: home

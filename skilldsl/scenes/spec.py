@@ -20,6 +20,7 @@ from dataclasses import asdict, dataclass, field, fields, is_dataclass
 
 from scipy.spatial.transform import Rotation
 
+from skilldsl.datafile import pose_from_data
 from skilldsl.geometry import Pose
 
 MARKER_SIZE_M = 0.030
@@ -32,10 +33,6 @@ KINDS = BUILT_IN_KINDS + PRIMITIVE_KINDS + FILE_KINDS
 KINEMATIC_KEYS = ("home", "start", "grasp_radius", "workspace", "wrench")
 
 
-def _pose(position, rpy_deg) -> Pose:
-    return Pose(list(position), Rotation.from_euler("xyz", list(rpy_deg), degrees=True).as_quat())
-
-
 @dataclass(frozen=True)
 class TagPlacement:
     """Where an object's tag lies in the object frame (z out of the face it lies on), and its size [m]."""
@@ -45,7 +42,7 @@ class TagPlacement:
     size_m: float | None = None
 
     def pose(self) -> Pose:
-        return _pose(self.position, self.rpy_deg)
+        return pose_from_data({"position": self.position, "rpy_deg": self.rpy_deg})
 
 
 @dataclass(frozen=True)
@@ -115,9 +112,7 @@ class MarkerSpec:
     size_m: float | None = None
 
     def pose(self) -> Pose:
-        if self.quaternion is not None:
-            return Pose(list(self.position), list(self.quaternion))
-        return _pose(self.position, self.rpy_deg or (0.0, 0.0, 0.0))
+        return pose_from_data({"position": self.position, "rpy_deg": self.rpy_deg, "quaternion": self.quaternion})
 
 
 @dataclass(frozen=True)

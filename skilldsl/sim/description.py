@@ -14,9 +14,8 @@ from functools import cache
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
-from skilldsl.datafile import Locator, load_checked
+from skilldsl.datafile import Locator, load_checked, pose_from_data
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 
@@ -79,18 +78,6 @@ class RobotDescription:
     def gripper_range(self) -> tuple[float, float]:
         """(low, high) of the gripper joint values: (open, closed)."""
         return self.gripper_open, self.gripper_closed
-
-
-def pose_from_data(data: dict | None) -> Pose:
-    """A pose of a robot or scene file: ``position`` and ``rpy_deg`` (fixed x, y, z axes) or ``quaternion``."""
-    if not data:
-        return Pose(np.zeros(3))
-    if "quaternion" in data:
-        return Pose(data["position"], data["quaternion"])
-    rpy = data.get("rpy_deg", (0.0, 0.0, 0.0))
-    if not any(rpy):
-        return Pose(data["position"])
-    return Pose(data["position"], Rotation.from_euler("xyz", rpy, degrees=True).as_quat())
 
 
 def _tuple(values) -> tuple[float, ...] | None:

@@ -68,7 +68,6 @@ class Scene:
     objects: dict[str, SimObject] = field(default_factory=dict)
     markers: dict = field(default_factory=dict)       # marker id -> skilldsl.sim.markers.MarkerHandle
     tag_in_object: dict[int, Pose] = field(default_factory=dict)
-
     sizes: dict[int, float] = field(default_factory=dict)    # marker id -> side of its black square [m]
 
     def marker_sizes(self) -> dict[int, float]:
