@@ -81,7 +81,8 @@ class RobotConfig:
 
 
 class PyBulletRobot(Robot):
-    """xArm6 + gripper + wrist camera + wrist F/T sensor in a PyBullet cell built from ``scene``.
+    """An arm (the xArm6 unless ``arm`` says otherwise) + gripper + wrist camera + wrist F/T sensor in a PyBullet
+    cell built from ``scene``.
 
     ``scene`` is anything :func:`~skilldsl.sim.scene.load_scene` takes: a
     :class:`~skilldsl.sim.scene.SceneSpec`, a dict, ``"scenario1"``..``"scenario4"``, ``"random<seed>"``, a scene
@@ -102,7 +103,7 @@ class PyBulletRobot(Robot):
         self._steps_per_control = int(round(steps))
         self.control_period = self.config.control_period
         self.seed = int(seed)
-        spec = load_scene(scene)
+        spec = load_scene(scene, "pybullet")
         self.world = World(WorldConfig(time_step=self.config.time_step, solver_iterations=self.config.solver_iterations,
                                        seed=self.seed, gui=gui, **world_table(spec)))
         self.arm = XArm(self.world, q0, self.config.gains, description=self.description)
