@@ -103,8 +103,11 @@ def schema(name: str) -> dict:
     return json.loads((SCHEMA_DIR / f"{name}.schema.json").read_text(encoding="utf-8"))
 
 
-def load_checked(path, schema_name: str, what: str) -> tuple[object, Locator]:
-    """The document of the YAML file ``path``, valid against ``schema_name``, and its locator."""
+def load_checked(path, schema_name: str, what: str, checked: bool = True) -> tuple[object, Locator]:
+    """The document of the YAML file ``path``, valid against ``schema_name``, and its locator.
+
+    ``checked=False`` skips the schema (and the import of jsonschema): for the files skilldsl ships, which
+    the tests check against it."""
     source = str(path)
     try:
         text = read_regular_file(path, MAX_YAML_BYTES).decode("utf-8-sig")
@@ -113,7 +116,7 @@ def load_checked(path, schema_name: str, what: str) -> tuple[object, Locator]:
     except (OSError, UnicodeDecodeError) as error:
         raise UserError(f"cannot read {what} file: {error}", source) from None
     try:
-        root = yaml.compose(text, Loader=NoAliasLoader)
+        root = yaml.compose(text, Loader=NoAliasLoader) if checked else None   # positions: for errors
         data = yaml.load(text, Loader=NoAliasLoader)
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
@@ -124,7 +127,8 @@ def load_checked(path, schema_name: str, what: str) -> tuple[object, Locator]:
     if data is None:     # an empty file: an empty document
         data = {}
     locator = Locator(source, root)
-    check(data, schema_name, locator, what)
+    if checked:
+        check(data, schema_name, locator, what)
     return data, locator
 
 

@@ -10,13 +10,14 @@ from skilldsl.errors import UserError
 from skilldsl.scenes.spec import FILE_KINDS, KINEMATIC_KEYS, SceneSpec
 
 
-def load_scene_file(path, robot: str | None = None) -> SceneSpec:
+def load_scene_file(path, robot: str | None = None, checked: bool = True) -> SceneSpec:
     """The scene in the YAML (or JSON) file ``path``; a located :class:`UserError` if it is not valid (for
     ``robot`` ``"pybullet"``: also if it uses what only the kinematic robot can do).
 
     ``file`` entries of urdf/mesh objects are resolved against the scene file's folder (then pybullet_data).
+    ``checked=False`` trusts the file's shape (the shipped scenes, which the tests check).
     """
-    data, locator = load_checked(path, "scene", "scene")
+    data, locator = load_checked(path, "scene", "scene", checked)
     _check_names_and_tags(data, locator)
     if robot == "pybullet":
         _check_for_the_cell(data, locator)

@@ -39,7 +39,7 @@ def _scenario_file(number: int) -> SceneSpec:
     from skilldsl.scenes.load import load_scene_file
     from skilldsl.shipped import TASKS
 
-    return load_scene_file(TASKS / "scenes" / f"scenario{number}.yaml")
+    return load_scene_file(TASKS / "scenes" / f"scenario{number}.yaml", checked=False)   # tested
 
 
 def study_scenarios(particles: int = DEFAULT_PARTICLES) -> list[SceneSpec]:

@@ -118,23 +118,33 @@ def load_robot(arm: str | Path | RobotDescription | None = None) -> RobotDescrip
         return arm
     text = str(arm or DEFAULT_ARM)
     if text in shipped_arms():
-        return _load_file(str(ROBOTS_DIR / f"{text}.yaml"), None)
+        return _load_file(str(ROBOTS_DIR / f"{text}.yaml"), None, False)
     if not Path(text).is_file():
         raise UserError(f"unknown arm {text!r}: not a robot file nor a shipped arm ({', '.join(shipped_arms())})")
-    resolved = str(Path(text).resolve())
-    return _load_file(resolved, None if resolved == text else text)
+    resolved = Path(text).resolve()
+    if resolved.parent == ROBOTS_DIR:
+        return load_robot(resolved.stem)
+    return _load_file(str(resolved), None if str(resolved) == text else text, True)
 
 
 @cache
-def _load_file(path: str, shown: str | None = None) -> RobotDescription:
-    """The checked description in the file ``path``; errors name it as ``shown`` (the path the user gave)."""
-    from skilldsl.sim.urdf_check import check_robot
-
-    data, locator = load_checked(shown or path, "robot", "robot")
-    _check_lengths(data, locator)
+def _load_file(path: str, shown: str | None, checked: bool) -> RobotDescription:
+    """The description in the file ``path``, checked against the schema and the URDF unless it is shipped
+    (``checked=False``: the tests check those, :func:`check_robot_file`); errors name it as ``shown``."""
+    data, locator = load_checked(shown or path, "robot", "robot", checked)
+    if checked:
+        _check_lengths(data, locator)
     description = description_from_data(data, Path(path).parent, path)
-    check_robot(description, locator)
+    if checked:
+        from skilldsl.sim.urdf_check import check_robot
+
+        check_robot(description, locator)
     return description
+
+
+def check_robot_file(path) -> RobotDescription:
+    """Every check of a robot file, uncached (the tests run it on the shipped ones)."""
+    return _load_file.__wrapped__(str(Path(path).resolve()), None, True)
 
 
 def _check_lengths(data: dict, locator: Locator) -> None:

@@ -41,7 +41,6 @@ from skilldsl.scenes.study import (  # noqa: F401
     random_scene,
     study_scenarios,
 )
-from skilldsl.sim import markers as tag_quads
 from skilldsl.sim.objects import (
     CONTAINER_SHAPES,
     ParticleSpec,
@@ -86,6 +85,8 @@ def build_scene(world: World, spec: SceneSpec, rng: np.random.Generator | None =
                 particle: ParticleSpec | None = None) -> Scene:
     """Create ``spec``'s objects, particles and tags in ``world`` (whose table the spec's ``table`` sized:
     :func:`world_table`). ``particle`` overrides the spec's particle settings."""
+    from skilldsl.sim import markers as tag_quads  # OpenCV: imported when a scene is built, not before
+
     refuse_kinematic_only(spec)
     if particle is None and spec.particle is not None:
         particle = ParticleSpec(spec.particle.radius, spec.particle.mass, spec.particle.friction)
@@ -147,6 +148,8 @@ def world_table(spec: SceneSpec) -> dict:
 
 
 def _add_fixed(world: World, scene: Scene, marker_id: int, size: float, pose: Pose) -> None:
+    from skilldsl.sim import markers as tag_quads
+
     _check_new_marker(scene, marker_id)
     _add_marker(scene, marker_id, size, tag_quads.add_fixed_marker(world.client, marker_id, size, pose))
 

@@ -15,7 +15,7 @@ import skilldsl
 from skilldsl.datafile import schema
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
-from skilldsl.sim.description import ROBOTS_DIR, load_robot
+from skilldsl.sim.description import ROBOTS_DIR, check_robot_file, load_robot, shipped_arms
 from skilldsl.sim.robot import PyBulletRobot, RobotConfig
 
 XARM6_FILE = ROBOTS_DIR / "xarm6.yaml"
@@ -45,6 +45,12 @@ def test_the_xarm6_file_holds_what_the_cell_was_wired_with():
     assert RobotConfig.for_arm(xarm) == RobotConfig()
     jsonschema.Draft202012Validator.check_schema(schema("robot"))
     assert load_robot() is xarm and load_robot(str(XARM6_FILE)) is xarm
+
+
+@pytest.mark.parametrize("name", shipped_arms())
+def test_the_shipped_robot_files_pass_every_check(name):
+    checked = check_robot_file(ROBOTS_DIR / f"{name}.yaml")
+    assert checked.name == name and checked.source == load_robot(name).source
 
 
 def _user_arm(folder: Path, text: str | None = None, urdf: str = "xarm/xarm6_with_gripper.urdf") -> Path:
