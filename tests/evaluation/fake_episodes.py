@@ -76,3 +76,18 @@ def reads_task(spec: dict) -> dict:
     read_at = hashlib.sha256(os.path.realpath(spec["task"]).encode()).hexdigest()
     with open(spec["task"]) as file:
         return {"text": file.read(), "read_at_given_path": read_at == spec["options"]["given_path_sha"]}
+
+
+def held(spec: dict) -> dict:
+    """:func:`noisy`, counting every run in the file ``options["runs"]`` (one line per start, on any process
+    of this machine); with ``options["release"]`` it first waits (at most a minute) until that file exists
+    (a path that does not exist when the campaign starts, so that no backend ships it as one of its files)."""
+    with open(spec["options"]["runs"], "a") as runs:
+        runs.write(f"{spec['seed']}\n")
+    release = spec["options"].get("release")
+    deadline = time.monotonic() + 60
+    while release and not os.path.exists(release):
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"{release} was not created within a minute")
+        time.sleep(0.05)
+    return noisy(spec)
