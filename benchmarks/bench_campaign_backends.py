@@ -2,10 +2,20 @@
 
 The campaign is the generalisation campaign of tasks/examples/sequence.task (its REACH skill, the DMP
 encoder, ``--trials`` trials on random scenes; each trial a real scored episode on the PyBullet cell). It
-runs once on a process pool of ``--workers`` workers and once as Ray tasks on a local Ray cluster of as many
-CPUs, started beforehand (its start-up is printed apart: a campaign on a cluster finds it running). Prints
-episodes per minute of each, their ratio (goal: Ray's overhead <= 10%, i.e. ray/local >= 0.90) and checks
-that the outcomes are equal episode by episode.
+runs once as ``skilldsl eval --workers N`` does (a process pool of N workers) and once as ``skilldsl eval
+--backend ray --workers N`` does (a local Ray cluster of N CPUs, started and stopped by the campaign), and
+checks that the outcomes are equal episode by episode.
+
+Like for like, two ways, both printed:
+
+- *whole campaign*: from the call to the last outcome, start-up included on both sides (the pool spawns its
+  workers, which import skilldsl; Ray starts its cluster, whose workers import skilldsl on their first
+  episode): what one command costs on one machine.
+- *steady state* (the goal's figure): episodes per minute between the N-th and the last completion, i.e.
+  after the first wave of episodes, which is where both backends pay their start-up. A cluster outlives a
+  campaign and a full campaign is ~1,500 episodes, so what matters is the rate once the workers are warm.
+
+Goal: Ray's overhead <= 10%, i.e. steady-state ray/local >= 0.90. The models are trained before timing.
 
     python benchmarks/bench_campaign_backends.py [--trials 8] [--workers 2]
 """
@@ -34,12 +44,28 @@ def campaign(trials: int):
     return generalisation.build(target, Settings(("dmp",), trials=trials)), generalisation.episode
 
 
-def timed(specs, episode, **backend) -> tuple[float, list[dict]]:
-    from skilldsl.evaluation import run_campaign
+def timed(specs, episode, **backend) -> tuple[float, list[float], list[dict]]:
+    """Seconds of the whole campaign, the time of each completion after its start, and the outcomes."""
+    from skilldsl.evaluation import episode_log, run_campaign
 
-    start = time.perf_counter()
-    outcomes = run_campaign(specs, episode, progress=False, **backend)
-    return time.perf_counter() - start, outcomes
+    completions: list[float] = []
+    append = episode_log.EpisodeLog.append
+
+    def recorded(log, outcome):
+        completions.append(time.perf_counter() - start)
+        return append(log, outcome)
+
+    episode_log.EpisodeLog.append = recorded
+    try:
+        start = time.perf_counter()
+        outcomes = run_campaign(specs, episode, progress=False, **backend)
+        return time.perf_counter() - start, completions, outcomes
+    finally:
+        episode_log.EpisodeLog.append = append
+
+
+def per_minute(episodes: int, seconds: float) -> float:
+    return 60.0 * episodes / seconds
 
 
 def untimed(outcomes: list[dict]) -> list[dict]:
@@ -51,21 +77,23 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=8, help="episodes of the campaign (default 8)")
     parser.add_argument("--workers", type=int, default=2, help="pool workers and Ray CPUs (default 2)")
     args = parser.parse_args()
-    from skilldsl.evaluation.ray_backend import local_cluster
-
+    if args.trials <= args.workers:
+        parser.error("--trials must exceed --workers (the steady state starts after the first wave)")
     specs, episode = campaign(args.trials)
-    local_seconds, local = timed(specs, episode, workers=args.workers)
-    start = time.perf_counter()
-    with local_cluster(args.workers):
-        startup = time.perf_counter() - start
-        ray_seconds, on_ray = timed(specs, episode, backend="ray", workers=args.workers)
-    rate = {name: 60.0 * len(specs) / seconds for name, seconds in (("local", local_seconds), ("ray", ray_seconds))}
-    print(f"{len(specs)} episodes, {args.workers} workers")
-    print(f"local pool: {local_seconds:7.1f} s  {rate['local']:6.1f} episodes/min")
-    print(f"ray:        {ray_seconds:7.1f} s  {rate['ray']:6.1f} episodes/min  "
-          f"(cluster start-up {startup:.1f} s, not counted)")
-    print(f"ray / local throughput: {rate['ray'] / rate['local']:.3f}  (goal >= 0.90)")
-    same = untimed(local) == untimed(on_ray)
+    runs = {"local pool": timed(specs, episode, workers=args.workers),
+            "ray": timed(specs, episode, backend="ray", workers=args.workers)}
+    n, wave = len(specs), args.workers
+    print(f"{n} episodes, {args.workers} workers; episodes/min (seconds)")
+    print(f"{'backend':<12} {'whole campaign':>22} {'steady state':>22} {'first wave':>11}")
+    rates = {}
+    for name, (seconds, completions, _) in runs.items():
+        steady = completions[-1] - completions[wave - 1]
+        rates[name] = per_minute(n, seconds), per_minute(n - wave, steady)
+        print(f"{name:<12} {rates[name][0]:10.1f} ({seconds:7.1f} s) {rates[name][1]:10.1f} ({steady:7.1f} s) "
+              f"{completions[wave - 1]:9.1f} s")
+    whole, steady = (rates["ray"][i] / rates["local pool"][i] for i in (0, 1))
+    print(f"ray / local throughput: whole campaign {whole:.3f}, steady state {steady:.3f} (goal >= 0.90)")
+    same = untimed(runs["local pool"][2]) == untimed(runs["ray"][2])
     print(f"outcomes equal episode by episode: {same}")
     if not same:
         raise SystemExit(1)

@@ -6,11 +6,16 @@ The reference is ``python -c "import numpy, yaml, lark"``: every skilldsl comman
 lark and builds numpy arrays. Each command is a fresh process, the commands run interleaved (reference,
 then each command, then again) so that a busy machine slows them alike; the figures are medians of
 ``--runs`` rounds and each ratio is median(command) / median(reference).
+
+skilldsl's bytecode is compiled first (``compileall``, as pip does when it installs a wheel): the reference's
+packages have theirs, and an editable install under ``PYTHONDONTWRITEBYTECODE=1`` would otherwise compile
+every skilldsl module from source on every start.
 """
 
 from __future__ import annotations
 
 import argparse
+import compileall
 import shutil
 import statistics
 import subprocess
@@ -45,6 +50,7 @@ def main() -> None:
     parser.add_argument("--task", default="tasks/pour_drink.task", help="task file for `skilldsl check`")
     args = parser.parse_args()
     cli = skilldsl_command()
+    compileall.compile_dir(ROOT / "skilldsl", quiet=1)
     commands = {
         "import numpy, yaml, lark": [sys.executable, "-c", "import numpy, yaml, lark"],
         "skilldsl --version": [*cli, "--version"],

@@ -11,7 +11,6 @@ import sys
 from typing import TYPE_CHECKING
 
 from skilldsl.errors import UserError
-from skilldsl.lang.loader import source_files
 from skilldsl.outputs import check_output, write_atomic
 
 if TYPE_CHECKING:
@@ -55,6 +54,7 @@ def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
 
 def run(args) -> int:
     from skilldsl import api
+    from skilldsl.lang.loader import source_files
 
     if args.format == "png" and not args.output:
         raise UserError("--format png needs -o OUT.png")

@@ -13,18 +13,22 @@ Modules: :mod:`~skilldsl.evaluation.campaign` (episode specs, the parallel runne
 :mod:`~skilldsl.evaluation.plots`. Other campaigns register themselves with :func:`register_campaign`.
 """
 
-from skilldsl.evaluation.campaign import (
-    Campaign,
-    EpisodeSpec,
-    Settings,
-    Target,
-    campaigns,
-    register_campaign,
-    run_campaign,
-)
-
 __all__ = ["Campaign", "EpisodeSpec", "Settings", "Target", "campaigns", "register_campaign", "run_campaign",
            "load_builtin_campaigns"]
+
+# The runner pulls multiprocessing and concurrent.futures: imported on first use, so that the command line
+# (which reads skilldsl.evaluation.splits for its options) starts without them.
+_FROM_CAMPAIGN = frozenset(__all__) - {"load_builtin_campaigns"}
+
+
+def __getattr__(name: str):
+    if name not in _FROM_CAMPAIGN:
+        raise AttributeError(f"module 'skilldsl.evaluation' has no attribute {name!r}")
+    from skilldsl.evaluation import campaign
+
+    value = getattr(campaign, name)
+    globals()[name] = value
+    return value
 
 
 #: modules that register campaigns on import (missing ones are skipped: issues 5 and 6 add theirs here)

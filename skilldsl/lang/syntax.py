@@ -9,12 +9,7 @@ from __future__ import annotations
 
 import functools
 import math
-import os
-import sys
-from importlib import resources
-from pathlib import Path
 
-import lark
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
@@ -56,23 +51,10 @@ def literal_error(error: Exception) -> LiteralError | None:
 
 @functools.cache
 def parser() -> Lark:
-    """The LALR parser of the task grammar (cached)."""
-    text = resources.files("skilldsl").joinpath("grammar/skilltask.lark").read_text(encoding="utf-8")
-    return Lark(text, parser="lalr", start=["start", "expr"], propagate_positions=True, maybe_placeholders=True,
-                cache=_parser_cache())
+    """The LALR parser of the task grammar, from its shipped tables (:mod:`skilldsl.lang.parser_tables`)."""
+    from skilldsl.lang.parser_tables import load_parser
 
-
-def _parser_cache() -> str | bool:
-    """Where Lark keeps the parser tables between runs (building them takes a second, a third of
-    `skilldsl check`): ``lark/`` in skilldsl's cache folder (``$SKILLDSL_CACHE``, else ``~/.cache/skilldsl``,
-    as for the marker textures), never a shared temporary folder, since Lark's cache is a pickle. Lark
-    rebuilds it when the grammar changes. False (no cache) when the folder cannot be created."""
-    folder = Path(os.environ.get("SKILLDSL_CACHE") or Path.home() / ".cache" / "skilldsl") / "lark"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return False
-    return str(folder / f"skilltask-lark{lark.__version__}-py{sys.version_info[0]}{sys.version_info[1]}.cache")
+    return load_parser()
 
 
 def unescape(literal: str) -> str:

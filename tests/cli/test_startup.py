@@ -6,7 +6,6 @@ Each test runs a fresh interpreter, since this process has long imported everyth
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -53,22 +52,3 @@ def test_the_library_entry_points_still_import_on_use():
     code = "import skilldsl; print(skilldsl.load_task.__module__, skilldsl.RunResult.__name__)"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert result.stdout.split() == ["skilldsl.api", "RunResult"], result.stderr
-
-
-def check_in_subprocess(path: Path, cache: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "skilldsl.cli", "check", str(path)], cwd=ROOT, capture_output=True,
-                          text=True, timeout=120, env={**os.environ, "SKILLDSL_CACHE": str(cache)})
-
-
-def test_the_cached_parser_reads_like_a_fresh_one(tmp_path):
-    bad = tmp_path / "bad.task"
-    bad.write_text("task bad\ntree {\n  sequence memory {\n    retry(2) { look }\n    wiat 1 s\n  }\n}\n")
-    cache = tmp_path / "cache"
-    runs = [check_in_subprocess(bad, cache) for _ in range(2)]  # the first builds the cache, the second loads it
-    (cached,) = (cache / "lark").glob("*.cache")
-    not_a_folder = tmp_path / "file"
-    not_a_folder.write_text("")
-    fresh = check_in_subprocess(bad, not_a_folder)  # the cache folder cannot be created: no cache
-    assert cached.stat().st_size > 0 and not_a_folder.read_text() == ""
-    assert [r.returncode for r in (*runs, fresh)] == [2, 2, 2]
-    assert "syntax error" in fresh.stderr and runs[0].stderr == runs[1].stderr == fresh.stderr

@@ -79,3 +79,9 @@ def test_init_then_check_and_show_from_the_wheel(installed, tmp_path):
                                                                           "peg_ring.task")]
     tree = run(["skilldsl", "show", "tasks/pour_drink.task", "--format", "ascii"], cwd=project, env=env).stdout
     assert "POUR_DRINK" in tree and "pick" in tree and "pour" in tree
+
+
+def test_the_wheel_carries_the_license(installed, tmp_path):
+    code = ("from importlib.metadata import distribution as d; m = d('skilldsl'); "
+            "print(m.metadata['License-Expression']); print(m.read_text('licenses/LICENSE').splitlines()[0])")
+    assert run([installed / "python", "-c", code], cwd=tmp_path).stdout.splitlines() == ["MIT", "MIT License"]
