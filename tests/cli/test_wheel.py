@@ -65,6 +65,9 @@ def test_the_installed_package_is_the_wheels(installed, tmp_path):
                  "print(s.TASKS)"], cwd=tmp_path).stdout.split()
     assert all(Path(p).is_relative_to(installed.parent) for p in where), where
     assert not any(Path(where[1], "..", "skills").resolve().glob("*/models/*")), "trained models were shipped"
+    tables = run([installed / "python", "-c", "from skilldsl.lang import syntax; print(syntax.parser().source_path)"],
+                 cwd=tmp_path).stdout.strip()
+    assert tables == "<deserialized>", "the parser tables were not shipped: the parser was built at run time"
 
 
 def test_init_then_check_and_show_from_the_wheel(installed, tmp_path):
