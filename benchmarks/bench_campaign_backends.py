@@ -11,18 +11,21 @@ Like for like, two ways, both printed:
 - *whole campaign*: from the call to the last outcome, start-up included on both sides (the pool spawns its
   workers, which import skilldsl; Ray starts its cluster, whose workers import skilldsl on their first
   episode): what one command costs on one machine.
-- *steady state* (the goal's figure): episodes per minute between the N-th and the last completion, i.e.
-  after the first wave of episodes, which is where both backends pay their start-up. A cluster outlives a
-  campaign and a full campaign is ~1,500 episodes, so what matters is the rate once the workers are warm.
+- *steady state* (the goal's figure): episodes per minute once the workers are warm: the slope of the
+  completions after the first wave (the N-th completion on; the first wave is where both backends pay
+  their start-up), fitted by least squares, so that workers finishing out of step do not bias it as a
+  first-to-last count would. A cluster outlives a campaign and a full campaign is ~1,500 episodes, so what
+  matters is the rate once the workers are warm.
 
 Goal: Ray's overhead <= 10%, i.e. steady-state ray/local >= 0.90. The models are trained before timing.
 
-    python benchmarks/bench_campaign_backends.py [--trials 8] [--workers 2]
+    python benchmarks/bench_campaign_backends.py [--trials 12] [--workers 2]
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 from pathlib import Path
 
@@ -74,22 +77,23 @@ def untimed(outcomes: list[dict]) -> list[dict]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--trials", type=int, default=8, help="episodes of the campaign (default 8)")
+    parser.add_argument("--trials", type=int, default=12, help="episodes of the campaign (default 12)")
     parser.add_argument("--workers", type=int, default=2, help="pool workers and Ray CPUs (default 2)")
     args = parser.parse_args()
-    if args.trials <= args.workers:
-        parser.error("--trials must exceed --workers (the steady state starts after the first wave)")
+    if args.trials < args.workers + 2:
+        parser.error("--trials must exceed --workers by 2 or more (the steady state starts after the first wave)")
     specs, episode = campaign(args.trials)
     runs = {"local pool": timed(specs, episode, workers=args.workers),
             "ray": timed(specs, episode, backend="ray", workers=args.workers)}
     n, wave = len(specs), args.workers
     print(f"{n} episodes, {args.workers} workers; episodes/min (seconds)")
-    print(f"{'backend':<12} {'whole campaign':>22} {'steady state':>22} {'first wave':>11}")
+    print(f"{'backend':<12} {'whole campaign':>22} {'steady state':>13} {'first wave':>11}")
     rates = {}
     for name, (seconds, completions, _) in runs.items():
-        steady = completions[-1] - completions[wave - 1]
-        rates[name] = per_minute(n, seconds), per_minute(n - wave, steady)
-        print(f"{name:<12} {rates[name][0]:10.1f} ({seconds:7.1f} s) {rates[name][1]:10.1f} ({steady:7.1f} s) "
+        after_start = completions[wave - 1:]
+        slope = statistics.linear_regression(after_start, range(len(after_start))).slope   # episodes per second
+        rates[name] = per_minute(n, seconds), 60.0 * slope
+        print(f"{name:<12} {rates[name][0]:10.1f} ({seconds:7.1f} s) {rates[name][1]:13.1f} "
               f"{completions[wave - 1]:9.1f} s")
     whole, steady = (rates["ray"][i] / rates["local pool"][i] for i in (0, 1))
     print(f"ray / local throughput: whole campaign {whole:.3f}, steady state {steady:.3f} (goal >= 0.90)")
