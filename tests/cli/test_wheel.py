@@ -65,6 +65,9 @@ def test_the_installed_package_is_the_wheels(installed, tmp_path):
                  "print(s.TASKS)"], cwd=tmp_path).stdout.split()
     assert all(Path(p).is_relative_to(installed.parent) for p in where), where
     assert not any(Path(where[1], "..", "skills").resolve().glob("*/models/*")), "trained models were shipped"
+    tables = run([installed / "python", "-c", "from skilldsl.lang import syntax; print(syntax.parser().source_path)"],
+                 cwd=tmp_path).stdout.strip()
+    assert tables == "<deserialized>", "the parser tables were not shipped: the parser was built at run time"
 
 
 def test_init_then_check_and_show_from_the_wheel(installed, tmp_path):
@@ -79,3 +82,9 @@ def test_init_then_check_and_show_from_the_wheel(installed, tmp_path):
                                                                           "peg_ring.task")]
     tree = run(["skilldsl", "show", "tasks/pour_drink.task", "--format", "ascii"], cwd=project, env=env).stdout
     assert "POUR_DRINK" in tree and "pick" in tree and "pour" in tree
+
+
+def test_the_wheel_carries_the_license(installed, tmp_path):
+    code = ("from importlib.metadata import distribution as d; m = d('skilldsl'); "
+            "print(m.metadata['License-Expression']); print(m.read_text('licenses/LICENSE').splitlines()[0])")
+    assert run([installed / "python", "-c", code], cwd=tmp_path).stdout.splitlines() == ["MIT", "MIT License"]
