@@ -1,4 +1,4 @@
-"""One thread per episode: the native thread pools (BLAS, OpenMP, torch) pinned while an episode runs.
+"""One thread per episode: the native thread pools (BLAS, OpenMP, torch, OpenCV) pinned while an episode runs.
 
 A dense solve or a matrix product sums in another order with another thread count, and a simulated episode
 amplifies the last-bit difference into another outcome. So every episode runs single-threaded, wherever it
@@ -25,6 +25,7 @@ THREAD_ENV = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 @contextlib.contextmanager
 def one_thread():
     """Run the body with every native thread pool at one thread; the previous settings come back after."""
+    import cv2  # its thread pool (marker detection) is one threadpoolctl does not see
     import numpy  # noqa: F401 - its BLAS must be loaded to be limited
     from threadpoolctl import threadpool_limits
 
@@ -32,12 +33,15 @@ def one_thread():
     os.environ.update({name: "1" for name in THREAD_ENV})
     torch = sys.modules.get("torch")
     saved_torch = torch.get_num_threads() if torch is not None else None
+    saved_cv2 = cv2.getNumThreads()
     try:
         with threadpool_limits(limits=1):
             if torch is not None:
                 torch.set_num_threads(1)
+            cv2.setNumThreads(1)
             yield
     finally:
+        cv2.setNumThreads(saved_cv2)
         if torch is not None:
             torch.set_num_threads(saved_torch)
         for name, value in saved_env.items():

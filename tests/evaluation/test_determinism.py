@@ -47,3 +47,14 @@ def test_a_small_task_campaign_runs_its_scenes_as_the_large_one_does():
     assert all(value[1] == seeds[key[2:]] for key, value in large.items())  # ... for every encoder and variant
     other = _by_scene(Settings(("dmp",), scenes=1, disturbed=0, seed=1))
     assert {v[1] for v in other.values()}.isdisjoint(seeds.values())         # --seed changes them
+
+
+def test_one_thread_pins_opencv_and_restores_it():
+    import cv2
+
+    from skilldsl.evaluation.threads import one_thread
+
+    cv2.setNumThreads(2)
+    with one_thread():
+        assert cv2.getNumThreads() == 1
+    assert cv2.getNumThreads() == 2
