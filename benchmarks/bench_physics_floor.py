@@ -1,0 +1,285 @@
+"""How far an episode is from its physics floor: the whole episode against its own physics stepped alone.
+
+For each cell, in one process: (a) the full episode headless on PyBullet (scene set-up, camera, perception,
+planning, the tree), with every call that changes the physics world logged (scene building, joint motor
+targets, gripper commands, grasp welds, pushes, the physics steps); then (b) the log replayed in a fresh
+PyBullet client: the same scene built by the same calls and the same number of physics steps with the arm
+following the same joint targets, and nothing else (no sensing, no camera, no IK, no tree). The replay
+must end in exactly the state the episode ended in (every body's pose and every joint's angle), which the
+script checks, so (b) is the same physics as (a).
+
+Cells: POUR_DRINK on each study scenario (tasks/pour_drink.task, models trained beforehand and loaded
+outside the timed episode), the wiping task (tasks/wipe_table.task, one seed) and one peg-in-ring trial
+(tasks/peg_ring.task). Prints per episode where the wall time of (a) goes, (b), the ratio (a)/(b) and
+simulated time / wall time; the last line is the median ratio over the POUR_DRINK scenarios::
+
+    python benchmarks/bench_physics_floor.py [--cells pour wipe peg] [--scenarios 1 2 3 4] [--repeat 1]
+
+With ``--repeat N`` each episode runs N times and the medians are printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import pybullet
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: pybullet functions that change a physics world (everything else the code calls only reads it or renders)
+MUTATORS = (
+    "resetSimulation", "setAdditionalSearchPath", "setTimeStep", "setPhysicsEngineParameter", "setGravity",
+    "loadURDF", "createCollisionShape", "createCollisionShapeArray", "createVisualShape",
+    "createVisualShapeArray", "createMultiBody", "changeDynamics", "changeVisualShape", "loadTexture",
+    "resetJointState", "resetJointStatesMultiDof", "resetBasePositionAndOrientation", "resetBaseVelocity",
+    "enableJointForceTorqueSensor", "setJointMotorControl2", "setJointMotorControlArray", "createConstraint",
+    "changeConstraint", "removeConstraint", "removeBody", "setCollisionFilterPair", "applyExternalForce",
+    "applyExternalTorque", "stepSimulation",
+)
+#: pybullet calls timed as parts of the episode
+TIMED_CALLS = {"stepSimulation": "physics", "getCameraImage": "render", "loadURDF": "urdf loading"}
+
+
+class PhysicsLog:
+    """While active, logs every :data:`MUTATORS` call (with its client and result) and times :data:`TIMED_CALLS`;
+    on ``disconnect`` it keeps the final state of the client being disconnected."""
+
+    def __init__(self) -> None:
+        self.calls: list[tuple[str, tuple, dict, object]] = []
+        self.seconds: dict[str, float] = defaultdict(float)
+        self.final_states: dict[int, list] = {}
+        self._originals: dict[str, object] = {}
+
+    def __enter__(self) -> PhysicsLog:
+        for name in {*MUTATORS, *TIMED_CALLS, "disconnect"}:
+            self._originals[name] = original = getattr(pybullet, name)
+            setattr(pybullet, name, self._wrapper(name, original))
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for name, original in self._originals.items():
+            setattr(pybullet, name, original)
+
+    def _wrapper(self, name: str, original):
+        logged, label = name in MUTATORS, TIMED_CALLS.get(name)
+        calls, seconds = self.calls, self.seconds
+
+        def call(*args, **kwargs):
+            if name == "disconnect":
+                client = kwargs.get("physicsClientId", args[0] if args else 0)
+                self.final_states[client] = world_state(client, self._originals)
+            start = time.perf_counter()
+            result = original(*args, **kwargs)
+            if label:
+                seconds[label] += time.perf_counter() - start
+            if logged:
+                calls.append((name, args, kwargs, result))
+            return result
+
+        return call
+
+    def stepping_client(self) -> int:
+        """The client that stepped (the cell's world; the IK's private client never steps)."""
+        clients = {kwargs.get("physicsClientId", 0) for name, _, kwargs, _ in self.calls if name == "stepSimulation"}
+        if len(clients) != 1:
+            raise RuntimeError(f"expected one stepped physics client, got {sorted(clients)}")
+        return clients.pop()
+
+
+def world_state(client: int, functions=None) -> list:
+    """Every body's base pose and every joint's angle in ``client`` (exact floats)."""
+    get = (lambda name: functions[name]) if functions and "getNumBodies" in functions else \
+        (lambda name: getattr(pybullet, name))
+    state = []
+    for i in range(get("getNumBodies")(physicsClientId=client)):
+        body = get("getBodyUniqueId")(i, physicsClientId=client)
+        state.append(get("getBasePositionAndOrientation")(body, physicsClientId=client))
+        joints = get("getNumJoints")(body, physicsClientId=client)
+        if joints:
+            state.append([s[:2] for s in get("getJointStates")(body, range(joints), physicsClientId=client)])
+    return state
+
+
+def replay(log: PhysicsLog) -> dict:
+    """(b): the logged calls of the stepped client, in a fresh DIRECT client; timings and the final state."""
+    from skilldsl.sim.world import quiet_stderr
+
+    source = log.stepping_client()
+    calls = [(getattr(pybullet, name), name, args, kwargs, result) for name, args, kwargs, result in log.calls
+             if kwargs.get("physicsClientId", 0) == source]
+    seconds: dict[str, float] = defaultdict(float)
+    start = time.perf_counter()
+    client = pybullet.connect(pybullet.DIRECT)
+    try:
+        with quiet_stderr():
+            for function, name, args, kwargs, expected in calls:
+                begin = time.perf_counter()
+                result = function(*args, **{**kwargs, "physicsClientId": client})
+                seconds["physics" if name == "stepSimulation" else "commands" if "Control" in name or
+                        "Constraint" in name or name.startswith("apply") else "set-up"] += time.perf_counter() - begin
+                if name.startswith(("create", "load")) and result != expected:
+                    raise RuntimeError(f"replay diverged: {name} gave {result}, the episode {expected}")
+        wall = time.perf_counter() - start
+        state = world_state(client)
+    finally:
+        pybullet.disconnect(physicsClientId=client)
+    steps = sum(1 for _, name, *_ in calls if name == "stepSimulation")
+    return {"wall": wall, "steps": steps, "state": state, "source": source, **seconds}
+
+
+# -- the cells --------------------------------------------------------------------------------------------------
+def pour_episode(scenario: int):
+    """A function running POUR_DRINK on study scenario ``scenario`` as ``skilldsl run --robot pybullet`` does
+    (the models loaded beforehand); returns (status, simulated seconds)."""
+    from skilldsl.api import compile as compile_task
+    from skilldsl.api import load_task, run_task
+    from skilldsl.nodes import SkillAction
+    from skilldsl.sim.scene import study_scenarios
+
+    compiled = compile_task(load_task(ROOT / "tasks" / "pour_drink.task"))
+    for node in compiled.root.iterate():
+        if isinstance(node, SkillAction):
+            node.binding.encoder()                      # load (or train) the models outside the timed episode
+
+    def episode():
+        from skilldsl.sim import PyBulletRobot
+
+        robot = PyBulletRobot(study_scenarios()[scenario - 1], seed=scenario)
+        try:
+            result = run_task(compiled, robot=robot, seed=scenario)
+            return result.status, robot.time
+        finally:
+            robot.close()
+
+    return episode
+
+
+def wipe_episode(seed: int = 0):
+    def episode():
+        from skilldsl.wiping.episode import run_wipe_task
+
+        result = run_wipe_task(seed=seed)
+        return result.status, result.duration
+
+    return episode
+
+
+def peg_episode(seed: int = 0):
+    def episode():
+        from skilldsl.assembly.experiment import run_peg_ring_trials
+
+        (trial,) = run_peg_ring_trials(trials=1, seed=seed, progress=False)
+        return trial.status, trial.sim_time
+
+    return episode
+
+
+def timed_parts():
+    """Wrap the episode's phases in the modules that own them: (owner, attribute, label)."""
+    import skilldsl.sim.robot as robot_module
+    from skilldsl.perception.aruco import MarkerDetector
+    from skilldsl.sim.camera import WristCamera
+    from skilldsl.sim.xarm import XArmKinematics
+
+    return [(robot_module, "plan_motion", "planning"), (XArmKinematics, "ik", "IK"),
+            (WristCamera, "capture_frames", "camera"),
+            (MarkerDetector, "observe", "detection")]
+
+
+def measure(episode) -> dict:
+    """(a) then (b) for one episode."""
+    parts = timed_parts()
+    originals = [getattr(owner, name) for owner, name, _ in parts]
+    seconds: dict[str, float] = defaultdict(float)
+    for owner, name, label in parts:
+        setattr(owner, name, _timed(getattr(owner, name), seconds, label))
+    try:
+        with PhysicsLog() as log:
+            start, cpu = time.perf_counter(), time.process_time()
+            status, simulated = episode()
+            wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    finally:
+        for (owner, name, _), original in zip(parts, originals, strict=True):
+            setattr(owner, name, original)
+    floor = replay(log)
+    if log.final_states.get(floor["source"]) != floor["state"]:
+        raise RuntimeError("the physics-only replay did not end where the episode ended")
+    return {"status": status, "simulated": simulated, "wall": wall, "cpu": cpu, **log.seconds, **seconds,
+            "floor": floor}
+
+
+def _timed(function, seconds, label):
+    def timed(*args, **kwargs):
+        start = time.perf_counter()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            seconds[label] += time.perf_counter() - start
+
+    return timed
+
+
+def median_row(runs: list[dict]) -> dict:
+    row = {"status": runs[0]["status"], "simulated": runs[0]["simulated"], "steps": runs[0]["floor"]["steps"]}
+    for key in ("wall", "cpu", "physics", "camera", "render", "detection", "planning", "IK", "urdf loading"):
+        row[key] = statistics.median(r.get(key, 0.0) for r in runs)
+    for key in ("wall", "physics", "commands", "set-up"):
+        row[f"floor {key}"] = statistics.median(r["floor"].get(key, 0.0) for r in runs)
+    row["ratio"] = statistics.median(r["wall"] / r["floor"]["wall"] for r in runs)
+    return row
+
+
+COLUMNS = ("episode", "status", "simulated", "steps", "wall", "physics", "camera", "render", "detection", "planning", "IK",
+           "urdf loading", "other", "floor wall", "floor physics", "floor commands", "floor set-up", "ratio",
+           "x real time")
+
+
+def print_row(name: str, row: dict) -> None:
+    inner = row["camera"] + row["detection"] + row["planning"] + row["urdf loading"]
+    row = {**row, "episode": name, "other": row["wall"] - row["physics"] - inner,
+           "x real time": row["simulated"] / row["wall"]}
+    cells = [f"{row[c]:.2f}" if isinstance(row[c], float) else str(row[c]) for c in COLUMNS]
+    print("| " + " | ".join(cells) + " |", flush=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cells", nargs="+", choices=("pour", "wipe", "peg"), default=["pour", "wipe", "peg"])
+    parser.add_argument("--scenarios", nargs="+", type=int, choices=(1, 2, 3, 4), default=[1, 2, 3, 4])
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each episode (medians are printed)")
+    args = parser.parse_args()
+    episodes = []
+    if "pour" in args.cells:
+        episodes += [(f"pour scenario {s}", pour_episode(s)) for s in args.scenarios]
+    if "wipe" in args.cells:
+        episodes.append(("wipe seed 0", wipe_episode(0)))
+    if "peg" in args.cells:
+        episodes.append(("peg-in-ring trial 0", peg_episode(0)))
+    print(f"load average {' '.join(f'{v:.1f}' for v in os.getloadavg())}, {os.cpu_count()} CPUs; times [s]; "
+          "(a) = the episode, floor = (b), its physics replayed alone; camera includes render, planning includes IK;\n"
+          "other = the tree, the control loop, sensing and set-up other than physics steps and URDF loading\n")
+    print("| " + " | ".join(COLUMNS) + " |\n|" + "---|" * len(COLUMNS))
+    rows = {}
+    for name, episode in episodes:
+        rows[name] = median_row([measure(episode) for _ in range(args.repeat)])
+        print_row(name, rows[name])
+    pour = [r for name, r in rows.items() if name.startswith("pour")]
+    for label, chosen in (("wiping", "wipe"), ("peg-in-ring", "peg")):
+        for name, row in rows.items():
+            if name.startswith(chosen):
+                print(f"ratio {label} episode/physics-only: {row['ratio']:.2f}")
+    if pour:
+        simulated, wall = sum(r["simulated"] for r in pour), sum(r["wall"] for r in pour)
+        print(f"POUR_DRINK: {simulated:.1f} s simulated in {wall:.1f} s wall ({simulated / wall:.1f}x real time)")
+        print(f"ratio episode/physics-only: {statistics.median(r['ratio'] for r in pour):.2f}")
+    else:
+        print(f"ratio episode/physics-only: {statistics.median(r['ratio'] for r in rows.values()):.2f}")
+
+
+if __name__ == "__main__":
+    main()
