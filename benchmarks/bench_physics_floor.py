@@ -72,7 +72,7 @@ class PhysicsLog:
         def call(*args, **kwargs):
             if name == "disconnect":
                 client = kwargs.get("physicsClientId", args[0] if args else 0)
-                self.final_states[client] = world_state(client, self._originals)
+                self.final_states[client] = world_state(client, created_bodies(calls, client))
             start = time.perf_counter()
             result = original(*args, **kwargs)
             if label:
@@ -91,18 +91,31 @@ class PhysicsLog:
         return clients.pop()
 
 
-def world_state(client: int, functions=None) -> list:
-    """Every body's base pose and every joint's angle in ``client`` (exact floats)."""
-    get = (lambda name: functions[name]) if functions and "getNumBodies" in functions else \
-        (lambda name: getattr(pybullet, name))
+def world_state(client: int, bodies: list[int]) -> list:
+    """The base pose of every body in ``bodies`` and the angle and speed of each of its joints in ``client``
+    (exact floats). pybullet's getNumBodies does not count bodies created with maximal coordinates (the
+    particles), so the bodies come from the log."""
     state = []
-    for i in range(get("getNumBodies")(physicsClientId=client)):
-        body = get("getBodyUniqueId")(i, physicsClientId=client)
-        state.append(get("getBasePositionAndOrientation")(body, physicsClientId=client))
-        joints = get("getNumJoints")(body, physicsClientId=client)
+    for body in bodies:
+        state.append(pybullet.getBasePositionAndOrientation(body, physicsClientId=client))
+        state.append(pybullet.getBaseVelocity(body, physicsClientId=client))
+        joints = pybullet.getNumJoints(body, physicsClientId=client)
         if joints:
-            state.append([s[:2] for s in get("getJointStates")(body, range(joints), physicsClientId=client)])
+            state.append([s[:2] for s in pybullet.getJointStates(body, range(joints), physicsClientId=client)])
     return state
+
+
+def created_bodies(calls, client: int) -> list[int]:
+    """Bodies the logged calls created in ``client`` and did not remove."""
+    bodies, removed = [], set()
+    for name, args, kwargs, result in calls:
+        if kwargs.get("physicsClientId", 0) != client:
+            continue
+        if name in ("loadURDF", "createMultiBody"):
+            bodies += list(result) if isinstance(result, (list, tuple)) else [result]
+        elif name == "removeBody":
+            removed.add(args[0] if args else kwargs["bodyUniqueId"])
+    return [b for b in bodies if b not in removed]
 
 
 def replay(log: PhysicsLog) -> dict:
@@ -113,7 +126,7 @@ def replay(log: PhysicsLog) -> dict:
     calls = [(getattr(pybullet, name), name, args, kwargs, result) for name, args, kwargs, result in log.calls
              if kwargs.get("physicsClientId", 0) == source]
     seconds: dict[str, float] = defaultdict(float)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     client = pybullet.connect(pybullet.DIRECT)
     try:
         with quiet_stderr():
@@ -124,12 +137,12 @@ def replay(log: PhysicsLog) -> dict:
                         "Constraint" in name or name.startswith("apply") else "set-up"] += time.perf_counter() - begin
                 if name.startswith(("create", "load")) and result != expected:
                     raise RuntimeError(f"replay diverged: {name} gave {result}, the episode {expected}")
-        wall = time.perf_counter() - start
-        state = world_state(client)
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+        state = world_state(client, created_bodies(log.calls, source))
     finally:
         pybullet.disconnect(physicsClientId=client)
     steps = sum(1 for _, name, *_ in calls if name == "stepSimulation")
-    return {"wall": wall, "steps": steps, "state": state, "source": source, **seconds}
+    return {"wall": wall, "cpu": cpu, "steps": steps, "state": state, "source": source, **seconds}
 
 
 # -- the cells --------------------------------------------------------------------------------------------------
@@ -228,15 +241,16 @@ def median_row(runs: list[dict]) -> dict:
     row = {"status": runs[0]["status"], "simulated": runs[0]["simulated"], "steps": runs[0]["floor"]["steps"]}
     for key in ("wall", "cpu", "physics", "camera", "render", "detection", "planning", "IK", "urdf loading"):
         row[key] = statistics.median(r.get(key, 0.0) for r in runs)
-    for key in ("wall", "physics", "commands", "set-up"):
+    for key in ("wall", "cpu", "physics", "commands", "set-up"):
         row[f"floor {key}"] = statistics.median(r["floor"].get(key, 0.0) for r in runs)
     row["ratio"] = statistics.median(r["wall"] / r["floor"]["wall"] for r in runs)
+    row["cpu ratio"] = statistics.median(r["cpu"] / r["floor"]["cpu"] for r in runs)
     return row
 
 
 COLUMNS = ("episode", "status", "simulated", "steps", "wall", "physics", "camera", "render", "detection", "planning", "IK",
            "urdf loading", "other", "floor wall", "floor physics", "floor commands", "floor set-up", "ratio",
-           "x real time")
+           "cpu ratio", "x real time")
 
 
 def print_row(name: str, row: dict) -> None:
@@ -272,14 +286,14 @@ def main() -> None:
     for label, chosen in (("wiping", "wipe"), ("peg-in-ring", "peg")):
         for name, row in rows.items():
             if name.startswith(chosen):
-                print(f"ratio {label} episode/physics-only: {row['ratio']:.2f}")
+                print(f"ratio {label} episode/physics-only: {row['ratio']:.2f} (CPU time: {row['cpu ratio']:.2f})")
+    headline = pour or list(rows.values())
     if pour:
         simulated, wall = sum(r["simulated"] for r in pour), sum(r["wall"] for r in pour)
         print(f"POUR_DRINK: {simulated:.1f} s simulated in {wall:.1f} s wall ({simulated / wall:.1f}x real time)")
-        print(f"ratio episode/physics-only: {statistics.median(r['ratio'] for r in pour):.2f}")
-    else:
-        print(f"ratio episode/physics-only: {statistics.median(r['ratio'] for r in rows.values()):.2f}")
-
+    print(f"ratio in CPU time (less sensitive to a loaded machine): "
+          f"{statistics.median(r['cpu ratio'] for r in headline):.2f}")
+    print(f"ratio episode/physics-only: {statistics.median(r['ratio'] for r in headline):.2f}")
 
 if __name__ == "__main__":
     main()

@@ -219,13 +219,13 @@ class PyBulletRobot(Robot):
         self._plan, self._path = None, None
         self._motion = MotionState(status, message)
 
-    def _track(self) -> None:
+    def _track(self, grip: float) -> None:
         elapsed = self.time - self._plan_start
         target = self._path.pose(min(elapsed, self._plan.duration))
         pos_err, ang_err = self.tcp_pose().distance_to(target)
         self.tracking_error = (pos_err, ang_err)
         self.max_tracking_error = (max(self.max_tracking_error[0], pos_err), max(self.max_tracking_error[1], ang_err))
-        self._follow_gripper_channel(elapsed)
+        self._follow_gripper_channel(elapsed, grip)
         cfg = self.config
         if pos_err > cfg.tracking_abort_m:
             self._finish_plan(MotionStatus.FAILED, f"tracking lost: the TCP is {pos_err * 100:.1f} cm from the "
@@ -254,23 +254,26 @@ class PyBulletRobot(Robot):
         self._still_ticks = 0
         self._motion = MotionState(MotionStatus.RUNNING)
 
-    def _command_gripper(self, q: float) -> None:
+    def _command_gripper(self, q: float, grip: float | None = None) -> None:
         """Request gripper angle ``q`` [rad]. On a welded grasp the fingers stay where they stopped on the
         object unless the request opens them by more than ``release_margin`` beyond where they are: a
         trajectory's gripper channel still ramping towards closed must not squeeze them on through the
         object's walls, and one that carries the measured opening (``move home`` while holding) keeps the
-        grip. A request that opens them releases the weld."""
+        grip. A request that opens them releases the weld. ``grip`` is the measured gripper angle if the caller
+        has read it since the last physics step."""
         self._gripper_target = q
         if self.grasp.constraint is not None:
-            if q >= self.arm.joint_state()[2] - self.config.release_margin:
+            if grip is None:
+                grip = self.arm.joint_state()[2]
+            if q >= grip - self.config.release_margin:
                 return
             self.grasp.release()
         if abs(q - self._motor_q) > 1e-4:
             self.arm.command_gripper(q)
             self._motor_q = q
 
-    def _follow_gripper_channel(self, elapsed: float) -> None:
-        self._command_gripper(gripper_q(self._path.gripper_at(elapsed)))
+    def _follow_gripper_channel(self, elapsed: float, grip: float | None = None) -> None:
+        self._command_gripper(gripper_q(self._path.gripper_at(elapsed)), grip)
 
     def _gripper_settled(self) -> bool:
         return self._still_ticks >= 3
@@ -314,7 +317,7 @@ class PyBulletRobot(Robot):
                 # object (the weld holds the object) instead of squeezing on through its walls.
                 self._motor_q = float(np.mean(self.arm.hold_gripper(self.config.grasp_squeeze)))
         if self._plan is not None:
-            self._track()
+            self._track(grip)
         for callback in self._callbacks:
             callback(self)
 

@@ -18,7 +18,9 @@ runs. A diverging rollout (a learned policy that wanders off) is therefore refus
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
@@ -62,13 +64,24 @@ class JointPlan:
 
     def joints_at(self, time: float) -> tuple[np.ndarray, np.ndarray]:
         """Linearly interpolated joint angles [rad] and the segment's joint speeds [rad/s] at ``time``."""
-        if time >= self.t[-1] or len(self.t) == 1:
+        times = self._times
+        if time >= times[-1] or len(times) == 1:
             return self.q[-1], np.zeros(6)
-        k = int(np.clip(np.searchsorted(self.t, time, side="right") - 1, 0, len(self.t) - 2))
-        span = self.t[k + 1] - self.t[k]
-        s = (time - self.t[k]) / span
-        velocity = (self.q[k + 1] - self.q[k]) / span
-        return self.q[k] + s * (self.q[k + 1] - self.q[k]), velocity
+        k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
+        span = times[k + 1] - times[k]
+        s = (time - times[k]) / span
+        step = self._steps[k]
+        return self.q[k] + s * step, step / span
+
+    # The servo loop asks for the joints at every physics step: plain floats and per-segment differences
+    # (the same arithmetic as on the arrays) spare numpy's per-call overhead.
+    @cached_property
+    def _times(self) -> list[float]:
+        return self.t.tolist()
+
+    @cached_property
+    def _steps(self) -> np.ndarray:
+        return np.diff(self.q, axis=0)
 
 
 class CartesianPath:
@@ -81,6 +94,7 @@ class CartesianPath:
         self._slerp = Slerp(self.t, Rotation.from_quat(trajectory.quaternion)) if len(self.t) > 1 else None
         self._q0 = trajectory.quaternion[0]
         self._quaternion = trajectory.quaternion
+        self._times = self.t.tolist()
 
     def positions(self, times: np.ndarray) -> np.ndarray:
         times = np.clip(times, 0.0, self.t[-1])
@@ -94,11 +108,12 @@ class CartesianPath:
     def pose(self, time: float) -> Pose:
         """The pose at one ``time`` (the control loop's query: numpy on the two neighbouring samples, the
         same interpolation as :meth:`positions` and :meth:`quaternions` without scipy's per-call cost)."""
-        time = min(max(float(time), 0.0), float(self.t[-1]))
-        k = int(np.clip(np.searchsorted(self.t, time, side="right") - 1, 0, max(len(self.t) - 2, 0)))
-        if len(self.t) == 1:
+        times = self._times
+        time = min(max(float(time), 0.0), times[-1])
+        if len(times) == 1:
             return Pose(self.position[0], self._q0)
-        fraction = (time - self.t[k]) / (self.t[k + 1] - self.t[k])
+        k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
+        fraction = (time - times[k]) / (times[k + 1] - times[k])
         position = self.position[k] + fraction * (self.position[k + 1] - self.position[k])
         return Pose(position, slerp(self._quaternion[k], self._quaternion[k + 1], fraction))
 

@@ -122,8 +122,12 @@ class XArmKinematics:
                  refinements: int = 4, tol_m: float = 1e-4, tol_rad: float = 1e-3) -> None:
         self.client = p.connect(p.DIRECT)
         p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
+        # Kinematics needs neither meshes nor collision shapes (inertias and link frames come from the URDF's
+        # own tags): without them the load takes ~0.03 s instead of ~0.35 s, and IK, FK and Jacobians are
+        # bit-identical.
         with quiet_stderr():
-            self.body = p.loadURDF(URDF_PATH, useFixedBase=True, physicsClientId=self.client)
+            self.body = p.loadURDF(URDF_PATH, useFixedBase=True, physicsClientId=self.client,
+                                   flags=p.URDF_IGNORE_VISUAL_SHAPES | p.URDF_IGNORE_COLLISION_SHAPES)
         self.joints = JointInfo.discover(self.body, self.client)
         self.tcp_offset = tcp_offset
         self.rest_q = np.asarray(rest_q, dtype=float)
@@ -138,6 +142,8 @@ class XArmKinematics:
         self._ranges = self._upper - self._lower
         self._rest = np.zeros(n)
         self._rest[self._arm_slots] = self.rest_q
+        self._null_space = {"lowerLimits": self._lower.tolist(), "upperLimits": self._upper.tolist(),
+                            "jointRanges": self._ranges.tolist(), "restPoses": self._rest.tolist()}
         dyn = p.getDynamicsInfo(self.body, self.joints.flange_link, physicsClientId=self.client)
         inertial = Pose(dyn[3], dyn[4])    # link inertial frame in the link frame
         self._tcp_in_com = (inertial.inverse() * tcp_offset).position.tolist()
@@ -169,10 +175,9 @@ class XArmKinematics:
         current = self._rest.copy()
         current[self._arm_slots] = seed
         solution = p.calculateInverseKinematics(
-            self.body, self.joints.flange_link, flange_p.tolist(), flange_q.tolist(),
-            lowerLimits=self._lower.tolist(), upperLimits=self._upper.tolist(), jointRanges=self._ranges.tolist(),
-            restPoses=self._rest.tolist(), currentPositions=current.tolist(), maxNumIterations=self.max_iterations,
-            residualThreshold=1e-7, physicsClientId=self.client)
+            self.body, self.joints.flange_link, flange_p.tolist(), flange_q.tolist(), **self._null_space,
+            currentPositions=current.tolist(), maxNumIterations=self.max_iterations, residualThreshold=1e-7,
+            physicsClientId=self.client)
         q = np.clip(np.asarray(solution)[self._arm_slots], self.joints.lower, self.joints.upper)
         return self._polish(q, target.position, target.quaternion)
 
@@ -237,9 +242,14 @@ class XArm:
         self.body = world.load_urdf(URDF_PATH, useFixedBase=True)
         self.joints = JointInfo.discover(self.body, self.client)
         self._all = list(self.joints.arm) + list(self.joints.gripper)
+        self._motor_settings = {"forces": (self.joints.max_effort * EFFORT_MARGIN).tolist(),
+                                "positionGains": [self.gains.kp] * 6, "velocityGains": [self.gains.kd] * 6}
+        self._gripper_forces = [self.gains.gripper_force] * len(self.joints.gripper)
         for j in self.joints.finger_links:
             p.changeDynamics(self.body, j, lateralFriction=self.gains.finger_friction, spinningFriction=0.002,
                              frictionAnchor=True, physicsClientId=self.client)
+        for j in self.joints.gripper:     # the speed limit of the gripper motors (a joint setting, set once)
+            p.changeDynamics(self.body, j, maxJointVelocity=self.gains.gripper_speed, physicsClientId=self.client)
         p.enableJointForceTorqueSensor(self.body, self.joints.flange_joint, True, physicsClientId=self.client)
         self.reset(q0, GRIPPER_OPEN_Q)
 
@@ -273,11 +283,10 @@ class XArm:
     # -- commands ------------------------------------------------------------------------------------------
     def command_arm(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         """Joint position targets [rad] (with optional feed-forward speeds [rad/s]) for the six arm motors."""
-        qd = np.zeros(6) if qd is None else qd
         p.setJointMotorControlArray(
             self.body, self.joints.arm, p.POSITION_CONTROL, targetPositions=q.tolist(),
-            targetVelocities=qd.tolist(), forces=(self.joints.max_effort * EFFORT_MARGIN).tolist(),
-            positionGains=[self.gains.kp] * 6, velocityGains=[self.gains.kd] * 6, physicsClientId=self.client,
+            targetVelocities=[0.0] * 6 if qd is None else qd.tolist(), **self._motor_settings,
+            physicsClientId=self.client,
         )
 
     def command_gripper(self, q: float) -> None:
@@ -296,13 +305,10 @@ class XArm:
 
     def command_gripper_joints(self, targets: list[float]) -> None:
         """Target angles [rad] of the six gripper joints (drive + mimics), at the gripper force and speed."""
-        n = len(self.joints.gripper)
         p.setJointMotorControlArray(
             self.body, self.joints.gripper, p.POSITION_CONTROL, targetPositions=list(targets),
-            forces=[self.gains.gripper_force] * n, physicsClientId=self.client,
+            forces=self._gripper_forces, physicsClientId=self.client,
         )
-        for j in self.joints.gripper:
-            p.changeDynamics(self.body, j, maxJointVelocity=self.gains.gripper_speed, physicsClientId=self.client)
 
     # -- sensing -------------------------------------------------------------------------------------------
     def finger_contacts(self) -> tuple[set[int], set[int]]:
