@@ -20,7 +20,9 @@ import numpy as np
 
 
 def observe(scene, seed: int, width: int, height: int) -> tuple[int, int, list[tuple[float, float]], float]:
-    """(tags found, tags in the scene, [(position error [mm], angle error [deg])], observation CPU [s])."""
+    """(object tags found, object tags in the scene, [(position error [mm], angle error [deg])], observation
+    CPU [s]). Object tags are the container's and the box's, which the POUR_DRINK goals come from (the four
+    table-spot tags at the table's corners are mostly outside the image from the home pose)."""
     from skilldsl.sim import PyBulletRobot
     from skilldsl.sim.markers import marker_pose_ground_truth
     from skilldsl.sim.robot import RobotConfig
@@ -30,12 +32,14 @@ def observe(scene, seed: int, width: int, height: int) -> tuple[int, int, list[t
         seen = robot.observe_markers()
         cpu = time.process_time() - start
         errors = []
-        for marker_id, handle in robot.scene.markers.items():
+        tags = [o.marker_id for o in robot.scene.spec.objects if o.marker_id is not None]
+        for marker_id in tags:
+            handle = robot.scene.markers[marker_id]
             if marker_id in seen:
                 truth = marker_pose_ground_truth(robot.world.client, handle)
                 distance, angle = seen[marker_id].pose.distance_to(truth)
                 errors.append((distance * 1000.0, angle))
-        return len(errors), len(robot.scene.markers), errors, cpu
+        return len(errors), len(tags), errors, cpu
 
 
 def main() -> None:
@@ -47,7 +51,7 @@ def main() -> None:
     args = parser.parse_args()
     scenes = [(f"scenario {i + 1}", spec, i + 1) for i, spec in enumerate(study_scenarios())]
     scenes += [(f"random {k}", random_scene(k), k) for k in range(args.random)]
-    print("| size | tags found | mean / max position error [mm] | mean / max angle error [deg] | "
+    print("| size | object tags found | mean / max position error [mm] | mean / max angle error [deg] | "
           "observation CPU [s] |\n|---|---|---|---|---|")
     for size in args.sizes:
         width, height = (int(v) for v in size.split("x"))

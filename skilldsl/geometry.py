@@ -106,8 +106,13 @@ def rotation_vector(q: np.ndarray) -> np.ndarray:
 def slerp(q0: np.ndarray, q1: np.ndarray, fraction: float) -> np.ndarray:
     """The unit quaternion ``fraction`` of the way from ``q0`` to ``q1`` along the shortest rotation (one
     pair; what :class:`scipy.spatial.transform.Slerp` does between two neighbouring key rotations)."""
-    relative = quaternion_multiply(quaternion_conjugate(q0), q1)
-    vector = rotation_vector(relative) * fraction
+    return slerp_rotation(q0, rotation_vector(quaternion_multiply(quaternion_conjugate(q0), q1)), fraction)
+
+
+def slerp_rotation(q0: np.ndarray, rotation: np.ndarray, fraction: float) -> np.ndarray:
+    """``q0`` turned by ``fraction`` of ``rotation`` (a rotation vector in ``q0``'s frame): :func:`slerp` with
+    the relative rotation of the pair computed once (a path interpolates many times between two samples)."""
+    vector = rotation * fraction
     angle = np.linalg.norm(vector)
     step = np.array([0.0, 0.0, 0.0, 1.0]) if angle < 1e-12 else np.append(
         vector / angle * np.sin(angle / 2.0), np.cos(angle / 2.0))

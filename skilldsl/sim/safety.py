@@ -26,7 +26,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos import Trajectory
-from skilldsl.geometry import Pose, slerp
+from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, rotation_vector, slerp_rotation
 from skilldsl.robot.base import MotionRefused, check_trajectory_shape
 from skilldsl.sim.xarm import ARM_JOINTS, XArmKinematics
 
@@ -95,6 +95,7 @@ class CartesianPath:
         self._q0 = trajectory.quaternion[0]
         self._quaternion = trajectory.quaternion
         self._times = self.t.tolist()
+        self._rotations: dict[int, np.ndarray] = {}
 
     def positions(self, times: np.ndarray) -> np.ndarray:
         times = np.clip(times, 0.0, self.t[-1])
@@ -115,7 +116,16 @@ class CartesianPath:
         k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
         fraction = (time - times[k]) / (times[k + 1] - times[k])
         position = self.position[k] + fraction * (self.position[k + 1] - self.position[k])
-        return Pose(position, slerp(self._quaternion[k], self._quaternion[k + 1], fraction))
+        return Pose(position, slerp_rotation(self._quaternion[k], self._segment_rotation(k), fraction))
+
+    def _segment_rotation(self, k: int) -> np.ndarray:
+        """Rotation vector from sample ``k`` to ``k + 1`` in sample ``k``'s frame (cached: the control loop
+        interpolates within one segment many times)."""
+        rotation = self._rotations.get(k)
+        if rotation is None:
+            q0, q1 = self._quaternion[k], self._quaternion[k + 1]
+            rotation = self._rotations[k] = rotation_vector(quaternion_multiply(quaternion_conjugate(q0), q1))
+        return rotation
 
     def gripper_at(self, time: float) -> float:
         return float(np.interp(time, self.t, self.gripper))

@@ -57,13 +57,13 @@ HOME_Q = np.array([0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708])
 
 def gripper_q(opening: float) -> float:
     """Gripper joint angle [rad] for an opening in [0, 1] (1 = open)."""
-    opening = float(np.clip(opening, 0.0, 1.0))
+    opening = min(max(float(opening), 0.0), 1.0)      # np.clip's value, without its per-call cost
     return GRIPPER_CLOSED_Q + opening * (GRIPPER_OPEN_Q - GRIPPER_CLOSED_Q)
 
 
 def gripper_opening(q: float) -> float:
     """Opening in [0, 1] for a gripper joint angle [rad]."""
-    return float(np.clip((q - GRIPPER_CLOSED_Q) / (GRIPPER_OPEN_Q - GRIPPER_CLOSED_Q), 0.0, 1.0))
+    return min(max(float((q - GRIPPER_CLOSED_Q) / (GRIPPER_OPEN_Q - GRIPPER_CLOSED_Q)), 0.0), 1.0)
 
 
 @dataclass(frozen=True)
