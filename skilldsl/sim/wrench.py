@@ -35,15 +35,17 @@ class WrenchSensor:
         self.arm = arm
         self.force_noise, self.torque_noise = float(force_noise), float(torque_noise)
         self.rng = rng or np.random.default_rng(0)
-        self._links = arm.tool_links()
-        self._gravity = np.array([0.0, 0.0, -arm.world.config.gravity])
+        self._links = arm.tool_links()          # the flange link first
+        # The arm's links keep their masses: the tool's weight is a constant.
+        self._weights = arm.link_masses(self._links)[:, None] * np.array([0.0, 0.0, -arm.world.config.gravity])
+        self._weight = self._weights.sum(axis=0)
 
     def tool_load(self) -> tuple[np.ndarray, np.ndarray]:
         """Weight of the tool [N] and its torque about the flange origin [N m], base frame."""
-        masses, coms = self.arm.link_masses_and_coms(self._links)
-        origin = self.arm.flange_pose().position
-        weights = masses[:, None] * self._gravity
-        return weights.sum(axis=0), np.cross(coms - origin, weights).sum(axis=0)
+        return self._load(self.arm.link_coms(self._links), self.arm.flange_pose().position)
+
+    def _load(self, coms: np.ndarray, origin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return self._weight, _cross(coms - origin, self._weights).sum(axis=0)
 
     def read_noiseless(self) -> np.ndarray:
         """Compensated external wrench [N, N m] without noise."""
@@ -51,9 +53,9 @@ class WrenchSensor:
         rotation = flange.rotation.as_matrix()
         reaction = self.arm.flange_reaction()
         support = rotation @ reaction[:3]
-        base_com = self.arm.link_masses_and_coms([self.arm.joints.flange_link])[1][0]
-        support_torque = rotation @ reaction[3:] + np.cross(base_com - flange.position, support)
-        weight, weight_torque = self.tool_load()
+        coms = self.arm.link_coms(self._links)
+        support_torque = rotation @ reaction[3:] + _cross(coms[0] - flange.position, support)
+        weight, weight_torque = self._load(coms, flange.position)
         force = -support - weight
         torque = -support_torque - weight_torque
         return np.concatenate([force, torque])
@@ -63,3 +65,11 @@ class WrenchSensor:
         noise = np.concatenate([self.rng.normal(0.0, self.force_noise, 3),
                                 self.rng.normal(0.0, self.torque_noise, 3)])
         return self.read_noiseless() + noise
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.cross`` of 3-vectors (broadcasting over leading axes) with the same products and differences,
+    without its axis handling, which costs more than the arithmetic on the sensor's few vectors."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)

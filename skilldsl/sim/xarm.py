@@ -55,6 +55,10 @@ CAMERA_IN_TCP = Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-1
 HOME_Q = np.array([0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708])
 
 
+#: Damping of the IK's Gauss-Newton polish steps (J^T (J J^T + D)^-1 e).
+_POLISH_DAMPING = 1e-4 * np.eye(6)
+
+
 def gripper_q(opening: float) -> float:
     """Gripper joint angle [rad] for an opening in [0, 1] (1 = open)."""
     opening = min(max(float(opening), 0.0), 1.0)      # np.clip's value, without its per-call cost
@@ -182,7 +186,7 @@ class XArmKinematics:
         return self._polish(q, target.position, target.quaternion)
 
     def _polish(self, q: np.ndarray, position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarray, float, float]:
-        damping = 1e-4 * np.eye(6)
+        damping = _POLISH_DAMPING
         for iteration in range(self.refinements + 1):
             error = self._pose_error(q, position, quaternion)
             pos_err, ang_err = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
@@ -333,8 +337,11 @@ class XArm:
         """Links beyond the F/T sensor: the gripper base and fingers."""
         return [self.joints.flange_link, *self.joints.gripper]
 
-    def link_masses_and_coms(self, links: list[int]) -> tuple[np.ndarray, np.ndarray]:
-        """Masses [kg] and world-frame centres of mass [m] of ``links``."""
-        masses = np.array([p.getDynamicsInfo(self.body, j, physicsClientId=self.client)[0] for j in links])
+    def link_masses(self, links: list[int]) -> np.ndarray:
+        """Masses [kg] of ``links``."""
+        return np.array([p.getDynamicsInfo(self.body, j, physicsClientId=self.client)[0] for j in links])
+
+    def link_coms(self, links: list[int]) -> np.ndarray:
+        """World-frame centres of mass [m] (N, 3) of ``links``."""
         states = p.getLinkStates(self.body, links, computeForwardKinematics=True, physicsClientId=self.client)
-        return masses, np.array([s[0] for s in states])
+        return np.array([s[0] for s in states])

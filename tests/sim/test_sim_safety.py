@@ -110,3 +110,19 @@ def test_the_paths_single_pose_query_matches_its_batch_interpolation():
         pose = path.pose(time)
         np.testing.assert_allclose(pose.position, position, atol=1e-12)
         assert angle_between_deg(pose.quaternion, quaternion) < 1e-9
+
+
+def test_the_joint_plans_servo_query_is_linear_interpolation_with_its_segments_speed():
+    from skilldsl.sim.safety import JointPlan
+
+    t = np.array([0.0, 0.04, 0.08, 0.12, 0.16])
+    q = np.random.default_rng(1).normal(size=(5, 6))
+    plan = JointPlan(t, q, trajectory=None, ik_error=(0.0, 0.0))
+    for time in np.concatenate([[0.0, 0.04, 0.1199], np.random.default_rng(2).uniform(0.0, 0.16, 30)]):
+        angles, speeds = plan.joints_at(float(time))
+        expected = [np.interp(time, t, q[:, j]) for j in range(6)]
+        np.testing.assert_allclose(angles, expected, atol=1e-12)
+        k = min(max(int(np.searchsorted(t, time, side="right")) - 1, 0), 3)
+        np.testing.assert_allclose(speeds, (q[k + 1] - q[k]) / 0.04, rtol=1e-9)
+    angles, speeds = plan.joints_at(0.2)
+    assert np.array_equal(angles, q[-1]) and not speeds.any()
