@@ -149,15 +149,10 @@ def replay(log: PhysicsLog) -> dict:
 def pour_episode(scenario: int):
     """A function running POUR_DRINK on study scenario ``scenario`` as ``skilldsl run --robot pybullet`` does
     (the models loaded beforehand); returns (status, simulated seconds)."""
-    from skilldsl.api import compile as compile_task
-    from skilldsl.api import load_task, run_task
-    from skilldsl.nodes import SkillAction
+    from skilldsl.api import run_task
     from skilldsl.sim.scene import study_scenarios
 
-    compiled = compile_task(load_task(ROOT / "tasks" / "pour_drink.task"))
-    for node in compiled.root.iterate():
-        if isinstance(node, SkillAction):
-            node.binding.encoder()                      # load (or train) the models outside the timed episode
+    compiled = compiled_with_models(ROOT / "tasks" / "pour_drink.task")
 
     def episode():
         from skilldsl.sim import PyBulletRobot
@@ -172,7 +167,27 @@ def pour_episode(scenario: int):
     return episode
 
 
+def compiled_with_models(task_path: Path):
+    """The compiled task with its skills' models loaded (or trained): outside the timed episodes, this also
+    imports what loading a model imports."""
+    from skilldsl.api import compile as compile_task
+    from skilldsl.api import load_task
+    from skilldsl.nodes import SkillAction
+
+    compiled = compile_task(load_task(task_path))
+    for node in compiled.root.iterate():
+        if isinstance(node, SkillAction):
+            node.binding.encoder()
+    return compiled
+
+
 def wipe_episode(seed: int = 0):
+    """A wiping episode as the wiping campaign runs one (compiling the task and loading its models
+    included); the first compile, outside the timed episode, imports the modules and warms the caches."""
+    import skilldsl.wiping  # noqa: F401 - registers the wiping leaves
+
+    compiled_with_models(ROOT / "tasks" / "wipe_table.task")
+
     def episode():
         from skilldsl.wiping.episode import run_wipe_task
 
@@ -183,6 +198,11 @@ def wipe_episode(seed: int = 0):
 
 
 def peg_episode(seed: int = 0):
+    """One trial of the peg-in-ring experiment (compiling included), warmed up like :func:`wipe_episode`."""
+    import skilldsl.assembly.experiment  # noqa: F401
+
+    compiled_with_models(ROOT / "tasks" / "peg_ring.task")
+
     def episode():
         from skilldsl.assembly.experiment import run_peg_ring_trials
 

@@ -91,7 +91,6 @@ class CartesianPath:
         self.t = trajectory.t - trajectory.t[0]
         self.position = trajectory.position
         self.gripper = trajectory.gripper
-        self._slerp = Slerp(self.t, Rotation.from_quat(trajectory.quaternion)) if len(self.t) > 1 else None
         self._q0 = trajectory.quaternion[0]
         self._quaternion = trajectory.quaternion
         self._times = self.t.tolist()
@@ -102,9 +101,14 @@ class CartesianPath:
         return np.column_stack([np.interp(times, self.t, self.position[:, k]) for k in range(3)])
 
     def quaternions(self, times: np.ndarray) -> np.ndarray:
-        if self._slerp is None:
+        if len(self.t) == 1:
             return np.tile(self._q0, (len(times), 1))
         return self._slerp(np.clip(times, 0.0, self.t[-1])).as_quat()
+
+    @cached_property
+    def _slerp(self) -> Slerp:
+        """scipy's interpolator, built on first use: the controller's path only asks for single poses."""
+        return Slerp(self.t, Rotation.from_quat(self._quaternion))
 
     def pose(self, time: float) -> Pose:
         """The pose at one ``time`` (the control loop's query: numpy on the two neighbouring samples, the
