@@ -268,8 +268,8 @@ def median_row(runs: list[dict]) -> dict:
     return row
 
 
-COLUMNS = ("episode", "status", "simulated", "steps", "wall", "physics", "camera", "render", "detection", "planning", "IK",
-           "urdf loading", "other", "floor wall", "floor physics", "floor commands", "floor set-up", "ratio",
+COLUMNS = ("episode", "status", "simulated", "steps", "wall", "physics", "camera", "render", "detection", "planning",
+           "IK", "urdf loading", "other", "floor wall", "floor physics", "floor commands", "floor set-up", "ratio",
            "cpu ratio", "x real time")
 
 
