@@ -68,12 +68,12 @@ class RobotDescription:
 
     def gripper_q(self, opening: float) -> float:
         """Gripper joint value for an opening in [0, 1] (1 = open)."""
-        opening = float(np.clip(opening, 0.0, 1.0))
+        opening = min(max(float(opening), 0.0), 1.0)      # np.clip's value, without its per-call cost
         return self.gripper_closed + opening * (self.gripper_open - self.gripper_closed)
 
     def gripper_opening(self, q: float) -> float:
         """Opening in [0, 1] for a gripper joint value."""
-        return float(np.clip((q - self.gripper_closed) / (self.gripper_open - self.gripper_closed), 0.0, 1.0))
+        return min(max(float((q - self.gripper_closed) / (self.gripper_open - self.gripper_closed)), 0.0), 1.0)
 
     def gripper_range(self) -> tuple[float, float]:
         """(low, high) of the gripper joint values: (open, closed)."""

@@ -18,13 +18,15 @@ runs. A diverging rollout (a learned policy that wanders off) is therefore refus
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos import Trajectory
-from skilldsl.geometry import Pose, slerp
+from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, rotation_vector, slerp_rotation
 from skilldsl.robot.base import MotionRefused, check_trajectory_shape
 from skilldsl.sim.xarm import XArmKinematics
 
@@ -62,13 +64,24 @@ class JointPlan:
 
     def joints_at(self, time: float) -> tuple[np.ndarray, np.ndarray]:
         """Linearly interpolated joint angles [rad] and the segment's joint speeds [rad/s] at ``time``."""
-        if time >= self.t[-1] or len(self.t) == 1:
+        times = self._times
+        if time >= times[-1] or len(times) == 1:
             return self.q[-1], np.zeros(6)
-        k = int(np.clip(np.searchsorted(self.t, time, side="right") - 1, 0, len(self.t) - 2))
-        span = self.t[k + 1] - self.t[k]
-        s = (time - self.t[k]) / span
-        velocity = (self.q[k + 1] - self.q[k]) / span
-        return self.q[k] + s * (self.q[k + 1] - self.q[k]), velocity
+        k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
+        span = times[k + 1] - times[k]
+        s = (time - times[k]) / span
+        step = self._steps[k]
+        return self.q[k] + s * step, step / span
+
+    # The servo loop asks for the joints at every physics step: plain floats and per-segment differences
+    # (the same arithmetic as on the arrays) spare numpy's per-call overhead.
+    @cached_property
+    def _times(self) -> list[float]:
+        return self.t.tolist()
+
+    @cached_property
+    def _steps(self) -> np.ndarray:
+        return np.diff(self.q, axis=0)
 
 
 class CartesianPath:
@@ -78,29 +91,45 @@ class CartesianPath:
         self.t = trajectory.t - trajectory.t[0]
         self.position = trajectory.position
         self.gripper = trajectory.gripper
-        self._slerp = Slerp(self.t, Rotation.from_quat(trajectory.quaternion)) if len(self.t) > 1 else None
         self._q0 = trajectory.quaternion[0]
         self._quaternion = trajectory.quaternion
+        self._times = self.t.tolist()
+        self._rotations: dict[int, np.ndarray] = {}
 
     def positions(self, times: np.ndarray) -> np.ndarray:
         times = np.clip(times, 0.0, self.t[-1])
         return np.column_stack([np.interp(times, self.t, self.position[:, k]) for k in range(3)])
 
     def quaternions(self, times: np.ndarray) -> np.ndarray:
-        if self._slerp is None:
+        if len(self.t) == 1:
             return np.tile(self._q0, (len(times), 1))
         return self._slerp(np.clip(times, 0.0, self.t[-1])).as_quat()
+
+    @cached_property
+    def _slerp(self) -> Slerp:
+        """scipy's interpolator, built on first use: the controller's path only asks for single poses."""
+        return Slerp(self.t, Rotation.from_quat(self._quaternion))
 
     def pose(self, time: float) -> Pose:
         """The pose at one ``time`` (the control loop's query: numpy on the two neighbouring samples, the
         same interpolation as :meth:`positions` and :meth:`quaternions` without scipy's per-call cost)."""
-        time = min(max(float(time), 0.0), float(self.t[-1]))
-        k = int(np.clip(np.searchsorted(self.t, time, side="right") - 1, 0, max(len(self.t) - 2, 0)))
-        if len(self.t) == 1:
+        times = self._times
+        time = min(max(float(time), 0.0), times[-1])
+        if len(times) == 1:
             return Pose(self.position[0], self._q0)
-        fraction = (time - self.t[k]) / (self.t[k + 1] - self.t[k])
+        k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
+        fraction = (time - times[k]) / (times[k + 1] - times[k])
         position = self.position[k] + fraction * (self.position[k + 1] - self.position[k])
-        return Pose(position, slerp(self._quaternion[k], self._quaternion[k + 1], fraction))
+        return Pose(position, slerp_rotation(self._quaternion[k], self._segment_rotation(k), fraction))
+
+    def _segment_rotation(self, k: int) -> np.ndarray:
+        """Rotation vector from sample ``k`` to ``k + 1`` in sample ``k``'s frame (cached: the control loop
+        interpolates within one segment many times)."""
+        rotation = self._rotations.get(k)
+        if rotation is None:
+            q0, q1 = self._quaternion[k], self._quaternion[k + 1]
+            rotation = self._rotations[k] = rotation_vector(quaternion_multiply(quaternion_conjugate(q0), q1))
+        return rotation
 
     def gripper_at(self, time: float) -> float:
         return float(np.interp(time, self.t, self.gripper))

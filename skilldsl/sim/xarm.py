@@ -42,6 +42,10 @@ CAMERA_IN_TCP = XARM6.camera_mount
 HOME_Q = XARM6.home_q
 
 
+#: Damping of the IK's Gauss-Newton polish steps (J^T (J J^T + D)^-1 e).
+_POLISH_DAMPING = 1e-4 * np.eye(6)
+
+
 def gripper_q(opening: float) -> float:
     """The xArm6's gripper joint angle [rad] for an opening in [0, 1] (1 = open)."""
     return XARM6.gripper_q(opening)
@@ -114,9 +118,13 @@ class XArmKinematics:
         tcp_offset = description.tcp_offset if tcp_offset is None else tcp_offset
         self.client = p.connect(p.DIRECT)
         p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
+        # Kinematics needs neither meshes nor collision shapes (inertias and link frames come from the URDF's
+        # own tags): without them the load takes ~0.03 s instead of ~0.35 s, and IK, FK and Jacobians are
+        # bit-identical.
         with quiet_stderr():
             self.body = p.loadURDF(description.urdf, description.base.position.tolist(),
                                    description.base.quaternion.tolist(), useFixedBase=True,
+                                   flags=p.URDF_IGNORE_VISUAL_SHAPES | p.URDF_IGNORE_COLLISION_SHAPES,
                                    physicsClientId=self.client)
         self.joints = JointInfo.discover(self.body, self.client, description)
         self.tcp_offset = tcp_offset
@@ -132,6 +140,8 @@ class XArmKinematics:
         self._ranges = self._upper - self._lower
         self._rest = np.zeros(n)
         self._rest[self._arm_slots] = self.rest_q
+        self._null_space = {"lowerLimits": self._lower.tolist(), "upperLimits": self._upper.tolist(),
+                            "jointRanges": self._ranges.tolist(), "restPoses": self._rest.tolist()}
         dyn = p.getDynamicsInfo(self.body, self.joints.flange_link, physicsClientId=self.client)
         inertial = Pose(dyn[3], dyn[4])    # link inertial frame in the link frame
         self._tcp_in_com = (inertial.inverse() * tcp_offset).position.tolist()
@@ -163,15 +173,14 @@ class XArmKinematics:
         current = self._rest.copy()
         current[self._arm_slots] = seed
         solution = p.calculateInverseKinematics(
-            self.body, self.joints.flange_link, flange_p.tolist(), flange_q.tolist(),
-            lowerLimits=self._lower.tolist(), upperLimits=self._upper.tolist(), jointRanges=self._ranges.tolist(),
-            restPoses=self._rest.tolist(), currentPositions=current.tolist(), maxNumIterations=self.max_iterations,
-            residualThreshold=1e-7, physicsClientId=self.client)
+            self.body, self.joints.flange_link, flange_p.tolist(), flange_q.tolist(), **self._null_space,
+            currentPositions=current.tolist(), maxNumIterations=self.max_iterations, residualThreshold=1e-7,
+            physicsClientId=self.client)
         q = np.clip(np.asarray(solution)[self._arm_slots], self.joints.lower, self.joints.upper)
         return self._polish(q, target.position, target.quaternion)
 
     def _polish(self, q: np.ndarray, position: np.ndarray, quaternion: np.ndarray) -> tuple[np.ndarray, float, float]:
-        damping = 1e-4 * np.eye(6)     # of the 6 x 6 task-space system J J^T, whatever the arm's joints
+        damping = _POLISH_DAMPING     # of the 6 x 6 task-space system J J^T, whatever the arm's joints
         for iteration in range(self.refinements + 1):
             error = self._pose_error(q, position, quaternion)
             pos_err, ang_err = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
@@ -235,9 +244,15 @@ class XArm:
         self.joints = JointInfo.discover(self.body, self.client, description)
         self._dof = len(self.joints.arm)
         self._all = list(self.joints.arm) + list(self.joints.gripper)
+        self._motor_settings = {"forces": (self.joints.max_effort * description.effort_margin).tolist(),
+                                "positionGains": [self.gains.kp] * self._dof,
+                                "velocityGains": [self.gains.kd] * self._dof}
+        self._gripper_forces = [self.gains.gripper_force] * len(self.joints.gripper)
         for j in self.joints.finger_links:
             p.changeDynamics(self.body, j, lateralFriction=self.gains.finger_friction, spinningFriction=0.002,
                              frictionAnchor=True, physicsClientId=self.client)
+        for j in self.joints.gripper:     # the speed limit of the gripper motors (a joint setting, set once)
+            p.changeDynamics(self.body, j, maxJointVelocity=self.gains.gripper_speed, physicsClientId=self.client)
         p.enableJointForceTorqueSensor(self.body, self.joints.flange_joint, True, physicsClientId=self.client)
         self.reset(q0, description.gripper_open)
 
@@ -273,11 +288,9 @@ class XArm:
     # -- commands ------------------------------------------------------------------------------------------
     def command_arm(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         """Joint position targets [rad] (with optional feed-forward speeds [rad/s]) for the arm motors."""
-        qd = np.zeros(self._dof) if qd is None else qd
         p.setJointMotorControlArray(
             self.body, self.joints.arm, p.POSITION_CONTROL, targetPositions=q.tolist(),
-            targetVelocities=qd.tolist(), forces=(self.joints.max_effort * self.description.effort_margin).tolist(),
-            positionGains=[self.gains.kp] * self._dof, velocityGains=[self.gains.kd] * self._dof,
+            targetVelocities=[0.0] * self._dof if qd is None else qd.tolist(), **self._motor_settings,
             physicsClientId=self.client,
         )
 
@@ -298,13 +311,10 @@ class XArm:
 
     def command_gripper_joints(self, targets: list[float]) -> None:
         """Target angles [rad] of the six gripper joints (drive + mimics), at the gripper force and speed."""
-        n = len(self.joints.gripper)
         p.setJointMotorControlArray(
             self.body, self.joints.gripper, p.POSITION_CONTROL, targetPositions=list(targets),
-            forces=[self.gains.gripper_force] * n, physicsClientId=self.client,
+            forces=self._gripper_forces, physicsClientId=self.client,
         )
-        for j in self.joints.gripper:
-            p.changeDynamics(self.body, j, maxJointVelocity=self.gains.gripper_speed, physicsClientId=self.client)
 
     # -- sensing -------------------------------------------------------------------------------------------
     def finger_contacts(self) -> tuple[set[int], set[int]]:
@@ -329,8 +339,11 @@ class XArm:
         """Links beyond the F/T sensor: the gripper base and fingers."""
         return [self.joints.flange_link, *self.joints.gripper]
 
-    def link_masses_and_coms(self, links: list[int]) -> tuple[np.ndarray, np.ndarray]:
-        """Masses [kg] and world-frame centres of mass [m] of ``links``."""
-        masses = np.array([p.getDynamicsInfo(self.body, j, physicsClientId=self.client)[0] for j in links])
+    def link_masses(self, links: list[int]) -> np.ndarray:
+        """Masses [kg] of ``links``."""
+        return np.array([p.getDynamicsInfo(self.body, j, physicsClientId=self.client)[0] for j in links])
+
+    def link_coms(self, links: list[int]) -> np.ndarray:
+        """World-frame centres of mass [m] (N, 3) of ``links``."""
         states = p.getLinkStates(self.body, links, computeForwardKinematics=True, physicsClientId=self.client)
-        return masses, np.array([s[0] for s in states])
+        return np.array([s[0] for s in states])
