@@ -27,7 +27,7 @@ from typing import Any
 import py_trees
 
 from skilldsl import nodes
-from skilldsl.compiler_leaves import _NOT_LITERAL, LeafCompiler, _literal
+from skilldsl.compiler_leaves import _NOT_LITERAL, LeafCompiler, _literal, hook_label
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
@@ -231,6 +231,18 @@ class Compiler(LeafCompiler):
         if node is None:  # only in an invalid tree: reported by validation already
             self.reporter.error("missing child", None)
             return py_trees.behaviours.Failure("missing")
+        behaviour = self._plain_node(node)
+        return self._hooked(node, behaviour) if node.hooks else behaviour
+
+    def _hooked(self, node: ast.TreeNode, behaviour) -> nodes.Hooked:
+        """``behaviour`` under its pre-conditions and post-actions (see :mod:`skilldsl.nodes.hooks`)."""
+        pre = {h.kind: self.value(h.condition) for h in node.hooks if h.condition is not None}
+        post = {h.kind: [(o.name, self.value(o.value)) for o in h.assignments] for h in node.hooks
+                if h.condition is None}
+        label = "; ".join(hook_label(h, self.shown_arguments()) for h in node.hooks)
+        return nodes.Hooked(label, behaviour, pre, post, source=str(node.span) if node.span else None)
+
+    def _plain_node(self, node: ast.TreeNode) -> py_trees.behaviour.Behaviour:
         method = getattr(self, "_" + type(node).__name__.lower(), None)
         extension = EXTENSIONS.get(type(node))
         if extension is not None:
@@ -248,8 +260,11 @@ class Compiler(LeafCompiler):
                                             children=self.children(node))
 
     def _fallback(self, node: ast.Fallback):
-        return py_trees.composites.Selector(node.name or "fallback", memory=node.memory,
-                                            children=self.children(node))
+        children = self.children(node)
+        for child in children:  # a skipped child lets the fallback try the next one
+            if isinstance(child, nodes.Hooked):
+                child.skip_status = py_trees.common.Status.FAILURE
+        return py_trees.composites.Selector(node.name or "fallback", memory=node.memory, children=children)
 
     def _parallel(self, node: ast.Parallel):
         name, children = node.name or "parallel", self.children(node)

@@ -18,6 +18,7 @@ from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.constants import NOT_LITERAL as _NOT_LITERAL
 from skilldsl.lang.constants import literal as _literal
+from skilldsl.lang.format import format_expr
 from skilldsl.nodes.context import Value
 
 #: per-call skill parameters every skill accepts (the encoder's own generate_params come on top)
@@ -159,31 +160,11 @@ def _degrees(value: Value) -> Value:
 def _describe(expr: ast.Expr, shown: dict[str, str] | None = None) -> str:
     """A short label of a condition for displays and traces: ``marker_visible(box)``, ``bb.done``.
     ``shown`` gives the text of names known when compiling (a subtree's arguments)."""
-    shown = shown or {}
+    return format_expr(expr, short=True, names=shown)
 
-    def text(e: ast.Expr) -> str:
-        return _describe(e, shown)
 
-    if isinstance(expr, ast.Call):
-        return f"{expr.function}({', '.join(text(a) for a in expr.args)})"
-    if isinstance(expr, ast.Name):
-        return shown.get(expr.name, expr.name)
-    if isinstance(expr, ast.Blackboard):
-        return f"bb.{expr.name}"
-    if isinstance(expr, ast.Number):
-        return f"{expr.value:g}{' ' + expr.unit if expr.unit else ''}"
-    if isinstance(expr, ast.Bool):
-        return "true" if expr.value else "false"
-    if isinstance(expr, ast.String):
-        return repr(expr.value)
-    if isinstance(expr, ast.Unary):
-        return f"{expr.op}{' ' if expr.op == 'not' else ''}{text(expr.operand)}"
-    if isinstance(expr, ast.Binary):
-        return f"{text(expr.left)} {expr.op} {text(expr.right)}"
-    if isinstance(expr, ast.Conditional):
-        return f"{text(expr.then)} if {text(expr.condition)} else {text(expr.otherwise)}"
-    if isinstance(expr, ast.Attribute):
-        return f"{text(expr.receiver)}.{expr.name}"
-    if isinstance(expr, ast.Method):
-        return f"{text(expr.receiver)}.{expr.method}(...)"
-    return "condition"
+def hook_label(hook: ast.Hook, shown: dict[str, str] | None = None) -> str:
+    """The label of a pre-condition or post-action: ``skip_if bb.done``, ``on_success bb.n``."""
+    if hook.condition is not None:
+        return f"{hook.kind} {_describe(hook.condition, shown)}"
+    return f"{hook.kind} " + ", ".join(f"bb.{o.name}" for o in hook.assignments)

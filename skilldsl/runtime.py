@@ -96,6 +96,8 @@ class _Recorder(py_trees.visitors.VisitorBase):
         self.nodes = {node.id: node for node in root.iterate()}
         self.last = {node: Status.INVALID for node in self.nodes.values()}  # keyed by node: hashing is cheap
         self.actions = {node for node in self.nodes.values() if isinstance(node, Leaf) and node.kind != "condition"}
+        #: nodes whose trace status may differ from their py_trees status (SKIPPED: skilldsl.nodes.hooks)
+        self.reporting = {node for node in self.nodes.values() if hasattr(type(node), "trace_status")}
         self.order = {node: index for index, node in enumerate(self.nodes.values())}  # children before parents
         self.stopped: list[py_trees.behaviour.Behaviour] = []  # nodes stopped since the last finalise
         self._own_stops = {node: node.__dict__.get("stop") for node in self.nodes.values()}
@@ -114,6 +116,8 @@ class _Recorder(py_trees.visitors.VisitorBase):
 
     def run(self, node: py_trees.behaviour.Behaviour) -> None:
         before, after = self.last[node], node.status
+        if node in self.reporting:
+            after = node.trace_status
         is_action = node in self.actions
         if after is before and not is_action:  # the common case in a reactive tree: nothing to record
             return
@@ -156,17 +160,18 @@ class _Recorder(py_trees.visitors.VisitorBase):
         self.stopped.clear()
         for node in stopped:
             node_id = node.id
-            if node.status == self.last[node]:
+            now = node.trace_status if node in self.reporting else node.status
+            if now == self.last[node]:
                 continue
             before = self.last[node]
-            self.status_event(node, before, node.status)
-            if before == Status.RUNNING and node.status == Status.INVALID:
+            self.status_event(node, before, now)
+            if before == Status.RUNNING and now == Status.INVALID:
                 reason = self.halt_reason or _halt_reason(node)
                 self.sink({"event": "halted", "t": self.now, "tick": self.tick, "node": self.paths[node_id],
                            "reason": reason})
                 if isinstance(node, Leaf) and node.kind != "condition":
                     self.outcome(node, "HALTED", reason)
-            self.last[node] = node.status
+            self.last[node] = now
 
     def status_event(self, node, before: Status, after: Status) -> None:
         event = {"event": "status", "t": self.now, "tick": self.tick, "node": self.paths[node.id],

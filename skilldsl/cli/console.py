@@ -19,7 +19,8 @@ LOGGER = "skilldsl"
 _CODES = {"red": "31", "green": "32", "yellow": "33", "cyan": "36", "bold": "1", "bold red": "1;31",
           "bold yellow": "1;33"}
 #: Colour of each node status printed by ``run``.
-STATUS_STYLES = {"SUCCESS": "green", "FAILURE": "bold red", "RUNNING": "yellow", "INVALID": "yellow"}
+STATUS_STYLES = {"SUCCESS": "green", "FAILURE": "bold red", "RUNNING": "yellow", "INVALID": "yellow",
+                 "SKIPPED": "cyan"}
 _SEVERITY = re.compile(r"(?m)^(?P<location>\S[^\n]*?: )?(?P<severity>error|warning)(?P<colon>:)")
 _SEVERITY_STYLES = {"error": "bold red", "warning": "bold yellow"}
 

@@ -228,9 +228,42 @@ class Option(Node):
 # ------------------------------------------------------------------------------------------ tree nodes
 
 
+#: Pre-conditions any node may carry, in the order they are checked when the node starts (BehaviorTree.CPP's
+#: ``_failureIf``, ``_successIf``, ``_skipIf``, ``_while``); ``while`` is also checked while it runs.
+PRE_CONDITIONS = ("failure_if", "success_if", "skip_if", "while")
+#: Post-actions any node may carry (BehaviorTree.CPP's ``_onSuccess``, ``_onFailure``, ``_onHalted``, ``_post``).
+POST_ACTIONS = ("on_success", "on_failure", "on_halted", "post")
+HOOK_KINDS = (*PRE_CONDITIONS, *POST_ACTIONS)
+#: What each pre-condition and post-action does (editors show it).
+HOOK_DOCS = {
+    "failure_if": "When the node starts: FAILURE without running it if the condition is true.",
+    "success_if": "When the node starts: SUCCESS without running it if the condition is true.",
+    "skip_if": "When the node starts: skipped (SKIPPED in the trace) if the condition is true.",
+    "while": "Skipped if the condition is false when the node starts; halted and skipped when it turns false "
+             "while the node runs.",
+    "on_success": "Blackboard assignments made when the node ends with SUCCESS.",
+    "on_failure": "Blackboard assignments made when the node ends with FAILURE.",
+    "on_halted": "Blackboard assignments made when the node is halted while RUNNING.",
+    "post": "Blackboard assignments made when the node ends (SUCCESS or FAILURE), after on_success/on_failure.",
+}
+
+
+@dataclass(frozen=True)
+class Hook(Node):
+    """A pre-condition (``kind`` in :data:`PRE_CONDITIONS`, with a boolean ``condition``) or a post-action
+    (``kind`` in :data:`POST_ACTIONS`, with blackboard ``assignments`` made in order) of a tree node."""
+
+    kind: str
+    condition: Expr | None = None
+    assignments: tuple[Option, ...] = ()
+
+
 @dataclass(frozen=True)
 class TreeNode(Node):
-    """Base of behaviour-tree nodes."""
+    """Base of behaviour-tree nodes. ``hooks`` are its pre-conditions and post-actions, in the order of
+    :data:`HOOK_KINDS` (keyword-only: every node kind has them)."""
+
+    hooks: tuple[Hook, ...] = field(default=(), kw_only=True)
 
 
 @dataclass(frozen=True)

@@ -8,9 +8,10 @@ and types are checked afterwards by :mod:`skilldsl.lang.validate`.
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import NODE_KINDS, NODE_OPTIONS, build_node
+from skilldsl.lang.build_nodes import NODE_KINDS, NODE_OPTIONS, build_hooks, build_node
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import parse_expression
 from skilldsl.lang.raw import RawList, RawMap, RawScalar, span_of
@@ -291,7 +292,8 @@ class Builder:
         if len(kinds) > 1:
             self.r.error(f"a node has one kind, found '{kinds[0].key}' and '{kinds[1].key}'", kinds[1].key_span)
         kind = kinds[0]
-        options = {e.key: e for e in raw.entries if e is not kind}
+        hooks = {e.key: e for e in raw.entries if e is not kind and e.key.startswith("_")}
+        options = {e.key: e for e in raw.entries if e is not kind and e.key not in hooks}
         allowed = NODE_OPTIONS[kind.key]
         if "*" not in allowed:
             for key, e in options.items():
@@ -302,7 +304,8 @@ class Builder:
             if e is not kind and e.key in seen:
                 self.r.error(f"duplicate option '{e.key}'", e.key_span)
             seen.add(e.key)
-        return build_node(self, kind, options, raw.span, depth)
+        node = build_node(self, kind, options, raw.span, depth)
+        return replace(node, hooks=build_hooks(self, hooks)) if hooks and node is not None else node
 
 
 def build_task(doc, reporter: Reporter, path: str) -> ast.Task | None:

@@ -26,11 +26,54 @@ NODE_OPTIONS = {
     "subtree": ("*",),
 }
 _CALL_FIELDS = ("goal", "start")
+#: Options every node kind accepts: its pre-conditions and post-actions, YAML key -> hook kind. The leading
+#: underscore (BehaviorTree.CPP's ``_skipIf`` ...) keeps them apart from call arguments.
+HOOK_OPTIONS = {f"_{kind}": kind for kind in ast.HOOK_KINDS}
 
 
 def build_node(b, kind: Entry, options: dict[str, Entry], span, depth: int) -> ast.TreeNode | None:
     """Build the node whose kind entry is ``kind``; ``b`` is the :class:`~skilldsl.lang.build.Builder`."""
     return _BUILDERS[kind.key](b, kind, options, span, depth)
+
+
+def build_hooks(b, entries: dict[str, Entry]) -> tuple[ast.Hook, ...]:
+    """The pre-conditions and post-actions written as ``_skip_if: ...`` (``@skip_if(...)``) on a node, in the
+    order of :data:`ast.HOOK_KINDS`; unknown ones are reported."""
+    hooks = []
+    for key, e in entries.items():
+        kind = HOOK_OPTIONS.get(key)
+        if kind is None:
+            b.r.unknown("pre- or post-condition", key, e.key_span, HOOK_OPTIONS)
+        elif kind in ast.PRE_CONDITIONS:
+            hooks.append(_pre_condition(b, kind, e))
+        else:
+            hooks.append(_post_action(b, kind, e))
+    return tuple(sorted((h for h in hooks if h is not None), key=lambda h: ast.HOOK_KINDS.index(h.kind)))
+
+
+def _pre_condition(b, kind: str, e: Entry) -> ast.Hook | None:
+    if isinstance(e.value, RawMap):
+        b.r.error(f"{kind} takes a condition, not assignments", span_of(e.value), f"@{kind}(bb.done)")
+        return None
+    if _none(e.value):
+        b.r.error(f"{kind} needs a condition", e.key_span)
+        return None
+    condition = b.expr(e.value, f"the condition of {kind}")
+    return ast.Hook(kind, condition, span=e.key_span) if condition is not None else None
+
+
+def _post_action(b, kind: str, e: Entry) -> ast.Hook | None:
+    if not isinstance(e.value, RawMap) or not e.value.entries:
+        b.r.error(f"{kind} takes blackboard assignments", span_of(e.value) or e.key_span,
+                  f"@{kind}(bb.done = true) in a .task file, {{_{kind}: {{done: true}}}} in YAML")
+        return None
+    assignments = []
+    for entry in e.value.entries:
+        if b.valid_key(entry, "a blackboard variable"):
+            value = b.expr(entry.value, f"the value of bb.{entry.key}")
+            if value is not None:
+                assignments.append(ast.Option(entry.key, value, span=entry.key_span))
+    return ast.Hook(kind, assignments=tuple(assignments), span=e.key_span) if assignments else None
 
 
 def _none(raw) -> bool:

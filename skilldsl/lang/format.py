@@ -52,54 +52,64 @@ def _negative(value) -> bool:
     return str(value).startswith("-")
 
 
-def format_expr(e: ast.Expr) -> str:
-    """Source text of expression ``e`` (the same in both syntaxes)."""
-    if isinstance(e, ast.Number):
-        return _number(e.value) + (f" {e.unit}" if e.unit else "")
-    if isinstance(e, ast.String):
-        return quote(e.value)
-    if isinstance(e, ast.Bool):
-        return "true" if e.value else "false"
-    if isinstance(e, ast.Name):
-        return e.name
-    if isinstance(e, ast.Blackboard):
-        return f"bb.{e.name}"
-    if isinstance(e, ast.Vector):
-        return "(" + ", ".join(format_expr(i) for i in e.items) + ")"
-    if isinstance(e, ast.ListExpr):
-        return "[" + ", ".join(format_expr(i) for i in e.items) + "]"
-    if isinstance(e, ast.Call):
-        return f"{e.function}(" + ", ".join(format_expr(a) for a in e.args) + ")"
-    if isinstance(e, ast.Method):
-        args = ", ".join(format_expr(a) for a in e.args)
-        return f"{_receiver(e.receiver)}.{e.method}({args})"
-    if isinstance(e, ast.Attribute):
-        return f"{_receiver(e.receiver)}.{e.name}"
-    if isinstance(e, ast.Unary):
-        if e.op == "not":
-            return "not " + _wrap(e.operand, _NOT)
-        operand = e.operand
-        # "-3" would read back as the literal -3: keep an explicit negation of a literal in parentheses.
-        if isinstance(operand, ast.Number) and not _negative(operand.value):
-            return f"-({format_expr(operand)})"
-        return "-" + _wrap(operand, _UNARY)
-    if isinstance(e, ast.Conditional):  # the branches are or-expressions; else-branches chain
-        return f"{_wrap(e.then, 1)} if {_wrap(e.condition, 1)} else {_wrap(e.otherwise, 0)}"
-    if isinstance(e, ast.Binary):
-        level = _BINARY_LEVEL[e.op]
-        left_min, right_min = (level, level + 1) if level != _COMPARE else (level + 1, level + 1)
-        return f"{_wrap(e.left, left_min)} {e.op} {_wrap(e.right, right_min)}"
-    raise TypeError(f"not an expression: {e!r}")
+def format_expr(e: ast.Expr, short: bool = False, names: dict[str, str] | None = None) -> str:
+    """Source text of expression ``e`` (the same in both syntaxes). ``short`` abbreviates it for a node's
+    label (numbers to 6 significant digits, method arguments to ``...``); ``names`` replaces names by text
+    known when compiling (a subtree's arguments: ``m`` -> ``box``)."""
+    return _Printer(short, names or {}).text(e)
 
 
-def _wrap(e: ast.Expr, minimum: int) -> str:
-    text = format_expr(e)
-    return text if _level(e) >= minimum else f"({text})"
+class _Printer:
+    def __init__(self, short: bool, names: dict[str, str]):
+        self.short, self.names = short, names
 
+    def text(self, e: ast.Expr) -> str:
+        text = self.text
+        if isinstance(e, ast.Number):
+            number = f"{e.value:g}" if self.short else _number(e.value)
+            return number + (f" {e.unit}" if e.unit else "")
+        if isinstance(e, ast.String):
+            return quote(e.value)
+        if isinstance(e, ast.Bool):
+            return "true" if e.value else "false"
+        if isinstance(e, ast.Name):
+            return self.names.get(e.name, e.name)
+        if isinstance(e, ast.Blackboard):
+            return f"bb.{e.name}"
+        if isinstance(e, ast.Vector):
+            return "(" + ", ".join(text(i) for i in e.items) + ")"
+        if isinstance(e, ast.ListExpr):
+            return "[" + ", ".join(text(i) for i in e.items) + "]"
+        if isinstance(e, ast.Call):
+            return f"{e.function}(" + ", ".join(text(a) for a in e.args) + ")"
+        if isinstance(e, ast.Method):
+            args = "..." if self.short and e.args else ", ".join(text(a) for a in e.args)
+            return f"{self.receiver(e.receiver)}.{e.method}({args})"
+        if isinstance(e, ast.Attribute):
+            return f"{self.receiver(e.receiver)}.{e.name}"
+        if isinstance(e, ast.Unary):
+            if e.op == "not":
+                return "not " + self.wrap(e.operand, _NOT)
+            operand = e.operand
+            # "-3" would read back as the literal -3: keep an explicit negation of a literal in parentheses.
+            if isinstance(operand, ast.Number) and not _negative(operand.value):
+                return f"-({text(operand)})"
+            return "-" + self.wrap(operand, _UNARY)
+        if isinstance(e, ast.Conditional):  # the branches are or-expressions; else-branches chain
+            return f"{self.wrap(e.then, 1)} if {self.wrap(e.condition, 1)} else {self.wrap(e.otherwise, 0)}"
+        if isinstance(e, ast.Binary):
+            level = _BINARY_LEVEL[e.op]
+            left_min, right_min = (level, level + 1) if level != _COMPARE else (level + 1, level + 1)
+            return f"{self.wrap(e.left, left_min)} {e.op} {self.wrap(e.right, right_min)}"
+        raise TypeError(f"not an expression: {e!r}")
 
-def _receiver(e: ast.Expr) -> str:
-    text = format_expr(e)
-    return f"({text})" if _level(e) < _POSTFIX or isinstance(e, ast.Number) else text
+    def wrap(self, e: ast.Expr, minimum: int) -> str:
+        text = self.text(e)
+        return text if _level(e) >= minimum else f"({text})"
+
+    def receiver(self, e: ast.Expr) -> str:
+        text = self.text(e)
+        return f"({text})" if _level(e) < _POSTFIX or isinstance(e, ast.Number) else text
 
 
 # -------------------------------------------------------------------------------------- .task text
@@ -171,6 +181,26 @@ def _block(head: str, nodes, depth: int) -> list[str]:
 
 
 def _node(n: ast.TreeNode, depth: int) -> list[str]:
+    lines = _plain_node(n, depth)
+    if n.hooks:
+        lines.insert(0, INDENT * depth + " ".join(map(format_hook, n.hooks)))
+    return lines
+
+
+def format_hook(hook: ast.Hook) -> str:
+    """``@skip_if(bb.done)``, ``@on_success(bb.n = bb.n + 1)``: a pre-condition or post-action in .task text."""
+    if hook.condition is not None:
+        return f"@{hook.kind}({format_expr(hook.condition)})"
+    return f"@{hook.kind}(" + ", ".join(f"bb.{o.name} = {format_expr(o.value)}" for o in hook.assignments) + ")"
+
+
+def yaml_hooks(n: ast.TreeNode) -> dict:
+    """The YAML entries of a node's pre-conditions and post-actions (``_skip_if: bb.done``)."""
+    return {f"_{h.kind}": yaml_expr(h.condition) if h.condition is not None
+            else {o.name: yaml_expr(o.value) for o in h.assignments} for h in n.hooks}
+
+
+def _plain_node(n: ast.TreeNode, depth: int) -> list[str]:
     pad = INDENT * depth
     label = f" {quote(n.name)}" if isinstance(n, ast.Composite) and n.name is not None else ""
     if isinstance(n, ast.Sequence | ast.Fallback):

@@ -6,7 +6,15 @@ from skilldsl.lang import ast
 
 
 def yaml_node(n: ast.TreeNode) -> dict:
-    """A tree node as a YAML mapping: its kind key first (holding the main argument), then options."""
+    """A tree node as a YAML mapping: its kind key first (holding the main argument), then options, then its
+    pre-conditions and post-actions."""
+    from skilldsl.lang.format import yaml_hooks
+
+    out = _plain_node(n)
+    return {**out, **yaml_hooks(n)} if n.hooks else out
+
+
+def _plain_node(n: ast.TreeNode) -> dict:
     from skilldsl.lang.format import DECORATOR_KEYWORDS, format_expr, yaml_expr
 
     def with_child(out: dict, child) -> dict:

@@ -248,6 +248,22 @@ class TaskTransformer(ExpressionTransformer):
             assignments.add(str(name), value, self.positions.token_span(name))
         return self._node(meta, "set", assignments)
 
+    def hooked_node(self, meta, children):
+        *hooks, node = children
+        if isinstance(node, RawMap):
+            for name, value, span in hooks:
+                node.add(f"_{name}", value, span)
+        return node
+
+    def hook(self, meta, children):
+        name, *values = children
+        if isinstance(values[0], tuple):  # assignments: as YAML's `_on_success: {done: true}`
+            assignments = RawMap(span=self._s(meta))
+            for key, value in values:
+                assignments.add(str(key), value, self.positions.token_span(key))
+            values = [assignments]
+        return str(name), values[0], self.positions.token_span(name)
+
     def assignment(self, meta, children):
         return children[0], children[1]
 

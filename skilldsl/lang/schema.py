@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import NODE_OPTIONS
+from skilldsl.lang.build_nodes import HOOK_OPTIONS, NODE_OPTIONS
 
 SCHEMA_PATH = Path(__file__).parents[1] / "schema" / "task.schema.json"
 IDENT = "^[A-Za-z_][A-Za-z0-9_]*$"
@@ -61,13 +61,20 @@ def _node_kind(kind: str) -> dict:
         "duration": {"$ref": "#/$defs/expr"}, "value": {"$ref": "#/$defs/expr"},
     }
     allowed = NODE_OPTIONS[kind]
-    properties = {kind: main}
-    if "*" in allowed:
-        additional = {"$ref": "#/$defs/value"}
-    else:
-        properties.update({o: options[o] for o in allowed})
-        additional = False
-    return {"type": "object", "required": [kind], "properties": properties, "additionalProperties": additional}
+    properties = {kind: main, **_hooks()}
+    if "*" in allowed:  # call arguments: any name, but a leading underscore is for the hooks alone
+        hooks = "|".join(HOOK_OPTIONS.values())
+        return {"type": "object", "required": [kind], "properties": properties,
+                "patternProperties": {f"^_(?!({hooks})$)": False},
+                "additionalProperties": {"$ref": "#/$defs/value"}}
+    properties.update({o: options[o] for o in allowed})
+    return {"type": "object", "required": [kind], "properties": properties, "additionalProperties": False}
+
+
+def _hooks() -> dict:
+    """The pre-conditions (an expression) and post-actions (assignments) every node kind accepts."""
+    return {key: {"$ref": "#/$defs/expr" if kind in ast.PRE_CONDITIONS else "#/$defs/assignments"}
+            for key, kind in HOOK_OPTIONS.items()}
 
 
 def task_schema() -> dict:
@@ -109,6 +116,7 @@ def task_schema() -> dict:
             "expr": _EXPR,
             "value": _VALUE,
             "param": param,
+            "assignments": _map({"$ref": "#/$defs/expr"}, "blackboard assignments, in order"),
             # Discriminated by the kind key with if/then, so that only the matching kind's schema descends
             # into the children (a oneOf over all kinds would validate every subtree once per kind).
             "node": {"description": "one behaviour-tree node: exactly one of the node kinds",

@@ -70,6 +70,8 @@ class TreeValidator:
         while stack:
             node = stack.pop()
             getattr(self, "_" + kind_of(node), self._leaf)(node, checker)
+            for hook in node.hooks:
+                self._hook(hook, checker)
             stack.extend(reversed([c for c in node.children_nodes() if isinstance(c, ast.TreeNode)]))
 
     def subtree_cycles(self) -> None:
@@ -193,6 +195,13 @@ class TreeValidator:
         elif self.long_running(node.condition):
             self.r.error("a guard's condition must not be a long-running action", node.condition.span)
         self._decorator(node, checker)
+
+    def _hook(self, hook: ast.Hook, checker: TypeChecker) -> None:
+        """A pre-condition is a boolean; a post-action's assignments are typed as ``set``'s."""
+        if hook.condition is not None:
+            checker.check(hook.condition, "bool", f"the condition of {hook.kind}")
+        for option in hook.assignments:
+            checker.infer(option.value)
 
     def _learn(self, node: ast.Learn, checker) -> None:
         self._decorator(node, checker)

@@ -86,6 +86,9 @@ def blackboard_keys(task: ast.Task | None) -> dict[str, ast.Span | None]:
         for node in walk(root):
             if isinstance(node, ast.SetBlackboard):
                 written.setdefault(node.key.removeprefix("bb."), node.span)
+            elif isinstance(node, ast.Hook):
+                for option in node.assignments:
+                    written.setdefault(option.name, option.span)
             elif isinstance(node, ast.Blackboard):
                 read.setdefault(node.name.removeprefix("bb."), node.span)
     return {**read, **written}

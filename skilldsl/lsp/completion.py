@@ -5,6 +5,7 @@
 - after ``skill``, ``subtree``, ``predict``/``learn``, ``action`` (``skill:`` ... in YAML): the declared
   skills, subtrees, policies, registered actions;
 - inside the parentheses of ``skill NAME(`` or ``subtree NAME(``: the call's keyword arguments;
+- after ``@``: the pre-conditions and post-actions (``skip_if``, ``on_success`` ...);
 - anywhere else: node kinds, parameters, markers, functions.
 """
 
@@ -15,9 +16,10 @@ import re
 from skilldsl.lang import ast
 from skilldsl.lang.registry import actions, conditions
 from skilldsl.lsp.analysis import Analysis
-from skilldsl.lsp.symbols import Symbol, declarations, functions, methods, node_kinds
+from skilldsl.lsp.symbols import Symbol, declarations, functions, hooks, methods, node_kinds
 
 _BLACKBOARD = re.compile(r"\bbb\.(\w*)$")
+_HOOK = re.compile(r"@(\w*)$")
 _METHOD = re.compile(r"[\w)]\.(\w*)$")
 _AFTER_KEYWORD = re.compile(r"\b(skill|subtree|predict|learn|action)(?::\s*|\s+)(\w*)$")
 _IN_CALL = re.compile(r"\b(skill|subtree)\s+(\w+)\s*\(([^()]|\([^()]*\))*$")
@@ -33,6 +35,8 @@ def complete(analysis: Analysis, line: int, column: int) -> list[Symbol]:
     task = analysis.task
     if _BLACKBOARD.search(before):
         return [s for s in declarations(task) if s.kind == "blackboard"]
+    if _HOOK.search(before):
+        return [s for s in hooks() if not s.name.startswith("_")]
     if (call := _IN_CALL.search(before)) and _ARGUMENT_NAME.search(before):
         return _call_arguments(call.group(1), call.group(2), task)
     if keyword := _AFTER_KEYWORD.search(before):

@@ -42,6 +42,18 @@ def node_kinds() -> list[Symbol]:
             for kind in NODE_KINDS]
 
 
+def hooks() -> list[Symbol]:
+    """The pre-conditions and post-actions any node may carry, under their .task names (``skip_if``) and
+    their YAML keys (``_skip_if``)."""
+    symbols = []
+    for kind in ast.HOOK_KINDS:
+        what = "pre-condition" if kind in ast.PRE_CONDITIONS else "post-action"
+        argument = "condition" if kind in ast.PRE_CONDITIONS else "bb.name = value, ..."
+        for name in (kind, f"_{kind}"):
+            symbols.append(Symbol(name, what, f"@{kind}({argument})", ast.HOOK_DOCS[kind]))
+    return symbols
+
+
 def functions() -> list[Symbol]:
     symbols = []
     for name, signatures in FUNCTIONS.items():
@@ -82,7 +94,7 @@ def declarations(task: ast.Task | None) -> list[Symbol]:
 def lookup(name: str, task: ast.Task | None) -> Symbol | None:
     """What ``name`` stands for: a declaration first (it may shadow a function), then a node kind, a
     function or a method; None when it names nothing known."""
-    for symbol in (*declarations(task), *node_kinds(), *functions(), *methods()):
+    for symbol in (*declarations(task), *node_kinds(), *hooks(), *functions(), *methods()):
         if symbol.name == name:
             return symbol
     return None

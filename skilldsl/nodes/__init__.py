@@ -25,6 +25,7 @@ from skilldsl.nodes.context import (
     constant,
 )
 from skilldsl.nodes.decorators import RobotClockDelay, RobotClockTimeout
+from skilldsl.nodes.hooks import Hooked, TraceStatus
 from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
 from skilldsl.nodes.primitives import (
     Gripper,
@@ -49,6 +50,7 @@ __all__ = [
     "ForceAbove",
     "Gripper",
     "Holding",
+    "Hooked",
     "LazyValue",
     "Leaf",
     "Look",
@@ -67,6 +69,7 @@ __all__ = [
     "SuccessOnOne",
     "SuccessOnThreshold",
     "ThresholdParallel",
+    "TraceStatus",
     "UserAction",
     "Value",
     "Wait",

@@ -171,12 +171,14 @@ class SetBlackboard(Leaf):
         super().__init__(name, source)
         self.key, self.value = key, value
         self.assignments = [(key, value), *(more or [])]
+        self.blackboard: py_trees.blackboard.Client | None = None
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
-        self.blackboard = self.attach_blackboard_client(name=self.name)
-        for key in dict(self.assignments):
-            self.blackboard.register_key(key=key, access=py_trees.common.Access.WRITE)
+        if self.blackboard is None:  # one client, however often the tree is set up (once per run)
+            self.blackboard = self.attach_blackboard_client(name=self.name)
+            for key in dict(self.assignments):
+                self.blackboard.register_key(key=key, access=py_trees.common.Access.WRITE)
 
     def update(self) -> Status:
         written = []

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from hypothesis import strategies as st
 
 from skilldsl.lang import ast as A
@@ -46,12 +48,31 @@ def _compound(children):
 exprs = st.recursive(leaf_exprs, _compound, max_leaves=12)
 
 
-def options(max_size=3):
-    return st.lists(st.tuples(names, exprs), max_size=max_size, unique_by=lambda p: p[0]).map(
+#: names of call arguments: a leading underscore marks a pre-condition or post-action instead
+argument_names = names.filter(lambda s: not s.startswith("_"))
+
+
+def options(max_size=3, keys=argument_names):
+    return st.lists(st.tuples(keys, exprs), max_size=max_size, unique_by=lambda p: p[0]).map(
         lambda pairs: tuple(A.Option(n, v) for n, v in pairs))
 
 
-leaf_nodes = st.one_of(
+def _hook(kind):
+    if kind in A.PRE_CONDITIONS:
+        return st.builds(A.Hook, st.just(kind), exprs)
+    return st.builds(A.Hook, st.just(kind), assignments=options(keys=names).filter(bool))
+
+
+hooks = st.lists(st.sampled_from(A.HOOK_KINDS), max_size=3, unique=True).flatmap(
+    lambda kinds: st.tuples(*(_hook(k) for k in sorted(kinds, key=A.HOOK_KINDS.index))))
+
+
+def _with_hooks(nodes):
+    """Nodes of ``nodes``, a third of them with pre-conditions and post-actions."""
+    return st.one_of(nodes, nodes, st.builds(lambda n, h: replace(n, hooks=h), nodes, hooks))
+
+
+leaf_nodes = _with_hooks(st.one_of(
     st.builds(A.Condition, exprs),
     st.builds(A.SkillCall, names, st.none() | exprs, st.none() | exprs, options()),
     st.builds(A.Gripper, st.sampled_from(A.GRIPPER_COMMANDS)),
@@ -63,7 +84,7 @@ leaf_nodes = st.one_of(
     st.builds(A.Predict, names),
     st.builds(A.ActionCall, names, options()),
     st.builds(A.SubtreeCall, names, options()),
-)
+))
 
 
 def _tree(children):
@@ -93,7 +114,7 @@ def _tree(children):
     )
 
 
-tree_nodes = st.recursive(leaf_nodes, _tree, max_leaves=10)
+tree_nodes = st.recursive(leaf_nodes, lambda children: _with_hooks(_tree(children)), max_leaves=10)
 
 
 def _unique(items, key=lambda x: x.name):

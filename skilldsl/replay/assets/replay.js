@@ -2,7 +2,7 @@
 // the time of the slider, which the video (when there is one) drives while it plays. Plain JS, no network.
 "use strict";
 
-const COLOURS = {SUCCESS: "#a5d6a7", FAILURE: "#ef9a9a", RUNNING: "#ffe082", INVALID: "#eeeeee"};
+const COLOURS = {SUCCESS: "#a5d6a7", FAILURE: "#ef9a9a", RUNNING: "#ffe082", SKIPPED: "#b3e5fc", INVALID: "#eeeeee"};
 const data = JSON.parse(document.getElementById("replay-data").textContent);
 const events = data.events;
 const duration = data.duration;
