@@ -174,3 +174,13 @@ def test_preempting_a_running_skill_stops_the_robot(reach):
     frozen = robot.tcp_pose()
     robot.advance(1.0)
     assert robot.tcp_pose() == frozen
+
+
+def test_set_blackboard_keeps_one_client_however_often_it_is_set_up():
+    leaf = nodes.SetBlackboard("set k", "k", nodes.constant(1))
+    tree = py_trees.trees.BehaviourTree(leaf)
+    before = len(py_trees.blackboard.Blackboard.clients)
+    for _ in range(3):  # a tree run three times (a campaign's episodes) is set up three times
+        run(tree, KinematicRobot(), max_time=0.1)
+    assert len(py_trees.blackboard.Blackboard.clients) - before <= 1
+    assert py_trees.blackboard.Blackboard.storage["/k"] == 1
