@@ -27,7 +27,7 @@ from typing import Any
 import py_trees
 
 from skilldsl import nodes
-from skilldsl.compiler_leaves import _NOT_LITERAL, LeafCompiler, _literal, hook_label
+from skilldsl.compiler_leaves import _NOT_LITERAL, LeafCompiler, _describe, _literal, hook_label
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
@@ -265,6 +265,14 @@ class Compiler(LeafCompiler):
             if isinstance(child, nodes.Hooked):
                 child.skip_status = py_trees.common.Status.FAILURE
         return py_trees.composites.Selector(node.name or "fallback", memory=node.memory, children=children)
+
+    def _switch(self, node: ast.Switch):
+        children = self.children(node)
+        shown = self.shown_arguments()
+        cases = ", ".join([*(_describe(c, shown) for c in node.cases), *(["default"] if node.default else [])])
+        label = f"switch {_describe(node.variable, shown)}: {cases}"
+        return nodes.Switch(label, self.value(node.variable), [self.value(c) for c in node.cases], children,
+                            source=str(node.span) if node.span else None)
 
     def _parallel(self, node: ast.Parallel):
         name, children = node.name or "parallel", self.children(node)

@@ -305,6 +305,20 @@ class Parallel(Composite):
 
 
 @dataclass(frozen=True)
+class Switch(Composite):
+    """BehaviorTree.CPP's Switch: at every tick ticks the child of the first of ``cases`` equal to the value
+    of ``variable`` (children[i] for cases[i]), else the default child (the one after the cases, if any;
+    without one: FAILURE). A child running when the value turns to another case is halted."""
+
+    variable: Expr | None = None
+    cases: tuple[Expr, ...] = ()
+
+    @property
+    def default(self) -> TreeNode | None:
+        return self.children[len(self.cases)] if len(self.children) > len(self.cases) else None
+
+
+@dataclass(frozen=True)
 class Decorator(TreeNode):
     """A node with exactly one child. ``child`` is ``None`` only in an invalid (reported) tree."""
 

@@ -14,12 +14,12 @@ DECORATORS = {"retry": ast.Retry, "repeat": ast.Repeat, "timeout": ast.Timeout, 
 PLAIN_DECORATORS = ("invert", "force_success", "force_failure", "run_once", "keep_running_until_failure")
 #: decorators whose argument is a duration in seconds
 TIMED_DECORATORS = {"timeout": "seconds", "delay": "seconds"}
-NODE_KINDS = ("sequence", "fallback", "parallel", *DECORATORS, "guard", "learn", "condition", "skill",
+NODE_KINDS = ("sequence", "fallback", "parallel", "switch", *DECORATORS, "guard", "learn", "condition", "skill",
               "gripper", "home", "wait", "look", "set", "predict", "action", "subtree")
 #: Options accepted by each node kind besides its kind key ("*" = any name: call arguments).
 NODE_OPTIONS = {
     "sequence": ("name", "children"), "fallback": ("name", "children"),
-    "parallel": ("name", "children", "success", "failure"),
+    "parallel": ("name", "children", "success", "failure"), "switch": ("cases", "default"),
     **{k: ("child", "children") for k in (*DECORATORS, "guard")},
     "learn": ("child", "children", "relabel", "point"), "condition": (), "skill": ("*",), "gripper": (),
     "home": ("duration",), "wait": (), "look": (), "set": ("value",), "predict": (), "action": ("*",),
@@ -118,6 +118,36 @@ def _parallel(b, kind, options, span, depth):
     failure = b.expr(options["failure"].value, "failure") if "failure" in options else None
     return ast.Parallel(children=_children(b, options, depth), name=_label(b, options), policy=policy,
                         success=success, failure=failure, span=span)
+
+
+def _switch(b, kind, options, span, depth):
+    """``switch: EXPR`` with ``cases: [{case: EXPR, child: NODE}, ...]`` and an optional ``default: NODE``."""
+    variable = None
+    if _none(kind.value):
+        b.r.error("switch needs a value to switch on", kind.key_span, "switch(bb.mode) { case(1) { ... } }")
+    else:
+        variable = b.expr(kind.value, "the value of switch")
+    cases, children = [], []
+    raw = options["cases"].value if "cases" in options else None
+    for item in b.items(raw, "cases"):
+        entries = {e.key: e for e in item.entries} if isinstance(item, RawMap) else None
+        if entries is None or "case" not in entries:
+            b.r.error("a case is a mapping {case: VALUE, child: NODE}", span_of(item))
+            continue
+        b.check_keys(item, ("case", "child"), "a case")
+        value = b.expr(entries["case"].value, "the value of a case")
+        child = b.node(entries["child"].value, depth + 1) if "child" in entries else None
+        if "child" not in entries:
+            b.r.error("case has no child", entries["case"].key_span)
+        if value is not None and child is not None:
+            cases.append(value)
+            children.append(child)
+    if not cases and raw is None:
+        b.r.error("switch needs at least one case", kind.key_span)
+    if "default" in options:
+        default = b.node(options["default"].value, depth + 1)
+        children += [default] if default is not None else []
+    return ast.Switch(children=tuple(children), variable=variable, cases=tuple(cases), span=span)
 
 
 def _child(b, kind, options, depth, value_is_child=False) -> ast.TreeNode | None:
@@ -298,7 +328,7 @@ def _subtree(b, kind, options, span, depth):
 
 
 _BUILDERS = {
-    "sequence": _composite, "fallback": _composite, "parallel": _parallel,
+    "sequence": _composite, "fallback": _composite, "parallel": _parallel, "switch": _switch,
     **{k: _decorator for k in DECORATORS},
     "guard": _guard, "learn": _learn, "condition": _condition, "skill": _skill, "gripper": _gripper,
     "home": _home, "wait": _wait, "look": _look, "set": _set, "predict": _predict, "action": _action,

@@ -206,6 +206,12 @@ def _plain_node(n: ast.TreeNode, depth: int) -> list[str]:
     if isinstance(n, ast.Sequence | ast.Fallback):
         kind = "sequence" if isinstance(n, ast.Sequence) else "fallback"
         return _block(f"{kind} {'memory' if n.memory else 'reactive'}{label}", n.children, depth)
+    if isinstance(n, ast.Switch):
+        variable = format_expr(n.variable) if n.variable is not None else ""
+        cases = [line for value, child in zip(n.cases, n.children, strict=False)
+                 for line in _block(f"case({format_expr(value)})", [child], depth + 1)]
+        default = _block("default", [n.default], depth + 1) if n.default is not None else []
+        return [f"{pad}switch({variable}) {{", *cases, *default, f"{pad}}}"]
     if isinstance(n, ast.Parallel):
         named = [ast.Option(k, v) for k, v in (("success", n.success), ("failure", n.failure)) if v is not None]
         return _block(f"parallel {n.policy}{_args((), named)}{label}", n.children, depth)

@@ -25,6 +25,11 @@ def _plain_node(n: ast.TreeNode) -> dict:
     def options(items) -> dict:
         return {o.name: yaml_expr(o.value) for o in items}
 
+    if isinstance(n, ast.Switch):
+        out = {"switch": yaml_expr(n.variable) if n.variable is not None else None,
+               "cases": [{"case": yaml_expr(v), "child": yaml_node(c)} for v, c in zip(n.cases, n.children,
+                                                                                       strict=False)]}
+        return {**out, **({"default": yaml_node(n.default)} if n.default is not None else {})}
     if isinstance(n, ast.Sequence | ast.Fallback | ast.Parallel):
         kind = {ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel"}[type(n)]
         out = {kind: n.policy if isinstance(n, ast.Parallel) else ("memory" if n.memory else "reactive")}

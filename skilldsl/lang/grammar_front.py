@@ -168,6 +168,21 @@ class TaskTransformer(ExpressionTransformer):
             node.add("name", self.string(meta, [label]), self.positions.token_span(label))
         return self._children(node, body, single=False)
 
+    def switch(self, meta, children):
+        variable, *cases, default = children
+        node = self._node(meta, "switch", variable)
+        node.add("cases", RawList(list(cases), self._s(meta)), self._s(meta))
+        if default is not None:
+            node.add("default", default[0], default[1])
+        return node
+
+    def case(self, meta, children):
+        value, body = children
+        return RawMap(span=self._s(meta)).add("case", value, value.span).add("child", _single(body), body.span)
+
+    def default_case(self, meta, children):
+        return _single(children[0]), self._s(meta)
+
     def decorator(self, meta, children):
         kind, args, body = children
         node = RawMap(span=self._s(meta))

@@ -38,7 +38,7 @@ def _node_kind(kind: str) -> dict:
     node = {"$ref": "#/$defs/node"}
     main = {
         "sequence": {"enum": ["memory", "reactive"]}, "fallback": {"enum": ["memory", "reactive"]},
-        "parallel": {"enum": list(ast.PARALLEL_POLICIES)},
+        "parallel": {"enum": list(ast.PARALLEL_POLICIES)}, "switch": {"$ref": "#/$defs/expr"},
         "retry": {"$ref": "#/$defs/expr"}, "repeat": {"$ref": "#/$defs/expr"}, "timeout": {"$ref": "#/$defs/expr"},
         "invert": {"anyOf": [node, {"type": "null"}]}, "force_success": {"anyOf": [node, {"type": "null"}]},
         "force_failure": {"anyOf": [node, {"type": "null"}]}, "delay": {"$ref": "#/$defs/expr"},
@@ -58,7 +58,10 @@ def _node_kind(kind: str) -> dict:
         "name": {"type": "string"}, "children": {"type": "array", "items": node}, "child": node,
         "success": {"$ref": "#/$defs/expr"}, "failure": {"$ref": "#/$defs/expr"},
         "relabel": {"enum": list(ast.RELABEL_MODES)}, "point": {"$ref": "#/$defs/expr"},
-        "duration": {"$ref": "#/$defs/expr"}, "value": {"$ref": "#/$defs/expr"},
+        "duration": {"$ref": "#/$defs/expr"}, "value": {"$ref": "#/$defs/expr"}, "default": node,
+        "cases": {"type": "array", "items": {"type": "object", "required": ["case", "child"],
+                                             "additionalProperties": False,
+                                             "properties": {"case": {"$ref": "#/$defs/expr"}, "child": node}}},
     }
     allowed = NODE_OPTIONS[kind]
     properties = {kind: main, **_hooks()}

@@ -5,7 +5,8 @@ from __future__ import annotations
 from skilldsl.lang import ast
 from skilldsl.lang.build_nodes import DECORATORS, NODE_KINDS
 from skilldsl.lang.errors import Reporter
-from skilldsl.lang.expressions import Scope, TypeChecker
+from skilldsl.lang.expressions import ANY, Scope, TypeChecker
+from skilldsl.lang.format import format_expr
 from skilldsl.lang.registry import ActionSpec
 from skilldsl.lang.units import parameter_dimensions
 from skilldsl.limits import MAX_DT, MAX_DURATION, MIN_DT
@@ -14,7 +15,7 @@ from skilldsl.limits import MAX_DT, MAX_DURATION, MIN_DT
 _TIMING_BOUNDS = {"duration": (0.0, MAX_DURATION), "dt": (MIN_DT, MAX_DT)}
 
 _KIND = {
-    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel",
+    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Switch: "switch",
     **{cls: keyword for keyword, cls in DECORATORS.items()},
     ast.Guard: "guard", ast.Learn: "learn", ast.SkillCall: "skill",
     ast.MoveHome: "home", ast.Wait: "wait", ast.ActionCall: "action", ast.SubtreeCall: "subtree",
@@ -126,6 +127,20 @@ class TreeValidator:
                 if value is not None:
                     self.r.error(f"thresholds only apply to 'parallel threshold', not '{node.policy}'",
                                  value.span)
+
+    def _switch(self, node: ast.Switch, checker: TypeChecker) -> None:
+        """Each case must be of the switched value's type (when it is known) and differ from the others."""
+        kind = checker.infer(node.variable) if node.variable is not None else None
+        seen: dict[str, ast.Expr] = {}
+        for case in node.cases:
+            if kind is not None and kind != ANY:
+                checker.check(case, kind, "a case")
+            else:
+                checker.infer(case)
+            text = format_expr(case)
+            if text in seen:
+                self.r.error(f"case {text} is already handled at {seen[text].span}", case.span)
+            seen.setdefault(text, case)
 
     def _count(self, expr: ast.Expr, checker: TypeChecker, what: str, most: int | None = None) -> None:
         if checker.check(expr, "number", what) != "number":

@@ -18,7 +18,7 @@ from skilldsl.lsp.analysis import blackboard_keys
 #: The AST class of each node kind (keyword of both syntaxes), whose docstring documents it; composites and
 #: decorators come from the builder's own tables, so a new decorator is documented here by its class.
 NODE_CLASSES: dict[str, type[ast.TreeNode]] = {
-    **COMPOSITES, "parallel": ast.Parallel, **DECORATORS, "guard": ast.Guard, "learn": ast.Learn,
+    **COMPOSITES, "parallel": ast.Parallel, "switch": ast.Switch, **DECORATORS, "guard": ast.Guard, "learn": ast.Learn,
     "condition": ast.Condition, "skill": ast.SkillCall, "gripper": ast.Gripper, "home": ast.MoveHome,
     "wait": ast.Wait, "look": ast.Look, "set": ast.SetBlackboard, "predict": ast.Predict, "action": ast.ActionCall,
     "subtree": ast.SubtreeCall,

@@ -39,6 +39,7 @@ from skilldsl.nodes.primitives import (
     min_jerk_line,
 )
 from skilldsl.nodes.skill_action import SkillAction, SkillBinding
+from skilldsl.nodes.switch import Switch
 
 __all__ = [
     "COMPARISONS",
@@ -68,6 +69,7 @@ __all__ = [
     "SuccessOnAll",
     "SuccessOnOne",
     "SuccessOnThreshold",
+    "Switch",
     "ThresholdParallel",
     "TraceStatus",
     "UserAction",

@@ -13,7 +13,7 @@ KEYWORDS = {
     "tree", "sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",
     "force_failure", "guard", "learn", "condition", "gripper", "home", "wait", "look", "set", "predict", "action",
     "goal", "start", "name", "children", "child", "delay", "run_once", "keep_running_until_failure", "forever",
-    "if", "else",
+    "if", "else", "switch", "case", "default",
 }
 
 names = st.from_regex(r"[a-z_][a-z0-9_]{0,7}", fullmatch=True).filter(lambda s: s not in KEYWORDS)
@@ -96,6 +96,10 @@ def _tree(children):
         st.builds(A.Fallback, children=kids, name=label, memory=st.booleans()),
         st.builds(A.Parallel, children=kids, name=label, policy=st.sampled_from(A.PARALLEL_POLICIES),
                   success=st.none() | exprs, failure=st.none() | exprs),
+        st.lists(st.tuples(exprs, children), min_size=1, max_size=3).flatmap(
+            lambda cases: st.builds(A.Switch, variable=exprs, cases=st.just(tuple(v for v, _ in cases)),
+                                    children=(st.none() | children).map(
+                                        lambda d, c=cases: tuple(n for _, n in c) + ((d,) if d else ())))),
         st.builds(A.Retry, child=maybe_child, times=exprs),
         st.builds(A.Repeat, child=maybe_child, times=exprs),
         st.builds(A.Timeout, child=maybe_child, seconds=exprs),

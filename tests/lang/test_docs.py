@@ -11,7 +11,7 @@ from lang_helpers import parse
 DOC = Path(__file__).parents[2] / "docs" / "language.md"
 NODE_KEYWORDS = ("sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",
                  "force_failure", "delay", "run_once", "keep_running_until_failure", "guard", "learn", "condition",
-                 "skill ", "gripper", "home", "wait", "look", "set", "predict", "action", "subtree ")
+                 "skill ", "gripper", "home", "wait", "look", "set", "predict", "action", "subtree ", "switch", "@")
 
 
 def pairs():
