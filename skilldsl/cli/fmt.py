@@ -1,6 +1,7 @@
 """``skilldsl fmt FILE [--to yaml|task] [-o OUT]``: print a task file in either syntax.
 
-Converting there and back gives the same AST. Without ``--to`` the file is re-printed in its own syntax.
+Converting there and back gives the same AST, and keeps the comments (each above the declaration or node it
+was written above). Without ``--to`` the file is re-printed in its own syntax.
 """
 
 from __future__ import annotations
@@ -22,6 +23,9 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    from pathlib import Path
+
+    from skilldsl.lang.comments import attach
     from skilldsl.lang.format import to_task, to_yaml
     from skilldsl.lang.loader import parse_file, syntax_of
     from skilldsl.outputs import check_output, write_atomic
@@ -30,7 +34,8 @@ def run(args) -> int:
         check_output(args.output, inputs=[args.file])
     task = parse_file(args.file)
     target = args.to or syntax_of(args.file) or "task"
-    text = to_yaml(task) if target == "yaml" else to_task(task)
+    comments = attach(task, Path(args.file).read_text(encoding="utf-8"), syntax_of(args.file) or "task")
+    text = to_yaml(task, comments) if target == "yaml" else to_task(task, comments)
     if args.output is None:
         print(text, end="")
         return 0

@@ -6,13 +6,33 @@ printed with the fewest parentheses that keep their structure (:func:`format_exp
 
 from __future__ import annotations
 
+from contextlib import contextmanager
+from contextvars import ContextVar
+
 import yaml
 
 from skilldsl.lang import ast
 from skilldsl.lang.build_nodes import DECORATORS
+from skilldsl.lang.comments import Comments
 from skilldsl.lang.syntax import quote
 
 INDENT = "    "
+#: the comments the printer running now writes (set by to_task and to_yaml)
+_NOTES: ContextVar[Comments | None] = ContextVar("comments", default=None)
+
+
+@contextmanager
+def _writing(comments: Comments | None):
+    """The comments to write while printing one task (none: an empty set)."""
+    token = _NOTES.set(comments or Comments())
+    try:
+        yield _NOTES.get()
+    finally:
+        _NOTES.reset(token)
+
+
+def _notes() -> Comments:
+    return _NOTES.get() or Comments()
 #: AST class -> keyword of every decorator (guard and learn aside)
 DECORATOR_KEYWORDS = {cls: keyword for keyword, cls in DECORATORS.items()}
 
@@ -113,26 +133,37 @@ class _Printer:
 
 
 # -------------------------------------------------------------------------------------- .task text
-def to_task(task: ast.Task) -> str:
-    """The task in the grammar syntax (``.task``)."""
+def to_task(task: ast.Task, comments: Comments | None = None) -> str:
+    """The task in the grammar syntax (``.task``), with ``comments`` (:func:`skilldsl.lang.comments.attach`)
+    above the declarations and nodes they were written above."""
+    with _writing(comments) as notes:
+        blocks = _task_blocks(task, notes)
+    head = [f"#{text}" for text in notes.head]
+    text = "\n\n".join("\n".join(b) for b in blocks if b)
+    return "\n".join([*head, text, *notes.rest()]) + "\n" if head or notes.above or notes.end else text + "\n"
+
+
+def _task_blocks(task: ast.Task, notes: Comments) -> list[list[str]]:
     out: list[str] = []
     if task.name:
         out.append(f"task {task.name}")
-    out += [f"include {quote(i.path)}" for i in task.includes]
-    out += [f"import {i.module}" for i in task.imports]
+    out += [line for i in task.includes for line in (*notes.take(i), f"include {quote(i.path)}")]
+    out += [line for i in task.imports for line in (*notes.take(i), f"import {i.module}")]
     blocks: list[list[str]] = [out]
     if task.params:
-        blocks.append([f"param {_param(p)}" for p in task.params])
+        blocks.append([line for p in task.params for line in (*notes.take(p), f"param {_param(p)}")])
     if task.markers:
-        blocks.append([f"marker {m.name} = {m.marker_id}" for m in task.markers])
-    blocks += [_skill(s) for s in task.skills]
-    blocks += [_policy(p) for p in task.policies]
+        blocks.append([line for m in task.markers
+                       for line in (*notes.take(m), f"marker {m.name} = {m.marker_id}")])
+    blocks += [[*notes.take(s), *_skill(s)] for s in task.skills]
+    blocks += [[*notes.take(p), *_policy(p)] for p in task.policies]
     for subtree in task.subtrees:
         params = ", ".join(_param(p) for p in subtree.params)
-        blocks.append([f"subtree {subtree.name}({params}) {{", *_body([subtree.body], 1), "}"])
+        blocks.append([*notes.take(subtree), f"subtree {subtree.name}({params}) {{", *_body([subtree.body], 1),
+                       "}"])
     if task.tree is not None:
         blocks.append(["tree {", *_node(task.tree, 1), "}"])
-    return "\n\n".join("\n".join(b) for b in blocks if b) + "\n"
+    return blocks
 
 
 def _param(p: ast.Param) -> str:
@@ -184,7 +215,7 @@ def _node(n: ast.TreeNode, depth: int) -> list[str]:
     lines = _plain_node(n, depth)
     if n.hooks:
         lines.insert(0, INDENT * depth + " ".join(map(format_hook, n.hooks)))
-    return lines
+    return [*_notes().take(n, INDENT * depth), *lines]
 
 
 def format_hook(hook: ast.Hook) -> str:
@@ -262,30 +293,46 @@ def _leaf(n: ast.TreeNode) -> str:
 
 
 # -------------------------------------------------------------------------------------- YAML text
-def to_yaml(task: ast.Task) -> str:
-    """The task as a YAML document."""
+def to_yaml(task: ast.Task, comments: Comments | None = None) -> str:
+    """The task as a YAML document, with ``comments`` as :func:`to_task` writes them."""
+    with _writing(comments) as notes:
+        doc = _yaml_document(task, notes)
+    text = yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=110, default_flow_style=False)
+    return notes.restore(text) if notes.placed or notes.head or notes.above or notes.end else text
+
+
+def _yaml_document(task: ast.Task, notes: Comments) -> dict:
+    def declared(items, value) -> dict:  # name -> value, each with its comments' placeholder first
+        return {k: v for item in items for k, v in (*notes.yaml_key(item).items(), (item.name, value(item)))}
+
     doc: dict = {}
     if task.name:
         doc["task"] = task.name
+    doc.update(notes.yaml_key(*task.includes, *task.imports))  # a list of strings holds no comments
     if task.includes:
         doc["include"] = [i.path for i in task.includes]
     if task.imports:
         doc["import"] = [i.module for i in task.imports]
     if task.params:
-        doc["params"] = {p.name: _yaml_param(p) for p in task.params}
+        doc["params"] = declared(task.params, _yaml_param)
     if task.markers:
-        doc["markers"] = {m.name: m.marker_id for m in task.markers}
+        doc["markers"] = declared(task.markers, lambda m: m.marker_id)
     if task.skills:
-        doc["skills"] = {s.name: _yaml_skill(s) for s in task.skills}
+        doc["skills"] = declared(task.skills, _yaml_skill)
     if task.subtrees:
-        doc["subtrees"] = {s.name: {"params": {p.name: _yaml_param(p) for p in s.params},
-                                    **({"tree": yaml_node(s.body)} if s.body is not None else {})}
-                           for s in task.subtrees}
+        doc["subtrees"] = declared(task.subtrees, lambda s: {
+            "params": {p.name: _yaml_param(p) for p in s.params},
+            **({"tree": yaml_node(s.body)} if s.body is not None else {})})
     if task.policies:
-        doc["policies"] = {p.name: _yaml_policy(p) for p in task.policies}
+        doc["policies"] = declared(task.policies, _yaml_policy)
     if task.tree is not None:
         doc["tree"] = yaml_node(task.tree)
-    return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=110, default_flow_style=False)
+    return doc
+
+
+def yaml_comments(n: ast.Node) -> dict:
+    """The placeholder entry of ``n``'s comments for :func:`to_yaml` (none outside it)."""
+    return _notes().yaml_key(n)
 
 
 def yaml_expr(e: ast.Expr):

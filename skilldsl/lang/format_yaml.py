@@ -8,10 +8,9 @@ from skilldsl.lang import ast
 def yaml_node(n: ast.TreeNode) -> dict:
     """A tree node as a YAML mapping: its kind key first (holding the main argument), then options, then its
     pre-conditions and post-actions."""
-    from skilldsl.lang.format import yaml_hooks
+    from skilldsl.lang.format import yaml_comments, yaml_hooks
 
-    out = _plain_node(n)
-    return {**out, **yaml_hooks(n)} if n.hooks else out
+    return {**yaml_comments(n), **_plain_node(n), **yaml_hooks(n)}
 
 
 def _plain_node(n: ast.TreeNode) -> dict:

@@ -10,10 +10,11 @@ from pathlib import Path
 import pytest
 
 from skilldsl.lang.build_nodes import NODE_KINDS
+from skilldsl.lang.comments import scan
 from skilldsl.lang.loader import check_file
 from skilldsl.lsp.analysis import analyse
 from skilldsl.lsp.completion import complete
-from skilldsl.lsp.formatting import formatted, has_comments
+from skilldsl.lsp.formatting import formatted
 from skilldsl.lsp.navigation import definition
 from skilldsl.lsp.symbols import NODE_CLASSES, lookup
 
@@ -72,15 +73,12 @@ def test_method_completion_after_an_expression(examples):
     assert {"offset", "offset_world", "rotate", "rotate_world"} <= {s.name for s in complete(analysis, line, column)}
 
 
-def test_formatting_keeps_comments_by_refusing(examples):
-    assert has_comments("# header\ntask t\n") and has_comments("task t  # trailing\n")
-    assert not has_comments('task t\nparam s: string = "#1"\n') and not has_comments("name: 'a#b'\n")
+def test_formatting_keeps_the_comments(examples):
     path = examples / "sequence.task"
-    text, reason = formatted(analyse(path, path.read_text()))
-    assert text is None and "comments" in reason
-    stripped = "\n".join(line for line in path.read_text().splitlines() if not line.lstrip().startswith("#"))
-    text, reason = formatted(analyse(path, stripped))
-    assert reason == "" and analyse(path, text).task == analyse(path, stripped).task
+    source = path.read_text()
+    text, reason = formatted(analyse(path, source))
+    assert reason == "" and analyse(path, text).task == analyse(path, source).task
+    assert [c for _, c in scan(text)] == [c for _, c in scan(source)] != []
 
 
 def test_lsp_without_pygls_is_an_input_error_naming_the_extra():

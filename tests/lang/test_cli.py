@@ -57,7 +57,7 @@ def test_fmt_round_trips(source, tmp_path, capsys):
 def test_fmt_to_stdout(capsys):
     assert main(["fmt", str(EXAMPLES / "sequence.yaml"), "--to", "task"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("task sequence_example\n")
+    assert out.startswith("# sequence.yaml: the same task") and "\ntask sequence_example\n" in out  # comments kept
     assert "skill reach(goal = pose(box).offset_world(0, 0, 0.1))" in out
 
 
