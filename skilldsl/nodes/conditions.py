@@ -17,13 +17,15 @@ import py_trees
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
-from skilldsl.nodes.context import BlackboardKeyMissing, Environment, MarkerNotVisible, Value
+from skilldsl.nodes.context import BlackboardKeyMissing, Constant, Environment, MarkerNotVisible, Value
 
 Status = py_trees.common.Status
 
 COMPARISONS: dict[str, Callable[[Any, Any], bool]] = {
     "==": operator.eq, "!=": operator.ne, "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
 }
+_ORDERINGS = ("<", "<=", ">", ">=")
+_UNSET = object()
 
 
 class Condition(Leaf):
@@ -145,6 +147,21 @@ class BlackboardCompare(Condition):
         if op is not None and op not in COMPARISONS:
             raise ValueError(f"unknown comparison {op!r} (known: {', '.join(COMPARISONS)})")
         self.key, self.op, self.value = key, op, value
+        # the common reactive guard, `bb.x < 5`: an ordering against a constant number is decided from the
+        # storage directly, without an Environment (any other case goes through check)
+        expected = value.value if isinstance(value, Constant) else None
+        self._ordering = COMPARISONS[op] if op in _ORDERINGS and type(expected) in (int, float) else None
+        self._expected = expected
+        self._absolute = py_trees.blackboard.Blackboard.absolute_name("/", key)
+
+    def update(self) -> Status:
+        if self._ordering is not None:
+            current = py_trees.blackboard.Blackboard.storage.get(self._absolute, _UNSET)
+            if type(current) in (int, float):
+                result = self._ordering(current, self._expected)
+                self.feedback_message = "true" if result else "false"
+                return Status.SUCCESS if result else Status.FAILURE
+        return super().update()
 
     def check(self, env: Environment) -> bool:
         current = env.blackboard(self.key)

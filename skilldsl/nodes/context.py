@@ -23,9 +23,21 @@ from skilldsl.robot.base import MarkerObservation, Robot
 Value = Callable[["Environment"], Any]
 
 
+class Constant:
+    """A :data:`Value` that always evaluates to ``value`` (nodes may read ``value`` without evaluating)."""
+
+    __slots__ = ("value",)
+
+    def __init__(self, value: Any):
+        self.value = value
+
+    def __call__(self, env: Environment) -> Any:
+        return self.value
+
+
 def constant(value: Any) -> Value:
     """A :data:`Value` that always evaluates to ``value``."""
-    return lambda env: value
+    return Constant(value)
 
 
 class LazyValue:

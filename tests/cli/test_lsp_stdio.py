@@ -161,5 +161,6 @@ def test_skill_folder_definition_blackboard_completion_and_formatting(client, pr
     assert formatted.startswith("task t\n") and "wait" in formatted and "look" in formatted
     assert edit["range"]["start"] == {"line": 0, "character": 0}
     commented = open_document(client, project / "commented.task", "# keep me\n" + messy)
-    assert client.request("textDocument/formatting", {"textDocument": {"uri": commented},
-                                                      "options": {"tabSize": 4, "insertSpaces": True}}) == []
+    (edit,) = client.request("textDocument/formatting", {"textDocument": {"uri": commented},
+                                                         "options": {"tabSize": 4, "insertSpaces": True}})
+    assert edit["newText"] == "# keep me\n" + formatted  # formatted, the comment kept

@@ -184,3 +184,16 @@ def test_set_blackboard_keeps_one_client_however_often_it_is_set_up():
         run(tree, KinematicRobot(), max_time=0.1)
     assert len(py_trees.blackboard.Blackboard.clients) - before <= 1
     assert py_trees.blackboard.Blackboard.storage["/k"] == 1
+
+
+@pytest.mark.parametrize("current", [2, 5, 7.5, True, np.float64(4.0), "three", (1, 2), None])
+@pytest.mark.parametrize("op", ["<", "<=", ">", ">=", "==", "!="])
+def test_a_comparison_with_a_constant_answers_as_the_general_path(op, current):
+    """The storage fast path of ``bb.x < 5`` (a constant number) gives the general path's status and message."""
+    robot = KinematicRobot()
+    py_trees.blackboard.Blackboard.storage.clear()
+    if current is not None:
+        py_trees.blackboard.Blackboard.set("/x", current)
+    fast = tick_once(nodes.BlackboardCompare("bb", "x", op, nodes.constant(5)), robot)
+    general = tick_once(nodes.BlackboardCompare("bb", "x", op, lambda env: 5), robot)
+    assert fast == general
