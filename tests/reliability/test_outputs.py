@@ -78,7 +78,7 @@ def test_an_output_symlink_is_replaced_not_written_through(examples, capsys):
     assert cli(capsys, "fmt", "sequence.yaml", "--to", "task", "-o", "out.task").code == 0
     assert victim.read_text() == "precious"
     assert not (examples / "out.task").is_symlink()
-    assert (examples / "out.task").read_text().startswith("task sequence_example")
+    assert "\ntask sequence_example\n" in (examples / "out.task").read_text()  # after the file's header comment
 
 
 def test_atomic_file_leaves_the_old_content_when_writing_fails(tmp_path):
