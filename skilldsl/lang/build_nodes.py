@@ -14,23 +14,66 @@ DECORATORS = {"retry": ast.Retry, "repeat": ast.Repeat, "timeout": ast.Timeout, 
 PLAIN_DECORATORS = ("invert", "force_success", "force_failure", "run_once", "keep_running_until_failure")
 #: decorators whose argument is a duration in seconds
 TIMED_DECORATORS = {"timeout": "seconds", "delay": "seconds"}
-NODE_KINDS = ("sequence", "fallback", "parallel", *DECORATORS, "guard", "learn", "condition", "skill",
+NODE_KINDS = ("sequence", "fallback", "parallel", "switch", *DECORATORS, "guard", "learn", "condition", "skill",
               "gripper", "home", "wait", "look", "set", "predict", "action", "subtree")
 #: Options accepted by each node kind besides its kind key ("*" = any name: call arguments).
 NODE_OPTIONS = {
     "sequence": ("name", "children"), "fallback": ("name", "children"),
-    "parallel": ("name", "children", "success", "failure"),
+    "parallel": ("name", "children", "success", "failure"), "switch": ("cases", "default"),
     **{k: ("child", "children") for k in (*DECORATORS, "guard")},
     "learn": ("child", "children", "relabel", "point"), "condition": (), "skill": ("*",), "gripper": (),
     "home": ("duration",), "wait": (), "look": (), "set": ("value",), "predict": (), "action": ("*",),
     "subtree": ("*",),
 }
 _CALL_FIELDS = ("goal", "start")
+#: Options every node kind accepts: its pre-conditions and post-actions, YAML key -> hook kind. The leading
+#: underscore (BehaviorTree.CPP's ``_skipIf`` ...) keeps them apart from call arguments.
+HOOK_OPTIONS = {f"_{kind}": kind for kind in ast.HOOK_KINDS}
 
 
 def build_node(b, kind: Entry, options: dict[str, Entry], span, depth: int) -> ast.TreeNode | None:
     """Build the node whose kind entry is ``kind``; ``b`` is the :class:`~skilldsl.lang.build.Builder`."""
     return _BUILDERS[kind.key](b, kind, options, span, depth)
+
+
+def build_hooks(b, entries: dict[str, Entry]) -> tuple[ast.Hook, ...]:
+    """The pre-conditions and post-actions written as ``_skip_if: ...`` (``@skip_if(...)``) on a node, in the
+    order of :data:`ast.HOOK_KINDS`; unknown ones are reported."""
+    hooks = []
+    for key, e in entries.items():
+        kind = HOOK_OPTIONS.get(key)
+        if kind is None:
+            b.r.unknown("pre- or post-condition", key, e.key_span, HOOK_OPTIONS)
+        elif kind in ast.PRE_CONDITIONS:
+            hooks.append(_pre_condition(b, kind, e))
+        else:
+            hooks.append(_post_action(b, kind, e))
+    return tuple(sorted((h for h in hooks if h is not None), key=lambda h: ast.HOOK_KINDS.index(h.kind)))
+
+
+def _pre_condition(b, kind: str, e: Entry) -> ast.Hook | None:
+    if isinstance(e.value, RawMap):
+        b.r.error(f"{kind} takes a condition, not assignments", span_of(e.value), f"@{kind}(bb.done)")
+        return None
+    if _none(e.value):
+        b.r.error(f"{kind} needs a condition", e.key_span)
+        return None
+    condition = b.expr(e.value, f"the condition of {kind}")
+    return ast.Hook(kind, condition, span=e.key_span) if condition is not None else None
+
+
+def _post_action(b, kind: str, e: Entry) -> ast.Hook | None:
+    if not isinstance(e.value, RawMap) or not e.value.entries:
+        b.r.error(f"{kind} takes blackboard assignments", span_of(e.value) or e.key_span,
+                  f"@{kind}(bb.done = true) in a .task file, {{_{kind}: {{done: true}}}} in YAML")
+        return None
+    assignments = []
+    for entry in e.value.entries:
+        if b.valid_key(entry, "a blackboard variable"):
+            value = b.expr(entry.value, f"the value of bb.{entry.key}")
+            if value is not None:
+                assignments.append(ast.Option(entry.key, value, span=entry.key_span))
+    return ast.Hook(kind, assignments=tuple(assignments), span=e.key_span) if assignments else None
 
 
 def _none(raw) -> bool:
@@ -75,6 +118,36 @@ def _parallel(b, kind, options, span, depth):
     failure = b.expr(options["failure"].value, "failure") if "failure" in options else None
     return ast.Parallel(children=_children(b, options, depth), name=_label(b, options), policy=policy,
                         success=success, failure=failure, span=span)
+
+
+def _switch(b, kind, options, span, depth):
+    """``switch: EXPR`` with ``cases: [{case: EXPR, child: NODE}, ...]`` and an optional ``default: NODE``."""
+    variable = None
+    if _none(kind.value):
+        b.r.error("switch needs a value to switch on", kind.key_span, "switch(bb.mode) { case(1) { ... } }")
+    else:
+        variable = b.expr(kind.value, "the value of switch")
+    cases, children = [], []
+    raw = options["cases"].value if "cases" in options else None
+    for item in b.items(raw, "cases"):
+        entries = {e.key: e for e in item.entries} if isinstance(item, RawMap) else None
+        if entries is None or "case" not in entries:
+            b.r.error("a case is a mapping {case: VALUE, child: NODE}", span_of(item))
+            continue
+        b.check_keys(item, ("case", "child"), "a case")
+        value = b.expr(entries["case"].value, "the value of a case")
+        child = b.node(entries["child"].value, depth + 1) if "child" in entries else None
+        if "child" not in entries:
+            b.r.error("case has no child", entries["case"].key_span)
+        if value is not None and child is not None:
+            cases.append(value)
+            children.append(child)
+    if not cases and raw is None:
+        b.r.error("switch needs at least one case", kind.key_span)
+    if "default" in options:
+        default = b.node(options["default"].value, depth + 1)
+        children += [default] if default is not None else []
+    return ast.Switch(children=tuple(children), variable=variable, cases=tuple(cases), span=span)
 
 
 def _child(b, kind, options, depth, value_is_child=False) -> ast.TreeNode | None:
@@ -255,7 +328,7 @@ def _subtree(b, kind, options, span, depth):
 
 
 _BUILDERS = {
-    "sequence": _composite, "fallback": _composite, "parallel": _parallel,
+    "sequence": _composite, "fallback": _composite, "parallel": _parallel, "switch": _switch,
     **{k: _decorator for k in DECORATORS},
     "guard": _guard, "learn": _learn, "condition": _condition, "skill": _skill, "gripper": _gripper,
     "home": _home, "wait": _wait, "look": _look, "set": _set, "predict": _predict, "action": _action,

@@ -6,7 +6,14 @@ from skilldsl.lang import ast
 
 
 def yaml_node(n: ast.TreeNode) -> dict:
-    """A tree node as a YAML mapping: its kind key first (holding the main argument), then options."""
+    """A tree node as a YAML mapping: its kind key first (holding the main argument), then options, then its
+    pre-conditions and post-actions."""
+    from skilldsl.lang.format import yaml_comments, yaml_hooks
+
+    return {**yaml_comments(n), **_plain_node(n), **yaml_hooks(n)}
+
+
+def _plain_node(n: ast.TreeNode) -> dict:
     from skilldsl.lang.format import DECORATOR_KEYWORDS, format_expr, yaml_expr
 
     def with_child(out: dict, child) -> dict:
@@ -17,6 +24,11 @@ def yaml_node(n: ast.TreeNode) -> dict:
     def options(items) -> dict:
         return {o.name: yaml_expr(o.value) for o in items}
 
+    if isinstance(n, ast.Switch):
+        out = {"switch": yaml_expr(n.variable) if n.variable is not None else None,
+               "cases": [{"case": yaml_expr(v), "child": yaml_node(c)} for v, c in zip(n.cases, n.children,
+                                                                                       strict=False)]}
+        return {**out, **({"default": yaml_node(n.default)} if n.default is not None else {})}
     if isinstance(n, ast.Sequence | ast.Fallback | ast.Parallel):
         kind = {ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel"}[type(n)]
         out = {kind: n.policy if isinstance(n, ast.Parallel) else ("memory" if n.memory else "reactive")}

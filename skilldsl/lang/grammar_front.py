@@ -168,6 +168,21 @@ class TaskTransformer(ExpressionTransformer):
             node.add("name", self.string(meta, [label]), self.positions.token_span(label))
         return self._children(node, body, single=False)
 
+    def switch(self, meta, children):
+        variable, *cases, default = children
+        node = self._node(meta, "switch", variable)
+        node.add("cases", RawList(list(cases), self._s(meta)), self._s(meta))
+        if default is not None:
+            node.add("default", default[0], default[1])
+        return node
+
+    def case(self, meta, children):
+        value, body = children
+        return RawMap(span=self._s(meta)).add("case", value, value.span).add("child", _single(body), body.span)
+
+    def default_case(self, meta, children):
+        return _single(children[0]), self._s(meta)
+
     def decorator(self, meta, children):
         kind, args, body = children
         node = RawMap(span=self._s(meta))
@@ -247,6 +262,22 @@ class TaskTransformer(ExpressionTransformer):
         for name, value in children:
             assignments.add(str(name), value, self.positions.token_span(name))
         return self._node(meta, "set", assignments)
+
+    def hooked_node(self, meta, children):
+        *hooks, node = children
+        if isinstance(node, RawMap):
+            for name, value, span in hooks:
+                node.add(f"_{name}", value, span)
+        return node
+
+    def hook(self, meta, children):
+        name, *values = children
+        if isinstance(values[0], tuple):  # assignments: as YAML's `_on_success: {done: true}`
+            assignments = RawMap(span=self._s(meta))
+            for key, value in values:
+                assignments.add(str(key), value, self.positions.token_span(key))
+            values = [assignments]
+        return str(name), values[0], self.positions.token_span(name)
 
     def assignment(self, meta, children):
         return children[0], children[1]

@@ -5,7 +5,8 @@ from __future__ import annotations
 from skilldsl.lang import ast
 from skilldsl.lang.build_nodes import DECORATORS, NODE_KINDS
 from skilldsl.lang.errors import Reporter
-from skilldsl.lang.expressions import Scope, TypeChecker
+from skilldsl.lang.expressions import ANY, Scope, TypeChecker
+from skilldsl.lang.format import format_expr
 from skilldsl.lang.registry import ActionSpec
 from skilldsl.lang.units import parameter_dimensions
 from skilldsl.limits import MAX_DT, MAX_DURATION, MIN_DT
@@ -14,7 +15,7 @@ from skilldsl.limits import MAX_DT, MAX_DURATION, MIN_DT
 _TIMING_BOUNDS = {"duration": (0.0, MAX_DURATION), "dt": (MIN_DT, MAX_DT)}
 
 _KIND = {
-    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel",
+    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Switch: "switch",
     **{cls: keyword for keyword, cls in DECORATORS.items()},
     ast.Guard: "guard", ast.Learn: "learn", ast.SkillCall: "skill",
     ast.MoveHome: "home", ast.Wait: "wait", ast.ActionCall: "action", ast.SubtreeCall: "subtree",
@@ -70,6 +71,8 @@ class TreeValidator:
         while stack:
             node = stack.pop()
             getattr(self, "_" + kind_of(node), self._leaf)(node, checker)
+            for hook in node.hooks:
+                self._hook(hook, checker)
             stack.extend(reversed([c for c in node.children_nodes() if isinstance(c, ast.TreeNode)]))
 
     def subtree_cycles(self) -> None:
@@ -124,6 +127,20 @@ class TreeValidator:
                 if value is not None:
                     self.r.error(f"thresholds only apply to 'parallel threshold', not '{node.policy}'",
                                  value.span)
+
+    def _switch(self, node: ast.Switch, checker: TypeChecker) -> None:
+        """Each case must be of the switched value's type (when it is known) and differ from the others."""
+        kind = checker.infer(node.variable) if node.variable is not None else None
+        seen: dict[str, ast.Expr] = {}
+        for case in node.cases:
+            if kind is not None and kind != ANY:
+                checker.check(case, kind, "a case")
+            else:
+                checker.infer(case)
+            text = format_expr(case)
+            if text in seen:
+                self.r.error(f"case {text} is already handled at {seen[text].span}", case.span)
+            seen.setdefault(text, case)
 
     def _count(self, expr: ast.Expr, checker: TypeChecker, what: str, most: int | None = None) -> None:
         if checker.check(expr, "number", what) != "number":
@@ -193,6 +210,13 @@ class TreeValidator:
         elif self.long_running(node.condition):
             self.r.error("a guard's condition must not be a long-running action", node.condition.span)
         self._decorator(node, checker)
+
+    def _hook(self, hook: ast.Hook, checker: TypeChecker) -> None:
+        """A pre-condition is a boolean; a post-action's assignments are typed as ``set``'s."""
+        if hook.condition is not None:
+            checker.check(hook.condition, "bool", f"the condition of {hook.kind}")
+        for option in hook.assignments:
+            checker.infer(option.value)
 
     def _learn(self, node: ast.Learn, checker) -> None:
         self._decorator(node, checker)

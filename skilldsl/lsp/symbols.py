@@ -18,7 +18,7 @@ from skilldsl.lsp.analysis import blackboard_keys
 #: The AST class of each node kind (keyword of both syntaxes), whose docstring documents it; composites and
 #: decorators come from the builder's own tables, so a new decorator is documented here by its class.
 NODE_CLASSES: dict[str, type[ast.TreeNode]] = {
-    **COMPOSITES, "parallel": ast.Parallel, **DECORATORS, "guard": ast.Guard, "learn": ast.Learn,
+    **COMPOSITES, "parallel": ast.Parallel, "switch": ast.Switch, **DECORATORS, "guard": ast.Guard, "learn": ast.Learn,
     "condition": ast.Condition, "skill": ast.SkillCall, "gripper": ast.Gripper, "home": ast.MoveHome,
     "wait": ast.Wait, "look": ast.Look, "set": ast.SetBlackboard, "predict": ast.Predict, "action": ast.ActionCall,
     "subtree": ast.SubtreeCall,
@@ -40,6 +40,18 @@ class Symbol:
 def node_kinds() -> list[Symbol]:
     return [Symbol(kind, "node kind", f"{kind} (node)", inspect.cleandoc(NODE_CLASSES[kind].__doc__ or ""))
             for kind in NODE_KINDS]
+
+
+def hooks() -> list[Symbol]:
+    """The pre-conditions and post-actions any node may carry, under their .task names (``skip_if``) and
+    their YAML keys (``_skip_if``)."""
+    symbols = []
+    for kind in ast.HOOK_KINDS:
+        what = "pre-condition" if kind in ast.PRE_CONDITIONS else "post-action"
+        argument = "condition" if kind in ast.PRE_CONDITIONS else "bb.name = value, ..."
+        for name in (kind, f"_{kind}"):
+            symbols.append(Symbol(name, what, f"@{kind}({argument})", ast.HOOK_DOCS[kind]))
+    return symbols
 
 
 def functions() -> list[Symbol]:
@@ -82,7 +94,7 @@ def declarations(task: ast.Task | None) -> list[Symbol]:
 def lookup(name: str, task: ast.Task | None) -> Symbol | None:
     """What ``name`` stands for: a declaration first (it may shadow a function), then a node kind, a
     function or a method; None when it names nothing known."""
-    for symbol in (*declarations(task), *node_kinds(), *functions(), *methods()):
+    for symbol in (*declarations(task), *node_kinds(), *hooks(), *functions(), *methods()):
         if symbol.name == name:
             return symbol
     return None

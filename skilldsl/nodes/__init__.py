@@ -25,6 +25,7 @@ from skilldsl.nodes.context import (
     constant,
 )
 from skilldsl.nodes.decorators import RobotClockDelay, RobotClockTimeout
+from skilldsl.nodes.hooks import Hooked, TraceStatus
 from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
 from skilldsl.nodes.primitives import (
     Gripper,
@@ -38,6 +39,7 @@ from skilldsl.nodes.primitives import (
     min_jerk_line,
 )
 from skilldsl.nodes.skill_action import SkillAction, SkillBinding
+from skilldsl.nodes.switch import Switch
 
 __all__ = [
     "COMPARISONS",
@@ -49,6 +51,7 @@ __all__ = [
     "ForceAbove",
     "Gripper",
     "Holding",
+    "Hooked",
     "LazyValue",
     "Leaf",
     "Look",
@@ -66,7 +69,9 @@ __all__ = [
     "SuccessOnAll",
     "SuccessOnOne",
     "SuccessOnThreshold",
+    "Switch",
     "ThresholdParallel",
+    "TraceStatus",
     "UserAction",
     "Value",
     "Wait",

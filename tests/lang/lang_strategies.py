@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from hypothesis import strategies as st
 
 from skilldsl.lang import ast as A
@@ -11,7 +13,7 @@ KEYWORDS = {
     "tree", "sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",
     "force_failure", "guard", "learn", "condition", "gripper", "home", "wait", "look", "set", "predict", "action",
     "goal", "start", "name", "children", "child", "delay", "run_once", "keep_running_until_failure", "forever",
-    "if", "else",
+    "if", "else", "switch", "case", "default",
 }
 
 names = st.from_regex(r"[a-z_][a-z0-9_]{0,7}", fullmatch=True).filter(lambda s: s not in KEYWORDS)
@@ -46,12 +48,31 @@ def _compound(children):
 exprs = st.recursive(leaf_exprs, _compound, max_leaves=12)
 
 
-def options(max_size=3):
-    return st.lists(st.tuples(names, exprs), max_size=max_size, unique_by=lambda p: p[0]).map(
+#: names of call arguments: a leading underscore marks a pre-condition or post-action instead
+argument_names = names.filter(lambda s: not s.startswith("_"))
+
+
+def options(max_size=3, keys=argument_names):
+    return st.lists(st.tuples(keys, exprs), max_size=max_size, unique_by=lambda p: p[0]).map(
         lambda pairs: tuple(A.Option(n, v) for n, v in pairs))
 
 
-leaf_nodes = st.one_of(
+def _hook(kind):
+    if kind in A.PRE_CONDITIONS:
+        return st.builds(A.Hook, st.just(kind), exprs)
+    return st.builds(A.Hook, st.just(kind), assignments=options(keys=names).filter(bool))
+
+
+hooks = st.lists(st.sampled_from(A.HOOK_KINDS), max_size=3, unique=True).flatmap(
+    lambda kinds: st.tuples(*(_hook(k) for k in sorted(kinds, key=A.HOOK_KINDS.index))))
+
+
+def _with_hooks(nodes):
+    """Nodes of ``nodes``, a third of them with pre-conditions and post-actions."""
+    return st.one_of(nodes, nodes, st.builds(lambda n, h: replace(n, hooks=h), nodes, hooks))
+
+
+leaf_nodes = _with_hooks(st.one_of(
     st.builds(A.Condition, exprs),
     st.builds(A.SkillCall, names, st.none() | exprs, st.none() | exprs, options()),
     st.builds(A.Gripper, st.sampled_from(A.GRIPPER_COMMANDS)),
@@ -63,7 +84,7 @@ leaf_nodes = st.one_of(
     st.builds(A.Predict, names),
     st.builds(A.ActionCall, names, options()),
     st.builds(A.SubtreeCall, names, options()),
-)
+))
 
 
 def _tree(children):
@@ -75,6 +96,10 @@ def _tree(children):
         st.builds(A.Fallback, children=kids, name=label, memory=st.booleans()),
         st.builds(A.Parallel, children=kids, name=label, policy=st.sampled_from(A.PARALLEL_POLICIES),
                   success=st.none() | exprs, failure=st.none() | exprs),
+        st.lists(st.tuples(exprs, children), min_size=1, max_size=3).flatmap(
+            lambda cases: st.builds(A.Switch, variable=exprs, cases=st.just(tuple(v for v, _ in cases)),
+                                    children=(st.none() | children).map(
+                                        lambda d, c=cases: tuple(n for _, n in c) + ((d,) if d else ())))),
         st.builds(A.Retry, child=maybe_child, times=exprs),
         st.builds(A.Repeat, child=maybe_child, times=exprs),
         st.builds(A.Timeout, child=maybe_child, seconds=exprs),
@@ -93,7 +118,7 @@ def _tree(children):
     )
 
 
-tree_nodes = st.recursive(leaf_nodes, _tree, max_leaves=10)
+tree_nodes = st.recursive(leaf_nodes, lambda children: _with_hooks(_tree(children)), max_leaves=10)
 
 
 def _unique(items, key=lambda x: x.name):
