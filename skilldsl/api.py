@@ -20,9 +20,11 @@ from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, RunResult, run
 
 #: Task-specific simulated cells: a plugin module that a task imports (``import skilldsl.wiping``) may
 #: register a runner that builds its own world (tool, parts, zone) for ``skilldsl run``. The runner is called
-#: as ``runner(task_path, params=..., seed=..., trace=..., max_time=..., disturbances=[...])``, the
-#: disturbances being the ``--disturb`` texts ("at=4,duration=1.5,force=30"), parsed by the runner; it returns an
-#: object with ``status`` (str), ``success`` (bool), ``reason`` and ``duration`` and ``summary()`` (a dict).
+#: as ``runner(task_path, params=..., seed=..., trace=..., max_time=..., disturbances=[...], recorder=...)``, the
+#: disturbances being the ``--disturb`` texts ("at=4,duration=1.5,force=30"), parsed by the runner, and the
+#: recorder a :class:`skilldsl.replay.RunRecorder` or None (``--record``: the runner attaches it to its robot
+#: with a ``mirror`` that builds a second copy of its cell, and writes the trace to its ``trace_path``); it
+#: returns an object with ``status`` (str), ``success`` (bool), ``reason`` and ``duration`` and ``summary()``.
 CELL_RUNNERS: dict[str, Any] = {}
 
 

@@ -16,6 +16,7 @@ tries the points of an Archimedean spiral around it (:func:`spiral_points`), the
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -72,15 +73,17 @@ def _progress(iterable, total: int, desc: str, enabled: bool | None):
 
 def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path = DEFAULT_TASK,
                         store=None, progress: bool | None = None, max_time: float = 400.0,
-                        learning: bool = True) -> list[TrialResult]:
+                        learning: bool = True, record: str | Path | None = None) -> list[TrialResult]:
     """Run ``trials`` insertions with the task's tree, one BLS learning across them (see the module docstring).
 
     ``store`` (a :class:`~skilldsl.nodes.bls.PolicyStore`) is created from the task when None; pass one to
-    continue learning. ``learning=False`` keeps the initial BLS frozen (the ablation). Deterministic for a
-    given seed.
+    continue learning. ``learning=False`` keeps the initial BLS frozen (the ablation). ``record``: a folder
+    to record every trial into (:func:`trial_folder`; :class:`~skilldsl.replay.RunRecorder`, which does not
+    change the runs). Deterministic for a given seed.
     """
     import skilldsl
     from skilldsl.compiler import compile_task
+    from skilldsl.replay.recorder import recording
     from skilldsl.runtime import run
 
     task = task_path if hasattr(task_path, "policies") else skilldsl.load_task(task_path)
@@ -90,7 +93,8 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
     for i, offset in _progress(enumerate(start_offsets(trials, seed)), trials, "peg-ring (BLS)", progress):
         estimate = np.asarray(RING_XY) + offset
         compiled = compile_task(task, params={"estimate": np.array([estimate[0], estimate[1], 0.0])})
-        robot = PegRingRobot(estimate, seed=seed * 100_003 + i)
+        trial_seed = seed * 100_003 + i
+        robot = PegRingRobot(estimate, seed=trial_seed)
         points: list[list[float]] = []
 
         def listener(outcome, robot=robot, points=points):
@@ -101,13 +105,22 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
         try:
             context = compiled.context(robot)
             context.services["bls"] = store
-            outcome = run(compiled.tree, context, max_time=max_time, listener=listener)
+            folder = None if record is None else trial_folder(record, i)
+            mirror = functools.partial(PegRingRobot, estimate, seed=trial_seed)   # the same cell, for the camera
+            with recording(folder, robot, mirror) as recorder:
+                outcome = run(compiled.tree, context, max_time=max_time, listener=listener,
+                              trace=recorder and recorder.trace_path, monitor=recorder and recorder.monitor)
             points.append(robot.peg_offset().tolist())
             results.append(TrialResult(i, offset.tolist(), len(points) - 1, robot.peg_inserted(), points,
                                        robot.time, time.perf_counter() - wall, outcome.status))
         finally:
             robot.close()
     return results
+
+
+def trial_folder(record: str | Path, trial: int) -> Path:
+    """Where :func:`run_peg_ring_trials` records trial ``trial`` in the folder ``record``."""
+    return Path(record) / f"trial_{trial:03d}"
 
 
 def wrench_only_task(task, data_path: str | Path, seed: int = 0):

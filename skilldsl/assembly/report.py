@@ -28,6 +28,7 @@ from skilldsl.assembly.experiment import (
     run_peg_ring_trials,
     summarise,
 )
+from skilldsl.outputs import write_atomic
 
 CAMPAIGNS = ("bls", "bls_frozen", "spiral")
 #: the paper's Table II as far as its text gives it (experiment B): 11.7 attempts on average at first,
@@ -35,17 +36,19 @@ CAMPAIGNS = ("bls", "bls_frozen", "spiral")
 PAPER = {"first": 11.7, "after_20": 3.4}
 
 
-def _campaign(name: str, task_path: str, trials: int, seed: int, out_dir: str = ".") -> tuple[str, list[dict]]:
+def _campaign(name: str, task_path: str, trials: int, seed: int, out_dir: str = ".",
+              record: str | None = None) -> tuple[str, list[dict]]:
+    """One learning run; ``record``: a folder to record the tree's trials into (the spiral runs no tree)."""
     if name == "bls_wrench_only":
         import skilldsl
         from skilldsl.assembly.experiment import wrench_only_task
 
         variant = wrench_only_task(skilldsl.load_task(task_path), Path(out_dir) / "peg_ring_init_wrench.csv")
-        results = run_peg_ring_trials(trials, seed, variant, progress=False)
+        results = run_peg_ring_trials(trials, seed, variant, progress=False, record=record)
     elif name == "bls":
-        results = run_peg_ring_trials(trials, seed, task_path, progress=False)
+        results = run_peg_ring_trials(trials, seed, task_path, progress=False, record=record)
     elif name == "bls_frozen":
-        results = run_peg_ring_trials(trials, seed, task_path, progress=False, learning=False)
+        results = run_peg_ring_trials(trials, seed, task_path, progress=False, learning=False, record=record)
     elif name == "spiral":
         results = run_blind_baseline(trials, seed, task_path, progress=False)
     else:
@@ -72,8 +75,8 @@ def evaluate_peg_ring(task_path: str | Path = DEFAULT_TASK, trials: int = 100, s
     for name in campaigns:
         results = [TrialResult(**{k: v for k, v in r.items() if k != "insertions"}) for r in done[name]]
         report["campaigns"][name] = {"summary": summarise(results), "trials": done[name]}
-    (out / "peg_ring_report.json").write_text(json.dumps(report, indent=1))
-    (out / "peg_ring_table.md").write_text(markdown_table(report))
+    write_atomic(out / "peg_ring_report.json", json.dumps(report, indent=1))
+    write_atomic(out / "peg_ring_table.md", markdown_table(report))
     plot_attempts(report, out / "peg_ring_attempts.png")
     plot_points(report, task_path, out / "peg_ring_points.png")
     return report

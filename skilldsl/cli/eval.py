@@ -158,6 +158,7 @@ def run(args) -> int:
     from skilldsl.evaluation import Settings, run_campaign
     from skilldsl.evaluation.provenance import provenance, provenance_markdown
     from skilldsl.evaluation.report import write_json
+    from skilldsl.outputs import write_atomic
     from skilldsl.replay.episodes import keep_replays, replay_section, with_recording
 
     if args.address and args.backend != "ray":
@@ -201,7 +202,7 @@ def run(args) -> int:
             kept = keep_replays(outcomes, only_failures=args.record_failures)
             markdown += replay_section(kept, out / f"{campaign.name}.md", only_failures=args.record_failures)
         (out / f"{campaign.name}.md").parent.mkdir(parents=True, exist_ok=True)
-        (out / f"{campaign.name}.md").write_text(markdown)
+        write_atomic(out / f"{campaign.name}.md", markdown)
         figures = campaign.plot(outcomes, summary, out) if campaign.plot else []
         write_json(out / f"{campaign.name}.json", {"provenance": made_by, "settings": settings.__dict__,
                                                    "target": target.__dict__, "summary": summary,

@@ -167,9 +167,8 @@ def _report_halt(task, trace, interruption: KeyboardInterrupt) -> None:
 
 def _run_in_own_cell(runner, task, args) -> int:
     """Tasks whose plugin brings its own simulated cell (e.g. table wiping): run and score them there."""
-    if args.record:
-        raise UserError(f"task {task.name} runs in its own simulated cell, which --record does not film yet; "
-                        "use --trace and `skilldsl view TRACE`")
+    if args.record and args.trace:
+        raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
     if args.robot != "pybullet" or args.scene:
         raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic and --scene do not "
                         "apply to it")
@@ -178,16 +177,23 @@ def _run_in_own_cell(runner, task, args) -> int:
         raise UserError("--param expects NAME=VALUE")
     if not args.json:
         print(f"task {task.name} in its own simulated cell", flush=True)
+    recorder = _recorder(args)
+    trace = recorder.trace_path if recorder is not None else args.trace
     try:
-        result = runner(args.file, params=params, seed=args.seed, trace=args.trace, max_time=args.max_time,
-                        disturbances=args.disturb)
+        result = runner(args.file, params=params, seed=args.seed, trace=trace, max_time=args.max_time,
+                        disturbances=args.disturb, recorder=recorder)
     except KeyboardInterrupt as interruption:
-        _report_halt(task, args.trace, interruption)
+        _report_halt(task, trace, interruption)
         raise
+    finally:
+        if recorder is not None:
+            recorder.close()
     if args.json:
         print(json.dumps(result.summary(), indent=1, default=str))
     else:
         reason = f" ({result.reason})" if result.reason else ""
         print(f"task {task.name}: {result.status}{reason} after {result.duration:.2f} s of robot time; "
               f"{'succeeded' if result.success else 'did not succeed'} by the cell's scoring")
+        if recorder is not None:
+            print(f"recording: {recorder.folder} (replay it with `skilldsl view {recorder.folder}`)")
     return EXIT_OK if result.success else EXIT_FAILED

@@ -12,7 +12,6 @@ Helpers here edit the task AST, never the files: :func:`with_encoders` swaps the
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import time
 from collections.abc import Callable
@@ -131,6 +130,7 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
     perception errors, robot time [s] and wall time [s].
     """
     from skilldsl.api import compile as compile_task
+    from skilldsl.replay.recorder import recording
     from skilldsl.runtime import _node_paths, run
     from skilldsl.sim import PyBulletRobot
     from skilldsl.sim.scene import SceneSpec
@@ -153,7 +153,7 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
             if outcome.kind == "skill" and node is not None:
                 judge.skill_ended(node, outcome)
 
-        with _recording(record, robot) as recorder:
+        with recording(record, robot) as recorder:
             result = run(compiled.root, compiled.context(robot), max_time=max_time, listener=listener,
                          metadata={"task": task.name, "seed": seed},
                          trace=recorder and recorder.trace_path, monitor=recorder and recorder.monitor)
@@ -163,22 +163,6 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
         return _result(result.status, result.reason, judge, robot, started)
     finally:
         robot.close()
-
-
-@contextlib.contextmanager
-def _recording(folder: str | None, robot):
-    """A :class:`~skilldsl.replay.RunRecorder` attached to ``robot`` (None without a folder), closed after."""
-    if folder is None:
-        yield None
-        return
-    from skilldsl.replay import RunRecorder
-
-    recorder = RunRecorder(folder)
-    recorder.attach(robot)
-    try:
-        yield recorder
-    finally:
-        recorder.close()
 
 
 def _result(status: str, reason: str, judge: Judge | None, robot, started: float) -> dict[str, Any]:

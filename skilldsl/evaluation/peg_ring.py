@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from skilldsl.assembly.experiment import summarise as summarise_trials
+from skilldsl.assembly.experiment import trial_folder
 from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, _campaign, markdown_table, plot_attempts, plot_points
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign, task_named
 
@@ -22,8 +23,21 @@ def build(target: Target, settings: Settings) -> list[dict]:
 
 
 def episode(spec: dict) -> dict:
-    name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"])
-    return {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
+    """One learning run; with ``options["record"]`` (``eval --record-...``) every trial of the tree is recorded
+    there and listed in the outcome's ``recordings`` (:mod:`skilldsl.replay.episodes`)."""
+    folder = spec.get("options", {}).get("record")
+    name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"], record=folder)
+    outcome = {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
+    if folder is not None:
+        outcome["recordings"] = [_trial_recording(name, trial, folder) for trial in trials]
+    return outcome
+
+
+def _trial_recording(variant: str, trial: dict, folder: str) -> dict:
+    reason = "" if trial["success"] else f"not inserted after {trial['attempts']} attempts ({trial['status']})"
+    recorded = variant != "spiral"    # the blind baseline is scripted: no tree, no trace to replay
+    return {"label": f"{variant} trial {trial['trial']}", "success": trial["success"], "reason": reason,
+            "folder": str(trial_folder(folder, trial["trial"])) if recorded else None}
 
 
 def _report(outcomes: list[dict]) -> dict:

@@ -13,6 +13,8 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
+from skilldsl.outputs import write_atomic
+
 #: Table V of the study: successes / trials per skill and encoder
 STUDY_TABLE_V = {"pick": {"gcbc": (9, 15), "dmp": (15, 15), "gmr": (14, 15)},
                  "place": {"gcbc": (5, 15), "dmp": (7, 15), "gmr": (15, 15)},
@@ -160,8 +162,8 @@ def _fmt(value) -> str:
 
 
 def write_json(path: str | Path, data: Any) -> Path:
-    """Write ``data`` as indented JSON (creating folders); returns the path."""
+    """Write ``data`` as indented JSON (creating folders), atomically; returns the path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
+    write_atomic(path, json.dumps(data, indent=1, sort_keys=False) + "\n")
     return path

@@ -1,7 +1,7 @@
 """The ``wiping`` campaign of ``skilldsl eval``: table wiping experiments 1-3 and random disturbed episodes.
 
 Fits a task named ``wipe_table...`` (tasks/wipe_table.task, .yaml). ``--scenes N`` is the number of random
-episodes (besides experiments 1-3), ``--seed`` the base seed. Everything else is
+episodes (besides experiments 1-3), ``--seed`` the base seed, ``--max-time`` each episode's time limit. Everything else is
 :mod:`skilldsl.wiping.experiments`.
 """
 
@@ -12,8 +12,9 @@ from skilldsl.wiping.experiments import build_specs, episode, plot, render, summ
 
 
 def build(target: Target, settings: Settings) -> list:
-    """Experiments 1-3, then ``settings.scenes`` random episodes, for ``target.task``."""
-    return build_specs(target.task, settings.scenes, settings.seed)
+    """Experiments 1-3, then ``settings.scenes`` random episodes, for ``target.task`` (``--max-time``: the
+    robot-time limit of each)."""
+    return build_specs(target.task, settings.scenes, settings.seed, max_time=settings.max_time)
 
 
 CAMPAIGN = register_campaign(Campaign(

@@ -30,6 +30,7 @@ The compile hooks (:func:`compile_predict`, :func:`compile_learn`) register them
 from __future__ import annotations
 
 import csv
+import io
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,7 @@ from skilldsl.errors import UserError
 from skilldsl.learning.bls import BroadLearningSystem
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, RunContext, Value
+from skilldsl.outputs import write_atomic
 
 Status = py_trees.common.Status
 SERVICE = "bls"
@@ -64,10 +66,11 @@ def save_policy_data(path: str | Path, X: np.ndarray, Y: np.ndarray, outputs: li
     X, Y = np.atleast_2d(X), np.atleast_2d(Y)
     header = [f"x{i}" for i in range(X.shape[1])] + list(outputs)
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        writer.writerows(np.hstack([X, Y]).tolist())
+    text = io.StringIO(newline="")
+    writer = csv.writer(text)
+    writer.writerow(header)
+    writer.writerows(np.hstack([X, Y]).tolist())
+    write_atomic(path, text.getvalue())   # a reader (or a crash) never sees half a data set
 
 
 def load_policy_data(path: str | Path, outputs: list[str]) -> tuple[np.ndarray, np.ndarray]:

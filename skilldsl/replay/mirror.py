@@ -5,7 +5,8 @@ client (even one without a collision shape) changes how the run ends: a POUR_DRI
 earlier when the overview camera did it. So the camera films a mirror instead: a cell built from the same
 scene, seed and settings (hence with the same bodies under the same ids), into which :meth:`SceneMirror.sync`
 copies every body's base pose and joint angles, read from the recorded client with queries that compute
-nothing there.
+nothing there. A cell that adds bodies of its own after the robot's (a tool, parts, a ring) is mirrored by
+building it a second time the same way: the ``build`` function its runner passes.
 """
 
 from __future__ import annotations
@@ -16,13 +17,15 @@ from skilldsl.sim.markers import sync_markers
 
 
 class SceneMirror:
-    """A copy of ``robot``'s cell (a :class:`~skilldsl.sim.PyBulletRobot`) for rendering."""
+    """A copy of ``robot``'s cell (a :class:`~skilldsl.sim.PyBulletRobot`) for rendering: ``build()`` makes
+    it (default: a cell of the robot's scene, seed and settings)."""
 
-    def __init__(self, robot) -> None:
+    def __init__(self, robot, build=None) -> None:
         from skilldsl.sim import PyBulletRobot
 
         self.source = robot.world.client
-        self.robot = PyBulletRobot(robot.scene.spec, seed=robot.seed, config=robot.config)
+        self.robot = build() if build is not None else PyBulletRobot(robot.scene.spec, seed=robot.seed,
+                                                                        config=robot.config)
         self.client = self.robot.world.client
         self.markers = list(self.robot.scene.markers.values())
 

@@ -20,11 +20,11 @@ DEFAULT_SIZE = (512, 288)
 
 class OverviewCamera:
     """Renders RGB images (H, W, 3) of ``robot``'s cell (a PyBulletRobot) from a fixed viewpoint with
-    TinyRenderer."""
+    TinyRenderer; ``mirror`` builds the copy it films (see :class:`~skilldsl.replay.mirror.SceneMirror`)."""
 
     def __init__(self, robot, size: tuple[int, int] = DEFAULT_SIZE, eye=DEFAULT_EYE, target=DEFAULT_TARGET,
-                 fov_deg: float = 45.0) -> None:
-        self.mirror = SceneMirror(robot)
+                 fov_deg: float = 45.0, mirror=None) -> None:
+        self.mirror = SceneMirror(robot, mirror)
         self.width, self.height = size
         self._view = p.computeViewMatrix(list(eye), list(target), [0.0, 0.0, 1.0])
         self._projection = p.computeProjectionMatrixFOV(fov_deg, self.width / self.height, 0.05, 6.0)

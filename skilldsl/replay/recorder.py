@@ -5,15 +5,19 @@ runtime's per-tick ``monitor``: at ``series_hz`` of robot time it samples the ro
 (:mod:`skilldsl.replay.series`; the simulated F/T sensor's compensation costs about 2 ms a reading) and, on
 the simulated cell, renders the overview camera whenever robot time passes the next frame of the video
 (``fps`` frames per second of robot time, so the video plays at the robot's pace); the wrist images come
-from the cell's observation callback. Nothing here commands the robot, draws from its random generators or
+from the cell's observation callback. A cell with bodies of its own (the wiping tool and parts, the peg and
+ring) passes ``attach`` a ``mirror``: a function that builds a second copy of that cell for the camera to
+film (:mod:`skilldsl.replay.mirror`). Nothing here commands the robot, draws from its random generators or
 moves anything in its PyBullet client (the camera films a mirror of the cell), so a run with a recorder is
 the run without one (tests/replay/test_recorder.py and benchmarks/bench_record.py check the traces match).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -49,21 +53,25 @@ class RunRecorder:
     def trace_path(self) -> Path:
         return self.folder / TRACE
 
-    def attach(self, robot: Robot):
-        """Start recording ``robot``; returns the monitor for :func:`skilldsl.runtime.run`."""
+    def attach(self, robot: Robot, mirror: Callable[[], Robot] | None = None):
+        """Start recording ``robot``; returns the monitor for :func:`skilldsl.runtime.run`.
+
+        ``mirror()`` builds the copy of a simulated cell the overview camera films, with the same bodies in
+        the same order (default: the robot's scene, seed and settings; see :mod:`skilldsl.replay.mirror`).
+        """
         self.robot = robot
         self._start = robot.time
         if self.with_video and _is_simulated(robot):
-            self._film(robot)
+            self._film(robot, mirror)
         return self.monitor
 
-    def _film(self, robot) -> None:
+    def _film(self, robot, mirror) -> None:
         from skilldsl.perception.aruco import MarkerDetector
         from skilldsl.replay.overview import OverviewCamera
         from skilldsl.replay.video import Mp4Writer
         from skilldsl.replay.wrist import WristImages
 
-        self._camera = OverviewCamera(robot)
+        self._camera = OverviewCamera(robot, mirror=mirror)
         self._writer = Mp4Writer(self.folder / VIDEO, self.fps, (self._camera.width, self._camera.height))
         detector = MarkerDetector(marker_sizes=robot.scene.marker_sizes())
         self._wrist = WristImages(self.folder / WRIST, detector, lambda: robot.time - self._start)
@@ -94,6 +102,21 @@ class RunRecorder:
                                     "robot": type(self.robot).__name__ if self.robot is not None else None}
         (self.folder / MANIFEST).write_text(json.dumps(manifest, indent=1), encoding="utf-8")
         return self.folder
+
+
+@contextlib.contextmanager
+def recording(folder: str | Path | None, robot: Robot, mirror: Callable[[], Robot] | None = None
+              ) -> Iterator[RunRecorder | None]:
+    """A :class:`RunRecorder` into ``folder`` attached to ``robot`` (None without a folder), closed after."""
+    if folder is None:
+        yield None
+        return
+    recorder = RunRecorder(folder)
+    recorder.attach(robot, mirror)
+    try:
+        yield recorder
+    finally:
+        recorder.close()
 
 
 def _is_simulated(robot: Robot) -> bool:

@@ -147,7 +147,8 @@ class PyBulletRobot(Robot):
     def add_observation_callback(self, callback: Callable[[list[CameraFrame], dict[int, MarkerObservation]], None]
                                  ) -> None:
         """Call ``callback(frames, markers)`` after every :meth:`observe_markers` with the wrist images it took
-        and what perception made of them (recorders; the callback must not change either)."""
+        and what perception made of them, and after every :meth:`camera_frame` with its image and no markers
+        (recorders; the callback must not change either)."""
         self._observation_callbacks.append(callback)
 
     # -- clock --------------------------------------------------------------------------------------------------
@@ -338,7 +339,10 @@ class PyBulletRobot(Robot):
 
     def camera_frame(self) -> CameraFrame:
         """An RGB-D image from the wrist camera at the current TCP pose (from the joint encoders)."""
-        return self.camera.capture(self.tcp_pose(), self.time)
+        frame = self.camera.capture(self.tcp_pose(), self.time)
+        for callback in self._observation_callbacks:
+            callback([frame], {})
+        return frame
 
     def observe_markers(self) -> dict[int, MarkerObservation]:
         """Markers detected in ``observation_frames`` fresh wrist images (perception only, never ground truth)."""

@@ -90,10 +90,11 @@ class PathRecorder:
         return np.array(self.samples) if self.samples else np.zeros((0, 4))
 
 
-def run_episode(spec: EpisodeSpec, task_path: str | Path = TASK, trace: str | Path | None = None) -> EpisodeResult:
-    """Run one episode (see the module docstring)."""
+def run_episode(spec: EpisodeSpec, task_path: str | Path = TASK, trace: str | Path | None = None,
+                recorder=None) -> EpisodeResult:
+    """Run one episode (see the module docstring); ``recorder``: see :func:`run_wipe_task`."""
     return run_wipe_task(task_path, spec.params(), seed=spec.seed, disturbances=spec.disturbances,
-                         parts=spec.parts, trace=trace, max_time=spec.max_time, name=spec.name)
+                         parts=spec.parts, trace=trace, max_time=spec.max_time, name=spec.name, recorder=recorder)
 
 
 def plan_from_params(params: dict) -> WipePlan:
@@ -105,13 +106,15 @@ def plan_from_params(params: dict) -> WipePlan:
 
 def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed: int = 0,
                   disturbances=(), parts: int = 12, trace: str | Path | None = None, max_time: float = 240.0,
-                  name: str = "run") -> EpisodeResult:
+                  name: str = "run", recorder=None) -> EpisodeResult:
     """Run the wiping task at ``task_path`` in a fresh wiping cell and score it.
 
     ``params`` override the task's parameters (values, or strings as with ``--param``); the cell (zone, where
     the parts lie) follows the task's effective start, end, rows and spacing. ``disturbances`` are
     :class:`~skilldsl.wiping.disturbance.Disturbance` (times from the start of the run). This is what
-    ``skilldsl run tasks/wipe_table.task --disturb ...`` needs.
+    ``skilldsl run tasks/wipe_table.task --disturb ...`` needs. ``recorder``: a
+    :class:`~skilldsl.replay.RunRecorder` (not closed here) that records the run, trace included, filming a
+    second cell built like this one; it does not change the run.
     """
     import skilldsl.wiping  # noqa: F401 - registers the actions and conditions
     from skilldsl.api import compile as compile_task
@@ -125,16 +128,20 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     try:
         robot = cell.robot
         injector = DisturbanceInjector(robot, cell.wiper.body, list(disturbances)).attach()
-        recorder = PathRecorder(robot.time)       # run-relative times, like the run's outcomes
-        robot.add_step_callback(recorder)
+        path = PathRecorder(robot.time)       # run-relative times, like the run's outcomes
+        robot.add_step_callback(path)
         context = compiled.context(robot)
         state = WipeState()
         context.services[SERVICE] = state
-        result = run(compiled.tree, context, max_time=max_time, trace=trace,
+        monitor = None
+        if recorder is not None:
+            monitor = recorder.attach(robot, mirror=lambda: make_cell(plan, parts, seed).robot)
+            trace = recorder.trace_path
+        result = run(compiled.tree, context, max_time=max_time, trace=trace, monitor=monitor,
                      metadata={"task": compiled.task.name, "episode": name, "seed": seed,
                                "disturbances": [d.to_dict() for d in disturbances]})
         in_zone = int(np.count_nonzero(plan.in_zone(part_positions(cell)))) if cell.cubes else 0
-        return _score(name, parts, setpoint, result, state, injector, recorder, in_zone)
+        return _score(name, parts, setpoint, result, state, injector, path, in_zone)
     finally:
         cell.robot.close()
 

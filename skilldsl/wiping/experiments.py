@@ -17,11 +17,12 @@ functions back the ``wiping`` campaign of ``skilldsl eval`` (:mod:`skilldsl.eval
 from __future__ import annotations
 
 import json
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import numpy as np
 
+from skilldsl.outputs import write_atomic
 from skilldsl.wiping.disturbance import Disturbance
 from skilldsl.wiping.episode import TASK, EpisodeSpec, run_episode
 
@@ -72,6 +73,7 @@ def spec_options(spec: EpisodeSpec, keep_path: bool = False) -> dict:
 
 def spec_from_options(options: dict) -> tuple[EpisodeSpec, bool]:
     options = dict(options)
+    options.pop("record", None)   # where ``skilldsl eval --record-...`` records the episode: see episode()
     keep_path = bool(options.pop("keep_path", False))
     options["disturbances"] = tuple(Disturbance(d["at"], d["duration"], tuple(d["force"]))
                                     for d in options.get("disturbances", ()))
@@ -80,9 +82,20 @@ def spec_from_options(options: dict) -> tuple[EpisodeSpec, bool]:
 
 
 def episode(spec: dict) -> dict:
-    """One campaign episode (:func:`skilldsl.evaluation.run_campaign` calls it in a worker)."""
+    """One campaign episode (:func:`skilldsl.evaluation.run_campaign` calls it in a worker), recorded into
+    ``options["record"]`` when the spec has one."""
     episode_spec, keep_path = spec_from_options(spec["options"])
-    result = run_episode(episode_spec, spec.get("task") or TASK)
+    folder = spec["options"].get("record")
+    recorder = None
+    if folder is not None:
+        from skilldsl.replay import RunRecorder
+
+        recorder = RunRecorder(folder)
+    try:
+        result = run_episode(episode_spec, spec.get("task") or TASK, recorder=recorder)
+    finally:
+        if recorder is not None:
+            recorder.close()
     outcome = json.loads(json.dumps(result.summary(), default=float))
     outcome["task_status"] = outcome.pop("status")    # "status" is the campaign runner's ("ok" / "error")
     if keep_path:
@@ -91,12 +104,16 @@ def episode(spec: dict) -> dict:
     return outcome
 
 
-def build_specs(task: str | Path, episodes: int, seed: int = 0, force: float = 10.0) -> list:
-    """Campaign specs: experiments 1-3 (keeping their paths for the figure), then the random episodes."""
+def build_specs(task: str | Path, episodes: int, seed: int = 0, force: float = 10.0,
+                max_time: float | None = None) -> list:
+    """Campaign specs: experiments 1-3 (keeping their paths for the figure), then the random episodes;
+    ``max_time`` [s] replaces each episode's robot-time limit."""
     from skilldsl.evaluation import EpisodeSpec as CampaignSpec
 
     specs = [(s, True) for s in paper_experiments(seed, force)] + [(s, False) for s in
                                                                    random_episodes(episodes, seed, force)]
+    if max_time is not None:
+        specs = [(replace(s, max_time=float(max_time)), keep) for s, keep in specs]
     return [CampaignSpec("wiping", task=str(task), seed=s.seed, options=spec_options(s, keep))
             for s, keep in specs]
 
@@ -188,6 +205,6 @@ def evaluate_wipe_table(task_path: str | Path = TASK, episodes: int = 20, seed: 
     report = {"task": str(task_path), "seed": seed, **summarise(outcomes)}
     figures = plot(outcomes, report, out)
     report["figure"] = str(figures[0]) if figures else None
-    (out / "report.json").write_text(json.dumps(report, indent=2, default=float))
-    (out / "report.md").write_text(render(report))
+    write_atomic(out / "report.json", json.dumps(report, indent=2, default=float))
+    write_atomic(out / "report.md", render(report))
     return report

@@ -123,3 +123,26 @@ def test_trace_of_non_finite_values_is_strict_json(examples, capsys):
     values = {e["key"]: e["value"] for e in events if e["event"] == "blackboard"}
     assert values["/v"] == ["inf", "-inf", 0.0]
     assert values["/s"] == "inf"
+
+
+@pytest.mark.parametrize("write", ["bls_data", "eval_json"])
+def test_bls_data_and_eval_reports_are_written_atomically_never_through_a_link(tmp_path, write):
+    import numpy as np
+
+    from skilldsl.evaluation.report import write_json
+    from skilldsl.nodes.bls import load_policy_data, save_policy_data
+
+    elsewhere = tmp_path / "elsewhere.txt"
+    elsewhere.write_text("not yours")
+    path = tmp_path / "out" / ("data.csv" if write == "bls_data" else "report.json")
+    path.parent.mkdir()
+    path.symlink_to(elsewhere)
+    if write == "bls_data":
+        save_policy_data(path, np.array([[1.0, 2.0]]), np.array([[0.5]]), ["dx"])
+        X, Y = load_policy_data(path, ["dx"])
+        assert X.tolist() == [[1.0, 2.0]] and Y.tolist() == [[0.5]]
+    else:
+        write_json(path, {"a": 1})
+        assert json.loads(path.read_text()) == {"a": 1}
+    assert not path.is_symlink() and elsewhere.read_text() == "not yours"
+    assert sorted(p.name for p in path.parent.iterdir()) == [path.name]  # no temporary left

@@ -1,0 +1,130 @@
+"""Recording tasks that run in their own cell (table wiping, peg-in-ring): the overview films a second cell
+built the same way, and recording does not change the run. A wiping run is a long contact run (the pad
+pressed on the table, pushing parts), where anything done to the recorded PyBullet client shows: the
+control test below does what a careless recorder would (reset a part to its own pose each tick) and the
+comparison catches it."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pybullet as p
+import pytest
+
+from skilldsl.cli import main
+from skilldsl.replay import Recording, RunRecorder, read_trace
+from skilldsl.replay.series import load_series
+from skilldsl.wiping.episode import TASK, run_wipe_task
+
+#: robot time [s]: the reach (about 3 s), then 5 s of wiping in contact
+WIPE_TIME = 8.0
+
+
+class PerturbingRecorder:
+    """A recorder that touches the recorded client: each tick it resets the last part to its own pose (what
+    syncing tags into the recorded client, not a mirror, does). Recording must never do this."""
+
+    def __init__(self, folder: Path) -> None:
+        folder.mkdir()
+        self.trace_path = folder / "trace.jsonl"
+
+    def attach(self, robot, mirror=None):
+        self.client, self.body = robot.world.client, p.getNumBodies(physicsClientId=robot.world.client) - 1
+        return self.monitor
+
+    def monitor(self, t: float) -> None:
+        position, orientation = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
+        p.resetBasePositionAndOrientation(self.body, position, orientation, physicsClientId=self.client)
+
+
+@pytest.fixture(scope="module")
+def plain_wipe(tmp_path_factory):
+    trace = tmp_path_factory.mktemp("plain") / "trace.jsonl"
+    return run_wipe_task(TASK, seed=0, max_time=WIPE_TIME, trace=trace), trace
+
+
+def test_recording_a_wiping_run_does_not_change_it(plain_wipe, tmp_path):
+    plain, plain_trace = plain_wipe
+    recorder = RunRecorder(tmp_path / "rec")
+    try:
+        recorded = run_wipe_task(TASK, seed=0, max_time=WIPE_TIME, recorder=recorder)
+    finally:
+        recorder.close()
+    assert plain.force_samples > 100        # the pad was in contact for most of the run
+    # the pad's position at every control step, the contact forces, the trace: all the same
+    assert np.array_equal(recorded.path, plain.path)
+    assert recorded.force_rms_error == plain.force_rms_error
+    assert recorded.force_max_error == plain.force_max_error
+    assert (tmp_path / "rec" / "trace.jsonl").read_bytes() == plain_trace.read_bytes()
+    # and the comparison would catch a recorder that touches the recorded client
+    perturbed = run_wipe_task(TASK, seed=0, max_time=WIPE_TIME, recorder=PerturbingRecorder(tmp_path / "p"))
+    assert not np.array_equal(perturbed.path, plain.path)
+
+
+def test_run_record_films_the_wiping_cell(plain_wipe, tmp_path, capsys):
+    _, plain_trace = plain_wipe
+    folder = tmp_path / "rec"
+    code = main(["run", str(TASK), "--max-time", f"{WIPE_TIME:g}", "--record", str(folder)])
+    assert code == 1, capsys.readouterr().err       # the time limit ends it before the table is clear
+    assert f"recording: {folder}" in capsys.readouterr().out
+    recording = Recording.load(folder)
+    assert recording.trace.read_bytes() == plain_trace.read_bytes()
+    frames = _frames(recording.video)
+    assert len(frames) == recording.manifest["video"]["frames"] == int(WIPE_TIME * 5) + 1
+    # the mirror has the wiper, the parts and the zone: the last frame differs from the first where the arm
+    # moved, and shows the red parts and the green zone
+    last = frames[-1]
+    assert np.count_nonzero((last[..., 2] > 150) & (last[..., 1] < 60) & (last[..., 0] < 60)) > 20   # red (BGR)
+    assert np.count_nonzero((last[..., 1] > 150) & (last[..., 2] < 120) & (last[..., 0] < 120)) > 200  # green
+    assert np.abs(frames[-1].astype(int) - frames[0].astype(int)).max() > 100
+    # the wrist camera's image at the start of the pass, and the series up to the time limit
+    assert recording.wrist and recording.wrist[0]["t"] == 0.0
+    assert cv2.imread(str(folder / recording.wrist[0]["file"])).shape == (480, 640, 3)
+    series = load_series(recording.series)
+    assert series["t"][-1] == pytest.approx(WIPE_TIME, abs=0.05)
+    assert max(abs(f) for f in series["fz"]) > 5            # the contact force of the wiping
+    assert main(["view", str(folder)]) == 0
+    assert "<video" in (folder / "replay.html").read_text()
+
+
+def test_run_record_and_trace_together_is_invalid_input(tmp_path, capsys):
+    code = main(["run", str(TASK), "--record", str(tmp_path / "r"), "--trace", str(tmp_path / "t.jsonl")])
+    assert code == 2 and "drop --trace" in capsys.readouterr().err
+
+
+def test_eval_record_failures_links_each_wiping_failure(tmp_path, capsys):
+    out = tmp_path / "out"
+    # experiments 1-3 only, each cut short by a 1 s limit: three failures
+    code = main(["eval", str(TASK), "--campaign", "wiping", "--scenes", "0", "--max-time", "1", "--out", str(out),
+                 "--no-progress", "--record-failures"])
+    assert code == 0, capsys.readouterr().err
+    report = (out / "wiping.md").read_text()
+    for index in range(3):
+        [link] = _linked(report, index)
+        page = out / link
+        trace = read_trace(page.parent / "trace.jsonl")
+        assert trace.summary["reason"] == "time limit of 1 s reached"
+        assert json.loads((page.parent / "recording.json").read_text())["video"]["frames"] == 6
+    outcomes = json.loads((out / "wiping.json").read_text())["outcomes"]
+    assert [Path(o["replay"]).parent.name for o in outcomes] == ["0000", "0001", "0002"]
+
+
+def _linked(report: str, index: int) -> list[str]:
+    import re
+
+    return re.findall(rf"\| {index}(?: \([^)]*\))? \| failure \| [^|]* \| \[replay.html\]\(([^)]+)\) \|", report)
+
+
+def _frames(video: Path) -> list[np.ndarray]:
+    capture = cv2.VideoCapture(str(video))
+    frames = []
+    while True:
+        ok, frame = capture.read()
+        if not ok:
+            break
+        frames.append(frame)
+    capture.release()
+    return frames
