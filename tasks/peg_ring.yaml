@@ -1,6 +1,8 @@
 # peg_ring.yaml: the same task as peg_ring.task, in YAML (written by: skilldsl fmt peg_ring.task --to yaml);
 # see peg_ring.task for the commented version.
 task: peg_ring
+import:
+- skilldsl.assembly
 params:
   estimate:
     type: vector

@@ -5,18 +5,41 @@
 - :mod:`skilldsl.assembly.motions`: scripted Cartesian motions and insertions (calibration, baseline);
 - :mod:`skilldsl.assembly.dataset`: the initial BLS data set (insertions 2 mm from the true centre);
 - :mod:`skilldsl.assembly.experiment`: many trials with one BLS learning across them, and the blind baseline;
+- :mod:`skilldsl.assembly.trial`: one run of the tree in a fresh cell (``skilldsl run tasks/peg_ring.task``);
 - :mod:`skilldsl.assembly.report`: :func:`evaluate_peg_ring` (``skilldsl eval tasks/peg_ring.task``), plots.
 
-The tree itself is ``tasks/peg_ring.task``; its BLS nodes are :mod:`skilldsl.nodes.bls`.
+The tree itself is ``tasks/peg_ring.task``; its BLS nodes are :mod:`skilldsl.nodes.bls`. A task that imports
+this package runs in the peg-in-ring cell (:data:`skilldsl.api.CELL_RUNNERS`); PyBullet is loaded only then.
 """
 
 import skilldsl.nodes.bls  # noqa: F401  (installs the predict / learn compile hooks)
-from skilldsl.assembly.cell import RING_XY, PegRingGeometry, PegRingRobot
 
 __all__ = ["RING_XY", "PegRingGeometry", "PegRingRobot", "evaluate_peg_ring", "run_peg_ring_trials"]
 
 
+_CELL_NAMES = ("RING_XY", "PegRingGeometry", "PegRingRobot")
+
+
+def _run_in_peg_ring_cell(task_path, **options):
+    from skilldsl.assembly.trial import run_in_peg_ring_cell
+
+    return run_in_peg_ring_cell(task_path, **options)
+
+
+def _register_cell() -> None:
+    from skilldsl.api import register_cell
+
+    register_cell(__name__, _run_in_peg_ring_cell)
+
+
+_register_cell()
+
+
 def __getattr__(name: str):
+    if name in _CELL_NAMES:
+        from skilldsl.assembly import cell
+
+        return getattr(cell, name)
     if name == "run_peg_ring_trials":
         from skilldsl.assembly.experiment import run_peg_ring_trials
 

@@ -16,7 +16,6 @@ tries the points of an Archimedean spiral around it (:func:`spiral_points`), the
 
 from __future__ import annotations
 
-import functools
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -82,9 +81,9 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
     change the runs). Deterministic for a given seed.
     """
     import skilldsl
+    from skilldsl.assembly.trial import run_tree_trial
     from skilldsl.compiler import compile_task
-    from skilldsl.replay.recorder import recording
-    from skilldsl.runtime import run
+    from skilldsl.replay import RunRecorder
 
     task = task_path if hasattr(task_path, "policies") else skilldsl.load_task(task_path)
     if store is None:
@@ -93,28 +92,15 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
     for i, offset in _progress(enumerate(start_offsets(trials, seed)), trials, "peg-ring (BLS)", progress):
         estimate = np.asarray(RING_XY) + offset
         compiled = compile_task(task, params={"estimate": np.array([estimate[0], estimate[1], 0.0])})
-        trial_seed = seed * 100_003 + i
-        robot = PegRingRobot(estimate, seed=trial_seed)
-        points: list[list[float]] = []
-
-        def listener(outcome, robot=robot, points=points):
-            if outcome.node.endswith("predict ring") and outcome.status == "SUCCESS":
-                points.append((robot.tcp_pose().position[:2] - robot.true_ring_xy).tolist())
-
+        recorder = None if record is None else RunRecorder(trial_folder(record, i))
         wall = time.perf_counter()
         try:
-            context = compiled.context(robot)
-            context.services["bls"] = store
-            folder = None if record is None else trial_folder(record, i)
-            mirror = functools.partial(PegRingRobot, estimate, seed=trial_seed)   # the same cell, for the camera
-            with recording(folder, robot, mirror) as recorder:
-                outcome = run(compiled.tree, context, max_time=max_time, listener=listener,
-                              trace=recorder and recorder.trace_path, monitor=recorder and recorder.monitor)
-            points.append(robot.peg_offset().tolist())
-            results.append(TrialResult(i, offset.tolist(), len(points) - 1, robot.peg_inserted(), points,
-                                       robot.time, time.perf_counter() - wall, outcome.status))
+            trial = run_tree_trial(compiled, estimate, seed * 100_003 + i, store, max_time, recorder=recorder)
         finally:
-            robot.close()
+            if recorder is not None:
+                recorder.close()
+        results.append(TrialResult(i, offset.tolist(), len(trial.points) - 1, trial.inserted, trial.points,
+                                   trial.sim_time, time.perf_counter() - wall, trial.status))
     return results
 
 

@@ -1,7 +1,8 @@
 """The ``peg_ring`` campaign of ``skilldsl eval``: the peg-in-ring assembly learning experiment.
 
 Fits a task named ``peg_ring...`` (tasks/peg_ring.task, .yaml). ``--trials N`` is the number of insertions
-(default 50 here, the paper's experiment uses 100), ``--seed`` draws the start offsets. A learning run is one
+(default 50 here, the paper's experiment uses 100), ``--seed`` draws the start offsets, ``--max-time`` limits
+each trial of the tree. A learning run is one
 episode (the BLS learns across its trials): ``bls`` (the paper's experiment), ``bls_frozen`` (the same BLS,
 never updated) and ``spiral`` (the blind baseline). Everything else is :mod:`skilldsl.assembly.report`.
 """
@@ -18,15 +19,16 @@ from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_ca
 
 def build(target: Target, settings: Settings) -> list[dict]:
     """One learning run per variant, all on the same start offsets."""
-    return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": settings.seed}
-            for name in CAMPAIGNS]
+    return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": settings.seed,
+             "max_time": settings.max_time} for name in CAMPAIGNS]
 
 
 def episode(spec: dict) -> dict:
     """One learning run; with ``options["record"]`` (``eval --record-...``) every trial of the tree is recorded
     there and listed in the outcome's ``recordings`` (:mod:`skilldsl.replay.episodes`)."""
     folder = spec.get("options", {}).get("record")
-    name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"], record=folder)
+    name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"], record=folder,
+                             max_time=spec.get("max_time"))
     outcome = {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
     if folder is not None:
         outcome["recordings"] = [_trial_recording(name, trial, folder) for trial in trials]

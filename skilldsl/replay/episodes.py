@@ -66,7 +66,8 @@ def keep_replays(outcomes: list[dict[str, Any]], only_failures: bool) -> list[di
             if folder is not None and (folder / MANIFEST).is_file():
                 page = kept[-1]["replay"] = str(write_page(folder, folder / PAGE))
                 (run if "recordings" in outcome else outcome)["replay"] = page
-        _remove_if_empty(outcome["spec"].get("options", {}).get("record"))
+        if "recordings" in outcome:   # the episode's folder of runs, none of them kept
+            _remove_if_empty(outcome["spec"].get("options", {}).get("record"))
     return kept
 
 

@@ -19,10 +19,11 @@ COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw", "gripper", "fx", "fy", "f
 
 
 def quiet_wrench(robot: Robot) -> np.ndarray:
-    """The wrist wrench [N, N m] read without touching the sensor's noise generator where it has one."""
+    """The wrist wrench [N, N m] read without touching the sensor's noise generator where it has one (less
+    the robot's ``tare``, the zero a cell with a tool takes at rest, as its ``wrench()`` does)."""
     sensor = getattr(robot, "wrench_sensor", None)
     if sensor is not None and hasattr(sensor, "read_noiseless"):
-        return sensor.read_noiseless()
+        return sensor.read_noiseless() - getattr(robot, "tare", 0.0)
     return np.asarray(robot.wrench(), dtype=float)
 
 

@@ -55,3 +55,24 @@ def test_only_failures_are_kept_unless_all_are_asked_for(tmp_path):
     everything = [outcome(0, True, tmp_path / "b" / "0"), outcome(1, False, tmp_path / "b" / "1", "error")]
     assert [o["index"] for o in keep_replays(everything, only_failures=False)] == [0, 1]
     assert "No episode failed." in replay_section([], tmp_path / "r.md", True)
+
+
+def test_an_episode_of_many_runs_keeps_the_failed_ones(tmp_path):
+    folder = tmp_path / "0000"
+    runs = [{"label": f"trial {k}", "success": k != 1, "reason": "" if k != 1 else "not inserted",
+             "folder": str(folder / f"trial_{k}")} for k in range(3)]
+    runs.append({"label": "spiral trial 0", "success": False, "reason": "scripted", "folder": None})
+    for run in runs[:3]:
+        Path(run["folder"]).mkdir(parents=True)
+    learning_run = {"index": 0, "status": "ok", "recordings": runs, "spec": {"options": {"record": str(folder)}}}
+    kept = keep_replays([learning_run], only_failures=True)
+    assert [run["label"] for run in kept] == ["trial 1", "spiral trial 0"]
+    assert sorted(p.name for p in folder.iterdir()) == ["trial_1"]
+    section = replay_section(kept, tmp_path / "r.md", True)
+    assert "| 0 (trial 1) | failure | not inserted | not recorded |" in section   # no manifest: no page
+    assert "| 0 (spiral trial 0) | failure | scripted | not recorded |" in section
+    # a learning run whose trials all succeeded leaves no folder behind
+    (tmp_path / "b" / "t").mkdir(parents=True)
+    done = {"index": 1, "status": "ok", "spec": {"options": {"record": str(tmp_path / "b")}},
+            "recordings": [{"label": "t", "success": True, "reason": "", "folder": str(tmp_path / "b" / "t")}]}
+    assert keep_replays([done], only_failures=True) == [] and not (tmp_path / "b").exists()

@@ -7,6 +7,7 @@ comparison catches it."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import cv2
@@ -113,8 +114,6 @@ def test_eval_record_failures_links_each_wiping_failure(tmp_path, capsys):
 
 
 def _linked(report: str, index: int) -> list[str]:
-    import re
-
     return re.findall(rf"\| {index}(?: \([^)]*\))? \| failure \| [^|]* \| \[replay.html\]\(([^)]+)\) \|", report)
 
 
@@ -128,3 +127,45 @@ def _frames(video: Path) -> list[np.ndarray]:
         frames.append(frame)
     capture.release()
     return frames
+
+
+PEG_RING = Path(__file__).resolve().parents[2] / "tasks" / "peg_ring.task"
+#: the peg starts 3.2 mm off the ring centre: it lands on the chamfer, the BLS predicts, it goes in
+PEG_START = ("--param", "estimate=(0.403, 0.001, 0)")
+
+
+def test_recording_a_peg_ring_trial_does_not_change_it(tmp_path, capsys):
+    def run(*output):
+        code = main(["run", str(PEG_RING), *PEG_START, "--seed", "2", "--json", *map(str, output)])
+        assert code == 0, capsys.readouterr().err
+        return json.loads(capsys.readouterr().out)
+
+    plain = run("--trace", tmp_path / "plain.jsonl")
+    recorded = run("--record", tmp_path / "rec")
+    assert plain["success"] and plain["attempts"] >= 1       # the peg went in after a prediction
+    assert recorded == plain                                 # the same insertion points, to the last bit
+    assert (tmp_path / "rec" / "trace.jsonl").read_bytes() == (tmp_path / "plain.jsonl").read_bytes()
+    recording = Recording.load(tmp_path / "rec")
+    assert recording.manifest["video"]["frames"] == int(plain["duration"] * 5 + 1e-9) + 1
+    series = load_series(recording.series)
+    # tared as the tree sees it: no force in free air at the start, then contacts above its 1 N threshold
+    force = np.linalg.norm([series["fx"], series["fy"], series["fz"]], axis=0)
+    assert force[0] < 0.2 and force.max() > 1.0
+
+
+def test_eval_record_failures_links_each_failed_peg_ring_trial(tmp_path, capsys):
+    out = tmp_path / "out"
+    # one trial per learning run, the tree's cut short by a 2 s limit: recorded failures; the blind spiral is
+    # scripted (no tree to replay): listed without a link if it fails
+    code = main(["eval", str(PEG_RING), "--trials", "1", "--max-time", "2", "--out", str(out), "--no-progress",
+                 "--record-failures"])
+    assert code == 0, capsys.readouterr().err
+    report = (out / "peg_ring.md").read_text()
+    for variant in ("bls", "bls_frozen"):
+        [row] = [line for line in report.splitlines() if f"({variant} trial 0)" in line]
+        assert re.search(r"\| failure \| not inserted after \d+ attempts \(FAILURE\) \|", row)
+        [link] = re.findall(r"\[replay.html\]\(([^)]+)\)", row)
+        trace = read_trace((out / link).parent / "trace.jsonl")
+        assert trace.summary["reason"] == "time limit of 2 s reached"
+    spiral = [line for line in report.splitlines() if "(spiral trial 0)" in line]
+    assert all(line.endswith("| not recorded |") for line in spiral)

@@ -1,0 +1,96 @@
+"""One run of the peg-in-ring tree in a fresh cell: a trial of the experiment, or ``skilldsl run
+tasks/peg_ring.task``.
+
+:func:`run_tree_trial` builds a :class:`~skilldsl.assembly.cell.PegRingRobot` with the peg above the task's
+``estimate`` (the ring at :data:`~skilldsl.assembly.cell.RING_XY`), runs the compiled tree with a BLS policy
+store, and scores the end from ground truth (scoring only): the peg in the ring, and every insertion point
+relative to the true centre. A recorder (:class:`~skilldsl.replay.RunRecorder`) films a second cell built
+the same way; it does not change the run.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from skilldsl.assembly.cell import PegRingRobot
+from skilldsl.errors import UserError
+
+
+@dataclass
+class TreeTrial:
+    """The tree's result and the ground-truth score of one trial: insertion points [m] relative to the true
+    ring centre, in order (the last is where the peg ended), whether it is in the ring, robot time [s]."""
+
+    result: object
+    points: list[list[float]] = field(default_factory=list)
+    inserted: bool = False
+    sim_time: float = 0.0
+
+    @property
+    def status(self) -> str:
+        return self.result.status
+
+    @property
+    def success(self) -> bool:
+        return self.inserted and self.status == "SUCCESS"
+
+    @property
+    def reason(self) -> str:
+        if self.result.reason or self.success:
+            return self.result.reason
+        return "the tree succeeded but the peg is not in the ring"
+
+    @property
+    def duration(self) -> float:
+        return self.result.duration
+
+    def summary(self) -> dict:
+        return {"status": self.status, "success": self.success, "reason": self.reason, "duration": self.duration,
+                "inserted": self.inserted, "attempts": len(self.points) - 1, "points": self.points}
+
+
+def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0, trace=None,
+                   recorder=None) -> TreeTrial:
+    """Run ``compiled`` (the peg-in-ring task) once with the peg starting above ``estimate`` (x, y) [m]."""
+    from skilldsl.runtime import run
+
+    estimate = np.asarray(estimate, dtype=float)[:2]
+    robot = PegRingRobot(estimate, seed=seed)
+    points: list[list[float]] = []
+
+    def listener(outcome) -> None:
+        if outcome.node.endswith("predict ring") and outcome.status == "SUCCESS":
+            points.append((robot.tcp_pose().position[:2] - robot.true_ring_xy).tolist())
+
+    try:
+        context = compiled.context(robot)
+        context.services["bls"] = store
+        monitor = None
+        if recorder is not None:
+            monitor = recorder.attach(robot, functools.partial(PegRingRobot, estimate, seed=seed))
+            trace = recorder.trace_path
+        result = run(compiled.tree, context, max_time=max_time, listener=listener, trace=trace, monitor=monitor,
+                     metadata={"task": compiled.task.name, "seed": seed, "estimate": estimate.tolist()})
+        points.append(robot.peg_offset().tolist())
+        return TreeTrial(result, points, robot.peg_inserted(), robot.time)
+    finally:
+        robot.close()
+
+
+def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trace=None, max_time: float = 400.0,
+                         disturbances=(), recorder=None) -> TreeTrial:
+    """``skilldsl run`` of a peg-in-ring task: one trial from the task's ``estimate``, with a fresh BLS (the
+    cell runner of :data:`skilldsl.api.CELL_RUNNERS`)."""
+    from skilldsl.api import compile as compile_task
+    from skilldsl.api import load_task
+    from skilldsl.nodes.bls import PolicyStore
+
+    if disturbances:
+        raise UserError("--disturb: the peg-in-ring cell injects no disturbances")
+    compiled = compile_task(load_task(task_path), params or {})
+    estimate = np.asarray(compiled.params.get("estimate", (0.40, 0.0, 0.0)), dtype=float)
+    return run_tree_trial(compiled, estimate, seed, PolicyStore(), max_time=max_time, trace=trace, recorder=recorder)
