@@ -20,7 +20,8 @@ from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, RunResult, run
 
 #: Task-specific simulated cells: a plugin module that a task imports (``import skilldsl.wiping``) may
 #: register a runner that builds its own world (tool, parts, zone) for ``skilldsl run``. The runner is called
-#: as ``runner(task_path, params=..., seed=..., trace=..., max_time=..., disturbances=[...], recorder=...)``, the
+#: as ``runner(task_path, params=..., seed=..., trace=..., max_time=..., disturbances=[...], recorder=...,
+#: listener=...)`` (``listener(outcome)`` as for :func:`run_task`), the
 #: disturbances being the ``--disturb`` texts ("at=4,duration=1.5,force=30"), parsed by the runner, and the
 #: recorder a :class:`skilldsl.replay.RunRecorder` or None (``--record``: the runner attaches it to its robot
 #: with a ``mirror`` that builds a second copy of its cell, and writes the trace to its ``trace_path``); it

@@ -210,12 +210,13 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
     started_wall = wall.perf_counter()
     with _TraceSink(trace) as sink:
-        tree.setup(context=context)
         recorder = _Recorder(tree.root, context, sink, listener)
         sink({"event": "start", "t": 0.0, "robot": type(context.robot).__name__, "tick_hz": tick_hz,
               "max_time": max_time, **(metadata or {}), "tree": _tree_outline(tree.root, recorder.paths)})
+        sink.flush()   # the run has begun: watchers of the temporary trace see it
         reason = ""
         try:
+            tree.setup(context=context)   # loads models: seconds, in which a SIGTERM still gets a whole trace
             while True:
                 recorder.tick = tree.count
                 _tick(tree, recorder)
@@ -400,7 +401,8 @@ class _TraceSink:
     """Writes events as JSON lines to ``path`` (or discards them when there is no path).
 
     The file appears when the run ends, also when it ends with an exception (the summary is written first):
-    until then the events go to a temporary file next to it (:class:`skilldsl.outputs.AtomicFile`).
+    until then the events go to a temporary file next to it (:class:`skilldsl.outputs.AtomicFile`). A run
+    stopped before its first event (a SIGTERM in the instant the file opens) leaves no file, not an empty one.
     """
 
     def __init__(self, path: str | Path | None):
@@ -420,6 +422,11 @@ class _TraceSink:
             line = json.dumps(strict_json(event), default=repr, allow_nan=False)
             self.file.write(line.encode("utf-8") + b"\n")
 
+    def flush(self) -> None:
+        if self.file is not None:
+            self.file.flush()
+
     def __exit__(self, *exc) -> None:
         if self.output is not None:
+            self.output.keep_partial = self.file.tell() > 0
             self.output.__exit__(*exc)

@@ -53,18 +53,21 @@ class TreeTrial:
                 "inserted": self.inserted, "attempts": len(self.points) - 1, "points": self.points}
 
 
-def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0, trace=None,
-                   recorder=None) -> TreeTrial:
-    """Run ``compiled`` (the peg-in-ring task) once with the peg starting above ``estimate`` (x, y) [m]."""
+def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0, trace=None, recorder=None,
+                   listener=None) -> TreeTrial:
+    """Run ``compiled`` (the peg-in-ring task) once with the peg starting above ``estimate`` (x, y) [m];
+    ``listener(outcome)`` as for :func:`skilldsl.runtime.run`."""
     from skilldsl.runtime import run
 
     estimate = np.asarray(estimate, dtype=float)[:2]
     robot = PegRingRobot(estimate, seed=seed)
     points: list[list[float]] = []
 
-    def listener(outcome) -> None:
+    def hear(outcome) -> None:
         if outcome.node.endswith("predict ring") and outcome.status == "SUCCESS":
             points.append((robot.tcp_pose().position[:2] - robot.true_ring_xy).tolist())
+        if listener is not None:
+            listener(outcome)
 
     try:
         context = compiled.context(robot)
@@ -73,7 +76,7 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
         if recorder is not None:
             monitor = recorder.attach(robot, functools.partial(PegRingRobot, estimate, seed=seed))
             trace = recorder.trace_path
-        result = run(compiled.tree, context, max_time=max_time, listener=listener, trace=trace, monitor=monitor,
+        result = run(compiled.tree, context, max_time=max_time, listener=hear, trace=trace, monitor=monitor,
                      metadata={"task": compiled.task.name, "seed": seed, "estimate": estimate.tolist()})
         points.append(robot.peg_offset().tolist())
         return TreeTrial(result, points, robot.peg_inserted(), robot.time)
@@ -82,7 +85,7 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
 
 
 def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trace=None, max_time: float = 400.0,
-                         disturbances=(), recorder=None) -> TreeTrial:
+                         disturbances=(), recorder=None, listener=None) -> TreeTrial:
     """``skilldsl run`` of a peg-in-ring task: one trial from the task's ``estimate``, with a fresh BLS (the
     cell runner of :data:`skilldsl.api.CELL_RUNNERS`)."""
     from skilldsl.api import compile as compile_task
@@ -93,4 +96,5 @@ def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trac
         raise UserError("--disturb: the peg-in-ring cell injects no disturbances")
     compiled = compile_task(load_task(task_path), params or {})
     estimate = np.asarray(compiled.params.get("estimate", (0.40, 0.0, 0.0)), dtype=float)
-    return run_tree_trial(compiled, estimate, seed, PolicyStore(), max_time=max_time, trace=trace, recorder=recorder)
+    return run_tree_trial(compiled, estimate, seed, PolicyStore(), max_time=max_time, trace=trace, recorder=recorder,
+                          listener=listener)

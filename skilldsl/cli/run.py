@@ -181,7 +181,8 @@ def _run_in_own_cell(runner, task, args) -> int:
     trace = recorder.trace_path if recorder is not None else args.trace
     try:
         result = runner(args.file, params=params, seed=args.seed, trace=trace, max_time=args.max_time,
-                        disturbances=args.disturb, recorder=recorder)
+                        disturbances=args.disturb, recorder=recorder,
+                        listener=None if args.json else _print_outcome)
     except KeyboardInterrupt as interruption:
         _report_halt(task, trace, interruption)
         raise

@@ -11,12 +11,13 @@ from skilldsl.wiping.plan import WipePlan
 register()
 
 
-def _run_in_wiping_cell(task_path, params=None, seed=0, trace=None, max_time=240.0, disturbances=(), recorder=None):
+def _run_in_wiping_cell(task_path, params=None, seed=0, trace=None, max_time=240.0, disturbances=(), recorder=None,
+                        listener=None):
     from skilldsl.wiping.episode import run_wipe_task
 
     pushes = [parse_disturbance(text) if isinstance(text, str) else text for text in disturbances]
     return run_wipe_task(task_path, params, seed=seed, disturbances=pushes, trace=trace, max_time=max_time,
-                         recorder=recorder)
+                         recorder=recorder, listener=listener)
 
 
 def _register_cell() -> None:

@@ -106,7 +106,7 @@ def plan_from_params(params: dict) -> WipePlan:
 
 def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed: int = 0,
                   disturbances=(), parts: int = 12, trace: str | Path | None = None, max_time: float = 240.0,
-                  name: str = "run", recorder=None) -> EpisodeResult:
+                  name: str = "run", recorder=None, listener=None) -> EpisodeResult:
     """Run the wiping task at ``task_path`` in a fresh wiping cell and score it.
 
     ``params`` override the task's parameters (values, or strings as with ``--param``); the cell (zone, where
@@ -114,7 +114,8 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     :class:`~skilldsl.wiping.disturbance.Disturbance` (times from the start of the run). This is what
     ``skilldsl run tasks/wipe_table.task --disturb ...`` needs. ``recorder``: a
     :class:`~skilldsl.replay.RunRecorder` (not closed here) that records the run, trace included, filming a
-    second cell built like this one; it does not change the run.
+    second cell built like this one; it does not change the run. ``listener(outcome)``: as for
+    :func:`skilldsl.runtime.run`.
     """
     import skilldsl.wiping  # noqa: F401 - registers the actions and conditions
     from skilldsl.api import compile as compile_task
@@ -137,7 +138,7 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
         if recorder is not None:
             monitor = recorder.attach(robot, mirror=lambda: make_cell(plan, parts, seed).robot)
             trace = recorder.trace_path
-        result = run(compiled.tree, context, max_time=max_time, trace=trace, monitor=monitor,
+        result = run(compiled.tree, context, max_time=max_time, trace=trace, monitor=monitor, listener=listener,
                      metadata={"task": compiled.task.name, "episode": name, "seed": seed,
                                "disturbances": [d.to_dict() for d in disturbances]})
         in_zone = int(np.count_nonzero(plan.in_zone(part_positions(cell)))) if cell.cubes else 0

@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 from hostile_helpers import LONG_WAIT_TASK
@@ -44,3 +45,68 @@ def test_interrupted_run_halts_and_completes_its_trace(tmp_path, robot, signum, 
     assert summary["reason"] == f"interrupted ({name})"
     assert summary["outcomes"][-1]["status"] == "HALTED"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["long.task", "t.jsonl"]  # no temporary left
+
+
+TASKS = Path(__file__).resolve().parents[2] / "tasks"
+
+
+@pytest.mark.parametrize("task, options", [("wipe_table.task", []),
+                                           ("peg_ring.task", ["--param", "estimate=(0.403, 0.001, 0)"])])
+def test_sigterm_halts_a_task_in_its_own_cell(tmp_path, task, options):
+    command = [sys.executable, "-m", "skilldsl.cli", "run", str(TASKS / task), *options, "--trace", "t.jsonl"]
+    process = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first_skill = ""
+    while process.poll() is None and " SUCCESS " not in first_skill:
+        first_skill = process.stdout.readline()   # the first skill's line: the run is under way
+    time.sleep(0.5)                               # into the next motion
+    process.send_signal(signal.SIGTERM)
+    out, err = process.communicate(timeout=60)
+    assert process.returncode == 143, err
+    assert "Traceback" not in err and "robot stopped" in err
+    events = [json.loads(line) for line in (tmp_path / "t.jsonl").read_text().splitlines()]
+    assert events[0]["event"] == "start"
+    halted = [e for e in events if e["event"] == "halted"]
+    assert halted and all(e["node"] for e in halted)
+    summary = summary_of(events)
+    assert summary["duration"] > 0            # halted mid-run, not before the first tick
+    assert summary["status"] == "FAILURE" and summary["reason"] == "interrupted (SIGTERM)"
+    assert [p.name for p in tmp_path.iterdir()] == ["t.jsonl"]  # no temporary left
+
+
+def _started(folder) -> bool:
+    """Whether the run has written its start event (then it sets the tree up) to its temporary trace."""
+    for path in folder.glob(".t.jsonl.*"):
+        try:
+            if path.stat().st_size:
+                return True
+        except FileNotFoundError:   # renamed into place since
+            return True
+    return False
+
+
+def summary_of(events: list[dict]) -> dict:
+    assert events[-1]["event"] == "summary"
+    return events[-1]
+
+
+def test_sigterm_while_the_tree_is_set_up_still_completes_the_trace(tmp_path):
+    """Loading a task's models takes seconds before the first tick: a SIGTERM then ends the trace too."""
+    command = [sys.executable, "-m", "skilldsl.cli", "run", str(TASKS / "wipe_table.task"), "--trace", "t.jsonl"]
+    process = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not _started(tmp_path) and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    process.send_signal(signal.SIGTERM)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 143 and "Traceback" not in err
+    events = [json.loads(line) for line in (tmp_path / "t.jsonl").read_text().splitlines()]
+    assert events[0]["event"] == "start" and summary_of(events)["reason"] == "interrupted (SIGTERM)"
+
+
+def test_a_run_stopped_before_its_first_event_leaves_no_trace_not_an_empty_one(tmp_path):
+    from skilldsl.errors import Terminated
+    from skilldsl.runtime import _TraceSink
+
+    with pytest.raises(Terminated), _TraceSink(tmp_path / "t.jsonl"):
+        raise Terminated()
+    assert list(tmp_path.iterdir()) == []
