@@ -94,6 +94,10 @@ def _pybullet_robot(scene: Any, seed: int, task=None) -> Robot:
             scene = scenes.SceneSpec.from_dict(scene)
         except (TypeError, ValueError, KeyError) as error:
             raise UserError(f"invalid PyBullet scene: {error}") from None
+        try:   # building it checks the rest: object kinds, names and tags used twice
+            return PyBulletRobot(scene=scene, seed=seed)
+        except (TypeError, ValueError) as error:
+            raise UserError(f"invalid PyBullet scene: {error}") from None
     return PyBulletRobot(scene=scene, seed=seed)
 
 

@@ -50,7 +50,11 @@ def read_regular_file(path, max_bytes: int) -> bytes:
     if not stat.S_ISREG(mode):
         raise NotARegularFile(f"{path} is not a regular file (a FIFO, socket or device)")
     with open(path, "rb") as handle:
-        data = handle.read(max_bytes + 1)
+        # read(n) allocates n bytes first: ask for the file's size (plus one, to see it grow), not the bound
+        budget = min(os.fstat(handle.fileno()).st_size, max_bytes) + 1
+        data = handle.read(budget)
+        if len(data) == budget and budget <= max_bytes:   # it grew since: read on, within the bound
+            data += handle.read(max_bytes + 1 - budget)
     if len(data) > max_bytes:
         raise NotARegularFile(f"{path} is larger than {max_bytes} bytes")
     return data

@@ -1,8 +1,8 @@
 """The ``wiping`` campaign of ``skilldsl eval``: table wiping experiments 1-3 and random disturbed episodes.
 
 Fits a task named ``wipe_table...`` (tasks/wipe_table.task, .yaml). ``--scenes N`` is the number of random
-episodes (besides experiments 1-3), ``--seed`` the base seed, ``--max-time`` each episode's time limit. Everything else is
-:mod:`skilldsl.wiping.experiments`.
+episodes (besides experiments 1-3), ``--seed`` the base seed, ``--max-time`` each episode's time limit.
+Everything else is :mod:`skilldsl.wiping.experiments`.
 """
 
 from __future__ import annotations

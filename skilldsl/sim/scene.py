@@ -88,8 +88,9 @@ class SceneSpec:
         unknown = set(data) - known
         if unknown:
             raise ValueError(f"unknown scene keys {sorted(unknown)} (known: {sorted(known)})")
-        objects = tuple(ObjectSpec(**{**o, "xy": tuple(o["xy"])}) for o in data.get("objects", ()))
-        spots = tuple(SpotSpec(**{**s, "xy": tuple(s["xy"])}) for s in data.get("spots", ()))
+        objects = tuple(ObjectSpec(**{**o, "xy": _table_point(o.get("xy"), o.get("name"))})
+                        for o in data.get("objects", ()))
+        spots = tuple(SpotSpec(**{**s, "xy": _table_point(s.get("xy"), s.get("name"))}) for s in data.get("spots", ()))
         return cls(data.get("name", "scene"), objects, spots, float(data.get("marker_size_m", MARKER_SIZE_M)))
 
     def marker_ids(self) -> dict[str, int]:
@@ -97,6 +98,17 @@ class SceneSpec:
         ids = {o.name: o.marker_id for o in self.objects if o.marker_id is not None}
         ids.update({s.name: s.marker_id for s in self.spots})
         return ids
+
+
+def _table_point(value, name) -> tuple[float, float]:
+    """``xy`` of a scene entry as two finite numbers [m] (ValueError naming the entry otherwise)."""
+    try:
+        x, y = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name!r}: xy must be two numbers [m], not {value!r}") from None
+    if not (np.isfinite(x) and np.isfinite(y)):
+        raise ValueError(f"{name!r}: xy must be finite, not {value!r}")
+    return x, y
 
 
 @dataclass

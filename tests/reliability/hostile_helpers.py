@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import shutil
+import signal
+import tracemalloc
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -51,3 +54,27 @@ def snapshot(folder: Path) -> dict[str, bytes]:
     """Every file under ``folder`` (relative path -> content): compare two to see what a command wrote."""
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
             if p.is_file() and not p.is_symlink()}
+
+
+class Overtime(BaseException):
+    """An example that ran past its time bound (a BaseException: no loader's ``except Exception`` hides it)."""
+
+
+@contextlib.contextmanager
+def bounded(seconds: float, megabytes: float):
+    """Fail the block if it runs longer than ``seconds`` (a SIGALRM interrupts it, so a hang ends) or its
+    Python and numpy allocations peak above ``megabytes`` (tracemalloc)."""
+    def overtime(signum, frame):
+        raise Overtime(f"ran over its bound of {seconds:g} s")
+
+    previous = signal.signal(signal.SIGALRM, overtime)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    tracemalloc.start()
+    try:
+        yield
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+        tracemalloc.stop()
+    assert peak <= megabytes * 2**20, f"peaked at {peak / 2**20:.0f} MB, over its bound of {megabytes:g} MB"
