@@ -35,6 +35,9 @@ GLASS_MARKER = 3
 SPOT_MARKERS = (10, 11, 12, 13)
 MARKER_SIZE_M = 0.030
 DEFAULT_PARTICLES = 24
+#: bounds of a scene file's sizes: building more takes minutes and gigabytes (each particle is a body)
+MAX_PARTICLES = 1000
+MAX_SCENE_ENTRIES = 100
 #: A TCP pose from which the wrist camera sees the tags of every standard and random scene (checked on the
 #: four scenarios and random scenes 0-19): 46 cm above the table over its middle, pointing down, turned
 #: 90 deg so that the image's long side spans the table's width. The arm's home pose is this pose.
@@ -91,6 +94,12 @@ class SceneSpec:
         objects = tuple(ObjectSpec(**{**o, "xy": _table_point(o.get("xy"), o.get("name"))})
                         for o in data.get("objects", ()))
         spots = tuple(SpotSpec(**{**s, "xy": _table_point(s.get("xy"), s.get("name"))}) for s in data.get("spots", ()))
+        if len(objects) + len(spots) > MAX_SCENE_ENTRIES:
+            raise ValueError(f"{len(objects) + len(spots)} objects and spots, more than {MAX_SCENE_ENTRIES}")
+        for o in objects:
+            if not isinstance(o.particles, int) or not 0 <= o.particles <= MAX_PARTICLES:
+                raise ValueError(f"{o.name!r}: particles must be a whole number from 0 to {MAX_PARTICLES}, "
+                                 f"not {o.particles!r}")
         return cls(data.get("name", "scene"), objects, spots, float(data.get("marker_size_m", MARKER_SIZE_M)))
 
     def marker_ids(self) -> dict[str, int]:

@@ -185,3 +185,16 @@ def test_scene_marker_entries_found_by_the_fuzz_are_user_errors(tmp_path, entry)
     (tmp_path / "scene.yaml").write_text(f"markers:\n  1: {entry}\n")
     with pytest.raises(UserError):
         KinematicRobot(tmp_path / "scene.yaml")
+
+
+@pytest.mark.parametrize("entry, message", [
+    ("{name: c, kind: cup, xy: [0.3, 0.1], particles: 100000000}", "particles must be a whole number from 0 to"),
+    ("{name: c, kind: cup, xy: [0.3], particles: 2}", "xy must be two numbers"),
+    ("{name: c, kind: cup, xy: [0.3, nan]}", "xy must be finite"),
+    ("{name: c, xy: [0.3, 0.1]}", "invalid PyBullet scene"),
+])
+def test_pybullet_scene_sizes_and_shapes_are_checked_before_building(tmp_path, capsys, entry, message):
+    (tmp_path / "scene.yaml").write_text(f"objects:\n- {entry}\n")
+    (tmp_path / "t.task").write_text("task t\ntree { wait(0.1 s) }\n")
+    out = cli(capsys, "run", tmp_path / "t.task", "--scene", tmp_path / "scene.yaml")
+    assert out.code == 2 and message in out.err
