@@ -22,6 +22,7 @@ from pathlib import Path
 from _timing import Timers  # benchmarks/ is on sys.path when a script runs
 
 import skilldsl
+from skilldsl import api
 from skilldsl.replay import RunRecorder
 from skilldsl.replay.overview import OverviewCamera
 from skilldsl.replay.series import RobotSeries
@@ -43,7 +44,7 @@ def episode(folder: Path, record: bool, fps: float, task: str = "pour_drink", ma
 
         run_wipe_task(TASKS / "wipe_table.task", seed=0, trace=trace, max_time=max_time, recorder=recorder)
     else:
-        compiled = skilldsl.api.compile(skilldsl.load_task(TASKS / f"{task}.task"))
+        compiled = api.compile(api.load_task(TASKS / f"{task}.task"))
         started = time.perf_counter()
         with PyBulletRobot("scenario1", seed=0) as robot:
             skilldsl.run_task(compiled, robot=robot, trace=trace, max_time=max_time,
