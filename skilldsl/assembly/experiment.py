@@ -72,16 +72,18 @@ def _progress(iterable, total: int, desc: str, enabled: bool | None):
 
 def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path = DEFAULT_TASK,
                         store=None, progress: bool | None = None, max_time: float = 400.0,
-                        learning: bool = True) -> list[TrialResult]:
+                        learning: bool = True, record: str | Path | None = None) -> list[TrialResult]:
     """Run ``trials`` insertions with the task's tree, one BLS learning across them (see the module docstring).
 
     ``store`` (a :class:`~skilldsl.nodes.bls.PolicyStore`) is created from the task when None; pass one to
-    continue learning. ``learning=False`` keeps the initial BLS frozen (the ablation). Deterministic for a
-    given seed.
+    continue learning. ``learning=False`` keeps the initial BLS frozen (the ablation). ``record``: a folder
+    to record every trial into (:func:`trial_folder`; :class:`~skilldsl.replay.RunRecorder`, which does not
+    change the runs). Deterministic for a given seed.
     """
     import skilldsl
+    from skilldsl.assembly.trial import run_tree_trial
     from skilldsl.compiler import compile_task
-    from skilldsl.runtime import run
+    from skilldsl.replay import RunRecorder
 
     task = task_path if hasattr(task_path, "policies") else skilldsl.load_task(task_path)
     if store is None:
@@ -90,24 +92,21 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
     for i, offset in _progress(enumerate(start_offsets(trials, seed)), trials, "peg-ring (BLS)", progress):
         estimate = np.asarray(RING_XY) + offset
         compiled = compile_task(task, params={"estimate": np.array([estimate[0], estimate[1], 0.0])})
-        robot = PegRingRobot(estimate, seed=seed * 100_003 + i)
-        points: list[list[float]] = []
-
-        def listener(outcome, robot=robot, points=points):
-            if outcome.node.endswith("predict ring") and outcome.status == "SUCCESS":
-                points.append((robot.tcp_pose().position[:2] - robot.true_ring_xy).tolist())
-
+        recorder = None if record is None else RunRecorder(trial_folder(record, i))
         wall = time.perf_counter()
         try:
-            context = compiled.context(robot)
-            context.services["bls"] = store
-            outcome = run(compiled.tree, context, max_time=max_time, listener=listener)
-            points.append(robot.peg_offset().tolist())
-            results.append(TrialResult(i, offset.tolist(), len(points) - 1, robot.peg_inserted(), points,
-                                       robot.time, time.perf_counter() - wall, outcome.status))
+            trial = run_tree_trial(compiled, estimate, seed * 100_003 + i, store, max_time, recorder=recorder)
         finally:
-            robot.close()
+            if recorder is not None:
+                recorder.close()
+        results.append(TrialResult(i, offset.tolist(), len(trial.points) - 1, trial.inserted, trial.points,
+                                   trial.sim_time, time.perf_counter() - wall, trial.status))
     return results
+
+
+def trial_folder(record: str | Path, trial: int) -> Path:
+    """Where :func:`run_peg_ring_trials` records trial ``trial`` in the folder ``record``."""
+    return Path(record) / f"trial_{trial:03d}"
 
 
 def wrench_only_task(task, data_path: str | Path, seed: int = 0):

@@ -1,7 +1,8 @@
 """The ``peg_ring`` campaign of ``skilldsl eval``: the peg-in-ring assembly learning experiment.
 
 Fits a task named ``peg_ring...`` (tasks/peg_ring.task, .yaml). ``--trials N`` is the number of insertions
-(default 50 here, the paper's experiment uses 100), ``--seed`` draws the start offsets. A learning run is one
+(default 50 here, the paper's experiment uses 100), ``--seed`` draws the start offsets, ``--max-time`` limits
+each trial of the tree. A learning run is one
 episode (the BLS learns across its trials): ``bls`` (the paper's experiment), ``bls_frozen`` (the same BLS,
 never updated) and ``spiral`` (the blind baseline). Everything else is :mod:`skilldsl.assembly.report`.
 """
@@ -11,19 +12,34 @@ from __future__ import annotations
 from pathlib import Path
 
 from skilldsl.assembly.experiment import summarise as summarise_trials
+from skilldsl.assembly.experiment import trial_folder
 from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, _campaign, markdown_table, plot_attempts, plot_points
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign, task_named
 
 
 def build(target: Target, settings: Settings) -> list[dict]:
     """One learning run per variant, all on the same start offsets."""
-    return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": settings.seed}
-            for name in CAMPAIGNS]
+    return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": settings.seed,
+             "max_time": settings.max_time} for name in CAMPAIGNS]
 
 
 def episode(spec: dict) -> dict:
-    name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"])
-    return {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
+    """One learning run; with ``options["record"]`` (``eval --record-...``) every trial of the tree is recorded
+    there and listed in the outcome's ``recordings`` (:mod:`skilldsl.replay.episodes`)."""
+    folder = spec.get("options", {}).get("record")
+    name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"], record=folder,
+                             max_time=spec.get("max_time"))
+    outcome = {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
+    if folder is not None:
+        outcome["recordings"] = [_trial_recording(name, trial, folder) for trial in trials]
+    return outcome
+
+
+def _trial_recording(variant: str, trial: dict, folder: str) -> dict:
+    reason = "" if trial["success"] else f"not inserted after {trial['attempts']} attempts ({trial['status']})"
+    recorded = variant != "spiral"    # the blind baseline is scripted: no tree, no trace to replay
+    return {"label": f"{variant} trial {trial['trial']}", "success": trial["success"], "reason": reason,
+            "folder": str(trial_folder(folder, trial["trial"])) if recorded else None}
 
 
 def _report(outcomes: list[dict]) -> dict:
