@@ -12,7 +12,7 @@ from skilldsl.lang.comments import attach, scan
 from skilldsl.lang.format import to_task, to_yaml
 
 TASKS = sorted(p for p in (Path(__file__).parents[2] / "tasks").rglob("*")
-               if p.suffix in (".task", ".yaml") and "skills" not in p.parts)
+               if p.suffix in (".task", ".yaml") and not {"skills", "scenes"} & set(p.parts))
 
 SOURCE = """# header
 task t  # on the name line

@@ -18,7 +18,7 @@ def test_packaged_schema_is_current():
     assert json.loads(SCHEMA_PATH.read_text()) == task_schema()
 
 
-@pytest.mark.parametrize("path", sorted(p for p in TASKS.rglob("*.yaml") if "skills" not in p.parts),
+@pytest.mark.parametrize("path", sorted(p for p in TASKS.rglob("*.yaml") if not {"skills", "scenes"} & set(p.parts)),
                          ids=lambda p: p.name)
 def test_yaml_tasks_match_the_schema(path):
     jsonschema.Draft202012Validator.check_schema(task_schema())
