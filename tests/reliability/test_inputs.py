@@ -188,13 +188,16 @@ def test_scene_marker_entries_found_by_the_fuzz_are_user_errors(tmp_path, entry)
 
 
 @pytest.mark.parametrize("entry, message", [
-    ("{name: c, kind: cup, xy: [0.3, 0.1], particles: 100000000}", "particles must be a whole number from 0 to"),
-    ("{name: c, kind: cup, xy: [0.3], particles: 2}", "xy must be two numbers"),
-    ("{name: c, kind: cup, xy: [0.3, nan]}", "xy must be finite"),
-    ("{name: c, xy: [0.3, 0.1]}", "invalid PyBullet scene"),
+    ("{name: c, kind: cup, xy: [0.3, 0.1], particles: 100000000}", "2:51: error: objects[0].particles: 100000000 is "
+                                                                   "greater than the maximum"),
+    ("{name: c, kind: cup, xy: [0.3], particles: 2}", "2:28: error: objects[0].xy: [0.3] is too short"),
+    ("{name: c, kind: cup, xy: [0.3, nan]}", "2:34: error: objects[0].xy[1]: 'nan' is not of type 'number'"),
+    ("{name: c, xy: [0.3, 0.1]}", "2:3: error: objects[0]: 'kind' is missing"),
 ])
 def test_pybullet_scene_sizes_and_shapes_are_checked_before_building(tmp_path, capsys, entry, message):
+    # the scene file's schema bounds sizes (a hundred million particles would be as many bodies) and shapes,
+    # at the offending entry's line and column, before anything is built
     (tmp_path / "scene.yaml").write_text(f"objects:\n- {entry}\n")
     (tmp_path / "t.task").write_text("task t\ntree { wait(0.1 s) }\n")
     out = cli(capsys, "run", tmp_path / "t.task", "--scene", tmp_path / "scene.yaml")
-    assert out.code == 2 and message in out.err
+    assert out.code == 2 and f"scene.yaml:{message}" in out.err and "Traceback" not in out.err
