@@ -8,12 +8,17 @@ files already there. Deterministic for a given ``--seed``. Progress goes to stde
 from __future__ import annotations
 
 import json
+import logging
+import re
 import sys
 from pathlib import Path
 
 from skilldsl.errors import UserError
 
+log = logging.getLogger(__name__)
 EXIT_OK = 0
+#: the files this command writes (and replaces on the next run)
+DEMO_NAME = re.compile(r"demo_\d+\.csv")
 EXAMPLES = """
 skilldsl demos generate pick                         # the study's 9 demonstrations into skills/pick/demos
 skilldsl demos generate pour --count 3 --seed 1 --out /tmp/pour_demos
@@ -83,8 +88,7 @@ def run(args) -> int:
             demos.append(demonstrate(args.skill, args.seed, index, particles=args.particles, arm=arm))
         except DemonstrationFailed as error:
             raise UserError(str(error)) from None
-    for old in out.glob("*.csv"):
-        old.unlink()
+    _remove_earlier_demos(out)
     records = []
     for index, demo in enumerate(demos):
         path = out / f"demo_{index + 1:02d}.csv"
@@ -98,3 +102,13 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(records, indent=1, default=str))
     return EXIT_OK
+
+
+def _remove_earlier_demos(out: Path) -> None:
+    """Remove the demonstrations an earlier run wrote (``demo_NN.csv``), so that the folder holds the new set;
+    other CSV files are the user's: kept, with a warning that training reads them too."""
+    for path in sorted(out.glob("*.csv")):
+        if DEMO_NAME.fullmatch(path.name):
+            path.unlink()
+        else:
+            log.warning("%s is not a demonstration this command writes: kept, and training will read it too", path)

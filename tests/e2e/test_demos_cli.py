@@ -36,3 +36,17 @@ def test_generate_writes_valid_50_hz_demonstrations_deterministically(tmp_path):
 def test_unknown_skill_is_an_input_error(tmp_path):
     done = _generate("juggle", "--out", str(tmp_path), cwd=tmp_path)
     assert done.returncode == 2 and "juggle" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_regenerating_replaces_earlier_demonstrations_and_keeps_other_files(tmp_path):
+    out = tmp_path / "demos"
+    out.mkdir()
+    (out / "demo_01.csv").write_text("stale\n")
+    (out / "demo_07.csv").write_text("stale, beyond the new count\n")
+    (out / "mine.csv").write_text("a user's own file\n")
+    done = _generate("pour", "--count", "1", "--seed", "4", "--out", str(out), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["demo_01.csv", "mine.csv"]
+    assert (out / "mine.csv").read_text() == "a user's own file\n"
+    assert (out / "demo_01.csv").read_text().startswith("t,x,y,z")
+    assert "mine.csv is not a demonstration this command writes" in done.stderr

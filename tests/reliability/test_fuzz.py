@@ -297,6 +297,24 @@ def test_fuzz_pybullet_scene_files(tmp_path_factory, text):
     robot.close()
 
 
+ROBOT_FILE = (Path(__file__).parents[2] / "skilldsl" / "robots" / "xarm6.yaml").read_text()
+
+
+@settings(FUZZ, max_examples=max(1, EXAMPLES_PER_LOADER // 3))
+@given(mutations(ROBOT_FILE))
+@bounded_example
+def test_fuzz_robot_files(tmp_path_factory, text):
+    # a robot file is checked against its schema and its URDF (links, joints, limits, camera) on load
+    from skilldsl.sim.description import load_robot
+
+    path = tmp_path_factory.mktemp("robot_file") / "robot.yaml"
+    path.write_bytes(text.encode("utf-8", errors="surrogatepass"))
+    try:
+        load_robot(path)
+    except UserError:
+        pass
+
+
 #: `demos generate` and `eval` start long work when their arguments are valid: the values keep a valid run to
 #: one demonstration, or one episode cut short
 DEMOS_VALUES = {"--count": ["0", "-1", "x", "1.5", "nan", "", "9" * 5000, "1"], "--seed": ["0", "-3", "x", "1e999"],
