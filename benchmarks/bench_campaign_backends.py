@@ -18,8 +18,10 @@ Like for like, two ways, both printed:
   matters is the rate once the workers are warm.
 
 Goal: Ray's overhead <= 10%, i.e. steady-state ray/local >= 0.90. The models are trained before timing.
+``--task FILE --skill NAME`` runs another task's generalisation campaign of one skill instead (e.g. the PICK
+trials of Table V, whose episodes last seconds rather than REACH's half second).
 
-    python benchmarks/bench_campaign_backends.py [--trials 12] [--workers 2]
+    python benchmarks/bench_campaign_backends.py [--trials 12] [--workers 2] [--task FILE --skill NAME]
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ TASK = ROOT / "tasks" / "examples" / "sequence.task"
 TIMING = ("wall_time", "episode_wall_time")
 
 
-def campaign(trials: int):
+def campaign(trials: int, task: Path = TASK, skill: str | None = None):
     """The specs and episode function of the benchmark's campaign (models trained here, before timing)."""
     from skilldsl.evaluation import Settings, Target, load_builtin_campaigns
     from skilldsl.evaluation.campaign import campaigns
@@ -42,7 +44,10 @@ def campaign(trials: int):
 
     load_builtin_campaigns()
     generalisation = campaigns()["generalisation"]
-    target = Target(str(TASK))
+    target = Target(str(task))
+    if skill is not None:
+        folder = (Path(task).resolve().parent / target.load().skill(skill).path).resolve()   # relative to the task
+        target = Target(str(task), skill, str(folder))
     prepare_models(target.load(), ("dmp",), progress=False)
     return generalisation.build(target, Settings(("dmp",), trials=trials)), generalisation.episode
 
@@ -79,10 +84,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=12, help="episodes of the campaign (default 12)")
     parser.add_argument("--workers", type=int, default=2, help="pool workers and Ray CPUs (default 2)")
+    parser.add_argument("--task", type=Path, default=TASK, help="task whose generalisation campaign runs")
+    parser.add_argument("--skill", help="only this skill's trials (default: every skill the task calls)")
     args = parser.parse_args()
     if args.trials < args.workers + 2:
         parser.error("--trials must exceed --workers by 2 or more (the steady state starts after the first wave)")
-    specs, episode = campaign(args.trials)
+    specs, episode = campaign(args.trials, args.task, args.skill)
     runs = {"local pool": timed(specs, episode, workers=args.workers),
             "ray": timed(specs, episode, backend="ray", workers=args.workers)}
     n, wave = len(specs), args.workers
