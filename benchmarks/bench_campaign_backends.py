@@ -1,7 +1,8 @@
 """Campaign throughput of the two backends: the local process pool and Ray, same campaign, same machine.
 
-The campaign is the generalisation campaign of tasks/examples/sequence.task (its REACH skill, the DMP
-encoder, ``--trials`` trials on random scenes; each trial a real scored episode on the PyBullet cell). It
+The campaign is the PICK trials of the generalisation campaign of tasks/pour_drink.task (the study's Table V:
+the DMP encoder, ``--trials`` trials on random scenes, each a real scored episode on the PyBullet cell of
+about 2 s of CPU). It
 runs once as ``skilldsl eval --workers N`` does (a process pool of N workers) and once as ``skilldsl eval
 --backend ray --workers N`` does (a local Ray cluster of N CPUs, started and stopped by the campaign), and
 checks that the outcomes are equal episode by episode.
@@ -18,10 +19,11 @@ Like for like, two ways, both printed:
   matters is the rate once the workers are warm.
 
 Goal: Ray's overhead <= 10%, i.e. steady-state ray/local >= 0.90. The models are trained before timing.
-``--task FILE --skill NAME`` runs another task's generalisation campaign of one skill instead (e.g. the PICK
-trials of Table V, whose episodes last seconds rather than REACH's half second).
+``--task FILE [--skill NAME]`` runs another task's generalisation campaign (``--task
+tasks/examples/sequence.task`` without ``--skill``: REACH's half-second episodes, where Ray's per-episode
+cost shows most).
 
-    python benchmarks/bench_campaign_backends.py [--trials 12] [--workers 2] [--task FILE --skill NAME]
+    python benchmarks/bench_campaign_backends.py [--trials 48] [--workers 2] [--task FILE [--skill NAME]]
 """
 
 from __future__ import annotations
@@ -32,11 +34,12 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-TASK = ROOT / "tasks" / "examples" / "sequence.task"
+TASK = ROOT / "tasks" / "pour_drink.task"
+SKILL = "pick"
 TIMING = ("wall_time", "episode_wall_time")
 
 
-def campaign(trials: int, task: Path = TASK, skill: str | None = None):
+def campaign(trials: int, task: Path = TASK, skill: str | None = SKILL):
     """The specs and episode function of the benchmark's campaign (models trained here, before timing)."""
     from skilldsl.evaluation import Settings, Target, load_builtin_campaigns
     from skilldsl.evaluation.campaign import campaigns
@@ -82,14 +85,16 @@ def untimed(outcomes: list[dict]) -> list[dict]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--trials", type=int, default=12, help="episodes of the campaign (default 12)")
+    parser.add_argument("--trials", type=int, default=48, help="episodes of the campaign (default 48)")
     parser.add_argument("--workers", type=int, default=2, help="pool workers and Ray CPUs (default 2)")
     parser.add_argument("--task", type=Path, default=TASK, help="task whose generalisation campaign runs")
-    parser.add_argument("--skill", help="only this skill's trials (default: every skill the task calls)")
+    parser.add_argument("--skill", help="only this skill's trials (default: pick for the default task, else "
+                                        "every skill the task calls)")
     args = parser.parse_args()
     if args.trials < args.workers + 2:
         parser.error("--trials must exceed --workers by 2 or more (the steady state starts after the first wave)")
-    specs, episode = campaign(args.trials, args.task, args.skill)
+    skill = args.skill if args.skill or args.task != TASK else SKILL
+    specs, episode = campaign(args.trials, args.task, skill)
     runs = {"local pool": timed(specs, episode, workers=args.workers),
             "ray": timed(specs, episode, backend="ray", workers=args.workers)}
     n, wave = len(specs), args.workers
