@@ -84,7 +84,7 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
     kind = skill_kind(skill)
     start = None
     if not setup:
-        start = _start_pose(options["start_offset"], options["start_yaw_deg"])
+        start = _start_pose(options["start_offset"], options["start_yaw_deg"], options.get("arm"))
 
     def lift(robot, judge) -> None:
         if kind == "pick" and any(r.skill == skill and r.status == "SUCCESS" for r in judge.runs):
@@ -120,13 +120,16 @@ def _goal_not_seen(runs: list[dict]) -> str:
     return ""
 
 
-def _start_pose(offset, yaw_deg: float):
-    """The home pose of the xArm cell moved by ``offset`` [m] and turned ``yaw_deg`` about the vertical."""
-    from skilldsl.sim.xarm import HOME_Q, XArmKinematics
+def _start_pose(offset, yaw_deg: float, arm=None):
+    """The home pose of the cell's arm (``arm``: a robot file or shipped name, default the xArm6) moved by
+    ``offset`` [m] and turned ``yaw_deg`` about the vertical."""
+    from skilldsl.sim.description import load_robot
+    from skilldsl.sim.xarm import XArmKinematics
 
-    kinematics = XArmKinematics(rest_q=HOME_Q)
+    description = load_robot(arm)
+    kinematics = XArmKinematics(description=description)     # its rest posture: the arm's home
     try:
-        home = kinematics.fk(HOME_Q)
+        home = kinematics.fk(description.home_q)
     finally:
         kinematics.close()
     return home.translated(offset, frame="world").rotated([0.0, 0.0, 1.0], np.radians(yaw_deg), frame="world")

@@ -56,6 +56,7 @@ def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
 
 def episode(spec: dict[str, Any]) -> dict[str, Any]:
     """Reproduce the demonstrations of one skill with one encoder -> the per-demonstration metrics."""
+    from skilldsl.metrics import jerk
     from skilldsl.reproduction import reproduce, reproduction_metrics
 
     skill, encoder = spec["options"]["skill"], spec["encoder"]
@@ -69,7 +70,7 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
         per_demo.append({"demo": name, **by_phase, "rmse_pos_time": by_time["rmse_pos"],
                          "rmse_ori_time": by_time["rmse_ori"]})
     return {"skill": skill, "encoder": encoder, "demos": per_demo,
-            "demo_jerk": [float(v) for v in report.as_dict()["demo_jerk"]]}
+            "demo_jerk": [jerk(d) for d in report.demos]}
 
 
 def _binding(target: Target, skill: str, encoder: str):

@@ -35,7 +35,7 @@ from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_mot
 from skilldsl.sim.scene import Scene, SceneSpec, build_scene, load_scene, world_table
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
-from skilldsl.sim.xarm import CAMERA_IN_TCP, ArmGains, XArm, XArmKinematics
+from skilldsl.sim.xarm import XARM6, ArmGains, XArm, XArmKinematics
 
 
 @dataclass(frozen=True)
@@ -66,7 +66,7 @@ class RobotConfig:
     release_margin: float = 0.05      # rad a request must open beyond the fingers to release a welded grasp
     force_noise: float = 0.05
     torque_noise: float = 0.003
-    hand_eye: Pose = CAMERA_IN_TCP
+    hand_eye: Pose = XARM6.camera_mount
     gains: ArmGains = ArmGains()
     safety: SafetyLimits = SafetyLimits()
 

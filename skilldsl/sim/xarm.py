@@ -10,7 +10,7 @@ and the wrist force/torque sensor on the flange joint.
 
 Joints and links are discovered by the names the description gives. The tool centre point (TCP) sits at
 the description's TCP offset in the TCP link's frame (the xArm6: 16 cm along the flange z axis, between
-the finger pads; the flange z axis points out of the gripper). The module's constants are the xArm6's.
+the finger pads; the flange z axis points out of the gripper).
 """
 
 from __future__ import annotations
@@ -25,35 +25,12 @@ from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, q
 from skilldsl.sim.description import DEFAULT_ARM, RobotDescription, load_robot
 from skilldsl.sim.world import World, quiet_stderr
 
-#: The default arm's description; the constants below are its values (kept for the modules that use them).
+#: The default arm's description (skilldsl/robots/xarm6.yaml).
 XARM6 = load_robot(DEFAULT_ARM)
-URDF_PATH = XARM6.urdf
-ARM_JOINTS = XARM6.arm_joints
-GRIPPER_JOINTS = XARM6.gripper_joints
-FINGER_LINKS = XARM6.finger_links
-FLANGE_JOINT = XARM6.ft_joint          # fixed joint link6 -> gripper base: the wrist F/T sensor
-FLANGE_LINK = XARM6.tcp_link
-EFFORT_MARGIN = XARM6.effort_margin
-TCP_OFFSET = XARM6.tcp_offset
-GRIPPER_OPEN_Q = XARM6.gripper_open
-GRIPPER_CLOSED_Q = XARM6.gripper_closed
-GRIPPER_MAX_GAP = XARM6.gripper_max_gap
-CAMERA_IN_TCP = XARM6.camera_mount
-HOME_Q = XARM6.home_q
 
 
 #: Damping of the IK's Gauss-Newton polish steps (J^T (J J^T + D)^-1 e).
 _POLISH_DAMPING = 1e-4 * np.eye(6)
-
-
-def gripper_q(opening: float) -> float:
-    """The xArm6's gripper joint angle [rad] for an opening in [0, 1] (1 = open)."""
-    return XARM6.gripper_q(opening)
-
-
-def gripper_opening(q: float) -> float:
-    """The xArm6's opening in [0, 1] for a gripper joint angle [rad]."""
-    return XARM6.gripper_opening(q)
 
 
 @dataclass(frozen=True)
