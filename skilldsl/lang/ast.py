@@ -1,8 +1,9 @@
 """The abstract syntax tree of a task file, shared by the YAML and the grammar front ends.
 
-Every node is a frozen dataclass. Each carries an optional :class:`Span` (keyword-only, excluded from
-equality, hashing and repr), so two ASTs parsed from the YAML and the ``.task`` form of the same task compare
-equal although their positions differ::
+Every node is an immutable dataclass, declared by its annotated fields only (:class:`Node` builds the
+methods; see :mod:`skilldsl.lang.ast_node`). Each carries an optional :class:`Span` (keyword-only, excluded
+from equality, hashing and repr), so two ASTs parsed from the YAML and the ``.task`` form of the same task
+compare equal although their positions differ::
 
     >>> Number(3) == Number(3, span=Span("a.task", 1, 5))
     True
@@ -27,55 +28,9 @@ Layout:
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
-from dataclasses import dataclass, field, fields
+from dataclasses import field
 
-# --------------------------------------------------------------------------------------------- spans
-
-
-@dataclass(frozen=True)
-class Span:
-    """A source range: ``path``, 1-based ``line`` and ``column`` of the first character, optional end."""
-
-    path: str
-    line: int
-    column: int
-    end_line: int | None = None
-    end_column: int | None = None
-
-    def __str__(self) -> str:
-        return f"{self.path}:{self.line}:{self.column}"
-
-
-def _span():
-    return field(default=None, compare=False, repr=False, kw_only=True)
-
-
-@dataclass(frozen=True)
-class Node:
-    """Base of every AST node (expressions, tree nodes, declarations)."""
-
-    span: Span | None = _span()
-
-    def children_nodes(self) -> Iterator[Node]:
-        """Every direct AST child (in field order), flattening tuples."""
-        for f in fields(self):
-            if f.name == "span":
-                continue
-            value = getattr(self, f.name)
-            if isinstance(value, Node):
-                yield value
-            elif isinstance(value, tuple):
-                yield from (v for v in value if isinstance(v, Node))
-
-    def walk(self) -> Iterator[Node]:
-        """This node and all its descendants, depth first, iteratively (safe for deep trees)."""
-        stack: list[Node] = [self]
-        while stack:
-            node = stack.pop()
-            yield node
-            stack.extend(reversed(list(node.children_nodes())))
-
+from skilldsl.lang.ast_node import Node, Span
 
 # --------------------------------------------------------------------------------------- expressions
 
@@ -97,12 +52,10 @@ UNITS: dict[str, float] = {
 }
 
 
-@dataclass(frozen=True)
 class Expr(Node):
     """Base of expressions."""
 
 
-@dataclass(frozen=True)
 class Number(Expr):
     """A number literal, optionally with a unit (``-120 deg``); :attr:`si` is its value in SI units."""
 
@@ -114,49 +67,42 @@ class Number(Expr):
         return float(self.value) * (UNITS[self.unit] if self.unit else 1.0)
 
 
-@dataclass(frozen=True)
 class String(Expr):
     """A string literal."""
 
     value: str
 
 
-@dataclass(frozen=True)
 class Bool(Expr):
     """``true`` or ``false``."""
 
     value: bool
 
 
-@dataclass(frozen=True)
 class Name(Expr):
     """A bare identifier: a parameter, a marker, or an axis name (``x``, ``y``, ``z``) in ``rotate``."""
 
     name: str
 
 
-@dataclass(frozen=True)
 class Blackboard(Expr):
     """A blackboard read, ``bb.name``."""
 
     name: str
 
 
-@dataclass(frozen=True)
 class Vector(Expr):
     """A 3-vector literal ``(x, y, z)``; elements are number expressions."""
 
     items: tuple[Expr, ...]
 
 
-@dataclass(frozen=True)
 class ListExpr(Expr):
     """A list ``[a, b, ...]``: hyperparameter values (``hidden: [64, 64]``) and policy inputs/outputs."""
 
     items: tuple[Expr, ...]
 
 
-@dataclass(frozen=True)
 class Call(Expr):
     """A function call ``f(a, b)``: ``pose(m)``, ``tcp()``, predicates (``marker_visible(m)``) and more."""
 
@@ -164,7 +110,6 @@ class Call(Expr):
     args: tuple[Expr, ...] = ()
 
 
-@dataclass(frozen=True)
 class Method(Expr):
     """A method call ``receiver.method(args)``: ``.offset``, ``.offset_world``, ``.rotate``, ``.rotate_world``."""
 
@@ -173,7 +118,6 @@ class Method(Expr):
     args: tuple[Expr, ...] = ()
 
 
-@dataclass(frozen=True)
 class Attribute(Expr):
     """An attribute ``receiver.name``: ``pose.position`` (vector), ``vector.x`` (number), ..."""
 
@@ -181,7 +125,6 @@ class Attribute(Expr):
     name: str
 
 
-@dataclass(frozen=True)
 class Unary(Expr):
     """``-a`` or ``not a``."""
 
@@ -189,7 +132,6 @@ class Unary(Expr):
     operand: Expr
 
 
-@dataclass(frozen=True)
 class Binary(Expr):
     """``a op b`` with op one of ``+ - * / == != < <= > >= and or``."""
 
@@ -198,7 +140,6 @@ class Binary(Expr):
     right: Expr
 
 
-@dataclass(frozen=True)
 class Conditional(Expr):
     """``then if condition else otherwise``: one of two values, chosen by a boolean when evaluated."""
 
@@ -217,7 +158,6 @@ BINARY_PRECEDENCE: tuple[tuple[str, ...], ...] = (
 )
 
 
-@dataclass(frozen=True)
 class Option(Node):
     """A named value ``name: value`` (hyperparameters, per-call skill parameters, call arguments)."""
 
@@ -248,7 +188,6 @@ HOOK_DOCS = {
 }
 
 
-@dataclass(frozen=True)
 class Hook(Node):
     """A pre-condition (``kind`` in :data:`PRE_CONDITIONS`, with a boolean ``condition``) or a post-action
     (``kind`` in :data:`POST_ACTIONS`, with blackboard ``assignments`` made in order) of a tree node."""
@@ -258,7 +197,6 @@ class Hook(Node):
     assignments: tuple[Option, ...] = ()
 
 
-@dataclass(frozen=True)
 class TreeNode(Node):
     """Base of behaviour-tree nodes. ``hooks`` are its pre-conditions and post-actions, in the order of
     :data:`HOOK_KINDS` (keyword-only: every node kind has them)."""
@@ -266,7 +204,6 @@ class TreeNode(Node):
     hooks: tuple[Hook, ...] = field(default=(), kw_only=True)
 
 
-@dataclass(frozen=True)
 class Composite(TreeNode):
     """A node with an ordered list of children and an optional display ``name``."""
 
@@ -274,7 +211,6 @@ class Composite(TreeNode):
     name: str | None = None
 
 
-@dataclass(frozen=True)
 class Sequence(Composite):
     """Ticks children in order until one fails. ``memory=True`` resumes at the running child;
     ``memory=False`` (reactive) re-ticks from the first child every tick."""
@@ -282,7 +218,6 @@ class Sequence(Composite):
     memory: bool = True
 
 
-@dataclass(frozen=True)
 class Fallback(Composite):
     """Ticks children in order until one succeeds (selector); ``memory`` as for :class:`Sequence`."""
 
@@ -293,7 +228,6 @@ class Fallback(Composite):
 PARALLEL_POLICIES = ("all", "one", "threshold")
 
 
-@dataclass(frozen=True)
 class Parallel(Composite):
     """Ticks all children every tick. ``policy``: ``all`` (SUCCESS when all succeed, FAILURE on the first
     failure), ``one`` (SUCCESS on the first success, FAILURE when all failed) or ``threshold`` (SUCCESS when
@@ -304,7 +238,6 @@ class Parallel(Composite):
     failure: Expr | None = None
 
 
-@dataclass(frozen=True)
 class Switch(Composite):
     """BehaviorTree.CPP's Switch: at every tick ticks the child of the first of ``cases`` equal to the value
     of ``variable`` (children[i] for cases[i]), else the default child (the one after the cases, if any;
@@ -318,14 +251,12 @@ class Switch(Composite):
         return self.children[len(self.cases)] if len(self.children) > len(self.cases) else None
 
 
-@dataclass(frozen=True)
 class Decorator(TreeNode):
     """A node with exactly one child. ``child`` is ``None`` only in an invalid (reported) tree."""
 
     child: TreeNode | None = None
 
 
-@dataclass(frozen=True)
 class Retry(Decorator):
     """Re-runs the child after a FAILURE, up to ``times`` attempts in total (``forever``: until it succeeds)."""
 
@@ -333,7 +264,6 @@ class Retry(Decorator):
     forever: bool = False
 
 
-@dataclass(frozen=True)
 class Repeat(Decorator):
     """Runs the child ``times`` times in a row while it succeeds (``forever``: until it fails)."""
 
@@ -341,46 +271,38 @@ class Repeat(Decorator):
     forever: bool = False
 
 
-@dataclass(frozen=True)
 class Delay(Decorator):
     """RUNNING for ``seconds`` of robot-clock time, then ticks the child and answers its status."""
 
     seconds: Expr | None = None
 
 
-@dataclass(frozen=True)
 class RunOnce(Decorator):
     """Runs the child until it ends once; afterwards answers that result without ticking it again."""
 
 
-@dataclass(frozen=True)
 class KeepRunningUntilFailure(Decorator):
     """Re-runs the child while it succeeds (RUNNING); FAILURE when it fails."""
 
 
-@dataclass(frozen=True)
 class Timeout(Decorator):
     """FAILURE (and the child halted) when the child runs longer than ``seconds`` of robot-clock time."""
 
     seconds: Expr | None = None
 
 
-@dataclass(frozen=True)
 class Invert(Decorator):
     """SUCCESS <-> FAILURE."""
 
 
-@dataclass(frozen=True)
 class ForceSuccess(Decorator):
     """FAILURE becomes SUCCESS."""
 
 
-@dataclass(frozen=True)
 class ForceFailure(Decorator):
     """SUCCESS becomes FAILURE."""
 
 
-@dataclass(frozen=True)
 class Guard(Decorator):
     """Precondition: ticks ``condition`` first; runs ``child`` only while it succeeds, else FAILURE."""
 
@@ -391,7 +313,6 @@ class Guard(Decorator):
 RELABEL_MODES = ("none", "success_offset")
 
 
-@dataclass(frozen=True)
 class Learn(Decorator):
     """Learn on success (BLS, issue 5). Every :class:`Predict` of ``policy`` inside ``child`` records a
     sample (inputs, outputs and the value of ``point`` at that time). When ``child`` succeeds the samples
@@ -404,19 +325,16 @@ class Learn(Decorator):
     point: Expr | None = None
 
 
-@dataclass(frozen=True)
 class Leaf(TreeNode):
     """Base of leaves."""
 
 
-@dataclass(frozen=True)
 class Condition(Leaf):
     """SUCCESS when the boolean expression holds, else FAILURE; never RUNNING."""
 
     expr: Expr
 
 
-@dataclass(frozen=True)
 class SkillCall(Leaf):
     """Runs a declared skill towards ``goal`` (a pose); ``start`` defaults to the current TCP pose;
     ``params`` are per-call parameters (``duration``, ``temporal_scale``, ``shape_scale``, ...)."""
@@ -431,35 +349,30 @@ class SkillCall(Leaf):
 GRIPPER_COMMANDS = ("open", "close")
 
 
-@dataclass(frozen=True)
 class Gripper(Leaf):
     """Opens or closes the gripper (``command`` ``open``/``close``)."""
 
     command: str
 
 
-@dataclass(frozen=True)
 class MoveHome(Leaf):
     """Moves the TCP to the robot's home pose, in ``duration`` seconds if given."""
 
     duration: Expr | None = None
 
 
-@dataclass(frozen=True)
 class Wait(Leaf):
     """RUNNING for ``seconds`` of robot-clock time, then SUCCESS."""
 
     seconds: Expr
 
 
-@dataclass(frozen=True)
 class Look(Leaf):
     """Refreshes perception; SUCCESS when every marker of ``markers`` (all declared when empty) is seen."""
 
     markers: tuple[Expr, ...] = ()
 
 
-@dataclass(frozen=True)
 class SetBlackboard(Leaf):
     """Writes the value of ``value`` to blackboard variable ``key``, then each of ``more`` in order (each
     sees the writes before it, as the statements of a BehaviorTree.CPP script); SUCCESS."""
@@ -469,14 +382,12 @@ class SetBlackboard(Leaf):
     more: tuple[Option, ...] = ()
 
 
-@dataclass(frozen=True)
 class Predict(Leaf):
     """Evaluates the inputs of BLS ``policy``, predicts and writes each output to the blackboard."""
 
     policy: str
 
 
-@dataclass(frozen=True)
 class ActionCall(Leaf):
     """A user-registered action (see :mod:`skilldsl.lang.registry`) with keyword arguments."""
 
@@ -484,7 +395,6 @@ class ActionCall(Leaf):
     args: tuple[Option, ...] = ()
 
 
-@dataclass(frozen=True)
 class SubtreeCall(Leaf):
     """An instance of a declared subtree with keyword arguments for its parameters."""
 
@@ -495,7 +405,6 @@ class SubtreeCall(Leaf):
 # --------------------------------------------------------------------------------------- declarations
 
 
-@dataclass(frozen=True)
 class Param(Node):
     """A typed parameter (task or subtree) with an optional default expression."""
 
@@ -504,7 +413,6 @@ class Param(Node):
     default: Expr | None = None
 
 
-@dataclass(frozen=True)
 class Marker(Node):
     """A named ArUco marker."""
 
@@ -512,7 +420,6 @@ class Marker(Node):
     marker_id: int
 
 
-@dataclass(frozen=True)
 class Skill(Node):
     """A skill: its folder (relative to the task file), encoder, hyperparameter overrides, and default
     per-call parameters (``params``: duration, temporal_scale, shape_scale, ...)."""
@@ -523,10 +430,9 @@ class Skill(Node):
     hyperparameters: tuple[Option, ...] = ()
     params: tuple[Option, ...] = ()
     #: where the encoder's name is written (diagnostics point at it)
-    encoder_span: Span | None = _span()
+    encoder_span: Span | None = field(default=None, compare=False, repr=False, kw_only=True)
 
 
-@dataclass(frozen=True)
 class Subtree(Node):
     """A reusable tree with typed parameters, instantiated by :class:`SubtreeCall`."""
 
@@ -535,7 +441,6 @@ class Subtree(Node):
     body: TreeNode | None = None
 
 
-@dataclass(frozen=True)
 class Policy(Node):
     """A Broad Learning System policy: ``inputs`` are expressions (numbers or vectors, concatenated),
     ``outputs`` the blackboard variables a :class:`Predict` writes, ``hyperparameters`` those of
@@ -548,14 +453,12 @@ class Policy(Node):
     data: str | None = None
 
 
-@dataclass(frozen=True)
 class Include(Node):
     """Declarations of another task file (path relative to this one) made available here."""
 
     path: str
 
 
-@dataclass(frozen=True)
 class Import(Node):
     """A Python module (dotted name) imported before validation, for the conditions and actions it registers
     (see :mod:`skilldsl.lang.registry`), e.g. ``import skilldsl.wiping``."""
@@ -563,7 +466,6 @@ class Import(Node):
     module: str
 
 
-@dataclass(frozen=True)
 class Task(Node):
     """A whole task file. ``path`` (not compared) is the file it came from. After
     :func:`skilldsl.lang.loader.load_task` the declarations of included files are merged in."""
