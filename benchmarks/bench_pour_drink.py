@@ -25,7 +25,7 @@ def episode(task_path: Path, scenario: int) -> dict:
     import skilldsl.sim.robot as robot_module
     from skilldsl.api import compile as compile_task
     from skilldsl.api import load_task
-    from skilldsl.runtime import run
+    from skilldsl.runtime.loop import run
     from skilldsl.sim import PyBulletRobot
     from skilldsl.sim.safety import plan_motion
     from skilldsl.sim.scene import study_scenarios

@@ -11,7 +11,7 @@ Two trees, each written as a task, compiled, and also built by hand from py_tree
   wait(100 s) } }``: every tick re-checks every condition (by hand: CheckBlackboardVariableValue).
 
 Per tick: the median over ``repeats`` of ``ticks`` ticks after the first, measured three ways: the hand-built
-tree's ``BehaviourTree.tick()``, the compiled tree's, and a whole ``skilldsl.runtime.run`` (trace recorder,
+tree's ``BehaviourTree.tick()``, the compiled tree's, and a whole ``skilldsl.runtime.loop.run`` (trace recorder,
 blackboard activity, robot clock: what a task run pays), divided by its ticks.
 """
 
@@ -29,7 +29,7 @@ import py_trees
 from skilldsl.api import compile as compile_task_ast
 from skilldsl.lang.loader import load_task
 from skilldsl.robot.kinematic import KinematicRobot
-from skilldsl.runtime import run
+from skilldsl.runtime.loop import run
 
 
 def memory_task(n: int) -> str:
@@ -79,7 +79,7 @@ class StampedRobot(KinematicRobot):
 
 
 def runtime_tick(compiled, ticks: int) -> float:
-    """Median wall time between two ticks of ``skilldsl.runtime.run`` (50 Hz robot clock), the first tick
+    """Median wall time between two ticks of ``skilldsl.runtime.loop.run`` (50 Hz robot clock), the first tick
     left out: everything a task run pays per tick (trace recorder, blackboard activity, robot clock)."""
     robot = StampedRobot()
     run(compiled.tree, compiled.context(robot), tick_hz=50, max_time=(ticks + 1) / 50)

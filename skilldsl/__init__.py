@@ -15,7 +15,7 @@ __all__ = ["DemoError", "ModelError", "RunResult", "SkillError", "TaskError", "U
 # The entry points below pull the interpreter (py_trees, the encoders, scipy): they are imported on first
 # use so that `import skilldsl.cli` and `skilldsl check` start in the time of numpy, yaml and lark.
 _LAZY = {"load_task": "skilldsl.api", "run_task": "skilldsl.api", "TaskError": "skilldsl.lang.errors",
-         "RunResult": "skilldsl.runtime"}
+         "RunResult": "skilldsl.runtime.result"}
 
 
 def __getattr__(name: str):

@@ -15,8 +15,9 @@ from typing import Any
 
 from skilldsl.errors import UserError
 from skilldsl.robot.base import Robot
-from skilldsl.run_defaults import ROBOTS
-from skilldsl.runtime import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, RunResult, run
+from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS
+from skilldsl.runtime.loop import run
+from skilldsl.runtime.result import RunResult
 
 #: Task-specific simulated cells: a plugin module that a task imports (``import skilldsl.wiping``) may
 #: register a runner that builds its own world (tool, parts, zone) for ``skilldsl run``. The runner is called
@@ -96,7 +97,7 @@ def _pybullet_robot(scene: Any, seed: int, arm: Any = None) -> Robot:
 
 def compile(task, params: Mapping[str, Any] | None = None):  # noqa: A001 - the library's verb
     """Compile a loaded ``task`` with parameter values (strings are parsed as on the command line)."""
-    from skilldsl.compiler import compile_task
+    from skilldsl.compiler.tree import compile_task
     from skilldsl.lang.loader import apply_overrides
 
     params = dict(params or {})
@@ -110,7 +111,7 @@ def compile(task, params: Mapping[str, Any] | None = None):  # noqa: A001 - the 
 def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,
              trace: str | Path | None = None, scene: Any = None, tick_hz: float = DEFAULT_TICK_HZ,
              max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None, arm: Any = None) -> RunResult:
-    """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.RunResult`.
+    """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.loop.RunResult`.
 
     ``task`` is a path, a loaded ``Task`` or an already compiled one (:func:`compile`; ``params`` unused).
     ``robot`` is ``"kinematic"``, ``"pybullet"`` or a :class:`~skilldsl.robot.Robot` instance (not closed

@@ -8,8 +8,8 @@ from analytic_demos import make_demos, write_skill
 
 from skilldsl.cli import main
 from skilldsl.encoders import available_encoders, encoder_class, load_encoder
-from skilldsl.metrics import hausdorff, jerk, rmse_orientation_deg, rmse_position
-from skilldsl.skill import Skill
+from skilldsl.evaluation.metrics import hausdorff, jerk, rmse_orientation_deg, rmse_position
+from skilldsl.skills.folder import Skill
 
 
 def run(capsys, *argv):

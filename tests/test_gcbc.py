@@ -12,8 +12,8 @@ from skilldsl.demos import preprocess, to_state
 from skilldsl.encoders import load_encoder, make_encoder
 from skilldsl.encoders.gcbc import GCBC, training_pairs
 from skilldsl.errors import UserError
+from skilldsl.evaluation.metrics import hausdorff, rmse_orientation_deg, rmse_position
 from skilldsl.geometry import Pose
-from skilldsl.metrics import hausdorff, rmse_orientation_deg, rmse_position
 
 FAST = {"epochs": 300, "hidden": (64, 64, 64, 32), "verbose": False}
 

@@ -260,7 +260,7 @@ def test_phase_initialised_mixture_keeps_the_hold_at_the_goal(k):
 def test_the_shipped_pick_closes_the_gripper_at_the_grasp_pose(name):
     from pathlib import Path
 
-    from skilldsl.skill import load_skill
+    from skilldsl.skills.folder import load_skill
 
     skill = load_skill(Path(__file__).resolve().parents[1] / "skills" / "pick")
     demos = skill.demos()

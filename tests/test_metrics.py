@@ -5,7 +5,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from skilldsl.demos import Trajectory
-from skilldsl.metrics import (
+from skilldsl.evaluation.metrics import (
     align_by_phase,
     align_by_time,
     hausdorff,

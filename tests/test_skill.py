@@ -8,7 +8,7 @@ from analytic_demos import make_demos, write_skill
 
 from skilldsl.demos import save_demo
 from skilldsl.errors import DemoError, SkillError
-from skilldsl.skill import Skill, check_hyperparameter
+from skilldsl.skills.folder import Skill, check_hyperparameter
 
 FULL_YAML = """\
 name: pick_cube

@@ -12,8 +12,6 @@ The tree itself is ``tasks/peg_ring.task``; its BLS nodes are :mod:`skilldsl.nod
 this package runs in the peg-in-ring cell (:data:`skilldsl.api.CELL_RUNNERS`); PyBullet is loaded only then.
 """
 
-import skilldsl.nodes.bls  # noqa: F401  (installs the predict / learn compile hooks)
-
 __all__ = ["RING_XY", "PegRingGeometry", "PegRingRobot", "evaluate_peg_ring", "run_peg_ring_trials"]
 
 

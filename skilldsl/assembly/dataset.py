@@ -63,7 +63,7 @@ def write_initial_dataset(task_path: str | Path, out: str | Path | None = None, 
                           seed: int = 0) -> Path:
     """Collect the initial data set for the task at ``task_path`` and write it where its policy's ``data``
     points (or to ``out``)."""
-    from skilldsl.compiler import compile_task
+    from skilldsl.compiler.tree import compile_task
     from skilldsl.lang.loader import parse_file
 
     task = parse_file(task_path)  # parsed, not validated: the data file may not exist yet

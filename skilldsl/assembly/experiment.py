@@ -82,7 +82,7 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
     """
     import skilldsl
     from skilldsl.assembly.trial import run_tree_trial
-    from skilldsl.compiler import compile_task
+    from skilldsl.compiler.tree import compile_task
     from skilldsl.replay import RunRecorder
 
     task = task_path if hasattr(task_path, "policies") else skilldsl.load_task(task_path)
@@ -115,7 +115,7 @@ def wrench_only_task(task, data_path: str | Path, seed: int = 0):
     import dataclasses
 
     from skilldsl.assembly.dataset import collect_initial_dataset
-    from skilldsl.compiler import compile_task
+    from skilldsl.compiler.tree import compile_task
     from skilldsl.nodes.bls import save_policy_data
 
     policy = task.policy("ring")
@@ -182,7 +182,7 @@ def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attemp
 def run_blind_baseline(trials: int = 100, seed: int = 0, task_path: str | Path = DEFAULT_TASK,
                        progress: bool | None = None, max_attempts: int = 150) -> list[TrialResult]:
     """The same start positions, no BLS: a blind spiral search from the estimate (see the module docstring)."""
-    from skilldsl.compiler import compile_task
+    from skilldsl.compiler.tree import compile_task
     from skilldsl.lang.loader import load_task
 
     params = compile_task(load_task(task_path)).params

@@ -28,7 +28,7 @@ from skilldsl.assembly.experiment import (
     run_peg_ring_trials,
     summarise,
 )
-from skilldsl.outputs import write_atomic
+from skilldsl.files.outputs import write_atomic
 
 CAMPAIGNS = ("bls", "bls_frozen", "spiral")
 #: the paper's Table II as far as its text gives it (experiment B): 11.7 attempts on average at first,

@@ -56,8 +56,8 @@ class TreeTrial:
 def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0, trace=None, recorder=None,
                    listener=None) -> TreeTrial:
     """Run ``compiled`` (the peg-in-ring task) once with the peg starting above ``estimate`` (x, y) [m];
-    ``listener(outcome)`` as for :func:`skilldsl.runtime.run`."""
-    from skilldsl.runtime import run
+    ``listener(outcome)`` as for :func:`skilldsl.runtime.loop.run`."""
+    from skilldsl.runtime.loop import run
 
     estimate = np.asarray(estimate, dtype=float)[:2]
     robot = PegRingRobot(estimate, seed=seed)

@@ -110,7 +110,7 @@ def resolve_target(path: str, task: str | None = None):
 
     target = Path(path)
     if target.is_dir() or target.name == "skill.yaml":
-        from skilldsl.skill import Skill
+        from skilldsl.skills.folder import Skill
 
         skill = Skill.load(target)
         folder = target if target.is_dir() else target.parent
@@ -162,7 +162,7 @@ def run(args) -> int:
     from skilldsl.evaluation import Settings, run_campaign
     from skilldsl.evaluation.provenance import provenance, provenance_markdown
     from skilldsl.evaluation.report import write_json
-    from skilldsl.outputs import write_atomic
+    from skilldsl.files.outputs import write_atomic
     from skilldsl.replay.episodes import keep_replays, replay_section, with_recording
 
     if args.address and args.backend != "ray":

@@ -25,10 +25,10 @@ def register(subparsers) -> None:
 def run(args) -> int:
     from pathlib import Path
 
+    from skilldsl.files.outputs import check_output, write_atomic
     from skilldsl.lang.comments import attach
     from skilldsl.lang.format import to_task, to_yaml
     from skilldsl.lang.loader import parse_file, syntax_of
-    from skilldsl.outputs import check_output, write_atomic
 
     if args.output is not None:
         check_output(args.output, inputs=[args.file])

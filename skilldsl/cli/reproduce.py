@@ -42,9 +42,9 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from skilldsl.outputs import check_output
-    from skilldsl.reproduction import format_table, plot_reproductions, reproduce
-    from skilldsl.skill import Skill
+    from skilldsl.evaluation.skill_reproduction import format_table, plot_reproductions, reproduce
+    from skilldsl.files.outputs import check_output
+    from skilldsl.skills.folder import Skill
 
     skill = Skill.load(args.skill_dir)
     if args.plot is not None:

@@ -16,11 +16,11 @@ from typing import TYPE_CHECKING
 
 from skilldsl.cli.console import paint_status
 from skilldsl.errors import UserError
-from skilldsl.outputs import check_output
-from skilldsl.run_defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS, TICK_HZ_RANGE
+from skilldsl.files.outputs import check_output
+from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS, TICK_HZ_RANGE
 
 if TYPE_CHECKING:
-    from skilldsl.runtime import NodeOutcome
+    from skilldsl.runtime.result import NodeOutcome
 
 EXIT_OK, EXIT_FAILED = 0, 1
 log = logging.getLogger(__name__)

@@ -11,7 +11,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from skilldsl.errors import UserError
-from skilldsl.outputs import check_output, write_atomic
+from skilldsl.files.outputs import check_output, write_atomic
 
 if TYPE_CHECKING:
     import py_trees
@@ -39,7 +39,7 @@ def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
     """The tree in format ``fmt``: text for ascii/unicode/dot, PNG bytes for png."""
     import py_trees
 
-    from skilldsl.display import text_tree
+    from skilldsl.compiler.display import text_tree
 
     if fmt in ("ascii", "unicode"):
         return text_tree(root, fmt)

@@ -39,7 +39,7 @@ def register(subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from skilldsl.skill import Skill
+    from skilldsl.skills.folder import Skill
 
     skill = Skill.load(args.skill_dir)
     names = selected_encoders(args.encoder, skill)
@@ -72,7 +72,7 @@ def selected_encoders(choice: str | None, skill) -> list[str]:
 def parse_settings(settings: list[str], encoders: list[str]) -> dict[str, dict]:
     """``["gcbc.epochs=200", "seed=1"]`` -> ``{"gcbc": {"epochs": 200, "seed": 1}, ...}`` (validated)."""
     from skilldsl.encoders import encoder_class
-    from skilldsl.skill import check_hyperparameter
+    from skilldsl.skills.folder import check_hyperparameter
 
     result: dict[str, dict] = {name: {} for name in encoders}
     for setting in settings:
@@ -99,7 +99,7 @@ def parse_settings(settings: list[str], encoders: list[str]) -> dict[str, dict]:
 def _split(setting: str):
     import yaml
 
-    from skilldsl.skill import yaml_value
+    from skilldsl.skills.folder import yaml_value
 
     key, sep, text = setting.partition("=")
     key = key.strip()

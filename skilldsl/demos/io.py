@@ -11,9 +11,9 @@ import numpy as np
 
 from skilldsl.demos.trajectory import Trajectory
 from skilldsl.errors import DemoError
-from skilldsl.inputs import NotARegularFile, read_regular_file
-from skilldsl.limits import MAX_DEMO_ROWS, MAX_DEMO_SPAN, MIN_DEMO_SPAN
-from skilldsl.outputs import write_atomic
+from skilldsl.files.inputs import NotARegularFile, read_regular_file
+from skilldsl.files.limits import MAX_DEMO_ROWS, MAX_DEMO_SPAN, MIN_DEMO_SPAN
+from skilldsl.files.outputs import write_atomic
 
 COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw", "gripper")
 MIN_SAMPLES = 10

@@ -22,11 +22,11 @@ from typing import ClassVar
 
 import numpy as np
 
-from skilldsl.archive import read_archive, write_archive
 from skilldsl.demos import DEFAULT_DT, Trajectory, from_state, mean_quaternion, preprocess, to_state
 from skilldsl.errors import ModelError, UserError
+from skilldsl.files.archive import read_archive, write_archive
+from skilldsl.files.limits import MAX_DT, MAX_DURATION, MAX_SAMPLES, MIN_DT, check_sampling
 from skilldsl.geometry import Pose
-from skilldsl.limits import MAX_DT, MAX_DURATION, MAX_SAMPLES, MIN_DT, check_sampling
 
 #: a demonstration must last at least this many steps of the encoder's dt to be learned from
 MIN_RESAMPLED_STEPS = 5

@@ -29,7 +29,7 @@ from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _dmp_core as core
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
 from skilldsl.errors import UserError
-from skilldsl.limits import MAX_BASIS_FUNCTIONS
+from skilldsl.files.limits import MAX_BASIS_FUNCTIONS
 
 #: first rollout horizon tried, in units of tau (then max_duration_factor)
 _FIRST_HORIZON = 1.6

@@ -36,7 +36,7 @@ import numpy as np
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
 from skilldsl.errors import UserError
-from skilldsl.limits import MAX_ITERATIONS, MAX_LAYER_WIDTH, MAX_SAMPLES
+from skilldsl.files.limits import MAX_ITERATIONS, MAX_LAYER_WIDTH, MAX_SAMPLES
 
 ACTIVATIONS = ("relu", "tanh")
 #: floor of the input z-score scale [m or rad]: an input (nearly) constant in the demonstrations, e.g. a goal

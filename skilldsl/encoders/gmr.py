@@ -37,7 +37,7 @@ from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _gaussian
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
 from skilldsl.errors import UserError
-from skilldsl.limits import MAX_COMPONENTS, MAX_ITERATIONS
+from skilldsl.files.limits import MAX_COMPONENTS, MAX_ITERATIONS
 
 TEMPORAL_SCALE_RANGE = (0.5, 2.0)
 

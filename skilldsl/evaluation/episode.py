@@ -132,7 +132,8 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
     """
     from skilldsl.api import compile as compile_task
     from skilldsl.replay.recorder import recording
-    from skilldsl.runtime import _node_paths, run
+    from skilldsl.runtime.loop import run
+    from skilldsl.runtime.trace import node_paths
     from skilldsl.sim import PyBulletRobot
     from skilldsl.sim.scene import SceneSpec
 
@@ -146,7 +147,7 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
         judge = Judge(robot, compiled.params, task.marker_ids)
         for disturbance in disturbances:
             Disturbance.from_dict(disturbance).install(robot)
-        paths = _node_paths(compiled.root)
+        paths = node_paths(compiled.root)
         by_path = {paths[node.id]: node for node in compiled.root.iterate()}
 
         def listener(outcome) -> None:

@@ -117,7 +117,7 @@ def _tsr_bars(axis, cells: dict, title: str) -> None:
 
 def demonstrations_figure(skill_folders: list[Path], path: Path) -> Path | None:
     """x, y, z [m] of every demonstration against time, one column per skill folder."""
-    from skilldsl.skill import Skill
+    from skilldsl.skills.folder import Skill
 
     skills = []
     for folder in skill_folders:

@@ -13,7 +13,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from skilldsl.outputs import write_atomic
+from skilldsl.files.outputs import write_atomic
 
 #: Table V of the study: successes / trials per skill and encoder
 STUDY_TABLE_V = {"pick": {"gcbc": (9, 15), "dmp": (15, 15), "gmr": (14, 15)},

@@ -2,8 +2,8 @@
 
 Each episode is one skill with one encoder: the skill's model (bound as the task binds it: its folder and,
 for the declared encoder, the task's hyperparameters) regenerates every demonstration from its own start
-and goal with its own duration (:func:`skilldsl.reproduction.reproduce`), and the table reports the mean
-over demonstrations of RMSE_pos, RMSE_ori, Hausdorff distance and jerk, beside the study's numbers
+and goal with its own duration (:func:`skilldsl.evaluation.skill_reproduction.reproduce`), and the table reports
+the mean over demonstrations of RMSE_pos, RMSE_ori, Hausdorff distance and jerk, beside the study's numbers
 (:data:`STUDY_TABLES`, Blengini et al., Tables II-IV, real xArm6 demonstrations).
 
 No scene is involved. The RMSEs are given twice: samples paired by phase (``skilldsl reproduce``'s default)
@@ -56,8 +56,8 @@ def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
 
 def episode(spec: dict[str, Any]) -> dict[str, Any]:
     """Reproduce the demonstrations of one skill with one encoder -> the per-demonstration metrics."""
-    from skilldsl.metrics import jerk
-    from skilldsl.reproduction import reproduce, reproduction_metrics
+    from skilldsl.evaluation.metrics import jerk
+    from skilldsl.evaluation.skill_reproduction import reproduce, reproduction_metrics
 
     skill, encoder = spec["options"]["skill"], spec["encoder"]
     binding = _binding(Target.from_spec(spec), skill, encoder)

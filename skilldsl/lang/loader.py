@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 
 from skilldsl.errors import UserError
-from skilldsl.inputs import NotARegularFile, is_file, read_regular_file
+from skilldsl.files.inputs import NotARegularFile, is_file, read_regular_file
 from skilldsl.lang import ast
 from skilldsl.lang.build import build_task
 from skilldsl.lang.errors import Reporter, TaskError

@@ -13,10 +13,10 @@ import math
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
+from skilldsl.files.limits import MAX_INTEGER_DIGITS
 from skilldsl.lang import ast
 from skilldsl.lang.build_nodes import NODE_KINDS
 from skilldsl.lang.errors import Diagnostic, did_you_mean
-from skilldsl.limits import MAX_INTEGER_DIGITS
 
 #: Deepest bracket nesting accepted before parsing (the transformer recurses per level).
 MAX_NESTING = 64

@@ -9,7 +9,7 @@ import inspect
 from pathlib import Path
 
 from skilldsl.errors import UserError
-from skilldsl.inputs import is_dir, is_file
+from skilldsl.files.inputs import is_dir, is_file
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expansion import check_expanded_size
@@ -99,7 +99,7 @@ def _encoder_class(name: str):
 
 
 def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
-    """The loaded skill folder (:class:`skilldsl.skill.Skill`), or None with a diagnostic."""
+    """The loaded skill folder (:class:`skilldsl.skills.folder.Skill`), or None with a diagnostic."""
     if not skill.path:
         if not reporter.reported_within(skill.span):  # "needs a path" comes from the builder
             reporter.error(f"skill '{skill.name}' needs a path (its skill folder)", skill.span)
@@ -110,7 +110,7 @@ def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
                        f"(relative to {base_dir})", skill.span)
         return None
     try:
-        from skilldsl.skill import Skill
+        from skilldsl.skills.folder import Skill
 
         return Skill.load(folder)
     except UserError as error:
@@ -161,7 +161,7 @@ def _hyperparameter_value(encoder: str, option: ast.Option, checker: TypeChecker
         return
     try:
         from skilldsl.encoders import make_encoder
-        from skilldsl.skill import check_hyperparameter
+        from skilldsl.skills.folder import check_hyperparameter
 
         check_hyperparameter(encoder, option.name, value)
         make_encoder(encoder, **{option.name: value}).check_hyperparameters()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from skilldsl.files.limits import MAX_DT, MAX_DURATION, MIN_DT
 from skilldsl.lang import ast
 from skilldsl.lang.build_nodes import DECORATORS, NODE_KINDS
 from skilldsl.lang.errors import Reporter
@@ -9,7 +10,6 @@ from skilldsl.lang.expressions import ANY, Scope, TypeChecker
 from skilldsl.lang.format import format_expr
 from skilldsl.lang.registry import ActionSpec
 from skilldsl.lang.units import parameter_dimensions
-from skilldsl.limits import MAX_DT, MAX_DURATION, MIN_DT
 
 #: per-call timing parameters of skills: (low, high) [s]
 _TIMING_BOUNDS = {"duration": (0.0, MAX_DURATION), "dt": (MIN_DT, MAX_DT)}
@@ -275,7 +275,7 @@ class TreeValidator:
                         self.r.unknown(f"parameter of skill '{node.skill}'", option.name, option.span, accepted)
 
     def _timing(self, option: ast.Option) -> None:
-        """A constant per-call ``duration`` or ``dt`` outside what a motion may be (skilldsl.limits)."""
+        """A constant per-call ``duration`` or ``dt`` outside what a motion may be (skilldsl.files.limits)."""
         low, high = _TIMING_BOUNDS[option.name]
         value = option.value.si
         if option.name == "duration" and not 0 < value <= high:

@@ -13,10 +13,10 @@ import math
 import yaml
 from yaml.events import AliasEvent
 
+from skilldsl.files.limits import MAX_INTEGER_DIGITS
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.raw import RawList, RawMap, RawScalar
-from skilldsl.limits import MAX_INTEGER_DIGITS
 
 #: Deepest YAML nesting accepted (the composer recurses per level).
 MAX_DEPTH = 100

@@ -37,8 +37,8 @@ import inspect
 import numpy as np
 from scipy.linalg import solve_triangular
 
-from skilldsl.archive import read_archive, write_archive
 from skilldsl.errors import ModelError, UserError
+from skilldsl.files.archive import read_archive, write_archive
 from skilldsl.learning._bls_layers import (
     ACTIVATIONS,
     TINY,

@@ -23,8 +23,7 @@ Models live in a :class:`PolicyStore` shared through ``RunContext.services["bls"
 learning across runs (pass the same store to every run's context); a run without one creates its own from
 the declarations. A policy with no data yet predicts zeros (no correction) until its first success.
 
-The compile hooks (:func:`compile_predict`, :func:`compile_learn`) register themselves in
-:data:`skilldsl.compiler.EXTENSIONS` when this module is imported (:func:`register`).
+The nodes are compiled by :mod:`skilldsl.compiler.policy`.
 """
 
 from __future__ import annotations
@@ -39,10 +38,10 @@ import numpy as np
 import py_trees
 
 from skilldsl.errors import UserError
+from skilldsl.files.outputs import write_atomic
 from skilldsl.learning.bls import BroadLearningSystem
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, RunContext, Value
-from skilldsl.outputs import write_atomic
 
 Status = py_trees.common.Status
 SERVICE = "bls"
@@ -269,70 +268,3 @@ class BLSLearnOnSuccess(py_trees.decorators.Decorator):
         self.store.learn(self.spec, PolicyUpdate(self.spec.name, X, Y, points, success))
         self.feedback_message = f"learnt {len(self.samples)} sample(s)"
         self.samples = []
-
-
-# ------------------------------------------------------------------------------------------------ compiling
-
-
-def _spec(compiler, name: str, span) -> PolicySpec | None:
-    declaration = compiler.task.policy(name)
-    if declaration is None:
-        compiler.reporter.unknown("policy", name, span, [p.name for p in compiler.task.policies])
-        return None
-    hyperparameters = tuple((o.name, compiler.static(o.value, f"hyperparameter '{o.name}'"))
-                            for o in declaration.hyperparameters)
-    data = None if declaration.data is None else (compiler.base / declaration.data).resolve()
-    return PolicySpec(name, tuple(declaration.outputs), hyperparameters, data)
-
-
-def _learn_stack(compiler) -> list[BLSLearnOnSuccess]:
-    return compiler.__dict__.setdefault("_bls_learn_stack", [])
-
-
-def compile_predict(compiler, node) -> py_trees.behaviour.Behaviour:
-    """``EXTENSIONS[ast.Predict]``: a :class:`BLSPredict` linked to the enclosing ``learn`` nodes."""
-    spec = _spec(compiler, node.policy, node.span)
-    if spec is None:
-        return py_trees.behaviours.Failure(node.policy)
-    declaration = compiler.task.policy(node.policy)
-    inputs = [compiler.value(expr) for expr in declaration.inputs]
-    behaviour = BLSPredict(f"predict {node.policy}", spec, inputs,
-                           source=str(node.span) if node.span is not None else None)
-    behaviour.recorders = [learn for learn in _learn_stack(compiler) if learn.spec.name == spec.name]
-    return behaviour
-
-
-def compile_learn(compiler, node) -> py_trees.behaviour.Behaviour:
-    """``EXTENSIONS[ast.Learn]``: a :class:`BLSLearnOnSuccess` around the compiled child."""
-    spec = _spec(compiler, node.policy, node.span)
-    if spec is None:
-        return compiler.node(node.child)
-    point = compiler.value(node.point)
-    try:
-        learn = BLSLearnOnSuccess(f"learn {node.policy}", py_trees.behaviours.Success("placeholder"), spec,
-                                  node.relabel, point)
-    except ValueError as error:
-        compiler.reporter.error(str(error), node.span)
-        return compiler.node(node.child)
-    stack = _learn_stack(compiler)
-    stack.append(learn)
-    try:
-        child = compiler.node(node.child)
-    finally:
-        stack.pop()
-    learn.children = [child]
-    learn.decorated = child
-    child.parent = learn
-    return learn
-
-
-def register() -> None:
-    """Install the compile hooks for ``predict`` and ``learn`` in :data:`skilldsl.compiler.EXTENSIONS`."""
-    from skilldsl import compiler
-    from skilldsl.lang import ast
-
-    compiler.EXTENSIONS[ast.Predict] = compile_predict
-    compiler.EXTENSIONS[ast.Learn] = compile_learn
-
-
-register()

@@ -26,7 +26,7 @@ START_TOLERANCE = (0.02, 10.0)
 @dataclass
 class SkillBinding:
     """A skill declared by a task: its folder, encoder, hyperparameter overrides and default per-call
-    parameters. The encoder is trained on first use and cached in the skill folder (:mod:`skilldsl.skill`)."""
+    parameters. The encoder is trained on first use and cached in the skill folder (:mod:`skilldsl.skills.folder`)."""
 
     name: str
     folder: Path
@@ -39,7 +39,7 @@ class SkillBinding:
     @property
     def skill(self):
         if self._skill is None:
-            from skilldsl.skill import Skill  # heavy imports (encoders) only when a skill is used
+            from skilldsl.skills.folder import Skill  # heavy imports (encoders) only when a skill is used
 
             self._skill = Skill.load(self.folder)
         return self._skill

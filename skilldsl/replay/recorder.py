@@ -54,7 +54,7 @@ class RunRecorder:
         return self.folder / TRACE
 
     def attach(self, robot: Robot, mirror: Callable[[], Robot] | None = None):
-        """Start recording ``robot``; returns the monitor for :func:`skilldsl.runtime.run`.
+        """Start recording ``robot``; returns the monitor for :func:`skilldsl.runtime.loop.run`.
 
         ``mirror()`` builds the copy of a simulated cell the overview camera films, with the same bodies in
         the same order (default: the robot's scene, seed and settings; see :mod:`skilldsl.replay.mirror`).

@@ -1,7 +1,7 @@
 """The folder a recorded run lives in, and reading it back.
 
     DIR/recording.json   what is there: the video's rate and size, the wrist images' index
-    DIR/trace.jsonl      the runtime's trace (see :mod:`skilldsl.runtime`)
+    DIR/trace.jsonl      the runtime's trace (see :mod:`skilldsl.runtime.loop`)
     DIR/series.json      TCP pose, gripper and wrench at 25 Hz of robot time (see :mod:`skilldsl.replay.series`)
     DIR/overview.mp4     the fixed overview camera (simulated cells only)
     DIR/wrist/NNNN.jpg   the wrist camera at each observation, tags drawn (simulated cells only)

@@ -6,13 +6,13 @@ import py_trees
 
 from skilldsl.replay.recording import RecordingError
 from skilldsl.replay.trace import Trace
-from skilldsl.runtime import _node_paths
+from skilldsl.runtime.trace import node_paths
 
 
 def status_tree(root: py_trees.behaviour.Behaviour, trace: Trace) -> str:
     """``root``'s tree drawn with box-drawing characters, every node followed by ``[STATUS]`` and its last
     feedback message in ``trace``. A trace of another tree (a node path this tree lacks) is refused."""
-    paths = _node_paths(root)
+    paths = node_paths(root)
     state = trace.final_state()
     foreign = sorted(set(state) - set(paths.values()))
     if foreign:

@@ -1,4 +1,4 @@
-"""Reading a run's JSON-lines trace (see :mod:`skilldsl.runtime`) and the tree's state at the end of it."""
+"""Reading a run's JSON-lines trace (see :mod:`skilldsl.runtime.loop`) and the tree's state at the end of it."""
 
 from __future__ import annotations
 

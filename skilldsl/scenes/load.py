@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from skilldsl.datafile import Locator, load_checked
 from skilldsl.errors import UserError
+from skilldsl.files.datafile import Locator, load_checked
 from skilldsl.scenes.spec import FILE_KINDS, KINEMATIC_KEYS, SceneSpec
 
 

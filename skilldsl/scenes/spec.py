@@ -20,7 +20,7 @@ from dataclasses import asdict, dataclass, field, fields, is_dataclass
 
 from scipy.spatial.transform import Rotation
 
-from skilldsl.datafile import pose_from_data
+from skilldsl.files.datafile import pose_from_data
 from skilldsl.geometry import Pose
 
 MARKER_SIZE_M = 0.030

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from skilldsl.datafile import Locator, load_checked, pose_from_data
 from skilldsl.errors import UserError
+from skilldsl.files.datafile import Locator, load_checked, pose_from_data
 from skilldsl.geometry import Pose
 
 ROBOTS_DIR = Path(__file__).resolve().parents[1] / "robots"

@@ -13,7 +13,7 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from skilldsl.datafile import Locator
+from skilldsl.files.datafile import Locator
 from skilldsl.geometry import Pose
 from skilldsl.sim.world import TABLE_CENTER_XY, TABLE_HALF_EXTENTS, quiet_stderr
 

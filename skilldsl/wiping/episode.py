@@ -115,12 +115,12 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     ``skilldsl run tasks/wipe_table.task --disturb ...`` needs. ``recorder``: a
     :class:`~skilldsl.replay.RunRecorder` (not closed here) that records the run, trace included, filming a
     second cell built like this one; it does not change the run. ``listener(outcome)``: as for
-    :func:`skilldsl.runtime.run`.
+    :func:`skilldsl.runtime.loop.run`.
     """
     import skilldsl.wiping  # noqa: F401 - registers the actions and conditions
     from skilldsl.api import compile as compile_task
     from skilldsl.api import load_task
-    from skilldsl.runtime import run
+    from skilldsl.runtime.loop import run
 
     compiled = compile_task(load_task(task_path), params or {})
     plan = plan_from_params(compiled.params)

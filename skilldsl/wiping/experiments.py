@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from skilldsl.outputs import write_atomic
+from skilldsl.files.outputs import write_atomic
 from skilldsl.wiping.disturbance import Disturbance
 from skilldsl.wiping.episode import TASK, EpisodeSpec, run_episode
 

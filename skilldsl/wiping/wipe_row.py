@@ -55,7 +55,7 @@ class WipeRow(Leaf):
 
     def setup(self, **kwargs) -> None:
         super().setup(**kwargs)
-        from skilldsl.skill import Skill
+        from skilldsl.skills.folder import Skill
 
         self._skill = Skill.find(self.skill_name, skill_roots())
         self._skill.encoder()       # train or load before the first tick

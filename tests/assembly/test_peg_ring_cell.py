@@ -8,7 +8,7 @@ import pytest
 import skilldsl
 from skilldsl.assembly.cell import RING_XY, PegRingGeometry, PegRingRobot
 from skilldsl.assembly.motions import insert
-from skilldsl.compiler import compile_task
+from skilldsl.compiler.tree import compile_task
 
 TASK = "tasks/peg_ring.task"
 

@@ -13,8 +13,8 @@ from test_episode import PROBE, REACH
 from skilldsl.cli import main
 from skilldsl.evaluation import campaigns, load_builtin_campaigns
 from skilldsl.evaluation.campaign import Target, campaigns_for
-from skilldsl.reproduction import reproduce
-from skilldsl.skill import Skill
+from skilldsl.evaluation.skill_reproduction import reproduce
+from skilldsl.skills.folder import Skill
 
 
 @pytest.fixture
@@ -28,7 +28,7 @@ def probe(tmp_path):
 
 def _rmse_by_time(demo, generated) -> float:
     """RMSE of position with the generated samples interpolated at the demonstration's times since its start
-    (held at the last sample past the end), computed here without skilldsl.metrics."""
+    (held at the last sample past the end), computed here without skilldsl.evaluation.metrics."""
     t_demo, t_generated = demo.t - demo.t[0], generated.t - generated.t[0]
     at = np.column_stack([np.interp(t_demo, t_generated, generated.position[:, k]) for k in range(3)])
     return float(np.sqrt(np.mean(np.sum((demo.position - at) ** 2, axis=1))))

@@ -14,7 +14,7 @@ from hostile_helpers import cli, example_copy
 from skilldsl.demos import Trajectory, load_demo, save_demo
 from skilldsl.errors import DemoError, SkillError, UserError
 from skilldsl.geometry import Pose
-from skilldsl.skill import Skill
+from skilldsl.skills.folder import Skill
 
 HEADER = "t,x,y,z,qx,qy,qz,qw,gripper\n"
 

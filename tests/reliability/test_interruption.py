@@ -105,8 +105,8 @@ def test_sigterm_while_the_tree_is_set_up_still_completes_the_trace(tmp_path):
 
 def test_a_run_stopped_before_its_first_event_leaves_no_trace_not_an_empty_one(tmp_path):
     from skilldsl.errors import Terminated
-    from skilldsl.runtime import _TraceSink
+    from skilldsl.runtime.trace import TraceSink
 
-    with pytest.raises(Terminated), _TraceSink(tmp_path / "t.jsonl"):
+    with pytest.raises(Terminated), TraceSink(tmp_path / "t.jsonl"):
         raise Terminated()
     assert list(tmp_path.iterdir()) == []

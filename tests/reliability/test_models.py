@@ -15,7 +15,7 @@ from hostile_helpers import cli, example_copy
 
 from skilldsl.encoders import load_encoder
 from skilldsl.errors import ModelError
-from skilldsl.skill import Skill
+from skilldsl.skills.folder import Skill
 
 
 @pytest.fixture
@@ -125,13 +125,13 @@ def test_a_corrupted_model_is_refused_naming_the_file(reach, change):
 
 
 def test_a_member_larger_than_the_bound_is_refused_before_decompressing(reach, monkeypatch):
-    import skilldsl.archive
+    import skilldsl.files.archive
 
     Skill.load(reach).train("dmp")
     model = reach / "models" / "dmp.npz"
     _rewrite(model, raw={"goal_.npy": _npy_header_only((2**18,)) + b"\0" * 2**21})  # 2 MB of zeros: 2 kB
     assert model.stat().st_size < 20_000
-    monkeypatch.setattr(skilldsl.archive, "MAX_MEMBER_BYTES", 2**20)
+    monkeypatch.setattr(skilldsl.files.archive, "MAX_MEMBER_BYTES", 2**20)
     with pytest.raises(ModelError, match="goal_.npy is too large"):
         load_encoder(model)
 

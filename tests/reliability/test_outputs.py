@@ -10,7 +10,7 @@ import pytest
 from hostile_helpers import cli, example_copy, snapshot
 
 from skilldsl.errors import UserError
-from skilldsl.outputs import AtomicFile, check_output, write_atomic
+from skilldsl.files.outputs import AtomicFile, check_output, write_atomic
 
 RUN = ("run", "sequence.task", "--robot", "kinematic", "--scene", "scene.yaml")
 

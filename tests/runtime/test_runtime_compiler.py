@@ -9,12 +9,12 @@ import pytest
 from runtime_scripted import F, Outcomes, R, S, Scripted
 
 from skilldsl import nodes
-from skilldsl.compiler import compile_task
+from skilldsl.compiler.tree import compile_task
 from skilldsl.lang import ast
 from skilldsl.lang.errors import TaskError
 from skilldsl.robot import MotionStatus
 from skilldsl.robot.kinematic import KinematicRobot
-from skilldsl.runtime import run
+from skilldsl.runtime.loop import run
 
 
 def num(value, unit=None):
@@ -185,7 +185,7 @@ def test_subtree_arguments_are_scoped(monkeypatch):
         assert isinstance(expr, ast.Name)
         return env.param(expr.name)
 
-    monkeypatch.setattr("skilldsl.compiler.evaluate", evaluate)
+    monkeypatch.setattr("skilldsl.compiler.tree.evaluate", evaluate)
     body = ast.Sequence((ast.SetBlackboard("out", ast.Name("x")),))
     sub = ast.Subtree("store", params=(ast.Param("x", "number"),), body=body)
     tree = ast.Sequence((ast.SubtreeCall("store", (ast.Option("x", ast.Name("p")),)),
@@ -221,7 +221,7 @@ def test_subtree_scoping_is_lexical_and_counts_can_use_subtree_parameters(monkey
     def evaluate(expr, env):  # stands in for skilldsl.lang.evaluate: a Name reads a parameter
         return env.param(expr.name)
 
-    monkeypatch.setattr("skilldsl.compiler.evaluate", evaluate)
+    monkeypatch.setattr("skilldsl.compiler.tree.evaluate", evaluate)
     inner = ast.Subtree("inner", body=ast.SetBlackboard("seen", ast.Name("m")))  # m: the task's parameter
     outer = ast.Subtree("outer", params=(ast.Param("m", "number"), ast.Param("tries", "number")),
                         body=ast.Retry(ast.Sequence((ast.SetBlackboard("own", ast.Name("m")),

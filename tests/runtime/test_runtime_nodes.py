@@ -11,7 +11,7 @@ from skilldsl import nodes
 from skilldsl.geometry import Pose
 from skilldsl.robot import MotionStatus
 from skilldsl.robot.kinematic import KinematicRobot
-from skilldsl.runtime import run
+from skilldsl.runtime.loop import run
 
 S, F = py_trees.common.Status.SUCCESS, py_trees.common.Status.FAILURE
 DOWN = [180, 0, 0]

@@ -10,7 +10,7 @@ from runtime_scripted import INVALID, F, Outcomes, R, S, Scripted
 
 from skilldsl.nodes import RobotClockTimeout, SuccessOnThreshold, ThresholdParallel
 from skilldsl.robot.kinematic import KinematicRobot
-from skilldsl.runtime import run
+from skilldsl.runtime.loop import run
 
 composites, decorators = py_trees.composites, py_trees.decorators
 

@@ -9,7 +9,7 @@ import py_trees
 from runtime_scripted import F, Outcomes, R, S, Scripted
 
 from skilldsl.robot.kinematic import KinematicRobot
-from skilldsl.runtime import run
+from skilldsl.runtime.loop import run
 
 composites, decorators = py_trees.composites, py_trees.decorators
 

@@ -12,8 +12,8 @@ import pybullet_data
 import pytest
 
 import skilldsl
-from skilldsl.datafile import schema
 from skilldsl.errors import UserError
+from skilldsl.files.datafile import schema
 from skilldsl.geometry import Pose
 from skilldsl.sim.description import ROBOTS_DIR, check_robot_file, load_robot, shipped_arms
 from skilldsl.sim.robot import PyBulletRobot, RobotConfig

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 import yaml
 
-from skilldsl.datafile import schema
 from skilldsl.errors import UserError
+from skilldsl.files.datafile import schema
 from skilldsl.robot.kinematic import KinematicRobot
 from skilldsl.scenes.kinematic import kinematic_scene
 from skilldsl.scenes.load import default_scene, load_scene, load_scene_file

@@ -8,7 +8,7 @@ pytest.importorskip("pybullet")
 from skilldsl.nodes.context import RunContext  # noqa: E402
 from skilldsl.nodes.primitives import min_jerk_line  # noqa: E402
 from skilldsl.robot.base import MotionStatus  # noqa: E402
-from skilldsl.runtime import run  # noqa: E402
+from skilldsl.runtime.loop import run  # noqa: E402
 from skilldsl.wiping.cell import make_cell  # noqa: E402
 from skilldsl.wiping.force import ContactForceController  # noqa: E402
 from skilldsl.wiping.plan import WipePlan  # noqa: E402

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from skilldsl.geometry import Pose
-from skilldsl.skill import Skill
+from skilldsl.skills.folder import Skill
 from skilldsl.wiping.plan import WipePlan
 from skilldsl.wiping.wipe_row import skill_roots
 

@@ -2,7 +2,7 @@
 
 Every demonstration is regenerated from its own start and goal poses with its own duration; the
 reproduction is compared with the demonstration by RMSE of position and orientation, Hausdorff distance
-and integrated squared jerk (:mod:`skilldsl.metrics`), and the table reports the mean over demonstrations::
+and integrated squared jerk (:mod:`skilldsl.evaluation.metrics`), and the table reports the mean over demonstrations::
 
     report = reproduce(Skill.load("skills/pick"), ["dmp", "gmr", "gcbc"])
     print(format_table(report))
@@ -17,9 +17,9 @@ import numpy as np
 
 from skilldsl.demos import Trajectory
 from skilldsl.errors import UserError
-from skilldsl.metrics import ALIGNMENTS, hausdorff, jerk, rmse_orientation_deg, rmse_position
-from skilldsl.outputs import AtomicFile
-from skilldsl.skill import Skill
+from skilldsl.evaluation.metrics import ALIGNMENTS, hausdorff, jerk, rmse_orientation_deg, rmse_position
+from skilldsl.files.outputs import AtomicFile
+from skilldsl.skills.folder import Skill
 
 #: (key, label, unit) of each reported metric, in table order
 METRICS = (
@@ -71,7 +71,7 @@ class ReproductionReport:
 
 def reproduction_metrics(demo: Trajectory, generated: Trajectory, align: str = "phase") -> dict[str, float]:
     """The four reproduction metrics of ``generated`` against ``demo`` (J is that of the reproduction);
-    ``align`` (``"phase"`` or ``"time"``) pairs the samples of the RMSEs (see :mod:`skilldsl.metrics`)."""
+    ``align`` (``"phase"`` or ``"time"``) pairs the samples of the RMSEs (see :mod:`skilldsl.evaluation.metrics`)."""
     return {
         "rmse_pos": rmse_position(demo, generated, align),
         "rmse_ori": rmse_orientation_deg(demo, generated, align),

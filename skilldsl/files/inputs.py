@@ -13,7 +13,7 @@ from pathlib import Path
 
 import yaml
 
-from skilldsl.limits import MAX_INTEGER_DIGITS
+from skilldsl.files.limits import MAX_INTEGER_DIGITS
 
 #: largest YAML settings file read (scenes, robots, skills) [bytes]
 MAX_YAML_BYTES = 1_000_000

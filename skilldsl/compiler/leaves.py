@@ -1,4 +1,4 @@
-"""Compiling the leaves of a task tree (the :class:`~skilldsl.compiler.Compiler` mixes this in).
+"""Compiling the leaves of a task tree (the :class:`~skilldsl.compiler.tree.Compiler` mixes this in).
 
 Each ``_<nodetype>`` method turns one AST leaf into a skilldsl behaviour (:mod:`skilldsl.nodes`); the
 compiler provides ``value`` (run-time Values), ``static`` (compile-time values), ``reporter``, ``task``,
@@ -27,7 +27,7 @@ _BUILTIN_CONDITIONS = {"marker_visible", "holding", "force_above", "near"}
 
 
 class LeafCompiler:
-    """Leaf compilation methods (a mixin of :class:`skilldsl.compiler.Compiler`)."""
+    """Leaf compilation methods (a mixin of :class:`skilldsl.compiler.tree.Compiler`)."""
 
     # --- leaves -------------------------------------------------------------------------------------------
     def _condition(self, node: ast.Condition):
@@ -67,7 +67,7 @@ class LeafCompiler:
         if declaration.name in self.bindings:
             return self.bindings[declaration.name]
         from skilldsl.encoders import encoder_class
-        from skilldsl.skill import Skill
+        from skilldsl.skills.folder import Skill
 
         folder = Path(os.path.normpath(self.base / declaration.path))
         outer, self.scopes = self.scopes, ()

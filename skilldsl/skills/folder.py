@@ -47,9 +47,9 @@ from skilldsl.demos import DEFAULT_DT, Trajectory, load_demos
 from skilldsl.demos.io import read_demo_bytes
 from skilldsl.encoders import Encoder, available_encoders, encoder_class, load_encoder, make_encoder
 from skilldsl.errors import ModelError, SkillError, UserError
+from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, is_dir, is_file, read_regular_file
+from skilldsl.files.outputs import check_output, write_atomic
 from skilldsl.geometry import Pose
-from skilldsl.inputs import MAX_YAML_BYTES, NoAliasLoader, is_dir, is_file, read_regular_file
-from skilldsl.outputs import check_output, write_atomic
 
 SKILL_FILE = "skill.yaml"
 MODELS_FOLDER = "models"

@@ -21,67 +21,24 @@ records, one JSON object per line:
 
 from __future__ import annotations
 
-import json
 import math
 import time as wall
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import py_trees
 
 from skilldsl.errors import Terminated
-from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import RunContext
-from skilldsl.outputs import AtomicFile, check_output
 from skilldsl.robot.base import Robot
-from skilldsl.run_defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, TICK_HZ_RANGE
+from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, TICK_HZ_RANGE
+from skilldsl.runtime.result import NodeOutcome, RunResult
+from skilldsl.runtime.trace import TraceSink, node_paths, to_json, tree_outline
 
 Status = py_trees.common.Status
-
-
-@dataclass
-class NodeOutcome:
-    """How one run of an action or skill leaf ended: ``status`` is SUCCESS, FAILURE or HALTED; times are
-    robot-clock seconds from the start of the run."""
-
-    node: str
-    kind: str
-    status: str
-    start: float
-    end: float
-    message: str = ""
-    source: str | None = None
-
-
-@dataclass
-class RunResult:
-    """The result of :func:`run`: ``status`` SUCCESS or FAILURE (a time limit or an interruption is a
-    FAILURE, with ``reason``), ``duration`` [s of robot time], ``ticks``, per-run ``outcomes`` of the action
-    leaves, the final status of every node, and where the trace was written."""
-
-    status: str
-    duration: float
-    ticks: int
-    reason: str = ""
-    outcomes: list[NodeOutcome] = field(default_factory=list)
-    node_status: dict[str, str] = field(default_factory=dict)
-    trace_path: str | None = None
-    wall_time: float = 0.0
-
-    @property
-    def succeeded(self) -> bool:
-        return self.status == "SUCCESS"
-
-    def skills(self) -> list[NodeOutcome]:
-        """Outcomes of the skill actions only, in the order they ended."""
-        return [o for o in self.outcomes if o.kind == "skill"]
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
 
 
 class _Recorder(py_trees.visitors.VisitorBase):
@@ -92,7 +49,7 @@ class _Recorder(py_trees.visitors.VisitorBase):
         self.listener = listener
         self.context = context
         self.sink = sink
-        self.paths = _node_paths(root)
+        self.paths = node_paths(root)
         self.nodes = {node.id: node for node in root.iterate()}
         self.last = {node: Status.INVALID for node in self.nodes.values()}  # keyed by node: hashing is cheap
         self.actions = {node for node in self.nodes.values() if isinstance(node, Leaf) and node.kind != "condition"}
@@ -214,10 +171,10 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     py_trees.blackboard.Blackboard.activity_stream = None
     py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
     started_wall = wall.perf_counter()
-    with _TraceSink(trace) as sink:
+    with TraceSink(trace) as sink:
         recorder = _Recorder(tree.root, context, sink, listener)
         sink({"event": "start", "t": 0.0, "robot": type(context.robot).__name__, "tick_hz": tick_hz,
-              "max_time": max_time, **(metadata or {}), "tree": _tree_outline(tree.root, recorder.paths)})
+              "max_time": max_time, **(metadata or {}), "tree": tree_outline(tree.root, recorder.paths)})
         sink.flush()   # the run has begun: watchers of the temporary trace see it
         reason = ""
         try:
@@ -342,96 +299,3 @@ def _halt_reason(node: py_trees.behaviour.Behaviour) -> str:
     return f"'{parent.name}' ended with {parent.status.name}{detail}"
 
 
-def _node_paths(root: py_trees.behaviour.Behaviour) -> dict[Any, str]:
-    """Unique slash-separated paths of node names (``#2`` etc. for repeated sibling names)."""
-    paths = {root.id: root.name}
-    stack = [root]
-    while stack:
-        node = stack.pop()
-        seen: dict[str, int] = {}
-        for child in node.children:
-            seen[child.name] = seen.get(child.name, 0) + 1
-            suffix = f"#{seen[child.name]}" if seen[child.name] > 1 else ""
-            paths[child.id] = f"{paths[node.id]}/{child.name}{suffix}"
-            stack.append(child)
-    return paths
-
-
-def _tree_outline(root: py_trees.behaviour.Behaviour, paths: dict[Any, str]) -> list[dict[str, Any]]:
-    """Every node depth-first, children in order: its path, depth (the root's is 0), class and (for leaves)
-    kind."""
-    outline, stack = [], [(root, 0)]
-    while stack:
-        node, depth = stack.pop()
-        entry = {"node": paths[node.id], "depth": depth, "type": type(node).__name__}
-        if isinstance(node, Leaf):
-            entry["kind"] = node.kind
-        outline.append(entry)
-        stack.extend((child, depth + 1) for child in reversed(node.children))
-    return outline
-
-
-def to_json(value: Any) -> Any:
-    """A JSON-compatible rendering of blackboard values (poses, arrays, numbers, containers)."""
-    if isinstance(value, Pose):
-        return {"position": value.position.tolist(), "quaternion": value.quaternion.tolist()}
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    if isinstance(value, (str, int, float, bool)) or value is None:
-        return value
-    if isinstance(value, dict):
-        return {str(k): to_json(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [to_json(v) for v in value]
-    return repr(value)
-
-
-def strict_json(value: Any) -> Any:
-    """``value`` with every non-finite float replaced by its name ("inf", "-inf", "nan"): strict JSON
-    parsers (jq, browsers) reject the ``Infinity`` and ``NaN`` that :func:`json.dumps` writes by default."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    if isinstance(value, dict):
-        return {k: strict_json(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [strict_json(v) for v in value]
-    return value
-
-
-class _TraceSink:
-    """Writes events as JSON lines to ``path`` (or discards them when there is no path).
-
-    The file appears when the run ends, also when it ends with an exception (the summary is written first):
-    until then the events go to a temporary file next to it (:class:`skilldsl.outputs.AtomicFile`). A run
-    stopped before its first event (a SIGTERM in the instant the file opens) leaves no file, not an empty one.
-    """
-
-    def __init__(self, path: str | Path | None):
-        self.path = None if path is None else Path(path)
-        self.output = None
-        self.file = None
-
-    def __enter__(self) -> _TraceSink:
-        if self.path is not None:
-            check_output(self.path, make_parents=True)
-            self.output = AtomicFile(self.path, keep_partial=True)
-            self.file = self.output.__enter__()
-        return self
-
-    def __call__(self, event: dict[str, Any]) -> None:
-        if self.file is not None:
-            line = json.dumps(strict_json(event), default=repr, allow_nan=False)
-            self.file.write(line.encode("utf-8") + b"\n")
-
-    def flush(self) -> None:
-        if self.file is not None:
-            self.file.flush()
-
-    def __exit__(self, *exc) -> None:
-        if self.output is not None:
-            self.output.keep_partial = self.file.tell() > 0
-            self.output.__exit__(*exc)

@@ -1,6 +1,6 @@
 """Reading a user's YAML data file (a scene, a robot description) against its JSON Schema, with located errors.
 
-:func:`load_checked` reads the file (regular files only, bounded, no aliases: :mod:`skilldsl.inputs`),
+:func:`load_checked` reads the file (regular files only, bounded, no aliases: :mod:`skilldsl.files.inputs`),
 validates it against a schema of ``skilldsl/schema`` and returns the data with a :class:`Locator` that knows
 the line and column of every key and value, so that later checks (a missing URDF link, a tag used twice) can
 point at the offending line too. Every problem is a :class:`~skilldsl.errors.UserError` reading
@@ -18,10 +18,10 @@ import yaml
 from scipy.spatial.transform import Rotation
 
 from skilldsl.errors import UserError
+from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, read_regular_file
 from skilldsl.geometry import Pose
-from skilldsl.inputs import MAX_YAML_BYTES, NoAliasLoader, read_regular_file
 
-SCHEMA_DIR = Path(__file__).parent / "schema"
+SCHEMA_DIR = Path(__file__).parents[1] / "schema"
 
 
 class Locator:

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from skilldsl.errors import ModelError
-from skilldsl.outputs import write_atomic
+from skilldsl.files.outputs import write_atomic
 
 #: the date of every member (the zip format's earliest): retraining on the same data gives the same file
 FIXED_TIMESTAMP = (1980, 1, 1, 0, 0, 0)

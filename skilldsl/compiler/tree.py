@@ -17,7 +17,6 @@ thresholds of composites and decorators are evaluated once, here, from the task'
 
 from __future__ import annotations
 
-import importlib
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -27,17 +26,17 @@ from typing import Any
 import py_trees
 
 from skilldsl import nodes
-from skilldsl.compiler_leaves import _NOT_LITERAL, LeafCompiler, _describe, _literal, hook_label
+from skilldsl.compiler.leaves import _NOT_LITERAL, LeafCompiler, _describe, _literal, hook_label
+from skilldsl.compiler.policy import compile_learn, compile_predict
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.nodes.context import Environment, MarkerNotVisible, RunContext, Value
 
-#: compile functions for AST node types defined by extensions (the BLS nodes of issue 5 register here):
+#: compile functions for AST node types beyond the core ones:
 #: ``EXTENSIONS[ast.Predict] = fn(compiler, node) -> py_trees.behaviour.Behaviour``
-EXTENSIONS: dict[type, Callable[[Compiler, ast.TreeNode], py_trees.behaviour.Behaviour]] = {}
-#: modules imported before the first compilation, which register their EXTENSIONS (absent ones are skipped)
-EXTENSION_MODULES = ["skilldsl.nodes.bls"]
+EXTENSIONS: dict[type, Callable[[Compiler, ast.TreeNode], py_trees.behaviour.Behaviour]] = {
+    ast.Predict: compile_predict, ast.Learn: compile_learn}
 
 
 @dataclass
@@ -75,19 +74,9 @@ def compile_task(task: ast.Task, params: Mapping[str, Any] | None = None,
     ``actions`` and ``predicates`` are the user-registered functions (default: skilldsl.lang's registry).
     Raises :class:`~skilldsl.lang.errors.TaskError` for what only shows now (e.g. a skill folder's settings).
     """
-    _load_extensions()
     compiler = Compiler(task, params or {}, actions, predicates)
     root = compiler.compile()
     return CompiledTask(task, root, compiler.params, compiler.predicates, dict(compiler.bindings))
-
-
-def _load_extensions() -> None:
-    for module in EXTENSION_MODULES:
-        try:
-            importlib.import_module(module)
-        except ModuleNotFoundError as error:
-            if error.name != module:
-                raise
 
 
 class _StaticEnvironment:
