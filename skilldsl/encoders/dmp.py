@@ -90,10 +90,10 @@ class DMP(Encoder):
                   "beta_z": (1.0 if self.beta_z is None else self.beta_z, 0.0),  # None: alpha_z / 4
                   "max_duration_factor": (self.max_duration_factor, 1.0)}
         for key, (value, lower) in checks.items():
-            if not _real_above(value, lower, inclusive=key == "max_duration_factor"):
+            if not real_above(value, lower, inclusive=key == "max_duration_factor"):
                 raise UserError(f"{self.name}: {key} must be a number {'>=' if lower else '>'} {lower:g}, "
                                 f"got {value!r}")
-        if not (_real_above(self.basis_overlap, 0.0) and self.basis_overlap < 1.0):
+        if not (real_above(self.basis_overlap, 0.0) and self.basis_overlap < 1.0):
             raise UserError(f"{self.name}: basis_overlap must be in (0, 1), got {self.basis_overlap!r}")
 
     def _basis(self) -> tuple[np.ndarray, np.ndarray]:
@@ -149,7 +149,7 @@ class DMP(Encoder):
         return Rollout(t=t[:n], state=position[:n], phase=np.minimum(t[:n] / tau, 1.0))
 
 
-def _real_above(value, lower: float, inclusive: bool = False) -> bool:
+def real_above(value, lower: float, inclusive: bool = False) -> bool:
     """True when ``value`` is a finite real number above (or, inclusive, at least) ``lower``."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         return False

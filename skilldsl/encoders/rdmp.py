@@ -38,7 +38,7 @@ import numpy as np
 
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import register_encoder
-from skilldsl.encoders.dmp import DMP, _real_above
+from skilldsl.encoders.dmp import DMP, real_above
 from skilldsl.errors import UserError
 
 _WORLD_UP = np.array([0.0, 0.0, 1.0])
@@ -131,7 +131,7 @@ class RotationDMP(DMP):
 
     def _validate_hyperparameters(self) -> None:
         super()._validate_hyperparameters()
-        if not _real_above(self.min_span, 0.0):
+        if not real_above(self.min_span, 0.0):
             raise UserError(f"{self.name}: min_span must be positive, got {self.min_span!r}")
 
     def _forcing_weights(self, start: np.ndarray, goal: np.ndarray, shape_scale=(1.0, 1.0)) -> np.ndarray:

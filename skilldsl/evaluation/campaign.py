@@ -31,13 +31,10 @@ function returned.
 from __future__ import annotations
 
 import contextlib
-import json
 import multiprocessing
 import os
 import signal
 import sys
-import time
-import traceback
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -45,9 +42,8 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from skilldsl.evaluation.splits import DEFAULT_SPLIT
+from skilldsl.evaluation.worker import EpisodeFunction, crash_outcome, run_episode
 
-#: an episode: a picklable top-level function of a spec dict -> JSON-able outcome dict
-EpisodeFunction = Callable[[dict[str, Any]], dict[str, Any]]
 
 @dataclass(frozen=True)
 class EpisodeSpec:
@@ -77,33 +73,6 @@ class EpisodeSpec:
 def square_seed_episode(spec: dict[str, Any]) -> dict[str, Any]:
     """A trivial episode (the square of the seed), for the docstring example and smoke checks."""
     return {"seed_squared": spec["seed"] ** 2}
-
-
-def run_episode(function: EpisodeFunction, spec: dict[str, Any], index: int) -> dict[str, Any]:
-    """Run one episode, single-threaded (:mod:`~skilldsl.evaluation.threads`), and wrap its result: never
-    raises for an exception inside the episode."""
-    from skilldsl.evaluation.threads import one_thread
-
-    started = time.perf_counter()
-    try:
-        with one_thread():
-            result = function(spec)
-        if not isinstance(result, dict):
-            raise TypeError(f"an episode must return a dict, got {type(result).__name__}")
-        json.dumps(result)  # JSON-able or an error now, not when the report is written
-        outcome: dict[str, Any] = {"status": "ok", "error": None, **result}
-    except Exception as error:  # noqa: BLE001 - isolating episodes is the point
-        frames = traceback.extract_tb(error.__traceback__)
-        where = f" (at {frames[-1].filename.rsplit('/', 1)[-1]}:{frames[-1].lineno})" if frames else ""
-        outcome = {"status": "error", "error": f"{type(error).__name__}: {error}{where}"}
-    outcome.update(index=index, spec=spec, wall_time=round(time.perf_counter() - started, 4))
-    return outcome
-
-
-def crash_outcome(spec: dict[str, Any], index: int, detail: str) -> dict[str, Any]:
-    """The outcome of an episode whose process died (twice: every backend runs it again once first)."""
-    return {"status": "error", "error": f"worker crashed: {detail}", "index": index, "spec": spec,
-            "wall_time": 0.0}
 
 
 @contextlib.contextmanager

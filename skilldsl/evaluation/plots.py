@@ -81,7 +81,7 @@ def scenario_figure(summary: dict, path: Path) -> Path | None:
 
 
 def _scenario_grid(axis, scenarios: dict) -> None:
-    from skilldsl.evaluation.tasks import PROGRESS
+    from skilldsl.evaluation.progress import PROGRESS
 
     if not scenarios:
         axis.axis("off")

@@ -78,7 +78,7 @@ def _remote_episode(function, spec: dict, index: int, data: bytes, bundle, code:
     """Inside a Ray worker: unpack the files (once per node), run the episode on the localised spec, and
     return the outcome with the driver's paths and spec."""
     from skilldsl.evaluation.bundle import unpack
-    from skilldsl.evaluation.campaign import run_episode
+    from skilldsl.evaluation.worker import run_episode
 
     if skilldsl_digest() != code:
         raise RuntimeError(f"the skilldsl installed on this node ({Path(skilldsl.__file__).parent}) is not the "
@@ -92,7 +92,7 @@ def _remote_episode(function, spec: dict, index: int, data: bytes, bundle, code:
 
 
 def _collect(ray, pending: dict, specs: list[dict], finish) -> None:
-    from skilldsl.evaluation.campaign import crash_outcome
+    from skilldsl.evaluation.worker import crash_outcome
 
     while pending:
         done, _ = ray.wait(list(pending), num_returns=1)

@@ -147,7 +147,7 @@ def _study_vi() -> str:
 
 
 def _scenario_grid(scenarios: dict[str, dict[str, int]]) -> str:
-    from skilldsl.evaluation.tasks import PROGRESS
+    from skilldsl.evaluation.progress import PROGRESS
 
     columns: list[str] = []
     for by_key in scenarios.values():

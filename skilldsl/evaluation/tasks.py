@@ -32,6 +32,7 @@ import numpy as np
 
 from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target, register_campaign
 from skilldsl.evaluation.judge import SKILL_KINDS
+from skilldsl.evaluation.progress import progress
 from skilldsl.evaluation.splits import scene_seed
 
 DEFAULT_MAX_TIME = 300.0
@@ -138,22 +139,8 @@ def summarise(outcomes: list[dict]) -> dict[str, Any]:
         options = o["spec"]["options"]
         if options["scene_set"] == "study":
             key = f"{options['variant']}/{o['spec']['encoder']}"
-            scenarios.setdefault(options["scene_name"], {})[key] = _progress(o)
+            scenarios.setdefault(options["scene_name"], {})[key] = progress(o)
     return {"campaign": "task", "cells": cells, "study_scenarios": scenarios}
-
-
-def _progress(outcome: dict) -> int:
-    """How far an episode got (:data:`PROGRESS` labels): 0 error, 1-3 the first failed skill (PICK, PLACE,
-    POUR), 4 every skill succeeded but the arm collided, 5 success."""
-    if outcome["status"] != "ok":
-        return 0
-    if outcome["success"]:
-        return 5
-    return next((i + 1 for i, kind in enumerate(SKILL_KINDS) if not outcome["ssr"][kind]), 4)
-
-
-#: labels of :func:`_progress`
-PROGRESS = ("error", "PICK failed", "PLACE failed", "POUR failed", "collision", "success")
 
 
 def _cell(items: list[dict]) -> dict[str, Any]:

@@ -36,7 +36,7 @@ def pour_scene(name: str, cup_xy, box_xy, cup_yaw_deg: float = 0.0, box_yaw_deg:
 
 @cache
 def _scenario_file(number: int) -> SceneSpec:
-    from skilldsl.scenes.load import load_scene_file
+    from skilldsl.scenes.file import load_scene_file
     from skilldsl.shipped import TASKS
 
     return load_scene_file(TASKS / "scenes" / f"scenario{number}.yaml", checked=False)   # tested

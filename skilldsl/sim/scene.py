@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from skilldsl.geometry import Pose
-from skilldsl.scenes.load import _DEFAULT_SCENES, default_scene, load_scene, register_default_scene  # noqa: F401
+from skilldsl.scenes.load import default_scene, load_scene, register_default_scene  # noqa: F401
 from skilldsl.scenes.shapes import default_tag_face
 from skilldsl.scenes.spec import (  # noqa: F401 - the scene format, re-exported for the cell's users
     KINEMATIC_KEYS,

@@ -37,7 +37,7 @@ import numpy as np
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.teaching.motion import via_point_motion
-from skilldsl.teaching.teacher import TeacherStyle, _bowed_midpoint, _with_dwell, plan_pour, record
+from skilldsl.teaching.teacher import TeacherStyle, bowed_midpoint, plan_pour, record, with_dwell
 
 #: TCP pointing down (z along -z of the base), x along the base x axis.
 DOWN = np.array([1.0, 0.0, 0.0, 0.0])
@@ -151,7 +151,7 @@ def segmented_motion(segments: list[list[Pose]], fractions: list[float], style: 
         t0 = parts[-1].t[-1]
     motion = Trajectory(*(np.concatenate([getattr(p, k) for p in parts]) for k in ("t", "position", "quaternion",
                                                                                     "gripper")))
-    return _with_dwell(motion, style, closing=closing)
+    return with_dwell(motion, style, closing=closing)
 
 
 def _demonstrate_pick(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
@@ -161,7 +161,7 @@ def _demonstrate_pick(robot, style: TeacherStyle, rng: np.random.Generator) -> t
     goal = _truth(robot, "container") * GRASP_IN_CONTAINER
     above = goal.translated([0.0, 0.0, style.approach_height_m], frame="world")
     style = dataclasses.replace(style, dwell_s=DWELL_FRACTION * style.duration_s)
-    plan = segmented_motion([[start, _bowed_midpoint(start, above, style.bow_m), above], [above, goal]],
+    plan = segmented_motion([[start, bowed_midpoint(start, above, style.bow_m), above], [above, goal]],
                             [0.7, 0.3], style, rng, gripper=1.0, closing=True)
     demo = record(robot, plan, gripper="command")
     _move(robot, robot.tcp_pose().translated([0.0, 0.0, 0.05], frame="world"), 1.5, 0.0)  # does it hold?
@@ -179,7 +179,7 @@ def _demonstrate_place(robot, style: TeacherStyle, rng: np.random.Generator) -> 
     start = robot.tcp_pose()
     lift = start.translated([0.0, 0.0, style.approach_height_m], frame="world")
     above = goal.translated([0.0, 0.0, style.approach_height_m], frame="world")
-    plan = segmented_motion([[start, lift], [lift, _bowed_midpoint(lift, above, style.bow_m), above],
+    plan = segmented_motion([[start, lift], [lift, bowed_midpoint(lift, above, style.bow_m), above],
                              [above, goal]], [0.2, 0.55, 0.25], style, rng, gripper=0.0, closing=None)
     demo = record(robot, plan, gripper="command")
     tilt = scoring.tilt_deg(_truth(robot, "container"))

@@ -41,8 +41,8 @@ class TeacherStyle:
 def plan_pick(start: Pose, grasp: Pose, style: TeacherStyle, rng: np.random.Generator) -> Trajectory:
     """Open gripper, move over the object, descend onto the grasp pose, close and hold still."""
     above = grasp.translated([0, 0, style.approach_height_m], frame="world")
-    via = [start, _bowed_midpoint(start, above, style.bow_m), above, grasp]
-    return _with_dwell(via_point_motion(via, style.duration_s - style.dwell_s, tremor_m=style.tremor_m,
+    via = [start, bowed_midpoint(start, above, style.bow_m), above, grasp]
+    return with_dwell(via_point_motion(via, style.duration_s - style.dwell_s, tremor_m=style.tremor_m,
                                         tremor_deg=style.tremor_deg, rng=rng), style, closing=True)
 
 
@@ -52,10 +52,10 @@ def plan_place(start: Pose, place: Pose, style: TeacherStyle, rng: np.random.Gen
     ``release=False``, keep holding it there: PLACE_TO_ALIGN)."""
     lift = start.translated([0, 0, style.approach_height_m], frame="world")
     above = place.translated([0, 0, style.approach_height_m], frame="world")
-    via = [start, lift, _bowed_midpoint(lift, above, style.bow_m), above, place]
+    via = [start, lift, bowed_midpoint(lift, above, style.bow_m), above, place]
     motion = via_point_motion(via, style.duration_s - style.dwell_s, gripper=(0.0, 0.0),
                               tremor_m=style.tremor_m, tremor_deg=style.tremor_deg, rng=rng)
-    return _with_dwell(motion, style, closing=False if release else None)
+    return with_dwell(motion, style, closing=False if release else None)
 
 
 def plan_pour(start: Pose, pour: Pose, style: TeacherStyle, rng: np.random.Generator) -> Trajectory:
@@ -65,7 +65,7 @@ def plan_pour(start: Pose, pour: Pose, style: TeacherStyle, rng: np.random.Gener
     via = [start, rise, pour]
     motion = via_point_motion(via, style.duration_s - style.dwell_s, gripper=(0.0, 0.0),
                               tremor_m=style.tremor_m, tremor_deg=style.tremor_deg, rng=rng)
-    return _with_dwell(motion, style, closing=None)
+    return with_dwell(motion, style, closing=None)
 
 
 PLANNERS = {"pick": plan_pick, "place": plan_place, "pour": plan_pour}
@@ -102,7 +102,7 @@ def record(robot, plan: Trajectory, rate_hz: float = RECORD_RATE_HZ, gripper: st
     return Trajectory(t, position, quaternion, np.clip(gripper, 0.0, 1.0))
 
 
-def _with_dwell(motion: Trajectory, style: TeacherStyle, closing: bool | None) -> Trajectory:
+def with_dwell(motion: Trajectory, style: TeacherStyle, closing: bool | None) -> Trajectory:
     """Append ``dwell_s`` of holding still at the end, switching the gripper there (closing or opening)."""
     dt = motion.t[1] - motion.t[0]
     extra = np.arange(1, int(round(style.dwell_s / dt)) + 1)
@@ -117,7 +117,7 @@ def _with_dwell(motion: Trajectory, style: TeacherStyle, closing: bool | None) -
     return Trajectory(t, position, quaternion, gripper)
 
 
-def _bowed_midpoint(a: Pose, b: Pose, bow_m: float) -> Pose:
+def bowed_midpoint(a: Pose, b: Pose, bow_m: float) -> Pose:
     """The midpoint of a->b pushed sideways (horizontally, perpendicular to a->b) by ``bow_m``."""
     direction = b.position - a.position
     side = np.cross([0.0, 0.0, 1.0], direction)

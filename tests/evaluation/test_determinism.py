@@ -9,8 +9,9 @@ import sys
 from threadpoolctl import threadpool_info
 
 from skilldsl.evaluation import tasks
-from skilldsl.evaluation.campaign import Settings, Target, run_episode
+from skilldsl.evaluation.campaign import Settings, Target
 from skilldsl.evaluation.threads import THREAD_ENV
+from skilldsl.evaluation.worker import run_episode
 
 
 def thread_counts(spec: dict) -> dict:

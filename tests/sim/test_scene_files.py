@@ -18,8 +18,9 @@ import yaml
 from skilldsl.errors import UserError
 from skilldsl.files.datafile import schema
 from skilldsl.robot.kinematic import KinematicRobot
+from skilldsl.scenes.file import load_scene_file
 from skilldsl.scenes.kinematic import kinematic_scene
-from skilldsl.scenes.load import default_scene, load_scene, load_scene_file
+from skilldsl.scenes.load import default_scene, load_scene
 from skilldsl.scenes.spec import ObjectSpec, SceneSpec
 from skilldsl.scenes.study import pour_scene, random_scene, study_scenarios
 from skilldsl.sim.robot import PyBulletRobot

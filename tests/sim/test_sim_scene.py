@@ -6,8 +6,8 @@ from sim_helpers import above, move_to
 
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
+from skilldsl.scenes import load as scene_loading
 from skilldsl.sim import markers, scoring
-from skilldsl.sim import scene as scene_module
 from skilldsl.sim.robot import PyBulletRobot
 from skilldsl.sim.scene import (
     BOX_MARKER,
@@ -83,7 +83,7 @@ def test_default_scene_by_task_name():
     try:
         assert default_scene("pour_drink_robust") == random_scene(1)     # the longest prefix wins
     finally:
-        scene_module._DEFAULT_SCENES.pop("pour_drink_r")
+        scene_loading._DEFAULT_SCENES.pop("pour_drink_r")
 
 
 def test_bottle_and_glass_stand_and_keep_their_particles():
