@@ -168,7 +168,7 @@ def test_a_model_with_inconsistent_layers_is_rejected(fitted, tmp_path):
 @pytest.mark.parametrize("bad", [{"activation": "sigmoid"}, {"hidden": (0, 4)}, {"epochs": 0},
                                  {"position_tolerance": 0.0}, {"horizon_factor": 0.5}])
 def test_invalid_hyperparameters_are_rejected_at_fit(bad, demos):
-    with pytest.raises(UserError, match="gcbc: "):
+    with pytest.raises(UserError, match="encoder 'gcbc': "):
         make_encoder("gcbc", **{**FAST, **bad}).fit(demos[:1])
 
 

@@ -13,7 +13,8 @@ from scipy.stats import multivariate_normal
 
 from skilldsl.demos import Trajectory
 from skilldsl.encoders import _gaussian, load_encoder, make_encoder
-from skilldsl.encoders.gmr import GMREncoder, minimum_jerk, time_grid
+from skilldsl.encoders.gmr import GMREncoder
+from skilldsl.encoders.mixture import minimum_jerk, time_grid
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose, angle_between_deg
 

@@ -8,7 +8,8 @@ from analytic_demos import make_demos, write_skill
 
 from skilldsl.demos import save_demo
 from skilldsl.errors import DemoError, SkillError
-from skilldsl.skills.folder import Skill, check_hyperparameter
+from skilldsl.encoders.params import check_hyperparameter
+from skilldsl.skills.folder import Skill
 
 FULL_YAML = """\
 name: pick_cube

@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos import Trajectory
 from skilldsl.encoders import _gaussian, load_encoder, make_encoder
-from skilldsl.encoders.gmr import minimum_jerk
+from skilldsl.encoders.mixture import minimum_jerk
 from skilldsl.encoders.tpgmm import TPGMMEncoder, frame_transform, to_frame
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose, angle_between_deg

@@ -71,14 +71,13 @@ def selected_encoders(choice: str | None, skill) -> list[str]:
 
 def parse_settings(settings: list[str], encoders: list[str]) -> dict[str, dict]:
     """``["gcbc.epochs=200", "seed=1"]`` -> ``{"gcbc": {"epochs": 200, "seed": 1}, ...}`` (validated)."""
-    from skilldsl.encoders import encoder_class
-    from skilldsl.skills.folder import check_hyperparameter
+    from skilldsl.encoders.params import check_hyperparameter, encoder_spec
 
     result: dict[str, dict] = {name: {} for name in encoders}
     for setting in settings:
         key, value = _split(setting)
         prefix, _, short = key.rpartition(".")
-        targets = [prefix] if prefix else [n for n in encoders if short in encoder_class(n)._param_names()]
+        targets = [prefix] if prefix else [n for n in encoders if short in encoder_spec(n).hyperparameter_names()]
         if prefix and prefix not in encoders:
             raise UserError(f"--set {setting}: encoder {prefix!r} is not being trained ({', '.join(encoders)})")
         if not targets:
@@ -99,7 +98,7 @@ def parse_settings(settings: list[str], encoders: list[str]) -> dict[str, dict]:
 def _split(setting: str):
     import yaml
 
-    from skilldsl.skills.folder import yaml_value
+    from skilldsl.skills.settings import yaml_value
 
     key, sep, text = setting.partition("=")
     key = key.strip()

@@ -14,6 +14,7 @@ import numpy as np
 import py_trees
 
 from skilldsl import nodes
+from skilldsl.encoders.params import encoder_spec
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.constants import NOT_LITERAL as _NOT_LITERAL
@@ -21,8 +22,6 @@ from skilldsl.lang.constants import literal as _literal
 from skilldsl.lang.format import format_expr
 from skilldsl.nodes.context import Value
 
-#: per-call skill parameters every skill accepts (the encoder's own generate_params come on top)
-COMMON_SKILL_PARAMS = frozenset({"duration", "dt", "temporal_scale"})
 _BUILTIN_CONDITIONS = {"marker_visible", "holding", "force_above", "near"}
 
 
@@ -89,9 +88,7 @@ class LeafCompiler:
         return binding
 
     def check_skill_params(self, binding: nodes.SkillBinding, options: tuple[ast.Option, ...]) -> None:
-        from skilldsl.encoders import encoder_class
-
-        accepted = COMMON_SKILL_PARAMS | encoder_class(binding.encoder_name).generate_params
+        accepted = encoder_spec(binding.encoder_name).skill_call_params()
         for option in options:
             if option.name not in accepted:
                 self.reporter.unknown(f"parameter of skill '{binding.name}' (encoder {binding.encoder_name})",

@@ -11,9 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from skilldsl.demos.trajectory import Trajectory
+from skilldsl.files.limits import DEFAULT_DT
 from skilldsl.geometry import enforce_hemisphere, normalize_quaternions, quaternion_exp, quaternion_log
-
-DEFAULT_DT = 0.02
 
 
 def resample(trajectory: Trajectory, dt: float = DEFAULT_DT) -> Trajectory:

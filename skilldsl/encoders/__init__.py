@@ -3,19 +3,28 @@
 >>> from skilldsl.encoders import available_encoders
 >>> available_encoders()
 ['dmp', 'rdmp', 'gmr', 'tpgmm', 'gcbc']
+
+What each encoder accepts is in :mod:`skilldsl.encoders.params`, which loads without numpy; this package
+imports its numerical modules (and numpy) on first use of one of the names below, and an encoder's module
+when its class is first asked for.
 """
 
-from skilldsl.encoders.base import (
-    FORMAT_VERSION,
-    Encoder,
-    NotFittedError,
-    Rollout,
-    available_encoders,
-    encoder_class,
-    load_encoder,
-    make_encoder,
-    register_encoder,
-)
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from skilldsl.encoders.base import (
+        FORMAT_VERSION,
+        Encoder,
+        NotFittedError,
+        Rollout,
+        available_encoders,
+        encoder_class,
+        load_encoder,
+        make_encoder,
+        register_encoder,
+    )
 
 __all__ = [
     "FORMAT_VERSION",
@@ -28,6 +37,13 @@ __all__ = [
     "make_encoder",
     "register_encoder",
 ]
-from skilldsl.encoders import dmp, rdmp  # noqa: F401, E402, I001
-from skilldsl.encoders import gcbc  # noqa: F401, E402, I001
-from skilldsl.encoders import gmr, tpgmm  # noqa: F401, E402, I001
+
+
+def __getattr__(name: str):
+    if name not in __all__:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from skilldsl.encoders import base
+
+    value = getattr(base, name)
+    globals()[name] = value
+    return value

@@ -8,7 +8,8 @@ An encoder learns a skill from demonstrations and generates trajectories for new
     same = load_encoder("skills/pick/models/dmp.npz")
 
 Subclasses follow scikit-learn conventions: the constructor takes hyperparameters only (keyword arguments
-stored under the same names), ``fit`` returns self, learned state ends in ``_``. They implement
+stored under the same names), ``fit`` returns self, learned state ends in ``_``. What they accept is their
+``spec`` (:mod:`skilldsl.encoders.params`: the built-ins' table, else derived from the class). They implement
 ``_fit(states, demos)``, ``_generate(start, goal, duration, dt, **params) -> Rollout`` and list the
 learned arrays in ``_learned``. Everything works in the 6-D state [x, y, z, rx, ry, rz] with rotation vectors
 relative to ``reference_quaternion_`` (the mean demonstrated orientation).
@@ -16,6 +17,7 @@ relative to ``reference_quaternion_`` (the mean demonstrated orientation).
 
 from __future__ import annotations
 
+import importlib
 import inspect
 from dataclasses import dataclass
 from typing import ClassVar
@@ -23,10 +25,12 @@ from typing import ClassVar
 import numpy as np
 
 from skilldsl.demos import DEFAULT_DT, Trajectory, from_state, mean_quaternion, preprocess, to_state
+from skilldsl.encoders.params import EncoderSpec, add_spec, builtin_spec, encoder_names, encoder_spec
 from skilldsl.errors import ModelError, UserError
 from skilldsl.files.archive import read_archive, write_archive
-from skilldsl.files.limits import MAX_DT, MAX_DURATION, MAX_SAMPLES, MIN_DT, check_sampling
+from skilldsl.files.limits import MAX_DURATION, MAX_SAMPLES, check_sampling
 from skilldsl.geometry import Pose
+from skilldsl.hyperparameters import Param, check
 
 #: a demonstration must last at least this many steps of the encoder's dt to be learned from
 MIN_RESAMPLED_STEPS = 5
@@ -57,15 +61,20 @@ class Encoder:
     """Base class of motion encoders."""
 
     name: ClassVar[str] = ""
-    #: per-call parameters ``generate`` accepts besides start, goal, duration and dt
+    #: what the encoder accepts (set for each subclass: its entry in the built-in table, else derived)
+    spec: ClassVar[EncoderSpec]
+    #: per-call parameters ``generate`` accepts besides start, goal, duration and dt (from ``spec``; a
+    #: user's encoder without a spec declares them here)
     generate_params: ClassVar[frozenset[str]] = frozenset()
     #: names of learned attributes (ending in ``_``) saved in model files, besides the shared ones
     _learned: ClassVar[tuple[str, ...]] = ()
     _shared_learned: ClassVar[tuple[str, ...]] = ("reference_quaternion_", "gripper_profile_", "mean_duration_")
-    #: hyperparameter -> (low, high) a number must lie in (subclasses merge theirs, as scikit-learn's
-    #: ``_parameter_constraints``): sizes that would allocate gigabytes are refused before fitting
-    _parameter_bounds: ClassVar[dict[str, tuple[float, float]]] = {"dt": (MIN_DT, MAX_DT),
-                                                                   "smoothing_s": (0.0, MAX_DURATION)}
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        builtin = builtin_spec(cls.name)
+        cls.spec = builtin if builtin is not None and builtin.module == cls.__module__ else _derived_spec(cls)
+        cls.generate_params = frozenset(param.name for param in cls.spec.call_params)
 
     # hyperparameters shared by all encoders; subclasses repeat them in their own signature
     def __init__(self, dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
@@ -75,18 +84,14 @@ class Encoder:
     # --- scikit-learn style parameter access -------------------------------------------------------------
     @classmethod
     def _param_names(cls) -> list[str]:
-        """Hyperparameter names: the keyword parameters of the class's own ``__init__`` (as scikit-learn)."""
-        params = inspect.signature(cls.__init__).parameters.values()
-        return [p.name for p in params if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+        """Hyperparameter names, in constructor order."""
+        return cls.spec.hyperparameter_names()
 
     def _check_params(self) -> None:
-        """Raise UserError for a numeric hyperparameter outside :attr:`_parameter_bounds`."""
-        for key, (low, high) in self._parameter_bounds.items():
-            values = getattr(self, key)
-            for value in values if isinstance(values, (list, tuple)) else [values]:
-                if isinstance(value, (int, float)) and not isinstance(value, bool) and not low <= value <= high:
-                    raise UserError(f"{self.name}: hyperparameter {key!r} must be between {low:g} and {high:g}, "
-                                    f"got {value!r}")
+        """Raise UserError for the first hyperparameter whose value ``spec`` refuses (type, range, choice):
+        sizes that would allocate gigabytes are refused before fitting."""
+        for param in self.spec.hyperparameters:
+            check(self.name, param, getattr(self, param.name))
 
     def get_params(self) -> dict:
         return {name: getattr(self, name) for name in self._param_names()}
@@ -104,8 +109,8 @@ class Encoder:
         return f"{type(self).__name__}({args})"
 
     def check_hyperparameters(self) -> None:
-        """Raise UserError for a hyperparameter value that :meth:`fit` would refuse, without data
-        (``skilldsl check`` calls it, so a bad value is reported before any training)."""
+        """Raise UserError for a hyperparameter value that :meth:`fit` would refuse, without data."""
+        self._check_params()
 
     # --- fitting ------------------------------------------------------------------------------------------
     def fit(self, demos: list[Trajectory]) -> Encoder:
@@ -190,18 +195,48 @@ def register_encoder(cls: type[Encoder]) -> type[Encoder]:
     if not cls.name:
         raise ValueError(f"{cls.__name__} needs a non-empty class attribute 'name'")
     _REGISTRY[cls.name] = cls
+    add_spec(cls.spec)
     return cls
 
 
 def available_encoders() -> list[str]:
-    return list(_REGISTRY)
+    return encoder_names()
 
 
 def encoder_class(name: str) -> type[Encoder]:
+    """The class of encoder ``name``; a built-in's module is imported on first use."""
+    spec = encoder_spec(name)
+    if name not in _REGISTRY and spec.module:
+        importlib.import_module(spec.module)
     try:
         return _REGISTRY[name]
     except KeyError:
-        raise UserError(f"unknown encoder {name!r} (available: {', '.join(_REGISTRY)})") from None
+        raise UserError(f"unknown encoder {name!r} (available: {', '.join(encoder_names())})") from None
+
+
+def _derived_spec(cls: type[Encoder]) -> EncoderSpec:
+    """The spec of an encoder outside the built-in table: its constructor's keyword parameters, typed by their
+    annotations (``int | str``, ``float | None``, ...) or else their defaults, and its ``generate_params``."""
+    signature = inspect.signature(cls.__init__).parameters.values()
+    hyper = tuple(Param(p.name, _annotated_kinds(p), None if p.default is p.empty else p.default)
+                  for p in signature if p.name != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY))
+    calls = tuple(Param(name, _ANY) for name in sorted(cls.generate_params))
+    return EncoderSpec(cls.name, hyper, calls)
+
+
+_ANY = ("bool", "int", "float", "str", "list", "None")
+
+
+def _annotated_kinds(parameter: inspect.Parameter) -> tuple[str, ...]:
+    annotation = parameter.annotation
+    if isinstance(annotation, str) and annotation:
+        kinds = tuple("list" if part.strip() == "tuple" else part.strip() for part in annotation.split("|"))
+        return kinds if all(kind in _ANY for kind in kinds) else _ANY
+    if isinstance(annotation, type) and annotation.__name__ in _ANY:
+        return (annotation.__name__,)
+    default = parameter.default
+    name = "list" if isinstance(default, tuple) else type(default).__name__
+    return (name,) if default is not parameter.empty and default is not None and name in _ANY else _ANY
 
 
 def make_encoder(name: str, **hyperparameters) -> Encoder:
@@ -224,7 +259,7 @@ def load_encoder(path, expected: str | None = None) -> Encoder:
     """
     meta, arrays = read_archive(path, FORMAT, FORMAT_VERSION)
     name = meta.get("encoder")
-    if not isinstance(name, str) or name not in _REGISTRY:
+    if not isinstance(name, str) or name not in encoder_names():
         raise ModelError(f"model was written by unknown encoder {name!r}", str(path))
     if expected is not None and name != expected:
         raise ModelError(f"model is of encoder {name!r}, not {expected!r}", str(path))

@@ -28,8 +28,6 @@ import numpy as np
 from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _dmp_core as core
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
-from skilldsl.errors import UserError
-from skilldsl.files.limits import MAX_BASIS_FUNCTIONS
 
 #: first rollout horizon tried, in units of tau (then max_duration_factor)
 _FIRST_HORIZON = 1.6
@@ -55,8 +53,6 @@ class DMP(Encoder):
 
     name = "dmp"
     _learned = ("weights_", "start_", "goal_")
-    _parameter_bounds = {**Encoder._parameter_bounds, "n_basis": (1, MAX_BASIS_FUNCTIONS),
-                         "max_duration_factor": (1.0, 100.0)}
 
     def __init__(self, n_basis: int = 100, alpha_z: float = 25.0, beta_z: float | None = None,
                  alpha_s: float = 1.0, temporal_scaling: float = 1.0, basis_overlap: float = 0.5,
@@ -78,30 +74,11 @@ class DMP(Encoder):
         """The stiffness ratio in use (alpha_z / 4 unless given)."""
         return self.alpha_z / 4.0 if self.beta_z is None else float(self.beta_z)
 
-    def check_hyperparameters(self) -> None:
-        self._validate_hyperparameters()
-
-    def _validate_hyperparameters(self) -> None:
-        """UserError naming the first hyperparameter that is out of range (checked at fit time)."""
-        if isinstance(self.n_basis, bool) or not (isinstance(self.n_basis, (int, np.integer)) and self.n_basis >= 1):
-            raise UserError(f"{self.name}: n_basis must be a positive integer, got {self.n_basis!r}")
-        checks = {"alpha_z": (self.alpha_z, 0.0), "alpha_s": (self.alpha_s, 0.0),
-                  "temporal_scaling": (self.temporal_scaling, 0.0), "convergence_tol": (self.convergence_tol, 0.0),
-                  "beta_z": (1.0 if self.beta_z is None else self.beta_z, 0.0),  # None: alpha_z / 4
-                  "max_duration_factor": (self.max_duration_factor, 1.0)}
-        for key, (value, lower) in checks.items():
-            if not real_above(value, lower, inclusive=key == "max_duration_factor"):
-                raise UserError(f"{self.name}: {key} must be a number {'>=' if lower else '>'} {lower:g}, "
-                                f"got {value!r}")
-        if not (real_above(self.basis_overlap, 0.0) and self.basis_overlap < 1.0):
-            raise UserError(f"{self.name}: basis_overlap must be in (0, 1), got {self.basis_overlap!r}")
-
     def _basis(self) -> tuple[np.ndarray, np.ndarray]:
         return core.basis_functions(self.n_basis, self.alpha_s, self.basis_overlap)
 
     # --- fitting ------------------------------------------------------------------------------------------
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
-        self._validate_hyperparameters()
         centres, widths = self._basis()
         # demonstrations on the same time grid are fitted together (one evaluation of the basis functions)
         groups: dict[bytes, list[int]] = {}
@@ -147,10 +124,3 @@ class DMP(Encoder):
             if n < n_max:
                 break
         return Rollout(t=t[:n], state=position[:n], phase=np.minimum(t[:n] / tau, 1.0))
-
-
-def real_above(value, lower: float, inclusive: bool = False) -> bool:
-    """True when ``value`` is a finite real number above (or, inclusive, at least) ``lower``."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        return False
-    return bool(np.isfinite(value) and (value >= lower if inclusive else value > lower))

@@ -36,9 +36,7 @@ import numpy as np
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
 from skilldsl.errors import UserError
-from skilldsl.files.limits import MAX_ITERATIONS, MAX_LAYER_WIDTH, MAX_SAMPLES
 
-ACTIVATIONS = ("relu", "tanh")
 #: floor of the input z-score scale [m or rad]: an input (nearly) constant in the demonstrations, e.g. a goal
 #: orientation shared by all of them, must not turn a small new deviation into a huge network input
 INPUT_STD_FLOOR = 1e-3
@@ -67,8 +65,6 @@ class GCBC(Encoder):
     name = "gcbc"
     _learned = ("input_mean_", "input_std_", "output_mean_", "output_std_", "expected_steps_", "horizon_steps_",
                 "loss_history_")
-    _parameter_bounds = {**Encoder._parameter_bounds, "hidden": (1, MAX_LAYER_WIDTH), "epochs": (1, MAX_ITERATIONS),
-                         "batch_size": (1, MAX_SAMPLES), "horizon_factor": (1.0, 100.0)}
 
     def __init__(self, hidden=(128, 128, 128, 64), activation: str = "relu", learning_rate: float = 1e-3,
                  epochs: int = 600, batch_size: int = 128, weight_decay: float = 0.0, seed: int = 0,
@@ -99,7 +95,6 @@ class GCBC(Encoder):
 
     # --- training -----------------------------------------------------------------------------------------
     def _fit(self, states: list[np.ndarray], demos) -> None:
-        self._check_hyperparameters()
         inputs, outputs = corrective_pairs(*training_pairs(states), self.corrective_noise,
                                            int(self.corrective_copies), float(self.corrective_gain),
                                            float(self.rotation_noise_per_m), np.random.default_rng([int(self.seed), 7]))
@@ -119,26 +114,6 @@ class GCBC(Encoder):
         if self.goal_relative:
             return state_goal[..., :6] - state_goal[..., 6:]
         return state_goal
-
-    def check_hyperparameters(self) -> None:
-        self._check_hyperparameters()
-
-    def _check_hyperparameters(self) -> None:
-        if self.activation not in ACTIVATIONS:
-            raise UserError(f"gcbc: activation must be one of {ACTIVATIONS}, got {self.activation!r}")
-        if not all(int(h) > 0 for h in self.hidden):
-            raise UserError(f"gcbc: hidden layer sizes must be positive, got {self.hidden!r}")
-        for name in ("epochs", "batch_size"):
-            if int(getattr(self, name)) < 1:
-                raise UserError(f"gcbc: {name} must be at least 1, got {getattr(self, name)!r}")
-        if not (self.position_tolerance > 0 and self.orientation_tolerance_deg > 0):
-            raise UserError("gcbc: position_tolerance and orientation_tolerance_deg must be positive")
-        if not (all(float(v) >= 0 for v in self.corrective_noise) and int(self.corrective_copies) >= 0
-                and 0 <= float(self.corrective_gain) <= 1 and float(self.rotation_noise_per_m) >= 0):
-            raise UserError("gcbc: corrective_noise scales, corrective_copies and rotation_noise_per_m must be >= 0 "
-                            "and corrective_gain in [0, 1]")
-        if not self.horizon_factor >= 1:
-            raise UserError(f"gcbc: horizon_factor must be at least 1, got {self.horizon_factor!r}")
 
     def _train(self, x: np.ndarray, y: np.ndarray):
         """Adam on the MSE; returns per-layer weights and biases (float32 numpy) and the per-epoch loss."""

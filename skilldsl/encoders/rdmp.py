@@ -38,7 +38,7 @@ import numpy as np
 
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import register_encoder
-from skilldsl.encoders.dmp import DMP, real_above
+from skilldsl.encoders.dmp import DMP
 from skilldsl.errors import UserError
 
 _WORLD_UP = np.array([0.0, 0.0, 1.0])
@@ -117,7 +117,6 @@ class RotationDMP(DMP):
     """
 
     name = "rdmp"
-    generate_params = frozenset({"shape_scale"})
 
     def __init__(self, n_basis: int = 100, alpha_z: float = 25.0, beta_z: float | None = None,
                  alpha_s: float = 1.0, temporal_scaling: float = 1.0, basis_overlap: float = 0.5,
@@ -128,11 +127,6 @@ class RotationDMP(DMP):
                          convergence_tol=convergence_tol, max_duration_factor=max_duration_factor,
                          dt=dt, smoothing_s=smoothing_s)
         self.min_span = min_span
-
-    def _validate_hyperparameters(self) -> None:
-        super()._validate_hyperparameters()
-        if not real_above(self.min_span, 0.0):
-            raise UserError(f"{self.name}: min_span must be positive, got {self.min_span!r}")
 
     def _forcing_weights(self, start: np.ndarray, goal: np.ndarray, shape_scale=(1.0, 1.0)) -> np.ndarray:
         b, c = _parse_shape_scale(shape_scale)

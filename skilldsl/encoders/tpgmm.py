@@ -33,9 +33,8 @@ import numpy as np
 
 from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders import _gaussian
-from skilldsl.encoders.base import Encoder, Rollout, register_encoder
-from skilldsl.encoders.gmr import GMREncoder, blend_offsets, fit_mixture, mixture_settings, time_grid
-from skilldsl.errors import UserError
+from skilldsl.encoders.base import Rollout, register_encoder
+from skilldsl.encoders.mixture import MixtureEncoder, blend_offsets, time_grid
 
 N_FRAMES = 2
 STATE_DIM = 6
@@ -61,7 +60,7 @@ def to_frame(states: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 @register_encoder
-class TPGMMEncoder(Encoder):
+class TPGMMEncoder(MixtureEncoder):
     """Task-parameterised GMM with a start frame and a goal frame; product of Gaussians at reproduction.
 
     Hyperparameters as the ``gmr`` encoder (``n_components`` int or ``"auto"``, ``max_components``,
@@ -71,38 +70,22 @@ class TPGMMEncoder(Encoder):
     """
 
     name = "tpgmm"
-    generate_params = frozenset({"temporal_scale"})
     _learned = ("weights_", "means_", "covariances_", "n_components_", "log_likelihood_curve_")
-    _parameter_bounds = GMREncoder._parameter_bounds
 
     def __init__(self, n_components: int | str = 3, max_components: int = 8, reg_covar: float = 1e-6,
                  max_iter: int = 300, tol: float = 1e-4, n_init: int = 1, seed: int = 0, init: str = "phase",
                  exact_endpoints: bool = True, dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
-        super().__init__(dt=dt, smoothing_s=smoothing_s)
-        self.n_components = n_components
-        self.max_components = max_components
-        self.reg_covar = reg_covar
-        self.max_iter = max_iter
-        self.tol = tol
-        self.n_init = n_init
-        self.seed = seed
-        self.init = init
+        super().__init__(n_components=n_components, max_components=max_components, reg_covar=reg_covar,
+                         max_iter=max_iter, tol=tol, n_init=n_init, seed=seed, init=init, dt=dt,
+                         smoothing_s=smoothing_s)
         self.exact_endpoints = exact_endpoints
 
-    def check_hyperparameters(self) -> None:
-        mixture_settings(self)
-
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
-        if not isinstance(self.exact_endpoints, bool):
-            raise UserError(f"encoder 'tpgmm': exact_endpoints must be true or false, got {self.exact_endpoints!r}")
         rows = []
         for demo, x in zip(demos, states, strict=True):
             frames = [frame_transform(pose, self.reference_quaternion_) for pose in (x[0], x[-1])]
             rows.append(np.column_stack([demo.phase()] + [to_frame(x, a, b) for a, b in frames]))
-        weights, means, covariances, curve = fit_mixture(self, np.vstack(rows))
-        self.weights_, self.means_, self.covariances_ = weights, means, covariances
-        self.n_components_ = len(weights)
-        self.log_likelihood_curve_ = curve
+        self._fit_mixture(np.vstack(rows))
 
     def frame_gaussians(self, phase, frames: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
         """Per-frame GMR at ``phase`` (M,) mapped to the world by ``frames`` [(A, b), ...]:

@@ -105,7 +105,7 @@ def _strings(value: Any):
 def _names_a_path(text: str) -> bool:
     """A string is taken for a path when it looks like one (a separator or a file suffix) and names a file or
     a skill folder (never any other folder: ``"/"`` is no request to ship the disk)."""
-    from skilldsl.skills.folder import SKILL_FILE
+    from skilldsl.skills.settings import SKILL_FILE
 
     if len(text) >= 4096 or not (os.sep in text or "/" in text or Path(text).suffix):
         return False

@@ -10,8 +10,9 @@ from __future__ import annotations
 #: longest integer in any input file [digits]: beyond 64-bit integers a number is a typo (thousands of digits end
 #: in Python's integer-conversion limit, hundreds overflow a float)
 MAX_INTEGER_DIGITS = 18
-#: sampling period of a generated or resampled motion [s]
+#: sampling period of a generated or resampled motion [s], and its default
 MIN_DT, MAX_DT = 1e-4, 1.0
+DEFAULT_DT = 0.02
 #: duration of a generated motion [s]
 MAX_DURATION = 3600.0
 #: samples of one motion (duration / dt)

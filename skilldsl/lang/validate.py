@@ -5,9 +5,9 @@ Every problem is reported to a :class:`~skilldsl.lang.errors.Reporter`; nothing 
 
 from __future__ import annotations
 
-import inspect
 from pathlib import Path
 
+from skilldsl.encoders.params import check_hyperparameter, encoder_names, encoder_spec
 from skilldsl.errors import UserError
 from skilldsl.files.inputs import is_dir, is_file
 from skilldsl.lang import ast
@@ -17,9 +17,8 @@ from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import actions, conditions
 from skilldsl.lang.units import parameter_dimensions
 from skilldsl.lang.validate_tree import TreeValidator
-
-#: Per-call skill parameters every encoder accepts (see :meth:`skilldsl.encoders.base.Encoder.generate`).
-COMMON_SKILL_PARAMS = ("duration", "dt")
+from skilldsl.learning.params import bls_param_names
+from skilldsl.skills.settings import SkillSettings
 
 
 def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
@@ -89,17 +88,8 @@ def _duplicates(task: ast.Task, reporter: Reporter) -> None:
                 reporter.error(f"'{name}' is reserved and cannot name a parameter or marker", item.span)
 
 
-def _encoder_class(name: str):
-    try:
-        from skilldsl.encoders import available_encoders, encoder_class
-    except Exception:  # noqa: BLE001 - encoders unavailable: skip encoder-specific checks
-        return None, None
-    names = available_encoders()
-    return (encoder_class(name) if name in names else None), names
-
-
-def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
-    """The loaded skill folder (:class:`skilldsl.skills.folder.Skill`), or None with a diagnostic."""
+def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path) -> SkillSettings | None:
+    """The skill folder's settings (its skill.yaml), or None with a diagnostic."""
     if not skill.path:
         if not reporter.reported_within(skill.span):  # "needs a path" comes from the builder
             reporter.error(f"skill '{skill.name}' needs a path (its skill folder)", skill.span)
@@ -110,65 +100,46 @@ def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
                        f"(relative to {base_dir})", skill.span)
         return None
     try:
-        from skilldsl.skills.folder import Skill
-
-        return Skill.load(folder)
+        return SkillSettings.load(folder)
     except UserError as error:
         span = ast.Span(error.path, error.line, error.column or 1) if error.path and error.line else skill.span
         reporter.error(f"skill '{skill.name}': {error.message}", span)
-    except ImportError:  # skill folders unavailable: only the folder's existence is checked
-        pass
     return None
 
 
 def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> str | None:
     """Check a skill declaration; the encoder it will use (declared, else the skill folder's default)."""
-    loaded = _skill_folder(skill, reporter, base_dir)
-    encoder = skill.encoder or getattr(loaded, "default_encoder", None)
-    accepted_params = set(COMMON_SKILL_PARAMS)
-    hyper_names = None
-    if encoder is not None:
-        cls, names = _encoder_class(encoder)
-        if names is not None and cls is None:
-            reporter.unknown("encoder", encoder, skill.encoder_span or skill.span, names)
-        if cls is not None:
-            accepted_params |= set(cls.generate_params)
-            hyper_names = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
-    else:
-        accepted_params = None
+    settings = _skill_folder(skill, reporter, base_dir)
+    encoder = skill.encoder or getattr(settings, "default_encoder", None)
+    spec = None
+    if encoder is not None and encoder not in encoder_names():
+        reporter.unknown("encoder", encoder, skill.encoder_span or skill.span, encoder_names())
+    elif encoder is not None:
+        spec = encoder_spec(encoder)
     for option in skill.hyperparameters:
-        if hyper_names is not None and option.name not in hyper_names:
-            reporter.unknown(f"hyperparameter of encoder '{encoder}'", option.name, option.span, hyper_names)
-        elif checker.infer(option.value) is not None and hyper_names is not None:
+        if spec is not None and option.name not in spec.hyperparameter_names():
+            reporter.unknown(f"hyperparameter of encoder '{encoder}'", option.name, option.span,
+                             spec.hyperparameter_names())
+        elif checker.infer(option.value) is not None and spec is not None:
             _hyperparameter_value(encoder, option, checker, reporter)
+    accepted = spec.skill_call_params() if spec is not None else None
     for option in skill.params:
-        if accepted_params is not None and option.name not in accepted_params:
-            reporter.unknown(f"parameter of skill '{skill.name}'", option.name, option.span, accepted_params)
+        if accepted is not None and option.name not in accepted:
+            reporter.unknown(f"parameter of skill '{skill.name}'", option.name, option.span, accepted)
         checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
     return encoder
 
 
 def _hyperparameter_value(encoder: str, option: ast.Option, checker: TypeChecker, reporter: Reporter) -> None:
     """Report a hyperparameter value the encoder would refuse when training (type, then range)."""
-    from skilldsl.lang.constants import NotConstant, constant_value
+    from skilldsl.lang.constants import NotConstant, constant_value  # numpy, for vector constants
 
     try:
-        value = constant_value(option.value, checker.scope.defaults)
+        check_hyperparameter(encoder, option.name, constant_value(option.value, checker.scope.defaults))
     except NotConstant:
         return
     except UserError as error:
         reporter.error(error.message, option.value.span)
-        return
-    try:
-        from skilldsl.encoders import make_encoder
-        from skilldsl.skills.folder import check_hyperparameter
-
-        check_hyperparameter(encoder, option.name, value)
-        make_encoder(encoder, **{option.name: value}).check_hyperparameters()
-    except UserError as error:
-        reporter.error(error.message, option.value.span)
-    except (TypeError, ValueError) as error:
-        reporter.error(f"hyperparameter '{option.name}' of encoder '{encoder}': {error}", option.value.span)
 
 
 def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:
@@ -180,14 +151,9 @@ def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_d
         checker.check(expr, "number|vector", "a policy input")
     if len(set(policy.outputs)) != len(policy.outputs):
         reporter.error(f"policy '{policy.name}' lists an output twice", policy.span)
-    try:
-        from skilldsl.learning.bls import BroadLearningSystem
-
-        names = [p for p in inspect.signature(BroadLearningSystem.__init__).parameters if p != "self"]
-    except Exception:  # noqa: BLE001 - BLS unavailable: no hyperparameter name check
-        names = None
+    names = bls_param_names()
     for option in policy.hyperparameters:
-        if names is not None and option.name not in names:
+        if option.name not in names:
             reporter.unknown("BLS hyperparameter", option.name, option.span, names)
         checker.infer(option.value)
     if policy.data is not None and not is_file(base_dir / policy.data):

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from skilldsl.encoders.params import encoder_names, encoder_spec
+from skilldsl.errors import UserError
 from skilldsl.files.limits import MAX_DT, MAX_DURATION, MIN_DT
+from skilldsl.hyperparameters import Param, check
 from skilldsl.lang import ast
 from skilldsl.lang.build_nodes import DECORATORS, NODE_KINDS
 from skilldsl.lang.errors import Reporter
@@ -159,7 +162,6 @@ class TreeValidator:
 
     def _constant(self, expr: ast.Expr, checker: TypeChecker):
         """The value of ``expr`` known before the run, or None."""
-        from skilldsl.errors import UserError
         from skilldsl.lang.constants import NotConstant, constant_value
 
         try:
@@ -264,15 +266,21 @@ class TreeValidator:
             if option.name in _TIMING_BOUNDS and isinstance(option.value, ast.Number):
                 self._timing(option)
         encoder = self.encoders.get(node.skill) or (skill.encoder if skill is not None else None)
-        if encoder is not None:
-            from skilldsl.lang.validate import COMMON_SKILL_PARAMS, _encoder_class
+        if encoder is not None and encoder in encoder_names():
+            accepted = encoder_spec(encoder).skill_call_params()
+            for option in node.params:
+                if option.name not in accepted:
+                    self.r.unknown(f"parameter of skill '{node.skill}'", option.name, option.span, accepted)
+                elif option.name not in _TIMING_BOUNDS and isinstance(option.value, ast.Number):
+                    self._call_param(accepted[option.name], option)
 
-            cls, _ = _encoder_class(encoder)
-            if cls is not None:
-                accepted = {*COMMON_SKILL_PARAMS, *cls.generate_params}
-                for option in node.params:
-                    if option.name not in accepted:
-                        self.r.unknown(f"parameter of skill '{node.skill}'", option.name, option.span, accepted)
+    def _call_param(self, param: Param, option: ast.Option) -> None:
+        """A constant per-call parameter outside its declared range (``temporal_scale = 3``)."""
+        number = option.value
+        try:
+            check("", param, number.value if number.unit is None else number.si)
+        except UserError as error:
+            self.r.error(f"skill parameter {error.message}", option.value.span)
 
     def _timing(self, option: ast.Option) -> None:
         """A constant per-call ``duration`` or ``dt`` outside what a motion may be (skilldsl.files.limits)."""

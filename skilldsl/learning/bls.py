@@ -48,10 +48,10 @@ from skilldsl.learning._bls_layers import (
     ridge_factor,
     with_bias,
 )
+from skilldsl.learning.params import SCALINGS
 
 FORMAT = "skilldsl-bls"
 FORMAT_VERSION = 1
-SCALINGS = ("zscore", "minmax", "none")
 _LEARNED = ("n_features_in_", "n_outputs_", "output_ndim_", "n_samples_seen_", "input_offset_", "input_scale_",
             "output_offset_", "output_scale_", "feature_weights_", "enhancement_weights_", "enhancement_groups_",
             "factor_", "coef_", "training_inputs_", "training_outputs_")

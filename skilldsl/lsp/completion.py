@@ -68,6 +68,9 @@ def _call_arguments(keyword: str, name: str, task: ast.Task | None) -> list[Symb
 
 
 def _generation_params(encoder: str | None) -> tuple[str, ...]:
-    from skilldsl.encoders import available_encoders, encoder_class
+    """Per-call parameters of a skill with ``encoder`` (those of every skill when it is not known)."""
+    from skilldsl.encoders.params import SKILL_CALL_PARAMS, encoder_names, encoder_spec
 
-    return tuple(encoder_class(encoder).generate_params) if encoder in available_encoders() else ()
+    if encoder in encoder_names():
+        return tuple(encoder_spec(encoder).skill_call_params())
+    return tuple(param.name for param in SKILL_CALL_PARAMS)

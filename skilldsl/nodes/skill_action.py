@@ -14,8 +14,10 @@ from pathlib import Path
 from typing import Any
 
 from skilldsl.encoders import Encoder
+from skilldsl.encoders.params import TEMPORAL_SCALE, scales_duration
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
+from skilldsl.hyperparameters import check
 from skilldsl.nodes.context import Environment, Value
 from skilldsl.nodes.primitives import MotionLeaf
 
@@ -104,9 +106,9 @@ class SkillAction(MotionLeaf):
         duration = skill.duration if duration is None else duration
         dt = params.pop("dt", None)
         dt = skill.dt if dt is None else dt
-        scale = params.get("temporal_scale")
-        if scale is not None and "temporal_scale" not in encoder.generate_params:
-            params.pop("temporal_scale")
+        if "temporal_scale" in params and scales_duration(self.binding.encoder_name):
+            scale = params.pop("temporal_scale")
+            check("", TEMPORAL_SCALE, scale)
             duration = (duration or encoder.mean_duration_) * float(scale)
         self.goal_pose = goal
         self.trajectory = encoder.generate(start, goal, duration, dt, **params)

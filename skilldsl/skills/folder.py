@@ -33,79 +33,35 @@ hyperparameters and the gripper scale) no longer matches the one recorded when i
 from __future__ import annotations
 
 import hashlib
-import inspect
 import json
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from skilldsl.demos import DEFAULT_DT, Trajectory, load_demos
+from skilldsl.demos import Trajectory, load_demos
 from skilldsl.demos.io import read_demo_bytes
-from skilldsl.encoders import Encoder, available_encoders, encoder_class, load_encoder, make_encoder
-from skilldsl.errors import ModelError, SkillError, UserError
-from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, is_dir, is_file, read_regular_file
+from skilldsl.encoders import Encoder, encoder_class, load_encoder, make_encoder
+from skilldsl.encoders.params import check_hyperparameter
+from skilldsl.errors import ModelError, SkillError
 from skilldsl.files.outputs import check_output, write_atomic
 from skilldsl.geometry import Pose
+from skilldsl.skills.settings import SKILL_FILE, SkillSettings
 
-SKILL_FILE = "skill.yaml"
 MODELS_FOLDER = "models"
-GRIPPER_SCALES = ("unit", "xarm")
 #: hyperparameters that change how training looks, not what it learns (left out of fingerprints)
 NON_LEARNING_PARAMS = frozenset({"verbose"})
 
 
-class SkillYamlLoader(NoAliasLoader):
-    """YAML's safe loader without aliases that also reads ``1e-3`` as a number (YAML 1.2 floats; PyYAML's 1.1
-    needs ``1.0e-3``)."""
-
-
-SkillYamlLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
-
-
-def yaml_value(text: str) -> Any:
-    """``text`` parsed as a YAML value the way skill.yaml is (raises yaml.YAMLError)."""
-    return yaml.load(text, Loader=SkillYamlLoader)
-
-
-_KEYS = ("name", "description", "encoder", "encoders", "gripper_scale", "demos", "duration", "dt")
-
-
 @dataclass
-class Skill:
+class Skill(SkillSettings):
     """A skill folder: where it is, its settings and (after loading) its cached encoders."""
 
-    folder: Path
-    name: str
-    description: str = ""
-    default_encoder: str = "gmr"
-    hyperparameters: dict[str, dict[str, Any]] = field(default_factory=dict)
-    gripper_scale: str = "unit"
-    demos_folder: str = "demos"
-    duration: float | None = None
-    dt: float = DEFAULT_DT
     #: encoder name -> (fingerprint, fitted encoder)
     _cache: dict[str, tuple[str, Encoder]] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     # --- loading ------------------------------------------------------------------------------------------
-    @classmethod
-    def load(cls, path) -> Skill:
-        """Read ``path`` (a skill folder or its skill.yaml); raises :class:`SkillError` with path:line:col."""
-        path = Path(path)
-        file = path if path.name == SKILL_FILE or path.suffix in (".yaml", ".yml") else path / SKILL_FILE
-        if not is_dir(file.parent):
-            raise SkillError("skill folder not found", str(file.parent))
-        if not is_file(file):
-            raise SkillError(f"no {SKILL_FILE} in skill folder", str(file.parent))
-        return _SkillReader(file).read()
-
     @classmethod
     def find(cls, name: str, roots=("skills",)) -> Skill:
         """The skill folder ``<root>/<name>`` in the first of ``roots`` that has one (SkillError if none)."""
@@ -246,150 +202,9 @@ class Skill:
                                               dt=self.dt if dt is None else dt, **skill_params)
 
 
-def check_hyperparameter(encoder: str, key: str, value: Any) -> None:
-    """Raise UserError when ``key`` is not a hyperparameter of ``encoder`` or ``value`` has the wrong type.
-
-    The accepted types are those of the parameter's annotation (``int | str``, ``float | None``, ...), or
-    without one that of its default value. int accepts integers, float any number, tuple and list accept
-    lists; booleans are never numbers. Unannotated parameters whose default is None accept anything.
-    """
-    cls = encoder_class(encoder)
-    parameters = {p.name: p for p in inspect.signature(cls.__init__).parameters.values() if p.name != "self"}
-    if key not in parameters:
-        raise UserError(f"encoder {encoder!r} has no hyperparameter {key!r} (has: {', '.join(cls._param_names())})")
-    kinds = _accepted_kinds(parameters[key])
-    if kinds is not None and not any(_is_kind(value, kind) for kind in kinds):
-        expected = " or ".join(_KIND_NAMES.get(kind, f"a {kind}") for kind in kinds)
-        raise UserError(f"hyperparameter {key!r} of encoder {encoder!r} must be {expected}, got {value!r}")
-
-
-_KIND_NAMES = {"bool": "true or false", "int": "an integer", "float": "a number", "str": "a string",
-               "list": "a list", "tuple": "a list", "None": "null"}
-
-
-def _accepted_kinds(parameter: inspect.Parameter) -> list[str] | None:
-    """Type names a hyperparameter accepts, or None for anything."""
-    annotation = parameter.annotation
-    if isinstance(annotation, str) and annotation:
-        kinds = [part.strip() for part in annotation.split("|")]
-        return kinds if all(kind in _KIND_NAMES for kind in kinds) else None
-    if isinstance(annotation, type) and annotation.__name__ in _KIND_NAMES:
-        return [annotation.__name__]
-    default = parameter.default
-    if default is inspect.Parameter.empty or default is None:
-        return None
-    return [type(default).__name__] if type(default).__name__ in _KIND_NAMES else None
-
-
-def _is_kind(value: Any, kind: str) -> bool:
-    if kind == "None":
-        return value is None
-    if kind == "bool":
-        return isinstance(value, bool)
-    if isinstance(value, bool):
-        return False
-    checks = {"int": int, "float": (int, float), "str": str, "list": (list, tuple), "tuple": (list, tuple)}
-    return isinstance(value, checks[kind])
-
-
-class _SkillReader:
-    """Parse and validate one skill.yaml, reporting errors at the offending YAML node."""
-
-    def __init__(self, file: Path):
-        self.file = file
-
-    def error(self, message: str, node: yaml.Node | None = None) -> SkillError:
-        if node is None:
-            return SkillError(message, str(self.file))
-        mark = node.start_mark
-        return SkillError(message, str(self.file), mark.line + 1, mark.column + 1)
-
-    def read(self) -> Skill:
-        try:
-            loader = SkillYamlLoader(read_regular_file(self.file, MAX_YAML_BYTES).decode("utf-8-sig"))
-            try:
-                root = loader.get_single_node()
-                data = loader.construct_document(root) if root is not None else None
-            finally:
-                loader.dispose()
-        except yaml.MarkedYAMLError as exc:
-            mark = exc.problem_mark
-            line, column = (mark.line + 1, mark.column + 1) if mark else (None, None)
-            raise SkillError(f"invalid YAML: {exc.problem}", str(self.file), line, column) from None
-        except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-            raise SkillError(f"cannot read skill file: {exc}", str(self.file)) from None
-        if not isinstance(data, dict) or not isinstance(root, yaml.MappingNode):
-            raise self.error("skill.yaml must be a mapping of settings (name, encoder, demos, ...)", root)
-        nodes = self.key_nodes(root)
-        return self.build(data, nodes)
-
-    def key_nodes(self, mapping: yaml.MappingNode) -> dict[Any, tuple[yaml.Node, yaml.Node]]:
-        return {key.value: (key, value) for key, value in mapping.value}
-
-    def build(self, data: dict, nodes: dict) -> Skill:
-        for key in data:
-            if key not in _KEYS:
-                raise self.error(f"unknown key {key!r} (expected one of: {', '.join(_KEYS)})", nodes[str(key)][0])
-        kwargs: dict[str, Any] = {"folder": self.file.parent, "name": self.file.parent.name}
-        for key, target in (("name", "name"), ("description", "description"), ("demos", "demos_folder")):
-            if key in data:
-                kwargs[target] = self.string(data[key], nodes[key][1], key)
-        if "gripper_scale" in data:
-            value = data["gripper_scale"]
-            if value not in GRIPPER_SCALES:
-                raise self.error(f"gripper_scale must be one of {', '.join(GRIPPER_SCALES)}, got {value!r}",
-                                 nodes["gripper_scale"][1])
-            kwargs["gripper_scale"] = value
-        for key in ("duration", "dt"):
-            if key in data and data[key] is not None:
-                kwargs[key] = self.positive(data[key], nodes[key][1], key)
-        if "encoder" in data:
-            kwargs["default_encoder"] = self.encoder_name(data["encoder"], nodes["encoder"][1])
-        if "encoders" in data:
-            kwargs["hyperparameters"] = self.overrides(data["encoders"], nodes["encoders"][1])
-        return Skill(**kwargs)
-
-    def string(self, value: Any, node: yaml.Node, key: str) -> str:
-        if not isinstance(value, str) or (key != "description" and not value.strip()):
-            raise self.error(f"{key} must be a non-empty string, got {value!r}", node)
-        return value
-
-    def positive(self, value: Any, node: yaml.Node, key: str) -> float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
-            raise self.error(f"{key} must be a positive number of seconds, got {value!r}", node)
-        return float(value)
-
-    def encoder_name(self, value: Any, node: yaml.Node) -> str:
-        if value not in available_encoders():
-            raise self.error(f"unknown encoder {value!r} (available: {', '.join(available_encoders())})", node)
-        return value
-
-    def overrides(self, value: Any, node: yaml.Node) -> dict[str, dict[str, Any]]:
-        if value is None:
-            return {}
-        if not isinstance(value, dict) or not isinstance(node, yaml.MappingNode):
-            raise self.error("encoders must map encoder names to hyperparameter mappings", node)
-        result = {}
-        for name, (key_node, value_node) in self.key_nodes(node).items():
-            self.encoder_name(name, key_node)
-            params = value[name] or {}
-            if not isinstance(params, dict) or not isinstance(value_node, (yaml.MappingNode, yaml.ScalarNode)):
-                raise self.error(f"hyperparameters of {name!r} must be a mapping", value_node)
-            param_nodes = self.key_nodes(value_node) if isinstance(value_node, yaml.MappingNode) else {}
-            for key, param in params.items():
-                key_node, param_node = param_nodes.get(str(key), (value_node, value_node))
-                try:
-                    check_hyperparameter(name, key, param)
-                except UserError as exc:
-                    known = key in encoder_class(name)._param_names()
-                    raise self.error(exc.message, param_node if known else key_node) from None
-            result[name] = params
-        return result
-
-
 def load_skill(path) -> Skill:
     """Shorthand for :meth:`Skill.load`."""
     return Skill.load(path)
 
 
-__all__ = ["GRIPPER_SCALES", "Skill", "SkillYamlLoader", "check_hyperparameter", "load_skill", "yaml_value"]
+__all__ = ["Skill", "load_skill"]

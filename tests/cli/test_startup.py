@@ -26,8 +26,8 @@ print(json.dumps({"code": code, "heavy": heavy}))
 """
 
 
-def probe(*argv: str) -> dict:
-    result = subprocess.run([sys.executable, "-c", PROBE, *argv], input=json.dumps(HEAVY), cwd=ROOT,
+def probe(*argv: str, heavy: tuple[str, ...] = HEAVY) -> dict:
+    result = subprocess.run([sys.executable, "-c", PROBE, *argv], input=json.dumps(heavy), cwd=ROOT,
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     return json.loads(result.stdout)
@@ -40,6 +40,11 @@ def test_help_imports_no_heavy_dependency():
 def test_check_of_a_task_with_skills_imports_no_heavy_dependency():
     # pour_drink loads three skill folders and checks their encoders' parameters
     assert probe("check", "tasks/pour_drink.task") == {"code": 0, "heavy": []}
+
+
+def test_check_of_a_task_with_skills_needs_no_numpy():
+    # the encoders' and the BLS's parameters come from their numpy-free tables (encoders/params.py)
+    assert probe("check", "tasks/pour_drink.task", heavy=("numpy",)) == {"code": 0, "heavy": []}
 
 
 def test_check_of_an_invalid_task_imports_no_heavy_dependency(tmp_path):

@@ -43,8 +43,8 @@ def test_hyperparameter_values_are_checked_at_the_value(check, tmp_path):
                           '    hyperparameters: { n_components: "four", max_iter: 0, reg_covar: 1e-6 }\n}\n'
                           "tree { skill pick(goal = tcp()) }\n"))
     assert found == [
-        (5, 38, "encoder 'gmr': n_components must be a positive integer or 'auto', got 'four'"),
-        (5, 56, "encoder 'gmr': max_iter must be an integer >= 1, got 0"),
+        (5, 38, "encoder 'gmr': n_components must be 'auto' or an integer between 1 and 200, got 'four'"),
+        (5, 56, "encoder 'gmr': max_iter must be an integer between 1 and 1000000, got 0"),
     ]
 
 

@@ -104,8 +104,8 @@ def test_yaml_aliases_in_a_scene_file_are_refused(tmp_path, capsys, monkeypatch)
 
 
 @pytest.mark.parametrize("setting, message", [
-    ("n_basis=100000000", "'n_basis' must be between 1 and 10000"),
-    ("dt=1e-7", "'dt' must be between 0.0001 and 1"),
+    ("n_basis=100000000", "encoder 'dmp': n_basis must be an integer between 1 and 10000"),
+    ("dt=1e-7", "encoder 'dmp': dt must be a number between 0.0001 and 1"),
 ], ids=["n_basis", "dt"])
 def test_unbounded_hyperparameters_are_refused_before_fitting(skill_dir, capsys, setting, message):
     outcome = cli(capsys, "train", skill_dir, "--encoder", "dmp", "--set", setting)

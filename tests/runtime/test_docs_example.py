@@ -18,11 +18,12 @@ def test_the_document_has_examples():
 
 @pytest.mark.parametrize("index", range(len(_blocks())))
 def test_example_runs(index, monkeypatch, tmp_path, capsys):
-    from skilldsl.encoders import base
+    from skilldsl.encoders import base, params
     from skilldsl.lang import registry
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(base, "_REGISTRY", dict(base._REGISTRY))  # registrations stay in this test
+    monkeypatch.setattr(params, "_SPECS", dict(params._SPECS))
     monkeypatch.setattr(registry, "_CONDITIONS", dict(registry._CONDITIONS))
     monkeypatch.setattr(registry, "_ACTIONS", dict(registry._ACTIONS))
     exec(compile(_blocks()[index], f"{DOC}:block{index}", "exec"), {"__name__": "__docs__"})

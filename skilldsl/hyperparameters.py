@@ -1,0 +1,114 @@
+"""Declared parameters of the estimators (encoders, the BLS): name, accepted types, default and range.
+
+A :class:`Param` is plain data, so the tables built from it (:mod:`skilldsl.encoders.params`,
+:mod:`skilldsl.learning.params`) load without numpy: ``skilldsl check`` validates hyperparameters and
+per-call parameters from them, and the estimators check their own settings with the same :func:`check`::
+
+    >>> check("gmr", Param("max_iter", ("int",), 300, low=1), 0)
+    Traceback (most recent call last):
+    ...
+    skilldsl.errors.UserError: encoder 'gmr': max_iter must be an integer >= 1, got 0
+
+Types are named as in annotations: ``int`` (integers), ``float`` (any real number), ``str``, ``bool``
+(never a number), ``list`` (a list or tuple) and ``None``. Bounds apply to a number, or to each item of a
+list; ``choices`` to a string.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+from typing import Any
+
+from skilldsl.errors import UserError
+
+_TYPE_NAMES = {"bool": "true or false", "int": "an integer", "float": "a number", "str": "a string",
+               "list": "a list", "None": "null"}
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter: ``kinds`` it accepts (type names above), ``default``, and the closed range
+    [``low``, ``high``] (``open_low``/``open_high`` exclude an end) or the string ``choices``."""
+
+    name: str
+    kinds: tuple[str, ...]
+    default: Any = None
+    low: float | None = None
+    high: float | None = None
+    open_low: bool = False
+    open_high: bool = False
+    choices: tuple[str, ...] = ()
+
+    def describe(self) -> str:
+        """What a valid value is, in words ("an integer between 1 and 200", "'phase' or 'kmeans'")."""
+        words = [" or ".join(map(repr, self.choices))] if self.choices else []
+        for kind in self.kinds:
+            if kind == "str" and self.choices:
+                continue
+            text = _TYPE_NAMES[kind]
+            if kind in ("int", "float", "list") and (self.low is not None or self.high is not None):
+                text += (" of numbers " if kind == "list" else " ") + self._range()
+            words.append(text)
+        return " or ".join(words)
+
+    def _range(self) -> str:
+        low, high = _number(self.low), _number(self.high)
+        if self.low is not None and self.high is not None:
+            if not (self.open_low or self.open_high):
+                return f"between {low} and {high}"
+            return f"in {'(' if self.open_low else '['}{low}, {high}{')' if self.open_high else ']'}"
+        if self.low is not None:
+            return f"{'>' if self.open_low else '>='} {low}"
+        return f"{'<' if self.open_high else '<='} {high}"
+
+    def within(self, number) -> bool:
+        """True when the real ``number`` is finite and inside the range."""
+        if not math.isfinite(number):
+            return False
+        if self.low is not None and (number <= self.low if self.open_low else number < self.low):
+            return False
+        return self.high is None or (number < self.high if self.open_high else number <= self.high)
+
+
+def check(owner: str, param: Param, value: Any, what: str = "encoder") -> None:
+    """Raise UserError unless ``value`` is one of ``param``'s kinds and inside its range or choices.
+
+    ``owner`` names the estimator in the message (``encoder 'gmr'``; ``what`` is "BLS" for the policy
+    network); without an owner the message names the parameter alone (a per-call parameter).
+    """
+    kind = next((kind for kind in param.kinds if is_kind(value, kind)), None)
+    if kind is None:
+        expected = " or ".join(_TYPE_NAMES[k] for k in param.kinds)
+        subject = f"hyperparameter {param.name!r} of {what} {owner!r}" if owner else param.name
+        raise UserError(f"{subject} must be {expected}, got {value!r}")
+    numbers_ = list(value) if kind == "list" else [value] if kind in ("int", "float") else []
+    bounded = param.low is not None or param.high is not None
+    if (kind == "str" and param.choices and value not in param.choices) or \
+            (bounded and not all(is_kind(n, "float") and param.within(n) for n in numbers_)):
+        subject = f"{what} {owner!r}: {param.name}" if owner else param.name
+        raise UserError(f"{subject} must be {param.describe()}, got {value!r}")
+
+
+def _number(bound: float | None) -> str:
+    """A bound as written: whole numbers without exponent (1000000), others as %g (0.0001)."""
+    if bound is None:
+        return ""
+    return str(int(bound)) if float(bound).is_integer() and abs(bound) < 1e15 else f"{bound:g}"
+
+
+def is_kind(value: Any, kind: str) -> bool:
+    """Whether ``value`` is of the type named ``kind`` (booleans are never numbers)."""
+    if kind == "None":
+        return value is None
+    if kind == "bool":
+        return isinstance(value, bool) or type(value).__name__ == "bool_"  # numpy's bool
+    if isinstance(value, bool):
+        return False
+    checks = {"int": numbers.Integral, "float": numbers.Real, "str": str, "list": (list, tuple)}
+    return isinstance(value, checks[kind])
+
+
+def by_name(params: tuple[Param, ...]) -> dict[str, Param]:
+    return {param.name: param for param in params}
