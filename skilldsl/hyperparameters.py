@@ -43,15 +43,21 @@ class Param:
 
     def describe(self) -> str:
         """What a valid value is, in words ("an integer between 1 and 200", "'phase' or 'kmeans'")."""
-        words = [" or ".join(map(repr, self.choices))] if self.choices else []
+        choices = ", ".join(map(repr, self.choices))
+        words = [choices if len(self.choices) == 1 else f"one of {choices}"] if self.choices else []
         for kind in self.kinds:
             if kind == "str" and self.choices:
                 continue
-            text = _TYPE_NAMES[kind]
-            if kind in ("int", "float", "list") and (self.low is not None or self.high is not None):
-                text += (" of numbers " if kind == "list" else " ") + self._range()
-            words.append(text)
+            words.append(self._describe_kind(kind))
         return " or ".join(words)
+
+    def _describe_kind(self, kind: str) -> str:
+        if kind not in ("int", "float", "list") or (self.low is None and self.high is None):
+            return _TYPE_NAMES[kind]
+        noun = {"int": "integer", "float": "number", "list": "list of numbers"}[kind]
+        if self.low == 0 and self.open_low and self.high is None and kind != "list":
+            return f"a positive {noun}"
+        return f"{'an' if kind == 'int' else 'a'} {noun} {self._range()}"
 
     def _range(self) -> str:
         low, high = _number(self.low), _number(self.high)
@@ -80,9 +86,8 @@ def check(owner: str, param: Param, value: Any, what: str = "encoder") -> None:
     """
     kind = next((kind for kind in param.kinds if is_kind(value, kind)), None)
     if kind is None:
-        expected = " or ".join(_TYPE_NAMES[k] for k in param.kinds)
         subject = f"hyperparameter {param.name!r} of {what} {owner!r}" if owner else param.name
-        raise UserError(f"{subject} must be {expected}, got {value!r}")
+        raise UserError(f"{subject} must be {param.describe()}, got {value!r}")
     numbers_ = list(value) if kind == "list" else [value] if kind in ("int", "float") else []
     bounded = param.low is not None or param.high is not None
     if (kind == "str" and param.choices and value not in param.choices) or \

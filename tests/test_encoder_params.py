@@ -11,7 +11,7 @@ from analytic_demos import make_demos, write_skill
 
 import skilldsl
 from skilldsl.encoders import encoder_class
-from skilldsl.encoders.params import check_hyperparameter, encoder_names, encoder_spec
+from skilldsl.encoders.params import check_hyperparameter, encoder_spec
 from skilldsl.errors import UserError
 from skilldsl.hyperparameters import Param, check, is_kind
 from skilldsl.lang.loader import check_file
@@ -19,6 +19,7 @@ from skilldsl.learning import BroadLearningSystem
 from skilldsl.learning._bls_layers import ACTIVATIONS
 from skilldsl.learning.params import ACTIVATION_NAMES, BLS_PARAMS
 from skilldsl.robot.kinematic import KinematicRobot
+
 
 def constructor(cls) -> list[tuple[str, object, str]]:
     """(name, default, annotation) of each constructor parameter."""
@@ -49,9 +50,10 @@ def test_the_bls_table_is_its_constructor():
 
 
 def test_per_call_parameters_are_what_generate_takes():
-    assert {name: set(encoder_class(name).generate_params) for name in encoder_names()} == {
+    builtin = ["dmp", "rdmp", "gmr", "tpgmm", "gcbc"]
+    assert {name: set(encoder_class(name).generate_params) for name in builtin} == {
         "dmp": set(), "rdmp": {"shape_scale"}, "gmr": {"temporal_scale"}, "tpgmm": {"temporal_scale"}, "gcbc": set()}
-    for name in encoder_names():
+    for name in builtin:
         assert {"duration", "dt", "temporal_scale"} <= set(encoder_spec(name).skill_call_params())
 
 
@@ -62,16 +64,17 @@ def test_values_are_checked_by_type_and_range():
     for encoder, key, value, message in [
         ("dmp", "n_basis", 0, "encoder 'dmp': n_basis must be an integer between 1 and 10000, got 0"),
         ("dmp", "basis_overlap", 1.0, "basis_overlap must be a number in (0, 1), got 1.0"),
-        ("gmr", "init", "random", "init must be 'phase' or 'kmeans', got 'random'"),
+        ("gmr", "init", "random", "init must be one of 'phase', 'kmeans', got 'random'"),
         ("gmr", "reg_covar", float("nan"), "reg_covar must be a number >= 0"),
         ("gcbc", "hidden", [8, 0], "hidden must be a list of numbers between 1 and 4096, got [8, 0]"),
         ("tpgmm", "exact_endpoints", 1, "hyperparameter 'exact_endpoints' of encoder 'tpgmm' must be true or false"),
         ("gcbc", "layers", 3, "encoder 'gcbc' has no hyperparameter 'layers'"),
+        ("dmp", "alpha_z", 0, "encoder 'dmp': alpha_z must be a positive number, got 0"),
     ]:
         with pytest.raises(UserError, match=message.replace("(", r"\(").replace(")", r"\)").replace("[", r"\[")
                            .replace("]", r"\]")):
             check_hyperparameter(encoder, key, value)
-    with pytest.raises(UserError, match="BLS 'p': ridge must be a number > 0"):
+    with pytest.raises(UserError, match="BLS 'p': ridge must be a positive number"):
         check("p", BLS_PARAMS[3], 0.0, what="BLS")
     assert Param("x", ("int",), low=1, high=5).describe() == "an integer between 1 and 5"
 

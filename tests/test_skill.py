@@ -7,8 +7,8 @@ import pytest
 from analytic_demos import make_demos, write_skill
 
 from skilldsl.demos import save_demo
-from skilldsl.errors import DemoError, SkillError
 from skilldsl.encoders.params import check_hyperparameter
+from skilldsl.errors import DemoError, SkillError
 from skilldsl.skills.folder import Skill
 
 FULL_YAML = """\
@@ -189,10 +189,10 @@ def test_generate_uses_the_skills_default_timing(tmp_path):
 def test_check_hyperparameter_types():
     check_hyperparameter("gcbc", "learning_rate", 1)  # an int is a number
     check_hyperparameter("gcbc", "hidden", [8, 8])
-    check_hyperparameter("gmr", "n_components", "auto")  # annotated int | str
+    check_hyperparameter("gmr", "n_components", "auto")  # an int or "auto"
     check_hyperparameter("gmr", "n_components", 4)
-    check_hyperparameter("dmp", "beta_z", None)  # annotated float | None
-    with pytest.raises(Exception, match="an integer or a string"):
+    check_hyperparameter("dmp", "beta_z", None)  # a number or null
+    with pytest.raises(Exception, match="must be .auto. or an integer between 1 and 200, got 2.5"):
         check_hyperparameter("gmr", "n_components", 2.5)
     for key, value in [("epochs", 1.5), ("epochs", True), ("verbose", 1), ("activation", 3), ("nope", 1)]:
         with pytest.raises(Exception, match="gcbc"):

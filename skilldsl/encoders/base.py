@@ -27,10 +27,11 @@ import numpy as np
 from skilldsl.demos import DEFAULT_DT, Trajectory, from_state, mean_quaternion, preprocess, to_state
 from skilldsl.encoders.params import EncoderSpec, add_spec, builtin_spec, encoder_names, encoder_spec
 from skilldsl.errors import ModelError, UserError
+from skilldsl.estimator import Estimator, NotFittedError, parameter_constraints  # noqa: F401 - NotFittedError: skilldsl.encoders exports it
 from skilldsl.files.archive import read_archive, write_archive
 from skilldsl.files.limits import MAX_DURATION, MAX_SAMPLES, check_sampling
 from skilldsl.geometry import Pose
-from skilldsl.hyperparameters import Param, check
+from skilldsl.hyperparameters import Param
 
 #: a demonstration must last at least this many steps of the encoder's dt to be learned from
 MIN_RESAMPLED_STEPS = 5
@@ -40,10 +41,6 @@ FORMAT = "skilldsl-encoder"
 FORMAT_VERSION = 1
 GRIPPER_PROFILE_SAMPLES = 101
 _REGISTRY: dict[str, type[Encoder]] = {}
-
-
-class NotFittedError(RuntimeError):
-    """generate() or save() called before fit()."""
 
 
 @dataclass
@@ -57,8 +54,8 @@ class Rollout:
     variance: np.ndarray | None = None
 
 
-class Encoder:
-    """Base class of motion encoders."""
+class Encoder(Estimator):
+    """Base class of motion encoders (a scikit-learn estimator: ``get_params``, ``set_params``, ``clone``)."""
 
     name: ClassVar[str] = ""
     #: what the encoder accepts (set for each subclass: its entry in the built-in table, else derived)
@@ -75,49 +72,40 @@ class Encoder:
         builtin = builtin_spec(cls.name)
         cls.spec = builtin if builtin is not None and builtin.module == cls.__module__ else _derived_spec(cls)
         cls.generate_params = frozenset(param.name for param in cls.spec.call_params)
+        cls._params = cls.spec.hyperparameters
+        cls._parameter_constraints = parameter_constraints(cls._params)
 
     # hyperparameters shared by all encoders; subclasses repeat them in their own signature
     def __init__(self, dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
         self.dt = dt
         self.smoothing_s = smoothing_s
 
-    # --- scikit-learn style parameter access -------------------------------------------------------------
+    # --- parameters -----------------------------------------------------------------------------------------
+    _kind = "encoder"
+    _fitted_attribute = "reference_quaternion_"
+
     @classmethod
     def _param_names(cls) -> list[str]:
         """Hyperparameter names, in constructor order."""
         return cls.spec.hyperparameter_names()
 
-    def _check_params(self) -> None:
-        """Raise UserError for the first hyperparameter whose value ``spec`` refuses (type, range, choice):
-        sizes that would allocate gigabytes are refused before fitting."""
-        for param in self.spec.hyperparameters:
-            check(self.name, param, getattr(self, param.name))
+    def _owner(self) -> str:
+        return self.name
 
-    def get_params(self) -> dict:
-        return {name: getattr(self, name) for name in self._param_names()}
-
-    def set_params(self, **params) -> Encoder:
-        valid = self._param_names()
-        for key, value in params.items():
-            if key not in valid:
-                raise UserError(f"encoder {self.name!r} has no hyperparameter {key!r} (has: {', '.join(valid)})")
-            setattr(self, key, value)
-        return self
-
-    def __repr__(self) -> str:
-        args = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items())
-        return f"{type(self).__name__}({args})"
+    def _unknown_parameter(self, name: str, names: list[str]) -> Exception:
+        return UserError(f"encoder {self.name!r} has no hyperparameter {name!r} (has: {', '.join(names)})")
 
     def check_hyperparameters(self) -> None:
-        """Raise UserError for a hyperparameter value that :meth:`fit` would refuse, without data."""
-        self._check_params()
+        """Raise UserError for a hyperparameter value that :meth:`fit` would refuse (type, range, choice),
+        without data: sizes that would allocate gigabytes are refused before fitting."""
+        self.check_params()
 
     # --- fitting ------------------------------------------------------------------------------------------
     def fit(self, demos: list[Trajectory]) -> Encoder:
         """Learn the skill from demonstrations (raw Trajectories; the shared preprocessing runs here)."""
         if not demos:
             raise UserError(f"encoder {self.name!r}: fit needs at least one demonstration")
-        self._check_params()
+        self.check_params()
         for index, demo in enumerate(demos):
             if not demo.duration / self.dt >= MIN_RESAMPLED_STEPS:
                 raise UserError(f"encoder {self.name!r}: demonstration {index + 1} lasts {demo.duration:g} s, "
@@ -163,8 +151,7 @@ class Encoder:
         raise NotImplementedError
 
     def _check_fitted(self) -> None:
-        if not hasattr(self, "reference_quaternion_"):
-            raise NotFittedError(f"this {type(self).__name__} is not fitted yet: call fit(demos) first")
+        self.check_fitted(f"this {type(self).__name__} is not fitted yet: call fit(demos) first")
 
     # --- persistence --------------------------------------------------------------------------------------
     def _learned_state(self) -> dict[str, np.ndarray]:
@@ -180,7 +167,7 @@ class Encoder:
         """Write the fitted model to ``path`` (a zip of .npy arrays plus a JSON header; no pickle)."""
         self._check_fitted()
         meta = {"format": FORMAT, "format_version": FORMAT_VERSION, "encoder": self.name,
-                "params": _jsonable(self.get_params())}
+                "params": _jsonable({name: getattr(self, name) for name in self._param_names()})}
         write_archive(path, meta, self._learned_state())
 
 
@@ -271,7 +258,7 @@ def load_encoder(path, expected: str | None = None) -> Encoder:
             raise ModelError(f"model file is inconsistent (array {key} holds non-finite values)", str(path))
     try:
         encoder = make_encoder(name, **params)
-        encoder._check_params()
+        encoder.check_params()
         encoder._restore_learned_state(arrays)
         _check_restored(encoder)
     except (KeyError, ValueError, TypeError, IndexError, UserError) as exc:

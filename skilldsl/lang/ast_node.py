@@ -68,7 +68,7 @@ class Node:
         if len(args) > len(layout.positional):
             raise TypeError(f"{type(self).__name__}() takes {len(layout.positional)} positional arguments but "
                             f"{len(args)} were given")
-        values = dict(zip(layout.positional, args))
+        values = dict(zip(layout.positional, args, strict=False))  # fewer arguments than fields: defaults
         for name in kwargs:
             if name in values:
                 raise TypeError(f"{type(self).__name__}() got multiple values for argument {name!r}")

@@ -32,12 +32,11 @@ True
 
 from __future__ import annotations
 
-import inspect
-
 import numpy as np
 from scipy.linalg import solve_triangular
 
 from skilldsl.errors import ModelError, UserError
+from skilldsl.estimator import Estimator, NotFittedError, parameter_constraints  # noqa: F401 - NotFittedError: exported
 from skilldsl.files.archive import read_archive, write_archive
 from skilldsl.learning._bls_layers import (
     ACTIVATIONS,
@@ -48,7 +47,7 @@ from skilldsl.learning._bls_layers import (
     ridge_factor,
     with_bias,
 )
-from skilldsl.learning.params import SCALINGS
+from skilldsl.learning.params import BLS_PARAMS
 
 FORMAT = "skilldsl-bls"
 FORMAT_VERSION = 1
@@ -61,11 +60,7 @@ class BLSInputError(UserError, ValueError):
     """Data or hyperparameters a Broad Learning System cannot use (wrong shape, NaN, unknown activation...)."""
 
 
-class NotFittedError(RuntimeError):
-    """predict(), add_enhancement_nodes() or save() called before fit()."""
-
-
-class BroadLearningSystem:
+class BroadLearningSystem(Estimator):
     """A Broad Learning System regressor with exact incremental learning (scikit-learn conventions).
 
     Parameters
@@ -114,27 +109,14 @@ class BroadLearningSystem:
         self.output_scaling = output_scaling
         self.seed = seed
 
-    # --- scikit-learn plumbing ---------------------------------------------------------------------------
-    @classmethod
-    def _param_names(cls) -> list[str]:
-        return [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
+    # --- scikit-learn plumbing (get_params, set_params, clone and repr are scikit-learn's) --------------------
+    _params = BLS_PARAMS
+    _parameter_constraints = parameter_constraints(BLS_PARAMS)
+    _kind = "BLS"
+    _fitted_attribute = "coef_"
 
-    def get_params(self, deep: bool = True) -> dict:
-        """The hyperparameters, by name."""
-        return {name: getattr(self, name) for name in self._param_names()}
-
-    def set_params(self, **params) -> BroadLearningSystem:
-        """Change hyperparameters; they take effect at the next :meth:`fit` (refit after changing them)."""
-        for name, value in params.items():
-            if name not in self._param_names():
-                raise BLSInputError(f"BroadLearningSystem has no hyperparameter {name!r}")
-            setattr(self, name, value)
-        return self
-
-    def __repr__(self) -> str:
-        default = {n: p.default for n, p in inspect.signature(type(self).__init__).parameters.items()}
-        args = [f"{k}={v!r}" for k, v in self.get_params().items() if v != default[k]]
-        return f"{type(self).__name__}({', '.join(args)})"
+    def _unknown_parameter(self, name: str, names: list[str]) -> Exception:
+        return BLSInputError(f"BroadLearningSystem has no hyperparameter {name!r} (has: {', '.join(names)})")
 
     @property
     def is_fitted(self) -> bool:
@@ -245,27 +227,14 @@ class BroadLearningSystem:
 
     # --- internals ---------------------------------------------------------------------------------------
     def _check_hyperparameters(self) -> None:
-        for name in ("n_feature_groups", "nodes_per_group", "n_enhancement", "seed"):
-            value = getattr(self, name)
-            low = 0 if name == "seed" else 1
-            if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < low:
-                raise BLSInputError(f"{name} must be an integer >= {low}, got {value!r}")
-        for name in ("ridge", "shrinkage"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) or value <= 0:
-                raise BLSInputError(f"{name} must be a positive number, got {value!r}")
-        if not isinstance(self.sparse_autoencoder, (bool, np.bool_)):
-            raise BLSInputError(f"sparse_autoencoder must be True or False, got {self.sparse_autoencoder!r}")
-        for name in ("feature_activation", "enhancement_activation"):
-            if getattr(self, name) not in ACTIVATIONS:
-                raise BLSInputError(f"{name} must be one of {', '.join(ACTIVATIONS)}, got {getattr(self, name)!r}")
-        for name in ("input_scaling", "output_scaling"):
-            if getattr(self, name) not in SCALINGS:
-                raise BLSInputError(f"{name} must be one of {', '.join(SCALINGS)}, got {getattr(self, name)!r}")
+        """BLSInputError for the first hyperparameter :data:`~skilldsl.learning.params.BLS_PARAMS` refuses."""
+        try:
+            self.check_params()
+        except UserError as error:
+            raise BLSInputError(error.message) from None
 
     def _check_fitted(self) -> None:
-        if not self.is_fitted:
-            raise NotFittedError("this BroadLearningSystem is not fitted yet: call fit(X, Y) first")
+        self.check_fitted("this BroadLearningSystem is not fitted yet: call fit(X, Y) first")
 
     def _check_X(self, X) -> np.ndarray:
         X = _as_matrix(X, "X")
