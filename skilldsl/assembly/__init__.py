@@ -1,7 +1,7 @@
 """Peg-in-ring assembly with force feedback (experiment B of the skill-transfer paper).
 
-- :mod:`skilldsl.assembly.objects`: the peg (38 mm, chamfered) and the ring (40 mm hole) in PyBullet;
-- :mod:`skilldsl.assembly.cell`: :class:`PegRingRobot`, the xArm6 cell of one episode, and its heights;
+- :mod:`skilldsl.assembly.objects`: the peg (38 mm, chamfered) and the ring (40 mm hole), from the sim's primitives;
+- :mod:`skilldsl.assembly.cell`: :class:`PegRingCell` (robot and scorer of one episode), :class:`PegRingRobot`, heights;
 - :mod:`skilldsl.assembly.motions`: scripted Cartesian motions and insertions (calibration, baseline);
 - :mod:`skilldsl.assembly.dataset`: the initial BLS data set (insertions 2 mm from the true centre);
 - :mod:`skilldsl.assembly.experiment`: many trials with one BLS learning across them, and the blind baseline;
@@ -12,10 +12,10 @@ The tree itself is ``tasks/peg_ring.task``; its BLS nodes are :mod:`skilldsl.nod
 this package runs in the peg-in-ring cell (:data:`skilldsl.api.CELL_RUNNERS`); PyBullet is loaded only then.
 """
 
-__all__ = ["RING_XY", "PegRingGeometry", "PegRingRobot", "evaluate_peg_ring", "run_peg_ring_trials"]
+__all__ = ["RING_XY", "PegRingCell", "PegRingGeometry", "PegRingRobot", "evaluate_peg_ring", "run_peg_ring_trials"]
 
 
-_CELL_NAMES = ("RING_XY", "PegRingGeometry", "PegRingRobot")
+_CELL_NAMES = ("RING_XY", "PegRingCell", "PegRingGeometry", "PegRingRobot")
 
 
 def _run_in_peg_ring_cell(task_path, **options):

@@ -9,7 +9,8 @@ experimenter's start position of the paper's experiment B). Its wrench is tared 
 The physics engine runs :data:`SOLVER_ITERATIONS` constraint iterations per step in this cell (the default
 20 leave the welded peg and the arm millimetres of give under contact, as large as the clearance itself).
 
-The true ring centre (:attr:`PegRingRobot.true_ring_xy`) is ground truth for scoring; the tree never sees it.
+:class:`PegRingCell` is the episode's :class:`~skilldsl.sim.cell.Cell`: it builds the robot and the scorer
+(:class:`PegInRing`), which alone knows the true ring centre (ground truth for scoring; the tree never sees it).
 """
 
 from __future__ import annotations
@@ -17,7 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
 
 from skilldsl.assembly.objects import PegShape, RingShape, make_ring, mount_peg
 from skilldsl.geometry import Pose
@@ -72,24 +72,22 @@ class PegRingGeometry:
 class PegRingRobot(PyBulletRobot):
     """The xArm6 cell of one peg-in-ring episode (see the module docstring).
 
-    ``ring_xy``: true ring centre [m]; ``start_xy``: the table point the peg starts above [m]; ``seed`` drives
-    the sensor noise.
+    ``ring_xy``: where the ring is built [m] (kept by the cell and its scorer, not by the robot);
+    ``start_xy``: the table point the peg starts above [m]; ``seed`` drives the sensor noise.
     """
 
     def __init__(self, start_xy, ring_xy=RING_XY, seed: int = 0, geometry: PegRingGeometry = PegRingGeometry(),
                  config: RobotConfig | None = None, gui: bool = False) -> None:
         super().__init__(scene=None, seed=seed, config=config, gui=gui)
         self.geometry = geometry
-        self.true_ring_xy = np.asarray(ring_xy, dtype=float)
-        client = self.world.client
-        p.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client)
+        self.world.set_solver_iterations(SOLVER_ITERATIONS)
         start = geometry.tcp_above(start_xy)
         q, pos_err, _ = self.kinematics.ik(start, IK_SEED)
         if pos_err > 1e-4:
             raise ValueError(f"start pose {start.position} unreachable ({pos_err * 1000:.2f} mm)")
         self.arm.reset(q)
-        self.ring_bodies = make_ring(client, self.true_ring_xy, geometry.ring)
-        self.peg_body = mount_peg(client, self.arm.body, self.arm.joints.flange_link, self.arm.tcp_pose(),
+        self.ring_bodies = make_ring(self.world, np.asarray(ring_xy, dtype=float), geometry.ring)
+        self.peg_body = mount_peg(self.world, self.arm.body, self.arm.joints.flange_link, self.arm.tcp_pose(),
                                   geometry.peg)
         self._settle(0.2)
         self._reset_motion_state()
@@ -99,12 +97,40 @@ class PegRingRobot(PyBulletRobot):
         """Tared external wrench [Fx, Fy, Fz, Tx, Ty, Tz] (N, N m), base frame, about the flange, with noise."""
         return self.wrench_sensor.read() - self.tare
 
-    # -- scoring only (ground truth) ----------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class PegRingCell:
+    """The :class:`~skilldsl.sim.cell.Cell` of one peg-in-ring episode: the peg starts above ``start_xy``,
+    the ring stands at ``ring_xy`` [m]; ``seed`` drives the sensor noise."""
+
+    start_xy: tuple
+    ring_xy: tuple = RING_XY
+    seed: int = 0
+    geometry: PegRingGeometry = PegRingGeometry()
+
+    def build(self) -> PegRingRobot:
+        return PegRingRobot(self.start_xy, self.ring_xy, seed=self.seed, geometry=self.geometry)
+
+    def scorer(self, robot: PegRingRobot) -> PegInRing:
+        return PegInRing(robot, self.ring_xy, self.geometry)
+
+    def disturb(self, robot: PegRingRobot, disturbances) -> None:
+        if disturbances:
+            raise ValueError("the peg-in-ring cell injects no disturbances")
+
+
+class PegInRing:
+    """Scores a peg-in-ring episode from GROUND TRUTH, the true ring centre, which the tree never sees."""
+
+    def __init__(self, robot: PegRingRobot, ring_xy, geometry: PegRingGeometry) -> None:
+        self.robot, self.geometry = robot, geometry
+        self.ring_xy = np.asarray(ring_xy, dtype=float)
+
     def peg_offset(self) -> np.ndarray:
-        """True (x, y) offset [m] of the peg axis from the ring centre (ground truth, for scoring)."""
-        return self.tcp_pose().position[:2] - self.true_ring_xy
+        """True (x, y) offset [m] of the peg axis from the ring centre."""
+        return self.robot.tcp_pose().position[:2] - self.ring_xy
 
     def peg_inserted(self) -> bool:
-        """Ground truth: the tip is at least ``inserted_depth`` below the ring top, inside the hole."""
+        """The tip is at least ``inserted_depth`` below the ring top, inside the hole."""
         inside = np.linalg.norm(self.peg_offset()) < self.geometry.ring.inner_radius - self.geometry.peg.radius + 1e-4
-        return bool(inside and self.tcp_pose().position[2] < self.geometry.inserted_z + 1e-4)
+        return bool(inside and self.robot.tcp_pose().position[2] < self.geometry.inserted_z + 1e-4)

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from skilldsl.assembly.cell import RING_XY, PegRingRobot
+from skilldsl.assembly.cell import RING_XY, PegRingCell
 from skilldsl.assembly.motions import MotionFailed, insert, move, move_to_height
 from skilldsl.shipped import TASKS
 
@@ -155,7 +155,9 @@ def spiral_points(pitch: float = 0.0010, step: float = 0.0009, radius: float = 0
 
 def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attempts: int) -> TrialResult:
     start = np.asarray(RING_XY) + offset
-    robot = PegRingRobot(start, seed=seed * 100_003 + i)
+    cell = PegRingCell(start, seed=seed * 100_003 + i)
+    robot = cell.build()
+    score = cell.scorer(robot)
     wall = time.perf_counter()
     points, success = [], False
     try:
@@ -167,9 +169,9 @@ def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attemp
                 move(robot, target, 0.8)
                 move_to_height(robot, params["approach_z"], 0.6)
             result = insert(robot, params["insert_depth"], params["insert_time"], params["h1"])
-            points.append(robot.peg_offset().tolist())
+            points.append(score.peg_offset().tolist())
             if result.tcp.position[2] < params["inserted_z"]:
-                success = robot.peg_inserted()
+                success = score.peg_inserted()
                 break
     except MotionFailed:
         success = False

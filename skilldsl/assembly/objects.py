@@ -1,8 +1,9 @@
 """The peg and the ring of the peg-in-ring assembly (experiment B of the skill-transfer paper).
 
-The ring stands on the table (z = 0) at its centre ``xy``: an annulus of inner radius :attr:`RingShape.inner_radius`
-(20 mm: a 40 mm hole), made of ``segments`` static wall slabs whose inner faces are tangent to that circle
-(three compound bodies, PyBullet's compound shapes hold at most 16 children). Its top edge is sharp.
+Both are built from the simulator's primitives (:class:`skilldsl.sim.world.World`). The ring stands on the table (z
+= 0) at its centre ``xy``: an annulus of inner radius :attr:`RingShape.inner_radius` (20 mm: a 40 mm hole), made of
+``segments`` static wall slabs whose inner faces are tangent to that circle (three compound bodies, PyBullet's
+compound shapes hold at most 16 children). Its top edge is sharp.
 
 The peg is a convex cylinder of radius :attr:`PegShape.radius` (19 mm: 1 mm radial clearance) with a 45 deg
 chamfer of :attr:`PegShape.chamfer` at its tip, rigidly mounted on the gripper base (the body behind the wrist
@@ -18,7 +19,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
 
 from skilldsl.geometry import Pose
 
@@ -56,8 +56,8 @@ class PegShape:
         return self.top_in_tcp + self.length
 
 
-def make_ring(client: int, xy, shape: RingShape = RingShape()) -> list[int]:
-    """Create a static ring centred at ``xy`` [m] on the table; returns its bodies."""
+def make_ring(world, xy, shape: RingShape = RingShape()) -> list[int]:
+    """Create a static ring centred at ``xy`` [m] on the table of ``world``; returns its bodies."""
     if shape.segments % _MAX_CHILDREN:
         raise ValueError(f"ring segments must be a multiple of {_MAX_CHILDREN}, got {shape.segments}")
     r_mid = (shape.inner_radius + shape.outer_radius) / 2
@@ -70,14 +70,9 @@ def make_ring(client: int, xy, shape: RingShape = RingShape()) -> list[int]:
         positions = [(r_mid * np.cos(a), r_mid * np.sin(a), shape.height / 2) for a in angles]
         orientations = [(0.0, 0.0, np.sin(a / 2), np.cos(a / 2)) for a in angles]
         half = [(half_radial, half_tangential, shape.height / 2)] * _MAX_CHILDREN
-        kinds = [p.GEOM_BOX] * _MAX_CHILDREN
-        collision = p.createCollisionShapeArray(kinds, halfExtents=half, collisionFramePositions=positions,
-                                                collisionFrameOrientations=orientations, physicsClientId=client)
-        visual = p.createVisualShapeArray(kinds, halfExtents=half, visualFramePositions=positions,
-                                          visualFrameOrientations=orientations, physicsClientId=client)
-        body = p.createMultiBody(0.0, collision, visual, [float(xy[0]), float(xy[1]), 0.0], physicsClientId=client)
-        p.changeVisualShape(body, -1, rgbaColor=(0.75, 0.6, 0.2, 1.0), physicsClientId=client)
-        p.changeDynamics(body, -1, lateralFriction=shape.friction, collisionMargin=0.0, physicsClientId=client)
+        body = world.add_body(world.box_array_shape(half, positions, orientations), [float(xy[0]), float(xy[1]), 0.0])
+        world.paint(body, (0.75, 0.6, 0.2, 1.0))
+        world.set_dynamics(body, lateralFriction=shape.friction, collisionMargin=0.0)
         bodies.append(body)
     return bodies
 
@@ -91,24 +86,13 @@ def peg_vertices(shape: PegShape) -> list[tuple[float, float, float]]:
     return [(r * np.cos(a), r * np.sin(a), z) for z, r in rings for a in angles]
 
 
-def mount_peg(client: int, arm_body: int, flange_link: int, tcp: Pose, shape: PegShape = PegShape()) -> int:
+def mount_peg(world, arm_body: int, flange_link: int, tcp: Pose, shape: PegShape = PegShape()) -> int:
     """Create the peg aligned with the tool axis at the current ``tcp`` pose and weld it to ``flange_link``
     (rigid fixed constraint); it does not collide with the arm. Returns its body."""
-    collision = p.createCollisionShape(p.GEOM_MESH, vertices=peg_vertices(shape), physicsClientId=client)
-    visual = p.createVisualShape(p.GEOM_CYLINDER, radius=shape.radius, length=shape.length,  # display only
-                                 visualFramePosition=[0.0, 0.0, shape.length / 2], rgbaColor=(0.7, 0.7, 0.75, 1.0),
-                                 physicsClientId=client)
+    hull = world.hull_shape(peg_vertices(shape), shape.radius, shape.length, (0.7, 0.7, 0.75, 1.0))  # drawn round
     top = tcp * Pose([0.0, 0.0, shape.top_in_tcp])
-    body = p.createMultiBody(shape.mass, collision, visual, top.position.tolist(), top.quaternion.tolist(),
-                             physicsClientId=client)
-    p.changeDynamics(body, -1, lateralFriction=shape.friction, collisionMargin=0.0, physicsClientId=client)
-    for link in range(-1, p.getNumJoints(arm_body, physicsClientId=client)):
-        p.setCollisionFilterPair(arm_body, body, link, -1, 0, physicsClientId=client)
-    state = p.getLinkState(arm_body, flange_link, computeForwardKinematics=True, physicsClientId=client)
-    relative = Pose(state[0], state[1]).inverse() * top     # constraint frames are relative to the link's COM
-    constraint = p.createConstraint(arm_body, flange_link, body, -1, p.JOINT_FIXED, [0, 0, 0],
-                                    parentFramePosition=relative.position.tolist(), childFramePosition=[0, 0, 0],
-                                    parentFrameOrientation=relative.quaternion.tolist(),
-                                    physicsClientId=client)
-    p.changeConstraint(constraint, maxForce=1e5, erp=1.0, physicsClientId=client)
+    body = world.add_body(hull, top.position.tolist(), top.quaternion.tolist(), shape.mass)
+    world.set_dynamics(body, lateralFriction=shape.friction, collisionMargin=0.0)
+    world.ignore_collisions(arm_body, body)
+    world.weld(arm_body, flange_link, body, top, 1e5, erp=1.0)
     return body

@@ -1,22 +1,20 @@
 """One run of the peg-in-ring tree in a fresh cell: a trial of the experiment, or ``skilldsl run
 tasks/peg_ring.task``.
 
-:func:`run_tree_trial` builds a :class:`~skilldsl.assembly.cell.PegRingRobot` with the peg above the task's
-``estimate`` (the ring at :data:`~skilldsl.assembly.cell.RING_XY`), runs the compiled tree with a BLS policy
-store, and scores the end from ground truth (scoring only): the peg in the ring, and every insertion point
-relative to the true centre. A recorder (:class:`~skilldsl.replay.RunRecorder`) films a second cell built
-the same way; it does not change the run.
-"""
+:func:`run_tree_trial` builds the robot of a :class:`~skilldsl.assembly.cell.PegRingCell` with the peg above the
+task's ``estimate`` (the ring at :data:`~skilldsl.assembly.cell.RING_XY`), runs the compiled tree with a BLS policy
+store, and scores the end from ground truth with the cell's scorer (scoring only): the peg in the ring, and every
+insertion point relative to the true centre. A recorder (:class:`~skilldsl.replay.RunRecorder`) films a second cell
+built the same way; it does not change the run. """
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from skilldsl.assembly.cell import PegRingRobot
+from skilldsl.assembly.cell import PegRingCell
 from skilldsl.errors import UserError
 
 
@@ -60,12 +58,14 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
     from skilldsl.runtime.loop import run
 
     estimate = np.asarray(estimate, dtype=float)[:2]
-    robot = PegRingRobot(estimate, seed=seed)
+    cell = PegRingCell(estimate, seed=seed)
+    robot = cell.build()
+    score = cell.scorer(robot)
     points: list[list[float]] = []
 
     def hear(outcome) -> None:
         if outcome.node.endswith("predict ring") and outcome.status == "SUCCESS":
-            points.append((robot.tcp_pose().position[:2] - robot.true_ring_xy).tolist())
+            points.append(score.peg_offset().tolist())
         if listener is not None:
             listener(outcome)
 
@@ -74,12 +74,12 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
         context.services["bls"] = store
         monitor = None
         if recorder is not None:
-            monitor = recorder.attach(robot, functools.partial(PegRingRobot, estimate, seed=seed))
+            monitor = recorder.attach(robot, cell.build)
             trace = recorder.trace_path
         result = run(compiled.tree, context, max_time=max_time, listener=hear, trace=trace, monitor=monitor,
                      metadata={"task": compiled.task.name, "seed": seed, "estimate": estimate.tolist()})
-        points.append(robot.peg_offset().tolist())
-        return TreeTrial(result, points, robot.peg_inserted(), robot.time)
+        points.append(score.peg_offset().tolist())
+        return TreeTrial(result, points, score.peg_inserted(), robot.time)
     finally:
         robot.close()
 

@@ -18,8 +18,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-import pybullet as p
 
+from skilldsl.sim.cell import move_object
 from skilldsl.sim.scene import SceneSpec
 
 KINDS = ("occlusion", "move")
@@ -80,16 +80,7 @@ class _Move:
         if self.done or robot.time < self.disturbance.at:
             return
         self.done = True
-        if robot.grasp.constraint is not None:
-            return
-        container = robot.scene.objects["container"]
-        shift = np.array([*self.disturbance.offset, 0.0])
-        client = robot.world.client
-        for body in [container.body, *container.particles]:
-            position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=client)
-            p.resetBasePositionAndOrientation(body, (np.asarray(position) + shift).tolist(), orientation,
-                                              physicsClientId=client)
-            p.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=client)
+        move_object(robot, "container", self.disturbance.offset)
 
 
 def random_disturbance(scene: SceneSpec, seed: int) -> Disturbance:

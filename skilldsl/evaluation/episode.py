@@ -1,9 +1,9 @@
 """One scored run of a task tree on the PyBullet cell: the building block of both campaigns.
 
-:func:`run_scored` builds the cell for a scene and seed, optionally moves the arm to a start pose, runs the
-task's tree (or a replacement tree built from the task's own skill calls) through the normal compiler and
-runtime -- goals from perception of rendered images -- while a :class:`~skilldsl.evaluation.judge.Judge`
-scores each skill run from ground truth, and returns a JSON-able dict.
+:func:`run_scored` builds the cell for a scene and seed (:class:`~skilldsl.evaluation.cell.PourCell`), optionally
+moves the arm to a start pose, runs the task's tree (or a replacement tree built from the task's own skill calls)
+through the normal compiler and runtime -- goals from perception of rendered images -- while a
+:class:`~skilldsl.evaluation.judge.Judge` scores each skill run from ground truth, and returns a JSON-able dict.
 
 Helpers here edit the task AST, never the files: :func:`with_encoders` swaps the encoder of each skill,
 :func:`direct_skill_calls` finds the skill calls of the task's tree (outside subtrees), and
@@ -18,7 +18,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from skilldsl.evaluation.disturbances import Disturbance
+from skilldsl.evaluation.cell import PourCell
 from skilldsl.evaluation.judge import Judge
 from skilldsl.geometry import Pose
 from skilldsl.lang import ast
@@ -134,19 +134,18 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
     from skilldsl.replay.recorder import recording
     from skilldsl.runtime.loop import run
     from skilldsl.runtime.trace import node_paths
-    from skilldsl.sim import PyBulletRobot
     from skilldsl.sim.scene import SceneSpec
 
     started = time.perf_counter()
     compiled = compile_task(task, params)
-    robot = PyBulletRobot(SceneSpec.from_dict(scene), seed=seed, arm=arm)
+    cell = PourCell(SceneSpec.from_dict(scene), seed, arm)
+    robot = cell.build()
     try:
         setup = move_to(robot, start, 2.0, 1.0) if start is not None else ""
         if setup:
             return _result("setup failed", f"could not reach the start pose: {setup}", None, robot, started)
-        judge = Judge(robot, compiled.params, task.marker_ids)
-        for disturbance in disturbances:
-            Disturbance.from_dict(disturbance).install(robot)
+        judge = cell.scorer(robot, compiled.params, task.marker_ids)
+        cell.disturb(robot, disturbances)
         paths = node_paths(compiled.root)
         by_path = {paths[node.id]: node for node in compiled.root.iterate()}
 

@@ -1,8 +1,8 @@
 """Ground-truth scoring of skill runs on the PyBullet cell, FOR EVALUATION ONLY.
 
-:class:`Judge` watches one episode from the outside: it reads the simulator's true object, tag and particle
-poses through :mod:`skilldsl.sim.scoring` and :func:`skilldsl.sim.markers.marker_pose_ground_truth`, which
-control code never does. It scores each skill run when the runtime reports that the leaf ended:
+:class:`Judge` watches one episode from the outside: it reads the simulator's true object, tag and particle poses
+through :mod:`skilldsl.sim.scoring` (the only reader of ground truth), which control code never imports. It scores
+each skill run when the runtime reports that the leaf ended:
 
 - PICK: the leaf succeeded, no arm collision while it ran, the container is between both fingers (or in
   the grasp weld) at its end, and -- once the arm has since risen 2 cm -- it was lifted off the table
@@ -29,7 +29,6 @@ import numpy as np
 from skilldsl.geometry import Pose
 from skilldsl.robot.base import MarkerObservation
 from skilldsl.sim import scoring
-from skilldsl.sim.markers import marker_pose_ground_truth
 
 #: TCP-to-true-goal tolerance of PLACE [m, deg] (the study's placement tolerance)
 PLACE_TOLERANCE = (scoring.PLACE_POSITION_TOL_M, scoring.PLACE_ANGLE_TOL_DEG)
@@ -69,21 +68,6 @@ class SkillRun:
         return asdict(self)
 
 
-class _TruthRobot:
-    """The robot as an expression sees it, except that markers are seen exactly where they truly are."""
-
-    def __init__(self, robot):
-        self._robot = robot
-
-    def observe_markers(self) -> dict[int, MarkerObservation]:
-        client = self._robot.world.client
-        return {marker_id: MarkerObservation(marker_id, marker_pose_ground_truth(client, handle), self._robot.time)
-                for marker_id, handle in self._robot.scene.markers.items()}
-
-    def __getattr__(self, name: str):
-        return getattr(self._robot, name)
-
-
 class PerceptionLog:
     """Wraps ``robot.observe_markers`` to compare every estimate with the truth at that instant."""
 
@@ -104,12 +88,11 @@ class PerceptionLog:
     def record(self, seen: dict[int, MarkerObservation]) -> None:
         self.calls += 1
         self.empty_calls += not seen
-        client = self.robot.world.client
         for marker_id, observation in seen.items():
-            handle = self.robot.scene.markers.get(marker_id)
-            if handle is None:
+            truth = scoring.true_marker_pose(self.robot, marker_id)
+            if truth is None:
                 continue   # a detection of a tag that is not in the scene: a false positive
-            distance, angle = observation.pose.distance_to(marker_pose_ground_truth(client, handle))
+            distance, angle = observation.pose.distance_to(truth)
             self.errors.append((int(marker_id), distance * 1000.0, angle))
 
     def summary(self) -> dict[str, Any]:
@@ -161,14 +144,13 @@ class Judge:
 
     # -- helpers ---------------------------------------------------------------------------------------
     def _grasped(self) -> bool:
-        body = self.robot.scene.objects[self.container].body
-        return all(scoring.fingers_touching(self.robot, self.container)) or self.robot.grasp.held_body == body
+        return scoring.grasped(self.robot, self.container)
 
     def true_goal(self, node) -> Pose | None:
         """``node``'s goal expression evaluated with every tag at its true pose (None if it cannot be)."""
         from skilldsl.nodes.context import RunContext
 
-        context = RunContext(_TruthRobot(self.robot), params=dict(self.params), marker_ids=dict(self.marker_ids))
+        context = RunContext(scoring.TruthRobot(self.robot), params=dict(self.params), marker_ids=dict(self.marker_ids))
         try:
             goal = node.goal(context.environment())
         except Exception:  # noqa: BLE001 - a goal that needs something the truth view lacks: no verdict

@@ -194,3 +194,21 @@ class WristCamera:
         if self.depth_noise_std_m > 0:
             depth = depth + self.depth_noise_std_m * self._rng.standard_normal(depth.shape)
         return rgb, depth
+
+
+class FixedCamera:
+    """A camera standing in the cell at ``eye`` [m] looking at ``target`` (world frame, z up): RGB images
+    (H, W, 3) of ``world`` with TinyRenderer, for videos of a run (not a sensor of the robot)."""
+
+    def __init__(self, world, size: tuple[int, int], eye, target, fov_deg: float = 45.0) -> None:
+        self.world = world
+        self.width, self.height = size
+        self._view = p.computeViewMatrix(list(eye), list(target), [0.0, 0.0, 1.0])
+        self._projection = p.computeProjectionMatrixFOV(fov_deg, self.width / self.height, 0.05, 6.0)
+
+    def render(self) -> np.ndarray:
+        _, _, rgba, _, _ = p.getCameraImage(
+            self.width, self.height, viewMatrix=self._view, projectionMatrix=self._projection,
+            renderer=p.ER_TINY_RENDERER, shadow=0, lightDirection=[0.4, -0.3, 1.0],
+            flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.world.client)
+        return np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]

@@ -1,8 +1,10 @@
 """Ground truth of the simulated cell, FOR SCORING ONLY.
 
-This module reads the simulator's true object poses and contacts to decide whether a skill did its job. The
-control side (skill leaves, goal expressions, the robot interface) must never import it: goals come from
-perception of rendered images. The success checks follow the issue:
+This module reads the simulator's true object, tag, part and particle poses and contacts to decide whether a
+skill did its job; scorers (:mod:`skilldsl.evaluation.judge`, the experiments' cells) and the virtual teacher read
+ground truth through it and nowhere else. The control side (skill leaves, goal expressions, the robot
+interface) must never import it (tests/architecture/test_truth.py): goals come from perception of rendered
+images. The success checks follow the issue:
 
 * PICK: the object is lifted (its bottom at least ``min_lift`` above the table) and sits between the fingers
   (both finger pads touch it);
@@ -21,6 +23,8 @@ import numpy as np
 import pybullet as p
 
 from skilldsl.geometry import Pose
+from skilldsl.robot.base import MarkerObservation
+from skilldsl.sim.markers import marker_pose_ground_truth
 from skilldsl.sim.objects import CONTAINER_SHAPES, BoxShape
 
 PLACE_POSITION_TOL_M = 0.015
@@ -48,12 +52,36 @@ def fingers_touching(robot, name: str) -> tuple[bool, bool]:
                  for link in arm.joints.finger_links)
 
 
+def grasped(robot, name: str) -> bool:
+    """Object ``name`` is between both fingers, or welded to the gripper by the grasp assist (which only
+    happens with both fingers on it)."""
+    return all(fingers_touching(robot, name)) or robot.grasp.held_body == robot.scene.objects[name].body
+
+
 def lifted_between_fingers(robot, name: str, min_lift: float = 0.02) -> bool:
-    """PICK success: ``name`` is off the table by ``min_lift`` [m] and both fingers touch it (or it is welded
-    to the gripper by the grasp assist, which only happens with both fingers on it)."""
-    obj = robot.scene.objects[name]
-    held = all(fingers_touching(robot, name)) or robot.grasp.held_body == obj.body
-    return bool(held and object_pose(robot, name).position[2] >= min_lift)
+    """PICK success: ``name`` is off the table by ``min_lift`` [m] and :func:`grasped`."""
+    return bool(grasped(robot, name) and object_pose(robot, name).position[2] >= min_lift)
+
+
+def true_marker_pose(robot, marker_id: int) -> Pose | None:
+    """True pose of tag ``marker_id`` (centre of its face) in the base frame; None if the scene has no such tag."""
+    handle = robot.scene.markers.get(marker_id)
+    return None if handle is None else marker_pose_ground_truth(robot.world.client, handle)
+
+
+class TruthRobot:
+    """``robot`` as an expression sees it, except that every tag is seen exactly where it truly is (to
+    evaluate a goal expression on the true scene)."""
+
+    def __init__(self, robot):
+        self._robot = robot
+
+    def observe_markers(self) -> dict[int, MarkerObservation]:
+        return {marker_id: MarkerObservation(marker_id, true_marker_pose(self._robot, marker_id), self._robot.time)
+                for marker_id in self._robot.scene.markers}
+
+    def __getattr__(self, name: str):
+        return getattr(self._robot, name)
 
 
 def placed(robot, name: str, target: Pose, position_tol: float = PLACE_POSITION_TOL_M,
@@ -77,6 +105,12 @@ def _inside_fraction(robot, points: np.ndarray, frame: Pose, half_xy: tuple[floa
     inside = ((np.abs(local[:, 0]) <= half_xy[0]) & (np.abs(local[:, 1]) <= half_xy[1])
               & (local[:, 2] >= z_range[0]) & (local[:, 2] <= z_range[1]))
     return float(np.mean(inside))
+
+
+def body_positions(robot, bodies) -> np.ndarray:
+    """True positions (N, 3) [m] of ``bodies`` (an experiment's parts)."""
+    client = robot.world.client
+    return np.array([p.getBasePositionAndOrientation(b, physicsClientId=client)[0] for b in bodies])
 
 
 def particle_positions(robot, container: str | None = None) -> np.ndarray:

@@ -22,6 +22,8 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
+from skilldsl.geometry import Pose
+
 #: Half extents [m] of the table top; its top face is the plane z = 0. It is 10 cm thick so that a particle
 #: falling at a few m/s cannot cross its mid-plane within one physics step (which would push it out below).
 TABLE_HALF_EXTENTS = (0.6, 0.75, 0.05)
@@ -45,6 +47,14 @@ class WorldConfig:
     table_friction: float = 0.8
     table_half_extents: tuple[float, float, float] = TABLE_HALF_EXTENTS
     table_center_xy: tuple[float, float] = TABLE_CENTER_XY
+
+
+@dataclass(frozen=True)
+class Shape:
+    """Collision and visual shapes of a body to be (-1: none)."""
+
+    collision: int
+    visual: int
 
 
 @contextlib.contextmanager
@@ -126,8 +136,92 @@ class World:
         with quiet_stderr():
             return p.loadURDF(path, position, quaternion, physicsClientId=self.client, **kwargs)
 
+    def set_solver_iterations(self, iterations: int) -> None:
+        """Constraint solver iterations per physics step (stiffer welds and contacts, slower steps)."""
+        p.setPhysicsEngineParameter(numSolverIterations=iterations, physicsClientId=self.client)
+
     def remove(self, body: int) -> None:
         p.removeBody(body, physicsClientId=self.client)
+
+    # -- parts: primitives that experiments build their objects from -----------------------------------------
+    def box_shape(self, half_extents, color, collision: bool = True) -> Shape:
+        """A box of ``half_extents`` [m] (no collision shape if ``collision`` is false: a painted patch)."""
+        c = self.client
+        solid = p.createCollisionShape(p.GEOM_BOX, halfExtents=half_extents, physicsClientId=c) if collision else -1
+        visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half_extents, rgbaColor=color, physicsClientId=c)
+        return Shape(solid, visual)
+
+    def box_array_shape(self, half_extents, positions, orientations) -> Shape:
+        """One compound shape of boxes (at most 16) at ``positions`` with ``orientations`` in the body frame."""
+        c, kinds = self.client, [p.GEOM_BOX] * len(half_extents)
+        solid = p.createCollisionShapeArray(kinds, halfExtents=half_extents, collisionFramePositions=positions,
+                                            collisionFrameOrientations=orientations, physicsClientId=c)
+        visual = p.createVisualShapeArray(kinds, halfExtents=half_extents, visualFramePositions=positions,
+                                          visualFrameOrientations=orientations, physicsClientId=c)
+        return Shape(solid, visual)
+
+    def hull_shape(self, vertices, radius: float, length: float, color) -> Shape:
+        """The convex hull of ``vertices`` [m], drawn as a cylinder of ``radius`` and ``length`` along z."""
+        c = self.client
+        solid = p.createCollisionShape(p.GEOM_MESH, vertices=vertices, physicsClientId=c)
+        visual = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=length,
+                                     visualFramePosition=[0.0, 0.0, length / 2], rgbaColor=color, physicsClientId=c)
+        return Shape(solid, visual)
+
+    def add_body(self, shape: Shape, position, orientation=None, mass: float = 0.0) -> int:
+        """A rigid body of ``shape`` at ``position`` (and ``orientation``, xyzw); ``mass`` 0 fixes it."""
+        pose = [list(position)] + ([list(orientation)] if orientation is not None else [])
+        return p.createMultiBody(mass, shape.collision, shape.visual, *pose, physicsClientId=self.client)
+
+    def set_dynamics(self, body: int, **settings) -> None:
+        """Contact and friction settings of a body's base (PyBullet's ``changeDynamics`` keywords)."""
+        p.changeDynamics(body, -1, physicsClientId=self.client, **settings)
+
+    def paint(self, body: int, color) -> None:
+        p.changeVisualShape(body, -1, rgbaColor=color, physicsClientId=self.client)
+
+    def ignore_collisions(self, body: int, other: int) -> None:
+        """No contacts between any link of ``body`` and the base of ``other``."""
+        for link in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
+            p.setCollisionFilterPair(body, other, link, -1, 0, physicsClientId=self.client)
+
+    def weld(self, body: int, link: int, child: int, child_pose, max_force: float, erp: float | None = None,
+             ) -> int:
+        """Fix ``child`` (now at ``child_pose``, a :class:`~skilldsl.geometry.Pose`) rigidly to ``link`` of
+        ``body``; returns the constraint."""
+        c = self.client
+        state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=c)
+        relative = Pose(state[0], state[1]).inverse() * child_pose   # constraint frames are relative to the COM
+        constraint = p.createConstraint(body, link, child, -1, p.JOINT_FIXED, [0, 0, 0],
+                                        parentFramePosition=relative.position.tolist(), childFramePosition=[0, 0, 0],
+                                        parentFrameOrientation=relative.quaternion.tolist(),
+                                        childFrameOrientation=[0, 0, 0, 1], physicsClientId=c)
+        p.changeConstraint(constraint, maxForce=max_force, **({} if erp is None else {"erp": erp}),
+                           physicsClientId=c)
+        return constraint
+
+    # -- interventions: what a person in the cell does -----------------------------------------------------------
+    def shift(self, bodies, offset) -> None:
+        """Put ``bodies`` ``offset`` (3,) [m] away, at rest, orientation unchanged."""
+        for body in bodies:
+            position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+            p.resetBasePositionAndOrientation(body, (np.asarray(position) + offset).tolist(), orientation,
+                                              physicsClientId=self.client)
+            p.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=self.client)
+
+    def copy_state_from(self, source: World) -> None:
+        """Every body's base pose and joint angles from ``source`` (bodies matched by id), read with queries
+        that compute nothing there."""
+        bodies = min(p.getNumBodies(physicsClientId=source.client), p.getNumBodies(physicsClientId=self.client))
+        for index in range(bodies):
+            body = p.getBodyUniqueId(index, physicsClientId=source.client)
+            position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=source.client)
+            p.resetBasePositionAndOrientation(body, position, orientation, physicsClientId=self.client)
+            joints = p.getNumJoints(body, physicsClientId=source.client)
+            if joints:
+                states = p.getJointStates(body, list(range(joints)), physicsClientId=source.client)
+                for joint, state in enumerate(states):
+                    p.resetJointState(body, joint, state[0], physicsClientId=self.client)
 
     # -- queries ------------------------------------------------------------------------------------------------
     def base_pose(self, body: int) -> tuple[np.ndarray, np.ndarray]:

@@ -1,10 +1,11 @@
 """The wiping cell: the simulated xArm6 with the wiper, small cubes scattered on the table, a target zone.
 
-:func:`make_cell` builds a :class:`~skilldsl.sim.PyBulletRobot` (empty table), welds the wiper to it, paints
-the target zone of a :class:`~skilldsl.wiping.plan.WipePlan` on the table (a flat visual patch, no
+:func:`make_cell` builds a :class:`~skilldsl.sim.PyBulletRobot` (empty table), welds the wiper to it, paints the
+target zone of a :class:`~skilldsl.wiping.plan.WipePlan` on the table (a flat visual patch, no
 collision) and scatters ``parts`` cubes over the rows' band, at least ``min_gap`` apart, deterministically
 from ``seed``. The cubes are bright red so that perception (:mod:`skilldsl.wiping.perception`) can find
-them in the wrist camera's images.
+them in the wrist camera's images. :class:`WipingCell` is the episode's :class:`~skilldsl.sim.cell.Cell`: it
+builds that robot, its scorer (:class:`PartsInZone`, ground truth) and its pushes.
 """
 
 from __future__ import annotations
@@ -12,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet as p
 
+from skilldsl.wiping.disturbance import DisturbanceInjector
 from skilldsl.wiping.plan import WipePlan
 from skilldsl.wiping.tool import Wiper, WiperSpec
 
@@ -56,26 +57,22 @@ def scatter(plan: WipePlan, parts: int, rng: np.random.Generator, min_gap: float
     return np.array(points)
 
 
-def _zone_patch(client: int, plan: WipePlan, depth: float = 0.12) -> int:
+def _zone_patch(world, plan: WipePlan, depth: float = 0.12) -> int:
     first, last = plan.row_points(0)[1], plan.row_points(plan.rows - 1)[1]
     width = (plan.rows - 1) * plan.spacing + 0.16
     centre = (first + last) / 2 + (plan.zone_margin + depth / 2) * plan.direction
-    visual = p.createVisualShape(p.GEOM_BOX, halfExtents=[depth / 2, width / 2, 0.0005], rgbaColor=ZONE_COLOR,
-                                 physicsClientId=client)
-    return p.createMultiBody(0.0, -1, visual, (centre + [0, 0, 0.0005]).tolist(), plan.orientation.tolist(),
-                             physicsClientId=client)
+    patch = world.box_shape([depth / 2, width / 2, 0.0005], ZONE_COLOR, collision=False)
+    return world.add_body(patch, (centre + [0, 0, 0.0005]).tolist(), plan.orientation.tolist())
 
 
-def add_cubes(client: int, positions: np.ndarray, yaw: np.ndarray) -> list[int]:
-    """Cubes of :data:`CUBE_SIZE` resting on the table at ``positions`` (N, 2) with yaws [rad]."""
-    half = [CUBE_SIZE / 2] * 3
-    shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
-    visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=CUBE_COLOR, physicsClientId=client)
+def add_cubes(world, positions: np.ndarray, yaw: np.ndarray) -> list[int]:
+    """Cubes of :data:`CUBE_SIZE` resting on the table of ``world`` at ``positions`` (N, 2) with yaws [rad]."""
+    shape = world.box_shape([CUBE_SIZE / 2] * 3, CUBE_COLOR)
     bodies = []
     for (x, y), a in zip(positions, yaw, strict=True):
-        body = p.createMultiBody(CUBE_MASS, shape, visual, [float(x), float(y), CUBE_SIZE / 2],
-                                 [0.0, 0.0, float(np.sin(a / 2)), float(np.cos(a / 2))], physicsClientId=client)
-        p.changeDynamics(body, -1, lateralFriction=0.4, spinningFriction=0.001, physicsClientId=client)
+        body = world.add_body(shape, [float(x), float(y), CUBE_SIZE / 2],
+                              [0.0, 0.0, float(np.sin(a / 2)), float(np.cos(a / 2))], CUBE_MASS)
+        world.set_dynamics(body, lateralFriction=0.4, spinningFriction=0.001)
         bodies.append(body)
     return bodies
 
@@ -88,15 +85,46 @@ def make_cell(plan: WipePlan, parts: int = 12, seed: int = 0, wiper: WiperSpec |
     robot = PyBulletRobot(seed=seed, config=robot_config, q0=START_Q)
     tool = Wiper(robot, wiper)
     rng = np.random.default_rng([seed, 61])
-    client = robot.world.client
-    _zone_patch(client, plan)
+    _zone_patch(robot.world, plan)
     positions = scatter(plan, parts, rng) if parts else np.zeros((0, 2))
-    cubes = add_cubes(client, positions, rng.uniform(-np.pi, np.pi, len(positions)))
+    cubes = add_cubes(robot.world, positions, rng.uniform(-np.pi, np.pi, len(positions)))
     robot.advance(0.2)
     return WipeCell(robot, tool, plan, cubes)
 
 
-def part_positions(cell: WipeCell) -> np.ndarray:
-    """True cube positions (N, 3) [m]: GROUND TRUTH, for scoring only (control uses perception)."""
-    client = cell.robot.world.client
-    return np.array([p.getBasePositionAndOrientation(b, physicsClientId=client)[0] for b in cell.cubes])
+class WipingCell:
+    """The :class:`~skilldsl.sim.cell.Cell` of a wiping episode: ``plan``, ``parts`` cubes, ``seed``. It
+    remembers the wiper and parts of each robot it built."""
+
+    def __init__(self, plan: WipePlan, parts: int = 12, seed: int = 0) -> None:
+        self.plan, self.parts, self.seed = plan, parts, seed
+        self._built: dict[int, WipeCell] = {}
+
+    def build(self):
+        cell = make_cell(self.plan, self.parts, self.seed)
+        self._built[id(cell.robot)] = cell
+        return cell.robot
+
+    def scorer(self, robot) -> PartsInZone:
+        return PartsInZone(robot, self._built[id(robot)].cubes, self.plan)
+
+    def disturb(self, robot, disturbances) -> DisturbanceInjector:
+        """Pushes on the wiper (:class:`~skilldsl.wiping.disturbance.Disturbance`), timed from now."""
+        return DisturbanceInjector(robot, self._built[id(robot)].wiper.body, list(disturbances)).attach()
+
+
+class PartsInZone:
+    """Scores a wiping episode from GROUND TRUTH (:mod:`skilldsl.sim.scoring`): how many of the ``parts``
+    (bodies) lie in the target zone of ``plan``. Control code uses perception instead."""
+
+    def __init__(self, robot, parts: list[int], plan: WipePlan) -> None:
+        self.robot, self.parts, self.plan = robot, parts, plan
+
+    def positions(self) -> np.ndarray:
+        """True part positions (N, 3) [m]."""
+        from skilldsl.sim import scoring
+
+        return scoring.body_positions(self.robot, self.parts)
+
+    def count(self) -> int:
+        return int(np.count_nonzero(self.plan.in_zone(self.positions()))) if self.parts else 0

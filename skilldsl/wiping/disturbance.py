@@ -99,11 +99,12 @@ class DisturbanceInjector:
     """
 
     def __init__(self, robot, body: int, disturbances: list[Disturbance] | tuple = ()) -> None:
+        from skilldsl.sim.cell import Pull
+
         self.robot, self.body = robot, body
-        self.client = robot.world.client
+        self.pull = Pull(robot.world, body, _REACH)
         self.disturbances = sorted(disturbances, key=lambda d: d.at)
         self._active: Disturbance | None = None
-        self._constraint: int | None = None
         self.log: list[tuple[float, float]] = []
         self.time_origin = 0.0
 
@@ -116,30 +117,9 @@ class DisturbanceInjector:
         now = robot.time - self.time_origin
         current = next((d for d in self.disturbances if d.active(now)), None)
         if current is not self._active:
-            self._release()
+            self.pull.release()
             self._active = current
             if current is not None:
                 self.log.append((now, current.end))
         if current is not None:
-            self._pull(current)
-
-    def _pull(self, disturbance: Disturbance) -> None:
-        import pybullet as p
-
-        force = np.asarray(disturbance.force, dtype=float)
-        size = float(np.linalg.norm(force))
-        if size == 0:
-            return
-        position, _ = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
-        target = (np.asarray(position) + force / size * _REACH).tolist()
-        if self._constraint is None:
-            self._constraint = p.createConstraint(self.body, -1, -1, -1, p.JOINT_POINT2POINT, [0, 0, 0],
-                                                  [0, 0, 0], target, physicsClientId=self.client)
-        p.changeConstraint(self._constraint, jointChildPivot=target, maxForce=size, physicsClientId=self.client)
-
-    def _release(self) -> None:
-        import pybullet as p
-
-        if self._constraint is not None:
-            p.removeConstraint(self._constraint, physicsClientId=self.client)
-            self._constraint = None
+            self.pull.apply(current.force)

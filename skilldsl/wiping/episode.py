@@ -1,8 +1,8 @@
 """One wiping episode in the simulated cell: build the cell, run tasks/wipe_table, score it.
 
-:func:`run_episode` compiles the task with the episode's parameters, runs it on a fresh
-:class:`~skilldsl.wiping.cell.WipeCell` with the given disturbances, records the TCP path (every control
-step) and scores the result from ground truth (:func:`~skilldsl.wiping.cell.part_positions`, scoring only):
+:func:`run_episode` compiles the task with the episode's parameters, runs it on a fresh robot of a
+:class:`~skilldsl.wiping.cell.WipingCell` with the given disturbances, records the TCP path (every control
+step) and scores the result from ground truth (:class:`~skilldsl.wiping.cell.PartsInZone`, scoring only):
 parts in the target zone, contact-force errors while wiping, recoveries (returns to the track after leaving
 it), and which skill was running when (for the path figure).
 """
@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from skilldsl.shipped import TASKS
-from skilldsl.wiping.cell import make_cell, part_positions
-from skilldsl.wiping.disturbance import Disturbance, DisturbanceInjector
+from skilldsl.wiping.cell import WipingCell
+from skilldsl.wiping.disturbance import Disturbance
 from skilldsl.wiping.plan import WipePlan
 from skilldsl.wiping.state import SERVICE, WipeState
 from skilldsl.wiping.tool import tcp_to_pad
@@ -125,10 +125,10 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     compiled = compile_task(load_task(task_path), params or {})
     plan = plan_from_params(compiled.params)
     setpoint = float(compiled.params.get("force", 10.0))
-    cell = make_cell(plan, parts, seed)
+    cell = WipingCell(plan, parts, seed)
+    robot = cell.build()
     try:
-        robot = cell.robot
-        injector = DisturbanceInjector(robot, cell.wiper.body, list(disturbances)).attach()
+        injector = cell.disturb(robot, disturbances)
         path = PathRecorder(robot.time)       # run-relative times, like the run's outcomes
         robot.add_step_callback(path)
         context = compiled.context(robot)
@@ -136,15 +136,15 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
         context.services[SERVICE] = state
         monitor = None
         if recorder is not None:
-            monitor = recorder.attach(robot, mirror=lambda: make_cell(plan, parts, seed).robot)
+            monitor = recorder.attach(robot, mirror=cell.build)
             trace = recorder.trace_path
         result = run(compiled.tree, context, max_time=max_time, trace=trace, monitor=monitor, listener=listener,
                      metadata={"task": compiled.task.name, "episode": name, "seed": seed,
                                "disturbances": [d.to_dict() for d in disturbances]})
-        in_zone = int(np.count_nonzero(plan.in_zone(part_positions(cell)))) if cell.cubes else 0
+        in_zone = cell.scorer(robot).count()
         return _score(name, parts, setpoint, result, state, injector, path, in_zone)
     finally:
-        cell.robot.close()
+        robot.close()
 
 
 def _score(name: str, parts: int, setpoint: float, result, state: WipeState, injector, recorder,

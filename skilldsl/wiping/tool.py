@@ -51,32 +51,13 @@ class Wiper:
     """A wiper bar of ``spec`` welded to ``robot``'s gripper base (a :class:`~skilldsl.sim.PyBulletRobot`)."""
 
     def __init__(self, robot, spec: WiperSpec | None = None) -> None:
-        import pybullet as p
-
-        self.spec = spec or WiperSpec()
-        self.client = robot.world.client
-        s = self.spec
-        half = (s.thickness / 2, s.length / 2, s.height / 2)
-        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
-        visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=s.color, physicsClientId=self.client)
+        self.spec = s = spec or WiperSpec()
+        world = robot.world
         # bar centre in the TCP frame: half its height above the pad face
-        centre_in_tcp = Pose([0.0, 0.0, PAD_OFFSET - s.height / 2])
-        tcp = robot.tcp_pose()
-        start = tcp * centre_in_tcp
-        self.body = p.createMultiBody(s.mass, shape, visual, start.position.tolist(), start.quaternion.tolist(),
-                                      physicsClientId=self.client)
-        p.changeDynamics(self.body, -1, contactStiffness=s.stiffness, contactDamping=s.damping,
-                         lateralFriction=s.friction, physicsClientId=self.client)
-        arm = robot.arm
-        for link in range(-1, p.getNumJoints(arm.body, physicsClientId=self.client)):
-            p.setCollisionFilterPair(arm.body, self.body, link, -1, 0, physicsClientId=self.client)
-        link = arm.joints.flange_link
-        state = p.getLinkState(arm.body, link, computeForwardKinematics=True, physicsClientId=self.client)
-        link_com = Pose(state[0], state[1])   # constraint frames are relative to the link's centre of mass
-        relative = link_com.inverse() * start
-        self.constraint = p.createConstraint(
-            arm.body, link, self.body, -1, p.JOINT_FIXED, [0, 0, 0],
-            parentFramePosition=relative.position.tolist(), childFramePosition=[0, 0, 0],
-            parentFrameOrientation=relative.quaternion.tolist(), childFrameOrientation=[0, 0, 0, 1],
-            physicsClientId=self.client)
-        p.changeConstraint(self.constraint, maxForce=2000.0, physicsClientId=self.client)
+        start = robot.tcp_pose() * Pose([0.0, 0.0, PAD_OFFSET - s.height / 2])
+        shape = world.box_shape((s.thickness / 2, s.length / 2, s.height / 2), s.color)
+        self.body = world.add_body(shape, start.position.tolist(), start.quaternion.tolist(), s.mass)
+        world.set_dynamics(self.body, contactStiffness=s.stiffness, contactDamping=s.damping,
+                           lateralFriction=s.friction)
+        world.ignore_collisions(robot.arm.body, self.body)
+        self.constraint = world.weld(robot.arm.body, robot.arm.joints.flange_link, self.body, start, 2000.0)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import skilldsl
-from skilldsl.assembly.cell import RING_XY, PegRingGeometry, PegRingRobot
+from skilldsl.assembly.cell import RING_XY, PegRingCell, PegRingGeometry
 from skilldsl.assembly.motions import insert
 from skilldsl.compiler.tree import compile_task
 
@@ -19,11 +19,12 @@ def params():
 
 
 def _insert_from(offset_xy, params, seed=0):
-    robot = PegRingRobot(np.asarray(RING_XY) + np.asarray(offset_xy), seed=seed)
+    cell = PegRingCell(np.asarray(RING_XY) + np.asarray(offset_xy), seed=seed)
+    robot = cell.build()
     try:
         rest = robot.wrench()
         result = insert(robot, params["insert_depth"], params["insert_time"], params["h1"])
-        return rest, result, robot.peg_inserted()
+        return rest, result, cell.scorer(robot).peg_inserted()
     finally:
         robot.close()
 

@@ -119,18 +119,18 @@ def test_goal_expressions_are_the_teachers_frames():
     """The goals of pour_drink's three skill calls on the true tag poses are the poses the teacher used."""
     from skilldsl.api import compile as compile_task
     from skilldsl.api import load_task
-    from skilldsl.evaluation.judge import _TruthRobot
     from skilldsl.nodes import SkillAction
     from skilldsl.nodes.context import RunContext
     from skilldsl.sim import PyBulletRobot, scoring
     from skilldsl.sim.scene import random_scene
+    from skilldsl.sim.scoring import TruthRobot
     from skilldsl.teaching.scenarios import GRASP_IN_CONTAINER, align_pose, pour_pose
 
     task = load_task(TASK)
     compiled = compile_task(task)
     leaves = {n.binding.name: n for n in compiled.root.iterate() if isinstance(n, SkillAction)}
     with PyBulletRobot(random_scene(3, particles=0), seed=0) as robot:
-        context = RunContext(_TruthRobot(robot), params=dict(compiled.params), marker_ids=dict(task.marker_ids))
+        context = RunContext(TruthRobot(robot), params=dict(compiled.params), marker_ids=dict(task.marker_ids))
         container, box = scoring.object_pose(robot, "container"), scoring.object_pose(robot, "drop_box")
         expected = {"pick": container * GRASP_IN_CONTAINER, "place": align_pose(box), "pour": pour_pose(box)}
         for skill, pose in expected.items():

@@ -7,7 +7,7 @@ pytest.importorskip("pybullet")
 
 from skilldsl.nodes.primitives import min_jerk_line  # noqa: E402
 from skilldsl.robot.base import MotionStatus  # noqa: E402
-from skilldsl.wiping.cell import make_cell, part_positions  # noqa: E402
+from skilldsl.wiping.cell import PartsInZone, make_cell  # noqa: E402
 from skilldsl.wiping.perception import detect_parts, part_mask  # noqa: E402
 from skilldsl.wiping.plan import WipePlan  # noqa: E402
 
@@ -26,7 +26,7 @@ def test_every_part_is_seen_from_the_lookout_within_5_mm():
         while robot.motion().status is MotionStatus.RUNNING:
             robot.advance(0.02)
         seen = detect_parts(robot.camera_frame())
-        truth = part_positions(cell)
+        truth = PartsInZone(cell.robot, cell.cubes, plan).positions()
         assert len(seen) == len(truth) == 10
         gaps = [np.min(np.linalg.norm(truth[:, :2] - s[:2], axis=1)) for s in seen]
         assert max(gaps) < 0.005
