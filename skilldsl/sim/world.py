@@ -188,10 +188,13 @@ class World:
     def weld(self, body: int, link: int, child: int, child_pose, max_force: float, erp: float | None = None,
              ) -> int:
         """Fix ``child`` (now at ``child_pose``, a :class:`~skilldsl.geometry.Pose`) rigidly to ``link`` of
-        ``body``; returns the constraint."""
+        ``body`` (-1: its base); returns the constraint."""
         c = self.client
-        state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=c)
-        relative = Pose(state[0], state[1]).inverse() * child_pose   # constraint frames are relative to the COM
+        if link < 0:
+            parent = Pose(*self.base_pose(body))
+        else:
+            parent = Pose(*p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=c)[:2])
+        relative = parent.inverse() * child_pose   # constraint frames are relative to the centre of mass
         constraint = p.createConstraint(body, link, child, -1, p.JOINT_FIXED, [0, 0, 0],
                                         parentFramePosition=relative.position.tolist(), childFramePosition=[0, 0, 0],
                                         parentFrameOrientation=relative.quaternion.tolist(),

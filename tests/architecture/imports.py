@@ -139,6 +139,54 @@ def importers_of(library: str, modules: dict[str, Path]) -> list[str]:
     return users
 
 
+#: the module through which ground truth (true poses, contacts, particles) is read, for scoring only
+TRUTH = "skilldsl.sim.scoring"
+#: the control side: what decides what the robot does, from its own sensors (perception, the F/T sensor)
+CONTROL = ("skilldsl.nodes", "skilldsl.compiler", "skilldsl.runtime", "skilldsl.lang", "skilldsl.skills",
+           "skilldsl.encoders", "skilldsl.perception", "skilldsl.robot", "skilldsl.learning", "skilldsl.demos",
+           "skilldsl.wiping.actions", "skilldsl.wiping.force", "skilldsl.wiping.perception", "skilldsl.wiping.plan",
+           "skilldsl.wiping.state", "skilldsl.wiping.track", "skilldsl.wiping.wipe_row", "skilldsl.assembly.motions")
+#: attributes of the simulated robot that lead into the simulator's state: (attribute, the one before it)
+_SIM_STATE = {("client", "world"), ("objects", "scene"), ("particles", "scene"), ("held_body", "grasp"),
+              ("constraint", "grasp")}
+
+
+def reachable(edges: dict[str, set[str]], start: str) -> set[str]:
+    """Every module that importing ``start`` can run, directly or through others."""
+    seen, stack = set(), [start]
+    while stack:
+        for succ in edges[stack.pop()] - seen:
+            seen.add(succ)
+            stack.append(succ)
+    return seen
+
+
+def is_control(module: str) -> bool:
+    return any(module == c or module.startswith(c + ".") for c in CONTROL)
+
+
+def truth_importers(modules: dict[str, Path]) -> list[str]:
+    """Control modules from which the ground-truth module can be imported, at any depth."""
+    edges = graph(modules)
+    return [m for m in modules if is_control(m) and TRUTH in reachable(edges, m)]
+
+
+def truth_readers(modules: dict[str, Path]) -> list[str]:
+    """Modules outside the simulator package that read the simulator's state themselves (pybullet, true tag
+    poses, or the simulated robot's world, scene and grasp internals) instead of through :data:`TRUTH`."""
+    direct = set(importers_of("pybullet", modules))
+    for name, path in modules.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Attribute)
+                    and (node.attr, node.value.attr) in _SIM_STATE) or (
+                    isinstance(node, ast.Name | ast.alias | ast.Attribute)
+                    and "marker_pose_ground_truth" in (getattr(node, "id", None), getattr(node, "name", None),
+                                                       getattr(node, "attr", None))):
+                direct.add(name)
+                break
+    return sorted(m for m in direct if not m.startswith("skilldsl.sim"))
+
+
 if __name__ == "__main__":
     modules = module_files()
     print("modules:", len(modules))
@@ -152,3 +200,5 @@ if __name__ == "__main__":
         print(f"   {item.importer}:{item.line} takes {item.target}.{','.join(item.names)}")
     outside = [m for m in importers_of("pybullet", modules) if not m.startswith("skilldsl.sim")]
     print("pybullet outside skilldsl.sim:", len(outside), outside)
+    print("ground-truth readers outside skilldsl.sim:", len(truth_readers(modules)), truth_readers(modules))
+    print(f"control modules that can import {TRUTH}:", len(truth_importers(modules)), truth_importers(modules))
