@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skilldsl.assembly.objects import PegShape, RingShape, make_ring, mount_peg
+from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.sim.robot import PyBulletRobot, RobotConfig
 
@@ -115,8 +116,9 @@ class PegRingCell:
         return PegInRing(robot, self.ring_xy, self.geometry)
 
     def disturb(self, robot: PegRingRobot, disturbances) -> None:
+        """Refuses any: the experiment pushes nothing."""
         if disturbances:
-            raise ValueError("the peg-in-ring cell injects no disturbances")
+            raise UserError("--disturb: the peg-in-ring cell injects no disturbances")
 
 
 class PegInRing:

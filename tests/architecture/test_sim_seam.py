@@ -9,6 +9,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import pytest
+
 sys.path.insert(0, str(Path(__file__).parent))
 
 import imports  # noqa: E402
@@ -66,3 +68,14 @@ def test_every_cell_is_a_cell():
     cells = [PourCell(None, 3), PegRingCell((0.4, 0.0), seed=3), WipingCell(WipePlan((0.3, 0.0), (0.5, 0.0)), seed=3)]
     assert all(isinstance(cell, Cell) and cell.seed == 3 for cell in cells)
     assert not isinstance(object(), Cell)
+
+
+def test_the_peg_ring_cell_refuses_pushes():
+    from skilldsl.assembly.cell import PegRingCell
+    from skilldsl.errors import UserError
+    from skilldsl.wiping.disturbance import Disturbance
+
+    cell = PegRingCell((0.4, 0.0))
+    cell.disturb(None, [])
+    with pytest.raises(UserError, match="injects no disturbances"):
+        cell.disturb(None, [Disturbance(1.0, 1.0, (0.0, 30.0, 0.0))])
