@@ -1,4 +1,5 @@
-"""The physics client of the simulated cell: time step, gravity, the table, and loading helpers.
+"""The physics client of the simulated cell: time step, gravity, the table, and the primitives experiments
+build and act with (shapes, bodies, welds, collision filters, shifting bodies, mirroring another world).
 
 The robot base frame is the world frame: its origin is at the foot of the arm, on the table top (z = 0), x
 pointing away from the robot over the table. One :class:`World` owns one PyBullet client (DIRECT unless
@@ -185,8 +186,7 @@ class World:
         for link in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
             p.setCollisionFilterPair(body, other, link, -1, 0, physicsClientId=self.client)
 
-    def weld(self, body: int, link: int, child: int, child_pose, max_force: float, erp: float | None = None,
-             ) -> int:
+    def weld(self, body: int, link: int, child: int, child_pose, max_force: float, erp: float | None = None) -> int:
         """Fix ``child`` (now at ``child_pose``, a :class:`~skilldsl.geometry.Pose`) rigidly to ``link`` of
         ``body`` (-1: its base); returns the constraint."""
         c = self.client
