@@ -81,13 +81,31 @@ def golden_specs() -> list[tuple[str, dict]]:
     return chosen
 
 
+#: what stands for the checkout's folder in the stored file, so that it holds wherever the project lives
+ROOT_MARK = "{root}"
+
+
 def run_golden(campaign: str, spec: dict) -> dict:
-    """The facts of one golden episode (its outcome without the volatile keys)."""
+    """The facts of one golden episode (its outcome without the volatile keys); paths in ``spec`` and in the
+    facts are written with :data:`ROOT_MARK` for this checkout's folder."""
     from skilldsl.evaluation import campaigns, load_builtin_campaigns
 
     load_builtin_campaigns()
-    outcome = campaigns()[campaign].episode(spec)
-    return facts(json.loads(json.dumps(outcome, default=float)))
+    outcome = campaigns()[campaign].episode(_with_root(spec, str(ROOT)))
+    return facts(_with_root(json.loads(json.dumps(outcome, default=float)), ROOT_MARK))
+
+
+def _with_root(value: Any, root: str) -> Any:
+    """``value`` with every string's leading checkout folder (or :data:`ROOT_MARK`) replaced by ``root``."""
+    if isinstance(value, dict):
+        return {k: _with_root(v, root) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_with_root(v, root) for v in value]
+    if isinstance(value, str):
+        for prefix in (ROOT_MARK, str(ROOT)):
+            if value == prefix or value.startswith(prefix + "/"):
+                return root + value[len(prefix):]
+    return value
 
 
 def facts(value: Any) -> Any:
@@ -143,7 +161,7 @@ def main(argv: list[str] | None = None) -> int:
                             text=True).stdout.strip()
     episodes = []
     for campaign, spec in golden_specs():
-        spec = json.loads(json.dumps(spec, default=float))   # run exactly what the test will read back
+        spec = _with_root(json.loads(json.dumps(spec, default=float)), ROOT_MARK)   # what the test reads back
         started = time.perf_counter()
         episodes.append({"campaign": campaign, "spec": spec, "facts": run_golden(campaign, spec)})
         print(f"{label(campaign, spec)}: {time.perf_counter() - started:.1f} s", file=sys.stderr)
