@@ -19,27 +19,24 @@ from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS
 from skilldsl.runtime.loop import run
 from skilldsl.runtime.result import RunResult
 
-#: Task-specific simulated cells: a plugin module that a task imports (``import skilldsl.wiping``) may
-#: register a runner that builds its own world (tool, parts, zone) for ``skilldsl run``. The runner is called
-#: as ``runner(task_path, params=..., seed=..., trace=..., max_time=..., disturbances=[...], recorder=...,
-#: listener=...)`` (``listener(outcome)`` as for :func:`run_task`), the
-#: disturbances being the ``--disturb`` texts ("at=4,duration=1.5,force=30"), parsed by the runner, and the
-#: recorder a :class:`skilldsl.replay.RunRecorder` or None (``--record``: the runner attaches it to its robot
-#: with a ``mirror`` that builds a second copy of its cell, and writes the trace to its ``trace_path``); it
-#: returns an object with ``status`` (str), ``success`` (bool), ``reason`` and ``duration`` and ``summary()``.
-CELL_RUNNERS: dict[str, Any] = {}
-
-
-def register_cell(module: str, runner) -> None:
-    """Run tasks that import ``module`` in the cell ``runner`` builds (see :data:`CELL_RUNNERS`)."""
-    CELL_RUNNERS[module] = runner
-
 
 def cell_runner(task):
-    """The registered cell runner of the first module ``task`` imports that has one, or None."""
+    """The simulated cell of the first plugin ``task`` imports that brings one (:mod:`skilldsl.plugins`), or None.
+
+    ``skilldsl run`` runs such a task there instead of in the default cell. A runner is called as
+    ``runner(task_path, params=..., seed=..., trace=..., max_time=..., disturbances=[...], recorder=...,
+    listener=...)`` (``listener(outcome)`` as for :func:`run_task`), the disturbances being the ``--disturb``
+    texts ("at=4,duration=1.5,force=30"), parsed by the runner, and the recorder a
+    :class:`skilldsl.replay.RunRecorder` or None (``--record``: the runner attaches it to its robot with a
+    ``mirror`` that builds a second copy of its cell, and writes the trace to its ``trace_path``); it returns
+    an object with ``status`` (str), ``success`` (bool), ``reason`` and ``duration`` and ``summary()``.
+    """
+    from skilldsl import plugins
+
     for declaration in getattr(task, "imports", ()):
-        if declaration.module in CELL_RUNNERS:
-            return CELL_RUNNERS[declaration.module]
+        runner = plugins.cell(declaration.module)
+        if runner is not None:
+            return runner
     return None
 
 

@@ -6,31 +6,23 @@
 - :mod:`skilldsl.assembly.dataset`: the initial BLS data set (insertions 2 mm from the true centre);
 - :mod:`skilldsl.assembly.experiment`: many trials with one BLS learning across them, and the blind baseline;
 - :mod:`skilldsl.assembly.trial`: one run of the tree in a fresh cell (``skilldsl run tasks/peg_ring.task``);
-- :mod:`skilldsl.assembly.report`: :func:`evaluate_peg_ring` (``skilldsl eval tasks/peg_ring.task``), plots.
+- :mod:`skilldsl.assembly.report`: :func:`evaluate_peg_ring`, the report and plots;
+- :mod:`skilldsl.assembly.campaign`: the ``peg_ring`` campaign (``skilldsl eval tasks/peg_ring.task``).
 
-The tree itself is ``tasks/peg_ring.task``; its BLS nodes are :mod:`skilldsl.nodes.bls`. A task that imports
-this package runs in the peg-in-ring cell (:data:`skilldsl.api.CELL_RUNNERS`); PyBullet is loaded only then.
+The tree itself is ``tasks/peg_ring.task``; its BLS nodes are :mod:`skilldsl.nodes.bls`. This package is a plugin
+(:mod:`skilldsl.plugins`): a task that imports it runs in the peg-in-ring cell; PyBullet is loaded only then.
 """
 
-__all__ = ["RING_XY", "PegRingGeometry", "PegRingRobot", "evaluate_peg_ring", "run_peg_ring_trials"]
+__all__ = ["RING_XY", "PegRingGeometry", "PegRingRobot", "evaluate_peg_ring", "register", "run_peg_ring_trials"]
 
 
 _CELL_NAMES = ("RING_XY", "PegRingGeometry", "PegRingRobot")
 
 
-def _run_in_peg_ring_cell(task_path, **options):
-    from skilldsl.assembly.trial import run_in_peg_ring_cell
-
-    return run_in_peg_ring_cell(task_path, **options)
-
-
-def _register_cell() -> None:
-    from skilldsl.api import register_cell
-
-    register_cell(__name__, _run_in_peg_ring_cell)
-
-
-_register_cell()
+def register(registry) -> None:
+    """The peg-in-ring plugin: its cell (for the tasks that import it) and its campaign."""
+    registry.cell("skilldsl.assembly.trial:run_in_peg_ring_cell")
+    registry.campaign("skilldsl.assembly.campaign:CAMPAIGN")
 
 
 def __getattr__(name: str):

@@ -36,7 +36,7 @@ CAMPAIGNS = ("bls", "bls_frozen", "spiral")
 PAPER = {"first": 11.7, "after_20": 3.4}
 
 
-def _campaign(name: str, task_path: str, trials: int, seed: int, out_dir: str = ".",
+def learning_run(name: str, task_path: str, trials: int, seed: int, out_dir: str = ".",
               record: str | None = None, max_time: float | None = None) -> tuple[str, list[dict]]:
     """One learning run; ``record``: a folder to record the tree's trials into, ``max_time`` [s] the robot-time
     limit of each (the spiral runs no tree)."""
@@ -70,9 +70,9 @@ def evaluate_peg_ring(task_path: str | Path = DEFAULT_TASK, trials: int = 100, s
     jobs = [(name, str(task_path), trials, seed, str(out)) for name in sorted(campaigns, key=lambda n: n != "spiral")]
     if workers > 1:
         with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
-            done = dict(pool.map(_campaign, *zip(*jobs, strict=True)))
+            done = dict(pool.map(learning_run, *zip(*jobs, strict=True)))
     else:
-        done = dict(_campaign(*job) for job in jobs)
+        done = dict(learning_run(*job) for job in jobs)
     report = {"task": str(task_path), "trials": trials, "seed": seed, "block": BLOCK, "paper": PAPER,
               "campaigns": {}}
     for name in campaigns:

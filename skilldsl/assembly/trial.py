@@ -87,7 +87,7 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
 def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trace=None, max_time: float = 400.0,
                          disturbances=(), recorder=None, listener=None) -> TreeTrial:
     """``skilldsl run`` of a peg-in-ring task: one trial from the task's ``estimate``, with a fresh BLS (the
-    cell runner of :data:`skilldsl.api.CELL_RUNNERS`)."""
+    cell of the :mod:`skilldsl.assembly` plugin, see :func:`skilldsl.api.cell_runner`)."""
     from skilldsl.api import compile as compile_task
     from skilldsl.api import load_task
     from skilldsl.nodes.bls import PolicyStore

@@ -25,11 +25,11 @@ from typing import Any
 
 import py_trees
 
-from skilldsl import nodes
+from skilldsl import nodes, plugins
 from skilldsl.compiler.leaves import _NOT_LITERAL, LeafCompiler, _describe, _literal, hook_label
 from skilldsl.compiler.policy import compile_learn, compile_predict
 from skilldsl.errors import UserError
-from skilldsl.lang import ast
+from skilldsl.lang import ast, registry
 from skilldsl.lang.errors import Reporter
 from skilldsl.nodes.context import Environment, MarkerNotVisible, RunContext, Value
 
@@ -124,7 +124,7 @@ class Compiler(LeafCompiler):
         self.task = task
         self.reporter = Reporter()
         self.base = Path(task.path).parent if task.path else Path(".")
-        self.actions, self.predicates = _registry(actions, predicates)
+        self.actions, self.predicates = _registry(task, actions, predicates)
         self.scopes: tuple[dict[str, Value], ...] = ()
         self.static_scope: dict[str, Any] = {}  # the current subtree's parameters known before the run
         self.bindings: dict[str, nodes.SkillBinding] = {}
@@ -236,6 +236,8 @@ class Compiler(LeafCompiler):
         extension = EXTENSIONS.get(type(node))
         if extension is not None:
             return extension(self, node)
+        if type(node).__module__ != ast.__name__ and (kind := plugins.node_kind(type(node))) is not None:
+            return kind.compile(self, node)
         if method is None:
             self.reporter.error(f"'{type(node).__name__}' nodes are not supported by this interpreter", node.span)
             return py_trees.behaviours.Failure("unsupported")
@@ -357,17 +359,13 @@ class Compiler(LeafCompiler):
         return body
 
 
-def _registry(actions, predicates) -> tuple[dict[str, Callable], dict[str, Callable]]:
+def _registry(task: ast.Task, actions, predicates) -> tuple[dict[str, Callable], dict[str, Callable]]:
     """User-registered actions (name -> ActionSpec or factory) and conditions (name -> function(env, *args)):
-    the given ones, else skilldsl.lang.registry's."""
-    if actions is None or predicates is None:
-        try:
-            from skilldsl.lang import registry
-        except ImportError:
-            registry = None
-        if actions is None:
-            actions = registry.actions() if registry is not None else {}
-        if predicates is None:
-            specs = registry.conditions() if registry is not None else {}
-            predicates = {name: spec.function for name, spec in specs.items() if spec.function is not None}
+    the given ones, else those :mod:`skilldsl.lang.registry` has for ``task`` (the program's and its plugins')."""
+    imported = registry.plugins_of(task)
+    if actions is None:
+        actions = registry.actions(imported)
+    if predicates is None:
+        specs = registry.conditions(imported)
+        predicates = {name: spec.function for name, spec in specs.items() if spec.function is not None}
     return dict(actions), dict(predicates)

@@ -194,14 +194,22 @@ def register_encoder(cls: type[Encoder]) -> type[Encoder]:
 
 
 def available_encoders() -> list[str]:
-    return list(_REGISTRY)
+    """The built-in and registered encoders, then the plugins' (:mod:`skilldsl.plugins`, loaded now)."""
+    return list(_with_plugins())
 
 
 def encoder_class(name: str) -> type[Encoder]:
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise UserError(f"unknown encoder {name!r} (available: {', '.join(_REGISTRY)})") from None
+    """Encoder ``name``: built in, registered, or a plugin's (the plugins are loaded only to find one)."""
+    cls = _REGISTRY.get(name) or _with_plugins().get(name)
+    if cls is None:
+        raise UserError(f"unknown encoder {name!r} (available: {', '.join(available_encoders())})")
+    return cls
+
+
+def _with_plugins() -> dict[str, type[Encoder]]:
+    from skilldsl.plugins import encoders as plugin_encoders
+
+    return _REGISTRY | {name: cls for name, cls in plugin_encoders().items() if name not in _REGISTRY}
 
 
 def make_encoder(name: str, **hyperparameters) -> Encoder:
@@ -224,7 +232,7 @@ def load_encoder(path, expected: str | None = None) -> Encoder:
     """
     meta, arrays = read_archive(path, FORMAT, FORMAT_VERSION)
     name = meta.get("encoder")
-    if not isinstance(name, str) or name not in _REGISTRY:
+    if not isinstance(name, str) or name not in _REGISTRY and name not in _with_plugins():
         raise ModelError(f"model was written by unknown encoder {name!r}", str(path))
     if expected is not None and name != expected:
         raise ModelError(f"model is of encoder {name!r}, not {expected!r}", str(path))

@@ -10,15 +10,17 @@ Modules: :mod:`~skilldsl.evaluation.campaign` (episode specs, the parallel runne
 :mod:`~skilldsl.evaluation.judge` (ground-truth scoring, evaluation only), :mod:`~skilldsl.evaluation.episode`
 (one scored run on the PyBullet cell), :mod:`~skilldsl.evaluation.generalisation` (Table V),
 :mod:`~skilldsl.evaluation.tasks` (Table VI), :mod:`~skilldsl.evaluation.report`,
-:mod:`~skilldsl.evaluation.plots`. Other campaigns register themselves with :func:`register_campaign`.
+:mod:`~skilldsl.evaluation.plots`. Plugins bring other campaigns (:mod:`skilldsl.plugins`: the peg-in-ring
+and wiping experiments' are theirs); from Python, :func:`register_campaign` adds one. The campaigns above are
+a plugin too, declared in skilldsl's pyproject.toml: :func:`register`.
 """
 
 __all__ = ["Campaign", "EpisodeSpec", "Settings", "Target", "campaigns", "register_campaign", "run_campaign",
-           "load_builtin_campaigns"]
+           "load_builtin_campaigns", "register"]
 
 # The runner pulls multiprocessing and concurrent.futures: imported on first use, so that the command line
 # (which reads skilldsl.evaluation.splits for its options) starts without them.
-_FROM_CAMPAIGN = frozenset(__all__) - {"load_builtin_campaigns"}
+_FROM_CAMPAIGN = frozenset(__all__) - {"load_builtin_campaigns", "register"}
 
 
 def __getattr__(name: str):
@@ -31,19 +33,15 @@ def __getattr__(name: str):
     return value
 
 
-#: modules that register campaigns on import (missing ones are skipped: issues 5 and 6 add theirs here)
-CAMPAIGN_MODULES = ("skilldsl.evaluation.generalisation", "skilldsl.evaluation.tasks",
-                    "skilldsl.evaluation.peg_ring", "skilldsl.evaluation.wiping",
-                    "skilldsl.evaluation.reproduction")
+def register(registry) -> None:
+    """The plugin of skilldsl's generic campaigns: generalisation (Table V), task (Table VI), reproduction."""
+    registry.campaign("skilldsl.evaluation.generalisation:CAMPAIGN")
+    registry.campaign("skilldsl.evaluation.tasks:CAMPAIGN")
+    registry.campaign("skilldsl.evaluation.reproduction:CAMPAIGN")
 
 
 def load_builtin_campaigns() -> None:
-    """Import every module of :data:`CAMPAIGN_MODULES` that exists, so that its campaign is registered."""
-    import importlib
+    """Load every plugin (its campaigns with it); :func:`campaigns` does so too, on first use."""
+    from skilldsl.plugins import load_all
 
-    for name in CAMPAIGN_MODULES:
-        try:
-            importlib.import_module(name)
-        except ModuleNotFoundError as error:
-            if error.name != name:
-                raise
+    load_all()

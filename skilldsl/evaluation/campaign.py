@@ -321,15 +321,17 @@ def task_named(prefix: str) -> Callable[[Any], bool]:
 
 def campaigns_for(target) -> list[Campaign]:
     """The campaigns ``--campaign all`` runs for ``target``: the exclusive ones that fit, else all that fit."""
-    fitting = [c for c in _CAMPAIGNS.values() if c.in_all and c.applies(target)]
+    fitting = [c for c in campaigns().values() if c.in_all and c.applies(target)]
     exclusive = [c for c in fitting if c.exclusive]
     return exclusive or fitting
 
 
 def campaigns() -> dict[str, Campaign]:
-    """Every registered campaign by name (the built-in ones are registered on import of
-    :mod:`skilldsl.evaluation`)."""
-    return dict(_CAMPAIGNS)
+    """Every campaign by name: the plugins' (:mod:`skilldsl.plugins`, loaded on first use; skilldsl's own
+    campaigns are plugins too), then those registered from Python."""
+    from skilldsl.plugins import campaigns as plugin_campaigns
+
+    return {campaign.name: campaign for campaign in plugin_campaigns()} | _CAMPAIGNS
 
 
 @dataclass(frozen=True)

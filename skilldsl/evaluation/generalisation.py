@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from skilldsl.evaluation import splits
-from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target, register_campaign
+from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target
 from skilldsl.evaluation.judge import skill_kind
 
 START_RANGE_M = (0.04, 0.04, 0.03)
@@ -201,6 +201,6 @@ def calls_skills(target: Target) -> bool:
         return False
 
 
-CAMPAIGN = register_campaign(Campaign(
+CAMPAIGN = Campaign(
     "generalisation", "each skill with each encoder from unseen start and goal poses (the study's Table V)",
-    build, episode, summarise, render, plot, calls_skills))
+    build, episode, summarise, render, plot, calls_skills)

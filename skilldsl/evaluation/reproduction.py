@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target, register_campaign
+from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target
 from skilldsl.evaluation.generalisation import calls_skills
 
 #: Tables II-IV of the study: per skill, metric -> (GCBC, DMP, GMM-GMR)
@@ -135,6 +135,6 @@ def _number(value: float) -> str:
     return f"{value:.4f}" if abs(value) < 100 else f"{value:.1f}"
 
 
-CAMPAIGN = register_campaign(Campaign(
+CAMPAIGN = Campaign(
     "reproduction", "every demonstration reproduced by each encoder: RMSE, Hausdorff, jerk (the study's Tables "
-    "II-IV)", build, episode, summarise, render, None, calls_skills, in_all=False, scenes=False))
+    "II-IV)", build, episode, summarise, render, None, calls_skills, in_all=False, scenes=False)

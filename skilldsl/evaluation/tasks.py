@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target, register_campaign
+from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target
 from skilldsl.evaluation.judge import SKILL_KINDS
 from skilldsl.evaluation.splits import scene_seed
 
@@ -208,6 +208,6 @@ def _applies(target: Target) -> bool:
     return {skill_kind(s) for s in skills} >= set(SKILL_KINDS)
 
 
-CAMPAIGN = register_campaign(Campaign(
+CAMPAIGN = Campaign(
     "task", "TSR and SSR per encoder on the study's scenarios and random scenes, plain and robust task "
-    "side by side (the study's Table VI)", build, episode, summarise, render, plot, _applies))
+    "side by side (the study's Table VI)", build, episode, summarise, render, plot, _applies)

@@ -7,7 +7,6 @@
 from __future__ import annotations
 
 import dataclasses
-import importlib
 import os
 from pathlib import Path
 
@@ -183,20 +182,30 @@ def _outside_project(written: str, resolved: Path, project: Path) -> str | None:
 
 
 def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> bool:
-    """Import the task's ``import`` modules (they register conditions and actions); failures are diagnostics.
-    Unless ``trusted``, modules outside the skilldsl package are not imported but reported. Whether every
-    module imported."""
+    """Activate the task's ``import`` plugins (:func:`skilldsl.plugins.import_plugin`: an installed plugin, else
+    a module on ``sys.path`` or beside the file that declares the import); failures are diagnostics. Unless
+    ``trusted``, only skilldsl's own are imported and nothing beside the file; any other import is reported.
+    Whether every import succeeded."""
+    from skilldsl.lang.registry import adopt
+    from skilldsl.plugins import PluginError, import_plugin
+
     failures = len(reporter.diagnostics)
     for item in task.imports:
         if not trusted and item.module.split(".")[0] != "skilldsl":
             reporter.error(f"module '{item.module}' not imported (--no-import): importing runs its code; without "
                            "it the conditions and actions it registers cannot be checked", item.span)
             continue
+        declared_in = item.span.path if item.span is not None and item.span.path else task.path
+        folder = Path(declared_in).parent if trusted and declared_in else None
         try:
-            importlib.import_module(item.module)
+            import_plugin(item.module, folder)
+            adopt(item.module)
+        except PluginError as error:
+            reporter.error(error.message, item.span)
         except ModuleNotFoundError as error:
             if error.name and item.module.startswith(error.name):
-                reporter.error(f"module '{item.module}' not found", item.span)
+                reporter.error(f"module '{item.module}' not found", item.span,
+                               "neither an installed plugin nor a module on the Python path or beside the task file")
             else:
                 reporter.error(f"importing module '{item.module}' failed: {error}", item.span)
         except Exception as error:  # noqa: BLE001 - user code: report, never a traceback

@@ -1,4 +1,4 @@
-"""User-registered conditions and actions, so that task files can use them and validation knows them.
+"""Registered conditions and actions, so that task files can use them and validation knows them.
 
     from skilldsl.lang.registry import register_condition, register_action
 
@@ -9,6 +9,10 @@
 
 Validation checks names, arities and argument types against these signatures. ``function`` and
 ``factory`` are what the compiler calls; the language itself never runs them.
+
+Names registered from Python like this belong to the program and every task can use them. A plugin's names
+(:mod:`skilldsl.plugins`) are visible only to the tasks that ``import`` the plugin: ``actions(plugins_of(task))``
+and ``conditions(plugins_of(task))`` are the names one task can use.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from skilldsl.lang.ast import TYPES
+from skilldsl.plugins import PluginError, load_plugin
 
 
 @dataclass(frozen=True)
@@ -42,8 +47,10 @@ class ActionSpec:
     doc: str = ""
 
 
-_CONDITIONS: dict[str, ConditionSpec] = {}
-_ACTIONS: dict[str, ActionSpec] = {}
+#: owner -> name -> spec; the owner is a plugin's name, or None for the program's own names
+_CONDITIONS: dict[str | None, dict[str, ConditionSpec]] = {None: {}}
+_ACTIONS: dict[str | None, dict[str, ActionSpec]] = {None: {}}
+_ADOPTED: set[str] = set()
 
 
 def _check_types(types, name: str) -> None:
@@ -57,11 +64,13 @@ def _check_name(name: str) -> None:
         raise ValueError(f"{name!r} is not a valid name")
 
 
-def register_condition(name: str, params=(), function: Callable | None = None, doc: str = "") -> ConditionSpec:
+def register_condition(name: str, params=(), function: Callable | None = None, doc: str = "",
+                       plugin: str | None = None) -> ConditionSpec:
     """Register predicate ``name`` taking positional arguments of types ``params`` (e.g. ``("marker",)``).
 
-    It then reads ``name(arg, ...)`` in conditions and expressions and has type ``bool``. Registering a
-    name again replaces it. Raises ValueError for an unknown type or a name of a built-in function.
+    It then reads ``name(arg, ...)`` in conditions and expressions and has type ``bool`` (in the tasks that
+    import ``plugin``, if given). Registering a name again replaces it. Raises ValueError for an unknown type
+    or a name of a built-in function.
     """
     from skilldsl.lang.expressions import FUNCTIONS
 
@@ -71,14 +80,15 @@ def register_condition(name: str, params=(), function: Callable | None = None, d
     params = tuple(params)
     _check_types(params, name)
     spec = ConditionSpec(name, params, function, doc)
-    _CONDITIONS[name] = spec
+    _CONDITIONS.setdefault(plugin, {})[name] = spec
     return spec
 
 
 def register_action(name: str, params: Mapping[str, str] | None = None, factory: Callable | None = None,
-                    required=None, long_running: bool = True, doc: str = "") -> ActionSpec:
+                    required=None, long_running: bool = True, doc: str = "", plugin: str | None = None) -> ActionSpec:
     """Register action ``name`` with keyword arguments ``params`` (name -> type); all are required unless
-    ``required`` lists a subset. Used as ``action name(arg = value)`` in the tree."""
+    ``required`` lists a subset. Used as ``action name(arg = value)`` in the tree (of the tasks that import
+    ``plugin``, if given)."""
     _check_name(name)
     params = dict(params or {})
     _check_types(params.values(), name)
@@ -86,21 +96,64 @@ def register_action(name: str, params: Mapping[str, str] | None = None, factory:
     if not required <= set(params):
         raise ValueError(f"{name}: required arguments {sorted(required - set(params))} are not parameters")
     spec = ActionSpec(name, params, required, factory, long_running, doc)
-    _ACTIONS[name] = spec
+    _ACTIONS.setdefault(plugin, {})[name] = spec
     return spec
 
 
-def unregister(name: str) -> None:
-    """Remove a registered condition or action (no error if absent)."""
-    _CONDITIONS.pop(name, None)
-    _ACTIONS.pop(name, None)
+def unregister(name: str, plugin: str | None = None) -> None:
+    """Remove a registered condition or action of the program (or of ``plugin``); no error if absent."""
+    _CONDITIONS.get(plugin, {}).pop(name, None)
+    _ACTIONS.get(plugin, {}).pop(name, None)
 
 
-def conditions() -> dict[str, ConditionSpec]:
-    """Registered conditions by name (a copy)."""
-    return dict(_CONDITIONS)
+def adopt(plugin: str) -> None:
+    """Check the actions and conditions plugin ``plugin`` declares (loading it if need be) and make them usable
+    by the tasks that import it. Raises :class:`~skilldsl.plugins.PluginError` for a broken plugin, or one that
+    declares an invalid signature (it is then broken); nothing happens when there is no plugin of that name."""
+    if plugin in _ADOPTED:
+        return
+    found = load_plugin(plugin)
+    if found is None:
+        return
+    try:
+        for name, arguments in found.actions.items():
+            register_action(name, **arguments, plugin=plugin)
+        for name, arguments in found.conditions.items():
+            register_condition(name, **arguments, plugin=plugin)
+    except ValueError as error:
+        unregister_plugin(plugin)
+        raise found.fail(f"ValueError: {error}") from None
+    _ADOPTED.add(plugin)
 
 
-def actions() -> dict[str, ActionSpec]:
-    """Registered actions by name (a copy)."""
-    return dict(_ACTIONS)
+def unregister_plugin(plugin: str) -> None:
+    """Remove every condition and action of ``plugin``."""
+    _CONDITIONS.pop(plugin, None)
+    _ACTIONS.pop(plugin, None)
+    _ADOPTED.discard(plugin)
+
+
+def plugins_of(task) -> tuple[str, ...]:
+    """The plugins whose names ``task`` (an :class:`~skilldsl.lang.ast.Task`, or None) can use: its imports."""
+    return tuple(item.module for item in getattr(task, "imports", ()))
+
+
+def conditions(plugins=()) -> dict[str, ConditionSpec]:
+    """The program's conditions and those of ``plugins`` (a later plugin's name wins), by name (a copy)."""
+    return _visible(_CONDITIONS, plugins)
+
+
+def actions(plugins=()) -> dict[str, ActionSpec]:
+    """The program's actions and those of ``plugins`` (a later plugin's name wins), by name (a copy)."""
+    return _visible(_ACTIONS, plugins)
+
+
+def _visible(owners: dict, plugins) -> dict:
+    visible = dict(owners[None])
+    for plugin in plugins:
+        try:
+            adopt(plugin)
+        except PluginError:  # reported where the task imports it; its names stay unknown
+            continue
+        visible.update(owners.get(plugin, {}))
+    return visible

@@ -14,7 +14,7 @@ from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expansion import check_expanded_size
 from skilldsl.lang.expressions import Scope, TypeChecker
-from skilldsl.lang.registry import actions, conditions
+from skilldsl.lang.registry import actions, conditions, plugins_of
 from skilldsl.lang.units import parameter_dimensions
 from skilldsl.lang.validate_tree import TreeValidator
 
@@ -35,8 +35,8 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
     if not task.name and task.tree is not None:
         reporter.error("missing 'task' (the task's name)", task.span)
     _duplicates(task, reporter)
-    scope = Scope({}, frozenset(m.name for m in task.markers), {n: c.params for n, c in conditions().items()},
-                  registry_complete=registry_complete)
+    predicates = {name: spec.params for name, spec in conditions(plugins_of(task)).items()}
+    scope = Scope({}, frozenset(m.name for m in task.markers), predicates, registry_complete=registry_complete)
     checker = TypeChecker(scope, reporter)
     params: dict[str, str] = {}
     for param in task.params:
@@ -51,7 +51,7 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
     encoders = {skill.name: _skill(skill, checker, reporter, base_dir) for skill in task.skills}
     for policy in task.policies:
         _policy(policy, checker, reporter, base_dir)
-    tree = TreeValidator(task, scope, reporter, actions())
+    tree = TreeValidator(task, scope, reporter, actions(plugins_of(task)))
     tree.encoders = {name: encoder for name, encoder in encoders.items() if encoder}
     for subtree in task.subtrees:
         tree.subtree(subtree)
@@ -90,12 +90,13 @@ def _duplicates(task: ast.Task, reporter: Reporter) -> None:
 
 
 def _encoder_class(name: str):
+    """(the encoder class, None), or (None, every encoder's name) when there is no encoder ``name``."""
+    from skilldsl.encoders import available_encoders, encoder_class
+
     try:
-        from skilldsl.encoders import available_encoders, encoder_class
-    except Exception:  # noqa: BLE001 - encoders unavailable: skip encoder-specific checks
-        return None, None
-    names = available_encoders()
-    return (encoder_class(name) if name in names else None), names
+        return encoder_class(name), None
+    except UserError:
+        return None, available_encoders()
 
 
 def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
@@ -116,8 +117,6 @@ def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):
     except UserError as error:
         span = ast.Span(error.path, error.line, error.column or 1) if error.path and error.line else skill.span
         reporter.error(f"skill '{skill.name}': {error.message}", span)
-    except ImportError:  # skill folders unavailable: only the folder's existence is checked
-        pass
     return None
 
 

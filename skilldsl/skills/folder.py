@@ -45,7 +45,7 @@ import yaml
 
 from skilldsl.demos import DEFAULT_DT, Trajectory, load_demos
 from skilldsl.demos.io import read_demo_bytes
-from skilldsl.encoders import Encoder, available_encoders, encoder_class, load_encoder, make_encoder
+from skilldsl.encoders import Encoder, encoder_class, load_encoder, make_encoder
 from skilldsl.errors import ModelError, SkillError, UserError
 from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, is_dir, is_file, read_regular_file
 from skilldsl.files.outputs import check_output, write_atomic
@@ -360,8 +360,10 @@ class _SkillReader:
         return float(value)
 
     def encoder_name(self, value: Any, node: yaml.Node) -> str:
-        if value not in available_encoders():
-            raise self.error(f"unknown encoder {value!r} (available: {', '.join(available_encoders())})", node)
+        try:
+            encoder_class(value if isinstance(value, str) else repr(value))
+        except UserError as error:
+            raise self.error(error.message, node) from None
         return value
 
     def overrides(self, value: Any, node: yaml.Node) -> dict[str, dict[str, Any]]:

@@ -1,4 +1,4 @@
-"""The wiping task's actions and conditions, registered in the task language on import.
+"""The wiping task's actions and conditions (the :mod:`skilldsl.wiping` plugin registers them).
 
 * ``action wipe_plan(start = (x, y), end = (x, y), rows = 3, spacing = 8 cm)`` starts a pass over the rows
   of a :class:`~skilldsl.wiping.plan.WipePlan` (row 0 next) and writes skill 1's first goal
@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 import py_trees
 
-from skilldsl.lang.registry import register_action, register_condition
 from skilldsl.nodes.base import Leaf
 from skilldsl.wiping.perception import detect_parts
 from skilldsl.wiping.plan import WipePlan
@@ -101,15 +100,3 @@ def table_clear(env) -> bool:
     state.parts_seen = (len(parts), outside)
     state.parts_left = parts[~inside] if len(parts) else np.zeros((0, 3))
     return outside == 0
-
-
-def register() -> None:
-    """Register the actions and conditions above (idempotent)."""
-    register_action("wipe_plan", {"start": "vector", "end": "vector", "rows": "number", "spacing": "number"},
-                    factory=make_wipe_plan, required=("start", "end"), long_running=False,
-                    doc="start a pass over the wiping rows")
-    register_action("wipe_row", {"force": "number", "tolerance": "number", "skill": "string"},
-                    factory=make_wipe_row, required=(), long_running=True,
-                    doc="skill 3: wipe the current row holding a contact force")
-    register_condition("off_track", (), function=off_track, doc="the tool left the wiping track")
-    register_condition("table_clear", (), function=table_clear, doc="no part outside the target zone")

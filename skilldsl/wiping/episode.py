@@ -117,7 +117,6 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     second cell built like this one; it does not change the run. ``listener(outcome)``: as for
     :func:`skilldsl.runtime.loop.run`.
     """
-    import skilldsl.wiping  # noqa: F401 - registers the actions and conditions
     from skilldsl.api import compile as compile_task
     from skilldsl.api import load_task
     from skilldsl.runtime.loop import run

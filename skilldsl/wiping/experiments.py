@@ -9,7 +9,7 @@
   direction).
 
 Episodes run through :func:`skilldsl.evaluation.run_campaign` (parallel, results in a fixed order); the same
-functions back the ``wiping`` campaign of ``skilldsl eval`` (:mod:`skilldsl.evaluation.wiping`).
+functions back the ``wiping`` campaign of ``skilldsl eval`` (:mod:`skilldsl.wiping.campaign`).
 :func:`evaluate_wipe_table` runs them all, writes ``report.json``, ``report.md`` and the path figure
 (:mod:`skilldsl.wiping.figure`) to ``out_dir`` and returns the report.
 """

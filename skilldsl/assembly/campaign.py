@@ -1,4 +1,5 @@
-"""The ``peg_ring`` campaign of ``skilldsl eval``: the peg-in-ring assembly learning experiment.
+"""The ``peg_ring`` campaign of ``skilldsl eval``: the peg-in-ring assembly learning experiment (the
+:mod:`skilldsl.assembly` plugin registers it).
 
 Fits a task named ``peg_ring...`` (tasks/peg_ring.task, .yaml). ``--trials N`` is the number of insertions
 (default 50 here, the paper's experiment uses 100), ``--seed`` draws the start offsets, ``--max-time`` limits
@@ -13,8 +14,8 @@ from pathlib import Path
 
 from skilldsl.assembly.experiment import summarise as summarise_trials
 from skilldsl.assembly.experiment import trial_folder
-from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, _campaign, markdown_table, plot_attempts, plot_points
-from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign, task_named
+from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, learning_run, markdown_table, plot_attempts, plot_points
+from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
 
 
 def build(target: Target, settings: Settings) -> list[dict]:
@@ -27,7 +28,7 @@ def episode(spec: dict) -> dict:
     """One learning run; with ``options["record"]`` (``eval --record-...``) every trial of the tree is recorded
     there and listed in the outcome's ``recordings`` (:mod:`skilldsl.replay.episodes`)."""
     folder = spec.get("options", {}).get("record")
-    name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"], record=folder,
+    name, trials = learning_run(spec["variant"], spec["task"], spec["trials"], spec["seed"], record=folder,
                              max_time=spec.get("max_time"))
     outcome = {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
     if folder is not None:
@@ -76,7 +77,7 @@ def plot(outcomes: list[dict], summary: dict, folder) -> list:
     return paths
 
 
-CAMPAIGN = register_campaign(Campaign(
+CAMPAIGN = Campaign(
     "peg_ring", "peg-in-ring assembly (skill-transfer paper, experiment B): attempts per trial with a BLS "
     "learning online, the same BLS frozen, and a blind spiral search", build, episode, summarise, render, plot,
-    task_named("peg_ring"), exclusive=True))
+    task_named("peg_ring"), exclusive=True)

@@ -1,4 +1,5 @@
-"""The ``wiping`` campaign of ``skilldsl eval``: table wiping experiments 1-3 and random disturbed episodes.
+"""The ``wiping`` campaign of ``skilldsl eval``: table wiping experiments 1-3 and random disturbed episodes
+(the :mod:`skilldsl.wiping` plugin registers it).
 
 Fits a task named ``wipe_table...`` (tasks/wipe_table.task, .yaml). ``--scenes N`` is the number of random
 episodes (besides experiments 1-3), ``--seed`` the base seed, ``--max-time`` each episode's time limit.
@@ -7,7 +8,7 @@ Everything else is :mod:`skilldsl.wiping.experiments`.
 
 from __future__ import annotations
 
-from skilldsl.evaluation.campaign import Campaign, Settings, Target, register_campaign, task_named
+from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
 from skilldsl.wiping.experiments import build_specs, episode, plot, render, summarise
 
 
@@ -17,7 +18,7 @@ def build(target: Target, settings: Settings) -> list:
     return build_specs(target.task, settings.scenes, settings.seed, max_time=settings.max_time)
 
 
-CAMPAIGN = register_campaign(Campaign(
+CAMPAIGN = Campaign(
     "wiping", "table wiping (skill-transfer paper, experiments 1-3 and random pushes): task success, parts "
     "swept into the zone, contact-force RMS/max error, recoveries, Figure 7", build, episode, summarise,
-    render, plot, task_named("wipe_table"), exclusive=True))
+    render, plot, task_named("wipe_table"), exclusive=True)

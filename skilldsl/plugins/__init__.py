@@ -1,0 +1,34 @@
+"""Plugins: packages that add actions, conditions, node kinds, encoders, cells and campaigns to skilldsl.
+
+A plugin is a function ``register(registry)`` (:class:`~skilldsl.plugins.registry.Registry`), declared by an
+installed package as an entry point of group ``skilldsl.plugins``::
+
+    [project.entry-points."skilldsl.plugins"]
+    my_plugin = "my_plugin:register"
+
+A task file's ``import my_plugin`` activates it for that task (its actions, conditions and cell); its encoders,
+node kinds and campaigns serve everything once it is loaded. skilldsl's own experiments (``skilldsl.wiping``,
+``skilldsl.assembly``) and campaigns (``skilldsl.evaluation``) are plugins declared in its own
+pyproject.toml. docs/plugins.md shows a complete one.
+
+- :mod:`~skilldsl.plugins.registry`: what ``register`` receives, the record of one plugin, lazy references;
+- :mod:`~skilldsl.plugins.loading`: entry points, task imports, plugins added from Python, lookups.
+"""
+
+from skilldsl.plugins.loading import (
+    GROUP,
+    add_plugin,
+    campaigns,
+    cell,
+    encoders,
+    import_plugin,
+    installed,
+    load_all,
+    load_plugin,
+    loaded,
+    node_kind,
+)
+from skilldsl.plugins.registry import NodeKind, Plugin, PluginError, Reference, Registry
+
+__all__ = ["GROUP", "NodeKind", "Plugin", "PluginError", "Reference", "Registry", "add_plugin", "campaigns", "cell",
+           "encoders", "import_plugin", "installed", "load_all", "load_plugin", "loaded", "node_kind"]

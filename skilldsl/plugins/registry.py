@@ -1,0 +1,170 @@
+"""What a plugin's ``register(registry)`` receives, and the record of what one plugin added.
+
+    def register(registry):
+        registry.action("beep", {"times": "number"}, factory="my_plugin.actions:make_beep", long_running=False)
+        registry.condition("within_reach", ("marker",), function="my_plugin.conditions:within_reach")
+        registry.encoder(StraightLine)
+        registry.cell("my_plugin.cell:run_in_my_cell")
+        registry.campaign("my_plugin.campaign:CAMPAIGN")
+
+Functions, factories, cell runners and campaigns may be given as ``"module:attribute"`` references, imported
+on first use: a ``register`` that imports nothing heavy keeps skilldsl's start-up as fast as without the plugin.
+"""
+
+from __future__ import annotations
+
+import importlib
+import traceback
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from operator import attrgetter
+from typing import Any
+
+from skilldsl.errors import UserError
+
+
+class PluginError(UserError):
+    """A plugin that cannot be loaded or used: its message names the plugin and what went wrong."""
+
+
+def describe(error: BaseException) -> str:
+    """``Type: message (at file.py:line)``: what went wrong in a plugin's code, without the traceback."""
+    frames = traceback.extract_tb(error.__traceback__)
+    where = f" (at {frames[-1].filename.rsplit('/', 1)[-1]}:{frames[-1].lineno})" if frames else ""
+    return f"{type(error).__name__}: {error}{where}"
+
+
+class Reference:
+    """A callable or an object named ``"module:attribute"``, imported the first time it is used."""
+
+    def __init__(self, text: str, plugin: str):
+        module, colon, attribute = text.partition(":")
+        if not (colon and module and attribute):
+            raise ValueError(f"{text!r} is not a 'module:attribute' reference")
+        self.text, self.plugin = text, plugin
+        self._target: Any = None
+
+    def resolve(self) -> Any:
+        if self._target is None:
+            module, _, attribute = self.text.partition(":")
+            try:
+                self._target = attrgetter(attribute)(importlib.import_module(module))
+            except Exception as error:  # noqa: BLE001 - a plugin's code: a message naming it, never a traceback
+                raise PluginError(f"plugin '{self.plugin}': {self.text} cannot be loaded: {describe(error)}") from None
+        return self._target
+
+    def __call__(self, *args, **kwargs):
+        return self.resolve()(*args, **kwargs)
+
+    def __repr__(self) -> str:
+        return f"Reference({self.text!r})"
+
+
+@dataclass(frozen=True)
+class NodeKind:
+    """A node kind a plugin brings: its AST node type and ``compile(compiler, node) -> Behaviour``."""
+
+    ast_type: type
+    compile: Callable
+
+
+#: the node kinds plugins brought, by AST type; the compiler dispatches a node of such a type to its kind
+NODE_KINDS: dict[type, NodeKind] = {}
+
+
+def add_node_kind(kind: NodeKind) -> None:
+    """Make ``kind`` part of the language: the one place a plugin's node kind enters it."""
+    NODE_KINDS[kind.ast_type] = kind
+
+
+@dataclass
+class Plugin:
+    """One plugin: its name (what a task imports), where it came from, what it added and, if it is broken, why.
+
+    ``actions`` and ``conditions`` hold the keyword arguments of their declarations, by name: the language
+    checks them and makes them usable (:func:`skilldsl.lang.registry.adopt`) when a task imports the plugin.
+    """
+
+    name: str
+    origin: str
+    actions: dict[str, dict[str, Any]] = field(default_factory=dict)
+    conditions: dict[str, dict[str, Any]] = field(default_factory=dict)
+    encoders: dict[str, type] = field(default_factory=dict)
+    node_kinds: list[NodeKind] = field(default_factory=list)
+    cell: Callable | None = None
+    campaigns: list[Any] = field(default_factory=list)
+    error: str | None = None
+
+    def fail(self, what: str) -> PluginError:
+        """Mark the plugin broken by ``what``; returns the error to raise."""
+        self.error = f"plugin '{self.name}' ({self.origin}) failed to load: {what}"
+        return PluginError(self.error)
+
+
+class Registry:
+    """What a plugin adds to skilldsl, through its ``register(registry)``.
+
+    Actions, conditions and the cell are the plugin's own: a task uses them after ``import PLUGIN``.
+    Encoders, node kinds and campaigns serve every task, skill folder and ``skilldsl eval`` once the plugin
+    is loaded (skilldsl loads the installed plugins when it looks for one of these).
+    """
+
+    def __init__(self, plugin: Plugin, taken: Callable[[str, str], str | None]):
+        self.plugin = plugin
+        self._taken = taken   # (what, name) -> the plugin that has it already, or None
+
+    def action(self, name: str, params: Mapping[str, str] | None = None, factory: Callable | str | None = None,
+               required=None, long_running: bool = True, doc: str = "") -> None:
+        """Action ``name`` (as :func:`skilldsl.lang.registry.register_action`): ``action name(arg = value)``."""
+        self.plugin.actions[name] = {"params": params, "factory": self._callable(factory), "required": required,
+                                     "long_running": long_running, "doc": doc}
+
+    def condition(self, name: str, params=(), function: Callable | str | None = None, doc: str = "") -> None:
+        """Predicate ``name`` (as :func:`skilldsl.lang.registry.register_condition`): ``condition name(args)``."""
+        self.plugin.conditions[name] = {"params": params, "function": self._callable(function), "doc": doc}
+
+    def encoder(self, cls: type) -> type:
+        """A motion encoder class (a subclass of :class:`skilldsl.encoders.Encoder` with a ``name``) that skill
+        folders and skill declarations can name; returns ``cls``, so it can decorate the class."""
+        name = getattr(cls, "name", "")
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"encoder {getattr(cls, '__name__', cls)!r} needs a non-empty class attribute 'name'")
+        self._claim("encoder", name)
+        self.plugin.encoders[name] = cls
+        return cls
+
+    def node_kind(self, kind: NodeKind | None = None, *, ast_type: type | None = None,
+                  compile: Callable | None = None) -> None:  # noqa: A002 - the node kind's field
+        """A node kind: ``NodeKind(ast_type, compile)``, or the two as keywords."""
+        kind = kind if kind is not None else NodeKind(ast_type, compile)
+        if not isinstance(kind.ast_type, type) or not callable(kind.compile):
+            raise ValueError("a node kind needs an AST node type and a compile function")
+        self.plugin.node_kinds.append(kind)
+
+    add_node_kind = node_kind
+
+    def cell(self, runner: Callable | str) -> None:
+        """The simulated cell that ``skilldsl run`` runs this plugin's tasks in (see
+        :func:`skilldsl.api.cell_runner` for how it is called)."""
+        self.plugin.cell = self._callable(runner)
+
+    def campaign(self, campaign: Any) -> None:
+        """An evaluation campaign (a :class:`skilldsl.evaluation.Campaign`, or a reference to one) for
+        ``skilldsl eval``."""
+        if isinstance(campaign, str):
+            campaign = Reference(campaign, self.plugin.name)
+        else:
+            self._claim("campaign", campaign.name)
+        self.plugin.campaigns.append(campaign)
+
+    def _callable(self, target: Callable | str | None) -> Callable | None:
+        if isinstance(target, str):
+            return Reference(target, self.plugin.name)
+        if target is not None and not callable(target):
+            raise ValueError(f"{target!r} is neither callable nor a 'module:attribute' reference")
+        return target
+
+    def _claim(self, what: str, name: str) -> None:
+        owner = self._taken(what, name)
+        if owner is not None and owner != self.plugin.name:
+            raise ValueError(f"{what} '{name}' is registered by plugin '{owner}' already")
