@@ -14,7 +14,7 @@ from __future__ import annotations
 import re
 
 from skilldsl.lang import ast
-from skilldsl.lang.registry import actions, conditions
+from skilldsl.lang.registry import actions, conditions, plugins_of
 from skilldsl.lsp.analysis import Analysis
 from skilldsl.lsp.symbols import Symbol, declarations, functions, hooks, methods, node_kinds
 
@@ -45,13 +45,14 @@ def complete(analysis: Analysis, line: int, column: int) -> list[Symbol]:
         return methods()
     values = [s for s in declarations(task) if s.kind in ("param", "marker")]
     registered = [Symbol(c.name, "condition", f"{c.name}({', '.join(c.params)}) -> bool", c.doc)
-                  for c in conditions().values()]
+                  for c in conditions(plugins_of(task)).values()]
     return [*node_kinds(), *values, *functions(), *registered]
 
 
 def _after_keyword(keyword: str, task: ast.Task | None) -> list[Symbol]:
     if keyword == "action":
-        return [Symbol(a.name, "action", f"action {a.name}({', '.join(a.params)})", a.doc) for a in actions().values()]
+        return [Symbol(a.name, "action", f"action {a.name}({', '.join(a.params)})", a.doc)
+                for a in actions(plugins_of(task)).values()]
     return [s for s in declarations(task) if s.kind == _KEYWORD_KINDS[keyword]]
 
 

@@ -22,7 +22,7 @@ log = logging.getLogger("skilldsl.plugins")
 _PLUGINS: dict[str, Plugin] = {}        # every plugin loaded so far (broken ones too), by name
 _ADDED: dict[str, tuple[Callable, str]] = {}
 _installed: dict[str, Any] | None = None
-_all_loaded = False
+_own_checked = False
 
 
 def installed() -> dict[str, Any]:
@@ -104,12 +104,13 @@ def _import_module(name: str, folder: str | Path | None):
 
 
 def load_all() -> list[Plugin]:
-    """Every installed and added plugin, loaded once; a broken one is skipped with a warning that names it."""
-    global _all_loaded
-    if not _all_loaded:
-        _all_loaded = True
+    """Every installed and added plugin, each loaded once; a broken one is skipped with a warning naming it."""
+    global _own_checked
+    if not _own_checked:
+        _own_checked = True
         _check_own_entry_points()
-        for name in [*installed(), *_ADDED]:
+    for name in [*installed(), *_ADDED]:
+        if name not in _PLUGINS:
             try:
                 load_plugin(name)
             except PluginError as error:

@@ -14,10 +14,12 @@ on first use: a ``register`` that imports nothing heavy keeps skilldsl's start-u
 from __future__ import annotations
 
 import importlib
+import sysconfig
 import traceback
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from operator import attrgetter
+from pathlib import Path
 from typing import Any
 
 from skilldsl.errors import UserError
@@ -28,8 +30,10 @@ class PluginError(UserError):
 
 
 def describe(error: BaseException) -> str:
-    """``Type: message (at file.py:line)``: what went wrong in a plugin's code, without the traceback."""
-    frames = traceback.extract_tb(error.__traceback__)
+    """``Type: message (at file.py:line)``: what went wrong in a plugin's code, without the traceback (the line
+    is the last one in the plugin's code, if any)."""
+    skipped = ("<", sysconfig.get_path("stdlib"), str(Path(__file__).parent))   # frozen, stdlib, plugin loading
+    frames = [f for f in traceback.extract_tb(error.__traceback__) if not f.filename.startswith(skipped)]
     where = f" (at {frames[-1].filename.rsplit('/', 1)[-1]}:{frames[-1].lineno})" if frames else ""
     return f"{type(error).__name__}: {error}{where}"
 

@@ -9,29 +9,19 @@ own .pth files, so the editable install of the checkout is not visible there: on
 from __future__ import annotations
 
 import os
-import re
 import shutil
 import subprocess
 import sys
 import sysconfig
-import tomllib
 import venv
-from importlib.metadata import version
 from pathlib import Path
 
 import pytest
+from build_options import isolation_options
 
 ROOT = Path(__file__).resolve().parents[2]
 NOT_SOURCES = shutil.ignore_patterns(".git", ".venv*", "build", "dist", "*.egg-info", "__pycache__", "models",
                                      ".pytest_cache", ".ruff_cache", ".hypothesis", "out", "eval", "docs")
-
-
-def isolation_options() -> list[str]:
-    """Build with this environment's setuptools when it is recent enough (offline, fast), else let pip
-    fetch the build requirements into an isolated environment."""
-    requires = tomllib.loads((ROOT / "pyproject.toml").read_text())["build-system"]["requires"]
-    (minimum,) = [int(m.group(1)) for r in requires if (m := re.fullmatch(r"setuptools>=(\d+).*", r))]
-    return ["--no-build-isolation"] if int(version("setuptools").split(".")[0]) >= minimum else []
 
 
 def run(argv, cwd, env=None, timeout=300) -> subprocess.CompletedProcess:
@@ -47,8 +37,8 @@ def installed(tmp_path_factory) -> Path:
     tmp = tmp_path_factory.mktemp("wheel")
     sources = tmp / "src"
     shutil.copytree(ROOT, sources, ignore=NOT_SOURCES, symlinks=True)
-    run([sys.executable, "-m", "pip", "wheel", "--no-deps", *isolation_options(), "-q", "-w", tmp / "dist", sources],
-        cwd=tmp)
+    run([sys.executable, "-m", "pip", "wheel", "--no-deps", *isolation_options(ROOT), "-q", "-w", tmp / "dist",
+         sources], cwd=tmp)
     (wheel,) = (tmp / "dist").glob("skilldsl-*.whl")
     env_dir = tmp / "venv"
     venv.EnvBuilder(with_pip=False).create(env_dir)
