@@ -41,11 +41,10 @@ TIMING = ("wall_time", "episode_wall_time")
 
 def campaign(trials: int, task: Path = TASK, skill: str | None = SKILL):
     """The specs and episode function of the benchmark's campaign (models trained here, before timing)."""
-    from skilldsl.evaluation import Settings, Target, load_builtin_campaigns
+    from skilldsl.evaluation import Settings, Target
     from skilldsl.evaluation.campaign import campaigns
     from skilldsl.evaluation.episode import prepare_models
 
-    load_builtin_campaigns()
     generalisation = campaigns()["generalisation"]
     target = Target(str(task))
     if skill is not None:

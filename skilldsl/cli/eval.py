@@ -139,10 +139,9 @@ def _encoders(text: str | None) -> tuple[str, ...]:
 
 
 def _chosen(name: str, target):
-    from skilldsl.evaluation import campaigns, load_builtin_campaigns
+    from skilldsl.evaluation import campaigns
     from skilldsl.evaluation.campaign import campaigns_for
 
-    load_builtin_campaigns()
     registry = campaigns()
     if name != "all":
         if name not in registry:

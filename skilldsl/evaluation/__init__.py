@@ -41,7 +41,7 @@ def register(registry) -> None:
 
 
 def load_builtin_campaigns() -> None:
-    """Load every plugin (its campaigns with it); :func:`campaigns` does so too, on first use."""
+    """Load every plugin, and so its campaigns, now (:func:`campaigns` loads them on first use anyway)."""
     from skilldsl.plugins import load_all
 
     load_all()
