@@ -27,8 +27,10 @@ from skilldsl.plugins.loading import (
     load_plugin,
     loaded,
     node_kind,
+    remove_plugin,
 )
 from skilldsl.plugins.registry import NodeKind, Plugin, PluginError, Reference, Registry
 
 __all__ = ["GROUP", "NodeKind", "Plugin", "PluginError", "Reference", "Registry", "add_plugin", "campaigns", "cell",
-           "encoders", "import_plugin", "installed", "load_all", "load_plugin", "loaded", "node_kind"]
+           "encoders", "import_plugin", "installed", "load_all", "load_plugin", "loaded", "node_kind",
+           "remove_plugin"]

@@ -43,6 +43,15 @@ def add_plugin(name: str, register: Callable, origin: str = "added from Python")
     _ADDED[name] = (register, origin)
 
 
+def remove_plugin(name: str) -> None:
+    """Forget plugin ``name`` (added or loaded): its encoders, node kinds, cell and campaigns are found no more.
+    Its actions and conditions are :func:`skilldsl.lang.registry.unregister_plugin`'s to remove."""
+    _ADDED.pop(name, None)
+    plugin = _PLUGINS.pop(name, None)
+    for kind in plugin.node_kinds if plugin is not None else ():
+        NODE_KINDS.pop(kind.ast_type, None)
+
+
 def load_plugin(name: str) -> Plugin | None:
     """The installed (or added) plugin ``name``, loaded once; None if there is none by that name.
 

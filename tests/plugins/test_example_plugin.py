@@ -52,10 +52,10 @@ def demo(tmp_path) -> Path:
 def test_the_plugin_is_installed_as_an_entry_point(site):
     (dist_info,) = site.glob("skilldsl_example_plugin-*.dist-info")
     assert "skilldsl_example = skilldsl_example:register" in (dist_info / "entry_points.txt").read_text()
-    code = "from skilldsl import plugins; print(sorted(plugins.installed()))"
+    code = "import json; from skilldsl import plugins; print(json.dumps(sorted(plugins.installed())))"
     listed = subprocess.run([sys.executable, "-c", code], env={**os.environ, "PYTHONPATH": str(site)},
                             capture_output=True, text=True, timeout=120)
-    assert "skilldsl_example" in json.loads(listed.stdout.replace("'", '"')), listed.stderr
+    assert "skilldsl_example" in json.loads(listed.stdout), listed.stderr
 
 
 def test_check_and_run_a_task_that_imports_it(site, demo):

@@ -1,8 +1,9 @@
 """The plugin mechanism: what ``import`` activates, modules beside a task file, broken plugins, and each kind of
 thing a plugin can add (actions, conditions, encoders, node kinds, cells, campaigns).
 
-Plugins here are added from Python (:func:`skilldsl.plugins.add_plugin`), each under a name of its own test, so
-that no test sees another's; tests/plugins/test_example_plugin.py installs a real one through its entry point.
+Plugins here are added from Python (the ``add_plugin`` fixture of conftest.py), each under a name of its own
+test and removed after it, so that no test sees another's; tests/plugins/test_example_plugin.py installs a real
+one through its entry point.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def messages(error: TaskError) -> list[tuple[int, int, str]]:
     return [(d.span.line, d.span.column, d.message) for d in error.diagnostics]
 
 
-def test_a_task_sees_the_names_of_the_plugins_it_imports_and_no_others(tmp_path):
+def test_a_task_sees_the_names_of_the_plugins_it_imports_and_no_others(add_plugin, tmp_path):
     waved = []
 
     def register(registry):
@@ -47,7 +48,7 @@ def test_a_task_sees_the_names_of_the_plugins_it_imports_and_no_others(tmp_path)
             lambda robot, times: waved.append(times)), long_running=False)
         registry.condition("scope_ready", (), function=lambda env: True)
 
-    plugins.add_plugin("scope_plugin", register)
+    add_plugin("scope_plugin", register)
     body = "tree { sequence memory {\n  condition scope_ready()\n  action scope_wave(times = 3)\n} }\n"
     result = skilldsl.run_task(write(tmp_path, "with.task", "task t\nimport scope_plugin\n" + body))
     assert (result.status, waved) == ("SUCCESS", [3])
@@ -57,9 +58,10 @@ def test_a_task_sees_the_names_of_the_plugins_it_imports_and_no_others(tmp_path)
                                        (4, 3, "unknown action 'scope_wave'")]
 
 
-def test_a_module_beside_the_task_file_is_a_plugin_without_the_python_path(tmp_path):
+def test_a_module_beside_the_task_file_is_a_plugin_without_the_python_path(add_plugin, tmp_path):
     write(tmp_path, "beside_plugin_q.py", "def register(registry):\n"
                                           "    registry.condition('beside_ready', (), function=lambda env: True)\n")
+    add_plugin.forget("beside_plugin_q")
     path_before = list(sys.path)
     task = load_task(write(tmp_path, "t.task", "task t\nimport beside_plugin_q\ntree { condition beside_ready() }\n"))
     assert task.imports == (ast.Import("beside_plugin_q"),)
@@ -75,12 +77,12 @@ def test_an_untrusted_task_never_imports_what_lies_beside_it(tmp_path):
     assert "beside_untrusted_q" not in sys.modules
 
 
-def test_a_broken_plugin_is_a_diagnostic_that_names_it_and_the_others_still_load(tmp_path, caplog):
+def test_a_broken_plugin_is_a_diagnostic_that_names_it_and_the_others_still_load(add_plugin, tmp_path, caplog):
     def register(registry):
         raise RuntimeError("boom")
 
-    plugins.add_plugin("broken_q", register)
-    plugins.add_plugin("working_q", lambda registry: registry.condition("working_ready", ()))
+    add_plugin("broken_q", register)
+    add_plugin("working_q", lambda registry: registry.condition("working_ready", ()))
     with pytest.raises(TaskError) as refused:
         load_task(write(tmp_path, "t.task", "task t\nimport broken_q\ntree { wait(1) }\n"))
     ((line, column, message),) = messages(refused.value)
@@ -93,8 +95,8 @@ def test_a_broken_plugin_is_a_diagnostic_that_names_it_and_the_others_still_load
     assert load_task(write(tmp_path, "ok.task", "task t\nimport working_q\ntree { condition working_ready() }\n"))
 
 
-def test_an_invalid_signature_breaks_only_its_plugin(tmp_path):
-    plugins.add_plugin("bad_type_q", lambda registry: registry.action("paint", {"colour": "colour"}))
+def test_an_invalid_signature_breaks_only_its_plugin(add_plugin, tmp_path):
+    add_plugin("bad_type_q", lambda registry: registry.action("paint", {"colour": "colour"}))
     with pytest.raises(TaskError) as refused:
         load_task(write(tmp_path, "t.task", "task t\nimport bad_type_q\ntree { action paint(colour = 1) }\n"))
     assert messages(refused.value) == [(2, 1, "plugin 'bad_type_q' (added from Python) failed to load: ValueError: "
@@ -102,7 +104,7 @@ def test_an_invalid_signature_breaks_only_its_plugin(tmp_path):
                                               "string, bool)")]
 
 
-def test_references_are_imported_when_first_used(tmp_path, monkeypatch):
+def test_references_are_imported_when_first_used(add_plugin, tmp_path, monkeypatch):
     write(tmp_path, "lazy_leaves_q.py", "from skilldsl.nodes import action_from_function\n"
                                         "make = action_from_function(lambda robot: True)\n")
     monkeypatch.syspath_prepend(str(tmp_path))
@@ -111,7 +113,7 @@ def test_references_are_imported_when_first_used(tmp_path, monkeypatch):
         registry.action("lazy_go", {}, factory="lazy_leaves_q:make", long_running=False)
         registry.action("lazy_missing", {}, factory="no_such_module_q:make", long_running=False)
 
-    plugins.add_plugin("lazy_q", register)
+    add_plugin("lazy_q", register)
     task = load_task(write(tmp_path, "t.task", "task t\nimport lazy_q\ntree { action lazy_go() }\n"))
     assert "lazy_leaves_q" not in sys.modules
     assert skilldsl.run_task(task).status == "SUCCESS"
@@ -137,11 +139,11 @@ class HalfWay(Encoder):
         return Rollout(t, np.tile(start + (goal - start) / 2, (len(t), 1)), t / t[-1])
 
 
-def test_a_plugin_encoder_serves_every_skill_folder():
-    plugins.add_plugin("encoder_q", lambda registry: registry.encoder(HalfWay))
+def test_a_plugin_encoder_serves_every_skill_folder(add_plugin):
+    add_plugin("encoder_q", lambda registry: registry.encoder(HalfWay))
     assert encoder_class("half_way_q") is HalfWay
     assert "half_way_q" in available_encoders() and available_encoders()[:2] == ["dmp", "rdmp"]
-    plugins.add_plugin("encoder_again_q", lambda registry: registry.encoder(HalfWay))
+    add_plugin("encoder_again_q", lambda registry: registry.encoder(HalfWay))
     with pytest.raises(plugins.PluginError, match="encoder 'half_way_q' is registered by plugin 'encoder_q'"):
         plugins.load_plugin("encoder_again_q")
 
@@ -158,33 +160,33 @@ class Beacon(ast.TreeNode):
     """A plugin's leaf that succeeds at once."""
 
 
-def test_a_plugin_node_kind_compiles_and_runs():
+def test_a_plugin_node_kind_compiles_and_runs(add_plugin):
     def register(registry):
         registry.node_kind(plugins.NodeKind(Twice, lambda compiler, node: py_trees.decorators.Repeat(
             "twice", compiler.node(node.child), num_success=2)))
         registry.add_node_kind(ast_type=Beacon, compile=lambda compiler, node: py_trees.behaviours.Success("beacon"))
 
-    plugins.add_plugin("kinds_q", register)
+    add_plugin("kinds_q", register)
     compiled = compile_task(ast.Task("t", tree=Twice(child=Beacon())))
     assert isinstance(compiled.root, py_trees.decorators.Repeat) and compiled.root.children[0].name == "beacon"
     result = run(compiled.tree, compiled.context(KinematicRobot()), tick_hz=50, max_time=1)
     assert (result.status, result.ticks) == ("SUCCESS", 2)
 
 
-def test_a_plugin_cell_runs_the_tasks_that_import_it(tmp_path):
+def test_a_plugin_cell_runs_the_tasks_that_import_it(add_plugin, tmp_path):
     def runner(task_path, **options):
         return task_path
 
-    plugins.add_plugin("cell_q", lambda registry: registry.cell(runner))
+    add_plugin("cell_q", lambda registry: registry.cell(runner))
     own = load_task(write(tmp_path, "own.task", "task t\nimport cell_q\ntree { wait(1) }\n"))
     plain = load_task(write(tmp_path, "plain.task", "task t\ntree { wait(1) }\n"))
     assert api.cell_runner(own) is runner and api.cell_runner(plain) is None
 
 
-def test_a_plugin_campaign_is_offered_by_eval():
+def test_a_plugin_campaign_is_offered_by_eval(add_plugin):
     campaign = Campaign("campaign_q", "a plugin's campaign", lambda target, settings: [], lambda spec: {},
-                        lambda outcomes: {}, lambda summary: "")
-    plugins.add_plugin("campaign_q", lambda registry: registry.campaign(campaign))
+                        lambda outcomes: {}, lambda summary: "", applies=lambda target: False)
+    add_plugin("campaign_q", lambda registry: registry.campaign(campaign))
     listed = campaigns()
     assert listed["campaign_q"] is campaign
     assert {"generalisation", "task", "reproduction", "peg_ring", "wiping"} <= set(listed)
