@@ -77,7 +77,11 @@ NODE_KINDS: dict[type, NodeKind] = {}
 
 
 def add_node_kind(kind: NodeKind) -> None:
-    """Make ``kind`` part of the language: the one place a plugin's node kind enters it."""
+    """Make ``kind`` part of the language: the one place a plugin's node kind enters it.
+
+    Readers look kinds up here (:func:`skilldsl.plugins.node_kind`, which the compiler's dispatch calls):
+    this package imports nothing of the language, so a table of node kinds reads from it, not the reverse.
+    """
     NODE_KINDS[kind.ast_type] = kind
 
 

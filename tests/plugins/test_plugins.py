@@ -190,3 +190,16 @@ def test_a_plugin_campaign_is_offered_by_eval(add_plugin):
     listed = campaigns()
     assert listed["campaign_q"] is campaign
     assert {"generalisation", "task", "reproduction", "peg_ring", "wiping"} <= set(listed)
+
+
+def test_the_plugin_package_imports_nothing_of_skilldsl_but_its_errors(monkeypatch):
+    """What makes it safe for the language, encoders, compiler, api and evaluation to read from it: no cycle."""
+    import importlib
+    from pathlib import Path
+
+    monkeypatch.syspath_prepend(str(Path(__file__).resolve().parents[1] / "architecture"))
+    architecture = importlib.import_module("imports")   # tests/architecture/imports.py, the import graph
+    edges = architecture.graph(architecture.module_files())
+    imported = {target for module, targets in edges.items() if module.startswith("skilldsl.plugins")
+                for target in targets if not target.startswith("skilldsl.plugins")}
+    assert imported == {"skilldsl.errors"}
