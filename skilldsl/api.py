@@ -77,11 +77,8 @@ def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 
 
 
 def _pybullet_robot(scene: Any, seed: int, arm: Any = None) -> Robot:
-    try:
-        from skilldsl.sim import PyBulletRobot
-    except ImportError as error:
-        raise UserError(f"the PyBullet robot is not available ({error}); use --robot kinematic") from None
     from skilldsl.scenes.load import load_scene
+    from skilldsl.sim import PyBulletRobot
     from skilldsl.sim.description import load_robot
 
     description = load_robot(arm)       # a located UserError for a robot file that cannot work

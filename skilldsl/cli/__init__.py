@@ -37,12 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
     for name in SUBCOMMAND_MODULES:
-        try:
-            module = importlib.import_module(f"skilldsl.cli.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"skilldsl.cli.{name}":
-                raise
-            continue
+        module = importlib.import_module(f"skilldsl.cli.{name}")
         module.register(subparsers)
         options.finish_subcommand(subparsers.choices[name], module)
     return parser
