@@ -25,7 +25,15 @@ from typing import ClassVar
 import numpy as np
 
 from skilldsl.demos import DEFAULT_DT, Trajectory, from_state, mean_quaternion, preprocess, to_state
-from skilldsl.encoders.params import EncoderSpec, add_spec, builtin_spec, encoder_names, encoder_spec
+from skilldsl.encoders.params import (
+    EncoderSpec,
+    add_spec,
+    builtin_spec,
+    encoder_names,
+    encoder_spec,
+    known_encoder,
+    plugin_encoders,
+)
 from skilldsl.errors import ModelError, UserError
 from skilldsl.estimator import Estimator, NotFittedError, parameter_constraints  # noqa: F401 - NotFittedError: skilldsl.encoders exports it
 from skilldsl.files.archive import read_archive, write_archive
@@ -187,18 +195,17 @@ def register_encoder(cls: type[Encoder]) -> type[Encoder]:
 
 
 def available_encoders() -> list[str]:
+    """The built-in and registered encoders, then the plugins' (:mod:`skilldsl.plugins`, loaded now)."""
     return encoder_names()
 
 
 def encoder_class(name: str) -> type[Encoder]:
-    """The class of encoder ``name``; a built-in's module is imported on first use."""
+    """Encoder ``name``: built in (its module imported on first use), registered, or a plugin's (the plugins
+    are loaded only to find one)."""
     spec = encoder_spec(name)
     if name not in _REGISTRY and spec.module:
         importlib.import_module(spec.module)
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise UserError(f"unknown encoder {name!r} (available: {', '.join(encoder_names())})") from None
+    return _REGISTRY.get(name) or plugin_encoders()[name]
 
 
 def _derived_spec(cls: type[Encoder]) -> EncoderSpec:
@@ -246,7 +253,7 @@ def load_encoder(path, expected: str | None = None) -> Encoder:
     """
     meta, arrays = read_archive(path, FORMAT, FORMAT_VERSION)
     name = meta.get("encoder")
-    if not isinstance(name, str) or name not in encoder_names():
+    if not isinstance(name, str) or not known_encoder(name):
         raise ModelError(f"model was written by unknown encoder {name!r}", str(path))
     if expected is not None and name != expected:
         raise ModelError(f"model is of encoder {name!r}, not {expected!r}", str(path))

@@ -119,15 +119,35 @@ def add_spec(spec: EncoderSpec) -> None:
 
 
 def encoder_names() -> list[str]:
-    return list(_SPECS)
+    """The built-in and registered encoders, then the plugins' (:mod:`skilldsl.plugins`, loaded now)."""
+    return [*_SPECS, *(name for name in plugin_encoders() if name not in _SPECS)]
 
 
 def encoder_spec(name: str) -> EncoderSpec:
-    """The spec of encoder ``name``; UserError listing the known encoders when there is none."""
+    """The spec of encoder ``name`` (the plugins are loaded only when it is neither built in nor registered);
+    UserError listing every encoder when there is none."""
+    spec = _SPECS.get(name)
+    if spec is None:
+        cls = plugin_encoders().get(name)
+        if cls is None:
+            raise UserError(f"unknown encoder {name!r} (available: {', '.join(encoder_names())})")
+        spec = cls.spec
+    return spec
+
+
+def known_encoder(name: str) -> bool:
     try:
-        return _SPECS[name]
-    except KeyError:
-        raise UserError(f"unknown encoder {name!r} (available: {', '.join(_SPECS)})") from None
+        encoder_spec(name)
+    except UserError:
+        return False
+    return True
+
+
+def plugin_encoders() -> dict[str, type]:
+    """The encoder classes the plugins add, by name (loads the plugins)."""
+    from skilldsl.plugins import encoders
+
+    return encoders()
 
 
 def check_hyperparameter(encoder: str, key: str, value) -> None:

@@ -2,10 +2,11 @@
 
 ``@dataclass(frozen=True)`` compiles an ``__init__``, ``__eq__``, ``__hash__``, ``__repr__``, ``__setattr__``
 and ``__delattr__`` for every class (six ``exec`` calls each on Python 3.11): for the fifty AST classes that
-was most of ``skilldsl check``'s start-up. Here every subclass of :class:`Node` is still a dataclass (its
-annotated fields, ``dataclasses.field`` options, :func:`dataclasses.fields` and :func:`dataclasses.replace`
-work as before), but it is processed without generated code, and :class:`Node` provides those six methods
-once, driven by each class's field table::
+was most of ``skilldsl check``'s start-up. Here every subclass of :class:`Node` is still a frozen dataclass
+(its annotated fields, ``dataclasses.field`` options, :func:`dataclasses.fields` and
+:func:`dataclasses.replace` work as before, and a plugin may declare its own node with
+``@dataclass(frozen=True)``), but its methods are not generated: :class:`Node` provides ``__init__``, ``__eq__``,
+``__hash__``, ``__repr__`` and the refusal of assignments once, driven by each class's field table::
 
     class Number(Expr):
         value: int | float
@@ -95,12 +96,6 @@ class Node:
         shown = ", ".join(f"{name}={getattr(self, name)!r}" for name in self._layout.shown)
         return f"{type(self).__qualname__}({shown})"
 
-    def __setattr__(self, name, value):
-        raise FrozenInstanceError(f"cannot assign to field {name!r}")
-
-    def __delattr__(self, name):
-        raise FrozenInstanceError(f"cannot delete field {name!r}")
-
     def children_nodes(self) -> Iterator[Node]:
         """Every direct AST child (in field order), flattening tuples."""
         for name in self._layout.children:
@@ -120,9 +115,21 @@ class Node:
 
 
 def _declare(cls: type) -> None:
-    """Make ``cls`` a dataclass without generated methods (Node's apply) and record its field table."""
-    dataclass(init=False, repr=False, eq=False)(cls)
+    """Make ``cls`` a frozen dataclass whose methods are Node's, and record its field table.
+
+    The ``__setattr__`` and ``__delattr__`` that ``frozen=True`` adds are removed again: Node's refuse every
+    assignment, and a plugin's own ``@dataclass(frozen=True)`` on the class may then add its pair.
+    """
+    dataclass(init=False, repr=False, eq=False, frozen=True)(cls)
+    if cls is not Node:
+        del cls.__setattr__, cls.__delattr__
     cls._layout = _Layout(cls)
 
 
+def _refuse_assignment(self, name, value=None):
+    raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+
 _declare(Node)
+Node.__setattr__ = _refuse_assignment
+Node.__delattr__ = _refuse_assignment

@@ -7,14 +7,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from skilldsl.encoders.params import check_hyperparameter, encoder_names, encoder_spec
+from skilldsl.encoders.params import check_hyperparameter, encoder_names, encoder_spec, known_encoder
 from skilldsl.errors import UserError
 from skilldsl.files.inputs import is_dir, is_file
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expansion import check_expanded_size
 from skilldsl.lang.expressions import Scope, TypeChecker
-from skilldsl.lang.registry import actions, conditions
+from skilldsl.lang.registry import actions, conditions, plugins_of
 from skilldsl.lang.units import parameter_dimensions
 from skilldsl.lang.validate_tree import TreeValidator
 from skilldsl.learning.params import bls_param_names
@@ -34,8 +34,8 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
     if not task.name and task.tree is not None:
         reporter.error("missing 'task' (the task's name)", task.span)
     _duplicates(task, reporter)
-    scope = Scope({}, frozenset(m.name for m in task.markers), {n: c.params for n, c in conditions().items()},
-                  registry_complete=registry_complete)
+    predicates = {name: spec.params for name, spec in conditions(plugins_of(task)).items()}
+    scope = Scope({}, frozenset(m.name for m in task.markers), predicates, registry_complete=registry_complete)
     checker = TypeChecker(scope, reporter)
     params: dict[str, str] = {}
     for param in task.params:
@@ -50,7 +50,7 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
     encoders = {skill.name: _skill(skill, checker, reporter, base_dir) for skill in task.skills}
     for policy in task.policies:
         _policy(policy, checker, reporter, base_dir)
-    tree = TreeValidator(task, scope, reporter, actions())
+    tree = TreeValidator(task, scope, reporter, actions(plugins_of(task)))
     tree.encoders = {name: encoder for name, encoder in encoders.items() if encoder}
     for subtree in task.subtrees:
         tree.subtree(subtree)
@@ -112,7 +112,7 @@ def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir:
     settings = _skill_folder(skill, reporter, base_dir)
     encoder = skill.encoder or getattr(settings, "default_encoder", None)
     spec = None
-    if encoder is not None and encoder not in encoder_names():
+    if encoder is not None and not known_encoder(encoder):
         reporter.unknown("encoder", encoder, skill.encoder_span or skill.span, encoder_names())
     elif encoder is not None:
         spec = encoder_spec(encoder)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from skilldsl.encoders.params import encoder_names, encoder_spec
+from skilldsl.encoders.params import encoder_spec, known_encoder
 from skilldsl.errors import UserError
 from skilldsl.files.limits import MAX_DT, MAX_DURATION, MIN_DT
 from skilldsl.hyperparameters import Param, check
@@ -266,7 +266,7 @@ class TreeValidator:
             if option.name in _TIMING_BOUNDS and isinstance(option.value, ast.Number):
                 self._timing(option)
         encoder = self.encoders.get(node.skill) or (skill.encoder if skill is not None else None)
-        if encoder is not None and encoder in encoder_names():
+        if encoder is not None and known_encoder(encoder):
             accepted = encoder_spec(encoder).skill_call_params()
             for option in node.params:
                 if option.name not in accepted:

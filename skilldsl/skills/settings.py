@@ -13,7 +13,7 @@ from typing import Any
 
 import yaml
 
-from skilldsl.encoders.params import check_hyperparameter, encoder_names, encoder_spec
+from skilldsl.encoders.params import check_hyperparameter, encoder_spec
 from skilldsl.errors import SkillError, UserError
 from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, is_dir, is_file, read_regular_file
 from skilldsl.files.limits import DEFAULT_DT
@@ -136,8 +136,10 @@ class _SkillReader:
         return float(value)
 
     def encoder_name(self, value: Any, node: yaml.Node) -> str:
-        if value not in encoder_names():
-            raise self.error(f"unknown encoder {value!r} (available: {', '.join(encoder_names())})", node)
+        try:
+            encoder_spec(value if isinstance(value, str) else repr(value))
+        except UserError as error:
+            raise self.error(error.message, node) from None
         return value
 
     def overrides(self, value: Any, node: yaml.Node) -> dict[str, dict[str, Any]]:

@@ -72,3 +72,14 @@ def test_children_include_keyword_only_hooks_first():
     node = ast.Retry(ast.Wait(ast.Number(1)), ast.Number(2), hooks=(hook,))
     assert list(node.children_nodes()) == [hook, ast.Wait(ast.Number(1)), ast.Number(2)]
     assert [type(n).__name__ for n in node.walk()] == ["Retry", "Hook", "Bool", "Wait", "Number", "Number"]
+
+
+def test_a_plugin_may_declare_a_node_as_a_frozen_dataclass():
+    @dataclasses.dataclass(frozen=True)
+    class Twice(ast.Decorator):
+        times: int = 2
+
+    node = Twice(ast.Wait(ast.Number(1)), times=3, span=SPAN)
+    assert node == Twice(ast.Wait(ast.Number(1)), times=3) and node.child == ast.Wait(ast.Number(1))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        node.times = 4
