@@ -17,7 +17,6 @@ thresholds of composites and decorators are evaluated once, here, from the task'
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,17 +25,14 @@ from typing import Any
 import py_trees
 
 from skilldsl import nodes
+from skilldsl.compiler import decorators  # noqa: F401 - registers the decorators' compile functions
 from skilldsl.compiler.leaves import _NOT_LITERAL, LeafCompiler, _describe, _literal, hook_label
 from skilldsl.compiler.policy import compile_learn, compile_predict
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
+from skilldsl.lang.kinds import compiler_of, kind_of_node, set_compiler
 from skilldsl.nodes.context import Environment, MarkerNotVisible, RunContext, Value
-
-#: compile functions for AST node types beyond the core ones:
-#: ``EXTENSIONS[ast.Predict] = fn(compiler, node) -> py_trees.behaviour.Behaviour``
-EXTENSIONS: dict[type, Callable[[Compiler, ast.TreeNode], py_trees.behaviour.Behaviour]] = {
-    ast.Predict: compile_predict, ast.Learn: compile_learn}
 
 
 @dataclass
@@ -232,14 +228,12 @@ class Compiler(LeafCompiler):
         return nodes.Hooked(label, behaviour, pre, post, source=str(node.span) if node.span else None)
 
     def _plain_node(self, node: ast.TreeNode) -> py_trees.behaviour.Behaviour:
-        method = getattr(self, "_" + type(node).__name__.lower(), None)
-        extension = EXTENSIONS.get(type(node))
-        if extension is not None:
-            return extension(self, node)
-        if method is None:
+        kind = kind_of_node(node)
+        compile_node = compiler_of(kind) if kind is not None else None
+        if compile_node is None:
             self.reporter.error(f"'{type(node).__name__}' nodes are not supported by this interpreter", node.span)
             return py_trees.behaviours.Failure("unsupported")
-        return method(node)
+        return compile_node(self, node)
 
     def children(self, node: ast.Composite) -> list[py_trees.behaviour.Behaviour]:
         return [self.node(child) for child in node.children]
@@ -276,50 +270,6 @@ class Compiler(LeafCompiler):
             self.reporter.error(f"success threshold {success} exceeds the {len(children)} children", node.span)
             success = max(1, len(children))
         return nodes.ThresholdParallel(name, nodes.SuccessOnThreshold(success, failure), children)
-
-    def _retry(self, node: ast.Retry):
-        if node.forever:  # py_trees counts failures against the limit: an infinite one never stops it
-            return py_trees.decorators.Retry("retry forever", self.node(node.child), num_failures=math.inf)
-        times = self.count(node.times, "retry count", node.span)
-        return py_trees.decorators.Retry(f"retry {times}", self.node(node.child), num_failures=times)
-
-    def _repeat(self, node: ast.Repeat):
-        if node.forever:
-            return py_trees.decorators.Repeat("repeat forever", self.node(node.child), num_success=math.inf)
-        times = self.count(node.times, "repeat count", node.span)
-        return py_trees.decorators.Repeat(f"repeat {times}", self.node(node.child), num_success=times)
-
-    def _delay(self, node: ast.Delay):
-        seconds = self.static(node.seconds, "delay")
-        if seconds is None or isinstance(seconds, bool) or not float(seconds) >= 0:
-            if seconds is not None:
-                self.reporter.error(f"delay must be a duration of at least 0 s, got {seconds!r}", node.span)
-            seconds = 0.0
-        return nodes.RobotClockDelay(f"delay {float(seconds):g} s", self.node(node.child), float(seconds))
-
-    def _runonce(self, node: ast.RunOnce):
-        return py_trees.decorators.OneShot("run_once", self.node(node.child),
-                                           policy=py_trees.common.OneShotPolicy.ON_COMPLETION)
-
-    def _keeprunninguntilfailure(self, node: ast.KeepRunningUntilFailure):
-        return py_trees.decorators.SuccessIsRunning("keep_running_until_failure", self.node(node.child))
-
-    def _timeout(self, node: ast.Timeout):
-        seconds = self.static(node.seconds, "timeout")
-        if seconds is None or isinstance(seconds, bool) or not float(seconds) > 0:
-            if seconds is not None:
-                self.reporter.error(f"timeout must be a positive duration, got {seconds!r}", node.span)
-            seconds = 1.0
-        return nodes.RobotClockTimeout(f"timeout {float(seconds):g} s", self.node(node.child), float(seconds))
-
-    def _invert(self, node: ast.Invert):
-        return py_trees.decorators.Inverter("invert", self.node(node.child))
-
-    def _forcesuccess(self, node: ast.ForceSuccess):
-        return py_trees.decorators.FailureIsSuccess("force_success", self.node(node.child))
-
-    def _forcefailure(self, node: ast.ForceFailure):
-        return py_trees.decorators.SuccessIsFailure("force_failure", self.node(node.child))
 
     def _guard(self, node: ast.Guard):
         return py_trees.composites.Sequence("guard", memory=False,
@@ -371,3 +321,13 @@ def _registry(actions, predicates) -> tuple[dict[str, Callable], dict[str, Calla
             specs = registry.conditions() if registry is not None else {}
             predicates = {name: spec.function for name, spec in specs.items() if spec.function is not None}
     return dict(actions), dict(predicates)
+
+
+for _keyword, _compile in {
+    "sequence": Compiler._sequence, "fallback": Compiler._fallback, "parallel": Compiler._parallel,
+    "switch": Compiler._switch, "guard": Compiler._guard, "learn": compile_learn, "condition": Compiler._condition,
+    "skill": Compiler._skillcall, "gripper": Compiler._gripper, "home": Compiler._movehome, "wait": Compiler._wait,
+    "look": Compiler._look, "set": Compiler._setblackboard, "predict": compile_predict,
+    "action": Compiler._actioncall, "subtree": Compiler._subtreecall,
+}.items():
+    set_compiler(_keyword, _compile)

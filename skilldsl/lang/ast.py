@@ -349,6 +349,15 @@ class Delay(Decorator):
 
 
 @dataclass(frozen=True)
+class Cooldown(Decorator):
+    """Ticks the child; once the child has ended (SUCCESS or FAILURE, answered as usual), FAILURE without
+    ticking it for ``seconds`` of robot-clock time: a branch that must not fire again at once (a recovery in
+    a reactive fallback, a re-grasp). Halting a running child starts no cooldown."""
+
+    seconds: Expr | None = None
+
+
+@dataclass(frozen=True)
 class RunOnce(Decorator):
     """Runs the child until it ends once; afterwards answers that result without ticking it again."""
 
@@ -603,6 +612,3 @@ class Task(Node):
 def _by_name(items, name):
     return next((item for item in items if item.name == name), None)
 
-
-#: Leaves that take time on the robot (RUNNING over several ticks); at most one per reactive composite.
-LONG_RUNNING = (SkillCall, MoveHome, Wait, Gripper, ActionCall)  # each takes robot time

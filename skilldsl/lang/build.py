@@ -11,7 +11,8 @@ import re
 from dataclasses import replace
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import NODE_KINDS, NODE_OPTIONS, build_hooks, build_node
+from skilldsl.lang import kinds as node_kinds
+from skilldsl.lang.build_nodes import build_hooks, build_node
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import parse_expression
 from skilldsl.lang.raw import RawList, RawMap, RawScalar, span_of
@@ -281,20 +282,21 @@ class Builder:
         if not isinstance(raw, RawMap):
             self.r.error("expected a node (a mapping such as {sequence: memory, children: [...]})", span_of(raw))
             return None
-        kinds = [e for e in raw.entries if e.key in NODE_KINDS]
+        known = node_kinds.node_kinds()
+        kinds = [e for e in raw.entries if e.key in known]
         if not kinds:
             first = raw.entries[0] if raw.entries else None
             if first is None:
                 self.r.error("empty node", raw.span)
             else:
-                self.r.unknown("node kind", first.key, first.key_span, NODE_KINDS)
+                self.r.unknown("node kind", first.key, first.key_span, known)
             return None
         if len(kinds) > 1:
             self.r.error(f"a node has one kind, found '{kinds[0].key}' and '{kinds[1].key}'", kinds[1].key_span)
         kind = kinds[0]
         hooks = {e.key: e for e in raw.entries if e is not kind and e.key.startswith("_")}
         options = {e.key: e for e in raw.entries if e is not kind and e.key not in hooks}
-        allowed = NODE_OPTIONS[kind.key]
+        allowed = known[kind.key].options
         if "*" not in allowed:
             for key, e in options.items():
                 if key not in allowed:

@@ -2,29 +2,11 @@
 
 from __future__ import annotations
 
-from skilldsl.lang import ast
+from skilldsl.lang import ast, kinds
 from skilldsl.lang.raw import Entry, RawList, RawMap, RawScalar, span_of
 
 COMPOSITES = {"sequence": ast.Sequence, "fallback": ast.Fallback}
 MODES = {"memory": True, "reactive": False}
-DECORATORS = {"retry": ast.Retry, "repeat": ast.Repeat, "timeout": ast.Timeout, "invert": ast.Invert,
-              "force_success": ast.ForceSuccess, "force_failure": ast.ForceFailure, "delay": ast.Delay,
-              "run_once": ast.RunOnce, "keep_running_until_failure": ast.KeepRunningUntilFailure}
-#: decorators without an argument (the child may be written as their value in YAML)
-PLAIN_DECORATORS = ("invert", "force_success", "force_failure", "run_once", "keep_running_until_failure")
-#: decorators whose argument is a duration in seconds
-TIMED_DECORATORS = {"timeout": "seconds", "delay": "seconds"}
-NODE_KINDS = ("sequence", "fallback", "parallel", "switch", *DECORATORS, "guard", "learn", "condition", "skill",
-              "gripper", "home", "wait", "look", "set", "predict", "action", "subtree")
-#: Options accepted by each node kind besides its kind key ("*" = any name: call arguments).
-NODE_OPTIONS = {
-    "sequence": ("name", "children"), "fallback": ("name", "children"),
-    "parallel": ("name", "children", "success", "failure"), "switch": ("cases", "default"),
-    **{k: ("child", "children") for k in (*DECORATORS, "guard")},
-    "learn": ("child", "children", "relabel", "point"), "condition": (), "skill": ("*",), "gripper": (),
-    "home": ("duration",), "wait": (), "look": (), "set": ("value",), "predict": (), "action": ("*",),
-    "subtree": ("*",),
-}
 _CALL_FIELDS = ("goal", "start")
 #: Options every node kind accepts: its pre-conditions and post-actions, YAML key -> hook kind. The leading
 #: underscore (BehaviorTree.CPP's ``_skipIf`` ...) keeps them apart from call arguments.
@@ -32,8 +14,9 @@ HOOK_OPTIONS = {f"_{kind}": kind for kind in ast.HOOK_KINDS}
 
 
 def build_node(b, kind: Entry, options: dict[str, Entry], span, depth: int) -> ast.TreeNode | None:
-    """Build the node whose kind entry is ``kind``; ``b`` is the :class:`~skilldsl.lang.build.Builder`."""
-    return _BUILDERS[kind.key](b, kind, options, span, depth)
+    """Build the node whose kind entry is ``kind``; ``b`` is the :class:`~skilldsl.lang.build.Builder`.
+    Decorator-shaped kinds (:mod:`skilldsl.lang.kinds`) are built from their declaration."""
+    return _BUILDERS.get(kind.key, _decorator)(b, kind, options, span, depth)
 
 
 def build_hooks(b, entries: dict[str, Entry]) -> tuple[ast.Hook, ...]:
@@ -166,23 +149,23 @@ def _child(b, kind, options, depth, value_is_child=False) -> ast.TreeNode | None
 
 
 def _decorator(b, kind, options, span, depth):
-    cls = DECORATORS[kind.key]
-    if kind.key in PLAIN_DECORATORS:
+    declared = kinds.get(kind.key)
+    argument = declared.argument
+    if argument is None:
         if not _none(kind.value) and not isinstance(kind.value, RawMap):
             b.r.error(f"{kind.key} takes no argument", span_of(kind.value))
-        return cls(child=_child(b, kind, options, depth, value_is_child=True), span=span)
+        child = _child(b, kind, options, depth, value_is_child=True) if declared.children == "one" else None
+        return declared.node(child=child, span=span) if declared.children == "one" else declared.node(span=span)
     value = None
     if _none(kind.value):
-        what = "seconds" if kind.key in TIMED_DECORATORS else "a number of times (or forever)"
-        b.r.error(f"{kind.key} needs {what}", kind.key_span)
+        what = {"seconds": "seconds", "count": "a number of times"}.get(argument.type, "an argument")
+        b.r.error(f"{kind.key} needs {what}{' (or forever)' if argument.forever else ''}", kind.key_span)
     else:
         value = b.expr(kind.value, f"the argument of {kind.key}")
-    child = _child(b, kind, options, depth)
-    if kind.key in TIMED_DECORATORS:
-        return cls(child=child, seconds=value, span=span)
-    if isinstance(value, ast.Name) and value.name == "forever":
-        return cls(child=child, forever=True, span=span)
-    return cls(child=child, times=value, span=span)
+    fields = {"child": _child(b, kind, options, depth)} if declared.children == "one" else {}
+    if argument.forever and isinstance(value, ast.Name) and value.name == "forever":
+        return declared.node(**fields, forever=True, span=span)
+    return declared.node(**fields, **{argument.field: value}, span=span)
 
 
 def _guard(b, kind, options, span, depth):
@@ -329,7 +312,6 @@ def _subtree(b, kind, options, span, depth):
 
 _BUILDERS = {
     "sequence": _composite, "fallback": _composite, "parallel": _parallel, "switch": _switch,
-    **{k: _decorator for k in DECORATORS},
     "guard": _guard, "learn": _learn, "condition": _condition, "skill": _skill, "gripper": _gripper,
     "home": _home, "wait": _wait, "look": _look, "set": _set, "predict": _predict, "action": _action,
     "subtree": _subtree,

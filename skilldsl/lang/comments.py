@@ -8,6 +8,8 @@ above that anchor, in the output's syntax. Comments after the last anchor end th
 from __future__ import annotations
 
 import re
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 
 from skilldsl.lang import ast
@@ -119,3 +121,27 @@ def attach(task: ast.Task, text: str, syntax: str = "task") -> Comments:
 def _name_line(text: str, syntax: str) -> int | None:
     pattern = re.compile(r"task:" if syntax == "yaml" else r"\s*task\b")
     return next((n for n, line in enumerate(text.splitlines(), start=1) if pattern.match(line)), None)
+
+
+#: the comments the printer running now writes (set by ``to_task`` and ``to_yaml`` of skilldsl.lang.format)
+_NOTES: ContextVar[Comments | None] = ContextVar("comments", default=None)
+
+
+@contextmanager
+def writing(comments: Comments | None):
+    """The comments to write while printing one task (none: an empty set)."""
+    token = _NOTES.set(comments or Comments())
+    try:
+        yield _NOTES.get()
+    finally:
+        _NOTES.reset(token)
+
+
+def being_written() -> Comments:
+    """The comments of the task being printed now (an empty set outside a printer)."""
+    return _NOTES.get() or Comments()
+
+
+def yaml_comments(n: ast.Node) -> dict:
+    """The placeholder entry of ``n``'s comments in the YAML being written (none outside it)."""
+    return being_written().yaml_key(n)

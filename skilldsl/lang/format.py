@@ -6,137 +6,25 @@ printed with the fewest parentheses that keep their structure (:func:`format_exp
 
 from __future__ import annotations
 
-from contextlib import contextmanager
-from contextvars import ContextVar
-
 import yaml
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import DECORATORS
-from skilldsl.lang.comments import Comments
+from skilldsl.lang.comments import Comments, being_written, writing
+from skilldsl.lang.format_expr import format_expr, format_hook, yaml_expr, yaml_hooks
+from skilldsl.lang.format_yaml import yaml_node
+from skilldsl.lang.kinds import kind_of_node
 from skilldsl.lang.syntax import quote
 
+__all__ = ["format_expr", "format_hook", "to_task", "to_yaml", "yaml_expr", "yaml_hooks", "yaml_node"]
+
 INDENT = "    "
-#: the comments the printer running now writes (set by to_task and to_yaml)
-_NOTES: ContextVar[Comments | None] = ContextVar("comments", default=None)
-
-
-@contextmanager
-def _writing(comments: Comments | None):
-    """The comments to write while printing one task (none: an empty set)."""
-    token = _NOTES.set(comments or Comments())
-    try:
-        yield _NOTES.get()
-    finally:
-        _NOTES.reset(token)
-
-
-def _notes() -> Comments:
-    return _NOTES.get() or Comments()
-#: AST class -> keyword of every decorator (guard and learn aside)
-DECORATOR_KEYWORDS = {cls: keyword for keyword, cls in DECORATORS.items()}
-
-# ------------------------------------------------------------------------------------- expressions
-_BINARY_LEVEL = {op: level for level, ops in enumerate(ast.BINARY_PRECEDENCE, start=1) for op in ops}
-_NOT, _COMPARE, _UNARY, _POSTFIX, _ATOM = 3, 4, 7, 8, 9
-_BINARY_LEVEL = {op: (level + 1 if level >= 3 else level) for op, level in _BINARY_LEVEL.items()}
-# levels: or 1, and 2, not 3, comparisons 4, + - 5, * / 6, unary minus 7, postfix 8, atoms 9
-
-
-def _number(value) -> str:
-    if isinstance(value, bool):
-        raise ValueError("a bool is not a number")
-    if isinstance(value, int):
-        return str(value)
-    text = repr(float(value))
-    if text in ("inf", "-inf", "nan"):
-        raise ValueError(f"cannot write the number {text} in a task file")
-    return text
-
-
-def _level(e: ast.Expr) -> int:
-    if isinstance(e, ast.Conditional):
-        return 0
-    if isinstance(e, ast.Binary):
-        return _BINARY_LEVEL[e.op]
-    if isinstance(e, ast.Unary):
-        return _NOT if e.op == "not" else _UNARY
-    if isinstance(e, ast.Number) and _negative(e.value):
-        return _UNARY
-    if isinstance(e, ast.Method | ast.Attribute):
-        return _POSTFIX
-    return _ATOM
-
-
-def _negative(value) -> bool:
-    return str(value).startswith("-")
-
-
-def format_expr(e: ast.Expr, short: bool = False, names: dict[str, str] | None = None) -> str:
-    """Source text of expression ``e`` (the same in both syntaxes). ``short`` abbreviates it for a node's
-    label (numbers to 6 significant digits, method arguments to ``...``); ``names`` replaces names by text
-    known when compiling (a subtree's arguments: ``m`` -> ``box``)."""
-    return _Printer(short, names or {}).text(e)
-
-
-class _Printer:
-    def __init__(self, short: bool, names: dict[str, str]):
-        self.short, self.names = short, names
-
-    def text(self, e: ast.Expr) -> str:
-        text = self.text
-        if isinstance(e, ast.Number):
-            number = f"{e.value:g}" if self.short else _number(e.value)
-            return number + (f" {e.unit}" if e.unit else "")
-        if isinstance(e, ast.String):
-            return quote(e.value)
-        if isinstance(e, ast.Bool):
-            return "true" if e.value else "false"
-        if isinstance(e, ast.Name):
-            return self.names.get(e.name, e.name)
-        if isinstance(e, ast.Blackboard):
-            return f"bb.{e.name}"
-        if isinstance(e, ast.Vector):
-            return "(" + ", ".join(text(i) for i in e.items) + ")"
-        if isinstance(e, ast.ListExpr):
-            return "[" + ", ".join(text(i) for i in e.items) + "]"
-        if isinstance(e, ast.Call):
-            return f"{e.function}(" + ", ".join(text(a) for a in e.args) + ")"
-        if isinstance(e, ast.Method):
-            args = "..." if self.short and e.args else ", ".join(text(a) for a in e.args)
-            return f"{self.receiver(e.receiver)}.{e.method}({args})"
-        if isinstance(e, ast.Attribute):
-            return f"{self.receiver(e.receiver)}.{e.name}"
-        if isinstance(e, ast.Unary):
-            if e.op == "not":
-                return "not " + self.wrap(e.operand, _NOT)
-            operand = e.operand
-            # "-3" would read back as the literal -3: keep an explicit negation of a literal in parentheses.
-            if isinstance(operand, ast.Number) and not _negative(operand.value):
-                return f"-({text(operand)})"
-            return "-" + self.wrap(operand, _UNARY)
-        if isinstance(e, ast.Conditional):  # the branches are or-expressions; else-branches chain
-            return f"{self.wrap(e.then, 1)} if {self.wrap(e.condition, 1)} else {self.wrap(e.otherwise, 0)}"
-        if isinstance(e, ast.Binary):
-            level = _BINARY_LEVEL[e.op]
-            left_min, right_min = (level, level + 1) if level != _COMPARE else (level + 1, level + 1)
-            return f"{self.wrap(e.left, left_min)} {e.op} {self.wrap(e.right, right_min)}"
-        raise TypeError(f"not an expression: {e!r}")
-
-    def wrap(self, e: ast.Expr, minimum: int) -> str:
-        text = self.text(e)
-        return text if _level(e) >= minimum else f"({text})"
-
-    def receiver(self, e: ast.Expr) -> str:
-        text = self.text(e)
-        return f"({text})" if _level(e) < _POSTFIX or isinstance(e, ast.Number) else text
 
 
 # -------------------------------------------------------------------------------------- .task text
 def to_task(task: ast.Task, comments: Comments | None = None) -> str:
     """The task in the grammar syntax (``.task``), with ``comments`` (:func:`skilldsl.lang.comments.attach`)
     above the declarations and nodes they were written above."""
-    with _writing(comments) as notes:
+    with writing(comments) as notes:
         blocks = _task_blocks(task, notes)
     head = [f"#{text}" for text in notes.head]
     text = "\n\n".join("\n".join(b) for b in blocks if b)
@@ -215,20 +103,7 @@ def _node(n: ast.TreeNode, depth: int) -> list[str]:
     lines = _plain_node(n, depth)
     if n.hooks:
         lines.insert(0, INDENT * depth + " ".join(map(format_hook, n.hooks)))
-    return [*_notes().take(n, INDENT * depth), *lines]
-
-
-def format_hook(hook: ast.Hook) -> str:
-    """``@skip_if(bb.done)``, ``@on_success(bb.n = bb.n + 1)``: a pre-condition or post-action in .task text."""
-    if hook.condition is not None:
-        return f"@{hook.kind}({format_expr(hook.condition)})"
-    return f"@{hook.kind}(" + ", ".join(f"bb.{o.name} = {format_expr(o.value)}" for o in hook.assignments) + ")"
-
-
-def yaml_hooks(n: ast.TreeNode) -> dict:
-    """The YAML entries of a node's pre-conditions and post-actions (``_skip_if: bb.done``)."""
-    return {f"_{h.kind}": yaml_expr(h.condition) if h.condition is not None
-            else {o.name: yaml_expr(o.value) for o in h.assignments} for h in n.hooks}
+    return [*being_written().take(n, INDENT * depth), *lines]
 
 
 def _plain_node(n: ast.TreeNode, depth: int) -> list[str]:
@@ -246,15 +121,10 @@ def _plain_node(n: ast.TreeNode, depth: int) -> list[str]:
     if isinstance(n, ast.Parallel):
         named = [ast.Option(k, v) for k, v in (("success", n.success), ("failure", n.failure)) if v is not None]
         return _block(f"parallel {n.policy}{_args((), named)}{label}", n.children, depth)
-    if isinstance(n, ast.Retry | ast.Repeat):
-        kind = DECORATOR_KEYWORDS[type(n)]
-        times = [ast.Name("forever")] if n.forever else [n.times] if n.times is not None else []
-        return _block(f"{kind}{_args(times)}", [n.child], depth)
-    if isinstance(n, ast.Timeout | ast.Delay):
-        seconds = [n.seconds] if n.seconds is not None else []
-        return _block(f"{DECORATOR_KEYWORDS[type(n)]}{_args(seconds)}", [n.child], depth)
-    if type(n) in DECORATOR_KEYWORDS:  # the decorators without an argument
-        return _block(DECORATOR_KEYWORDS[type(n)], [n.child], depth)
+    kind = kind_of_node(n)
+    if kind is not None and kind.generic:  # decorator-shaped: keyword(argument) { child }
+        head = kind.keyword + _args(_argument(n, kind))
+        return _block(head, [n.child], depth) if kind.children == "one" else [pad + head]
     if isinstance(n, ast.Guard):
         if isinstance(n.condition, ast.Condition):
             return _block(f"guard({format_expr(n.condition.expr)})", [n.child], depth)
@@ -264,6 +134,16 @@ def _plain_node(n: ast.TreeNode, depth: int) -> list[str]:
         named += [ast.Option("point", n.point)] if n.point is not None else []
         return _block(f"learn {n.policy}{_args((), named)}", [n.child], depth)
     return [pad + _leaf(n)]
+
+
+def _argument(n: ast.TreeNode, kind) -> list[ast.Expr]:
+    """The argument of a decorator-shaped node as written (``forever`` for a count without a limit)."""
+    if kind.argument is None:
+        return []
+    if kind.argument.forever and n.forever:
+        return [ast.Name("forever")]
+    value = getattr(n, kind.argument.field)
+    return [value] if value is not None else []
 
 
 def _leaf(n: ast.TreeNode) -> str:
@@ -295,7 +175,7 @@ def _leaf(n: ast.TreeNode) -> str:
 # -------------------------------------------------------------------------------------- YAML text
 def to_yaml(task: ast.Task, comments: Comments | None = None) -> str:
     """The task as a YAML document, with ``comments`` as :func:`to_task` writes them."""
-    with _writing(comments) as notes:
+    with writing(comments) as notes:
         doc = _yaml_document(task, notes)
     text = yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=110, default_flow_style=False)
     return notes.restore(text) if notes.placed or notes.head or notes.above or notes.end else text
@@ -330,23 +210,6 @@ def _yaml_document(task: ast.Task, notes: Comments) -> dict:
     return doc
 
 
-def yaml_comments(n: ast.Node) -> dict:
-    """The placeholder entry of ``n``'s comments for :func:`to_yaml` (none outside it)."""
-    return _notes().yaml_key(n)
-
-
-def yaml_expr(e: ast.Expr):
-    """An expression as a YAML value: plain numbers and bools natively, lists as lists, else its text."""
-    if isinstance(e, ast.Number) and e.unit is None:
-        _number(e.value)
-        return e.value
-    if isinstance(e, ast.Bool):
-        return e.value
-    if isinstance(e, ast.ListExpr):
-        return [yaml_expr(i) for i in e.items]
-    return format_expr(e)
-
-
 def _yaml_options(options) -> dict:
     return {o.name: yaml_expr(o.value) for o in options}
 
@@ -373,10 +236,3 @@ def _yaml_policy(p: ast.Policy) -> dict:
     if p.data is not None:
         out["data"] = p.data
     return out
-
-
-def yaml_node(n: ast.TreeNode) -> dict:
-    """A tree node as the YAML mapping the YAML front end reads."""
-    from skilldsl.lang.format_yaml import yaml_node as build
-
-    return build(n)

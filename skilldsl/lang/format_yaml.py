@@ -3,19 +3,18 @@
 from __future__ import annotations
 
 from skilldsl.lang import ast
+from skilldsl.lang.comments import yaml_comments
+from skilldsl.lang.format_expr import format_expr, yaml_expr, yaml_hooks
+from skilldsl.lang.kinds import kind_of_node
 
 
 def yaml_node(n: ast.TreeNode) -> dict:
     """A tree node as a YAML mapping: its kind key first (holding the main argument), then options, then its
     pre-conditions and post-actions."""
-    from skilldsl.lang.format import yaml_comments, yaml_hooks
-
     return {**yaml_comments(n), **_plain_node(n), **yaml_hooks(n)}
 
 
 def _plain_node(n: ast.TreeNode) -> dict:
-    from skilldsl.lang.format import DECORATOR_KEYWORDS, format_expr, yaml_expr
-
     def with_child(out: dict, child) -> dict:
         if child is not None:
             out["child"] = yaml_node(child)
@@ -39,14 +38,9 @@ def _plain_node(n: ast.TreeNode) -> dict:
             out["name"] = n.name
         out["children"] = [yaml_node(c) for c in n.children]
         return out
-    if isinstance(n, ast.Retry | ast.Repeat):
-        times = "forever" if n.forever else yaml_expr(n.times) if n.times is not None else None
-        return with_child({DECORATOR_KEYWORDS[type(n)]: times}, n.child)
-    if isinstance(n, ast.Timeout | ast.Delay):
-        seconds = yaml_expr(n.seconds) if n.seconds is not None else None
-        return with_child({DECORATOR_KEYWORDS[type(n)]: seconds}, n.child)
-    if type(n) in DECORATOR_KEYWORDS:  # the decorators without an argument
-        return {DECORATOR_KEYWORDS[type(n)]: yaml_node(n.child) if n.child is not None else None}
+    kind = kind_of_node(n)
+    if kind is not None and kind.generic:  # decorator-shaped: {keyword: argument, child: NODE}
+        return _declared(n, kind, with_child)
     if isinstance(n, ast.Guard):
         if isinstance(n.condition, ast.Condition):
             condition = format_expr(n.condition.expr)
@@ -85,3 +79,15 @@ def _plain_node(n: ast.TreeNode) -> dict:
     if isinstance(n, ast.SubtreeCall):
         return {"subtree": n.subtree, **options(n.args)}
     raise TypeError(f"not a tree node: {n!r}")
+
+
+def _declared(n: ast.TreeNode, kind, with_child) -> dict:
+    if kind.argument is None:  # the child is the kind key's value
+        child = n.child if kind.children == "one" else None
+        return {kind.keyword: yaml_node(child) if child is not None else None}
+    value = getattr(n, kind.argument.field)
+    if kind.argument.forever and n.forever:
+        value = "forever"
+    elif value is not None:
+        value = yaml_expr(value)
+    return with_child({kind.keyword: value}, n.child) if kind.children == "one" else {kind.keyword: value}

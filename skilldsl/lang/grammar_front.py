@@ -9,7 +9,7 @@ from __future__ import annotations
 from lark import Token, v_args
 from lark.exceptions import UnexpectedInput, UnexpectedToken, VisitError
 
-from skilldsl.lang import ast
+from skilldsl.lang import ast, kinds
 from skilldsl.lang.brackets import match_brackets
 from skilldsl.lang.errors import Diagnostic, Reporter
 from skilldsl.lang.raw import RawList, RawMap, RawScalar
@@ -189,7 +189,7 @@ class TaskTransformer(ExpressionTransformer):
         positional = [a for a in (args or ()) if not isinstance(a, _Kwarg)]
         node.add(str(kind), _one(positional, self._s(meta)), self.positions.token_span(kind))
         self._args(node, [a for a in (args or ()) if isinstance(a, _Kwarg)], True, str(kind))
-        return self._children(node, body, single=True)
+        return self._children(node, body, single=True) if body is not None else node
 
     def guard(self, meta, children):
         args, body = children
@@ -315,6 +315,8 @@ def parse_task_text(text: str, path: str, reporter: Reporter) -> RawMap | None:
     def recover(error: UnexpectedInput) -> bool:
         """Note the error and go on. An error inside a bracket error's region, on the line of the previous
         one, or where the parser has not moved since the previous one, is a consequence: not reported."""
+        if _read_as_kind(error):
+            return True
         line, column = getattr(error, "line", 1) or 1, getattr(error, "column", 1) or 1
         interactive = getattr(error, "interactive_parser", None)
         state = tuple(interactive.parser_state.state_stack) if interactive is not None else ()
@@ -353,6 +355,22 @@ MAX_SYNTAX_ERRORS = 20
 #: Tokens tried, in order, as the missing one before an unexpected token (a name after `gripper`, ...).
 _PLACEHOLDERS = (("NAME", "_"), ("NUMBER", "0"), ("STRING", '""'), ("RPAR", ")"), ("RSQB", "]"),
                  ("COMMA", ","), ("EQUAL", "="))
+
+
+def _read_as_kind(error: UnexpectedInput) -> bool:
+    """Where a node may start, a name that is the keyword of a decorator-shaped node kind (delay, retry, a
+    plugin's ...) is fed to the parser as that kind (the grammar's KIND): not an error."""
+    token = getattr(error, "token", None)
+    if not isinstance(error, UnexpectedToken) or token.type != "NAME":
+        return False
+    kind = kinds.get(str(token))
+    if kind is None or not kind.generic or "KIND" not in error.interactive_parser.choices():
+        return False
+    try:
+        error.interactive_parser.feed_token(Token.new_borrow_pos("KIND", str(token), token))
+    except UnexpectedInput:
+        return False
+    return True
 
 
 def _insert_missing(error: UnexpectedToken) -> None:

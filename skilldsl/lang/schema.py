@@ -13,7 +13,8 @@ import json
 from pathlib import Path
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import HOOK_OPTIONS, NODE_OPTIONS
+from skilldsl.lang.build_nodes import HOOK_OPTIONS
+from skilldsl.lang.kinds import NodeKind, node_kinds
 
 SCHEMA_PATH = Path(__file__).parents[1] / "schema" / "task.schema.json"
 IDENT = "^[A-Za-z_][A-Za-z0-9_]*$"
@@ -33,27 +34,35 @@ def _map(values: dict, description: str = "") -> dict:
             **({"description": description} if description else {})}
 
 
-def _node_kind(kind: str) -> dict:
+_NODE = {"$ref": "#/$defs/node"}
+#: what the kind key of each core kind that is not decorator-shaped holds
+_CORE_VALUES = {
+    "sequence": {"enum": ["memory", "reactive"]}, "fallback": {"enum": ["memory", "reactive"]},
+    "parallel": {"enum": list(ast.PARALLEL_POLICIES)}, "switch": {"$ref": "#/$defs/expr"},
+    "guard": {"anyOf": [{"$ref": "#/$defs/expr"}, _NODE]},
+    "learn": _name("a policy"), "condition": {"$ref": "#/$defs/expr"}, "skill": _name("a skill"),
+    "gripper": {"enum": list(ast.GRIPPER_COMMANDS)}, "home": {"type": "null"},
+    "wait": {"$ref": "#/$defs/expr"},
+    "look": {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/expr"},
+                       {"type": "array", "items": {"$ref": "#/$defs/expr"}}]},
+    "set": {"anyOf": [{"type": "string", "pattern": "^(bb\\.)?[A-Za-z_][A-Za-z0-9_]*$"},
+                      _map({"$ref": "#/$defs/expr"}, "several assignments, in order")]},
+    "predict": _name("a policy"), "action": _name("a registered action"), "subtree": _name("a subtree"),
+}
+
+
+def _declared_value(kind: NodeKind) -> dict:
+    """The kind key's value of a decorator-shaped kind: its argument, else its child (or nothing)."""
+    if kind.argument is not None:
+        return {"$ref": "#/$defs/expr"}
+    return {"anyOf": [_NODE, {"type": "null"}]} if kind.children == "one" else {"type": "null"}
+
+
+def _node_kind(declared: NodeKind) -> dict:
     """Schema of one node kind: its kind key (with the value it takes) plus its options."""
+    kind = declared.keyword
     node = {"$ref": "#/$defs/node"}
-    main = {
-        "sequence": {"enum": ["memory", "reactive"]}, "fallback": {"enum": ["memory", "reactive"]},
-        "parallel": {"enum": list(ast.PARALLEL_POLICIES)}, "switch": {"$ref": "#/$defs/expr"},
-        "retry": {"$ref": "#/$defs/expr"}, "repeat": {"$ref": "#/$defs/expr"}, "timeout": {"$ref": "#/$defs/expr"},
-        "invert": {"anyOf": [node, {"type": "null"}]}, "force_success": {"anyOf": [node, {"type": "null"}]},
-        "force_failure": {"anyOf": [node, {"type": "null"}]}, "delay": {"$ref": "#/$defs/expr"},
-        "run_once": {"anyOf": [node, {"type": "null"}]},
-        "keep_running_until_failure": {"anyOf": [node, {"type": "null"}]},
-        "guard": {"anyOf": [{"$ref": "#/$defs/expr"}, node]},
-        "learn": _name("a policy"), "condition": {"$ref": "#/$defs/expr"}, "skill": _name("a skill"),
-        "gripper": {"enum": list(ast.GRIPPER_COMMANDS)}, "home": {"type": "null"},
-        "wait": {"$ref": "#/$defs/expr"},
-        "look": {"anyOf": [{"type": "null"}, {"$ref": "#/$defs/expr"},
-                           {"type": "array", "items": {"$ref": "#/$defs/expr"}}]},
-        "set": {"anyOf": [{"type": "string", "pattern": "^(bb\\.)?[A-Za-z_][A-Za-z0-9_]*$"},
-                          _map({"$ref": "#/$defs/expr"}, "several assignments, in order")]},
-        "predict": _name("a policy"), "action": _name("a registered action"), "subtree": _name("a subtree"),
-    }[kind]
+    main = _declared_value(declared) if declared.generic else _CORE_VALUES[kind]
     options = {
         "name": {"type": "string"}, "children": {"type": "array", "items": node}, "child": node,
         "success": {"$ref": "#/$defs/expr"}, "failure": {"$ref": "#/$defs/expr"},
@@ -63,7 +72,7 @@ def _node_kind(kind: str) -> dict:
                                              "additionalProperties": False,
                                              "properties": {"case": {"$ref": "#/$defs/expr"}, "child": node}}},
     }
-    allowed = NODE_OPTIONS[kind]
+    allowed = declared.options
     properties = {kind: main, **_hooks()}
     if "*" in allowed:  # call arguments: any name, but a leading underscore is for the hooks alone
         hooks = "|".join(HOOK_OPTIONS.values())
@@ -82,7 +91,7 @@ def _hooks() -> dict:
 
 def task_schema() -> dict:
     """The JSON Schema (draft 2020-12) of a YAML task file."""
-    kinds = list(NODE_OPTIONS)
+    kinds = node_kinds()
     param = {"anyOf": [{"enum": list(ast.PARAM_TYPES)}, {
         "type": "object", "required": ["type"], "additionalProperties": False,
         "properties": {"type": {"enum": list(ast.PARAM_TYPES)}, "default": {"$ref": "#/$defs/expr"}}}]}
@@ -127,7 +136,7 @@ def task_schema() -> dict:
                      "anyOf": [{"required": [kind]} for kind in kinds],
                      "allOf": [{"if": {"required": [kind]}, "then": {"$ref": f"#/$defs/{kind}"}}
                                for kind in kinds]},
-            **{kind: _node_kind(kind) for kind in kinds},
+            **{keyword: _node_kind(kind) for keyword, kind in kinds.items()},
         },
     }
 

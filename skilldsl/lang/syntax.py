@@ -14,8 +14,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from skilldsl.files.limits import MAX_INTEGER_DIGITS
-from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import NODE_KINDS
+from skilldsl.lang import ast, kinds
 from skilldsl.lang.errors import Diagnostic, did_you_mean
 
 #: Deepest bracket nesting accepted before parsing (the transformer recurses per level).
@@ -188,9 +187,6 @@ def _bare(operand: ast.Number, span: ast.Span | None) -> bool:
     return (operand.span.end_line, operand.span.end_column) == (span.end_line, span.end_column)
 
 
-#: Keywords that start a tree node (syntax errors list them as "a node").
-NODE_KEYWORDS = frozenset(NODE_KINDS)
-
 _READABLE = {
     "NAME": "a name",
     "NUMBER": "a number",
@@ -227,7 +223,7 @@ def syntax_diagnostic(error: UnexpectedInput, positions: Positions, text: str | 
         found = "end of input"
     else:
         found = "input"
-    nodes = [e for e in expected if e.strip("'") in NODE_KEYWORDS]
+    nodes = [e for e in expected if e.strip("'") in kinds.node_kinds()]
     if len(nodes) >= 5:
         expected = sorted(set(expected) - set(nodes)) + ["a node (sequence, fallback, skill, condition, ...)"]
     message = f"syntax error: unexpected {found}"
@@ -248,6 +244,9 @@ def _expected_names(error: UnexpectedInput) -> set[str]:
     lark = parser()
     out = set()
     for name in names:
+        if name == "KIND":  # the decorator-shaped kinds (skilldsl.lang.kinds), read as names
+            out.update(f"'{k.keyword}'" for k in kinds.node_kinds().values() if k.generic)
+            continue
         if name in _READABLE:
             out.add(_READABLE[name])
             continue

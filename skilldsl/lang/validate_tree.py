@@ -4,27 +4,18 @@ from __future__ import annotations
 
 from skilldsl.files.limits import MAX_DT, MAX_DURATION, MIN_DT
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import DECORATORS, NODE_KINDS
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import ANY, Scope, TypeChecker
-from skilldsl.lang.format import format_expr
+from skilldsl.lang.format_expr import format_expr
+from skilldsl.lang.kinds import NodeKind, kind_of, kind_of_node, node_kinds
 from skilldsl.lang.registry import ActionSpec
 from skilldsl.lang.units import parameter_dimensions
 
 #: per-call timing parameters of skills: (low, high) [s]
 _TIMING_BOUNDS = {"duration": (0.0, MAX_DURATION), "dt": (MIN_DT, MAX_DT)}
 
-_KIND = {
-    ast.Sequence: "sequence", ast.Fallback: "fallback", ast.Parallel: "parallel", ast.Switch: "switch",
-    **{cls: keyword for keyword, cls in DECORATORS.items()},
-    ast.Guard: "guard", ast.Learn: "learn", ast.SkillCall: "skill",
-    ast.MoveHome: "home", ast.Wait: "wait", ast.ActionCall: "action", ast.SubtreeCall: "subtree",
-}
 
-
-def kind_of(node: ast.TreeNode) -> str:
-    """The keyword of a node (``sequence``, ``retry``, ``skill`` ...)."""
-    return _KIND.get(type(node), type(node).__name__.lower())
+_NOT_DECLARED = NodeKind("", ast.TreeNode)
 
 
 class TreeValidator:
@@ -45,7 +36,7 @@ class TreeValidator:
         for p in subtree.params:
             if p.name in seen:
                 self.r.error(f"duplicate parameter '{p.name}' of subtree '{subtree.name}'", p.span)
-            if p.name in NODE_KINDS:
+            if p.name in node_kinds():
                 self.r.error(f"'{p.name}' is a node keyword and cannot name a subtree parameter", p.span)
             seen.add(p.name)
             if p.default is not None and p.type:
@@ -70,7 +61,11 @@ class TreeValidator:
         stack = [root]
         while stack:
             node = stack.pop()
-            getattr(self, "_" + kind_of(node), self._leaf)(node, checker)
+            kind = kind_of_node(node)
+            if kind is not None and kind.generic:
+                self._declared(node, kind, checker)
+            else:
+                getattr(self, "_" + kind_of(node), self._leaf)(node, checker)
             for hook in node.hooks:
                 self._hook(hook, checker)
             stack.extend(reversed([c for c in node.children_nodes() if isinstance(c, ast.TreeNode)]))
@@ -171,35 +166,34 @@ class TreeValidator:
         if node.child is None:
             self._missing(f"{kind_of(node)} has no child", node)
 
-    _invert = _force_success = _force_failure = _run_once = _keep_running_until_failure = _decorator
+    def _declared(self, node: ast.TreeNode, kind: NodeKind, checker: TypeChecker) -> None:
+        """A decorator-shaped kind, checked from its declaration: its child, the type of its argument."""
+        if kind.children == "one":
+            self._decorator(node, checker)
+        argument = kind.argument
+        value = getattr(node, argument.field) if argument is not None else None
+        if argument is None:
+            pass
+        elif value is None and not (argument.forever and node.forever):
+            needs = {"seconds": "seconds", "count": "a number of times"}.get(argument.type, "an argument")
+            self._missing(f"{kind.keyword} needs {needs}{' (or forever)' if argument.forever else ''}", node)
+        elif value is not None and argument.type == "count":
+            self._count(value, checker, argument.what or f"the count of {kind.keyword}")
+        elif value is not None and argument.type == "seconds":
+            self._seconds(value, checker, argument.what or f"the argument of {kind.keyword}", argument.positive)
+        elif value is not None:
+            checker.infer(value)
+        if kind.check is not None:
+            kind.check(self, node, checker)
 
-    def _retry(self, node, checker) -> None:
-        self._decorator(node, checker)
-        if node.times is not None:
-            self._count(node.times, checker, f"the count of {kind_of(node)}")
-        elif not node.forever:
-            self._missing(f"{kind_of(node)} needs a number of times (or forever)", node)
-
-    _repeat = _retry
-
-    def _timeout(self, node: ast.Timeout, checker) -> None:
-        self._decorator(node, checker)
-        if node.seconds is not None:
-            self._seconds(node.seconds, checker, "the timeout")
-
-    def _delay(self, node: ast.Delay, checker) -> None:
-        self._decorator(node, checker)
-        if node.seconds is not None:
-            self._seconds(node.seconds, checker, "the delay")
-
-    def _seconds(self, expr, checker, what) -> None:
+    def _seconds(self, expr, checker, what, positive: bool = False) -> None:
         checker.check(expr, "number", what)
         if not isinstance(expr, ast.Number):
             checker.check_dimension(expr, "time", what)
         if isinstance(expr, ast.Number):
             if expr.unit not in (None, "s", "ms"):
                 self.r.error(f"{what} is a time: use s or ms, not {expr.unit}", expr.span)
-            elif expr.value <= 0 and what == "the timeout":
+            elif expr.value <= 0 and positive:
                 self.r.error(f"{what} must be positive", expr.span)
             elif expr.value < 0:
                 self.r.error(f"{what} cannot be negative", expr.span)
@@ -339,15 +333,15 @@ class TreeValidator:
             return self._long[key]
         result = False
         for n in node.walk():
-            if isinstance(n, ast.SkillCall | ast.MoveHome | ast.Wait | ast.Gripper):  # each takes robot time
-                result = True
-            elif isinstance(n, ast.ActionCall):
+            if isinstance(n, ast.ActionCall):
                 spec = self.actions.get(n.action)
                 result = spec is None or spec.long_running
             elif isinstance(n, ast.SubtreeCall) and n.subtree not in visiting:
                 subtree = self.task.subtree(n.subtree)
                 result = bool(subtree and subtree.body
                               and self.long_running(subtree.body, visiting | {n.subtree}))
+            elif not isinstance(n, ast.SubtreeCall):
+                result = (kind_of_node(n) or _NOT_DECLARED).long_running
             if result:
                 break
         self._long[key] = result

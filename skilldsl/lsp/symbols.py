@@ -1,28 +1,18 @@
 """What a name in a task file stands for, with the documentation hover shows and completion lists.
 
-Node kinds are documented by their AST classes' docstrings, expression functions by their signatures,
+Node kinds are documented by their declarations (skilldsl.lang.kinds), expression functions by their signatures,
 declarations (parameters, markers, skills, subtrees, policies) by how they are declared.
 """
 
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass
 
 from skilldsl.lang import ast
-from skilldsl.lang.build_nodes import COMPOSITES, DECORATORS, NODE_KINDS
 from skilldsl.lang.expressions import FUNCTIONS, METHODS, PREDICATES
-from skilldsl.lang.format import format_expr
+from skilldsl.lang.format_expr import format_expr
+from skilldsl.lang.kinds import node_kinds as declared_kinds
 from skilldsl.lsp.analysis import blackboard_keys
-
-#: The AST class of each node kind (keyword of both syntaxes), whose docstring documents it; composites and
-#: decorators come from the builder's own tables, so a new decorator is documented here by its class.
-NODE_CLASSES: dict[str, type[ast.TreeNode]] = {
-    **COMPOSITES, "parallel": ast.Parallel, "switch": ast.Switch, **DECORATORS, "guard": ast.Guard, "learn": ast.Learn,
-    "condition": ast.Condition, "skill": ast.SkillCall, "gripper": ast.Gripper, "home": ast.MoveHome,
-    "wait": ast.Wait, "look": ast.Look, "set": ast.SetBlackboard, "predict": ast.Predict, "action": ast.ActionCall,
-    "subtree": ast.SubtreeCall,
-}
 
 
 @dataclass(frozen=True)
@@ -38,8 +28,9 @@ class Symbol:
 
 
 def node_kinds() -> list[Symbol]:
-    return [Symbol(kind, "node kind", f"{kind} (node)", inspect.cleandoc(NODE_CLASSES[kind].__doc__ or ""))
-            for kind in NODE_KINDS]
+    """Every node kind of :mod:`skilldsl.lang.kinds` (a plugin's too), documented by its declaration."""
+    return [Symbol(kind.keyword, "node kind", f"{kind.signature} (node)", kind.documentation)
+            for kind in declared_kinds().values()]
 
 
 def hooks() -> list[Symbol]:

@@ -52,6 +52,42 @@ class RobotClockDelay(py_trees.decorators.Decorator):
         return self.decorated.status
 
 
+class RobotClockCooldown(py_trees.decorators.Decorator):
+    """Ticks the child and answers its status; after the child ended (SUCCESS or FAILURE), FAILURE without
+    ticking it until ``duration`` seconds of robot time have passed. A halted child starts no cooldown."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, duration: float):
+        super().__init__(name=name, child=child)
+        if not duration > 0:
+            raise ValueError(f"cooldown must be positive, got {duration}")
+        self.duration = float(duration)
+        self.ready_at = float("-inf")
+        self.context: RunContext | None = None
+
+    def setup(self, **kwargs: Any) -> None:
+        context = kwargs.get("context")
+        if not isinstance(context, RunContext):
+            raise RuntimeError(f"cooldown '{self.name}' needs setup(context=RunContext(...)) for the robot clock")
+        self.context = context
+
+    def tick(self):
+        now = self.context.robot.time
+        if self.status is not Status.RUNNING and now < self.ready_at - 1e-9:
+            self.feedback_message = f"{self.ready_at - now:.2f} s of cooldown left"
+            self.stop(Status.FAILURE)
+            self.status = Status.FAILURE
+            yield self
+            return
+        self.feedback_message = ""
+        yield from super().tick()
+
+    def update(self) -> Status:
+        status = self.decorated.status
+        if status in (Status.SUCCESS, Status.FAILURE):
+            self.ready_at = self.context.robot.time + self.duration
+        return status
+
+
 class RobotClockTimeout(py_trees.decorators.Decorator):
     """FAILURE, with the child halted, when the child is still RUNNING ``duration`` seconds of robot time
     after it started; otherwise the child's status. The clock comes from ``setup(context=...)``."""

@@ -9,14 +9,14 @@ from pathlib import Path
 
 import pytest
 
-from skilldsl.lang.build_nodes import NODE_KINDS
 from skilldsl.lang.comments import scan
+from skilldsl.lang.kinds import node_kinds
 from skilldsl.lang.loader import check_file
 from skilldsl.lsp.analysis import analyse
 from skilldsl.lsp.completion import complete
 from skilldsl.lsp.formatting import formatted
 from skilldsl.lsp.navigation import definition
-from skilldsl.lsp.symbols import NODE_CLASSES, lookup
+from skilldsl.lsp.symbols import lookup
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -35,8 +35,7 @@ def locate(text: str, needle: str, offset: int = 0) -> tuple[int, int]:
 
 
 def test_every_node_kind_is_documented():
-    assert set(NODE_CLASSES) == set(NODE_KINDS)
-    assert all(lookup(kind, None).doc for kind in NODE_KINDS)
+    assert all(lookup(kind, None).doc for kind in node_kinds())
 
 
 def test_yaml_diagnostics_are_checks(examples):
