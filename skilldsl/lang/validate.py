@@ -53,6 +53,7 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
         _policy(policy, checker, reporter, base_dir)
     tree = TreeValidator(task, scope, reporter, actions())
     tree.encoders = {name: encoder for name, encoder in encoders.items() if encoder}
+    tree.skill_params = _skill_params
     for subtree in task.subtrees:
         tree.subtree(subtree)
     if task.tree is None and task.name and not had_errors:  # no name and no tree: a library file
@@ -96,6 +97,12 @@ def _encoder_class(name: str):
         return None, None
     names = available_encoders()
     return (encoder_class(name) if name in names else None), names
+
+
+def _skill_params(encoder: str) -> set[str] | None:
+    """The per-call parameters a skill of ``encoder`` accepts (None for an unknown encoder)."""
+    cls, _ = _encoder_class(encoder)
+    return {*COMMON_SKILL_PARAMS, *cls.generate_params} if cls is not None else None
 
 
 def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from skilldsl.files.limits import MAX_DT, MAX_DURATION, MIN_DT
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
@@ -27,6 +29,8 @@ class TreeValidator:
         self._current: str | None = None
         self._long: dict[int, bool] = {}
         self.encoders: dict[str, str] = {}  # skill name -> the encoder it uses (declared or the folder's)
+        #: encoder name -> the per-call parameters its skills accept (None: unknown encoder), from validate
+        self.skill_params: Callable[[str], set[str] | None] = lambda encoder: None
 
     # ------------------------------------------------------------------------------- entry points
     def subtree(self, subtree: ast.Subtree) -> None:
@@ -258,15 +262,10 @@ class TreeValidator:
             if option.name in _TIMING_BOUNDS and isinstance(option.value, ast.Number):
                 self._timing(option)
         encoder = self.encoders.get(node.skill) or (skill.encoder if skill is not None else None)
-        if encoder is not None:
-            from skilldsl.lang.validate import COMMON_SKILL_PARAMS, _encoder_class
-
-            cls, _ = _encoder_class(encoder)
-            if cls is not None:
-                accepted = {*COMMON_SKILL_PARAMS, *cls.generate_params}
-                for option in node.params:
-                    if option.name not in accepted:
-                        self.r.unknown(f"parameter of skill '{node.skill}'", option.name, option.span, accepted)
+        accepted = self.skill_params(encoder) if encoder is not None else None
+        for option in node.params if accepted is not None else ():
+            if option.name not in accepted:
+                self.r.unknown(f"parameter of skill '{node.skill}'", option.name, option.span, accepted)
 
     def _timing(self, option: ast.Option) -> None:
         """A constant per-call ``duration`` or ``dt`` outside what a motion may be (skilldsl.files.limits)."""

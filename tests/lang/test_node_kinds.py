@@ -1,0 +1,96 @@
+"""The node-kind table (skilldsl.lang.kinds): every kind declared once, and a plugin's kind added through the
+same declaration works in every stage - both syntaxes, checking, printing, the editor, compiling, running."""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import dataclass
+
+import py_trees
+import pytest
+from lang_helpers import parse
+
+from skilldsl import api
+from skilldsl.lang import ast, kinds
+from skilldsl.lang.format import to_task, to_yaml
+from skilldsl.robot.kinematic import KinematicRobot
+
+
+def test_every_tree_node_class_of_the_ast_is_one_kind():
+    abstract = {ast.TreeNode, ast.Composite, ast.Decorator, ast.Leaf}
+    classes = {c for _, c in inspect.getmembers(ast, inspect.isclass)
+               if issubclass(c, ast.TreeNode) and c not in abstract}
+    declared = kinds.node_kinds()
+    assert classes == {k.node for k in declared.values()}
+    assert all(kinds.kind_of(k.node.__new__(k.node)) == keyword for keyword, k in declared.items())
+
+
+def test_the_long_running_kinds_are_the_robot_time_leaves():
+    long = {k for k, kind in kinds.node_kinds().items() if kind.long_running}
+    assert long == {"skill", "gripper", "home", "wait"}
+
+
+@dataclass(frozen=True)
+class Labelled(ast.Decorator):
+    """Runs the child under the name ``label`` (a plugin's decorator, for this test)."""
+
+    label: ast.Expr | None = None
+
+
+def _compile_labelled(compiler, node: Labelled):
+    return py_trees.decorators.PassThrough(str(compiler.static(node.label, "the label")), compiler.node(node.child))
+
+
+@pytest.fixture
+def labelled():
+    kinds.add_node_kind(kinds.NodeKind("labelled", Labelled, kinds.Argument("label", what="the label"),
+                                       compile=_compile_labelled))
+    try:
+        yield
+    finally:
+        kinds.remove_node_kind("labelled")
+
+
+TASK = 'task t\n\ntree {\n    labelled("outer") {\n        wait(0.1 s)\n    }\n}\n'
+
+
+def test_a_plugin_kind_works_in_both_syntaxes_and_runs(labelled, tmp_path):
+    task = parse(TASK)
+    assert task.tree == Labelled(child=ast.Wait(ast.Number(0.1, "s")), label=ast.String("outer"))
+    assert parse(to_yaml(task), "yaml") == task and to_task(task) == TASK
+    assert to_yaml(task).startswith("task: t\ntree:\n  labelled: '\"outer\"'\n  child:\n")
+    path = tmp_path / "t.task"
+    path.write_text(TASK)
+    compiled = api.compile(api.load_task(path))
+    assert isinstance(compiled.root, py_trees.decorators.PassThrough) and compiled.root.name == "outer"
+    assert api.run_task(compiled, robot=KinematicRobot()).status == "SUCCESS"
+
+
+def test_a_plugin_kind_is_checked_and_documented(labelled, check, tmp_path):
+    (diagnostic,) = check("task t\ntree {\n    labelled { wait(1 s) }\n}\n")
+    assert (diagnostic.span.line, diagnostic.span.column, diagnostic.message) == (3, 5, "labelled needs an argument")
+    (diagnostic,) = check("task t\ntree {\n    labelled(bb.x + ) { wait(1 s) }\n}\n")
+    assert diagnostic.message.startswith("syntax error: unexpected ')'") and diagnostic.span.line == 3
+
+    from skilldsl.lang.schema import task_schema
+    from skilldsl.lsp.symbols import lookup
+
+    assert lookup("labelled", None).doc.startswith("Runs the child under the name")
+    assert "labelled" in task_schema()["$defs"]
+
+
+def test_after_removal_the_keyword_is_unknown_again(check):
+    diagnostic = check(TASK)[0]
+    assert diagnostic.message.startswith("syntax error: unexpected 'labelled'")
+
+
+@pytest.mark.parametrize("kind, message", [
+    (kinds.NodeKind("delay", Labelled, compile=_compile_labelled), "already exists"),
+    (kinds.NodeKind("_x", Labelled, compile=_compile_labelled), "not a plain name"),
+    (kinds.NodeKind("labelled", Labelled), "compile function"),
+    (kinds.NodeKind("labelled", Labelled, children="many", compile=_compile_labelled), "decorator-shaped"),
+    (kinds.NodeKind("labelled", ast.Delay, compile=_compile_labelled), "already belongs to node kind 'delay'"),
+])
+def test_a_kind_that_cannot_work_is_refused(kind, message):
+    with pytest.raises(ValueError, match=message):
+        kinds.add_node_kind(kind)
