@@ -9,13 +9,15 @@ parser is built from the grammar as before: slower, never different. Regenerate 
 
     python -m skilldsl.lang.parser_tables
 
-(tests/lang/test_parser_tables.py fails until then.)
+(tests/lang/test_parser_tables.py fails until then.) It first writes the keywords of the core decorator-shaped
+node kinds (:mod:`skilldsl.lang.kinds`) into the grammar's KIND terminal.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import re
 from importlib import resources
 from pathlib import Path
 
@@ -34,6 +36,23 @@ def grammar_text() -> str:
 
 def grammar_digest(text: str) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+_KIND_LINE = re.compile(r"^KIND\.2: .*$", re.M)
+
+
+def kind_terminal() -> str:
+    """The grammar's KIND terminal: the keywords of the core decorator-shaped kinds of skilldsl.lang.kinds."""
+    from skilldsl.lang.kinds import node_kinds
+
+    keywords = "|".join(k.keyword for k in node_kinds().values() if k.generic and k.compile is None)
+    return f"KIND.2: /({keywords})(?![A-Za-z0-9_])/"
+
+
+def with_kinds(text: str) -> str:
+    """Grammar ``text`` with its KIND terminal written from the node-kind table."""
+    line = kind_terminal()
+    return _KIND_LINE.sub(lambda _: line, text, count=1)
 
 
 def build_parser(text: str) -> Lark:
@@ -91,8 +110,13 @@ def tables_json(text: str) -> str:
 
 
 def main() -> None:
+    grammar = Path(__file__).parents[1] / GRAMMAR
+    text = with_kinds(grammar_text())
+    if text != grammar_text():
+        grammar.write_text(text, encoding="utf-8")
+        print(f"wrote the node kinds into {grammar}")
     path = Path(__file__).parents[1] / TABLES
-    path.write_text(tables_json(grammar_text()), encoding="utf-8")
+    path.write_text(tables_json(text), encoding="utf-8")
     print(f"wrote {path} (lark {lark.__version__})")
 
 

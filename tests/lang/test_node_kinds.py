@@ -11,7 +11,7 @@ import pytest
 from lang_helpers import parse
 
 from skilldsl import api
-from skilldsl.lang import ast, kinds
+from skilldsl.lang import ast, kinds, parser_tables
 from skilldsl.lang.format import to_task, to_yaml
 from skilldsl.robot.kinematic import KinematicRobot
 
@@ -23,6 +23,12 @@ def test_every_tree_node_class_of_the_ast_is_one_kind():
     declared = kinds.node_kinds()
     assert classes == {k.node for k in declared.values()}
     assert all(kinds.kind_of(k.node.__new__(k.node)) == keyword for keyword, k in declared.items())
+
+
+def test_the_grammar_reads_the_core_decorators_of_the_table():
+    text = parser_tables.grammar_text()
+    assert parser_tables.with_kinds(text) == text, "regenerate with `python -m skilldsl.lang.parser_tables`"
+    assert "|cooldown" in parser_tables.kind_terminal()
 
 
 def test_the_long_running_kinds_are_the_robot_time_leaves():
@@ -64,6 +70,13 @@ def test_a_plugin_kind_works_in_both_syntaxes_and_runs(labelled, tmp_path):
     compiled = api.compile(api.load_task(path))
     assert isinstance(compiled.root, py_trees.decorators.PassThrough) and compiled.root.name == "outer"
     assert api.run_task(compiled, robot=KinematicRobot()).status == "SUCCESS"
+
+
+def test_a_plugin_kind_after_an_expression_and_under_a_hook(labelled):
+    task = parse("task t\ntree { sequence memory {\n  condition 1 > 0\n  @skip_if(false) labelled(2) { wait(1 s) }\n"
+                 "  set bb.a = 1\n  labelled(bb.a) { look }\n} }\n")
+    assert [type(c) for c in task.tree.children] == [ast.Condition, Labelled, ast.SetBlackboard, Labelled]
+    assert task.tree.children[1].hooks[0].kind == "skip_if"
 
 
 def test_a_plugin_kind_is_checked_and_documented(labelled, check, tmp_path):
