@@ -5,7 +5,6 @@ from __future__ import annotations
 from skilldsl.lang import ast, kinds
 from skilldsl.lang.raw import Entry, RawList, RawMap, RawScalar, span_of
 
-COMPOSITES = {"sequence": ast.Sequence, "fallback": ast.Fallback}
 MODES = {"memory": True, "reactive": False}
 _CALL_FIELDS = ("goal", "start")
 #: Options every node kind accepts: its pre-conditions and post-actions, YAML key -> hook kind. The leading
@@ -86,7 +85,7 @@ def _composite(b, kind, options, span, depth):
                   f"write '{kind.key} memory' (resume the running child) or '{kind.key} reactive' (re-tick all)")
     elif mode not in MODES:
         b.r.unknown(f"{kind.key} mode", mode, span_of(kind.value), MODES)
-    return COMPOSITES[kind.key](children=_children(b, options, depth), name=_label(b, options),
+    return kinds.get(kind.key).node(children=_children(b, options, depth), name=_label(b, options),
                                 memory=mode != "reactive", span=span)
 
 

@@ -13,7 +13,10 @@ The other core kinds (composites, parallel, switch, guard, learn, the leaves) ha
 functions in each stage, looked up by keyword; their declarations still name their options, children and
 documentation. A plugin adds a kind with :func:`add_node_kind`::
 
-    add_node_kind(NodeKind("cooldown", Cooldown, Argument("seconds", "seconds"), compile=compile_cooldown))
+    add_node_kind(NodeKind("throttle", Throttle, Argument("seconds", "seconds"), compile=compile_throttle))
+
+Kinds must be added before the tasks that use them are parsed (a plugin registered through its entry point
+is; a module named by a task file's ``import`` is imported after its file was parsed, too late for a kind).
 """
 
 from __future__ import annotations

@@ -8,10 +8,11 @@ from pathlib import Path
 import pytest
 from lang_helpers import parse
 
+from skilldsl.lang.kinds import node_kinds
+
 DOC = Path(__file__).parents[2] / "docs" / "language.md"
-NODE_KEYWORDS = ("sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",
-                 "force_failure", "delay", "run_once", "keep_running_until_failure", "guard", "learn", "condition",
-                 "skill ", "gripper", "home", "wait", "look", "set", "predict", "action", "subtree ", "switch", "@")
+#: what a node snippet starts with: a node kind's keyword ("skill " and "subtree " also start declarations) or a hook
+NODE_KEYWORDS = (*(k for k in node_kinds() if k not in ("skill", "subtree")), "skill ", "subtree ", "@")
 
 
 def pairs():
