@@ -31,7 +31,7 @@ class LeafCompiler:
 
     # --- leaves -------------------------------------------------------------------------------------------
     def _condition(self, node: ast.Condition):
-        expr, source, name = node.expr, _where(node), _describe(node.expr, self.shown_arguments())
+        expr, source, name = node.expr, _where(node), describe(node.expr, self.shown_arguments())
         if isinstance(expr, ast.Call) and expr.function in _BUILTIN_CONDITIONS:
             args = [self.value(arg) for arg in expr.args]
             if expr.function == "marker_visible" and len(args) == 1:
@@ -157,7 +157,7 @@ def _degrees(value: Value) -> Value:
     return lambda env: float(np.degrees(value(env)))
 
 
-def _describe(expr: ast.Expr, shown: dict[str, str] | None = None) -> str:
+def describe(expr: ast.Expr, shown: dict[str, str] | None = None) -> str:
     """A short label of a condition for displays and traces: ``marker_visible(box)``, ``bb.done``.
     ``shown`` gives the text of names known when compiling (a subtree's arguments)."""
     return format_expr(expr, short=True, names=shown)
@@ -166,5 +166,5 @@ def _describe(expr: ast.Expr, shown: dict[str, str] | None = None) -> str:
 def hook_label(hook: ast.Hook, shown: dict[str, str] | None = None) -> str:
     """The label of a pre-condition or post-action: ``skip_if bb.done``, ``on_success bb.n``."""
     if hook.condition is not None:
-        return f"{hook.kind} {_describe(hook.condition, shown)}"
+        return f"{hook.kind} {describe(hook.condition, shown)}"
     return f"{hook.kind} " + ", ".join(f"bb.{o.name}" for o in hook.assignments)

@@ -26,10 +26,11 @@ import py_trees
 
 from skilldsl import nodes
 from skilldsl.compiler import decorators  # noqa: F401 - registers the decorators' compile functions
-from skilldsl.compiler.leaves import _NOT_LITERAL, LeafCompiler, _describe, _literal, hook_label
+from skilldsl.compiler.leaves import LeafCompiler, describe, hook_label
 from skilldsl.compiler.policy import compile_learn, compile_predict
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
+from skilldsl.lang.constants import NOT_LITERAL, literal
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.kinds import compiler_of, kind_of_node, set_compiler
 from skilldsl.nodes.context import Environment, MarkerNotVisible, RunContext, Value
@@ -159,8 +160,8 @@ class Compiler(LeafCompiler):
         return values
 
     def _evaluate_static(self, expr: ast.Expr, params: Mapping[str, Any]) -> Any:
-        folded = _literal(expr)
-        if folded is not _NOT_LITERAL:
+        folded = literal(expr)
+        if folded is not NOT_LITERAL:
             return folded
         return evaluate(expr, _StaticEnvironment(params, self.static_scope))
 
@@ -180,8 +181,8 @@ class Compiler(LeafCompiler):
         """A run-time :data:`Value` for ``expr`` in the current subtree scope."""
         if expr is None:
             return None
-        folded = _literal(expr)
-        if folded is not _NOT_LITERAL:
+        folded = literal(expr)
+        if folded is not NOT_LITERAL:
             return nodes.constant(folded)
         scopes = self.scopes
         if not scopes:
@@ -252,8 +253,8 @@ class Compiler(LeafCompiler):
     def _switch(self, node: ast.Switch):
         children = self.children(node)
         shown = self.shown_arguments()
-        cases = ", ".join([*(_describe(c, shown) for c in node.cases), *(["default"] if node.default else [])])
-        label = f"switch {_describe(node.variable, shown)}: {cases}"
+        cases = ", ".join([*(describe(c, shown) for c in node.cases), *(["default"] if node.default else [])])
+        label = f"switch {describe(node.variable, shown)}: {cases}"
         return nodes.Switch(label, self.value(node.variable), [self.value(c) for c in node.cases], children,
                             source=str(node.span) if node.span else None)
 
