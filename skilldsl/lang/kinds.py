@@ -7,8 +7,10 @@ whether it takes robot time, its documentation. The compile function (AST -> py_
 import py_trees.
 
 Decorator-shaped kinds - ``keyword[(argument)] { child }``, in YAML ``{keyword: argument, child: NODE}`` - need
-nothing but their declaration and a compile function: the ``.task`` grammar reads them with one generic rule
-(any keyword of this table), and building, checking, printing and the schema follow from the declaration.
+nothing but their declaration and a compile function: the ``.task`` grammar reads them with one rule, whose
+KIND terminal lists the core ones (``python -m skilldsl.lang.parser_tables`` writes it from this table; a
+plugin's keyword is turned into KIND by the parser's error handler), and building, checking, printing and the
+schema follow from the declaration.
 The other core kinds (composites, parallel, switch, guard, learn, the leaves) have their own grammar rules and
 functions in each stage, looked up by keyword; their declarations still name their options, children and
 documentation. A plugin adds a kind with :func:`add_node_kind`::
@@ -58,7 +60,9 @@ class NodeKind:
     call arguments). ``long_running``: whether the node takes robot time itself (a reactive composite takes
     at most one such child). ``doc``: what hover and completion show (default: the AST class's docstring).
     ``compile``: ``fn(compiler, node) -> py_trees behaviour`` for a plugin's kind; core kinds register theirs
-    with :func:`set_compiler`. ``check``: ``fn(validator, node, checker)``, checks beyond the declaration."""
+    with :func:`set_compiler`. ``check``: ``fn(validator, node, checker)``, checks beyond the declaration's, made
+    when its argument is given (a :class:`~skilldsl.lang.validate_tree.TreeValidator`, whose ``r`` reports, and
+    a :class:`~skilldsl.lang.expressions.TypeChecker`)."""
 
     keyword: str
     node: type[ast.TreeNode]

@@ -187,7 +187,7 @@ class TreeValidator:
             self._seconds(value, checker, argument.what or f"the argument of {kind.keyword}", argument.positive)
         elif value is not None:
             checker.infer(value)
-        if kind.check is not None:
+        if kind.check is not None and (argument is None or value is not None):
             kind.check(self, node, checker)
 
     def _seconds(self, expr, checker, what, positive: bool = False) -> None:

@@ -47,10 +47,14 @@ def _compile_labelled(compiler, node: Labelled):
     return py_trees.decorators.PassThrough(str(compiler.static(node.label, "the label")), compiler.node(node.child))
 
 
+def _check_labelled(validator, node: Labelled, checker):
+    checker.check(node.label, "string", "the label")
+
+
 @pytest.fixture
 def labelled():
     kinds.add_node_kind(kinds.NodeKind("labelled", Labelled, kinds.Argument("label", what="the label"),
-                                       compile=_compile_labelled))
+                                       compile=_compile_labelled, check=_check_labelled))
     try:
         yield
     finally:
@@ -73,7 +77,7 @@ def test_a_plugin_kind_works_in_both_syntaxes_and_runs(labelled, tmp_path):
 
 
 def test_a_plugin_kind_after_an_expression_and_under_a_hook(labelled):
-    task = parse("task t\ntree { sequence memory {\n  condition 1 > 0\n  @skip_if(false) labelled(2) { wait(1 s) }\n"
+    task = parse("task t\ntree { sequence memory {\n  condition 1 > 0\n  @skip_if(false) labelled('a') { wait(1 s) }\n"
                  "  set bb.a = 1\n  labelled(bb.a) { look }\n} }\n")
     assert [type(c) for c in task.tree.children] == [ast.Condition, Labelled, ast.SetBlackboard, Labelled]
     assert task.tree.children[1].hooks[0].kind == "skip_if"
@@ -82,6 +86,9 @@ def test_a_plugin_kind_after_an_expression_and_under_a_hook(labelled):
 def test_a_plugin_kind_is_checked_and_documented(labelled, check, tmp_path):
     (diagnostic,) = check("task t\ntree {\n    labelled { wait(1 s) }\n}\n")
     assert (diagnostic.span.line, diagnostic.span.column, diagnostic.message) == (3, 5, "labelled needs an argument")
+    (diagnostic,) = check("task t\ntree {\n    labelled(3 s) { wait(1 s) }\n}\n")
+    assert (diagnostic.span.line, diagnostic.span.column) == (3, 14)
+    assert diagnostic.message == "the label must be a string, not a number"
     (diagnostic,) = check("task t\ntree {\n    labelled(bb.x + ) { wait(1 s) }\n}\n")
     assert diagnostic.message.startswith("syntax error: unexpected ')'") and diagnostic.span.line == 3
 
