@@ -7,13 +7,14 @@ from dataclasses import replace
 from hypothesis import strategies as st
 
 from skilldsl.lang import ast as A
+from skilldsl.lang.kinds import node_kinds
 
 KEYWORDS = {
     "bb", "true", "false", "and", "or", "not", "task", "include", "param", "marker", "skill", "policy", "subtree",
     "tree", "sequence", "fallback", "parallel", "retry", "repeat", "timeout", "invert", "force_success",
     "force_failure", "guard", "learn", "condition", "gripper", "home", "wait", "look", "set", "predict", "action",
     "goal", "start", "name", "children", "child", "delay", "run_once", "keep_running_until_failure", "forever",
-    "if", "else", "switch", "case", "default",
+    "if", "else", "switch", "case", "default", *node_kinds(),
 }
 
 names = st.from_regex(r"[a-z_][a-z0-9_]{0,7}", fullmatch=True).filter(lambda s: s not in KEYWORDS)
@@ -100,22 +101,25 @@ def _tree(children):
             lambda cases: st.builds(A.Switch, variable=exprs, cases=st.just(tuple(v for v, _ in cases)),
                                     children=(st.none() | children).map(
                                         lambda d, c=cases: tuple(n for _, n in c) + ((d,) if d else ())))),
-        st.builds(A.Retry, child=maybe_child, times=exprs),
-        st.builds(A.Repeat, child=maybe_child, times=exprs),
-        st.builds(A.Timeout, child=maybe_child, seconds=exprs),
-        st.builds(A.Invert, child=maybe_child),
-        st.builds(A.ForceSuccess, child=maybe_child),
-        st.builds(A.ForceFailure, child=maybe_child),
-        st.builds(A.Retry, child=maybe_child, forever=st.just(True)),
-        st.builds(A.Repeat, child=maybe_child, forever=st.just(True)),
-        st.builds(A.Delay, child=maybe_child, seconds=exprs),
-        st.builds(A.RunOnce, child=maybe_child),
-        st.builds(A.KeepRunningUntilFailure, child=maybe_child),
+        *_decorators(maybe_child),
         st.builds(A.Guard, child=maybe_child, condition=st.builds(A.Condition, exprs)),
         st.builds(A.Guard, child=children, condition=children),
         st.builds(A.Learn, child=maybe_child, policy=names, relabel=st.sampled_from(A.RELABEL_MODES),
                   point=st.none() | exprs),
     )
+
+
+def _decorators(maybe_child) -> list:
+    """Every decorator-shaped kind of the node-kind table, with its argument (and ``forever`` where it may)."""
+    out = []
+    for kind in node_kinds().values():
+        if not kind.generic:
+            continue
+        argument = kind.argument
+        out.append(st.builds(kind.node, child=maybe_child, **({argument.field: exprs} if argument else {})))
+        if argument is not None and argument.forever:
+            out.append(st.builds(kind.node, child=maybe_child, forever=st.just(True)))
+    return out
 
 
 tree_nodes = st.recursive(leaf_nodes, lambda children: _with_hooks(_tree(children)), max_leaves=10)
