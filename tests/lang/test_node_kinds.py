@@ -114,3 +114,31 @@ def test_after_removal_the_keyword_is_unknown_again(check):
 def test_a_kind_that_cannot_work_is_refused(kind, message):
     with pytest.raises(ValueError, match=message):
         kinds.add_node_kind(kind)
+
+
+@dataclass(frozen=True)
+class Beep(ast.Leaf):
+    """Beeps ``times`` times (a plugin's leaf, for this test)."""
+
+    times: ast.Expr | None = None
+
+
+def test_a_plugin_leaf_kind(check, tmp_path):
+    kind = kinds.NodeKind("beep", Beep, kinds.Argument("times", "count"), children="none", options=(),
+                          compile=lambda compiler, node: py_trees.behaviours.Success(f"beep {node.times.value}"))
+    kinds.add_node_kind(kind)
+    try:
+        text = "task t\n\ntree {\n    sequence memory {\n        beep(2)\n        wait(0.1 s)\n    }\n}\n"
+        task = parse(text)
+        assert task.tree.children[0] == Beep(times=ast.Number(2))
+        assert to_task(task) == text and parse(to_yaml(task), "yaml") == task and "- beep: 2" in to_yaml(task)
+        (diagnostic,) = check("task t\ntree {\n    beep(1) { wait(1 s) }\n}\n")
+        located = (diagnostic.span.line, diagnostic.span.column, diagnostic.message)
+        assert located == (3, 13, "unknown option 'child' of beep")
+        (diagnostic,) = check("task t\ntree {\n    beep(0.5)\n}\n")
+        assert diagnostic.message == "the count of beep must be a whole number of at least 1, not 0.5"
+        path = tmp_path / "t.task"
+        path.write_text(text)
+        assert api.run_task(api.compile(api.load_task(path)), robot=KinematicRobot()).status == "SUCCESS"
+    finally:
+        kinds.remove_node_kind("beep")
