@@ -17,9 +17,6 @@ from skilldsl.lang.units import parameter_dimensions
 _TIMING_BOUNDS = {"duration": (0.0, MAX_DURATION), "dt": (MIN_DT, MAX_DT)}
 
 
-_NOT_DECLARED = NodeKind("", ast.TreeNode)
-
-
 class TreeValidator:
     """Checks tree nodes against the task's declarations and the registered actions."""
 
@@ -340,7 +337,8 @@ class TreeValidator:
                 result = bool(subtree and subtree.body
                               and self.long_running(subtree.body, visiting | {n.subtree}))
             elif not isinstance(n, ast.SubtreeCall):
-                result = (kind_of_node(n) or _NOT_DECLARED).long_running
+                kind = kind_of_node(n)
+                result = kind is not None and kind.long_running
             if result:
                 break
         self._long[key] = result
