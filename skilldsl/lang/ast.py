@@ -277,6 +277,14 @@ class Delay(Decorator):
     seconds: Expr | None = None
 
 
+class Cooldown(Decorator):
+    """Ticks the child; once the child has ended (SUCCESS or FAILURE, answered as usual), FAILURE without
+    ticking it for ``seconds`` of robot-clock time: a branch that must not fire again at once (a recovery in
+    a reactive fallback, a re-grasp). Halting a running child starts no cooldown."""
+
+    seconds: Expr | None = None
+
+
 class RunOnce(Decorator):
     """Runs the child until it ends once; afterwards answers that result without ticking it again."""
 
@@ -505,6 +513,3 @@ class Task(Node):
 def _by_name(items, name):
     return next((item for item in items if item.name == name), None)
 
-
-#: Leaves that take time on the robot (RUNNING over several ticks); at most one per reactive composite.
-LONG_RUNNING = (SkillCall, MoveHome, Wait, Gripper, ActionCall)  # each takes robot time

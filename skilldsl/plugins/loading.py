@@ -49,7 +49,7 @@ def remove_plugin(name: str) -> None:
     _ADDED.pop(name, None)
     plugin = _PLUGINS.pop(name, None)
     for kind in plugin.node_kinds if plugin is not None else ():
-        NODE_KINDS.pop(kind.ast_type, None)
+        NODE_KINDS.pop(kind.keyword, None)
 
 
 def load_plugin(name: str) -> Plugin | None:
@@ -154,9 +154,11 @@ def _origin(entry) -> str:
 
 
 def _owner(what: str, name: str) -> str | None:
-    """The loaded plugin that has encoder (or campaign) ``name`` already, or None."""
+    """The loaded plugin that has encoder (node kind, campaign) ``name`` already, or None."""
     for plugin in loaded():
         if what == "encoder" and name in plugin.encoders:
+            return plugin.name
+        if what == "node kind" and any(kind.keyword == name for kind in plugin.node_kinds):
             return plugin.name
         if what == "campaign" and any(getattr(c, "name", None) == name for c in plugin.campaigns):
             return plugin.name
@@ -181,12 +183,10 @@ def encoders() -> dict[str, type]:
     return {name: cls for plugin in load_all() for name, cls in plugin.encoders.items()}
 
 
-def node_kind(ast_type: type):
-    """The node kind a plugin brought for AST nodes of ``ast_type``, or None (loads the installed plugins if no
-    loaded one has it)."""
-    if ast_type not in NODE_KINDS:
-        load_all()
-    return NODE_KINDS.get(ast_type)
+def node_kinds() -> dict[str, Any]:
+    """The node kinds of every plugin, by keyword (loads the installed plugins)."""
+    load_all()
+    return dict(NODE_KINDS)
 
 
 def campaigns() -> list[Any]:
