@@ -217,9 +217,9 @@ def timed_parts():
     import skilldsl.sim.robot as robot_module
     from skilldsl.perception.aruco import MarkerDetector
     from skilldsl.sim.camera import WristCamera
-    from skilldsl.sim.xarm import XArmKinematics
+    from skilldsl.sim.kinematics import ArmKinematics
 
-    return [(robot_module, "plan_motion", "planning"), (XArmKinematics, "ik", "IK"),
+    return [(robot_module, "plan_motion", "planning"), (ArmKinematics, "ik", "IK"),
             (WristCamera, "capture_frames", "camera"),
             (MarkerDetector, "observe", "detection")]
 

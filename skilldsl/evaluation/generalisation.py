@@ -124,10 +124,10 @@ def _start_pose(offset, yaw_deg: float, arm=None):
     """The home pose of the cell's arm (``arm``: a robot file or shipped name, default the xArm6) moved by
     ``offset`` [m] and turned ``yaw_deg`` about the vertical."""
     from skilldsl.sim.description import load_robot
-    from skilldsl.sim.xarm import XArmKinematics
+    from skilldsl.sim.kinematics import ArmKinematics
 
     description = load_robot(arm)
-    kinematics = XArmKinematics(description=description)     # its rest posture: the arm's home
+    kinematics = ArmKinematics(description=description)     # its rest posture: the arm's home
     try:
         home = kinematics.fk(description.home_q)
     finally:

@@ -9,7 +9,7 @@ refused with a located error before anything moves.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
@@ -43,6 +43,7 @@ class RobotDescription:
     arm_joints: tuple[str, ...]
     home_q: np.ndarray
     observation_q: np.ndarray
+    rest_q: np.ndarray             # the IK's null-space rest pose
     tcp_link: str
     tcp_offset: Pose
     gripper_joints: tuple[str, ...]
@@ -60,11 +61,16 @@ class RobotDescription:
     camera_width: int = 640
     camera_height: int = 480
     camera_fov_deg: float = 42.0
+    postures: dict = field(default_factory=dict)   # name -> joint angles (arm.postures)
     source: str | None = None      # the robot file
 
     @property
     def dof(self) -> int:
         return len(self.arm_joints)
+
+    def posture(self, name: str) -> np.ndarray | None:
+        """The joint angles the robot file names ``name`` under ``arm.postures`` (a cell's start), or None."""
+        return self.postures.get(name)
 
     def gripper_q(self, opening: float) -> float:
         """Gripper joint value for an opening in [0, 1] (1 = open)."""
@@ -75,9 +81,18 @@ class RobotDescription:
         """Opening in [0, 1] for a gripper joint value."""
         return min(max(float((q - self.gripper_closed) / (self.gripper_open - self.gripper_closed)), 0.0), 1.0)
 
+    def gripper_gap(self, q: float) -> float:
+        """Metres between the finger pads for a gripper joint value (linear between closed and open; not
+        clipped, so that differences of gaps are differences of joint values)."""
+        return self.gripper_max_gap * (q - self.gripper_closed) / (self.gripper_open - self.gripper_closed)
+
+    def gripper_travel(self, metres: float) -> float:
+        """The size in joint units of a change of ``metres`` in the gap (>= 0 for ``metres`` >= 0)."""
+        return metres * abs(self.gripper_open - self.gripper_closed) / self.gripper_max_gap
+
     def gripper_range(self) -> tuple[float, float]:
-        """(low, high) of the gripper joint values: (open, closed)."""
-        return self.gripper_open, self.gripper_closed
+        """(low, high) of the gripper joint values, whichever of open and closed is the higher."""
+        return min(self.gripper_open, self.gripper_closed), max(self.gripper_open, self.gripper_closed)
 
 
 def _tuple(values) -> tuple[float, ...] | None:
@@ -92,9 +107,11 @@ def description_from_data(data: dict, folder: Path | None = None, source: str | 
         urdf = str((folder / urdf).resolve())
     limits = arm.get("limits") or {}
     home = np.asarray(arm["home_q"], dtype=float)
+    postures = {name: np.asarray(q, dtype=float) for name, q in (arm.get("postures") or {}).items()}
     return RobotDescription(
         name=data["name"], urdf=urdf, base=pose_from_data(data.get("base")), arm_joints=tuple(arm["joints"]),
         home_q=home, observation_q=np.asarray(arm.get("observation_q", home), dtype=float),
+        rest_q=np.asarray(arm.get("rest_q", home), dtype=float), postures=postures,
         tcp_link=tcp["link"], tcp_offset=pose_from_data(tcp["offset"]),
         gripper_joints=tuple(gripper["joints"]), finger_links=tuple(gripper["finger_links"]),
         gripper_open=float(gripper["open"]), gripper_closed=float(gripper["closed"]),
@@ -148,15 +165,14 @@ def check_robot_file(path) -> RobotDescription:
 
 
 def _check_lengths(data: dict, locator: Locator) -> None:
-    """Every per-joint list has one value per arm joint; the gripper closes towards higher values."""
+    """Every per-joint list has one value per arm joint; the gripper's open and closed values differ."""
     arm = data["arm"]
     n = len(arm["joints"])
-    per_joint = [(("arm", "home_q"), arm["home_q"]), (("arm", "observation_q"), arm.get("observation_q"))]
+    per_joint = [(("arm", key), arm.get(key)) for key in ("home_q", "observation_q", "rest_q")]
     per_joint += [(("arm", "limits", k), v) for k, v in (arm.get("limits") or {}).items()]
+    per_joint += [(("arm", "postures", k), v) for k, v in (arm.get("postures") or {}).items()]
     for where, values in per_joint:
         if values is not None and len(values) != n:
             raise locator.error(where, f"{len(values)} values for {n} arm joints")
-    if data["gripper"]["closed"] <= data["gripper"]["open"]:
-        # the cell's gripper control (squeeze and release margins, holding) counts closing as increasing
-        raise locator.error(("gripper", "closed"), "closed must be above open: the simulated cell drives grippers "
-                                                   "whose joint values grow as they close")
+    if data["gripper"]["closed"] == data["gripper"]["open"]:
+        raise locator.error(("gripper", "closed"), "closed must differ from open: the gripper would not move")

@@ -1,4 +1,4 @@
-"""The PyBullet xArm6 cell as a :class:`skilldsl.robot.Robot`.
+"""The PyBullet cell (an arm of a robot file, the xArm6 by default) as a :class:`skilldsl.robot.Robot`.
 
 Clock: the robot's time is simulation time (physics steps of ``time_step``, 10 ms by default). ``advance``
 steps the physics. A trajectory is checked and solved into a joint plan before it runs (IK every
@@ -35,7 +35,14 @@ from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_mot
 from skilldsl.sim.scene import Scene, SceneSpec, build_scene, load_scene, world_table
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
-from skilldsl.sim.xarm import XARM6, ArmGains, XArm, XArmKinematics
+from skilldsl.sim.arm import Arm, ArmGains
+from skilldsl.sim.kinematics import ArmKinematics
+
+
+#: metres of finger gap per radian of the xArm6's gripper joints (83 mm over 0.85 rad)
+_XARM6_M_PER_RAD = 0.083 / 0.85
+#: a gripper request that differs from the last by less than this [m] is not sent to the motors again
+_RECOMMAND_GAP = 1e-4 * _XARM6_M_PER_RAD
 
 
 @dataclass(frozen=True)
@@ -62,11 +69,17 @@ class RobotConfig:
     observation_frames: int = 2
     camera_rgb_noise: float = 2.0        # std of pixel noise [intensity levels]
     camera_depth_noise: float = 0.0005   # std of depth noise [m]
-    grasp_squeeze: float = 0.0        # rad each finger joint closes past where it stopped on a welded grasp
-    release_margin: float = 0.05      # rad a request must open beyond the fingers to release a welded grasp
+    # gripper thresholds, in metres between the finger pads (tuned on the xArm6 in its joint units: they are
+    # those values exactly, at its 83 mm over 0.85 rad)
+    grasp_squeeze: float = 0.0        # how far each finger closes past where it stopped on a welded grasp
+    release_margin: float = 0.05 * _XARM6_M_PER_RAD   # a request must open beyond the fingers to release a weld
+    squeeze_gap: float = 0.02 * _XARM6_M_PER_RAD      # a target this far inside the fingers squeezes them
+    closed_gap: float = 0.03 * _XARM6_M_PER_RAD       # fingers closer than this hold nothing between them
+    reached_gap: float = 0.01 * _XARM6_M_PER_RAD      # fingers this close to the target have reached it
+    still_speed: float = 0.02 * _XARM6_M_PER_RAD      # [m/s] fingers slower than this have stopped
     force_noise: float = 0.05
     torque_noise: float = 0.003
-    hand_eye: Pose = XARM6.camera_mount
+    hand_eye: Pose = load_robot().camera_mount
     gains: ArmGains = ArmGains()
     safety: SafetyLimits = SafetyLimits()
 
@@ -106,8 +119,8 @@ class PyBulletRobot(Robot):
         spec = load_scene(scene, "pybullet")
         self.world = World(WorldConfig(time_step=self.config.time_step, solver_iterations=self.config.solver_iterations,
                                        seed=self.seed, gui=gui, **world_table(spec)))
-        self.arm = XArm(self.world, q0, self.config.gains, description=self.description)
-        self.kinematics = XArmKinematics(rest_q=self.description.home_q, description=self.description)
+        self.arm = Arm(self.world, q0, self.config.gains, description=self.description)
+        self.kinematics = ArmKinematics(description=self.description)
         self._home = self.kinematics.fk(self.description.home_q)
         self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link)
         self.scene: Scene = build_scene(self.world, spec, self.world.rng)
@@ -272,20 +285,21 @@ class PyBulletRobot(Robot):
         self._motion = MotionState(MotionStatus.RUNNING)
 
     def _command_gripper(self, q: float, grip: float | None = None) -> None:
-        """Request gripper angle ``q`` [rad]. On a welded grasp the fingers stay where they stopped on the
+        """Request gripper joint value ``q``. On a welded grasp the fingers stay where they stopped on the
         object unless the request opens them by more than ``release_margin`` beyond where they are: a
         trajectory's gripper channel still ramping towards closed must not squeeze them on through the
         object's walls, and one that carries the measured opening (``move home`` while holding) keeps the
-        grip. A request that opens them releases the weld. ``grip`` is the measured gripper angle if the caller
-        has read it since the last physics step."""
+        grip. A request that opens them releases the weld. ``grip`` is the measured gripper joint value if the
+        caller has read it since the last physics step."""
         self._gripper_target = q
+        gap = self.description.gripper_gap
         if self.grasp.constraint is not None:
             if grip is None:
                 grip = self.arm.joint_state()[2]
-            if q >= grip - self.config.release_margin:
+            if gap(q) <= gap(grip) + self.config.release_margin:
                 return
             self.grasp.release()
-        if abs(q - self._motor_q) > 1e-4:
+        if abs(gap(q) - gap(self._motor_q)) > _RECOMMAND_GAP:
             self.arm.command_gripper(q)
             self._motor_q = q
 
@@ -296,13 +310,20 @@ class PyBulletRobot(Robot):
         return self._still_ticks >= 3
 
     def _update_gripper_motion(self, grip_q: float, grip_speed: float) -> None:
-        reached = abs(grip_q - self._gripper_target) < 0.01
-        self._still_ticks = self._still_ticks + 1 if (reached or grip_speed < 0.02) else 0
+        """``grip_speed``: how fast the gap changes [m/s]."""
+        gap = self.description.gripper_gap
+        reached = abs(gap(grip_q) - gap(self._gripper_target)) < self.config.reached_gap
+        self._still_ticks = self._still_ticks + 1 if (reached or grip_speed < self.config.still_speed) else 0
         if not self._gripper_kind or self._motion.status is not MotionStatus.RUNNING:
             return
         if self._gripper_settled() or self.time - self._gripper_started > self.config.gripper_timeout_s:
             self._motion = MotionState(MotionStatus.SUCCEEDED)
             self._gripper_kind = False
+
+    def _squeezing(self, grip: float) -> bool:
+        """The fingers are commanded closer than they are (by more than ``squeeze_gap``)."""
+        gap = self.description.gripper_gap
+        return gap(self._gripper_target) < gap(grip) - self.config.squeeze_gap
 
     def gripper_opening(self) -> float:
         return self.description.gripper_opening(self.arm.joint_state()[2])
@@ -313,8 +334,7 @@ class PyBulletRobot(Robot):
         if self.grasp.constraint is not None:
             return True
         grip = self.arm.joint_state()[2]
-        squeezing = self._gripper_target > grip + 0.02
-        if not squeezing or grip > self.description.gripper_q(0.0) - 0.03:
+        if not self._squeezing(grip) or self.description.gripper_gap(grip) < self.config.closed_gap:
             return False
         left, right = self.arm.finger_contacts()
         return bool(left and right)
@@ -322,17 +342,18 @@ class PyBulletRobot(Robot):
     # -- control tick -----------------------------------------------------------------------------------------
     def _control_tick(self) -> None:
         _, _, grip = self.arm.joint_state()
-        grip_speed = abs(grip - self._grip_previous) / self.control_period
+        gap = self.description.gripper_gap
+        grip_speed = abs(gap(grip) - gap(self._grip_previous)) / self.control_period
         self._grip_previous = grip
         self._update_gripper_motion(grip, grip_speed)
-        squeezing = self._gripper_target > grip + 0.02
-        if squeezing and self.grasp.constraint is None:
+        if self._squeezing(grip) and self.grasp.constraint is None:
             left, right = self.arm.finger_contacts()
             self.grasp.update(True, left, right)
             if self.grasp.constraint is not None:
                 # Like a force-limited gripper stopping on contact: hold each finger joint where it met the
                 # object (the weld holds the object) instead of squeezing on through its walls.
-                self._motor_q = float(np.mean(self.arm.hold_gripper(self.config.grasp_squeeze)))
+                squeeze = self.description.gripper_travel(self.config.grasp_squeeze)
+                self._motor_q = float(np.mean(self.arm.hold_gripper(squeeze)))
         if self._plan is not None:
             self._track(grip)
         for callback in self._callbacks:

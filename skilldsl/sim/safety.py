@@ -28,7 +28,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, rotation_vector, slerp_rotation
 from skilldsl.robot.base import MotionRefused, check_trajectory_shape
-from skilldsl.sim.xarm import XArmKinematics
+from skilldsl.sim.kinematics import ArmKinematics
 
 
 @dataclass(frozen=True)
@@ -50,7 +50,7 @@ class SafetyLimits:
 
 @dataclass(frozen=True)
 class JointPlan:
-    """Arm joint angles ``q`` (K, 6) [rad] at times ``t`` (K,) [s] from the motion's start, with the
+    """Arm joint angles ``q`` (K, joints) [rad] at times ``t`` (K,) [s] from the motion's start, with the
     Cartesian ``trajectory`` they realise and the worst IK errors (position [m], angle [rad])."""
 
     t: np.ndarray
@@ -66,7 +66,7 @@ class JointPlan:
         """Linearly interpolated joint angles [rad] and the segment's joint speeds [rad/s] at ``time``."""
         times = self._times
         if time >= times[-1] or len(times) == 1:
-            return self.q[-1], np.zeros(6)
+            return self.q[-1], np.zeros(self.q.shape[1])
         k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
         span = times[k + 1] - times[k]
         s = (time - times[k]) / span
@@ -207,10 +207,10 @@ def _plan_times(duration: float, period: float) -> np.ndarray:
     return np.linspace(0.0, duration, n + 1) if duration > 0 else np.zeros(1)
 
 
-def _solve_joints(path: CartesianPath, times: np.ndarray, kin: XArmKinematics, q_now: np.ndarray,
+def _solve_joints(path: CartesianPath, times: np.ndarray, kin: ArmKinematics, q_now: np.ndarray,
                   limits: SafetyLimits) -> tuple[np.ndarray, float, float]:
     positions, quaternions = path.positions(times), path.quaternions(times)
-    q = np.empty((len(times), 6))
+    q = np.empty((len(times), kin.description.dof))
     seed, worst_pos, worst_ang = np.asarray(q_now, dtype=float), 0.0, 0.0
     angle_tol = np.radians(limits.ik_angle_tol_deg)
     for k in range(len(times)):
@@ -225,7 +225,7 @@ def _solve_joints(path: CartesianPath, times: np.ndarray, kin: XArmKinematics, q
     return q, worst_pos, worst_ang
 
 
-def _check_joint_speed(times: np.ndarray, q: np.ndarray, q_now: np.ndarray, kin: XArmKinematics,
+def _check_joint_speed(times: np.ndarray, q: np.ndarray, q_now: np.ndarray, kin: ArmKinematics,
                        limits: SafetyLimits) -> None:
     allowed = limits.joint_speed_fraction * kin.joints.max_velocity
     full_q = np.vstack([q_now, q])
@@ -240,7 +240,7 @@ def _check_joint_speed(times: np.ndarray, q: np.ndarray, q_now: np.ndarray, kin:
             f"t={max(full_t[k + 1], 0.0):.2f} s (limit {allowed[j]:.2f} rad/s)")
 
 
-def plan_motion(trajectory: Trajectory, kin: XArmKinematics, q_now: np.ndarray, tcp_now: Pose,
+def plan_motion(trajectory: Trajectory, kin: ArmKinematics, q_now: np.ndarray, tcp_now: Pose,
                 limits: SafetyLimits | None = None) -> JointPlan:
     """Check ``trajectory`` (times relative to its first sample) and return its joint plan, or refuse."""
     limits = limits or SafetyLimits()

@@ -2,8 +2,8 @@
 
 The URDF is loaded in a private DIRECT client. Refused, each at the robot file's line: a URDF that does
 not load; a named joint or link it lacks; an arm or gripper joint that does not move; an F/T joint that is
-not fixed or not between the arm and the TCP; a TCP link that the arm joints do not all move; home or
-observation angles outside the joint limits; a wrist camera that, from the observation pose, does not look
+not fixed or not between the arm and the TCP; a TCP link that the arm joints do not all move; home,
+observation, rest or named postures outside the joint limits; a wrist camera that, from the observation pose, does not look
 down onto the table.
 """
 
@@ -84,7 +84,13 @@ def _link(urdf: _Urdf, name: str, where: tuple, locator: Locator) -> int:
 def _check_names(description, urdf: _Urdf, locator: Locator) -> list[int]:
     arm = [_joint(urdf, n, ("arm", "joints", i), locator, True) for i, n in enumerate(description.arm_joints)]
     for i, name in enumerate(description.gripper_joints):
-        _joint(urdf, name, ("gripper", "joints", i), locator, True)
+        index = _joint(urdf, name, ("gripper", "joints", i), locator, True)
+        low, high = urdf.limits[index]
+        for key in ("open", "closed"):
+            value = getattr(description, f"gripper_{key}")
+            if high >= low and not low - 1e-9 <= value <= high + 1e-9:
+                raise locator.error(("gripper", key), f"{key} {value:g} is outside the limits of {name} "
+                                                      f"({low:g} .. {high:g})")
     for i, name in enumerate(description.finger_links):
         _link(urdf, name, ("gripper", "finger_links", i), locator)
     _joint(urdf, description.ft_joint, ("ft_sensor", "joint"), locator, False)
@@ -111,10 +117,12 @@ def _limits(description, urdf: _Urdf, arm: list[int]) -> tuple[np.ndarray, np.nd
 
 def _check_angles(description, urdf: _Urdf, arm: list[int], locator: Locator) -> None:
     lower, upper = _limits(description, urdf, arm)
-    for key, q in (("home_q", description.home_q), ("observation_q", description.observation_q)):
+    named = [(("arm", key), getattr(description, key)) for key in ("home_q", "observation_q", "rest_q")]
+    named += [(("arm", "postures", name), q) for name, q in description.postures.items()]
+    for where, q in named:
         bad = [description.arm_joints[k] for k in range(len(q)) if not lower[k] - 1e-9 <= q[k] <= upper[k] + 1e-9]
         if bad:
-            raise locator.error(("arm", key), f"outside the joint limits at {', '.join(bad)}")
+            raise locator.error(where, f"outside the joint limits at {', '.join(bad)}")
 
 
 def observation_camera_pose(description, urdf: _Urdf, arm: list[int]) -> Pose:

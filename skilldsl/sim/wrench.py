@@ -22,13 +22,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from skilldsl.sim.xarm import XArm
+from skilldsl.sim.arm import Arm
 
 
 class WrenchSensor:
     """External tool wrench from the flange joint's reaction (see the module docstring)."""
 
-    def __init__(self, arm: XArm, force_noise: float = 0.0, torque_noise: float = 0.0,
+    def __init__(self, arm: Arm, force_noise: float = 0.0, torque_noise: float = 0.0,
                  rng: np.random.Generator | None = None) -> None:
         if force_noise < 0 or torque_noise < 0:
             raise ValueError("noise standard deviations must be >= 0")

@@ -99,7 +99,11 @@ BROKEN = [
      "outside the joint limits at joint5"),
     ("mount: {position: [0.075, 0, -0.13], rpy_deg: [0, -10, 0]}",
      "mount: {position: [0.075, 0, -0.13], rpy_deg: [0, 180, 0]}", "does not look down onto the table"),
-    ("closed: 0.85", "closed: -0.1", "closed must be above open"),
+    ("closed: 0.85", "closed: 0.0", "closed must differ from open"),
+    ("closed: 0.85", "closed: 1.2", "outside the limits of drive_joint"),
+    ("  effort_margin: 2.0", "  effort_margin: 2.0\n  rest_q: [0, 0]", "2 values for 6 arm joints"),
+    ("  effort_margin: 2.0", "  effort_margin: 2.0\n  postures: {wiping: [0, 0, 0, 0, 9, 0]}",
+     "outside the joint limits at joint5"),
     ("fov_deg: 42", "fov_deg: 420", "420 is greater than or equal to the maximum of 180"),
     ("finger_friction: 1.2", "finger_frictoin: 1.2", "unknown robot key"),
 ]
@@ -112,7 +116,7 @@ def test_a_robot_file_that_cannot_work_is_refused_at_its_line(tmp_path, old, new
     path = _user_arm(tmp_path, text.replace(old, new))
     error = _error_of(path)
     assert message in error.message
-    assert (error.path, error.line) == (str(path), _line_of(text.replace(old, new), new))
+    assert (error.path, error.line) == (str(path), _line_of(text.replace(old, new), new.splitlines()[-1]))
 
 
 def test_a_missing_urdf_is_refused_before_anything_moves(tmp_path):
