@@ -1,4 +1,5 @@
-"""The peg-in-ring cell: the simulated xArm6 with a peg on its flange and a ring on the table.
+"""The peg-in-ring cell: the simulated arm (the xArm6 unless ``arm`` says otherwise) with a peg on its flange and
+a ring on the table.
 
 :class:`PegRingRobot` is a :class:`~skilldsl.sim.PyBulletRobot` (so every tree leaf and the runtime work on it
 unchanged) built for one episode: the ring at its true centre, the peg mounted on the gripper base, and the
@@ -28,9 +29,9 @@ SOLVER_ITERATIONS = 150
 TOOL_DOWN = np.array([1.0, 0.0, 0.0, 0.0])
 #: where the experiment puts the ring [m]
 RING_XY = (0.40, 0.0)
-#: joint angles [rad] that seed the IK of the start pose: fixed here (not the sim's home, which may move) so the
-#: arm's posture over the ring, hence every episode, stays the same
-IK_SEED = np.array([0.0, -0.2816, -1.5455, 0.0, 1.8271, -1.5708])
+#: the robot file's posture that seeds the IK of the start pose (fixed there, not the home, which may move, so that
+#: the arm's posture over the ring, hence every episode, stays the same); without one the IK starts from home
+IK_SEED_POSTURE = "peg_ring"
 
 
 @dataclass(frozen=True)
@@ -70,21 +71,22 @@ class PegRingGeometry:
 
 
 class PegRingRobot(PyBulletRobot):
-    """The xArm6 cell of one peg-in-ring episode (see the module docstring).
+    """The cell of one peg-in-ring episode (see the module docstring).
 
     ``ring_xy``: true ring centre [m]; ``start_xy``: the table point the peg starts above [m]; ``seed`` drives
-    the sensor noise.
+    the sensor noise; ``arm``: a shipped name, robot file or description (default the xArm6).
     """
 
     def __init__(self, start_xy, ring_xy=RING_XY, seed: int = 0, geometry: PegRingGeometry = PegRingGeometry(),
-                 config: RobotConfig | None = None, gui: bool = False) -> None:
-        super().__init__(scene=None, seed=seed, config=config, gui=gui)
+                 config: RobotConfig | None = None, gui: bool = False, arm=None) -> None:
+        super().__init__(scene=None, seed=seed, config=config, gui=gui, arm=arm)
         self.geometry = geometry
         self.true_ring_xy = np.asarray(ring_xy, dtype=float)
         client = self.world.client
         p.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS, physicsClientId=client)
         start = geometry.tcp_above(start_xy)
-        q, pos_err, _ = self.kinematics.ik(start, IK_SEED)
+        seed_q = self.description.posture(IK_SEED_POSTURE)
+        q, pos_err, _ = self.kinematics.ik(start, self.description.home_q if seed_q is None else seed_q)
         if pos_err > 1e-4:
             raise ValueError(f"start pose {start.position} unreachable ({pos_err * 1000:.2f} mm)")
         self.arm.reset(q)

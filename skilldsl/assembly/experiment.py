@@ -72,13 +72,13 @@ def _progress(iterable, total: int, desc: str, enabled: bool | None):
 
 def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path = DEFAULT_TASK,
                         store=None, progress: bool | None = None, max_time: float = 400.0,
-                        learning: bool = True, record: str | Path | None = None) -> list[TrialResult]:
+                        learning: bool = True, record: str | Path | None = None, arm=None) -> list[TrialResult]:
     """Run ``trials`` insertions with the task's tree, one BLS learning across them (see the module docstring).
 
     ``store`` (a :class:`~skilldsl.nodes.bls.PolicyStore`) is created from the task when None; pass one to
     continue learning. ``learning=False`` keeps the initial BLS frozen (the ablation). ``record``: a folder
     to record every trial into (:func:`trial_folder`; :class:`~skilldsl.replay.RunRecorder`, which does not
-    change the runs). Deterministic for a given seed.
+    change the runs). ``arm``: the cell's arm (default the xArm6). Deterministic for a given seed.
     """
     import skilldsl
     from skilldsl.assembly.trial import run_tree_trial
@@ -95,7 +95,7 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
         recorder = None if record is None else RunRecorder(trial_folder(record, i))
         wall = time.perf_counter()
         try:
-            trial = run_tree_trial(compiled, estimate, seed * 100_003 + i, store, max_time, recorder=recorder)
+            trial = run_tree_trial(compiled, estimate, seed * 100_003 + i, store, max_time, recorder=recorder, arm=arm)
         finally:
             if recorder is not None:
                 recorder.close()
@@ -153,9 +153,9 @@ def spiral_points(pitch: float = 0.0010, step: float = 0.0009, radius: float = 0
         points.append(r * np.array([np.cos(phi), np.sin(phi)]))
 
 
-def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attempts: int) -> TrialResult:
+def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attempts: int, arm=None) -> TrialResult:
     start = np.asarray(RING_XY) + offset
-    robot = PegRingRobot(start, seed=seed * 100_003 + i)
+    robot = PegRingRobot(start, seed=seed * 100_003 + i, arm=arm)
     wall = time.perf_counter()
     points, success = [], False
     try:
@@ -180,14 +180,14 @@ def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attemp
 
 
 def run_blind_baseline(trials: int = 100, seed: int = 0, task_path: str | Path = DEFAULT_TASK,
-                       progress: bool | None = None, max_attempts: int = 150) -> list[TrialResult]:
+                       progress: bool | None = None, max_attempts: int = 150, arm=None) -> list[TrialResult]:
     """The same start positions, no BLS: a blind spiral search from the estimate (see the module docstring)."""
     from skilldsl.compiler import compile_task
     from skilldsl.lang.loader import load_task
 
     params = compile_task(load_task(task_path)).params
     offsets = start_offsets(trials, seed)
-    return [_blind_trial(i, o, seed, params, max_attempts)
+    return [_blind_trial(i, o, seed, params, max_attempts, arm)
             for i, o in _progress(enumerate(offsets), trials, "peg-ring (spiral)", progress)]
 
 

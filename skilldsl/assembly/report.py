@@ -37,23 +37,23 @@ PAPER = {"first": 11.7, "after_20": 3.4}
 
 
 def _campaign(name: str, task_path: str, trials: int, seed: int, out_dir: str = ".",
-              record: str | None = None, max_time: float | None = None) -> tuple[str, list[dict]]:
+              record: str | None = None, max_time: float | None = None, arm=None) -> tuple[str, list[dict]]:
     """One learning run; ``record``: a folder to record the tree's trials into, ``max_time`` [s] the robot-time
-    limit of each (the spiral runs no tree)."""
-    limit = {} if max_time is None else {"max_time": float(max_time)}
+    limit of each (the spiral runs no tree), ``arm`` the cell's arm (default the xArm6)."""
+    run = {"arm": arm} if max_time is None else {"max_time": float(max_time), "arm": arm}
     if name == "bls_wrench_only":
         import skilldsl
         from skilldsl.assembly.experiment import wrench_only_task
 
         variant = wrench_only_task(skilldsl.load_task(task_path), Path(out_dir) / "peg_ring_init_wrench.csv")
-        results = run_peg_ring_trials(trials, seed, variant, progress=False, record=record, **limit)
+        results = run_peg_ring_trials(trials, seed, variant, progress=False, record=record, **run)
     elif name == "bls":
-        results = run_peg_ring_trials(trials, seed, task_path, progress=False, record=record, **limit)
+        results = run_peg_ring_trials(trials, seed, task_path, progress=False, record=record, **run)
     elif name == "bls_frozen":
         results = run_peg_ring_trials(trials, seed, task_path, progress=False, learning=False, record=record,
-                                      **limit)
+                                      **run)
     elif name == "spiral":
-        results = run_blind_baseline(trials, seed, task_path, progress=False)
+        results = run_blind_baseline(trials, seed, task_path, progress=False, arm=arm)
     else:
         raise ValueError(f"unknown campaign {name!r}")
     return name, results_to_dicts(results)

@@ -54,13 +54,13 @@ class TreeTrial:
 
 
 def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0, trace=None, recorder=None,
-                   listener=None) -> TreeTrial:
+                   listener=None, arm=None) -> TreeTrial:
     """Run ``compiled`` (the peg-in-ring task) once with the peg starting above ``estimate`` (x, y) [m];
-    ``listener(outcome)`` as for :func:`skilldsl.runtime.run`."""
+    ``listener(outcome)`` as for :func:`skilldsl.runtime.run`; ``arm`` the cell's arm (default the xArm6)."""
     from skilldsl.runtime import run
 
     estimate = np.asarray(estimate, dtype=float)[:2]
-    robot = PegRingRobot(estimate, seed=seed)
+    robot = PegRingRobot(estimate, seed=seed, arm=arm)
     points: list[list[float]] = []
 
     def hear(outcome) -> None:
@@ -74,7 +74,7 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
         context.services["bls"] = store
         monitor = None
         if recorder is not None:
-            monitor = recorder.attach(robot, functools.partial(PegRingRobot, estimate, seed=seed))
+            monitor = recorder.attach(robot, functools.partial(PegRingRobot, estimate, seed=seed, arm=arm))
             trace = recorder.trace_path
         result = run(compiled.tree, context, max_time=max_time, listener=hear, trace=trace, monitor=monitor,
                      metadata={"task": compiled.task.name, "seed": seed, "estimate": estimate.tolist()})
@@ -85,7 +85,7 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
 
 
 def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trace=None, max_time: float = 400.0,
-                         disturbances=(), recorder=None, listener=None) -> TreeTrial:
+                         disturbances=(), recorder=None, listener=None, arm=None) -> TreeTrial:
     """``skilldsl run`` of a peg-in-ring task: one trial from the task's ``estimate``, with a fresh BLS (the
     cell runner of :data:`skilldsl.api.CELL_RUNNERS`)."""
     from skilldsl.api import compile as compile_task
@@ -97,4 +97,4 @@ def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trac
     compiled = compile_task(load_task(task_path), params or {})
     estimate = np.asarray(compiled.params.get("estimate", (0.40, 0.0, 0.0)), dtype=float)
     return run_tree_trial(compiled, estimate, seed, PolicyStore(), max_time=max_time, trace=trace, recorder=recorder,
-                          listener=listener)
+                          listener=listener, arm=arm)

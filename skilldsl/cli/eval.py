@@ -74,7 +74,7 @@ def register(subparsers) -> None:
     parser.add_argument("--max-time", type=float, metavar="S", help="robot-time limit per episode [s]")
     parser.add_argument("--task", metavar="FILE", help="reference task when TARGET is a skill folder")
     parser.add_argument("--arm", metavar="NAME|FILE",
-                        help="the simulated arm of the task and generalisation campaigns: a shipped robot "
+                        help="the simulated arm of every campaign: a shipped robot "
                              "(xarm6, the default) or a robot file (docs/robots.md)")
     parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--json", action="store_true", help="print the summaries as one JSON object")
@@ -172,7 +172,7 @@ def run(args) -> int:
         raise UserError(f"task {target.task} declares no skill {target.skill!r}", target.task)
     load_task(target.task)   # a TaskError (a UserError) with every diagnostic, before any episode
     chosen = _chosen(args.campaign, target)
-    arm = _arm(args.arm, chosen)
+    arm = _arm(args.arm)
     # experiment-specific campaigns run the task with the encoders it declares, unless told otherwise
     own_encoders = args.encoders is None and all(campaign.exclusive for campaign in chosen)
     encoders = () if own_encoders else _encoders(args.encoders)
@@ -248,15 +248,12 @@ def canonical_command(args, settings) -> list[str]:
     return command
 
 
-def _arm(arm: str | None, chosen) -> str | None:
+def _arm(arm: str | None) -> str | None:
     """The robot file of ``--arm`` (checked now, before any episode), None for the default xArm6."""
     if arm is None:
         return None
     from skilldsl.sim.description import DEFAULT_ARM, load_robot
 
-    own = [c.name for c in chosen if c.exclusive]
-    if own:
-        raise UserError(f"--arm does not apply to campaigns that run in their own cell ({', '.join(own)})")
     description = load_robot(arm)
     return None if description.source == load_robot(DEFAULT_ARM).source else description.source
 

@@ -170,12 +170,21 @@ def _report_halt(task, trace, interruption: KeyboardInterrupt) -> None:
               + (f"; trace: {trace}" if trace else ""), file=sys.stderr)
 
 
+def _own_cell_arm(arm: str | None):
+    """The description of ``--arm`` (checked before the cell is built), None for the default arm."""
+    if arm is None:
+        return None
+    from skilldsl.sim.description import load_robot
+
+    return load_robot(arm)
+
+
 def _run_in_own_cell(runner, task, args) -> int:
     """Tasks whose plugin brings its own simulated cell (e.g. table wiping): run and score them there."""
     if args.record and args.trace:
         raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
-    if args.robot != "pybullet" or args.scene or args.arm:
-        raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic, --scene and --arm "
+    if args.robot != "pybullet" or args.scene:
+        raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic and --scene "
                         "do not apply to it")
     params = dict(p.split("=", 1) for p in args.param if "=" in p)
     if len(params) != len(args.param):
@@ -186,7 +195,7 @@ def _run_in_own_cell(runner, task, args) -> int:
     trace = recorder.trace_path if recorder is not None else args.trace
     try:
         result = runner(args.file, params=params, seed=args.seed, trace=trace, max_time=args.max_time,
-                        disturbances=args.disturb, recorder=recorder,
+                        disturbances=args.disturb, recorder=recorder, arm=_own_cell_arm(args.arm),
                         listener=None if args.json else _print_outcome)
     except KeyboardInterrupt as interruption:
         _report_halt(task, trace, interruption)

@@ -28,7 +28,7 @@ def episode(spec: dict) -> dict:
     there and listed in the outcome's ``recordings`` (:mod:`skilldsl.replay.episodes`)."""
     folder = spec.get("options", {}).get("record")
     name, trials = _campaign(spec["variant"], spec["task"], spec["trials"], spec["seed"], record=folder,
-                             max_time=spec.get("max_time"))
+                             max_time=spec.get("max_time"), arm=spec.get("options", {}).get("arm"))
     outcome = {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
     if folder is not None:
         outcome["recordings"] = [_trial_recording(name, trial, folder) for trial in trials]

@@ -13,6 +13,9 @@ arm:
   # camera's image spans the table's width; it is also the observation pose: from here the camera sees
   # the tags of random scenes (x 0.30-0.48 m, |y| <= 0.22 m)
   home_q: [0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708]
+  # where cells start: wiping (the tool pointing down 19 cm over the table at (0.31, 0, 0)), peg_ring (the IK
+  # seed of the peg over the ring)
+  postures: {wiping: [0.0, -0.55, -0.55, 0.0, 1.1, 0.0], peg_ring: [0.0, -0.2816, -1.5455, 0.0, 1.8271, -1.5708]}
 tcp:
   link: xarm_gripper_base_link              # the flange link, after the F/T sensor
   offset: {position: [0, 0, 0.16]}          # between the finger pads, along the flange z axis

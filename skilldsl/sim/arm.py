@@ -26,7 +26,7 @@ class ArmGains:
     kp: float = 0.6
     kd: float = 1.0
     gripper_force: float = 1.0
-    gripper_speed: float = 1.5         # of the gripper joints [joint units/s]
+    gripper_speed: float | None = 1.5  # of the gripper joints [joint units/s]; None: the URDF's
     finger_friction: float = 1.2
 
 
@@ -52,8 +52,11 @@ class Arm:
         for j in self.joints.finger_links:
             p.changeDynamics(self.body, j, lateralFriction=self.gains.finger_friction, spinningFriction=0.002,
                              frictionAnchor=True, physicsClientId=self.client)
-        for j in self.joints.gripper:     # the speed limit of the gripper motors (a joint setting, set once)
-            p.changeDynamics(self.body, j, maxJointVelocity=self.gains.gripper_speed, physicsClientId=self.client)
+        if self.gains.gripper_speed is not None:
+            # the speed limit of the gripper motors (a joint setting, set once). Not on prismatic fingers:
+            # with it PyBullet's reaction on the F/T joint no longer carries the tool (measured on the Panda)
+            for j in self.joints.gripper:
+                p.changeDynamics(self.body, j, maxJointVelocity=self.gains.gripper_speed, physicsClientId=self.client)
         p.enableJointForceTorqueSensor(self.body, self.joints.flange_joint, True, physicsClientId=self.client)
         self.reset(q0, description.gripper_open)
 

@@ -56,11 +56,12 @@ class RobotDescription:
     effort_margin: float = 2.0
     limits: JointLimits = JointLimits()
     gripper_force: float = 1.0
-    gripper_speed: float = 1.5
+    gripper_speed: float | None = None   # None: the URDF's
     finger_friction: float = 1.2
     camera_width: int = 640
     camera_height: int = 480
     camera_fov_deg: float = 42.0
+    torque_point: Pose | None = None   # where the F/T torques are taken about, in the TCP frame (None: the flange)
     postures: dict = field(default_factory=dict)   # name -> joint angles (arm.postures)
     source: str | None = None      # the robot file
 
@@ -95,6 +96,14 @@ class RobotDescription:
         return min(self.gripper_open, self.gripper_closed), max(self.gripper_open, self.gripper_closed)
 
 
+def _point(values) -> Pose | None:
+    return None if values is None else Pose([float(v) for v in values])
+
+
+def _number(value) -> float | None:
+    return None if value is None else float(value)
+
+
 def _tuple(values) -> tuple[float, ...] | None:
     return None if values is None else tuple(float(v) for v in values)
 
@@ -118,10 +127,11 @@ def description_from_data(data: dict, folder: Path | None = None, source: str | 
         gripper_max_gap=float(gripper["max_gap_m"]), ft_joint=data["ft_sensor"]["joint"],
         camera_mount=pose_from_data(camera["mount"]), effort_margin=float(arm.get("effort_margin", 2.0)),
         limits=JointLimits(*(_tuple(limits.get(k)) for k in ("lower", "upper", "velocity", "effort"))),
-        gripper_force=float(gripper.get("force", 1.0)), gripper_speed=float(gripper.get("speed", 1.5)),
+        gripper_force=float(gripper.get("force", 1.0)), gripper_speed=_number(gripper.get("speed")),
         finger_friction=float(gripper.get("finger_friction", 1.2)),
         camera_width=int(camera.get("width", 640)), camera_height=int(camera.get("height", 480)),
-        camera_fov_deg=float(camera.get("fov_deg", 42.0)), source=source)
+        camera_fov_deg=float(camera.get("fov_deg", 42.0)), source=source,
+        torque_point=_point(data["ft_sensor"].get("torque_point")))
 
 
 def shipped_arms() -> list[str]:

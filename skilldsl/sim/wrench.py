@@ -1,11 +1,11 @@
 """The wrist force/torque sensor: PyBullet's joint F/T sensing on the flange joint, compensated and noisy.
 
-PyBullet reports the reaction wrench of the fixed flange joint (link6 -> gripper base): the force and torque
-the arm applies to the tool, in the flange frame, the torque taken about the gripper base's centre of mass
-(measured: that is the point that makes the static balance close); it is moved to the flange origin here.
-At rest with nothing touching, that reaction only carries the tool's weight. The sensor returns the
-*external* wrench on the tool (what the environment and any held object apply), in the robot base frame,
-about the flange origin:
+PyBullet reports the reaction wrench of the robot file's fixed F/T joint (the xArm6: link6 -> gripper base):
+the force and torque the arm applies to the tool, in the flange frame, the torque taken about the gripper
+base's centre of mass (measured: that is the point that makes the static balance close); it is moved to the
+flange origin (the TCP link's) here. At rest with nothing touching, that reaction only carries the tool's
+weight. The sensor returns the *external* wrench on the tool (what the environment and any held object
+apply), in the robot base frame, about the flange origin, or about the robot file's ``torque_point``:
 
     F_ext = -R F_reaction - sum_i m_i g
     T_ext = -(R T_reaction + (b - o) x R F_reaction) - sum_i (c_i - o) x m_i g
@@ -58,6 +58,9 @@ class WrenchSensor:
         weight, weight_torque = self._load(coms, flange.position)
         force = -support - weight
         torque = -support_torque - weight_torque
+        point = self.arm.description.torque_point
+        if point is not None:      # the robot file's torque point instead of the flange origin
+            torque = torque + _cross(flange.position - (flange * self.arm.tcp_offset * point).position, force)
         return np.concatenate([force, torque])
 
     def read(self) -> np.ndarray:

@@ -12,12 +12,12 @@ register()
 
 
 def _run_in_wiping_cell(task_path, params=None, seed=0, trace=None, max_time=240.0, disturbances=(), recorder=None,
-                        listener=None):
+                        listener=None, arm=None):
     from skilldsl.wiping.episode import run_wipe_task
 
     pushes = [parse_disturbance(text) if isinstance(text, str) else text for text in disturbances]
     return run_wipe_task(task_path, params, seed=seed, disturbances=pushes, trace=trace, max_time=max_time,
-                         recorder=recorder, listener=listener)
+                         recorder=recorder, listener=listener, arm=arm)
 
 
 def _register_cell() -> None:

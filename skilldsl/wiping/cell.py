@@ -1,4 +1,5 @@
-"""The wiping cell: the simulated xArm6 with the wiper, small cubes scattered on the table, a target zone.
+"""The wiping cell: the simulated arm (the xArm6 unless ``arm`` says otherwise) with the wiper, small cubes
+scattered on the table, a target zone.
 
 :func:`make_cell` builds a :class:`~skilldsl.sim.PyBulletRobot` (empty table), welds the wiper to it, paints
 the target zone of a :class:`~skilldsl.wiping.plan.WipePlan` on the table (a flat visual patch, no
@@ -14,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as p
 
+from skilldsl.geometry import Pose
 from skilldsl.wiping.plan import WipePlan
 from skilldsl.wiping.tool import Wiper, WiperSpec
 
@@ -21,9 +23,11 @@ CUBE_SIZE = 0.02
 CUBE_MASS = 0.01
 CUBE_COLOR = (0.9, 0.08, 0.08, 1.0)
 ZONE_COLOR = (0.35, 0.75, 0.35, 1.0)
-#: Joint angles [rad] the arm starts a wiping episode in: the tool pointing down 19 cm over the table at
-#: (0.31, 0, 0), its bar across +x (independent of the robot's home pose, which serves perception tasks)
-START_Q = np.array([0.0, -0.55, -0.55, 0.0, 1.1, 0.0])
+#: The TCP pose a wiping episode starts in: the tool pointing down 19 cm over the table at (0.31, 0, 0), its bar
+#: across +x (independent of the robot's home pose, which serves perception tasks). The robot file's ``wiping``
+#: posture gives the joint angles (the xArm6's are where this pose comes from); without one the IK solves it
+#: from home.
+START_TCP = Pose([0.3133, 0.0, 0.1942], [1.0, 0.0, 0.0, 0.0])
 
 
 @dataclass
@@ -80,12 +84,32 @@ def add_cubes(client: int, positions: np.ndarray, yaw: np.ndarray) -> list[int]:
     return bodies
 
 
-def make_cell(plan: WipePlan, parts: int = 12, seed: int = 0, wiper: WiperSpec | None = None,
-              robot_config=None) -> WipeCell:
-    """A fresh cell for ``plan`` with ``parts`` cubes (see the module docstring); deterministic per seed."""
-    from skilldsl.sim import PyBulletRobot
+def start_q(description) -> np.ndarray:
+    """Joint angles [rad] of the arm ``description`` at the start of an episode (see :data:`START_TCP`)."""
+    named = description.posture("wiping")
+    if named is not None:
+        return named
+    from skilldsl.sim.kinematics import ArmKinematics
 
-    robot = PyBulletRobot(seed=seed, config=robot_config, q0=START_Q)
+    kinematics = ArmKinematics(description=description)
+    try:
+        q, pos_err, _ = kinematics.ik(START_TCP, description.home_q)
+    finally:
+        kinematics.close()
+    if pos_err > 1e-3:
+        raise ValueError(f"arm {description.name}: the wiping start pose is out of reach ({pos_err * 1000:.1f} mm)")
+    return q
+
+
+def make_cell(plan: WipePlan, parts: int = 12, seed: int = 0, wiper: WiperSpec | None = None,
+              robot_config=None, arm=None) -> WipeCell:
+    """A fresh cell for ``plan`` with ``parts`` cubes (see the module docstring); deterministic per seed.
+    ``arm``: a shipped name, robot file or description (default the xArm6)."""
+    from skilldsl.sim import PyBulletRobot
+    from skilldsl.sim.description import load_robot
+
+    description = load_robot(arm)
+    robot = PyBulletRobot(seed=seed, config=robot_config, q0=start_q(description), arm=description)
     tool = Wiper(robot, wiper)
     rng = np.random.default_rng([seed, 61])
     client = robot.world.client

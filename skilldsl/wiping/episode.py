@@ -39,6 +39,7 @@ class EpisodeSpec:
     seed: int = 0
     disturbances: tuple[Disturbance, ...] = ()
     max_time: float = 240.0
+    arm: str | None = None           # a robot file or shipped arm (default the xArm6)
 
     def plan(self) -> WipePlan:
         return WipePlan(tuple(self.start), tuple(self.end), self.rows, self.spacing)
@@ -94,7 +95,8 @@ def run_episode(spec: EpisodeSpec, task_path: str | Path = TASK, trace: str | Pa
                 recorder=None) -> EpisodeResult:
     """Run one episode (see the module docstring); ``recorder``: see :func:`run_wipe_task`."""
     return run_wipe_task(task_path, spec.params(), seed=spec.seed, disturbances=spec.disturbances,
-                         parts=spec.parts, trace=trace, max_time=spec.max_time, name=spec.name, recorder=recorder)
+                         parts=spec.parts, trace=trace, max_time=spec.max_time, name=spec.name, recorder=recorder,
+                         arm=spec.arm)
 
 
 def plan_from_params(params: dict) -> WipePlan:
@@ -106,7 +108,7 @@ def plan_from_params(params: dict) -> WipePlan:
 
 def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed: int = 0,
                   disturbances=(), parts: int = 12, trace: str | Path | None = None, max_time: float = 240.0,
-                  name: str = "run", recorder=None, listener=None) -> EpisodeResult:
+                  name: str = "run", recorder=None, listener=None, arm=None) -> EpisodeResult:
     """Run the wiping task at ``task_path`` in a fresh wiping cell and score it.
 
     ``params`` override the task's parameters (values, or strings as with ``--param``); the cell (zone, where
@@ -115,7 +117,7 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     ``skilldsl run tasks/wipe_table.task --disturb ...`` needs. ``recorder``: a
     :class:`~skilldsl.replay.RunRecorder` (not closed here) that records the run, trace included, filming a
     second cell built like this one; it does not change the run. ``listener(outcome)``: as for
-    :func:`skilldsl.runtime.run`.
+    :func:`skilldsl.runtime.run`. ``arm``: the cell's arm, a shipped name or robot file (default the xArm6).
     """
     import skilldsl.wiping  # noqa: F401 - registers the actions and conditions
     from skilldsl.api import compile as compile_task
@@ -125,7 +127,7 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     compiled = compile_task(load_task(task_path), params or {})
     plan = plan_from_params(compiled.params)
     setpoint = float(compiled.params.get("force", 10.0))
-    cell = make_cell(plan, parts, seed)
+    cell = make_cell(plan, parts, seed, arm=arm)
     try:
         robot = cell.robot
         injector = DisturbanceInjector(robot, cell.wiper.body, list(disturbances)).attach()
@@ -136,7 +138,7 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
         context.services[SERVICE] = state
         monitor = None
         if recorder is not None:
-            monitor = recorder.attach(robot, mirror=lambda: make_cell(plan, parts, seed).robot)
+            monitor = recorder.attach(robot, mirror=lambda: make_cell(plan, parts, seed, arm=arm).robot)
             trace = recorder.trace_path
         result = run(compiled.tree, context, max_time=max_time, trace=trace, monitor=monitor, listener=listener,
                      metadata={"task": compiled.task.name, "episode": name, "seed": seed,

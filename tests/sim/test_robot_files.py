@@ -152,5 +152,5 @@ def test_eval_and_demos_check_the_arm_before_any_episode(tmp_path):
     assert not (tmp_path / "demos").exists() or not list((tmp_path / "demos").iterdir())
     (tmp_path / "ok").mkdir()
     user = _user_arm(tmp_path / "ok")
-    assert _arm(None, []) is None and _arm("xarm6", []) is None
-    assert _with_arm(EpisodeSpec("task", seed=3), _arm(str(user), [])).options == {"arm": str(user)}
+    assert _arm(None) is None and _arm("xarm6") is None
+    assert _with_arm(EpisodeSpec("task", seed=3), _arm(str(user))).options == {"arm": str(user)}
