@@ -102,7 +102,7 @@ BROKEN = [
     ("closed: 0.85", "closed: 0.0", "closed must differ from open"),
     ("closed: 0.85", "closed: 1.2", "outside the limits of drive_joint"),
     ("  effort_margin: 2.0", "  effort_margin: 2.0\n  rest_q: [0, 0]", "2 values for 6 arm joints"),
-    ("  effort_margin: 2.0", "  effort_margin: 2.0\n  postures: {wiping: [0, 0, 0, 0, 9, 0]}",
+    ("postures: {wiping: [0.0, -0.55, -0.55, 0.0, 1.1, 0.0]", "postures: {wiping: [0.0, -0.55, -0.55, 0.0, 9.0, 0.0]",
      "outside the joint limits at joint5"),
     ("fov_deg: 42", "fov_deg: 420", "420 is greater than or equal to the maximum of 180"),
     ("finger_friction: 1.2", "finger_frictoin: 1.2", "unknown robot key"),
@@ -154,3 +154,18 @@ def test_eval_and_demos_check_the_arm_before_any_episode(tmp_path):
     user = _user_arm(tmp_path / "ok")
     assert _arm(None) is None and _arm("xarm6") is None
     assert _with_arm(EpisodeSpec("task", seed=3), _arm(str(user))).options == {"arm": str(user)}
+
+
+def test_gripper_gap_and_travel_are_metres_between_the_fingers_whichever_way_the_joints_close():
+    xarm, panda = load_robot("xarm6"), load_robot("panda")
+    for arm in (xarm, panda):
+        assert arm.gripper_gap(arm.gripper_open) == pytest.approx(arm.gripper_max_gap)
+        assert arm.gripper_gap(arm.gripper_closed) == pytest.approx(0.0)
+        assert arm.gripper_gap(arm.gripper_q(0.25)) == pytest.approx(0.25 * arm.gripper_max_gap)
+        low, high = arm.gripper_range()
+        assert (low, high) == (min(arm.gripper_open, arm.gripper_closed), max(arm.gripper_open, arm.gripper_closed))
+    assert xarm.gripper_travel(0.083) == pytest.approx(0.85) and panda.gripper_travel(0.01) == pytest.approx(0.005)
+    # the cell's thresholds, now in metres, are the joint-unit values the xArm6 was tuned with
+    config = RobotConfig()
+    assert xarm.gripper_travel(config.release_margin) == pytest.approx(0.05, rel=1e-12)
+    assert xarm.gripper_travel(config.squeeze_gap) == pytest.approx(0.02, rel=1e-12)

@@ -1,4 +1,6 @@
-"""Grasping, releasing and pouring with the simulated gripper, scored from ground truth."""
+"""Grasping, releasing and pouring with the simulated gripper, scored from ground truth; the grasp on both
+shipped arms (the xArm6's revolute gripper closes towards higher joint values, the Panda's prismatic fingers
+towards lower ones)."""
 
 import numpy as np
 import pytest
@@ -15,11 +17,11 @@ CUP_XY = (0.40, 0.10)
 GRASP_Z = 0.055      # TCP height that puts the finger pads around the upper half of the 9 cm cup
 
 
-def _cup_robot(particles: int, box_xy=None) -> PyBulletRobot:
+def _cup_robot(particles: int, box_xy=None, arm: str = "xarm6") -> PyBulletRobot:
     objects = [ObjectSpec("cup", "cup", CUP_XY, 0.0, 1, particles)]
     if box_xy is not None:
         objects.append(ObjectSpec("box", "box", box_xy, 0.0, 2))
-    return PyBulletRobot(SceneSpec("cup", tuple(objects)), seed=0)
+    return PyBulletRobot(SceneSpec("cup", tuple(objects)), seed=0, arm=arm)
 
 
 def _grasp_and_lift(robot, lift_z: float = 0.20) -> None:
@@ -32,9 +34,9 @@ def _grasp_and_lift(robot, lift_z: float = 0.20) -> None:
     assert move_to(robot, above(*CUP_XY, lift_z), 2.0, gripper=0.0).status is MotionStatus.SUCCEEDED
 
 
-@pytest.fixture
-def cup_robot():
-    robot = _cup_robot(particles=0)
+@pytest.fixture(params=["xarm6", "panda"])
+def cup_robot(request):
+    robot = _cup_robot(particles=0, arm=request.param)
     yield robot
     robot.close()
 
