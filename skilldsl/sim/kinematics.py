@@ -143,7 +143,8 @@ class ArmKinematics:
         return tcp_position, quaternion_multiply(quaternion, self._tcp_quaternion)
 
     def ik(self, target: Pose, seed: np.ndarray) -> tuple[np.ndarray, float, float]:
-        """Arm joint angles (one per arm joint) reaching the TCP ``target``, and their (position [m], angle [rad]) errors.
+        """Arm joint angles (one per arm joint) reaching the TCP ``target``, and their position [m] and angle
+        [rad] errors.
 
         One PyBullet null-space solve (joint limits, joint ranges, rest pose) chooses the posture near
         ``seed``. Its answer carries a bias from the null-space term and PyBullet's fixed damping converges

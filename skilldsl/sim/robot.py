@@ -29,15 +29,14 @@ import numpy as np
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.robot.base import CameraFrame, MarkerObservation, MotionRefused, MotionState, MotionStatus, Robot
+from skilldsl.sim.arm import Arm, ArmGains
 from skilldsl.sim.description import RobotDescription, load_robot
+from skilldsl.sim.kinematics import ArmKinematics
 from skilldsl.sim.objects import GraspAssist
 from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_motion
 from skilldsl.sim.scene import Scene, SceneSpec, build_scene, load_scene, world_table
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
-from skilldsl.sim.arm import Arm, ArmGains
-from skilldsl.sim.kinematics import ArmKinematics
-
 
 #: metres of finger gap per radian of the xArm6's gripper joints (83 mm over 0.85 rad)
 _XARM6_M_PER_RAD = 0.083 / 0.85

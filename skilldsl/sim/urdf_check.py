@@ -1,10 +1,10 @@
 """A robot description checked against its URDF, before anything moves (see :mod:`skilldsl.sim.description`).
 
 The URDF is loaded in a private DIRECT client. Refused, each at the robot file's line: a URDF that does
-not load; a named joint or link it lacks; an arm or gripper joint that does not move; an F/T joint that is
-not fixed or not between the arm and the TCP; a TCP link that the arm joints do not all move; home,
-observation, rest or named postures outside the joint limits; a wrist camera that, from the observation pose, does not look
-down onto the table.
+not load; a named joint or link it lacks; an arm or gripper joint that does not move; gripper open or
+closed values outside its joints' limits; an F/T joint that is not fixed or not between the arm and the TCP;
+a TCP link that the arm joints do not all move; home, observation, rest or named postures outside the joint
+limits; a wrist camera that, from the observation pose, does not look down onto the table.
 """
 
 from __future__ import annotations
