@@ -169,3 +169,22 @@ def test_gripper_gap_and_travel_are_metres_between_the_fingers_whichever_way_the
     config = RobotConfig()
     assert xarm.gripper_travel(config.release_margin) == pytest.approx(0.05, rel=1e-12)
     assert xarm.gripper_travel(config.squeeze_gap) == pytest.approx(0.02, rel=1e-12)
+
+
+def test_eval_passes_the_arm_to_the_campaigns_that_run_in_their_own_cell(monkeypatch):
+    from skilldsl.cli.eval import _with_arm
+    from skilldsl.evaluation import peg_ring
+    from skilldsl.wiping.experiments import build_specs, spec_from_options
+
+    arm = str(ROBOTS_DIR / "panda.yaml")
+    wiping = _with_arm(build_specs("tasks/wipe_table.task", episodes=0)[0], arm)
+    assert spec_from_options(wiping.options)[0].arm == arm
+    seen = {}
+
+    def campaign(name, task, trials, seed, record=None, max_time=None, arm=None):
+        seen.update(name=name, arm=arm)
+        return name, []
+
+    monkeypatch.setattr(peg_ring, "_campaign", campaign)
+    peg_ring.episode(_with_arm({"variant": "bls", "task": "tasks/peg_ring.task", "trials": 1, "seed": 0}, arm))
+    assert seen == {"name": "bls", "arm": arm}
