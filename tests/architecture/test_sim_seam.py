@@ -1,6 +1,6 @@
 """The simulator seam: pybullet stays inside skilldsl/sim, and ground truth is read only through its scorer.
 
-The checks run on the package's import graph (``imports.py``, read from the source); each is also run on a
+The checks run on the package's import graph (``import_graph.py``, read from the source); each is also run on a
 small made-up package that breaks the rule, to show that it fails when it should.
 """
 
@@ -13,7 +13,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-import imports  # noqa: E402
+import import_graph as imports  # noqa: E402
 
 MODULES = imports.module_files()
 

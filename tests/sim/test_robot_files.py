@@ -173,7 +173,7 @@ def test_gripper_gap_and_travel_are_metres_between_the_fingers_whichever_way_the
 
 def test_eval_passes_the_arm_to_the_campaigns_that_run_in_their_own_cell(monkeypatch):
     from skilldsl.cli.eval import _with_arm
-    from skilldsl.evaluation import peg_ring
+    from skilldsl.assembly import campaign as peg_ring
     from skilldsl.wiping.experiments import build_specs, spec_from_options
 
     arm = str(ROBOTS_DIR / "panda.yaml")
@@ -185,6 +185,6 @@ def test_eval_passes_the_arm_to_the_campaigns_that_run_in_their_own_cell(monkeyp
         seen.update(name=name, arm=arm)
         return name, []
 
-    monkeypatch.setattr(peg_ring, "_campaign", campaign)
+    monkeypatch.setattr(peg_ring, "learning_run", campaign)
     peg_ring.episode(_with_arm({"variant": "bls", "task": "tasks/peg_ring.task", "trials": 1, "seed": 0}, arm))
     assert seen == {"name": "bls", "arm": arm}
