@@ -172,8 +172,8 @@ def test_gripper_gap_and_travel_are_metres_between_the_fingers_whichever_way_the
 
 
 def test_eval_passes_the_arm_to_the_campaigns_that_run_in_their_own_cell(monkeypatch):
-    from skilldsl.cli.eval import _with_arm
     from skilldsl.assembly import campaign as peg_ring
+    from skilldsl.cli.eval import _with_arm
     from skilldsl.wiping.experiments import build_specs, spec_from_options
 
     arm = str(ROBOTS_DIR / "panda.yaml")
