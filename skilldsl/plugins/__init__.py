@@ -26,11 +26,11 @@ from skilldsl.plugins.loading import (
     load_all,
     load_plugin,
     loaded,
-    node_kind,
+    node_kinds,
     remove_plugin,
 )
-from skilldsl.plugins.registry import NodeKind, Plugin, PluginError, Reference, Registry
+from skilldsl.plugins.registry import Plugin, PluginError, Reference, Registry
 
-__all__ = ["GROUP", "NodeKind", "Plugin", "PluginError", "Reference", "Registry", "add_plugin", "campaigns", "cell",
-           "encoders", "import_plugin", "installed", "load_all", "load_plugin", "loaded", "node_kind",
+__all__ = ["GROUP", "Plugin", "PluginError", "Reference", "Registry", "add_plugin", "campaigns", "cell",
+           "encoders", "import_plugin", "installed", "load_all", "load_plugin", "loaded", "node_kinds",
            "remove_plugin"]

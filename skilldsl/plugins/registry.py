@@ -64,25 +64,15 @@ class Reference:
         return f"Reference({self.text!r})"
 
 
-@dataclass(frozen=True)
-class NodeKind:
-    """A node kind a plugin brings: its AST node type and ``compile(compiler, node) -> Behaviour``."""
-
-    ast_type: type
-    compile: Callable
+#: the node kinds loaded plugins brought (:class:`skilldsl.lang.kinds.NodeKind` declarations), by keyword
+NODE_KINDS: dict[str, Any] = {}
 
 
-#: the node kinds plugins brought, by AST type; the compiler dispatches a node of such a type to its kind
-NODE_KINDS: dict[type, NodeKind] = {}
-
-
-def add_node_kind(kind: NodeKind) -> None:
-    """Make ``kind`` part of the language: the one place a plugin's node kind enters it.
-
-    Readers look kinds up here (:func:`skilldsl.plugins.node_kind`, which the compiler's dispatch calls):
-    this package imports nothing of the language, so a table of node kinds reads from it, not the reverse.
-    """
-    NODE_KINDS[kind.ast_type] = kind
+def add_node_kind(kind: Any) -> None:
+    """Offer ``kind`` to the language. The node-kind table (:mod:`skilldsl.lang.kinds`) takes it in when it
+    meets a keyword or an AST class it does not know: this package imports nothing of the language, so the
+    table reads from it, not the reverse."""
+    NODE_KINDS[kind.keyword] = kind
 
 
 @dataclass
@@ -98,7 +88,7 @@ class Plugin:
     actions: dict[str, dict[str, Any]] = field(default_factory=dict)
     conditions: dict[str, dict[str, Any]] = field(default_factory=dict)
     encoders: dict[str, type] = field(default_factory=dict)
-    node_kinds: list[NodeKind] = field(default_factory=list)
+    node_kinds: list[Any] = field(default_factory=list)
     cell: Callable | None = None
     campaigns: list[Any] = field(default_factory=list)
     error: str | None = None
@@ -141,12 +131,12 @@ class Registry:
         self.plugin.encoders[name] = cls
         return cls
 
-    def node_kind(self, kind: NodeKind | None = None, *, ast_type: type | None = None,
-                  compile: Callable | None = None) -> None:  # noqa: A002 - the node kind's field
-        """A node kind: ``NodeKind(ast_type, compile)``, or the two as keywords."""
-        kind = kind if kind is not None else NodeKind(ast_type, compile)
-        if not isinstance(kind.ast_type, type) or not callable(kind.compile):
-            raise ValueError("a node kind needs an AST node type and a compile function")
+    def node_kind(self, kind: Any) -> None:
+        """A node kind: a :class:`skilldsl.lang.kinds.NodeKind` with its AST class and ``compile`` function
+        (decorator-shaped: one argument and at most one child; see docs/plugins.md)."""
+        if not isinstance(getattr(kind, "keyword", None), str) or not callable(getattr(kind, "compile", None)):
+            raise ValueError("a node kind is a skilldsl.lang.kinds.NodeKind with a compile function")
+        self._claim("node kind", kind.keyword)
         self.plugin.node_kinds.append(kind)
 
     add_node_kind = node_kind

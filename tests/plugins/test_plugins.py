@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import logging
 import sys
-from dataclasses import dataclass
 
 import numpy as np
 import py_trees
@@ -22,7 +21,7 @@ from skilldsl.compiler.tree import compile_task
 from skilldsl.encoders import Encoder, Rollout, available_encoders, encoder_class
 from skilldsl.errors import UserError
 from skilldsl.evaluation import Campaign, campaigns
-from skilldsl.lang import ast
+from skilldsl.lang import ast, kinds
 from skilldsl.lang.errors import TaskError
 from skilldsl.lang.loader import load_task
 from skilldsl.nodes import action_from_function
@@ -148,29 +147,29 @@ def test_a_plugin_encoder_serves_every_skill_folder(add_plugin):
         plugins.load_plugin("encoder_again_q")
 
 
-@dataclass(frozen=True)
-class Twice(ast.TreeNode):
+class Twice(ast.Decorator):
     """A plugin's decorator: its child must succeed twice."""
 
-    child: ast.TreeNode | None = None
 
-
-@dataclass(frozen=True)
-class Beacon(ast.TreeNode):
+class Beacon(ast.Leaf):
     """A plugin's leaf that succeeds at once."""
 
 
-def test_a_plugin_node_kind_compiles_and_runs(add_plugin):
+def test_a_plugin_node_kind_compiles_and_runs_from_a_task_file(add_plugin, tmp_path):
     def register(registry):
-        registry.node_kind(plugins.NodeKind(Twice, lambda compiler, node: py_trees.decorators.Repeat(
+        registry.node_kind(kinds.NodeKind("twice", Twice, compile=lambda compiler, node: py_trees.decorators.Repeat(
             "twice", compiler.node(node.child), num_success=2)))
-        registry.add_node_kind(ast_type=Beacon, compile=lambda compiler, node: py_trees.behaviours.Success("beacon"))
+        registry.add_node_kind(kinds.NodeKind("beacon", Beacon, children="none", options=(),
+                                              compile=lambda compiler, node: py_trees.behaviours.Success("beacon")))
 
     add_plugin("kinds_q", register)
-    compiled = compile_task(ast.Task("t", tree=Twice(child=Beacon())))
+    compiled = compile_task(load_task(write(tmp_path, "t.task", "task t\ntree {\n    twice { beacon }\n}\n")))
     assert isinstance(compiled.root, py_trees.decorators.Repeat) and compiled.root.children[0].name == "beacon"
     result = run(compiled.tree, compiled.context(KinematicRobot()), tick_hz=50, max_time=1)
     assert (result.status, result.ticks) == ("SUCCESS", 2)
+    plugins.remove_plugin("kinds_q")
+    with pytest.raises(TaskError, match="twice"):
+        load_task(write(tmp_path, "t.task", "task t\ntree {\n    twice { beacon }\n}\n"))
 
 
 def test_a_plugin_cell_runs_the_tasks_that_import_it(add_plugin, tmp_path):
