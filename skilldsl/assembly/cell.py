@@ -1,4 +1,5 @@
-"""The peg-in-ring cell: the simulated xArm6 with a peg on its flange and a ring on the table.
+"""The peg-in-ring cell: the simulated arm (the xArm6 unless ``arm`` says otherwise) with a peg on its flange and
+a ring on the table.
 
 :class:`PegRingRobot` is a :class:`~skilldsl.sim.PyBulletRobot` (so every tree leaf and the runtime work on it
 unchanged) built for one episode: the ring at its true centre, the peg mounted on the gripper base, and the
@@ -16,6 +17,7 @@ The physics engine runs :data:`SOLVER_ITERATIONS` constraint iterations per step
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -29,9 +31,9 @@ SOLVER_ITERATIONS = 150
 TOOL_DOWN = np.array([1.0, 0.0, 0.0, 0.0])
 #: where the experiment puts the ring [m]
 RING_XY = (0.40, 0.0)
-#: joint angles [rad] that seed the IK of the start pose: fixed here (not the sim's home, which may move) so the
-#: arm's posture over the ring, hence every episode, stays the same
-IK_SEED = np.array([0.0, -0.2816, -1.5455, 0.0, 1.8271, -1.5708])
+#: the robot file's posture that seeds the IK of the start pose (fixed there, not the home, which may move, so that
+#: the arm's posture over the ring, hence every episode, stays the same); without one the IK starts from home
+IK_SEED_POSTURE = "peg_ring"
 
 
 @dataclass(frozen=True)
@@ -71,19 +73,21 @@ class PegRingGeometry:
 
 
 class PegRingRobot(PyBulletRobot):
-    """The xArm6 cell of one peg-in-ring episode (see the module docstring).
+    """The cell of one peg-in-ring episode (see the module docstring).
 
     ``ring_xy``: where the ring is built [m] (kept by the cell and its scorer, not by the robot);
-    ``start_xy``: the table point the peg starts above [m]; ``seed`` drives the sensor noise.
+    ``start_xy``: the table point the peg starts above [m]; ``seed`` drives the sensor noise; ``arm``: a
+    shipped name, robot file or description (default the xArm6).
     """
 
     def __init__(self, start_xy, ring_xy=RING_XY, seed: int = 0, geometry: PegRingGeometry = PegRingGeometry(),
-                 config: RobotConfig | None = None, gui: bool = False) -> None:
-        super().__init__(scene=None, seed=seed, config=config, gui=gui)
+                 config: RobotConfig | None = None, gui: bool = False, arm=None) -> None:
+        super().__init__(scene=None, seed=seed, config=config, gui=gui, arm=arm)
         self.geometry = geometry
         self.world.set_solver_iterations(SOLVER_ITERATIONS)
         start = geometry.tcp_above(start_xy)
-        q, pos_err, _ = self.kinematics.ik(start, IK_SEED)
+        seed_q = self.description.posture(IK_SEED_POSTURE)
+        q, pos_err, _ = self.kinematics.ik(start, self.description.home_q if seed_q is None else seed_q)
         if pos_err > 1e-4:
             raise ValueError(f"start pose {start.position} unreachable ({pos_err * 1000:.2f} mm)")
         self.arm.reset(q)
@@ -102,15 +106,17 @@ class PegRingRobot(PyBulletRobot):
 @dataclass(frozen=True)
 class PegRingCell:
     """The :class:`~skilldsl.sim.cell.Cell` of one peg-in-ring episode: the peg starts above ``start_xy``,
-    the ring stands at ``ring_xy`` [m]; ``seed`` drives the sensor noise."""
+    the ring stands at ``ring_xy`` [m]; ``seed`` drives the sensor noise; ``arm`` is the robot (default the
+    xArm6)."""
 
     start_xy: tuple
     ring_xy: tuple = RING_XY
     seed: int = 0
     geometry: PegRingGeometry = PegRingGeometry()
+    arm: Any = None
 
     def build(self) -> PegRingRobot:
-        return PegRingRobot(self.start_xy, self.ring_xy, seed=self.seed, geometry=self.geometry)
+        return PegRingRobot(self.start_xy, self.ring_xy, seed=self.seed, geometry=self.geometry, arm=self.arm)
 
     def scorer(self, robot: PegRingRobot) -> PegInRing:
         return PegInRing(robot, self.ring_xy, self.geometry)

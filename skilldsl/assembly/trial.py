@@ -52,13 +52,13 @@ class TreeTrial:
 
 
 def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0, trace=None, recorder=None,
-                   listener=None) -> TreeTrial:
+                   listener=None, arm=None) -> TreeTrial:
     """Run ``compiled`` (the peg-in-ring task) once with the peg starting above ``estimate`` (x, y) [m];
-    ``listener(outcome)`` as for :func:`skilldsl.runtime.loop.run`."""
+    ``listener(outcome)`` as for :func:`skilldsl.runtime.loop.run`; ``arm`` the cell's arm (default the xArm6)."""
     from skilldsl.runtime.loop import run
 
     estimate = np.asarray(estimate, dtype=float)[:2]
-    cell = PegRingCell(estimate, seed=seed)
+    cell = PegRingCell(estimate, seed=seed, arm=arm)
     robot = cell.build()
     score = cell.scorer(robot)
     points: list[list[float]] = []
@@ -85,7 +85,7 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
 
 
 def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trace=None, max_time: float = 400.0,
-                         disturbances=(), recorder=None, listener=None) -> TreeTrial:
+                         disturbances=(), recorder=None, listener=None, arm=None) -> TreeTrial:
     """``skilldsl run`` of a peg-in-ring task: one trial from the task's ``estimate``, with a fresh BLS (the
     cell of the :mod:`skilldsl.assembly` plugin, see :func:`skilldsl.api.cell_runner`)."""
     from skilldsl.api import compile as compile_task
@@ -97,4 +97,4 @@ def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trac
     compiled = compile_task(load_task(task_path), params or {})
     estimate = np.asarray(compiled.params.get("estimate", (0.40, 0.0, 0.0)), dtype=float)
     return run_tree_trial(compiled, estimate, seed, PolicyStore(), max_time=max_time, trace=trace, recorder=recorder,
-                          listener=listener)
+                          listener=listener, arm=arm)

@@ -39,6 +39,7 @@ class EpisodeSpec:
     seed: int = 0
     disturbances: tuple[Disturbance, ...] = ()
     max_time: float = 240.0
+    arm: str | None = None           # a robot file or shipped arm (default the xArm6)
 
     def plan(self) -> WipePlan:
         return WipePlan(tuple(self.start), tuple(self.end), self.rows, self.spacing)
@@ -94,7 +95,8 @@ def run_episode(spec: EpisodeSpec, task_path: str | Path = TASK, trace: str | Pa
                 recorder=None) -> EpisodeResult:
     """Run one episode (see the module docstring); ``recorder``: see :func:`run_wipe_task`."""
     return run_wipe_task(task_path, spec.params(), seed=spec.seed, disturbances=spec.disturbances,
-                         parts=spec.parts, trace=trace, max_time=spec.max_time, name=spec.name, recorder=recorder)
+                         parts=spec.parts, trace=trace, max_time=spec.max_time, name=spec.name, recorder=recorder,
+                         arm=spec.arm)
 
 
 def plan_from_params(params: dict) -> WipePlan:
@@ -106,7 +108,7 @@ def plan_from_params(params: dict) -> WipePlan:
 
 def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed: int = 0,
                   disturbances=(), parts: int = 12, trace: str | Path | None = None, max_time: float = 240.0,
-                  name: str = "run", recorder=None, listener=None) -> EpisodeResult:
+                  name: str = "run", recorder=None, listener=None, arm=None) -> EpisodeResult:
     """Run the wiping task at ``task_path`` in a fresh wiping cell and score it.
 
     ``params`` override the task's parameters (values, or strings as with ``--param``); the cell (zone, where
@@ -115,7 +117,7 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     ``skilldsl run tasks/wipe_table.task --disturb ...`` needs. ``recorder``: a
     :class:`~skilldsl.replay.RunRecorder` (not closed here) that records the run, trace included, filming a
     second cell built like this one; it does not change the run. ``listener(outcome)``: as for
-    :func:`skilldsl.runtime.loop.run`.
+    :func:`skilldsl.runtime.loop.run`. ``arm``: the cell's arm, a shipped name or robot file (default the xArm6).
     """
     from skilldsl.api import compile as compile_task
     from skilldsl.api import load_task
@@ -124,7 +126,7 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     compiled = compile_task(load_task(task_path), params or {})
     plan = plan_from_params(compiled.params)
     setpoint = float(compiled.params.get("force", 10.0))
-    cell = WipingCell(plan, parts, seed)
+    cell = WipingCell(plan, parts, seed, arm=arm)
     robot = cell.build()
     try:
         injector = cell.disturb(robot, disturbances)

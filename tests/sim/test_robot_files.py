@@ -99,7 +99,11 @@ BROKEN = [
      "outside the joint limits at joint5"),
     ("mount: {position: [0.075, 0, -0.13], rpy_deg: [0, -10, 0]}",
      "mount: {position: [0.075, 0, -0.13], rpy_deg: [0, 180, 0]}", "does not look down onto the table"),
-    ("closed: 0.85", "closed: -0.1", "closed must be above open"),
+    ("closed: 0.85", "closed: 0.0", "closed must differ from open"),
+    ("closed: 0.85", "closed: 1.2", "outside the limits of drive_joint"),
+    ("  effort_margin: 2.0", "  effort_margin: 2.0\n  rest_q: [0, 0]", "2 values for 6 arm joints"),
+    ("postures: {wiping: [0.0, -0.55, -0.55, 0.0, 1.1, 0.0]", "postures: {wiping: [0.0, -0.55, -0.55, 0.0, 9.0, 0.0]",
+     "outside the joint limits at joint5"),
     ("fov_deg: 42", "fov_deg: 420", "420 is greater than or equal to the maximum of 180"),
     ("finger_friction: 1.2", "finger_frictoin: 1.2", "unknown robot key"),
 ]
@@ -112,7 +116,7 @@ def test_a_robot_file_that_cannot_work_is_refused_at_its_line(tmp_path, old, new
     path = _user_arm(tmp_path, text.replace(old, new))
     error = _error_of(path)
     assert message in error.message
-    assert (error.path, error.line) == (str(path), _line_of(text.replace(old, new), new))
+    assert (error.path, error.line) == (str(path), _line_of(text.replace(old, new), new.splitlines()[-1]))
 
 
 def test_a_missing_urdf_is_refused_before_anything_moves(tmp_path):
@@ -148,5 +152,39 @@ def test_eval_and_demos_check_the_arm_before_any_episode(tmp_path):
     assert not (tmp_path / "demos").exists() or not list((tmp_path / "demos").iterdir())
     (tmp_path / "ok").mkdir()
     user = _user_arm(tmp_path / "ok")
-    assert _arm(None, []) is None and _arm("xarm6", []) is None
-    assert _with_arm(EpisodeSpec("task", seed=3), _arm(str(user), [])).options == {"arm": str(user)}
+    assert _arm(None) is None and _arm("xarm6") is None
+    assert _with_arm(EpisodeSpec("task", seed=3), _arm(str(user))).options == {"arm": str(user)}
+
+
+def test_gripper_gap_and_travel_are_metres_between_the_fingers_whichever_way_the_joints_close():
+    xarm, panda = load_robot("xarm6"), load_robot("panda")
+    for arm in (xarm, panda):
+        assert arm.gripper_gap(arm.gripper_open) == pytest.approx(arm.gripper_max_gap)
+        assert arm.gripper_gap(arm.gripper_closed) == pytest.approx(0.0)
+        assert arm.gripper_gap(arm.gripper_q(0.25)) == pytest.approx(0.25 * arm.gripper_max_gap)
+        low, high = arm.gripper_range()
+        assert (low, high) == (min(arm.gripper_open, arm.gripper_closed), max(arm.gripper_open, arm.gripper_closed))
+    assert xarm.gripper_travel(0.083) == pytest.approx(0.85) and panda.gripper_travel(0.01) == pytest.approx(0.005)
+    # the cell's thresholds, now in metres, are the joint-unit values the xArm6 was tuned with
+    config = RobotConfig()
+    assert xarm.gripper_travel(config.release_margin) == pytest.approx(0.05, rel=1e-12)
+    assert xarm.gripper_travel(config.squeeze_gap) == pytest.approx(0.02, rel=1e-12)
+
+
+def test_eval_passes_the_arm_to_the_campaigns_that_run_in_their_own_cell(monkeypatch):
+    from skilldsl.assembly import campaign as peg_ring
+    from skilldsl.cli.eval import _with_arm
+    from skilldsl.wiping.experiments import build_specs, spec_from_options
+
+    arm = str(ROBOTS_DIR / "panda.yaml")
+    wiping = _with_arm(build_specs("tasks/wipe_table.task", episodes=0)[0], arm)
+    assert spec_from_options(wiping.options)[0].arm == arm
+    seen = {}
+
+    def campaign(name, task, trials, seed, record=None, max_time=None, arm=None):
+        seen.update(name=name, arm=arm)
+        return name, []
+
+    monkeypatch.setattr(peg_ring, "learning_run", campaign)
+    peg_ring.episode(_with_arm({"variant": "bls", "task": "tasks/peg_ring.task", "trials": 1, "seed": 0}, arm))
+    assert seen == {"name": "bls", "arm": arm}
