@@ -28,3 +28,10 @@ def test_malformed_disturbance_is_invalid_input(capsys):
 def test_own_cell_tasks_refuse_the_kinematic_robot(capsys):
     assert main(["run", str(TASKS / "wipe_table.task"), "--robot", "kinematic"]) == 2
     assert "runs in its own simulated cell" in capsys.readouterr().err
+
+
+def test_a_wiping_area_too_small_for_its_parts_is_the_task_s_error(capsys):
+    # one row 8 cm wide cannot hold twelve parts 3 cm apart: the task's parameters are wrong, said before motion
+    assert main(["run", str(TASKS / "wipe_table.task"), "--param", "rows=1"]) == 2
+    err = capsys.readouterr().err
+    assert "wipe_table.task: error: cannot place 12 parts" in err and "more rows" in err and "Traceback" not in err

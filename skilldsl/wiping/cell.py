@@ -41,6 +41,10 @@ class WipeCell:
     cubes: list[int] = field(default_factory=list)
 
 
+class AreaTooSmall(ValueError):
+    """The parts do not fit, ``min_gap`` apart, in the band the rows sweep."""
+
+
 def scatter(plan: WipePlan, parts: int, rng: np.random.Generator, min_gap: float = 0.03,
             margin: float = 0.03) -> np.ndarray:
     """(parts, 2) cube positions [m] in the band swept by the rows, clear of the start and end lines."""
@@ -57,7 +61,7 @@ def scatter(plan: WipePlan, parts: int, rng: np.random.Generator, min_gap: float
         if all(np.linalg.norm(candidate - q) >= min_gap for q in points):
             points.append(candidate)
     if len(points) < parts:
-        raise ValueError(f"cannot place {parts} parts {min_gap} m apart in the wiping area")
+        raise AreaTooSmall(f"cannot place {parts} parts {min_gap} m apart in the wiping area")
     return np.array(points)
 
 

@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from skilldsl.errors import UserError
 from skilldsl.shipped import TASKS
-from skilldsl.wiping.cell import WipingCell
+from skilldsl.wiping.cell import AreaTooSmall, WipingCell
 from skilldsl.wiping.disturbance import Disturbance
 from skilldsl.wiping.plan import WipePlan
 from skilldsl.wiping.state import SERVICE, WipeState
@@ -127,7 +128,11 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     plan = plan_from_params(compiled.params)
     setpoint = float(compiled.params.get("force", 10.0))
     cell = WipingCell(plan, parts, seed, arm=arm)
-    robot = cell.build()
+    try:
+        robot = cell.build()
+    except AreaTooSmall as error:   # the task's rows, spacing and line make the area, so the task is wrong
+        raise UserError(f"{error} swept by {plan.rows} row(s) {plan.spacing:g} m apart along the start-end line: "
+                        "give the task more rows, a wider spacing or a longer line", str(task_path)) from None
     try:
         injector = cell.disturb(robot, disturbances)
         path = PathRecorder(robot.time)       # run-relative times, like the run's outcomes
