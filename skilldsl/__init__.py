@@ -6,6 +6,7 @@
 """
 
 from skilldsl.errors import DemoError, ModelError, SkillError, UserError
+from skilldsl.lazy import lazy_attributes
 
 __version__ = "0.1.0"
 
@@ -18,14 +19,7 @@ _LAZY = {"load_task": "skilldsl.api", "run_task": "skilldsl.api", "TaskError": "
          "RunResult": "skilldsl.runtime.result"}
 
 
-def __getattr__(name: str):
-    if name not in _LAZY:
-        raise AttributeError(f"module 'skilldsl' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(_LAZY[name]), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, _LAZY)
 
 
 def __dir__():

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from skilldsl.lazy import lazy_attributes
+
 if TYPE_CHECKING:
     from skilldsl.encoders.base import (
         FORMAT_VERSION,
@@ -39,11 +41,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    from skilldsl.encoders import base
-
-    value = getattr(base, name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, dict.fromkeys(__all__, "skilldsl.encoders.base"))

@@ -15,6 +15,8 @@ and wiping experiments' are theirs); from Python, :func:`register_campaign` adds
 a plugin too, declared in skilldsl's pyproject.toml: :func:`register`.
 """
 
+from skilldsl.lazy import lazy_attributes
+
 __all__ = ["Campaign", "EpisodeSpec", "Settings", "Target", "campaigns", "register_campaign", "run_campaign",
            "load_builtin_campaigns", "register"]
 
@@ -23,14 +25,7 @@ __all__ = ["Campaign", "EpisodeSpec", "Settings", "Target", "campaigns", "regist
 _FROM_CAMPAIGN = frozenset(__all__) - {"load_builtin_campaigns", "register"}
 
 
-def __getattr__(name: str):
-    if name not in _FROM_CAMPAIGN:
-        raise AttributeError(f"module 'skilldsl.evaluation' has no attribute {name!r}")
-    from skilldsl.evaluation import campaign
-
-    value = getattr(campaign, name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, dict.fromkeys(_FROM_CAMPAIGN, "skilldsl.evaluation.campaign"))
 
 
 def register(registry) -> None:

@@ -8,17 +8,12 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from skilldsl.lazy import lazy_attributes
+
 if TYPE_CHECKING:
     from skilldsl.learning.bls import BLSInputError, BroadLearningSystem, NotFittedError, load_bls
 
 __all__ = ["BLSInputError", "BroadLearningSystem", "NotFittedError", "load_bls"]
 
 
-def __getattr__(name: str):
-    if name not in __all__:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    from skilldsl.learning import bls
-
-    value = getattr(bls, name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, dict.fromkeys(__all__, "skilldsl.learning.bls"))

@@ -7,6 +7,8 @@ trace), :mod:`~skilldsl.runtime.result` (:class:`RunResult`), :mod:`~skilldsl.ru
 limit and robots, which ``skilldsl run --help`` shows without importing the interpreter).
 """
 
+from skilldsl.lazy import lazy_attributes
+
 __all__ = ["DEFAULT_MAX_TIME", "DEFAULT_TICK_HZ", "NodeOutcome", "RunResult", "run"]
 
 # The loop pulls py_trees and numpy: imported on first use, so that reading the defaults stays cheap.
@@ -15,11 +17,4 @@ _HOMES = {"run": "skilldsl.runtime.loop", "RunResult": "skilldsl.runtime.result"
           "DEFAULT_TICK_HZ": "skilldsl.runtime.defaults"}
 
 
-def __getattr__(name: str):
-    if name not in _HOMES:
-        raise AttributeError(f"module 'skilldsl.runtime' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(_HOMES[name]), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, _HOMES)
