@@ -2,7 +2,7 @@
 
 One POUR_DRINK episode (a study scenario) runs once with every world-changing PyBullet call logged
 (:class:`bench_physics_floor.PhysicsLog`). The log is then replayed alone (:func:`bench_physics_floor.replay`)
-as recorded and with one setting changed (solver iterations, contact threshold, particle CCD, sleeping, fewer
+as recorded and with one setting changed (solver iterations, solver settings, particle CCD, sleeping, fewer
 particles, collision filters, the arm's collision shapes, the time step), in one process, the settings
 interleaved within each repeat. The arm follows the same joint targets in every replay; only the physics
 under it differs, so a replay's outcome is not the episode's (the real episode reacts to what it sees): this
@@ -33,7 +33,7 @@ from pathlib import Path
 import pybullet
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_physics_floor import ROOT, PhysicsLog, compiled_with_models, pour_episode, replay  # noqa: E402
+from bench_physics_floor import ROOT, PhysicsLog, compiled_with_models, created_bodies, pour_episode, world_state  # noqa: E402
 
 from skilldsl.scenes.shapes import BoxShape  # noqa: E402
 
@@ -195,13 +195,14 @@ def time_step(seconds: float, every: int):
     return edit
 
 
+#: (contactBreakingThreshold is left out: it is a process-wide global in Bullet, so in one process it would change
+#: every client's physics, the recorded settings' too)
 SETTINGS = {
     "as recorded": lambda calls: calls,
     "5 solver iterations": engine_parameters(numSolverIterations=5),
     "7 solver iterations": engine_parameters(numSolverIterations=7),
     "20 solver iterations": engine_parameters(numSolverIterations=20),
     "solver residual 1e-4": engine_parameters(solverResidualThreshold=1e-4),
-    "contact threshold 5 mm": engine_parameters(contactBreakingThreshold=0.005),
     "no cone friction": engine_parameters(enableConeFriction=0),
     "overlapping pairs unsorted": engine_parameters(deterministicOverlappingPairs=0),
     "particles without CCD": particle_dynamics(ccdSweptSphereRadius=0.0),
@@ -246,20 +247,70 @@ def iter_positions(bodies, state):
             index += 1
 
 
-def measure(base_calls, names, repeat: int) -> dict:
-    """``repeat`` rounds of one replay per setting (after one warm-up replay that is not counted)."""
-    warm_up = PhysicsLog()
-    warm_up.calls = base_calls
-    replay(warm_up)
+def measure(base_calls, names, repeat: int, slices: int) -> dict:
+    """``repeat`` rounds of :func:`replay_side_by_side` over every setting."""
     rows = {name: [] for name in names}
     for _ in range(repeat):
-        for name in names:
-            log = PhysicsLog()
-            log.calls = SETTINGS[name](base_calls)
-            floor = replay(log)
-            rows[name].append({**floor, "in box": particles_in_box(log.calls, floor["state"]),
-                               "simulated": floor["steps"] * simulated_step(log.calls)})
+        variants = {name: SETTINGS[name](base_calls) for name in names}
+        for name, floor in replay_side_by_side(variants, slices).items():
+            calls = variants[name]
+            rows[name].append({**floor, "in box": particles_in_box(calls, floor["state"]),
+                               "simulated": floor["steps"] * simulated_step(calls)})
     return rows
+
+
+def replay_side_by_side(variants: dict[str, list], slices: int) -> dict[str, dict]:
+    """Each setting's calls replayed in its own DIRECT client, all advanced together: the simulated episode is
+    cut into ``slices`` spans and each span is replayed under every setting in turn (the order rotating), so a
+    change in the machine's load falls on all settings alike. Physics time, steps and final state of each."""
+    from skilldsl.sim.world import quiet_stderr
+
+    clients = {name: pybullet.connect(pybullet.DIRECT) for name in variants}
+    spans = {name: _spans(calls, slices) for name, calls in variants.items()}
+    physics = dict.fromkeys(variants, 0.0)
+    try:
+        with quiet_stderr():
+            for index in range(slices):
+                order = list(variants)[index % len(variants):] + list(variants)[:index % len(variants)]
+                for name in order:
+                    physics[name] += _run(spans[name][index], clients[name])
+        results = {}
+        for name, calls in variants.items():
+            source = calls[0][2].get("physicsClientId", 0)
+            results[name] = {"physics": physics[name], "steps": sum(c[0] == "stepSimulation" for c in calls),
+                             "state": world_state(clients[name], created_bodies(calls, source))}
+        return results
+    finally:
+        for client in clients.values():
+            pybullet.disconnect(physicsClientId=client)
+
+
+def _spans(calls, slices: int) -> list[list]:
+    """``calls`` cut after every len(steps) / slices physics steps (the scene set-up goes with the first)."""
+    steps = sum(c[0] == "stepSimulation" for c in calls)
+    spans, span, done = [], [], 0
+    for call in calls:
+        span.append(call)
+        if call[0] == "stepSimulation":
+            done += 1
+            if done * slices >= (len(spans) + 1) * steps:
+                spans.append(span)
+                span = []
+    spans[-1] += span
+    return spans
+
+
+def _run(calls, client: int) -> float:
+    """Make ``calls`` in ``client``; returns the seconds spent in physics steps."""
+    seconds = 0.0
+    for name, args, kwargs, expected in calls:
+        begin = time.perf_counter()
+        result = getattr(pybullet, name)(*args, **{**kwargs, "physicsClientId": client})
+        if name == "stepSimulation":
+            seconds += time.perf_counter() - begin
+        elif name.startswith(("create", "load")) and result != expected:
+            raise RuntimeError(f"replay diverged: {name} gave {result}, the log {expected}")
+    return seconds
 
 
 def simulated_step(calls) -> float:
@@ -324,6 +375,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", type=int, choices=(1, 2, 3, 4), default=1)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--slices", type=int, default=100, help="spans each setting's replay is cut into")
     parser.add_argument("--settings", nargs="+", choices=list(SETTINGS), default=list(SETTINGS))
     parser.add_argument("--episodes", nargs="+", choices=list(EPISODE_SETTINGS),
                         help="instead: run the real episode on --scenarios under these settings")
@@ -339,9 +391,11 @@ def main() -> None:
     calls = stepped_calls(log)
     print(f"POUR_DRINK scenario {args.scenario}: {status}, {simulated:.2f} s simulated; load average "
           f"{' '.join(f'{v:.1f}' for v in os.getloadavg())}, {os.cpu_count()} CPUs; medians of {args.repeat} "
-          "interleaved replays\n")
-    rows = measure(calls, names, args.repeat)
+          f"rounds of side-by-side replays in {args.slices} slices\n")
+    rows = measure(calls, names, args.repeat, args.slices)
     recorded = rows["as recorded"][0]["state"]
+    if recorded != log.final_states[log.stepping_client()]:
+        raise RuntimeError("the replay as recorded did not end where the episode ended")
     base = statistics.median(r["physics"] / r["simulated"] for r in rows["as recorded"])
     print("| setting | steps | ms/step | physics s per simulated s | ratio to as recorded | replay: particles in box "
           "| replay ends in the recorded state |")
