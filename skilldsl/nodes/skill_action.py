@@ -9,62 +9,18 @@ state; halting it (``terminate(INVALID)``) stops the robot. A refused motion or 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
-from skilldsl.encoders import Encoder
 from skilldsl.encoders.params import TEMPORAL_SCALE, scales_duration
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.hyperparameters import check
 from skilldsl.nodes.context import Environment, Value
 from skilldsl.nodes.primitives import MotionLeaf
+from skilldsl.skills.binding import SkillBinding
 
 #: how far [m, deg] an explicit ``start`` may be from the TCP: a skill never jumps to its start
 START_TOLERANCE = (0.02, 10.0)
-
-
-@dataclass
-class SkillBinding:
-    """A skill declared by a task: its folder, encoder, hyperparameter overrides and default per-call
-    parameters. The encoder is trained on first use and cached in the skill folder (:mod:`skilldsl.skills.folder`)."""
-
-    name: str
-    folder: Path
-    encoder_name: str | None = None
-    hyperparameters: dict[str, Any] = field(default_factory=dict)
-    defaults: dict[str, Value] = field(default_factory=dict)
-    _skill: Any = field(default=None, repr=False)
-    _encoder: Encoder | None = field(default=None, repr=False)
-
-    @property
-    def skill(self):
-        if self._skill is None:
-            from skilldsl.skills.folder import Skill  # heavy imports (encoders) only when a skill is used
-
-            self._skill = Skill.load(self.folder)
-        return self._skill
-
-    def needs_training(self) -> bool:
-        """Whether the first use will train the model (none cached, or one older than the demonstrations);
-        an up-to-date model is loaded now."""
-        if self._encoder is not None:
-            return False
-        from skilldsl.errors import ModelError, SkillError
-
-        try:
-            self._encoder = self.skill.encoder(self.encoder_name, self.hyperparameters or None,
-                                               train_if_missing=False)
-        except (SkillError, ModelError):  # missing, stale or unusable: the first use trains it
-            return True
-        return False
-
-    def encoder(self) -> Encoder:
-        """The fitted encoder (trains and saves it when the cached model is missing or stale)."""
-        if self._encoder is None:
-            self._encoder = self.skill.encoder(self.encoder_name, self.hyperparameters or None)
-        return self._encoder
 
 
 class SkillAction(MotionLeaf):
