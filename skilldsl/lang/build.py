@@ -282,8 +282,10 @@ class Builder:
         if not isinstance(raw, RawMap):
             self.r.error("expected a node (a mapping such as {sequence: memory, children: [...]})", span_of(raw))
             return None
-        kinds = [e for e in raw.entries if not e.key.startswith("_") and node_kinds.get(e.key) is not None]
         known = node_kinds.node_kinds()
+        kinds = [e for e in raw.entries if e.key in known]
+        if not kinds:   # perhaps a plugin's kind, not taken in yet: looking it up takes the plugins' kinds in
+            kinds = [e for e in raw.entries if not e.key.startswith("_") and node_kinds.get(e.key) is not None]
         if not kinds:
             first = raw.entries[0] if raw.entries else None
             if first is None:
