@@ -89,17 +89,45 @@ def _pybullet_robot(scene: Any, seed: int, arm: Any = None) -> Robot:
         raise UserError(f"invalid PyBullet scene: {error}", source) from None
 
 
-def compile(task, params: Mapping[str, Any] | None = None):  # noqa: A001 - the library's verb
-    """Compile a loaded ``task`` with parameter values (strings are parsed as on the command line)."""
+def compile(task, params: Mapping[str, Any] | None = None, arm: Any = None):  # noqa: A001 - the library's verb
+    """Compile a loaded ``task`` with parameter values (strings are parsed as on the command line).
+
+    ``arm`` (a shipped robot's name, a robot file or a description; None: no robot's defaults): the task's
+    parameters that the robot file's ``task_parameters`` name take the robot's values, unless ``params``
+    gives them (docs/robots.md)."""
     from skilldsl.compiler.tree import compile_task
     from skilldsl.lang.loader import apply_overrides
 
     params = dict(params or {})
+    if arm is not None:
+        task = with_robot_defaults(task, arm, keep=set(params))
     text = {name: value for name, value in params.items() if isinstance(value, str)}
     typed = {name: value for name, value in params.items() if not isinstance(value, str)}
     if text:
         task = apply_overrides(task, text)
     return compile_task(task, params=typed)
+
+
+def with_robot_defaults(task, arm: Any = None, keep=()):
+    """``task`` with the defaults the robot file of ``arm`` (None: the default arm) gives its parameters, but
+    not those named in ``keep``; a value that does not suit the parameter is the robot file's error, at the
+    value."""
+    from skilldsl.lang.loader import apply_overrides
+    from skilldsl.sim.description import load_robot
+
+    description = load_robot(arm)
+    declared = {param.name for param in task.params}
+    for default in description.task_parameters:
+        if default.name not in declared or default.name in keep:
+            continue
+        try:
+            task = apply_overrides(task, {default.name: default.value})
+        except UserError as error:     # the value's message, or the task's where the value does not fit
+            reason = error.message if error.path is None else str(error)
+            raise UserError(f"task_parameters.{default.name}: {reason.replace(f'--param {default.name}: ', '')} "
+                            f"(task '{task.name}')", description.source or description.name,
+                            default.line, default.column) from None
+    return task
 
 
 def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,

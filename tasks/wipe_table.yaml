@@ -31,6 +31,9 @@ params:
   recoveries:
     type: number
     default: 6
+  reach_time:
+    type: number
+    default: 1
 skills:
   wipe_reach:
     path: ../skills/wipe_reach
@@ -59,6 +62,7 @@ tree:
           shape_scale:
           - 1
           - height
+          temporal_scale: reach_time
         - retry: recoveries
           child:
             fallback: memory
@@ -76,6 +80,7 @@ tree:
                 shape_scale:
                 - 1
                 - height
+                temporal_scale: reach_time
               - action: wipe_row
                 force: force
                 tolerance: tolerance

@@ -81,11 +81,13 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
     change the runs). ``arm``: the cell's arm (default the xArm6). Deterministic for a given seed.
     """
     import skilldsl
+    from skilldsl.api import with_robot_defaults
     from skilldsl.assembly.trial import run_tree_trial
     from skilldsl.compiler.tree import compile_task
     from skilldsl.replay import RunRecorder
 
     task = task_path if hasattr(task_path, "policies") else skilldsl.load_task(task_path)
+    task = with_robot_defaults(task, arm, keep={"estimate"})
     if store is None:
         store = _store(learning)
     results = []
@@ -184,10 +186,11 @@ def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attemp
 def run_blind_baseline(trials: int = 100, seed: int = 0, task_path: str | Path = DEFAULT_TASK,
                        progress: bool | None = None, max_attempts: int = 150, arm=None) -> list[TrialResult]:
     """The same start positions, no BLS: a blind spiral search from the estimate (see the module docstring)."""
+    from skilldsl.api import with_robot_defaults
     from skilldsl.compiler.tree import compile_task
     from skilldsl.lang.loader import load_task
 
-    params = compile_task(load_task(task_path)).params
+    params = compile_task(with_robot_defaults(load_task(task_path), arm)).params
     offsets = start_offsets(trials, seed)
     return [_blind_trial(i, o, seed, params, max_attempts, arm)
             for i, o in _progress(enumerate(offsets), trials, "peg-ring (spiral)", progress)]

@@ -89,12 +89,13 @@ def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trac
     """``skilldsl run`` of a peg-in-ring task: one trial from the task's ``estimate``, with a fresh BLS (the
     cell of the :mod:`skilldsl.assembly` plugin, see :func:`skilldsl.api.cell_runner`)."""
     from skilldsl.api import compile as compile_task
+    from skilldsl.sim.description import DEFAULT_ARM
     from skilldsl.api import load_task
     from skilldsl.nodes.bls import PolicyStore
 
     if disturbances:
         raise UserError("--disturb: the peg-in-ring cell injects no disturbances")
-    compiled = compile_task(load_task(task_path), params or {})
+    compiled = compile_task(load_task(task_path), params or {}, arm=arm or DEFAULT_ARM)
     estimate = np.asarray(compiled.params.get("estimate", (0.40, 0.0, 0.0)), dtype=float)
     return run_tree_trial(compiled, estimate, seed, PolicyStore(), max_time=max_time, trace=trace, recorder=recorder,
                           listener=listener, arm=arm)

@@ -110,6 +110,8 @@ def run(args) -> int:
     if args.disturb:
         raise UserError("--disturb needs a task whose simulated cell injects disturbances "
                         "(one that imports such a plugin, e.g. tasks/wipe_table.task)")
+    if args.robot == "pybullet":    # the arm's robot file may give defaults of the task's parameters
+        task = api.with_robot_defaults(task, args.arm, keep={item.split("=", 1)[0].strip() for item in args.param})
     if args.param:
         task = apply_overrides(task, args.param)
     compiled = api.compile(task)

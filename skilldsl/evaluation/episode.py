@@ -134,10 +134,11 @@ def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None
     from skilldsl.replay.recorder import recording
     from skilldsl.runtime.loop import run
     from skilldsl.runtime.trace import node_paths
+    from skilldsl.sim.description import DEFAULT_ARM
     from skilldsl.sim.scene import SceneSpec
 
     started = time.perf_counter()
-    compiled = compile_task(task, params)
+    compiled = compile_task(task, params, arm=arm or DEFAULT_ARM)
     cell = PourCell(SceneSpec.from_dict(scene), seed, arm)
     robot = cell.build()
     try:

@@ -41,3 +41,7 @@ camera:
   width: 640
   height: 480
   fov_deg: 42
+task_parameters:
+  # the Panda's wrist (joint 7, 2.61 rad/s rated) is slower than the xArm6's: wipe_table's reach (skill 1)
+  # turns it at 2.17 rad/s from experiment 3's start, above the 80% the safety check allows (2.09)
+  reach_time: 1.15

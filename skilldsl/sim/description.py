@@ -33,6 +33,17 @@ class JointLimits:
     effort: tuple[float, ...] | None = None
 
 
+@dataclass(frozen=True)
+class TaskParameterDefault:
+    """A robot file's value for a task parameter (``task_parameters``), as ``--param`` writes it, and where
+    the file gives it (for errors: the value may not suit a task's parameter)."""
+
+    name: str
+    value: str
+    line: int | None = None
+    column: int | None = None
+
+
 @dataclass(frozen=True, eq=False)
 class RobotDescription:
     """An arm, its gripper, wrist camera and F/T sensor; see the robot file format in docs/robots.md."""
@@ -63,6 +74,7 @@ class RobotDescription:
     camera_fov_deg: float = 42.0
     torque_point: Pose | None = None   # where the F/T torques are taken about, in the TCP frame (None: the flange)
     postures: dict = field(default_factory=dict)   # name -> joint angles (arm.postures)
+    task_parameters: tuple[TaskParameterDefault, ...] = ()   # this robot's defaults of task parameters
     source: str | None = None      # the robot file
 
     @property
@@ -108,7 +120,18 @@ def _tuple(values) -> tuple[float, ...] | None:
     return None if values is None else tuple(float(v) for v in values)
 
 
-def description_from_data(data: dict, folder: Path | None = None, source: str | None = None) -> RobotDescription:
+def _task_parameters(data: dict, locator: Locator | None) -> tuple[TaskParameterDefault, ...]:
+    """The file's ``task_parameters``, each value as ``--param`` text (``true``/``false`` for booleans)."""
+    defaults = []
+    for name, value in (data.get("task_parameters") or {}).items():
+        text = str(value).lower() if isinstance(value, bool) else str(value)
+        line, column = locator.at(("task_parameters", name)) if locator is not None else (None, None)
+        defaults.append(TaskParameterDefault(name, text, line, column))
+    return tuple(defaults)
+
+
+def description_from_data(data: dict, folder: Path | None = None, source: str | None = None,
+                          locator: Locator | None = None) -> RobotDescription:
     """The description of a robot file's (schema-valid) data; ``urdf`` resolved against ``folder`` first."""
     arm, tcp, gripper, camera = data["arm"], data["tcp"], data["gripper"], data["camera"]
     urdf = data["urdf"]
@@ -131,6 +154,7 @@ def description_from_data(data: dict, folder: Path | None = None, source: str | 
         finger_friction=float(gripper.get("finger_friction", 1.2)),
         camera_width=int(camera.get("width", 640)), camera_height=int(camera.get("height", 480)),
         camera_fov_deg=float(camera.get("fov_deg", 42.0)), source=source,
+        task_parameters=_task_parameters(data, locator),
         torque_point=_point(data["ft_sensor"].get("torque_point")))
 
 
@@ -161,7 +185,7 @@ def _load_file(path: str, shown: str | None, checked: bool) -> RobotDescription:
     data, locator = load_checked(shown or path, "robot", "robot", checked)
     if checked:
         _check_lengths(data, locator)
-    description = description_from_data(data, Path(path).parent, path)
+    description = description_from_data(data, Path(path).parent, path, locator)
     if checked:
         from skilldsl.sim.urdf_check import check_robot
 
