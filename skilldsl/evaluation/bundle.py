@@ -3,7 +3,7 @@
 A spec names files by path: a task file, a skill folder, a data file. :meth:`FileBundle.of_specs` finds
 every such path in the specs (any string that looks like a path and names a file or a skill folder), adds
 what each task file reads -- its includes, skill folders (with their trained models) and data sets -- and
-packs them into one zip, keeping their places relative to one another (a task's ``"../skills/pick"`` still
+what each robot file reads -- its URDF beside it and the URDF's meshes -- and packs them into one zip, keeping their places relative to one another (a task's ``"../skills/pick"`` still
 leads to the skill). A worker unpacks the bundle once into a cache folder named by its digest
 (:func:`unpack`); :meth:`FileBundle.localise` points a spec's paths into that folder, and
 :meth:`FileBundle.restore` turns the paths in the outcome back into the names the spec used, so an outcome
@@ -42,11 +42,13 @@ class FileBundle:
     @classmethod
     def of_specs(cls, specs: list[dict[str, Any]]) -> FileBundle:
         """The bundle of every file the specs name (see the module docstring)."""
+        from skilldsl.sim.description import files_read   # what a robot file (--arm FILE) reads
+
         named = {text: Path(text).resolve() for spec in specs for text in _strings(spec) if _names_a_path(text)}
         paths = set(named.values())
         for path in list(paths):
             if path.is_file():
-                paths.update(_task_dependencies(path))
+                paths.update(_task_dependencies(path) | files_read(path))
         if not paths:
             return cls(b"", "", {}, "")
         root = Path(os.path.commonpath([str(p) for p in paths]))

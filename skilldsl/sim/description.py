@@ -158,6 +158,50 @@ def description_from_data(data: dict, folder: Path | None = None, source: str | 
         torque_point=_point(data["ft_sensor"].get("torque_point")))
 
 
+#: the largest URDF whose mesh files :func:`files_read` looks for [bytes]
+MAX_URDF_BYTES = 20_000_000
+
+
+def files_read(path: str | Path) -> set[Path]:
+    """The files the robot file ``path`` reads besides itself: its URDF when the file is beside it (a
+    pybullet_data URDF is on every machine) and the mesh files the URDF names by relative path. An empty
+    set for a file that is no robot file; what a campaign's workers on other machines need
+    (:class:`skilldsl.evaluation.bundle.FileBundle`)."""
+    from skilldsl.files.inputs import load_yaml_file
+
+    path = Path(path)
+    try:
+        data = load_yaml_file(path) if path.suffix in (".yaml", ".yml") else None
+    except (OSError, UnicodeDecodeError, ValueError):
+        return set()
+    if not isinstance(data, dict) or not {"urdf", "arm", "tcp"} <= data.keys():
+        return set()
+    urdf = path.parent / str(data["urdf"])
+    return {urdf.resolve(), *_meshes(urdf)} if urdf.is_file() else set()
+
+
+def _meshes(urdf: Path) -> set[Path]:
+    """The existing files a URDF names by a relative ``filename`` (meshes), found as PyBullet finds them:
+    beside the URDF, ``package://`` stripped (also from the folder above, a ROS package's layout)."""
+    import xml.etree.ElementTree as ElementTree
+
+    from skilldsl.files.inputs import read_regular_file
+
+    try:
+        root = ElementTree.fromstring(read_regular_file(urdf, MAX_URDF_BYTES))
+    except (OSError, ElementTree.ParseError):
+        return set()
+    found = set()
+    for name in {element.get("filename") for element in root.iter() if element.get("filename")}:
+        packaged = name.startswith("package://")
+        name = name.removeprefix("package://")
+        if "://" in name or Path(name).is_absolute():
+            continue
+        folders = (urdf.parent, urdf.parent.parent) if packaged else (urdf.parent,)
+        found |= {(folder / name).resolve() for folder in folders if (folder / name).is_file()}
+    return found
+
+
 def shipped_arms() -> list[str]:
     """Names of the robot files shipped in ``skilldsl/robots``."""
     return sorted(p.stem for p in ROBOTS_DIR.glob("*.yaml"))

@@ -44,3 +44,29 @@ def test_strings_that_name_no_file_or_skill_folder_stay_as_they_are():
     spec = {"task": None, "encoder": "gmr", "scene": {"name": "scenario1"}, "root": "/", "here": "."}
     bundle = FileBundle.of_specs([spec])
     assert bundle.digest == "" and bundle.localise(spec, Path("/nowhere")) == spec
+
+
+def test_a_robot_file_travels_with_its_urdf_and_meshes(tmp_path):
+    import re
+    import shutil
+
+    import pybullet_data
+
+    from skilldsl.sim.description import ROBOTS_DIR, check_robot_file
+
+    user = tmp_path / "user"
+    shutil.copytree(Path(pybullet_data.getDataPath()) / "franka_panda", user / "franka_panda")
+    (user / "myarm.yaml").write_text((ROBOTS_DIR / "panda.yaml").read_text().replace("name: panda", "name: myarm"))
+    spec = {"task": str(ROOT / "tasks" / "pour_drink.task"), "options": {"arm": str(user / "myarm.yaml")}}
+    bundle = FileBundle.of_specs([spec])
+    named = set(re.findall(r'filename="([^"]+)"', (user / "franka_panda" / "panda.urdf").read_text()))
+    unused = [p.relative_to(user) for p in (user / "franka_panda").glob("*.urdf") if p.name != "panda.urdf"]
+    shutil.move(user, tmp_path / "gone")                 # the workers' machine has not the user's folder
+    folder = unpack(bundle.data, bundle.digest, cache=tmp_path / "cache")
+    arm = Path(bundle.localise(spec, folder)["options"]["arm"])
+    assert arm.is_relative_to(folder) and arm.read_text().startswith("# yaml-language-server")
+    copied = arm.parent / "franka_panda"
+    assert (copied / "panda.urdf").is_file() and named
+    assert all((copied / name.removeprefix("package://")).is_file() for name in named)
+    assert not any((arm.parent / u).exists() for u in unused)      # what the URDF does not name stays home
+    assert check_robot_file(arm).urdf == str(copied / "panda.urdf")   # loads from the copy, meshes and all
