@@ -43,7 +43,8 @@ class LeafCompiler:
                 return nodes.Near(name, b=args[1], a=args[0], position_tol=args[2], angle_tol_deg=_degrees(args[3]),
                                   source=source)
         if (isinstance(expr, ast.Binary) and isinstance(expr.left, ast.Blackboard)
-                and expr.op in nodes.COMPARISONS and _literal(expr.right) is not _NOT_LITERAL):
+                and expr.op in nodes.COMPARISONS and _literal(expr.right) is not _NOT_LITERAL
+                and self.entries.parent is None):  # the task's own blackboard (it names entries in messages)
             return nodes.BlackboardCompare(name, expr.left.name, expr.op, self.value(expr.right), source=source)
         return nodes.ExpressionCondition(name, self.value(expr), source=source)
 
@@ -116,9 +117,11 @@ class LeafCompiler:
         return nodes.Look("look", markers, source=_where(node))
 
     def _setblackboard(self, node: ast.SetBlackboard):
-        more = [(o.name, self.value(o.value)) for o in node.more]
-        label = "set " + ", ".join([node.key, *(key for key, _ in more)])
-        return nodes.SetBlackboard(label, node.key, self.value(node.value), source=_where(node), more=more)
+        more = [(self.entry_key(o.name, o.span), self.value(o.value)) for o in node.more]
+        label = "set " + ", ".join([node.key, *(o.name for o in node.more)])
+        key = self.entry_key(node.key, node.span)
+        return nodes.SetBlackboard(label, key, self.value(node.value), source=_where(node), more=more,
+                                   types=self.types_of([key, *dict(more)]))
 
     def _actioncall(self, node: ast.ActionCall):
         spec = self.actions.get(node.action)
@@ -126,8 +129,9 @@ class LeafCompiler:
             self.reporter.unknown("action", node.action, node.span, self.actions)
             return py_trees.behaviours.Failure(node.action)
         factory = getattr(spec, "factory", spec)
-        arguments = {o.name: self.static(o.value, f"argument '{o.name}' of action '{node.action}'")
-                     for o in node.args}
+        outputs = getattr(spec, "outputs", {})
+        arguments = {o.name: self.output_port(o, outputs[o.name]) if o.name in outputs
+                     else self.static(o.value, f"argument '{o.name}' of action '{node.action}'") for o in node.args}
         try:
             behaviour = factory(**arguments)
         except Exception as error:  # user code: report it at the call site

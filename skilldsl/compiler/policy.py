@@ -36,6 +36,7 @@ def compile_predict(compiler, node) -> py_trees.behaviour.Behaviour:
     behaviour = BLSPredict(f"predict {node.policy}", spec, inputs,
                            source=str(node.span) if node.span is not None else None)
     behaviour.recorders = [learn for learn in _learn_stack(compiler) if learn.spec.name == spec.name]
+    behaviour.keys = tuple(compiler.entry_key(name, node.span) for name in spec.outputs)
     return behaviour
 
 
@@ -51,6 +52,7 @@ def compile_learn(compiler, node) -> py_trees.behaviour.Behaviour:
     except ValueError as error:
         compiler.reporter.error(str(error), node.span)
         return compiler.node(node.child)
+    learn.keys = tuple(compiler.entry_key(name, node.span) for name in spec.outputs)
     stack = _learn_stack(compiler)
     stack.append(learn)
     try:

@@ -26,6 +26,7 @@ import py_trees
 
 from skilldsl import nodes
 from skilldsl.compiler import decorators  # noqa: F401 - registers the decorators' compile functions
+from skilldsl.compiler.blackboard import EntryCompiler
 from skilldsl.compiler.leaves import LeafCompiler, describe, hook_label
 from skilldsl.compiler.policy import compile_learn, compile_predict
 from skilldsl.errors import UserError
@@ -46,6 +47,8 @@ class CompiledTask:
     predicates: dict[str, Callable[..., bool]] = field(default_factory=dict)
     #: skill name -> binding, for every skill the tree uses
     skills: dict[str, nodes.SkillBinding] = field(default_factory=dict)
+    #: blackboard key -> the value its declared entry starts with
+    entries: dict[str, Any] = field(default_factory=dict)
 
     @property
     def tree(self) -> py_trees.trees.BehaviourTree:
@@ -53,7 +56,7 @@ class CompiledTask:
 
     def context(self, robot) -> RunContext:
         return RunContext(robot, params=dict(self.params), marker_ids=self.task.marker_ids,
-                          predicates=dict(self.predicates))
+                          predicates=dict(self.predicates), entries=dict(self.entries))
 
 
 def evaluate(expr: ast.Expr, env) -> Any:
@@ -73,7 +76,8 @@ def compile_task(task: ast.Task, params: Mapping[str, Any] | None = None,
     """
     compiler = Compiler(task, params or {}, actions, predicates)
     root = compiler.compile()
-    return CompiledTask(task, root, compiler.params, compiler.predicates, dict(compiler.bindings))
+    return CompiledTask(task, root, compiler.params, compiler.predicates, dict(compiler.bindings),
+                        compiler.initial)
 
 
 class _StaticEnvironment:
@@ -114,7 +118,7 @@ class _NotStatic(Exception):
     """An expression that needs the robot, perception or the blackboard where a constant is required."""
 
 
-class Compiler(LeafCompiler):
+class Compiler(LeafCompiler, EntryCompiler):
     """One compilation: walks the AST, collects diagnostics, builds behaviours."""
 
     def __init__(self, task: ast.Task, params: Mapping[str, Any], actions, predicates):
@@ -126,11 +130,13 @@ class Compiler(LeafCompiler):
         self.static_scope: dict[str, Any] = {}  # the current subtree's parameters known before the run
         self.bindings: dict[str, nodes.SkillBinding] = {}
         self.params = self._bind_params(params)
+        self.start_entries()
 
     def compile(self) -> py_trees.behaviour.Behaviour:
         if self.task.tree is None:
             self.reporter.error("the task has no tree", self.task.span)
             self.reporter.raise_if_errors()
+        self.initial = self.initial_entries()
         root = self.node(self.task.tree)
         self.reporter.raise_if_errors()
         return root
@@ -184,7 +190,7 @@ class Compiler(LeafCompiler):
         folded = literal(expr)
         if folded is not NOT_LITERAL:
             return nodes.constant(folded)
-        scopes = self.scopes
+        scopes, entries = self.scopes, self.entries if self.entries.parent is not None else None
         if not scopes:
             return lambda env: evaluate(expr, env)
 
@@ -192,6 +198,7 @@ class Compiler(LeafCompiler):
             env = env.root()
             for scope in scopes:
                 env = env.scoped(scope)
+            env.entries = entries
             return evaluate(expr, env)
 
         return scoped_value
@@ -225,8 +232,11 @@ class Compiler(LeafCompiler):
         pre = {h.kind: self.value(h.condition) for h in node.hooks if h.condition is not None}
         post = {h.kind: [(o.name, self.value(o.value)) for o in h.assignments] for h in node.hooks
                 if h.condition is None}
+        post = {kind: [(self.entry_key(name, node.span), value) for name, value in assignments]
+                for kind, assignments in post.items()}
         label = "; ".join(hook_label(h, self.shown_arguments()) for h in node.hooks)
-        return nodes.Hooked(label, behaviour, pre, post, source=str(node.span) if node.span else None)
+        types = self.types_of(key for assignments in post.values() for key, _ in assignments)
+        return nodes.Hooked(label, behaviour, pre, post, source=str(node.span) if node.span else None, types=types)
 
     def _plain_node(self, node: ast.TreeNode) -> py_trees.behaviour.Behaviour:
         kind = kind_of_node(node)
@@ -287,7 +297,7 @@ class Compiler(LeafCompiler):
         args = {option.name: option.value for option in node.args}
         scope: dict[str, Any] = {"__subtree__": node.subtree}
         static_scope: dict[str, Any] = {}
-        for param in subtree.params:
+        for param in (p for p in subtree.params if p.port is None):
             expr = args.get(param.name, param.default)
             if expr is None:
                 self.reporter.error(f"subtree '{node.subtree}' needs argument '{param.name}'", node.span)
@@ -297,12 +307,13 @@ class Compiler(LeafCompiler):
                 static_scope[param.name] = self._evaluate_static(expr, self.params)
             except (_NotStatic, MarkerNotVisible, KeyError, UserError):
                 static_scope[param.name] = _RUN_TIME
-        outer, outer_static = self.scopes, self.static_scope
-        self.scopes, self.static_scope = (*outer, scope), static_scope
+        outer, outer_static, outer_entries = self.scopes, self.static_scope, self.entries
+        entries = self.instance_entries(subtree, args) if subtree.scoped else outer_entries
+        self.scopes, self.static_scope, self.entries = (*outer, scope), static_scope, entries
         try:
             body = self.node(subtree.body)
         finally:
-            self.scopes, self.static_scope = outer, outer_static
+            self.scopes, self.static_scope, self.entries = outer, outer_static, outer_entries
         if isinstance(subtree.body, ast.Composite) and subtree.body.name is None:
             body.name = node.subtree  # the instance shows under the subtree's name in displays and traces
         return body

@@ -413,12 +413,21 @@ class SubtreeCall(Leaf):
 # --------------------------------------------------------------------------------------- declarations
 
 
+#: Directions of a subtree's blackboard ports (BehaviorTree.CPP's InputPort, OutputPort, BidirectionalPort).
+PORT_DIRECTIONS = ("in", "out", "inout")
+#: How a subtree's blackboard relates to its caller's: its own (``scoped``; implied by ports), or its own with
+#: every entry that is not a port remapped to the caller's entry of that name (BehaviorTree.CPP's _autoremap).
+SUBTREE_SCOPES = ("scoped", "autoremap")
+
+
 class Param(Node):
-    """A typed parameter (task or subtree) with an optional default expression."""
+    """A typed parameter (task or subtree) with an optional default expression; the same shape declares a
+    blackboard entry (:attr:`Task.blackboard`) and, with a ``port`` direction, a subtree's blackboard port."""
 
     name: str
     type: str
     default: Expr | None = None
+    port: str | None = None
 
 
 class Marker(Node):
@@ -442,11 +451,23 @@ class Skill(Node):
 
 
 class Subtree(Node):
-    """A reusable tree with typed parameters, instantiated by :class:`SubtreeCall`."""
+    """A reusable tree with typed parameters and blackboard ports (params whose ``port`` is set),
+    instantiated by :class:`SubtreeCall`. ``scope`` (one of :data:`SUBTREE_SCOPES`, or None: scoped when it
+    declares ports, else the caller's blackboard) says where its ``bb.`` names live."""
 
     name: str
     params: tuple[Param, ...] = ()
     body: TreeNode | None = None
+    scope: str | None = None
+
+    @property
+    def ports(self) -> tuple[Param, ...]:
+        return tuple(p for p in self.params if p.port is not None)
+
+    @property
+    def scoped(self) -> bool:
+        """Whether an instance has a blackboard of its own (else its names are its caller's)."""
+        return self.scope is not None or bool(self.ports)
 
 
 class Policy(Node):
@@ -488,6 +509,9 @@ class Task(Node):
     tree: TreeNode | None = None
     path: str | None = field(default=None, compare=False, repr=False)
     imports: tuple[Import, ...] = ()
+    #: typed blackboard entries (``blackboard { picks: number = 0 }``); declaring any makes every entry
+    #: the task's tree uses one that must be declared
+    blackboard: tuple[Param, ...] = ()
 
     def param(self, name: str) -> Param | None:
         return _by_name(self.params, name)
@@ -503,6 +527,9 @@ class Task(Node):
 
     def policy(self, name: str) -> Policy | None:
         return _by_name(self.policies, name)
+
+    def entry(self, name: str) -> Param | None:
+        return _by_name(self.blackboard, name)
 
     @property
     def marker_ids(self) -> dict[str, int]:

@@ -17,7 +17,8 @@ from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expressions import parse_expression
 from skilldsl.lang.raw import RawList, RawMap, RawScalar, span_of
 
-SECTIONS = ("task", "include", "import", "params", "markers", "skills", "subtrees", "policies", "tree")
+SECTIONS = ("task", "include", "import", "params", "markers", "blackboard", "skills", "subtrees", "policies",
+            "tree")
 SKILL_KEYS = ("path", "encoder", "hyperparameters", "params")
 POLICY_KEYS = ("inputs", "outputs", "hyperparameters", "data")
 #: Deepest tree nesting accepted.
@@ -154,6 +155,7 @@ class Builder:
             policies=self.declarations(self._section(sections, "policies"), self.policy),
             includes=self.includes(sections.get("include", [])),
             imports=self.imports(sections.get("import", [])),
+            blackboard=self.params(self._section(sections, "blackboard"), "blackboard entry"),
             tree=tree,
             path=self.path,
             span=doc.span,
@@ -184,24 +186,26 @@ class Builder:
                     out.append(ast.Import(module, span=span_of(item) or e.key_span))
         return tuple(out)
 
-    def params(self, block: RawMap | None) -> tuple[ast.Param, ...]:
+    def params(self, block: RawMap | None, what: str = "parameter", ports: bool = False) -> tuple[ast.Param, ...]:
+        """Typed declarations ``name: type`` or ``name: {type: T, default: EXPR}`` (of a subtree, ``ports``:
+        with an optional ``port: in|out|inout``); ``what`` names them in messages."""
         if block is None:
             return ()
         out = []
         for e in block.entries:
-            if not self.valid_key(e, "a parameter"):
+            if not self.valid_key(e, f"a {what}"):
                 continue
             spec = e.value
             if isinstance(spec, RawScalar) and isinstance(spec.value, str):
                 spec = RawMap(span=spec.span).add("type", spec, spec.span)
-            spec = self.mapping(spec, f"parameter '{e.key}'")
+            spec = self.mapping(spec, f"{what} '{e.key}'")
             if spec is None:
                 continue
-            self.check_keys(spec, ("type", "default"), f"parameter '{e.key}'")
+            self.check_keys(spec, ("type", "default", "port") if ports else ("type", "default"), f"{what} '{e.key}'")
             fields = {f.key: f for f in spec.entries}
             type_name = None
             if "type" not in fields:
-                self.r.error(f"parameter '{e.key}' needs a type", e.key_span,
+                self.r.error(f"{what} '{e.key}' needs a type", e.key_span,
                              "one of: " + ", ".join(ast.PARAM_TYPES))
             else:
                 type_name = self.name(fields["type"].value, "a parameter type")
@@ -209,8 +213,16 @@ class Builder:
                     self.r.unknown("parameter type", type_name, span_of(fields["type"].value), ast.PARAM_TYPES)
                     type_name = None
             default = self.expr(fields["default"].value, "a default") if "default" in fields else None
-            out.append(ast.Param(e.key, type_name or "", default, span=e.key_span))
+            port = self._port(fields["port"].value) if "port" in fields else None
+            out.append(ast.Param(e.key, type_name or "", default, port, span=e.key_span))
         return tuple(out)
+
+    def _port(self, raw) -> str | None:
+        direction = self.name(raw, "a port direction")
+        if direction is not None and direction not in ast.PORT_DIRECTIONS:
+            self.r.unknown("port direction", direction, span_of(raw), ast.PORT_DIRECTIONS)
+            return None
+        return direction
 
     def markers(self, block: RawMap | None) -> tuple[ast.Marker, ...]:
         out = []
@@ -249,13 +261,18 @@ class Builder:
         )
 
     def subtree(self, name: str, spec: RawMap, span) -> ast.Subtree:
-        self.check_keys(spec, ("params", "tree"), f"subtree '{name}'")
+        self.check_keys(spec, ("params", "scope", "tree"), f"subtree '{name}'")
         fields = {f.key: f.value for f in spec.entries}
-        params = self.params(self.mapping(fields["params"], "subtree parameters")) if "params" in fields else ()
+        params = self.params(self.mapping(fields["params"], "subtree parameters"), ports=True) \
+            if "params" in fields else ()
+        scope = self.name(fields["scope"], "a subtree scope") if "scope" in fields else None
+        if scope is not None and scope not in ast.SUBTREE_SCOPES:
+            self.r.unknown("subtree scope", scope, span_of(fields["scope"]), ast.SUBTREE_SCOPES)
+            scope = None
         body = self.node(fields["tree"], 0) if "tree" in fields else None
         if body is None and "tree" not in fields:
             self.r.error(f"subtree '{name}' needs a tree", span)
-        return ast.Subtree(name, params, body, span=span)
+        return ast.Subtree(name, params, body, scope, span=span)
 
     def policy(self, name: str, spec: RawMap, span) -> ast.Policy:
         self.check_keys(spec, POLICY_KEYS, f"policy '{name}'")

@@ -89,7 +89,8 @@ def scan(text: str, syntax: str = "task") -> list[tuple[int, str]]:
 
 def anchors(task: ast.Task) -> list:
     """The declarations and tree nodes of ``task`` that comments can be written above, in source order."""
-    items = [*task.includes, *task.imports, *task.params, *task.markers, *task.skills, *task.policies]
+    items = [*task.includes, *task.imports, *task.params, *task.markers, *task.blackboard, *task.skills,
+             *task.policies]
     roots = [task.tree, *(s.body for s in task.subtrees)]
     items += list(task.subtrees)
     for root in roots:

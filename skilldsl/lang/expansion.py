@@ -70,10 +70,11 @@ def expanded_size(task: ast.Task) -> dict[str, tuple[int, int]]:
     return sizes
 
 
-def check_expanded_size(task: ast.Task, reporter: Reporter) -> None:
-    """Report the task's tree (at its root) when it expands beyond MAX_EXPANDED_NODES or _DEPTH."""
+def check_expanded_size(task: ast.Task, reporter: Reporter) -> bool:
+    """Report the task's tree (at its root) when it expands beyond MAX_EXPANDED_NODES or _DEPTH; whether it
+    is within both."""
     if task.tree is None:
-        return
+        return True
     nodes, depth = expanded_size(task)[""]
     if nodes > MAX_EXPANDED_NODES:
         reporter.error(f"the tree expands to {nodes} nodes once its subtree calls are expanded (at most "
@@ -82,3 +83,4 @@ def check_expanded_size(task: ast.Task, reporter: Reporter) -> None:
     if depth > MAX_EXPANDED_DEPTH:
         reporter.error(f"the tree nests {depth} levels deep once its subtree calls are expanded (at most "
                        f"{MAX_EXPANDED_DEPTH})", task.tree.span)
+    return nodes <= MAX_EXPANDED_NODES and depth <= MAX_EXPANDED_DEPTH

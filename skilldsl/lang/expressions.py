@@ -140,6 +140,8 @@ class Scope:
     registry_complete: bool = True
     #: parameter name -> dimension (length, angle, time, force) of its value, see :mod:`skilldsl.lang.units`
     dimensions: Mapping[str, str] = field(default_factory=dict)
+    #: blackboard entry -> its declared type (the task's ``blackboard`` block, a subtree's ports); others: any
+    entries: Mapping[str, str] = field(default_factory=dict)
 
     def names(self) -> list[str]:
         return [*self.params, *self.markers]
@@ -178,7 +180,7 @@ class TypeChecker:
         return "bool"
 
     def _blackboard(self, e) -> str:
-        return ANY
+        return self.scope.entries.get(e.name, ANY)
 
     def _name(self, e: ast.Name) -> str | None:
         if e.name in self.scope.params:

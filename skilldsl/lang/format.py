@@ -43,19 +43,23 @@ def _task_blocks(task: ast.Task, notes: Comments) -> list[list[str]]:
     if task.markers:
         blocks.append([line for m in task.markers
                        for line in (*notes.take(m), f"marker {m.name} = {m.marker_id}")])
+    if task.blackboard:
+        entries = [line for e in task.blackboard for line in (*notes.take(e, INDENT), INDENT + _param(e))]
+        blocks.append(["blackboard {", *entries, "}"])
     blocks += [[*notes.take(s), *_skill(s)] for s in task.skills]
     blocks += [[*notes.take(p), *_policy(p)] for p in task.policies]
     for subtree in task.subtrees:
         params = ", ".join(_param(p) for p in subtree.params)
-        blocks.append([*notes.take(subtree), f"subtree {subtree.name}({params}) {{", *_body([subtree.body], 1),
-                       "}"])
+        scope = f" {subtree.scope}" if subtree.scope is not None else ""
+        blocks.append([*notes.take(subtree), f"subtree {subtree.name}({params}){scope} {{",
+                       *_body([subtree.body], 1), "}"])
     if task.tree is not None:
         blocks.append(["tree {", *_node(task.tree, 1), "}"])
     return blocks
 
 
 def _param(p: ast.Param) -> str:
-    return f"{p.name}: {p.type}" + (f" = {format_expr(p.default)}" if p.default is not None else "")
+    return (f"{p.port} " if p.port else "") + f"{p.name}: {p.type}" + (f" = {format_expr(p.default)}" if p.default is not None else "")
 
 
 def _options(options) -> str:
@@ -197,11 +201,14 @@ def _yaml_document(task: ast.Task, notes: Comments) -> dict:
         doc["params"] = declared(task.params, _yaml_param)
     if task.markers:
         doc["markers"] = declared(task.markers, lambda m: m.marker_id)
+    if task.blackboard:
+        doc["blackboard"] = declared(task.blackboard, _yaml_param)
     if task.skills:
         doc["skills"] = declared(task.skills, _yaml_skill)
     if task.subtrees:
         doc["subtrees"] = declared(task.subtrees, lambda s: {
             "params": {p.name: _yaml_param(p) for p in s.params},
+            **({"scope": s.scope} if s.scope is not None else {}),
             **({"tree": yaml_node(s.body)} if s.body is not None else {})})
     if task.policies:
         doc["policies"] = declared(task.policies, _yaml_policy)
@@ -215,7 +222,8 @@ def _yaml_options(options) -> dict:
 
 
 def _yaml_param(p: ast.Param) -> dict:
-    return {"type": p.type, **({"default": yaml_expr(p.default)} if p.default is not None else {})}
+    return {"type": p.type, **({"default": yaml_expr(p.default)} if p.default is not None else {}),
+            **({"port": p.port} if p.port is not None else {})}
 
 
 def _yaml_skill(s: ast.Skill) -> dict:

@@ -101,16 +101,30 @@ class TaskTransformer(ExpressionTransformer):
     def policy_decl(self, meta, children):
         return ("policy_decl", str(children[0]), children[1], self.positions.token_span(children[0]))
 
+    def blackboard_decl(self, meta, entries):
+        declared = RawMap(span=self._s(meta))
+        for name, value, span in entries:
+            declared.add(name, value, span)
+        return ("blackboard", None, declared, self._s(meta))
+
     def subtree_decl(self, meta, children):
-        name, *params, body = children
+        name, *params, scope, body = children
         value = RawMap(span=self._s(meta))
         declared = RawMap(span=self._s(meta))
         for item in params:
             if item is not None:
                 declared.add(item[0], item[1], item[2])
         value.add("params", declared, self._s(meta))
+        if scope is not None:
+            value.add("scope", self._tok(scope), self.positions.token_span(scope))
         value.add("tree", _single(body), body.span)
         return ("subtree_decl", str(name), value, self.positions.token_span(name))
+
+    def subtree_param(self, meta, children):
+        port, (name, value, span) = children
+        if port is not None:  # `in obj: marker`: as YAML's `obj: {type: marker, port: in}`
+            value.add("port", self._tok(port), self.positions.token_span(port))
+        return name, value, span
 
     def tree_decl(self, meta, children):
         return ("tree", None, _single(children[0]), self._s(meta))

@@ -53,6 +53,36 @@ class Argument:
     forever: bool = False
 
 
+#: Directions of a blackboard port: read, written, or both.
+PORT_DIRECTIONS = ast.PORT_DIRECTIONS
+
+
+@dataclass(frozen=True)
+class Port:
+    """A blackboard entry a node of a kind reads (``in``) or writes (``out``), as BehaviorTree.CPP's
+    ``providedPorts()`` declares them: ``check`` follows them to find reads of unset entries and mistyped
+    writes, and hover shows them.
+
+    ``field`` is the AST attribute naming the entries (a name, or assignments :class:`~skilldsl.lang.ast.Option`
+    whose names are the entries and whose values are written); without one, the entries are those of the
+    declaration the node names (``of``: ``policy`` outputs, ``subtree`` ports, ``action`` output ports)."""
+
+    name: str
+    direction: str
+    type: str = "any"
+    field: str = ""
+    of: str = ""
+    doc: str = ""
+
+    def __post_init__(self):
+        if self.direction not in PORT_DIRECTIONS:
+            raise ValueError(f"direction of port '{self.name}' must be one of {PORT_DIRECTIONS}")
+
+    @property
+    def text(self) -> str:
+        return f"{self.direction} {self.name}: {self.type}" + (f" ({self.doc})" if self.doc else "")
+
+
 @dataclass(frozen=True)
 class NodeKind:
     """One node kind of both syntaxes.
@@ -74,6 +104,8 @@ class NodeKind:
     doc: str = ""
     compile: Callable[[Any, ast.TreeNode], Any] | None = None
     check: Callable[[Any, ast.TreeNode, Any], None] | None = None
+    #: the blackboard entries its nodes read or write besides the ``bb.`` reads of their expressions
+    ports: tuple[Port, ...] = ()
     #: decorator-shaped: the generic grammar rule, builder, checks, printers and schema serve it
     generic: bool = field(default=True, repr=False)
 
@@ -85,7 +117,9 @@ class NodeKind:
 
     @property
     def documentation(self) -> str:
-        return self.doc or inspect.cleandoc(self.node.__doc__ or "")
+        text = self.doc or inspect.cleandoc(self.node.__doc__ or "")
+        ports = "".join(f"\n- `{port.text}`" for port in self.ports)
+        return f"{text}\n\nBlackboard ports:{ports}" if ports else text
 
     @property
     def signature(self) -> str:
@@ -95,8 +129,9 @@ class NodeKind:
         return f"{self.keyword}{argument}{body}"
 
 
-def _core(keyword, node, children="none", options=(), long_running=False) -> NodeKind:
-    return NodeKind(keyword, node, children=children, options=options, long_running=long_running, generic=False)
+def _core(keyword, node, children="none", options=(), long_running=False, ports=()) -> NodeKind:
+    return NodeKind(keyword, node, children=children, options=options, long_running=long_running, ports=ports,
+                    generic=False)
 
 
 def _decorator(keyword, node, argument=None) -> NodeKind:
@@ -120,17 +155,24 @@ _KINDS: dict[str, NodeKind] = {k.keyword: k for k in (
     _decorator("keep_running_until_failure", ast.KeepRunningUntilFailure),
     _decorator("cooldown", ast.Cooldown, Argument("seconds", "seconds", "the cooldown", positive=True)),
     _core("guard", ast.Guard, "one", ("child", "children")),
-    _core("learn", ast.Learn, "one", ("child", "children", "relabel", "point")),
+    _core("learn", ast.Learn, "one", ("child", "children", "relabel", "point"),
+          ports=(Port("outputs", "in", "number", of="policy", doc="with relabel none, read when the child succeeds"),)),
     _core("condition", ast.Condition),
     _core("skill", ast.SkillCall, options=("*",), long_running=True),
     _core("gripper", ast.Gripper, long_running=True),
     _core("home", ast.MoveHome, options=("duration",), long_running=True),
     _core("wait", ast.Wait, long_running=True),
     _core("look", ast.Look),
-    _core("set", ast.SetBlackboard, options=("value",)),
-    _core("predict", ast.Predict),
-    _core("action", ast.ActionCall, options=("*",)),  # long-running unless registered otherwise
-    _core("subtree", ast.SubtreeCall, options=("*",)),  # as long-running as its body
+    _core("set", ast.SetBlackboard, options=("value",),
+          ports=(Port("key", "out", field="key", doc="the entry assigned"),
+                 Port("more", "out", field="more", doc="the further entries assigned, in order"))),
+    _core("predict", ast.Predict, ports=(Port("outputs", "out", "number", of="policy", doc="one entry each"),)),
+    # long-running unless registered otherwise
+    _core("action", ast.ActionCall, options=("*",),
+          ports=(Port("outputs", "out", of="action", doc="the action's output ports, `port = bb.entry`"),)),
+    # as long-running as its body
+    _core("subtree", ast.SubtreeCall, options=("*",),
+          ports=(Port("ports", "inout", of="subtree", doc="the subtree's ports, `port = bb.entry`"),)),
 )}
 _VIEW = MappingProxyType(_KINDS)
 _BY_TYPE: dict[type, NodeKind] = {k.node: k for k in _KINDS.values()}

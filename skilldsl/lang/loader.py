@@ -134,7 +134,7 @@ def load_task(path: str | Path, text: str | None = None, trusted: bool = True) -
     return task
 
 
-_DECLARATIONS = ("params", "markers", "skills", "subtrees", "policies", "imports")
+_DECLARATIONS = ("params", "markers", "blackboard", "skills", "subtrees", "policies", "imports")
 
 
 def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[Path]) -> ast.Task:

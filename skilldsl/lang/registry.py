@@ -36,8 +36,10 @@ class ConditionSpec:
 
 @dataclass(frozen=True)
 class ActionSpec:
-    """A user action: keyword argument types, the required ones, a behaviour factory, and whether it
-    takes time on the robot (RUNNING over several ticks)."""
+    """A user action: keyword argument types, the required ones, a behaviour factory, whether it takes
+    time on the robot (RUNNING over several ticks), and its output ports (name -> type): a call connects
+    each to an entry of its blackboard (``action detect(found = bb.where)``) and the factory gets a
+    :class:`skilldsl.nodes.OutputPort` for it, whose ``write`` checks the value's type."""
 
     name: str
     params: Mapping[str, str] = field(default_factory=dict)
@@ -45,6 +47,7 @@ class ActionSpec:
     factory: Callable | None = field(default=None, compare=False)
     long_running: bool = True
     doc: str = ""
+    outputs: Mapping[str, str] = field(default_factory=dict)
 
 
 #: owner -> name -> spec; the owner is a plugin's name, or None for the program's own names
@@ -85,17 +88,22 @@ def register_condition(name: str, params=(), function: Callable | None = None, d
 
 
 def register_action(name: str, params: Mapping[str, str] | None = None, factory: Callable | None = None,
-                    required=None, long_running: bool = True, doc: str = "", plugin: str | None = None) -> ActionSpec:
+                    required=None, long_running: bool = True, doc: str = "", plugin: str | None = None,
+                    outputs: Mapping[str, str] | None = None) -> ActionSpec:
     """Register action ``name`` with keyword arguments ``params`` (name -> type); all are required unless
     ``required`` lists a subset. Used as ``action name(arg = value)`` in the tree (of the tasks that import
-    ``plugin``, if given)."""
+    ``plugin``, if given). ``outputs`` (name -> type) are its output ports, optional at a call
+    (``action name(port = bb.entry)``)."""
     _check_name(name)
     params = dict(params or {})
-    _check_types(params.values(), name)
+    outputs = dict(outputs or {})
+    _check_types([*params.values(), *outputs.values()], name)
+    if set(outputs) & set(params):
+        raise ValueError(f"{name}: {sorted(set(outputs) & set(params))} are both parameters and output ports")
     required = frozenset(params if required is None else required)
     if not required <= set(params):
         raise ValueError(f"{name}: required arguments {sorted(required - set(params))} are not parameters")
-    spec = ActionSpec(name, params, required, factory, long_running, doc)
+    spec = ActionSpec(name, params, required, factory, long_running, doc, outputs)
     _ACTIONS.setdefault(plugin, {})[name] = spec
     return spec
 

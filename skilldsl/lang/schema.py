@@ -95,6 +95,9 @@ def task_schema() -> dict:
     param = {"anyOf": [{"enum": list(ast.PARAM_TYPES)}, {
         "type": "object", "required": ["type"], "additionalProperties": False,
         "properties": {"type": {"enum": list(ast.PARAM_TYPES)}, "default": {"$ref": "#/$defs/expr"}}}]}
+    port = {"description": "a parameter, or with 'port' a blackboard port (in, out or inout)",
+            "anyOf": [param["anyOf"][0], {**param["anyOf"][1], "properties": {
+                **param["anyOf"][1]["properties"], "port": {"enum": list(ast.PORT_DIRECTIONS)}}}]}
     options = _map({"$ref": "#/$defs/value"})
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -111,11 +114,14 @@ def task_schema() -> dict:
                        "description": "Python modules imported first, for the conditions and actions they register"},
             "params": _map({"$ref": "#/$defs/param"}, "typed parameters, overridable with --param name=value"),
             "markers": _map({"type": "integer", "minimum": 0}, "marker name -> ArUco id"),
+            "blackboard": _map({"$ref": "#/$defs/param"}, "typed blackboard entries; declaring any makes every "
+                               "entry the tree uses one that must be declared"),
             "skills": _map({"type": "object", "required": ["path"], "additionalProperties": False,
                             "properties": {"path": {"type": "string"}, "encoder": _name("an encoder"),
                                            "hyperparameters": options, "params": options}}),
             "subtrees": _map({"type": "object", "required": ["tree"], "additionalProperties": False,
-                              "properties": {"params": _map({"$ref": "#/$defs/param"}),
+                              "properties": {"params": _map({"$ref": "#/$defs/port_param"}),
+                                             "scope": {"enum": list(ast.SUBTREE_SCOPES)},
                                              "tree": {"$ref": "#/$defs/node"}}}),
             "policies": _map({"type": "object", "required": ["inputs", "outputs"], "additionalProperties": False,
                               "properties": {
@@ -128,6 +134,7 @@ def task_schema() -> dict:
             "expr": _EXPR,
             "value": _VALUE,
             "param": param,
+            "port_param": port,
             "assignments": _map({"$ref": "#/$defs/expr"}, "blackboard assignments, in order"),
             # Discriminated by the kind key with if/then, so that only the matching kind's schema descends
             # into the children (a oneOf over all kinds would validate every subtree once per kind).

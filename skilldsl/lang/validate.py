@@ -16,6 +16,7 @@ from skilldsl.lang.expansion import check_expanded_size
 from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import actions, conditions, plugins_of
 from skilldsl.lang.units import parameter_dimensions
+from skilldsl.lang.validate_blackboard import BlackboardChecker
 from skilldsl.lang.validate_tree import TreeValidator
 from skilldsl.learning.params import bls_param_names
 from skilldsl.skills.settings import SkillSettings
@@ -45,8 +46,10 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
         if param.type:
             params[param.name] = param.type
     scope = Scope(params, scope.markers, scope.predicates, {p.name: p.default for p in task.params},
-                  registry_complete, parameter_dimensions(task.params))
+                  registry_complete, parameter_dimensions(task.params),
+                  {e.name: e.type for e in task.blackboard if e.type})
     checker.scope = scope
+    _entries(task, checker, reporter)
     encoders = {skill.name: _skill(skill, checker, reporter, base_dir) for skill in task.skills}
     for policy in task.policies:
         _policy(policy, checker, reporter, base_dir)
@@ -58,8 +61,33 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
         reporter.error("missing 'tree' (the behaviour tree to run)", task.span)
     if task.tree is not None:
         tree.check(task.tree, scope)
-    tree.subtree_cycles()
-    check_expanded_size(task, reporter)
+    cycles = tree.subtree_cycles()
+    if check_expanded_size(task, reporter) and not cycles:
+        BlackboardChecker(task, scope, reporter, tree.actions).check()
+
+
+def _entries(task: ast.Task, checker: TypeChecker, reporter: Reporter) -> None:
+    """The blackboard block: each entry once, its default of its type and known before the run (it is
+    written when the run starts)."""
+    from skilldsl.lang.constants import NotConstant, constant_value  # numpy, for vector constants
+
+    seen: dict[str, ast.Param] = {}
+    for entry in task.blackboard:
+        if entry.name in seen:
+            reporter.error(f"duplicate blackboard entry '{entry.name}' (first declared at {seen[entry.name].span})",
+                           entry.span)
+        seen.setdefault(entry.name, entry)
+        if entry.default is None or not entry.type:
+            continue
+        if checker.check(entry.default, entry.type, f"the default of bb.{entry.name}") != entry.type:
+            continue
+        try:
+            constant_value(entry.default, checker.scope.defaults)
+        except NotConstant:
+            reporter.error(f"the default of bb.{entry.name} must be known before the run", entry.default.span,
+                           "write it from the tree instead (set bb.NAME = ...)")
+        except UserError as error:
+            reporter.error(f"the default of bb.{entry.name}: {error.message}", entry.default.span)
 
 
 def _duplicates(task: ast.Task, reporter: Reporter) -> None:

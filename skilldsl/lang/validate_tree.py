@@ -40,9 +40,12 @@ class TreeValidator:
             if p.name in node_kinds():
                 self.r.error(f"'{p.name}' is a node keyword and cannot name a subtree parameter", p.span)
             seen.add(p.name)
-            if p.default is not None and p.type:
-                checker.check(p.default, p.type, f"the default of parameter '{p.name}'")
-            if p.type:
+            if p.port in ("out", "inout") and p.default is not None:
+                self.r.error(f"{p.port} port '{p.name}' takes no default: the call connects it to an entry",
+                             p.default.span)
+            elif p.default is not None and p.type:
+                checker.check(p.default, p.type, f"the default of {'port' if p.port else 'parameter'} '{p.name}'")
+            if p.type and p.port is None:
                 params[p.name] = p.type
         self._current = subtree.name
         self.calls.setdefault(subtree.name, [])
@@ -51,9 +54,10 @@ class TreeValidator:
         else:
             own = {p.name for p in subtree.params}
             defaults = {name: d for name, d in self.scope.defaults.items() if name not in own}
-            dims = parameter_dimensions(subtree.params, self.scope.dimensions)
+            dims = parameter_dimensions([p for p in subtree.params if p.port is None], self.scope.dimensions)
+            entries = {p.name: p.type for p in subtree.ports if p.type} if subtree.scoped else {}
             self.check(subtree.body, Scope(params, self.scope.markers, self.scope.predicates, defaults,
-                                           self.scope.registry_complete, dims))
+                                           self.scope.registry_complete, dims, entries))
         self._current = None
 
     def check(self, root: ast.TreeNode, scope: Scope) -> None:
@@ -71,9 +75,10 @@ class TreeValidator:
                 self._hook(hook, checker)
             stack.extend(reversed([c for c in node.children_nodes() if isinstance(c, ast.TreeNode)]))
 
-    def subtree_cycles(self) -> None:
-        """Report each cycle of subtrees calling each other once, at a call that closes it."""
+    def subtree_cycles(self) -> bool:
+        """Report each cycle of subtrees calling each other once, at a call that closes it; whether any."""
         state: dict[str, int] = {}  # 1 = on the current path, 2 = done
+        found = []
 
         def visit(name: str, path: list[str]) -> None:
             state[name] = 1
@@ -81,6 +86,7 @@ class TreeValidator:
                 if state.get(call.subtree) == 1:
                     cycle = " -> ".join([*path[path.index(call.subtree):], call.subtree])
                     self.r.error(f"subtrees call each other in a cycle: {cycle}", call.span)
+                    found.append(cycle)
                 elif call.subtree in self.calls and state.get(call.subtree) is None:
                     visit(call.subtree, [*path, call.subtree])
             state[name] = 2
@@ -88,6 +94,7 @@ class TreeValidator:
         for name in list(self.calls):
             if state.get(name) is None:
                 visit(name, [name])
+        return bool(found)
 
     # ----------------------------------------------------------------------------------- nodes
     def _missing(self, message: str, node: ast.TreeNode) -> None:
@@ -300,7 +307,11 @@ class TreeValidator:
             for option in node.args:
                 checker.infer(option.value)
             return
-        self._arguments(node, node.args, dict(spec.params), set(spec.required), checker, f"action '{node.action}'")
+        outputs = [o for o in node.args if o.name in spec.outputs]
+        self._arguments(node, [o for o in node.args if o not in outputs], {**spec.params, **spec.outputs},
+                        set(spec.required), checker, f"action '{node.action}'")
+        for option in outputs:
+            self._connected(option, spec.outputs[option.name], checker, f"output port '{option.name}'")
 
     def _subtree(self, node: ast.SubtreeCall, checker) -> None:
         if self._current is not None:
@@ -312,8 +323,24 @@ class TreeValidator:
                 checker.infer(option.value)
             return
         params = {p.name: p.type for p in subtree.params}
-        required = {p.name for p in subtree.params if p.default is None}
-        self._arguments(node, node.args, params, required, checker, f"subtree '{node.subtree}'")
+        required = {p.name for p in subtree.params if p.default is None and p.port in (None, "in")}
+        connected = {p.name: p for p in subtree.ports if p.port != "in"}
+        self._arguments(node, [o for o in node.args if o.name not in connected], params, required, checker,
+                        f"subtree '{node.subtree}'")
+        for option in node.args:
+            if option.name in connected:
+                port = connected[option.name]
+                self._connected(option, port.type, checker, f"{port.port} port '{port.name}'")
+
+    def _connected(self, option: ast.Option, port_type: str, checker, what: str) -> None:
+        """An output port's argument: an entry of the caller's blackboard, of the port's type if declared."""
+        if not isinstance(option.value, ast.Blackboard):
+            self.r.error(f"{what} is connected to a blackboard entry, not a value", option.value.span,
+                         f"{option.name} = bb.NAME")
+            return
+        entry = checker.infer(option.value)
+        if port_type and entry not in (ANY, port_type):
+            self.r.error(f"{what} is a {port_type}, but bb.{option.value.name} is a {entry}", option.value.span)
 
     def _arguments(self, node, args, params: dict[str, str], required: set[str], checker, what: str) -> None:
         given = set()

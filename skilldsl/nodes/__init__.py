@@ -24,6 +24,7 @@ from skilldsl.nodes.context import (
     Value,
     constant,
 )
+from skilldsl.nodes.entries import BlackboardScope, EntryTypeError, OutputPort
 from skilldsl.nodes.decorators import RobotClockDelay, RobotClockTimeout
 from skilldsl.nodes.hooks import Hooked, TraceStatus
 from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
@@ -45,7 +46,9 @@ __all__ = [
     "COMPARISONS",
     "BlackboardCompare",
     "BlackboardKeyMissing",
+    "BlackboardScope",
     "Condition",
+    "EntryTypeError",
     "Environment",
     "ExpressionCondition",
     "ForceAbove",
@@ -59,6 +62,7 @@ __all__ = [
     "MarkerVisible",
     "MotionLeaf",
     "MoveHome",
+    "OutputPort",
     "Near",
     "RobotClockDelay",
     "RobotClockTimeout",

@@ -183,6 +183,8 @@ class BLSPredict(Leaf):
         super().__init__(name, source)
         self.spec = spec
         self.inputs = list(inputs)
+        #: the blackboard keys the outputs go to (its subtree instance's scope); empty: the outputs' names
+        self.keys: tuple[str, ...] = ()
         self.recorders: list[BLSLearnOnSuccess] = []
         self.last_input: np.ndarray | None = None
         self.last_output: np.ndarray | None = None
@@ -199,7 +201,7 @@ class BLSPredict(Leaf):
         except (MarkerNotVisible, BlackboardKeyMissing) as missing:
             return self.fail(str(missing))
         y = self.store.predict(self.spec, x)
-        for key, value in zip(self.spec.outputs, y, strict=True):
+        for key, value in zip(self.keys or self.spec.outputs, y, strict=True):
             self.context.write(key, float(value), writer=self.name)
         for recorder in self.recorders:
             recorder.record(x, y, env)
@@ -224,6 +226,7 @@ class BLSLearnOnSuccess(py_trees.decorators.Decorator):
         if relabel == "success_offset" and point is None:
             raise ValueError("relabel = success_offset needs a point")
         self.spec, self.relabel, self.point = spec, relabel, point
+        self.keys: tuple[str, ...] = ()  # as BLSPredict's
         self.context: RunContext | None = None
         self.samples: list[tuple[np.ndarray, np.ndarray, np.ndarray | None]] = []
 
@@ -264,7 +267,8 @@ class BLSLearnOnSuccess(py_trees.decorators.Decorator):
             success = np.asarray(self.point(env), dtype=float).ravel()
             Y = relabel_success_offsets(points, success, n_out)
         else:
-            Y = np.tile([float(self.context.read(k)) for k in self.spec.outputs], (len(self.samples), 1))
+            keys = self.keys or self.spec.outputs
+            Y = np.tile([float(self.context.read(k)) for k in keys], (len(self.samples), 1))
         self.store.learn(self.spec, PolicyUpdate(self.spec.name, X, Y, points, success))
         self.feedback_message = f"learnt {len(self.samples)} sample(s)"
         self.samples = []

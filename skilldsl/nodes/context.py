@@ -88,6 +88,8 @@ class RunContext:
     markers: dict[int, MarkerObservation] = field(default_factory=dict)
     predicates: dict[str, Callable[..., bool]] = field(default_factory=dict)
     services: dict[str, Any] = field(default_factory=dict)
+    #: blackboard key -> the value its declared entry starts with (written by :meth:`start_blackboard`)
+    entries: dict[str, Any] = field(default_factory=dict)
 
     # perception ---------------------------------------------------------------------------------------
     def look(self) -> dict[int, MarkerObservation]:
@@ -135,6 +137,11 @@ class RunContext:
         client.set(key, value, overwrite=True)
         client.unregister(clear=False)
 
+    def start_blackboard(self) -> None:
+        """Write the declared entries' defaults (the runtime does it on the cleared blackboard, first)."""
+        for key, value in self.entries.items():
+            self.write(key, value, writer="blackboard defaults")
+
     def environment(self) -> Environment:
         return Environment(self)
 
@@ -152,6 +159,8 @@ class Environment:
         self.context = context
         self.scope = scope or {}
         self.parent = parent
+        #: where ``bb.`` names live (a :class:`~skilldsl.nodes.entries.BlackboardScope`); None: the task's
+        self.entries = None
         self._looked: dict[int, MarkerObservation] | None = None
 
     def root(self) -> Environment:
@@ -212,7 +221,15 @@ class Environment:
         return value(self) if isinstance(value, LazyValue) else value
 
     def blackboard(self, key: str) -> Any:
-        return self.context.read(key)
+        if self.entries is None:
+            return self.context.read(key)
+        target = self.entries.resolve(key)
+        if not isinstance(target, str):  # an input port given an expression: evaluated where it was given
+            return target(self.root())
+        try:
+            return self.context.read(target)
+        except BlackboardKeyMissing:
+            raise BlackboardKeyMissing(key) from None
 
     def predicate(self, name: str, args: list) -> bool:
         """A user-registered condition: ``function(env, *args) -> bool`` (see :mod:`skilldsl.lang.registry`)."""

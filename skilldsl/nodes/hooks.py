@@ -48,11 +48,12 @@ class Hooked(py_trees.decorators.Decorator):
     makes the node FAILURE, with the located reason as its feedback message."""
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, pre: dict[str, Value],
-                 post: dict[str, list[tuple[str, Value]]], source: str | None = None):
+                 post: dict[str, list[tuple[str, Value]]], source: str | None = None,
+                 types: dict[str, str] | None = None):
         super().__init__(name=name, child=child)
         self.pre = [(kind, pre[kind]) for kind in PRE_ORDER if kind in pre]
         self.post = {kind: SetBlackboard(f"{name} {kind}", assignments[0][0], assignments[0][1], source,
-                                         more=assignments[1:]) for kind, assignments in post.items()}
+                                         more=assignments[1:], types=types) for kind, assignments in post.items()}
         self.source = source
         self.skip_status = Status.SUCCESS
         self.skipped = False

@@ -7,7 +7,7 @@ Waiting uses the robot's clock, never wall time.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -20,6 +20,7 @@ from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.conditions import located
 from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, Value
+from skilldsl.nodes.entries import OutputPort, check_entry
 from skilldsl.robot.base import MotionRefused, MotionStatus
 
 Status = py_trees.common.Status
@@ -164,13 +165,15 @@ class Look(Leaf):
 class SetBlackboard(Leaf):
     """Write ``value`` (evaluated when the node runs) to blackboard variable ``key``, then each ``(key,
     value)`` of ``more`` in order, each evaluated after the writes before it; SUCCESS. A value that cannot be
-    evaluated fails the node (the writes before it are kept, as in a script)."""
+    evaluated, or is not of the declared type of its entry (``types``: key -> type), fails the node (the
+    writes before it are kept, as in a script)."""
 
     def __init__(self, name: str, key: str, value: Value, source: str | None = None,
-                 more: list[tuple[str, Value]] | None = None):
+                 more: list[tuple[str, Value]] | None = None, types: Mapping[str, str] | None = None):
         super().__init__(name, source)
         self.key, self.value = key, value
         self.assignments = [(key, value), *(more or [])]
+        self.types = dict(types or {})
         self.blackboard: py_trees.blackboard.Client | None = None
 
     def setup(self, **kwargs: Any) -> None:
@@ -185,6 +188,8 @@ class SetBlackboard(Leaf):
         for key, value in self.assignments:
             try:
                 result = value(self.context.environment())
+                if key in self.types:
+                    check_entry(key, result, self.types[key])
             except (MarkerNotVisible, BlackboardKeyMissing) as missing:
                 return self.fail(str(missing))
             except UserError as error:  # e.g. a division by zero at run time
@@ -205,6 +210,12 @@ class UserAction(Leaf):
         self.function = function
         self.arguments = dict(arguments or {})
 
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        for value in self.arguments.values():  # an output port writes through this run's context
+            if isinstance(getattr(value, "value", None), OutputPort):
+                value.value.context = self.context
+
     def update(self) -> Status:
         env = self.context.environment()
         try:
@@ -212,6 +223,8 @@ class UserAction(Leaf):
             result = self.function(self.robot, **values)
         except (MarkerNotVisible, BlackboardKeyMissing) as missing:
             return self.fail(str(missing))
+        except UserError as error:  # a value written to an output port of another type
+            return self.fail(located(error, self.source))
         except Exception as error:  # user code: it fails the action, with the reason
             return self.fail(f"raised {type(error).__name__}: {error}")
         if isinstance(result, Status):

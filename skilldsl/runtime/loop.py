@@ -170,6 +170,7 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     py_trees.blackboard.Blackboard.storage.clear()
     py_trees.blackboard.Blackboard.activity_stream = None
     py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
+    context.start_blackboard()
     started_wall = wall.perf_counter()
     with TraceSink(trace) as sink:
         recorder = _Recorder(tree.root, context, sink, listener)
