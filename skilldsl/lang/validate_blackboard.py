@@ -6,9 +6,10 @@ The rules (docs/language.md, "Blackboard entries and ports"):
 
 - a task that declares a ``blackboard`` block declares every entry of its blackboard: reading or writing
   any other there is an error;
-- an entry declared without a default (and a subtree's output port that its call leaves unconnected) must
-  be written before it is read, in the order the tree is written: a write in an earlier branch counts, run
-  or not; a node's post-actions come after its children;
+- an entry declared without a default, and in a scoped subtree every entry of its own (an output port its
+  call leaves unconnected, a name that is no port), must be written before it is read, in the order the
+  tree is written: a write in an earlier branch counts, run or not; a node's post-actions come after its
+  children;
 - a write of a value whose type is known must have the entry's declared type;
 - a subtree's input ports are read-only.
 
@@ -80,6 +81,8 @@ class BlackboardChecker:
             return _Entry(board, name, port.type or None, needs_write=True)  # unconnected: the instance's own
         if board.subtree is not None and board.subtree.scope == "autoremap":
             return self._resolve(board.parent, name)
+        if board.subtree is not None:  # the instance's own entry: its blackboard starts empty
+            return _Entry(board, name, None, needs_write=True)
         entry = board.declared.get(name) if board.declared is not None else None
         return _Entry(board, name, entry.type if entry is not None else None,
                       needs_write=entry is not None and entry.default is None)
@@ -109,7 +112,7 @@ class BlackboardChecker:
         if self._undeclared(entry, span):
             return
         if entry.type and value_type not in (None, ANY, entry.type):
-            self.r.error(f"bb.{name}{_remapped(name, entry)} is a {entry.type}, not a {value_type}", span)
+            self.r.error(f"bb.{name} is a {entry.type}, not a {value_type}", span)
         if entry.board is not None:
             entry.board.written.add(entry.name)
 
@@ -187,8 +190,8 @@ class BlackboardChecker:
         spec = self.actions.get(node.action)
         outputs = spec.outputs if spec is not None else {}
         for option in node.args:
-            if option.name in outputs and isinstance(option.value, ast.Blackboard):
-                self._write(board, option.value.name, outputs[option.name], option.value.span)
+            if option.name in outputs and isinstance(option.value, ast.Blackboard):  # its type: the validator's
+                self._write(board, option.value.name, None, option.value.span)
 
     def _call(self, node: ast.SubtreeCall, board: _Board, scope: Scope, calling: frozenset[str]) -> None:
         subtree = self.task.subtree(node.subtree)

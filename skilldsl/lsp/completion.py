@@ -61,7 +61,9 @@ def _call_arguments(keyword: str, name: str, task: ast.Task | None) -> list[Symb
         return []
     if keyword == "subtree":
         subtree = next((s for s in task.subtrees if s.name == name), None)
-        return [Symbol(p.name, "argument", f"{p.name}: {p.type}", f"parameter of subtree {name}", p.span)
+        return [Symbol(p.name, "argument", f"{p.port + ' ' if p.port else ''}{p.name}: {p.type}",
+                       f"{p.port + ' port' if p.port else 'parameter'} of subtree {name}"
+                       + (" (connect it: name = bb.entry)" if p.port in ("out", "inout") else ""), p.span)
                 for p in (subtree.params if subtree else ())]
     skill = next((s for s in task.skills if s.name == name), None)
     arguments = [*SKILL_CALL_ARGUMENTS, *_generation_params(skill.encoder if skill else None)]

@@ -76,9 +76,16 @@ def declarations(task: ast.Task | None) -> list[Symbol]:
                        "subtree", s.span) for s in task.subtrees]
     symbols += [Symbol(p.name, "policy", f"policy {p.name} -> {', '.join(p.outputs)}", "BLS policy", p.span)
                 for p in task.policies]
-    symbols += [_param(p, f"parameter of subtree {s.name}") for s in task.subtrees for p in s.params]
+    symbols += [_param(p, f"parameter of subtree {s.name}") for s in task.subtrees for p in s.params
+                if p.port is None]
+    entries = [Symbol(f"bb.{e.name}", "blackboard", f"bb.{_typed(e)}", "declared blackboard entry", e.span)
+               for e in task.blackboard]
+    entries += [Symbol(f"bb.{p.name}", "blackboard", f"bb.{_typed(p)}", f"{p.port} port of subtree {s.name}",
+                       p.span) for s in task.subtrees for p in s.ports]
+    declared = {e.name for e in entries}
+    symbols += entries
     symbols += [Symbol(f"bb.{key}", "blackboard", f"bb.{key}", "blackboard variable", span)
-                for key, span in blackboard_keys(task).items()]
+                for key, span in blackboard_keys(task).items() if f"bb.{key}" not in declared]
     return symbols
 
 
@@ -92,7 +99,7 @@ def lookup(name: str, task: ast.Task | None) -> Symbol | None:
 
 
 def _typed(p: ast.Param) -> str:
-    return f"{p.name}: {p.type}" + (f" = {format_expr(p.default)}" if p.default is not None else "")
+    return (f"{p.port} " if p.port else "") + f"{p.name}: {p.type}" + (f" = {format_expr(p.default)}" if p.default is not None else "")
 
 
 def _param(p: ast.Param, what: str) -> Symbol:
