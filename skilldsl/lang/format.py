@@ -15,7 +15,8 @@ from skilldsl.lang.format_yaml import yaml_node
 from skilldsl.lang.kinds import kind_of_node
 from skilldsl.lang.syntax import quote
 
-__all__ = ["format_expr", "format_hook", "to_task", "to_yaml", "yaml_expr", "yaml_hooks", "yaml_node"]
+__all__ = ["format_expr", "format_hook", "format_param", "to_task", "to_yaml", "yaml_expr", "yaml_hooks",
+           "yaml_node"]
 
 INDENT = "    "
 
@@ -39,17 +40,17 @@ def _task_blocks(task: ast.Task, notes: Comments) -> list[list[str]]:
     out += [line for i in task.imports for line in (*notes.take(i), f"import {i.module}")]
     blocks: list[list[str]] = [out]
     if task.params:
-        blocks.append([line for p in task.params for line in (*notes.take(p), f"param {_param(p)}")])
+        blocks.append([line for p in task.params for line in (*notes.take(p), f"param {format_param(p)}")])
     if task.markers:
         blocks.append([line for m in task.markers
                        for line in (*notes.take(m), f"marker {m.name} = {m.marker_id}")])
     if task.blackboard:
-        entries = [line for e in task.blackboard for line in (*notes.take(e, INDENT), INDENT + _param(e))]
+        entries = [line for e in task.blackboard for line in (*notes.take(e, INDENT), INDENT + format_param(e))]
         blocks.append(["blackboard {", *entries, "}"])
     blocks += [[*notes.take(s), *_skill(s)] for s in task.skills]
     blocks += [[*notes.take(p), *_policy(p)] for p in task.policies]
     for subtree in task.subtrees:
-        params = ", ".join(_param(p) for p in subtree.params)
+        params = ", ".join(format_param(p) for p in subtree.params)
         scope = f" {subtree.scope}" if subtree.scope is not None else ""
         blocks.append([*notes.take(subtree), f"subtree {subtree.name}({params}){scope} {{",
                        *_body([subtree.body], 1), "}"])
@@ -58,8 +59,10 @@ def _task_blocks(task: ast.Task, notes: Comments) -> list[list[str]]:
     return blocks
 
 
-def _param(p: ast.Param) -> str:
-    return (f"{p.port} " if p.port else "") + f"{p.name}: {p.type}" + (f" = {format_expr(p.default)}" if p.default is not None else "")
+def format_param(p: ast.Param) -> str:
+    """A declaration as written in a .task file: ``[in|out|inout] name: type [= default]``."""
+    default = f" = {format_expr(p.default)}" if p.default is not None else ""
+    return (f"{p.port} " if p.port else "") + f"{p.name}: {p.type}{default}"
 
 
 def _options(options) -> str:

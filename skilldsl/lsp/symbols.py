@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from skilldsl.lang import ast
 from skilldsl.lang.expressions import FUNCTIONS, METHODS, PREDICATES
-from skilldsl.lang.format_expr import format_expr
+from skilldsl.lang.format import format_param
 from skilldsl.lang.kinds import node_kinds as declared_kinds
 from skilldsl.lsp.analysis import blackboard_keys
 
@@ -72,15 +72,15 @@ def declarations(task: ast.Task | None) -> list[Symbol]:
     symbols += [Symbol(s.name, "skill", f"skill {s.name}: {s.path}" + (f" ({s.encoder})" if s.encoder else ""),
                        f"skill folder `{s.path}`" + (f", encoder `{s.encoder}`" if s.encoder else ""), s.span)
                 for s in task.skills]
-    symbols += [Symbol(s.name, "subtree", f"subtree {s.name}({', '.join(_typed(p) for p in s.params)})",
+    symbols += [Symbol(s.name, "subtree", f"subtree {s.name}({', '.join(format_param(p) for p in s.params)})",
                        "subtree", s.span) for s in task.subtrees]
     symbols += [Symbol(p.name, "policy", f"policy {p.name} -> {', '.join(p.outputs)}", "BLS policy", p.span)
                 for p in task.policies]
     symbols += [_param(p, f"parameter of subtree {s.name}") for s in task.subtrees for p in s.params
                 if p.port is None]
-    entries = [Symbol(f"bb.{e.name}", "blackboard", f"bb.{_typed(e)}", "declared blackboard entry", e.span)
+    entries = [Symbol(f"bb.{e.name}", "blackboard", f"bb.{format_param(e)}", "declared blackboard entry", e.span)
                for e in task.blackboard]
-    entries += [Symbol(f"bb.{p.name}", "blackboard", f"bb.{_typed(p)}", f"{p.port} port of subtree {s.name}",
+    entries += [Symbol(f"bb.{p.name}", "blackboard", f"bb.{format_param(p)}", f"{p.port} port of subtree {s.name}",
                        p.span) for s in task.subtrees for p in s.ports]
     declared = {e.name for e in entries}
     symbols += entries
@@ -98,9 +98,5 @@ def lookup(name: str, task: ast.Task | None) -> Symbol | None:
     return None
 
 
-def _typed(p: ast.Param) -> str:
-    return (f"{p.port} " if p.port else "") + f"{p.name}: {p.type}" + (f" = {format_expr(p.default)}" if p.default is not None else "")
-
-
 def _param(p: ast.Param, what: str) -> Symbol:
-    return Symbol(p.name, "param", f"{what} {_typed(p)}", f"{what}, type `{p.type}`", p.span)
+    return Symbol(p.name, "param", f"{what} {format_param(p)}", f"{what}, type `{p.type}`", p.span)

@@ -24,8 +24,8 @@ from skilldsl.nodes.context import (
     Value,
     constant,
 )
-from skilldsl.nodes.entries import BlackboardScope, EntryTypeError, OutputPort
 from skilldsl.nodes.decorators import RobotClockDelay, RobotClockTimeout
+from skilldsl.nodes.entries import BlackboardScope, EntryTypeError, OutputPort
 from skilldsl.nodes.hooks import Hooked, TraceStatus
 from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
 from skilldsl.nodes.primitives import (

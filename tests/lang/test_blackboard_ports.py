@@ -105,7 +105,8 @@ def test_both_syntaxes_give_one_ast():
 def test_fmt_round_trips_in_both_directions_with_comments():
     assert fmt(TASK, "task", "task") == TASK
     yaml_text = fmt(TASK, "task", "yaml")
-    assert "blackboard:\n  # entries the tree shares\n  picks:" in yaml_text and "  # written by the subtree\n  where:" in yaml_text
+    assert "blackboard:\n  # entries the tree shares\n  picks:" in yaml_text
+    assert "  # written by the subtree\n  where:" in yaml_text
     assert parse(yaml_text, "yaml") == parse(TASK)
     assert fmt(yaml_text, "yaml", "task") == TASK
     above = TASK.replace("blackboard {\n    # entries the tree shares\n", "# entries the tree shares\nblackboard {\n")
