@@ -129,8 +129,9 @@ class LeafCompiler:
             self.reporter.unknown("action", node.action, node.span, self.actions)
             return py_trees.behaviours.Failure(node.action)
         factory = getattr(spec, "factory", spec)
-        outputs = getattr(spec, "outputs", {})
+        outputs, inputs = getattr(spec, "outputs", {}), getattr(spec, "inputs", {})
         arguments = {o.name: self.output_port(o, outputs[o.name]) if o.name in outputs
+                     else nodes.InputPort(o.name, self.value(o.value)) if o.name in inputs
                      else self.static(o.value, f"argument '{o.name}' of action '{node.action}'") for o in node.args}
         try:
             behaviour = factory(**arguments)

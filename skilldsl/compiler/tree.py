@@ -129,8 +129,8 @@ class Compiler(LeafCompiler, EntryCompiler):
         self.scopes: tuple[dict[str, Value], ...] = ()
         self.static_scope: dict[str, Any] = {}  # the current subtree's parameters known before the run
         self.bindings: dict[str, nodes.SkillBinding] = {}
-        self.params = self._bind_params(params)
         self.start_entries()
+        self.params = self._bind_params(params)
 
     def compile(self) -> py_trees.behaviour.Behaviour:
         if self.task.tree is None:

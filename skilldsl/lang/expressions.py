@@ -381,6 +381,8 @@ class TypeChecker:
 def _arithmetic(op: str, left: str, right: str) -> str | None:
     if ANY in (left, right):
         other = right if left == ANY else left
+        if op in "*/" and other == "number":  # a number scales a number or a vector
+            return ANY
         return other if other in ("number", "vector") else ANY
     if left == right == "number":
         return "number"

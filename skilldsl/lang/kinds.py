@@ -169,7 +169,8 @@ _KINDS: dict[str, NodeKind] = {k.keyword: k for k in (
     _core("predict", ast.Predict, ports=(Port("outputs", "out", "number", of="policy", doc="one entry each"),)),
     # long-running unless registered otherwise
     _core("action", ast.ActionCall, options=("*",),
-          ports=(Port("outputs", "out", of="action", doc="the action's output ports, `port = bb.entry`"),)),
+          ports=(Port("inputs", "in", of="action", doc="the action's input ports, any expression, read at run time"),
+                 Port("outputs", "out", of="action", doc="the action's output ports, `port = bb.entry`"))),
     # as long-running as its body
     _core("subtree", ast.SubtreeCall, options=("*",),
           ports=(Port("ports", "inout", of="subtree", doc="the subtree's ports, `port = bb.entry`"),)),

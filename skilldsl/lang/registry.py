@@ -37,9 +37,11 @@ class ConditionSpec:
 @dataclass(frozen=True)
 class ActionSpec:
     """A user action: keyword argument types, the required ones, a behaviour factory, whether it takes
-    time on the robot (RUNNING over several ticks), and its output ports (name -> type): a call connects
-    each to an entry of its blackboard (``action detect(found = bb.where)``) and the factory gets a
-    :class:`skilldsl.nodes.OutputPort` for it, whose ``write`` checks the value's type."""
+    time on the robot (RUNNING over several ticks), and its ports (name -> type). A call gives each input
+    port an expression, read at run time (``action push(towards = bb.target)``: the factory gets a
+    :class:`skilldsl.nodes.InputPort`, whose ``read(env)`` evaluates it; a parameter's value is known
+    before the run), and connects each output port to an entry of its blackboard (``action detect(found =
+    bb.where)``: the factory gets a :class:`skilldsl.nodes.OutputPort`, whose ``write`` checks the type)."""
 
     name: str
     params: Mapping[str, str] = field(default_factory=dict)
@@ -48,6 +50,7 @@ class ActionSpec:
     long_running: bool = True
     doc: str = ""
     outputs: Mapping[str, str] = field(default_factory=dict)
+    inputs: Mapping[str, str] = field(default_factory=dict)
 
 
 #: owner -> name -> spec; the owner is a plugin's name, or None for the program's own names
@@ -89,21 +92,21 @@ def register_condition(name: str, params=(), function: Callable | None = None, d
 
 def register_action(name: str, params: Mapping[str, str] | None = None, factory: Callable | None = None,
                     required=None, long_running: bool = True, doc: str = "", plugin: str | None = None,
-                    outputs: Mapping[str, str] | None = None) -> ActionSpec:
+                    outputs: Mapping[str, str] | None = None, inputs: Mapping[str, str] | None = None) -> ActionSpec:
     """Register action ``name`` with keyword arguments ``params`` (name -> type); all are required unless
     ``required`` lists a subset. Used as ``action name(arg = value)`` in the tree (of the tasks that import
-    ``plugin``, if given). ``outputs`` (name -> type) are its output ports, optional at a call
-    (``action name(port = bb.entry)``)."""
+    ``plugin``, if given). ``inputs`` and ``outputs`` (name -> type) are its input ports (required unless
+    ``required`` leaves them out) and output ports (optional at a call: ``action name(port = bb.entry)``)."""
     _check_name(name)
-    params = dict(params or {})
-    outputs = dict(outputs or {})
-    _check_types([*params.values(), *outputs.values()], name)
-    if set(outputs) & set(params):
-        raise ValueError(f"{name}: {sorted(set(outputs) & set(params))} are both parameters and output ports")
-    required = frozenset(params if required is None else required)
-    if not required <= set(params):
-        raise ValueError(f"{name}: required arguments {sorted(required - set(params))} are not parameters")
-    spec = ActionSpec(name, params, required, factory, long_running, doc, outputs)
+    params, inputs, outputs = dict(params or {}), dict(inputs or {}), dict(outputs or {})
+    _check_types([*params.values(), *inputs.values(), *outputs.values()], name)
+    names = [*params, *inputs, *outputs]
+    if len(set(names)) != len(names):
+        raise ValueError(f"{name}: a name is given twice among parameters, input and output ports")
+    required = frozenset([*params, *inputs] if required is None else required)
+    if not required <= {*params, *inputs}:
+        raise ValueError(f"{name}: required arguments {sorted(required - {*params, *inputs})} are not parameters")
+    spec = ActionSpec(name, params, required, factory, long_running, doc, outputs, inputs)
     _ACTIONS.setdefault(plugin, {})[name] = spec
     return spec
 

@@ -60,6 +60,7 @@ class BlackboardChecker:
     def __init__(self, task: ast.Task, scope: Scope, reporter: Reporter, registered: dict[str, ActionSpec]):
         self.task, self.scope, self.r, self.actions = task, scope, reporter, registered
         self._silent = Reporter()  # types are inferred here; their errors are the validator's
+        self._unknown: set[tuple[int, str]] = set()  # (board, name) of the undeclared entries reported
 
     def check(self) -> None:
         if self.task.tree is None:
@@ -91,7 +92,9 @@ class BlackboardChecker:
         board = entry.board
         if board is None or board.declared is None or entry.name in board.declared:
             return False
-        self.r.unknown("blackboard entry", f"bb.{entry.name}", span, [f"bb.{n}" for n in board.declared])
+        if (id(board), entry.name) not in self._unknown:  # once, where it is first named
+            self._unknown.add((id(board), entry.name))
+            self.r.unknown("blackboard entry", f"bb.{entry.name}", span, [f"bb.{n}" for n in board.declared])
         return True
 
     def _read(self, board: _Board, name: str, span) -> None:
@@ -170,7 +173,7 @@ class BlackboardChecker:
                         self._write(board, option.name, self._type(option.value, scope), option.span)
             elif port.of == "policy":
                 self._policy_port(node, port.direction, board)
-            elif port.of == "action":
+            elif port.of == "action" and port.direction == "out":
                 self._action_outputs(node, board)
 
     def _policy_port(self, node, direction: str, board: _Board) -> None:
@@ -198,7 +201,9 @@ class BlackboardChecker:
         arguments = {option.name: option.value for option in node.args}
         for param in subtree.params if subtree is not None else ():
             argument = arguments.get(param.name)
-            if argument is not None and not (param.port and isinstance(argument, ast.Blackboard)):  # an alias
+            if param.port and isinstance(argument, ast.Blackboard):  # an alias: read or written in the body
+                self._undeclared(self._resolve(board, argument.name), argument.span)
+            elif argument is not None:
                 self._reads(argument, board)
         if subtree is None or subtree.body is None or node.subtree in calling:
             return  # unknown, or a cycle: reported by the validator

@@ -308,8 +308,9 @@ class TreeValidator:
                 checker.infer(option.value)
             return
         outputs = [o for o in node.args if o.name in spec.outputs]
-        self._arguments(node, [o for o in node.args if o not in outputs], {**spec.params, **spec.outputs},
-                        set(spec.required), checker, f"action '{node.action}'")
+        self._arguments(node, [o for o in node.args if o not in outputs],
+                        {**spec.params, **spec.inputs, **spec.outputs}, set(spec.required), checker,
+                        f"action '{node.action}'")
         for option in outputs:
             self._connected(option, spec.outputs[option.name], checker, f"output port '{option.name}'")
 

@@ -80,7 +80,7 @@ def declarations(task: ast.Task | None) -> list[Symbol]:
                 if p.port is None]
     entries = [Symbol(f"bb.{e.name}", "blackboard", f"bb.{format_param(e)}", "declared blackboard entry", e.span)
                for e in task.blackboard]
-    entries += [Symbol(f"bb.{p.name}", "blackboard", f"bb.{format_param(p)}", f"{p.port} port of subtree {s.name}",
+    entries += [Symbol(f"bb.{p.name}", "blackboard", f"bb.{p.name}: {p.type}", f"{p.port} port of subtree {s.name}",
                        p.span) for s in task.subtrees for p in s.ports]
     declared = {e.name for e in entries}
     symbols += entries

@@ -25,7 +25,7 @@ from skilldsl.nodes.context import (
     constant,
 )
 from skilldsl.nodes.decorators import RobotClockDelay, RobotClockTimeout
-from skilldsl.nodes.entries import BlackboardScope, EntryTypeError, OutputPort
+from skilldsl.nodes.entries import BlackboardScope, EntryTypeError, InputPort, OutputPort
 from skilldsl.nodes.hooks import Hooked, TraceStatus
 from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
 from skilldsl.nodes.primitives import (
@@ -55,6 +55,7 @@ __all__ = [
     "Gripper",
     "Holding",
     "Hooked",
+    "InputPort",
     "LazyValue",
     "Leaf",
     "Look",

@@ -73,6 +73,22 @@ def check_entry(key: str, value: Any, expected: str | None) -> None:
         raise EntryTypeError(f"bb.{shown} is a {expected}, but the value written is a {type_name(value)}")
 
 
+class InputPort:
+    """An input port of a user action (BehaviorTree.CPP's ``getInput``): ``read(env)`` evaluates the
+    expression the call gave it, now (``env``: the run's :class:`~skilldsl.nodes.Environment`; a
+    :class:`~skilldsl.nodes.UserAction` passes its own when none is given)."""
+
+    def __init__(self, name: str, value: Callable):
+        self.name, self.value = name, value
+        self.context = None
+
+    def read(self, env=None) -> Any:
+        return self.value(env if env is not None else self.context.environment())
+
+    def __repr__(self) -> str:
+        return f"InputPort({self.name!r})"
+
+
 class OutputPort:
     """An output port of a user action, connected to blackboard ``key`` (BehaviorTree.CPP's
     ``setOutput``): ``write(value)`` checks ``value`` against the entry's ``type`` and writes it, through

@@ -20,7 +20,7 @@ from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.conditions import located
 from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, Value
-from skilldsl.nodes.entries import OutputPort, check_entry
+from skilldsl.nodes.entries import InputPort, OutputPort, check_entry
 from skilldsl.robot.base import MotionRefused, MotionStatus
 
 Status = py_trees.common.Status
@@ -212,8 +212,8 @@ class UserAction(Leaf):
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
-        for value in self.arguments.values():  # an output port writes through this run's context
-            if isinstance(getattr(value, "value", None), OutputPort):
+        for value in self.arguments.values():  # a port reads or writes through this run's context
+            if isinstance(getattr(value, "value", None), InputPort | OutputPort):
                 value.value.context = self.context
 
     def update(self) -> Status:

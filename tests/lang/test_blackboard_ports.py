@@ -316,3 +316,49 @@ tree {
     path.write_text(text)
     assert located_ok(path) == []
     assert not parse(text).subtrees[0].scoped
+
+
+def test_the_language_server_completes_and_documents_entries_and_ports(tmp_path):
+    from skilldsl.lsp.analysis import analyse
+    from skilldsl.lsp.completion import complete
+    from skilldsl.lsp.symbols import lookup
+
+    path = tmp_path / "t.task"
+    path.write_text(TASK)
+    analysis = analyse(path, TASK)
+    assert analysis.diagnostics == []
+    line, column = at(TASK, "bb.where.x", 3)
+    details = {s.name: s.detail for s in complete(analysis, line, column)}
+    assert details["bb.picks"] == "bb.picks: number = 0" and details["bb.where"] == "bb.where: vector"
+    assert details["bb.last"] == "bb.last: vector"
+    assert lookup("bb.last", analysis.task).doc == "out port of subtree count"
+    line, column = at(TASK, "subtree twice(", len("subtree twice("))
+    assert {s.name: s.detail for s in complete(analysis, line, column)} == {
+        "total": "inout total: number", "at": "out at: vector"}
+    assert lookup("bb.picks", analysis.task).doc == "declared blackboard entry"
+
+
+PREDICT = """task t
+
+blackboard {
+    dx: vector
+}
+
+policy p {
+    inputs: [force()]
+    outputs: [dx]
+}
+
+tree {
+    predict p
+}
+"""
+
+
+def test_a_policy_output_is_a_number_port(tmp_path):
+    assert located(tmp_path, PREDICT) == [(*at(PREDICT, "predict p"), "bb.dx is a vector, not a number")]
+
+
+def test_a_port_connected_to_an_undeclared_entry_is_reported_once_at_the_call(tmp_path):
+    text = DEPTH_TWO.replace("subtree outer(got = bb.result)", "subtree outer(got = bb.reslt)")
+    assert located(tmp_path, text) == [(*at(text, "bb.reslt"), "unknown blackboard entry 'bb.reslt'")]

@@ -167,12 +167,13 @@ tree {
 
 @pytest.fixture
 def detect():
-    def found_it(robot, found, value):
-        found.write(np.array([0.1, 0.2, 0.3]) if value == "vector" else "nowhere")
+    def found_it(robot, found, value, near=None):
+        offset = near.read() if near is not None else np.zeros(3)
+        found.write(np.array([0.1, 0.2, 0.3]) + offset if value == "vector" else "nowhere")
         return True
 
     register_action("detect", {"value": "string"}, factory=nodes.action_from_function(found_it),
-                    outputs={"found": "vector"}, long_running=False)
+                    outputs={"found": "vector"}, inputs={"near": "vector"}, required=["value"], long_running=False)
     yield
     unregister("detect")
 
@@ -216,3 +217,35 @@ tree {
     (diagnostic,) = diagnostics(text, "task", tmp_path)
     assert (diagnostic.span.line, diagnostic.span.column, diagnostic.message) == (
         8, 40, "output port 'found' is a vector, but bb.spot is a number")
+
+
+def test_an_action_input_port_reads_its_expression_when_the_action_runs(tmp_path, detect):
+    text = """task t
+
+tree {
+    sequence memory {
+        set bb.base = (1, 0, 0)
+        action detect(value = "vector", near = bb.base * 2, found = bb.spot)
+    }
+}
+"""
+    result, writes, _ = run(tmp_path, text)
+    assert result.status == "SUCCESS" and writes[-1] == ("/spot", [2.1, 0.2, 0.3])
+
+
+def test_an_action_input_port_is_typed_and_read_in_order(tmp_path, detect):
+    from lang_helpers import diagnostics
+
+    text = """task t
+
+blackboard {
+    base: vector
+}
+
+tree {
+    action detect(value = "v", near = bb.base.x)
+}
+"""
+    found = [(d.span.line, d.span.column, d.message) for d in diagnostics(text, "task", tmp_path)]
+    assert found == [(8, 39, "argument 'near' must be a vector, not a number"),
+                     (8, 39, "bb.base is read before anything writes it")]
