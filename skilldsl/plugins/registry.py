@@ -112,10 +112,12 @@ class Registry:
         self._taken = taken   # (what, name) -> the plugin that has it already, or None
 
     def action(self, name: str, params: Mapping[str, str] | None = None, factory: Callable | str | None = None,
-               required=None, long_running: bool = True, doc: str = "") -> None:
-        """Action ``name`` (as :func:`skilldsl.lang.registry.register_action`): ``action name(arg = value)``."""
+               required=None, long_running: bool = True, doc: str = "",
+               inputs: Mapping[str, str] | None = None, outputs: Mapping[str, str] | None = None) -> None:
+        """Action ``name`` (as :func:`skilldsl.lang.registry.register_action`): ``action name(arg = value)``;
+        ``inputs``/``outputs`` are its blackboard ports (``action name(port = bb.entry)``)."""
         self.plugin.actions[name] = {"params": params, "factory": self._callable(factory), "required": required,
-                                     "long_running": long_running, "doc": doc}
+                                     "long_running": long_running, "doc": doc, "inputs": inputs, "outputs": outputs}
 
     def condition(self, name: str, params=(), function: Callable | str | None = None, doc: str = "") -> None:
         """Predicate ``name`` (as :func:`skilldsl.lang.registry.register_condition`): ``condition name(args)``."""

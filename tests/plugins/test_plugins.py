@@ -202,3 +202,21 @@ def test_the_plugin_package_imports_nothing_of_skilldsl_but_its_errors(monkeypat
     imported = {target for module, targets in edges.items() if module.startswith("skilldsl.plugins")
                 for target in targets if not target.startswith("skilldsl.plugins")}
     assert imported == {"skilldsl.errors"}
+
+
+def test_a_plugins_action_declares_blackboard_ports(add_plugin, tmp_path):
+    def measure(robot, gain, scale, level):
+        level.write(gain * scale.read())
+
+    def register(registry):
+        registry.action("port_measure", {"gain": "number"}, factory=action_from_function(measure),
+                        inputs={"scale": "number"}, outputs={"level": "number"}, long_running=False)
+
+    add_plugin("port_plugin_q", register)
+    body = ("task t\nimport port_plugin_q\nblackboard { s: number = 2, level: number }\ntree { sequence memory {\n"
+            "  action port_measure(gain = 3, scale = bb.s, level = bb.level)\n  condition bb.level == 6\n} }\n")
+    assert skilldsl.run_task(write(tmp_path, "t.task", body)).status == "SUCCESS"
+    with pytest.raises(TaskError) as refused:
+        load_task(write(tmp_path, "bad.task", body.replace("level = bb.level", "level = 4")))
+    assert messages(refused.value) == [(5, 55, "output port 'level' is connected to a blackboard entry, not a value"),
+                                       (6, 13, "bb.level is read before anything writes it")]
