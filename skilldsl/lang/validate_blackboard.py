@@ -202,25 +202,30 @@ class BlackboardChecker:
         for param in subtree.params if subtree is not None else ():
             argument = arguments.get(param.name)
             if param.port and isinstance(argument, ast.Blackboard):  # an alias: read or written in the body
-                self._undeclared(self._resolve(board, argument.name), argument.span)
+                self._connect(board, param, argument)
             elif argument is not None:
                 self._reads(argument, board)
         if subtree is None or subtree.body is None or node.subtree in calling:
             return  # unknown, or a cycle: reported by the validator
+        entries = {p.name: p.type for p in subtree.ports if p.type} if subtree.scoped else scope.entries
         inner = Scope({**self.scope.params, **{p.name: p.type for p in subtree.params if p.port is None}},
                       self.scope.markers, self.scope.predicates, registry_complete=self.scope.registry_complete,
-                      entries={p.name: p.type for p in subtree.ports if p.type})
+                      entries=entries)
         if subtree.scoped:
-            given = {name: value for name, value in arguments.items() if subtree.ports and _is_port(subtree, name)}
-            board = _Board(None, subtree=subtree, arguments=given, parent=board)
-        else:
-            inner = Scope(inner.params, inner.markers, inner.predicates, registry_complete=inner.registry_complete,
-                          entries=scope.entries)
+            ports = {p.name for p in subtree.ports}
+            board = _Board(None, subtree=subtree, parent=board,
+                           arguments={name: value for name, value in arguments.items() if name in ports})
         self._node(subtree.body, board, inner, calling | {node.subtree})
 
-
-def _is_port(subtree: ast.Subtree, name: str) -> bool:
-    return any(p.name == name for p in subtree.ports)
+    def _connect(self, board: _Board, port: ast.Param, argument: ast.Blackboard) -> None:
+        """A port connected to ``argument`` of the caller's ``board``: declared there, and writable if the
+        port writes."""
+        outer = board.port(argument.name)
+        if port.port != "in" and outer is not None and outer.port == "in":
+            self.r.error(f"{port.port} port '{port.name}' is connected to bb.{argument.name}, an input port of "
+                         f"subtree '{board.subtree.name}': it cannot be written", argument.span)
+            return
+        self._undeclared(self._resolve(board, argument.name), argument.span)
 
 
 def _remapped(name: str, entry: _Entry) -> str:

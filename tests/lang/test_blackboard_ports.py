@@ -362,3 +362,11 @@ def test_a_policy_output_is_a_number_port(tmp_path):
 def test_a_port_connected_to_an_undeclared_entry_is_reported_once_at_the_call(tmp_path):
     text = DEPTH_TWO.replace("subtree outer(got = bb.result)", "subtree outer(got = bb.reslt)")
     assert located(tmp_path, text) == [(*at(text, "bb.reslt"), "unknown blackboard entry 'bb.reslt'")]
+
+
+def test_an_output_port_cannot_be_connected_to_an_input_port(tmp_path):
+    text = DEPTH_TWO.replace("subtree outer(out got: number)", "subtree outer(in got: number)").replace(
+        "        subtree reader(seen = bb.got)\n", "")
+    assert located(tmp_path, text) == [
+        (*at(text, "bb.got)"), "out port 'value' is connected to bb.got, an input port of subtree 'outer': "
+                                "it cannot be written")]
