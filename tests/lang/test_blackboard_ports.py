@@ -370,3 +370,24 @@ def test_an_output_port_cannot_be_connected_to_an_input_port(tmp_path):
     assert located(tmp_path, text) == [
         (*at(text, "bb.got)"), "out port 'value' is connected to bb.got, an input port of subtree 'outer': "
                                 "it cannot be written")]
+
+
+def test_a_declared_entry_is_read_with_its_type(tmp_path):
+    text = """task t
+
+blackboard {
+    picks: number = 0
+    at: pose = pose((0, 0, 0))
+}
+
+tree {
+    sequence memory {
+        condition bb.picks == "a"
+        condition bb.at.position > 1
+        condition bb.at.z > 0 and bb.picks < 3
+    }
+}
+"""
+    assert located(tmp_path, text) == [
+        (*at(text, 'bb.picks == "a"'), "cannot compare a number with a string"),
+        (*at(text, "bb.at.position"), "the operands of '>' must be a number, not a vector")]
