@@ -19,6 +19,7 @@ A node's own reads and writes come from its expressions and from the ports its k
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 from skilldsl.lang import ast
@@ -151,26 +152,34 @@ class BlackboardChecker:
                 self._write(board, option.name, self._type(option.value, scope), option.span)
 
     def _expressions(self, node: ast.TreeNode) -> list[ast.Node]:
-        """What ``node`` reads itself: its expressions, but not those its ports read or write."""
-        if isinstance(node, ast.SetBlackboard):
-            return []
+        """What ``node`` reads itself: the expressions of its fields, but not of the fields its kind declares
+        as ports, nor an action's output ports (the ports read and write them, in :meth:`_ports`)."""
+        kind = kind_of_node(node)
+        ports = {p.field for p in kind.ports if p.field} if kind is not None else set()
         spec = self.actions.get(node.action) if isinstance(node, ast.ActionCall) else None
         outputs = spec.outputs if spec is not None else {}
-        return [c for c in node.children_nodes() if not isinstance(c, ast.TreeNode | ast.Hook)
-                and not (isinstance(c, ast.Option) and c.name in outputs)]
+        found = []
+        for item in dataclasses.fields(node):
+            value = getattr(node, item.name)
+            if item.name in ports or item.name == "hooks":
+                continue
+            found += [v for v in (value if isinstance(value, tuple) else (value,)) if isinstance(v, ast.Node)
+                      and not isinstance(v, ast.TreeNode) and not (isinstance(v, ast.Option) and v.name in outputs)]
+        return found
 
     def _ports(self, node: ast.TreeNode, board: _Board, scope: Scope) -> None:
         """The reads and writes of the ports ``node``'s kind declares (a subtree call's are its body's)."""
         kind = kind_of_node(node)
         for port in kind.ports if kind is not None else ():
             if port.field:
-                value = getattr(node, port.field, None)
-                if isinstance(node, ast.SetBlackboard) and port.field == "key":
-                    value = (ast.Option(node.key, node.value, span=node.span),)
-                for option in value if isinstance(value, tuple) else ():
+                for option in _named_entries(node, port.field):
                     self._reads(option.value, board)
+                    if port.direction != "out":
+                        self._read(board, option.name, option.span)
                     if port.direction != "in":
-                        self._write(board, option.name, self._type(option.value, scope), option.span)
+                        written = self._type(option.value, scope) if option.value is not None else None
+                        self._write(board, option.name, written or (port.type if port.type != "any" else None),
+                                    option.span)
             elif port.of == "policy":
                 self._policy_port(node, port.direction, board)
             elif port.of == "action" and port.direction == "out":
@@ -226,6 +235,16 @@ class BlackboardChecker:
                          f"subtree '{board.subtree.name}': it cannot be written", argument.span)
             return
         self._undeclared(self._resolve(board, argument.name), argument.span)
+
+
+def _named_entries(node: ast.TreeNode, field: str) -> list[ast.Option]:
+    """The entries a port's field names: ``(name, value written or None)`` as Options, spans at the node."""
+    value = getattr(node, field, None)
+    if isinstance(node, ast.SetBlackboard) and field == "key":  # the first assignment: key and value apart
+        return [ast.Option(node.key, node.value, span=node.span)]
+    if isinstance(value, str | ast.Blackboard):  # an entry's name, or written as bb.name
+        return [ast.Option(getattr(value, "name", value), None, span=getattr(value, "span", None) or node.span)]
+    return [v for v in value if isinstance(v, ast.Option)] if isinstance(value, tuple) else []
 
 
 def _remapped(name: str, entry: _Entry) -> str:

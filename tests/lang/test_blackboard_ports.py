@@ -391,3 +391,45 @@ tree {
     assert located(tmp_path, text) == [
         (*at(text, 'bb.picks == "a"'), "cannot compare a number with a string"),
         (*at(text, "bb.at.position"), "the operands of '>' must be a number, not a vector")]
+
+
+class Stamp(ast.Decorator):
+    """Writes the robot time when its child ends to the entry its argument names (a plugin's kind, for this test)."""
+
+    into: ast.Expr | None = None
+
+
+@pytest.fixture
+def stamp():
+    from skilldsl.lang import kinds
+
+    kinds.add_node_kind(kinds.NodeKind("stamp", Stamp, kinds.Argument("into"), compile=lambda compiler, node: None,
+                                       ports=(Port("into", "out", "number", field="into"),)))
+    try:
+        yield
+    finally:
+        kinds.remove_node_kind("stamp")
+
+
+def test_a_plugins_kind_declares_a_port_that_check_follows(tmp_path, stamp):
+    text = """task t
+
+blackboard {
+    t: number
+    v: vector
+}
+
+tree {
+    sequence memory {
+        stamp(bb.t) {
+            condition bb.t > 0
+        }
+        condition bb.t > 1
+        stamp(bb.v) {
+            wait(1 s)
+        }
+    }
+}
+"""
+    assert located(tmp_path, text) == [(*at(text, "bb.t > 0"), "bb.t is read before anything writes it"),
+                                       (*at(text, "bb.v)"), "bb.v is a vector, not a number")]
