@@ -230,10 +230,8 @@ class Compiler(LeafCompiler, EntryCompiler):
     def _hooked(self, node: ast.TreeNode, behaviour) -> nodes.Hooked:
         """``behaviour`` under its pre-conditions and post-actions (see :mod:`skilldsl.nodes.hooks`)."""
         pre = {h.kind: self.value(h.condition) for h in node.hooks if h.condition is not None}
-        post = {h.kind: [(o.name, self.value(o.value)) for o in h.assignments] for h in node.hooks
-                if h.condition is None}
-        post = {kind: [(self.entry_key(name, node.span), value) for name, value in assignments]
-                for kind, assignments in post.items()}
+        post = {h.kind: [(self.entry_key(o.name, o.span), self.value(o.value)) for o in h.assignments]
+                for h in node.hooks if h.condition is None}
         label = "; ".join(hook_label(h, self.shown_arguments()) for h in node.hooks)
         types = self.types_of(key for assignments in post.values() for key, _ in assignments)
         return nodes.Hooked(label, behaviour, pre, post, source=str(node.span) if node.span else None, types=types)
