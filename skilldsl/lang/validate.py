@@ -69,8 +69,6 @@ def validate(task: ast.Task, reporter: Reporter, base_dir: Path | None = None,
 def _entries(task: ast.Task, checker: TypeChecker, reporter: Reporter) -> None:
     """The blackboard block: each entry once, its default of its type and known before the run (it is
     written when the run starts)."""
-    from skilldsl.lang.constants import NotConstant, constant_value  # numpy, for vector constants
-
     seen: dict[str, ast.Param] = {}
     for entry in task.blackboard:
         if entry.name in seen:
@@ -81,6 +79,8 @@ def _entries(task: ast.Task, checker: TypeChecker, reporter: Reporter) -> None:
             continue
         if checker.check(entry.default, entry.type, f"the default of bb.{entry.name}") != entry.type:
             continue
+        from skilldsl.lang.constants import NotConstant, constant_value  # numpy: only for a task with defaults
+
         try:
             constant_value(entry.default, checker.scope.defaults)
         except NotConstant:
