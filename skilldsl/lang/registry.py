@@ -36,8 +36,12 @@ class ConditionSpec:
 
 @dataclass(frozen=True)
 class ActionSpec:
-    """A user action: keyword argument types, the required ones, a behaviour factory, and whether it
-    takes time on the robot (RUNNING over several ticks)."""
+    """A user action: keyword argument types, the required ones, a behaviour factory, whether it takes
+    time on the robot (RUNNING over several ticks), and its ports (name -> type). A call gives each input
+    port an expression, read at run time (``action push(towards = bb.target)``: the factory gets a
+    :class:`skilldsl.nodes.InputPort`, whose ``read(env)`` evaluates it; a parameter's value is known
+    before the run), and connects each output port to an entry of its blackboard (``action detect(found =
+    bb.where)``: the factory gets a :class:`skilldsl.nodes.OutputPort`, whose ``write`` checks the type)."""
 
     name: str
     params: Mapping[str, str] = field(default_factory=dict)
@@ -45,6 +49,8 @@ class ActionSpec:
     factory: Callable | None = field(default=None, compare=False)
     long_running: bool = True
     doc: str = ""
+    outputs: Mapping[str, str] = field(default_factory=dict)
+    inputs: Mapping[str, str] = field(default_factory=dict)
 
 
 #: owner -> name -> spec; the owner is a plugin's name, or None for the program's own names
@@ -85,17 +91,22 @@ def register_condition(name: str, params=(), function: Callable | None = None, d
 
 
 def register_action(name: str, params: Mapping[str, str] | None = None, factory: Callable | None = None,
-                    required=None, long_running: bool = True, doc: str = "", plugin: str | None = None) -> ActionSpec:
+                    required=None, long_running: bool = True, doc: str = "", plugin: str | None = None,
+                    outputs: Mapping[str, str] | None = None, inputs: Mapping[str, str] | None = None) -> ActionSpec:
     """Register action ``name`` with keyword arguments ``params`` (name -> type); all are required unless
     ``required`` lists a subset. Used as ``action name(arg = value)`` in the tree (of the tasks that import
-    ``plugin``, if given)."""
+    ``plugin``, if given). ``inputs`` and ``outputs`` (name -> type) are its input ports (required unless
+    ``required`` leaves them out) and output ports (optional at a call: ``action name(port = bb.entry)``)."""
     _check_name(name)
-    params = dict(params or {})
-    _check_types(params.values(), name)
-    required = frozenset(params if required is None else required)
-    if not required <= set(params):
-        raise ValueError(f"{name}: required arguments {sorted(required - set(params))} are not parameters")
-    spec = ActionSpec(name, params, required, factory, long_running, doc)
+    params, inputs, outputs = dict(params or {}), dict(inputs or {}), dict(outputs or {})
+    _check_types([*params.values(), *inputs.values(), *outputs.values()], name)
+    names = [*params, *inputs, *outputs]
+    if len(set(names)) != len(names):
+        raise ValueError(f"{name}: a name is given twice among parameters, input and output ports")
+    required = frozenset([*params, *inputs] if required is None else required)
+    if not required <= {*params, *inputs}:
+        raise ValueError(f"{name}: required arguments {sorted(required - {*params, *inputs})} are not parameters")
+    spec = ActionSpec(name, params, required, factory, long_running, doc, outputs, inputs)
     _ACTIONS.setdefault(plugin, {})[name] = spec
     return spec
 

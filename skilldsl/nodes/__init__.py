@@ -25,6 +25,7 @@ from skilldsl.nodes.context import (
     constant,
 )
 from skilldsl.nodes.decorators import RobotClockDelay, RobotClockTimeout
+from skilldsl.nodes.entries import BlackboardScope, EntryTypeError, InputPort, OutputPort
 from skilldsl.nodes.hooks import Hooked, TraceStatus
 from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
 from skilldsl.nodes.primitives import (
@@ -45,13 +46,16 @@ __all__ = [
     "COMPARISONS",
     "BlackboardCompare",
     "BlackboardKeyMissing",
+    "BlackboardScope",
     "Condition",
+    "EntryTypeError",
     "Environment",
     "ExpressionCondition",
     "ForceAbove",
     "Gripper",
     "Holding",
     "Hooked",
+    "InputPort",
     "LazyValue",
     "Leaf",
     "Look",
@@ -59,6 +63,7 @@ __all__ = [
     "MarkerVisible",
     "MotionLeaf",
     "MoveHome",
+    "OutputPort",
     "Near",
     "RobotClockDelay",
     "RobotClockTimeout",
