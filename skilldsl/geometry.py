@@ -9,6 +9,7 @@ angle): scipy's per-call overhead (~25 us) made them a third of an episode's run
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -18,6 +19,13 @@ if TYPE_CHECKING:
     from scipy.spatial.transform import Rotation
 
 IDENTITY_QUATERNION = np.array([0.0, 0.0, 0.0, 1.0])
+
+
+def vector_norm(v: np.ndarray) -> float:
+    """Euclidean norm of one 1-D float array: what ``np.linalg.norm(v)`` computes (the square root of
+    ``v.dot(v)``, to the last bit) without its argument handling, which the control loop paid ~25,000 times an
+    episode."""
+    return math.sqrt(v.dot(v))
 
 
 def normalize_quaternions(q: np.ndarray) -> np.ndarray:
@@ -97,7 +105,7 @@ def rotation_vector(q: np.ndarray) -> np.ndarray:
     q = np.asarray(q, dtype=float)
     if q[3] < 0:
         q = -q
-    norm = np.linalg.norm(q[:3])
+    norm = vector_norm(q[:3])
     if norm < 1e-12:
         return 2.0 * q[:3]
     return 2.0 * np.arctan2(norm, q[3]) * q[:3] / norm
@@ -113,7 +121,7 @@ def slerp_rotation(q0: np.ndarray, rotation: np.ndarray, fraction: float) -> np.
     """``q0`` turned by ``fraction`` of ``rotation`` (a rotation vector in ``q0``'s frame): :func:`slerp` with
     the relative rotation of the pair computed once (a path interpolates many times between two samples)."""
     vector = rotation * fraction
-    angle = np.linalg.norm(vector)
+    angle = vector_norm(vector)
     step = np.array([0.0, 0.0, 0.0, 1.0]) if angle < 1e-12 else np.append(
         vector / angle * np.sin(angle / 2.0), np.cos(angle / 2.0))
     return quaternion_multiply(q0, step)
@@ -142,7 +150,7 @@ class Pose:
     def __post_init__(self) -> None:
         position = np.asarray(self.position, dtype=float).reshape(3)
         quaternion = np.asarray(self.quaternion, dtype=float).reshape(4)
-        norm = np.linalg.norm(quaternion)
+        norm = vector_norm(quaternion)
         if not np.isfinite(norm) or norm < 1e-9:
             raise ValueError("Pose quaternion must be a finite, non-zero 4-vector (x, y, z, w)")
         object.__setattr__(self, "position", position)
@@ -206,7 +214,7 @@ class Pose:
     def distance_to(self, other: Pose) -> tuple[float, float]:
         """(position distance [m], geodesic angle [deg]) to ``other``."""
         return (
-            float(np.linalg.norm(self.position - other.position)),
+            vector_norm(self.position - other.position),
             float(angle_between_deg(self.quaternion, other.quaternion)),
         )
 

@@ -13,6 +13,7 @@ from skilldsl.geometry import (
     quaternion_rotate,
     rotation_vector,
     slerp,
+    vector_norm,
 )
 
 RNG = np.random.default_rng(0)
@@ -117,3 +118,11 @@ def test_angle_between_is_the_relative_rotation_magnitude_and_exact_for_tiny_ang
     assert angle_between_deg(np.array([0.0, 0.0, 0.0, 1.0]), tiny) == pytest.approx(np.degrees(1e-9), rel=1e-6)
     q = random_quaternions(1)[0]
     assert angle_between_deg(q, -q) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_vector_norm_is_numpys_norm_to_the_last_bit():
+    for size in (3, 4, 6):
+        for scale in (1e-9, 1e-3, 1.0, 1e3):
+            vectors = RNG.standard_normal((500, size)) * scale
+            assert [vector_norm(v) for v in vectors] == [float(np.linalg.norm(v)) for v in vectors]
+    assert vector_norm(np.zeros(3)) == 0.0

@@ -77,8 +77,11 @@ class Arm:
         n = self._dof
         q = np.array([s[0] for s in states[:n]])
         qd = np.array([s[1] for s in states[:n]])
-        grip = float(np.mean([s[0] for s in states[n:]]))
-        return q, qd, grip
+        return q, qd, _mean_position(states[n:])
+
+    def gripper_position(self) -> float:
+        """The mean gripper joint value alone (what the control tick reads every 20 ms)."""
+        return _mean_position(p.getJointStates(self.body, self.joints.gripper, physicsClientId=self.client))
 
     def flange_pose(self) -> Pose:
         state = p.getLinkState(self.body, self.joints.flange_link, computeForwardKinematics=True,
@@ -153,3 +156,9 @@ class Arm:
         """World-frame centres of mass [m] (N, 3) of ``links``."""
         states = p.getLinkStates(self.body, links, computeForwardKinematics=True, physicsClientId=self.client)
         return np.array([s[0] for s in states])
+
+
+def _mean_position(states) -> float:
+    """Mean joint position of PyBullet joint states: ``np.mean``'s sum and division (the same float) without
+    its per-call overhead."""
+    return float(np.add.reduce([s[0] for s in states])) / len(states)

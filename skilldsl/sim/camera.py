@@ -188,11 +188,16 @@ class WristCamera:
                            intrinsics=self.intrinsics, camera_pose=camera_pose, time=time)
 
     def _add_noise(self, rgb: np.ndarray, depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # in place on the fresh noise arrays: the same float32 / float64 arithmetic without five temporaries
         if self.rgb_noise_std > 0:
-            noisy = rgb + self.rgb_noise_std * self._rng.standard_normal(rgb.shape, dtype=np.float32)
-            rgb = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
+            noisy = self._rng.standard_normal(rgb.shape, dtype=np.float32)
+            noisy *= self.rgb_noise_std
+            noisy += rgb
+            rgb = np.clip(np.rint(noisy, out=noisy), 0, 255, out=noisy).astype(np.uint8)
         if self.depth_noise_std_m > 0:
-            depth = depth + self.depth_noise_std_m * self._rng.standard_normal(depth.shape)
+            noise = self._rng.standard_normal(depth.shape)
+            noise *= self.depth_noise_std_m
+            depth = np.add(depth, noise, out=noise)
         return rgb, depth
 
 

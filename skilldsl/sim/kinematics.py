@@ -18,7 +18,8 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, quaternion_rotate, rotation_vector
+from skilldsl.geometry import (Pose, quaternion_conjugate, quaternion_multiply, quaternion_rotate, rotation_vector,
+                               vector_norm)
 from skilldsl.sim.description import RobotDescription, load_robot
 from skilldsl.sim.world import quiet_stderr
 
@@ -166,7 +167,7 @@ class ArmKinematics:
         damping = _POLISH_DAMPING     # of the 6 x 6 task-space system J J^T, whatever the arm's joints
         for iteration in range(self.refinements + 1):
             error = self._pose_error(q, position, quaternion)
-            pos_err, ang_err = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
+            pos_err, ang_err = vector_norm(error[:3]), vector_norm(error[3:])
             if (pos_err < self.tol_m and ang_err < self.tol_rad) or iteration == self.refinements:
                 break
             jac = self.jacobian(q)
@@ -192,7 +193,7 @@ class ArmKinematics:
     def error(self, q: np.ndarray, target: Pose) -> tuple[float, float]:
         """(position [m], angle [rad]) between FK(``q``) and ``target``."""
         error = self._pose_error(q, target.position, target.quaternion)
-        return float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
+        return vector_norm(error[:3]), vector_norm(error[3:])
 
     def close(self) -> None:
         if self.client >= 0:

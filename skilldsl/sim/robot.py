@@ -340,7 +340,7 @@ class PyBulletRobot(Robot):
 
     # -- control tick -----------------------------------------------------------------------------------------
     def _control_tick(self) -> None:
-        _, _, grip = self.arm.joint_state()
+        grip = self.arm.gripper_position()
         gap = self.description.gripper_gap
         grip_speed = abs(gap(grip) - gap(self._grip_previous)) / self.control_period
         self._grip_previous = grip

@@ -135,6 +135,18 @@ def test_noise_is_deterministic_per_seed(empty_world):
     assert not np.array_equal(a[0].depth, c[0].depth)
 
 
+def test_noise_is_gaussian_noise_of_the_seed_added_to_the_clean_image(empty_world):
+    pose = Pose([0.0, 0.0, 1.0], DOWN.as_quat())
+    cam = WristCamera(empty_world, 32, 24, rgb_noise_std=5.0, depth_noise_std_m=0.001, seed=5)
+    clean = WristCamera(empty_world, 32, 24).render(pose)
+    frame = cam.render(pose)
+    rng = np.random.default_rng(5)
+    rgb = np.clip(np.rint(clean.rgb + 5.0 * rng.standard_normal(clean.rgb.shape, dtype=np.float32)), 0, 255)
+    depth = clean.depth + 0.001 * rng.standard_normal(clean.depth.shape)
+    np.testing.assert_array_equal(frame.rgb, rgb.astype(np.uint8))
+    np.testing.assert_array_equal(frame.depth, np.clip(depth, cam.near, cam.far))
+
+
 def test_a_burst_of_frames_is_the_same_as_successive_captures(empty_world):
     tcp = Pose([0.0, 0.0, 1.0], DOWN.as_quat())
     burst = WristCamera(empty_world, 32, 24, rgb_noise_std=5.0, depth_noise_std_m=0.001, seed=11)

@@ -99,3 +99,15 @@ def test_particles_stay_in_a_slowly_carried_cup_and_pour_out_when_tilted():
         assert scoring.lifted_between_fingers(robot, "cup")
     finally:
         robot.close()
+
+
+def test_the_gripper_reading_is_the_mean_of_its_joints(empty_robot):
+    import pybullet as p
+
+    arm = empty_robot.arm
+    empty_robot.set_gripper(0.4)
+    for _ in range(12):
+        empty_robot.advance(0.02)
+        angles = [s[0] for s in p.getJointStates(arm.body, arm.joints.gripper, physicsClientId=arm.client)]
+        assert len(set(angles)) > 1                       # the joints differ (independent motors)
+        assert arm.gripper_position() == float(np.mean(angles)) == arm.joint_state()[2]
