@@ -36,6 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_physics_floor import ROOT, PhysicsLog, compiled_with_models, created_bodies, pour_episode, world_state  # noqa: E402
 
 from skilldsl.scenes.shapes import BoxShape  # noqa: E402
+from skilldsl.sim.objects import ParticleSpec  # noqa: E402
 
 #: arm links that never come near the particles (base to link6; the flange and gripper links can)
 ARM_LINKS_AWAY_FROM_PARTICLES = range(-1, 7)
@@ -205,7 +206,9 @@ SETTINGS = {
     "solver residual 1e-4": engine_parameters(solverResidualThreshold=1e-4),
     "no cone friction": engine_parameters(enableConeFriction=0),
     "overlapping pairs unsorted": engine_parameters(deterministicOverlappingPairs=0),
-    "particles without CCD": particle_dynamics(ccdSweptSphereRadius=0.0),
+    # the shipped particles have no CCD (a swept-sphere radius without a motion threshold, as before, does nothing)
+    "particles with CCD": particle_dynamics(ccdSweptSphereRadius=0.8 * ParticleSpec().radius,
+                                            ccdMotionThreshold=ParticleSpec().radius),
     "particles and cup sleep": after_scene(sleeping),
     "particles ignore arm links 0-6": after_scene(filter_arm_particles),
     "particles ignore the whole arm": after_scene(filter_arm_particles_all),
@@ -216,8 +219,7 @@ SETTINGS = {
     "no particles": fewer_particles(0),
     "arm without collision shapes (bound)": arm_flags(pybullet.URDF_IGNORE_COLLISION_SHAPES),
     "50 Hz, same targets": time_step(0.02, 2),
-    "7 iterations, particles without CCD, sleeping": combined(
-        engine_parameters(numSolverIterations=7), particle_dynamics(ccdSweptSphereRadius=0.0), after_scene(sleeping)),
+    "7 iterations, sleeping": combined(engine_parameters(numSolverIterations=7), after_scene(sleeping)),
 }
 
 

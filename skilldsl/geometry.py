@@ -122,8 +122,8 @@ def slerp_rotation(q0: np.ndarray, rotation: np.ndarray, fraction: float) -> np.
     the relative rotation of the pair computed once (a path interpolates many times between two samples)."""
     vector = rotation * fraction
     angle = vector_norm(vector)
-    step = np.array([0.0, 0.0, 0.0, 1.0]) if angle < 1e-12 else np.append(
-        vector / angle * np.sin(angle / 2.0), np.cos(angle / 2.0))
+    step = np.array([0.0, 0.0, 0.0, 1.0]) if angle < 1e-12 else np.array(
+        [*(vector / angle * np.sin(angle / 2.0)).tolist(), np.cos(angle / 2.0)])
     return quaternion_multiply(q0, step)
 
 
@@ -134,10 +134,23 @@ def angle_between_deg(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
     arccos of the dot product loses half the digits there).
     """
     q1, q2 = np.asarray(q1, dtype=float), np.asarray(q2, dtype=float)
+    if q1.ndim == 1 and q2.ndim == 1:
+        return _angle_between_pair_deg(q1, q2)
     q1 = q1 / np.linalg.norm(q1, axis=-1, keepdims=True)
     q2 = q2 / np.linalg.norm(q2, axis=-1, keepdims=True)
     relative = quaternion_multiply(quaternion_conjugate(q1), q2)
     return np.degrees(2.0 * np.arctan2(np.linalg.norm(relative[..., :3], axis=-1), np.abs(relative[..., 3])))
+
+
+def _angle_between_pair_deg(q1: np.ndarray, q2: np.ndarray) -> np.float64:
+    """:func:`angle_between_deg` of one pair (the control loop's tracking check, every 20 ms), with the same
+    reductions (``add.reduce`` of the squares, as ``np.linalg.norm`` along an axis does) without the
+    broadcasting machinery."""
+    q1 = q1 / math.sqrt(np.add.reduce(q1 * q1))
+    q2 = q2 / math.sqrt(np.add.reduce(q2 * q2))
+    relative = quaternion_multiply(quaternion_conjugate(q1), q2)
+    vector = relative[:3]
+    return np.degrees(2.0 * np.arctan2(math.sqrt(np.add.reduce(vector * vector)), abs(relative[3])))
 
 
 @dataclass(frozen=True)
@@ -151,7 +164,7 @@ class Pose:
         position = np.asarray(self.position, dtype=float).reshape(3)
         quaternion = np.asarray(self.quaternion, dtype=float).reshape(4)
         norm = vector_norm(quaternion)
-        if not np.isfinite(norm) or norm < 1e-9:
+        if not math.isfinite(norm) or norm < 1e-9:
             raise ValueError("Pose quaternion must be a finite, non-zero 4-vector (x, y, z, w)")
         object.__setattr__(self, "position", position)
         object.__setattr__(self, "quaternion", quaternion / norm)

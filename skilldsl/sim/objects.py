@@ -148,9 +148,13 @@ def fill_particles(world: World, container: SimObject, count: int, spec: Particl
     bodies = p.createMultiBody(spec.mass, sphere, visual, batchPositions=positions, useMaximalCoordinates=True,
                                physicsClientId=world.client)
     bodies = list(bodies) if isinstance(bodies, list | tuple) else [bodies]
+    # No continuous collision detection: Bullet sweeps a body only when it moves more than its
+    # ccdMotionThreshold in a step, which was never set, so the swept-sphere radius once given here did nothing
+    # (episodes are bit-identical without it). Switching CCD on would change the pours; the table is thick
+    # enough without it (sim.world).
     for body in bodies:
         p.changeDynamics(body, -1, lateralFriction=spec.friction, rollingFriction=0.0002,
-                         ccdSweptSphereRadius=0.8 * spec.radius, physicsClientId=world.client)
+                         physicsClientId=world.client)
     return bodies
 
 
