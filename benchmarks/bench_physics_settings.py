@@ -2,7 +2,7 @@
 
 One POUR_DRINK episode (a study scenario) runs once with every world-changing PyBullet call logged
 (:class:`bench_physics_floor.PhysicsLog`). The log is then replayed alone (:func:`bench_physics_floor.replay`)
-as recorded and with one setting changed (solver iterations, solver settings, particle CCD, sleeping, fewer
+as recorded and with one setting changed (solver iterations, solver settings, sleeping, fewer
 particles, collision filters, the arm's collision shapes, the time step), in one process, the settings
 interleaved within each repeat. The arm follows the same joint targets in every replay; only the physics
 under it differs, so a replay's outcome is not the episode's (the real episode reacts to what it sees): this
@@ -36,7 +36,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_physics_floor import ROOT, PhysicsLog, compiled_with_models, created_bodies, pour_episode, world_state  # noqa: E402
 
 from skilldsl.scenes.shapes import BoxShape  # noqa: E402
-from skilldsl.sim.objects import ParticleSpec  # noqa: E402
 
 #: arm links that never come near the particles (base to link6; the flange and gripper links can)
 ARM_LINKS_AWAY_FROM_PARTICLES = range(-1, 7)
@@ -206,9 +205,7 @@ SETTINGS = {
     "solver residual 1e-4": engine_parameters(solverResidualThreshold=1e-4),
     "no cone friction": engine_parameters(enableConeFriction=0),
     "overlapping pairs unsorted": engine_parameters(deterministicOverlappingPairs=0),
-    # the shipped particles have no CCD (a swept-sphere radius without a motion threshold, as before, does nothing)
-    "particles with CCD": particle_dynamics(ccdSweptSphereRadius=0.8 * ParticleSpec().radius,
-                                            ccdMotionThreshold=ParticleSpec().radius),
+    # (no CCD setting: the particles' swept-sphere radius never switched CCD on and is gone, see sim.objects)
     "particles and cup sleep": after_scene(sleeping),
     "particles ignore arm links 0-6": after_scene(filter_arm_particles),
     "particles ignore the whole arm": after_scene(filter_arm_particles_all),

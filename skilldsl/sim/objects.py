@@ -149,9 +149,9 @@ def fill_particles(world: World, container: SimObject, count: int, spec: Particl
                                physicsClientId=world.client)
     bodies = list(bodies) if isinstance(bodies, list | tuple) else [bodies]
     # No continuous collision detection: Bullet sweeps a body only when it moves more than its
-    # ccdMotionThreshold in a step, which was never set, so the swept-sphere radius once given here did nothing
-    # (episodes are bit-identical without it). Switching CCD on would change the pours; the table is thick
-    # enough without it (sim.world).
+    # ccdMotionThreshold in a step, and PyBullet's changeDynamics cannot set that threshold (it stays 0, off),
+    # so the swept-sphere radius once given here did nothing: episodes are bit-identical without it. The
+    # table is thick enough without CCD (sim.world).
     for body in bodies:
         p.changeDynamics(body, -1, lateralFriction=spec.friction, rollingFriction=0.0002,
                          physicsClientId=world.client)
