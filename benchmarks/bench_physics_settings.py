@@ -66,15 +66,6 @@ def engine_parameters(**settings):
     return edit
 
 
-def particle_dynamics(**settings):
-    """Add ``settings`` to every particle's changeDynamics call."""
-    def edit(calls):
-        particles = set(particle_ids(calls))
-        return [(n, a, {**k, **settings} if n == "changeDynamics" and a[0] in particles else k, r)
-                for n, a, k, r in calls]
-    return edit
-
-
 def after_scene(extra):
     """Insert the calls ``extra(calls)`` just before the first physics step (the scene is built by then)."""
     def edit(calls):
