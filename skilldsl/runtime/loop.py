@@ -169,7 +169,8 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     period = 1.0 / tick_hz
     py_trees.blackboard.Blackboard.storage.clear()
     py_trees.blackboard.Blackboard.activity_stream = None
-    py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
+    if trace is not None:   # the stream exists for the trace's blackboard events: without a trace, no one reads it
+        py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
     started_wall = wall.perf_counter()
     with TraceSink(trace) as sink:
         recorder = _Recorder(tree.root, context, sink, listener)

@@ -160,6 +160,16 @@ def test_trace_records_status_changes_blackboard_writes_and_a_summary(tmp_path):
     assert times == sorted(times) and times[-1] == pytest.approx(0.1)
 
 
+def test_without_a_trace_the_blackboard_keeps_no_activity_log():
+    tree = ast.Sequence((ast.SetBlackboard("count", num(3)), ast.Wait(num(0.1))), name="main")
+    compiled = compile_tree(tree)
+    streams = []
+    result = run(compiled.tree, compiled.context(KinematicRobot()),
+                 monitor=lambda t: streams.append(py_trees.blackboard.Blackboard.activity_stream))
+    assert result.status == "SUCCESS" and streams and set(streams) == {None}
+    assert py_trees.blackboard.Blackboard.storage["/count"] == 3
+
+
 def test_interrupt_halts_the_tree_and_reraises(tmp_path):
     robot = KinematicRobot({"start": {"position": [0.6, 0.3, 0.2], "rpy_deg": [180, 0, 0]}})
 
