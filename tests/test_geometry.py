@@ -126,3 +126,12 @@ def test_vector_norm_is_numpys_norm_to_the_last_bit():
             vectors = RNG.standard_normal((500, size)) * scale
             assert [vector_norm(v) for v in vectors] == [float(np.linalg.norm(v)) for v in vectors]
     assert vector_norm(np.zeros(3)) == 0.0
+
+
+def test_the_angle_of_one_pair_is_the_batch_angle_to_the_last_bit():
+    first = random_quaternions(300) * RNG.uniform(0.5, 2.0, (300, 1))      # not normalised
+    second = Rotation.random(300, random_state=4).as_quat()
+    near = first / np.linalg.norm(first, axis=1, keepdims=True) + RNG.standard_normal((300, 4)) * 1e-8
+    for a, b in ((first, second), (first, near)):
+        batch = angle_between_deg(a, b)
+        assert [float(angle_between_deg(x, y)) for x, y in zip(a, b, strict=True)] == batch.tolist()
