@@ -109,6 +109,24 @@ def filter_arm_static(calls):
             for other in fixed + particle_ids(calls) for link in ARM_LINKS_AWAY_FROM_PARTICLES]
 
 
+#: the xArm6's gripper: its base link (the F/T joint's child) and the knuckles and fingers
+GRIPPER_BASE_LINK, FINGER_LINKS = (7,), range(8, 14)
+
+
+def filter_gripper(links, particles: bool = True, objects: bool = False):
+    """No collision checks between the gripper ``links`` and the particles and/or the movable objects (the cup):
+    bounds on what each part of the gripper costs (the objects' filter changes grasps)."""
+    def extra(calls):
+        arm = next(r for n, a, k, r in calls if n == "loadURDF")
+        client = calls[0][2].get("physicsClientId", 0)
+        movable = [r for n, a, k, r in calls if n == "createMultiBody" and "batchPositions" not in k
+                   and len(a) >= 1 and a[0] > 0.0]
+        others = (particle_ids(calls) if particles else []) + (movable if objects else [])
+        return [("setCollisionFilterPair", (arm, other, link, -1, 0), {"physicsClientId": client}, None)
+                for other in others for link in links]
+    return after_scene(extra)
+
+
 def filter_particle_pairs(calls):
     """No collisions between particles (a bound: what particle-particle contacts cost)."""
     particles = particle_ids(calls)
@@ -201,6 +219,10 @@ SETTINGS = {
     "particles ignore arm links 0-6": after_scene(filter_arm_particles),
     "particles ignore the whole arm": after_scene(filter_arm_particles_all),
     "arm links 0-6 ignore table, box, particles": after_scene(filter_arm_static),
+    "particles ignore the gripper base": filter_gripper(GRIPPER_BASE_LINK),
+    "particles ignore the fingers": filter_gripper(FINGER_LINKS),
+    "the cup ignores the gripper base (bound)": filter_gripper(GRIPPER_BASE_LINK, particles=False, objects=True),
+    "the cup ignores the fingers (bound)": filter_gripper(FINGER_LINKS, particles=False, objects=True),
     "cup floor a box": box_cup_floor,
     "particles ignore each other (bound)": after_scene(filter_particle_pairs),
     "12 particles": fewer_particles(12),
