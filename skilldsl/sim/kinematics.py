@@ -18,8 +18,14 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from skilldsl.geometry import (Pose, quaternion_conjugate, quaternion_multiply, quaternion_rotate, rotation_vector,
-                               vector_norm)
+from skilldsl.geometry import (
+    Pose,
+    quaternion_conjugate,
+    quaternion_multiply,
+    quaternion_rotate,
+    rotation_vector,
+    vector_norm,
+)
 from skilldsl.sim.description import RobotDescription, load_robot
 from skilldsl.sim.world import quiet_stderr
 
