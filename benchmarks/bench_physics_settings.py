@@ -2,7 +2,7 @@
 
 One POUR_DRINK episode (a study scenario) runs once with every world-changing PyBullet call logged
 (:class:`bench_physics_floor.PhysicsLog`). The log is then replayed alone (:func:`bench_physics_floor.replay`)
-as recorded and with one setting changed (solver iterations, solver settings, particle CCD, sleeping, fewer
+as recorded and with one setting changed (solver iterations, solver settings, sleeping, fewer
 particles, collision filters, the arm's collision shapes, the time step), in one process, the settings
 interleaved within each repeat. The arm follows the same joint targets in every replay; only the physics
 under it differs, so a replay's outcome is not the episode's (the real episode reacts to what it sees): this
@@ -66,15 +66,6 @@ def engine_parameters(**settings):
     return edit
 
 
-def particle_dynamics(**settings):
-    """Add ``settings`` to every particle's changeDynamics call."""
-    def edit(calls):
-        particles = set(particle_ids(calls))
-        return [(n, a, {**k, **settings} if n == "changeDynamics" and a[0] in particles else k, r)
-                for n, a, k, r in calls]
-    return edit
-
-
 def after_scene(extra):
     """Insert the calls ``extra(calls)`` just before the first physics step (the scene is built by then)."""
     def edit(calls):
@@ -116,6 +107,24 @@ def filter_arm_static(calls):
     fixed = [r for n, a, k, r in calls if n == "createMultiBody" and len(a) >= 2 and a[0] == 0.0 and a[1] >= 0]
     return [("setCollisionFilterPair", (arm, other, link, -1, 0), {"physicsClientId": client}, None)
             for other in fixed + particle_ids(calls) for link in ARM_LINKS_AWAY_FROM_PARTICLES]
+
+
+#: the xArm6's gripper: its base link (the F/T joint's child) and the knuckles and fingers
+GRIPPER_BASE_LINK, FINGER_LINKS = (7,), range(8, 14)
+
+
+def filter_gripper(links, particles: bool = True, objects: bool = False):
+    """No collision checks between the gripper ``links`` and the particles and/or the movable objects (the cup):
+    bounds on what each part of the gripper costs (the objects' filter changes grasps)."""
+    def extra(calls):
+        arm = next(r for n, a, k, r in calls if n == "loadURDF")
+        client = calls[0][2].get("physicsClientId", 0)
+        movable = [r for n, a, k, r in calls if n == "createMultiBody" and "batchPositions" not in k
+                   and len(a) >= 1 and a[0] > 0.0]
+        others = (particle_ids(calls) if particles else []) + (movable if objects else [])
+        return [("setCollisionFilterPair", (arm, other, link, -1, 0), {"physicsClientId": client}, None)
+                for other in others for link in links]
+    return after_scene(extra)
 
 
 def filter_particle_pairs(calls):
@@ -205,19 +214,22 @@ SETTINGS = {
     "solver residual 1e-4": engine_parameters(solverResidualThreshold=1e-4),
     "no cone friction": engine_parameters(enableConeFriction=0),
     "overlapping pairs unsorted": engine_parameters(deterministicOverlappingPairs=0),
-    "particles without CCD": particle_dynamics(ccdSweptSphereRadius=0.0),
+    # (no CCD setting: the particles' swept-sphere radius never switched CCD on and is gone, see sim.objects)
     "particles and cup sleep": after_scene(sleeping),
     "particles ignore arm links 0-6": after_scene(filter_arm_particles),
     "particles ignore the whole arm": after_scene(filter_arm_particles_all),
     "arm links 0-6 ignore table, box, particles": after_scene(filter_arm_static),
+    "particles ignore the gripper base": filter_gripper(GRIPPER_BASE_LINK),
+    "particles ignore the fingers": filter_gripper(FINGER_LINKS),
+    "the cup ignores the gripper base (bound)": filter_gripper(GRIPPER_BASE_LINK, particles=False, objects=True),
+    "the cup ignores the fingers (bound)": filter_gripper(FINGER_LINKS, particles=False, objects=True),
     "cup floor a box": box_cup_floor,
     "particles ignore each other (bound)": after_scene(filter_particle_pairs),
     "12 particles": fewer_particles(12),
     "no particles": fewer_particles(0),
     "arm without collision shapes (bound)": arm_flags(pybullet.URDF_IGNORE_COLLISION_SHAPES),
     "50 Hz, same targets": time_step(0.02, 2),
-    "7 iterations, particles without CCD, sleeping": combined(
-        engine_parameters(numSolverIterations=7), particle_dynamics(ccdSweptSphereRadius=0.0), after_scene(sleeping)),
+    "7 iterations, sleeping": combined(engine_parameters(numSolverIterations=7), after_scene(sleeping)),
 }
 
 
