@@ -95,3 +95,8 @@ def compile_force_success(compiler, node: ast.ForceSuccess):
 @compiles("force_failure")
 def compile_force_failure(compiler, node: ast.ForceFailure):
     return py_trees.decorators.SuccessIsFailure("force_failure", compiler.node(node.child))
+
+
+@compiles("look_from")
+def compile_look_from(compiler, node: ast.LookFrom):
+    return nodes.LookFrom("look_from", compiler.value(node.pose), source=str(node.span) if node.span else None)

@@ -381,6 +381,14 @@ class Look(Leaf):
     markers: tuple[Expr, ...] = ()
 
 
+class LookFrom(Leaf):
+    """Moves the TCP to ``pose`` (a straight line, the gripper as it is), then refreshes perception there:
+    a second observation pose for tags out of view from the first; SUCCESS once there, FAILURE when the
+    motion fails or is refused."""
+
+    pose: Expr | None = None
+
+
 class SetBlackboard(Leaf):
     """Writes the value of ``value`` to blackboard variable ``key``, then each of ``more`` in order (each
     sees the writes before it, as the statements of a BehaviorTree.CPP script); SUCCESS."""

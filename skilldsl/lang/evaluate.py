@@ -5,6 +5,7 @@
 - ``param(name)`` -> value, raising KeyError when ``name`` is not a parameter (then it names a marker);
 - ``marker_pose(name)`` -> :class:`~skilldsl.geometry.Pose`; ``blackboard(name)`` -> value;
 - optional: ``marker_visible(name)``, ``holding()``, ``force()``/``torque()`` (3,) arrays [N, N m],
+  ``particles_in(pose, half_extents)`` (a count), ``tilt(name)`` and ``held_tilt()`` [rad],
   ``tcp_pose()``, ``predicate(name, args)`` for user-registered predicates.
 
 Values: numbers are floats in SI units, vectors (3,) float arrays, poses ``Pose``, markers their names
@@ -138,6 +139,12 @@ def _call(e: ast.Call, env):
         return bool(env.holding())
     if f == "marker_visible" and hasattr(env, "marker_visible"):
         return bool(env.marker_visible(args[0]))
+    if f == "particles_in":
+        return float(env.particles_in(args[0], _arith(args[1], e)))
+    if f == "tilt":
+        return float(env.tilt(args[0]))
+    if f == "held_tilt":
+        return float(env.held_tilt())
     return bool(env.predicate(f, args))
 
 

@@ -88,9 +88,12 @@ FUNCTIONS: dict[str, tuple[Signature, ...]] = {
     "holding": (Signature((), "bool"),),
     "near": (Signature(("pose", "pose", "number", "number"), "bool"),),
     "force_above": (Signature(("number",), "bool"),),
+    "particles_in": (Signature(("pose", "vector"), "number"),),
+    "tilt": (Signature(("marker",), "number"),),
+    "held_tilt": (Signature((), "number"),),
 }
 #: Functions that read the world (they need a robot) rather than computing a value.
-PREDICATES = ("marker_visible", "holding", "near", "force_above")
+PREDICATES = ("marker_visible", "holding", "near", "force_above", "particles_in", "tilt", "held_tilt")
 
 METHODS: dict[tuple[str, str], tuple[Signature, ...]] = {
     ("pose", "offset"): (Signature(("number", "number", "number"), "pose"), Signature(("vector",), "pose")),

@@ -127,6 +127,9 @@ _KINDS: dict[str, NodeKind] = {k.keyword: k for k in (
     _core("home", ast.MoveHome, options=("duration",), long_running=True),
     _core("wait", ast.Wait, long_running=True),
     _core("look", ast.Look),
+    NodeKind("look_from", ast.LookFrom, Argument("pose", what="the observation pose"), children="none", options=(),
+             long_running=True, check=lambda validator, node, checker: checker.check(node.pose, "pose",
+                                                                                     "the pose of look_from")),
     _core("set", ast.SetBlackboard, options=("value",)),
     _core("predict", ast.Predict),
     _core("action", ast.ActionCall, options=("*",)),  # long-running unless registered otherwise

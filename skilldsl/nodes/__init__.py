@@ -26,6 +26,7 @@ from skilldsl.nodes.context import (
 )
 from skilldsl.nodes.decorators import RobotClockDelay, RobotClockTimeout
 from skilldsl.nodes.hooks import Hooked, TraceStatus
+from skilldsl.nodes.observation import LookFrom
 from skilldsl.nodes.parallel import SuccessOnAll, SuccessOnOne, SuccessOnThreshold, ThresholdParallel
 from skilldsl.nodes.primitives import (
     Gripper,
@@ -55,6 +56,7 @@ __all__ = [
     "LazyValue",
     "Leaf",
     "Look",
+    "LookFrom",
     "MarkerNotVisible",
     "MarkerVisible",
     "MotionLeaf",

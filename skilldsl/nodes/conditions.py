@@ -17,7 +17,7 @@ import py_trees
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
-from skilldsl.nodes.context import BlackboardKeyMissing, Constant, Environment, MarkerNotVisible, Value
+from skilldsl.nodes.context import BlackboardKeyMissing, Constant, Environment, MarkerNotVisible, NotInView, Value
 
 Status = py_trees.common.Status
 
@@ -48,7 +48,7 @@ class Condition(Leaf):
         env = self.context.environment()
         try:
             result = self.check(env)
-        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+        except (MarkerNotVisible, BlackboardKeyMissing, NotInView) as missing:
             return self.fail(str(missing))
         except UserError as error:  # a value of the wrong type at run time: the condition fails, located
             return self.fail(located(error, self.source))

@@ -61,6 +61,10 @@ class MarkerNotVisible(LookupError):
         return self.args[0]
 
 
+class NotInView(LookupError):
+    """A condition needs something in the wrist image that is not there (a held container, a camera)."""
+
+
 class BlackboardKeyMissing(LookupError):
     """An expression reads a blackboard variable that nothing has written yet."""
 
@@ -153,6 +157,7 @@ class Environment:
         self.scope = scope or {}
         self.parent = parent
         self._looked: dict[int, MarkerObservation] | None = None
+        self._frame = None
 
     def root(self) -> Environment:
         """The task-level environment (outside every subtree instance)."""
@@ -191,6 +196,42 @@ class Environment:
 
     def holding(self) -> bool:
         return bool(self.context.robot.holding())
+
+    def camera_frame(self):
+        """The wrist image of now: taken once per environment (one node evaluation), like the markers."""
+        root = self.root()
+        if root._frame is None:
+            root._frame = self.context.robot.camera_frame()
+            if root._frame is None:
+                raise NotInView("the robot has no wrist camera")
+        return root._frame
+
+    def particles_in(self, region: Pose, extents) -> float:
+        """The particles the wrist camera sees now inside the box region on ``region`` (floor centre) with
+        ``extents`` (half x, half y, height) in its axes (:mod:`skilldsl.perception.particles`)."""
+        from skilldsl.perception.particles import particles_in_region
+
+        half_x, half_y, height = (float(v) for v in np.asarray(extents, dtype=float).ravel())
+        return particles_in_region(self.camera_frame(), region, half_x, half_y, height)
+
+    def tilt(self, name: str | int) -> float:
+        """The angle [rad] between the z axis of marker ``name`` seen now and the base's z axis."""
+        seen = self._observe()
+        marker_id = self.context.marker_id(name)
+        if marker_id not in seen:
+            raise MarkerNotVisible(str(name))
+        z_axis = seen[marker_id].pose.rotation.apply([0.0, 0.0, 1.0])
+        return float(np.arccos(np.clip(z_axis[2], -1.0, 1.0)))
+
+    def held_tilt(self) -> float:
+        """The tilt [rad] of the container held in the gripper, from the wrist depth image of its walls
+        (:mod:`skilldsl.perception.held_tilt`)."""
+        from skilldsl.perception.held_tilt import NoContainerInView, held_tilt_deg
+
+        try:
+            return float(np.radians(held_tilt_deg(self.camera_frame())))
+        except NoContainerInView as missing:
+            raise NotInView(str(missing)) from None
 
     def force(self) -> np.ndarray:
         """Wrist force [N] (3,)."""

@@ -23,7 +23,7 @@ import py_trees
 
 from skilldsl.errors import UserError
 from skilldsl.nodes.conditions import located
-from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, RunContext, Value
+from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, NotInView, RunContext, Value
 from skilldsl.nodes.primitives import SetBlackboard
 
 Status = py_trees.common.Status
@@ -124,7 +124,7 @@ class Hooked(py_trees.decorators.Decorator):
     def _holds(self, kind: str, condition: Value, env) -> bool | None:
         try:
             result = condition(env)
-        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+        except (MarkerNotVisible, BlackboardKeyMissing, NotInView) as missing:
             self.feedback_message = f"{kind}: {missing}"
             return None
         except UserError as error:

@@ -19,7 +19,7 @@ from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.conditions import located
-from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, Value
+from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, NotInView, Value
 from skilldsl.robot.base import MotionRefused, MotionStatus
 
 Status = py_trees.common.Status
@@ -63,7 +63,7 @@ class MotionLeaf(Leaf):
         except MotionRefused as refused:
             reason = str(refused)
             self._error = reason if reason.startswith("refused") else f"motion refused: {reason}"
-        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+        except (MarkerNotVisible, BlackboardKeyMissing, NotInView) as missing:
             self._error = str(missing)
         except UserError as error:  # bad value at run time: wrong type, unknown per-call parameter
             self._error = error.message
@@ -185,7 +185,7 @@ class SetBlackboard(Leaf):
         for key, value in self.assignments:
             try:
                 result = value(self.context.environment())
-            except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+            except (MarkerNotVisible, BlackboardKeyMissing, NotInView) as missing:
                 return self.fail(str(missing))
             except UserError as error:  # e.g. a division by zero at run time
                 return self.fail(located(error, self.source))
@@ -210,7 +210,7 @@ class UserAction(Leaf):
         try:
             values = {key: value(env) for key, value in self.arguments.items()}
             result = self.function(self.robot, **values)
-        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+        except (MarkerNotVisible, BlackboardKeyMissing, NotInView) as missing:
             return self.fail(str(missing))
         except Exception as error:  # user code: it fails the action, with the reason
             return self.fail(f"raised {type(error).__name__}: {error}")

@@ -10,7 +10,7 @@ import py_trees
 
 from skilldsl.errors import UserError
 from skilldsl.nodes.conditions import located
-from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, RunContext, Value
+from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, NotInView, RunContext, Value
 
 Status = py_trees.common.Status
 
@@ -59,7 +59,7 @@ class Switch(py_trees.composites.Composite):
         try:
             value = self.variable(env)
             index = next((i for i, case in enumerate(self.cases) if _equal(value, case(env))), len(self.cases))
-        except (MarkerNotVisible, BlackboardKeyMissing) as missing:
+        except (MarkerNotVisible, BlackboardKeyMissing, NotInView) as missing:
             self.feedback_message = str(missing)
             return None
         except UserError as error:

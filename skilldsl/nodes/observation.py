@@ -1,0 +1,32 @@
+"""``look_from(pose)``: a second observation pose, for tags out of view from the first.
+
+The TCP moves to ``pose`` along a straight minimum-jerk line with the gripper as it is (a held container
+stays held), then perception runs there: every marker seen is remembered, so that the goals evaluated
+afterwards use them (a tag that PLACE lost from the first pose, at the edge of the table).
+"""
+
+from __future__ import annotations
+
+from skilldsl.geometry import Pose
+from skilldsl.nodes.context import Value
+from skilldsl.nodes.primitives import MotionLeaf, min_jerk_line
+
+
+class LookFrom(MotionLeaf):
+    """Move the TCP to the pose ``pose`` evaluates to, then look; SUCCESS once there (whatever is seen)."""
+
+    def __init__(self, name: str, pose: Value, source: str | None = None):
+        super().__init__(name, source)
+        self.pose = pose
+
+    def start_motion(self, env) -> None:
+        goal = self.pose(env)
+        if not isinstance(goal, Pose):
+            raise TypeError(f"look_from needs a pose, got {type(goal).__name__}")
+        robot = self.robot
+        robot.execute(min_jerk_line(robot.tcp_pose(), goal, None, robot.control_period, robot.gripper_opening()))
+
+    def success_message(self) -> str:
+        seen = self.context.look()
+        names = ", ".join(sorted(self.context.marker_name(m) for m in seen))
+        return f"seen from there: {names}" if names else "no marker seen from there"
