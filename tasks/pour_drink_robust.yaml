@@ -1,4 +1,10 @@
 # pour_drink_robust.yaml: the same task as pour_drink_robust.task, in YAML (written by: skilldsl fmt pour_drink_robust.task --to yaml)
+# POUR_DRINK with behaviour-tree fallbacks and retries:
+#   - look again after a second (then from the home pose, then from two side poses) when a tag is not seen,
+#   - re-grasp, from the home pose and a fresh look, when a grasp missed, the container slipped, or it hangs
+#     tilted in the fingers (put down where it stood first),
+#   - re-align above the drop box before pouring when the TCP is not where PLACE_TO_ALIGN put it,
+#   - and know when it failed: after the pour, look at the box and fail unless the particles are seen in it.
 task: pour_drink_robust
 params:
   container:
@@ -7,6 +13,8 @@ params:
   drop_box:
     type: marker
     default: box
+  # goal frames as in pour_drink.task (see there): grasp offset in the container tag's axes, box centre in
+  # the box tag's axes, TCP above the box centre in the base axes, TCP pointing down, pour tilt about base x
   grasp_offset:
     type: vector
     default: (0, 0.053, -0.0355)
@@ -25,6 +33,36 @@ params:
   attempts:
     type: number
     default: 3
+  # the box's inside in its tag's axes, from the floor centre: half along the tag's x (the box's y), half along
+  # its y (the box's x), and the rim height plus 1 cm
+  box_inside:
+    type: vector
+    default: (8.5 cm, 6.5 cm, 7 cm)
+  # where the camera looks at the box after the pour: the TCP 30 cm above the box floor and 10 cm towards the
+  # robot (base axes), so that the box lies in the half of the image the held container does not cover
+  view_offset:
+    type: vector
+    default: (-0.1, 0, 0.3)
+  # particles seen in the box for a pour that landed: 24 in the cup, at least 80% (20) must land; the camera
+  # sees about 93% of the particles lying in the box (tests/perception/test_pour_perception.py)
+  pour_seen:
+    type: number
+    default: 19
+  # the held container may lean this much in the fingers (the judge's PLACE tolerance)
+  max_tilt:
+    type: number
+    default: 10 deg
+  # the second observation poses, for tags at the table's sides (|y| >= 0.2 m) that the home pose loses:
+  # the home pose's height and orientation, 18 cm to either side
+  look_left:
+    type: vector
+    default: (0.36, 0.18, 0.46)
+  look_right:
+    type: vector
+    default: (0.36, -0.18, 0.46)
+  look_turn:
+    type: vector
+    default: (180 deg, 0 deg, 90 deg)
 markers:
   drink: 1
   box: 2
@@ -40,6 +78,8 @@ skills:
     path: ../skills/pour
     encoder: gmr
 subtrees:
+  # SUCCESS once tag m is seen: it is, or looking again after a second finds it (something was in front of
+  # the camera), or looking from the home pose does, or from one of the side poses.
   see:
     params:
       m:
@@ -63,6 +103,21 @@ subtrees:
         - home: null
         - look:
           - m
+      - sequence: memory
+        name: look from the left
+        children:
+        - look_from: pose(look_left, look_turn)
+        - look:
+          - m
+      - sequence: memory
+        name: look from the right
+        children:
+        - look_from: pose(look_right, look_turn)
+        - look:
+          - m
+  # SUCCESS with the object between the fingers: already held, or (re-)grasped: open the gripper, back to
+  # the home pose (the observation pose PICK was taught from; after a missed grasp the arm is down by the
+  # object), see the object afresh (it may have been moved), pick.
   grasp:
     params:
       obj:
@@ -87,6 +142,7 @@ subtrees:
           - skill: pick
             goal: pose(obj).offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg)
           - condition: holding()
+  # PLACE_TO_ALIGN, skipped when the TCP already is at the aligned pose above the box centre.
   align:
     params:
       target:
@@ -97,22 +153,57 @@ subtrees:
       children:
       - condition: near(tcp(), pose(pose(target).offset(box_centre).offset_world(align_above).position, down), 1.5
           cm, 10 deg)
+      # the box's pose is remembered from the look at the start (it does not move); looking again from
+      # home here would carry the container home and back
       - skill: place
         goal: pose(pose(target).offset(box_centre).offset_world(align_above).position, down)
+  # SUCCESS when the held container stands upright in the fingers (its walls seen by the wrist camera);
+  # otherwise it is put down where it stood (PLACE to the grasp pose 1 cm up, open) and this FAILS, so that
+  # the retry around it grasps it again.
+  upright:
+    params:
+      obj:
+        type: marker
+    tree:
+      fallback: memory
+      name: upright
+      children:
+      - condition: held_tilt() < max_tilt
+      - force_failure:
+          sequence: memory
+          name: put down
+          children:
+          - skill: place
+            goal: pose(obj).offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg).offset_world(0, 0, 0.01)
+          - gripper: open
+          - home: null
 tree:
-  retry: attempts
-  child:
-    sequence: memory
-    name: POUR_DRINK robust
-    children:
-    - subtree: grasp
-      obj: container
-    - subtree: align
-      target: drop_box
-    - condition: holding()
-    - subtree: align
-      target: drop_box
-    - guard: holding()
-      child:
-        skill: pour
-        goal: pose(pose(drop_box).offset(box_centre).offset_world(align_above).position, down).rotate_world(x, pour_angle)
+  sequence: memory
+  name: POUR_DRINK robust
+  children:
+  # the box is seen before anything is held (from a side pose when it stands at the table's edge)
+  - subtree: see
+    m: drop_box
+  - retry: attempts
+    child:
+      sequence: memory
+      name: transfer
+      children:
+      - subtree: grasp
+        obj: container
+      - subtree: align
+        target: drop_box
+      # slipped during the transfer: fail this attempt, the retry re-grasps
+      - condition: holding()
+      - subtree: upright
+        obj: container
+      - subtree: align
+        target: drop_box
+      - guard: holding()
+        child:
+          skill: pour
+          goal: pose(pose(drop_box).offset(box_centre).offset_world(align_above).position, down).rotate_world(x,
+            pour_angle)
+  # the pour's result, seen: a failed pour cannot be retried (the container is empty)
+  - look_from: pose(pose(drop_box).offset(box_centre).offset_world(view_offset).position, down)
+  - condition: particles_in(pose(drop_box).offset(box_centre), box_inside) >= pour_seen

@@ -228,9 +228,12 @@ class Environment:
         (:mod:`skilldsl.perception.held_tilt`)."""
         from skilldsl.perception.held_tilt import NoContainerInView, held_tilt_deg
 
+        robot = self.context.robot
         try:
+            if hasattr(robot, "held_tilt"):  # a robot that knows without a camera (the kinematic dry run)
+                return float(robot.held_tilt())
             return float(np.radians(held_tilt_deg(self.camera_frame())))
-        except NoContainerInView as missing:
+        except (NoContainerInView, LookupError) as missing:
             raise NotInView(str(missing)) from None
 
     def force(self) -> np.ndarray:

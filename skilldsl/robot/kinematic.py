@@ -235,6 +235,14 @@ class KinematicRobot(Robot):
         """Id of the marker being carried, if any (scene introspection for tests and reports)."""
         return None if self._held is None else self._held[0]
 
+    def held_tilt(self) -> float:
+        """The tilt [rad] of the held marker's z axis from the base's z axis: the kinematic answer to the
+        wrist camera's view of a held container (its grasp is rigid, so it hangs as it was grasped)."""
+        if self._held is None:
+            raise LookupError("no container is held")
+        z_axis = self.markers[self._held[0]].pose.rotation.apply([0.0, 0.0, 1.0])
+        return float(np.arccos(np.clip(z_axis[2], -1.0, 1.0)))
+
     def set_marker_visible(self, marker_id: int, visible: bool) -> None:
         self._marker(marker_id).visible = bool(visible)
 

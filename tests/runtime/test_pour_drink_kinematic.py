@@ -21,14 +21,24 @@ pytestmark = pytest.mark.skipif(not all(folder.is_dir() and any(folder.glob("*.c
                                 reason="taught skills (skills/pick, place, pour) not generated yet")
 
 
-@pytest.mark.parametrize("name", ["pour_drink.task", "pour_drink.yaml", "pour_drink_robust.task",
-                                  "pour_drink_robust.yaml"])
+@pytest.mark.parametrize("name", ["pour_drink.task", "pour_drink.yaml"])
 def test_pour_drink_dry_run_succeeds(name):
     robot = KinematicRobot(SCENE)
     result = skilldsl.run_task(ROOT / "tasks" / name, robot=robot, max_time=200)
     assert result.status == "SUCCESS", (result.reason, [(o.node, o.status, o.message) for o in result.outcomes])
     assert [o.node.rsplit("/", 1)[-1] for o in result.skills()][-1] == "pour"
     assert robot.holding()  # POUR_DRINK ends with the container still in the hand
+
+
+@pytest.mark.parametrize("name", ["pour_drink_robust.task", "pour_drink_robust.yaml"])
+def test_the_robust_dry_run_pours_then_cannot_see_the_result(name):
+    """The robust task checks the pour by the particles the wrist camera sees in the box: a robot without a
+    camera runs every skill (the held container's tilt is the kinematic robot's own answer) and fails there."""
+    robot = KinematicRobot(SCENE)
+    result = skilldsl.run_task(ROOT / "tasks" / name, robot=robot, max_time=200)
+    assert [o.node.rsplit("/", 1)[-1] for o in result.skills()] == ["pick", "place", "pour"]  # aligned: no second PLACE
+    assert result.status == "FAILURE" and "particles_in" in result.reason
+    assert result.reason.endswith("the robot has no wrist camera")
 
 
 def test_pour_drink_without_the_drop_box_fails_with_not_visible():
