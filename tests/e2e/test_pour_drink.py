@@ -106,6 +106,24 @@ def test_the_robust_task_looks_again_after_the_camera_was_covered():
     assert not plain["skill_success"].get("pick") and "not visible" in plain["first_failure"]
 
 
+def test_a_pour_beside_the_box_fails_the_robust_task_and_not_the_plain_one():
+    """Aligned 12 cm beside the box (a wrong ``align_above``), the pour misses it: the plain tree (the study's
+    Algorithm 1) reports SUCCESS, a false success; the robust one looks at the box, sees no particles in it
+    and fails."""
+    from skilldsl.api import load_task
+    from skilldsl.evaluation.episode import run_scored
+    from skilldsl.sim.scene import random_scene
+
+    beside = {"align_above": np.array([0.0, 0.17, 0.22])}
+    scene = random_scene(0).to_dict()
+    plain = run_scored(load_task(TASK), scene, 1, params=beside)
+    assert plain["tree_status"] == "SUCCESS" and not plain["skill_success"]["pour"], plain["first_failure"]
+    robust = run_scored(load_task(ROOT / "tasks" / "pour_drink_robust.task"), scene, 1, params=beside)
+    assert [r["kind"] for r in robust["runs"]][-1] == "pour" and not robust["skill_success"]["pour"]
+    assert robust["tree_status"] == "FAILURE", robust["tree_reason"]
+    assert "particles_in" in robust["tree_reason"] and "failed" in robust["tree_reason"]
+
+
 @pytest.mark.parametrize("name", ["pour_drink", "pour_drink_robust"])
 def test_task_and_yaml_are_the_same_task(name):
     from skilldsl.api import load_task
