@@ -1,7 +1,7 @@
 """``look_from(pose)``: a second observation pose, for tags out of view from the first.
 
 The TCP moves to ``pose`` along a straight minimum-jerk line with the gripper as it is (a held container
-stays held), then perception runs there: every marker seen is remembered, so that the goals evaluated
+stays held: the fingers stay commanded closed), then perception runs there: every marker seen is remembered, so that the goals evaluated
 afterwards use them (a tag that PLACE lost from the first pose, at the edge of the table).
 """
 
@@ -24,7 +24,10 @@ class LookFrom(MotionLeaf):
         if not isinstance(goal, Pose):
             raise TypeError(f"look_from needs a pose, got {type(goal).__name__}")
         robot = self.robot
-        robot.execute(min_jerk_line(robot.tcp_pose(), goal, None, robot.control_period, robot.gripper_opening()))
+        # holding: keep the fingers commanded closed, as a skill carrying the object does (the opening measured
+        # now, commanded for the whole motion, lets go when the grip settles a little tighter on the way)
+        gripper = 0.0 if robot.holding() else robot.gripper_opening()
+        robot.execute(min_jerk_line(robot.tcp_pose(), goal, None, robot.control_period, gripper))
 
     def success_message(self) -> str:
         seen = self.context.look()
