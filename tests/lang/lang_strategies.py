@@ -110,15 +110,17 @@ def _tree(children):
 
 
 def _decorators(maybe_child) -> list:
-    """Every decorator-shaped kind of the node-kind table, with its argument (and ``forever`` where it may)."""
+    """Every decorator-shaped kind of the node-kind table (and leaf-shaped: no child), with its argument (and
+    ``forever`` where it may)."""
     out = []
     for kind in node_kinds().values():
         if not kind.generic:
             continue
         argument = kind.argument
-        out.append(st.builds(kind.node, child=maybe_child, **({argument.field: exprs} if argument else {})))
+        child = {"child": maybe_child} if kind.children == "one" else {}  # leaf-shaped: look_from(pose)
+        out.append(st.builds(kind.node, **child, **({argument.field: exprs} if argument else {})))
         if argument is not None and argument.forever:
-            out.append(st.builds(kind.node, child=maybe_child, forever=st.just(True)))
+            out.append(st.builds(kind.node, **child, forever=st.just(True)))
     return out
 
 

@@ -33,7 +33,7 @@ def test_the_grammar_reads_the_core_decorators_of_the_table():
 
 def test_the_long_running_kinds_are_the_robot_time_leaves():
     long = {k for k, kind in kinds.node_kinds().items() if kind.long_running}
-    assert long == {"skill", "gripper", "home", "wait"}
+    assert long == {"skill", "gripper", "home", "wait", "look_from"}
 
 
 @dataclass(frozen=True)
