@@ -74,17 +74,3 @@ def particles_in_region(frame: CameraFrame, region: Pose, half_x: float, half_y:
     inside = inside_region(points, region, half_x, half_y, height)
     return float(areas[inside].sum() / (np.pi * radius**2))
 
-
-def region_in_view(frame: CameraFrame, region: Pose, half_x: float, half_y: float) -> float:
-    """The fraction of the region's floor (a 5 x 5 grid of points) that projects into the image: a count
-    from a camera that does not see the region says nothing."""
-    u, v = np.meshgrid(np.linspace(-half_x, half_x, 5), np.linspace(-half_y, half_y, 5))
-    floor = np.column_stack([u.ravel(), v.ravel(), np.zeros(u.size)])
-    world = region.position + region.rotation.apply(floor)
-    camera = frame.camera_pose
-    local = camera.rotation.inv().apply(world - camera.position)
-    in_front = local[:, 2] > 1e-6
-    pixels = local[in_front, :2] / local[in_front, 2:3] @ frame.intrinsics[:2, :2].T + frame.intrinsics[:2, 2]
-    height, width = frame.depth.shape
-    seen = (pixels[:, 0] >= 0) & (pixels[:, 0] < width) & (pixels[:, 1] >= 0) & (pixels[:, 1] < height)
-    return float(seen.sum()) / len(floor)
