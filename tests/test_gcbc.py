@@ -10,7 +10,8 @@ from analytic_demos import make_demos
 
 from skilldsl.demos import preprocess, to_state
 from skilldsl.encoders import load_encoder, make_encoder
-from skilldsl.encoders.gcbc import GCBC, training_pairs
+from skilldsl.encoders.gcbc import GCBC
+from skilldsl.encoders.gcbc_data import training_pairs
 from skilldsl.errors import UserError
 from skilldsl.evaluation.metrics import hausdorff, rmse_orientation_deg, rmse_position
 from skilldsl.geometry import Pose
@@ -47,9 +48,10 @@ def test_training_pairs_are_state_goal_and_one_step_delta():
 
 
 def test_normalisation_statistics_are_those_of_the_training_data(demos):
-    # without corrective copies the training data are the demonstrated pairs, the state relative to the goal
+    # without corrective copies the training data are the demonstrated pairs along the path (at equal path
+    # steps), the state relative to the goal
     fitted = make_encoder("gcbc", **{**FAST, "epochs": 5, "corrective_copies": 0}).fit(demos)
-    states = [to_state(preprocess(d), fitted.reference_quaternion_) for d in demos]
+    states = fitted._paths([to_state(preprocess(d), fitted.reference_quaternion_) for d in demos])
     inputs, outputs = training_pairs(states)
     np.testing.assert_allclose(fitted.input_mean_, (inputs[:, :6] - inputs[:, 6:]).mean(axis=0))
     np.testing.assert_allclose(fitted.output_mean_, outputs.mean(axis=0))
@@ -105,7 +107,9 @@ def test_rollout_stops_within_tolerance_before_the_horizon(fitted, demos):
 def test_unreachable_tolerance_runs_to_the_horizon_or_is_trimmed_at_the_closest_state(fitted, demos):
     ref = fitted.reference_quaternion_
     start, goal = demos[0].start.as_vector(ref), demos[0].goal.as_vector(ref)
-    plain = GCBC(**{**fitted.get_params(), "position_tolerance": 1e-9, "trim_to_closest": False})
+    # without the attractor (which converges to any tolerance) and the trimming: the network's own rollout
+    plain = GCBC(**{**fitted.get_params(), "position_tolerance": 1e-9, "trim_to_closest": False,
+                    "attractor_radius": 0.0})
     plain._restore_learned_state(fitted._learned_state())
     states, converged = plain.rollout(start, goal)
     assert not converged and len(states) == plain.horizon_steps_ + 1
@@ -193,7 +197,7 @@ def test_training_progress_goes_to_a_terminal_stderr_only_when_verbose(demos, mo
 
 
 def test_corrective_pairs_pull_perturbed_states_back_by_the_gain():
-    from skilldsl.encoders.gcbc import corrective_pairs
+    from skilldsl.encoders.gcbc_data import corrective_pairs
 
     rng = np.random.default_rng(0)
     inputs, outputs = rng.normal(size=(20, 12)), rng.normal(size=(20, 6))

@@ -2,27 +2,33 @@
 
 Section III-C of the comparative study: every preprocessed demonstration gives triplets (s_t, g, a_t) with
 s_t the 6-D state [x, y, z, rx, ry, rz], g the demonstration's final state and a_t = s_t+1 - s_t. Inputs
-(12-D) and outputs (6-D) are z-scored per column (eq. 5; the statistics are stored with the model) and an
-MLP (hidden 128/128/128/64, ReLU, Table I) is trained on the MSE with Adam. Generation rolls the policy out
-from the start with the goal fixed until the state is within tolerance of the goal or a horizon is hit::
+and outputs are z-scored per column (eq. 5; the statistics are stored with the model) and an MLP (hidden
+128/128/128/64, ReLU, Table I) is trained on the MSE with Adam. Generation rolls the policy out from the
+start with the goal fixed until the state is within tolerance of the goal or a horizon is hit::
 
-    enc = make_encoder("gcbc", epochs=600, seed=0).fit(demos)
-
-Two departures from the study make the policy generalise beyond the demonstrated goals (with the study's
-inputs and data it missed a goal moved by 10 cm by up to half a metre: the rollout leaves the few
-demonstrated states and its errors compound):
-
-* ``goal_relative``: the network sees the state relative to the goal, s_t - g (6-D), instead of (s_t, g);
-  a goal moved as a whole is then no extrapolation, only the start's offset is new;
-* corrective noise (as in DART, Laskey et al. 2017): besides the demonstrated triplets, ``corrective_copies``
-  copies of every state perturbed by each scale of ``corrective_noise`` [m] (rotation vectors by
-  ``rotation_noise_per_m`` x that, [rad]), labelled with the demonstrated delta plus a pull
-  ``-corrective_gain`` x the perturbation back towards the demonstrated state. The policy learns a flow
-  that returns to the demonstrated path from wherever the rollout drifted, instead of a path it can only
-  follow exactly.
+    enc = make_encoder("gcbc", epochs=150, seed=0).fit(demos)
     traj = enc.generate(start, goal)
 
-Training uses torch (imported only inside :meth:`GCBC._fit`) and is deterministic for a given ``seed`` on
+With the study's inputs and data the policy missed a goal moved by 10 cm by up to half a metre (the rollout
+leaves the few demonstrated states and its errors compound) and stalled where the demonstrations stand
+still. Departures that make it generalise, each a hyperparameter (the module docstrings of
+:mod:`~skilldsl.encoders.gcbc_data` and :mod:`~skilldsl.encoders.gcbc_timing` say more):
+
+* ``goal_relative``: the network sees the state relative to the goal, e = s_t - g, instead of (s_t, g);
+* ``path_step``: the policy steps along the path, not in time: each demonstration is resampled at equal
+  path lengths (a radian counted as 10 cm), which removes its holds and slow stretches (a state-only policy
+  cannot wait, and learns fixed points there); the rollout's path is then retimed so that its progress at
+  each phase is the demonstrations' mean progress, and the gripper follows the phase;
+* an explicit goal attractor: within ``attractor_radius`` of the goal the network's step is blended into
+  the attractor's, a = w n(e) - (1 - w) ``attractor_rate`` e with w = (|e| / radius)^2, so near the goal the
+  attractor dominates and the rollout converges to the goal by construction;
+* goal relabelling (``hindsight_goals``): later states of a demonstration are goals too;
+* corrective copies (DART): perturbed states whose targets pull back towards the demonstrated state.
+
+``goal_relative: false``, ``path_step: 0``, ``attractor_radius: 0``, ``corrective_copies: 0`` and
+``epochs: 4000`` give the study's GCBC.
+
+Training uses torch (imported only inside :meth:`GCBC._train`) and is deterministic for a given ``seed`` on
 CPU. The rollout is a plain numpy forward pass over the stored weights, so loading and generating need no
 torch and a loaded model gives exactly the same output.
 """
@@ -35,6 +41,8 @@ import numpy as np
 
 from skilldsl.demos import DEFAULT_DT
 from skilldsl.encoders.base import Encoder, Rollout, register_encoder
+from skilldsl.encoders.gcbc_data import arc_length_path, corrective_pairs, hindsight_pairs, training_pairs
+from skilldsl.encoders.gcbc_timing import mean_progress_profile, pose_distance, retime, sample_times
 from skilldsl.errors import UserError
 
 #: floor of the input z-score scale [m or rad]: an input (nearly) constant in the demonstrations, e.g. a goal
@@ -48,30 +56,36 @@ OUTPUT_STD_FLOOR = 1e-12
 class GCBC(Encoder):
     """Goal-conditioned behavioural cloning.
 
-    Hyperparameters (defaults from Table I of the comparative study):
+    Hyperparameters (network and optimiser from Table I of the comparative study):
 
     - ``hidden``: sizes of the hidden layers; ``activation``: ``"relu"`` or ``"tanh"``.
-    - ``learning_rate`` (Adam), ``epochs``, ``batch_size``, ``weight_decay``, ``seed`` (initialisation and
-      shuffling).
+    - ``learning_rate`` (Adam), ``epochs``, ``batch_size``, ``weight_decay``, ``seed`` (initialisation,
+      shuffling and the data augmentations).
     - ``position_tolerance`` [m] and ``orientation_tolerance_deg`` [deg]: the rollout stops when both are met,
       but not before ``min_phase`` of the expected number of steps (so motions whose start is near their goal
       are not cut short); ``horizon_factor``: the rollout never exceeds this many times the longest
-      demonstration's number of steps. With ``trim_to_closest`` a rollout that never meets the tolerance is
-      cut at its sample closest to the goal (in units of the tolerances) instead of wandering on to the
-      horizon; set it to False for the plain rollout of the study.
+      demonstration's number of (moving) steps. With ``trim_to_closest`` a rollout that never meets the
+      tolerance is cut at its sample closest to the goal (in units of the tolerances) instead of wandering on
+      to the horizon; set it to False for the plain rollout of the study.
+    - ``goal_relative``, ``path_step`` [m], ``attractor_rate`` (per step), ``attractor_radius`` [m],
+      ``hindsight_goals`` (relabelled goals per demonstration, drawn from ``hindsight_min_fraction`` of its
+      length on), ``corrective_noise`` [m], ``corrective_copies``, ``corrective_gain``,
+      ``rotation_noise_per_m``: the departures from the study (module docstring).
     - ``verbose``: a tqdm progress bar on stderr during training (shown only when stderr is a terminal).
     """
 
     name = "gcbc"
     _learned = ("input_mean_", "input_std_", "output_mean_", "output_std_", "expected_steps_", "horizon_steps_",
-                "loss_history_")
+                "loss_history_", "progress_profile_")
 
     def __init__(self, hidden=(128, 128, 128, 64), activation: str = "relu", learning_rate: float = 1e-3,
-                 epochs: int = 600, batch_size: int = 128, weight_decay: float = 0.0, seed: int = 0,
+                 epochs: int = 150, batch_size: int = 128, weight_decay: float = 0.0, seed: int = 0,
                  position_tolerance: float = 0.002, orientation_tolerance_deg: float = 1.0,
                  horizon_factor: float = 3.0, min_phase: float = 0.5, trim_to_closest: bool = True,
-                 goal_relative: bool = True, corrective_noise=(0.01, 0.04, 0.1), corrective_copies: int = 2,
-                 corrective_gain: float = 0.06, rotation_noise_per_m: float = 0.5, verbose: bool = True,
+                 goal_relative: bool = True, path_step: float = 0.003, attractor_rate: float = 0.1,
+                 attractor_radius: float = 0.03, hindsight_goals: int = 0, hindsight_min_fraction: float = 0.5,
+                 corrective_noise=(0.01, 0.04, 0.1), corrective_copies: int = 2, corrective_gain: float = 0.06,
+                 rotation_noise_per_m: float = 0.5, verbose: bool = True,
                  dt: float = DEFAULT_DT, smoothing_s: float = 0.0):
         super().__init__(dt=dt, smoothing_s=smoothing_s)
         self.hidden = hidden
@@ -87,6 +101,11 @@ class GCBC(Encoder):
         self.min_phase = min_phase
         self.trim_to_closest = trim_to_closest
         self.goal_relative = goal_relative
+        self.path_step = path_step
+        self.attractor_rate = attractor_rate
+        self.attractor_radius = attractor_radius
+        self.hindsight_goals = hindsight_goals
+        self.hindsight_min_fraction = hindsight_min_fraction
         self.corrective_noise = corrective_noise
         self.corrective_copies = corrective_copies
         self.corrective_gain = corrective_gain
@@ -95,18 +114,34 @@ class GCBC(Encoder):
 
     # --- training -----------------------------------------------------------------------------------------
     def _fit(self, states: list[np.ndarray], demos) -> None:
-        inputs, outputs = corrective_pairs(*training_pairs(states), self.corrective_noise,
-                                           int(self.corrective_copies), float(self.corrective_gain),
-                                           float(self.rotation_noise_per_m), np.random.default_rng([int(self.seed), 7]))
-        inputs = self._features(inputs)
-        self.input_mean_, self.input_std_ = _zscore_stats(inputs, INPUT_STD_FLOOR)
-        self.output_mean_, self.output_std_ = _zscore_stats(outputs, OUTPUT_STD_FLOOR)
-        x = (inputs - self.input_mean_) / self.input_std_
-        y = (outputs - self.output_mean_) / self.output_std_
+        paths = self._paths(states)
+        inputs, deltas = self._training_data(paths)
+        features = self._features(inputs)
+        self.input_mean_, self.input_std_ = _zscore_stats(features, INPUT_STD_FLOOR)
+        self.output_mean_, self.output_std_ = _zscore_stats(deltas, OUTPUT_STD_FLOOR)
+        x = (features - self.input_mean_) / self.input_std_
+        y = (deltas - self.output_mean_) / self.output_std_
         self.weights_, self.biases_, self.loss_history_ = self._train(x, y)
-        lengths = [len(s) - 1 for s in states]
+        lengths = [max(1, len(p) - 1) for p in paths]
         self.expected_steps_ = int(round(np.mean(lengths)))
         self.horizon_steps_ = int(np.ceil(self.horizon_factor * max(lengths)))
+        self.progress_profile_ = mean_progress_profile(states)
+
+    def _paths(self, states: list[np.ndarray]) -> list[np.ndarray]:
+        """What the policy learns to step along: the demonstrations at equal path steps (``path_step`` > 0),
+        else at the training dt (the study's)."""
+        step = float(self.path_step)
+        return [arc_length_path(s, step) for s in states] if step > 0 else states
+
+    def _training_data(self, paths: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """[state, goal] inputs (M, 12) and one-step deltas (M, 6): the demonstrated pairs, the relabelled
+        goals' and the corrective copies of both."""
+        rng = np.random.default_rng([int(self.seed), 7])
+        demonstrated = training_pairs(paths)
+        relabelled = hindsight_pairs(paths, int(self.hindsight_goals), float(self.hindsight_min_fraction), rng)
+        inputs, deltas = np.vstack([demonstrated[0], relabelled[0]]), np.vstack([demonstrated[1], relabelled[1]])
+        return corrective_pairs(inputs, deltas, self.corrective_noise, int(self.corrective_copies),
+                                float(self.corrective_gain), float(self.rotation_noise_per_m), rng)
 
     def _features(self, state_goal: np.ndarray) -> np.ndarray:
         """Network inputs of (..., 12) [state, goal] rows: the state relative to the goal (..., 6) when
@@ -160,8 +195,8 @@ class GCBC(Encoder):
         return torch.nn.Sequential(*layers)
 
     # --- generation ---------------------------------------------------------------------------------------
-    def predict_delta(self, state: np.ndarray, goal: np.ndarray) -> np.ndarray:
-        """The policy's one-step state delta (6,) for a 6-D ``state`` and ``goal`` (training dt per step)."""
+    def network_delta(self, state: np.ndarray, goal: np.ndarray) -> np.ndarray:
+        """The network's one-step delta (6,) for a 6-D ``state`` and ``goal``."""
         self._check_fitted()
         x = (self._features(np.concatenate([state, goal])) - self.input_mean_) / self.input_std_
         for k, (weight, bias) in enumerate(zip(self.weights_, self.biases_, strict=True)):
@@ -169,6 +204,15 @@ class GCBC(Encoder):
             if k < len(self.weights_) - 1:
                 x = np.maximum(x, 0.0) if self.activation == "relu" else np.tanh(x)
         return x * self.output_std_ + self.output_mean_
+
+    def predict_delta(self, state: np.ndarray, goal: np.ndarray) -> np.ndarray:
+        """The policy's one-step state delta (6,): the network's, blended into the attractor's
+        -``attractor_rate`` (state - goal) within ``attractor_radius`` of the goal (module docstring)."""
+        offset = np.asarray(state, dtype=float) - goal
+        radius = float(self.attractor_radius)
+        weight = 1.0 if radius <= 0 else min(1.0, float(pose_distance(offset)) / radius) ** 2
+        learned = self.network_delta(state, goal)
+        return learned if weight >= 1.0 else weight * learned - (1.0 - weight) * float(self.attractor_rate) * offset
 
     def rollout(self, start: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, bool]:
         """States (K, 6) of the policy rolled out from ``start`` at the training dt with ``goal`` fixed, and
@@ -192,17 +236,22 @@ class GCBC(Encoder):
 
     def _generate(self, start: np.ndarray, goal: np.ndarray, duration: float | None, dt: float) -> Rollout:
         states, _ = self.rollout(start, goal)
+        if float(self.path_step) > 0:
+            t = sample_times(self.mean_duration_ if duration is None else duration, dt)
+            return Rollout(t, retime(states, self.progress_profile_, t), t / t[-1])  # gripper by phase
+        return self._uniformly_timed(states, duration, dt)
+
+    def _uniformly_timed(self, states: np.ndarray, duration: float | None, dt: float) -> Rollout:
+        """The rollout's steps spread evenly over ``duration`` (default: its own length at the training dt);
+        the gripper phase is step / expected steps, reaching 1 at the end of a rollout that converged early
+        and held at 1 while a slow rollout keeps going (the study's rollout)."""
         steps = np.arange(len(states), dtype=float)
-        # Phase of the gripper profile: step / expected steps, reaching 1 at the end of a rollout that
-        # converged early and held at 1 while a slow rollout keeps going.
         phase = np.minimum(1.0, steps / max(1.0, min(len(states) - 1, self.expected_steps_)))
         natural = steps * self.dt
         if duration is None:
             duration = float(natural[-1]) if len(states) > 1 else self.dt
         scaled = natural * (duration / natural[-1]) if natural[-1] > 0 else natural
-        t = np.arange(0.0, duration, dt)
-        if t.size == 0 or duration - t[-1] > 1e-9:
-            t = np.append(t, duration)
+        t = sample_times(duration, dt)
         if len(states) == 1:
             return Rollout(t, np.repeat(states, len(t), axis=0), np.ones_like(t))
         state = np.column_stack([np.interp(t, scaled, states[:, k]) for k in range(states.shape[1])])
@@ -225,35 +274,6 @@ class GCBC(Encoder):
         for k, (weight, bias) in enumerate(zip(self.weights_, self.biases_, strict=True)):
             if weight.shape != (widths[k + 1], widths[k]) or bias.shape != (widths[k + 1],):
                 raise ValueError(f"gcbc layer {k} has shape {weight.shape}, expected {(widths[k + 1], widths[k])}")
-
-
-def training_pairs(states: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """Stack (state, goal) inputs (M, 12) and one-step deltas (M, 6) of every demonstration (goal = last state)."""
-    inputs, outputs = [], []
-    for state in states:
-        goal = np.broadcast_to(state[-1], state[:-1].shape)
-        inputs.append(np.hstack([state[:-1], goal]))
-        outputs.append(np.diff(state, axis=0))
-    return np.vstack(inputs), np.vstack(outputs)
-
-
-def corrective_pairs(inputs: np.ndarray, outputs: np.ndarray, scales, copies: int, gain: float,
-                     rotation_per_m: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """The training pairs plus ``copies`` perturbed copies per noise scale (see the module docstring).
-
-    A copy moves the state part of each input (M, 12) by e ~ N(0, scale^2) per position coordinate and
-    N(0, (rotation_per_m scale)^2) per rotation-vector coordinate, and its target is delta - gain e.
-    """
-    all_inputs, all_outputs = [inputs], [outputs]
-    per_column = np.array([1.0, 1.0, 1.0, rotation_per_m, rotation_per_m, rotation_per_m])
-    for scale in scales:
-        for _ in range(copies):
-            noise = rng.normal(0.0, 1.0, (len(inputs), 6)) * (float(scale) * per_column)
-            perturbed = inputs.copy()
-            perturbed[:, :6] += noise
-            all_inputs.append(perturbed)
-            all_outputs.append(outputs - gain * noise)
-    return np.vstack(all_inputs), np.vstack(all_outputs)
 
 
 def _zscore_stats(data: np.ndarray, floor: float) -> tuple[np.ndarray, np.ndarray]:
