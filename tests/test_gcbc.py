@@ -226,12 +226,89 @@ def test_reaches_a_goal_moved_by_ten_centimetres(offset):
 
 
 def test_the_studys_plain_gcbc_misses_a_moved_goal():
-    # the independent expectation behind the departure: without relative inputs and corrective copies the
-    # same training misses the same goal by far more than 5 cm
+    # the independent expectation behind the departures: the study's GCBC (inputs (s_t, g), time steps, no
+    # attractor, no corrective copies) trained alike misses the same goal by far more than 5 cm
     demos = make_demos(5)
     plain = make_encoder("gcbc", epochs=60, hidden=(64, 64, 64, 32), verbose=False, goal_relative=False,
-                         corrective_copies=0).fit(demos[:4])
+                         path_step=0.0, attractor_radius=0.0, corrective_copies=0).fit(demos[:4])
     held_out = demos[4]
     goal = Pose(held_out.position[-1] + np.array([0.0, 0.1, 0.0]), held_out.quaternion[-1])
     trajectory = plain.generate(Pose(held_out.position[0], held_out.quaternion[0]), goal)
     assert np.linalg.norm(trajectory.position[-1] - goal.position) > 0.05
+
+
+def test_the_path_is_resampled_at_equal_steps_without_its_holds():
+    from skilldsl.encoders.gcbc_data import arc_length_path
+
+    # 10 cm along x, a hold of 30 samples, then 5 cm along y and a 0.2 rad turn (counted as 2 cm)
+    along_x = np.column_stack([np.linspace(0, 0.1, 50), np.zeros((50, 5))])
+    hold = np.repeat(along_x[-1:], 30, axis=0)
+    along_y = np.column_stack([np.full(40, 0.1), np.linspace(0, 0.05, 40), np.zeros((40, 3)),
+                               np.linspace(0, 0.2, 40)])
+    path = arc_length_path(np.vstack([along_x, hold, along_y]), 0.003)
+    np.testing.assert_array_equal(path[0], along_x[0])
+    np.testing.assert_allclose(path[-1], along_y[-1])
+    steps = np.hypot(np.linalg.norm(np.diff(path[:, :3], axis=0), axis=1),
+                     0.1 * np.linalg.norm(np.diff(path[:, 3:], axis=0), axis=1))
+    length = 0.1 + np.hypot(0.05, 0.02)
+    assert len(path) - 1 == round(length / 0.003)
+    # equal steps (a corner cuts one chord short), the last one between half and one and a half steps
+    assert np.all(np.abs(steps[:-1] - 0.003) < 1e-3) and np.median(steps[:-1]) == pytest.approx(0.003)
+    assert 0.0015 <= steps[-1] <= 0.0045
+
+
+def test_retiming_the_path_by_the_demonstrated_progress_gives_the_demonstration_back(demos):
+    from skilldsl.encoders.gcbc_data import arc_length_path
+    from skilldsl.encoders.gcbc_timing import mean_progress_profile, retime
+
+    demo = preprocess(demos[0])
+    state = to_state(demo, demo.quaternion[0])
+    profile = mean_progress_profile([state])
+    again = retime(arc_length_path(state, 0.003), profile, demo.t)
+    # the profile is sampled at 101 phases and the path at 3 mm: both cost a little
+    assert np.max(np.linalg.norm(again[:, :3] - state[:, :3], axis=1)) < 3e-3
+
+
+def test_the_attractor_makes_the_goal_attracting_whatever_the_network_says(fitted, demos):
+    # a network that always pushes 1 mm along +x: alone it walks away; blended into the attractor within
+    # 3 cm of the goal, every rollout from 2 cm away converges (a contraction near the goal)
+    pushing = GCBC(**{**fitted.get_params(), "min_phase": 0.0})
+    pushing._restore_learned_state(fitted._learned_state())
+    pushing.weights_[-1] = np.zeros_like(pushing.weights_[-1])
+    pushing.biases_[-1] = np.zeros_like(pushing.biases_[-1])
+    pushing.output_mean_ = np.array([1e-3, 0, 0, 0, 0, 0])
+    goal = demos[0].goal.as_vector(fitted.reference_quaternion_)
+    for direction in np.vstack([np.eye(6)[:3], -np.eye(6)[:3]]):
+        states, converged = pushing.rollout(goal + 0.02 * direction, goal)
+        assert converged and np.linalg.norm(states[-1, :3] - goal[:3]) <= pushing.position_tolerance
+    without = GCBC(**{**pushing.get_params(), "attractor_radius": 0.0})
+    without._restore_learned_state(pushing._learned_state())
+    without.weights_, without.biases_ = pushing.weights_, pushing.biases_
+    states, converged = without.rollout(goal + [0.02, 0, 0, 0, 0, 0], goal)
+    assert not converged
+
+
+def test_hindsight_pairs_take_later_states_as_goals():
+    from skilldsl.encoders.gcbc_data import hindsight_pairs
+
+    state = np.column_stack([np.arange(10.0), np.zeros((10, 5))])
+    inputs, outputs = hindsight_pairs([state], 3, 0.5, np.random.default_rng(0))
+    goals = inputs[:, 6]
+    assert len(inputs) == len(outputs) > 0 and np.all(goals >= 5) and np.all(inputs[:, 0] < goals)
+    np.testing.assert_array_equal(outputs[:, 0], np.ones(len(outputs)))
+    empty = hindsight_pairs([state], 0, 0.5, np.random.default_rng(0))
+    assert empty[0].shape == (0, 12) and empty[1].shape == (0, 6)
+
+
+def test_a_model_without_the_time_law_is_refused(fitted, tmp_path):
+    # gcbc models written before the path steps and the time law lack progress_profile_: retrain them
+    from skilldsl.encoders.base import FORMAT, FORMAT_VERSION
+    from skilldsl.errors import ModelError
+    from skilldsl.files.archive import read_archive, write_archive
+
+    fitted.save(tmp_path / "new.npz")
+    meta, arrays = read_archive(tmp_path / "new.npz", FORMAT, FORMAT_VERSION)
+    del arrays["progress_profile_"]
+    write_archive(tmp_path / "old.npz", meta, arrays)
+    with pytest.raises(ModelError, match="progress_profile_"):
+        load_encoder(tmp_path / "old.npz")
