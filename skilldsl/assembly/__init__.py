@@ -7,7 +7,8 @@
 - :mod:`skilldsl.assembly.experiment`: many trials with one BLS learning across them, and the blind baseline;
 - :mod:`skilldsl.assembly.trial`: one run of the tree in a fresh cell (``skilldsl run tasks/peg_ring.task``);
 - :mod:`skilldsl.assembly.report`: :func:`evaluate_peg_ring`, the report and plots;
-- :mod:`skilldsl.assembly.campaign`: the ``peg_ring`` campaign (``skilldsl eval tasks/peg_ring.task``).
+- :mod:`skilldsl.assembly.campaign`: the ``peg_ring`` campaign (``skilldsl eval tasks/peg_ring.task``) and
+  ``peg_ring_wrench_only`` (``--campaign peg_ring_wrench_only``: the BLS with the paper's input, the wrench alone).
 
 The tree itself is ``tasks/peg_ring.task``; its BLS nodes are :mod:`skilldsl.nodes.bls`. This package is a plugin
 (:mod:`skilldsl.plugins`): a task that imports it runs in the peg-in-ring cell; PyBullet is loaded only then.
@@ -24,6 +25,7 @@ def register(registry) -> None:
     """The peg-in-ring plugin: its cell (for the tasks that import it) and its campaign."""
     registry.cell("skilldsl.assembly.trial:run_in_peg_ring_cell")
     registry.campaign("skilldsl.assembly.campaign:CAMPAIGN")
+    registry.campaign("skilldsl.assembly.campaign:WRENCH_ONLY_CAMPAIGN")
 
 
 def __getattr__(name: str):

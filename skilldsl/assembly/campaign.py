@@ -6,6 +6,10 @@ Fits a task named ``peg_ring...`` (tasks/peg_ring.task, .yaml). ``--trials N`` i
 each trial of the tree. A learning run is one
 episode (the BLS learns across its trials): ``bls`` (the paper's experiment), ``bls_frozen`` (the same BLS,
 never updated) and ``spiral`` (the blind baseline). Everything else is :mod:`skilldsl.assembly.report`.
+
+The ``peg_ring_wrench_only`` campaign runs only when named (``--campaign peg_ring_wrench_only``): the learning
+run with the paper's own BLS input, the wrench alone, instead of the task's wrench and contact height; its
+initial data set is collected for that input first (12 calibration insertions, as for the task's own).
 """
 
 from __future__ import annotations
@@ -17,11 +21,19 @@ from skilldsl.assembly.experiment import trial_folder
 from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, learning_run, markdown_table, plot_attempts, plot_points
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
 
+#: the variant of :func:`~skilldsl.assembly.report.learning_run` with the paper's BLS input
+WRENCH_ONLY = "bls_wrench_only"
 
-def build(target: Target, settings: Settings) -> list[dict]:
+
+def build(target: Target, settings: Settings, variants=CAMPAIGNS) -> list[dict]:
     """One learning run per variant, all on the same start offsets."""
     return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": settings.seed,
-             "max_time": settings.max_time} for name in CAMPAIGNS]
+             "max_time": settings.max_time} for name in variants]
+
+
+def build_wrench_only(target: Target, settings: Settings) -> list[dict]:
+    """The learning run with the paper's BLS input (the wrench alone), on the same start offsets."""
+    return build(target, settings, variants=(WRENCH_ONLY,))
 
 
 def episode(spec: dict) -> dict:
@@ -81,3 +93,8 @@ CAMPAIGN = Campaign(
     "peg_ring", "peg-in-ring assembly (skill-transfer paper, experiment B): attempts per trial with a BLS "
     "learning online, the same BLS frozen, and a blind spiral search", build, episode, summarise, render, plot,
     task_named("peg_ring"), exclusive=True)
+
+WRENCH_ONLY_CAMPAIGN = Campaign(
+    "peg_ring_wrench_only", "peg-in-ring with the paper's BLS input, the wrench alone (the task's BLS also sees "
+    "the contact height): attempts per trial while it learns", build_wrench_only, episode, summarise, render, plot,
+    task_named("peg_ring"), exclusive=True, in_all=False, scenes=False)

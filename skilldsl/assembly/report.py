@@ -5,7 +5,8 @@
 - ``bls``: the task's tree with one BLS learning across all trials (the paper's experiment);
 - ``bls_frozen``: the same tree and initial BLS, never updated (what learning adds);
 - ``spiral``: the blind baseline, no BLS, a spiral search around the estimate;
-- ``bls_wrench_only`` (on request): the paper's exact BLS input, the wrench alone, with its own initial data;
+- ``bls_wrench_only`` (on request; ``skilldsl eval tasks/peg_ring.task --campaign peg_ring_wrench_only``): the
+  paper's exact BLS input, the wrench alone, with its own initial data set collected first;
 
 and writes to ``out_dir``: ``peg_ring_report.json`` (every trial), ``peg_ring_table.md`` (attempts per block
 of 10 trials), ``peg_ring_attempts.png`` (attempts per trial) and ``peg_ring_points.png`` (the paper's
@@ -15,6 +16,7 @@ Figure 12: initial data points, random start points, the region where an inserti
 from __future__ import annotations
 
 import json
+import tempfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -36,12 +38,17 @@ CAMPAIGNS = ("bls", "bls_frozen", "spiral")
 PAPER = {"first": 11.7, "after_20": 3.4}
 
 
-def learning_run(name: str, task_path: str, trials: int, seed: int, out_dir: str = ".",
+def learning_run(name: str, task_path: str, trials: int, seed: int, out_dir: str | None = None,
                  record: str | None = None, max_time: float | None = None, arm=None) -> tuple[str, list[dict]]:
     """One learning run; ``record``: a folder to record the tree's trials into, ``max_time`` [s] the robot-time
-    limit of each (the spiral runs no tree), ``arm`` the cell's arm (default the xArm6)."""
+    limit of each (the spiral runs no tree), ``arm`` the cell's arm (default the xArm6). ``out_dir``: where
+    ``bls_wrench_only`` keeps its initial data set (``peg_ring_init_wrench.csv``); None: a temporary folder,
+    removed after the run."""
     run = {"arm": arm} if max_time is None else {"max_time": float(max_time), "arm": arm}
     if name == "bls_wrench_only":
+        if out_dir is None:
+            with tempfile.TemporaryDirectory(prefix="skilldsl-peg-ring-") as folder:
+                return learning_run(name, task_path, trials, seed, folder, record, max_time, arm)
         import skilldsl
         from skilldsl.assembly.experiment import wrench_only_task
 
