@@ -8,6 +8,7 @@ from skilldsl.demos import Trajectory
 from skilldsl.evaluation.metrics import (
     align_by_phase,
     align_by_time,
+    chained,
     hausdorff,
     jerk,
     rmse_orientation_deg,
@@ -113,6 +114,19 @@ def test_success_rates():
     assert rates == {"PICK": 0.75, "PLACE": 0.25, "POUR": 0.0}
     with pytest.raises(ValueError):
         tsr([])
+
+
+def test_a_skill_after_an_earlier_failure_is_no_success():
+    # execution 2: PLACE and POUR reached their goals after a failed PICK; execution 3: POUR after a failed
+    # PLACE. As in the study, neither counts (Table VI's SSR), whatever the later skills' own outcomes
+    rates = ssr({"PICK": [True, False, True, True], "PLACE": [True, True, False, True],
+                 "POUR": [True, True, True, False]})
+    assert rates == {"PICK": 0.75, "PLACE": 0.5, "POUR": 0.25}
+    assert chained({"pick": True, "place": False, "pour": True}) == {"pick": True, "place": False, "pour": False}
+    # the order of the mapping is the order of execution
+    assert ssr({"POUR": [True], "PICK": [False]}) == {"POUR": 1.0, "PICK": 0.0}
+    with pytest.raises(ValueError, match="one outcome per execution"):
+        ssr({"PICK": [True, True], "PLACE": [True]})
 
 
 def test_time_alignment_ignores_a_convergence_tail_that_phase_alignment_compresses():

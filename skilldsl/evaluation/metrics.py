@@ -15,7 +15,8 @@ sample by sample over their whole motion whatever their durations and sampling p
 on past the requested duration while it converges (DMP), where phase alignment would compare the
 demonstration with a time-compressed copy of the reproduction.
 
-``tsr`` and ``ssr`` (eqs. 14-15) are success rates of task and skill executions.
+``tsr`` and ``ssr`` (eqs. 14-15) are success rates of task and skill executions; ``ssr`` counts a skill
+only when every skill before it succeeded in the same execution (:func:`chained`), as the study does.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ __all__ = [
     "align_by_phase",
     "align_by_time",
     "aligned",
+    "chained",
     "hausdorff",
     "jerk",
     "rmse_orientation_deg",
@@ -137,10 +139,32 @@ def tsr(successes: Iterable[bool]) -> float:
     return sum(outcomes) / len(outcomes)
 
 
+def chained(successes: Mapping[str, bool]) -> dict[str, bool]:
+    """One execution's successes per skill, in execution order, as the study counts them: a skill succeeded
+    only when it did *and* every skill before it did (a PLACE that reaches its goal after a failed PICK is
+    no success; a skill that never ran, because an earlier one failed, is a failure).
+
+    >>> chained({"pick": False, "place": True, "pour": True})
+    {'pick': False, 'place': False, 'pour': False}
+    """
+    result, chain = {}, True
+    for skill, success in successes.items():
+        chain = chain and bool(success)
+        result[skill] = chain
+    return result
+
+
 def ssr(outcomes: Mapping[str, Iterable[bool]]) -> dict[str, float]:
     """Skill success rate per skill (eq. 15): ``{skill: n_success / n_total}``.
 
-    ``outcomes`` maps each skill name to its execution outcomes. As in the study, a skill that was never
-    attempted because an earlier one failed should be recorded as a failure by the caller.
+    ``outcomes`` maps each skill, in execution order, to its outcome in each execution of the task (the
+    same executions, in the same order, for every skill). As in the study, a skill counts as a success in
+    an execution only if every skill before it succeeded there too (:func:`chained`), whatever its own
+    outcome says.
     """
-    return {skill: tsr(results) for skill, results in outcomes.items()}
+    columns = {skill: [bool(s) for s in results] for skill, results in outcomes.items()}
+    if len({len(c) for c in columns.values()}) > 1:
+        raise ValueError("ssr needs one outcome per execution for every skill: "
+                         + ", ".join(f"{skill} {len(c)}" for skill, c in columns.items()))
+    executions = [chained(dict(zip(columns, row, strict=True))) for row in zip(*columns.values(), strict=True)]
+    return {skill: tsr(e[skill] for e in executions) for skill in columns}

@@ -111,17 +111,15 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
 
 
 def study_ssr(skill_success: dict[str, bool]) -> dict[str, bool]:
-    """SSR per skill kind as the study counts it: a skill succeeded when some run of it succeeded *and*
-    every skill before it did (a PLACE that reaches its goal after a failed PICK is no success).
+    """SSR per skill kind as the study counts it (:func:`~skilldsl.evaluation.metrics.chained` over PICK,
+    PLACE, POUR): a skill succeeded when some run of it succeeded *and* every skill before it did.
 
     >>> study_ssr({"pick": False, "place": True, "pour": True})
     {'pick': False, 'place': False, 'pour': False}
     """
-    ssr, chain = {}, True
-    for kind in SKILL_KINDS:
-        chain = chain and bool(skill_success.get(kind, False))
-        ssr[kind] = chain
-    return ssr
+    from skilldsl.evaluation.metrics import chained
+
+    return chained({kind: skill_success.get(kind, False) for kind in SKILL_KINDS})
 
 
 def summarise(outcomes: list[dict]) -> dict[str, Any]:
