@@ -21,6 +21,10 @@ The skills' start and goal poses, which the task files express relative to the A
   :func:`align_pose`: the TCP :data:`ALIGN_ABOVE_BOX` from the box's bottom centre along the base axes
   (the TCP 22 cm above the table, the container upright with its bottom 10 cm above the rim, 5 cm off the
   centre towards +y), pointing down with its x axis along the base x axis, without letting go.
+* PLACE_RELEASE (the study's PLACE, Table V): holding the container from the grasp, lift, carry and lower it
+  to :func:`release_pose` on the table beside the box and let go: the TCP :data:`RELEASE_BESIDE_BOX_M` from
+  the box's bottom centre along the base y axis, on the side of the box towards the table's centre line,
+  at the height that puts the container's bottom :data:`RELEASE_DROP_M` above the table, pointing down.
 * POUR: from the aligned pose, tilt the container about the base x axis by about :data:`POUR_TILT_DEG`
   (rim towards -y, over the box centre: the xArm's comfortable pouring direction, whatever the box's yaw),
   and hold it there.
@@ -56,14 +60,26 @@ START_YAW_DEG = 20.0
 #: Share of a PICK or PLACE demonstration spent still at the goal (closing the gripper): a fixed share, so
 #: every demonstration arrives at the same phase.
 DWELL_FRACTION = 0.15
-SKILLS = ("pick", "place", "pour")
-#: demonstrations per skill in the comparative study
-STUDY_COUNTS = {"pick": 9, "place": 5, "pour": 6}
+#: Where PLACE_RELEASE puts the container: beside the box [m] along the base y axis, and its bottom this high
+#: [m] above the table when the gripper opens (it drops the rest)
+RELEASE_BESIDE_BOX_M = 0.20
+RELEASE_DROP_M = 0.005
+SKILLS = ("pick", "place", "pour", "place_release")
+#: demonstrations per skill in the comparative study (PLACE_RELEASE is its PLACE: 5)
+STUDY_COUNTS = {"pick": 9, "place": 5, "pour": 6, "place_release": 5}
 
 
 def align_pose(box: Pose) -> Pose:
     """TCP holding the container aligned for pouring into the box standing at ``box`` (base frame)."""
     return Pose(box.position + ALIGN_ABOVE_BOX, DOWN)
+
+
+def release_pose(box: Pose) -> Pose:
+    """TCP releasing the container on the table beside the box standing at ``box`` (base frame): on the box's
+    side towards y = 0, so that the spot stays on the reachable table wherever the box is."""
+    side = -1.0 if box.position[1] > 0 else 1.0
+    height = GRASP_IN_CONTAINER.position[2] + RELEASE_DROP_M
+    return Pose(box.position + [0.0, side * RELEASE_BESIDE_BOX_M, height], DOWN)
 
 
 def pour_pose(box: Pose, tilt_deg: float = POUR_TILT_DEG) -> Pose:
@@ -170,18 +186,24 @@ def _demonstrate_pick(robot, style: TeacherStyle, rng: np.random.Generator) -> t
     return demo, goal, ""
 
 
-def _demonstrate_place(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
-    from skilldsl.sim import scoring
-
-    _grasp_container(robot)
-    goal = align_pose(_truth(robot, "drop_box"))
+def _carry(robot, goal: Pose, style: TeacherStyle, rng: np.random.Generator, release: bool) -> Trajectory:
+    """Holding the container: lift it, carry it over ``goal``, lower it there and (``release``) let go."""
     style = dataclasses.replace(style, dwell_s=DWELL_FRACTION * style.duration_s)
     start = robot.tcp_pose()
     lift = start.translated([0.0, 0.0, style.approach_height_m], frame="world")
     above = goal.translated([0.0, 0.0, style.approach_height_m], frame="world")
     plan = segmented_motion([[start, lift], [lift, bowed_midpoint(lift, above, style.bow_m), above],
-                             [above, goal]], [0.2, 0.55, 0.25], style, rng, gripper=0.0, closing=None)
-    demo = record(robot, plan, gripper="command")
+                             [above, goal]], [0.2, 0.55, 0.25], style, rng, gripper=0.0,
+                            closing=False if release else None)
+    return record(robot, plan, gripper="command")
+
+
+def _demonstrate_place(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
+    from skilldsl.sim import scoring
+
+    _grasp_container(robot)
+    goal = align_pose(_truth(robot, "drop_box"))
+    demo = _carry(robot, goal, style, rng, release=False)
     tilt = scoring.tilt_deg(_truth(robot, "container"))
     distance, _ = robot.tcp_pose().distance_to(goal)
     if not scoring.lifted_between_fingers(robot, "container"):
@@ -189,6 +211,20 @@ def _demonstrate_place(robot, style: TeacherStyle, rng: np.random.Generator) -> 
     if tilt > 10.0 or distance > 0.015:
         return demo, goal, f"not aligned: {distance * 100:.1f} cm from the goal, tilted {tilt:.1f} deg"
     return demo, goal, ""
+
+
+def _demonstrate_place_release(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
+    """PLACE_RELEASE, judged by the PLACE rule: the container stands, released, within 1.5 cm / 10 deg of
+    where the grasp puts it when the TCP is at the goal."""
+    from skilldsl.sim import scoring
+
+    _grasp_container(robot)
+    in_hand = robot.tcp_pose().inverse() * _truth(robot, "container")
+    goal = release_pose(_truth(robot, "drop_box"))
+    demo = _carry(robot, goal, style, rng, release=True)
+    robot.advance(0.5)   # let the released container settle before judging
+    placed, why = scoring.placed(robot, "container", goal * in_hand)
+    return demo, goal, "" if placed else why
 
 
 def _demonstrate_pour(robot, style: TeacherStyle, rng: np.random.Generator) -> tuple[Trajectory, Pose, str]:
@@ -210,7 +246,7 @@ def _demonstrate_pour(robot, style: TeacherStyle, rng: np.random.Generator) -> t
 
 
 DEMONSTRATORS: dict[str, Callable] = {"pick": _demonstrate_pick, "place": _demonstrate_place,
-                                      "pour": _demonstrate_pour}
+                                      "pour": _demonstrate_pour, "place_release": _demonstrate_place_release}
 
 
 def teaching_scene(skill: str, seed: int, index: int, attempt: int = 0, particles: int | None = None):
@@ -223,7 +259,7 @@ def teaching_scene(skill: str, seed: int, index: int, attempt: int = 0, particle
 
 def demonstrate(skill: str, seed: int = 0, index: int = 0, max_attempts: int = 5,
                 particles: int | None = None, arm=None) -> Demonstration:
-    """Demonstration ``index`` of ``skill`` (pick, place or pour) by the teacher of ``seed``.
+    """Demonstration ``index`` of ``skill`` (pick, place, pour or place_release) by the teacher of ``seed``.
 
     ``arm``: the simulated arm (a shipped name, robot file or description; default the xArm6). A pure
     function of its arguments. Raises :class:`DemonstrationFailed` when ``max_attempts`` scenes in a
