@@ -31,8 +31,8 @@ def register(subparsers) -> None:
                                                "PyBullet cell, recorded at 50 Hz as CSV files.")
     commands = parser.add_subparsers(dest="demos_command", metavar="COMMAND", required=True)
     generate = commands.add_parser("generate", help="demonstrate a skill and record it",
-                                   description="Demonstrate SKILL (pick, place, pour or place_release) COUNT times in random "
-                                               "scenes and write the recordings as CSV files.")
+                                   description="Demonstrate SKILL (pick, place, pour or place_release) COUNT times "
+                                               "in random scenes and write the recordings as CSV files.")
     generate.add_argument("skill", metavar="SKILL", help="pick, place, pour or place_release")
     generate.add_argument("--count", type=_count, default=None, metavar="N",
                           help="number of demonstrations (default: the study's 9 pick, 5 place, 6 pour)")

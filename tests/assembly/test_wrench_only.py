@@ -11,12 +11,12 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 import skilldsl
-from skilldsl.lang import ast
 from skilldsl.assembly import dataset
 from skilldsl.assembly.experiment import run_peg_ring_trials, wrench_only_task
 from skilldsl.cli import main
 from skilldsl.evaluation import campaigns, load_builtin_campaigns
 from skilldsl.evaluation.campaign import Settings, Target, campaigns_for
+from skilldsl.lang import ast
 from skilldsl.nodes.bls import load_policy_data
 
 ROOT = Path(__file__).resolve().parents[2]
