@@ -89,9 +89,9 @@ def run_in_peg_ring_cell(task_path: str | Path, params=None, seed: int = 0, trac
     """``skilldsl run`` of a peg-in-ring task: one trial from the task's ``estimate``, with a fresh BLS (the
     cell of the :mod:`skilldsl.assembly` plugin, see :func:`skilldsl.api.cell_runner`)."""
     from skilldsl.api import compile as compile_task
-    from skilldsl.sim.description import DEFAULT_ARM
     from skilldsl.api import load_task
     from skilldsl.nodes.bls import PolicyStore
+    from skilldsl.sim.description import DEFAULT_ARM
 
     if disturbances:
         raise UserError("--disturb: the peg-in-ring cell injects no disturbances")

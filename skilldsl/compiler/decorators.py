@@ -77,24 +77,25 @@ def compile_run_once(compiler, node: ast.RunOnce):
                                        policy=py_trees.common.OneShotPolicy.ON_COMPLETION)
 
 
-@compiles("keep_running_until_failure")
-def compile_keep_running_until_failure(compiler, node: ast.KeepRunningUntilFailure):
-    return py_trees.decorators.SuccessIsRunning("keep_running_until_failure", compiler.node(node.child))
+# decorators py_trees has as they are: keyword -> py_trees class, each compiled as Class(keyword, child)
+_PY_TREES_DECORATORS = {
+    "keep_running_until_failure": py_trees.decorators.SuccessIsRunning,
+    "invert": py_trees.decorators.Inverter,
+    "force_success": py_trees.decorators.FailureIsSuccess,
+    "force_failure": py_trees.decorators.SuccessIsFailure,
+}
 
 
-@compiles("invert")
-def compile_invert(compiler, node: ast.Invert):
-    return py_trees.decorators.Inverter("invert", compiler.node(node.child))
+def _compile_as(keyword: str, decorator):
+    def compile_decorator(compiler, node):
+        return decorator(keyword, compiler.node(node.child))
+
+    compile_decorator.__name__ = f"compile_{keyword}"
+    return compile_decorator
 
 
-@compiles("force_success")
-def compile_force_success(compiler, node: ast.ForceSuccess):
-    return py_trees.decorators.FailureIsSuccess("force_success", compiler.node(node.child))
-
-
-@compiles("force_failure")
-def compile_force_failure(compiler, node: ast.ForceFailure):
-    return py_trees.decorators.SuccessIsFailure("force_failure", compiler.node(node.child))
+for _keyword, _decorator in _PY_TREES_DECORATORS.items():
+    compiles(_keyword)(_compile_as(_keyword, _decorator))
 
 
 @compiles("look_from")

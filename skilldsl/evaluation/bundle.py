@@ -42,7 +42,7 @@ class FileBundle:
     @classmethod
     def of_specs(cls, specs: list[dict[str, Any]]) -> FileBundle:
         """The bundle of every file the specs name (see the module docstring)."""
-        from skilldsl.sim.description import files_read   # what a robot file (--arm FILE) reads
+        from skilldsl.sim.description import files_read  # what a robot file (--arm FILE) reads
 
         named = {text: Path(text).resolve() for spec in specs for text in _strings(spec) if _names_a_path(text)}
         paths = set(named.values())

@@ -175,6 +175,7 @@ def _result(status: str, reason: str, judge: Judge | None, robot, started: float
         "skill_success": judge.skill_success() if judge else {},
         "first_failure": judge.first_failure() if judge else reason,
         "collisions": len(judge.collisions.collisions) if judge else 0,
+        "first_collision": judge.first_collision() if judge else "",
         "perception": judge.perception.summary() if judge else {},
         "sim_time": round(robot.time, 3),
         "episode_wall_time": round(time.perf_counter() - started, 3),

@@ -269,9 +269,11 @@ class Judge:
     def first_failure(self) -> str:
         """Why the episode failed first (a failed skill's reason, or a collision), '' if nothing failed."""
         failed = next((r for r in self.runs if not r.success), None)
-        if failed is not None:
-            return failed.reason
-        if self.collisions.collisions:
-            c = self.collisions.collisions[0]
-            return f"collision: {c.link} hit {c.other} at {c.time - self.t0:.2f} s"
-        return ""
+        return failed.reason if failed is not None else self.first_collision()
+
+    def first_collision(self) -> str:
+        """The episode's first arm collision, said as a reason ('' if there was none)."""
+        if not self.collisions.collisions:
+            return ""
+        c = self.collisions.collisions[0]
+        return f"collision: {c.link} hit {c.other} at {c.time - self.t0:.2f} s"

@@ -103,11 +103,18 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
                         arm=options.get("arm"))
     ssr = study_ssr(result["skill_success"])
     success = all(ssr.values()) and result["collisions"] == 0
-    reason = "" if success else (result["first_failure"] or result["tree_reason"] or "collision")
+    reason = "" if success else _failure_reason(ssr, result)
     return {"campaign": "task", "variant": spec["options"]["variant"], "encoder": spec["encoder"],
             "scene_set": spec["options"]["scene_set"], "scene_name": spec["options"]["scene_name"],
             "success": success, "ssr": ssr, "reason": reason,
             "false_success": result["tree_status"] == "SUCCESS" and not success, **result}
+
+
+def _failure_reason(ssr: dict[str, bool], result: dict[str, Any]) -> str:
+    """Why a failed episode failed: a skill's failure, or (every skill succeeded in the end) the collision."""
+    if all(ssr.values()):
+        return result["first_collision"]
+    return result["first_failure"] or result["tree_reason"]
 
 
 def study_ssr(skill_success: dict[str, bool]) -> dict[str, bool]:

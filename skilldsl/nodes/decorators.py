@@ -15,23 +15,35 @@ from skilldsl.nodes.context import RunContext
 Status = py_trees.common.Status
 
 
-class RobotClockDelay(py_trees.decorators.Decorator):
-    """RUNNING for ``duration`` seconds of robot time after it starts, then ticks the child and answers its
-    status (BT.CPP's Delay). The child is not ticked during the delay."""
+class RobotClockDecorator(py_trees.decorators.Decorator):
+    """A decorator timed by the robot clock: ``duration`` seconds, the clock from ``setup(context=...)``.
+    ``what`` names the decorator in messages; ``zero_allowed`` says whether a zero duration makes sense."""
+
+    what = "decorator"
+    zero_allowed = False
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, duration: float):
         super().__init__(name=name, child=child)
-        if not duration >= 0:
-            raise ValueError(f"delay cannot be negative, got {duration}")
+        if not (duration >= 0 if self.zero_allowed else duration > 0):
+            rule = "cannot be negative" if self.zero_allowed else "must be positive"
+            raise ValueError(f"{self.what} {rule}, got {duration}")
         self.duration = float(duration)
-        self.start = 0.0
         self.context: RunContext | None = None
 
     def setup(self, **kwargs: Any) -> None:
         context = kwargs.get("context")
         if not isinstance(context, RunContext):
-            raise RuntimeError(f"delay '{self.name}' needs setup(context=RunContext(...)) for the robot clock")
+            raise RuntimeError(f"{self.what} '{self.name}' needs setup(context=RunContext(...)) for the robot clock")
         self.context = context
+
+
+class RobotClockDelay(RobotClockDecorator):
+    """RUNNING for ``duration`` seconds of robot time after it starts, then ticks the child and answers its
+    status (BT.CPP's Delay). The child is not ticked during the delay."""
+
+    what = "delay"
+    zero_allowed = True
+    start = 0.0
 
     def initialise(self) -> None:
         self.start = self.context.robot.time
@@ -52,23 +64,12 @@ class RobotClockDelay(py_trees.decorators.Decorator):
         return self.decorated.status
 
 
-class RobotClockCooldown(py_trees.decorators.Decorator):
+class RobotClockCooldown(RobotClockDecorator):
     """Ticks the child and answers its status; after the child ended (SUCCESS or FAILURE), FAILURE without
     ticking it until ``duration`` seconds of robot time have passed. A halted child starts no cooldown."""
 
-    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, duration: float):
-        super().__init__(name=name, child=child)
-        if not duration > 0:
-            raise ValueError(f"cooldown must be positive, got {duration}")
-        self.duration = float(duration)
-        self.ready_at = float("-inf")
-        self.context: RunContext | None = None
-
-    def setup(self, **kwargs: Any) -> None:
-        context = kwargs.get("context")
-        if not isinstance(context, RunContext):
-            raise RuntimeError(f"cooldown '{self.name}' needs setup(context=RunContext(...)) for the robot clock")
-        self.context = context
+    what = "cooldown"
+    ready_at = float("-inf")
 
     def tick(self):
         now = self.context.robot.time
@@ -88,23 +89,12 @@ class RobotClockCooldown(py_trees.decorators.Decorator):
         return status
 
 
-class RobotClockTimeout(py_trees.decorators.Decorator):
+class RobotClockTimeout(RobotClockDecorator):
     """FAILURE, with the child halted, when the child is still RUNNING ``duration`` seconds of robot time
     after it started; otherwise the child's status. The clock comes from ``setup(context=...)``."""
 
-    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, duration: float):
-        super().__init__(name=name, child=child)
-        if not duration > 0:
-            raise ValueError(f"timeout must be positive, got {duration}")
-        self.duration = float(duration)
-        self.deadline = float("inf")
-        self.context: RunContext | None = None
-
-    def setup(self, **kwargs: Any) -> None:
-        context = kwargs.get("context")
-        if not isinstance(context, RunContext):
-            raise RuntimeError(f"timeout '{self.name}' needs setup(context=RunContext(...)) for the robot clock")
-        self.context = context
+    what = "timeout"
+    deadline = float("inf")
 
     def initialise(self) -> None:
         self.deadline = self.context.robot.time + self.duration

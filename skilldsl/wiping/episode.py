@@ -121,9 +121,9 @@ def run_wipe_task(task_path: str | Path = TASK, params: dict | None = None, seed
     :func:`skilldsl.runtime.loop.run`. ``arm``: the cell's arm, a shipped name or robot file (default the xArm6).
     """
     from skilldsl.api import compile as compile_task
-    from skilldsl.sim.description import DEFAULT_ARM
     from skilldsl.api import load_task
     from skilldsl.runtime.loop import run
+    from skilldsl.sim.description import DEFAULT_ARM
 
     compiled = compile_task(load_task(task_path), params or {}, arm=arm or DEFAULT_ARM)
     plan = plan_from_params(compiled.params)

@@ -127,3 +127,13 @@ def test_study_ssr_counts_no_skill_after_an_earlier_failure():
     assert study_ssr({"pick": True, "place": False, "pour": True}) == {"pick": True, "place": False, "pour": False}
     assert study_ssr({"pick": False, "place": True, "pour": True}) == {"pick": False, "place": False, "pour": False}
     assert study_ssr({"pick": True}) == {"pick": True, "place": False, "pour": False}
+
+
+def test_a_recovered_episode_that_collided_is_said_to_fail_on_its_collision():
+    from skilldsl.evaluation.tasks import _failure_reason
+
+    result = {"first_failure": "pick: the container is not between the fingers", "tree_reason": "",
+              "first_collision": "collision: xarm_gripper_base_link hit container at 15.12 s"}
+    recovered = {"pick": True, "place": True, "pour": True}
+    assert _failure_reason(recovered, result) == result["first_collision"]
+    assert _failure_reason({"pick": False, "place": False, "pour": False}, result) == result["first_failure"]

@@ -32,3 +32,34 @@ def make_skill(folder, encoder: str = "gmr"):
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "skill.yaml").write_text(f"encoder: {encoder}\n")
     return folder
+
+
+# a subtree with all three port directions, shared by the blackboard tests of the language and of the run
+COUNT_SUBTREE = """subtree count(inout n: number, out last: vector, in step: number = 1) {
+    sequence memory {
+        set bb.mine = 5
+        set bb.n = bb.n + bb.step
+        set bb.last = (bb.n, bb.mine, 0)
+    }
+}
+"""
+
+
+def run_traced(tmp_path, text):
+    """Run task ``text`` (written to tmp_path/t.task) on the kinematic robot with a trace -> (result, trace
+    events, the task file's path)."""
+    import json
+
+    from skilldsl import api
+    from skilldsl.robot.kinematic import KinematicRobot
+
+    path = tmp_path / "t.task"
+    path.write_text(text)
+    trace = tmp_path / "trace.jsonl"
+    result = api.run_task(api.compile(api.load_task(path)), robot=KinematicRobot(), trace=trace)
+    return result, [json.loads(line) for line in trace.read_text().splitlines()], str(path)
+
+
+def blackboard_writes(events) -> list:
+    """The (key, value) of every blackboard write in trace ``events``."""
+    return [(e["key"], e["value"]) for e in events if e["event"] == "blackboard"]

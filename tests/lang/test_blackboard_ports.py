@@ -9,7 +9,7 @@ import json
 import jsonschema
 import pytest
 import yaml
-from lang_helpers import diagnostics, parse
+from lang_helpers import COUNT_SUBTREE, diagnostics, parse
 
 from skilldsl.lang import ast
 from skilldsl.lang.comments import attach
@@ -28,14 +28,7 @@ blackboard {
     where: vector
 }
 
-subtree count(inout n: number, out last: vector, in step: number = 1) {
-    sequence memory {
-        set bb.mine = 5
-        set bb.n = bb.n + bb.step
-        set bb.last = (bb.n, bb.mine, 0)
-    }
-}
-
+""" + COUNT_SUBTREE + """
 subtree twice(inout total: number, out at: vector) autoremap {
     sequence memory {
         subtree count(n = bb.total, last = bb.at)

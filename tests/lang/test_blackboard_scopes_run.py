@@ -4,24 +4,17 @@ mistyped write that only shows at run time failing its node with its location.""
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
+from lang_helpers import COUNT_SUBTREE, blackboard_writes, run_traced
 
-from skilldsl import api, nodes
+from skilldsl import nodes
 from skilldsl.lang.registry import register_action, unregister
-from skilldsl.robot.kinematic import KinematicRobot
 
 
 def run(tmp_path, text):
-    path = tmp_path / "t.task"
-    path.write_text(text)
-    trace = tmp_path / "trace.jsonl"
-    result = api.run_task(api.compile(api.load_task(path)), robot=KinematicRobot(), trace=trace)
-    events = [json.loads(line) for line in trace.read_text().splitlines()]
-    writes = [(e["key"], e["value"]) for e in events if e["event"] == "blackboard"]
-    return result, writes, str(path)
+    result, events, path = run_traced(tmp_path, text)
+    return result, blackboard_writes(events), path
 
 
 DEPTH_TWO = """task t
@@ -31,14 +24,7 @@ blackboard {
     where: vector
 }
 
-subtree count(inout n: number, out last: vector, in step: number = 1) {
-    sequence memory {
-        set bb.mine = 5
-        set bb.n = bb.n + bb.step
-        set bb.last = (bb.n, bb.mine, 0)
-    }
-}
-
+""" + COUNT_SUBTREE + """
 subtree twice(inout total: number, out at: vector) {
     sequence memory {
         subtree count(n = bb.total, last = bb.at)

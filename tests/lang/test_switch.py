@@ -3,15 +3,11 @@ back, checking, and its semantics when ticked."""
 
 from __future__ import annotations
 
-import json
-
 import pytest
-from lang_helpers import parse
+from lang_helpers import blackboard_writes, parse, run_traced
 
-from skilldsl import api
 from skilldsl.lang import ast
 from skilldsl.lang.format import to_task, to_yaml
-from skilldsl.robot.kinematic import KinematicRobot
 
 TASK = """task t
 
@@ -55,13 +51,8 @@ tree:
 
 
 def run(tmp_path, text):
-    path = tmp_path / "t.task"
-    path.write_text(text)
-    trace = tmp_path / "trace.jsonl"
-    result = api.run_task(api.compile(api.load_task(path)), robot=KinematicRobot(), trace=trace)
-    events = [json.loads(line) for line in trace.read_text().splitlines()]
-    writes = [(e["key"].lstrip("/"), e["value"]) for e in events if e["event"] == "blackboard"]
-    return result, events, writes
+    result, events, _ = run_traced(tmp_path, text)
+    return result, events, [(key.lstrip("/"), value) for key, value in blackboard_writes(events)]
 
 
 def test_both_syntaxes_give_the_same_ast_and_print_back():
