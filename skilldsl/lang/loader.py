@@ -210,7 +210,25 @@ def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> 
                 reporter.error(f"importing module '{item.module}' failed: {error}", item.span)
         except Exception as error:  # noqa: BLE001 - user code: report, never a traceback
             reporter.error(f"importing module '{item.module}' failed: {type(error).__name__}: {error}", item.span)
+    if len(reporter.diagnostics) == failures:
+        _report_shared_names(task, reporter)
     return len(reporter.diagnostics) == failures
+
+
+def _report_shared_names(task: ast.Task, reporter: Reporter) -> None:
+    """An error at the later import when two imported plugins register the same action or condition name: a
+    call of that name would be ambiguous (BT.CPP refuses a second registration of a node ID the same way)."""
+    from skilldsl.lang.registry import names_of_plugin
+
+    owner: dict[str, ast.Import] = {}
+    for item in task.imports:
+        for kind, name in sorted(names_of_plugin(item.module)):
+            first = owner.setdefault(f"{kind} {name}", item)
+            if first is not item and first.module != item.module:
+                where = f" (line {first.span.line})" if first.span is not None else ""
+                reporter.error(f"{kind} '{name}' is registered by plugin '{first.module}'{where} and by "
+                               f"'{item.module}': a call of it would be ambiguous", item.span,
+                               "rename it in one of the plugins, or import only one of them")
 
 
 def _rebase(task: ast.Task, folder: Path, base: Path) -> ast.Task:

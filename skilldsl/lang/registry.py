@@ -144,18 +144,24 @@ def unregister_plugin(plugin: str) -> None:
     _ADOPTED.discard(plugin)
 
 
+def names_of_plugin(plugin: str) -> set[tuple[str, str]]:
+    """The ("action" | "condition", name) pairs that ``plugin`` registers."""
+    return ({("action", name) for name in _ACTIONS.get(plugin, {})}
+            | {("condition", name) for name in _CONDITIONS.get(plugin, {})})
+
+
 def plugins_of(task) -> tuple[str, ...]:
     """The plugins whose names ``task`` (an :class:`~skilldsl.lang.ast.Task`, or None) can use: its imports."""
     return tuple(item.module for item in getattr(task, "imports", ()))
 
 
 def conditions(plugins=()) -> dict[str, ConditionSpec]:
-    """The program's conditions and those of ``plugins`` (a later plugin's name wins), by name (a copy)."""
+    """The program's conditions and those of ``plugins`` (two imported plugins may not share a name: the loader reports it), by name (a copy)."""
     return _visible(_CONDITIONS, plugins)
 
 
 def actions(plugins=()) -> dict[str, ActionSpec]:
-    """The program's actions and those of ``plugins`` (a later plugin's name wins), by name (a copy)."""
+    """The program's actions and those of ``plugins`` (two imported plugins may not share a name: the loader reports it), by name (a copy)."""
     return _visible(_ACTIONS, plugins)
 
 

@@ -57,6 +57,21 @@ def test_a_task_sees_the_names_of_the_plugins_it_imports_and_no_others(add_plugi
                                        (4, 3, "unknown action 'scope_wave'")]
 
 
+def test_two_imported_plugins_with_one_action_name_are_an_error_at_the_later_import(add_plugin, tmp_path):
+    def register(registry):
+        registry.action("shared_wave", {}, factory=action_from_function(lambda robot: None), long_running=False)
+
+    add_plugin("first_waver", register)
+    add_plugin("second_waver", register)
+    text = "task t\nimport first_waver\nimport second_waver\ntree { action shared_wave() }\n"
+    with pytest.raises(TaskError) as refused:
+        load_task(write(tmp_path, "both.task", text))
+    assert messages(refused.value) == [(3, 1, "action 'shared_wave' is registered by plugin 'first_waver' (line 2) "
+                                              "and by 'second_waver': a call of it would be ambiguous")]
+    one = skilldsl.run_task(write(tmp_path, "one.task", "task t\nimport second_waver\ntree { action shared_wave() }\n"))
+    assert one.status == "SUCCESS"
+
+
 def test_a_module_beside_the_task_file_is_a_plugin_without_the_python_path(add_plugin, tmp_path):
     write(tmp_path, "beside_plugin_q.py", "def register(registry):\n"
                                           "    registry.condition('beside_ready', (), function=lambda env: True)\n")
