@@ -7,7 +7,10 @@ robust task's fallbacks are for (the study's plain sequence failed on exactly su
   time: its images are black and read the near clipping distance, so no tag is seen;
 - ``move``: at robot time ``at`` a person puts the container elsewhere, ``offset`` [m] away in the table
   plane (the container and the particles in it are moved together, upright; a held container is left
-  alone). Offsets of 8-15 cm make PICK, whose goal was read before, close beside the container.
+  alone). Offsets of 8-15 cm make PICK, whose goal was read before, close beside the container;
+- ``slip``: at robot time ``at``, or as soon after as the container is held, it turns ``angle`` degrees
+  between the finger pads, about the line through them (a bump against the hand). Not drawn for the
+  campaigns' disturbed scenes; tests use it for the robust task's re-grasp of a container held tilted.
 
 A disturbance acts on the simulated world and the camera, never on the control code: the robot learns of
 it only through its sensors. Each is drawn from a seed, so an episode stays a pure function of its spec.
@@ -22,7 +25,7 @@ import numpy as np
 from skilldsl.sim.cell import move_object
 from skilldsl.sim.scene import SceneSpec
 
-KINDS = ("occlusion", "move")
+KINDS = ("occlusion", "move", "slip")
 #: a move happens while PICK approaches the container, before the fingers reach it [s of robot time]
 MOVE_TIME_RANGE = (1.0, 3.0)
 MOVE_DISTANCE_RANGE = (0.08, 0.15)
@@ -41,6 +44,7 @@ class Disturbance:
     at: float
     duration: float = 0.0
     offset: tuple[float, float] = (0.0, 0.0)
+    angle: float = 0.0
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -49,16 +53,21 @@ class Disturbance:
             raise ValueError("a disturbance's time and duration must be >= 0")
 
     def to_dict(self) -> dict:
-        return {**asdict(self), "offset": list(self.offset)}
+        data = {**asdict(self), "offset": list(self.offset)}
+        if self.kind != "slip":
+            del data["angle"]     # the drawn kinds' specs (and so their campaigns' identities) stay as they were
+        return data
 
     @classmethod
     def from_dict(cls, data: dict) -> Disturbance:
         return cls(data["kind"], float(data["at"]), float(data.get("duration", 0.0)),
-                   tuple(float(v) for v in data.get("offset", (0.0, 0.0))))
+                   tuple(float(v) for v in data.get("offset", (0.0, 0.0))), float(data.get("angle", 0.0)))
 
     def describe(self) -> str:
         if self.kind == "occlusion":
             return f"camera covered {self.at:.1f}-{self.at + self.duration:.1f} s"
+        if self.kind == "slip":
+            return f"held container turned {self.angle:g} deg in the fingers at {self.at:.1f} s"
         return (f"container moved by {np.hypot(*self.offset) * 100:.1f} cm at {self.at:.1f} s "
                 f"(dx {self.offset[0] * 100:+.1f}, dy {self.offset[1] * 100:+.1f} cm)")
 
@@ -66,6 +75,8 @@ class Disturbance:
         """Make the disturbance happen during the coming run of ``robot`` (a PyBulletRobot)."""
         if self.kind == "occlusion":
             robot.camera.occlude(self.at, self.at + self.duration)
+        elif self.kind == "slip":
+            robot.add_step_callback(_Slip(self))
         else:
             robot.add_step_callback(_Move(self))
 
@@ -81,6 +92,20 @@ class _Move:
             return
         self.done = True
         move_object(robot, "container", self.disturbance.offset)
+
+
+class _Slip:
+    """Control-rate callback that turns the held container once, at or after the disturbance's time."""
+
+    def __init__(self, disturbance: Disturbance) -> None:
+        self.disturbance, self.done = disturbance, False
+
+    def __call__(self, robot) -> None:
+        if self.done or robot.time < self.disturbance.at or robot.grasp.constraint is None:
+            return
+        self.done = True
+        left, right = robot.arm.link_coms(list(robot.arm.joints.finger_links))
+        robot.grasp.turn(left - right, np.radians(self.disturbance.angle), (left + right) / 2)
 
 
 def random_disturbance(scene: SceneSpec, seed: int) -> Disturbance:

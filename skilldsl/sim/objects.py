@@ -207,11 +207,12 @@ class GraspAssist:
         if common:
             self._weld(common[0])
 
-    def _weld(self, body: int) -> None:
+    def _weld(self, body: int, obj: Pose | None = None) -> None:
+        """Hold ``body`` at pose ``obj`` (default: where it is) in the flange's frame."""
         c = self.world.client
         state = p.getLinkState(self.robot_body, self.flange_link, computeForwardKinematics=True, physicsClientId=c)
         link_com = Pose(state[0], state[1])     # constraint frames are relative to centres of mass
-        obj = Pose(*self.world.base_pose(body))
+        obj = obj or Pose(*self.world.base_pose(body))
         relative = link_com.inverse() * obj
         self.constraint = p.createConstraint(
             self.robot_body, self.flange_link, body, -1, p.JOINT_FIXED, [0, 0, 0],
@@ -220,6 +221,16 @@ class GraspAssist:
             physicsClientId=c)
         p.changeConstraint(self.constraint, maxForce=self.max_force, physicsClientId=c)
         self.held_body = body
+
+    def turn(self, axis, angle_rad: float, pivot) -> None:
+        """Turn the held body by ``angle_rad`` about ``axis`` through ``pivot`` (world frame): the weld is made
+        again there and the body swings to it, as a container slipping between the finger pads does."""
+        body = self.held_body
+        pivot = np.asarray(pivot, dtype=float)
+        turn = Pose(pivot).rotated(axis, angle_rad, frame="world") * Pose(-pivot)
+        target = turn * Pose(*self.world.base_pose(body))
+        p.removeConstraint(self.constraint, physicsClientId=self.world.client)
+        self._weld(body, target)
 
     def release(self) -> None:
         if self.constraint is not None:

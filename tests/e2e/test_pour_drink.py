@@ -106,6 +106,44 @@ def test_the_robust_task_looks_again_after_the_camera_was_covered():
     assert not plain["skill_success"].get("pick") and "not visible" in plain["first_failure"]
 
 
+def test_the_robust_task_puts_down_and_grasps_again_a_container_that_slipped_tilted_in_the_fingers():
+    """The container turns 25 deg between the finger pads during PLACE: the plain tree (Algorithm 1) pours
+    from a tilted hold and says SUCCESS over a failed PLACE; the robust tree sees the tilt in its depth image
+    (held_tilt), puts the container down where it stood, grasps it again and completes the task."""
+    from skilldsl.api import load_task
+    from skilldsl.evaluation.disturbances import Disturbance
+    from skilldsl.evaluation.episode import run_scored
+    from skilldsl.sim.scene import study_scenarios
+
+    slip = Disturbance("slip", 18.0, angle=25.0).to_dict()
+    scene = study_scenarios()[0].to_dict()
+    plain = run_scored(load_task(TASK), scene, 0, disturbances=[slip])
+    place = next(r for r in plain["runs"] if r["kind"] == "place")
+    assert plain["tree_status"] == "SUCCESS" and not place["success"]
+    assert place["details"]["tilt_deg"] == pytest.approx(25.0, abs=3.0)     # the judge sees the slip's angle
+    robust = run_scored(load_task(ROOT / "tasks" / "pour_drink_robust.task"), scene, 0, disturbances=[slip])
+    picks = [r for r in robust["runs"] if r["kind"] == "pick"]
+    assert len(picks) == 2 and all(r["success"] for r in picks)              # grasped again after the put-down
+    assert robust["skill_success"] == {"pick": True, "place": True, "pour": True} and robust["collisions"] == 0
+    assert robust["tree_status"] == "SUCCESS"
+
+
+def test_the_robust_task_finds_a_container_at_the_table_side_from_a_side_pose():
+    """A container at y = 0.24 m is out of view from the observation pose: the plain tree's PICK stops at once;
+    the robust tree looks again, from home, then from the left side pose, and completes the task."""
+    from skilldsl.api import load_task
+    from skilldsl.evaluation.episode import run_scored
+    from skilldsl.sim.scene import study_scenarios
+
+    scene = study_scenarios()[0].to_dict()
+    scene["objects"][0]["xy"] = [0.36, 0.24]
+    plain = run_scored(load_task(TASK), scene, 0)
+    assert "marker 'drink' not visible" in plain["first_failure"]
+    robust = run_scored(load_task(ROOT / "tasks" / "pour_drink_robust.task"), scene, 0)
+    assert robust["skill_success"] == {"pick": True, "place": True, "pour": True} and robust["collisions"] == 0
+    assert robust["runs"][0]["start"] > 3.0        # three looks a second apart and home came first
+
+
 def test_a_pour_beside_the_box_fails_the_robust_task_and_not_the_plain_one():
     """Aligned 12 cm beside the box (a wrong ``align_above``), the pour misses it: the plain tree (the study's
     Algorithm 1) reports SUCCESS, a false success; the robust one looks at the box, sees no particles in it

@@ -1,5 +1,5 @@
 """Scripted disturbances of the task campaign: a covered camera sees nothing, a moved container moves with
-its particles (and only when it is not held), draws are deterministic and the disturbed scene set is built."""
+its particles (and only when it is not held), a slip's spec round-trips, draws are deterministic and the disturbed scene set is built."""
 
 import numpy as np
 import pybullet as p
@@ -47,6 +47,13 @@ def test_a_moved_container_moves_with_its_particles_at_the_given_time():
         np.testing.assert_allclose(np.median(particles - particles_before, axis=0), [0.1, -0.05, 0.0], atol=5e-3)
         seen = robot.observe_markers()[CONTAINER_MARKER].pose.position   # perception finds it at the new place
         assert np.linalg.norm(seen - seen_before) == pytest.approx(np.hypot(0.1, 0.05), abs=0.003)
+
+
+def test_the_drawn_kinds_keep_their_specs_and_a_slip_round_trips():
+    assert set(Disturbance("move", 1.0, offset=(0.1, 0.0)).to_dict()) == {"kind", "at", "duration", "offset"}
+    slip = Disturbance("slip", 2.0, angle=25.0)
+    assert Disturbance.from_dict(slip.to_dict()) == slip
+    assert slip.describe() == "held container turned 25 deg in the fingers at 2.0 s"
 
 
 def test_random_disturbances_are_deterministic_and_keep_the_container_in_the_region():
