@@ -156,12 +156,14 @@ def plugins_of(task) -> tuple[str, ...]:
 
 
 def conditions(plugins=()) -> dict[str, ConditionSpec]:
-    """The program's conditions and those of ``plugins`` (two imported plugins may not share a name: the loader reports it), by name (a copy)."""
+    """The program's conditions and those of ``plugins``, by name (a copy). Two plugins a task imports may not
+    share a name (the loader reports it)."""
     return _visible(_CONDITIONS, plugins)
 
 
 def actions(plugins=()) -> dict[str, ActionSpec]:
-    """The program's actions and those of ``plugins`` (two imported plugins may not share a name: the loader reports it), by name (a copy)."""
+    """The program's actions and those of ``plugins``, by name (a copy). Two plugins a task imports may not
+    share a name (the loader reports it)."""
     return _visible(_ACTIONS, plugins)
 
 
