@@ -1,13 +1,13 @@
 """The files a campaign's episodes read, packed for workers that do not share this machine's file system.
 
-A spec names files by path: a task file, a skill folder, a data file. :meth:`FileBundle.of_specs` finds
-every such path in the specs (any string that looks like a path and names a file or a skill folder), adds
-what each task file reads -- its includes, skill folders (with their trained models) and data sets -- and
-what each robot file reads -- its URDF beside it and the URDF's meshes -- and packs them into one zip,
-keeping their places relative to one another (a task's ``"../skills/pick"`` still leads to the skill). A worker unpacks the bundle once into a cache folder named by its digest
-(:func:`unpack`); :meth:`FileBundle.localise` points a spec's paths into that folder, and
-:meth:`FileBundle.restore` turns the paths in the outcome back into the names the spec used, so an outcome
-reads the same wherever the episode ran.
+A spec names files by path: a task file, a skill folder, a data file. :meth:`FileBundle.of_specs` finds every
+such path in the specs (any string that looks like a path and names a file or a skill folder), adds what each
+task file reads -- its includes, skill folders (with their trained models) and data sets -- and what each
+robot file reads -- its URDF beside it and the URDF's meshes -- and packs them into one zip, keeping their
+places relative to one another (a task's ``"../skills/pick"`` still leads to the skill). A worker unpacks the
+bundle once into a cache folder named by its digest (:func:`unpack`); :meth:`FileBundle.localise` points a
+spec's paths into that folder, and :meth:`FileBundle.restore` turns the paths in the outcome back into the
+names the spec used, so an outcome reads the same wherever the episode ran.
 
 Python modules a task imports are not files of the bundle: every worker has skilldsl and the task's
 ``import`` modules installed.

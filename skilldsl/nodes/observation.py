@@ -1,8 +1,8 @@
 """``look_from(pose)``: a second observation pose, for tags out of view from the first.
 
-The TCP moves to ``pose`` along a straight minimum-jerk line with the gripper as it is (a held container
-stays held: the fingers stay commanded closed), then perception runs there: every marker seen is
-remembered, so that the goals evaluated afterwards use them (a tag that PLACE lost from the first pose, at the edge of the table).
+The TCP moves to ``pose`` along a straight minimum-jerk line with the gripper as it is (a held container stays
+held: the fingers stay commanded closed), then perception runs there: every marker seen is remembered, so that
+the goals evaluated afterwards use them (a tag that PLACE lost from the first pose, at the edge of the table).
 """
 
 from __future__ import annotations

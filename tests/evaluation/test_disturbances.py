@@ -1,5 +1,6 @@
-"""Scripted disturbances of the task campaign: a covered camera sees nothing, a moved container moves with
-its particles (and only when it is not held), a slip's spec round-trips, draws are deterministic and the disturbed scene set is built."""
+"""Scripted disturbances of the task campaign: a covered camera sees nothing, a moved container moves with its
+particles (and only when it is not held), a slip's spec round-trips, draws are deterministic and the disturbed
+scene set is built."""
 
 import numpy as np
 import pybullet as p
