@@ -2,10 +2,11 @@
 :mod:`skilldsl.assembly` plugin registers it).
 
 Fits a task named ``peg_ring...`` (tasks/peg_ring.task, .yaml). ``--trials N`` is the number of insertions
-(default 50 here, the paper's experiment uses 100), ``--seed`` draws the start offsets, ``--max-time`` limits
-each trial of the tree. A learning run is one
-episode (the BLS learns across its trials): ``bls`` (the paper's experiment), ``bls_frozen`` (the same BLS,
-never updated) and ``spiral`` (the blind baseline). Everything else is :mod:`skilldsl.assembly.report`.
+(default 50 here, the paper's experiment uses 100), ``--seed`` draws the start offsets (``--split dev``: from
+the base seed, as development did; ``test``: from :func:`~skilldsl.evaluation.splits.set_seed`), ``--max-time``
+limits each trial of the tree. A learning run is one episode (the BLS learns across its trials): ``bls`` (the
+paper's experiment), ``bls_frozen`` (the same BLS, never updated) and ``spiral`` (the blind baseline).
+Everything else is :mod:`skilldsl.assembly.report`.
 
 The ``peg_ring_wrench_only`` campaign runs only when named (``--campaign peg_ring_wrench_only``): the learning
 run with the paper's own BLS input, the wrench alone, instead of the task's wrench and contact height; its
@@ -20,6 +21,7 @@ from skilldsl.assembly.experiment import summarise as summarise_trials
 from skilldsl.assembly.experiment import trial_folder
 from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, learning_run, markdown_table, plot_attempts, plot_points
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
+from skilldsl.evaluation.splits import set_seed
 
 #: the variant of :func:`~skilldsl.assembly.report.learning_run` with the paper's BLS input
 WRENCH_ONLY = "bls_wrench_only"
@@ -27,7 +29,8 @@ WRENCH_ONLY = "bls_wrench_only"
 
 def build(target: Target, settings: Settings, variants=CAMPAIGNS) -> list[dict]:
     """One learning run per variant, all on the same start offsets."""
-    return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": settings.seed,
+    seed = set_seed(settings.split, "peg_ring", settings.seed)
+    return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": seed,
              "max_time": settings.max_time} for name in variants]
 
 

@@ -9,6 +9,8 @@ of a *split* never meet those of the other:
 * ``test``: scenes used only to report: seeds at or above 2**31 (the dev seeds stay below it), drawn from a
   hash of the scene set, base seed and index, so no dev seed can ever name a test scene.
 
+Campaigns that draw a whole set from one seed (wiping, peg-in-ring) take :func:`set_seed` instead.
+
 ``skilldsl eval --split dev|test`` picks one (``test`` by default: reports are made on test scenes); every
 report says which split it ran on.
 """
@@ -34,6 +36,18 @@ def scene_seed(split: str, scene_set: str, base_seed: int, index: int) -> int:
     if split == "dev":
         return DEV_OFFSETS[scene_set] + 1000 * base_seed + index
     digest = hashlib.sha256(f"test/{scene_set}/{base_seed}/{index}".encode()).digest()
+    return TEST_SEED_BASE + (int.from_bytes(digest[:8], "big") % TEST_SEED_BASE)
+
+
+def set_seed(split: str, scene_set: str, base_seed: int) -> int:
+    """The one seed of a campaign that draws a whole set from a single stream (the wiping task's random
+    episodes, the peg-in-ring start offsets): ``base_seed`` itself in ``dev`` (what development used), a
+    seed at or above 2**31 made from a hash of ``scene_set`` and ``base_seed`` in ``test``."""
+    if split not in SPLITS:
+        raise ValueError(f"unknown scene split {split!r} (splits: {', '.join(SPLITS)})")
+    if split == "dev":
+        return base_seed
+    digest = hashlib.sha256(f"test/{scene_set}/{base_seed}".encode()).digest()
     return TEST_SEED_BASE + (int.from_bytes(digest[:8], "big") % TEST_SEED_BASE)
 
 

@@ -2,20 +2,24 @@
 (the :mod:`skilldsl.wiping` plugin registers it).
 
 Fits a task named ``wipe_table...`` (tasks/wipe_table.task, .yaml). ``--scenes N`` is the number of random
-episodes (besides experiments 1-3), ``--seed`` the base seed, ``--max-time`` each episode's time limit.
-Everything else is :mod:`skilldsl.wiping.experiments`.
+episodes (besides experiments 1-3), ``--seed`` the base seed, ``--split`` which random episodes (dev: those
+development used, drawn from the base seed; test: from :func:`~skilldsl.evaluation.splits.set_seed`),
+``--max-time`` each episode's time limit. Everything else is :mod:`skilldsl.wiping.experiments`.
 """
 
 from __future__ import annotations
 
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
+from skilldsl.evaluation.splits import set_seed
 from skilldsl.wiping.experiments import build_specs, episode, plot, render, summarise
 
 
 def build(target: Target, settings: Settings) -> list:
-    """Experiments 1-3, then ``settings.scenes`` random episodes, for ``target.task`` (``--max-time``: the
-    robot-time limit of each)."""
-    return build_specs(target.task, settings.scenes, settings.seed, max_time=settings.max_time)
+    """Experiments 1-3, then ``settings.scenes`` random episodes of ``settings.split``, for ``target.task``
+    (``--max-time``: the robot-time limit of each). The experiments are the paper's fixed set-ups, the same
+    in both splits (as the study's scenarios are for the task campaign)."""
+    return build_specs(target.task, settings.scenes, settings.seed, max_time=settings.max_time,
+                       random_seed=set_seed(settings.split, "wiping", settings.seed))
 
 
 CAMPAIGN = Campaign(

@@ -105,13 +105,14 @@ def episode(spec: dict) -> dict:
 
 
 def build_specs(task: str | Path, episodes: int, seed: int = 0, force: float = 10.0,
-                max_time: float | None = None) -> list:
-    """Campaign specs: experiments 1-3 (keeping their paths for the figure), then the random episodes;
-    ``max_time`` [s] replaces each episode's robot-time limit."""
+                max_time: float | None = None, random_seed: int | None = None) -> list:
+    """Campaign specs: experiments 1-3 on ``seed`` (keeping their paths for the figure), then the random
+    episodes drawn from ``random_seed`` (default ``seed``); ``max_time`` [s] replaces each episode's
+    robot-time limit."""
     from skilldsl.evaluation import EpisodeSpec as CampaignSpec
 
-    specs = [(s, True) for s in paper_experiments(seed, force)] + [(s, False) for s in
-                                                                   random_episodes(episodes, seed, force)]
+    random = random_episodes(episodes, seed if random_seed is None else random_seed, force)
+    specs = [(s, True) for s in paper_experiments(seed, force)] + [(s, False) for s in random]
     if max_time is not None:
         specs = [(replace(s, max_time=float(max_time)), keep) for s, keep in specs]
     return [CampaignSpec("wiping", task=str(task), seed=s.seed, options=spec_options(s, keep))

@@ -31,7 +31,7 @@ def test_the_wrench_only_campaign_is_offered_for_the_peg_ring_task_but_only_when
     target = Target(str(TASK))
     assert campaign.applies(target) and not campaign.applies(Target(str(ROOT / "tasks" / "pour_drink.task")))
     assert [c.name for c in campaigns_for(target)] == ["peg_ring"]          # not part of --campaign all
-    specs = campaign.build(target, Settings((), trials=7, seed=3))
+    specs = campaign.build(target, Settings((), trials=7, seed=3, split="dev"))
     assert [(s["variant"], s["trials"], s["seed"]) for s in specs] == [("bls_wrench_only", 7, 3)]
 
 

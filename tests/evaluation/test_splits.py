@@ -44,3 +44,33 @@ def test_campaigns_draw_their_random_scenes_from_the_split():
         scenes = {s.options["scene_name"] for s in build_task(task, settings) if s.options["scene_set"] != "study"}
         assert {split_of(int(name.removeprefix("random"))) for name in scenes} == {split}
     assert Settings(("dmp",)).split == "test"
+
+
+def test_one_stream_campaigns_take_the_base_seed_in_dev_and_a_test_seed_in_test():
+    from skilldsl.evaluation.splits import set_seed
+
+    assert set_seed("dev", "wiping", 3) == 3
+    assert set_seed("test", "wiping", 3) == set_seed("test", "wiping", 3) >= TEST_SEED_BASE
+    assert len({set_seed("test", s, b) for s in ("wiping", "peg_ring") for b in range(3)}) == 6
+    with pytest.raises(ValueError):
+        set_seed("train", "wiping", 0)
+
+
+def test_the_wiping_and_peg_campaigns_report_on_the_split_they_are_given():
+    from pathlib import Path
+
+    from skilldsl.assembly.campaign import build as build_peg
+    from skilldsl.evaluation import Target
+    from skilldsl.wiping.campaign import build as build_wiping
+
+    tasks = Path(__file__).resolve().parents[2] / "tasks"
+    wiping = {split: build_wiping(Target(str(tasks / "wipe_table.task")), Settings(("rdmp",), scenes=3, split=split))
+              for split in ("dev", "test")}
+    experiments, random = slice(0, 3), slice(3, None)
+    assert [s.options for s in wiping["dev"][experiments]] == [s.options for s in wiping["test"][experiments]]
+    assert {split_of(s.seed) for s in wiping["dev"][random]} == {"dev"}
+    assert {split_of(s.seed) for s in wiping["test"][random]} == {"test"}
+    assert wiping["dev"][random][0].options != wiping["test"][random][0].options
+    peg = {split: build_peg(Target(str(tasks / "peg_ring.task")), Settings(("rdmp",), trials=5, split=split))
+           for split in ("dev", "test")}
+    assert {s["seed"] for s in peg["dev"]} == {0} and {split_of(s["seed"]) for s in peg["test"]} == {"test"}
