@@ -67,10 +67,14 @@ def learning_run(name: str, task_path: str, trials: int, seed: int, out_dir: str
 
 
 def evaluate_peg_ring(task_path: str | Path = DEFAULT_TASK, trials: int = 100, seed: int = 0, workers: int = 1,
-                      out_dir: str | Path = "out/peg_ring", campaigns=CAMPAIGNS) -> dict:
-    """Run the campaigns (in ``workers`` processes), write the report files, return the report dict."""
+                      out_dir: str | Path = "out/peg_ring", campaigns=CAMPAIGNS, split: str = "dev") -> dict:
+    """Run the campaigns (in ``workers`` processes) on the start offsets of ``split`` (``dev``: drawn from
+    ``seed``, as development did; ``test``: as ``skilldsl eval --split test`` draws them), write the report
+    files, return the report dict."""
     from skilldsl.assembly.experiment import TrialResult
+    from skilldsl.evaluation.splits import set_seed
 
+    seed = set_seed(split, "peg_ring", seed)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     # the slowest campaign (the blind search) first, so that it overlaps with the others

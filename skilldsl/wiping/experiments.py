@@ -195,14 +195,16 @@ def plot(outcomes: list[dict], summary: dict, folder: str | Path) -> list[Path]:
 
 def evaluate_wipe_table(task_path: str | Path = TASK, episodes: int = 20, seed: int = 0, workers: int = 1,
                         out_dir: str | Path = "out/wipe_table", force: float = 10.0,
-                        progress: bool | None = None) -> dict:
-    """Run experiments 1-3 and ``episodes`` random episodes; write and return the report (module docs)."""
+                        progress: bool | None = None, split: str = "dev") -> dict:
+    """Run experiments 1-3 and ``episodes`` random episodes of ``split`` (``dev``: drawn from ``seed``, as
+    development did; ``test``: as ``skilldsl eval --split test`` draws them); write and return the report."""
     from skilldsl.evaluation import run_campaign
+    from skilldsl.evaluation.splits import set_seed
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    outcomes = run_campaign(build_specs(task_path, episodes, seed, force), episode, workers=workers,
-                            progress=progress, description="wipe_table")
+    specs = build_specs(task_path, episodes, seed, force, random_seed=set_seed(split, "wiping", seed))
+    outcomes = run_campaign(specs, episode, workers=workers, progress=progress, description="wipe_table")
     report = {"task": str(task_path), "seed": seed, **summarise(outcomes)}
     figures = plot(outcomes, report, out)
     report["figure"] = str(figures[0]) if figures else None

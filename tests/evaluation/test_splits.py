@@ -74,3 +74,31 @@ def test_the_wiping_and_peg_campaigns_report_on_the_split_they_are_given():
     peg = {split: build_peg(Target(str(tasks / "peg_ring.task")), Settings(("rdmp",), trials=5, split=split))
            for split in ("dev", "test")}
     assert {s["seed"] for s in peg["dev"]} == {0} and {split_of(s["seed"]) for s in peg["test"]} == {"test"}
+
+
+def test_the_python_entry_points_of_wiping_and_peg_take_the_split_too(monkeypatch, tmp_path):
+    import skilldsl.assembly.report as peg_report
+    import skilldsl.evaluation
+    from skilldsl.wiping.experiments import evaluate_wipe_table
+
+    class Captured(Exception):
+        pass
+
+    seen = {}
+
+    def capture_specs(specs, *args, **kwargs):
+        seen["wiping"] = [s.seed for s in specs]
+        raise Captured
+
+    def capture_run(name, task, trials, seed, out):
+        seen["peg"] = seed
+        raise Captured
+
+    monkeypatch.setattr(skilldsl.evaluation, "run_campaign", capture_specs)
+    monkeypatch.setattr(peg_report, "learning_run", capture_run)
+    with pytest.raises(Captured):
+        evaluate_wipe_table(episodes=2, split="test", out_dir=tmp_path / "w")
+    assert {split_of(s) for s in seen["wiping"][3:]} == {"test"} and seen["wiping"][0] == 0
+    with pytest.raises(Captured):
+        peg_report.evaluate_peg_ring(trials=2, split="test", out_dir=tmp_path / "p", campaigns=("bls",))
+    assert split_of(seen["peg"]) == "test"
