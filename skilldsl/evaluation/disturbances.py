@@ -22,7 +22,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from skilldsl.sim.cell import move_object
+from skilldsl.sim.cell import move_object, turn_held
 from skilldsl.sim.scene import SceneSpec
 
 KINDS = ("occlusion", "move", "slip")
@@ -101,11 +101,8 @@ class _Slip:
         self.disturbance, self.done = disturbance, False
 
     def __call__(self, robot) -> None:
-        if self.done or robot.time < self.disturbance.at or robot.grasp.constraint is None:
-            return
-        self.done = True
-        left, right = robot.arm.link_coms(list(robot.arm.joints.finger_links))
-        robot.grasp.turn(left - right, np.radians(self.disturbance.angle), (left + right) / 2)
+        if not self.done and robot.time >= self.disturbance.at:
+            self.done = turn_held(robot, self.disturbance.angle)
 
 
 def random_disturbance(scene: SceneSpec, seed: int) -> Disturbance:

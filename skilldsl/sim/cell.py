@@ -47,6 +47,16 @@ def move_object(robot, name: str, offset) -> bool:
     return True
 
 
+def turn_held(robot, angle_deg: float) -> bool:
+    """Turn the object welded in ``robot``'s gripper by ``angle_deg`` about the line through its finger pads,
+    as a bump against the hand makes it slip; False (nothing done) when nothing is held."""
+    if robot.grasp.constraint is None:
+        return False
+    left, right = robot.arm.link_coms(list(robot.arm.joints.finger_links))
+    robot.grasp.turn(left - right, np.radians(angle_deg), (left + right) / 2)
+    return True
+
+
 class Pull:
     """A hand pulling ``body`` of ``world``: a saturated point-to-point constraint towards a point ``reach``
     [m] along the force, re-aimed at every :meth:`apply`, so the pull has exactly the given size and
