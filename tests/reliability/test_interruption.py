@@ -50,8 +50,11 @@ def test_interrupted_run_halts_and_completes_its_trace(tmp_path, robot, signum, 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 
 
+# the peg's estimate 6 mm off the ring: a search of many attempts (~120 s of robot time) that is still under way
+# when the signal comes, however fast the machine (from the ring's centre the whole run took ~1 s after its first
+# skill, and a fast machine had finished, its handler gone, when the signal came)
 @pytest.mark.parametrize("task, options", [("wipe_table.task", []),
-                                           ("peg_ring.task", ["--param", "estimate=(0.403, 0.001, 0)"])])
+                                           ("peg_ring.task", ["--param", "estimate=(0.407, 0.005, 0)"])])
 def test_sigterm_halts_a_task_in_its_own_cell(tmp_path, task, options):
     command = [sys.executable, "-m", "skilldsl.cli", "run", str(TASKS / task), *options, "--trace", "t.jsonl"]
     process = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
