@@ -29,25 +29,30 @@ TEST_SEED_BASE = 2**31
 
 def scene_seed(split: str, scene_set: str, base_seed: int, index: int) -> int:
     """The seed of scene ``index`` of ``scene_set`` (random, disturbed, generalisation) in ``split``."""
-    if split not in SPLITS:
-        raise ValueError(f"unknown scene split {split!r} (splits: {', '.join(SPLITS)})")
+    _check_split(split)
     if scene_set not in DEV_OFFSETS:
         raise ValueError(f"unknown scene set {scene_set!r} (sets: {', '.join(DEV_OFFSETS)})")
     if split == "dev":
         return DEV_OFFSETS[scene_set] + 1000 * base_seed + index
-    digest = hashlib.sha256(f"test/{scene_set}/{base_seed}/{index}".encode()).digest()
-    return TEST_SEED_BASE + (int.from_bytes(digest[:8], "big") % TEST_SEED_BASE)
+    return _test_seed(f"test/{scene_set}/{base_seed}/{index}")
 
 
 def set_seed(split: str, scene_set: str, base_seed: int) -> int:
     """The one seed of a campaign that draws a whole set from a single stream (the wiping task's random
     episodes, the peg-in-ring start offsets): ``base_seed`` itself in ``dev`` (what development used), a
     seed at or above 2**31 made from a hash of ``scene_set`` and ``base_seed`` in ``test``."""
+    _check_split(split)
+    return base_seed if split == "dev" else _test_seed(f"test/{scene_set}/{base_seed}")
+
+
+def _check_split(split: str) -> None:
     if split not in SPLITS:
         raise ValueError(f"unknown scene split {split!r} (splits: {', '.join(SPLITS)})")
-    if split == "dev":
-        return base_seed
-    digest = hashlib.sha256(f"test/{scene_set}/{base_seed}".encode()).digest()
+
+
+def _test_seed(key: str) -> int:
+    """A test-split seed (at or above 2**31) from a hash of ``key``."""
+    digest = hashlib.sha256(key.encode()).digest()
     return TEST_SEED_BASE + (int.from_bytes(digest[:8], "big") % TEST_SEED_BASE)
 
 

@@ -220,10 +220,10 @@ def _report_shared_names(task: ast.Task, reporter: Reporter) -> None:
     call of that name would be ambiguous (BT.CPP refuses a second registration of a node ID the same way)."""
     from skilldsl.lang.registry import names_of_plugin
 
-    owner: dict[str, ast.Import] = {}
+    owner: dict[tuple[str, str], ast.Import] = {}
     for item in task.imports:
         for kind, name in sorted(names_of_plugin(item.module)):
-            first = owner.setdefault(f"{kind} {name}", item)
+            first = owner.setdefault((kind, name), item)
             if first is not item and first.module != item.module:
                 where = f" (line {first.span.line})" if first.span is not None else ""
                 reporter.error(f"{kind} '{name}' is registered by plugin '{first.module}'{where} and by "

@@ -212,7 +212,8 @@ class GraspAssist:
         c = self.world.client
         state = p.getLinkState(self.robot_body, self.flange_link, computeForwardKinematics=True, physicsClientId=c)
         link_com = Pose(state[0], state[1])     # constraint frames are relative to centres of mass
-        obj = obj or Pose(*self.world.base_pose(body))
+        if obj is None:
+            obj = Pose(*self.world.base_pose(body))
         relative = link_com.inverse() * obj
         self.constraint = p.createConstraint(
             self.robot_body, self.flange_link, body, -1, p.JOINT_FIXED, [0, 0, 0],

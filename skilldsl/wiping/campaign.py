@@ -10,7 +10,6 @@ development used, drawn from the base seed; test: from :func:`~skilldsl.evaluati
 from __future__ import annotations
 
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
-from skilldsl.evaluation.splits import set_seed
 from skilldsl.wiping.experiments import build_specs, episode, plot, render, summarise
 
 
@@ -19,7 +18,7 @@ def build(target: Target, settings: Settings) -> list:
     (``--max-time``: the robot-time limit of each). The experiments are the paper's fixed set-ups, the same
     in both splits (as the study's scenarios are for the task campaign)."""
     return build_specs(target.task, settings.scenes, settings.seed, max_time=settings.max_time,
-                       random_seed=set_seed(settings.split, "wiping", settings.seed))
+                       split=settings.split)
 
 
 CAMPAIGN = Campaign(

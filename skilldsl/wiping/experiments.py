@@ -105,13 +105,14 @@ def episode(spec: dict) -> dict:
 
 
 def build_specs(task: str | Path, episodes: int, seed: int = 0, force: float = 10.0,
-                max_time: float | None = None, random_seed: int | None = None) -> list:
+                max_time: float | None = None, split: str = "dev") -> list:
     """Campaign specs: experiments 1-3 on ``seed`` (keeping their paths for the figure), then the random
-    episodes drawn from ``random_seed`` (default ``seed``); ``max_time`` [s] replaces each episode's
-    robot-time limit."""
+    episodes of ``split`` (:func:`~skilldsl.evaluation.splits.set_seed`: dev draws them from ``seed``);
+    ``max_time`` [s] replaces each episode's robot-time limit."""
     from skilldsl.evaluation import EpisodeSpec as CampaignSpec
+    from skilldsl.evaluation.splits import set_seed
 
-    random = random_episodes(episodes, seed if random_seed is None else random_seed, force)
+    random = random_episodes(episodes, set_seed(split, "wiping", seed), force)
     specs = [(s, True) for s in paper_experiments(seed, force)] + [(s, False) for s in random]
     if max_time is not None:
         specs = [(replace(s, max_time=float(max_time)), keep) for s, keep in specs]
@@ -199,11 +200,10 @@ def evaluate_wipe_table(task_path: str | Path = TASK, episodes: int = 20, seed: 
     """Run experiments 1-3 and ``episodes`` random episodes of ``split`` (``dev``: drawn from ``seed``, as
     development did; ``test``: as ``skilldsl eval --split test`` draws them); write and return the report."""
     from skilldsl.evaluation import run_campaign
-    from skilldsl.evaluation.splits import set_seed
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    specs = build_specs(task_path, episodes, seed, force, random_seed=set_seed(split, "wiping", seed))
+    specs = build_specs(task_path, episodes, seed, force, split=split)
     outcomes = run_campaign(specs, episode, workers=workers, progress=progress, description="wipe_table")
     report = {"task": str(task_path), "seed": seed, **summarise(outcomes)}
     figures = plot(outcomes, report, out)
