@@ -189,9 +189,9 @@ def wipe_episode(seed: int = 0):
     compiled_with_models(ROOT / "tasks" / "wipe_table.task")
 
     def episode():
-        from skilldsl.wiping.episode import run_wipe_task
+        from skilldsl.wiping.episode import EpisodeSpec, run_episode
 
-        result = run_wipe_task(seed=seed)
+        result = run_episode(EpisodeSpec("bench", seed=seed))
         return result.status, result.duration
 
     return episode

@@ -40,9 +40,10 @@ def episode(folder: Path, record: bool, fps: float, task: str = "pour_drink", ma
     trace = recorder.trace_path if recorder else folder / "trace.jsonl"
     started = time.perf_counter()
     if task == "wipe_table":
-        from skilldsl.wiping.episode import run_wipe_task
+        from skilldsl.wiping.episode import EpisodeSpec, run_episode
 
-        run_wipe_task(TASKS / "wipe_table.task", seed=0, trace=trace, max_time=max_time, recorder=recorder)
+        run_episode(EpisodeSpec("bench", seed=0, max_time=max_time), TASKS / "wipe_table.task", trace=trace,
+                    recorder=recorder)
     else:
         compiled = api.compile(api.load_task(TASKS / f"{task}.task"))
         started = time.perf_counter()

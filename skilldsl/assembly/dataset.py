@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from skilldsl.assembly.cell import RING_XY, PegRingRobot
+from skilldsl.assembly.geometry import RING_XY
 from skilldsl.assembly.motions import insert
 from skilldsl.nodes.bls import save_policy_data
 from skilldsl.nodes.context import RunContext
@@ -33,7 +33,11 @@ def policy_inputs(task, policy: str, robot, params: dict[str, Any]) -> np.ndarra
 def insertion_sample(task, params: dict[str, Any], start_xy, seed: int, ring_xy=RING_XY,
                      policy: str = "ring") -> tuple[np.ndarray, np.ndarray, bool]:
     """One insertion from above ``start_xy`` in a fresh cell: (inputs, true offset to the centre, contact)."""
-    robot = PegRingRobot(start_xy, ring_xy, seed=seed)
+    from skilldsl.assembly.scene import peg_ring_scene
+    from skilldsl.launch.robots import robot_kind
+    from skilldsl.sim.description import load_robot
+
+    robot = robot_kind("pybullet").build(peg_ring_scene(start_xy, ring_xy), seed, load_robot())
     try:
         result = insert(robot, params["insert_depth"], params["insert_time"], params["h1"])
         x = policy_inputs(task, policy, robot, params)

@@ -1,7 +1,7 @@
 """The peg-in-ring experiment (the paper's experiment B): many insertions, one BLS learning across them.
 
 :func:`run_peg_ring_trials` runs the task's tree (``tasks/peg_ring.task``) once per trial in a fresh cell: the
-ring at :data:`~skilldsl.assembly.cell.RING_XY`, the peg starting above a prior estimate drawn uniformly 1-5
+ring at :data:`~skilldsl.assembly.geometry.RING_XY`, the peg starting above a prior estimate drawn uniformly 1-5
 mm from the true centre (uniform radius, uniform direction). One :class:`~skilldsl.nodes.bls.PolicyStore` is
 shared by all trials, so the BLS initialised from the task's data set keeps learning from each success.
 
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from skilldsl.assembly.cell import RING_XY, PegRingCell
+from skilldsl.assembly.geometry import RING_XY, PegRingGeometry
 from skilldsl.assembly.motions import MotionFailed, insert, move, move_to_height
 from skilldsl.shipped import TASKS
 
@@ -156,10 +156,17 @@ def spiral_points(pitch: float = 0.0010, step: float = 0.0009, radius: float = 0
 
 
 def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attempts: int, arm=None) -> TrialResult:
+    from skilldsl.assembly.scene import peg_ring_scene
+    from skilldsl.assembly.scoring import PegInRing
+    from skilldsl.launch.robots import robot_kind
+    from skilldsl.launch.scoring import RunInfo
+    from skilldsl.sim.description import load_robot
+
     start = np.asarray(RING_XY) + offset
-    cell = PegRingCell(start, seed=seed * 100_003 + i, arm=arm)
-    robot = cell.build()
-    score = cell.scorer(robot)
+    scene = peg_ring_scene(start)
+    robot = robot_kind("pybullet").build(scene, seed * 100_003 + i, load_robot(arm))
+    score = PegInRing(robot, RunInfo(None, scene, None))
+    geometry = PegRingGeometry()
     wall = time.perf_counter()
     points, success = [], False
     try:
@@ -167,7 +174,7 @@ def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attemp
         for k, relative in enumerate(spiral):
             if k:
                 move_to_height(robot, params["retract_z"], 0.6)
-                target = robot.geometry.tcp_above(start + relative, params["retract_z"])
+                target = geometry.tcp_above(start + relative, params["retract_z"])
                 move(robot, target, 0.8)
                 move_to_height(robot, params["approach_z"], 0.6)
             result = insert(robot, params["insert_depth"], params["insert_time"], params["h1"])

@@ -172,7 +172,7 @@ def plot_points(report: dict, task_path: str | Path, path: str | Path) -> None:
     import matplotlib.pyplot as plt
 
     import skilldsl
-    from skilldsl.assembly.cell import PegRingGeometry
+    from skilldsl.assembly.geometry import PegRingGeometry
     from skilldsl.nodes.bls import load_policy_data
 
     task = skilldsl.load_task(task_path)

@@ -1,6 +1,7 @@
 """``skilldsl run FILE``: compile a task and tick it against a robot, printing each skill's outcome.
 
-Exit code 0 when the tree ends in SUCCESS, 1 in FAILURE (or at the time limit), 2 for invalid input, 130
+Every task takes the same path (:mod:`skilldsl.launch`). Exit code 0 when the tree ends in SUCCESS (and, where
+the scene has a scorer, the scorer agrees), 1 in FAILURE (or at the time limit), 2 for invalid input, 130
 when interrupted by Ctrl-C and 143 by SIGTERM (the tree is halted first: running skills stop the robot, and
 the trace ends with the halt and the summary). The trace path is checked before anything runs.
 """
@@ -17,7 +18,8 @@ from typing import TYPE_CHECKING
 from skilldsl.cli.console import paint_status
 from skilldsl.errors import UserError
 from skilldsl.files.outputs import check_output
-from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS, TICK_HZ_RANGE
+from skilldsl.launch.robots import ROBOT_KINDS
+from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, TICK_HZ_RANGE
 
 if TYPE_CHECKING:
     from skilldsl.runtime.result import NodeOutcome
@@ -29,6 +31,8 @@ skilldsl run tasks/pour_drink.task                   # the simulated xArm6 cell,
 skilldsl run tasks/pour_drink.task --robot kinematic --scene scene.yaml   # a dry run, marker poses from a file
 skilldsl run tasks/pour_drink.task --param container=3 --seed 2 --trace run.jsonl
 skilldsl run tasks/wipe_table.task --disturb at=6,duration=1.5,force=40
+skilldsl run tasks/peg_ring.task --robot kinematic      # a dry run in the peg-in-ring scene's poses
+skilldsl run tasks/pour_drink.task --disturb occlusion:at=0,duration=2
 """
 
 
@@ -36,11 +40,11 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("run", help="run a task on a robot",
                                    description="Compile a task file and tick it against a robot.")
     parser.add_argument("file", metavar="FILE", help="task file (.task or .yaml)")
-    parser.add_argument("--robot", choices=ROBOTS, default="pybullet",
-                        help="pybullet (default: the simulated xArm6 cell, headless) or kinematic (a dry run "
-                             "without physics in a scene of marker poses)")
+    parser.add_argument("--robot", choices=list(ROBOT_KINDS), default="pybullet",
+                        help="; ".join(f"{kind.name}: {kind.description}" for kind in ROBOT_KINDS.values())
+                        + " (default pybullet)")
     parser.add_argument("--scene", metavar="SCENE.yaml",
-                        help="scene file of the robot's world, for either robot (docs/scenes.md; default: "
+                        help="scene file of the robot's world, for every robot (docs/scenes.md; default: "
                              "scenes/<task>.yaml or scenes/default.yaml beside the task, else the task's cell)")
     parser.add_argument("--arm", metavar="NAME|FILE",
                         help="the simulated arm: a shipped robot (xarm6, the default) "
@@ -55,10 +59,10 @@ def register(subparsers) -> None:
     parser.add_argument("--tick-hz", type=_tick_hz, default=DEFAULT_TICK_HZ, metavar="HZ",
                         help=f"tick frequency in robot time (default {DEFAULT_TICK_HZ:g}, "
                              f"{TICK_HZ_RANGE[0]:g} to {TICK_HZ_RANGE[1]:g})")
-    parser.add_argument("--disturb", action="append", default=[], metavar="at=S,duration=S,force=N",
-                        help="push the end effector during the run (repeatable): at=4.0,duration=1.5,force=30"
-                             "[,direction=DEG] or force=FX,FY,FZ [N]; needs a task whose cell supports it, "
-                             "e.g. tasks/wipe_table.task")
+    parser.add_argument("--disturb", action="append", default=[], metavar="[KIND:]key=value,...",
+                        help="disturb the run (repeatable; docs/scenes.md#disturbances): push the end effector "
+                             "(at=4,duration=1.5,force=30[,direction=DEG] or force=FX,FY,FZ [N]), "
+                             "move:at=S,object=NAME,offset=DX,DY, occlusion:at=S,duration=S, slip:at=S,angle=DEG")
     parser.add_argument("--record", metavar="DIR",
                         help="record the run into DIR: the trace, time series of the TCP, gripper and wrench, and "
                              "on the simulated cell an MP4 of an overview camera and the wrist images with the "
@@ -96,43 +100,24 @@ def _print_outcome(outcome: NodeOutcome) -> None:
 
 
 def run(args) -> int:
-    from skilldsl import api
-    from skilldsl.lang.loader import apply_overrides, source_files
+    from skilldsl.launch.run import Episode, prepare
 
-    task = api.load_task(args.file)
-    if args.trace:
-        check_output(args.trace, [*source_files(task), args.scene, args.arm], make_parents=True)
-    runner = api.cell_runner(task)
-    if runner is not None:
-        return _run_in_own_cell(runner, task, args)
     if args.record and args.trace:
         raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
-    if args.disturb:
-        raise UserError("--disturb needs a task whose simulated cell injects disturbances "
-                        "(one that imports such a plugin, e.g. tasks/wipe_table.task)")
-    if args.robot == "pybullet":    # the arm's robot file may give defaults of the task's parameters
-        task = api.with_robot_defaults(task, args.arm, keep={item.split("=", 1)[0].strip() for item in args.param})
-    if args.param:
-        task = apply_overrides(task, args.param)
-    compiled = api.compile(task)
+    prepared = prepare(Episode(args.file, scene=args.scene, robot=args.robot, arm=args.arm, params=args.param,
+                               disturbances=args.disturb, seed=args.seed))
+    task = prepared.task
     if args.trace:
-        skill_files = [file for binding in compiled.skills.values() for file in binding.skill.input_files()]
-        check_output(args.trace, skill_files, make_parents=True)
-    announced = set()
-    for name, binding in compiled.skills.items():
-        model = (binding.folder.resolve(), binding.encoder_name)
-        if model not in announced and binding.needs_training():
-            announced.add(model)
-            log.info(f"skill {name}: training {binding.encoder_name} on first use (cached in {binding.folder})")
+        check_output(args.trace, _inputs(prepared, args), make_parents=True)
+    _announce_training(prepared.compiled)
     if not args.json:
-        print(f"task {task.name} on the {args.robot} robot", flush=True)
+        print(f"task {task.name} on the {args.robot} robot in scene {prepared.scene.name}", flush=True)
     recorder = _recorder(args)
     trace = recorder.trace_path if recorder is not None else args.trace
     try:
-        result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=trace, scene=args.scene, arm=args.arm,
-                          tick_hz=args.tick_hz, max_time=args.max_time,
-                          listener=None if args.json else _print_outcome,
-                          recorder=None if recorder is None else recorder.attach)
+        result = prepared.tick(trace=trace, tick_hz=args.tick_hz, max_time=args.max_time,
+                               listener=None if args.json else _print_outcome,
+                               recorder=None if recorder is None else recorder.attach)
     except KeyboardInterrupt as interruption:
         _report_halt(task, trace, interruption)
         raise
@@ -141,18 +126,45 @@ def run(args) -> int:
     finally:
         if recorder is not None:
             recorder.close()
+        prepared.close()
     if args.json:
-        print(json.dumps(result.to_dict(), indent=1))
+        print(json.dumps(result.to_dict(), indent=1, default=str))
     else:
-        reason = f" ({result.reason})" if result.reason else ""
-        status = paint_status(result.status, sys.stdout)
-        print(f"task {task.name}: {status}{reason} after {result.duration:.2f} s of robot time, "
-              f"{result.ticks} ticks, {result.wall_time:.2f} s wall time")
-        if args.trace:
-            print(f"trace: {args.trace}")
-        if recorder is not None:
-            print(f"recording: {recorder.folder} (replay it with `skilldsl view {recorder.folder}`)")
-    return EXIT_OK if result.succeeded else EXIT_FAILED
+        _print_result(task, result, args.trace, recorder)
+    return EXIT_OK if result.passed else EXIT_FAILED
+
+
+def _inputs(prepared, args) -> list:
+    """What the trace must not overwrite: the task's files, the scene and robot files, the skills' files."""
+    from skilldsl.lang.loader import source_files
+
+    skills = [file for binding in prepared.compiled.skills.values() for file in binding.skill.input_files()]
+    return [*source_files(prepared.task), args.scene, args.arm, *skills]
+
+
+def _announce_training(compiled) -> None:
+    announced = set()
+    for name, binding in compiled.skills.items():
+        model = (binding.folder.resolve(), binding.encoder_name)
+        if model not in announced and binding.needs_training():
+            announced.add(model)
+            log.info(f"skill {name}: training {binding.encoder_name} on first use (cached in {binding.folder})")
+
+
+def _print_result(task, result, trace, recorder) -> None:
+    """The run's last lines: the tree's status, the scorer's verdict where the scene has one, the files."""
+    reason = f" ({result.reason})" if result.reason else ""
+    status = paint_status(result.status, sys.stdout)
+    line = (f"task {task.name}: {status}{reason} after {result.duration:.2f} s of robot time, "
+            f"{result.ticks} ticks, {result.wall_time:.2f} s wall time")
+    if result.score is not None:
+        verdict = paint_status("SUCCESS" if result.score.success else "FAILURE", sys.stdout)
+        line += f"; scored by {result.score.scorer}: {verdict} ({result.score.summary})"
+    print(line)
+    if trace:
+        print(f"trace: {trace}")
+    if recorder is not None:
+        print(f"recording: {recorder.folder} (replay it with `skilldsl view {recorder.folder}`)")
 
 
 def _recorder(args):
@@ -170,47 +182,3 @@ def _report_halt(task, trace, interruption: KeyboardInterrupt) -> None:
     if halted is not None:
         print(f"task {task.name}: halted after {halted.duration:.2f} s of robot time, robot stopped"
               + (f"; trace: {trace}" if trace else ""), file=sys.stderr)
-
-
-def _own_cell_arm(arm: str | None):
-    """The description of ``--arm`` (checked before the cell is built), None for the default arm."""
-    if arm is None:
-        return None
-    from skilldsl.sim.description import load_robot
-
-    return load_robot(arm)
-
-
-def _run_in_own_cell(runner, task, args) -> int:
-    """Tasks whose plugin brings its own simulated cell (e.g. table wiping): run and score them there."""
-    if args.record and args.trace:
-        raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
-    if args.robot != "pybullet" or args.scene:
-        raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic and --scene "
-                        "do not apply to it")
-    params = dict(p.split("=", 1) for p in args.param if "=" in p)
-    if len(params) != len(args.param):
-        raise UserError("--param expects NAME=VALUE")
-    if not args.json:
-        print(f"task {task.name} in its own simulated cell", flush=True)
-    recorder = _recorder(args)
-    trace = recorder.trace_path if recorder is not None else args.trace
-    try:
-        result = runner(args.file, params=params, seed=args.seed, trace=trace, max_time=args.max_time,
-                        disturbances=args.disturb, recorder=recorder, arm=_own_cell_arm(args.arm),
-                        listener=None if args.json else _print_outcome)
-    except KeyboardInterrupt as interruption:
-        _report_halt(task, trace, interruption)
-        raise
-    finally:
-        if recorder is not None:
-            recorder.close()
-    if args.json:
-        print(json.dumps(result.summary(), indent=1, default=str))
-    else:
-        reason = f" ({result.reason})" if result.reason else ""
-        print(f"task {task.name}: {result.status}{reason} after {result.duration:.2f} s of robot time; "
-              f"{'succeeded' if result.success else 'did not succeed'} by the cell's scoring")
-        if recorder is not None:
-            print(f"recording: {recorder.folder} (replay it with `skilldsl view {recorder.folder}`)")
-    return EXIT_OK if result.success else EXIT_FAILED

@@ -7,8 +7,9 @@
     print(campaign.render(campaign.summarise(outcomes)))
 
 Modules: :mod:`~skilldsl.evaluation.campaign` (episode specs, the parallel runner, the campaign registry),
-:mod:`~skilldsl.evaluation.judge` (ground-truth scoring, evaluation only), :mod:`~skilldsl.evaluation.episode`
-(one scored run on the PyBullet cell), :mod:`~skilldsl.evaluation.generalisation` (Table V),
+:mod:`~skilldsl.evaluation.judge` (ground-truth scoring, evaluation only: the ``pick_place_pour`` scorer),
+:mod:`~skilldsl.evaluation.episode` (one scored run on the PyBullet cell, through :mod:`skilldsl.launch`),
+:mod:`~skilldsl.evaluation.generalisation` (Table V),
 :mod:`~skilldsl.evaluation.tasks` (Table VI), :mod:`~skilldsl.evaluation.report`,
 :mod:`~skilldsl.evaluation.plots`. Plugins bring other campaigns (:mod:`skilldsl.plugins`: the peg-in-ring
 and wiping experiments' are theirs); from Python, :func:`register_campaign` adds one. The campaigns above are
@@ -29,7 +30,14 @@ __getattr__ = lazy_attributes(__name__, dict.fromkeys(_FROM_CAMPAIGN, "skilldsl.
 
 
 def register(registry) -> None:
-    """The plugin of skilldsl's generic campaigns: generalisation (Table V), task (Table VI), reproduction."""
+    """The plugin of skilldsl's generic campaigns (generalisation: Table V, task: Table VI, reproduction) and
+    of the POUR_DRINK cell's scorer, ``pick_place_pour`` (:class:`~skilldsl.evaluation.judge.PickPlacePour`)."""
+    from skilldsl.hyperparameters import Param
+
+    registry.scorer("pick_place_pour", "skilldsl.evaluation.judge:PickPlacePour",
+                    options=(Param("container", ("str",), default="container"),
+                             Param("box", ("str",), default="drop_box")),
+                    doc="PICK, PLACE and POUR scored from ground truth (the study's task success)")
     registry.campaign("skilldsl.evaluation.generalisation:CAMPAIGN")
     registry.campaign("skilldsl.evaluation.tasks:CAMPAIGN")
     registry.campaign("skilldsl.evaluation.reproduction:CAMPAIGN")

@@ -1,9 +1,10 @@
 """One scored run of a task tree on the PyBullet cell: the building block of both campaigns.
 
-:func:`run_scored` builds the cell for a scene and seed (:class:`~skilldsl.evaluation.cell.PourCell`), optionally
-moves the arm to a start pose, runs the task's tree (or a replacement tree built from the task's own skill calls)
-through the normal compiler and runtime -- goals from perception of rendered images -- while a
-:class:`~skilldsl.evaluation.judge.Judge` scores each skill run from ground truth, and returns a JSON-able dict.
+:func:`run_scored` takes the episode (task, scene, arm, params, disturbances, seed) down the one run path
+(:mod:`skilldsl.launch`), optionally moving the arm to a start pose first, and runs the task's tree (or a
+replacement tree built from the task's own skill calls) -- goals from perception of rendered images -- while
+the ``pick_place_pour`` scorer (:class:`~skilldsl.evaluation.judge.PickPlacePour`) scores each skill run from
+ground truth; it returns a JSON-able dict.
 
 Helpers here edit the task AST, never the files: :func:`with_encoders` swaps the encoder of each skill,
 :func:`direct_skill_calls` finds the skill calls of the task's tree (outside subtrees), and
@@ -18,7 +19,6 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from skilldsl.evaluation.cell import PourCell
 from skilldsl.evaluation.judge import Judge
 from skilldsl.geometry import Pose
 from skilldsl.lang import ast
@@ -119,64 +119,51 @@ def move_to(robot, goal: Pose, duration: float, gripper: float) -> str:
 def run_scored(task: ast.Task, scene: dict, seed: int, start: Pose | None = None,
                after: Callable[[Any, Judge], None] | None = None,
                max_time: float = DEFAULT_EPISODE_MAX_TIME, params: dict | None = None,
-               disturbances: list[dict] = (), record: str | None = None, arm: str | None = None) -> dict[str, Any]:
+               disturbances: list = (), record: str | None = None, arm: str | None = None) -> dict[str, Any]:
     """Run ``task`` on the cell built from ``scene`` (a SceneSpec dict) with ``seed``; score it.
 
     ``start``: first move the TCP there (a scripted setup motion); ``after(robot, judge)`` runs once the
     tree has ended, before the final scoring (e.g. a scripted lift that checks a grasp); ``disturbances``:
-    :class:`~skilldsl.evaluation.disturbances.Disturbance` dicts, installed after the setup; ``record``: a
-    folder to record the tree's run into (:class:`~skilldsl.replay.RunRecorder`; it does not change the run);
-    ``arm``: the robot file or shipped arm (default the xArm6).
-    Returns the tree's status and reason, every skill run scored (:class:`~skilldsl.evaluation.judge.SkillRun` dicts),
-    perception errors, robot time [s] and wall time [s].
+    declared disturbances or the task campaign's spec entries (:func:`~skilldsl.evaluation.disturbances.declared`),
+    applied after the setup; ``record``: a folder to record the tree's run into
+    (:class:`~skilldsl.replay.RunRecorder`; it does not change the run); ``arm``: the robot file or shipped
+    arm (default the xArm6). Returns the tree's status and reason, every skill run scored
+    (:class:`~skilldsl.evaluation.judge.SkillRun` dicts), perception errors, robot time [s] and wall time [s].
     """
-    from skilldsl.api import compile as compile_task
-    from skilldsl.replay.recorder import recording
-    from skilldsl.runtime.loop import run
-    from skilldsl.runtime.trace import node_paths
-    from skilldsl.sim.description import DEFAULT_ARM
+    from skilldsl.evaluation.disturbances import declared
+    from skilldsl.launch.run import Episode, prepare
     from skilldsl.sim.scene import SceneSpec
 
     started = time.perf_counter()
-    compiled = compile_task(task, params, arm=arm or DEFAULT_ARM)
-    cell = PourCell(SceneSpec.from_dict(scene), seed, arm)
-    robot = cell.build()
-    try:
+    episode = Episode(task, scene=SceneSpec.from_dict(scene), arm=arm, params=params, seed=seed,
+                      disturbances=tuple(declared(d) for d in disturbances), scorer="pick_place_pour")
+    with prepare(episode) as run:
+        robot = run.robot
         setup = move_to(robot, start, 2.0, 1.0) if start is not None else ""
         if setup:
             return _result("setup failed", f"could not reach the start pose: {setup}", None, robot, started)
-        judge = cell.scorer(robot, compiled.params, task.marker_ids)
-        cell.disturb(robot, disturbances)
-        paths = node_paths(compiled.root)
-        by_path = {paths[node.id]: node for node in compiled.root.iterate()}
+        recorder = None
+        if record is not None:
+            from skilldsl.replay import RunRecorder
 
-        def listener(outcome) -> None:
-            node = by_path.get(outcome.node)
-            if outcome.kind == "skill" and node is not None:
-                judge.skill_ended(node, outcome)
-
-        with recording(record, robot) as recorder:
-            result = run(compiled.root, compiled.context(robot), max_time=max_time, listener=listener,
-                         metadata={"task": task.name, "seed": seed},
-                         trace=recorder and recorder.trace_path, monitor=recorder and recorder.monitor)
-        if after is not None:
-            after(robot, judge)
-        judge.finish()
-        return _result(result.status, result.reason, judge, robot, started)
-    finally:
-        robot.close()
+            recorder = RunRecorder(record)
+        try:
+            result = run.tick(max_time=max_time, trace=recorder and recorder.trace_path,
+                              recorder=recorder and recorder.attach,
+                              after=None if after is None else lambda robot, scorer: after(robot, scorer.judge))
+        finally:
+            if recorder is not None:
+                recorder.close()
+        return _result(result.status, result.reason, result.score.details, robot, started)
 
 
-def _result(status: str, reason: str, judge: Judge | None, robot, started: float) -> dict[str, Any]:
+def _result(status: str, reason: str, scored: dict | None, robot, started: float) -> dict[str, Any]:
+    scored = scored or {"runs": [], "skill_success": {}, "first_failure": reason, "collisions": 0,
+                        "first_collision": "", "perception": {}}
     return {
         "tree_status": status,
         "tree_reason": reason,
-        "runs": [r.to_dict() for r in judge.runs] if judge else [],
-        "skill_success": judge.skill_success() if judge else {},
-        "first_failure": judge.first_failure() if judge else reason,
-        "collisions": len(judge.collisions.collisions) if judge else 0,
-        "first_collision": judge.first_collision() if judge else "",
-        "perception": judge.perception.summary() if judge else {},
+        **scored,
         "sim_time": round(robot.time, 3),
         "episode_wall_time": round(time.perf_counter() - started, 3),
     }

@@ -277,3 +277,32 @@ class Judge:
             return ""
         c = self.collisions.collisions[0]
         return f"collision: {c.link} hit {c.other} at {c.time - self.t0:.2f} s"
+
+
+class PickPlacePour:
+    """The ``pick_place_pour`` scorer (:mod:`skilldsl.launch.scoring`): a :class:`Judge` of the run, which
+    succeeds when PICK, PLACE and POUR all succeeded, each after the ones before it, and the arm never collided
+    (the study's task success). ``container`` and ``box`` name the scene's objects."""
+
+    def __init__(self, robot, run, container: str = "container", box: str = "drop_box") -> None:
+        self.judge = Judge(robot, run.task.params, run.task.task.marker_ids, container, box)
+
+    def hear(self, outcome, node) -> None:
+        if outcome.kind == "skill" and node is not None:
+            self.judge.skill_ended(node, outcome)
+
+    def score(self, result):
+        from skilldsl.evaluation.metrics import chained
+        from skilldsl.launch.scoring import Score
+
+        judge = self.judge
+        judge.finish()
+        succeeded = judge.skill_success()
+        ssr = chained({kind: succeeded.get(kind, False) for kind in SKILL_KINDS})
+        collisions = len(judge.collisions.collisions)
+        success = all(ssr.values()) and collisions == 0
+        summary = "pick, place and pour succeeded" if success else (judge.first_failure() or "a skill did not run")
+        return Score(success, summary, {
+            "runs": [r.to_dict() for r in judge.runs], "skill_success": succeeded,
+            "first_failure": judge.first_failure(), "collisions": collisions,
+            "first_collision": judge.first_collision(), "perception": judge.perception.summary()})

@@ -61,7 +61,7 @@ def variants(target: Target) -> list[tuple[str, Target]]:
 def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
     """Episodes: variant x encoder x (four study scenarios + ``settings.scenes`` random scenes +
     ``settings.disturbed`` disturbed random scenes)."""
-    from skilldsl.evaluation.disturbances import random_disturbance
+    from skilldsl.evaluation.disturbances import random_disturbance, spec_entry
     from skilldsl.sim.scene import random_scene, study_scenarios
 
     scenes = [("study", s, None) for s in study_scenarios()]
@@ -70,7 +70,7 @@ def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
     for i in range(settings.disturbed):
         seed = scene_seed(settings.split, "disturbed", settings.seed, i)
         scene = random_scene(seed)
-        scenes.append(("disturbed", scene, random_disturbance(scene, seed).to_dict()))
+        scenes.append(("disturbed", scene, spec_entry(random_disturbance(scene, seed))))
     specs = []
     for label, variant in variants(target):
         for encoder in settings.encoders:

@@ -44,7 +44,7 @@ def add_plugin(name: str, register: Callable, origin: str = "added from Python")
 
 
 def remove_plugin(name: str) -> None:
-    """Forget plugin ``name`` (added or loaded): its encoders, node kinds, cell and campaigns are found no more.
+    """Forget plugin ``name`` (added or loaded): its encoders, node kinds, scorers and campaigns are found no more.
     Its actions and conditions are :func:`skilldsl.lang.registry.unregister_plugin`'s to remove."""
     _ADDED.pop(name, None)
     plugin = _PLUGINS.pop(name, None)
@@ -162,6 +162,8 @@ def _owner(what: str, name: str) -> str | None:
             return plugin.name
         if what == "campaign" and any(getattr(c, "name", None) == name for c in plugin.campaigns):
             return plugin.name
+        if what == "scorer" and name in plugin.scorers:
+            return plugin.name
     return None
 
 
@@ -210,7 +212,7 @@ def campaigns() -> list[Any]:
     return list(found.values())
 
 
-def cell(name: str) -> Callable | None:
-    """The cell runner of plugin ``name``, or None (no such plugin, or it brings no cell)."""
-    plugin = _PLUGINS.get(name) or load_plugin(name)
-    return plugin.cell if plugin is not None and plugin.error is None else None
+def scorers() -> dict[str, Any]:
+    """The scorers of every plugin (:class:`~skilldsl.plugins.registry.ScorerDeclaration`), by name (loads the
+    installed plugins)."""
+    return {name: declaration for plugin in load_all() for name, declaration in plugin.scorers.items()}

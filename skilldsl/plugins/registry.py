@@ -4,11 +4,11 @@
         registry.action("beep", {"times": "number"}, factory="my_plugin.actions:make_beep", long_running=False)
         registry.condition("within_reach", ("marker",), function="my_plugin.conditions:within_reach")
         registry.encoder(StraightLine)
-        registry.cell("my_plugin.cell:run_in_my_cell")
+        registry.scorer("blocks_stacked", "my_plugin.scoring:BlocksStacked", options=(Param("top", ("str",)),))
         registry.campaign("my_plugin.campaign:CAMPAIGN")
 
-Functions, factories, cell runners and campaigns may be given as ``"module:attribute"`` references, imported
-on first use: a ``register`` that imports nothing heavy keeps skilldsl's start-up as fast as without the plugin.
+Functions, factories, scorers and campaigns may be given as ``"module:attribute"`` references, imported on
+first use: a ``register`` that imports nothing heavy keeps skilldsl's start-up as fast as without the plugin.
 """
 
 from __future__ import annotations
@@ -75,6 +75,19 @@ def add_node_kind(kind: Any) -> None:
     NODE_KINDS[kind.keyword] = kind
 
 
+@dataclass(frozen=True)
+class ScorerDeclaration:
+    """A scorer a plugin registers and scenes name (``scorer: NAME``): ``factory(robot, run, **options)``
+    makes one for a run (:mod:`skilldsl.launch.scoring` says what ``run`` holds and what a scorer does);
+    ``options`` are the :class:`skilldsl.hyperparameters.Param` declarations of what a scene may set."""
+
+    name: str
+    factory: Callable
+    options: tuple = ()
+    doc: str = ""
+    plugin: str = ""
+
+
 @dataclass
 class Plugin:
     """One plugin: its name (what a task imports), where it came from, what it added and, if it is broken, why.
@@ -89,7 +102,7 @@ class Plugin:
     conditions: dict[str, dict[str, Any]] = field(default_factory=dict)
     encoders: dict[str, type] = field(default_factory=dict)
     node_kinds: list[Any] = field(default_factory=list)
-    cell: Callable | None = None
+    scorers: dict[str, ScorerDeclaration] = field(default_factory=dict)
     campaigns: list[Any] = field(default_factory=list)
     error: str | None = None
 
@@ -102,8 +115,8 @@ class Plugin:
 class Registry:
     """What a plugin adds to skilldsl, through its ``register(registry)``.
 
-    Actions, conditions and the cell are the plugin's own: a task uses them after ``import PLUGIN``.
-    Encoders, node kinds and campaigns serve every task, skill folder and ``skilldsl eval`` once the plugin
+    Actions and conditions are the plugin's own: a task uses them after ``import PLUGIN``. Encoders, node
+    kinds, scorers and campaigns serve every task, skill folder, scene and ``skilldsl eval`` once the plugin
     is loaded (skilldsl loads the installed plugins when it looks for one of these).
     """
 
@@ -143,10 +156,15 @@ class Registry:
 
     add_node_kind = node_kind
 
-    def cell(self, runner: Callable | str) -> None:
-        """The simulated cell that ``skilldsl run`` runs this plugin's tasks in (see
-        :func:`skilldsl.api.cell_runner` for how it is called)."""
-        self.plugin.cell = self._callable(runner)
+    def scorer(self, name: str, factory: Callable | str, options=(), doc: str = "") -> None:
+        """A scorer that scenes can name (``scorer: NAME``): ``factory(robot, run, **options)`` (see
+        :class:`ScorerDeclaration`); ``options`` declares what a scene may set
+        (:class:`skilldsl.hyperparameters.Param` each; one without a default is required)."""
+        if not isinstance(name, str) or not name.isidentifier():
+            raise ValueError(f"a scorer's name is an identifier, not {name!r}")
+        self._claim("scorer", name)
+        self.plugin.scorers[name] = ScorerDeclaration(name, self._callable(factory), tuple(options), doc,
+                                                      self.plugin.name)
 
     def campaign(self, campaign: Any) -> None:
         """An evaluation campaign (a :class:`skilldsl.evaluation.Campaign`, or a reference to one) for

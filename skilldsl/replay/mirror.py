@@ -5,8 +5,8 @@ client (even one without a collision shape) changes how the run ends: a POUR_DRI
 earlier when the overview camera did it. So the camera films a mirror instead: a cell built from the same
 scene, seed and settings (hence with the same bodies under the same ids), into which :meth:`SceneMirror.sync`
 copies every body's base pose and joint angles, read from the recorded client with queries that compute
-nothing there. A cell that adds bodies of its own after the robot's (a tool, parts, a ring) is mirrored by
-building it a second time the same way: its cell's ``build`` (:class:`skilldsl.sim.cell.Cell`), which its runner passes.
+nothing there. The scene describes every body of a cell (its objects, tool, patches and scattered parts), so a
+second build from it has them all, under the same ids.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from skilldsl.sim.markers import sync_markers
 
 class SceneMirror:
     """A copy of ``robot``'s cell (a :class:`~skilldsl.sim.PyBulletRobot`) for rendering: ``build()`` makes
-    it (a :meth:`skilldsl.sim.cell.Cell.build`; default: a cell of the robot's scene, seed and settings)."""
+    it (default: a cell of the robot's scene, seed and settings)."""
 
     def __init__(self, robot, build=None) -> None:
         from skilldsl.sim import PyBulletRobot

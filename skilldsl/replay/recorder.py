@@ -5,9 +5,8 @@ runtime's per-tick ``monitor``: at ``series_hz`` of robot time it samples the ro
 (:mod:`skilldsl.replay.series`; the simulated F/T sensor's compensation costs about 2 ms a reading) and, on
 the simulated cell, renders the overview camera whenever robot time passes the next frame of the video
 (``fps`` frames per second of robot time, so the video plays at the robot's pace); the wrist images come
-from the cell's observation callback. A cell with bodies of its own (the wiping tool and parts, the peg and
-ring) passes ``attach`` a ``mirror``: a function that builds a second copy of that cell for the camera to
-film (:mod:`skilldsl.replay.mirror`). Nothing here commands the robot, draws from its random generators or
+from the cell's observation callback. The camera films a second copy of the cell, built from its scene
+(:mod:`skilldsl.replay.mirror`). Nothing here commands the robot, draws from its random generators or
 moves anything in its PyBullet client (the camera films a mirror of the cell), so a run with a recorder is
 the run without one (tests/replay/test_recorder.py and benchmarks/bench_record.py check the traces match).
 """

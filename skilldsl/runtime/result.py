@@ -24,7 +24,8 @@ class NodeOutcome:
 class RunResult:
     """The result of :func:`run`: ``status`` SUCCESS or FAILURE (a time limit or an interruption is a
     FAILURE, with ``reason``), ``duration`` [s of robot time], ``ticks``, per-run ``outcomes`` of the action
-    leaves, the final status of every node, and where the trace was written."""
+    leaves, the final status of every node, where the trace was written, and the ``score`` of the scene's
+    scorer (a :class:`skilldsl.launch.scoring.Score`; None when the scene has none)."""
 
     status: str
     duration: float
@@ -34,10 +35,17 @@ class RunResult:
     node_status: dict[str, str] = field(default_factory=dict)
     trace_path: str | None = None
     wall_time: float = 0.0
+    score: Any = None
 
     @property
     def succeeded(self) -> bool:
+        """The tree ended in SUCCESS."""
         return self.status == "SUCCESS"
+
+    @property
+    def passed(self) -> bool:
+        """The tree ended in SUCCESS and, where the run was scored, the scorer agrees."""
+        return self.succeeded and (self.score is None or bool(self.score.success))
 
     def skills(self) -> list[NodeOutcome]:
         """Outcomes of the skill actions only, in the order they ended."""

@@ -6,6 +6,9 @@ from pathlib import Path
 
 from skilldsl.errors import UserError
 from skilldsl.files.datafile import Locator, load_checked
+from skilldsl.scenes.components import OptionError, bind_options, scorer_declaration
+from skilldsl.scenes.disturbances import DisturbanceError, parse_disturbance
+from skilldsl.scenes.fixtures import ComponentSpec
 from skilldsl.scenes.spec import FILE_KINDS, KINEMATIC_KEYS, SceneSpec
 
 
@@ -18,6 +21,10 @@ def load_scene_file(path, robot: str | None = None, checked: bool = True) -> Sce
     """
     data, locator = load_checked(path, "scene", "scene", checked)
     _check_names_and_tags(data, locator)
+    if checked:
+        _check_shapes(data, locator)
+        _check_disturbances(data, locator)
+        _check_scorer(data, locator)
     if robot == "pybullet":
         _check_for_the_cell(data, locator)
     folder = Path(path).resolve().parent
@@ -34,6 +41,21 @@ def load_scene_file(path, robot: str | None = None, checked: bool = True) -> Sce
         raise UserError(f"invalid scene: {error}", str(path)) from None
 
 
+def scene_yaml(spec: SceneSpec, header: str = "") -> str:
+    """``spec`` as the text of a scene file (YAML; ``header``: comment lines to put first)."""
+    import yaml
+
+    def plain(value):
+        if isinstance(value, dict):
+            return {k: plain(v) for k, v in value.items()}
+        if isinstance(value, (list, tuple)):
+            return [plain(v) for v in value]
+        return value
+
+    body = yaml.safe_dump(plain(spec.to_dict()), sort_keys=False, default_flow_style=None, width=110)
+    return header + body
+
+
 def _check_for_the_cell(data: dict, locator: Locator) -> None:
     for key in KINEMATIC_KEYS:
         if key in data:
@@ -43,6 +65,42 @@ def _check_for_the_cell(data: dict, locator: Locator) -> None:
         if marker.get("graspable"):
             raise locator.error(("markers", key, "graspable"), "the simulated cell grasps objects, not bare tags: "
                                                                 "put the tag on an object (objects: ... marker_id)")
+
+
+def _check_shapes(data: dict, locator: Locator) -> None:
+    """What the schema cannot say: a ring's hole inside its outer edge, a peg's chamfer within its radius."""
+    for index, item in enumerate(data.get("objects") or ()):
+        if item["kind"] == "ring" and item["outer_radius"] <= item["radius"]:
+            raise locator.error(("objects", index, "outer_radius"), f"must exceed the hole's radius {item['radius']}")
+    tool = data.get("tool")
+    if tool and tool["kind"] == "peg" and tool.get("chamfer", 0.0) >= min(tool["radius"], tool["length"]):
+        raise locator.error(("tool", "chamfer"), "must be smaller than the peg's radius and length")
+
+
+def _check_disturbances(data: dict, locator: Locator) -> None:
+    for index, entry in enumerate(data.get("disturbances") or ()):
+        try:
+            parse_disturbance(entry)
+        except DisturbanceError as error:
+            written = error.field is not None and error.field in entry
+            where = ("disturbances", index) + ((error.field,) if written else ())
+            raise locator.error(where, error.reason if written else error.message) from None
+
+
+def _check_scorer(data: dict, locator: Locator) -> None:
+    """The scorer the scene names is one a plugin registers, with the options it declares."""
+    if data.get("scorer") is None:
+        return
+    entry = data["scorer"]
+    component = ComponentSpec.from_data(entry)
+    try:
+        bind_options(scorer_declaration(component.kind), component.options)
+    except OptionError as error:
+        if error.field in component.options:
+            raise locator.error(("scorer", error.field), error.reason, key=error.unknown) from None
+        raise locator.error(("scorer",), error.message) from None
+    except UserError as error:
+        raise locator.error(("scorer",) if isinstance(entry, str) else ("scorer", "kind"), error.message) from None
 
 
 def _check_names_and_tags(data: dict, locator: Locator) -> None:

@@ -5,7 +5,9 @@ cell draws its tag (the same faces, :func:`skilldsl.scenes.shapes.default_tag_fa
 :data:`~skilldsl.scenes.shapes.TAG_LIFT_M`), so perception in the cell and the dry run agree on where the
 tags are. A graspable object's marker is carried when the gripper closes with the TCP near its grasp point:
 on the object's vertical axis at :data:`GRASP_HEIGHT` of its height, which is where the study's PICK puts
-the TCP on a container. Spots and free markers are markers too (a free marker keeps its own options).
+the TCP on a container. Spots and free markers are markers too (a free marker keeps its own options). The
+scene's ``start`` pose is where the robot starts; tools, patches and scattered parts have no tags: a dry run
+does not see them.
 """
 
 from __future__ import annotations
@@ -43,7 +45,8 @@ def kinematic_scene(spec: SceneSpec) -> dict:
         if m.grasp_point is not None:
             entry["grasp_point"] = list(m.grasp_point)
         markers[m.marker_id] = entry
-    return {**spec.kinematic, "markers": markers}
+    start = {} if spec.start is None else {"start": _pose_entry(spec.start.pose())}
+    return {**spec.kinematic, **start, "markers": markers}
 
 
 def _pose_entry(pose: Pose) -> dict:
@@ -58,6 +61,6 @@ def _height(o: ObjectSpec, face: Pose) -> float:
         return BoxShape().size[2]
     if o.kind == "block":
         return o.size[2]
-    if o.kind == "cylinder":
+    if o.kind in ("cylinder", "ring"):
         return o.height
     return float(face.position[2])

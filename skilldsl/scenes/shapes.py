@@ -53,6 +53,44 @@ class BoxShape:
     color: tuple[float, float, float, float] = (0.3, 0.4, 0.75, 1.0)
 
 
+@dataclass(frozen=True)
+class RingShape:
+    """The ring of the peg-in-ring cell [m]: a hole of ``inner_radius``, ``outer_radius``, ``height``, built of
+    ``segments`` wall slabs (a multiple of 16)."""
+
+    inner_radius: float = 0.020
+    outer_radius: float = 0.034
+    height: float = 0.015
+    segments: int = 48
+    friction: float = 0.3
+    color: tuple[float, float, float, float] = (0.75, 0.6, 0.2, 1.0)
+
+
+RING = RingShape()
+
+
+@dataclass(frozen=True)
+class PegShape:
+    """The peg of the peg-in-ring cell [m]: ``radius`` (1 mm radial clearance in the ring's hole), ``length``,
+    a 45 deg ``chamfer`` at its tip, ``mass`` [kg], and ``top_in_tcp``: where its top face sits along the TCP z
+    axis (negative: behind the TCP)."""
+
+    radius: float = 0.019
+    length: float = 0.070
+    chamfer: float = 0.006
+    mass: float = 0.05
+    top_in_tcp: float = -0.030
+    friction: float = 0.3
+
+    @property
+    def tip_in_tcp(self) -> float:
+        """Distance [m] of the peg tip from the TCP along the TCP z axis (the tool axis)."""
+        return self.top_in_tcp + self.length
+
+
+PEG = PegShape()
+
+
 def yaw_quaternion(angle: float) -> tuple[float, float, float, float]:
     return (0.0, 0.0, float(np.sin(angle / 2)), float(np.cos(angle / 2)))
 

@@ -1,4 +1,5 @@
-"""A scene as plain data: the table, the objects on it, the ArUco tags, the particles (docs/scenes.md).
+"""A scene as plain data: the table, the objects on it, the ArUco tags, the particles, where the arm starts,
+its tool, painted patches, scattered parts, and the components that score and disturb a run (docs/scenes.md).
 
 One format for both robots: the PyBullet cell builds bodies from it (:func:`skilldsl.sim.scene.build_scene`),
 the kinematic robot places its markers from it (:func:`skilldsl.scenes.kinematic.kinematic_markers`).
@@ -9,9 +10,11 @@ angles are in degrees.
 
 An object is one of the cell's built-in kinds (``cup``, ``bottle``, ``glass``: containers with a tag tab at
 the rim that can hold particles; ``box``: the fixed receiving box), a primitive (``block`` of ``size``,
-``cylinder`` of ``radius`` and ``height``), or a ``urdf`` / ``mesh`` file. Its tag (``marker_id``) lies where
-the kind puts it (the tab of a container or box, the top face of a primitive) unless ``tag`` places it in
-the object frame; a URDF or mesh object needs ``tag`` to carry one.
+``cylinder`` of ``radius`` and ``height``), a ``ring`` (a fixed annulus: a hole of ``radius``, ``outer_radius``,
+``height``), or a ``urdf`` / ``mesh`` file. Its tag (``marker_id``) lies where the kind puts it (the tab of a
+container or box, the top face of a primitive) unless ``tag`` places it in the object frame; a ring, URDF or
+mesh object needs ``tag`` to carry one. The other parts of a scene are in :mod:`skilldsl.scenes.fixtures`,
+its disturbances in :mod:`skilldsl.scenes.disturbances`.
 """
 
 from __future__ import annotations
@@ -22,15 +25,27 @@ from scipy.spatial.transform import Rotation
 
 from skilldsl.files.datafile import pose_from_data
 from skilldsl.geometry import Pose
+from skilldsl.scenes.disturbances import Disturbance, parse_disturbance
+from skilldsl.scenes.fixtures import (
+    ComponentSpec,
+    ContactSpec,
+    PatchSpec,
+    PhysicsSpec,
+    RegionSpec,
+    ScatterSpec,
+    StartSpec,
+    ToolSpec,
+    WeldSpec,
+)
 
 MARKER_SIZE_M = 0.030
 BUILT_IN_KINDS = ("cup", "bottle", "glass", "box")
-PRIMITIVE_KINDS = ("block", "cylinder")
+PRIMITIVE_KINDS = ("block", "cylinder", "ring")
 FILE_KINDS = ("urdf", "mesh")
 KINDS = BUILT_IN_KINDS + PRIMITIVE_KINDS + FILE_KINDS
-#: Keys of a scene that only the kinematic robot uses (its start and home poses, grasp radius, workspace box,
-#: constant F/T reading); the PyBullet cell refuses them: its arm, workspace and sensor are its own.
-KINEMATIC_KEYS = ("home", "start", "grasp_radius", "workspace", "wrench")
+#: Keys of a scene that only the kinematic robot uses (its home pose, grasp radius, workspace box, constant F/T
+#: reading); the PyBullet cell refuses them: its arm, workspace and sensor are its own.
+KINEMATIC_KEYS = ("home", "grasp_radius", "workspace", "wrench")
 
 
 @dataclass(frozen=True)
@@ -50,7 +65,8 @@ class ObjectSpec:
     """An object standing on the table at ``xy`` [m] turned by ``yaw_deg``; see the module docstring.
 
     ``marker_id`` is its tag (None: no tag); ``particles`` the spheres inside (containers only); ``size``
-    [m] of a block, ``radius`` and ``height`` [m] of a cylinder, ``file`` (relative to the scene file) and
+    [m] of a block, ``radius`` and ``height`` [m] of a cylinder, ``radius`` (of the hole), ``outer_radius``
+    and ``height`` of a ring, ``file`` (relative to the scene file) and
     ``scale`` of a URDF or mesh; ``mass`` [kg] (0: fixed in place); ``graspable`` whether the kinematic
     robot can carry it (default: containers yes, others no); ``color`` RGBA.
     """
@@ -64,6 +80,7 @@ class ObjectSpec:
     size: tuple[float, float, float] | None = None
     radius: float | None = None
     height: float | None = None
+    outer_radius: float | None = None
     file: str | None = None
     scale: float | None = None
     mass: float | None = None
@@ -134,7 +151,11 @@ class ParticleSettings:
 
 @dataclass(frozen=True)
 class SceneSpec:
-    """The data of a scene: objects, spots, free markers, table, particles, and kinematic-robot options."""
+    """The data of a scene: objects, spots, free markers, table, particles, where the arm starts, its tool,
+    patches, scattered parts, physics, the run's disturbances and scorer, and kinematic-robot options.
+
+    ``settle_s`` [s]: how long the cell runs, its clock counting, after the tool, patches and parts are added
+    and before the task's first tick (parts dropped on the table come to rest)."""
 
     name: str = "empty"
     objects: tuple[ObjectSpec, ...] = ()
@@ -144,6 +165,14 @@ class SceneSpec:
     table: TableSpec | None = None
     particle: ParticleSettings | None = None
     kinematic: dict = field(default_factory=dict, hash=False, compare=True)
+    start: StartSpec | None = None
+    tool: ToolSpec | None = None
+    patches: tuple[PatchSpec, ...] = ()
+    scatter: tuple[ScatterSpec, ...] = ()
+    physics: PhysicsSpec | None = None
+    settle_s: float = 0.0
+    scorer: ComponentSpec | None = None
+    disturbances: tuple[Disturbance, ...] = ()
 
     def to_dict(self) -> dict:
         """Plain data (lists, numbers, strings); optional fields left at their default are left out, so the
@@ -157,13 +186,26 @@ class SceneSpec:
             data["table"] = asdict(self.table)
         if self.particle is not None:
             data["particle"] = asdict(self.particle)
+        for key in ("start", "tool", "physics"):
+            if getattr(self, key) is not None:
+                data[key] = _plain(getattr(self, key))
+        for key in ("patches", "scatter"):
+            if getattr(self, key):
+                data[key] = [_plain(item) for item in getattr(self, key)]
+        if self.settle_s:
+            data["settle_s"] = self.settle_s
+        if self.scorer is not None:
+            data["scorer"] = self.scorer.to_data()
+        if self.disturbances:
+            data["disturbances"] = [d.to_dict() for d in self.disturbances]
         data.update(self.kinematic)
         return data
 
     @classmethod
     def from_dict(cls, data: dict) -> SceneSpec:
         """The spec of ``data`` (as :meth:`to_dict` writes it); ValueError on unknown keys or bad values."""
-        known = {"name", "objects", "spots", "marker_size_m", "markers", "table", "particle", *KINEMATIC_KEYS}
+        known = {"name", "objects", "spots", "marker_size_m", "markers", "table", "particle", "start", "tool",
+                 "patches", "scatter", "physics", "settle_s", "scorer", "disturbances", *KINEMATIC_KEYS}
         unknown = set(data) - known
         if unknown:
             raise ValueError(f"unknown scene keys {sorted(map(str, unknown))} (known: {sorted(known)})")
@@ -173,10 +215,23 @@ class SceneSpec:
                         for k, v in (data.get("markers") or {}).items())
         table = data.get("table")
         particle = data.get("particle")
+        start, tool, physics = data.get("start"), data.get("tool"), data.get("physics")
         return cls(str(data.get("name", "scene")), objects, spots, float(data.get("marker_size_m", MARKER_SIZE_M)),
                    markers, None if table is None else TableSpec(**_tuples(table, "size", "center_xy")),
                    None if particle is None else ParticleSettings(**particle),
-                   {k: data[k] for k in KINEMATIC_KEYS if k in data})
+                   {k: data[k] for k in KINEMATIC_KEYS if k in data},
+                   None if start is None else StartSpec(**_tuples(start, "position", "rpy_deg", "quaternion")),
+                   None if tool is None else _tool(tool),
+                   tuple(PatchSpec(**_tuples(p, "xy", "size", "color")) for p in data.get("patches") or ()),
+                   tuple(_scatter(s) for s in data.get("scatter") or ()),
+                   None if physics is None else PhysicsSpec(**physics),
+                   float(data.get("settle_s", 0.0)),
+                   None if data.get("scorer") is None else ComponentSpec.from_data(data["scorer"]),
+                   tuple(parse_disturbance(d) for d in data.get("disturbances") or ()))
+
+    def object_named(self, name: str) -> ObjectSpec | None:
+        """The object called ``name``, or None."""
+        return next((o for o in self.objects if o.name == name), None)
 
     def marker_ids(self) -> dict[str, int]:
         """Tag id of every tagged object and spot, by name."""
@@ -204,6 +259,21 @@ def _tuples(data: dict, *keys: str) -> dict:
     if not isinstance(data, dict):
         raise ValueError(f"expected a mapping, got {data!r}")
     return {k: (tuple(float(x) for x in v) if k in keys and v is not None else v) for k, v in data.items()}
+
+
+def _tool(data: dict) -> ToolSpec:
+    values = _tuples(data, "size", "color")
+    if values.get("contact") is not None:
+        values["contact"] = ContactSpec(**values["contact"])
+    if values.get("weld") is not None:
+        values["weld"] = WeldSpec(**values["weld"])
+    return ToolSpec(**values)
+
+
+def _scatter(data: dict) -> ScatterSpec:
+    values = _tuples(data, "color")
+    values["region"] = RegionSpec(**_tuples(values["region"], "start", "end", "along", "across"))
+    return ScatterSpec(**values)
 
 
 def _object(data: dict) -> ObjectSpec:

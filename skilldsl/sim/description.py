@@ -238,8 +238,9 @@ def _load_file(path: str, shown: str | None, checked: bool) -> RobotDescription:
 
 
 def check_robot_file(path) -> RobotDescription:
-    """Every check of a robot file, uncached (the tests run it on the shipped ones)."""
-    return _load_file.__wrapped__(str(Path(path).resolve()), None, True)
+    """Every check of a robot file, uncached (``skilldsl check``; the tests run it on the shipped ones); errors
+    name the file as ``path`` is written."""
+    return _load_file.__wrapped__(str(Path(path).resolve()), str(path), True)
 
 
 def _check_lengths(data: dict, locator: Locator) -> None:

@@ -62,6 +62,11 @@ class SimObject:
     assist_grasp: bool = False
     particles: list[int] = field(default_factory=list)
     size: tuple[float, float, float] = (0.0, 0.0, 0.0)   # bounding box (x, y, z) [m]
+    parts: list[int] = field(default_factory=list)      # further bodies of the object (a ring's wall sections)
+
+    def bodies(self) -> list[int]:
+        """Every body of the object: its own, its further parts and the particles in it."""
+        return [self.body, *self.parts, *self.particles]
 
 
 def _compound(world: World, boxes: list[tuple[tuple, tuple, tuple]],

@@ -34,7 +34,7 @@ from skilldsl.sim.description import RobotDescription, load_robot
 from skilldsl.sim.kinematics import ArmKinematics
 from skilldsl.sim.objects import GraspAssist
 from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_motion
-from skilldsl.sim.scene import Scene, SceneSpec, build_scene, load_scene, world_table
+from skilldsl.sim.scene import Scene, SceneSpec, add_fixtures, build_scene, load_scene, world_table
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
 
@@ -92,6 +92,40 @@ class RobotConfig:
                       "camera_height": description.camera_height, "gains": gains, **settings})
 
 
+#: how far [m] the IK of a scene's start pose may leave the TCP from it
+START_TOLERANCE_M = 1e-4
+
+
+def start_joints(spec: SceneSpec, description: RobotDescription, kinematics: ArmKinematics) -> np.ndarray:
+    """The joint angles the arm is built in for scene ``spec``: the robot file's posture ``start.posture``
+    (where it has none, the IK of the start pose from home), else home (a start pose without a posture is
+    reached once the scene has settled: :func:`placed_joints`)."""
+    start = spec.start
+    if start is None or start.posture is None:
+        return description.home_q
+    named = description.posture(start.posture)
+    return named if named is not None else _reach(spec, description, kinematics, description.home_q)
+
+
+def placed_joints(spec: SceneSpec, description: RobotDescription, kinematics: ArmKinematics) -> np.ndarray | None:
+    """The joint angles the arm is placed in once the scene has settled, as an experimenter jogs it to a start
+    position: the IK of a start pose given without a posture, from the robot file's posture ``start.ik_seed``
+    (or home); None when the arm starts where it was built."""
+    start = spec.start
+    if start is None or start.posture is not None:
+        return None
+    seed = description.posture(start.ik_seed) if start.ik_seed else None
+    return _reach(spec, description, kinematics, description.home_q if seed is None else seed)
+
+
+def _reach(spec: SceneSpec, description: RobotDescription, kinematics: ArmKinematics, seed) -> np.ndarray:
+    q, error, _ = kinematics.ik(spec.start.pose(), seed)
+    if error > START_TOLERANCE_M:
+        raise ValueError(f"scene {spec.name!r}: the start pose is out of reach of arm {description.name} "
+                         f"({error * 1000:.2f} mm)")
+    return q
+
+
 class PyBulletRobot(Robot):
     """An arm (the xArm6 unless ``arm`` says otherwise) + gripper + wrist camera + wrist F/T sensor in a PyBullet
     cell built from ``scene``.
@@ -108,7 +142,6 @@ class PyBulletRobot(Robot):
                  gui: bool = False, q0: np.ndarray | None = None, arm: str | RobotDescription | None = None) -> None:
         self.description = load_robot(arm)
         self.config = config or RobotConfig.for_arm(self.description)
-        q0 = self.description.home_q if q0 is None else q0
         steps = self.config.control_period / self.config.time_step
         if abs(steps - round(steps)) > 1e-6 or round(steps) < 1:
             raise ValueError("control_period must be a whole number of physics steps")
@@ -116,16 +149,24 @@ class PyBulletRobot(Robot):
         self.control_period = self.config.control_period
         self.seed = int(seed)
         spec = load_scene(scene, "pybullet")
-        self.world = World(WorldConfig(time_step=self.config.time_step, solver_iterations=self.config.solver_iterations,
+        self.kinematics = ArmKinematics(description=self.description)
+        try:
+            q0 = start_joints(spec, self.description, self.kinematics) if q0 is None else q0
+        except ValueError:
+            self.kinematics.close()
+            raise
+        solver = spec.physics.solver_iterations if spec.physics and spec.physics.solver_iterations else None
+        self.world = World(WorldConfig(time_step=self.config.time_step,
+                                       solver_iterations=solver or self.config.solver_iterations,
                                        seed=self.seed, gui=gui, **world_table(spec)))
         self.arm = Arm(self.world, q0, self.config.gains, description=self.description)
-        self.kinematics = ArmKinematics(description=self.description)
         self._home = self.kinematics.fk(self.description.home_q)
         self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link)
         self.scene: Scene = build_scene(self.world, spec, self.world.rng)
         self.grasp.assisted = {o.body for o in self.scene.objects.values() if o.assist_grasp}
         self.wrench_sensor = WrenchSensor(self.arm, self.config.force_noise, self.config.torque_noise,
                                           np.random.default_rng([self.seed, 1]))
+        self._tare: np.ndarray | None = None
         self._callbacks: list[Callable[[PyBulletRobot], None]] = []
         self._physics_callbacks: list[Callable[[PyBulletRobot], None]] = []
         self._observation_callbacks: list[Callable[[list[CameraFrame], dict[int, MarkerObservation]], None]] = []
@@ -138,8 +179,29 @@ class PyBulletRobot(Robot):
         self._target_steps = 0
         self._settle()
         self._reset_motion_state()
+        self._add_fixtures(spec)
 
     # -- setup ----------------------------------------------------------------------------------------------
+    def _add_fixtures(self, spec: SceneSpec) -> None:
+        """Once the scene has settled: the arm placed at its start (if the scene says so), the tool, patches
+        and scattered parts; the placed arm's rest before the clock starts (``start.settle_s``), then
+        ``settle_s`` on the clock, and the sensor zeroed if the tool asks for it."""
+        try:
+            placed = placed_joints(spec, self.description, self.kinematics)
+            if placed is not None:
+                self.arm.reset(placed)
+            add_fixtures(self.world, self.scene, self.arm, self.seed)
+        except ValueError:
+            self.close()
+            raise
+        if placed is not None and spec.start.settle_s:
+            self._settle(spec.start.settle_s)
+            self._reset_motion_state()     # the arm holds where it came to rest
+        if spec.settle_s:
+            self.advance(spec.settle_s)
+        if spec.tool is not None and spec.tool.tare:   # as one zeroes a real sensor after mounting a tool
+            self._tare = np.mean([self.wrench_sensor.read_noiseless() for _ in range(5)], axis=0)
+
     def _settle(self, seconds: float = 0.3) -> None:
         """Let objects and particles come to rest before the clock starts (setup, not episode time)."""
         self.world.step(int(round(seconds / self.config.time_step)))
@@ -361,7 +423,10 @@ class PyBulletRobot(Robot):
     # -- sensors ------------------------------------------------------------------------------------------------
     def wrench(self) -> np.ndarray:
         """External wrench on the tool [Fx, Fy, Fz, Tx, Ty, Tz] (N, N m) in the base frame, about the flange,
-        gravity- and tool-compensated (see :class:`skilldsl.sim.wrench.WrenchSensor`)."""
+        gravity- and tool-compensated (see :class:`skilldsl.sim.wrench.WrenchSensor`), and zeroed with a mounted
+        tool when the scene's tool says ``tare``."""
+        if self._tare is not None:
+            return self.wrench_sensor.read() - self._tare
         return self.wrench_sensor.read()
 
     @property

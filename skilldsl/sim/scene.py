@@ -1,6 +1,7 @@
 """The scene of the PyBullet cell: :func:`build_scene` creates a scene's data
 (:class:`~skilldsl.scenes.spec.SceneSpec`, the format both robots share, docs/scenes.md) in a
-:class:`~skilldsl.sim.world.World`: its objects, particles and tags.
+:class:`~skilldsl.sim.world.World`: its objects, particles and tags. The robot adds what needs the arm in
+place (its tool, then patches and scattered parts: :func:`add_fixtures`, :mod:`skilldsl.sim.fixtures`).
 
 Tags (DICT_6X6_50, 30 mm black square by default, see :mod:`skilldsl.sim.markers`) lie where the scene puts
 them: on each object's tag tab at the rim (containers, box), on top of a primitive, where an object's ``tag``
@@ -41,6 +42,7 @@ from skilldsl.scenes.study import (  # noqa: F401
     random_scene,
     study_scenarios,
 )
+from skilldsl.sim.fixtures import ScatterError, make_ring, mount_tool, paint_patch, scatter
 from skilldsl.sim.objects import (
     CONTAINER_SHAPES,
     ParticleSpec,
@@ -61,13 +63,16 @@ LOOK_POSE = Pose([0.36, 0.0, 0.46], [1.0, 0.0, 0.0, 0.0]).rotated([0.0, 0.0, 1.0
 
 @dataclass
 class Scene:
-    """A scene built in a world: its objects by name and the tag handles by id."""
+    """A scene built in a world: its objects by name, the tag handles by id, the tool's body (None: no tool)
+    and the bodies of each scatter group by name."""
 
     spec: SceneSpec
     objects: dict[str, SimObject] = field(default_factory=dict)
     markers: dict = field(default_factory=dict)       # marker id -> skilldsl.sim.markers.MarkerHandle
     tag_in_object: dict[int, Pose] = field(default_factory=dict)
     sizes: dict[int, float] = field(default_factory=dict)    # marker id -> side of its black square [m]
+    tool: int | None = None
+    groups: dict[str, list[int]] = field(default_factory=dict)
 
     def marker_sizes(self) -> dict[int, float]:
         return {marker_id: self.sizes.get(marker_id, self.spec.marker_size_m) for marker_id in self.markers}
@@ -124,9 +129,31 @@ def _make_object(world: World, o: ObjectSpec) -> SimObject:
         diameter = 2 * o.radius
         return make_primitive(world, o.name, o.kind, o.pose(), (diameter, diameter, o.height),
                               0.1 if o.mass is None else o.mass, o.color)
+    if o.kind == "ring":
+        return make_ring(world, o)
     if o.kind in ("urdf", "mesh"):
         return load_file_object(world, o.name, o.kind, o.file, o.pose(), o.scale or 1.0, o.mass, o.color)
-    raise ValueError(f"unknown object kind {o.kind!r} (cup, bottle, glass, box, block, cylinder, urdf, mesh)")
+    raise ValueError(f"unknown object kind {o.kind!r} (cup, bottle, glass, box, block, cylinder, ring, urdf, mesh)")
+
+
+#: the random stream of a cell's scattered parts: ``numpy.random.default_rng([seed, SCATTER_STREAM])``
+SCATTER_STREAM = 61
+
+
+def add_fixtures(world: World, scene: Scene, arm, seed: int) -> None:
+    """Add what ``scene``'s spec puts on the arm and the table once the arm is in place: the tool (welded
+    where the TCP is), the patches, then the scattered parts, drawn from ``seed``."""
+    spec = scene.spec
+    if spec.tool is not None:
+        scene.tool = mount_tool(world, arm, spec.tool)
+    for patch in spec.patches:
+        paint_patch(world, patch)
+    rng = np.random.default_rng([seed, SCATTER_STREAM])
+    for group in spec.scatter:
+        try:
+            scene.groups[group.name] = scatter(world, group, rng)
+        except ScatterError as error:
+            raise ValueError(f"scene {spec.name!r}: {error}") from None
 
 
 def refuse_kinematic_only(spec: SceneSpec) -> None:

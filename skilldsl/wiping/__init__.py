@@ -3,15 +3,19 @@ experiment).
 
 A plugin (:mod:`skilldsl.plugins`): a task that imports it (``import skilldsl.wiping``) can use the actions
 ``wipe_plan`` and ``wipe_row`` and the conditions ``off_track()`` and ``table_clear()``
-(:mod:`skilldsl.wiping.actions`), and ``skilldsl run`` runs it in the wiping cell; the ``wiping`` campaign of
-``skilldsl eval`` is its (:mod:`skilldsl.wiping.campaign`).
+(:mod:`skilldsl.wiping.actions`); scenes can name its scorer ``parts_in_zone``
+(:mod:`skilldsl.wiping.scoring`), as the wiping cell's scene does (``tasks/scenes/wipe_table.yaml``, written by
+:mod:`skilldsl.wiping.scene`); the ``wiping`` campaign of ``skilldsl eval`` is its
+(:mod:`skilldsl.wiping.campaign`).
 """
 
 __all__ = ["register"]
 
 
 def register(registry) -> None:
-    """The wiping plugin: its task-language leaves, its cell and its campaign (all imported on first use)."""
+    """The wiping plugin: its task-language leaves, its scorer and its campaign (all imported on first use)."""
+    from skilldsl.hyperparameters import Param
+
     registry.action("wipe_plan", {"start": "vector", "end": "vector", "rows": "number", "spacing": "number"},
                     factory="skilldsl.wiping.actions:make_wipe_plan", required=("start", "end"), long_running=False,
                     doc="start a pass over the wiping rows")
@@ -22,16 +26,8 @@ def register(registry) -> None:
                        doc="the tool left the wiping track")
     registry.condition("table_clear", (), function="skilldsl.wiping.actions:table_clear",
                        doc="no part outside the target zone")
-    registry.cell(_run_in_wiping_cell)
+    registry.scorer("parts_in_zone", "skilldsl.wiping.scoring:PartsInZone",
+                    options=(Param("parts", ("str",)), Param("end", ("list",)), Param("direction", ("list",)),
+                             Param("margin", ("float",), default=0.0)),
+                    doc="the parts of a scatter group swept beyond the end line (ground truth)")
     registry.campaign("skilldsl.wiping.campaign:CAMPAIGN")
-
-
-def _run_in_wiping_cell(task_path, params=None, seed=0, trace=None, max_time=240.0, disturbances=(), recorder=None,
-                        listener=None, arm=None):
-    from skilldsl.wiping.disturbance import parse_disturbance
-    from skilldsl.wiping.episode import run_wipe_task
-
-    pushes = [parse_disturbance(text) if isinstance(text, str) else text for text in disturbances]
-    return run_wipe_task(task_path, params, seed=seed, disturbances=pushes, trace=trace, max_time=max_time,
-                         recorder=recorder, listener=listener, arm=arm)
-

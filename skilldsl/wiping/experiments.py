@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from skilldsl.files.outputs import write_atomic
-from skilldsl.wiping.disturbance import Disturbance
+from skilldsl.scenes.disturbances import Push, parse_disturbance
 from skilldsl.wiping.episode import TASK, EpisodeSpec, run_episode
 
 #: the goals of issue 6
@@ -32,7 +32,7 @@ SUCCESS_GOAL, FORCE_RMS_GOAL = 0.95, 0.20
 
 def paper_experiments(seed: int = 0, force: float = 10.0) -> list[EpisodeSpec]:
     """Experiments 1-3 (see the module docstring)."""
-    pushes = (Disturbance(5.5, 1.5, (0.0, 40.0, 0.0)), Disturbance(19.5, 1.5, (-20.0, -35.0, 0.0)))
+    pushes = (Push(5.5, 1.5, (0.0, 40.0, 0.0)), Push(19.5, 1.5, (-20.0, -35.0, 0.0)))
     return [
         EpisodeSpec("experiment 1", seed=seed, force=force),
         EpisodeSpec("experiment 2", seed=seed, force=force, disturbances=pushes),
@@ -55,8 +55,8 @@ def random_episodes(episodes: int, seed: int = 0, force: float = 10.0) -> list[E
         for _ in range(int(rng.integers(1, 3))):
             angle = rng.uniform(0, 2 * np.pi)
             size = rng.uniform(30.0, 50.0)
-            pushes.append(Disturbance(round(float(rng.uniform(4.0, 30.0)), 2), round(float(rng.uniform(1.0, 2.0)), 2),
-                                      (size * np.cos(angle), size * np.sin(angle), 0.0)))
+            pushes.append(Push(round(float(rng.uniform(4.0, 30.0)), 2), round(float(rng.uniform(1.0, 2.0)), 2),
+                               (size * np.cos(angle), size * np.sin(angle), 0.0)))
         specs.append(EpisodeSpec(f"random {k}", start=start, end=end, seed=seed * 1000 + k, force=force,
                                  parts=int(rng.integers(10, 13)), disturbances=tuple(pushes)))
     return specs
@@ -64,9 +64,11 @@ def random_episodes(episodes: int, seed: int = 0, force: float = 10.0) -> list[E
 
 # -- campaign plumbing (JSON-able specs and outcomes) -----------------------------------------------------------
 def spec_options(spec: EpisodeSpec, keep_path: bool = False) -> dict:
-    """``spec`` as JSON-able options (and whether the outcome keeps the path, for the figure)."""
+    """``spec`` as JSON-able options (and whether the outcome keeps the path, for the figure). The pushes are
+    written without their kind (a disturbance without one is a push), as the campaign's specs always were: the
+    same specs, the same resume digests."""
     options = asdict(spec)
-    options["disturbances"] = [d.to_dict() for d in spec.disturbances]
+    options["disturbances"] = [{k: v for k, v in d.to_dict().items() if k != "kind"} for d in spec.disturbances]
     options["keep_path"] = keep_path
     return options
 
@@ -75,8 +77,7 @@ def spec_from_options(options: dict) -> tuple[EpisodeSpec, bool]:
     options = dict(options)
     options.pop("record", None)   # where ``skilldsl eval --record-...`` records the episode: see episode()
     keep_path = bool(options.pop("keep_path", False))
-    options["disturbances"] = tuple(Disturbance(d["at"], d["duration"], tuple(d["force"]))
-                                    for d in options.get("disturbances", ()))
+    options["disturbances"] = tuple(parse_disturbance(d) for d in options.get("disturbances", ()))
     options["start"], options["end"] = tuple(options["start"]), tuple(options["end"])
     return EpisodeSpec(**options), keep_path
 

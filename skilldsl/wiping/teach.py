@@ -25,7 +25,6 @@ from skilldsl.geometry import Pose
 from skilldsl.nodes.primitives import min_jerk_line
 from skilldsl.robot.base import MotionStatus
 from skilldsl.teaching import record, via_point_motion
-from skilldsl.wiping.cell import start_q
 from skilldsl.wiping.plan import WipePlan
 
 DEMOS = 3
@@ -79,12 +78,13 @@ def _move_to(robot, pose: Pose) -> None:
 
 def record_demos(root: Path, seed: int = 0) -> dict[str, list[Path]]:
     """Teach the three skills on a fresh simulated arm (the xArm6) and write them under ``root``."""
+    from skilldsl.scenes.spec import SceneSpec
     from skilldsl.sim import PyBulletRobot
-    from skilldsl.sim.description import load_robot
+    from skilldsl.wiping.scene import START
 
     rng = np.random.default_rng([seed, 6])
     written: dict[str, list[Path]] = {}
-    with PyBulletRobot(seed=seed, q0=start_q(load_robot())) as robot:
+    with PyBulletRobot(SceneSpec("teaching", start=START), seed=seed) as robot:   # no wiper: nothing touches
         for name, motions in plans(rng).items():
             folder = Path(root) / name
             (folder / "demos").mkdir(parents=True, exist_ok=True)

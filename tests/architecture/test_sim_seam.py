@@ -9,8 +9,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-import pytest
-
 sys.path.insert(0, str(Path(__file__).parent))
 
 import import_graph as imports  # noqa: E402
@@ -56,26 +54,3 @@ def test_the_checks_catch_a_package_that_breaks_the_rules(tmp_path):
     assert imports.truth_importers(modules) == ["skilldsl.nodes.leaf"]      # through a function-level import
     assert imports.truth_readers(modules) == ["skilldsl.evaluation.mover", "skilldsl.evaluation.pusher",
                                               "skilldsl.evaluation.tags"]
-
-
-def test_every_cell_is_a_cell():
-    from skilldsl.assembly.cell import PegRingCell
-    from skilldsl.evaluation.cell import PourCell
-    from skilldsl.sim.cell import Cell
-    from skilldsl.wiping.cell import WipingCell
-    from skilldsl.wiping.plan import WipePlan
-
-    cells = [PourCell(None, 3), PegRingCell((0.4, 0.0), seed=3), WipingCell(WipePlan((0.3, 0.0), (0.5, 0.0)), seed=3)]
-    assert all(isinstance(cell, Cell) and cell.seed == 3 for cell in cells)
-    assert not isinstance(object(), Cell)
-
-
-def test_the_peg_ring_cell_refuses_pushes():
-    from skilldsl.assembly.cell import PegRingCell
-    from skilldsl.errors import UserError
-    from skilldsl.wiping.disturbance import Disturbance
-
-    cell = PegRingCell((0.4, 0.0))
-    cell.disturb(None, [])
-    with pytest.raises(UserError, match="injects no disturbances"):
-        cell.disturb(None, [Disturbance(1.0, 1.0, (0.0, 30.0, 0.0))])

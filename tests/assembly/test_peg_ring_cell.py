@@ -1,4 +1,4 @@
-"""The peg-in-ring cell: geometry, tare, contact and success detection from the wrench."""
+"""The peg-in-ring cell (its scene): geometry, tare, contact and success detection from the wrench."""
 
 from __future__ import annotations
 
@@ -6,9 +6,13 @@ import numpy as np
 import pytest
 
 import skilldsl
-from skilldsl.assembly.cell import RING_XY, PegRingCell, PegRingGeometry
+from skilldsl.assembly.geometry import RING_XY, PegRingGeometry
 from skilldsl.assembly.motions import insert
+from skilldsl.assembly.scene import peg_ring_scene
+from skilldsl.assembly.scoring import PegInRing
 from skilldsl.compiler.tree import compile_task
+from skilldsl.launch.scoring import RunInfo
+from skilldsl.sim import PyBulletRobot
 
 TASK = "tasks/peg_ring.task"
 
@@ -19,14 +23,11 @@ def params():
 
 
 def _insert_from(offset_xy, params, seed=0):
-    cell = PegRingCell(np.asarray(RING_XY) + np.asarray(offset_xy), seed=seed)
-    robot = cell.build()
-    try:
+    scene = peg_ring_scene(np.asarray(RING_XY) + np.asarray(offset_xy))
+    with PyBulletRobot(scene, seed=seed) as robot:
         rest = robot.wrench()
         result = insert(robot, params["insert_depth"], params["insert_time"], params["h1"])
-        return rest, result, cell.scorer(robot).peg_inserted()
-    finally:
-        robot.close()
+        return rest, result, PegInRing(robot, RunInfo(None, scene, None)).peg_inserted()
 
 
 def test_task_heights_match_the_cell_geometry(params):

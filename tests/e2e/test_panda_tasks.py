@@ -38,9 +38,9 @@ def test_pour_drink_robust_runs_on_the_panda():
 
 
 def test_wipe_table_runs_in_its_cell_on_the_panda():
-    from skilldsl.wiping.episode import run_wipe_task
+    from skilldsl.wiping.episode import EpisodeSpec, run_episode
 
-    result = run_wipe_task(TASKS / "wipe_table.task", {"rows": 1}, seed=2, parts=4, arm="panda")
+    result = run_episode(EpisodeSpec("panda", rows=1, parts=4, seed=2, arm="panda"), TASKS / "wipe_table.task")
     assert result.success, result.reason
     assert result.parts_in_zone == 4 and result.force_rms_error < 2.0
 
@@ -48,4 +48,4 @@ def test_wipe_table_runs_in_its_cell_on_the_panda():
 def test_peg_ring_runs_in_its_cell_on_the_panda():
     done = _run(str(TASKS / "peg_ring.task"))
     assert done.returncode == 0, done.stdout + done.stderr
-    assert "succeeded by the cell's scoring" in done.stdout
+    assert "scored by peg_in_ring: SUCCESS" in done.stdout

@@ -93,11 +93,11 @@ def test_blind_camera_fails_with_marker_not_visible():
 
 def test_the_robust_task_looks_again_after_the_camera_was_covered():
     from skilldsl.api import load_task
-    from skilldsl.evaluation.disturbances import Disturbance
     from skilldsl.evaluation.episode import run_scored
+    from skilldsl.scenes.disturbances import Occlusion
     from skilldsl.sim.scene import study_scenarios
 
-    covered = Disturbance("occlusion", 0.0, 1.5).to_dict()
+    covered = Occlusion(0.0, 1.5)
     robust = run_scored(load_task(ROOT / "tasks" / "pour_drink_robust.task"), study_scenarios()[0].to_dict(), 0,
                         disturbances=[covered])
     assert robust["skill_success"] == {"pick": True, "place": True, "pour": True}, robust["first_failure"]
@@ -111,11 +111,11 @@ def test_the_robust_task_puts_down_and_grasps_again_a_container_that_slipped_til
     from a tilted hold and says SUCCESS over a failed PLACE; the robust tree sees the tilt in its depth image
     (held_tilt), puts the container down where it stood, grasps it again and completes the task."""
     from skilldsl.api import load_task
-    from skilldsl.evaluation.disturbances import Disturbance
     from skilldsl.evaluation.episode import run_scored
+    from skilldsl.scenes.disturbances import Slip
     from skilldsl.sim.scene import study_scenarios
 
-    slip = Disturbance("slip", 18.0, angle=25.0).to_dict()
+    slip = Slip(18.0, 25.0)
     scene = study_scenarios()[0].to_dict()
     plain = run_scored(load_task(TASK), scene, 0, disturbances=[slip])
     place = next(r for r in plain["runs"] if r["kind"] == "place")

@@ -1,6 +1,6 @@
-"""Scripted disturbances of the task campaign: a covered camera sees nothing, a moved container moves with its
-particles (and only when it is not held), a slip's spec round-trips, draws are deterministic and the disturbed
-scene set is built."""
+"""The task campaign's disturbances, applied by the cell: a covered camera sees nothing, a moved container moves
+with its particles (and only when it is not held), the campaign's spec entries keep their published form and
+read back, draws are deterministic and the disturbed scene set is built."""
 
 import numpy as np
 import pybullet as p
@@ -11,10 +11,13 @@ from skilldsl.evaluation.disturbances import (
     CONTAINER_REGION,
     MIN_BOX_DISTANCE,
     MOVE_DISTANCE_RANGE,
-    Disturbance,
+    declared,
     random_disturbance,
+    spec_entry,
 )
+from skilldsl.scenes.disturbances import Move, Occlusion, Slip
 from skilldsl.sim import PyBulletRobot
+from skilldsl.sim.disturbances import apply_disturbances
 from skilldsl.sim.scene import CONTAINER_MARKER, random_scene, study_scenarios
 
 
@@ -24,7 +27,7 @@ def _true_position(robot, body):
 
 def test_a_covered_camera_sees_no_tag_until_it_is_uncovered():
     with PyBulletRobot(study_scenarios()[0], seed=0) as robot:
-        Disturbance("occlusion", 0.0, 0.3).install(robot)
+        apply_disturbances(robot, [Occlusion(0.0, 0.3)])
         assert robot.observe_markers() == {}
         frame = robot.camera.capture(robot.tcp_pose(), robot.time)
         assert frame.rgb.mean() < 5.0 and np.allclose(frame.depth, robot.camera.near, atol=0.01)
@@ -39,7 +42,7 @@ def test_a_moved_container_moves_with_its_particles_at_the_given_time():
         seen_before = robot.observe_markers()[CONTAINER_MARKER].pose.position
         before = _true_position(robot, container.body)
         particles_before = np.array([_true_position(robot, b) for b in container.particles])
-        Disturbance("move", 1.0, offset=(0.1, -0.05)).install(robot)
+        apply_disturbances(robot, [Move(1.0, "container", (0.1, -0.05))])
         robot.advance(0.4)
         np.testing.assert_allclose(_true_position(robot, container.body), before, atol=1e-3)
         robot.advance(0.6)
@@ -50,11 +53,14 @@ def test_a_moved_container_moves_with_its_particles_at_the_given_time():
         assert np.linalg.norm(seen - seen_before) == pytest.approx(np.hypot(0.1, 0.05), abs=0.003)
 
 
-def test_the_drawn_kinds_keep_their_specs_and_a_slip_round_trips():
-    assert set(Disturbance("move", 1.0, offset=(0.1, 0.0)).to_dict()) == {"kind", "at", "duration", "offset"}
-    slip = Disturbance("slip", 2.0, angle=25.0)
-    assert Disturbance.from_dict(slip.to_dict()) == slip
-    assert slip.describe() == "held container turned 25 deg in the fingers at 2.0 s"
+def test_the_drawn_kinds_keep_their_spec_entries_and_read_back():
+    move = Move(1.0, "container", (0.1, 0.0))
+    assert spec_entry(move) == {"kind": "move", "at": 1.0, "duration": 0.0, "offset": [0.1, 0.0]}
+    assert spec_entry(Occlusion(0.0, 1.2)) == {"kind": "occlusion", "at": 0.0, "duration": 1.2, "offset": [0.0, 0.0]}
+    for disturbance in (move, Occlusion(0.0, 1.2), Slip(2.0, 25.0)):
+        assert declared(spec_entry(disturbance)) == disturbance
+        assert declared(disturbance.to_dict()) == disturbance
+    assert Slip(2.0, 25.0).describe() == "held object turned 25 deg in the fingers at 2.0 s"
 
 
 def test_random_disturbances_are_deterministic_and_keep_the_container_in_the_region():
@@ -63,7 +69,7 @@ def test_random_disturbances_are_deterministic_and_keep_the_container_in_the_reg
         scene = random_scene(seed)
         disturbance = random_disturbance(scene, seed)
         assert disturbance == random_disturbance(scene, seed)
-        assert Disturbance.from_dict(disturbance.to_dict()) == disturbance
+        assert declared(spec_entry(disturbance)) == disturbance
         kinds.add(disturbance.kind)
         if disturbance.kind == "move":
             objects = {o.name: o for o in scene.objects}
@@ -73,13 +79,6 @@ def test_random_disturbances_are_deterministic_and_keep_the_container_in_the_reg
             assert np.all(moved <= np.asarray(CONTAINER_REGION[1]) + 1e-3)
             assert np.hypot(*(moved - objects["drop_box"].xy)) >= MIN_BOX_DISTANCE - 1e-3
     assert kinds == {"occlusion", "move"}
-
-
-def test_unknown_or_negative_disturbances_are_refused():
-    with pytest.raises(ValueError, match="unknown disturbance"):
-        Disturbance("earthquake", 1.0)
-    with pytest.raises(ValueError):
-        Disturbance("occlusion", -1.0, 1.0)
 
 
 def test_the_task_campaign_builds_the_disturbed_scene_set():

@@ -187,14 +187,23 @@ def test_a_plugin_node_kind_compiles_and_runs_from_a_task_file(add_plugin, tmp_p
         load_task(write(tmp_path, "t.task", "task t\ntree {\n    twice { beacon }\n}\n"))
 
 
-def test_a_plugin_cell_runs_the_tasks_that_import_it(add_plugin, tmp_path):
-    def runner(task_path, **options):
-        return task_path
+def test_a_plugin_scorer_is_named_by_scenes_with_the_options_it_declares(add_plugin, tmp_path):
+    from skilldsl.hyperparameters import Param
+    from skilldsl.scenes.file import load_scene_file
+    from skilldsl.scenes.fixtures import ComponentSpec
 
-    add_plugin("cell_q", lambda registry: registry.cell(runner))
-    own = load_task(write(tmp_path, "own.task", "task t\nimport cell_q\ntree { wait(1) }\n"))
-    plain = load_task(write(tmp_path, "plain.task", "task t\ntree { wait(1) }\n"))
-    assert api.cell_runner(own) is runner and api.cell_runner(plain) is None
+    add_plugin("scorer_q", lambda registry: registry.scorer("ticks_within", "no_module:Nothing",
+                                                           options=(Param("limit", ("int",), low=1),)))
+    scene = write(tmp_path, "scene.yaml", "scorer: {kind: ticks_within, limit: 5}\n")
+    assert load_scene_file(scene).scorer == ComponentSpec("ticks_within", {"limit": 5})
+    for text, where, message in (
+            ("scorer: {kind: ticks_within, limit: 0}", "1:37", "scorer.limit: must be an integer >= 1, got 0"),
+            ("scorer: {kind: ticks_within}", "1:9", "scorer: limit: missing"),
+            ("scorer: {kind: ticks_within, limit: 2, top: a}", "1:40", "scorer.top: not an option"),
+            ("scorer: nothing", "1:9", "scorer: unknown scorer 'nothing'")):
+        with pytest.raises(UserError) as caught:
+            load_scene_file(write(tmp_path, "bad.yaml", text + "\n"))
+        assert f"bad.yaml:{where}: error: {message}" in str(caught.value), str(caught.value)
 
 
 def test_a_plugin_campaign_is_offered_by_eval(add_plugin):

@@ -50,12 +50,18 @@ def test_interrupted_run_halts_and_completes_its_trace(tmp_path, robot, signum, 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 
 
-# the peg's estimate 6 mm off the ring: a search of many attempts (~120 s of robot time) that is still under way
-# when the signal comes, however fast the machine (from the ring's centre the whole run took ~1 s after its first
-# skill, and a fast machine had finished, its handler gone, when the signal came)
-@pytest.mark.parametrize("task, options", [("wipe_table.task", []),
-                                           ("peg_ring.task", ["--param", "estimate=(0.407, 0.005, 0)"])])
-def test_sigterm_halts_a_task_in_its_own_cell(tmp_path, task, options):
+# the peg starting above an estimate 6 mm off the ring: a search of many attempts (~120 s of robot time) that is
+# still under way when the signal comes, however fast the machine (from the ring's centre the whole run took ~1 s
+# after its first skill, and a fast machine had finished, its handler gone, when the signal came)
+@pytest.mark.parametrize("task, estimate", [("wipe_table.task", None), ("peg_ring.task", (0.407, 0.005))])
+def test_sigterm_halts_an_experiment_in_its_scene(tmp_path, task, estimate):
+    options = []
+    if estimate is not None:        # the scene's start above the estimate, as the campaign's trials have it
+        scene = tmp_path.parent / f"{tmp_path.name}-scene.yaml"
+        text = (TASKS / "scenes" / "peg_ring.yaml").read_text()
+        start = f"position: [{estimate[0]}, {estimate[1]}, 0.058]"
+        scene.write_text(text.replace("position: [0.40, 0.0, 0.058]", start))
+        options = ["--scene", str(scene), "--param", f"estimate=({estimate[0]}, {estimate[1]}, 0)"]
     command = [sys.executable, "-m", "skilldsl.cli", "run", str(TASKS / task), *options, "--trace", "t.jsonl"]
     process = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     first_skill = ""

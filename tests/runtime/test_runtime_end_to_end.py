@@ -129,7 +129,7 @@ def test_cli_run_time_limit_and_interrupt(workspace, capsys, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr("skilldsl.api.run_task", interrupted)
+    monkeypatch.setattr("skilldsl.launch.run.Run.tick", interrupted)
     assert main(["run", str(workspace / "pick_place.task")]) == 130
 
 

@@ -46,7 +46,8 @@ def test_the_scenario_files_hold_the_study_layout():
 def test_shipped_scene_files_are_valid_against_the_schema(path):
     jsonschema.Draft202012Validator.check_schema(schema("scene"))
     jsonschema.validate(json.loads(json.dumps(yaml.safe_load(path.read_text()))), schema("scene"))
-    assert load_scene_file(path).objects
+    spec = load_scene_file(path)
+    assert spec.objects or spec.scatter
 
 
 @pytest.mark.parametrize("seed", [0, 7])

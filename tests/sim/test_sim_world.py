@@ -5,7 +5,7 @@ import pytest
 
 from skilldsl.geometry import Pose
 from skilldsl.sim.camera import FixedCamera
-from skilldsl.sim.cell import Pull, move_object
+from skilldsl.sim.disturbances import Pull, move_object
 from skilldsl.sim.world import World, WorldConfig
 
 

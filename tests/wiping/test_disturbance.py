@@ -1,35 +1,11 @@
-"""Disturbances: the --disturb parser, detection of leaving the track, and recovery in a short episode."""
+"""Pushes while wiping: detection of leaving the track, and recovery in a short episode (the disturbances'
+parser is tests/launch/test_disturbances.py's)."""
 
 import numpy as np
 import pytest
 
-from skilldsl.errors import UserError
-from skilldsl.wiping.disturbance import Disturbance, parse_disturbance
+from skilldsl.scenes.disturbances import Push
 from skilldsl.wiping.track import ContactWatch, Track
-
-
-def test_parse_scalar_force_with_default_direction():
-    d = parse_disturbance("at=4.0,duration=1.5,force=30")
-    assert (d.at, d.duration) == (4.0, 1.5)
-    assert np.allclose(d.force, (0.0, 30.0, 0.0), atol=1e-12)
-
-
-def test_parse_vector_and_direction():
-    assert np.allclose(parse_disturbance("at=1,duration=2,force=1,2,3").force, (1, 2, 3))
-    assert np.allclose(parse_disturbance("at=1, duration=2, force=10, direction=180").force, (-10, 0, 0), atol=1e-9)
-
-
-@pytest.mark.parametrize("text", ["at=1,duration=2", "at=1,duration=-1,force=3", "at=x,duration=1,force=3",
-                                  "at=1,duration=1,force=3,speed=2", "1,2,3", "at=1,at=2,duration=1,force=1",
-                                  "at=1,duration=1,force=1,2"])
-def test_parse_rejects_bad_input(text):
-    with pytest.raises(UserError):
-        parse_disturbance(text)
-
-
-def test_disturbance_window():
-    d = Disturbance(2.0, 0.5, (1.0, 0.0, 0.0))
-    assert not d.active(1.99) and d.active(2.0) and d.active(2.49) and not d.active(2.5)
 
 
 def test_track_distance_is_the_distance_to_the_polyline():
@@ -51,7 +27,7 @@ def test_a_push_during_wiping_is_detected_and_recovered():
     from skilldsl.wiping.episode import EpisodeSpec, run_episode
 
     spec = EpisodeSpec("short", rows=1, parts=4, seed=3, max_time=60.0,
-                       disturbances=(Disturbance(5.5, 1.5, (0.0, 40.0, 0.0)),))
+                       disturbances=(Push(5.5, 1.5, (0.0, 40.0, 0.0)),))
     result = run_episode(spec)
     assert result.status == "SUCCESS", result.reason
     assert result.off_track >= 1          # the push took the tool off its track ...

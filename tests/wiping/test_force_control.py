@@ -9,9 +9,10 @@ from skilldsl.nodes.context import RunContext  # noqa: E402
 from skilldsl.nodes.primitives import min_jerk_line  # noqa: E402
 from skilldsl.robot.base import MotionStatus  # noqa: E402
 from skilldsl.runtime.loop import run  # noqa: E402
-from skilldsl.wiping.cell import make_cell  # noqa: E402
+from skilldsl.sim import PyBulletRobot  # noqa: E402
 from skilldsl.wiping.force import ContactForceController  # noqa: E402
 from skilldsl.wiping.plan import WipePlan  # noqa: E402
+from skilldsl.wiping.scene import wiping_scene  # noqa: E402
 from skilldsl.wiping.state import get_state  # noqa: E402
 from skilldsl.wiping.tool import tcp_to_pad  # noqa: E402
 from skilldsl.wiping.wipe_row import WipeRow  # noqa: E402
@@ -35,8 +36,7 @@ def test_controller_refuses_a_non_positive_setpoint():
 @pytest.mark.parametrize("setpoint", [10.0, 15.0])
 def test_wipe_row_holds_the_force_on_a_flat_table(setpoint):
     plan = WipePlan((0.32, -0.04), (0.50, -0.04), rows=1)
-    cell = make_cell(plan, parts=0, seed=1)
-    robot = cell.robot
+    robot = PyBulletRobot(wiping_scene(plan, parts=0), seed=1)
     try:
         robot.execute(min_jerk_line(robot.tcp_pose(), plan.approach(0), 2.0))
         while robot.motion().status is MotionStatus.RUNNING:

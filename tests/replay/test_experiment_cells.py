@@ -1,8 +1,8 @@
-"""Recording tasks that run in their own cell (table wiping, peg-in-ring): the overview films a second cell
-built the same way, and recording does not change the run. A wiping run is a long contact run (the pad
-pressed on the table, pushing parts), where anything done to the recorded PyBullet client shows: the
-control test below does what a careless recorder would (reset a part to its own pose each tick) and the
-comparison catches it."""
+"""Recording the experiments' tasks (table wiping, peg-in-ring) in their scenes: the overview films a second
+cell built from the scene (the tool, the parts, the ring), and recording does not change the run. A wiping run
+is a long contact run (the pad pressed on the table, pushing parts), where anything done to the recorded
+PyBullet client shows: the control test below does what a careless recorder would (reset a part to its own
+pose each tick) and the comparison catches it."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ import pytest
 from skilldsl.cli import main
 from skilldsl.replay import Recording, RunRecorder, read_trace
 from skilldsl.replay.series import load_series
-from skilldsl.wiping.episode import TASK, run_wipe_task
+from skilldsl.wiping.episode import TASK
 
 #: robot time [s]: the reach (about 3 s), then 5 s of wiping in contact
 WIPE_TIME = 8.0
@@ -41,28 +41,37 @@ class PerturbingRecorder:
         p.resetBasePositionAndOrientation(self.body, position, orientation, physicsClientId=self.client)
 
 
+def _wipe(trace=None, recorder=None):
+    """A short wiping run in the task's scene, as ``skilldsl run`` does it; (result, the pad's path)."""
+    from skilldsl.launch.run import Episode, prepare
+
+    with prepare(Episode(TASK, seed=0)) as run:
+        result = run.tick(trace=recorder.trace_path if recorder is not None else trace, max_time=WIPE_TIME,
+                          recorder=None if recorder is None else recorder.attach)
+        return result, run.scoring.path.array()
+
+
 @pytest.fixture(scope="module")
 def plain_wipe(tmp_path_factory):
     trace = tmp_path_factory.mktemp("plain") / "trace.jsonl"
-    return run_wipe_task(TASK, seed=0, max_time=WIPE_TIME, trace=trace), trace
+    return _wipe(trace=trace), trace
 
 
 def test_recording_a_wiping_run_does_not_change_it(plain_wipe, tmp_path):
-    plain, plain_trace = plain_wipe
+    (plain, plain_path), plain_trace = plain_wipe
     recorder = RunRecorder(tmp_path / "rec")
     try:
-        recorded = run_wipe_task(TASK, seed=0, max_time=WIPE_TIME, recorder=recorder)
+        recorded, recorded_path = _wipe(recorder=recorder)
     finally:
         recorder.close()
-    assert plain.force_samples > 100        # the pad was in contact for most of the run
+    assert plain.score.details["force_samples"] > 100        # the pad was in contact for most of the run
     # the pad's position at every control step, the contact forces, the trace: all the same
-    assert np.array_equal(recorded.path, plain.path)
-    assert recorded.force_rms_error == plain.force_rms_error
-    assert recorded.force_max_error == plain.force_max_error
+    assert np.array_equal(recorded_path, plain_path)
+    assert recorded.score == plain.score
     assert (tmp_path / "rec" / "trace.jsonl").read_bytes() == plain_trace.read_bytes()
     # and the comparison would catch a recorder that touches the recorded client
-    perturbed = run_wipe_task(TASK, seed=0, max_time=WIPE_TIME, recorder=PerturbingRecorder(tmp_path / "p"))
-    assert not np.array_equal(perturbed.path, plain.path)
+    _, perturbed_path = _wipe(recorder=PerturbingRecorder(tmp_path / "p"))
+    assert not np.array_equal(perturbed_path, plain_path)
 
 
 def test_run_record_films_the_wiping_cell(plain_wipe, tmp_path, capsys):
@@ -142,7 +151,10 @@ def test_recording_a_peg_ring_trial_does_not_change_it(tmp_path, capsys):
 
     plain = run("--trace", tmp_path / "plain.jsonl")
     recorded = run("--record", tmp_path / "rec")
-    assert plain["success"] and plain["attempts"] >= 1       # the peg went in after a prediction
+    score = plain["score"]
+    assert score["success"] and score["details"]["attempts"] >= 1   # the peg went in after a prediction
+    for result in (plain, recorded):
+        del result["wall_time"], result["trace_path"]
     assert recorded == plain                                 # the same insertion points, to the last bit
     assert (tmp_path / "rec" / "trace.jsonl").read_bytes() == (tmp_path / "plain.jsonl").read_bytes()
     recording = Recording.load(tmp_path / "rec")
