@@ -4,7 +4,7 @@
         registry.action("beep", {"times": "number"}, factory="my_plugin.actions:make_beep", long_running=False)
         registry.condition("within_reach", ("marker",), function="my_plugin.conditions:within_reach")
         registry.encoder(StraightLine)
-        registry.scorer("blocks_stacked", "my_plugin.scoring:BlocksStacked", options=(Param("top", ("str",)),))
+        registry.scorer("parts_sorted", "my_plugin.scoring:PartsSorted", options=(Param("bin", ("str",)),))
         registry.campaign("my_plugin.campaign:CAMPAIGN")
 
 Functions, factories, scorers and campaigns may be given as ``"module:attribute"`` references, imported on

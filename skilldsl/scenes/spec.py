@@ -67,8 +67,9 @@ class ObjectSpec:
     ``marker_id`` is its tag (None: no tag); ``particles`` the spheres inside (containers only); ``size``
     [m] of a block, ``radius`` and ``height`` [m] of a cylinder, ``radius`` (of the hole), ``outer_radius``
     and ``height`` of a ring, ``file`` (relative to the scene file) and
-    ``scale`` of a URDF or mesh; ``mass`` [kg] (0: fixed in place); ``graspable`` whether the kinematic
-    robot can carry it (default: containers yes, others no); ``color`` RGBA.
+    ``scale`` of a URDF or mesh; ``mass`` [kg] (0: fixed in place); ``graspable`` whether the robot can carry
+    it (the kinematic robot its tag; the simulated cell holds it once both finger pads touch it; default:
+    containers yes, others no); ``color`` RGBA.
     """
 
     name: str

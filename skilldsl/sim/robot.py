@@ -166,7 +166,7 @@ class PyBulletRobot(Robot):
         self.grasp.assisted = {o.body for o in self.scene.objects.values() if o.assist_grasp}
         self.wrench_sensor = WrenchSensor(self.arm, self.config.force_noise, self.config.torque_noise,
                                           np.random.default_rng([self.seed, 1]))
-        self._tare: np.ndarray | None = None
+        self.tare = np.zeros(6)      # the zero of the F/T sensor (a scene's tool with ``tare``: its reading at rest)
         self._callbacks: list[Callable[[PyBulletRobot], None]] = []
         self._physics_callbacks: list[Callable[[PyBulletRobot], None]] = []
         self._observation_callbacks: list[Callable[[list[CameraFrame], dict[int, MarkerObservation]], None]] = []
@@ -200,7 +200,7 @@ class PyBulletRobot(Robot):
         if spec.settle_s:
             self.advance(spec.settle_s)
         if spec.tool is not None and spec.tool.tare:   # as one zeroes a real sensor after mounting a tool
-            self._tare = np.mean([self.wrench_sensor.read_noiseless() for _ in range(5)], axis=0)
+            self.tare = np.mean([self.wrench_sensor.read_noiseless() for _ in range(5)], axis=0)
 
     def _settle(self, seconds: float = 0.3) -> None:
         """Let objects and particles come to rest before the clock starts (setup, not episode time)."""
@@ -425,9 +425,7 @@ class PyBulletRobot(Robot):
         """External wrench on the tool [Fx, Fy, Fz, Tx, Ty, Tz] (N, N m) in the base frame, about the flange,
         gravity- and tool-compensated (see :class:`skilldsl.sim.wrench.WrenchSensor`), and zeroed with a mounted
         tool when the scene's tool says ``tare``."""
-        if self._tare is not None:
-            return self.wrench_sensor.read() - self._tare
-        return self.wrench_sensor.read()
+        return self.wrench_sensor.read() - self.tare
 
     @property
     def camera(self):

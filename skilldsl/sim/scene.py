@@ -100,6 +100,8 @@ def build_scene(world: World, spec: SceneSpec, rng: np.random.Generator | None =
         if o.name in scene.objects:
             raise ValueError(f"scene {spec.name!r} has two objects called {o.name!r}")
         obj = _make_object(world, o)
+        if o.graspable:             # the robot carries it: held once both finger pads touch it, as a container
+            obj.assist_grasp = True
         if o.particles:
             obj.particles = fill_particles(world, obj, o.particles, particle)
         scene.objects[o.name] = obj

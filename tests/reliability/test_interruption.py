@@ -57,10 +57,11 @@ TASKS = Path(__file__).resolve().parents[2] / "tasks"
 def test_sigterm_halts_an_experiment_in_its_scene(tmp_path, task, estimate):
     options = []
     if estimate is not None:        # the scene's start above the estimate, as the campaign's trials have it
+        from skilldsl.assembly.scene import peg_ring_scene
+        from skilldsl.scenes.file import scene_yaml
+
         scene = tmp_path.parent / f"{tmp_path.name}-scene.yaml"
-        text = (TASKS / "scenes" / "peg_ring.yaml").read_text()
-        start = f"position: [{estimate[0]}, {estimate[1]}, 0.058]"
-        scene.write_text(text.replace("position: [0.40, 0.0, 0.058]", start))
+        scene.write_text(scene_yaml(peg_ring_scene(estimate)))
         options = ["--scene", str(scene), "--param", f"estimate=({estimate[0]}, {estimate[1]}, 0)"]
     command = [sys.executable, "-m", "skilldsl.cli", "run", str(TASKS / task), *options, "--trace", "t.jsonl"]
     process = subprocess.Popen(command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -139,13 +139,20 @@ def _frames(video: Path) -> list[np.ndarray]:
 
 
 PEG_RING = Path(__file__).resolve().parents[2] / "tasks" / "peg_ring.task"
-#: the peg starts 3.2 mm off the ring centre: it lands on the chamfer, the BLS predicts, it goes in
-PEG_START = ("--param", "estimate=(0.403, 0.001, 0)")
+#: the peg starts above an estimate 3.2 mm off the ring centre: it lands on the chamfer, the BLS predicts, it goes in
+ESTIMATE = (0.403, 0.001)
 
 
 def test_recording_a_peg_ring_trial_does_not_change_it(tmp_path, capsys):
+    from skilldsl.assembly.scene import peg_ring_scene
+    from skilldsl.scenes.file import scene_yaml
+
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(scene_yaml(peg_ring_scene(ESTIMATE)))
+    start = ("--scene", str(scene), "--param", f"estimate=({ESTIMATE[0]}, {ESTIMATE[1]}, 0)")
+
     def run(*output):
-        code = main(["run", str(PEG_RING), *PEG_START, "--seed", "2", "--json", *map(str, output)])
+        code = main(["run", str(PEG_RING), *start, "--seed", "2", "--json", *map(str, output)])
         assert code == 0, capsys.readouterr().err
         return json.loads(capsys.readouterr().out)
 
