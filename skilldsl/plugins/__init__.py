@@ -27,10 +27,11 @@ from skilldsl.plugins.loading import (
     loaded,
     node_kinds,
     remove_plugin,
+    scorer,
     scorers,
 )
 from skilldsl.plugins.registry import Plugin, PluginError, Reference, Registry, ScorerDeclaration
 
 __all__ = ["GROUP", "Plugin", "PluginError", "Reference", "Registry", "ScorerDeclaration", "add_plugin",
            "campaigns", "encoders", "import_plugin", "installed", "load_all", "load_plugin", "loaded", "node_kinds",
-           "remove_plugin", "scorers"]
+           "remove_plugin", "scorer", "scorers"]

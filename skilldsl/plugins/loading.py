@@ -216,3 +216,12 @@ def scorers() -> dict[str, Any]:
     """The scorers of every plugin (:class:`~skilldsl.plugins.registry.ScorerDeclaration`), by name (loads the
     installed plugins)."""
     return {name: declaration for plugin in load_all() for name, declaration in plugin.scorers.items()}
+
+
+def scorer(name: str) -> Any:
+    """The scorer called ``name`` (a :class:`~skilldsl.plugins.registry.ScorerDeclaration`), or None: from the
+    plugins loaded so far (a task's import loads its own), else from every installed one."""
+    for plugin in loaded():
+        if name in plugin.scorers:
+            return plugin.scorers[name]
+    return scorers().get(name)

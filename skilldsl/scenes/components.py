@@ -26,13 +26,13 @@ class OptionError(UserError):
 def scorer_declaration(kind: str):
     """The :class:`~skilldsl.plugins.ScorerDeclaration` of scorer ``kind`` (loads the installed plugins);
     a :class:`UserError` when no plugin registers it."""
-    from skilldsl.plugins import scorers
+    from skilldsl.plugins import scorer, scorers
 
-    known = scorers()
-    if kind not in known:
+    declaration = scorer(kind)
+    if declaration is None:
         raise UserError(f"unknown scorer {kind!r} (registered by the installed plugins: "
-                        f"{', '.join(sorted(known)) or 'none'})")
-    return known[kind]
+                        f"{', '.join(sorted(scorers())) or 'none'})")
+    return declaration
 
 
 def bind_options(declaration, options: dict[str, Any]) -> dict[str, Any]:
