@@ -21,6 +21,7 @@ from skilldsl.assembly.experiment import summarise as summarise_trials
 from skilldsl.assembly.experiment import trial_folder
 from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, learning_run, markdown_table, plot_attempts, plot_points
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
+from skilldsl.evaluation.rates import Rate
 from skilldsl.evaluation.splits import set_seed
 
 #: the variant of :func:`~skilldsl.assembly.report.learning_run` with the paper's BLS input
@@ -92,12 +93,18 @@ def plot(outcomes: list[dict], summary: dict, folder) -> list:
     return paths
 
 
+def rates(summary: dict) -> list[Rate]:
+    """Each variant's trials that ended inserted."""
+    return [Rate(f"{name}/inserted", round(s["success_rate"] * s["trials"]), s["trials"])
+            for name, s in summary.items() if name != "paper" and s["trials"]]
+
+
 CAMPAIGN = Campaign(
     "peg_ring", "peg-in-ring assembly (skill-transfer paper, experiment B): attempts per trial with a BLS "
     "learning online, the same BLS frozen, and a blind spiral search", build, episode, summarise, render, plot,
-    task_named("peg_ring"), exclusive=True)
+    task_named("peg_ring"), exclusive=True, rates=rates)
 
 WRENCH_ONLY_CAMPAIGN = Campaign(
     "peg_ring_wrench_only", "peg-in-ring with the paper's BLS input, the wrench alone (the task's BLS also sees "
     "the contact height): attempts per trial while it learns", build_wrench_only, episode, summarise, render, plot,
-    task_named("peg_ring"), exclusive=True, in_all=False, scenes=False)
+    task_named("peg_ring"), exclusive=True, in_all=False, scenes=False, rates=rates)

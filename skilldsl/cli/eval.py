@@ -1,10 +1,13 @@
 """``skilldsl eval TARGET``: run evaluation campaigns and write their tables, JSON and figures.
 
-TARGET is a task file (every campaign that fits it runs: for tasks/pour_drink.task the generalisation
-campaign of Table V and the task campaign of Table VI) or a skill folder (its skill is evaluated in place of
-the same-named skill of a reference task, ``--task``, default tasks/pour_drink.task). Results go to
-``--out`` (default ``eval/``): ``<campaign>.md``, ``<campaign>.json`` (every outcome and the summary) and
-PNGs. The markdown is printed, or with ``--json`` the summaries as one JSON object.
+TARGET is a task file (every campaign that fits it runs: for tasks/pour_drink.task the generalisation campaign
+of Table V and the task campaign of Table VI) or a skill folder (its skill is evaluated in place of the same-
+named skill of a reference task, ``--task``, default tasks/pour_drink.task). Results go to ``--out`` (default
+``eval/``): ``<campaign>.md``, ``<campaign>.json`` (the report, machine-readable: the summary and every rate
+with its 95% interval), ``<campaign>.outcomes.json`` (every episode's outcome) and PNGs. The markdown is
+printed, or with ``--json`` the summaries as one JSON object. ``--compare REPORT.json`` (a ``<campaign>.json``
+published earlier, e.g. docs/eval/task.json) prints, cell by cell, the published rate, the new one and whether
+they differ beyond what the two samples allow.
 
 Every finished episode is appended to ``<campaign>.episodes.jsonl`` in ``--out`` as it completes; a
 campaign interrupted (Ctrl-C, SIGTERM, a lost machine) and started again with the same arguments runs only
@@ -12,7 +15,8 @@ the episodes it had not finished, and ends with the same report. ``--fresh`` sta
 runs the episodes on a Ray cluster (``--address``, else a local one; docs/evaluation.md).
 
 Exit code 0 when every episode ran (whatever it scored), 1 when some episode raised or crashed (recorded
-in the outcomes), 2 for invalid input, 130 when interrupted (143 for SIGTERM).
+in the outcomes) or, with ``--compare``, some rate differs beyond noise; 2 for invalid input, 130 when
+interrupted (143 for SIGTERM).
 """
 
 from __future__ import annotations
@@ -35,6 +39,8 @@ EXIT_OK, EXIT_EPISODE_ERRORS = 0, 1
 #: 128 + the signal's number, as a shell reports a command the signal ended
 EXIT_INTERRUPTED, EXIT_TERMINATED = 128 + signal.SIGINT, 128 + signal.SIGTERM
 DEFAULT_OUT = "eval"
+#: largest --compare report read [bytes] (a report holds summaries and rates, not episodes)
+MAX_REPORT_BYTES = 50_000_000
 REFERENCE_TASK = Path("tasks") / "pour_drink.task"
 EXAMPLES = """
 skilldsl eval tasks/pour_drink.task --trials 5 --scenes 5 --disturbed 2   # a small campaign
@@ -78,6 +84,9 @@ def register(subparsers) -> None:
                              "(xarm6, the default) or a robot file (docs/robots.md)")
     parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
     parser.add_argument("--json", action="store_true", help="print the summaries as one JSON object")
+    parser.add_argument("--compare", action="append", default=[], metavar="REPORT.json",
+                        help="compare each rate with a published report of the same campaign (its <campaign>.json, "
+                             "e.g. docs/eval/task.json; repeatable): Fisher exact test per cell, Holm-corrected")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     record = parser.add_mutually_exclusive_group()
     record.add_argument("--record-failures", action="store_true",
@@ -160,12 +169,14 @@ def run(args) -> int:
     from skilldsl.api import load_task
     from skilldsl.evaluation import Settings, run_campaign
     from skilldsl.evaluation.provenance import provenance, provenance_markdown
-    from skilldsl.evaluation.report import write_json
+    from skilldsl.evaluation.rates import compare
+    from skilldsl.evaluation.report import comparison_markdown, write_json
     from skilldsl.files.outputs import write_atomic
     from skilldsl.replay.episodes import keep_replays, replay_section, with_recording
 
     if args.address and args.backend != "ray":
         raise UserError("--address names a Ray cluster: use it with --backend ray")
+    published = _published(args.compare)
     target = resolve_target(args.target, args.task)
     if target.skill is not None and load_task(target.task).skill(target.skill) is None:
         raise UserError(f"task {target.task} declares no skill {target.skill!r}", target.task)
@@ -179,7 +190,11 @@ def run(args) -> int:
     out = Path(args.out)
     made_by = provenance(canonical_command(args, settings))
     _prepare(target, settings.encoders, not args.no_progress)
-    summaries, errors = {}, 0
+    unknown = sorted(set(published) - {campaign.name for campaign in chosen})
+    if unknown:
+        raise UserError(f"--compare: a report of campaign {unknown[0]!r}, which this command does not run",
+                        published[unknown[0]][0])
+    summaries, errors, differing = {}, 0, 0
     for campaign in chosen:
         try:
             specs = campaign.build(target, settings)
@@ -210,13 +225,25 @@ def run(args) -> int:
         (out / f"{campaign.name}.md").parent.mkdir(parents=True, exist_ok=True)
         write_atomic(out / f"{campaign.name}.md", markdown)
         figures = campaign.plot(outcomes, summary, out) if campaign.plot else []
-        write_json(out / f"{campaign.name}.json", {"provenance": made_by, "settings": settings.__dict__,
-                                                   "target": target.__dict__, "summary": summary,
-                                                   "outcomes": outcomes})
+        rates = campaign.rates(summary)
+        report = {"campaign": campaign.name, "provenance": made_by, "settings": settings.__dict__,
+                  "target": target.__dict__, "summary": summary, "rates": [rate.to_dict() for rate in rates],
+                  "outcomes": f"{campaign.name}.outcomes.json"}
+        comparison = None
+        if campaign.name in published:
+            comparison = compare(published[campaign.name][1], rates)
+            report["comparison"] = {"published": published[campaign.name][0],
+                                    "cells": [c.to_dict() for c in comparison]}
+            differing += sum(c.differs for c in comparison)
+        write_json(out / f"{campaign.name}.json", report)
+        write_json(out / f"{campaign.name}.outcomes.json", {"campaign": campaign.name, "outcomes": outcomes})
         summaries[campaign.name] = summary
+        if comparison is not None and not args.json:
+            print(f"{campaign.name} against {published[campaign.name][0]}:\n\n{comparison_markdown(comparison)}\n")
         if not args.json:
             print(markdown)
-            for path in [out / f"{campaign.name}.md", out / f"{campaign.name}.json", *figures]:
+            for path in [out / f"{campaign.name}.md", out / f"{campaign.name}.json",
+                         out / f"{campaign.name}.outcomes.json", *figures]:
                 print(f"wrote {path}")
     figure = _demonstrations(target, out)
     if figure is not None and not args.json:
@@ -226,7 +253,36 @@ def run(args) -> int:
         print()
     if errors:
         print(f"skilldsl eval: {errors} episode(s) raised or crashed; see the outcomes in {out}", file=sys.stderr)
-    return EXIT_EPISODE_ERRORS if errors else EXIT_OK
+    if differing:
+        print(f"skilldsl eval: {differing} rate(s) differ from the published report(s) beyond noise",
+              file=sys.stderr)
+    return EXIT_EPISODE_ERRORS if errors or differing else EXIT_OK
+
+
+def _published(paths: list[str]) -> dict[str, tuple[str, list]]:
+    """``--compare`` reports by campaign name: (path, rates), read and checked before any episode runs."""
+    from skilldsl.evaluation.rates import Rate
+    from skilldsl.files.inputs import read_regular_file
+
+    found: dict[str, tuple[str, list]] = {}
+    for path in paths:
+        try:
+            report = json.loads(read_regular_file(path, MAX_REPORT_BYTES))
+            name = report["campaign"]
+            rates = [Rate.from_dict(rate) for rate in report["rates"]]
+        except FileNotFoundError:
+            raise UserError("no such report", path) from None
+        except OSError as error:
+            raise UserError(f"cannot read the report: {error.strerror or error}", path) from None
+        except ValueError as error:
+            raise UserError(f"not a report's JSON: {error}", path) from None
+        except (KeyError, TypeError):
+            raise UserError("not a campaign report (<campaign>.json with 'campaign' and 'rates', as skilldsl eval "
+                            "writes it)", path) from None
+        if name in found:
+            raise UserError(f"a second report of campaign {name!r} (the first: {found[name][0]})", path)
+        found[name] = (path, rates)
+    return found
 
 
 def canonical_command(args, settings) -> list[str]:

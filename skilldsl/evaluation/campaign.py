@@ -252,7 +252,9 @@ class Campaign:
     ``--campaign all`` runs only the exclusive campaigns that fit, not the generic ones; they run the task with
     the encoders it declares unless ``--encoders`` says otherwise. A campaign that is not an evaluation on
     the cell (``in_all=False``, e.g. the reproduction tables) runs only when named; one that uses no scenes
-    (``scenes=False``) has no scene split in its report.
+    (``scenes=False``) has no scene split in its report. ``rates(summary) -> list[Rate]`` names the rates
+    its report claims (:mod:`~skilldsl.evaluation.rates`): they go into the report's JSON with their
+    intervals, and ``skilldsl eval --compare`` compares them cell by cell.
     """
 
     name: str
@@ -266,6 +268,7 @@ class Campaign:
     exclusive: bool = False
     in_all: bool = True
     scenes: bool = True
+    rates: Callable[[dict], list] = lambda summary: []
 
 
 _CAMPAIGNS: dict[str, Campaign] = {}

@@ -29,6 +29,7 @@ import numpy as np
 from skilldsl.evaluation import splits
 from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target
 from skilldsl.evaluation.judge import skill_kind
+from skilldsl.evaluation.rates import Rate
 
 START_RANGE_M = (0.04, 0.04, 0.03)
 START_YAW_DEG = 15.0
@@ -179,6 +180,12 @@ def _finish_cell(cell: dict) -> dict:
             "perception_deg_mean": mean(cell["perception_deg"])}
 
 
+def rates(summary: dict) -> list[Rate]:
+    """Table V's cells: each skill's successes among its valid trials, per encoder."""
+    return [Rate(f"{skill}/{encoder}", cell["success"], cell["valid"])
+            for skill, by_encoder in summary["cells"].items() for encoder, cell in by_encoder.items()]
+
+
 def render(summary: dict) -> str:
     from skilldsl.evaluation.report import generalisation_markdown
 
@@ -203,4 +210,4 @@ def calls_skills(target: Target) -> bool:
 
 CAMPAIGN = Campaign(
     "generalisation", "each skill with each encoder from unseen start and goal poses (the study's Table V)",
-    build, episode, summarise, render, plot, calls_skills)
+    build, episode, summarise, render, plot, calls_skills, rates=rates)

@@ -1,9 +1,9 @@
 """Campaign reports: markdown tables laid out like the study's Tables V and VI, and a JSON dump.
 
-Cells read ``k/n (p%)``. The study's own numbers (Blengini et al., Tables V-VI: GCBC, DMP, GMM-GMR on the
-real xArm6) are in :data:`STUDY_TABLE_V` and :data:`STUDY_TABLE_VI`, shown next to ours for the encoders
-they share (gcbc, dmp, gmr).
-"""
+Cells read ``k/n (p%, lo-hi%)``: the rate and its 95% Wilson interval (:mod:`~skilldsl.evaluation.rates`). The
+study's own numbers (Blengini et al., Tables V-VI: GCBC, DMP, GMM-GMR on the real xArm6) are in
+:data:`STUDY_TABLE_V` and :data:`STUDY_TABLE_VI`, shown next to ours for the encoders they share (gcbc, dmp,
+gmr). """
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
+from skilldsl.evaluation.rates import Comparison, fraction
 from skilldsl.files.outputs import write_atomic
 
 #: Table V of the study: successes / trials per skill and encoder
@@ -25,9 +26,6 @@ STUDY_TABLE_VI = {"TSR": {"gcbc": 1, "dmp": 0, "gmr": 3}, "SSR_PICK": {"gcbc": 3
 STUDY_SCENARIOS = 4
 
 
-def fraction(k: int, n: int) -> str:
-    """``k/n (p%)``, or ``-`` when there were no trials."""
-    return f"{k}/{n} ({100.0 * k / n:.0f}%)" if n else "-"
 
 
 def table(header: list[str], rows: list[list[str]]) -> str:
@@ -167,3 +165,14 @@ def write_json(path: str | Path, data: Any) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     write_atomic(path, json.dumps(data, indent=1, sort_keys=False) + "\n")
     return path
+
+
+def comparison_markdown(comparisons: list[Comparison]) -> str:
+    """``skilldsl eval --compare``: each cell's published and new rate, the p-value, the verdict."""
+    rows = []
+    for c in comparisons:
+        verdict = ("only published" if c.new is None else "only new" if c.published is None
+                   else "DIFFERS" if c.differs else "same within noise")
+        rows.append([c.cell, c.published.text() if c.published else "-", c.new.text() if c.new else "-",
+                     "-" if c.p_value is None else f"{c.p_value:.3g}", verdict])
+    return table(["Cell", "Published", "New", "p (Fisher exact)", "Verdict"], rows)

@@ -33,6 +33,7 @@ import numpy as np
 from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, Settings, Target
 from skilldsl.evaluation.judge import SKILL_KINDS
 from skilldsl.evaluation.progress import progress
+from skilldsl.evaluation.rates import Rate
 from skilldsl.evaluation.splits import scene_seed
 
 DEFAULT_MAX_TIME = 300.0
@@ -178,6 +179,20 @@ def _cell(items: list[dict]) -> dict[str, Any]:
     }
 
 
+def rates(summary: dict) -> list[Rate]:
+    """Table VI's cells: TSR, each skill's SSR and the false successes, per scene set, variant and encoder."""
+    found = []
+    for scene_set, by_variant in summary["cells"].items():
+        for variant, by_encoder in by_variant.items():
+            for encoder, cell in by_encoder.items():
+                where = f"{scene_set}/{variant}/{encoder}"
+                found.append(Rate(f"{where}/TSR", cell["tsr"], cell["total"]))
+                found += [Rate(f"{where}/SSR_{kind.upper()}", cell["ssr"][kind], cell["total"])
+                          for kind in SKILL_KINDS]
+                found.append(Rate(f"{where}/false_success", cell["false_success"], cell["total"]))
+    return found
+
+
 def render(summary: dict) -> str:
     from skilldsl.evaluation.report import task_markdown
 
@@ -202,4 +217,4 @@ def _applies(target: Target) -> bool:
 
 CAMPAIGN = Campaign(
     "task", "TSR and SSR per encoder on the study's scenarios and random scenes, plain and robust task "
-    "side by side (the study's Table VI)", build, episode, summarise, render, plot, _applies)
+    "side by side (the study's Table VI)", build, episode, summarise, render, plot, _applies, rates=rates)

@@ -10,7 +10,8 @@ development used, drawn from the base seed; test: from :func:`~skilldsl.evaluati
 from __future__ import annotations
 
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
-from skilldsl.wiping.experiments import build_specs, episode, plot, render, summarise
+from skilldsl.evaluation.rates import Rate
+from skilldsl.wiping.experiments import FORCE_RMS_GOAL, build_specs, episode, plot, render, summarise
 
 
 def build(target: Target, settings: Settings) -> list:
@@ -21,7 +22,15 @@ def build(target: Target, settings: Settings) -> list:
                        split=settings.split)
 
 
+def rates(summary: dict) -> list[Rate]:
+    """The random episodes' success, and those whose contact-force RMS error stayed within 20% of the set force."""
+    rows = summary["campaign"]["episodes_detail"]
+    within = FORCE_RMS_GOAL * summary["force_setpoint"]
+    return [Rate("random/success", sum(bool(r["success"]) for r in rows), len(rows)),
+            Rate("random/force_rms_within_20%", sum(bool(r["force_rms_error"] <= within) for r in rows), len(rows))]
+
+
 CAMPAIGN = Campaign(
     "wiping", "table wiping (skill-transfer paper, experiments 1-3 and random pushes): task success, parts "
     "swept into the zone, contact-force RMS/max error, recoveries, Figure 7", build, episode, summarise,
-    render, plot, task_named("wipe_table"), exclusive=True)
+    render, plot, task_named("wipe_table"), exclusive=True, rates=rates)

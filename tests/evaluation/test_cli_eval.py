@@ -44,9 +44,11 @@ def test_a_tiny_campaign_end_to_end(probe, tmp_path, capsys):
     cell = summary["generalisation"]["cells"]["reach"]["dmp"]
     assert (cell["success"], cell["valid"], cell["errors"]) == (1, 1, 0)
     saved = json.loads((out / "generalisation.json").read_text())
-    [outcome] = saved["outcomes"]
+    [outcome] = json.loads((out / "generalisation.outcomes.json").read_text())["outcomes"]
     assert outcome["status"] == "ok" and outcome["runs"][0]["skill"] == "reach"
-    assert "| REACH | 1/1 (100%) |" in (out / "generalisation.md").read_text()
+    assert saved["rates"] == [{"cell": "reach/dmp", "successes": 1, "trials": 1, "rate": 1.0,
+                               "interval": [0.2065, 1.0]}]        # Wilson's 95% interval of 1 in 1
+    assert "| REACH | 1/1 (100%, 20-100%) |" in (out / "generalisation.md").read_text()
     assert (out / "generalisation_trajectories.png").stat().st_size > 1000
     # the report says how to regenerate it, with every setting explicit, and from which commit
     report = (out / "generalisation.md").read_text()

@@ -41,7 +41,7 @@ def test_a_ray_campaign_equals_the_local_one_episode_by_episode(cluster, tmp_pat
                      "--no-progress", "--backend", backend, "--workers", "1" if backend == "local" else "2"])
         captured = capsys.readouterr()
         assert code == 0, captured.err
-        reports[backend] = json.loads(captured.out), json.loads((out / "generalisation.json").read_text())
+        reports[backend] = json.loads(captured.out), json.loads((out / "generalisation.outcomes.json").read_text())
     (local_summary, local), (ray_summary, ray) = reports["local"], reports["ray"]
     assert [o["status"] for o in ray["outcomes"]] == ["ok", "ok"]
     assert _untimed(ray["outcomes"]) == _untimed(local["outcomes"])

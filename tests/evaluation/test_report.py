@@ -32,7 +32,7 @@ def _task(encoder, variant, scene_set, name, ssr, collisions=0, tree="FAILURE", 
 
 
 def test_fraction_and_table_layout():
-    assert fraction(2, 3) == "2/3 (67%)"
+    assert fraction(2, 3) == "2/3 (67%, 20-94%)"       # with its 95% Wilson interval
     assert fraction(0, 0) == "-"
     assert table(["a", "b"], [["x", 1]]).splitlines() == ["| a | b |", "|:---|---:|", "| x | 1 |"]
 
@@ -49,11 +49,12 @@ def test_generalisation_summary_counts_only_valid_trials():
     assert pick["dmp"]["errors"] == 1 and pick["dmp"]["rate"] is None
     assert summary["cells"]["place"]["gmr"]["invalid"] == 1
     markdown = generalisation.render(summary)
-    assert "| PICK | 2/3 (67%) | 0/0" not in markdown   # no trials is '-', not 0/0
-    assert "| PICK | 2/3 (67%) | - |" in markdown
-    assert "| PLACE | 1/1 (100%) | - |" in markdown
+    assert "| PICK | 2/3 (67%, 20-94%) | 0/0" not in markdown   # no trials is '-', not 0/0
+    assert "| PICK | 2/3 (67%, 20-94%) | - |" in markdown
+    assert "| PLACE | 1/1 (100%, 20-100%) | - |" in markdown
     assert "place/gmr: 1 invalid, 0 errors" in markdown
-    assert "| PICK | 9/15 (60%) | 15/15 (100%) | 14/15 (93%) |" in markdown   # the study's Table V beside ours
+    # the study's Table V beside ours
+    assert "| PICK | 9/15 (60%, 35-81%) | 15/15 (100%, 79-100%) | 14/15 (93%, 70-99%) |" in markdown
     json.dumps(summary)
 
 
@@ -77,10 +78,10 @@ def test_task_summary_tsr_ssr_and_false_successes():
     assert summary["study_scenarios"]["scenario4"]["pour_drink/gmr"] == 4     # collision
     assert summary["study_scenarios"]["scenario1"]["pour_drink_robust/gmr"] == 5
     markdown = tasks.render(summary)
-    assert "| TSR | 1/4 (25%) | 1/1 (100%) |" in markdown
-    assert "| SSR_PLACE | 3/4 (75%) | 1/1 (100%) |" in markdown
+    assert "| TSR | 1/4 (25%, 4-70%) | 1/1 (100%, 20-100%) |" in markdown
+    assert "| SSR_PLACE | 3/4 (75%, 30-96%) | 1/1 (100%, 20-100%) |" in markdown
     assert "| Metric | gmr pour_drink | gmr pour_drink_robust |" in markdown
-    assert "| TSR | 1/4 (25%) | 0/4 (0%) | 3/4 (75%) |" in markdown      # the study's Table VI
+    assert "| TSR | 1/4 (25%, 4-70%) | 0/4 (0%, 0-49%) | 3/4 (75%, 30-96%) |" in markdown      # the study's Table VI
 
 
 def test_json_dump_round_trips(tmp_path):

@@ -101,6 +101,6 @@ def test_eval_stopped_by_sigterm_resumes_to_the_same_report(tmp_path, capsys):
     assert 2 <= finished < 8 and not (out / "fake.json").exists()
     assert main(_eval(out, task)) == 0
     assert json.loads(capsys.readouterr().out) == uninterrupted
-    saved = json.loads((out / "fake.json").read_text())["outcomes"]
-    whole = json.loads((tmp_path / "whole" / "fake.json").read_text())["outcomes"]
+    saved = json.loads((out / "fake.outcomes.json").read_text())["outcomes"]
+    whole = json.loads((tmp_path / "whole" / "fake.outcomes.json").read_text())["outcomes"]
     assert _strip(saved) == _strip(whole)

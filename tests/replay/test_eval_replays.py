@@ -34,7 +34,7 @@ def test_a_failed_episode_is_linked_from_the_report(tmp_path, capsys):
     [link] = re.findall(r"\| 0 \| failure \| [^|]*time limit[^|]* \| \[replay.html\]\(([^)]+)\) \|", report)
     page = out / link
     assert page.is_file() and "<video" in page.read_text()
-    [outcome] = json.loads((out / "generalisation.json").read_text())["outcomes"]
+    [outcome] = json.loads((out / "generalisation.outcomes.json").read_text())["outcomes"]
     assert Path(outcome["replay"]) == page.resolve()
     assert json.loads((page.parent / "recording.json").read_text())["video"]["frames"] == 11  # 2 s at 5 fps
 

@@ -109,7 +109,7 @@ def test_eval_record_failures_links_each_wiping_failure(tmp_path, capsys):
         trace = read_trace(page.parent / "trace.jsonl")
         assert trace.summary["reason"] == "time limit of 1 s reached"
         assert json.loads((page.parent / "recording.json").read_text())["video"]["frames"] == 6
-    outcomes = json.loads((out / "wiping.json").read_text())["outcomes"]
+    outcomes = json.loads((out / "wiping.outcomes.json").read_text())["outcomes"]
     assert [Path(o["replay"]).parent.name for o in outcomes] == ["0000", "0001", "0002"]
 
 
