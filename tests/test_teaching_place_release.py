@@ -26,9 +26,18 @@ def test_the_release_spot_lies_beside_the_box_towards_the_table_centre(box_y, si
     assert spot.position[2] == pytest.approx(0.060)
 
 
+#: how far [m] the committed demonstration may lie from one made here: 3 x the largest distance seen under the
+#: stand-ins for another machine (0.47 mm; this machine 0.1 mm from the one committed on another CPU):
+#: ``python tests/golden/perturbations.py --demo place_release``
+COMMITTED_TOLERANCE = 0.0015
+
+
 def test_a_place_release_demonstration_releases_the_container_at_the_spot_and_is_the_committed_one():
     with threadpool_limits(1):
         demo = demonstrate("place_release", seed=0, index=0)
+        again = demonstrate("place_release", seed=0, index=0)
+    # a pure function of its arguments on one machine: the same bits twice
+    np.testing.assert_array_equal(again.trajectory.position, demo.trajectory.position)
     assert demo.outcome == "ok" and demo.attempts == 1          # the teacher's check (scoring.placed) passed
     trajectory = demo.trajectory
     # starts closed on the grasped container, ends open: the release
@@ -41,5 +50,5 @@ def test_a_place_release_demonstration_releases_the_container_at_the_spot_and_is
     assert distance < 0.01 and angle < 3.0
     # the committed demonstration is this one (skilldsl demos generate place_release)
     committed = load_demo(DEMOS / "demo_01.csv")
-    np.testing.assert_allclose(committed.position, trajectory.position, atol=1e-6)
-    np.testing.assert_allclose(committed.gripper, trajectory.gripper, atol=1e-6)
+    np.testing.assert_allclose(committed.position, trajectory.position, atol=COMMITTED_TOLERANCE)
+    np.testing.assert_allclose(committed.gripper, trajectory.gripper, atol=1e-6)   # commanded, not measured

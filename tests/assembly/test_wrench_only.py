@@ -17,12 +17,10 @@ from skilldsl.cli import main
 from skilldsl.evaluation import campaigns, load_builtin_campaigns
 from skilldsl.evaluation.campaign import Settings, Target, campaigns_for
 from skilldsl.lang import ast
-from skilldsl.nodes.bls import load_policy_data
+from skilldsl.nodes.bls import load_policy_data, save_policy_data
 
 ROOT = Path(__file__).resolve().parents[2]
 TASK = ROOT / "tasks" / "peg_ring.task"
-#: start offsets whose first trial the frozen initial BLS does not insert within two predictions
-SEED = 0
 
 
 def test_the_wrench_only_campaign_is_offered_for_the_peg_ring_task_but_only_when_named():
@@ -65,15 +63,19 @@ def test_eval_runs_the_wrench_only_campaign_and_writes_only_into_its_output(tmp_
     assert "--campaign peg_ring_wrench_only" in report["provenance"]["command"]
 
 
-def test_a_trial_that_uses_up_the_retry_limit_counts_one_attempt_per_prediction():
-    # max_attempts = 2: the insertion at the start point and the one after the first prediction fail (start
-    # offsets are >= 1 mm, the peg goes in from <= 0.85 mm only when the BLS corrects it); the task ends FAILURE
-    # after its second prediction, so the trial made 2 predictions = 2 attempts, the retry limit
+def test_a_trial_that_uses_up_the_retry_limit_counts_one_attempt_per_prediction(tmp_path):
+    # max_attempts = 2, and a BLS fitted to corrections of zero (the initial data set's inputs, zero labels):
+    # every insertion is at the estimate, 4.3 mm from the ring (seed 2's first offset), where the peg cannot go
+    # in (from <= 0.85 mm only). The task ends FAILURE after its second prediction: 2 predictions = 2 attempts
     task = skilldsl.load_task(TASK)
+    outputs = list(task.policy("ring").outputs)
+    X, Y = load_policy_data(ROOT / "tasks" / "peg_ring_init.csv", outputs)
+    save_policy_data(tmp_path / "no_correction.csv", X, np.zeros_like(Y), outputs)
     params = tuple(dataclasses.replace(p, default=ast.Number(2)) if p.name == "max_attempts" else p
                    for p in task.params)
-    short = dataclasses.replace(task, params=params)
+    policies = tuple(dataclasses.replace(p, data=str(tmp_path / "no_correction.csv")) for p in task.policies)
+    short = dataclasses.replace(task, params=params, policies=policies)
     with threadpool_limits(1):
-        [trial] = run_peg_ring_trials(trials=1, seed=SEED, task_path=short, progress=False, learning=False)
+        [trial] = run_peg_ring_trials(trials=1, seed=2, task_path=short, progress=False, learning=False)
     assert trial.status == "FAILURE" and not trial.success
     assert trial.attempts == 2 and len(trial.points) == 3     # two predictions, three insertion points
