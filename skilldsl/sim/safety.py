@@ -1,4 +1,4 @@
-"""Safety before motion: a trajectory is checked, and turned into a joint plan, before the arm moves.
+"""Safety before motion in the simulated cell: a trajectory is checked, and turned into a joint plan, before the arm moves.
 
 :func:`plan_motion` refuses (raises :class:`~skilldsl.robot.base.MotionRefused` with a message that says what
 and where) a trajectory that
@@ -12,7 +12,9 @@ and where) a trajectory that
   with the current joints) does not land on the pose, as checked by forward kinematics;
 * needs joint speeds above ``joint_speed_fraction`` of the arm's rated speeds.
 
-Otherwise it returns the :class:`JointPlan` the controller then tracks, so what was checked is exactly what
+The first four are the robot-independent checks of :mod:`skilldsl.robot.safety` (a real arm's driver runs
+them too); the last two need the arm's kinematics. Otherwise it returns the :class:`JointPlan` the controller
+then tracks, so what was checked is exactly what
 runs. A diverging rollout (a learned policy that wanders off) is therefore refused before anything moves.
 """
 
@@ -27,25 +29,9 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, rotation_vector, slerp_rotation
-from skilldsl.robot.base import MotionRefused, check_trajectory_shape
+from skilldsl.robot.base import MotionRefused
+from skilldsl.robot.safety import SafetyLimits, check_cartesian
 from skilldsl.sim.kinematics import ArmKinematics
-
-
-@dataclass(frozen=True)
-class SafetyLimits:
-    """Limits of the simulated cell. Positions in the base frame [m], speeds [m/s] and [rad/s]."""
-
-    workspace_min: tuple[float, float, float] = (0.12, -0.55, -0.01)
-    workspace_max: tuple[float, float, float] = (0.80, 0.55, 0.70)
-    min_radius: float = 0.15              # TCP distance from the base's vertical axis [m]
-    max_linear_speed: float = 0.6
-    max_angular_speed: float = 3.0
-    joint_speed_fraction: float = 0.8     # of the URDF's rated joint speeds
-    max_start_offset: float = 0.02        # first pose vs current TCP [m]
-    max_start_angle_deg: float = 10.0
-    ik_position_tol: float = 0.002        # [m]
-    ik_angle_tol_deg: float = 1.0
-    plan_period: float = 0.04             # joint plan sample period [s]
 
 
 @dataclass(frozen=True)
@@ -135,73 +121,6 @@ class CartesianPath:
         return float(np.interp(time, self.t, self.gripper))
 
 
-def _check_shape(trajectory: Trajectory) -> None:
-    try:
-        check_trajectory_shape(trajectory)
-    except MotionRefused as refusal:
-        raise MotionRefused(f"refused: {refusal}") from None
-
-
-def _check_start(trajectory: Trajectory, tcp_now: Pose, limits: SafetyLimits) -> None:
-    distance, angle = trajectory.start.distance_to(tcp_now)
-    if distance > limits.max_start_offset or angle > limits.max_start_angle_deg:
-        raise MotionRefused(
-            f"refused: the trajectory starts {distance * 100:.1f} cm / {angle:.1f} deg away from the current "
-            f"TCP pose (limit {limits.max_start_offset * 100:.1f} cm / {limits.max_start_angle_deg:.0f} deg)")
-
-
-def _check_workspace(trajectory: Trajectory, limits: SafetyLimits) -> None:
-    """Every sample inside the box, and every straight segment between samples (what the controller
-    interpolates) outside the column around the base axis: the box is convex, the column's outside is not,
-    so two allowed samples can have a segment that cuts through the column."""
-    low, high = np.asarray(limits.workspace_min), np.asarray(limits.workspace_max)
-    pos = trajectory.position
-    outside = np.any((pos < low) | (pos > high), axis=1) | (np.hypot(pos[:, 0], pos[:, 1]) < limits.min_radius)
-    if np.any(outside):
-        i = int(np.argmax(outside))
-        _refuse_outside(trajectory.t[i] - trajectory.t[0], pos[i], limits)
-    closest, fraction = _closest_to_axis(pos)
-    if closest.size and np.min(closest) < limits.min_radius:
-        k = int(np.argmin(closest))
-        point = pos[k] + fraction[k] * (pos[k + 1] - pos[k])
-        when = trajectory.t[k] + fraction[k] * (trajectory.t[k + 1] - trajectory.t[k]) - trajectory.t[0]
-        _refuse_outside(when, point, limits)
-
-
-def _closest_to_axis(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For each segment between consecutive positions (N, 3): its smallest distance from the z axis [m] and
-    where along it (0..1) that is."""
-    a, b = pos[:-1, :2], pos[1:, :2]
-    d = b - a
-    length2 = np.einsum("ij,ij->i", d, d)
-    fraction = np.clip(-np.einsum("ij,ij->i", a, d) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
-    return np.linalg.norm(a + fraction[:, None] * d, axis=1), fraction
-
-
-def _refuse_outside(when: float, point: np.ndarray, limits: SafetyLimits) -> None:
-    where = ", ".join(f"{v:.3f}" for v in point)
-    raise MotionRefused(
-        f"refused: the trajectory leaves the workspace at t={when:.2f} s "
-        f"(TCP at [{where}] m; box {list(limits.workspace_min)} .. {list(limits.workspace_max)} m, "
-        f"at least {limits.min_radius:.2f} m from the base axis)")
-
-
-def _check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None:
-    if len(trajectory) < 2:
-        return
-    dt = np.diff(trajectory.t)
-    linear = np.linalg.norm(np.diff(trajectory.position, axis=0), axis=1) / dt
-    rotations = Rotation.from_quat(trajectory.quaternion)
-    angular = (rotations[:-1].inv() * rotations[1:]).magnitude() / dt
-    for name, speed, limit, unit in (("linear", linear, limits.max_linear_speed, "m/s"),
-                                     ("angular", angular, limits.max_angular_speed, "rad/s")):
-        if np.max(speed) > limit:
-            i = int(np.argmax(speed))
-            when = trajectory.t[i] - trajectory.t[0]
-            raise MotionRefused(f"refused: too fast: {name} TCP speed {speed[i]:.2f} {unit} at t={when:.2f} s "
-                                f"(limit {limit:.2f} {unit})")
-
-
 def _plan_times(duration: float, period: float) -> np.ndarray:
     n = max(1, int(np.ceil(duration / period - 1e-9)))
     return np.linspace(0.0, duration, n + 1) if duration > 0 else np.zeros(1)
@@ -244,10 +163,7 @@ def plan_motion(trajectory: Trajectory, kin: ArmKinematics, q_now: np.ndarray, t
                 limits: SafetyLimits | None = None) -> JointPlan:
     """Check ``trajectory`` (times relative to its first sample) and return its joint plan, or refuse."""
     limits = limits or SafetyLimits()
-    _check_shape(trajectory)
-    _check_start(trajectory, tcp_now, limits)
-    _check_workspace(trajectory, limits)
-    _check_cartesian_speed(trajectory, limits)
+    check_cartesian(trajectory, tcp_now, limits)
     trajectory = trajectory.with_time_offset(0.0)
     path = CartesianPath(trajectory)
     times = _plan_times(trajectory.duration, limits.plan_period)

@@ -7,7 +7,7 @@ import pytest
 
 from skilldsl.demos import Trajectory
 from skilldsl.robot import MotionRefused
-from skilldsl.sim.safety import SafetyLimits, _check_workspace
+from skilldsl.robot.safety import SafetyLimits, check_workspace
 
 DOWN = [1.0, 0.0, 0.0, 0.0]
 
@@ -22,9 +22,9 @@ def test_a_segment_between_allowed_samples_that_cuts_the_base_column_is_refused(
     limits = SafetyLimits()
     assert min(np.hypot(*a[:2]), np.hypot(*b[:2])) > limits.min_radius
     with pytest.raises(MotionRefused, match=r"leaves the workspace at t=0.50 s \(TCP at \[0.140, 0.000, 0.300\]"):
-        _check_workspace(_two_samples(a, b), limits)
+        check_workspace(_two_samples(a, b), limits)
 
 
 def test_a_segment_that_stays_clear_of_the_column_passes():
-    _check_workspace(_two_samples((0.30, -0.2, 0.3), (0.30, 0.2, 0.3)), SafetyLimits())  # closest 0.30 m
-    _check_workspace(_two_samples((0.30, 0.0, 0.3), (0.30, 0.0, 0.3)), SafetyLimits())   # no motion at all
+    check_workspace(_two_samples((0.30, -0.2, 0.3), (0.30, 0.2, 0.3)), SafetyLimits())  # closest 0.30 m
+    check_workspace(_two_samples((0.30, 0.0, 0.3), (0.30, 0.0, 0.3)), SafetyLimits())   # no motion at all
