@@ -38,3 +38,7 @@ def check_sampling(duration: float | None, dt: float) -> None:
         if duration / dt > MAX_SAMPLES:
             raise ValueError(f"duration {duration:g} s at dt {dt:g} s is {duration / dt:.0f} samples "
                              f"(at most {MAX_SAMPLES})")
+
+
+#: one image file a camera source or a calibration reads [bytes]: a 40-megapixel PNG
+MAX_IMAGE_BYTES = 200_000_000

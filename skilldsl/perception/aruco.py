@@ -1,12 +1,13 @@
-"""ArUco marker detection and pose estimation from wrist RGB-D images.
+"""ArUco marker detection and pose estimation from wrist RGB-D (or colour) images.
 
-Per frame: ``cv2.aruco.ArucoDetector`` finds the tags (sub-pixel corner refinement), ``cv2.solvePnPGeneric``
-with ``SOLVEPNP_IPPE_SQUARE`` gives the two candidate poses of each square, and the depth image refines the
-pose: a plane fitted to the depth pixels inside the tag gives its distance and normal, the four refined
-corners are back-projected onto that plane and a rigid fit (Kabsch) of the tag model onto them gives the
-pose. A tag whose depth is unusable keeps the IPPE solution that best agrees with the image. The pose goes
-to the robot base frame through the frame's ``camera_pose`` (TCP pose from forward kinematics times the
-hand-eye transform).
+Per frame: ``cv2.aruco.ArucoDetector`` finds the tags (sub-pixel corner refinement; a real lens's
+distortion, when the frame has one, is removed from the corners), ``cv2.solvePnPGeneric`` with
+``SOLVEPNP_IPPE_SQUARE`` gives the two candidate poses of each square, and the depth image refines the pose:
+a plane fitted to the depth pixels inside the tag gives its distance and normal, the four refined corners
+are back-projected onto that plane and a rigid fit (Kabsch) of the tag model onto them gives the pose. A tag
+whose depth is unusable, or a frame without depth (a colour camera), keeps the IPPE solution that best
+agrees with the image. The pose goes to the robot base frame through the frame's ``camera_pose`` (TCP pose
+from forward kinematics times the hand-eye transform).
 
 Over several frames, :meth:`MarkerDetector.observe` drops detections far from the median position, then
 averages positions (mean) and orientations (``Rotation.mean``). A tag that is not seen in any frame is absent
@@ -93,6 +94,16 @@ def grow_quad(corners: np.ndarray, offset_px: float) -> np.ndarray:
     return grown
 
 
+def undistort_pixels(pixels: np.ndarray, frame: CameraFrame) -> np.ndarray:
+    """``pixels`` (N, 2) of ``frame`` moved to where an ideal pinhole camera with the frame's intrinsics would
+    see them: the frame's lens distortion removed (unchanged for a frame without distortion)."""
+    if frame.distortion is None or not np.any(frame.distortion):
+        return pixels
+    K = np.asarray(frame.intrinsics, dtype=float)
+    ideal = cv2.undistortPoints(pixels.reshape(-1, 1, 2), K, np.asarray(frame.distortion, dtype=float), P=K)
+    return ideal.reshape(-1, 2)
+
+
 def kabsch(model: np.ndarray, measured: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rotation R and translation t minimising ||R model + t - measured|| (rows are points)."""
     model_c, measured_c = model.mean(axis=0), measured.mean(axis=0)
@@ -161,6 +172,7 @@ class MarkerDetector:
             if ids.count(marker_id) > 1:
                 continue
             quad = grow_quad(marker_corners.reshape(4, 2).astype(float), self.edge_offset_px)
+            quad = undistort_pixels(quad, frame)
             detection = self._estimate(frame, int(marker_id), quad)
             if detection is not None:
                 detections.append(detection)
@@ -188,7 +200,8 @@ class MarkerDetector:
         if errors.min() > self.max_reprojection_error_px:
             return None
         rotation, translation = candidates[int(np.argmin(errors))]
-        refined = self._refine_with_depth(frame, corners, model, candidates) if self.use_depth else None
+        use_depth = self.use_depth and frame.depth is not None
+        refined = self._refine_with_depth(frame, corners, model, candidates) if use_depth else None
         if refined is not None:
             rotation, translation = refined
         pose_camera = Pose(translation, Rotation.from_matrix(rotation).as_quat())

@@ -50,14 +50,17 @@ def check_trajectory_shape(trajectory: Trajectory) -> None:
 
 @dataclass
 class CameraFrame:
-    """One wrist-camera image: ``rgb`` (H, W, 3) uint8, ``depth`` (H, W) metres, ``intrinsics`` 3x3, and
-    ``camera_pose`` the camera frame (OpenCV convention: z forward, y down) in the robot base frame."""
+    """One wrist-camera image: ``rgb`` (H, W, 3) uint8, ``depth`` (H, W) metres or None (a colour camera),
+    ``intrinsics`` 3x3, and ``camera_pose`` the camera frame (OpenCV convention: z forward, y down) in the
+    robot base frame. ``distortion`` holds OpenCV's distortion coefficients (k1, k2, p1, p2[, k3...]) of a
+    real lens; None for an ideal pinhole (the simulated camera)."""
 
     rgb: np.ndarray
-    depth: np.ndarray
+    depth: np.ndarray | None
     intrinsics: np.ndarray
     camera_pose: Pose
     time: float = 0.0
+    distortion: np.ndarray | None = None
 
 
 @dataclass

@@ -145,7 +145,9 @@ TRUTH = "skilldsl.sim.scoring"
 CONTROL = ("skilldsl.nodes", "skilldsl.compiler", "skilldsl.runtime", "skilldsl.lang", "skilldsl.skills",
            "skilldsl.encoders", "skilldsl.perception", "skilldsl.robot", "skilldsl.learning", "skilldsl.demos",
            "skilldsl.wiping.actions", "skilldsl.wiping.force", "skilldsl.wiping.perception", "skilldsl.wiping.plan",
-           "skilldsl.wiping.state", "skilldsl.wiping.track", "skilldsl.wiping.wipe_row", "skilldsl.assembly.motions")
+           "skilldsl.wiping.state", "skilldsl.wiping.track", "skilldsl.wiping.wipe_row", "skilldsl.assembly.motions",
+           "skilldsl.cameras", "skilldsl.calibration.collect", "skilldsl.calibration.hand_eye",
+           "skilldsl.calibration.intrinsics")
 #: attributes of the simulated robot that lead into the simulator's state: (attribute, the one before it)
 _SIM_STATE = {("client", "world"), ("objects", "scene"), ("particles", "scene"), ("held_body", "grasp"),
               ("constraint", "grasp")}
