@@ -4,7 +4,8 @@ Works on any :class:`skilldsl.robot.Robot` with a way to grab a camera frame (th
 real arm's camera source). Perception only: the board is found in the images, never read from a simulator.
 
 1. From where the robot stands, the board is seen once; with the robot file's nominal camera mount that
-   gives a rough board pose in the base frame (rough is enough: it only aims the views).
+   gives a rough board pose in the base frame (rough is enough: it only aims the views; that first view is
+   not used, the board may be small or cut by the image's border there).
 2. :func:`plan_views` spreads camera poses on a cap above the board's centre (distances, tilts from the
    board's normal, turns about the optical axis: hand-eye calibration needs rotations about several axes).
 3. :func:`collect_views` moves there one by one along straight min-jerk lines through the robot's own
@@ -114,8 +115,8 @@ def collect_views(robot: Robot, grab: Callable[[], CameraFrame], detector: Board
     rough_board = start * nominal_mount * first.board_in_camera
     width, height = detector.spec.size_m
     centre = (rough_board * Pose([width / 2, height / 2, 0.0])).position
-    views = [first]
-    for k, camera_goal in enumerate(plan_views(centre, count - 1, seed)):
+    views = []     # not the first: from wherever the robot stood, the board may be small or cut by the border
+    for k, camera_goal in enumerate(plan_views(centre, count, seed)):
         why_not = move_to(robot, camera_goal * nominal_mount.inverse())
         if why_not is not None:
             log(f"view {k + 1}: skipped ({why_not})")

@@ -20,7 +20,7 @@ from skilldsl.errors import Terminated, UserError
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
 EXIT_TERMINATED = 128 + signal.SIGTERM
 SUBCOMMAND_MODULES = ("check", "show", "fmt", "train", "reproduce", "run", "demos", "eval", "view", "init",
-                      "completion", "lsp")
+                      "completion", "lsp", "calibrate", "perceive")
 
 
 class _Parser(argparse.ArgumentParser):
