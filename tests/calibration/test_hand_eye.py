@@ -16,19 +16,20 @@ from skilldsl.cameras.board import BoardSpec
 from skilldsl.cameras.model import CameraModel, write_camera
 from skilldsl.cli import main
 from skilldsl.geometry import Pose
-from skilldsl.sim.description import load_robot
+from skilldsl.sim.description import ROBOTS_DIR, load_robot
 
 SPEC = BoardSpec.parse("charuco:9x7,0.03,0.022")
 TRUE_MOUNT = load_robot("xarm6").camera_mount      # the constant of the robot file the simulated camera uses
+SHIPPED = ROBOTS_DIR / "xarm6.yaml"
 
 
 def test_exact_poses_give_the_mount_back_with_every_method():
     rng = np.random.default_rng(3)
     mount = Pose([0.07, -0.01, -0.12], Rotation.from_euler("xyz", [3, -12, 5], degrees=True).as_quat())
     board = Pose([0.45, 0.02, 0.0], Rotation.from_euler("x", 180, degrees=True).as_quat())
-    tcps = [Pose(rng.uniform([0.3, -0.2, 0.4], [0.5, 0.2, 0.6]),
-                 (Rotation.from_euler("x", 180, degrees=True) * Rotation.from_rotvec(rng.uniform(-0.5, 0.5, 3))).as_quat())
-            for _ in range(10)]
+    down = Rotation.from_euler("x", 180, degrees=True)
+    turns = Rotation.from_rotvec(rng.uniform(-0.5, 0.5, (10, 3)))
+    tcps = [Pose(rng.uniform([0.3, -0.2, 0.4], [0.5, 0.2, 0.6]), (down * turn).as_quat()) for turn in turns]
     seen = [(tcp * mount).inverse() * board for tcp in tcps]
     for method in METHODS:
         result = calibrate_hand_eye(tcps, seen, method)
@@ -61,8 +62,7 @@ def test_the_command_writes_a_robot_file_with_the_mount_and_views_it_can_read_ba
     assert calibrated.camera_mount.distance_to(TRUE_MOUNT)[0] < 0.002
     assert report["change_from_input_mm"] < 2.0
     # everything but the mount is the shipped robot's
-    shipped, written = (yaml.safe_load(open(p)) for p in (load_robot("xarm6").source or
-                                                           "skilldsl/robots/xarm6.yaml", output))
+    shipped, written = (yaml.safe_load(open(p)) for p in (SHIPPED, output))
     assert {k: v for k, v in written.items() if k != "camera"} == {k: v for k, v in shipped.items() if k != "camera"}
 
     # the saved views (PNG images and TCP poses) give the same mount from files, with the camera's file
@@ -81,7 +81,7 @@ def test_the_command_writes_a_robot_file_with_the_mount_and_views_it_can_read_ba
 
 def test_the_input_robot_file_is_never_the_output(tmp_path, capsys):
     source = tmp_path / "mine.yaml"
-    source.write_text(open(load_robot("xarm6").source or "skilldsl/robots/xarm6.yaml").read())
+    source.write_text(SHIPPED.read_text())
     assert main(["calibrate", "hand-eye", "--sim", "--board", str(SPEC), "--arm", str(source), "-o",
                  str(source)]) == 2
     assert "input" in capsys.readouterr().err
