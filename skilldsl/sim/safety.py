@@ -1,4 +1,4 @@
-"""Safety before motion in the simulated cell: a trajectory is checked, and turned into a joint plan, before the arm moves.
+"""Safety before motion in the simulated cell: a trajectory is checked and turned into a joint plan first.
 
 :func:`plan_motion` refuses (raises :class:`~skilldsl.robot.base.MotionRefused` with a message that says what
 and where) a trajectory that
