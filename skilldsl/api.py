@@ -50,8 +50,11 @@ def load_task(path: str | Path):
     return lang_load_task(path)
 
 
-def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0, task=None, arm: Any = None) -> Robot:
-    """A robot by name (``kinematic`` or ``pybullet``) with ``scene``; a :class:`Robot` passes through.
+def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0, task=None, arm: Any = None,
+               options: Mapping[str, Any] | None = None) -> Robot:
+    """A robot by name (``kinematic``, ``pybullet`` or ``xarm``) with ``scene``; a :class:`Robot` passes through.
+    ``options`` are the robot kind's own (``xarm``: :func:`skilldsl.xarm.connect.make_xarm`'s address, dry run,
+    camera, speed scale).
 
     Both robots read the same scenes (docs/scenes.md): a scene file, a scene name (``scenario1``), a
     :class:`skilldsl.scenes.spec.SceneSpec` or its dict (the kinematic robot also takes a dict of marker
@@ -67,6 +70,10 @@ def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 
 
     if scene is None and task is not None:
         scene = default_scene(task)
+    if robot == "xarm":
+        from skilldsl.xarm.connect import make_xarm
+
+        return make_xarm(scene, seed, arm, **dict(options or {}))
     if robot == "kinematic":
         from skilldsl.robot.kinematic import KinematicRobot
 
@@ -132,7 +139,8 @@ def with_robot_defaults(task, arm: Any = None, keep=()):
 
 def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,
              trace: str | Path | None = None, scene: Any = None, tick_hz: float = DEFAULT_TICK_HZ,
-             max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None, arm: Any = None) -> RunResult:
+             max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None, arm: Any = None,
+             robot_options: Mapping[str, Any] | None = None) -> RunResult:
     """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.loop.RunResult`.
 
     ``task`` is a path, a loaded ``Task`` or an already compiled one (:func:`compile`; ``params`` unused).
@@ -141,7 +149,8 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     ``seed`` makes the simulated robot deterministic; ``trace`` a JSON-lines trace path; ``tick_hz`` and
     ``max_time`` [s] are in robot time; ``listener(outcome)`` hears each action's outcome as it happens;
     ``recorder(robot)`` (e.g. a :class:`skilldsl.replay.RunRecorder`) is given the robot before the run and
-    returns the ``monitor`` the runtime calls after every tick; ``arm`` the simulated arm (:func:`make_robot`).
+    returns the ``monitor`` the runtime calls after every tick; ``arm`` the arm's robot file and
+    ``robot_options`` the robot kind's options (:func:`make_robot`).
     A skill whose model is missing is trained first.
     """
     if isinstance(task, (str, Path)):
@@ -149,7 +158,7 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     compiled = task if hasattr(task, "root") and hasattr(task, "context") else compile(task, params)
     task = compiled.task
     owned = not isinstance(robot, Robot)
-    instance = make_robot(robot, scene, seed, task, arm)
+    instance = make_robot(robot, scene, seed, task, arm, robot_options)
     try:
         metadata = {"task": task.name, "path": task.path, "seed": seed}
         monitor = recorder(instance) if recorder is not None else None

@@ -18,6 +18,7 @@ from skilldsl.cli.console import paint_status
 from skilldsl.errors import UserError
 from skilldsl.files.outputs import check_output
 from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS, TICK_HZ_RANGE
+from skilldsl.xarm import options as xarm_options
 
 if TYPE_CHECKING:
     from skilldsl.runtime.result import NodeOutcome
@@ -37,14 +38,14 @@ def register(subparsers) -> None:
                                    description="Compile a task file and tick it against a robot.")
     parser.add_argument("file", metavar="FILE", help="task file (.task or .yaml)")
     parser.add_argument("--robot", choices=ROBOTS, default="pybullet",
-                        help="pybullet (default: the simulated xArm6 cell, headless) or kinematic (a dry run "
-                             "without physics in a scene of marker poses)")
+                        help="pybullet (default: the simulated xArm6 cell, headless), kinematic (a dry run "
+                             "without physics in a scene of marker poses) or xarm (a real xArm, see below)")
     parser.add_argument("--scene", metavar="SCENE.yaml",
                         help="scene file of the robot's world, for either robot (docs/scenes.md; default: "
                              "scenes/<task>.yaml or scenes/default.yaml beside the task, else the task's cell)")
     parser.add_argument("--arm", metavar="NAME|FILE",
-                        help="the simulated arm: a shipped robot (xarm6, the default) "
-                             "or a robot file (docs/robots.md)")
+                        help="the arm: a shipped robot (xarm6, the default) or a robot file (docs/robots.md; "
+                             "for --robot xarm one with the calibrated camera mount)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="override a task parameter (repeatable)")
     parser.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")
@@ -65,6 +66,7 @@ def register(subparsers) -> None:
                              "tags found (replay it with `skilldsl view DIR`)")
     parser.add_argument("--record-fps", type=_positive, default=5.0, metavar="FPS",
                         help="overview video frames per second of robot time (default 5)")
+    xarm_options.add_arguments(parser)
     parser.set_defaults(handler=run)
 
 
@@ -100,6 +102,7 @@ def run(args) -> int:
     from skilldsl.lang.loader import apply_overrides, source_files
 
     task = api.load_task(args.file)
+    robot_options = xarm_options.robot_options(args)
     if args.trace:
         check_output(args.trace, [*source_files(task), args.scene, args.arm], make_parents=True)
     runner = api.cell_runner(task)
@@ -110,7 +113,7 @@ def run(args) -> int:
     if args.disturb:
         raise UserError("--disturb needs a task whose simulated cell injects disturbances "
                         "(one that imports such a plugin, e.g. tasks/wipe_table.task)")
-    if args.robot == "pybullet":    # the arm's robot file may give defaults of the task's parameters
+    if args.robot in ("pybullet", "xarm"):    # the arm's robot file may give defaults of the task's parameters
         task = api.with_robot_defaults(task, args.arm, keep={item.split("=", 1)[0].strip() for item in args.param})
     if args.param:
         task = apply_overrides(task, args.param)
@@ -132,7 +135,7 @@ def run(args) -> int:
         result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=trace, scene=args.scene, arm=args.arm,
                           tick_hz=args.tick_hz, max_time=args.max_time,
                           listener=None if args.json else _print_outcome,
-                          recorder=None if recorder is None else recorder.attach)
+                          recorder=None if recorder is None else recorder.attach, robot_options=robot_options)
     except KeyboardInterrupt as interruption:
         _report_halt(task, trace, interruption)
         raise

@@ -5,7 +5,7 @@ A module of its own so that ``skilldsl run --help`` can show them without import
 """
 
 #: Robots ``skilldsl run --robot`` and :func:`skilldsl.run_task` accept.
-ROBOTS = ("kinematic", "pybullet")
+ROBOTS = ("kinematic", "pybullet", "xarm")
 #: Tick frequency of the tree [Hz of robot time].
 DEFAULT_TICK_HZ = 50.0
 #: Robot-time limit of a run [s]; the tree is halted when it is reached.

@@ -238,6 +238,16 @@ class PyBulletRobot(Robot):
         self._gripper_kind = False
         self._motion = MotionState(MotionStatus.IDLE)
 
+    def servo(self, q: np.ndarray) -> None:
+        """Hold the arm at joint angles ``q`` [rad]: targets streamed by an outside controller (the simulated
+        xArm controller of a dry run, :mod:`skilldsl.xarm.controller`), which does its own checks. Ends any
+        trajectory; the motors head there from the next physics step; the gripper is left as it is."""
+        if self._plan is not None:
+            self._plan, self._path = None, None
+            self._motion = MotionState(MotionStatus.IDLE)
+        self._hold_q = np.asarray(q, dtype=float)
+        self.arm.command_arm(self._hold_q)
+
     def _finish_plan(self, status: MotionStatus, message: str = "") -> None:
         q, _, _ = self.arm.joint_state()
         if status is MotionStatus.SUCCEEDED:
