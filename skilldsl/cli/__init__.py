@@ -20,7 +20,7 @@ from skilldsl.errors import Terminated, UserError
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERRUPTED = 0, 1, 2, 130
 EXIT_TERMINATED = 128 + signal.SIGTERM
 SUBCOMMAND_MODULES = ("check", "show", "fmt", "train", "reproduce", "run", "demos", "eval", "view", "init",
-                      "completion", "lsp", "calibrate", "perceive")
+                      "completion", "lsp", "calibrate", "perceive", "xarm_standin")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -39,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name in SUBCOMMAND_MODULES:
         module = importlib.import_module(f"skilldsl.cli.{name}")
         module.register(subparsers)
-        options.finish_subcommand(subparsers.choices[name], module)
+        options.finish_subcommand(subparsers.choices[name.replace("_", "-")], module)
     return parser
 
 

@@ -114,6 +114,8 @@ class XArmRobot(Robot):
         if not api.connected:
             return f"lost the connection to the xArm controller at {self.address}"
         code = int(api.error_code or 0)
+        if not code and api.has_err_warn:      # a reply's state bits said so; the real-time report has no codes
+            _, (code, _) = api.get_err_warn_code()
         if code:
             return f"{self.address} stopped: {controller_message(code)}"
         return None

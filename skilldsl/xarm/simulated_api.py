@@ -46,6 +46,10 @@ class SimulatedXArmAPI:
     def angles(self) -> list[float]:
         return [*self.controller.joints().tolist(), 0.0][:7]
 
+    @property
+    def has_err_warn(self) -> bool:
+        return bool(self.controller.error_code or self.controller.warn_code)
+
     def get_err_warn_code(self):
         return 0, [self.controller.error_code, self.controller.warn_code]
 

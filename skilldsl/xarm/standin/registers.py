@@ -90,10 +90,16 @@ class Registers:
 
     def _servo_joints(self, request: Request):
         angles = request.floats(7)[: len(self.controller.joint_ranges)]
-        return None if self.controller.servo_joints(angles) else STATE_INVALID
+        return self._motion_reply(self.controller.servo_joints(angles))
 
     def _servo_cartesian(self, request: Request):
-        return None if self.controller.servo_cartesian(request.floats(6)) else STATE_INVALID
+        return self._motion_reply(self.controller.servo_cartesian(request.floats(6)))
+
+    def _motion_reply(self, accepted: bool):
+        """Nothing more when accepted, or refused for an error or not being ready (the state bits say it, and
+        the SDK reads the error bit only when the invalid one is clear); the invalid bit otherwise."""
+        c = self.controller
+        return None if accepted or c.error_code or not c.ready else STATE_INVALID
 
     def _joints(self, request: Request) -> bytes:
         joints = np.zeros(7)
