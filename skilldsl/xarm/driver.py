@@ -91,7 +91,7 @@ class XArmRobot(Robot):
         """Enable the motors, servo mode, ready state, the gripper and (if fitted) the F/T sensor; a
         :class:`UserError` when the controller reports an error (it is the user's to clear, not ours)."""
         api = self.api
-        code = int(api.error_code or 0)
+        _, (code, _) = api.get_err_warn_code()
         if code:
             raise UserError(f"{self.address} reports {controller_message(code)}; clear it on the controller "
                             "(or in UFACTORY Studio) and run again")
@@ -108,13 +108,15 @@ class XArmRobot(Robot):
             api.set_ft_sensor_zero()
         self._gripper.position = self._read_gripper()
 
-    def _fault(self) -> str | None:
-        """Why nothing may move now (the controller's words), or None."""
+    def _fault(self, ask: bool = False) -> str | None:
+        """Why nothing may move now (the controller's words), or None. The real-time report carries no error
+        codes: while streaming, every reply's state bits say whether there is one (then it is asked for);
+        ``ask`` asks anyway (before a motion starts, when no reply has come for a while)."""
         api = self.api
         if not api.connected:
             return f"lost the connection to the xArm controller at {self.address}"
         code = int(api.error_code or 0)
-        if not code and api.has_err_warn:      # a reply's state bits said so; the real-time report has no codes
+        if not code and (ask or api.has_err_warn):
             _, (code, _) = api.get_err_warn_code()
         if code:
             return f"{self.address} stopped: {controller_message(code)}"
@@ -162,7 +164,7 @@ class XArmRobot(Robot):
     def execute(self, trajectory: Trajectory) -> None:
         """Check ``trajectory`` (the cell's checks, then the arm's limits) and start streaming it."""
         try:
-            why_not = self._fault()
+            why_not = self._fault(ask=True)
             if why_not is not None:
                 raise MotionRefused(f"refused: {why_not}")
             if self.config.speed_scale < 1:
@@ -222,7 +224,7 @@ class XArmRobot(Robot):
     def set_gripper(self, opening: float) -> None:
         if not 0.0 <= opening <= 1.0:
             raise MotionRefused(f"refused: gripper opening must be in [0, 1], got {opening}")
-        why_not = self._fault()
+        why_not = self._fault(ask=True)
         if why_not is not None:
             self._motion = MotionState(MotionStatus.FAILED, f"refused: {why_not}")
             raise MotionRefused(f"refused: {why_not}")
