@@ -37,14 +37,14 @@ def simulated_cell(spec: BoardSpec, arm=None, seed: int = 0, rgb_noise: float = 
     """A PyBullet cell (empty table, the arm of the robot file ``arm``) with the board on the table, and the
     board (its true pose is for tests)."""
     from skilldsl.sim import PyBulletRobot
-    from skilldsl.sim.boards import add_board
+    from skilldsl.sim.boards import place_board
     from skilldsl.sim.description import load_robot
     from skilldsl.sim.robot import RobotConfig
 
     description = load_robot(arm)
     config = RobotConfig.for_arm(description, camera_rgb_noise=rgb_noise)
     robot = PyBulletRobot(None, seed=seed, config=config, arm=description)
-    return robot, add_board(robot.world.client, spec, board_pose(spec))
+    return robot, place_board(robot, spec, board_pose(spec))
 
 
 def collect_simulated_views(spec: BoardSpec, arm=None, count: int = 12, seed: int = 0, rgb_noise: float = 2.0,

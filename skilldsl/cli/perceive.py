@@ -14,8 +14,6 @@ import json
 import sys
 from itertools import islice
 
-import numpy as np
-
 from skilldsl.errors import UserError
 
 EXIT_OK = 0
@@ -130,6 +128,8 @@ def _frame_report(shot, detector, wanted: set[int] | None) -> dict:
 
 
 def _tag(detection) -> dict:
+    import numpy as np
+
     pose = detection.pose_base
     return {"id": detection.marker_id, "position": [round(float(v), 5) for v in pose.position],
             "quaternion": [round(float(v), 6) for v in pose.quaternion],

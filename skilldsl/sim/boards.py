@@ -75,3 +75,8 @@ def _texture_path(spec: BoardSpec):
             raise OSError(f"cannot write board texture {tmp}")
         os.replace(tmp, path)
     return path
+
+
+def place_board(robot, spec: BoardSpec, pose: Pose) -> Board:
+    """Lay the board ``spec`` at ``pose`` in the world of the simulated robot ``robot`` (a PyBulletRobot)."""
+    return add_board(robot.world.client, spec, pose)

@@ -51,7 +51,7 @@ def complete(script: Path, cwd: Path, *words: str) -> list[str]:
 def test_subcommands_options_and_choices(script, project):
     assert complete(script, project, "ch") == ["check"]
     assert complete(script, project, "-v", "r") == ["reproduce", "run"]
-    assert complete(script, project, "run", "--robot", "") == ["kinematic", "pybullet"]
+    assert complete(script, project, "run", "--robot", "") == ["kinematic", "pybullet", "xarm"]
     assert complete(script, project, "show", "x.task", "--format", "") == ["ascii", "dot", "png", "unicode"]
     assert "--max-time" in complete(script, project, "run", "--m")
     assert complete(script, project, "completion", "") == ["bash", "zsh"]
