@@ -215,13 +215,20 @@ class Environment:
                 raise NotInView("the robot has no wrist camera")
         return root._frame
 
+    def depth_frame(self):
+        """The wrist image of now, which must have depth (an RGB-D camera): else the percept is not in view."""
+        frame = self.camera_frame()
+        if frame.depth is None:
+            raise NotInView("the wrist camera gives no depth image (a colour camera); this percept needs RGB-D")
+        return frame
+
     def particles_in(self, region: Pose, extents) -> float:
         """The particles the wrist camera sees now inside the box region on ``region`` (floor centre) with
         ``extents`` (half x, half y, height) in its axes (:mod:`skilldsl.perception.particles`)."""
         from skilldsl.perception.particles import particles_in_region
 
         half_x, half_y, height = (float(v) for v in np.asarray(extents, dtype=float).ravel())
-        return particles_in_region(self.camera_frame(), region, half_x, half_y, height)
+        return particles_in_region(self.depth_frame(), region, half_x, half_y, height)
 
     def tilt(self, name: str | int) -> float:
         """The angle [rad] between the z axis of marker ``name`` seen now and the base's z axis."""
@@ -241,7 +248,7 @@ class Environment:
         try:
             if hasattr(robot, "held_tilt"):  # a robot that knows without a camera (the kinematic dry run)
                 return float(robot.held_tilt())
-            return float(np.radians(held_tilt_deg(self.camera_frame())))
+            return float(np.radians(held_tilt_deg(self.depth_frame())))
         except (NoContainerInView, LookupError) as missing:
             raise NotInView(str(missing)) from None
 
