@@ -124,8 +124,7 @@ def run_camera(args) -> int:
         print(f"  reprojection error {calibration.rms_px:.3f} px RMS (worst view "
               f"{calibration.view_errors_px.max():.3f} px)")
         print(f"camera file: {args.output}")
-    for warning in warnings:
-        print(f"warning: {warning}", file=sys.stderr)
+    _print_warnings(warnings)
     return EXIT_OK
 
 
@@ -170,9 +169,13 @@ def run_hand_eye(args) -> int:
         print(f"  the views agree within {calibration.spread_m * 1000:.2f} mm / {calibration.spread_deg:.2f} deg; "
               f"{moved[0] * 1000:.2f} mm / {moved[1]:.2f} deg from {description.name}'s mount")
         print(f"robot file: {args.output}")
+    _print_warnings(warnings)
+    return EXIT_OK
+
+
+def _print_warnings(warnings: list[str]) -> None:
     for warning in warnings:
         print(f"warning: {warning}", file=sys.stderr)
-    return EXIT_OK
 
 
 def _recorded_views(path, spec, camera):

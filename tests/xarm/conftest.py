@@ -7,14 +7,12 @@ from __future__ import annotations
 import itertools
 import os
 
-import numpy as np
 import pytest
+from xarm_standins import AWAY_FROM_HOME
 
 from skilldsl.xarm.controller import KinematicArm, SimulatedController
 from skilldsl.xarm.standin import XArmStandIn
 
-#: joint angles 2-6 cm from the xArm6's home pose, so that `home` is a real motion
-AWAY_FROM_HOME = np.array([0.05, -0.2, -1.8, 0.0, 2.0, -1.5708])
 _ADDRESSES = (f"127.0.{(os.getpid() % 200) + 20}.{n}" for n in itertools.count(2))
 
 

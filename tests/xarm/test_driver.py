@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import AWAY_FROM_HOME
+from xarm_standins import AWAY_FROM_HOME
 
 from skilldsl.cli import main
 from skilldsl.errors import UserError
@@ -222,3 +222,26 @@ def test_the_standin_runs_as_a_command(tmp_path):
                               "0.5"], cwd=REPO, env=env, capture_output=True, text=True, timeout=60)
     assert process.returncode == 0, process.stderr
     assert f"xArm stand-in (a test double) on {address}" in process.stdout
+
+
+def test_the_ft_sensors_reading_is_turned_from_the_flange_into_the_base_frame(monkeypatch):
+    from skilldsl.xarm.clock import SimulatedClock
+    from skilldsl.xarm.controller import KinematicArm, SimulatedController
+    from skilldsl.xarm.driver import XArmConfig, XArmRobot
+    from skilldsl.xarm.simulated_api import SimulatedXArmAPI
+
+    controller = SimulatedController(KinematicArm())
+    description = load_robot("xarm6")
+    robot = XArmRobot(SimulatedXArmAPI(controller), description, SimulatedClock(controller.step),
+                      config=XArmConfig(ft_sensor=True))
+    try:
+        robot.enable()
+        # 5 N along the sensor's z and 0.2 N m about its x, in the flange's axes
+        monkeypatch.setattr(controller, "ft_external", lambda: np.array([0.0, 0.0, 5.0, 0.2, 0.0, 0.0]))
+        flange = robot.tcp_pose().rotation          # the xArm6's TCP offset does not turn: the flange's axes
+        expected = np.concatenate([flange.apply([0.0, 0.0, 5.0]), flange.apply([0.2, 0.0, 0.0])])
+        assert np.allclose(robot.wrench(), expected)
+        assert robot.wrench()[2] == pytest.approx(-5.0, abs=0.01)     # at home the flange's z points down
+        assert controller.ft_enabled
+    finally:
+        robot.close()
