@@ -81,12 +81,15 @@ class PyBulletArm:
         self.robot = robot
         self.description = robot.description
         self.kinematics = robot.kinematics
+        self.target = self.joints()
 
     def servo(self, q: np.ndarray) -> None:
-        self.robot.servo(np.asarray(q, dtype=float))
+        self.target = np.asarray(q, dtype=float)
+        self.robot.servo(self.target)
 
     def hold(self) -> None:
         self.robot.stop()
+        self.target = self.joints()
 
     def step(self, dt: float, max_speed: float) -> None:
         self.robot.advance(dt)
@@ -220,8 +223,10 @@ class SimulatedController:
             if np.any(q < self.joint_ranges[:, 0] - 1e-3) or np.any(q > self.joint_ranges[:, 1] + 1e-3):
                 self.inject_error(JOINT_LIMIT)
                 return False
-            jump = np.max(np.abs(q - self.arm.joints()))
-            if jump > self.max_joint_speed * 0.1:     # more than 0.1 s of travel at once: a jump, not a stream
+            # from the last target (the stream's continuity, whatever the arm's lag): more than 0.1 s of travel
+            # at the speed limit at once is a jump, not a stream
+            jump = np.max(np.abs(q - self.arm_target()))
+            if jump > self.max_joint_speed * 0.1:
                 self.inject_error(SPEED_LIMIT)
                 return False
             self.arm.servo(q)
@@ -257,7 +262,8 @@ class SimulatedController:
                 self.state = 2
 
     def arm_target(self) -> np.ndarray:
-        return getattr(self.arm, "target", self.arm.joints())
+        """The last servo target (the joints where the arm was told to hold)."""
+        return self.arm.target
 
     # -- gripper, sensor --------------------------------------------------------------------------------------
     def set_gripper(self, position: float | None = None, speed: float | None = None,

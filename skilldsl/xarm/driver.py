@@ -80,6 +80,7 @@ class XArmRobot(Robot):
         self._home = self.kinematics.fk(description.home_q)
         self._plan: JointPlan | None = None
         self._path: CartesianPath | None = None
+        self._last_target: np.ndarray | None = None
         self._start = 0.0
         self._motion = MotionState(MotionStatus.IDLE)
         self._gripper = _GripperState()
@@ -183,6 +184,7 @@ class XArmRobot(Robot):
         elapsed = self.time - self._start + step
         q, _ = self._plan.joints_at(elapsed)
         code = self.api.set_servo_angle_j(q.tolist(), is_radian=True)
+        self._last_target = q
         if code != 0:
             why_not = self._fault() or f"{self.address} refused the servo command (SDK code {code})"
             self._end(MotionStatus.FAILED, why_not)
@@ -213,11 +215,14 @@ class XArmRobot(Robot):
         return self._motion
 
     def stop(self) -> None:
-        """Halt now: the arm holds its measured joints (a servo target where it is), the fingers stay."""
+        """Halt now: the arm holds the last target sent (at most one control period ahead of it; the joints
+        the report gives are older, and sending them would pull the arm back), the fingers stay."""
+        streaming = self._plan is not None
         self._plan, self._path = None, None
         self._gripper.kind = False
         if self._fault() is None:
-            self.api.set_servo_angle_j(self.joints().tolist(), is_radian=True)
+            hold = self._last_target if streaming and self._last_target is not None else self.joints()
+            self.api.set_servo_angle_j(np.asarray(hold).tolist(), is_radian=True)
         self._motion = MotionState(MotionStatus.IDLE)
 
     # -- gripper ------------------------------------------------------------------------------------------
