@@ -104,10 +104,11 @@ def capture_view(robot: Robot, grab: Callable[[], CameraFrame], detector: BoardD
 
 
 def collect_views(robot: Robot, grab: Callable[[], CameraFrame], detector: BoardDetector, nominal_mount: Pose,
-                  count: int = 15, seed: int = 0, log: Callable[[str], None] = lambda message: None
-                  ) -> list[HandEyeView]:
+                  count: int = 15, seed: int = 0, log: Callable[[str], None] = lambda message: None,
+                  slowdown: float = 2.0) -> list[HandEyeView]:
     """Views of the board from ``count`` planned camera poses (see the module docstring); the robot ends
-    where it started. ``nominal_mount`` (the camera in the TCP frame as the robot file has it) only aims."""
+    where it started. ``nominal_mount`` (the camera in the TCP frame as the robot file has it) only aims;
+    ``slowdown`` is :func:`move_to`'s."""
     start = robot.tcp_pose()
     first = capture_view(robot, grab, detector)
     if first is None:
@@ -117,7 +118,7 @@ def collect_views(robot: Robot, grab: Callable[[], CameraFrame], detector: Board
     centre = (rough_board * Pose([width / 2, height / 2, 0.0])).position
     views = []     # not the first: from wherever the robot stood, the board may be small or cut by the border
     for k, camera_goal in enumerate(plan_views(centre, count, seed)):
-        why_not = move_to(robot, camera_goal * nominal_mount.inverse())
+        why_not = move_to(robot, camera_goal * nominal_mount.inverse(), slowdown=slowdown)
         if why_not is not None:
             log(f"view {k + 1}: skipped ({why_not})")
             continue
@@ -126,5 +127,5 @@ def collect_views(robot: Robot, grab: Callable[[], CameraFrame], detector: Board
             log(f"view {k + 1}: skipped (the board is not in the image)")
             continue
         views.append(view)
-    move_to(robot, start)
+    move_to(robot, start, slowdown=slowdown)
     return views

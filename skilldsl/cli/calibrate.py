@@ -5,7 +5,8 @@ calibrates (OpenCV), prints the RMS reprojection error and warns when the views 
 
 ``calibrate hand-eye --views views.yaml --camera camera.yaml --board ... -o my_xarm6.yaml`` solves for the
 camera mount from images of a fixed board and the TCP pose of each, and writes a copy of the robot file
-(``--arm``, default xarm6) with that mount. ``--sim`` collects the views itself in the simulated cell.
+(``--arm``, default xarm6) with that mount. ``--sim`` collects the views itself in the simulated cell,
+``--address IP`` with the xArm (its wrist camera: ``--camera-source``).
 Exit code 0 when written (warnings included), 2 for invalid input or views too few to solve.
 """
 
@@ -53,6 +54,9 @@ def register(subparsers) -> None:
     source.add_argument("--sim", action="store_true",
                         help="collect the views in the simulated cell: a board on the table, the arm moving the "
                              "wrist camera around it")
+    source.add_argument("--address", metavar="IP",
+                        help="collect the views with the xArm at this address (its wrist camera: --camera and "
+                             "--camera-source): the arm moves around the board it sees from where it stands")
     hand_eye.add_argument("--board", required=True, metavar="SPEC", help=board_help)
     hand_eye.add_argument("--camera", metavar="camera.yaml",
                           help="the camera file (required with --views; with --sim default: the simulated "
@@ -63,9 +67,14 @@ def register(subparsers) -> None:
                           help="OpenCV's hand-eye method (default tsai)")
     hand_eye.add_argument("-o", "--output", required=True, metavar="robot.yaml",
                           help="the robot file to write (a new file: the input is never changed)")
-    hand_eye.add_argument("--count", type=int, default=12, metavar="N", help="--sim: views to collect (default 12)")
-    hand_eye.add_argument("--seed", type=int, default=0, help="--sim: seed of the views and the image noise")
-    hand_eye.add_argument("--save-views", metavar="DIR", help="--sim: also write the views (images, views.yaml)")
+    hand_eye.add_argument("--camera-source", metavar="SOURCE", help="--address: the wrist camera's device or URL")
+    hand_eye.add_argument("--speed-scale", type=float, default=0.5, metavar="S",
+                          help="--address: the arm's speed between views, as on run (default 0.5)")
+    hand_eye.add_argument("--count", type=int, default=12, metavar="N",
+                          help="--sim, --address: views to collect (default 12)")
+    hand_eye.add_argument("--seed", type=int, default=0, help="--sim, --address: seed of the views (and the noise)")
+    hand_eye.add_argument("--save-views", metavar="DIR",
+                          help="--sim, --address: also write the views (images, views.yaml)")
     hand_eye.add_argument("--json", action="store_true", help="print the result as one JSON object")
     hand_eye.set_defaults(handler=run_hand_eye)
 
@@ -141,12 +150,12 @@ def run_hand_eye(args) -> int:
     camera = load_camera(args.camera) if args.camera else None
     inputs = [p for p in (args.camera, args.views) if p]
     check_output(args.output, [description.source or "", *inputs])
+    if (args.views or args.address) and camera is None:
+        raise UserError("--camera is needed: the board's pose in each image needs the camera's intrinsics")
     if args.views:
-        if camera is None:
-            raise UserError("--views needs --camera: the board's pose in each image needs the camera's intrinsics")
         tcp_poses, boards, warnings = _recorded_views(args.views, spec, camera)
     else:
-        tcp_poses, boards, warnings = _simulated_views(args, spec, description, camera)
+        tcp_poses, boards, warnings = _collected_views(args, spec, description, camera)
     calibration = calibrate_hand_eye(tcp_poses, boards, args.method)
     warnings += calibration.warnings
     source = description.source or str(Path(__file__).parents[1] / "robots" / f"{description.name}.yaml")
@@ -196,8 +205,8 @@ def _recorded_views(path, spec, camera):
     return tcp_poses, boards, warnings
 
 
-def _simulated_views(args, spec, description, camera):
-    from skilldsl.calibration.simulated import collect_simulated_views
+def _collected_views(args, spec, description, camera):
+    """Views the simulated cell (``--sim``) or the xArm at ``--address`` collects, saved with ``--save-views``."""
     from skilldsl.calibration.views_file import save_views
 
     if args.save_views:
@@ -205,7 +214,30 @@ def _simulated_views(args, spec, description, camera):
         if save_folder.exists() and (not save_folder.is_dir() or any(save_folder.iterdir())):
             raise UserError("exists and is not an empty folder; give a new one", args.save_views)
     skipped = []
-    views = collect_simulated_views(spec, description, args.count, args.seed, camera=camera, log=skipped.append)
+    if args.sim:
+        from skilldsl.calibration.simulated import collect_simulated_views
+
+        views = collect_simulated_views(spec, description, args.count, args.seed, camera=camera, log=skipped.append)
+    else:
+        views = _views_on_the_arm(args, spec, description, skipped.append)
     if args.save_views:
         save_views(args.save_views, views, str(spec))
     return [v.tcp for v in views], [v.board_in_camera for v in views], skipped
+
+
+def _views_on_the_arm(args, spec, description, log):
+    from skilldsl.calibration.collect import collect_views
+    from skilldsl.cameras.board import BoardDetector
+    from skilldsl.xarm.connect import make_xarm
+
+    if not args.camera_source:
+        raise UserError("--address needs --camera-source: the wrist camera's device number or URL")
+    if not 0 < args.speed_scale <= 1:
+        raise UserError(f"--speed-scale {args.speed_scale:g}: must be in (0, 1]")
+    robot = make_xarm(arm=description, address=args.address, camera=args.camera, camera_source=args.camera_source,
+                      speed_scale=args.speed_scale)
+    try:
+        return collect_views(robot, robot.camera_frame, BoardDetector(spec), description.camera_mount, args.count,
+                             args.seed, log)
+    finally:
+        robot.close()
