@@ -112,12 +112,12 @@ def test_a_fault_mid_motion_fails_the_running_skill_with_the_controllers_words(s
 @pytest.mark.parametrize(("sig", "exit_code"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_ctrl_c_and_sigterm_stop_the_arm_before_exiting(standin, moves, sig, exit_code):
     process = subprocess.Popen([sys.executable, "-m", "skilldsl.cli", "run", str(moves), "--robot", "xarm",
-                                "--address", standin.address, "--speed-scale", "0.1"], cwd=REPO,
+                                "--address", standin.address, "--speed-scale", "0.04"], cwd=REPO,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 60
         while (standin.controller.log.counts.get("servo_j", 0) < 150 and time.monotonic() < deadline
-               and process.poll() is None):       # 1.5 s into a 10 times slowed `home`
+               and process.poll() is None):       # 1.5 s into a `home` slowed down to 12.5 s
             time.sleep(0.02)
         assert process.poll() is None, process.communicate()
         process.send_signal(sig)
