@@ -244,9 +244,10 @@ class XArmRobot(Robot):
     def _command_gripper(self, opening: float, from_channel: bool = False) -> None:
         target = GRIPPER_CLOSED + float(opening) * (GRIPPER_OPEN - GRIPPER_CLOSED)
         gripper = self._gripper
-        if from_channel and abs(target - gripper.target) < 20.0:     # the channel changes little: do not flood
-            return
-        gripper.target = target
+        recent = self.time - gripper.sent < self.config.gripper_poll_s
+        if from_channel and (abs(target - gripper.target) < 20.0 or recent):
+            return          # a trajectory's gripper channel: a Modbus command per 20 pulses, 10 a second at most
+        gripper.target, gripper.sent = target, self.time
         self.api.set_gripper_position(target, wait=False, speed=self.config.gripper_speed, wait_motion=False)
 
     def _follow_gripper(self) -> None:
@@ -325,4 +326,5 @@ class _GripperState:
     kind: bool = False          # the running motion is a gripper motion
     started: float = 0.0
     polled: float = -np.inf
+    sent: float = -np.inf       # when the last command went
     still: int = 0
