@@ -245,3 +245,20 @@ def test_the_ft_sensors_reading_is_turned_from_the_flange_into_the_base_frame(mo
         assert controller.ft_enabled
     finally:
         robot.close()
+
+
+def test_a_signal_during_an_sdk_call_is_not_swallowed_by_the_sdks_bare_excepts():
+    from skilldsl.xarm.sdk import SignalSafe
+
+    class SwallowingSDK:              # the SDK waits for replies like this
+        def get_state(self):
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(0.2)
+            except:  # noqa: E722 - the SDK's own style, swallowing KeyboardInterrupt
+                return 3, None
+            return 0, 2
+
+    assert SwallowingSDK().get_state() == (3, None)          # unshielded: Ctrl-C is lost
+    with pytest.raises(KeyboardInterrupt):
+        SignalSafe(SwallowingSDK()).get_state()               # shielded: the call ends, then Ctrl-C is raised
