@@ -34,11 +34,20 @@ def sdk_module(name: str):
 
 
 def xarm_api_class():
-    """``xarm.wrapper.XArmAPI``; a :class:`UserError` naming the extra when the SDK is not installed."""
+    """``xarm.wrapper.XArmAPI``; a :class:`UserError` naming the extra when the SDK is not installed. The
+    SDK's modules print to stderr from then on (its threads print as they connect, whenever that is)."""
     wrapper = sdk_module("xarm.wrapper")
     if wrapper is None:
         raise UserError(INSTALL)
+    for name, module in list(sys.modules.items()):
+        if name == "xarm" or name.startswith("xarm."):
+            module.print = _print_to_stderr
     return wrapper.XArmAPI
+
+
+def _print_to_stderr(*args, **kwargs) -> None:
+    kwargs.setdefault("file", sys.stderr)
+    print(*args, **kwargs)
 
 
 def connect(address: str):
