@@ -147,7 +147,7 @@ CONTROL = ("skilldsl.nodes", "skilldsl.compiler", "skilldsl.runtime", "skilldsl.
            "skilldsl.wiping.actions", "skilldsl.wiping.force", "skilldsl.wiping.perception", "skilldsl.wiping.plan",
            "skilldsl.wiping.state", "skilldsl.wiping.track", "skilldsl.wiping.wipe_row", "skilldsl.assembly.motions",
            "skilldsl.cameras", "skilldsl.calibration.collect", "skilldsl.calibration.hand_eye",
-           "skilldsl.calibration.intrinsics")
+           "skilldsl.calibration.intrinsics", "skilldsl.xarm.driver", "skilldsl.xarm.limits", "skilldsl.xarm.clock")
 #: attributes of the simulated robot that lead into the simulator's state: (attribute, the one before it)
 _SIM_STATE = {("client", "world"), ("objects", "scene"), ("particles", "scene"), ("held_body", "grasp"),
               ("constraint", "grasp")}
