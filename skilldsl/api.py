@@ -46,14 +46,14 @@ def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 
     """
     if isinstance(robot, Robot):
         return robot
-    from skilldsl.launch.run import arm_description, resolve_scene
+    from skilldsl.launch.run import arm_description, build_robot, resolve_scene
 
     kind = robot_kind(robot)
     description = arm_description(kind, arm)
     if isinstance(scene, dict) and kind.name == "kinematic":
         return kind.build(scene, seed, None)           # the kinematic robot's own dict of markers, as it is
     spec = resolve_scene("empty" if scene is None and task is None else scene, task, kind)
-    return kind.build(spec, seed, description)
+    return build_robot(kind, spec, seed, description, source=scene)
 
 
 def compile(task, params: Mapping[str, Any] | None = None, arm: Any = None):  # noqa: A001 - the library's verb

@@ -64,9 +64,10 @@ def prepare(episode: Episode) -> Run:
         compiled = bind(task, episode.params, arm=description)
     scene = resolve_scene(episode.scene, compiled.task, kind)
     disturbances = _disturbances(scene, episode.disturbances)
-    if disturbances and kind is not None and not kind.disturbances:
-        raise UserError(f"the {kind.name} robot applies no disturbances ({_what(disturbances)}): it has no "
-                        "physics and no camera to disturb; use --robot pybullet")
+    if disturbances and not (kind.disturbances if kind is not None else _is_simulated(episode.robot)):
+        name = f"the {kind.name} robot" if kind is not None else "this robot"
+        raise UserError(f"{name} applies no disturbances ({_what(disturbances)}): it has no simulated world "
+                        "to disturb; use --robot pybullet")
     scorer = _component(episode.scorer) if episode.scorer is not None else scene.scorer
     if kind is None or not kind.scored:
         scorer = None       # a dry run (or a robot of the caller's) has no ground truth to judge from
@@ -97,14 +98,8 @@ class Run:
     def robot(self) -> Robot:
         """The robot in the scene, built now if it is not yet."""
         if self._robot is None:
-            try:
-                self._robot = self.kind.build(self.scene, self.episode.seed, self.description,
-                                              **dict(self.episode.robot_options))
-            except UserError as error:       # a scene the robot cannot build: the scene file's error
-                source = self.episode.scene if isinstance(self.episode.scene, (str, Path)) else None
-                if error.path is None and source is not None:
-                    raise UserError(error.message, str(source)) from None
-                raise
+            self._robot = build_robot(self.kind, self.scene, self.episode.seed, self.description,
+                                      self.episode.robot_options, self.episode.scene)
         return self._robot
 
     def tick(self, trace: str | Path | None = None, tick_hz: float = DEFAULT_TICK_HZ,
@@ -166,6 +161,26 @@ def run_episode(episode: Episode, **tick) -> RunResult:
     """:func:`prepare` ``episode``, tick it once (``tick``: :meth:`Run.tick`'s arguments) and close the robot."""
     with prepare(episode) as prepared:
         return prepared.tick(**tick)
+
+
+def build_robot(kind: RobotKind, scene, seed: int, description, options: Mapping[str, Any] | None = None,
+                source=None) -> Robot:
+    """A robot of ``kind`` in ``scene`` (a SceneSpec); a scene it cannot build is the error of the scene file
+    ``source`` (when the scene came from one)."""
+    try:
+        return kind.build(scene, seed, description, **dict(options or {}))
+    except UserError as error:
+        if error.path is None and isinstance(source, (str, Path)):
+            raise UserError(error.message, str(source)) from None
+        raise
+
+
+def _is_simulated(robot) -> bool:
+    """Whether ``robot`` is the PyBullet cell (without importing PyBullet if it is not loaded: then it is not)."""
+    import sys
+
+    module = sys.modules.get("skilldsl.sim.robot")
+    return module is not None and isinstance(robot, module.PyBulletRobot)
 
 
 def _is_compiled(task) -> bool:

@@ -70,6 +70,9 @@ def test_init_then_check_and_show_from_the_wheel(installed, tmp_path):
                   cwd=project, env=env)
     assert checked.stdout.split("\n")[:3] == [f"tasks/{t}: ok" for t in ("pour_drink.task", "wipe_table.task",
                                                                           "peg_ring.task")]
+    scenes = [f"tasks/scenes/{name}.yaml" for name in ("scenario1", "wipe_table", "peg_ring")]
+    checked = run(["skilldsl", "check", *scenes], cwd=project, env=env)     # the experiments' cells are shipped
+    assert checked.stdout.split("\n")[:3] == [f"{scene}: ok (scene file)" for scene in scenes]
     tree = run(["skilldsl", "show", "tasks/pour_drink.task", "--format", "ascii"], cwd=project, env=env).stdout
     assert "POUR_DRINK" in tree and "pick" in tree and "pour" in tree
 
