@@ -1,11 +1,9 @@
 """Defaults of a run, shared by the interpreter and the command line.
 
 A module of its own so that ``skilldsl run --help`` can show them without importing the interpreter
-(py_trees, the encoders, the robots).
+(py_trees, the encoders, the robots). The robot kinds are :data:`skilldsl.launch.robots.ROBOT_KINDS`.
 """
 
-#: Robots ``skilldsl run --robot`` and :func:`skilldsl.run_task` accept.
-ROBOTS = ("kinematic", "pybullet")
 #: Tick frequency of the tree [Hz of robot time].
 DEFAULT_TICK_HZ = 50.0
 #: Robot-time limit of a run [s]; the tree is halted when it is reached.
