@@ -57,3 +57,9 @@ def test_a_scene_whose_parts_do_not_fit_is_the_scene_s_error(tmp_path, capsys):
     assert "narrow.yaml: error: invalid PyBullet scene: scene 'wipe_table': cannot place 12 parts 0.03 m apart in " \
            "the region of scatter group 'part'" in err
     assert "Traceback" not in err
+
+
+def test_a_move_of_an_object_the_scene_lacks_is_refused_before_the_run(capsys):
+    assert main(["run", str(TASKS / "pour_drink.task"), "--disturb", "move:at=1,object=mug,offset=0.1,0"]) == 2
+    assert "disturbance move: scene 'scenario1' has no object 'mug' (its objects: container, drop_box)" in \
+        capsys.readouterr().err

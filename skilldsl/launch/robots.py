@@ -21,16 +21,17 @@ class RobotKind:
     """A kind of robot: ``build(scene, seed, arm, **options)`` returns a :class:`skilldsl.robot.Robot` in
     ``scene`` (a :class:`~skilldsl.scenes.spec.SceneSpec`); ``arm`` is the
     :class:`~skilldsl.sim.description.RobotDescription` of its robot file when ``has_arm`` (the kind then takes
-    ``--arm`` and the robot file's task-parameter defaults), else None. ``disturbances``: whether the kind can
-    apply the scene's and the command line's disturbances; ``scored``: whether the scene's scorer can judge a
-    run on it (it reads the ground truth of a simulated world; a dry run has none). ``scene_robot``: what the
-    scene loader checks a scene file for (``"pybullet"``: what only the kinematic robot can do is refused)."""
+    ``--arm`` and the robot file's task-parameter defaults), else None. ``disturb(robot, disturbances)`` applies
+    the run's declared disturbances (:mod:`skilldsl.scenes.disturbances`) before its first tick and returns
+    them applied (None: the kind applies none); ``scored``: whether the scene's scorer can judge a run on it (it
+    reads the ground truth of a simulated world; a dry run has none). ``scene_robot``: what the scene loader
+    checks a scene file for (``"pybullet"``: what only the kinematic robot can do is refused)."""
 
     name: str
     description: str
     build: Callable[..., Any]
     has_arm: bool = True
-    disturbances: bool = False
+    disturb: Callable[..., Any] | None = None
     scored: bool = False
     scene_robot: str | None = None
 
@@ -48,6 +49,12 @@ def _build_pybullet(scene, seed: int, arm, **options):
         return PyBulletRobot(scene=scene, seed=seed, arm=arm, **options)
     except (TypeError, ValueError, KeyError) as error:
         raise UserError(f"invalid PyBullet scene: {error}") from None
+
+
+def _disturb_pybullet(robot, disturbances):
+    from skilldsl.sim.disturbances import apply_disturbances
+
+    return apply_disturbances(robot, disturbances)
 
 
 #: every robot kind by name, in the order ``--help`` shows them
@@ -68,7 +75,7 @@ def robot_kind(name: str) -> RobotKind:
 
 
 register_robot_kind(RobotKind("pybullet", "the simulated cell (an arm of a robot file, the xArm6 by default), "
-                              "headless", _build_pybullet, has_arm=True, disturbances=True, scored=True,
+                              "headless", _build_pybullet, has_arm=True, disturb=_disturb_pybullet, scored=True,
                               scene_robot="pybullet"))
 register_robot_kind(RobotKind("kinematic", "a dry run without physics in the scene's marker poses (not scored)",
                               _build_kinematic, has_arm=False))

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from skilldsl.errors import UserError
-from skilldsl.launch.robots import RobotKind, robot_kind
+from skilldsl.launch.robots import ROBOT_KINDS, RobotKind, robot_kind
 from skilldsl.launch.scoring import RunInfo, make_scorer
 from skilldsl.robot.base import Robot
 from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ
@@ -64,10 +64,8 @@ def prepare(episode: Episode) -> Run:
         compiled = bind(task, episode.params, arm=description)
     scene = resolve_scene(episode.scene, compiled.task, kind)
     disturbances = _disturbances(scene, episode.disturbances)
-    if disturbances and not (kind.disturbances if kind is not None else _is_simulated(episode.robot)):
-        name = f"the {kind.name} robot" if kind is not None else "this robot"
-        raise UserError(f"{name} applies no disturbances ({_what(disturbances)}): it has no simulated world "
-                        "to disturb; use --robot pybullet")
+    if disturbances:
+        _check_disturbances(disturbances, kind, episode.robot, scene)
     scorer = _component(episode.scorer) if episode.scorer is not None else scene.scorer
     if kind is None or not kind.scored:
         scorer = None       # a dry run (or a robot of the caller's) has no ground truth to judge from
@@ -124,12 +122,7 @@ class Run:
         scorer = make_scorer(self.scorer, robot, info) if self.scorer is not None else None
         self.scoring = scorer
         if self.disturbances:
-            from skilldsl.sim.disturbances import apply_disturbances
-
-            try:
-                info.disturbances = apply_disturbances(robot, self.disturbances)
-            except KeyError as error:
-                raise UserError(f"disturbance {error.args[0]}") from None
+            info.disturbances = _disturber(self.kind, robot)(robot, self.disturbances)
         hear = _listener(listener, scorer, self.compiled.root, node_paths)
         monitor = recorder(robot) if recorder is not None else None
         head = {"task": self.task.name, "path": self.task.path, "seed": self.episode.seed,
@@ -175,12 +168,30 @@ def build_robot(kind: RobotKind, scene, seed: int, description, options: Mapping
         raise
 
 
-def _is_simulated(robot) -> bool:
-    """Whether ``robot`` is the PyBullet cell (without importing PyBullet if it is not loaded: then it is not)."""
+def _disturber(kind: RobotKind | None, robot):
+    """What applies disturbances to ``robot``: its kind's, or for a robot of the caller's, the simulated cell's
+    if it is one (None: nothing can)."""
+    if kind is not None:
+        return kind.disturb
     import sys
 
-    module = sys.modules.get("skilldsl.sim.robot")
-    return module is not None and isinstance(robot, module.PyBulletRobot)
+    module = sys.modules.get("skilldsl.sim.robot")    # not loaded: the robot cannot be the simulated cell
+    return ROBOT_KINDS["pybullet"].disturb if module is not None and isinstance(robot, module.PyBulletRobot) else None
+
+
+def _check_disturbances(disturbances, kind: RobotKind | None, robot, scene) -> None:
+    """Disturbances the robot can apply, on objects the scene has (before any robot exists)."""
+    from skilldsl.scenes.disturbances import Move
+
+    if _disturber(kind, robot) is None:
+        name = f"the {kind.name} robot" if kind is not None else "this robot"
+        raise UserError(f"{name} applies no disturbances ({_what(disturbances)}): it has no simulated world "
+                        "to disturb; use --robot pybullet")
+    names = [o.name for o in scene.objects]
+    for d in disturbances:
+        if isinstance(d, Move) and d.object not in names:
+            raise UserError(f"disturbance move: scene {scene.name!r} has no object {d.object!r} (its objects: "
+                            f"{', '.join(names) or 'none'})")
 
 
 def _is_compiled(task) -> bool:
