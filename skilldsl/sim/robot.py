@@ -35,6 +35,7 @@ from skilldsl.sim.kinematics import ArmKinematics
 from skilldsl.sim.objects import GraspAssist
 from skilldsl.sim.safety import CartesianPath, JointPlan, SafetyLimits, plan_motion
 from skilldsl.sim.scene import Scene, SceneSpec, add_fixtures, build_scene, load_scene, world_table
+from skilldsl.sim.start import placed_joints, start_joints
 from skilldsl.sim.world import World, WorldConfig
 from skilldsl.sim.wrench import WrenchSensor
 
@@ -90,40 +91,6 @@ class RobotConfig:
                          finger_friction=description.finger_friction)
         return cls(**{"hand_eye": description.camera_mount, "camera_width": description.camera_width,
                       "camera_height": description.camera_height, "gains": gains, **settings})
-
-
-#: how far [m] the IK of a scene's start pose may leave the TCP from it
-START_TOLERANCE_M = 1e-4
-
-
-def start_joints(spec: SceneSpec, description: RobotDescription, kinematics: ArmKinematics) -> np.ndarray:
-    """The joint angles the arm is built in for scene ``spec``: the robot file's posture ``start.posture``
-    (where it has none, the IK of the start pose from home), else home (a start pose without a posture is
-    reached once the scene has settled: :func:`placed_joints`)."""
-    start = spec.start
-    if start is None or start.posture is None:
-        return description.home_q
-    named = description.posture(start.posture)
-    return named if named is not None else _reach(spec, description, kinematics, description.home_q)
-
-
-def placed_joints(spec: SceneSpec, description: RobotDescription, kinematics: ArmKinematics) -> np.ndarray | None:
-    """The joint angles the arm is placed in once the scene has settled, as an experimenter jogs it to a start
-    position: the IK of a start pose given without a posture, from the robot file's posture ``start.ik_seed``
-    (or home); None when the arm starts where it was built."""
-    start = spec.start
-    if start is None or start.posture is not None:
-        return None
-    seed = description.posture(start.ik_seed) if start.ik_seed else None
-    return _reach(spec, description, kinematics, description.home_q if seed is None else seed)
-
-
-def _reach(spec: SceneSpec, description: RobotDescription, kinematics: ArmKinematics, seed) -> np.ndarray:
-    q, error, _ = kinematics.ik(spec.start.pose(), seed)
-    if error > START_TOLERANCE_M:
-        raise ValueError(f"scene {spec.name!r}: the start pose is out of reach of arm {description.name} "
-                         f"({error * 1000:.2f} mm)")
-    return q
 
 
 class PyBulletRobot(Robot):
