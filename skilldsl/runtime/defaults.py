@@ -1,7 +1,7 @@
 """Defaults of a run, shared by the interpreter and the command line.
 
 A module of its own so that ``skilldsl run --help`` can show them without importing the interpreter
-(py_trees, the encoders, the robots).
+(py_trees, the encoders, the robots). The robot kinds are :data:`skilldsl.launch.robots.ROBOT_KINDS`.
 """
 
 #: Tick frequency of the tree [Hz of robot time].
