@@ -1,8 +1,10 @@
-"""``skilldsl demos generate SKILL``: the virtual teacher demonstrates a skill in the simulated cell.
+"""``skilldsl demos COMMAND``: make, bring in, check and show a skill's demonstrations.
 
-Writes ``--count`` demonstrations (default: as many as the comparative study collected: 9 PICK, 5 PLACE,
-6 POUR) recorded at 50 Hz into ``skills/<skill>/demos/demo_NN.csv`` (or ``--out``), replacing the CSV
-files already there. Deterministic for a given ``--seed``. Progress goes to stderr on a terminal.
+``generate SKILL`` has the virtual teacher demonstrate a skill from its teaching file (docs/teaching.md) in the
+simulated cell, recorded at 50 Hz into ``SKILL/demos/demo_NN.csv`` (or ``--out``), replacing the
+``demo_NN.csv`` files already there. Deterministic for a given ``--seed``. Progress goes to stderr on a terminal.
+The other commands live beside this module: ``record`` (:mod:`skilldsl.cli.demos_record`), ``import`` and
+``export`` (:mod:`skilldsl.cli.demos_data`), ``check`` and ``plot`` (:mod:`skilldsl.cli.demos_check`).
 """
 
 from __future__ import annotations
@@ -19,25 +21,38 @@ log = logging.getLogger(__name__)
 EXIT_OK = 0
 #: the files this command writes (and replaces on the next run)
 DEMO_NAME = re.compile(r"demo_\d+\.csv")
+#: demonstrations when neither --count nor the teaching file says
+DEFAULT_COUNT = 5
 EXAMPLES = """
 skilldsl demos generate pick                         # the study's 9 demonstrations into skills/pick/demos
+skilldsl demos generate skills/stack                 # from skills/stack/teaching.yaml
 skilldsl demos generate pour --count 3 --seed 1 --out /tmp/pour_demos
+skilldsl demos record stack --scene tasks/scenes/stack.yaml          # teach by hand in the PyBullet window
+skilldsl demos import lerobot data/my_dataset --into skills/stack --mapping mapping.yaml
+skilldsl demos export skills/pick --to lerobot /tmp/pick_lerobot
+skilldsl demos check skills/pick
+skilldsl demos plot skills/pick -o pick_demos.png
 """
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser("demos", help="generate demonstrations with the simulated teacher",
-                                   description="Demonstrations of the skills by a simulated teacher in the "
-                                               "PyBullet cell, recorded at 50 Hz as CSV files.")
+    from skilldsl.cli import demos_check
+
+    parser = subparsers.add_parser("demos", help="make, import, export, check and plot demonstrations",
+                                   description="A skill's demonstrations: taught by the simulated teacher from a "
+                                               "teaching file, by hand in the PyBullet window, or brought in from "
+                                               "LeRobot, robomimic and ROS 2 bags; checked and plotted.")
     commands = parser.add_subparsers(dest="demos_command", metavar="COMMAND", required=True)
-    generate = commands.add_parser("generate", help="demonstrate a skill and record it",
-                                   description="Demonstrate SKILL (pick, place, pour or place_release) COUNT times "
-                                               "in random scenes and write the recordings as CSV files.")
-    generate.add_argument("skill", metavar="SKILL", help="pick, place, pour or place_release")
-    generate.add_argument("--count", type=_count, default=None, metavar="N",
-                          help="number of demonstrations (default: the study's 9 pick, 5 place, 6 pour)")
+    generate = commands.add_parser("generate", help="demonstrate a skill from its teaching file and record it",
+                                   description="Demonstrate SKILL COUNT times from its teaching file (a skill "
+                                               "folder, a teaching file, or a shipped skill's name) and write the "
+                                               "recordings as CSV files.")
+    generate.add_argument("skill", metavar="SKILL", help="skill folder, teaching file, or a skill name (skills/NAME, "
+                                                         "else the shipped pick, place, pour or place_release)")
+    generate.add_argument("--count", type=count_argument, default=None, metavar="N",
+                          help="number of demonstrations (default: the teaching file's count)")
     generate.add_argument("--seed", type=int, default=0, help="seed of the teacher and the scenes (default 0)")
-    generate.add_argument("--out", metavar="DIR", help="output folder (default: skills/SKILL/demos)")
+    generate.add_argument("--out", metavar="DIR", help="output folder (default: the skill folder's demos/)")
     generate.add_argument("--particles", type=int, default=None, metavar="N",
                           help="particles in the container (default: the cell's)")
     generate.add_argument("--arm", metavar="NAME|FILE",
@@ -47,9 +62,10 @@ def register(subparsers) -> None:
     generate.add_argument("--json", action="store_true",
                           help="print one JSON list: path, duration, samples, scene and attempts per recording")
     generate.set_defaults(handler=run)
+    demos_check.register(commands)
 
 
-def _count(text: str) -> int:
+def count_argument(text: str) -> int:
     import argparse
 
     try:
@@ -61,31 +77,54 @@ def _count(text: str) -> int:
     return value
 
 
+def teaching_location(skill: str) -> tuple[Path, Path]:
+    """(teaching file, skill folder) of what ``demos generate`` was given (see its help)."""
+    from skilldsl.shipped import SKILLS
+    from skilldsl.teaching.file import TEACHING_FILE
+
+    given = Path(skill)
+    if given.is_file():
+        return given, given.parent
+    if given.is_dir():
+        if not (given / TEACHING_FILE).is_file():
+            raise UserError(f"no {TEACHING_FILE} in the skill folder (docs/teaching.md)", str(given))
+        return given / TEACHING_FILE, given
+    for root, folder in ((Path("skills"), Path("skills") / skill), (Path(SKILLS), Path("skills") / skill)):
+        if (root / skill / TEACHING_FILE).is_file():
+            return root / skill / TEACHING_FILE, folder
+    if (Path(SKILLS) / skill).is_dir():
+        raise UserError(f"skill {skill!r} has no teaching file: its demonstrations are made otherwise (docs/"
+                        "teaching.md, 'Skills without a teaching file')")
+    raise UserError(f"no teaching file for skill {skill!r}: not a skill folder or teaching file, and neither "
+                    f"skills/{skill}/{TEACHING_FILE} nor a shipped skill of that name exists")
+
+
 def run(args) -> int:
     from tqdm import tqdm
 
     from skilldsl.demos import save_demo
-    from skilldsl.teaching.scenarios import SKILLS, STUDY_COUNTS, DemonstrationFailed, demonstrate
+    from skilldsl.teaching.demonstrator import DemonstrationFailed, demonstrate
+    from skilldsl.teaching.file import load_teaching
 
-    if args.skill not in SKILLS:
-        raise UserError(f"no teaching scenario for skill {args.skill!r} (known: {', '.join(SKILLS)})")
-    count = args.count or STUDY_COUNTS[args.skill]
+    path, folder = teaching_location(args.skill)
+    teaching = load_teaching(path)
+    count = args.count or teaching.count or DEFAULT_COUNT
     arm = None
     if args.arm:
         from skilldsl.sim.description import load_robot
 
         arm = load_robot(args.arm)      # checked before the first demonstration
-    out = Path(args.out) if args.out else Path("skills") / args.skill / "demos"
+    out = Path(args.out) if args.out else folder / "demos"
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise UserError(f"cannot create the output folder: {error}", str(out)) from None
     demos = []
-    bar = tqdm(range(count), desc=f"demonstrating {args.skill}", unit="demo", file=sys.stderr,
+    bar = tqdm(range(count), desc=f"demonstrating {teaching.skill}", unit="demo", file=sys.stderr,
                disable=args.quiet or not sys.stderr.isatty())
     for index in bar:
         try:
-            demos.append(demonstrate(args.skill, args.seed, index, particles=args.particles, arm=arm))
+            demos.append(demonstrate(teaching, args.seed, index, particles=args.particles, arm=arm))
         except DemonstrationFailed as error:
             raise UserError(str(error)) from None
     _remove_earlier_demos(out)

@@ -29,6 +29,11 @@ def load_demo(path, gripper_scale: str | float = "unit") -> Trajectory:
     ``gripper_scale`` is ``"unit"`` (opening 0..1), ``"xarm"`` (the xArm SDK's 0..850) or the number that
     means fully open. Raises :class:`DemoError` with ``path:line`` for anything wrong in the file.
     """
+    return load_demo_lines(path, gripper_scale)[0]
+
+
+def load_demo_lines(path, gripper_scale: str | float = "unit") -> tuple[Trajectory, list[int]]:
+    """:func:`load_demo` and the file line of every sample (for messages about a sample)."""
     path = Path(path)
     full_open = _gripper_full_scale(gripper_scale, path)
     text = _read_text(path)
@@ -40,7 +45,7 @@ def load_demo(path, gripper_scale: str | float = "unit") -> Trajectory:
         raise DemoError("empty file: expected header " + ",".join(COLUMNS), str(path), 1)
     _check_header([c.strip() for c in rows[0]], path)
     values = _parse_rows(rows[1:], path)
-    return _validated_trajectory(values, path, full_open)
+    return _validated_trajectory(values, path, full_open), [line for line, _ in values]
 
 
 def read_demo_bytes(path) -> bytes:

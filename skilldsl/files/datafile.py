@@ -31,11 +31,14 @@ class Locator:
         self.path = path
         self._marks: dict[tuple, tuple[int, int]] = {}
         self._keys: dict[tuple, tuple[int, int]] = {}
+        self._quoted: set[tuple] = set()
         if root is not None:
             self._walk(root, ())
 
     def _walk(self, node: yaml.Node, where: tuple) -> None:
         self._marks[where] = (node.start_mark.line + 1, node.start_mark.column + 1)
+        if isinstance(node, yaml.ScalarNode) and node.style in ("'", '"'):
+            self._quoted.add(where)
         if isinstance(node, yaml.MappingNode):
             for key, value in node.value:
                 step = str(_key_value(key))     # mapping keys as JSON sees them
@@ -53,6 +56,11 @@ class Locator:
         while where not in self._marks and where:
             where = where[:-1]
         return self._marks.get(where, (None, None))
+
+    def text_start(self, where) -> tuple[int | None, int | None]:
+        """Where the text of the scalar at ``where`` starts (after an opening quote): for positions inside it."""
+        line, column = self.at(where)
+        return (line, column + 1) if self._normal(where) in self._quoted and column is not None else (line, column)
 
     def _normal(self, where) -> tuple:
         """``where`` with integer mapping keys (marker ids) as the strings the locator stores."""

@@ -17,7 +17,7 @@ SKILLS = ROOT / "skills"
 TASKS = ROOT / "tasks"
 
 #: What a project gets from the shipped folders (the same patterns as the wheel's package data).
-SKILL_FILES = ("skill.yaml", "demos/*.csv")
+SKILL_FILES = ("skill.yaml", "teaching.yaml", "demos/*.csv")
 TASK_FILES = ("*.task", "*.yaml", "*.csv", "examples/*.task", "examples/*.yaml",
               "examples/skills/*/skill.yaml", "examples/skills/*/demos/*.csv", "scenes/*.yaml",
               "examples/scenes/*.yaml")

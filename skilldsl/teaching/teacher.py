@@ -14,6 +14,7 @@ import numpy as np
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.teaching.motion import via_point_motion
+from skilldsl.teaching.path import between, with_dwell
 
 RECORD_RATE_HZ = 50.0
 
@@ -41,9 +42,9 @@ class TeacherStyle:
 def plan_pick(start: Pose, grasp: Pose, style: TeacherStyle, rng: np.random.Generator) -> Trajectory:
     """Open gripper, move over the object, descend onto the grasp pose, close and hold still."""
     above = grasp.translated([0, 0, style.approach_height_m], frame="world")
-    via = [start, bowed_midpoint(start, above, style.bow_m), above, grasp]
+    via = [start, between(start, above, bow=style.bow_m), above, grasp]
     return with_dwell(via_point_motion(via, style.duration_s - style.dwell_s, tremor_m=style.tremor_m,
-                                        tremor_deg=style.tremor_deg, rng=rng), style, closing=True)
+                                        tremor_deg=style.tremor_deg, rng=rng), style.dwell_s, closing=True)
 
 
 def plan_place(start: Pose, place: Pose, style: TeacherStyle, rng: np.random.Generator,
@@ -52,20 +53,19 @@ def plan_place(start: Pose, place: Pose, style: TeacherStyle, rng: np.random.Gen
     ``release=False``, keep holding it there: PLACE_TO_ALIGN)."""
     lift = start.translated([0, 0, style.approach_height_m], frame="world")
     above = place.translated([0, 0, style.approach_height_m], frame="world")
-    via = [start, lift, bowed_midpoint(lift, above, style.bow_m), above, place]
+    via = [start, lift, between(lift, above, bow=style.bow_m), above, place]
     motion = via_point_motion(via, style.duration_s - style.dwell_s, gripper=(0.0, 0.0),
                               tremor_m=style.tremor_m, tremor_deg=style.tremor_deg, rng=rng)
-    return with_dwell(motion, style, closing=False if release else None)
+    return with_dwell(motion, style.dwell_s, closing=False if release else None)
 
 
 def plan_pour(start: Pose, pour: Pose, style: TeacherStyle, rng: np.random.Generator) -> Trajectory:
     """Holding the container, rise slightly and tilt it over the receiving box into the pour pose."""
-    rise = Pose((start.position + pour.position) / 2 + [0, 0, 0.3 * style.approach_height_m],
-                _slerp(start, pour, 0.35))
+    rise = between(start, pour, turn=0.35, lift=0.3 * style.approach_height_m)
     via = [start, rise, pour]
     motion = via_point_motion(via, style.duration_s - style.dwell_s, gripper=(0.0, 0.0),
                               tremor_m=style.tremor_m, tremor_deg=style.tremor_deg, rng=rng)
-    return with_dwell(motion, style, closing=None)
+    return with_dwell(motion, style.dwell_s, closing=None)
 
 
 PLANNERS = {"pick": plan_pick, "place": plan_place, "pour": plan_pour}
@@ -100,36 +100,6 @@ def record(robot, plan: Trajectory, rate_hz: float = RECORD_RATE_HZ, gripper: st
         robot.advance(period)
     t, position, quaternion, gripper = (np.array(column) for column in zip(*samples, strict=True))
     return Trajectory(t, position, quaternion, np.clip(gripper, 0.0, 1.0))
-
-
-def with_dwell(motion: Trajectory, style: TeacherStyle, closing: bool | None) -> Trajectory:
-    """Append ``dwell_s`` of holding still at the end, switching the gripper there (closing or opening)."""
-    dt = motion.t[1] - motion.t[0]
-    extra = np.arange(1, int(round(style.dwell_s / dt)) + 1)
-    t = np.concatenate([motion.t, motion.t[-1] + extra * dt])
-    position = np.vstack([motion.position, np.repeat(motion.position[-1:], len(extra), axis=0)])
-    quaternion = np.vstack([motion.quaternion, np.repeat(motion.quaternion[-1:], len(extra), axis=0)])
-    start_opening = motion.gripper[-1]
-    end_opening = start_opening if closing is None else (0.0 if closing else 1.0)
-    ramp = np.clip((t - motion.t[-1]) / max(style.dwell_s * 0.6, dt), 0.0, 1.0)
-    gripper = np.where(t <= motion.t[-1], motion.gripper[np.minimum(np.arange(len(t)), len(motion) - 1)],
-                       start_opening + (end_opening - start_opening) * ramp)
-    return Trajectory(t, position, quaternion, gripper)
-
-
-def bowed_midpoint(a: Pose, b: Pose, bow_m: float) -> Pose:
-    """The midpoint of a->b pushed sideways (horizontally, perpendicular to a->b) by ``bow_m``."""
-    direction = b.position - a.position
-    side = np.cross([0.0, 0.0, 1.0], direction)
-    norm = np.linalg.norm(side)
-    side = side / norm if norm > 1e-9 else np.array([0.0, 1.0, 0.0])
-    return Pose((a.position + b.position) / 2 + bow_m * side, _slerp(a, b, 0.5))
-
-
-def _slerp(a: Pose, b: Pose, fraction: float) -> np.ndarray:
-    from scipy.spatial.transform import Rotation, Slerp
-
-    return Slerp([0.0, 1.0], Rotation.from_quat([a.quaternion, b.quaternion]))([fraction]).as_quat()[0]
 
 
 def _switch_time(plan: Trajectory) -> float | None:
