@@ -36,7 +36,7 @@ skilldsl demos plot skills/pick -o pick_demos.png
 
 
 def register(subparsers) -> None:
-    from skilldsl.cli import demos_check
+    from skilldsl.cli import demos_check, demos_record
 
     parser = subparsers.add_parser("demos", help="make, import, export, check and plot demonstrations",
                                    description="A skill's demonstrations: taught by the simulated teacher from a "
@@ -62,6 +62,7 @@ def register(subparsers) -> None:
     generate.add_argument("--json", action="store_true",
                           help="print one JSON list: path, duration, samples, scene and attempts per recording")
     generate.set_defaults(handler=run)
+    demos_record.register(commands)
     demos_check.register(commands)
 
 
