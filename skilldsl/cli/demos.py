@@ -36,7 +36,7 @@ skilldsl demos plot skills/pick -o pick_demos.png
 
 
 def register(subparsers) -> None:
-    from skilldsl.cli import demos_check, demos_record
+    from skilldsl.cli import demos_check, demos_data, demos_record
 
     parser = subparsers.add_parser("demos", help="make, import, export, check and plot demonstrations",
                                    description="A skill's demonstrations: taught by the simulated teacher from a "
@@ -63,6 +63,7 @@ def register(subparsers) -> None:
                           help="print one JSON list: path, duration, samples, scene and attempts per recording")
     generate.set_defaults(handler=run)
     demos_record.register(commands)
+    demos_data.register(commands)
     demos_check.register(commands)
 
 
