@@ -33,15 +33,34 @@ def register(subparsers) -> None:
     parser.set_defaults(handler=run)
 
 
+def _load(path: str, trusted: bool) -> None:
+    """Load ``path`` as the kind of file it is: a teaching file (``teaching.yaml``, ``*.teaching.yaml``), else a
+    task. (The single table of file kinds that `check` knows is issue 27's; teaching files join it there.)"""
+    from skilldsl.lang.loader import load_task
+    from skilldsl.teaching import is_teaching_file
+
+    if is_teaching_file(path):
+        from skilldsl.teaching.file import load_teaching
+
+        load_teaching(path)
+    else:
+        load_task(path, trusted=trusted)
+
+
 def check_one(path: str, trusted: bool = True) -> bool:
     """Check one file, printing its outcome; True when it is valid."""
     from skilldsl.lang.errors import TaskError
-    from skilldsl.lang.loader import load_task
+    from skilldsl.teaching import is_teaching_file
 
     try:
-        load_task(path, trusted=trusted)
+        _load(path, trusted)
     except TaskError as error:
         print(paint_diagnostics(error.render(), sys.stderr), file=sys.stderr)
+        return False
+    except UserError as error:
+        if not is_teaching_file(path):
+            raise
+        print(paint_diagnostics(str(error), sys.stderr), file=sys.stderr)
         return False
     except (RecursionError, MemoryError):
         print(f"{path}: error: input too large or too deeply nested", file=sys.stderr)
@@ -54,12 +73,17 @@ def diagnostics_json(path: str, trusted: bool = True) -> list[dict]:
     """Every diagnostic of one file as a JSON record (see :mod:`skilldsl.cli.diagnostics_json`)."""
     from skilldsl.cli.diagnostics_json import diagnostic_record, user_error_record
     from skilldsl.lang.errors import TaskError
-    from skilldsl.lang.loader import load_task
 
     try:
-        load_task(path, trusted=trusted)
+        _load(path, trusted)
     except TaskError as error:
         return [diagnostic_record(d, path) for d in error.diagnostics]
+    except UserError as error:
+        from skilldsl.teaching import is_teaching_file
+
+        if not is_teaching_file(path):
+            raise
+        return [user_error_record(error, path)]
     except (RecursionError, MemoryError):
         return [user_error_record(UserError("input too large or too deeply nested", path), path)]
     return []

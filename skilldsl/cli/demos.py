@@ -82,7 +82,7 @@ def count_argument(text: str) -> int:
 def teaching_location(skill: str) -> tuple[Path, Path]:
     """(teaching file, skill folder) of what ``demos generate`` was given (see its help)."""
     from skilldsl.shipped import SKILLS
-    from skilldsl.teaching.file import TEACHING_FILE
+    from skilldsl.teaching import TEACHING_FILE
 
     given = Path(skill)
     if given.is_file():

@@ -27,8 +27,7 @@ FLAGS = {"position": "--position", "orientation": "--orientation", "orientation_
 
 
 def register(commands) -> None:
-    from skilldsl.datasets import FORMATS
-    from skilldsl.datasets.mapping import ORIENTATION_FORMATS, UNITS
+    from skilldsl.datasets import FORMATS, ORIENTATION_FORMATS, UNITS
 
     bring = commands.add_parser("import", help="import demonstrations from LeRobot, robomimic or a ROS 2 bag",
                                 description="Import the episodes of SOURCE (a LeRobot dataset folder, a robomimic "

@@ -10,3 +10,7 @@ LeRobot dataset. The libraries they read with are the optional extra ``skilldsl[
 """
 
 FORMATS = ("lerobot", "robomimic", "rosbag")
+#: position units of a source -> metres
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
+#: how a source writes orientations: quaternion component orders, or a rotation vector [rad]
+ORIENTATION_FORMATS = ("xyzw", "wxyz", "rotvec")

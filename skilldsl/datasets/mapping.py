@@ -18,12 +18,11 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from skilldsl.datasets import ORIENTATION_FORMATS, UNITS
 from skilldsl.demos.trajectory import Trajectory
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 
-UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
-ORIENTATION_FORMATS = ("xyzw", "wxyz", "rotvec")
 SETTINGS = ("position", "orientation", "orientation_format", "gripper", "gripper_range", "units", "frame", "time",
             "fps", "pose_topic", "tf")
 _FIELD = re.compile(r"^(?P<name>[^\[\]]+?)(\[(?P<start>-?\d+)?(?P<colon>:)?(?P<stop>-?\d+)?\])?$")

@@ -25,7 +25,6 @@ from skilldsl.lang.evaluate import EvaluationError, evaluate
 from skilldsl.lang.expressions import Scope, TypeChecker, parse_expression
 from skilldsl.lang.units import a, dimension
 
-TEACHING_FILE = "teaching.yaml"
 DEFAULT_ATTEMPTS = 5
 #: names every teaching expression knows besides the file's own
 RESERVED = {"home": "pose", "start": "pose"}

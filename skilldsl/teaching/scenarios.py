@@ -29,10 +29,11 @@ from pathlib import Path
 import numpy as np
 
 from skilldsl.geometry import Pose
+from skilldsl.teaching import TEACHING_FILE
 from skilldsl.teaching.demonstrator import Demonstration, DemonstrationFailed
 from skilldsl.teaching.demonstrator import demonstrate as demonstrate_teaching
 from skilldsl.teaching.demonstrator import teaching_scene as scene_of_teaching
-from skilldsl.teaching.file import TEACHING_FILE, Teaching, load_teaching
+from skilldsl.teaching.file import Teaching, load_teaching
 
 __all__ = ["Demonstration", "DemonstrationFailed", "demonstrate", "shipped_teaching", "teaching_scene"]
 
