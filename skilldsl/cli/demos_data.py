@@ -149,6 +149,7 @@ def _recording(folder: str):
     from skilldsl.demos import Trajectory
     from skilldsl.replay.recording import Recording
     from skilldsl.replay.series import load_series
+    from skilldsl.replay.trace import read_trace
 
     recording = Recording.load(folder)
     if recording.series is None:
@@ -157,7 +158,7 @@ def _recording(folder: str):
     t = np.asarray(series["t"], dtype=float)
     keep = np.concatenate([[True], np.diff(t) > 0])        # a sample taken twice at one time is taken once
     columns = [np.asarray(series[k], dtype=float)[keep] for k in ("x", "y", "z", "qx", "qy", "qz", "qw", "gripper")]
-    task = recording.manifest.get("task") or Path(folder).name
+    task = read_trace(recording.trace).start.get("task") or Path(folder).name
     return f"run of {task}", Trajectory(t[keep], np.column_stack(columns[:3]), np.column_stack(columns[3:7]),
                                         np.clip(columns[7], 0.0, 1.0))
 

@@ -150,6 +150,25 @@ def test_an_export_is_a_lerobot_dataset_as_lerobot_reads_one_and_imports_back(tm
     assert main(["demos", "export", str(skill), "--to", "lerobot", str(out)]) == 2      # never over a dataset
 
 
+def test_an_export_takes_run_recordings_as_episodes_of_their_task(tmp_path):
+    root = Path(__file__).resolve().parents[2]
+    recording = tmp_path / "run"
+    assert main(["run", str(root / "tasks/examples/sequence.task"), "--robot", "kinematic", "--record",
+                 str(recording)]) == 0
+    skill = tmp_path / "skill"
+    (skill / "demos").mkdir(parents=True)
+    from skilldsl.demos import save_demo
+
+    save_demo(DEMOS[0], skill / "demos" / "demo_01.csv")
+    out = tmp_path / "exported"
+    assert main(["demos", "export", str(skill), "--to", "lerobot", str(out), "--recording", str(recording)]) == 0
+    episodes = pq.read_table(out / "meta/episodes/chunk-000/file-000.parquet").to_pydict()
+    assert episodes["tasks"] == [["skill"], ["run of sequence_example"]]
+    series = json.loads((recording / "series.json").read_text())
+    run = np.array([episodes["length"][1]])
+    assert run[0] == pytest.approx((series["t"][-1] - series["t"][0]) * 50 + 1, abs=1)    # resampled to 50 fps
+
+
 # ---------------------------------------------------------------------------------------------- robomimic
 
 def _robomimic_file(path: Path) -> Path:
