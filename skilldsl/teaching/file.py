@@ -158,12 +158,13 @@ class _Reader:
         self.types: dict[str, str] = dict(RESERVED)
         self.dims: dict[str, str] = {}
         self.markers: frozenset[str] = frozenset()
+        self.objects: tuple[str, ...] = ()
 
     # -- the whole file --------------------------------------------------------------------------------------
     def read(self) -> Teaching:
         data = self.data
         scene = str(data.get("scene", "random"))
-        objects = self._scene_objects(scene)
+        self.objects = objects = self._scene_objects(scene)
         markers = dict(data.get("markers") or {})
         for name in markers:
             if name in objects or name in RESERVED:
@@ -199,7 +200,28 @@ class _Reader:
             after=self._steps("after"), success=tuple(self._check(i) for i in range(len(data.get("success") or ()))),
         )
         self.reporter.raise_if_errors()
+        self._check_shares(teaching.stages)
         return teaching
+
+    def _check_shares(self, stages) -> None:
+        """Constant shares must be positive and leave the stages without one something (the run checks the rest)."""
+        given = []
+        for index, stage in enumerate(stages):
+            if stage.share is None:
+                continue
+            try:
+                value = evaluate(stage.share, _Constants())
+            except (EvaluationError, KeyError):
+                return                                  # a share that depends on a drawn number: checked per run
+            if not isinstance(value, float) or value <= 0:
+                raise self.locator.error(("demonstration", "path", index, "share"), "a share is a positive number")
+            given.append(value)
+        unset = len(stages) - len(given)
+        total = sum(given)
+        if total > 1 + 1e-9 or (unset and total >= 1) or (not unset and abs(total - 1) > 1e-6):
+            raise self.locator.error(("demonstration", "path"), f"the stages' shares add up to {total:g}; with "
+                                     f"{unset} stage{'s' * (unset != 1)} without a share they must add up to "
+                                     f"{'less than 1' if unset else '1'}")
 
     def _scene_objects(self, scene: str) -> tuple[str, ...]:
         from skilldsl.scenes.load import load_scene
@@ -217,6 +239,9 @@ class _Reader:
 
     def _variation(self, objects) -> dict:
         out = {}
+        if self.data.get("scene_variation") and self.data.get("scene", "random") == "random":
+            raise self.locator.error(("scene_variation",), "applies to a scene file (a random scene is new for "
+                                                           "every attempt anyway)", key=True)
         for name, spec in (self.data.get("scene_variation") or {}).items():
             if name not in objects:
                 raise self.locator.error(("scene_variation", name), f"the scene has no object '{name}' (it has: "
@@ -343,9 +368,9 @@ class _Reader:
         kind = next(iter(spec))
         if kind in ("lifted", "upright", "placed", "poured"):
             for key in (kind, "into") if kind == "poured" else (kind,):
-                if key in spec and spec[key] not in self.data_objects():
+                if key in spec and spec[key] not in self.objects:
                     raise self.locator.error((*where, key), f"the scene has no object '{spec[key]}' (it has: "
-                                             f"{', '.join(self.data_objects()) or 'none'})")
+                                             f"{', '.join(self.objects) or 'none'})")
         if kind == "poured" and "into" not in spec:
             raise self.locator.error(where, "poured needs 'into': the object the particles go into")
         within = None
@@ -360,8 +385,6 @@ class _Reader:
         subject = spec.get(kind) if kind != "reached" else None
         return Check(kind, subject, pose, spec.get("into"), within, span)
 
-    def data_objects(self) -> tuple[str, ...]:
-        return tuple(sorted(self.markers - frozenset(self.data.get("markers") or {})))
 
 
 class _Constants:

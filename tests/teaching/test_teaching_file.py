@@ -126,3 +126,12 @@ def test_check_knows_teaching_files(tmp_path, capsys):
     bad.write_text(GOOD.replace("pose(container)", "pose(contaner)"))
     assert main(["check", str(bad)]) == 2
     assert f"{bad}:6:15: error: unknown parameter or marker 'contaner'" in capsys.readouterr().err
+
+
+def test_stage_shares_must_add_up(tmp_path):
+    two = GOOD.replace("    - {through: [start, goal]}\n", "    - {through: [start, goal], share: 0.7}\n"
+                                                             "    - {through: [goal, start], share: 0.4}\n")
+    with pytest.raises(UserError, match="shares add up to 1.1") as error:
+        load_teaching(_write(tmp_path, two))
+    assert error.value.line == 10
+    assert len(load_teaching(_write(tmp_path, two.replace(", share: 0.4", ""))).stages) == 2
