@@ -23,13 +23,15 @@ from skilldsl.demos import Trajectory
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.lang.evaluate import evaluate
-from skilldsl.teaching.file import GripperStep, Move, Teaching, Wait
+from skilldsl.teaching.file import GripperStep, Move, PauseStage, Teaching, Wait
 from skilldsl.teaching.motion import via_point_motion
-from skilldsl.teaching.path import between, staged_motion
+from skilldsl.teaching.path import Pause, between, staged_motion
 from skilldsl.teaching.teacher import record
 
 #: Seeds of teaching scenes (far from those of the evaluation campaigns).
 TEACHING_SEED_OFFSET = 900_000
+#: what the gripper does at a pause or the dwell: closing (True), opening (False), keeping (None)
+CLOSING = {"close": True, "open": False, "hold": None}
 
 
 @dataclass(frozen=True)
@@ -196,19 +198,20 @@ class _Lesson:
         teaching = self.teaching
         duration = self.number(teaching.duration)
         dwell = self.number(teaching.dwell)
-        moving = duration - dwell
+        stages = [Pause(self.number(s.seconds), CLOSING[s.gripper]) if isinstance(s, PauseStage)
+                  else [self.pose(k) for k in s.keyframes] for s in teaching.stages]
+        pauses = sum(s.seconds for s in stages if isinstance(s, Pause))
+        moving = duration - dwell - pauses
         if moving <= 0:
-            raise UserError(f"the dwell ({dwell:g} s) leaves no time to move in the duration ({duration:g} s)",
-                            teaching.path)
-        stages = [[self.pose(k) for k in stage.keyframes] for stage in teaching.stages]
-        shares = self._shares()
-        closing = {"close": True, "open": False, "hold": None}[teaching.dwell_gripper]
-        plan = staged_motion(stages, shares, moving, dwell, self.gripper, closing, teaching.wobble_m,
-                             float(np.degrees(teaching.wobble_rad)), self.rng)
-        return plan, stages[-1][-1]
+            raise UserError(f"the dwell ({dwell:g} s) and the pauses ({pauses:g} s) leave no time to move in the "
+                            f"duration ({duration:g} s)", teaching.path)
+        plan = staged_motion(stages, self._shares(), moving, dwell, self.gripper, CLOSING[teaching.dwell_gripper],
+                             teaching.wobble_m, float(np.degrees(teaching.wobble_rad)), self.rng)
+        return plan, next(s for s in reversed(stages) if not isinstance(s, Pause))[-1]
 
     def _shares(self) -> list[float]:
-        given = [None if s.share is None else self.number(s.share) for s in self.teaching.stages]
+        given = [None if s.share is None else self.number(s.share) for s in self.teaching.stages
+                 if not isinstance(s, PauseStage)]
         left = 1.0 - sum(s for s in given if s is not None)
         unset = sum(s is None for s in given)
         if any(s is not None and s <= 0 for s in given) or left < -1e-9 or (unset and left <= 0):

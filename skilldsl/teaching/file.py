@@ -71,6 +71,15 @@ class Stage:
 
 
 @dataclass(frozen=True)
+class PauseStage:
+    """Recorded: holding still for ``seconds`` between stages, switching the gripper (``gripper``: open, close,
+    hold) meanwhile."""
+
+    seconds: ast.Expr
+    gripper: str = "hold"
+
+
+@dataclass(frozen=True)
 class Move:
     """Unrecorded: move through ``poses`` (the last is the target) in ``duration``; ``spread`` moves the target
     by up to +-``spread_m`` along the base axes and turns it by up to +-``spread_yaw`` [rad] about the
@@ -126,7 +135,7 @@ class Teaching:
     wobble_rad: float
     setup: tuple
     duration: ast.Expr
-    stages: tuple[Stage, ...]
+    stages: tuple[Stage | PauseStage, ...]
     dwell: ast.Expr | None
     dwell_gripper: str
     after: tuple
@@ -206,7 +215,10 @@ class _Reader:
     def _check_shares(self, stages) -> None:
         """Constant shares must be positive and leave the stages without one something (the run checks the rest)."""
         given = []
-        for index, stage in enumerate(stages):
+        if isinstance(stages[0], PauseStage):
+            raise self.locator.error(("demonstration", "path", 0), "the path starts with a stage, not a pause")
+        moving = [(i, s) for i, s in enumerate(stages) if isinstance(s, Stage)]
+        for index, stage in moving:
             if stage.share is None:
                 continue
             try:
@@ -216,7 +228,7 @@ class _Reader:
             if not isinstance(value, float) or value <= 0:
                 raise self.locator.error(("demonstration", "path", index, "share"), "a share is a positive number")
             given.append(value)
-        unset = len(stages) - len(given)
+        unset = len(moving) - len(given)
         total = sum(given)
         if total > 1 + 1e-9 or (unset and total >= 1) or (not unset and abs(total - 1) > 1e-6):
             raise self.locator.error(("demonstration", "path"), f"the stages' shares add up to {total:g}; with "
@@ -326,9 +338,12 @@ class _Reader:
         return Distribution(kind, a_value, b_value), a_dim or b_dim
 
     # -- motion ---------------------------------------------------------------------------------------------
-    def _stage(self, index: int) -> Stage:
+    def _stage(self, index: int) -> Stage | PauseStage:
         where = ("demonstration", "path", index)
         stage = self._value(where)
+        if "pause" in stage:
+            return PauseStage(self.expression((*where, "pause"), "number", "a pause", "time"),
+                              stage.get("gripper", "hold"))
         keyframes = tuple(self._keyframe((*where, "through", k)) for k in range(len(stage["through"])))
         share = self.expression((*where, "share"), "number", "a share") if "share" in stage else None
         return Stage(keyframes, share)

@@ -7,6 +7,8 @@ of mixing the descent of one demonstration with the transfer of another.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from skilldsl.demos import Trajectory
@@ -32,22 +34,40 @@ def slerp_quaternion(first: Pose, second: Pose, fraction: float) -> np.ndarray:
     return Slerp([0.0, 1.0], Rotation.from_quat([first.quaternion, second.quaternion]))([fraction]).as_quat()[0]
 
 
-def staged_motion(stages: list[list[Pose]], shares: list[float], moving_s: float, dwell_s: float,
+@dataclass(frozen=True)
+class Pause:
+    """Holding still for ``seconds`` between two stages, closing (True), opening (False) or keeping (None) the
+    gripper meanwhile."""
+
+    seconds: float
+    closing: bool | None = None
+
+
+def staged_motion(stages: list, shares: list[float], moving_s: float, dwell_s: float,
                   gripper: float, closing: bool | None, tremor_m: float = 0.0, tremor_deg: float = 0.0,
                   rng: np.random.Generator | None = None) -> Trajectory:
     """A motion through each stage's poses (a :func:`via_point_motion`, ending at rest) taking its ``shares``
-    of ``moving_s`` seconds, the gripper at ``gripper``; then ``dwell_s`` of holding still at the end, closing
-    (``closing=True``), opening (False) or keeping (None) the gripper there."""
-    parts, t0 = [], 0.0
-    for via, share in zip(stages, shares, strict=True):
-        part = via_point_motion(via, moving_s * share, gripper=(gripper, gripper), tremor_m=tremor_m,
+    of ``moving_s`` seconds, the gripper at ``gripper``, with a :class:`Pause` wherever ``stages`` holds one;
+    then ``dwell_s`` of holding still at the end, closing (``closing=True``), opening (False) or keeping (None)
+    the gripper there. ``shares`` has one share per stage of poses."""
+    motion, share = None, iter(shares)
+    for stage in stages:
+        if isinstance(stage, Pause):
+            motion = with_dwell(motion, stage.seconds, stage.closing)
+            continue
+        opening = gripper if motion is None else float(motion.gripper[-1])
+        part = via_point_motion(stage, moving_s * next(share), gripper=(opening, opening), tremor_m=tremor_m,
                                 tremor_deg=tremor_deg, rng=rng)
-        keep = slice(1, None) if parts else slice(None)
-        parts.append(Trajectory(part.t[keep] + t0, part.position[keep], part.quaternion[keep], part.gripper[keep]))
-        t0 = parts[-1].t[-1]
-    motion = Trajectory(*(np.concatenate([getattr(p, k) for p in parts]) for k in ("t", "position", "quaternion",
-                                                                                    "gripper")))
+        motion = part if motion is None else _append(motion, part)
     return with_dwell(motion, dwell_s, closing)
+
+
+def _append(motion: Trajectory, part: Trajectory) -> Trajectory:
+    """``part`` after ``motion`` (its first sample, where ``motion`` ends, left out)."""
+    return Trajectory(np.concatenate([motion.t, part.t[1:] + motion.t[-1]]),
+                      np.concatenate([motion.position, part.position[1:]]),
+                      np.concatenate([motion.quaternion, part.quaternion[1:]]),
+                      np.concatenate([motion.gripper, part.gripper[1:]]))
 
 
 def with_dwell(motion: Trajectory, dwell_s: float, closing: bool | None) -> Trajectory:

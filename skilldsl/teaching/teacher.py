@@ -103,6 +103,17 @@ def record(robot, plan: Trajectory, rate_hz: float = RECORD_RATE_HZ, gripper: st
 
 
 def _switch_time(plan: Trajectory) -> float | None:
-    """Time at which the plan's gripper starts to change, or None if it never does."""
-    changed = np.nonzero(np.abs(plan.gripper - plan.gripper[0]) > 1e-3)[0]
-    return float(plan.t[changed[0]]) if changed.size else None
+    """When the plan's gripper starts its last change (its first sample 1e-3 away from the opening before the
+    change), if the arm rests from then on (the dwell at the end); None otherwise. A switch while the arm moves
+    (a pause between stages) is left to the trajectory's gripper channel: commanding the gripper on its own
+    would end the arm's motion."""
+    gripper = plan.gripper
+    away = np.nonzero(np.abs(gripper - gripper[-1]) > 1e-3)[0]
+    if not away.size:
+        return None
+    start = int(away[-1])
+    while start > 0 and gripper[start - 1] != gripper[start]:     # back to where the last change began
+        start -= 1
+    switch = start + int(np.argmax(np.abs(gripper[start:] - gripper[start]) > 1e-3))
+    resting = np.allclose(plan.position[switch:], plan.position[-1], rtol=0.0, atol=1e-12)
+    return float(plan.t[switch]) if resting else None
