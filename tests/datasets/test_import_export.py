@@ -37,7 +37,7 @@ def _assert_same(imported, original, atol):
 
 # ------------------------------------------------------------------------------------------------ LeRobot
 
-def _lerobot_dataset(root: Path, fps: int = 100) -> Path:
+def _lerobot_dataset(root: Path, fps: int = 100, version: str = "v3.0") -> Path:
     """A v3.0 dataset as LeRobot lays one out: a 7-joint-like state vector holding the TCP in millimetres, its
     quaternion in w-x-y-z order and the gripper's finger gap [m] (0.085 open)."""
     states, episode, frame = [], [], []
@@ -53,13 +53,35 @@ def _lerobot_dataset(root: Path, fps: int = 100) -> Path:
                       "frame_index": pa.array(frame, pa.int64()), "episode_index": pa.array(episode, pa.int64()),
                       "index": pa.array(range(n), pa.int64()), "task_index": pa.array([0] * n, pa.int64())})
     (root / "data" / "chunk-000").mkdir(parents=True)
-    pq.write_table(table, root / "data" / "chunk-000" / "file-000.parquet")
+    if version == "v3.0":                                           # episodes concatenated into files
+        pq.write_table(table, root / "data" / "chunk-000" / "file-000.parquet")
+    else:                                                           # v2.x: one file per episode
+        for number in range(len(DEMOS)):
+            rows = [i for i, e in enumerate(episode) if e == number]
+            pq.write_table(table.take(rows), root / "data" / "chunk-000" / f"episode_{number:06d}.parquet")
     (root / "meta").mkdir()
     features = {"observation.state": {"dtype": "float32", "shape": [8], "names": None},
                 "timestamp": {"dtype": "float32", "shape": [1], "names": None}}
-    (root / "meta" / "info.json").write_text(json.dumps({"codebase_version": "v3.0", "fps": fps,
+    (root / "meta" / "info.json").write_text(json.dumps({"codebase_version": version, "fps": fps,
                                                           "features": features, "total_episodes": 3}, indent=2))
     return root
+
+
+def test_a_lerobot_v2_dataset_reads_like_a_v3_one(tmp_path):
+    dataset = _lerobot_dataset(tmp_path / "dataset", version="v2.1")
+    flags = ["--position", "observation.state[0:3]", "--orientation", "observation.state[3:7]",
+             "--orientation-format", "wxyz", "--units", "mm"]
+    assert main(["demos", "import", "lerobot", str(dataset), "--into", str(tmp_path / "skill"), *flags]) == 0
+    _assert_same(_demos_of(tmp_path / "skill"), [_with_gripper(d, 1.0) for d in DEMOS], atol=1e-4)
+    info = json.loads((dataset / "meta" / "info.json").read_text())
+    (dataset / "meta" / "info.json").write_text(json.dumps({**info, "codebase_version": "v1.6"}))
+    assert main(["demos", "import", "lerobot", str(dataset), "--into", str(tmp_path / "other"), *flags]) == 2
+
+
+def _with_gripper(demo, opening: float):
+    from skilldsl.demos import Trajectory
+
+    return Trajectory(demo.t, demo.position, demo.quaternion, np.full(len(demo), opening))
 
 
 def test_a_lerobot_dataset_imports_through_a_mapping_file_and_trains(tmp_path):
