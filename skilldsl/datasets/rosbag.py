@@ -33,6 +33,7 @@ def read_episodes(path, mapping: Mapping) -> tuple[list[Episode], Mapping]:
     except (rosbag2.ReaderError, FileNotFoundError, NotADirectoryError) as error:
         raise UserError(f"cannot read the bag: {error}", str(path)) from None
     try:
+        _register_bag_types(store, reader.connections, typesys)
         topics = {c.topic: c.msgtype for c in reader.connections}
         mapping = _defaults(mapping, topics, str(path))
         gripper_topic, gripper_field = _gripper_topic(mapping, topics, str(path))
@@ -40,7 +41,11 @@ def read_episodes(path, mapping: Mapping) -> tuple[list[Episode], Mapping]:
         for connection, stamp, raw in reader.messages():
             if connection.topic not in (mapping.pose_topic, "/tf", gripper_topic):
                 continue
-            message = store.deserialize_cdr(raw, connection.msgtype)
+            try:
+                message = store.deserialize_cdr(raw, connection.msgtype)
+            except Exception as error:  # noqa: BLE001 - rosbags raises several kinds for an unknown or bad type
+                raise UserError(f"cannot read the {connection.msgtype} messages on {connection.topic}: {error}",
+                                str(path)) from None
             if connection.topic == gripper_topic:
                 grips.append((stamp * 1e-9, _field(message, gripper_field, mapping, str(path))))
             if connection.topic == mapping.pose_topic:
@@ -53,6 +58,21 @@ def read_episodes(path, mapping: Mapping) -> tuple[list[Episode], Mapping]:
     finally:
         reader.close()
     return [_episode(path, poses, frames, grips, mapping)], mapping
+
+
+def _register_bag_types(store, connections, typesys) -> None:
+    """Message types the bag defines (rosbag2 stores each topic's definition) that the store does not know: a
+    vendor's gripper message reads like a standard one."""
+    for connection in connections:
+        definition = getattr(connection, "msgdef", None)
+        if connection.msgtype in store.types or definition is None or not getattr(definition, "data", ""):
+            continue
+        if getattr(definition.format, "name", "MSG") != "MSG":
+            continue
+        try:
+            store.register(typesys.get_types_from_msg(definition.data, connection.msgtype))
+        except Exception:  # noqa: BLE001 - a definition rosbags cannot parse: the topic stays unreadable, said below
+            continue
 
 
 def _defaults(mapping: Mapping, topics: dict[str, str], where: str) -> Mapping:

@@ -96,7 +96,7 @@ class Recorder:
             state = self.source.poll(now)
             if state.over or QUIT in state.pressed or (max_time is not None and now >= max_time):
                 break
-            self._commands(state.pressed, now)
+            self._commands(state.pressed)
             self._steer(state, dt)
             if tick % every == 0:
                 self._follow()
@@ -110,7 +110,7 @@ class Recorder:
             self._drop()
         return self.saved
 
-    def _commands(self, pressed: frozenset[str], now: float) -> None:
+    def _commands(self, pressed: frozenset[str]) -> None:
         if START_STOP in pressed:
             if self._samples is None:
                 self._samples = []

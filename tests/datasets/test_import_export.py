@@ -281,6 +281,34 @@ def test_ros2_bags_import_from_a_pose_topic_or_tf_with_a_gripper_topic_and_train
     assert np.linalg.norm(rollout.position[-1] - DEMOS[2].goal.position) < 0.01
 
 
+def test_a_bag_with_a_vendors_gripper_message_reads_it_from_the_bags_own_definition(tmp_path):
+    from rosbags.rosbag2 import Writer
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    store = get_typestore(Stores.LATEST)
+    definition = "float64 width\nstring unit\n"
+    store.register(get_types_from_msg(definition, "acme_msgs/msg/GripperWidth"))
+    types, demo = store.types, DEMOS[0]
+    header, stamp = types["std_msgs/msg/Header"], types["builtin_interfaces/msg/Time"]
+    with Writer(tmp_path / "bag", version=9) as writer:
+        poses = writer.add_connection("/tcp_pose", "geometry_msgs/msg/PoseStamped", typestore=store)
+        width = writer.add_connection("/gripper/width", "acme_msgs/msg/GripperWidth", msgdef=definition,
+                                      typestore=store)
+        for i, t in enumerate(demo.t):
+            ns = int(round((5.0 + t) * 1e9))
+            head = header(stamp(ns // 10**9, ns % 10**9), "base_link")
+            pose = types["geometry_msgs/msg/Pose"](types["geometry_msgs/msg/Point"](*demo.position[i]),
+                                                    types["geometry_msgs/msg/Quaternion"](*demo.quaternion[i]))
+            writer.write(poses, ns, store.serialize_cdr(types["geometry_msgs/msg/PoseStamped"](head, pose),
+                                                        poses.msgtype))
+            message = types["acme_msgs/msg/GripperWidth"](demo.gripper[i] * 0.1, "m")
+            writer.write(width, ns, store.serialize_cdr(message, width.msgtype))
+    skill = tmp_path / "skill"
+    assert main(["demos", "import", "rosbag", str(tmp_path / "bag"), "--into", str(skill),
+                 "--gripper", "/gripper/width.width", "--gripper-range", "0", "0.1"]) == 0
+    _assert_same(_demos_of(skill), [demo], atol=1e-9)
+
+
 def test_a_bag_mismatch_lists_the_topics(tmp_path, capsys):
     bag = _bag(tmp_path / "bag", DEMOS[0])
     assert main(["demos", "import", "rosbag", str(bag), "--into", str(tmp_path / "s"), "--pose-topic", "/tcp"]) == 2
