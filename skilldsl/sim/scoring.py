@@ -98,6 +98,40 @@ def placed(robot, name: str, target: Pose, position_tol: float = PLACE_POSITION_
     return True, f"placed {distance * 100:.1f} cm / {angle:.1f} deg from the target"
 
 
+def resting_on(robot, name: str, support: str, angle_tol_deg: float = PLACE_ANGLE_TOL_DEG,
+               height_tol: float = 0.01) -> tuple[bool, str]:
+    """STACK success and why not: ``name`` released, upright, standing on the top face of ``support`` (a block,
+    cylinder or container: its bottom centre over the face, within ``height_tol`` [m] of its height)."""
+    pose, base = object_pose(robot, name), object_pose(robot, support)
+    if any(fingers_touching(robot, name)) or robot.grasp.held_body == robot.scene.objects[name].body:
+        return False, f"the {name} was not released"
+    if tilt_deg(pose) > angle_tol_deg:
+        return False, f"the {name} is not upright (tilted {tilt_deg(pose):.1f} deg)"
+    spec = next(o for o in robot.scene.spec.objects if o.name == support)
+    top, inside = _top_face(spec)
+    local = (base.inverse() * pose).position
+    off = float(np.hypot(local[0], local[1]))
+    if not inside(local[:2]):
+        return False, f"the {name} is beside the {support} ({off * 100:.1f} cm from its top's centre)"
+    if abs(local[2] - top) > height_tol:
+        return False, f"the {name}'s bottom is {(local[2] - top) * 100:+.1f} cm from the {support}'s top"
+    return True, f"on the {support}, {off * 100:.1f} cm from its top's centre"
+
+
+def _top_face(spec) -> tuple[float, object]:
+    """Height [m] of an object's top face and a test of whether a point (x, y) of its frame lies over it."""
+    if spec.kind == "block":
+        half = np.asarray(spec.size[:2]) / 2
+        return spec.size[2], lambda xy: bool(np.all(np.abs(xy) <= half))
+    if spec.kind == "cylinder":
+        return spec.height, lambda xy: bool(np.hypot(*xy) <= spec.radius)
+    if spec.kind in CONTAINER_SHAPES:
+        shape = CONTAINER_SHAPES[spec.kind]
+        return shape.height, lambda xy: bool(np.hypot(*xy) <= shape.outer_radius)
+    box = BoxShape()
+    return box.size[2], lambda xy: bool(np.all(np.abs(xy) <= np.asarray(box.size[:2]) / 2))
+
+
 def _inside_fraction(robot, points: np.ndarray, frame: Pose, half_xy: tuple[float, float], z_range) -> float:
     if len(points) == 0:
         return 0.0

@@ -14,7 +14,6 @@ with seed ``s`` draws from ``numpy.random.default_rng([s, stream, i, k])``.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,21 +56,12 @@ def teaching_scene(teaching: Teaching, seed: int, index: int, attempt: int = 0, 
     scene with its objects moved as ``scene_variation`` says (drawn from the same seed)."""
     from skilldsl.scenes.load import load_scene
     from skilldsl.scenes.study import DEFAULT_PARTICLES, random_scene
+    from skilldsl.scenes.variation import varied
 
     scene_seed = TEACHING_SEED_OFFSET + 10_000 * teaching.stream + 100 * seed + 10 * index + attempt
     if teaching.scene == "random":
         return random_scene(scene_seed, particles=DEFAULT_PARTICLES if particles is None else particles)
-    spec = load_scene(teaching.scene_path(), "pybullet")
-    rng = np.random.default_rng([scene_seed, 11])
-    objects = []
-    for item in spec.objects:
-        dx, dy, dyaw = teaching.scene_variation.get(item.name, (0.0, 0.0, 0.0))
-        shift = rng.uniform(-1.0, 1.0, 3) * [dx, dy, np.degrees(dyaw)]
-        changes = {"xy": (item.xy[0] + shift[0], item.xy[1] + shift[1]), "yaw_deg": item.yaw_deg + shift[2]}
-        if particles is not None and item.particles:
-            changes["particles"] = particles
-        objects.append(dataclasses.replace(item, **changes))
-    return dataclasses.replace(spec, name=f"{spec.name}-{scene_seed}", objects=tuple(objects))
+    return varied(load_scene(teaching.scene_path(), "pybullet"), teaching.scene_variation, scene_seed, particles)
 
 
 def demonstrate(teaching: Teaching, seed: int = 0, index: int = 0, particles: int | None = None,
@@ -275,6 +265,9 @@ class _Lesson:
             target = self.value(check.pose) * self.in_hand[check.subject]
             placed, why = scoring.placed(robot, check.subject, target)
             return "" if placed else why
+        if check.kind == "stacked":
+            stacked, why = scoring.resting_on(robot, check.subject, check.other)
+            return "" if stacked else why
         fraction = scoring.fraction_in_box(robot, check.other, check.subject)
         if fraction < scoring.POUR_SUCCESS_FRACTION:
             return f"only {fraction:.0%} of the particles in the {check.other}"

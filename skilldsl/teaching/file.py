@@ -24,6 +24,7 @@ from skilldsl.lang.errors import Reporter
 from skilldsl.lang.evaluate import EvaluationError, evaluate
 from skilldsl.lang.expressions import Scope, TypeChecker, parse_expression
 from skilldsl.lang.units import a, dimension
+from skilldsl.scenes.variation import ObjectVariation
 
 DEFAULT_ATTEMPTS = 5
 #: names every teaching expression knows besides the file's own
@@ -103,9 +104,9 @@ class Wait:
 
 @dataclass(frozen=True)
 class Check:
-    """A ground-truth check: ``kind`` lifted, upright, reached, placed or poured; ``subject`` the object (or,
-    for reached, None), ``pose`` the pose expression (reached, placed), ``other`` the receiving object
-    (poured), ``within`` the tolerance in SI units."""
+    """A ground-truth check: ``kind`` lifted, upright, reached, placed, poured or stacked; ``subject`` the object
+    (or, for reached, None), ``pose`` the pose expression (reached, placed), ``other`` the receiving object
+    (poured, stacked), ``within`` the tolerance in SI units."""
 
     kind: str
     subject: str | None = None
@@ -261,7 +262,7 @@ class _Reader:
             xy = tuple(self.quantity(("scene_variation", name, "xy", i), "length") for i in range(2)) \
                 if "xy" in spec else (0.0, 0.0)
             yaw = self.quantity(("scene_variation", name, "yaw"), "angle") if "yaw" in spec else 0.0
-            out[name] = (*xy, yaw)
+            out[name] = ObjectVariation(*xy, yaw)
         return out
 
     def _declare(self, where, name: str, type_name: str | None, found_dimension: str | None) -> None:
@@ -381,13 +382,15 @@ class _Reader:
         line, column = self.locator.at(where)
         span = ast.Span(self.path, line or 1, column or 1)
         kind = next(iter(spec))
-        if kind in ("lifted", "upright", "placed", "poured"):
-            for key in (kind, "into") if kind == "poured" else (kind,):
+        other = {"poured": "into", "stacked": "onto"}.get(kind)
+        if kind in ("lifted", "upright", "placed", "poured", "stacked"):
+            for key in (kind, other) if other else (kind,):
                 if key in spec and spec[key] not in self.objects:
                     raise self.locator.error((*where, key), f"the scene has no object '{spec[key]}' (it has: "
                                              f"{', '.join(self.objects) or 'none'})")
-        if kind == "poured" and "into" not in spec:
-            raise self.locator.error(where, "poured needs 'into': the object the particles go into")
+        if other and other not in spec:
+            raise self.locator.error(where, f"{kind} needs '{other}': the object it goes "
+                                            f"{'into' if kind == 'poured' else 'on'}")
         within = None
         if "within" in spec:
             within = self.quantity((*where, "within"), "angle" if kind == "upright" else "length")
@@ -398,7 +401,7 @@ class _Reader:
                 raise self.locator.error(where, "placed needs 'at': the TCP pose it is placed from")
             pose = self.expression((*where, key), "pose", f"the pose {kind} checks")
         subject = spec.get(kind) if kind != "reached" else None
-        return Check(kind, subject, pose, spec.get("into"), within, span)
+        return Check(kind, subject, pose, spec.get(other) if other else None, within, span)
 
 
 
