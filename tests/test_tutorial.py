@@ -12,7 +12,8 @@ from pathlib import Path
 
 TUTORIAL = Path(__file__).resolve().parents[1] / "docs" / "tutorial.md"
 BLOCK = re.compile(r"^```(?P<info>[^\n]*)\n(?P<body>.*?)^```$", re.S | re.M)
-FIGURE = re.compile(r"\d+\.\d+")
+#: what a command measures (durations, wall times, rates): not compared, being physics and load
+FIGURE = re.compile(r"\d+\.\d+|\d+/\d+")
 
 
 def steps(text: str):
@@ -36,7 +37,8 @@ def steps(text: str):
 
 
 def _expected(line: str) -> str:
-    """What must appear of a shown output line: all of it, or the words before its first measured figure."""
+    """What must appear of a shown output line: all of it, or the words before its first measured figure (a
+    decimal, a rate k/n)."""
     found = FIGURE.search(line)
     return " ".join((line[: found.start()] if found else line).split())
 
@@ -44,7 +46,8 @@ def _expected(line: str) -> str:
 def test_the_page_has_every_step_of_the_issue():
     kinds = [(kind, what.split()[:3] if kind == "run" else what) for kind, what, _ in steps(TUTORIAL.read_text())]
     commands = [" ".join(what) for kind, what in kinds if kind == "run"]
-    for needed in ("skilldsl init", "skilldsl demos generate", "skilldsl train skills/stack", "skilldsl run"):
+    for needed in ("skilldsl init", "skilldsl demos generate", "skilldsl train skills/stack", "skilldsl run",
+                   "skilldsl eval skills/stack"):
         assert any(c.startswith(needed) for c in commands), needed
     assert ("file", "skills/stack/teaching.yaml") in kinds and ("file", "tasks/scenes/stack_cup.yaml") in kinds
 

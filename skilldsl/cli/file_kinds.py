@@ -117,8 +117,8 @@ def kind_of(path: str | Path) -> FileKind:
         return closest
     kinds = ", ".join(k.name for k in FILE_KINDS)
     raise UserError(f"not a kind of file skilldsl knows ({kinds}): a task file has 'task:', a robot file 'urdf:', "
-                    "a skill file is named skill.yaml, and a first line '# yaml-language-server: "
-                    "$schema=.../NAME.schema.json' says which", str(path), 1, 1)
+                    "a teaching file 'demonstration:', a skill file is named skill.yaml, and a first line "
+                    "'# yaml-language-server: $schema=.../NAME.schema.json' says which", str(path), 1, 1)
 
 
 def _closest(keys: set | None) -> FileKind | None:

@@ -30,14 +30,20 @@ __getattr__ = lazy_attributes(__name__, dict.fromkeys(_FROM_CAMPAIGN, "skilldsl.
 
 
 def register(registry) -> None:
-    """The plugin of skilldsl's generic campaigns (generalisation: Table V, task: Table VI, reproduction) and
-    of the POUR_DRINK cell's scorer, ``pick_place_pour`` (:class:`~skilldsl.evaluation.judge.PickPlacePour`)."""
+    """The plugin of skilldsl's generic campaigns (scenes: any task on variants of its scene, generalisation:
+    Table V, task: Table VI, reproduction), of the POUR_DRINK cell's scorer, ``pick_place_pour``
+    (:class:`~skilldsl.evaluation.judge.PickPlacePour`), and of ``stacked``
+    (:class:`~skilldsl.evaluation.placement.Stacked`)."""
     from skilldsl.hyperparameters import Param
 
     registry.scorer("pick_place_pour", "skilldsl.evaluation.judge:PickPlacePour",
                     options=(Param("container", ("str",), default="container"),
                              Param("box", ("str",), default="drop_box")),
                     doc="PICK, PLACE and POUR scored from ground truth (the study's task success)")
+    registry.scorer("stacked", "skilldsl.evaluation.placement:Stacked",
+                    options=(Param("object", ("str",)), Param("onto", ("str",))),
+                    doc="object set down on another's top face, released and upright")
+    registry.campaign("skilldsl.evaluation.scene_variants:CAMPAIGN")
     registry.campaign("skilldsl.evaluation.generalisation:CAMPAIGN")
     registry.campaign("skilldsl.evaluation.tasks:CAMPAIGN")
     registry.campaign("skilldsl.evaluation.reproduction:CAMPAIGN")

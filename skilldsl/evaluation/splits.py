@@ -4,7 +4,8 @@ Every random scene of a campaign is drawn from a seed (:func:`skilldsl.sim.scene
 of a *split* never meet those of the other:
 
 * ``dev``: the scenes the first two rounds developed and tuned on (random scenes ``1000 s + i``, disturbed
-  scenes ``200000 + 1000 s + i``, generalisation scenes ``500000 + 1000 s + i`` for base seed ``s``). Use them
+  scenes ``200000 + 1000 s + i``, generalisation scenes ``500000 + 1000 s + i``, variants of a task's own scene
+  ``700000 + 1000 s + i`` for base seed ``s``; teaching scenes are 900000 and above). Use them
   to look for failures, to tune and to check fixes.
 * ``test``: scenes used only to report: seeds at or above 2**31 (the dev seeds stay below it), drawn from a
   hash of the scene set, base seed and index, so no dev seed can ever name a test scene.
@@ -22,7 +23,7 @@ import hashlib
 SPLITS = ("dev", "test")
 DEFAULT_SPLIT = "test"
 #: first seed of each scene set in the dev split (per base seed, 1000 scenes apart)
-DEV_OFFSETS = {"random": 0, "disturbed": 200_000, "generalisation": 500_000}
+DEV_OFFSETS = {"random": 0, "disturbed": 200_000, "generalisation": 500_000, "variants": 700_000}
 #: every test seed is at least this; every dev seed is below it
 TEST_SEED_BASE = 2**31
 

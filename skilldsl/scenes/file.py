@@ -21,6 +21,7 @@ def load_scene_file(path, robot: str | None = None, checked: bool = True) -> Sce
     """
     data, locator = load_checked(path, "scene", "scene", checked)
     _check_names_and_tags(data, locator)
+    _check_variation(data, locator)
     if checked:
         _check_shapes(data, locator)
         _check_disturbances(data, locator)
@@ -85,6 +86,15 @@ def _check_disturbances(data: dict, locator: Locator) -> None:
             written = error.field is not None and error.field in entry
             where = ("disturbances", index) + ((error.field,) if written else ())
             raise locator.error(where, error.reason if written else error.message) from None
+
+
+def _check_variation(data: dict, locator: Locator) -> None:
+    """Every object a ``variation`` moves is an object of the scene."""
+    names = [item["name"] for item in data.get("objects") or ()]
+    for name in data.get("variation") or {}:
+        if name not in names:
+            raise locator.error(("variation", name), f"the scene has no object {name!r} (it has: "
+                                                     f"{', '.join(names) or 'none'})", key=True)
 
 
 def _check_scorer(data: dict, locator: Locator) -> None:

@@ -37,6 +37,7 @@ from skilldsl.scenes.fixtures import (
     ToolSpec,
     WeldSpec,
 )
+from skilldsl.scenes.variation import ObjectVariation
 
 MARKER_SIZE_M = 0.030
 BUILT_IN_KINDS = ("cup", "bottle", "glass", "box")
@@ -174,6 +175,8 @@ class SceneSpec:
     settle_s: float = 0.0
     scorer: ComponentSpec | None = None
     disturbances: tuple[Disturbance, ...] = ()
+    #: object name -> how far it moves between runs (:mod:`skilldsl.scenes.variation`)
+    variation: dict = field(default_factory=dict, hash=False, compare=True)
 
     def to_dict(self) -> dict:
         """Plain data (lists, numbers, strings); optional fields left at their default are left out, so the
@@ -199,6 +202,8 @@ class SceneSpec:
             data["scorer"] = self.scorer.to_data()
         if self.disturbances:
             data["disturbances"] = [d.to_dict() for d in self.disturbances]
+        if self.variation:
+            data["variation"] = {name: v.to_dict() for name, v in self.variation.items()}
         data.update(self.kinematic)
         return data
 
@@ -206,7 +211,7 @@ class SceneSpec:
     def from_dict(cls, data: dict) -> SceneSpec:
         """The spec of ``data`` (as :meth:`to_dict` writes it); ValueError on unknown keys or bad values."""
         known = {"name", "objects", "spots", "marker_size_m", "markers", "table", "particle", "start", "tool",
-                 "patches", "scatter", "physics", "settle_s", "scorer", "disturbances", *KINEMATIC_KEYS}
+                 "patches", "scatter", "physics", "settle_s", "scorer", "disturbances", "variation", *KINEMATIC_KEYS}
         unknown = set(data) - known
         if unknown:
             raise ValueError(f"unknown scene keys {sorted(map(str, unknown))} (known: {sorted(known)})")
@@ -228,7 +233,8 @@ class SceneSpec:
                    None if physics is None else PhysicsSpec(**physics),
                    float(data.get("settle_s", 0.0)),
                    None if data.get("scorer") is None else ComponentSpec.from_data(data["scorer"]),
-                   tuple(parse_disturbance(d) for d in data.get("disturbances") or ()))
+                   tuple(parse_disturbance(d) for d in data.get("disturbances") or ()),
+                   {name: ObjectVariation.from_dict(v) for name, v in (data.get("variation") or {}).items()})
 
     def object_named(self, name: str) -> ObjectSpec | None:
         """The object called ``name``, or None."""

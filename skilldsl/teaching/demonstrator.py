@@ -52,8 +52,8 @@ class DemonstrationFailed(RuntimeError):
 
 
 def teaching_scene(teaching: Teaching, seed: int, index: int, attempt: int = 0, particles: int | None = None):
-    """The scene of attempt ``attempt`` of demonstration ``index``: a random scene of its own seed, or the file's
-    scene with its objects moved as ``scene_variation`` says (drawn from the same seed)."""
+    """The scene of attempt ``attempt`` of demonstration ``index``: a random scene of its own seed, or a variant
+    of the file's scene (its objects moved as the scene's ``variation`` says, drawn from the same seed)."""
     from skilldsl.scenes.load import load_scene
     from skilldsl.scenes.study import DEFAULT_PARTICLES, random_scene
     from skilldsl.scenes.variation import varied
@@ -61,7 +61,7 @@ def teaching_scene(teaching: Teaching, seed: int, index: int, attempt: int = 0, 
     scene_seed = TEACHING_SEED_OFFSET + 10_000 * teaching.stream + 100 * seed + 10 * index + attempt
     if teaching.scene == "random":
         return random_scene(scene_seed, particles=DEFAULT_PARTICLES if particles is None else particles)
-    return varied(load_scene(teaching.scene_path(), "pybullet"), teaching.scene_variation, scene_seed, particles)
+    return varied(load_scene(teaching.scene_path(), "pybullet"), scene_seed, particles)
 
 
 def demonstrate(teaching: Teaching, seed: int = 0, index: int = 0, particles: int | None = None,

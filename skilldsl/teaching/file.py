@@ -24,7 +24,6 @@ from skilldsl.lang.errors import Reporter
 from skilldsl.lang.evaluate import EvaluationError, evaluate
 from skilldsl.lang.expressions import Scope, TypeChecker, parse_expression
 from skilldsl.lang.units import a, dimension
-from skilldsl.scenes.variation import ObjectVariation
 
 DEFAULT_ATTEMPTS = 5
 #: names every teaching expression knows besides the file's own
@@ -124,7 +123,6 @@ class Teaching:
     skill: str
     description: str
     scene: str
-    scene_variation: dict
     count: int | None
     attempts: int
     stream: int
@@ -182,7 +180,6 @@ class _Reader:
                                          f"{'an object of the scene' if name in objects else 'a built-in pose'}",
                                          key=True)
         self.markers = frozenset(markers) | frozenset(objects)
-        variation = self._variation(objects)
         vary = {}
         for name in data.get("vary") or {}:
             vary[name], found = self._distribution(name)
@@ -197,7 +194,7 @@ class _Reader:
         dwell = demo.get("dwell") or {}
         teaching = Teaching(
             path=self.path, skill=str(data.get("skill") or Path(self.path).resolve().parent.name),
-            description=str(data.get("description", "")), scene=scene, scene_variation=variation,
+            description=str(data.get("description", "")), scene=scene,
             count=data.get("count"), attempts=int(data.get("attempts", DEFAULT_ATTEMPTS)),
             stream=int(data.get("stream", 0)), markers=markers, objects=objects, params=params, vary=vary,
             wobble_m=self.quantity(("wobble", "position"), "length") if "position" in wobble else 0.0,
@@ -249,21 +246,6 @@ class _Reader:
                 raise
             raise self.locator.error(("scene",), error.message) from None
         return tuple(o.name for o in spec.objects)
-
-    def _variation(self, objects) -> dict:
-        out = {}
-        if self.data.get("scene_variation") and self.data.get("scene", "random") == "random":
-            raise self.locator.error(("scene_variation",), "applies to a scene file (a random scene is new for "
-                                                           "every attempt anyway)", key=True)
-        for name, spec in (self.data.get("scene_variation") or {}).items():
-            if name not in objects:
-                raise self.locator.error(("scene_variation", name), f"the scene has no object '{name}' (it has: "
-                                         f"{', '.join(objects) or 'none'})", key=True)
-            xy = tuple(self.quantity(("scene_variation", name, "xy", i), "length") for i in range(2)) \
-                if "xy" in spec else (0.0, 0.0)
-            yaw = self.quantity(("scene_variation", name, "yaw"), "angle") if "yaw" in spec else 0.0
-            out[name] = ObjectVariation(*xy, yaw)
-        return out
 
     def _declare(self, where, name: str, type_name: str | None, found_dimension: str | None) -> None:
         if name in self.types or name in self.markers:

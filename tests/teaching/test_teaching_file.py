@@ -142,11 +142,12 @@ def test_a_scene_variant_moves_each_object_within_its_bounds_and_a_seed_gives_on
     from skilldsl.scenes.variation import ObjectVariation, varied
 
     scene = SceneSpec("cell", (ObjectSpec("cup", "cup", (0.36, -0.12), 10.0, 1, particles=4),
-                               ObjectSpec("block", "block", (0.42, 0.12), 0.0, 2, size=(0.09, 0.09, 0.05))))
-    variation = {"cup": ObjectVariation(0.03, 0.02, np.radians(20.0))}
-    variants = [varied(scene, variation, seed, particles=0) for seed in range(50)]
+                               ObjectSpec("block", "block", (0.42, 0.12), 0.0, 2, size=(0.09, 0.09, 0.05))),
+                      variation={"cup": ObjectVariation(0.03, 0.02, 20.0)})
+    variants = [varied(scene, seed, particles=0) for seed in range(50)]
     cups = np.array([(v.objects[0].xy[0], v.objects[0].xy[1], v.objects[0].yaw_deg) for v in variants])
     assert np.all(np.abs(cups - [0.36, -0.12, 10.0]) <= [0.03, 0.02, 20.0]) and cups.std(axis=0).min() > 0.005
     assert all(v.objects[1] == scene.objects[1] for v in variants)           # the block stays where it is
     assert all(v.objects[0].particles == 0 for v in variants) and variants[3].name == "cell-3"
-    assert varied(scene, variation, 3) == varied(scene, variation, 3) != varied(scene, variation, 4)
+    assert varied(scene, 3) == varied(scene, 3) != varied(scene, 4)
+    assert SceneSpec.from_dict(scene.to_dict()) == scene                     # the variation round-trips
