@@ -30,9 +30,9 @@ def own_scene(target: Target):
     task = target.load()
     scene = default_scene(task)
     if scene.scorer is None or not scene.variation:
-        missing = " and ".join(what for what, there in (("a scorer", scene.scorer), ("a variation", scene.variation))
+        missing = " and ".join(what for what, there in (("no scorer", scene.scorer), ("no variation", scene.variation))
                                if not there)
-        raise ValueError(f"the scene of task {task.name} ({scene.name}) has no {missing}: the scenes campaign runs "
+        raise ValueError(f"the scene of task {task.name} ({scene.name}) has {missing}: the scenes campaign runs "
                          "a task on variants of its own scene file (scenes/<task>.yaml beside it), scored by the "
                          "scorer it names (docs/scenes.md)")
     return task, scene
