@@ -12,12 +12,13 @@ def test_dev_seeds_are_the_scenes_earlier_rounds_developed_on():
     assert [scene_seed("dev", "random", 0, i) for i in (0, 49)] == [0, 49]
     assert scene_seed("dev", "disturbed", 0, 18) == 200_018
     assert scene_seed("dev", "generalisation", 1, 3) == 501_003
+    assert scene_seed("dev", "variants", 0, 19) == 700_019          # the scenes campaign's variants
 
 
 def test_test_seeds_never_meet_dev_seeds_and_are_reproducible():
     test = {scene_seed("test", s, base, i) for s in DEV_OFFSETS for base in range(3) for i in range(200)}
     dev = {scene_seed("dev", s, base, i) for s in DEV_OFFSETS for base in range(3) for i in range(200)}
-    assert len(test) == 3 * 3 * 200 and not test & dev
+    assert len(test) == len(DEV_OFFSETS) * 3 * 200 and not test & dev
     assert min(test) >= TEST_SEED_BASE > max(dev)
     assert {split_of(s) for s in test} == {"test"} and {split_of(s) for s in dev} == {"dev"}
     assert scene_seed("test", "random", 2, 5) == scene_seed("test", "random", 2, 5)
