@@ -58,6 +58,18 @@ def _check_skill(path: Path, trusted: bool) -> None:
     SkillSettings.load(path)
 
 
+def _check_teaching(path: Path, trusted: bool) -> None:
+    from skilldsl.teaching.file import load_teaching
+
+    load_teaching(path)
+
+
+def _is_teaching(path: Path, keys: set | None) -> bool:
+    from skilldsl.teaching import is_teaching_file
+
+    return is_teaching_file(path) or (keys is not None and "demonstration" in keys)
+
+
 def _schema_keys(name: str) -> set[str]:
     from skilldsl.files.datafile import schema
 
@@ -69,6 +81,7 @@ FILE_KINDS: list[FileKind] = [
     FileKind("task", "task", lambda path, keys: path.suffix == ".task" or (keys is not None and "task" in keys),
              _check_task),
     FileKind("skill", None, lambda path, keys: path.name == "skill.yaml", _check_skill),
+    FileKind("teaching", "teaching", _is_teaching, _check_teaching),
     FileKind("robot", "robot", lambda path, keys: keys is not None and "urdf" in keys, _check_robot),
     FileKind("scene", "scene", lambda path, keys: keys is not None and keys <= _schema_keys("scene"), _check_scene),
 ]
@@ -104,8 +117,8 @@ def kind_of(path: str | Path) -> FileKind:
         return closest
     kinds = ", ".join(k.name for k in FILE_KINDS)
     raise UserError(f"not a kind of file skilldsl knows ({kinds}): a task file has 'task:', a robot file 'urdf:', "
-                    "a skill file is named skill.yaml, and a first line '# yaml-language-server: "
-                    "$schema=.../NAME.schema.json' says which", str(path), 1, 1)
+                    "a teaching file 'demonstration:', a skill file is named skill.yaml, and a first line "
+                    "'# yaml-language-server: $schema=.../NAME.schema.json' says which", str(path), 1, 1)
 
 
 def _closest(keys: set | None) -> FileKind | None:

@@ -70,7 +70,8 @@ def test_the_schema_line_decides_the_kind(tmp_path, capsys):
 
 def test_a_file_of_no_known_kind_says_which_kinds_there_are(tmp_path, capsys):
     code, out = _check(tmp_path, "x.yaml", "colour: red\n", capsys)
-    assert code == 2 and "x.yaml:1:1: error: not a kind of file skilldsl knows (task, skill, robot, scene)" in out
+    assert code == 2 and "x.yaml:1:1: error: not a kind of file skilldsl knows (task, skill, teaching, robot, " \
+                         "scene)" in out
     code, out = _check(tmp_path, "y.yaml", "a: [\n", capsys)
     assert code == 2 and "y.yaml:2:1: error: not valid YAML" in out
 
@@ -84,14 +85,14 @@ def test_json_format_reports_any_kind(tmp_path, capsys):
 def test_a_new_kind_of_file_is_one_registration(tmp_path, capsys):
     def check(path: Path, trusted: bool) -> None:
         if "lesson" not in path.read_text():
-            raise UserError("a teaching file names its lesson", str(path), 2, 1)
+            raise UserError("a course file names its lesson", str(path), 2, 1)
 
-    kind = register_file_kind(FileKind("teaching", "teaching", lambda path, keys: False, check), before="scene")
+    kind = register_file_kind(FileKind("course", "course", lambda path, keys: False, check), before="scene")
     try:
-        assert [k.name for k in FILE_KINDS].index("teaching") == [k.name for k in FILE_KINDS].index("scene") - 1
-        modeline = "# yaml-language-server: $schema=teaching.schema.json\n"
-        assert _check(tmp_path, "t.yaml", modeline + "lesson: 1\n", capsys)[1].endswith("ok (teaching file)\n")
+        assert [k.name for k in FILE_KINDS].index("course") == [k.name for k in FILE_KINDS].index("scene") - 1
+        modeline = "# yaml-language-server: $schema=course.schema.json\n"
+        assert _check(tmp_path, "t.yaml", modeline + "lesson: 1\n", capsys)[1].endswith("ok (course file)\n")
         code, out = _check(tmp_path, "u.yaml", modeline + "name: x\n", capsys)
-        assert code == 2 and "u.yaml:2:1: error: a teaching file names its lesson" in out
+        assert code == 2 and "u.yaml:2:1: error: a course file names its lesson" in out
     finally:
         FILE_KINDS.remove(kind)
