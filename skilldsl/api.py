@@ -132,7 +132,8 @@ def with_robot_defaults(task, arm: Any = None, keep=()):
 
 def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,
              trace: str | Path | None = None, scene: Any = None, tick_hz: float = DEFAULT_TICK_HZ,
-             max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None, arm: Any = None) -> RunResult:
+             max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None, arm: Any = None,
+             controller=None, on_event=None) -> RunResult:
     """Load (if a path), compile and run a task; returns the :class:`~skilldsl.runtime.loop.RunResult`.
 
     ``task`` is a path, a loaded ``Task`` or an already compiled one (:func:`compile`; ``params`` unused).
@@ -141,8 +142,9 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     ``seed`` makes the simulated robot deterministic; ``trace`` a JSON-lines trace path; ``tick_hz`` and
     ``max_time`` [s] are in robot time; ``listener(outcome)`` hears each action's outcome as it happens;
     ``recorder(robot)`` (e.g. a :class:`skilldsl.replay.RunRecorder`) is given the robot before the run and
-    returns the ``monitor`` the runtime calls after every tick; ``arm`` the simulated arm (:func:`make_robot`).
-    A skill whose model is missing is trained first.
+    returns the ``monitor`` the runtime calls after every tick; ``arm`` the simulated arm (:func:`make_robot`);
+    ``controller`` (a :class:`skilldsl.runtime.control.RunController`) and ``on_event`` go to
+    :func:`skilldsl.runtime.loop.run` (breakpoints and forced results; every trace event as it is made). A skill whose model is missing is trained first.
     """
     if isinstance(task, (str, Path)):
         task = load_task(task)
@@ -154,7 +156,7 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
         metadata = {"task": task.name, "path": task.path, "seed": seed}
         monitor = recorder(instance) if recorder is not None else None
         return run(compiled.tree, compiled.context(instance), tick_hz=tick_hz, max_time=max_time, trace=trace,
-                   metadata=metadata, listener=listener, monitor=monitor)
+                   metadata=metadata, listener=listener, monitor=monitor, controller=controller, on_event=on_event)
     finally:
         if owned:
             instance.close()

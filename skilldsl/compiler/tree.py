@@ -225,14 +225,20 @@ class Compiler(LeafCompiler, EntryCompiler):
             self.reporter.error("missing child", None)
             return py_trees.behaviours.Failure("missing")
         behaviour = self._plain_node(node)
-        return self._hooked(node, behaviour) if node.hooks else behaviour
+        hooks = [h for h in node.hooks if h.kind not in ast.ANNOTATIONS]
+        if hooks:
+            behaviour = self._hooked(node, hooks, behaviour)
+        for mark in node.hooks:
+            if mark.kind == "break":   # read by skilldsl.runtime.control (a live run, --break-all-marked)
+                behaviour.breakpoint = mark.when
+        return behaviour
 
-    def _hooked(self, node: ast.TreeNode, behaviour) -> nodes.Hooked:
+    def _hooked(self, node: ast.TreeNode, hooks: list[ast.Hook], behaviour) -> nodes.Hooked:
         """``behaviour`` under its pre-conditions and post-actions (see :mod:`skilldsl.nodes.hooks`)."""
-        pre = {h.kind: self.value(h.condition) for h in node.hooks if h.condition is not None}
+        pre = {h.kind: self.value(h.condition) for h in hooks if h.condition is not None}
         post = {h.kind: [(self.entry_key(o.name, o.span), self.value(o.value)) for o in h.assignments]
-                for h in node.hooks if h.condition is None}
-        label = "; ".join(hook_label(h, self.shown_arguments()) for h in node.hooks)
+                for h in hooks if h.condition is None}
+        label = "; ".join(hook_label(h, self.shown_arguments()) for h in hooks)
         types = self.types_of(key for assignments in post.values() for key, _ in assignments)
         return nodes.Hooked(label, behaviour, pre, post, source=str(node.span) if node.span else None, types=types)
 

@@ -173,7 +173,12 @@ class Option(Node):
 PRE_CONDITIONS = ("failure_if", "success_if", "skip_if", "while")
 #: Post-actions any node may carry (BehaviorTree.CPP's ``_onSuccess``, ``_onFailure``, ``_onHalted``, ``_post``).
 POST_ACTIONS = ("on_success", "on_failure", "on_halted", "post")
-HOOK_KINDS = (*PRE_CONDITIONS, *POST_ACTIONS)
+#: Annotations any node may carry that change nothing it does: ``@break`` / ``@break(after)`` marks a breakpoint
+#: that a live run stops at (``skilldsl run --live``, or ``--break-all-marked``; docs/live.md).
+ANNOTATIONS = ("break",)
+#: where ``@break`` stops: before the node starts, or after it ends
+BREAK_WHEN = ("before", "after")
+HOOK_KINDS = (*PRE_CONDITIONS, *POST_ACTIONS, *ANNOTATIONS)
 #: What each pre-condition and post-action does (editors show it).
 HOOK_DOCS = {
     "failure_if": "When the node starts: FAILURE without running it if the condition is true.",
@@ -185,16 +190,20 @@ HOOK_DOCS = {
     "on_failure": "Blackboard assignments made when the node ends with FAILURE.",
     "on_halted": "Blackboard assignments made when the node is halted while RUNNING.",
     "post": "Blackboard assignments made when the node ends (SUCCESS or FAILURE), after on_success/on_failure.",
+    "break": "A breakpoint: a live run (skilldsl run --live, or --break-all-marked) stops before the node starts "
+             "(@break) or after it ends (@break(after)); otherwise ignored.",
 }
 
 
 class Hook(Node):
-    """A pre-condition (``kind`` in :data:`PRE_CONDITIONS`, with a boolean ``condition``) or a post-action
-    (``kind`` in :data:`POST_ACTIONS`, with blackboard ``assignments`` made in order) of a tree node."""
+    """A pre-condition (``kind`` in :data:`PRE_CONDITIONS`, with a boolean ``condition``), a post-action
+    (``kind`` in :data:`POST_ACTIONS`, with blackboard ``assignments`` made in order) or an annotation (``kind``
+    in :data:`ANNOTATIONS`: ``break`` with ``when`` in :data:`BREAK_WHEN`) of a tree node."""
 
     kind: str
     condition: Expr | None = None
     assignments: tuple[Option, ...] = ()
+    when: str | None = None
 
 
 class TreeNode(Node):

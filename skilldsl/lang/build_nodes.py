@@ -28,6 +28,8 @@ def build_hooks(b, entries: dict[str, Entry]) -> tuple[ast.Hook, ...]:
             b.r.unknown("pre- or post-condition", key, e.key_span, HOOK_OPTIONS)
         elif kind in ast.PRE_CONDITIONS:
             hooks.append(_pre_condition(b, kind, e))
+        elif kind in ast.ANNOTATIONS:
+            hooks.append(_breakpoint(b, kind, e))
         else:
             hooks.append(_post_action(b, kind, e))
     return tuple(sorted((h for h in hooks if h is not None), key=lambda h: ast.HOOK_KINDS.index(h.kind)))
@@ -42,6 +44,18 @@ def _pre_condition(b, kind: str, e: Entry) -> ast.Hook | None:
         return None
     condition = b.expr(e.value, f"the condition of {kind}")
     return ast.Hook(kind, condition, span=e.key_span) if condition is not None else None
+
+
+def _breakpoint(b, kind: str, e: Entry) -> ast.Hook | None:
+    """``@break`` (YAML ``_break: before``, or empty) and ``@break(after)`` (``_break: after``)."""
+    raw = e.value
+    when = raw.name if isinstance(raw, ast.Name) else None if _none(raw) else getattr(raw, "value", raw)
+    when = "before" if when is None else when
+    if when not in ast.BREAK_WHEN:
+        b.r.error(f"{kind} takes {' or '.join(ast.BREAK_WHEN)}", span_of(raw) or e.key_span,
+                  "@break or @break(after) in a .task file, _break: before or _break: after in YAML")
+        return None
+    return ast.Hook(kind, when=when, span=e.key_span)
 
 
 def _post_action(b, kind: str, e: Entry) -> ast.Hook | None:

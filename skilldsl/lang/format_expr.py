@@ -108,12 +108,14 @@ def format_hook(hook: ast.Hook) -> str:
     """``@skip_if(bb.done)``, ``@on_success(bb.n = bb.n + 1)``: a pre-condition or post-action in .task text."""
     if hook.condition is not None:
         return f"@{hook.kind}({format_expr(hook.condition)})"
+    if hook.kind in ast.ANNOTATIONS:
+        return f"@{hook.kind}" if hook.when == "before" else f"@{hook.kind}({hook.when})"
     return f"@{hook.kind}(" + ", ".join(f"bb.{o.name} = {format_expr(o.value)}" for o in hook.assignments) + ")"
 
 
 def yaml_hooks(n: ast.TreeNode) -> dict:
     """The YAML entries of a node's pre-conditions and post-actions (``_skip_if: bb.done``)."""
-    return {f"_{h.kind}": yaml_expr(h.condition) if h.condition is not None
+    return {f"_{h.kind}": yaml_expr(h.condition) if h.condition is not None else h.when if h.kind in ast.ANNOTATIONS
             else {o.name: yaml_expr(o.value) for o in h.assignments} for h in n.hooks}
 
 

@@ -286,6 +286,8 @@ class TaskTransformer(ExpressionTransformer):
 
     def hook(self, meta, children):
         name, *values = children
+        if not values:   # a bare annotation: @break
+            return str(name), RawScalar(None, self.positions.token_span(name)), self.positions.token_span(name)
         if isinstance(values[0], tuple):  # assignments: as YAML's `_on_success: {done: true}`
             assignments = RawMap(span=self._s(meta))
             for key, value in values:

@@ -84,8 +84,10 @@ def _node_kind(declared: NodeKind) -> dict:
 
 
 def _hooks() -> dict:
-    """The pre-conditions (an expression) and post-actions (assignments) every node kind accepts."""
-    return {key: {"$ref": "#/$defs/expr" if kind in ast.PRE_CONDITIONS else "#/$defs/assignments"}
+    """The pre-conditions (an expression), post-actions (assignments) and annotations (``_break``: before,
+    after or empty) every node kind accepts."""
+    return {key: {"$ref": "#/$defs/expr"} if kind in ast.PRE_CONDITIONS
+            else {"enum": [*ast.BREAK_WHEN, None]} if kind in ast.ANNOTATIONS else {"$ref": "#/$defs/assignments"}
             for key, kind in HOOK_OPTIONS.items()}
 
 

@@ -38,8 +38,10 @@ def hooks() -> list[Symbol]:
     their YAML keys (``_skip_if``)."""
     symbols = []
     for kind in ast.HOOK_KINDS:
-        what = "pre-condition" if kind in ast.PRE_CONDITIONS else "post-action"
-        argument = "condition" if kind in ast.PRE_CONDITIONS else "bb.name = value, ..."
+        what = "pre-condition" if kind in ast.PRE_CONDITIONS else "annotation" if kind in ast.ANNOTATIONS \
+            else "post-action"
+        argument = "condition" if kind in ast.PRE_CONDITIONS else "after" if kind in ast.ANNOTATIONS \
+            else "bb.name = value, ..."
         for name in (kind, f"_{kind}"):
             symbols.append(Symbol(name, what, f"@{kind}({argument})", ast.HOOK_DOCS[kind]))
     return symbols

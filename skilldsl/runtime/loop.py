@@ -17,6 +17,9 @@ records, one JSON object per line:
 - ``{"event": "halted", "node": ..., "reason": "preempted by ...", ...}`` when a running node is stopped;
 - ``{"event": "blackboard", "key": ..., "value": ..., "writer": ...}`` for every blackboard write;
 - ``{"event": "summary", "status": ..., "duration": ..., "ticks": ..., "outcomes": [...]}`` at the end.
+
+A :class:`~skilldsl.runtime.control.RunController` (``controller=``) adds ``paused``, ``resumed`` and ``forced``
+events when it stops the run or forces a node (see :mod:`skilldsl.runtime.control`).
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from skilldsl.errors import Terminated
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import RunContext
 from skilldsl.robot.base import Robot
+from skilldsl.runtime.control import HaltRequested, RunController
 from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, TICK_HZ_RANGE
 from skilldsl.runtime.result import NodeOutcome, RunResult
 from skilldsl.runtime.trace import TraceSink, node_paths, to_json, tree_outline
@@ -151,13 +155,16 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
         tick_hz: float = DEFAULT_TICK_HZ, max_time: float | None = DEFAULT_MAX_TIME,
         trace: str | Path | None = None, metadata: dict[str, Any] | None = None,
         listener: Callable[[NodeOutcome], None] | None = None,
-        monitor: Callable[[float], None] | None = None) -> RunResult:
+        monitor: Callable[[float], None] | None = None, controller: RunController | None = None,
+        on_event: Callable[[dict[str, Any]], None] | None = None) -> RunResult:
     """Tick ``tree`` against ``robot`` (or a prepared :class:`RunContext`) until it ends; see the module doc.
 
     ``tick_hz`` [Hz] of robot time; ``max_time`` [s] of robot time (None: no limit); ``trace`` a path for
     the JSON-lines trace; ``metadata`` goes into the trace's start event; ``listener`` is called with each
     :class:`NodeOutcome` as it happens (the CLI prints skills' outcomes with it); ``monitor(t)`` is called
-    after every tick with the run's time [s] (recorders sample the robot with it; it must not command it).
+    after every tick with the run's time [s] (recorders sample the robot with it; it must not command it);
+    ``controller`` pauses, steps and forces the run (:mod:`skilldsl.runtime.control`); ``on_event(event)`` is
+    called with every trace event as it is made (the live page), with or without a trace file.
     """
     low, high = TICK_HZ_RANGE
     if not low <= tick_hz <= high:
@@ -171,10 +178,16 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     py_trees.blackboard.Blackboard.activity_stream = None
     if trace is not None:   # the stream exists for the trace's blackboard events: without a trace, no one reads it
         py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
+    if controller is not None:
+        controller.check(tree.root, node_paths(tree.root))
     context.start_blackboard()
     started_wall = wall.perf_counter()
-    with TraceSink(trace) as sink:
+    with TraceSink(trace) as file_sink:
+        sink = file_sink if on_event is None else _Tee(file_sink, on_event)
         recorder = _Recorder(tree.root, context, sink, listener)
+        if controller is not None:
+            controller.attach(tree.root, recorder.paths, sink, lambda: (recorder.now, recorder.tick),
+                              lambda: _drain_blackboard(sink, recorder))
         sink({"event": "start", "t": 0.0, "robot": type(context.robot).__name__, "tick_hz": tick_hz,
               "max_time": max_time, **(metadata or {}), "tree": tree_outline(tree.root, recorder.paths)})
         sink.flush()   # the run has begun: watchers of the temporary trace see it
@@ -183,8 +196,12 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
             tree.setup(context=context)   # loads models: seconds, in which a SIGTERM still gets a whole trace
             while True:
                 recorder.tick = tree.count
+                if controller is not None:
+                    controller.before_tick()
                 _tick(tree, recorder)
                 _drain_blackboard(sink, recorder)
+                if controller is not None:
+                    controller.after_tick()
                 if monitor is not None:
                     monitor(recorder.now)
                 if tree.root.status in (Status.SUCCESS, Status.FAILURE):
@@ -195,6 +212,9 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
                     _halt(tree, recorder, sink, reason)
                     break
                 context.robot.advance(period)
+        except HaltRequested as request:   # told to halt by the controller: an ordinary end, with FAILURE
+            reason = str(request)
+            _halt(tree, recorder, sink, reason)
         except BaseException as error:  # Ctrl-C, or an error in a behaviour: stop the robot, then re-raise
             reason = _interruption_reason(error)
             _halt(tree, recorder, sink, reason)
@@ -203,8 +223,24 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
         finally:
             py_trees.blackboard.Blackboard.activity_stream = None
             recorder.detach()
+            if controller is not None:
+                controller.detach()
         status = "SUCCESS" if tree.root.status == Status.SUCCESS else "FAILURE"
         return _summary(sink, recorder, tree, status, reason, trace, started_wall)
+
+
+class _Tee:
+    """The trace sink that also hands every event to ``on_event`` (the live page hooks the event stream)."""
+
+    def __init__(self, sink: TraceSink, on_event: Callable[[dict[str, Any]], None]):
+        self.sink, self.on_event = sink, on_event
+
+    def __call__(self, event: dict[str, Any]) -> None:
+        self.sink(event)
+        self.on_event(event)
+
+    def flush(self) -> None:
+        self.sink.flush()
 
 
 def _interruption_reason(error: BaseException) -> str:
