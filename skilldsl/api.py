@@ -144,7 +144,8 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     ``recorder(robot)`` (e.g. a :class:`skilldsl.replay.RunRecorder`) is given the robot before the run and
     returns the ``monitor`` the runtime calls after every tick; ``arm`` the simulated arm (:func:`make_robot`);
     ``controller`` (a :class:`skilldsl.runtime.control.RunController`) and ``on_event`` go to
-    :func:`skilldsl.runtime.loop.run` (breakpoints and forced results; every trace event as it is made). A skill whose model is missing is trained first.
+    :func:`skilldsl.runtime.loop.run` (breakpoints and forced results; every trace event as it is made).
+    A skill whose model is missing is trained first.
     """
     if isinstance(task, (str, Path)):
         task = load_task(task)
@@ -156,7 +157,8 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
         metadata = {"task": task.name, "path": task.path, "seed": seed}
         monitor = recorder(instance) if recorder is not None else None
         return run(compiled.tree, compiled.context(instance), tick_hz=tick_hz, max_time=max_time, trace=trace,
-                   metadata=metadata, listener=listener, monitor=monitor, controller=controller, on_event=on_event)
+                   metadata=metadata, listener=listener, monitor=monitor, controller=controller,
+                   on_event=on_event)
     finally:
         if owned:
             instance.close()

@@ -1,9 +1,10 @@
 """Pausing, stepping and forcing a running tree: the tick loop's debugger (``skilldsl run --break``, ``--force``,
 ``--live``).
 
-A :class:`RunController` handed to :func:`skilldsl.runtime.loop.run` is consulted before every tick
-(:meth:`RunController.before_tick`, :meth:`RunController.after_tick`) and, for the nodes it watches, around their own tick (a wrapper of the
-node's ``tick`` generator, installed by :meth:`RunController.attach`). It can stop the run
+A :class:`RunController` handed to :func:`skilldsl.runtime.loop.run` is consulted before and after every tick
+(:meth:`~RunController.before_tick`, :meth:`~RunController.after_tick`) and, for the nodes it watches, around
+their own tick (a wrapper of the node's ``tick`` generator, installed by :meth:`RunController.attach`). It can
+stop the run
 
 - between ticks (``pause``, ``step``: one tick, then stop again);
 - before a node starts (a breakpoint ``when="before"``: the tick stands still just before the node is ticked

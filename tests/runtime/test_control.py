@@ -192,7 +192,8 @@ def test_breakpoint_texts(text, expected):
 
 
 @pytest.mark.parametrize(("text", "expected"), [
-    ("main/pick=FAILURE", Force("main/pick", "FAILURE")), ("main/pick=success:once", Force("main/pick", "SUCCESS", True)),
+    ("main/pick=FAILURE", Force("main/pick", "FAILURE")),
+    ("main/pick=success:once", Force("main/pick", "SUCCESS", True)),
     ("a=b/c=FAILURE", Force("a=b/c", "FAILURE"))])
 def test_force_texts(text, expected):
     assert parse_force(text) == expected
