@@ -14,6 +14,7 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
+from skilldsl.cli import live_options
 from skilldsl.cli.console import paint_status
 from skilldsl.errors import UserError
 from skilldsl.files.outputs import check_output
@@ -29,6 +30,8 @@ skilldsl run tasks/pour_drink.task                   # the simulated xArm6 cell,
 skilldsl run tasks/pour_drink.task --robot kinematic --scene scene.yaml   # a dry run, marker poses from a file
 skilldsl run tasks/pour_drink.task --param container=3 --seed 2 --trace run.jsonl
 skilldsl run tasks/wipe_table.task --disturb at=6,duration=1.5,force=40
+skilldsl run tasks/pour_drink.task --live --live-wait   # watch it in a browser at the URL printed
+skilldsl run tasks/pour_drink.task --break POUR_DRINK/pick:after --force POUR_DRINK/pour=FAILURE
 """
 
 
@@ -65,6 +68,7 @@ def register(subparsers) -> None:
                              "tags found (replay it with `skilldsl view DIR`)")
     parser.add_argument("--record-fps", type=_positive, default=5.0, metavar="FPS",
                         help="overview video frames per second of robot time (default 5)")
+    live_options.add_arguments(parser)
     parser.set_defaults(handler=run)
 
 
@@ -104,6 +108,9 @@ def run(args) -> int:
         check_output(args.trace, [*source_files(task), args.scene, args.arm], make_parents=True)
     runner = api.cell_runner(task)
     if runner is not None:
+        if live_options.wanted(args):
+            raise UserError(f"task {task.name} runs in its own simulated cell, which does not take --live, --break "
+                            "or --force yet")
         return _run_in_own_cell(runner, task, args)
     if args.record and args.trace:
         raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
@@ -129,10 +136,12 @@ def run(args) -> int:
     recorder = _recorder(args)
     trace = recorder.trace_path if recorder is not None else args.trace
     try:
-        result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=trace, scene=args.scene, arm=args.arm,
-                          tick_hz=args.tick_hz, max_time=args.max_time,
-                          listener=None if args.json else _print_outcome,
-                          recorder=None if recorder is None else recorder.attach)
+        with live_options.session(args, compiled.root) as steering:
+            result = api.run_task(compiled, robot=args.robot, seed=args.seed, trace=trace, scene=args.scene,
+                                  arm=args.arm, tick_hz=args.tick_hz, max_time=args.max_time,
+                                  listener=None if args.json else _print_outcome,
+                                  recorder=steering.recorder(None if recorder is None else recorder.attach),
+                                  controller=steering.controller, on_event=steering.on_event)
     except KeyboardInterrupt as interruption:
         _report_halt(task, trace, interruption)
         raise

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import cv2
+import numpy as np
 
 from skilldsl.replay.recording import MANIFEST, Recording, RecordingError
 from skilldsl.replay.series import load_series
@@ -43,9 +44,7 @@ def replay_data(trace: Trace, recording: Recording | None = None) -> dict[str, A
     """Everything the page shows, as one JSON-able dict (the video excepted: it goes in the markup)."""
     start, summary = trace.start, trace.summary
     duration = summary.get("duration", max((e.get("t", 0.0) for e in trace.events), default=0.0))
-    outcome = f"{summary['status']} after {duration:.2f} s" if summary else "did not finish"
-    if summary.get("reason"):
-        outcome += f" ({summary['reason']})"
+    outcome = outcome_text(summary)
     series = load_series(recording.series) if recording is not None and recording.series else None
     return {
         "title": f"{start.get('task', 'run')} on {start.get('robot', 'a robot')}, seed {start.get('seed', '-')}",
@@ -55,7 +54,16 @@ def replay_data(trace: Trace, recording: Recording | None = None) -> dict[str, A
         "events": trace.events,
         "series": _thinned(series) if series else None,
         "wrist": _wrist_images(recording) if recording is not None else [],
+        "overview": [],
     }
+
+
+def outcome_text(summary: dict[str, Any]) -> str:
+    """How a run ended, from its trace's summary event ("did not finish" without one)."""
+    if not summary:
+        return "did not finish"
+    text = f"{summary['status']} after {summary['duration']:.2f} s"
+    return text + (f" ({summary['reason']})" if summary.get("reason") else "")
 
 
 def build_page(source: str | Path) -> str:
@@ -68,12 +76,18 @@ def build_page(source: str | Path) -> str:
         encoded = base64.b64encode(video.read_bytes()).decode("ascii")
         markup = (f'<video id="video" muted playsinline preload="auto" '
                   f'src="data:video/mp4;base64,{encoded}"></video>')
+    return render_page(data, markup)
+
+
+def render_page(data: dict[str, Any], video_markup: str = "") -> str:
+    """The page around ``data`` (:func:`replay_data`'s shape; with a ``live`` entry the page connects to the live
+    run's server, :mod:`skilldsl.live`) and the markup of its video, if any."""
     assets = resources.files("skilldsl.replay") / "assets"
     page = (assets / "replay.html").read_text(encoding="utf-8")
     replacements = {
         "__TITLE__": _escape(data["title"]),
         "__CSS__": (assets / "replay.css").read_text(encoding="utf-8"),
-        "__VIDEO__": markup,
+        "__VIDEO__": video_markup,
         "__DATA__": json.dumps(data, separators=(",", ":")).replace("</", "<\\/"),
         "__JS__": (assets / "replay.js").read_text(encoding="utf-8"),
     }
@@ -98,15 +112,19 @@ def _wrist_images(recording: Recording) -> list[dict[str, Any]]:
     images = []
     for entry in recording.wrist:
         image = cv2.imread(str(recording.folder / entry["file"]))
-        if image is None:
-            continue
-        height = round(image.shape[0] * WRIST_WIDTH / image.shape[1])
-        small = cv2.resize(image, (WRIST_WIDTH, height), interpolation=cv2.INTER_AREA)
-        ok, jpeg = cv2.imencode(".jpg", small, [cv2.IMWRITE_JPEG_QUALITY, 80])
-        if ok:
-            images.append({"t": entry["t"], "markers": entry["markers"],
-                           "src": "data:image/jpeg;base64," + base64.b64encode(jpeg.tobytes()).decode("ascii")})
+        source = jpeg_data_uri(image, WRIST_WIDTH) if image is not None else None
+        if source is not None:
+            images.append({"t": entry["t"], "markers": entry["markers"], "src": source})
     return images
+
+
+def jpeg_data_uri(bgr: np.ndarray, width: int | None = None, quality: int = 80) -> str | None:
+    """A BGR image (H, W, 3) as a ``data:image/jpeg`` URI, scaled to ``width`` [px] (None: as it is)."""
+    if width is not None and bgr.shape[1] != width:
+        height = round(bgr.shape[0] * width / bgr.shape[1])
+        bgr = cv2.resize(bgr, (width, height), interpolation=cv2.INTER_AREA)
+    ok, jpeg = cv2.imencode(".jpg", bgr, [cv2.IMWRITE_JPEG_QUALITY, quality])
+    return "data:image/jpeg;base64," + base64.b64encode(jpeg.tobytes()).decode("ascii") if ok else None
 
 
 def _escape(text: str) -> str:

@@ -61,7 +61,7 @@ class RunRecorder:
         """
         self.robot = robot
         self._start = robot.time
-        if self.with_video and _is_simulated(robot):
+        if self.with_video and is_simulated(robot):
             self._film(robot, mirror)
         return self.monitor
 
@@ -119,7 +119,7 @@ def recording(folder: str | Path | None, robot: Robot, mirror: Callable[[], Robo
         recorder.close()
 
 
-def _is_simulated(robot: Robot) -> bool:
+def is_simulated(robot: Robot) -> bool:
     """Whether ``robot`` is the PyBullet cell (without importing PyBullet, which prints a banner, if it is
     not loaded: then it cannot be)."""
     module = sys.modules.get("skilldsl.sim.robot")

@@ -126,6 +126,8 @@ class RunController:
         self.marked = marked
         self.on_stop = on_stop
         self.listeners: list[Callable[[dict[str, Any]], None]] = []
+        #: called once before the first tick (``--live-wait``: until a viewer has connected)
+        self.before_start: Callable[[], None] | None = None
         self.stopped: Stop | None = None
         self._commands: queue.SimpleQueue = queue.SimpleQueue()
         self._mode = "run"           # run | pause (at the next tick) | step | finish
@@ -218,6 +220,9 @@ class RunController:
 
     def before_tick(self) -> None:
         """At the top of every tick: apply the commands that came in; stop if told to (blocks)."""
+        if self.before_start is not None:
+            gate, self.before_start = self.before_start, None
+            gate()
         if not self._commands.empty():
             self._apply_commands()
         if self._mode in ("pause", "step"):

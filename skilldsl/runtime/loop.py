@@ -176,7 +176,7 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     period = 1.0 / tick_hz
     py_trees.blackboard.Blackboard.storage.clear()
     py_trees.blackboard.Blackboard.activity_stream = None
-    if trace is not None:   # the stream exists for the trace's blackboard events: without a trace, no one reads it
+    if trace is not None or on_event is not None:   # for the blackboard events: without a trace, no one reads them
         py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
     if controller is not None:
         controller.check(tree.root, node_paths(tree.root))
