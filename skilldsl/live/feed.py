@@ -101,6 +101,9 @@ class RunFeed:
         """The controller's state whenever it changes (:meth:`skilldsl.runtime.control.RunController.state`)."""
         self.control = state
         self.control_version += 1
+        stopped = state.get("stopped")
+        if stopped and self.watchers and self.robot is not None and is_simulated(self.robot):
+            self._overview_still(stopped["t"])   # the cell as it stands still
         self._changed()
 
     def close(self) -> None:
