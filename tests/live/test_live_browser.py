@@ -145,7 +145,7 @@ def test_a_pybullet_run_stands_still_at_a_breakpoint_steps_and_resumes(browser, 
         at, steps = robot.time, robot.world.steps
         time.sleep(0.5)   # stopped: no physics step, the robot's clock stands still
         assert (robot.time, robot.world.steps) == (at, steps)
-        assert text.endswith(f"at {at - 0:.2f} s, tick {round(at * 50)}")
+        assert text.endswith(f"at {at:.2f} s, tick {round(at * 50)}")
         wrist = browser.execute_script("return [document.getElementById('wrist').naturalWidth,"
                                        "document.getElementById('wrist-caption').textContent]")
         assert wrist[0] == 320 and "tags 1, 2" in wrist[1]
@@ -181,8 +181,8 @@ def test_the_command_prints_a_loopback_url_with_a_token_and_refuses_any_other(br
 
     path = tmp_path / "live.task"
     path.write_text(TASK)
-    process = subprocess.Popen([sys.executable, "-m", "skilldsl.cli", "run", str(path), "--robot", "kinematic", "--live",
-                                "--live-wait"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    command = [sys.executable, "-m", "skilldsl.cli", "run", str(path), "--robot", "kinematic", "--live", "--live-wait"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         line = wait_for(lambda: process.stderr.readline(), what="the URL")
         assert line.startswith("live page: http://127.0.0.1:") and "waiting for a viewer" in line
