@@ -18,6 +18,7 @@ in the outcomes), 2 for invalid input, 130 when interrupted (143 for SIGTERM).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import signal
@@ -84,6 +85,12 @@ def register(subparsers) -> None:
                         help="record every failed episode (video, wrist images, trace) into OUT/replays/ with "
                              "its replay page; the report links each failure to it")
     record.add_argument("--record-all", action="store_true", help="record every episode, like --record-failures")
+    parser.add_argument("--live", nargs="?", const=0, type=_port, metavar="PORT",
+                        help="serve a page of the campaign as it runs on 127.0.0.1 (PORT, default a free one) at the "
+                             "URL printed: episodes done, rates so far, failures linked to their recordings "
+                             "(needs skilldsl[live])")
+    parser.add_argument("--live-wait", action="store_true",
+                        help="with --live: start the first episode once a viewer has connected")
     parser.set_defaults(handler=run)
 
 
@@ -95,6 +102,12 @@ def _count(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"expected a number >= 0, not {text!r}")
     return value
+
+
+def _port(text: str) -> int:
+    from skilldsl.cli.live_options import port
+
+    return port(text)
 
 
 def _workers(text: str) -> int:
@@ -158,11 +171,8 @@ def _chosen(name: str, target):
 
 def run(args) -> int:
     from skilldsl.api import load_task
-    from skilldsl.evaluation import Settings, run_campaign
-    from skilldsl.evaluation.provenance import provenance, provenance_markdown
-    from skilldsl.evaluation.report import write_json
-    from skilldsl.files.outputs import write_atomic
-    from skilldsl.replay.episodes import keep_replays, replay_section, with_recording
+    from skilldsl.evaluation import Settings
+    from skilldsl.evaluation.provenance import provenance
 
     if args.address and args.backend != "ray":
         raise UserError("--address names a Ray cluster: use it with --backend ray")
@@ -179,6 +189,28 @@ def run(args) -> int:
     out = Path(args.out)
     made_by = provenance(canonical_command(args, settings))
     _prepare(target, settings.encoders, not args.no_progress)
+    with _live(args) as live:
+        return _run_campaigns(args, target, chosen, settings, arm, out, made_by, live)
+
+
+def _live(args):
+    """The page of ``--live`` (a context that closes it), or a context of None."""
+    if args.live is None:
+        if args.live_wait:
+            raise UserError("--live-wait holds the campaign until a viewer of the live page connects: give --live too")
+        return contextlib.nullcontext()
+    from skilldsl.live.campaign import serve_campaigns
+
+    return serve_campaigns(f"skilldsl eval {args.target}", args.live, args.live_wait)
+
+
+def _run_campaigns(args, target, chosen, settings, arm, out, made_by, live) -> int:
+    from skilldsl.evaluation import run_campaign
+    from skilldsl.evaluation.provenance import provenance_markdown
+    from skilldsl.evaluation.report import write_json
+    from skilldsl.files.outputs import write_atomic
+    from skilldsl.replay.episodes import keep_replays, replay_section, with_recording
+
     summaries, errors = {}, 0
     for campaign in chosen:
         try:
@@ -191,11 +223,13 @@ def run(args) -> int:
         if recording:
             specs = with_recording(specs, out / "replays" / campaign.name)
         results = episode_log_path(out, campaign.name)
+        if live is not None:
+            live.begin(campaign.name, campaign.description, len(specs), campaign.summarise, campaign.render)
         try:   # SIGTERM arrives as Terminated, a KeyboardInterrupt (the handler of skilldsl.cli.main)
             outcomes = run_campaign(specs, campaign.episode, workers=args.workers,
                                     progress=False if args.no_progress else None, description=campaign.name,
                                     backend=args.backend, address=args.address, results=results,
-                                    fresh=args.fresh)
+                                    fresh=args.fresh, on_outcome=None if live is None else live.on_outcome)
         except KeyboardInterrupt as stop:
             print(f"skilldsl eval: interrupted; the finished episodes of {campaign.name} are in {results}: run the "
                   "same command again to resume", file=sys.stderr)

@@ -16,7 +16,7 @@ from skilldsl.errors import UserError
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("watching and steering the run (docs/live.md)")
-    group.add_argument("--live", nargs="?", const=0, type=_port, metavar="PORT",
+    group.add_argument("--live", nargs="?", const=0, type=port, metavar="PORT",
                        help="serve the run's page live on 127.0.0.1 (PORT, default a free one) at the URL printed, "
                             "with a token: the tree lit as it ticks, cameras, blackboard, plots; pause, step, "
                             "breakpoints and forced results from the page (needs skilldsl[live])")
@@ -33,7 +33,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                             "only); marked in the trace as a forced event (repeatable)")
 
 
-def _port(text: str) -> int:
+def port(text: str) -> int:
+    """A ``--live`` port (0: a free one); argparse's type."""
     try:
         port = int(text)
     except ValueError:

@@ -121,7 +121,8 @@ BACKENDS = ("local", "ray")
 def run_campaign(specs: Sequence[EpisodeSpec | dict[str, Any]], function: EpisodeFunction, workers: int = 1,
                  progress: bool | None = None, description: str = "episodes", backend: str = "local",
                  address: str | None = None, results: str | os.PathLike | None = None,
-                 fresh: bool = False) -> list[dict[str, Any]]:
+                 fresh: bool = False, on_outcome: Callable[[dict[str, Any]], None] | None = None
+                 ) -> list[dict[str, Any]]:
     """Run ``function`` on every spec; outcomes in spec order (see the module docstring).
 
     ``workers`` <= 1 runs in this process; more runs that many worker processes. ``backend`` ``"ray"`` runs
@@ -129,6 +130,7 @@ def run_campaign(specs: Sequence[EpisodeSpec | dict[str, Any]], function: Episod
     on a local one of ``workers`` CPUs. ``results``: the campaign's results file
     (:mod:`~skilldsl.evaluation.episode_log`): episodes it already holds are not run again, the others are
     appended as they finish; ``fresh`` empties it first. ``progress`` None shows the bar only on a terminal.
+    ``on_outcome(outcome)`` hears every outcome as it is known (those of the results file first; ``eval --live``).
     ``function`` must be importable by name (a module-level function) when ``workers > 1``.
     """
     from skilldsl.evaluation.episode_log import EpisodeLog
@@ -142,11 +144,15 @@ def run_campaign(specs: Sequence[EpisodeSpec | dict[str, Any]], function: Episod
             _stdout_to_stderr():
         for index, outcome in log.finished().items():
             outcomes[index] = outcome
+            if on_outcome is not None:
+                on_outcome(outcome)
         bar.update(len(log.finished()))
 
         def finish(index: int, outcome: dict[str, Any]) -> None:
             outcomes[index] = log.append(outcome)
             bar.update(1)
+            if on_outcome is not None:
+                on_outcome(outcomes[index])
 
         todo = [i for i, outcome in enumerate(outcomes) if outcome is None]
         if backend == "ray":

@@ -7,8 +7,8 @@ token is random (:func:`secrets.token_urlsafe`) and compared in constant time; a
 another, gets 403 and an empty body, before anything else is looked at.
 
 A feed (:class:`~skilldsl.live.feed.RunFeed`, :class:`~skilldsl.live.campaign.CampaignFeed`) has
-``snapshot() -> (data, cursor)``, ``changes(cursor) -> (delta or None, cursor)``, ``watchers``, ``on_change``
-and ``ended``. When it has news it calls ``on_change`` (at most every few tens of milliseconds while a run
+``snapshot() -> (data, cursor)``, ``cursor()``, ``changes(cursor) -> (delta or None, cursor)``, ``watchers``
+and ``on_change``. When it has news it calls ``on_change`` (at most every few tens of milliseconds while a run
 ticks), which wakes the server's pump: the pump takes the changes once, encodes them once, and offers the
 text to every viewer's queue. A viewer's queue is bounded (:data:`QUEUE_SIZE` messages): a viewer too slow to
 keep up has its queue emptied and gets a fresh snapshot when it is ready for one, so the run's thread never

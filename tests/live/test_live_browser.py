@@ -10,6 +10,7 @@ import sys
 import time
 import urllib.error
 import urllib.request
+from pathlib import Path
 
 import pytest
 from conftest import LiveThread, compiled, wait_for
@@ -76,6 +77,15 @@ def shown_blackboard(browser) -> dict:
 
 def click_node(browser, path: str) -> None:
     browser.execute_script("document.querySelector(`#tree .node[data-path='${arguments[0]}'] .label`).click()", path)
+
+
+def printed_url(process) -> str:
+    """The URL a ``--live --live-wait`` command prints on stderr (after whatever else it says there)."""
+    for line in process.stderr:
+        if line.startswith("live page: "):
+            assert line.startswith("live page: http://127.0.0.1:") and "waiting for a viewer" in line, line
+            return line.split()[2]
+    raise AssertionError(f"no URL printed; the command ended with {process.wait()}")
 
 
 def console_errors(browser) -> list:
@@ -184,9 +194,7 @@ def test_the_command_prints_a_loopback_url_with_a_token_and_refuses_any_other(br
     command = [sys.executable, "-m", "skilldsl.cli", "run", str(path), "--robot", "kinematic", "--live", "--live-wait"]
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        line = wait_for(lambda: process.stderr.readline(), what="the URL")
-        assert line.startswith("live page: http://127.0.0.1:") and "waiting for a viewer" in line
-        url = line.split()[2]
+        url = printed_url(process)
         base, token = url.split("?token=")
         for wrong in (base, f"{base}?token=", f"{base}?token={token[:-1]}", f"{base}?token={token}x",
                       f"{base}ws?token=nope", f"{base}nothing?token=nope"):
@@ -207,4 +215,42 @@ def test_the_command_prints_a_loopback_url_with_a_token_and_refuses_any_other(br
     assert "task live_fixture: SUCCESS" in out
     assert "the open pages keep it as a replay" in err
     wait_state(browser, "ended")
+    assert console_errors(browser) == []
+
+
+def test_a_campaign_page_counts_the_episodes_and_links_each_failure_to_its_recording(browser, tmp_path):
+    from live_campaign import TASK as CAMPAIGN_TASK
+
+    path = tmp_path / "live_campaign.task"
+    path.write_text(CAMPAIGN_TASK)
+    out = tmp_path / "out"
+    code = (f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); import live_campaign; "
+            "sys.exit(live_campaign.main(sys.argv[1:]))")
+    command = [sys.executable, "-c", code, "eval", str(path), "--trials", "4", "--out", str(out), "--no-progress",
+               "--record-failures", "--live", "--live-wait"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        url = printed_url(process)
+        browser.get(url)
+        link = wait_for(lambda: browser.find_elements("css selector", "ol.failures li a"), what="a failure's link")[0]
+        assert browser.execute_script("return document.body.dataset.state") == "running"
+        assert "episode 1" in link.find_element("xpath", "..").text and "dropped it (seed 1)" in link.find_element(
+            "xpath", "..").text
+        browser.get(link.get_attribute("href"))   # the recording's replay page, served while the campaign runs
+        assert [row.get_attribute("data-path") for row in browser.find_elements("css selector", "#tree .node")] == [
+            "main", "main/set x", "main/wait 0.2 s"]
+        browser.get(url)
+        wait_for(lambda: browser.execute_script("return document.body.dataset.state") == "finished",
+                 what="the campaign's end")
+        counts = browser.find_element("css selector", ".counts")
+        assert (counts.get_attribute("data-done"), counts.get_attribute("data-succeeded")) == ("4", "2")
+        assert [li.get_attribute("data-index") for li in browser.find_elements("css selector", "ol.failures li")] \
+            == ["1", "3"]
+        cells = [td.text for td in browser.find_elements("css selector", ".report td")]
+        assert cells == ["4", "2"]
+        stdout, stderr = process.communicate(timeout=30)
+    finally:
+        process.kill()
+    assert process.returncode == 0, stderr
+    assert "[replay.html]" in (out / "livefake.md").read_text()
     assert console_errors(browser) == []
