@@ -112,7 +112,7 @@ class LiveServer:
 
     def close(self) -> None:
         """Let the viewers take the last changes (at most :data:`DRAIN_TIMEOUT` s), then stop serving."""
-        if self._loop is None or self._thread is None:
+        if self._loop is None or self._thread is None or not self._thread.is_alive():
             return
         asyncio.run_coroutine_threadsafe(self._drain(), self._loop).result(DRAIN_TIMEOUT + 1)
         self._loop.call_soon_threadsafe(self._stopping.set_result, None)
@@ -140,7 +140,7 @@ class LiveServer:
         self._wakeup = asyncio.Event()
         self._stopping = self._loop.create_future()
         async with self._serve(self._viewer, HOST, self.port, process_request=self._http,
-                               max_size=2 ** 16, ping_interval=None) as server:
+                               max_size=2 ** 16, ping_interval=None, close_timeout=0.5) as server:
             self.port = server.sockets[0].getsockname()[1]
             self.feed.on_change = lambda: self._loop.call_soon_threadsafe(self._wakeup.set)
             _, self._cursor = self.feed.snapshot()

@@ -11,7 +11,7 @@ from skilldsl.evaluation.campaign import Campaign, EpisodeSpec, register_campaig
 from skilldsl.replay import RunRecorder
 from skilldsl.robot.kinematic import KinematicRobot
 
-TASK = "task live_campaign\ntree {\n    sequence memory \"main\" {\n        set bb.x = 1\n        wait(0.2 s)\n    }\n}\n"
+TASK = 'task live_campaign\ntree {\n    sequence memory "main" {\n        set bb.x = 1\n        wait(0.2 s)\n    }\n}\n'
 EPISODE_SECONDS = 0.4
 
 
