@@ -3,8 +3,9 @@
 Runs tasks/pour_drink.task on the PyBullet cell (scenario 1, seed 0) alternately plain and live (the page's
 server listening on 127.0.0.1, the run's controller consulted every tick, every trace event handed to the feed,
 the state sampled, the wrist images drawn and encoded), in one process, and prints the median wall time of each
-and their ratio (goal: at most 1.05), where the live run's time goes, and whether the traces are identical
-(serving a run that nobody pauses must not change it).
+and their ratio (goal: at most 1.05), the same for the process's CPU time (steadier than wall time on a loaded
+machine), where the live run's time goes, and whether the traces are identical (serving a run that nobody
+pauses must not change it).
 
     python benchmarks/bench_live.py [--repeat 5] [--max-time S]
 
@@ -31,18 +32,19 @@ from skilldsl.sim import PyBulletRobot
 TASKS = Path(__file__).resolve().parents[1] / "tasks"
 
 
-def episode(compiled, trace: Path, live: bool, max_time: float) -> float:
-    """Wall seconds of one run (with ``live``: from starting the page's server to closing it)."""
+def episode(compiled, trace: Path, live: bool, max_time: float) -> tuple[float, float]:
+    """Wall and CPU seconds (this process, all its threads) of one run (with ``live``: from starting the page's
+    server to closing it)."""
     with PyBulletRobot("scenario1", seed=0) as robot:
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         if not live:
             skilldsl.run_task(compiled, robot=robot, trace=trace, max_time=max_time)
-            return time.perf_counter() - started
-        serving = LiveRun(RunController(marked=True)).start()
-        skilldsl.run_task(compiled, robot=robot, trace=trace, max_time=max_time, controller=serving.controller,
-                          on_event=serving.feed.on_event, recorder=serving.feed.attach)
-        serving.close()
-        return time.perf_counter() - started
+        else:
+            serving = LiveRun(RunController(marked=True)).start()
+            skilldsl.run_task(compiled, robot=robot, trace=trace, max_time=max_time, controller=serving.controller,
+                              on_event=serving.feed.on_event, recorder=serving.feed.attach)
+            serving.close()
+        return time.perf_counter() - started, time.process_time() - cpu
 
 
 def main() -> None:
@@ -67,9 +69,13 @@ def main() -> None:
         same = all((folder / f"plain{r}.jsonl").read_text() == (folder / f"live{r}.jsonl").read_text()
                    for r in range(args.repeat))
     print(f"pour_drink, scenario 1, seed 0, max time {args.max_time:g} s, median of {args.repeat}, nobody connected")
-    print(f"  plain run        {statistics.median(plain):7.2f} s wall  ({', '.join(f'{s:.2f}' for s in plain)})")
-    print(f"  live run         {statistics.median(live):7.2f} s wall  ({', '.join(f'{s:.2f}' for s in live)})")
-    print(f"  ratio            {statistics.median(live) / statistics.median(plain):7.3f}")
+    for index, unit in ((0, "wall"), (1, "CPU")):
+        plains, lives = [run[index] for run in plain], [run[index] for run in live]
+        pairs = statistics.median(b / a for a, b in zip(plains, lives, strict=True))
+        print(f"  plain run        {statistics.median(plains):7.2f} s {unit:<4} ({', '.join(f'{s:.2f}' for s in plains)})")
+        print(f"  live run         {statistics.median(lives):7.2f} s {unit:<4} ({', '.join(f'{s:.2f}' for s in lives)})")
+        print(f"  ratio ({unit})     {statistics.median(lives) / statistics.median(plains):7.3f}   "
+              f"(median of the runs' pairwise ratios {pairs:.3f})")
     print(f"  traces identical {same}")
     for label, seconds in timers.seconds.items():
         print(f"  {label:<40} {seconds / args.repeat:6.3f} s per live run")
