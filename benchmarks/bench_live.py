@@ -72,8 +72,9 @@ def main() -> None:
     for index, unit in ((0, "wall"), (1, "CPU")):
         plains, lives = [run[index] for run in plain], [run[index] for run in live]
         pairs = statistics.median(b / a for a, b in zip(plains, lives, strict=True))
-        print(f"  plain run        {statistics.median(plains):7.2f} s {unit:<4} ({', '.join(f'{s:.2f}' for s in plains)})")
-        print(f"  live run         {statistics.median(lives):7.2f} s {unit:<4} ({', '.join(f'{s:.2f}' for s in lives)})")
+        for label, runs in (("plain run", plains), ("live run", lives)):
+            listed = ", ".join(f"{seconds:.2f}" for seconds in runs)
+            print(f"  {label:<16} {statistics.median(runs):7.2f} s {unit:<4} ({listed})")
         print(f"  ratio ({unit})     {statistics.median(lives) / statistics.median(plains):7.3f}   "
               f"(median of the runs' pairwise ratios {pairs:.3f})")
     print(f"  traces identical {same}")
