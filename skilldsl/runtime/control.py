@@ -1,15 +1,17 @@
 """Pausing, stepping and forcing a running tree: the tick loop's debugger (``skilldsl run --break``, ``--force``,
 ``--live``).
 
-A :class:`RunController` handed to :func:`skilldsl.runtime.loop.run` is consulted before and after every tick
-(:meth:`~RunController.before_tick`, :meth:`~RunController.after_tick`) and, for the nodes it watches, around
-their own tick (a wrapper of the node's ``tick`` generator, installed by :meth:`RunController.attach`). It can
-stop the run
+A :class:`RunController` handed to :func:`skilldsl.runtime.loop.run` is consulted before every tick
+(:meth:`~RunController.before_tick`), after the trace recorded each ticked node when a stop is due there
+(:attr:`~RunController.stop_due`, :meth:`~RunController.serve_stop`) and, for the nodes it watches (those with a
+breakpoint, a forced result, or that it runs to the end of), around their own tick: a wrapper of the node's
+``tick`` generator, installed in the loop's thread and taken off when the node is no longer watched, so that
+the nodes nobody watches tick as without a controller. It can stop the run
 
 - between ticks (``pause``, ``step``: one tick, then stop again);
 - before a node starts (a breakpoint ``when="before"``: the tick stands still just before the node is ticked
-  from a status other than RUNNING) or after it ends (``"after"``: once its tick returned SUCCESS or FAILURE,
-  at the next node's tick or the tick's end), in the middle of a tick;
+  from a status other than RUNNING) or after it ends (``"after"``: once its tick returned SUCCESS or FAILURE
+  and the trace recorded it, before anything else is ticked), in the middle of a tick;
 - when a node it was told to finish ends (``finish``; a node halted by its parent ends too).
 
 Stopped, it blocks the loop's thread: the robot is not advanced, so the simulated cell takes no physics step
@@ -133,11 +135,11 @@ class RunController:
         self._mode = "run"           # run | pause (at the next tick) | step | finish
         self._target: str | None = None   # the node ``finish`` waits for
         self._target_started = False
-        self._watched: set[Any] = set()   # node objects with a breakpoint, a force or the finish target
         self._paths: dict[Any, str] = {}
         self._nodes: dict[str, Any] = {}
-        self._own_ticks: dict[Any, Any] = {}
-        self._after: tuple[str, str] | None = None   # a stop due after a node that ended (path, reason)
+        self._own_ticks: dict[Any, Any] = {}   # the watched nodes (wrapped) -> their own instance tick, if any
+        #: a stop due after a node that ended, (path, reason): the loop serves it once the trace has the end
+        self.stop_due: tuple[str, str] | None = None
         self._emit: Callable[[dict[str, Any]], None] = lambda event: None
         self._flush: Callable[[], None] = lambda: None
         self._clock: Callable[[], tuple[float, int]] = lambda: (0.0, 0)
@@ -203,20 +205,13 @@ class RunController:
                 when = getattr(node, "breakpoint", None)
                 if when in BREAK_WHEN:
                     self.breakpoints.setdefault(path, set()).add(when)
-        for node in self._nodes.values():
-            self._own_ticks[node] = node.__dict__.get("tick")
-            node.tick = self._controlled_tick(node, node.tick)
         self._rewatch()
         self._changed()
 
     def detach(self) -> None:
         """Give the nodes their own ``tick`` back."""
-        for node, own in self._own_ticks.items():
-            if own is None:
-                node.__dict__.pop("tick", None)
-            else:
-                node.tick = own
-        self._own_ticks.clear()
+        for node in list(self._own_ticks):
+            self._unwrap(node)
 
     def before_tick(self) -> None:
         """At the top of every tick: apply the commands that came in; stop if told to (blocks)."""
@@ -235,20 +230,13 @@ class RunController:
                 self._stop(None, "tick", f"'{self._target}' ended ({node.status.name})")
 
     # -- node-level checkpoints --------------------------------------------------------------------------------
-    def after_tick(self) -> None:
-        """After every tick, before the robot moves on: serve a stop after a node that ended last in it."""
-        if self._after is not None:
-            self._stop_after()
+    def serve_stop(self) -> None:
+        """Stop after the node that ended (:attr:`stop_due`): called by the loop once the trace recorded it."""
+        (path, reason), self.stop_due = self.stop_due, None
+        self._stop(path, "after", reason)
 
     def _controlled_tick(self, node, own_tick) -> Callable[[], Iterator]:
-        watched = self._watched
-
         def tick() -> Iterator[py_trees.behaviour.Behaviour]:
-            if self._after is not None:
-                self._stop_after()
-            if node not in watched:
-                yield from own_tick()
-                return
             path = self._paths[node]
             if node.status != Status.RUNNING and "before" in self.breakpoints.get(path, ()):
                 self._stop(path, "before", "breakpoint")
@@ -266,17 +254,13 @@ class RunController:
         return tick
 
     def _note_end(self, path: str, node) -> None:
-        """A watched node ended: stop after it once the tick has recorded its end. Its parent does not resume
-        the node's tick after taking its status (py_trees' composites return there), so the stop is served
-        at the next checkpoint: the next node's tick or the end of the tick, before the robot moves."""
+        """A watched node ended: stop after it once the trace has its end. Not here: its parent does not resume
+        the node's tick after taking its status (py_trees' composites return there), and the trace records
+        the node only when the loop receives it; the loop serves :attr:`stop_due` right after that."""
         if "after" in self.breakpoints.get(path, ()):
-            self._after = (path, "breakpoint")
+            self.stop_due = (path, "breakpoint")
         elif self._mode == "finish" and self._target == path:
-            self._after = (path, f"'{path}' ended ({node.status.name})")
-
-    def _stop_after(self) -> None:
-        (path, reason), self._after = self._after, None
-        self._stop(path, "after", reason)
+            self.stop_due = (path, f"'{path}' ended ({node.status.name})")
 
     def _apply_force(self, node, path: str, force: Force) -> None:
         if node.status == Status.RUNNING:
@@ -363,9 +347,22 @@ class RunController:
         return max(running, key=lambda path: path.count("/"), default=None)
 
     def _rewatch(self) -> None:
+        """Wrap the tick of every node with a breakpoint, a force or that ``finish`` waits for; unwrap the rest
+        (a wrapper running now, the run stopped inside it, goes on: the change counts from the next tick)."""
         paths = set(self.breakpoints) | set(self.forces) | ({self._target} if self._target else set())
-        self._watched.clear()
-        self._watched.update(self._nodes[path] for path in paths if path in self._nodes)
+        watched = {self._nodes[path] for path in paths if path in self._nodes}
+        for node in watched - self._own_ticks.keys():
+            self._own_ticks[node] = node.__dict__.get("tick")
+            node.tick = self._controlled_tick(node, node.tick)
+        for node in self._own_ticks.keys() - watched:
+            self._unwrap(node)
+
+    def _unwrap(self, node) -> None:
+        own = self._own_ticks.pop(node)
+        if own is None:
+            node.__dict__.pop("tick", None)
+        else:
+            node.tick = own
 
     def _changed(self) -> None:
         if self.listeners:

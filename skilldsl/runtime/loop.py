@@ -198,10 +198,8 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
                 recorder.tick = tree.count
                 if controller is not None:
                     controller.before_tick()
-                _tick(tree, recorder)
+                _tick(tree, recorder, controller)
                 _drain_blackboard(sink, recorder)
-                if controller is not None:
-                    controller.after_tick()
                 if monitor is not None:
                     monitor(recorder.now)
                 if tree.root.status in (Status.SUCCESS, Status.FAILURE):
@@ -251,19 +249,36 @@ def _interruption_reason(error: BaseException) -> str:
     return f"error: {type(error).__name__}: {error}"
 
 
-def _tick(tree: py_trees.trees.BehaviourTree, recorder: _Recorder) -> None:
-    """Tick the tree once, the recorder seeing every ticked node. py_trees' ``BehaviourTree.tick`` walks the
-    whole tree after each tick (for "full" visitors); without visitors or handlers of the caller's that walk
-    is skipped."""
+def _tick(tree: py_trees.trees.BehaviourTree, recorder: _Recorder, controller: RunController | None = None) -> None:
+    """Tick the tree once, the recorder seeing every ticked node (and the controller stopping after one that
+    ended, once the recorder has seen it). py_trees' ``BehaviourTree.tick`` walks the whole tree after each
+    tick (for "full" visitors); without visitors or handlers of the caller's that walk is skipped."""
     if tree.visitors or tree.pre_tick_handlers or tree.post_tick_handlers:
         if recorder not in tree.visitors:
             tree.add_visitor(recorder)
+            if controller is not None:
+                tree.add_visitor(_StopsAfterNodes(controller))
         tree.tick()
         return
     for node in tree.root.tick():
         recorder.run(node)
+        if controller is not None and controller.stop_due is not None:
+            controller.serve_stop()
     recorder.finalise()
     tree.count += 1
+
+
+class _StopsAfterNodes(py_trees.visitors.VisitorBase):
+    """For trees ticked with py_trees' own ``tick`` (the caller's visitors): the controller's stop after a node
+    that ended, served after the recorder (an earlier visitor) saw it."""
+
+    def __init__(self, controller: RunController):
+        super().__init__(full=False)
+        self.controller = controller
+
+    def run(self, node: py_trees.behaviour.Behaviour) -> None:
+        if self.controller.stop_due is not None:
+            self.controller.serve_stop()
 
 
 def _halt(tree, recorder: _Recorder, sink, reason: str) -> None:

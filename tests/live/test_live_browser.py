@@ -13,7 +13,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
-from conftest import LiveThread, compiled, wait_for
+from live_helpers import LiveThread, compiled, wait_for
 
 from skilldsl.live import LiveRun
 from skilldsl.robot.kinematic import KinematicRobot
@@ -232,11 +232,12 @@ def test_a_campaign_page_counts_the_episodes_and_links_each_failure_to_its_recor
     try:
         url = printed_url(process)
         browser.get(url)
-        link = wait_for(lambda: browser.find_elements("css selector", "ol.failures li a"), what="a failure's link")[0]
+        text, href = wait_for(lambda: browser.execute_script(   # the page is redrawn at every outcome: read at once
+            "const a = document.querySelector('ol.failures li a'); return a && [a.parentElement.textContent, a.href]"),
+            what="a failure's link")
         assert browser.execute_script("return document.body.dataset.state") == "running"
-        assert "episode 1" in link.find_element("xpath", "..").text and "dropped it (seed 1)" in link.find_element(
-            "xpath", "..").text
-        browser.get(link.get_attribute("href"))   # the recording's replay page, served while the campaign runs
+        assert text.startswith("episode 1, enc, seed 1: dropped it (seed 1)")
+        browser.get(href)   # the recording's replay page, served while the campaign runs
         assert [row.get_attribute("data-path") for row in browser.find_elements("css selector", "#tree .node")] == [
             "main", "main/set x", "main/wait 0.2 s"]
         browser.get(url)
