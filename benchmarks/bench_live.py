@@ -58,7 +58,6 @@ def main() -> None:
     timers.wrap(RunFeed, "_wrist_image", "wrist images (detection, drawing, JPEG)")
     timers.wrap(RobotSeries, "sample", "state samples (2 Hz unwatched)")
     timers.wrap(RunController, "before_tick", "controller before each tick")
-    timers.wrap(RunController, "after_tick", "controller after each tick")
     plain, live = [], []
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
