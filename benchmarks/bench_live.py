@@ -1,10 +1,10 @@
 """Cost of ``skilldsl run --live`` with nobody connected: the same POUR_DRINK episode with and without it.
 
-Runs tasks/pour_drink.task on the PyBullet cell (scenario 1, seed 0) alternately plain and live (the page's
+Runs tasks/pour_drink.task on the PyBullet cell (scenario 1, seed 0) in pairs, plain and live (the page's
 server listening on 127.0.0.1, the run's controller consulted every tick, every trace event handed to the feed,
-the state sampled, the wrist images drawn and encoded), in one process, and prints the median wall time of each
-and their ratio (goal: at most 1.05), the same for the process's CPU time (steadier than wall time on a loaded
-machine), where the live run's time goes, and whether the traces are identical (serving a run that nobody
+the state sampled, the wrist images drawn and encoded), in one process (a pair's order alternates: plain first, then live first), and prints the median wall
+time of each, their ratio and the median of the pairs' ratios (goal: at most 1.05; on a loaded machine the pairs'
+ratio is the steadier figure: the two runs of a pair share the load), the same for the process's CPU time, where the live run's time goes, and whether the traces are identical (serving a run that nobody
 pauses must not change it).
 
     python benchmarks/bench_live.py [--repeat 5] [--max-time S]
@@ -62,9 +62,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         episode(compiled, folder / "warm-up.jsonl", False, args.max_time)   # loads the skills' models once
-        for round_ in range(args.repeat):
-            plain.append(episode(compiled, folder / f"plain{round_}.jsonl", False, args.max_time))
-            live.append(episode(compiled, folder / f"live{round_}.jsonl", True, args.max_time))
+        for round_ in range(args.repeat):   # plain-live, live-plain, ...: a pair shares the machine's load
+            for is_live in (False, True) if round_ % 2 == 0 else (True, False):
+                name = f"{'live' if is_live else 'plain'}{round_}.jsonl"
+                (live if is_live else plain).append(episode(compiled, folder / name, is_live, args.max_time))
         same = all((folder / f"plain{r}.jsonl").read_text() == (folder / f"live{r}.jsonl").read_text()
                    for r in range(args.repeat))
     print(f"pour_drink, scenario 1, seed 0, max time {args.max_time:g} s, median of {args.repeat}, nobody connected")
