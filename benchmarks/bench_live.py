@@ -2,10 +2,11 @@
 
 Runs tasks/pour_drink.task on the PyBullet cell (scenario 1, seed 0) in pairs, plain and live (the page's
 server listening on 127.0.0.1, the run's controller consulted every tick, every trace event handed to the feed,
-the state sampled, the wrist images drawn and encoded), in one process (a pair's order alternates: plain first, then live first), and prints the median wall
-time of each, their ratio and the median of the pairs' ratios (goal: at most 1.05; on a loaded machine the pairs'
-ratio is the steadier figure: the two runs of a pair share the load), the same for the process's CPU time, where the live run's time goes, and whether the traces are identical (serving a run that nobody
-pauses must not change it).
+the state sampled, the wrist images drawn and encoded), in one process, a pair's order alternating (plain first,
+then live first). It prints the median wall time of each, their ratio and the median of the pairs' ratios (goal:
+at most 1.05; on a loaded machine the pairs' ratio is the steadier figure, the two runs of a pair sharing the
+load), the same for the process's CPU time, where the live run's time goes, and whether the traces are identical
+(serving a run that nobody pauses must not change it).
 
     python benchmarks/bench_live.py [--repeat 5] [--max-time S]
 
