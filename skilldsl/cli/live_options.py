@@ -112,6 +112,24 @@ def session(args, root) -> Iterator[Session]:
         print("live page: the run has ended; the open pages keep it as a replay", file=sys.stderr, flush=True)
 
 
+@contextlib.contextmanager
+def campaign_page(args) -> Iterator[Any]:
+    """``skilldsl eval --live``: a :class:`skilldsl.live.campaign.CampaignPage` (served from the first campaign
+    on, closed at the end), or None without ``--live``."""
+    if args.live is None:
+        if args.live_wait:
+            raise UserError("--live-wait holds the campaign until a viewer of the live page connects: give --live too")
+        yield None
+        return
+    from skilldsl.live.campaign import CampaignPage
+
+    page = CampaignPage(f"skilldsl eval {args.target}", args.live, args.live_wait)
+    try:
+        yield page
+    finally:
+        page.close()
+
+
 #: what the prompt of a run stopped without a live page understands
 _PROMPT = {"s": "step", "step": "step", "f": "finish", "finish": "finish", "c": "resume", "continue": "resume",
            "r": "resume", "resume": "resume", "h": "halt", "halt": "halt", "q": "halt"}

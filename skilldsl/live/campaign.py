@@ -10,11 +10,10 @@ thread when someone watches. A recording is turned into its replay page when a v
 
 from __future__ import annotations
 
-import contextlib
 import html
 import re
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -186,20 +185,35 @@ def markdown_html(markdown: str) -> str:
 
 
 
-@contextlib.contextmanager
-def serve_campaigns(title: str, port: int = 0, wait: bool = False) -> Iterator[CampaignFeed]:
-    """``with serve_campaigns(title, port) as feed:`` the campaign page served while the block runs (its URL
-    printed on stderr; ``wait``: the block starts once a viewer has connected); leaving the block tells the
-    viewers that it ended. The recordings' links work while it runs; afterwards the report links them."""
-    from skilldsl.live.server import LiveServer
 
-    feed = CampaignFeed(title)
-    server = LiveServer(feed, page, port, routes={"/replay": feed.replay}).start()
-    print(f"live page: {server.url}" + (" (waiting for a viewer)" if wait else ""), file=sys.stderr, flush=True)
-    if wait:
-        server.wait_for_viewer()
-    try:
-        yield feed
-    finally:
-        feed.close()
-        server.close()
+class CampaignPage:
+    """The page of ``skilldsl eval --live``: served (its URL printed on stderr) when the first campaign begins,
+    so that the command's mistakes and the models' training come first; ``wait``: that first campaign starts once
+    a viewer has connected. :meth:`close` tells the viewers the end. The recordings' links work while it runs;
+    afterwards the report links them."""
+
+    def __init__(self, title: str, port: int = 0, wait: bool = False) -> None:
+        from skilldsl.live.server import LiveServer
+
+        self.feed = CampaignFeed(title)
+        self.server = LiveServer(self.feed, page, port, routes={"/replay": self.feed.replay})
+        self.wait = wait
+        self.started = False
+
+    def begin(self, name: str, description: str, total: int, summarise, render) -> None:
+        if not self.started:
+            self.started = True
+            self.server.start()
+            print(f"live page: {self.server.url}" + (" (waiting for a viewer)" if self.wait else ""),
+                  file=sys.stderr, flush=True)
+            if self.wait:
+                self.server.wait_for_viewer()
+        self.feed.begin(name, description, total, summarise, render)
+
+    def on_outcome(self, outcome: dict[str, Any]) -> None:
+        self.feed.on_outcome(outcome)
+
+    def close(self) -> None:
+        if self.started:
+            self.feed.close()
+            self.server.close()
