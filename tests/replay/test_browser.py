@@ -2,23 +2,17 @@
 blackboard and the messages follow the slider as the trace says, the events move the slider, the video
 plays and drives it, and the console stays free of errors.
 
-Chromium and its driver come from Debian (``apt-get install chromium chromium-driver``; .ci/run installs
-them). Without them the tests are skipped on a developer's machine and fail in CI.
+Chromium and its driver: tests/headless_chromium.py.
 """
 
 import json
-import os
-import shutil
 
+import headless_chromium
 import pytest
 
 from skilldsl.replay import read_trace, write_page
 
-webdriver = pytest.importorskip("selenium.webdriver")
-CHROMIUM, DRIVER = shutil.which("chromium"), shutil.which("chromedriver")
-if (CHROMIUM is None or DRIVER is None) and not os.environ.get("CI"):
-    pytest.skip("headless Chromium (Debian's chromium and chromium-driver) is not installed",
-                allow_module_level=True)
+headless_chromium.require()
 
 #: the page's colours by status (skilldsl/replay/assets/replay.js), as the browser computes them
 COLOURS = {"SUCCESS": "rgb(165, 214, 167)", "FAILURE": "rgb(239, 154, 154)", "RUNNING": "rgb(255, 224, 130)",
@@ -27,15 +21,7 @@ COLOURS = {"SUCCESS": "rgb(165, 214, 167)", "FAILURE": "rgb(239, 154, 154)", "RU
 
 @pytest.fixture(scope="module")
 def browser():
-    from selenium.webdriver.chrome.service import Service
-
-    options = webdriver.ChromeOptions()
-    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                 "--window-size=1400,900"):
-        options.add_argument(flag)
-    options.binary_location = CHROMIUM
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(options=options, service=Service(DRIVER))
+    driver = headless_chromium.start()
     yield driver
     driver.quit()
 
