@@ -133,7 +133,7 @@ def _plain_node(n: ast.TreeNode, depth: int) -> list[str]:
         head = kind.keyword + _args(_argument(n, kind))
         return _block(head, [n.child], depth) if kind.children == "one" else [pad + head]
     if isinstance(n, ast.Guard):
-        if isinstance(n.condition, ast.Condition):
+        if isinstance(n.condition, ast.Condition) and not n.condition.hooks:   # else the long form keeps them
             return _block(f"guard({format_expr(n.condition.expr)})", [n.child], depth)
         return _block("guard", [n.condition, n.child], depth)
     if isinstance(n, ast.Learn):

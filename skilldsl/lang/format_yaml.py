@@ -42,7 +42,7 @@ def _plain_node(n: ast.TreeNode) -> dict:
     if kind is not None and kind.generic:  # decorator-shaped: {keyword: argument, child: NODE}
         return _declared(n, kind, with_child)
     if isinstance(n, ast.Guard):
-        if isinstance(n.condition, ast.Condition):
+        if isinstance(n.condition, ast.Condition) and not n.condition.hooks:
             condition = format_expr(n.condition.expr)
         else:
             condition = yaml_node(n.condition) if n.condition is not None else None

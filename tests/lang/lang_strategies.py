@@ -61,6 +61,8 @@ def options(max_size=3, keys=argument_names):
 def _hook(kind):
     if kind in A.PRE_CONDITIONS:
         return st.builds(A.Hook, st.just(kind), exprs)
+    if kind in A.ANNOTATIONS:
+        return st.builds(A.Hook, st.just(kind), when=st.sampled_from(A.BREAK_WHEN))
     return st.builds(A.Hook, st.just(kind), assignments=options(keys=names).filter(bool))
 
 
