@@ -4,10 +4,13 @@ they do without a live page (a run stopped without a terminal says where and goe
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
 from skilldsl.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
 
 TASK = """\
 task steering
@@ -72,3 +75,21 @@ def test_mistakes_are_exit_2_with_a_message(task, capsys, options, message):
 def test_a_port_that_is_not_one(task, capsys):
     assert main(["run", "--live", str(task)]) == 2
     assert "argument --live: expected a port number, not" in capsys.readouterr().err
+
+
+def test_a_task_of_another_cell_takes_them_too(tmp_path, capsys):
+    # the peg-in-ring task, a dry run in its scene: forcing the insertion to fail once makes its fallback run the
+    # correction (three motions) before the retry inserts again
+    trace = tmp_path / "trace.jsonl"
+    insert = "learn ring/retry 30/inserted, else correct/insert"
+    correct = "learn ring/retry 30/inserted, else correct/force_failure/correct"
+    assert main(["run", str(ROOT / "tasks" / "peg_ring.task"), "--robot", "kinematic", "--trace", str(trace),
+                 "--force", f"{insert}=FAILURE:once", "--break", correct]) == 0
+    assert capsys.readouterr().err.splitlines() == [f"stopped before '{correct}' (breakpoint) at 0.00 s, tick 0"]
+    events = [json.loads(line) for line in trace.read_text().splitlines()]
+    assert [(e["node"], e["status"], e["once"]) for e in events if e["event"] == "forced"] == [
+        (insert, "FAILURE", True)]
+    summary = events[-1]
+    assert summary["status"] == "SUCCESS"
+    assert [o["node"].removeprefix(correct + "/") for o in summary["outcomes"]] == [
+        "predict and retract/predict ring", "predict and retract/move", "move", "move#2", f"{insert}/guard/move"]
