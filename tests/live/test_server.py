@@ -108,3 +108,11 @@ def test_closing_tells_the_viewers_the_end(served):
                 received.append(json.loads(viewer.recv(timeout=5)))
     assert closed.value.rcvd.code == 1000 and closed.value.rcvd.reason == "the run has ended"
     assert received[-1]["ended"] and received[-1]["outcome"] == "SUCCESS after 1.00 s"
+
+
+def test_a_port_in_use_is_a_clear_error(served):
+    from skilldsl.errors import UserError
+
+    _, server = served
+    with pytest.raises(UserError, match=rf"cannot serve the live page on 127.0.0.1:{server.port}: .*in use"):
+        LiveServer(RunFeed(), lambda: "", port=server.port).start()
