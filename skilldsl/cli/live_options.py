@@ -95,7 +95,7 @@ def session(args, root) -> Iterator[Session]:
     except ValueError as error:
         raise UserError(str(error)) from None
     controller = RunController(breakpoints, forces, marked=args.live is not None or args.break_all_marked)
-    controller.check(root, node_paths(root))
+    controller.check(node_paths(root))
     if args.live is None:
         controller.on_stop = _prompt
         yield Session(controller)

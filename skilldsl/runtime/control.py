@@ -183,8 +183,9 @@ class RunController:
                            for f in sorted(self.forces.values(), key=lambda f: f.node)]}
 
     # -- the loop's side ---------------------------------------------------------------------------------------
-    def check(self, root: py_trees.behaviour.Behaviour, paths: dict[Any, str]) -> None:
-        """Refuse breakpoints and forces on paths the tree does not have (UserError with a did-you-mean hint)."""
+    def check(self, paths: dict[Any, str]) -> None:
+        """Refuse breakpoints and forces on paths the tree does not have (``paths``: node id -> trace path, as
+        :func:`skilldsl.runtime.trace.node_paths` gives them); a UserError with a did-you-mean hint."""
         known = set(paths.values())
         for path in [*self.breakpoints, *self.forces]:
             if path not in known:
@@ -195,7 +196,7 @@ class RunController:
         """Watch the tree of ``root`` (``paths``: node id -> trace path); ``emit`` writes trace events, ``clock()``
         gives the run's (time, tick), ``flush()`` emits what the tick did so far (its blackboard writes) before
         the run stops in the middle of it."""
-        self.check(root, paths)
+        self.check(paths)
         self._emit, self._clock = emit, clock
         self._flush = flush or self._flush
         self._nodes = {paths[node.id]: node for node in root.iterate()}

@@ -179,7 +179,7 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
     if trace is not None or on_event is not None:   # for the blackboard events: without a trace, no one reads them
         py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
     if controller is not None:
-        controller.check(tree.root, node_paths(tree.root))
+        controller.check(node_paths(tree.root))
     context.start_blackboard()
     started_wall = wall.perf_counter()
     with TraceSink(trace) as file_sink:
