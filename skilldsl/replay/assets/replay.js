@@ -481,6 +481,8 @@ function showControl() {
     parts.row.dataset.breakpoints = [...when].sort().join(" ");
     parts.row.dataset.force = force ? force.status + (force.once ? ":once" : "") : "";
     parts.row.classList.toggle("stopped", Boolean(stopped && stopped.node === path));
+    // stopped in the middle of a tick: the ancestors are being ticked, their status comes when the tick ends
+    parts.row.classList.toggle("on-path", Boolean(stopped && stopped.node && stopped.node.startsWith(path + "/")));
     parts.row.classList.toggle("selected", path === selected);
   }
   const tools = document.getElementById("node-tools");
