@@ -70,7 +70,7 @@ def compile(task, params: Mapping[str, Any] | None = None, arm: Any = None):  # 
 def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] | None = None, seed: int = 0,
              trace: str | Path | None = None, scene: Any = None, tick_hz: float = DEFAULT_TICK_HZ,
              max_time: float | None = DEFAULT_MAX_TIME, listener=None, recorder=None, arm: Any = None,
-             disturbances=()) -> RunResult:
+             disturbances=(), controller=None, on_event=None) -> RunResult:
     """Load (if a path), bind, compile and run a task in a scene; returns the
     :class:`~skilldsl.runtime.result.RunResult` (with the scene's ``score``, if it has a scorer).
 
@@ -83,7 +83,9 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     deterministic; ``disturbances`` are added to the scene's (docs/scenes.md); ``trace`` a JSON-lines trace
     path; ``tick_hz`` and ``max_time`` [s] are in robot time; ``listener(outcome)`` hears each action's
     outcome as it happens; ``recorder(robot)`` (e.g. a :class:`skilldsl.replay.RunRecorder`'s ``attach``) is
-    given the robot before the run and returns the ``monitor`` the runtime calls after every tick. A skill
+    given the robot before the run and returns the ``monitor`` the runtime calls after every tick;
+    ``controller`` (a :class:`skilldsl.runtime.control.RunController`) and ``on_event`` go to
+    :func:`skilldsl.runtime.loop.run` (breakpoints and forced results; every trace event as it is made). A skill
     whose model is missing is trained first.
     """
     from skilldsl.launch.run import Episode, run_episode
@@ -91,7 +93,7 @@ def run_task(task, robot: str | Robot = "kinematic", params: Mapping[str, Any] |
     episode = Episode(task, scene=scene, robot=robot, arm=arm, params=params, disturbances=tuple(disturbances),
                       seed=seed)
     return run_episode(episode, trace=trace, tick_hz=tick_hz, max_time=max_time, listener=listener,
-                       recorder=recorder)
+                       recorder=recorder, controller=controller, on_event=on_event)
 
 
 __all__ = ["ROBOT_KINDS", "compile", "load_task", "make_robot", "run_task", "with_robot_defaults"]

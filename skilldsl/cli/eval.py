@@ -28,6 +28,7 @@ import signal
 import sys
 from pathlib import Path
 
+from skilldsl.cli import live_options
 from skilldsl.errors import Terminated, UserError
 from skilldsl.evaluation.splits import DEFAULT_SPLIT, SPLITS
 
@@ -93,6 +94,12 @@ def register(subparsers) -> None:
                         help="record every failed episode (video, wrist images, trace) into OUT/replays/ with "
                              "its replay page; the report links each failure to it")
     record.add_argument("--record-all", action="store_true", help="record every episode, like --record-failures")
+    parser.add_argument("--live", nargs="?", const=0, type=live_options.port, metavar="PORT",
+                        help="serve a page of the campaign as it runs on 127.0.0.1 (PORT, default a free one) at the "
+                             "URL printed: episodes done, rates so far, failures linked to their recordings "
+                             "(needs skilldsl[live])")
+    parser.add_argument("--live-wait", action="store_true",
+                        help="with --live: start the first episode once a viewer has connected")
     parser.set_defaults(handler=run)
 
 
@@ -166,6 +173,12 @@ def _chosen(name: str, target):
 
 
 def run(args) -> int:
+    with live_options.campaign_page(args) as live:
+        return _run(args, live)
+
+
+def _run(args, live) -> int:
+    """The campaigns of ``args``, told to ``live`` (a :class:`skilldsl.live.campaign.CampaignPage`) if not None."""
     from skilldsl.api import load_task
     from skilldsl.evaluation import Settings, run_campaign
     from skilldsl.evaluation.provenance import provenance, provenance_markdown
@@ -206,11 +219,13 @@ def run(args) -> int:
         if recording:
             specs = with_recording(specs, out / "replays" / campaign.name)
         results = episode_log_path(out, campaign.name)
+        if live is not None:
+            live.begin(campaign.name, campaign.description, len(specs), campaign.summarise, campaign.render)
         try:   # SIGTERM arrives as Terminated, a KeyboardInterrupt (the handler of skilldsl.cli.main)
             outcomes = run_campaign(specs, campaign.episode, workers=args.workers,
                                     progress=False if args.no_progress else None, description=campaign.name,
                                     backend=args.backend, address=args.address, results=results,
-                                    fresh=args.fresh)
+                                    fresh=args.fresh, on_outcome=None if live is None else live.on_outcome)
         except KeyboardInterrupt as stop:
             print(f"skilldsl eval: interrupted; the finished episodes of {campaign.name} are in {results}: run the "
                   "same command again to resume", file=sys.stderr)

@@ -15,6 +15,7 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
+from skilldsl.cli import live_options
 from skilldsl.cli.console import paint_status
 from skilldsl.errors import UserError
 from skilldsl.files.outputs import check_output
@@ -34,6 +35,8 @@ skilldsl run tasks/pour_drink.task --param container=3 --seed 2 --trace run.json
 skilldsl run tasks/wipe_table.task --disturb at=6,duration=1.5,force=40
 skilldsl run tasks/peg_ring.task --robot kinematic      # a dry run in the peg-in-ring scene's poses
 skilldsl run tasks/pour_drink.task --disturb occlusion:at=0,duration=2
+skilldsl run tasks/pour_drink.task --live --live-wait   # watch it in a browser at the URL printed
+skilldsl run tasks/pour_drink.task --break POUR_DRINK/pick:after --force POUR_DRINK/pour=FAILURE
 """
 
 
@@ -71,6 +74,7 @@ def register(subparsers) -> None:
     parser.add_argument("--record-fps", type=_positive, default=5.0, metavar="FPS",
                         help="overview video frames per second of robot time (default 5)")
     xarm_options.add_arguments(parser)
+    live_options.add_arguments(parser)
     parser.set_defaults(handler=run)
 
 
@@ -118,9 +122,11 @@ def run(args) -> int:
     recorder = _recorder(args)
     trace = recorder.trace_path if recorder is not None else args.trace
     try:
-        result = prepared.tick(trace=trace, tick_hz=args.tick_hz, max_time=args.max_time,
-                               listener=None if args.json else _print_outcome,
-                               recorder=None if recorder is None else recorder.attach)
+        with live_options.session(args, prepared.compiled.root) as steering:
+            result = prepared.tick(trace=trace, tick_hz=args.tick_hz, max_time=args.max_time,
+                                   listener=None if args.json else _print_outcome,
+                                   recorder=steering.recorder(None if recorder is None else recorder.attach),
+                                   controller=steering.controller, on_event=steering.on_event)
     except KeyboardInterrupt as interruption:
         _report_halt(task, trace, interruption)
         raise

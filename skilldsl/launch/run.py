@@ -103,14 +103,17 @@ class Run:
     def tick(self, trace: str | Path | None = None, tick_hz: float = DEFAULT_TICK_HZ,
              max_time: float | None = DEFAULT_MAX_TIME, listener: Callable | None = None,
              recorder: Callable | None = None, services: Mapping[str, Any] | None = None,
-             after: Callable | None = None, metadata: Mapping[str, Any] | None = None) -> RunResult:
+             after: Callable | None = None, metadata: Mapping[str, Any] | None = None,
+             controller=None, on_event: Callable | None = None) -> RunResult:
         """Run the tree once and score it.
 
         ``trace``: a JSON-lines trace path; ``listener(outcome)`` hears each action's outcome as it ends;
         ``recorder(robot)`` (a :meth:`skilldsl.replay.RunRecorder.attach`) returns the per-tick monitor;
         ``services`` are shared with the leaves (``RunContext.services``, e.g. a BLS store that outlives the
         run); ``after(robot, scorer)`` runs once the tree has ended, before the scorer's verdict (a scripted
-        check, e.g. lifting what was picked); ``metadata`` goes into the trace's start event.
+        check, e.g. lifting what was picked); ``metadata`` goes into the trace's start event; ``controller`` (a
+        :class:`skilldsl.runtime.control.RunController`: breakpoints, stepping, forced results) and ``on_event``
+        (every trace event as it is made: the live page) go to :func:`skilldsl.runtime.loop.run`.
         """
         from skilldsl.runtime.loop import run
         from skilldsl.runtime.trace import node_paths
@@ -129,7 +132,7 @@ class Run:
                 "scene": self.scene.name, **({"disturbances": [d.to_dict() for d in self.disturbances]}
                                              if self.disturbances else {}), **dict(metadata or {})}
         result = run(self.compiled.tree, context, tick_hz=tick_hz, max_time=max_time, trace=trace,
-                     metadata=head, listener=hear, monitor=monitor)
+                     metadata=head, listener=hear, monitor=monitor, controller=controller, on_event=on_event)
         if after is not None:
             after(robot, scorer)
         if scorer is not None:

@@ -11,8 +11,8 @@ EDGES = graph(MODULES)
 #: stages in pipeline order: a stage imports only stages before it (and itself)
 STAGES = ["errors", "lazy", "geometry", "files", "hyperparameters", "plugins", "shipped", "demos", "estimator",
           "encoders", "learning", "skills", "lang", "scenes", "robot", "cameras", "perception", "nodes", "compiler",
-          "runtime", "sim", "calibration", "replay", "xarm", "launch", "datasets", "api", "teaching", "evaluation",
-          "wiping", "assembly", "lsp", "cli"]
+          "runtime", "sim", "calibration", "replay", "live", "xarm", "launch", "datasets", "api", "teaching",
+          "evaluation", "wiping", "assembly", "lsp", "cli"]
 
 
 def _stage(module: str) -> str:
