@@ -1,4 +1,4 @@
-"""Poses and the quaternion helpers every other module uses.
+"""Poses and the quaternion helpers every other module uses; the Archimedean spiral of a planar search.
 
 Quaternions are xyzw (scipy order) everywhere. This module owns the conversions: the log map from a unit
 quaternion to a rotation vector relative to a reference orientation, its inverse, hemisphere continuity and
@@ -10,7 +10,9 @@ angle): scipy's per-call overhead (~25 us) made them a third of an episode's run
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
+from itertools import islice, takewhile
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -252,3 +254,30 @@ class Pose:
         p = ", ".join(f"{v:.4f}" for v in self.position)
         q = ", ".join(f"{v:.4f}" for v in self.quaternion)
         return f"Pose(position=({p}), quaternion=({q}))"
+
+
+def _spiral(pitch: float, step: float) -> Iterator[tuple[float, np.ndarray]]:
+    """(radius, point) along the Archimedean spiral r = pitch * phi / (2 pi), one arc length ``step`` apart to first
+    order (the chords come out up to 4% longer near the centre)."""
+    phi, b = 0.0, pitch / (2 * np.pi)
+    yield 0.0, np.zeros(2)
+    while True:
+        r = b * phi
+        phi += step / max(np.hypot(r, b), 1e-9)
+        r = b * phi
+        yield r, r * np.array([np.cos(phi), np.sin(phi)])
+
+
+def spiral_points(pitch: float, step: float, radius: float) -> np.ndarray:
+    """(K, 2) points of the Archimedean spiral r = pitch * phi / (2 pi) [m], about ``step`` apart along it, out to
+    ``radius``; the first is the centre. A blind search that visits them misses no disk of radius about
+    max(pitch, step) / 2 inside ``radius``."""
+    return np.array([point for _, point in takewhile(lambda rp: rp[0] <= radius, _spiral(pitch, step))])
+
+
+def spiral_point(index: int, pitch: float, step: float) -> np.ndarray:
+    """Point ``index`` (0: the centre) of :func:`spiral_points` (2,) [m], whatever the radius."""
+    if index < 0 or pitch <= 0 or step <= 0:
+        raise ValueError(f"spiral point {index} of pitch {pitch:g} and step {step:g}: needs index >= 0, "
+                         "pitch > 0, step > 0")
+    return next(islice(_spiral(pitch, step), int(index), None))[1]

@@ -11,7 +11,7 @@ import pytest
 from threadpoolctl import threadpool_limits
 
 from skilldsl.errors import ModelError, UserError
-from skilldsl.learning import BLSInputError, BroadLearningSystem, NotFittedError, load_bls
+from skilldsl.learning import BLSInputError, BroadLearningSystem, NotFittedError, OutOfRangeError, load_bls
 
 EXACT = 1e-8
 
@@ -209,6 +209,41 @@ def test_partial_fit_on_a_new_model_fits_and_params_round_trip():
     assert model.get_params()["n_enhancement"] == 20
     assert repr(model) == "BroadLearningSystem(n_enhancement=20)"
     assert model.set_params(ridge=1e-3).ridge == 1e-3
+
+
+def test_out_of_range_clips_or_raises_outside_the_range_of_the_outputs_trained_on():
+    X, Y = make_data(30)
+    far = 3.0 * X[:5] + 4.0                     # inputs far outside the data: the network extrapolates
+    allowed = BroadLearningSystem(n_enhancement=20).fit(X, Y)
+    raw = allowed.predict(far)
+    low, high = allowed.output_range_
+    np.testing.assert_allclose(low, Y.min(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(high, Y.max(axis=0), rtol=1e-12)
+    assert np.any((raw < low) | (raw > high))   # the case the option is for
+    clipped = BroadLearningSystem(n_enhancement=20, out_of_range="clip").fit(X, Y)
+    np.testing.assert_array_equal(clipped.predict(far), np.clip(raw, low, high))
+    np.testing.assert_array_equal(clipped.predict(X), np.clip(allowed.predict(X), low, high))
+    np.testing.assert_array_equal(clipped.predict(far, out_of_range="allow"), raw)
+    refusing = BroadLearningSystem(n_enhancement=20, out_of_range="raise").fit(X, Y)
+    with pytest.raises(OutOfRangeError, match=r"output \d = .* outside the range of the outputs trained on"):
+        refusing.predict(far)
+    inside = refusing.bound(np.array([(low + high) / 2]))
+    np.testing.assert_array_equal(inside, [(low + high) / 2])
+    with pytest.raises(BLSInputError, match="out_of_range must be one of allow, clip, raise"):
+        refusing.predict(X, out_of_range="wrap")
+    with pytest.raises(UserError, match="out_of_range"):
+        BroadLearningSystem(out_of_range="wrap").fit(X, Y)
+
+
+def test_the_output_range_grows_with_every_sample_learnt():
+    X, Y = make_data(40)
+    model = BroadLearningSystem(n_enhancement=20, out_of_range="clip").fit(X[:10], Y[:10])
+    before = model.output_range_
+    model.partial_fit(X[10:], Y[10:])
+    low, high = model.output_range_
+    np.testing.assert_allclose(low, Y.min(axis=0), rtol=1e-12)
+    np.testing.assert_allclose(high, Y.max(axis=0), rtol=1e-12)
+    assert np.all(low <= before[0]) and np.all(high >= before[1])
 
 
 # --- persistence ----------------------------------------------------------------------------------------

@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from skilldsl import geometry
 from skilldsl.assembly.cell import RING_XY, PegRingCell
 from skilldsl.assembly.motions import MotionFailed, insert, move, move_to_height
 from skilldsl.shipped import TASKS
@@ -142,17 +143,8 @@ def _store(learning: bool):
 
 
 def spiral_points(pitch: float = 0.0010, step: float = 0.0009, radius: float = 0.0065) -> np.ndarray:
-    """(K, 2) points [m] along the Archimedean spiral r = pitch * phi / (2 pi), ``step`` apart along the arc,
-    out to ``radius``; the first is the centre."""
-    points, phi = [np.zeros(2)], 0.0
-    b = pitch / (2 * np.pi)
-    while True:
-        r = b * phi
-        phi += step / max(np.hypot(r, b), 1e-9)
-        r = b * phi
-        if r > radius:
-            return np.array(points)
-        points.append(r * np.array([np.cos(phi), np.sin(phi)]))
+    """The blind baseline's spiral: :func:`skilldsl.geometry.spiral_points` with its pitch, step and radius [m]."""
+    return geometry.spiral_points(pitch, step, radius)
 
 
 def _blind_trial(i: int, offset: np.ndarray, seed: int, params: dict, max_attempts: int, arm=None) -> TrialResult:

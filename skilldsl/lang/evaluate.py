@@ -19,9 +19,11 @@ from typing import Any
 import numpy as np
 
 from skilldsl.errors import UserError
-from skilldsl.geometry import Pose
+from skilldsl.geometry import Pose, spiral_point
 from skilldsl.lang import ast
 
+#: the last point ``spiral()`` computes: each costs a step along the arc, and a search needs tens
+MAX_SPIRAL_INDEX = 100_000
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
@@ -130,6 +132,10 @@ def _call(e: ast.Call, env):
             raise EvaluationError(f"clip() bounds are reversed: {low:g} > {high:g}", e.span)
         result = np.clip(value, low, high)
         return float(result) if np.ndim(result) == 0 else result
+    if f == "clip_norm":
+        return _clip_norm(_arith(args[0], e), _as_float(args[1], e), e)
+    if f == "spiral":
+        return _spiral(*(_as_float(a, e) for a in args), e)
     if f == "near":
         distance, angle = args[0].distance_to(args[1])
         return bool(distance <= args[2] and np.radians(angle) <= args[3])
@@ -146,6 +152,25 @@ def _call(e: ast.Call, env):
     if f == "held_tilt":
         return float(env.held_tilt())
     return bool(env.predicate(f, args))
+
+
+def _clip_norm(vector: np.ndarray, bound: float, e) -> np.ndarray:
+    """``vector`` scaled down to length ``bound`` if longer (its direction kept)."""
+    if bound < 0:
+        raise EvaluationError(f"clip_norm() needs a bound >= 0, got {bound:g}", e.span)
+    length = float(np.linalg.norm(vector))
+    return vector * (bound / length) if length > bound else vector
+
+
+def _spiral(index: float, pitch: float, step: float, e) -> np.ndarray:
+    """Point ``index`` of the Archimedean spiral of ``pitch`` whose points are ``step`` apart, as (x, y, 0)."""
+    if index < 0 or index != int(index):
+        raise EvaluationError(f"spiral() needs a point index 0, 1, 2, ..., got {index:g}", e.span)
+    if pitch <= 0 or step <= 0:
+        raise EvaluationError(f"spiral() needs a pitch and a step > 0, got {pitch:g} and {step:g}", e.span)
+    if index > MAX_SPIRAL_INDEX:
+        raise EvaluationError(f"spiral() point {index:g}: at most {MAX_SPIRAL_INDEX} points", e.span)
+    return np.append(spiral_point(int(index), pitch, step), 0.0)
 
 
 def _conditional(e: ast.Conditional, env):

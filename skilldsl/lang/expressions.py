@@ -84,6 +84,8 @@ FUNCTIONS: dict[str, tuple[Signature, ...]] = {
     "min": (Signature(("number", "number"), "number"), Signature(("vector", "vector"), "vector")),
     "max": (Signature(("number", "number"), "number"), Signature(("vector", "vector"), "vector")),
     "clip": (Signature(("number", "number", "number"), "number"), Signature(("vector", "number", "number"), "vector")),
+    "clip_norm": (Signature(("vector", "number"), "vector"),),
+    "spiral": (Signature(("number", "number", "number"), "vector"),),
     "marker_visible": (Signature(("marker",), "bool"),),
     "holding": (Signature((), "bool"),),
     "near": (Signature(("pose", "pose", "number", "number"), "bool"),),

@@ -11,9 +11,9 @@ from typing import TYPE_CHECKING
 from skilldsl.lazy import lazy_attributes
 
 if TYPE_CHECKING:
-    from skilldsl.learning.bls import BLSInputError, BroadLearningSystem, NotFittedError, load_bls
+    from skilldsl.learning.bls import BLSInputError, BroadLearningSystem, NotFittedError, OutOfRangeError, load_bls
 
-__all__ = ["BLSInputError", "BroadLearningSystem", "NotFittedError", "load_bls"]
+__all__ = ["BLSInputError", "BroadLearningSystem", "NotFittedError", "OutOfRangeError", "load_bls"]
 
 
 __getattr__ = lazy_attributes(__name__, dict.fromkeys(__all__, "skilldsl.learning.bls"))

@@ -47,7 +47,7 @@ from skilldsl.learning._bls_layers import (
     ridge_factor,
     with_bias,
 )
-from skilldsl.learning.params import BLS_PARAMS
+from skilldsl.learning.params import BLS_PARAMS, OUT_OF_RANGE
 
 FORMAT = "skilldsl-bls"
 FORMAT_VERSION = 1
@@ -58,6 +58,10 @@ _LEARNED = ("n_features_in_", "n_outputs_", "output_ndim_", "n_samples_seen_", "
 
 class BLSInputError(UserError, ValueError):
     """Data or hyperparameters a Broad Learning System cannot use (wrong shape, NaN, unknown activation...)."""
+
+
+class OutOfRangeError(ValueError):
+    """A prediction outside the range of the outputs trained on, from a model with ``out_of_range="raise"``."""
 
 
 class BroadLearningSystem(Estimator):
@@ -84,6 +88,12 @@ class BroadLearningSystem(Estimator):
         refine each group's random feature weights with a lasso (ADMM) autoencoder as in Chen & Liu (2017).
     input_scaling, output_scaling:
         "zscore", "minmax" (to [-1, 1]) or "none"; computed at the first fit and then fixed.
+    out_of_range:
+        what :meth:`predict` does with an output outside the range of the outputs trained on (``output_range_``,
+        per output, every sample seen): ``"allow"`` returns it (an unregularised extrapolation), ``"clip"``
+        clips it to the range, ``"raise"`` raises :class:`OutOfRangeError`. A network fitted on a few samples
+        extrapolates wildly just outside them; a correction learnt from offsets of a few millimetres should
+        not send a robot centimetres away.
     seed:
         non-negative integer; all random node weights derive from it.
 
@@ -96,7 +106,8 @@ class BroadLearningSystem(Estimator):
     def __init__(self, n_feature_groups: int = 10, nodes_per_group: int = 10, n_enhancement: int = 100,
                  ridge: float = 1e-6, shrinkage: float = 0.8, feature_activation: str = "linear",
                  enhancement_activation: str = "tanh", sparse_autoencoder: bool = False,
-                 input_scaling: str = "zscore", output_scaling: str = "zscore", seed: int = 0):
+                 input_scaling: str = "zscore", output_scaling: str = "zscore", out_of_range: str = "allow",
+                 seed: int = 0):
         self.n_feature_groups = n_feature_groups
         self.nodes_per_group = nodes_per_group
         self.n_enhancement = n_enhancement
@@ -107,6 +118,7 @@ class BroadLearningSystem(Estimator):
         self.sparse_autoencoder = sparse_autoencoder
         self.input_scaling = input_scaling
         self.output_scaling = output_scaling
+        self.out_of_range = out_of_range
         self.seed = seed
 
     # --- scikit-learn plumbing (get_params, set_params, clone and repr are scikit-learn's) --------------------
@@ -121,6 +133,13 @@ class BroadLearningSystem(Estimator):
     @property
     def is_fitted(self) -> bool:
         return hasattr(self, "coef_")
+
+    @property
+    def output_range_(self) -> tuple[np.ndarray, np.ndarray]:
+        """(low, high), each (p,): the smallest and largest value of each output among the samples seen."""
+        self._check_fitted()
+        outputs = self.training_outputs_ * self.output_scale_ + self.output_offset_
+        return outputs.min(axis=0), outputs.max(axis=0)
 
     @property
     def n_nodes_(self) -> int:
@@ -193,13 +212,36 @@ class BroadLearningSystem(Estimator):
         return self
 
     # --- prediction --------------------------------------------------------------------------------------
-    def predict(self, X) -> np.ndarray:
-        """Outputs (N,) or (N, p), in the units of the Y given to fit, for inputs X (N, d)."""
+    def predict(self, X, out_of_range: str | None = None) -> np.ndarray:
+        """Outputs (N,) or (N, p), in the units of the Y given to fit, for inputs X (N, d).
+
+        ``out_of_range`` ("allow", "clip", "raise"; default the model's own) says what happens to an output
+        outside ``output_range_``: see the class docstring and :meth:`bound`.
+        """
         self._check_fitted()
         Xs = (self._check_X(X) - self.input_offset_) / self.input_scale_
         Ys = self._layer(Xs) @ self.coef_
-        Y = Ys * self.output_scale_ + self.output_offset_
+        Y = self.bound(Ys * self.output_scale_ + self.output_offset_, out_of_range)
         return Y[:, 0] if self.output_ndim_ == 1 else Y
+
+    def bound(self, Y, out_of_range: str | None = None) -> np.ndarray:
+        """``Y`` (N, p) with ``out_of_range`` applied (default the model's own): unchanged ("allow"), clipped to
+        ``output_range_`` ("clip"), or :class:`OutOfRangeError` naming the first output outside it ("raise")."""
+        mode = self.out_of_range if out_of_range is None else out_of_range
+        if mode not in OUT_OF_RANGE:
+            raise BLSInputError(f"out_of_range must be one of {', '.join(OUT_OF_RANGE)}, not {mode!r}")
+        Y = np.asarray(Y, dtype=float).reshape(-1, self.n_outputs_)
+        if mode == "allow":
+            return Y
+        low, high = self.output_range_
+        if mode == "clip":
+            return np.clip(Y, low, high)
+        outside = np.argwhere((Y < low) | (Y > high))
+        if len(outside):
+            row, column = outside[0]
+            raise OutOfRangeError(f"output {column} = {Y[row, column]:.4g} is outside the range of the outputs "
+                                  f"trained on, [{low[column]:.4g}, {high[column]:.4g}]")
+        return Y
 
     def transform(self, X) -> np.ndarray:
         """The layer A = [Z | H] (N, L) for raw inputs X (N, d): what the output weights multiply."""

@@ -11,6 +11,9 @@ from skilldsl.hyperparameters import Param
 
 ACTIVATION_NAMES = ("linear", "tanh", "sigmoid", "relu")
 SCALINGS = ("zscore", "minmax", "none")
+#: what ``predict`` does with an output outside the range of the outputs trained on (scikit-learn's
+#: ``IsotonicRegression(out_of_bounds=...)``): return it, clip it into the range, or raise
+OUT_OF_RANGE = ("allow", "clip", "raise")
 _POSITIVE = {"low": 0.0, "open_low": True}
 
 BLS_PARAMS = (Param("n_feature_groups", ("int",), 10, low=1),
@@ -23,6 +26,7 @@ BLS_PARAMS = (Param("n_feature_groups", ("int",), 10, low=1),
               Param("sparse_autoencoder", ("bool",), False),
               Param("input_scaling", ("str",), "zscore", choices=SCALINGS),
               Param("output_scaling", ("str",), "zscore", choices=SCALINGS),
+              Param("out_of_range", ("str",), "allow", choices=OUT_OF_RANGE),
               Param("seed", ("int",), 0, low=0))
 
 

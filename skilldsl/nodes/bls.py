@@ -39,7 +39,7 @@ import py_trees
 
 from skilldsl.errors import UserError
 from skilldsl.files.outputs import write_atomic
-from skilldsl.learning.bls import BroadLearningSystem
+from skilldsl.learning.bls import BroadLearningSystem, OutOfRangeError
 from skilldsl.nodes.base import Leaf
 from skilldsl.nodes.context import BlackboardKeyMissing, MarkerNotVisible, RunContext, Value
 
@@ -143,11 +143,21 @@ class PolicyStore:
         return self.models[spec.name]
 
     def predict(self, spec: PolicySpec, x: np.ndarray) -> np.ndarray:
-        """Outputs (n_outputs,) for one input row; zeros while the model has no data."""
+        """Outputs (n_outputs,) for one input row; zeros while the model has no data. The model's
+        ``out_of_range`` applies: an output outside its training range is clipped, or raises
+        :class:`~skilldsl.learning.bls.OutOfRangeError`."""
+        return self.prediction(spec, x)[0]
+
+    def prediction(self, spec: PolicySpec, x: np.ndarray) -> tuple[np.ndarray, str]:
+        """:meth:`predict` and what its ``out_of_range`` did, in words ("" when nothing was outside)."""
         model = self.model(spec)
         if not model.is_fitted:
-            return np.zeros(len(spec.outputs))
-        return np.asarray(model.predict(np.atleast_2d(x)), dtype=float).reshape(-1)[: len(spec.outputs)]
+            return np.zeros(len(spec.outputs)), ""
+        raw = model.predict(np.atleast_2d(x), out_of_range="allow").reshape(1, -1)
+        y = model.bound(raw).reshape(-1)
+        clipped = [f"{name} from {r:.4g}" for name, r, v in zip(spec.outputs, raw[0], y, strict=True) if r != v]
+        note = f"clipped to the training range: {', '.join(clipped)}" if clipped else ""
+        return y, note
 
     def learn(self, spec: PolicySpec, update: PolicyUpdate) -> None:
         """Learn ``update``'s samples: incrementally (eqs. 17-20), or a first fit for a model with no data."""
@@ -176,7 +186,9 @@ class BLSPredict(Leaf):
     """``predict <policy>``: evaluate the inputs, predict, write each output to the blackboard; SUCCESS.
 
     FAILURE (with the reason) when an input cannot be evaluated (a marker not seen, a blackboard variable not
-    set). Every enclosing :class:`BLSLearnOnSuccess` of the same policy records the sample.
+    set), or when the policy's ``out_of_range: "raise"`` refuses an output outside its training range; with
+    ``"clip"`` the clipped outputs are written and the feedback (in the trace) says which. Every enclosing
+    :class:`BLSLearnOnSuccess` of the same policy records the sample.
     """
 
     def __init__(self, name: str, spec: PolicySpec, inputs: list[Value], source: str | None = None):
@@ -200,13 +212,17 @@ class BLSPredict(Leaf):
             x = _row([value(env) for value in self.inputs])
         except (MarkerNotVisible, BlackboardKeyMissing) as missing:
             return self.fail(str(missing))
-        y = self.store.predict(self.spec, x)
+        try:
+            y, note = self.store.prediction(self.spec, x)
+        except OutOfRangeError as refused:
+            return self.fail(f"refused: {refused}")
         for key, value in zip(self.keys or self.spec.outputs, y, strict=True):
             self.context.write(key, float(value), writer=self.name)
         for recorder in self.recorders:
             recorder.record(x, y, env)
         self.last_input, self.last_output = x, y
-        self.feedback_message = ", ".join(f"{k} = {v:.4g}" for k, v in zip(self.spec.outputs, y, strict=True))
+        values = ", ".join(f"{k} = {v:.4g}" for k, v in zip(self.spec.outputs, y, strict=True))
+        self.feedback_message = f"{values} ({note})" if note else values
         return Status.SUCCESS
 
 

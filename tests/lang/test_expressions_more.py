@@ -1,12 +1,15 @@
-"""The conditional expression, min / max / clip, and several assignments in one set (issue 12)."""
+"""The conditional expression, min / max / clip / clip_norm, the spiral, and several assignments in one set."""
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 import pytest
 from lang_helpers import parse
 
 from skilldsl import api
+from skilldsl.geometry import spiral_points
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.evaluate import EvaluationError, evaluate
@@ -47,6 +50,40 @@ def test_values(text, expected):
 def test_vectors_are_bounded_component_by_component():
     np.testing.assert_allclose(value("clip(bb.v, -0.05, 0.05)"), [0.05, -0.05, 0.01])
     np.testing.assert_allclose(value("min(bb.v, (0, 0, 0))"), [0.0, -0.2, 0.0])
+
+
+def test_clip_norm_shortens_a_vector_to_the_bound_and_keeps_its_direction():
+    v = np.array([0.2, -0.2, 0.01])
+    np.testing.assert_allclose(value("clip_norm(bb.v, 0.1)"), 0.1 * v / np.linalg.norm(v))
+    np.testing.assert_array_equal(value("clip_norm(bb.v, 1)"), v)          # shorter than the bound: unchanged
+    np.testing.assert_array_equal(value("clip_norm(bb.v, 0)"), [0, 0, 0])
+    assert np.linalg.norm(value("(1, 1, 0) + clip_norm(bb.v - (1, 1, 0), 0.5)") - [1, 1, 0]) == pytest.approx(0.5)
+
+
+def test_spiral_points_are_the_blind_searchs_and_step_apart_along_a_growing_radius():
+    points = np.array([value(f"spiral({k}, 1 mm, 0.9 mm)") for k in range(40)])
+    np.testing.assert_allclose(points[:, :2], spiral_points(0.001, 0.0009, 1.0)[:40], atol=0)
+    assert np.all(points[:, 2] == 0) and np.all(points[0] == 0)
+    steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    assert np.all(np.abs(steps - 0.0009) < 0.00004)                       # about a step apart
+    radius = np.linalg.norm(points, axis=1)
+    assert np.all(np.diff(radius) > 0)
+    # the radius after a turn grows by the pitch: points per turn, then about 1 mm further out
+    angle = np.unwrap(np.arctan2(points[1:, 1], points[1:, 0]))
+    turn = np.searchsorted(angle - angle[0], 2 * np.pi)
+    assert radius[1 + turn] - radius[1] == pytest.approx(0.001, abs=2e-4)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("clip_norm(bb.v, -1)", "clip_norm() needs a bound >= 0"),
+    ("spiral(-1, 1 mm, 1 mm)", "spiral() needs a point index 0, 1, 2, ..., got -1"),
+    ("spiral(1.5, 1 mm, 1 mm)", "needs a point index"),
+    ("spiral(2, 0, 1 mm)", "needs a pitch and a step > 0"),
+    ("spiral(1e9, 1 mm, 1 mm)", "at most 100000 points"),
+])
+def test_bad_clip_norm_and_spiral_arguments_are_evaluation_errors(text, message):
+    with pytest.raises(EvaluationError, match=re.escape(message)):
+        value(text)
 
 
 def test_only_the_chosen_branch_is_evaluated():
