@@ -19,7 +19,16 @@ from pathlib import Path
 
 from skilldsl.assembly.experiment import summarise as summarise_trials
 from skilldsl.assembly.experiment import trial_folder
-from skilldsl.assembly.report import BLOCK, CAMPAIGNS, PAPER, learning_run, markdown_table, plot_attempts, plot_points
+from skilldsl.assembly.report import (
+    BLOCK,
+    CAMPAIGNS,
+    PAPER,
+    across_seeds,
+    learning_run,
+    plot_attempts,
+    plot_points,
+    seeds_markdown,
+)
 from skilldsl.evaluation.campaign import Campaign, Settings, Target, task_named
 from skilldsl.evaluation.splits import set_seed
 
@@ -31,7 +40,7 @@ def build(target: Target, settings: Settings, variants=CAMPAIGNS) -> list[dict]:
     """One learning run per variant, all on the same start offsets."""
     seed = set_seed(settings.split, "peg_ring", settings.seed)
     return [{"variant": name, "task": target.task, "trials": settings.trials, "seed": seed,
-             "max_time": settings.max_time} for name in variants]
+             "base_seed": settings.seed, "max_time": settings.max_time} for name in variants]
 
 
 def build_wrench_only(target: Target, settings: Settings) -> list[dict]:
@@ -45,7 +54,8 @@ def episode(spec: dict) -> dict:
     folder = spec.get("options", {}).get("record")
     name, trials = learning_run(spec["variant"], spec["task"], spec["trials"], spec["seed"], record=folder,
                                 max_time=spec.get("max_time"), arm=spec.get("options", {}).get("arm"))
-    outcome = {"variant": name, "task": spec["task"], "seed": spec["seed"], "trials": trials}
+    outcome = {"variant": name, "task": spec["task"], "seed": spec["seed"], "base_seed": spec.get("base_seed"),
+               "trials": trials}
     if folder is not None:
         outcome["recordings"] = [_trial_recording(name, trial, folder) for trial in trials]
     return outcome
@@ -58,27 +68,34 @@ def _trial_recording(variant: str, trial: dict, folder: str) -> dict:
             "folder": str(trial_folder(folder, trial["trial"])) if recorded else None}
 
 
-def _report(outcomes: list[dict]) -> dict:
+def _results(run: dict) -> list:
     from skilldsl.assembly.experiment import TrialResult
 
+    return [TrialResult(**{k: v for k, v in r.items() if k != "insertions"}) for r in run["trials"]]
+
+
+def _report(outcomes: list[dict]) -> dict:
+    """The report of the figures: each variant's run of the first base seed."""
     runs = [o for o in outcomes if "variant" in o]
     report = {"task": runs[0]["task"] if runs else "", "trials": len(runs[0]["trials"]) if runs else 0,
               "seed": runs[0]["seed"] if runs else 0, "block": BLOCK, "paper": PAPER, "campaigns": {}}
     for run in runs:
-        results = [TrialResult(**{k: v for k, v in r.items() if k != "insertions"}) for r in run["trials"]]
-        report["campaigns"][run["variant"]] = {"summary": summarise_trials(results), "trials": run["trials"]}
+        report["campaigns"].setdefault(run["variant"], {"summary": summarise_trials(_results(run)),
+                                                        "trials": run["trials"]})
     return report
 
 
 def summarise(outcomes: list[dict]) -> dict:
-    report = _report(outcomes)
-    return {name: c["summary"] for name, c in report["campaigns"].items()} | {"paper": PAPER}
+    """Per variant: each learning run's summary (one per base seed) and the figures across them."""
+    runs: dict[str, list[dict]] = {}
+    for run in (o for o in outcomes if "variant" in o):
+        runs.setdefault(run["variant"], []).append(
+            {"base_seed": run.get("base_seed"), "seed": run["seed"], **summarise_trials(_results(run))})
+    return {name: {"runs": each, "across_seeds": across_seeds(each)} for name, each in runs.items()} | {"paper": PAPER}
 
 
 def render(summary: dict) -> str:
-    campaigns = {name: {"summary": s} for name, s in summary.items() if name != "paper"}
-    return "## Peg-in-ring: average attempts per block of trials\n\n" + markdown_table(
-        {"campaigns": campaigns, "block": BLOCK, "paper": PAPER})
+    return seeds_markdown({name: s for name, s in summary.items() if name != "paper"}, BLOCK, PAPER)
 
 
 def plot(outcomes: list[dict], summary: dict, folder) -> list:
@@ -95,9 +112,9 @@ def plot(outcomes: list[dict], summary: dict, folder) -> list:
 CAMPAIGN = Campaign(
     "peg_ring", "peg-in-ring assembly (skill-transfer paper, experiment B): attempts per trial with a BLS "
     "learning online, the same BLS frozen, and a blind spiral search", build, episode, summarise, render, plot,
-    task_named("peg_ring"), exclusive=True)
+    task_named("peg_ring"), exclusive=True, across_seeds=True)
 
 WRENCH_ONLY_CAMPAIGN = Campaign(
     "peg_ring_wrench_only", "peg-in-ring with the paper's BLS input, the wrench alone (the task's BLS also sees "
     "the contact height): attempts per trial while it learns", build_wrench_only, episode, summarise, render, plot,
-    task_named("peg_ring"), exclusive=True, in_all=False, scenes=False)
+    task_named("peg_ring"), exclusive=True, in_all=False, scenes=False, across_seeds=True)

@@ -36,7 +36,9 @@ BLOCK = 10
 class TrialResult:
     """One insertion task: the start offset from the true centre [m], attempts (see the module docstring),
     every insertion point (TCP xy relative to the true ring centre [m], in order; the last is the success
-    point when ``success``), ground-truth success, and robot / wall time [s]."""
+    point when ``success``), ground-truth success, and robot / wall time [s]. ``estimates`` and ``fallback``:
+    the points the task's search chose, relative to the prior estimate, and which its fallback chose
+    (:class:`~skilldsl.assembly.trial.TreeTrial`; empty for a task without a bounded search)."""
 
     trial: int
     start_offset: list[float]
@@ -46,6 +48,8 @@ class TrialResult:
     sim_time: float = 0.0
     wall_time: float = 0.0
     status: str = ""
+    estimates: list[list[float]] = field(default_factory=list)
+    fallback: list[bool] = field(default_factory=list)
 
     @property
     def insertions(self) -> int:
@@ -103,7 +107,8 @@ def run_peg_ring_trials(trials: int = 100, seed: int = 0, task_path: str | Path 
             if recorder is not None:
                 recorder.close()
         results.append(TrialResult(i, offset.tolist(), len(trial.points) - 1, trial.inserted, trial.points,
-                                   trial.sim_time, time.perf_counter() - wall, trial.status))
+                                   trial.sim_time, time.perf_counter() - wall, trial.status, trial.estimates,
+                                   trial.fallback))
     return results
 
 
@@ -195,18 +200,33 @@ def block_means(results: list[TrialResult], block: int = BLOCK) -> list[float]:
 
 
 def summarise(results: list[TrialResult], block: int = BLOCK) -> dict:
-    """Table II numbers and more: per-block means, mean after the first 20 trials, success rate, times."""
+    """Table II numbers and more: per-block means, mean after the first 20 trials, success rate, times, and
+    how the bounded search went: the farthest estimate from the prior one [m] (None without a bounded search),
+    the trials in which the fallback chose an insertion point and how many of those went in."""
+    from skilldsl.evaluation.intervals import bootstrap_mean, wilson
+
     attempts = np.array([r.attempts for r in results], dtype=float)
+    estimates = [np.linalg.norm(r.estimates, axis=1).max() for r in results if r.estimates]
+    fallbacks = [r for r in results if any(r.fallback)]
+    inserted = int(sum(r.success for r in results))
     return {
         "trials": len(results),
         "block_means": block_means(results, block),
         "mean_attempts": float(attempts.mean()) if len(attempts) else float("nan"),
+        "mean_attempts_first_20": float(attempts[:20].mean()) if len(attempts) else float("nan"),
         "mean_attempts_after_20": float(attempts[20:].mean()) if len(attempts) > 20 else float("nan"),
+        # the trials of one run feed each other (the BLS learns): a bootstrap over them, not a t interval
+        "after_20_interval": list(bootstrap_mean(attempts[20:])) if len(attempts) > 20 else None,
         "median_attempts_after_20": float(np.median(attempts[20:])) if len(attempts) > 20 else float("nan"),
         "max_attempts_after_20": int(attempts[20:].max()) if len(attempts) > 20 else None,
         "success_rate": float(np.mean([r.success for r in results])) if results else float("nan"),
         "mean_sim_time_s": float(np.mean([r.sim_time for r in results])) if results else float("nan"),
         "wall_time_s": float(sum(r.wall_time for r in results)),
+        "inserted": inserted,
+        "inserted_interval": list(wilson(inserted, len(results))),
+        "farthest_estimate": float(max(estimates)) if estimates else None,
+        "fallback_trials": len(fallbacks),
+        "fallback_inserted": int(sum(r.success for r in fallbacks)),
     }
 
 

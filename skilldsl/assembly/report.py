@@ -113,6 +113,76 @@ def markdown_table(report: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def across_seeds(runs: list[dict]) -> dict:
+    """The figures of several learning runs of one variant (one per base seed, each a
+    :func:`~skilldsl.assembly.experiment.summarise`): the mean attempts after 20 trials and over trials 1-20
+    across the runs (mean, spread and t interval: the runs are independent), the worst run's base seed, every
+    trial's insertion pooled (with its Wilson interval), the farthest estimate and the fallbacks."""
+    from skilldsl.evaluation.intervals import t_interval, wilson
+
+    after = [r["mean_attempts_after_20"] for r in runs]
+    inserted, trials = sum(r["inserted"] for r in runs), sum(r["trials"] for r in runs)
+    farthest = [r["farthest_estimate"] for r in runs if r.get("farthest_estimate") is not None]
+    worst = max(runs, key=lambda r: r["mean_attempts_after_20"]) if runs and all(np.isfinite(after)) else None
+    return {"seeds": [r["base_seed"] for r in runs],
+            "after_20": t_interval(after) if runs and all(np.isfinite(after)) else None,
+            "first_20": t_interval([r["mean_attempts_first_20"] for r in runs]) if runs else None,
+            "worst_seed": worst["base_seed"] if worst else None,
+            "inserted": inserted, "trials": trials, "inserted_interval": list(wilson(inserted, trials)),
+            "farthest_estimate": max(farthest) if farthest else None,
+            "fallback_trials": sum(r["fallback_trials"] for r in runs),
+            "fallback_inserted": sum(r["fallback_inserted"] for r in runs)}
+
+
+def seeds_markdown(variants: dict, block: int = BLOCK, paper: dict | None = None) -> str:
+    """The campaign's report: attempts per block of trials (one row per variant and base seed), then each
+    variant across its base seeds (:func:`across_seeds`)."""
+    rows = {}
+    for name, variant in variants.items():
+        for run in variant["runs"]:
+            label = name if len(variant["runs"]) == 1 else f"{name}, base seed {run['base_seed']}"
+            rows[label] = {"summary": run}
+    text = "## Peg-in-ring: average attempts per block of trials\n\n"
+    text += markdown_table({"campaigns": rows, "block": block, "paper": paper or PAPER})
+    text += "\n## Across base seeds\n\n" + _across_table(variants)
+    return text
+
+
+def _across_table(variants: dict) -> str:
+    head = ["campaign", "base seeds", "attempts after 20: mean [95% CI]", "sd across seeds", "worst seed",
+            "attempts 1-20: mean [95% CI]", "inserted [95% Wilson]", "farthest estimate", "trials with a fallback"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for name, variant in variants.items():
+        a = variant["across_seeds"]
+        runs = variant["runs"]
+        if len(runs) == 1:      # one run: its trials' bootstrap interval, no spread across seeds
+            after = _mean_and_interval(runs[0]["mean_attempts_after_20"], runs[0]["after_20_interval"])
+            first, spread = f"{runs[0]['mean_attempts_first_20']:.2f}", "-"
+        else:
+            after, first = _t_interval(a["after_20"]), _t_interval(a["first_20"])
+            spread = "-" if a["after_20"] is None else \
+                f"{a['after_20']['std']:.2f} (runs {a['after_20']['min']:.2f} to {a['after_20']['max']:.2f})"
+        low, high = a["inserted_interval"]
+        inserted = f"{a['inserted']}/{a['trials']} ({100 * a['inserted'] / max(a['trials'], 1):.1f}%) " \
+                   f"[{100 * low:.1f}%, {100 * high:.1f}%]"
+        farthest = "-" if a["farthest_estimate"] is None else f"{1000 * a['farthest_estimate']:.2f} mm"
+        fallback = f"{a['fallback_trials']} ({a['fallback_inserted']} inserted)"
+        seeds = ",".join(str(seed) for seed in a["seeds"])
+        lines.append(f"| {name} | {seeds} | {after} | {spread} | {a['worst_seed']} | {first} | {inserted} | "
+                     f"{farthest} | {fallback} |")
+    return "\n".join(lines) + "\n"
+
+
+def _t_interval(figures: dict | None) -> str:
+    return "-" if figures is None else _mean_and_interval(figures["mean"], (figures["low"], figures["high"]))
+
+
+def _mean_and_interval(mean: float, interval) -> str:
+    if interval is None or not np.isfinite(mean):
+        return "-"
+    return f"{mean:.2f} [{interval[0]:.2f}, {interval[1]:.2f}]"
+
+
 def plot_attempts(report: dict, path: str | Path) -> None:
     """Attempts per trial for each campaign, with the block means as steps."""
     import matplotlib

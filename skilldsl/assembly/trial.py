@@ -17,16 +17,26 @@ import numpy as np
 from skilldsl.assembly.cell import PegRingCell
 from skilldsl.errors import UserError
 
+#: the blackboard entries of a bounded search (tasks/peg_ring.task): the next insertion point, and the index of
+#: the fallback's spiral point it is (0: the BLS chose it); absolute names, as the compiled task keys them
+TARGET, SPIRAL = "/target", "/spiral"
+
 
 @dataclass
 class TreeTrial:
     """The tree's result and the ground-truth score of one trial: insertion points [m] relative to the true
-    ring centre, in order (the last is where the peg ended), whether it is in the ring, robot time [s]."""
+    ring centre, in order (the last is where the peg ended), whether it is in the ring, robot time [s].
+
+    When the task keeps its search on the blackboard (:data:`TARGET`, :data:`SPIRAL`), ``estimates`` are the
+    points it chose for each insertion, xy [m] relative to the prior estimate (the search's own view: no
+    ground truth), and ``fallback`` says which of them the fallback's spiral chose; both empty otherwise."""
 
     result: object
     points: list[list[float]] = field(default_factory=list)
     inserted: bool = False
     sim_time: float = 0.0
+    estimates: list[list[float]] = field(default_factory=list)
+    fallback: list[bool] = field(default_factory=list)
 
     @property
     def status(self) -> str:
@@ -62,10 +72,19 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
     robot = cell.build()
     score = cell.scorer(robot)
     points: list[list[float]] = []
+    estimates: list[list[float]] = []
+    fallback: list[bool] = []
+
+    def insertion_ended() -> None:
+        """The insertion that just ended: where the peg is (scoring) and where the search meant it to be."""
+        points.append(score.peg_offset().tolist())
+        if TARGET in context.entries:
+            estimates.append((np.asarray(context.read(TARGET), dtype=float)[:2] - estimate).tolist())
+            fallback.append(bool(context.read(SPIRAL)) if SPIRAL in context.entries else False)
 
     def hear(outcome) -> None:
         if outcome.node.endswith("predict ring") and outcome.status == "SUCCESS":
-            points.append(score.peg_offset().tolist())
+            insertion_ended()
         if listener is not None:
             listener(outcome)
 
@@ -78,8 +97,8 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
             trace = recorder.trace_path
         result = run(compiled.tree, context, max_time=max_time, listener=hear, trace=trace, monitor=monitor,
                      metadata={"task": compiled.task.name, "seed": seed, "estimate": estimate.tolist()})
-        points.append(score.peg_offset().tolist())
-        return TreeTrial(result, points, score.peg_inserted(), robot.time)
+        insertion_ended()
+        return TreeTrial(result, points, score.peg_inserted(), robot.time, estimates, fallback)
     finally:
         robot.close()
 

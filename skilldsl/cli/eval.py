@@ -67,7 +67,11 @@ def register(subparsers) -> None:
                         help="Ray cluster to run on (HOST:PORT of its head, or 'auto'); default: a local one")
     parser.add_argument("--fresh", action="store_true",
                         help="start over: forget the episodes a previous run left in --out")
-    parser.add_argument("--seed", type=int, default=0, help="base seed of scenes and episodes (default 0)")
+    seeds = parser.add_mutually_exclusive_group()
+    seeds.add_argument("--seed", type=int, default=0, help="base seed of scenes and episodes (default 0)")
+    seeds.add_argument("--seeds", type=_seed_list, default=(), metavar="LIST",
+                       help="several base seeds, comma-separated (0,1,2,3,4): the campaign once per base seed, "
+                            "reported per seed and across them, with intervals (peg_ring, peg_ring_wrench_only)")
     parser.add_argument("--split", choices=SPLITS, default=DEFAULT_SPLIT,
                         help="random scenes to run on: dev (to look for failures and tune) or test (to report; "
                              f"never used in development; default {DEFAULT_SPLIT})")
@@ -95,6 +99,16 @@ def _count(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"expected a number >= 0, not {text!r}")
     return value
+
+
+def _seed_list(text: str) -> tuple[int, ...]:
+    try:
+        seeds = tuple(int(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated whole numbers, not {text!r}") from None
+    if len(set(seeds)) != len(seeds):
+        raise argparse.ArgumentTypeError(f"a base seed is listed twice in {text!r}")
+    return seeds
 
 
 def _workers(text: str) -> int:
@@ -159,6 +173,7 @@ def _chosen(name: str, target):
 def run(args) -> int:
     from skilldsl.api import load_task
     from skilldsl.evaluation import Settings, run_campaign
+    from skilldsl.evaluation.campaign import build_specs
     from skilldsl.evaluation.provenance import provenance, provenance_markdown
     from skilldsl.evaluation.report import write_json
     from skilldsl.files.outputs import write_atomic
@@ -175,14 +190,15 @@ def run(args) -> int:
     # experiment-specific campaigns run the task with the encoders it declares, unless told otherwise
     own_encoders = args.encoders is None and all(campaign.exclusive for campaign in chosen)
     encoders = () if own_encoders else _encoders(args.encoders)
-    settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time, args.disturbed, args.split)
+    settings = Settings(encoders, args.trials, args.scenes, args.seed, args.max_time, args.disturbed, args.split,
+                        args.seeds)
     out = Path(args.out)
     made_by = provenance(canonical_command(args, settings))
     _prepare(target, settings.encoders, not args.no_progress)
     summaries, errors = {}, 0
     for campaign in chosen:
         try:
-            specs = campaign.build(target, settings)
+            specs = build_specs(campaign, target, settings)
         except ValueError as error:
             raise UserError(f"campaign {campaign.name}: {error}") from None
         if arm is not None:
@@ -236,7 +252,7 @@ def canonical_command(args, settings) -> list[str]:
     if settings.encoders:
         command += ["--encoders", ",".join(settings.encoders)]
     command += ["--trials", str(settings.trials), "--scenes", str(settings.scenes), "--disturbed",
-                str(settings.disturbed), "--seed", str(settings.seed), "--split", settings.split,
+                str(settings.disturbed), *_seed_arguments(settings), "--split", settings.split,
                 "--workers", str(args.workers)]
     if settings.max_time is not None:
         command += ["--max-time", f"{settings.max_time:g}"]
@@ -245,6 +261,12 @@ def canonical_command(args, settings) -> list[str]:
     if getattr(args, "arm", None):
         command += ["--arm", args.arm]
     return command
+
+
+def _seed_arguments(settings) -> list[str]:
+    if settings.seeds:
+        return ["--seeds", ",".join(map(str, settings.seeds))]
+    return ["--seed", str(settings.seed)]
 
 
 def _arm(arm: str | None) -> str | None:

@@ -38,7 +38,7 @@ import sys
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 from skilldsl.evaluation.splits import DEFAULT_SPLIT
@@ -252,7 +252,9 @@ class Campaign:
     ``--campaign all`` runs only the exclusive campaigns that fit, not the generic ones; they run the task with
     the encoders it declares unless ``--encoders`` says otherwise. A campaign that is not an evaluation on
     the cell (``in_all=False``, e.g. the reproduction tables) runs only when named; one that uses no scenes
-    (``scenes=False``) has no scene split in its report.
+    (``scenes=False``) has no scene split in its report. One whose report states the spread across base seeds
+    (``across_seeds=True``: its episodes say their ``base_seed``) takes ``--seeds``: :func:`build_specs`
+    builds its episodes once per base seed.
     """
 
     name: str
@@ -266,6 +268,18 @@ class Campaign:
     exclusive: bool = False
     in_all: bool = True
     scenes: bool = True
+    across_seeds: bool = False
+
+
+def build_specs(campaign: Campaign, target, settings: Settings) -> list:
+    """The episodes of ``campaign``: built for ``settings.seed``, or once for each of ``settings.seeds`` (a
+    campaign made ``across_seeds`` only; ValueError for another, whose report would pool the seeds)."""
+    if not settings.seeds:
+        return list(campaign.build(target, settings))
+    if not campaign.across_seeds:
+        raise ValueError("its report is of one base seed: run it with --seed, not --seeds")
+    return [spec for seed in settings.seeds
+            for spec in campaign.build(target, replace(settings, seed=seed, seeds=()))]
 
 
 _CAMPAIGNS: dict[str, Campaign] = {}
@@ -308,8 +322,9 @@ class Settings:
     """What ``skilldsl eval`` asks of a campaign: ``encoders`` under test, ``trials`` per skill and encoder
     (generalisation), ``scenes`` random scenes and ``disturbed`` random scenes with a scripted disturbance
     (task campaign), base ``seed``, robot-time ``max_time`` [s] per episode (None: the campaign's default),
-    and the ``split`` of random scenes (:mod:`skilldsl.evaluation.splits`: ``dev`` to tune, ``test`` to
-    report)."""
+    the ``split`` of random scenes (:mod:`skilldsl.evaluation.splits`: ``dev`` to tune, ``test`` to
+    report), and ``seeds``: several base seeds, each a campaign of its own, for the campaigns that report
+    across base seeds (empty: ``seed`` alone; :func:`build_specs`)."""
 
     encoders: tuple[str, ...]
     trials: int = 50
@@ -318,6 +333,7 @@ class Settings:
     max_time: float | None = None
     disturbed: int = 20
     split: str = DEFAULT_SPLIT
+    seeds: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
