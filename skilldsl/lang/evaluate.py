@@ -135,7 +135,8 @@ def _call(e: ast.Call, env):
     if f == "clip_norm":
         return _clip_norm(_arith(args[0], e), _as_float(args[1], e), e)
     if f == "spiral":
-        return _spiral(*(_as_float(a, e) for a in args), e)
+        heading = _arith(args[3], e) if len(args) == 4 else None
+        return _spiral(*(_as_float(a, e) for a in args[:3]), heading, e)
     if f == "near":
         distance, angle = args[0].distance_to(args[1])
         return bool(distance <= args[2] and np.radians(angle) <= args[3])
@@ -162,15 +163,22 @@ def _clip_norm(vector: np.ndarray, bound: float, e) -> np.ndarray:
     return vector * (bound / length) if length > bound else vector
 
 
-def _spiral(index: float, pitch: float, step: float, e) -> np.ndarray:
-    """Point ``index`` of the Archimedean spiral of ``pitch`` whose points are ``step`` apart, as (x, y, 0)."""
+def _spiral(index: float, pitch: float, step: float, heading: np.ndarray | None, e) -> np.ndarray:
+    """Point ``index`` of the Archimedean spiral of ``pitch`` whose points are ``step`` apart, as (x, y, 0); with
+    a ``heading`` (its xy not zero), the spiral turned so that its first point lies that way."""
     if index < 0 or index != int(index):
         raise EvaluationError(f"spiral() needs a point index 0, 1, 2, ..., got {index:g}", e.span)
     if pitch <= 0 or step <= 0:
         raise EvaluationError(f"spiral() needs a pitch and a step > 0, got {pitch:g} and {step:g}", e.span)
     if index > MAX_SPIRAL_INDEX:
         raise EvaluationError(f"spiral() point {index:g}: at most {MAX_SPIRAL_INDEX} points", e.span)
-    return np.append(spiral_point(int(index), pitch, step), 0.0)
+    point = spiral_point(int(index), pitch, step)
+    if heading is not None and np.hypot(heading[0], heading[1]) > 0:
+        first = spiral_point(1, pitch, step)
+        turn = np.arctan2(heading[1], heading[0]) - np.arctan2(first[1], first[0])
+        c, s = np.cos(turn), np.sin(turn)
+        point = np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
+    return np.append(point, 0.0)
 
 
 def _conditional(e: ast.Conditional, env):
