@@ -59,7 +59,10 @@ def test_eval_runs_the_wrench_only_campaign_and_writes_only_into_its_output(tmp_
                      "--no-progress", "--json"])
     assert code == 0
     summary = json.loads(capsys.readouterr().out)["peg_ring_wrench_only"]
-    assert set(summary) == {"bls_wrench_only", "paper"} and summary["bls_wrench_only"]["trials"] == 1
+    assert set(summary) == {"bls_wrench_only", "paper"}
+    [run] = summary["bls_wrench_only"]["runs"]
+    assert run["trials"] == 1 and run["base_seed"] == 0
+    assert summary["bls_wrench_only"]["across_seeds"]["trials"] == 1
     assert [p.name for p in tmp_path.iterdir()] == ["out"]     # its initial data set went to a temporary folder
     report = json.loads((tmp_path / "out" / "peg_ring_wrench_only.json").read_text())
     assert "--campaign peg_ring_wrench_only" in report["provenance"]["command"]
