@@ -106,8 +106,8 @@ def markdown_table(report: dict) -> str:
     for name, c in campaigns.items():
         s = c["summary"]
         cells = [f"{v:.2f}" for v in s["block_means"]] + [""] * (n_blocks - len(s["block_means"]))
-        lines.append(f"| {name} | " + " | ".join(cells) + f" | {s['mean_attempts_after_20']:.2f} | "
-                     f"{100 * s['success_rate']:.0f}% |")
+        after = f"{s['mean_attempts_after_20']:.2f}" if np.isfinite(s["mean_attempts_after_20"]) else "-"
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {after} | {100 * s['success_rate']:.0f}% |")
     lines.append(f"| paper (Table II) | {report['paper']['first']} | " + " | " * (n_blocks - 1)
                  + f"{report['paper']['after_20']} | |")
     return "\n".join(lines) + "\n"
@@ -145,7 +145,10 @@ def seeds_markdown(variants: dict, block: int = BLOCK, paper: dict | None = None
     text = "## Peg-in-ring: average attempts per block of trials\n\n"
     text += markdown_table({"campaigns": rows, "block": block, "paper": paper or PAPER})
     text += "\n## Across base seeds\n\n" + _across_table(variants)
-    return text
+    return text + ("\nIntervals are 95%: of a mean across base seeds, Student's t on the runs' means (of one run's, "
+                   "a bootstrap over its trials after the 20th); of the inserted rate, Wilson's on every trial. The "
+                   "farthest estimate is the farthest insertion point the task's search chose from the prior "
+                   "estimate.\n")
 
 
 def _across_table(variants: dict) -> str:
@@ -168,7 +171,8 @@ def _across_table(variants: dict) -> str:
         farthest = "-" if a["farthest_estimate"] is None else f"{1000 * a['farthest_estimate']:.2f} mm"
         fallback = f"{a['fallback_trials']} ({a['fallback_inserted']} inserted)"
         seeds = ",".join(str(seed) for seed in a["seeds"])
-        lines.append(f"| {name} | {seeds} | {after} | {spread} | {a['worst_seed']} | {first} | {inserted} | "
+        worst = "-" if a["worst_seed"] is None else a["worst_seed"]
+        lines.append(f"| {name} | {seeds} | {after} | {spread} | {worst} | {first} | {inserted} | "
                      f"{farthest} | {fallback} |")
     return "\n".join(lines) + "\n"
 
