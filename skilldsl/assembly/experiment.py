@@ -203,7 +203,8 @@ def summarise(results: list[TrialResult], block: int = BLOCK) -> dict:
     """Table II numbers and more: per-block means, mean after the first 20 trials, success rate, times, and
     how the bounded search went: the farthest estimate from the prior one [m] (None without a bounded search),
     the trials in which the fallback chose an insertion point and how many of those went in."""
-    from skilldsl.evaluation.intervals import bootstrap_mean, wilson
+    from skilldsl.evaluation.intervals import bootstrap_mean
+    from skilldsl.evaluation.rates import wilson
 
     attempts = np.array([r.attempts for r in results], dtype=float)
     estimates = [np.linalg.norm(r.estimates, axis=1).max() for r in results if r.estimates]

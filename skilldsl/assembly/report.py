@@ -30,6 +30,7 @@ from skilldsl.assembly.experiment import (
     run_peg_ring_trials,
     summarise,
 )
+from skilldsl.evaluation.rates import fraction
 from skilldsl.files.outputs import write_atomic
 
 CAMPAIGNS = ("bls", "bls_frozen", "spiral")
@@ -118,7 +119,8 @@ def across_seeds(runs: list[dict]) -> dict:
     :func:`~skilldsl.assembly.experiment.summarise`): the mean attempts after 20 trials and over trials 1-20
     across the runs (mean, spread and t interval: the runs are independent), the worst run's base seed, every
     trial's insertion pooled (with its Wilson interval), the farthest estimate and the fallbacks."""
-    from skilldsl.evaluation.intervals import t_interval, wilson
+    from skilldsl.evaluation.intervals import t_interval
+    from skilldsl.evaluation.rates import wilson
 
     after = [r["mean_attempts_after_20"] for r in runs]
     inserted, trials = sum(r["inserted"] for r in runs), sum(r["trials"] for r in runs)
@@ -153,7 +155,7 @@ def seeds_markdown(variants: dict, block: int = BLOCK, paper: dict | None = None
 
 def _across_table(variants: dict) -> str:
     head = ["campaign", "base seeds", "attempts after 20: mean [95% CI]", "sd across seeds", "worst seed",
-            "attempts 1-20: mean [95% CI]", "inserted [95% Wilson]", "farthest estimate", "trials with a fallback"]
+            "attempts 1-20: mean [95% CI]", "inserted (95% Wilson)", "farthest estimate", "trials with a fallback"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for name, variant in variants.items():
         a = variant["across_seeds"]
@@ -165,9 +167,7 @@ def _across_table(variants: dict) -> str:
             after, first = _t_interval(a["after_20"]), _t_interval(a["first_20"])
             spread = "-" if a["after_20"] is None else \
                 f"{a['after_20']['std']:.2f} (runs {a['after_20']['min']:.2f} to {a['after_20']['max']:.2f})"
-        low, high = a["inserted_interval"]
-        inserted = f"{a['inserted']}/{a['trials']} ({100 * a['inserted'] / max(a['trials'], 1):.1f}%) " \
-                   f"[{100 * low:.1f}%, {100 * high:.1f}%]"
+        inserted = fraction(a["inserted"], a["trials"])
         farthest = "-" if a["farthest_estimate"] is None else f"{1000 * a['farthest_estimate']:.2f} mm"
         fallback = f"{a['fallback_trials']} ({a['fallback_inserted']} inserted)"
         seeds = ",".join(str(seed) for seed in a["seeds"])

@@ -252,9 +252,11 @@ class Campaign:
     ``--campaign all`` runs only the exclusive campaigns that fit, not the generic ones; they run the task with
     the encoders it declares unless ``--encoders`` says otherwise. A campaign that is not an evaluation on
     the cell (``in_all=False``, e.g. the reproduction tables) runs only when named; one that uses no scenes
-    (``scenes=False``) has no scene split in its report. One whose report states the spread across base seeds
-    (``across_seeds=True``: its episodes say their ``base_seed``) takes ``--seeds``: :func:`build_specs`
-    builds its episodes once per base seed.
+    (``scenes=False``) has no scene split in its report. ``rates(summary) -> list[Rate]`` names the rates
+    its report claims (:mod:`~skilldsl.evaluation.rates`): they go into the report's JSON with their
+    intervals, and ``skilldsl eval --compare`` compares them cell by cell. One whose report states the spread
+    across base seeds (``across_seeds=True``: its episodes say their ``base_seed``) takes ``--seeds``:
+    :func:`build_specs` builds its episodes once per base seed.
     """
 
     name: str
@@ -268,6 +270,7 @@ class Campaign:
     exclusive: bool = False
     in_all: bool = True
     scenes: bool = True
+    rates: Callable[[dict], list] = lambda summary: []
     across_seeds: bool = False
 
 

@@ -1,16 +1,12 @@
-"""Confidence intervals of campaign figures: Wilson for rates, Student's t and the bootstrap for means.
+"""Confidence intervals of the means a campaign reports (its rates' are :mod:`skilldsl.evaluation.rates`').
 
-A rate ``k/n`` (inserted trials, successful episodes) gets the Wilson score interval, which stays inside [0, 1]
-and is not degenerate at 0/n or n/n (the normal approximation is). A mean of independent values (one figure per
-base seed) gets Student's t interval; a mean of values that are not a sample of independent runs of their own
-(the trials of one learning run) gets the percentile bootstrap, with its resampling seeded so a report is
-reproducible.
+A mean of independent values (one figure per base seed) gets Student's t interval; a mean of values that are not
+a sample of independent runs of their own (the trials of one learning run, which feed each other) gets the
+percentile bootstrap, with its resampling seeded so that a report is reproducible.
 
->>> low, high = wilson(98, 100)
->>> round(low, 3), round(high, 3)
-(0.93, 0.994)
->>> round(t_interval([1.6, 1.4, 1.9, 1.5, 1.7])["mean"], 6)
-1.62
+>>> figures = t_interval([1.6, 1.4, 1.9, 1.5, 1.7])
+>>> round(figures["mean"], 6), round(figures["low"], 3), round(figures["high"], 3)
+(1.62, 1.381, 1.859)
 """
 
 from __future__ import annotations
@@ -20,20 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 from scipy import stats
 
-CONFIDENCE = 0.95
-
-
-def wilson(successes: int, trials: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """The Wilson score interval (low, high) of the rate ``successes / trials``; (0, 1) when there are none."""
-    if trials <= 0:
-        return 0.0, 1.0
-    if not 0 <= successes <= trials:
-        raise ValueError(f"{successes} successes out of {trials} trials")
-    z = stats.norm.ppf(0.5 + confidence / 2)
-    p = successes / trials
-    centre = (p + z * z / (2 * trials)) / (1 + z * z / trials)
-    half = z / (1 + z * z / trials) * np.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials))
-    return float(max(0.0, centre - half)), float(min(1.0, centre + half))
+from skilldsl.evaluation.rates import CONFIDENCE
 
 
 def t_interval(values: Sequence[float], confidence: float = CONFIDENCE) -> dict:

@@ -11,6 +11,7 @@ from skilldsl.assembly import campaign as peg
 from skilldsl.cli import main
 from skilldsl.evaluation import Settings, Target
 from skilldsl.evaluation.campaign import build_specs
+from skilldsl.evaluation.rates import fraction
 from skilldsl.evaluation.splits import set_seed
 from skilldsl.shipped import TASKS
 
@@ -67,7 +68,8 @@ def test_the_report_across_seeds_is_the_statistics_of_the_runs():
     text = peg.render(summary)
     assert "| bls, base seed 2 |" in text and "## Across base seeds" in text
     assert f"| bls | 0,1,2 | {np.mean(after):.2f} [{reference[0]:.2f}, {reference[1]:.2f}] |" in text
-    assert f"{k}/120 ({100 * k / 120:.1f}%)" in text and "5.00 mm" in text
+    assert fraction(k, 120) in text and "5.00 mm" in text
+    assert [(r.cell, r.successes, r.trials) for r in peg.rates(summary)] == [("bls/inserted", k, 120)]
 
 
 @pytest.mark.parametrize("extra, message", [

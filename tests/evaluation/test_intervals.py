@@ -1,5 +1,5 @@
-"""Confidence intervals of campaign figures against independent references: Wilson's closed form at known
-values, scipy's t interval, and the bootstrap's coverage of the mean."""
+"""Confidence intervals of campaign means against independent references: scipy's t interval, and the
+bootstrap's coverage of a known mean."""
 
 from __future__ import annotations
 
@@ -7,30 +7,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from skilldsl.evaluation.intervals import bootstrap_mean, t_interval, wilson
-
-
-@pytest.mark.parametrize("k, n, low, high", [
-    # the score interval (Wilson 1927), 95%, as Newcombe (1998, Table II, method 3) tabulates it
-    (81, 263, 0.2553, 0.3662),
-    (15, 148, 0.0624, 0.1605),
-    (0, 20, 0.0, 0.1611),
-    (1, 29, 0.0061, 0.1718),
-    (0, 10, 0.0, 0.2775),
-    (10, 10, 0.7225, 1.0),
-])
-def test_wilson_matches_tabulated_intervals(k, n, low, high):
-    assert wilson(k, n) == pytest.approx((low, high), abs=1e-4)
-
-
-def test_wilson_is_the_root_of_the_score_test():
-    # the interval's ends p are where the score statistic (k/n - p) / sqrt(p (1 - p) / n) is +-z
-    k, n, z = 37, 50, stats.norm.ppf(0.975)
-    for end in wilson(k, n):
-        assert abs(k / n - end) / np.sqrt(end * (1 - end) / n) == pytest.approx(z, rel=1e-9)
-    assert wilson(0, 0) == (0.0, 1.0)
-    with pytest.raises(ValueError):
-        wilson(5, 4)
+from skilldsl.evaluation.intervals import bootstrap_mean, t_interval
 
 
 def test_t_interval_is_scipys():
