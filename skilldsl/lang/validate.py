@@ -10,6 +10,7 @@ from pathlib import Path
 from skilldsl.encoders.params import check_hyperparameter, encoder_names, encoder_spec, known_encoder
 from skilldsl.errors import UserError
 from skilldsl.files.inputs import is_dir, is_file
+from skilldsl.hyperparameters import check
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expansion import check_expanded_size
@@ -18,7 +19,7 @@ from skilldsl.lang.registry import actions, conditions, plugins_of
 from skilldsl.lang.units import parameter_dimensions
 from skilldsl.lang.validate_blackboard import BlackboardChecker
 from skilldsl.lang.validate_tree import TreeValidator
-from skilldsl.learning.params import bls_param_names
+from skilldsl.learning.params import BLS_PARAMS, bls_param_names
 from skilldsl.skills.settings import SkillSettings
 
 
@@ -170,6 +171,20 @@ def _hyperparameter_value(encoder: str, option: ast.Option, checker: TypeChecker
         reporter.error(error.message, option.value.span)
 
 
+def _bls_hyperparameter_value(policy: str, option: ast.Option, checker: TypeChecker, reporter: Reporter) -> None:
+    """Report a hyperparameter value the policy's BLS would refuse when fitting (type, then range)."""
+    from skilldsl.lang.constants import NotConstant, constant_value  # numpy, for vector constants
+
+    try:
+        check(policy, BLS_PARAMS[bls_param_names().index(option.name)], constant_value(option.value,
+                                                                                      checker.scope.defaults),
+              what="BLS policy")
+    except NotConstant:
+        return
+    except UserError as error:
+        reporter.error(error.message, option.value.span)
+
+
 def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_dir: Path) -> None:
     if not policy.inputs:
         reporter.error(f"policy '{policy.name}' has no inputs", policy.span)
@@ -183,7 +198,9 @@ def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_d
     for option in policy.hyperparameters:
         if option.name not in names:
             reporter.unknown("BLS hyperparameter", option.name, option.span, names)
-        checker.infer(option.value)
+            checker.infer(option.value)
+        elif checker.infer(option.value) is not None:
+            _bls_hyperparameter_value(policy.name, option, checker, reporter)
     if policy.data is not None and not is_file(base_dir / policy.data):
         reporter.error(f"data file '{policy.data}' of policy '{policy.name}' not found (relative to {base_dir})",
                        policy.span)
