@@ -68,13 +68,13 @@ def test_a_bls_asking_for_corrections_ten_times_too_long_stays_in_the_region():
     assert asked > 2 * params["region"]          # unbounded, such a correction leaves the region from anywhere in it
     check_bounded(params, trial, angle)
     assert any(trial.fallback)                   # a correction longer than max_step: the search fell back
-    assert trial.success
+    assert trial.inserted and trial.status == "SUCCESS"
 
 
 def test_a_sign_flipped_bls_is_caught_and_the_fallback_inserts_and_learns_every_contact():
     params, store, trial = bounded_trial(lambda Y: -Y, 2.0)
     check_bounded(params, trial, 2.0)
-    assert trial.success and any(trial.fallback)
+    assert trial.inserted and trial.status == "SUCCESS" and any(trial.fallback)
     k = trial.fallback.index(True)
     assert 1 <= k <= params["patience"] + 1      # caught after at most `patience` contacts no deeper than the best
     # the trial succeeded only after the fallback: every contact of it, the BLS's and the spiral's, is learnt,
