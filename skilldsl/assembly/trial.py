@@ -18,12 +18,16 @@ import numpy as np
 @dataclass
 class TreeTrial:
     """The tree's result and the ground-truth score of one trial: insertion points [m] relative to the true
-    ring centre, in order (the last is where the peg ended), whether it is in the ring, robot time [s]."""
+    ring centre, in order (the last is where the peg ended), whether it is in the ring, robot time [s], and,
+    for a task that keeps a bounded search on the blackboard, the points it chose and which of them its
+    fallback chose (:class:`~skilldsl.assembly.scoring.PegInRing`)."""
 
     result: object
     points: list[list[float]] = field(default_factory=list)
     inserted: bool = False
     sim_time: float = 0.0
+    estimates: list[list[float]] = field(default_factory=list)
+    fallback: list[bool] = field(default_factory=list)
 
     @property
     def status(self) -> str:
@@ -43,4 +47,5 @@ def run_tree_trial(compiled, estimate, seed: int, store, max_time: float = 400.0
                           listener=listener, recorder=None if recorder is None else recorder.attach,
                           services={"bls": store}, metadata={"estimate": estimate.tolist()})
         details = result.score.details
-        return TreeTrial(result, details["points"], details["inserted"], run.robot.time)
+        return TreeTrial(result, details["points"], details["inserted"], run.robot.time, details["estimates"],
+                         details["fallback"])

@@ -38,7 +38,7 @@ import sys
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 from skilldsl.evaluation.splits import DEFAULT_SPLIT
@@ -260,7 +260,9 @@ class Campaign:
     the cell (``in_all=False``, e.g. the reproduction tables) runs only when named; one that uses no scenes
     (``scenes=False``) has no scene split in its report. ``rates(summary) -> list[Rate]`` names the rates
     its report claims (:mod:`~skilldsl.evaluation.rates`): they go into the report's JSON with their
-    intervals, and ``skilldsl eval --compare`` compares them cell by cell.
+    intervals, and ``skilldsl eval --compare`` compares them cell by cell. One whose report states the spread
+    across base seeds (``across_seeds=True``: its episodes say their ``base_seed``) takes ``--seeds``:
+    :func:`build_specs` builds its episodes once per base seed.
     """
 
     name: str
@@ -275,6 +277,18 @@ class Campaign:
     in_all: bool = True
     scenes: bool = True
     rates: Callable[[dict], list] = lambda summary: []
+    across_seeds: bool = False
+
+
+def build_specs(campaign: Campaign, target, settings: Settings) -> list:
+    """The episodes of ``campaign``: built for ``settings.seed``, or once for each of ``settings.seeds`` (a
+    campaign made ``across_seeds`` only; ValueError for another, whose report would pool the seeds)."""
+    if not settings.seeds:
+        return list(campaign.build(target, settings))
+    if not campaign.across_seeds:
+        raise ValueError("its report is of one base seed: run it with --seed, not --seeds")
+    return [spec for seed in settings.seeds
+            for spec in campaign.build(target, replace(settings, seed=seed, seeds=()))]
 
 
 _CAMPAIGNS: dict[str, Campaign] = {}
@@ -317,8 +331,9 @@ class Settings:
     """What ``skilldsl eval`` asks of a campaign: ``encoders`` under test, ``trials`` per skill and encoder
     (generalisation), ``scenes`` random scenes and ``disturbed`` random scenes with a scripted disturbance
     (task campaign), base ``seed``, robot-time ``max_time`` [s] per episode (None: the campaign's default),
-    and the ``split`` of random scenes (:mod:`skilldsl.evaluation.splits`: ``dev`` to tune, ``test`` to
-    report)."""
+    the ``split`` of random scenes (:mod:`skilldsl.evaluation.splits`: ``dev`` to tune, ``test`` to
+    report), and ``seeds``: several base seeds, each a campaign of its own, for the campaigns that report
+    across base seeds (empty: ``seed`` alone; :func:`build_specs`)."""
 
     encoders: tuple[str, ...]
     trials: int = 50
@@ -327,6 +342,7 @@ class Settings:
     max_time: float | None = None
     disturbed: int = 20
     split: str = DEFAULT_SPLIT
+    seeds: tuple[int, ...] = ()
 
 
 @dataclass(frozen=True)
