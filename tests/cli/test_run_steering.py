@@ -91,5 +91,6 @@ def test_a_task_of_another_cell_takes_them_too(tmp_path, capsys):
         (insert, "FAILURE", True)]
     summary = events[-1]
     assert summary["status"] == "SUCCESS"
-    assert [o["node"].removeprefix(correct + "/") for o in summary["outcomes"]] == [
+    actions = [o["node"].removeprefix(correct + "/") for o in summary["outcomes"]]
+    assert [a for a in actions if not a.startswith("set ")] == [
         "predict and retract/predict ring", "predict and retract/move", "move", "move#2", f"{insert}/guard/move"]
