@@ -107,6 +107,7 @@ def _workers(text: str) -> int:
 def resolve_target(path: str, task: str | None = None):
     """A :class:`~skilldsl.evaluation.Target` for a task file or a skill folder (UserError otherwise)."""
     from skilldsl.evaluation import Target
+    from skilldsl.files.inputs import exists
 
     target = Path(path)
     if target.is_dir() or target.name == "skill.yaml":
@@ -120,7 +121,7 @@ def resolve_target(path: str, task: str | None = None):
             raise UserError(f"no reference task for skill {skill.name!r} (looked for "
                             f"{', '.join(map(str, candidates))}); pass --task FILE")
         return Target(str(reference), skill.name, str(folder.resolve()))
-    if not target.is_file():
+    if not exists(target):   # anything else there is read, and refused, as a task file
         raise UserError("no such task file or skill folder", str(target))
     return Target(str(target))
 

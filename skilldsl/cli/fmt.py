@@ -27,14 +27,16 @@ def run(args) -> int:
 
     from skilldsl.files.outputs import check_output, write_atomic
     from skilldsl.lang.comments import attach
+    from skilldsl.lang.errors import Reporter
     from skilldsl.lang.format import to_task, to_yaml
     from skilldsl.lang.loader import parse_file, syntax_of
 
     if args.output is not None:
         check_output(args.output, inputs=[args.file])
-    task = parse_file(args.file)
+    reporter = Reporter()
+    task = parse_file(args.file, reporter)   # reads the file once (bounded), imports nothing
     target = args.to or syntax_of(args.file) or "task"
-    comments = attach(task, Path(args.file).read_text(encoding="utf-8"), syntax_of(args.file) or "task")
+    comments = attach(task, reporter.sources[str(Path(args.file))], syntax_of(args.file) or "task")
     text = to_yaml(task, comments) if target == "yaml" else to_task(task, comments)
     if args.output is None:
         print(text, end="")

@@ -33,15 +33,25 @@ def default_output(source: Path) -> Path:
 
 
 def run(args) -> int:
+    from skilldsl.files.outputs import check_output
     from skilldsl.replay import write_page
 
     source = Path(args.source)
     output = Path(args.output) if args.output else default_output(source)
-    if output.exists() and output.resolve() == source.resolve():
-        raise UserError("the page would overwrite its own input; give -o OUT.html", str(output))
+    check_output(output, inputs=_inputs(source))
     try:
         written = write_page(source, output)
     except OSError as error:
         raise UserError(f"cannot write the page: {error.strerror or error}", str(output)) from None
     print(f"wrote {written}")
     return 0
+
+
+def _inputs(source: Path) -> list[Path]:
+    """The files the page is made of: the trace, or every file of the recording folder but an earlier page."""
+    from skilldsl.files.inputs import is_dir
+    from skilldsl.replay.recording import PAGE
+
+    if not is_dir(source):
+        return [source]
+    return [source, *(path for path in source.rglob("*") if path != source / PAGE)]

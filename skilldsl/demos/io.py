@@ -11,14 +11,14 @@ import numpy as np
 
 from skilldsl.demos.trajectory import Trajectory
 from skilldsl.errors import DemoError
-from skilldsl.files.inputs import NotARegularFile, read_regular_file
-from skilldsl.files.limits import MAX_DEMO_ROWS, MAX_DEMO_SPAN, MIN_DEMO_SPAN
+from skilldsl.files.inputs import problem, read_regular_file
+from skilldsl.files.limits import MAX_CSV_BYTES, MAX_DEMO_ROWS, MAX_DEMO_SPAN, MIN_DEMO_SPAN
 from skilldsl.files.outputs import write_atomic
 
 COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw", "gripper")
 MIN_SAMPLES = 10
 #: largest demonstration file read [bytes] (a million rows of nine full-precision numbers is ~200 MB)
-MAX_DEMO_BYTES = 256 * 2**20
+MAX_DEMO_BYTES = MAX_CSV_BYTES
 QUATERNION_NORM_TOLERANCE = 0.05
 GRIPPER_SCALES = {"unit": 1.0, "xarm": 850.0}
 
@@ -47,12 +47,8 @@ def read_demo_bytes(path) -> bytes:
     """The content of demonstration file ``path``; DemoError for a missing, non-regular or too large file."""
     try:
         return read_regular_file(path, MAX_DEMO_BYTES)
-    except FileNotFoundError:
-        raise DemoError("demonstration file not found", str(path)) from None
-    except NotARegularFile as exc:
-        raise DemoError(f"cannot read demonstration: {exc.args[0]}", str(path)) from None
-    except OSError as exc:
-        raise DemoError(f"cannot read demonstration: {exc.strerror or exc}", str(path)) from None
+    except OSError as error:
+        raise DemoError(problem(error, "demonstration file"), str(path)) from None
 
 
 def _read_text(path: Path) -> str:

@@ -25,8 +25,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from skilldsl.errors import UserError
+from skilldsl.files.inputs import problem, read_regular_file
+
 #: folders never packed (caches)
 SKIPPED_FOLDERS = {"__pycache__", ".git", ".pytest_cache"}
+#: largest file of a bundle [bytes] (the bundle travels through Ray's object store)
+MAX_FILE_BYTES = 256 * 2**20
 
 
 @dataclass(frozen=True)
@@ -117,7 +122,6 @@ def _names_a_path(text: str) -> bool:
 def _task_dependencies(path: Path) -> set[Path]:
     """What the task file ``path`` reads: included files (recursively), skill folders, policy data sets; an
     empty set for a file that is no task file."""
-    from skilldsl.errors import UserError
     from skilldsl.lang.loader import parse_file, syntax_of
 
     if syntax_of(path) is None:
@@ -154,8 +158,15 @@ def _zip(files: list[Path], root: Path) -> bytes:
         for path in files:
             info = zipfile.ZipInfo(path.relative_to(root).as_posix(), date_time=(1980, 1, 1, 0, 0, 0))
             info.compress_type = zipfile.ZIP_DEFLATED
-            archive.writestr(info, path.read_bytes())
+            archive.writestr(info, _read(path))
     return buffer.getvalue()
+
+
+def _read(path: Path) -> bytes:
+    try:
+        return read_regular_file(path, MAX_FILE_BYTES)
+    except OSError as error:
+        raise UserError(problem(error, "file for the cluster's workers"), str(path)) from None
 
 
 def _replace(value: Any, exact: dict[str, str], prefix: tuple[str, str] | None = None) -> Any:

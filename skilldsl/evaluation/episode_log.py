@@ -20,9 +20,12 @@ from pathlib import Path
 from typing import Any
 
 from skilldsl.errors import UserError
+from skilldsl.files.inputs import exists, problem, read_regular_file
 
 FORMAT = "skilldsl-episode-log"
 FORMAT_VERSION = 1
+#: largest results file read back [bytes] (an outcome is a few kB: a million episodes)
+MAX_RESULTS_BYTES = 4 * 2**30
 
 
 class CampaignMismatch(UserError):
@@ -85,8 +88,9 @@ class EpisodeLog:
     # -- the file ----------------------------------------------------------------------------------------------
     def _open(self, fresh: bool) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        lines, good_bytes = _complete_lines(self.path) if self.path.is_file() and not fresh else ([], 0)
-        if not lines and not fresh and self.path.is_file() and b"\n" in self.path.read_bytes():
+        data = _read(self.path) if exists(self.path) and not fresh else b""
+        lines, good_bytes = _complete_lines(data)
+        if not lines and b"\n" in data:
             raise CampaignMismatch("not a skilldsl results file; pass --fresh to overwrite it", str(self.path))
         if lines:
             self._check_header(lines[0])
@@ -120,10 +124,16 @@ class EpisodeLog:
         os.fsync(self._file.fileno())
 
 
-def _complete_lines(path: Path) -> tuple[list[dict], int]:
-    """The records of the complete lines of ``path`` and how many bytes they span (a cut-short last line and
+def _read(path: Path) -> bytes:
+    try:
+        return read_regular_file(path, MAX_RESULTS_BYTES)
+    except OSError as error:
+        raise UserError(problem(error, "results file"), str(path)) from None
+
+
+def _complete_lines(data: bytes) -> tuple[list[dict], int]:
+    """The records of the complete lines of ``data`` and how many bytes they span (a cut-short last line and
     anything after it are not counted)."""
-    data = path.read_bytes()
     records, end = [], 0
     while True:
         newline = data.find(b"\n", end)

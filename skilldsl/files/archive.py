@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from skilldsl.errors import ModelError
+from skilldsl.files.inputs import problem, read_regular_file
 from skilldsl.files.outputs import write_atomic
 
 #: the date of every member (the zip format's earliest): retraining on the same data gives the same file
@@ -50,11 +51,12 @@ def read_archive(path, fmt: str, version: int, what: str = "model") -> tuple[dic
     (a zip bomb or an ``.npy`` header claiming billions of values is refused); arrays must be numeric.
     """
     path = Path(path)
-    if not path.is_file():
-        raise ModelError(f"{what} file not found" if not path.exists() else f"{what} file is not a regular file",
-                         str(path))
     try:
-        with zipfile.ZipFile(path) as archive:
+        content = read_regular_file(path, MAX_TOTAL_BYTES)
+    except OSError as error:
+        raise ModelError(problem(error, f"{what} file"), str(path)) from None
+    try:
+        with zipfile.ZipFile(io.BytesIO(content)) as archive:
             members = _checked_members(archive, path, what)
             meta = json.loads(_read_member(archive, members["meta.json"]))
             arrays = {name[:-4]: _load_array(archive, info, path)

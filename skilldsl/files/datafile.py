@@ -18,7 +18,7 @@ import yaml
 from scipy.spatial.transform import Rotation
 
 from skilldsl.errors import UserError
-from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, read_regular_file
+from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, problem, read_regular_file
 from skilldsl.geometry import Pose
 
 SCHEMA_DIR = Path(__file__).parents[1] / "schema"
@@ -111,9 +111,9 @@ def load_checked(path, schema_name: str, what: str, checked: bool = True) -> tup
     source = str(path)
     try:
         text = read_regular_file(path, MAX_YAML_BYTES).decode("utf-8-sig")
-    except FileNotFoundError:
-        raise UserError(f"{what} file not found", source) from None
-    except (OSError, UnicodeDecodeError) as error:
+    except OSError as error:
+        raise UserError(problem(error, f"{what} file"), source) from None
+    except UnicodeDecodeError as error:
         raise UserError(f"cannot read {what} file: {error}", source) from None
     try:
         root = yaml.compose(text, Loader=NoAliasLoader) if checked else None   # positions: for errors

@@ -1,12 +1,20 @@
-"""Reading files a user names: regular files only, of bounded size, read in one go.
+"""Reading files a user names: regular files only, bounded by what is read, through one reader.
 
-A FIFO or a device named as a demonstration, task or scene would block or never end; a directory where a
-file is expected would end in a traceback. :func:`read_regular_file` refuses them with an OSError whose
-message says what the path is, which each loader turns into its own ``path: error: ...`` diagnostic.
+Every file skilldsl reads on a user's behalf (task files and their includes, skill.yaml, demonstrations,
+models, scene and robot files, the URDFs and meshes they name, BLS data, traces and recordings) goes through
+:func:`read_regular_file`, or through :func:`check_regular_file` when another library (PyBullet) opens it:
+
+- a directory, FIFO, socket or device - also behind a symbolic link - is refused with
+  :class:`NotARegularFile`, whose message says what the path is; each loader turns it into its own
+  ``path: error: ...`` diagnostic. A FIFO is opened without blocking (``O_NONBLOCK``) and recognised by
+  ``fstat`` on the open descriptor, so a file swapped for one after a check is caught too;
+- the size is bounded by what is read (at most ``max_bytes + 1`` bytes, in chunks), never by what ``stat``
+  says: a link to ``/dev/zero`` or a file that grows while it is read cannot exhaust memory.
 """
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 from pathlib import Path
@@ -17,10 +25,23 @@ from skilldsl.files.limits import MAX_INTEGER_DIGITS
 
 #: largest YAML settings file read (scenes, robots, skills) [bytes]
 MAX_YAML_BYTES = 1_000_000
+#: read size of one chunk [bytes]: a bound of gigabytes is never allocated up front
+_CHUNK = 1 << 20
+_OPEN_FLAGS = os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0)
 
 
 class NotARegularFile(OSError):
-    """A path that exists but is a directory, FIFO, socket or device, or a file larger than allowed."""
+    """A path that exists but is a directory, FIFO, socket or device, or a file larger than allowed.
+
+    ``filename`` is the path, ``reason`` the message without it (``is a FIFO, not a regular file``);
+    ``str()`` is both (``demos/x.csv is a FIFO, not a regular file``)."""
+
+    def __init__(self, path, reason: str):
+        super().__init__(errno.EINVAL, reason, str(path))
+        self.reason = reason
+
+    def __str__(self) -> str:
+        return f"{self.filename} {self.reason}"
 
 
 def is_dir(path) -> bool:
@@ -40,24 +61,94 @@ def is_file(path) -> bool:
         return False
 
 
-def read_regular_file(path, max_bytes: int) -> bytes:
-    """The bytes of the regular file ``path`` (FileNotFoundError when missing, NotARegularFile when it is
-    not a regular file or larger than ``max_bytes``)."""
-    path = Path(path)
-    mode = os.stat(path).st_mode
+def exists(path) -> bool:
+    """Whether anything is at ``path`` (a broken link counts; False for a name the OS cannot look up)."""
+    try:
+        os.lstat(path)
+    except (OSError, ValueError):
+        return False
+    return True
+
+
+def _kind(mode: int) -> str | None:
+    """What a file of ``mode`` is, when it is not a regular file."""
+    if stat.S_ISREG(mode):
+        return None
     if stat.S_ISDIR(mode):
-        raise NotARegularFile(f"{path} is a directory, not a file")
-    if not stat.S_ISREG(mode):
-        raise NotARegularFile(f"{path} is not a regular file (a FIFO, socket or device)")
-    with open(path, "rb") as handle:
-        # read(n) allocates n bytes first: ask for the file's size (plus one, to see it grow), not the bound
-        budget = min(os.fstat(handle.fileno()).st_size, max_bytes) + 1
-        data = handle.read(budget)
-        if len(data) == budget and budget <= max_bytes:   # it grew since: read on, within the bound
-            data += handle.read(max_bytes + 1 - budget)
-    if len(data) > max_bytes:
-        raise NotARegularFile(f"{path} is larger than {max_bytes} bytes")
-    return data
+        return "is a directory, not a file"
+    kinds = ((stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISSOCK, "a socket"),
+             (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"))
+    what = next((name for test, name in kinds if test(mode)), "not a file")
+    return f"is {what}, not a regular file"
+
+
+def _open_regular(path: Path) -> int:
+    """A descriptor of the regular file ``path`` (FileNotFoundError, NotARegularFile, or the OS's error).
+
+    ``stat`` first, so that a device is not even opened in the ordinary case; then ``fstat`` of what was
+    opened, without blocking, so that a FIFO put there in between is refused too."""
+    kind = _kind(os.stat(path).st_mode)
+    if kind is not None:
+        raise NotARegularFile(path, kind)
+    try:
+        descriptor = os.open(path, _OPEN_FLAGS)
+    except OSError as error:   # a socket cannot be opened (ENXIO); a FIFO without a writer opens at once
+        if error.errno in (errno.ENXIO, errno.EOPNOTSUPP):
+            raise NotARegularFile(path, _kind(os.stat(path).st_mode) or "cannot be opened") from None
+        raise
+    kind = _kind(os.fstat(descriptor).st_mode)
+    if kind is not None:
+        os.close(descriptor)
+        raise NotARegularFile(path, kind)
+    return descriptor
+
+
+def read_regular_file(path, max_bytes: int) -> bytes:
+    """The bytes of the regular file ``path``, at most ``max_bytes`` of them.
+
+    Raises FileNotFoundError when it is missing, :class:`NotARegularFile` when it is not a regular file (a
+    link is followed) or holds more than ``max_bytes`` (found by reading ``max_bytes + 1``), and the OS's
+    OSError otherwise (permissions, a name too long)."""
+    path = Path(path)
+    descriptor = _open_regular(path)
+    chunks, size = [], 0
+    try:
+        while size <= max_bytes:
+            chunk = os.read(descriptor, min(_CHUNK, max_bytes + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    finally:
+        os.close(descriptor)
+    if size > max_bytes:
+        raise NotARegularFile(path, f"is larger than {max_bytes} bytes")
+    return b"".join(chunks)
+
+
+def read_text_file(path, max_bytes: int) -> str:
+    """The UTF-8 text (a BOM dropped) of the regular file ``path``: :func:`read_regular_file`, decoded
+    (UnicodeDecodeError for other bytes)."""
+    return read_regular_file(path, max_bytes).decode("utf-8-sig")
+
+
+def check_regular_file(path, max_bytes: int) -> Path:
+    """``path``, once it is known to be a regular file of at most ``max_bytes`` (read through, as
+    :func:`read_regular_file` does), for a library that opens it itself (PyBullet's URDF and mesh loaders).
+    Raises as :func:`read_regular_file` does."""
+    read_regular_file(path, max_bytes)
+    return Path(path)
+
+
+def problem(error: OSError, what: str = "file") -> str:
+    """The message about ``what`` (``"demonstration file"``) that ``error`` of the reader means, without the
+    path (each caller locates it): ``demonstration file is a FIFO (named pipe), not a regular file``,
+    ``... not found``, ``... cannot be read: Permission denied``."""
+    if isinstance(error, NotARegularFile):
+        return f"{what} {error.reason}"
+    if isinstance(error, FileNotFoundError):
+        return f"{what} not found"
+    return f"{what} cannot be read: {error.strerror or error}"
 
 
 class NoAliasLoader(yaml.SafeLoader):

@@ -10,6 +10,18 @@ from __future__ import annotations
 #: longest integer in any input file [digits]: beyond 64-bit integers a number is a typo (thousands of digits end
 #: in Python's integer-conversion limit, hundreds overflow a float)
 MAX_INTEGER_DIGITS = 18
+#: largest task file read [bytes]; larger ones are refused rather than parsed. The shipped tasks are 2-4 kB;
+#: parsing costs ~0.2 ms per tree node, so this bounds `check` to seconds (a 3.8 MB file took over a minute)
+MAX_TASK_BYTES = 512_000
+#: largest CSV data file read (a demonstration, a policy's data set) [bytes]
+MAX_CSV_BYTES = 256 * 2**20
+#: largest files of a recorded run read back (``skilldsl view``, ``show --status``) [bytes]: the trace (a
+#: chatty run's blackboard events fill hundreds of MB in an hour), the manifest, the series, the video, an image
+MAX_TRACE_BYTES = 1024 * 2**20
+MAX_MANIFEST_BYTES = 64 * 2**20
+MAX_SERIES_BYTES = 256 * 2**20
+MAX_VIDEO_BYTES = 1024 * 2**20
+MAX_IMAGE_BYTES = 16 * 2**20
 #: sampling period of a generated or resampled motion [s], and its default
 MIN_DT, MAX_DT = 1e-4, 1.0
 DEFAULT_DT = 0.02

@@ -13,9 +13,10 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
-from pathlib import Path
 
 from skilldsl.errors import UserError
+from skilldsl.files.inputs import read_regular_file
+from skilldsl.files.limits import MAX_TASK_BYTES
 from skilldsl.lang.ast import Span
 
 #: Most diagnostics reported for one task; later ones are summarised (protects against garbage input).
@@ -88,7 +89,7 @@ class TaskError(UserError):
     def _source(self, path: str) -> str | None:
         if path not in self.sources:
             try:
-                text = Path(path).read_text(encoding="utf-8", errors="replace")
+                text = read_regular_file(path, MAX_TASK_BYTES).decode("utf-8", errors="replace")
                 self.sources[path] = None if "\0" in text else text
             except OSError:
                 self.sources[path] = None

@@ -11,7 +11,8 @@ import os
 from pathlib import Path
 
 from skilldsl.errors import UserError
-from skilldsl.files.inputs import NotARegularFile, is_file, read_regular_file
+from skilldsl.files.inputs import exists, problem, read_regular_file
+from skilldsl.files.limits import MAX_TASK_BYTES
 from skilldsl.lang import ast
 from skilldsl.lang.build import build_task
 from skilldsl.lang.errors import Reporter, TaskError
@@ -20,9 +21,8 @@ from skilldsl.lang.validate import validate
 from skilldsl.lang.yaml_front import parse_yaml_text
 
 SUFFIXES = {".task": "task", ".yaml": "yaml", ".yml": "yaml"}
-#: Largest task file read [bytes]; larger ones are refused rather than parsed. The shipped tasks are 2-4 kB;
-#: parsing costs ~0.2 ms per tree node, so this bounds `check` to seconds (a 3.8 MB file took over a minute).
-MAX_BYTES = 512_000
+#: Largest task file read [bytes] (:data:`skilldsl.files.limits.MAX_TASK_BYTES`)
+MAX_BYTES = MAX_TASK_BYTES
 #: Deepest chain of includes.
 MAX_INCLUDE_DEPTH = 16
 
@@ -38,11 +38,9 @@ def _read(path: Path, reporter: Reporter, span: ast.Span | None = None) -> str |
     except FileNotFoundError:
         reporter.error(f"file not found: {path}", span)
         return None
-    except NotARegularFile as error:
-        reporter.error(str(error), span or ast.Span(str(path), 1, 1))
-        return None
     except OSError as error:
-        reporter.error(f"cannot read {path}: {error.strerror or error}", span)
+        reporter.error(problem(error, "task file" if span is None else f"included file {path}"),
+                       span or ast.Span(str(path), 1, 1))
         return None
     if b"\0" in data:
         reporter.error("not a text file (contains NUL bytes)", ast.Span(str(path), 1, 1))
@@ -156,7 +154,7 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
         if outside:
             reporter.error(outside, include.span)
             continue
-        if not is_file(target):
+        if not exists(target):
             reporter.error(f"included file not found: {include.path}", include.span)
             continue
         included = _parse_path(target, reporter, include.span)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from skilldsl.encoders.params import check_hyperparameter, encoder_names, encoder_spec, known_encoder
 from skilldsl.errors import UserError
-from skilldsl.files.inputs import is_dir, is_file
+from skilldsl.files.inputs import exists, is_dir, is_file
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
 from skilldsl.lang.expansion import check_expanded_size
@@ -185,5 +185,6 @@ def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_d
             reporter.unknown("BLS hyperparameter", option.name, option.span, names)
         checker.infer(option.value)
     if policy.data is not None and not is_file(base_dir / policy.data):
-        reporter.error(f"data file '{policy.data}' of policy '{policy.name}' not found (relative to {base_dir})",
+        state = "is not a regular file" if exists(base_dir / policy.data) else "not found"
+        reporter.error(f"data file '{policy.data}' of policy '{policy.name}' {state} (relative to {base_dir})",
                        policy.span)

@@ -13,6 +13,8 @@ from pygls.lsp.server import LanguageServer
 from pygls.uris import from_fs_path, to_fs_path
 
 from skilldsl import __version__
+from skilldsl.files.inputs import read_regular_file
+from skilldsl.files.limits import MAX_TASK_BYTES
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Diagnostic
 from skilldsl.lsp.analysis import Analysis, analyse
@@ -69,10 +71,7 @@ class TaskLanguageServer(LanguageServer):
     def _source(self, uri: str, analysis: Analysis) -> str:
         if Path(to_fs_path(uri)) == analysis.path:
             return analysis.text
-        try:
-            return Path(to_fs_path(uri)).read_text(encoding="utf-8", errors="replace")
-        except OSError:
-            return ""
+        return _file_text(Path(to_fs_path(uri)))
 
 
 def to_range(span: ast.Span | None, source: str) -> lsp.Range:
@@ -101,8 +100,16 @@ def _completion_item(symbol: Symbol) -> lsp.CompletionItem:
                               detail=symbol.detail, documentation=documentation)
 
 
+def _file_text(path: Path) -> str:
+    """The text of a file the server quotes (an include, a skill.yaml), read like any input; "" if it cannot be."""
+    try:
+        return read_regular_file(path, MAX_TASK_BYTES).decode("utf-8", errors="replace")
+    except OSError:
+        return ""
+
+
 def _location(target) -> lsp.Location:
-    source = target.path.read_text(encoding="utf-8", errors="replace") if target.path.is_file() else ""
+    source = _file_text(target.path)
     span_range = to_range(target.span, source) if target.span else lsp.Range(lsp.Position(0, 0), lsp.Position(0, 0))
     return lsp.Location(uri=from_fs_path(str(target.path.resolve())), range=span_range)
 

@@ -38,6 +38,8 @@ import numpy as np
 import py_trees
 
 from skilldsl.errors import UserError
+from skilldsl.files.inputs import problem, read_text_file
+from skilldsl.files.limits import MAX_CSV_BYTES
 from skilldsl.files.outputs import write_atomic
 from skilldsl.learning.bls import BroadLearningSystem
 from skilldsl.nodes.base import Leaf
@@ -79,10 +81,11 @@ def load_policy_data(path: str | Path, outputs: list[str]) -> tuple[np.ndarray, 
     """
     path = Path(path)
     try:
-        with open(path, newline="") as handle:
-            rows = list(csv.reader(handle))
+        rows = list(csv.reader(read_text_file(path, MAX_CSV_BYTES).splitlines()))
     except OSError as error:
-        raise UserError(f"cannot read policy data: {error.strerror}", str(path)) from None
+        raise UserError(problem(error, "policy data file"), str(path)) from None
+    except UnicodeDecodeError as error:
+        raise UserError(f"policy data is not UTF-8 text ({error.reason} at byte {error.start})", str(path)) from None
     if len(rows) < 2:
         raise UserError("policy data needs a header and at least one row", str(path))
     header = [name.strip() for name in rows[0]]

@@ -15,7 +15,11 @@ from pathlib import Path
 from typing import Any
 
 import cv2
+import numpy as np
 
+from skilldsl.files.inputs import problem, read_regular_file
+from skilldsl.files.limits import MAX_IMAGE_BYTES, MAX_VIDEO_BYTES
+from skilldsl.files.outputs import write_atomic
 from skilldsl.replay.recording import MANIFEST, Recording, RecordingError
 from skilldsl.replay.series import load_series
 from skilldsl.replay.trace import Trace, read_trace
@@ -65,7 +69,7 @@ def build_page(source: str | Path) -> str:
     video = recording.video if recording is not None else None
     markup = ""
     if video is not None:
-        encoded = base64.b64encode(video.read_bytes()).decode("ascii")
+        encoded = base64.b64encode(_read(video, MAX_VIDEO_BYTES, "the recording's video")).decode("ascii")
         markup = (f'<video id="video" muted playsinline preload="auto" '
                   f'src="data:video/mp4;base64,{encoded}"></video>')
     assets = resources.files("skilldsl.replay") / "assets"
@@ -85,7 +89,7 @@ def build_page(source: str | Path) -> str:
 def write_page(source: str | Path, output: str | Path) -> Path:
     """Write the replay page of ``source`` to ``output``; returns the path written."""
     output = Path(output)
-    output.write_text(build_page(source), encoding="utf-8")
+    write_atomic(output, build_page(source))
     return output
 
 
@@ -97,7 +101,8 @@ def _thinned(series: dict[str, list[float]]) -> dict[str, list[float]]:
 def _wrist_images(recording: Recording) -> list[dict[str, Any]]:
     images = []
     for entry in recording.wrist:
-        image = cv2.imread(str(recording.folder / entry["file"]))
+        data = _read(recording.folder / entry["file"], MAX_IMAGE_BYTES, "wrist image")
+        image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_COLOR)
         if image is None:
             continue
         height = round(image.shape[0] * WRIST_WIDTH / image.shape[1])
@@ -107,6 +112,13 @@ def _wrist_images(recording: Recording) -> list[dict[str, Any]]:
             images.append({"t": entry["t"], "markers": entry["markers"],
                            "src": "data:image/jpeg;base64," + base64.b64encode(jpeg.tobytes()).decode("ascii")})
     return images
+
+
+def _read(path: Path, max_bytes: int, what: str) -> bytes:
+    try:
+        return read_regular_file(path, max_bytes)
+    except OSError as error:
+        raise RecordingError(problem(error, what), str(path)) from None
 
 
 def _escape(text: str) -> str:

@@ -16,6 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from skilldsl.errors import UserError
+from skilldsl.files.inputs import problem, read_text_file
+from skilldsl.files.limits import MAX_MANIFEST_BYTES
 
 MANIFEST = "recording.json"
 TRACE = "trace.jsonl"
@@ -58,11 +60,13 @@ class Recording:
         folder = Path(folder)
         path = folder / MANIFEST
         try:
-            manifest = json.loads(path.read_text(encoding="utf-8"))
+            manifest = json.loads(read_text_file(path, MAX_MANIFEST_BYTES))
         except FileNotFoundError:
             raise RecordingError(f"holds no recording (no {MANIFEST}); record one with "
                                  "`skilldsl run TASK --record DIR`", str(folder)) from None
-        except (OSError, json.JSONDecodeError) as error:
+        except OSError as error:
+            raise RecordingError(problem(error, "the recording's manifest"), str(path)) from None
+        except ValueError as error:
             raise RecordingError(f"cannot read the recording's manifest: {error}", str(path)) from None
         return cls(folder, manifest)
 

@@ -12,6 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
+from skilldsl.files.inputs import problem, read_text_file
+from skilldsl.files.limits import MAX_SERIES_BYTES
+from skilldsl.replay.recording import RecordingError
 from skilldsl.robot.base import Robot
 
 #: the columns of a series, in order
@@ -53,4 +56,9 @@ class RobotSeries:
 
 def load_series(path: str | Path) -> dict[str, list[float]]:
     """A saved series (column name -> values)."""
-    return json.loads(Path(path).read_text(encoding="utf-8"))
+    try:
+        return json.loads(read_text_file(path, MAX_SERIES_BYTES))
+    except OSError as error:
+        raise RecordingError(problem(error, "the recording's series"), str(path)) from None
+    except ValueError as error:
+        raise RecordingError(f"cannot read the recording's series: {error}", str(path)) from None

@@ -3,11 +3,16 @@
 from __future__ import annotations
 
 import json
+import logging
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from skilldsl.files.inputs import problem, read_regular_file
+from skilldsl.files.limits import MAX_TRACE_BYTES
 from skilldsl.replay.recording import RecordingError
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -54,23 +59,37 @@ class Trace:
 
 
 def read_trace(path: str | Path) -> Trace:
-    """The trace at ``path``; a file that is not a trace raises :class:`RecordingError` at the bad line."""
+    """The trace at ``path``; a file that is not a trace raises :class:`RecordingError` at the bad line.
+
+    A trace whose run was killed ends anywhere: its last line may be cut (no newline, not JSON); that line is
+    skipped with a warning, and the events before it are the run up to the kill. Any other bad line is an
+    error: the file is not a trace, or it was damaged."""
     path = Path(path)
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
+        data = read_regular_file(path, MAX_TRACE_BYTES)
     except OSError as error:
-        raise RecordingError(f"cannot read the trace: {error.strerror or error}", str(path)) from None
-    events = []
-    for number, line in enumerate(lines, start=1):
-        if not line.strip():
-            continue
+        raise RecordingError(problem(error, "trace"), str(path)) from None
+    lines = data.split(b"\n")
+    cut = lines.pop() if lines and lines[-1].strip() else None   # the bytes after the last newline, if any
+    events = [_event(line, path, number) for number, line in enumerate(lines, start=1) if line.strip()]
+    if cut is not None:
         try:
-            event = json.loads(line)
-        except json.JSONDecodeError as error:
-            raise RecordingError(f"not a JSON trace event ({error.msg})", str(path), number, error.colno) from None
-        if not isinstance(event, dict) or "event" not in event:
-            raise RecordingError('not a trace event (no "event" field)', str(path), number, 1)
-        events.append(event)
+            events.append(_event(cut, path, len(lines) + 1))
+        except RecordingError:
+            log.warning(f"{path}:{len(lines) + 1}: the last line is cut (the run was stopped while writing "
+                        "it); skipped")
     if not events or events[0]["event"] != "start":
         raise RecordingError("not a skilldsl trace (it does not begin with a start event)", str(path), 1, 1)
     return Trace(path, events)
+
+
+def _event(line: bytes, path: Path, number: int) -> dict[str, Any]:
+    try:
+        event = json.loads(line.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise RecordingError("not a JSON trace event (not UTF-8 text)", str(path), number, 1) from None
+    except json.JSONDecodeError as error:
+        raise RecordingError(f"not a JSON trace event ({error.msg})", str(path), number, error.colno) from None
+    if not isinstance(event, dict) or "event" not in event:
+        raise RecordingError('not a trace event (no "event" field)', str(path), number, 1)
+    return event

@@ -6,6 +6,8 @@ from pathlib import Path
 
 from skilldsl.errors import UserError
 from skilldsl.files.datafile import Locator, load_checked
+from skilldsl.files.inputs import check_regular_file, exists, problem
+from skilldsl.files.urdf import MAX_MESH_BYTES, check_urdf
 from skilldsl.scenes.spec import FILE_KINDS, KINEMATIC_KEYS, SceneSpec
 
 
@@ -23,7 +25,7 @@ def load_scene_file(path, robot: str | None = None, checked: bool = True) -> Sce
     folder = Path(path).resolve().parent
     for index, item in enumerate(data.get("objects") or ()):
         if item["kind"] in FILE_KINDS:
-            item["file"] = str(_resolve_file(item["file"], folder, locator, ("objects", index, "file")))
+            item["file"] = str(_resolve_file(item["file"], item["kind"], folder, locator, ("objects", index, "file")))
             if item.get("marker_id") is not None and "tag" not in item:
                 raise locator.error(("objects", index, "marker_id"),
                                     f"a {item['kind']} object needs 'tag' (where its tag lies) to carry one")
@@ -73,11 +75,16 @@ def _at(locator: Locator, where: tuple) -> str:
     return f"line {line}, column {column}"
 
 
-def _resolve_file(name: str, folder: Path, locator: Locator, where: tuple) -> Path:
+def _resolve_file(name: str, kind: str, folder: Path, locator: Locator, where: tuple) -> Path:
+    """The file of a urdf or mesh object, checked (with the meshes a URDF names) before PyBullet opens it."""
     import pybullet_data
 
     for base in (folder, Path(pybullet_data.getDataPath())):
         candidate = (base / name).resolve()
-        if candidate.is_file():
+        if exists(candidate):
+            try:
+                check_urdf(candidate) if kind == "urdf" else check_regular_file(candidate, MAX_MESH_BYTES)
+            except OSError as error:
+                raise locator.error(where, problem(error, f"file {error.filename}")) from None
             return candidate
     raise locator.error(where, f"file {name!r} not found beside the scene file or in pybullet_data")

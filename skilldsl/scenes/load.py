@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from skilldsl.errors import UserError
+from skilldsl.files.inputs import exists
 from skilldsl.scenes.file import load_scene_file
 from skilldsl.scenes.spec import SceneSpec
 
@@ -63,6 +64,6 @@ def _scene_beside(task_path) -> Path | None:
         return None
     path = Path(task_path)
     for candidate in (path.parent / "scenes" / f"{path.stem}.yaml", path.parent / "scenes" / "default.yaml"):
-        if candidate.is_file():
+        if exists(candidate):   # a scene file there is meant, and is read (and refused) like any other
             return candidate
     return None

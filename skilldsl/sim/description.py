@@ -17,6 +17,7 @@ import numpy as np
 
 from skilldsl.errors import UserError
 from skilldsl.files.datafile import Locator, load_checked, pose_from_data
+from skilldsl.files.inputs import exists, problem
 from skilldsl.geometry import Pose
 
 ROBOTS_DIR = Path(__file__).resolve().parents[1] / "robots"
@@ -135,7 +136,7 @@ def description_from_data(data: dict, folder: Path | None = None, source: str | 
     """The description of a robot file's (schema-valid) data; ``urdf`` resolved against ``folder`` first."""
     arm, tcp, gripper, camera = data["arm"], data["tcp"], data["gripper"], data["camera"]
     urdf = data["urdf"]
-    if folder is not None and (folder / urdf).is_file():
+    if folder is not None and exists(folder / urdf):   # anything there is the file meant (checked when loaded)
         urdf = str((folder / urdf).resolve())
     limits = arm.get("limits") or {}
     home = np.asarray(arm["home_q"], dtype=float)
@@ -158,16 +159,13 @@ def description_from_data(data: dict, folder: Path | None = None, source: str | 
         torque_point=_point(data["ft_sensor"].get("torque_point")))
 
 
-#: the largest URDF whose mesh files :func:`files_read` looks for [bytes]
-MAX_URDF_BYTES = 20_000_000
-
-
 def files_read(path: str | Path) -> set[Path]:
     """The files the robot file ``path`` reads besides itself: its URDF when the file is beside it (a
     pybullet_data URDF is on every machine) and the mesh files the URDF names by relative path. An empty
     set for a file that is no robot file; what a campaign's workers on other machines need
     (:class:`skilldsl.evaluation.bundle.FileBundle`)."""
     from skilldsl.files.inputs import load_yaml_file
+    from skilldsl.files.urdf import named_files
 
     path = Path(path)
     try:
@@ -177,29 +175,7 @@ def files_read(path: str | Path) -> set[Path]:
     if not isinstance(data, dict) or not {"urdf", "arm", "tcp"} <= data.keys():
         return set()
     urdf = path.parent / str(data["urdf"])
-    return {urdf.resolve(), *_meshes(urdf)} if urdf.is_file() else set()
-
-
-def _meshes(urdf: Path) -> set[Path]:
-    """The existing files a URDF names by a relative ``filename`` (meshes), found as PyBullet finds them:
-    beside the URDF, ``package://`` stripped (also from the folder above, a ROS package's layout)."""
-    import xml.etree.ElementTree as ElementTree
-
-    from skilldsl.files.inputs import read_regular_file
-
-    try:
-        root = ElementTree.fromstring(read_regular_file(urdf, MAX_URDF_BYTES))
-    except (OSError, ElementTree.ParseError):
-        return set()
-    found = set()
-    for name in {element.get("filename") for element in root.iter() if element.get("filename")}:
-        packaged = name.startswith("package://")
-        name = name.removeprefix("package://")
-        if "://" in name or Path(name).is_absolute():
-            continue
-        folders = (urdf.parent, urdf.parent.parent) if packaged else (urdf.parent,)
-        found |= {(folder / name).resolve() for folder in folders if (folder / name).is_file()}
-    return found
+    return {urdf.resolve(), *named_files(urdf)} if urdf.is_file() else set()
 
 
 def shipped_arms() -> list[str]:
@@ -233,8 +209,22 @@ def _load_file(path: str, shown: str | None, checked: bool) -> RobotDescription:
     if checked:
         from skilldsl.sim.urdf_check import check_robot
 
+        _check_files(description, locator)
         check_robot(description, locator)
     return description
+
+
+def _check_files(description: RobotDescription, locator: Locator) -> None:
+    """The URDF and its meshes are regular files of bounded size, before PyBullet opens them (a URDF named
+    from pybullet_data is on every machine, and found by PyBullet)."""
+    from skilldsl.files.urdf import check_urdf
+
+    if not Path(description.urdf).is_absolute():
+        return
+    try:
+        check_urdf(description.urdf)
+    except OSError as error:
+        raise locator.error(("urdf",), problem(error, f"file {error.filename}")) from None
 
 
 def check_robot_file(path) -> RobotDescription:

@@ -45,6 +45,7 @@ from skilldsl.demos.io import read_demo_bytes
 from skilldsl.encoders import Encoder, encoder_class, load_encoder, make_encoder
 from skilldsl.encoders.params import check_hyperparameter
 from skilldsl.errors import ModelError, SkillError
+from skilldsl.files.inputs import MAX_YAML_BYTES, read_text_file
 from skilldsl.files.outputs import check_output, write_atomic
 from skilldsl.geometry import Pose
 from skilldsl.skills.settings import SKILL_FILE, SkillSettings
@@ -190,7 +191,7 @@ class Skill(SkillSettings):
         empty when there is no (readable) record."""
         sidecar = self.model_path(name).with_suffix(".json")
         try:
-            record = json.loads(sidecar.read_text())
+            record = json.loads(read_text_file(sidecar, MAX_YAML_BYTES))
         except (OSError, ValueError):
             return {}
         return record if isinstance(record, dict) else {}

@@ -15,7 +15,7 @@ import yaml
 
 from skilldsl.encoders.params import check_hyperparameter, encoder_spec
 from skilldsl.errors import SkillError, UserError
-from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, is_dir, is_file, read_regular_file
+from skilldsl.files.inputs import MAX_YAML_BYTES, NoAliasLoader, exists, is_dir, problem, read_regular_file
 from skilldsl.files.limits import DEFAULT_DT
 
 SKILL_FILE = "skill.yaml"
@@ -63,7 +63,7 @@ class SkillSettings:
         file = path if path.name == SKILL_FILE or path.suffix in (".yaml", ".yml") else path / SKILL_FILE
         if not is_dir(file.parent):
             raise SkillError("skill folder not found", str(file.parent))
-        if not is_file(file):
+        if not exists(file):
             raise SkillError(f"no {SKILL_FILE} in skill folder", str(file.parent))
         return cls(**_SkillReader(file).read())
 
@@ -92,7 +92,9 @@ class _SkillReader:
             mark = exc.problem_mark
             line, column = (mark.line + 1, mark.column + 1) if mark else (None, None)
             raise SkillError(f"invalid YAML: {exc.problem}", str(self.file), line, column) from None
-        except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        except OSError as exc:
+            raise SkillError(problem(exc, "skill file"), str(self.file)) from None
+        except (UnicodeDecodeError, yaml.YAMLError) as exc:
             raise SkillError(f"cannot read skill file: {exc}", str(self.file)) from None
         if not isinstance(data, dict) or not isinstance(root, yaml.MappingNode):
             raise self.error("skill.yaml must be a mapping of settings (name, encoder, demos, ...)", root)

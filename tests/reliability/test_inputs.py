@@ -83,7 +83,7 @@ def test_a_fifo_demonstration_or_task_is_refused_without_blocking(tmp_path, skil
 def test_a_folder_named_like_a_demonstration_is_a_clear_error(skill_dir, capsys):
     (skill_dir / "demos" / "x.csv").mkdir()
     outcome = cli(capsys, "train", skill_dir, "--encoder", "dmp")
-    assert outcome.code == 2 and "x.csv is a directory" in outcome.err
+    assert outcome.code == 2 and "x.csv: error: demonstration file is a directory" in outcome.err
 
 
 def test_yaml_aliases_in_skill_yaml_are_refused(skill_writer):
