@@ -40,14 +40,16 @@ def cell_runner(task):
     return None
 
 
-def load_task(path: str | Path):
+def load_task(path: str | Path, trusted: bool = True):
     """Parse and validate a task file (``.task``, ``.yaml``, ``.yml``) with its includes -> ``Task`` AST.
 
-    Raises :class:`skilldsl.TaskError` carrying every diagnostic of the file(s).
+    ``import MODULE`` in the file runs the module's code; ``trusted=False`` refuses every module that is not an
+    installed plugin or part of skilldsl (docs/security.md). Raises :class:`skilldsl.TaskError` carrying every
+    diagnostic of the file(s).
     """
     from skilldsl.lang.loader import load_task as lang_load_task
 
-    return lang_load_task(path)
+    return lang_load_task(path, trusted=trusted)
 
 
 def make_robot(robot: str | Robot = "kinematic", scene: Any = None, seed: int = 0, task=None, arm: Any = None) -> Robot:

@@ -31,7 +31,14 @@ class DemoError(UserError):
 
 
 class ModelError(UserError):
-    """A model file that is corrupted, foreign or of an unsupported format version."""
+    """A model file that is corrupted, foreign or of an unsupported format version.
+
+    ``reason`` is what is wrong in a few words (``not a zip file``, ``member meta.json missing``), for
+    messages that name the file themselves; it defaults to the message."""
+
+    def __init__(self, message: str, path: str | None = None, reason: str | None = None):
+        super().__init__(message, path)
+        self.reason = reason or message
 
 
 class SkillError(UserError):

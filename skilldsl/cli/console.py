@@ -49,6 +49,14 @@ def paint_status(status: str, stream, width: int = 0) -> str:
     return paint(padded, style, stream) if style else padded
 
 
+def print_warnings(reporter) -> None:
+    """The warnings a :class:`skilldsl.lang.errors.Reporter` collected while a task loaded, on stderr."""
+    for diagnostic in reporter.diagnostics:
+        if diagnostic.severity == "warning":
+            source = reporter.sources.get(diagnostic.span.path) if diagnostic.span is not None else None
+            print(paint_diagnostics(diagnostic.render(source), sys.stderr), file=sys.stderr)
+
+
 def paint_diagnostics(text: str, stream) -> str:
     """Compiler-style diagnostics with the location in bold and ``error``/``warning`` coloured."""
     if not colour_enabled(stream):

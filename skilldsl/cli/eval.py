@@ -68,6 +68,9 @@ def register(subparsers) -> None:
     parser.add_argument("--fresh", action="store_true",
                         help="start over: forget the episodes a previous run left in --out")
     parser.add_argument("--seed", type=int, default=0, help="base seed of scenes and episodes (default 0)")
+    parser.add_argument("--no-import", dest="trusted", action="store_false",
+                        help="for task files from elsewhere: refuse an `import MODULE` that is not an installed "
+                             "plugin or part of skilldsl (importing runs the module's code; docs/security.md)")
     parser.add_argument("--split", choices=SPLITS, default=DEFAULT_SPLIT,
                         help="random scenes to run on: dev (to look for failures and tune) or test (to report; "
                              f"never used in development; default {DEFAULT_SPLIT})")
@@ -168,9 +171,9 @@ def run(args) -> int:
     if args.address and args.backend != "ray":
         raise UserError("--address names a Ray cluster: use it with --backend ray")
     target = resolve_target(args.target, args.task)
-    if target.skill is not None and load_task(target.task).skill(target.skill) is None:
+    task = load_task(target.task, trusted=args.trusted)   # a TaskError with every diagnostic, before any episode
+    if target.skill is not None and task.skill(target.skill) is None:
         raise UserError(f"task {target.task} declares no skill {target.skill!r}", target.task)
-    load_task(target.task)   # a TaskError (a UserError) with every diagnostic, before any episode
     chosen = _chosen(args.campaign, target)
     arm = _arm(args.arm)
     # experiment-specific campaigns run the task with the encoders it declares, unless told otherwise

@@ -28,5 +28,17 @@ def run(args) -> int:
             raise
         raise UserError(f"the language server needs {error.name}, which is not installed: "
                         "pip install 'skilldsl[lsp]'") from None
+    _forget_working_directory()
     build_server().start_io()
     return 0
+
+
+def _forget_working_directory() -> None:
+    """Take the working directory off the module search path (``python -m`` puts it first): an editor starts the
+    server in the workspace, whose files must not shadow an installed plugin's modules. Imports beside a task
+    file, for a trusted workspace, do not need it (:func:`skilldsl.plugins.import_plugin`)."""
+    import os
+    import sys
+
+    here = os.getcwd()
+    sys.path[:] = [entry for entry in sys.path if entry not in ("", ".") and os.path.abspath(entry) != here]

@@ -48,6 +48,12 @@ def register(subparsers) -> None:
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="override a task parameter (repeatable)")
     parser.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")
+    parser.add_argument("--no-import", dest="trusted", action="store_false",
+                        help="for task files from elsewhere: refuse an `import MODULE` that is not an installed "
+                             "plugin or part of skilldsl (importing runs the module's code; docs/security.md)")
+    parser.add_argument("--no-train", action="store_true",
+                        help="refuse to run when a skill's model is missing, out of date or damaged, instead of "
+                             "training it (`skilldsl train` trains it)")
     parser.add_argument("--trace", metavar="PATH", help="write a JSON-lines trace of the run here")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--max-time", type=_positive, default=DEFAULT_MAX_TIME, metavar="S",
@@ -99,7 +105,7 @@ def run(args) -> int:
     from skilldsl import api
     from skilldsl.lang.loader import apply_overrides, source_files
 
-    task = api.load_task(args.file)
+    task = api.load_task(args.file, trusted=args.trusted)
     if args.trace:
         check_output(args.trace, [*source_files(task), args.scene, args.arm], make_parents=True)
     runner = api.cell_runner(task)
@@ -118,12 +124,7 @@ def run(args) -> int:
     if args.trace:
         skill_files = [file for binding in compiled.skills.values() for file in binding.skill.input_files()]
         check_output(args.trace, skill_files, make_parents=True)
-    announced = set()
-    for name, binding in compiled.skills.items():
-        model = (binding.folder.resolve(), binding.encoder_name)
-        if model not in announced and binding.needs_training():
-            announced.add(model)
-            log.info(f"skill {name}: training {binding.encoder_name} on first use (cached in {binding.folder})")
+    _announce_training(compiled.skills, args.no_train)
     if not args.json:
         print(f"task {task.name} on the {args.robot} robot", flush=True)
     recorder = _recorder(args)
@@ -153,6 +154,22 @@ def run(args) -> int:
         if recorder is not None:
             print(f"recording: {recorder.folder} (replay it with `skilldsl view {recorder.folder}`)")
     return EXIT_OK if result.succeeded else EXIT_FAILED
+
+
+def _announce_training(bindings, refuse: bool) -> None:
+    """Say which models the run will train (a damaged one is said where it is retrained); with ``refuse``
+    (``--no-train``) raise the first model's problem instead."""
+    from skilldsl.errors import ModelError
+
+    announced = set()
+    for name, binding in bindings.items():
+        model = (binding.folder.resolve(), binding.encoder_name)
+        problem = binding.model_problem() if model not in announced else None
+        announced.add(model)
+        if problem is not None and refuse:
+            raise problem
+        if problem is not None and not isinstance(problem, ModelError):
+            log.info(f"skill {name}: training {binding.encoder_name} on first use (cached in {binding.folder})")
 
 
 def _recorder(args):
@@ -185,6 +202,9 @@ def _run_in_own_cell(runner, task, args) -> int:
     """Tasks whose plugin brings its own simulated cell (e.g. table wiping): run and score them there."""
     if args.record and args.trace:
         raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
+    if args.no_train:
+        raise UserError(f"--no-train: task {task.name} runs in its own simulated cell, which trains its models "
+                        "itself; train them first with `skilldsl train`")
     if args.robot != "pybullet" or args.scene:
         raise UserError(f"task {task.name} runs in its own simulated cell: --robot kinematic and --scene "
                         "do not apply to it")

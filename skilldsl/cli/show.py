@@ -10,6 +10,7 @@ import shutil
 import sys
 from typing import TYPE_CHECKING
 
+from skilldsl.cli.console import print_warnings
 from skilldsl.errors import UserError
 from skilldsl.files.outputs import check_output, write_atomic
 
@@ -53,15 +54,23 @@ def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str | bytes:
 
 
 def run(args) -> int:
-    from skilldsl import api
-    from skilldsl.lang.loader import source_files
+    from skilldsl.compiler.stand_ins import with_stand_ins
+    from skilldsl.compiler.tree import compile_task
+    from skilldsl.lang.errors import Reporter
+    from skilldsl.lang.loader import ImportPolicy, load_task, source_files
 
+    # show draws a tree without running any task file's code: a module that is not an installed plugin is not
+    # imported, and its actions are drawn as stand-ins
+    imports = ImportPolicy(trusted=False, severity="warning", why="show runs no task file's code",
+                           hint="its actions are drawn as stand-ins; `skilldsl check` imports it")
     if args.format == "png" and not args.output:
         raise UserError("--format png needs -o OUT.png")
-    task = api.load_task(args.file)
+    reporter = Reporter()
+    task = load_task(args.file, trusted=imports, reporter=reporter)
+    print_warnings(reporter)
     if args.output:
         check_output(args.output, inputs=[*source_files(task), *([args.status] if args.status else [])])
-    root = api.compile(task).root
+    root = compile_task(task, actions=with_stand_ins(task)).root
     output = _with_status(root, args.status) if args.status else render(root, args.format)
     if args.output:
         write_atomic(args.output, output if isinstance(output, bytes) or output.endswith("\n") else output + "\n")

@@ -268,7 +268,10 @@ def load_encoder(path, expected: str | None = None) -> Encoder:
         encoder.check_params()
         encoder._restore_learned_state(arrays)
         _check_restored(encoder)
-    except (KeyError, ValueError, TypeError, IndexError, UserError) as exc:
+    except KeyError as exc:
+        reason = f"member {exc.args[0]}.npy missing"
+        raise ModelError(f"model file is incomplete ({reason})", str(path), reason) from None
+    except (ValueError, TypeError, IndexError, UserError) as exc:
         message = exc.message if isinstance(exc, UserError) else f"{type(exc).__name__}: {exc}"
         raise ModelError(f"model file is incomplete or inconsistent ({message})", str(path)) from None
     return encoder

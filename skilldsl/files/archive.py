@@ -6,6 +6,7 @@ from __future__ import annotations
 import io
 import json
 import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -61,14 +62,27 @@ def read_archive(path, fmt: str, version: int, what: str = "model") -> tuple[dic
             meta = json.loads(_read_member(archive, members["meta.json"]))
             arrays = {name[:-4]: _load_array(archive, info, path)
                       for name, info in members.items() if name.endswith(".npy")}
-    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError, RecursionError) as exc:
-        raise ModelError(f"not a skilldsl {what} file or corrupted ({exc})", str(path)) from None
+    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError, RecursionError, zlib.error) as exc:
+        reason = _damage(exc, content)
+        raise ModelError(f"not a skilldsl {what} file or corrupted ({reason})", str(path), reason) from None
     if not isinstance(meta, dict) or meta.get("format") != fmt:
         raise ModelError(f"not a skilldsl {what} file", str(path))
     if meta.get("format_version") != version:
         raise ModelError(f"{what} format version {meta.get('format_version')!r} is not supported "
                          f"(this skilldsl reads version {version}); retrain it", str(path))
     return meta, arrays
+
+
+def _damage(error: Exception, content: bytes) -> str:
+    """What an exception of reading the archive ``content`` says about the file, in a few words."""
+    if isinstance(error, zipfile.BadZipFile) and "not a zip file" in str(error):
+        # a zip's directory is at its end: a file cut short begins like a zip and has none
+        return "truncated zip file" if content.startswith(b"PK\x03\x04") else "not a zip file"
+    if isinstance(error, KeyError):
+        return f"member {error.args[0]} missing"
+    if isinstance(error, (zipfile.BadZipFile, zlib.error, EOFError)):
+        return f"truncated or damaged zip data: {error}"
+    return str(error)
 
 
 #: Largest member of an archive [bytes, uncompressed] and largest archive in total.

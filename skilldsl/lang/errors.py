@@ -145,6 +145,12 @@ class Reporter:
         elif len(self.diagnostics) == MAX_DIAGNOSTICS:
             self.diagnostics.append(Diagnostic("too many errors; stopping here", span))
 
+    def warning(self, message: str, span: Span | None = None, hint: str | None = None) -> None:
+        """A problem that does not stop the file from loading (shown, never raised)."""
+        if (message, span) not in self._seen and len(self.diagnostics) < MAX_DIAGNOSTICS:
+            self._seen.add((message, span))
+            self.diagnostics.append(Diagnostic(message, span, "warning", hint))
+
     def unknown(self, what: str, name: str, span: Span | None, candidates: Iterable[str]) -> None:
         """``unknown <what> '<name>'`` with a did-you-mean hint, or the list of valid names if short."""
         candidates = sorted(set(candidates))

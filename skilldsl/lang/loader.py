@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 from skilldsl.errors import UserError
@@ -112,19 +113,44 @@ def _parse_source(text: str, path: Path, reporter: Reporter) -> ast.Task | None:
     return parse_text(text, str(path), reporter, syntax_of(path) or "task")
 
 
-def load_task(path: str | Path, text: str | None = None, trusted: bool = True) -> ast.Task:
+@dataclass(frozen=True)
+class ImportPolicy:
+    """Which of a task's ``import MODULE`` lines a load runs, and what it says about the others.
+
+    ``import MODULE`` runs the module's code. A trusted file's imports all run (an installed plugin, else a
+    module on the Python path or beside the file). An untrusted file's run only when the module is an
+    installed plugin (:func:`skilldsl.plugins.is_plugin`) or part of skilldsl: code its user installed; any
+    other is not imported, and reported (``severity``) with ``why`` and ``hint``. Its actions and conditions
+    are then unknown, and not checked.
+    """
+
+    trusted: bool = True
+    severity: str = "error"
+    why: str = "--no-import"
+    hint: str = "without it the conditions and actions it registers cannot be checked"
+
+
+#: ``check``, ``run`` and ``eval`` with ``--no-import``: a module not imported is an error
+NO_IMPORT = ImportPolicy(trusted=False)
+
+
+def load_task(path: str | Path, text: str | None = None, trusted: bool | ImportPolicy = True,
+              reporter: Reporter | None = None) -> ast.Task:
     """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files.
 
     ``text`` is the source of ``path`` when it is not read from disk (an editor's unsaved buffer).
-    ``import MODULE`` runs the module's code. For an untrusted file (``trusted=False``, ``check
-    --no-import``) only skilldsl's own modules are imported; any other import is an error.
+    ``trusted``: which ``import MODULE`` lines run (:class:`ImportPolicy`; False is :data:`NO_IMPORT`, ``check
+    --no-import``: only installed plugins and skilldsl's own modules are imported, any other import is an
+    error). ``reporter`` collects the diagnostics, warnings included (those of a task that loads are
+    otherwise not seen).
     """
-    reporter = Reporter()
+    policy = trusted if isinstance(trusted, ImportPolicy) else ImportPolicy() if trusted else NO_IMPORT
+    reporter = reporter if reporter is not None else Reporter()
     path = Path(path)
     task = _parse_path(path, reporter) if text is None else _parse_source(text, path, reporter)
     if task is not None:
         task = _merge_includes(task, path, reporter, [path.resolve()])
-        imported = import_modules(task, reporter, trusted)
+        imported = import_modules(task, reporter, policy)
         validate(task, reporter, path.parent, registry_complete=imported)
     reporter.raise_if_errors()
     if task is None:
@@ -179,22 +205,24 @@ def _outside_project(written: str, resolved: Path, project: Path) -> str | None:
     return None
 
 
-def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> bool:
+def import_modules(task: ast.Task, reporter: Reporter, policy: ImportPolicy = ImportPolicy()) -> bool:
     """Activate the task's ``import`` plugins (:func:`skilldsl.plugins.import_plugin`: an installed plugin, else
     a module on ``sys.path`` or beside the file that declares the import); failures are diagnostics. Unless
-    ``trusted``, only skilldsl's own are imported and nothing beside the file; any other import is reported.
-    Whether every import succeeded."""
+    the ``policy`` trusts the file, only installed plugins and skilldsl's own modules are imported; any other
+    import is reported (:class:`ImportPolicy`). Whether every import ran and succeeded."""
     from skilldsl.lang.registry import adopt
-    from skilldsl.plugins import PluginError, import_plugin
+    from skilldsl.plugins import PluginError, import_plugin, is_plugin
 
-    failures = len(reporter.diagnostics)
+    failures, skipped = len(reporter.diagnostics), False
     for item in task.imports:
-        if not trusted and item.module.split(".")[0] != "skilldsl":
-            reporter.error(f"module '{item.module}' not imported (--no-import): importing runs its code; without "
-                           "it the conditions and actions it registers cannot be checked", item.span)
+        if not policy.trusted and not (is_plugin(item.module) or item.module.split(".")[0] == "skilldsl"):
+            report = reporter.error if policy.severity == "error" else reporter.warning
+            report(f"module '{item.module}' not imported ({policy.why}): it is not an installed plugin, and "
+                   "importing it would run its code", item.span, policy.hint)
+            skipped = True
             continue
         declared_in = item.span.path if item.span is not None and item.span.path else task.path
-        folder = Path(declared_in).parent if trusted and declared_in else None
+        folder = Path(declared_in).parent if policy.trusted and declared_in else None
         try:
             import_plugin(item.module, folder)
             adopt(item.module)
@@ -210,7 +238,7 @@ def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> 
             reporter.error(f"importing module '{item.module}' failed: {type(error).__name__}: {error}", item.span)
     if len(reporter.diagnostics) == failures:
         _report_shared_names(task, reporter)
-    return len(reporter.diagnostics) == failures
+    return len(reporter.diagnostics) == failures and not skipped
 
 
 def _report_shared_names(task: ast.Task, reporter: Reporter) -> None:

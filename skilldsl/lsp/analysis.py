@@ -1,8 +1,10 @@
 """One document as the language server sees it: its diagnostics and the declarations it can use.
 
-The diagnostics are exactly those of ``skilldsl check`` on the editor's text (includes and skill folders
-are read from disk, relative to the document). The declarations are the task's after merging its includes
-when it validates, else the document's own when it parses at all, else none.
+The diagnostics are those of ``skilldsl check`` on the editor's text (includes and skill folders are read
+from disk, relative to the document), with one difference: unless the workspace is trusted, an ``import
+MODULE`` of a module that is not an installed plugin (or part of skilldsl) is not run - opening a file must
+not run code from the folder it came from - and a warning at the import says so. The declarations are the
+task's after merging its includes when it validates, else the document's own when it parses at all, else none.
 """
 
 from __future__ import annotations
@@ -13,8 +15,12 @@ from pathlib import Path
 
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Diagnostic, Reporter, TaskError
-from skilldsl.lang.loader import load_task, parse_text
+from skilldsl.lang.loader import ImportPolicy, load_task, parse_text
 
+#: what an untrusted workspace's imports get: installed plugins and skilldsl's modules only, a warning at the others
+UNTRUSTED = ImportPolicy(trusted=False, severity="warning", why="the workspace is not trusted",
+                         hint='its actions and conditions are not checked; to import it, trust the workspace: the '
+                              'server\'s initialization option {"trust": true} (docs/editors.md)')
 _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*")
 
 
@@ -49,12 +55,15 @@ class Analysis:
         return self.line(line)[: max(0, column - 1)]
 
 
-def analyse(path: str | Path, text: str) -> Analysis:
-    """Diagnostics and declarations of ``text``, the editor's content of the task file ``path``."""
+def analyse(path: str | Path, text: str, trusted: bool = False) -> Analysis:
+    """Diagnostics and declarations of ``text``, the editor's content of the task file ``path``; the task's
+    imports run only if the workspace is ``trusted`` or they are installed plugins (see the module doc)."""
     path = Path(path)
     analysis = Analysis(path, text)
+    reporter = Reporter()
     try:
-        analysis.task = load_task(path, text)
+        analysis.task = load_task(path, text, trusted=True if trusted else UNTRUSTED, reporter=reporter)
+        analysis.diagnostics = list(reporter.diagnostics)   # its warnings
     except TaskError as error:
         analysis.diagnostics = list(error.diagnostics)
         analysis.task = parse_text(text, str(path), Reporter())

@@ -34,16 +34,20 @@ _SEVERITIES = {"error": lsp.DiagnosticSeverity.Error, "warning": lsp.DiagnosticS
 
 class TaskLanguageServer(LanguageServer):
     """pygls' server with the latest analysis of each open document (the last one that parsed is kept for
-    completion while the text is broken)."""
+    completion while the text is broken).
+
+    ``trusted``: whether the task files' imports may run their modules; off unless the client's
+    initialization options say ``{"trust": true}`` (see :mod:`skilldsl.lsp.analysis`)."""
 
     def __init__(self):
         super().__init__("skilldsl", __version__, text_document_sync_kind=lsp.TextDocumentSyncKind.Full)
         self.analyses: dict[str, Analysis] = {}
         self.published: dict[str, set[str]] = {}
+        self.trusted = False
 
     def refresh(self, uri: str) -> Analysis:
         document = self.workspace.get_text_document(uri)
-        analysis = analyse(Path(to_fs_path(uri)), document.source)
+        analysis = analyse(Path(to_fs_path(uri)), document.source, self.trusted)
         previous = self.analyses.get(uri)
         if analysis.task is None and previous is not None:
             analysis.task = previous.task
@@ -114,9 +118,21 @@ def _location(target) -> lsp.Location:
     return lsp.Location(uri=from_fs_path(str(target.path.resolve())), range=span_range)
 
 
+def trusted_by(options) -> bool:
+    """Whether initialization options trust the workspace: ``{"trust": true}`` (or ``{"skilldsl": {"trust":
+    true}}``, as clients that pass their settings section send it); only the JSON value true does."""
+    if isinstance(options, dict) and isinstance(options.get("skilldsl"), dict):
+        options = options["skilldsl"]
+    return isinstance(options, dict) and options.get("trust") is True
+
+
 def build_server() -> TaskLanguageServer:
     """The server with every feature registered (started by ``skilldsl lsp`` with ``start_io()``)."""
     server = TaskLanguageServer()
+
+    @server.feature(lsp.INITIALIZE)
+    def initialize(params: lsp.InitializeParams):
+        server.trusted = trusted_by(params.initialization_options)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(params: lsp.DidOpenTextDocumentParams):

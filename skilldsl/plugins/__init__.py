@@ -23,6 +23,7 @@ from skilldsl.plugins.loading import (
     encoders,
     import_plugin,
     installed,
+    is_plugin,
     load_all,
     load_plugin,
     loaded,
@@ -32,5 +33,5 @@ from skilldsl.plugins.loading import (
 from skilldsl.plugins.registry import Plugin, PluginError, Reference, Registry
 
 __all__ = ["GROUP", "Plugin", "PluginError", "Reference", "Registry", "add_plugin", "campaigns", "cell",
-           "encoders", "import_plugin", "installed", "load_all", "load_plugin", "loaded", "node_kinds",
+           "encoders", "import_plugin", "installed", "is_plugin", "load_all", "load_plugin", "loaded", "node_kinds",
            "remove_plugin"]

@@ -52,6 +52,13 @@ def remove_plugin(name: str) -> None:
         NODE_KINDS.pop(kind.keyword, None)
 
 
+def is_plugin(name: str) -> bool:
+    """Whether ``name`` is an installed plugin (an entry point) or one added from Python: code its user chose
+    to install, which a task file that is not trusted may still import (:func:`import_plugin` of anything else
+    imports a module, from wherever it is found, and runs it)."""
+    return name in _ADDED or name in installed()
+
+
 def load_plugin(name: str) -> Plugin | None:
     """The installed (or added) plugin ``name``, loaded once; None if there is none by that name.
 

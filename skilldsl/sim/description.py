@@ -190,7 +190,7 @@ def load_robot(arm: str | Path | RobotDescription | None = None) -> RobotDescrip
     text = str(arm or DEFAULT_ARM)
     if text in shipped_arms():
         return _load_file(str(ROBOTS_DIR / f"{text}.yaml"), None, False)
-    if not Path(text).is_file():
+    if not exists(text):
         raise UserError(f"unknown arm {text!r}: not a robot file nor a shipped arm ({', '.join(shipped_arms())})")
     resolved = Path(text).resolve()
     if resolved.parent == ROBOTS_DIR:

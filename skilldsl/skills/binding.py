@@ -37,18 +37,24 @@ class SkillBinding:
         return self._skill
 
     def needs_training(self) -> bool:
-        """Whether the first use will train the model (none cached, or one older than the demonstrations);
-        an up-to-date model is loaded now."""
+        """Whether the first use will train the model (none cached, one older than the demonstrations, or a
+        damaged one); an up-to-date model is loaded now."""
+        return self.model_problem() is not None
+
+    def model_problem(self):
+        """Why the first use would train the model, as the error that refusing to train raises: a
+        :class:`~skilldsl.errors.SkillError` (missing, out of date) or :class:`~skilldsl.errors.ModelError`
+        (damaged); None when the model is up to date (it is loaded now)."""
         if self._encoder is not None:
-            return False
+            return None
         from skilldsl.errors import ModelError, SkillError
 
         try:
             self._encoder = self.skill.encoder(self.encoder_name, self.hyperparameters or None,
                                                train_if_missing=False)
-        except (SkillError, ModelError):  # missing, stale or unusable: the first use trains it
-            return True
-        return False
+        except (SkillError, ModelError) as problem:
+            return problem
+        return None
 
     def encoder(self) -> Encoder:
         """The fitted encoder (trains and saves it when the cached model is missing or stale)."""

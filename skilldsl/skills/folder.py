@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -45,11 +46,12 @@ from skilldsl.demos.io import read_demo_bytes
 from skilldsl.encoders import Encoder, encoder_class, load_encoder, make_encoder
 from skilldsl.encoders.params import check_hyperparameter
 from skilldsl.errors import ModelError, SkillError
-from skilldsl.files.inputs import MAX_YAML_BYTES, read_text_file
+from skilldsl.files.inputs import MAX_YAML_BYTES, exists, read_text_file
 from skilldsl.files.outputs import check_output, write_atomic
 from skilldsl.geometry import Pose
 from skilldsl.skills.settings import SKILL_FILE, SkillSettings
 
+log = logging.getLogger(__name__)
 MODELS_FOLDER = "models"
 #: hyperparameters that change how training looks, not what it learns (left out of fingerprints)
 NON_LEARNING_PARAMS = frozenset({"verbose"})
@@ -122,6 +124,10 @@ class Skill(SkillSettings):
         (when ``train_if_missing``; SkillError otherwise) and saved. Up to date means trained on the current
         demonstration files with the current hyperparameters: skill.yaml's plus ``overrides``, or, when
         ``overrides`` is None, the overrides the model was trained with (``skilldsl train --set``).
+
+        A model whose record says it is up to date but that cannot be read (truncated, not a zip file, a
+        member missing, an array of objects) is *damaged*: it is retrained with a warning naming the file and
+        the reason, or (not ``train_if_missing``) refused with a :class:`ModelError` saying so.
         """
         name = name or self.default_encoder
         encoder_class(name)
@@ -133,12 +139,14 @@ class Skill(SkillSettings):
             return cached[1]
         path = self.model_path(name)
         encoder = None
-        if self.recorded(name).get("fingerprint") == fingerprint and path.is_file():
+        if self.recorded(name).get("fingerprint") == fingerprint and exists(path):
             try:
                 encoder = load_encoder(path, expected=name)
-            except ModelError:
+            except ModelError as error:
                 if not train_if_missing:
-                    raise
+                    raise ModelError(f"model is damaged ({error.reason}); retrain it: `skilldsl train "
+                                     f"{self.folder} --encoder {name}`", str(path), error.reason) from None
+                log.warning(f"{path} is damaged ({error.reason}); retraining")
         if encoder is None:
             if not train_if_missing:
                 state = "out of date" if path.is_file() else "missing"
