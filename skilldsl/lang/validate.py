@@ -130,8 +130,12 @@ def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path) -> Skill
     try:
         return SkillSettings.load(folder)
     except UserError as error:
-        span = ast.Span(error.path, error.line, error.column or 1) if error.path and error.line else skill.span
-        reporter.error(f"skill '{skill.name}': {error.message}", span)
+        if error.path and error.line:
+            span = ast.Span(error.path, error.line, error.column or 1)
+            reporter.error(f"skill '{skill.name}': {error.message}", span)
+        else:   # at the declaration, naming the file when it is one in the folder
+            named = f"{error.path}: " if error.path and Path(error.path) != folder else ""
+            reporter.error(f"skill '{skill.name}': {named}{error.message}", skill.span)
     return None
 
 
