@@ -38,6 +38,7 @@ from __future__ import annotations
 import os
 import tempfile
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import cv2
@@ -153,6 +154,10 @@ def _parent_pose(client: int, body: int, link: int) -> Pose:
     return Pose(position, quaternion)
 
 
+# PyBullet 3.2.7 keeps a reference to every list it is given as mesh data (a reference leak in its C code: 13
+# lists per marker quad, ~80 per episode). Given the same lists every time, nothing accumulates: the mesh data
+# are made once per size (tests/reliability/test_soak.py counts the lists).
+@cache
 def _quad_mesh(side_m: float, lift_m: float) -> dict:
     """Vertices, indices, uvs and normals of a square of side ``side_m`` at height ``lift_m``, facing +z.
 

@@ -18,6 +18,7 @@ that same object, and lets go as soon as the gripper opens. It never moves anyth
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cache
 
 import numpy as np
 import pybullet as p
@@ -258,6 +259,8 @@ def make_primitive(world: World, name: str, kind: str, pose: Pose, size: tuple[f
     return SimObject(name, kind, body, graspable=mass > 0, size=tuple(size))
 
 
+# made once per size: PyBullet keeps a reference to the lists of mesh data (see skilldsl.sim.markers._quad_mesh)
+@cache
 def _cylinder_mesh(radius: float, height: float, segments: int = 32) -> dict:
     """A flat-topped cylinder from z = 0 to ``height`` as a mesh (PyBullet's renderer draws GEOM_CYLINDER
     visuals with rounded caps, which would hide a tag lying on the top face)."""
