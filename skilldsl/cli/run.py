@@ -16,7 +16,6 @@ from typing import TYPE_CHECKING
 
 from skilldsl.cli.console import paint_status
 from skilldsl.errors import UserError
-from skilldsl.files.outputs import check_output
 from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, ROBOTS, TICK_HZ_RANGE
 
 if TYPE_CHECKING:
@@ -104,10 +103,11 @@ def _print_outcome(outcome: NodeOutcome) -> None:
 def run(args) -> int:
     from skilldsl import api
     from skilldsl.lang.loader import apply_overrides, source_files
+    from skilldsl.runtime.trace import check_trace_output
 
     task = api.load_task(args.file, trusted=args.trusted)
     if args.trace:
-        check_output(args.trace, [*source_files(task), args.scene, args.arm], make_parents=True)
+        check_trace_output(args.trace, [*source_files(task), args.scene, args.arm], make_parents=True)
     runner = api.cell_runner(task)
     if runner is not None:
         return _run_in_own_cell(runner, task, args)
@@ -123,7 +123,7 @@ def run(args) -> int:
     compiled = api.compile(task)
     if args.trace:
         skill_files = [file for binding in compiled.skills.values() for file in binding.skill.input_files()]
-        check_output(args.trace, skill_files, make_parents=True)
+        check_trace_output(args.trace, skill_files, make_parents=True)
     _announce_training(compiled.skills, args.no_train)
     if not args.json:
         print(f"task {task.name} on the {args.robot} robot", flush=True)

@@ -58,12 +58,11 @@ def write_atomic(path, data: bytes | str) -> None:
 
 
 class AtomicFile:
-    """A binary file that appears at ``path`` complete when the ``with`` block ends without an exception, or
-    (``keep_partial``) whatever was written when it ends with one; otherwise ``path`` is left untouched."""
+    """A binary file that appears at ``path`` complete when the ``with`` block ends without an exception;
+    otherwise ``path`` is left untouched."""
 
-    def __init__(self, path, keep_partial: bool = False):
+    def __init__(self, path):
         self.path = Path(path)
-        self.keep_partial = keep_partial
         self.handle = None
         self.temporary: str | None = None
 
@@ -84,7 +83,7 @@ class AtomicFile:
             self.handle.close()
         finally:
             if self.temporary is not None:
-                if kind is None or self.keep_partial:
+                if kind is None:
                     os.replace(self.temporary, self.path)
                 else:
                     os.unlink(self.temporary)

@@ -177,7 +177,7 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
         recorder = _Recorder(tree.root, context, sink, listener)
         sink({"event": "start", "t": 0.0, "robot": type(context.robot).__name__, "tick_hz": tick_hz,
               "max_time": max_time, **(metadata or {}), "tree": tree_outline(tree.root, recorder.paths)})
-        sink.flush()   # the run has begun: watchers of the temporary trace see it
+        sink.flush()   # the run has begun: `tail -f` of the trace sees it
         reason = ""
         try:
             tree.setup(context=context)   # loads models: seconds, in which a SIGTERM still gets a whole trace
@@ -185,6 +185,7 @@ def run(tree: py_trees.trees.BehaviourTree | py_trees.behaviour.Behaviour, robot
                 recorder.tick = tree.count
                 _tick(tree, recorder)
                 _drain_blackboard(sink, recorder)
+                sink.flush()   # written as they came; synced to disk now and then
                 if monitor is not None:
                     monitor(recorder.now)
                 if tree.root.status in (Status.SUCCESS, Status.FAILURE):

@@ -21,8 +21,8 @@ def _interrupt_run(folder, robot: str, signum: int) -> subprocess.CompletedProce
                "--trace", "t.jsonl", "--max-time", "100000"]
     process = subprocess.Popen(command, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
-    while not list(folder.glob(".t.jsonl.*")) and process.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.1)  # the run has started once its temporary trace exists
+    while not _started(folder) and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.1)
     time.sleep(0.5)
     process.send_signal(signum)
     out, err = process.communicate(timeout=60)
@@ -77,14 +77,10 @@ def test_sigterm_halts_a_task_in_its_own_cell(tmp_path, task, options):
 
 
 def _started(folder) -> bool:
-    """Whether the run has written its start event (then it sets the tree up) to its temporary trace."""
-    for path in folder.glob(".t.jsonl.*"):
-        try:
-            if path.stat().st_size:
-                return True
-        except FileNotFoundError:   # renamed into place since
-            return True
-    return False
+    """Whether the run has written its start event (then it sets the tree up) to its trace, which is written in
+    place as the run goes."""
+    trace = folder / "t.jsonl"
+    return trace.is_file() and trace.stat().st_size > 0
 
 
 def summary_of(events: list[dict]) -> dict:
