@@ -1,6 +1,7 @@
-"""The files a URDF makes PyBullet open: the URDF itself and the meshes it names, checked before PyBullet sees
-them (:func:`skilldsl.files.inputs.check_regular_file`: regular files of bounded size; a FIFO would block
-PyBullet's loader, a link to ``/dev/zero`` exhaust its memory)."""
+"""The files a URDF makes PyBullet open: the URDF itself, the meshes it names and the material and texture files
+those name (an OBJ's ``mtllib``, an MTL's ``map_Kd``), checked before PyBullet sees them
+(:func:`skilldsl.files.inputs.read_regular_file`: regular files of bounded size; a FIFO would block PyBullet's
+loader, a link to ``/dev/zero`` exhaust its memory)."""
 
 from __future__ import annotations
 
@@ -36,8 +37,31 @@ def named_files(urdf: str | Path) -> set[Path]:
 
 
 def check_urdf(urdf: str | Path) -> None:
-    """Raise :class:`~skilldsl.files.inputs.NotARegularFile` (or FileNotFoundError) unless the URDF and every
-    file it names that exists are regular files within their bounds."""
+    """Raise :class:`~skilldsl.files.inputs.NotARegularFile` (or FileNotFoundError) unless the URDF, every file it
+    names that exists and the files those name are regular files within their bounds."""
     check_regular_file(urdf, MAX_URDF_BYTES)
     for mesh in sorted(named_files(urdf)):
-        check_regular_file(mesh, MAX_MESH_BYTES)
+        check_mesh(mesh)
+
+
+#: the lines of OBJ and MTL files that name another file PyBullet's loaders open
+_NAMING = (b"mtllib", b"map_Ka", b"map_Kd", b"map_Ks", b"map_Ns", b"map_d", b"map_bump", b"bump", b"norm")
+
+
+def check_mesh(mesh: str | Path) -> None:
+    """Raise as :func:`check_urdf` unless the mesh file and the material and texture files it names (an OBJ's
+    ``mtllib``, an MTL's ``map_*``, beside it) that exist are regular files within their bounds."""
+    mesh = Path(mesh)
+    data = read_regular_file(mesh, MAX_MESH_BYTES)
+    if mesh.suffix.lower() not in (".obj", ".mtl"):
+        return
+    for line in data.splitlines():
+        words = line.split()
+        if len(words) >= 2 and words[0] in _NAMING:
+            named = mesh.parent / words[-1].decode("utf-8", errors="replace")
+            if not exists(named):
+                continue   # PyBullet draws the mesh without it
+            if mesh.suffix.lower() == ".obj" and named.suffix.lower() == ".mtl":
+                check_mesh(named)   # one level: an MTL's own names are checked, never followed further
+            else:
+                check_regular_file(named, MAX_MESH_BYTES)

@@ -6,8 +6,8 @@ from pathlib import Path
 
 from skilldsl.errors import UserError
 from skilldsl.files.datafile import Locator, load_checked
-from skilldsl.files.inputs import check_regular_file, exists, problem
-from skilldsl.files.urdf import MAX_MESH_BYTES, check_urdf
+from skilldsl.files.inputs import exists, problem
+from skilldsl.files.urdf import check_mesh, check_urdf
 from skilldsl.scenes.spec import FILE_KINDS, KINEMATIC_KEYS, SceneSpec
 
 
@@ -83,7 +83,7 @@ def _resolve_file(name: str, kind: str, folder: Path, locator: Locator, where: t
         candidate = (base / name).resolve()
         if exists(candidate):
             try:
-                check_urdf(candidate) if kind == "urdf" else check_regular_file(candidate, MAX_MESH_BYTES)
+                check_urdf(candidate) if kind == "urdf" else check_mesh(candidate)
             except OSError as error:
                 raise locator.error(where, problem(error, f"file {error.filename}")) from None
             return candidate

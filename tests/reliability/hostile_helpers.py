@@ -50,6 +50,16 @@ def example_copy(tmp_path: Path) -> Path:
     return folder
 
 
+def command_folder(parent: Path) -> Path:
+    """A copy of tasks/examples with a scene and an empty sub/ folder, in ``parent``: where the command-line
+    fuzz runs its commands."""
+    folder = parent / "examples"
+    shutil.copytree(EXAMPLES, folder)
+    (folder / "scene.yaml").write_text(SCENE_YAML)
+    (folder / "sub").mkdir()
+    return folder
+
+
 def snapshot(folder: Path) -> dict[str, bytes]:
     """Every file under ``folder`` (relative path -> content): compare two to see what a command wrote."""
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))

@@ -17,13 +17,12 @@ import io
 import json
 import os
 import re
-import shutil
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
-from hostile_helpers import EXAMPLES, SCENE_YAML, Overtime, bounded, snapshot
+from hostile_helpers import EXAMPLES, SCENE_YAML, Overtime, bounded, command_folder, snapshot
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -235,11 +234,7 @@ def command_lines(draw):
 
 @pytest.fixture(scope="module")
 def cli_folder(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("cli") / "examples"
-    shutil.copytree(EXAMPLES, folder)
-    (folder / "scene.yaml").write_text(SCENE_YAML)
-    (folder / "sub").mkdir()
-    return folder
+    return command_folder(tmp_path_factory.mktemp("cli"))
 
 
 def _named_outputs(argv: list[str], folder: Path) -> set[str]:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import shutil
 
 import pytest
-from hostile_helpers import EXAMPLES, SCENE_YAML
+from hostile_helpers import command_folder
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_fuzz import EXAMPLES_PER_LOADER, FUZZ, bounded_example, command_lines
@@ -23,11 +23,7 @@ INPUTS = ["sequence.task", "sequence.yaml", "library.task", "scene.yaml", "scene
 
 @pytest.fixture(scope="module")
 def folder(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("special") / "examples"
-    shutil.copytree(EXAMPLES, folder)
-    (folder / "scene.yaml").write_text(SCENE_YAML)
-    (folder / "sub").mkdir()
-    return folder
+    return command_folder(tmp_path_factory.mktemp("special"))
 
 
 @settings(FUZZ, max_examples=max(1, EXAMPLES_PER_LOADER // 2))

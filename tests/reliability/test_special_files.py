@@ -57,6 +57,9 @@ SETUPS = {
     "include": lambda f: (f / "main.task").write_text('task main\ninclude "inc.task"\ntree { wait(1 s) }\n'),
     "scene mesh": lambda f: (f / "objects.yaml").write_text(
         "objects:\n- {name: thing, kind: mesh, file: thing.obj, xy: [0.45, 0.1], mass: 0}\n"),
+    "scene mesh material": lambda f: ((f / "objects.yaml").write_text(
+        "objects:\n- {name: thing, kind: mesh, file: thing.obj, xy: [0.45, 0.1], mass: 0}\n"),
+        (f / "thing.obj").write_text("mtllib thing.mtl\nv 0 0 0\nv 0.01 0 0\nv 0 0.01 0\nf 1 2 3\n")),
     "scene urdf": lambda f: (f / "objects.yaml").write_text(
         "objects:\n- {name: crate, kind: urdf, file: crate.urdf, xy: [0.3, -0.1], mass: 0}\n"),
     "robot": _robot_folder,
@@ -80,6 +83,8 @@ CASES = {
     "scene beside the task": ("scenes/default.yaml", None, ("run", "sequence.task", "--robot", "kinematic"),
                               "default.yaml: error: scene file"),
     "mesh of a scene": ("thing.obj", "scene mesh", OBJECTS, "objects.yaml:2:35: error: objects[0].file: file"),
+    "material of a mesh": ("thing.mtl", "scene mesh material", OBJECTS,
+                           "objects.yaml:2:35: error: objects[0].file: file"),
     "URDF of a scene": ("crate.urdf", "scene urdf", OBJECTS, "objects.yaml:2:35: error: objects[0].file: file"),
     "robot file": ("robot.yaml", "robot", ("run", "sequence.task", "--arm", "robot.yaml"),
                    "robot.yaml: error: robot file"),
@@ -147,3 +152,16 @@ def test_a_fifo_put_in_place_after_the_check_is_refused_without_blocking(tmp_pat
     monkeypatch.setattr(inputs.os, "stat", lambda path: regular)   # what a check just before the swap saw
     with bounded(10, 64), pytest.raises(NotARegularFile, match="is a FIFO"):
         read_regular_file(tmp_path / "swapped", 1000)
+
+
+def test_a_mesh_s_material_and_texture_are_checked_and_names_are_followed_one_level(tmp_path):
+    from skilldsl.files.urdf import check_mesh
+
+    (tmp_path / "m.obj").write_text("mtllib a.mtl\nv 0 0 0\n")
+    (tmp_path / "a.mtl").write_text("newmtl x\nmap_Kd b.mtl\n")
+    (tmp_path / "b.mtl").write_text("newmtl y\nmap_Kd a.mtl\n")   # a loop of names: not followed
+    check_mesh(tmp_path / "m.obj")
+    (tmp_path / "a.mtl").write_text("newmtl x\nmap_Kd skin.png\n")
+    make_special(tmp_path / "skin.png", "fifo")
+    with bounded(10, 64), pytest.raises(NotARegularFile, match="skin.png is a FIFO"):
+        check_mesh(tmp_path / "m.obj")
