@@ -142,4 +142,50 @@ def test_a_corrupted_model_is_retrained_by_run_not_a_traceback(tmp_path, capsys,
     _rewrite(folder / "skills" / "reach" / "models" / "dmp.npz", arrays={"weights_": np.ones((7, 3))})
     outcome = cli(capsys, "run", "sequence.task", "--robot", "kinematic", "--scene", "scene.yaml")
     assert outcome.code == 0
-    assert "training dmp on first use" in outcome.err
+    assert "skills/reach/models/dmp.npz is damaged (model file is incomplete or inconsistent" in outcome.err
+
+
+def _without(path, member: str) -> None:
+    with zipfile.ZipFile(path) as archive:
+        members = {name: archive.read(name) for name in archive.namelist() if name != member}
+    with zipfile.ZipFile(path, "w") as archive:
+        for name, data in members.items():
+            archive.writestr(name, data)
+
+
+def _object_array() -> bytes:   # what np.save writes for an array of Python objects: a pickle inside
+    buffer = io.BytesIO()
+    np.save(buffer, np.array([{"a": 1}], dtype=object), allow_pickle=True)
+    return buffer.getvalue()
+
+
+DAMAGES = {
+    "truncated": (lambda p: p.write_bytes(p.read_bytes()[: p.stat().st_size // 2]), "truncated zip file"),
+    "not a zip file": (lambda p: p.write_bytes(b"not a model at all"), "not a zip file"),
+    "a member missing": (lambda p: _without(p, "weights_.npy"), "member weights_.npy missing"),
+    "meta.json missing": (lambda p: _without(p, "meta.json"), "member meta.json missing"),
+    "a pickle inside": (lambda p: _rewrite(p, raw={"weights_.npy": _object_array()}),
+                        "array weights_.npy has data type object; a model holds numbers only"),
+}
+
+
+@pytest.mark.parametrize("damage, reason", DAMAGES.values(), ids=DAMAGES.keys())
+def test_a_damaged_model_is_said_and_retrained_or_refused(tmp_path, capsys, monkeypatch, damage, reason):
+    folder = example_copy(tmp_path)
+    monkeypatch.chdir(folder)
+    model = folder / "skills" / "reach" / "models" / "dmp.npz"
+    sidecar = model.with_suffix(".json").read_bytes()
+    damage(model)
+    damaged = model.read_bytes()
+    run = ("run", "sequence.task", "--robot", "kinematic", "--scene", "scene.yaml")
+    refused = cli(capsys, *run, "--no-train")
+    assert refused.code == 2 and model.read_bytes() == damaged
+    assert f"skills/reach/models/dmp.npz: error: model is damaged ({reason}); retrain it" in refused.err
+    with pytest.raises(ModelError, match="model is damaged") as caught:
+        Skill.load("skills/reach").encoder("dmp", train_if_missing=False)
+    assert caught.value.reason == reason
+    retrained = cli(capsys, *run)
+    assert retrained.code == 0
+    assert f"skilldsl: warning: skills/reach/models/dmp.npz is damaged ({reason}); retraining" in retrained.err
+    assert "on first use" not in retrained.err
+    assert load_encoder(model, expected="dmp").name == "dmp" and model.with_suffix(".json").read_bytes() == sidecar
