@@ -8,7 +8,9 @@ ArUco perception of rendered images, lifts, scores and closes the cell. It print
 then every ``--every``, the resident memory, the open file descriptors, the PyBullet clients still connected, the
 last episode's world (bodies, constraints, textures) and a fresh client's (what would outlive its client), and
 Python's live objects; then fails (exit 1) if the resident memory after the last episode exceeds that after
-episode ``--baseline`` (default 50) by more than 10%, or if any count grew.
+episode ``--baseline`` (default 50) by more than 10%, if the file descriptors, connected clients or a fresh
+client's counts grew, or if any episode after the baseline left more bodies, constraints or textures in its world
+than every episode up to it.
 
     nice -n 10 python benchmarks/bench_soak.py [--episodes 1000] [--every 50] [--baseline 50]
 """
@@ -51,12 +53,15 @@ def pick_specs(episodes: int) -> list[dict]:
 
 
 class WorldWatch:
-    """The census of the last episode's world, taken as the episode closes its robot."""
+    """The census of each episode's world, taken as the episode closes its robot: the last one, and the most of
+    each count so far (an episode's world holds one constraint more when its grasp welded the cup: compared
+    window to window, a count that grows shows and one that varies with the outcome does not)."""
 
     def __init__(self) -> None:
         from skilldsl.sim.robot import PyBulletRobot
 
         self.last = None
+        self.most = {"bodies": 0, "constraints": 0, "textures": 0}
         close = PyBulletRobot.close
 
         def close_counted(robot) -> None:
@@ -64,6 +69,7 @@ class WorldWatch:
 
             if robot.world.client >= 0:
                 self.last = census(robot.world.client)
+                self.most = {key: max(value, getattr(self.last, key)) for key, value in self.most.items()}
             close(robot)
 
         PyBulletRobot.close = close_counted
@@ -76,6 +82,7 @@ def sample(episode: int, watch: WorldWatch, successes: int, wall: float) -> dict
     world, fresh = watch.last, fresh_client_census()
     return {"episode": episode, "rss_mb": resident_mb(), "fds": open_files(), "clients": len(connected_clients()),
             "bodies": world.bodies, "constraints": world.constraints, "textures": world.textures,
+            "most": dict(watch.most),
             "fresh": (fresh.bodies, fresh.constraints, fresh.textures), "objects": len(gc.get_objects()),
             "successes": successes, "wall_s": wall}
 
@@ -86,15 +93,20 @@ def print_row(row: dict) -> None:
           f"{row['successes'] / row['episode']:>6.1%} {row['wall_s'] / row['episode']:>6.2f}", flush=True)
 
 
-def verdict(baseline: dict, last: dict) -> list[str]:
-    """What grew from ``baseline`` to ``last`` beyond the bounds (empty: flat)."""
+def verdict(baseline: dict, last: dict, later_most: dict) -> list[str]:
+    """What grew from ``baseline`` to ``last`` beyond the bounds (empty: flat); the worlds' counts compared as
+    the most of any episode up to the baseline against the most of any after it (``later_most``)."""
     problems = []
     growth = last["rss_mb"] / baseline["rss_mb"] - 1
     if growth > MAX_GROWTH:
         problems.append(f"resident memory grew {growth:+.1%} (more than {MAX_GROWTH:.0%})")
-    for key in ("fds", "clients", "bodies", "constraints", "textures", "fresh"):
+    for key in ("fds", "clients", "fresh"):
         if last[key] > baseline[key]:
             problems.append(f"{key} grew from {baseline[key]} to {last[key]}")
+    for key, most in later_most.items():
+        if most > baseline["most"][key]:
+            problems.append(f"the episodes' worlds held up to {most} {key} after episode {baseline['episode']}, "
+                            f"at most {baseline['most'][key]} before")
     return problems
 
 
@@ -128,7 +140,9 @@ def main(argv=None) -> int:
         if index + 1 in marks:
             rows[index + 1] = sample(index + 1, watch, successes, time.perf_counter() - started)
             print_row(rows[index + 1])
-    problems = verdict(rows[args.baseline], rows[args.episodes])
+        if index + 1 == args.baseline:
+            watch.most = dict.fromkeys(watch.most, 0)   # from here on: the most of the episodes after the baseline
+    problems = verdict(rows[args.baseline], rows[args.episodes], watch.most)
     print(f"episodes with an error: {errors}")
     print(f"resident memory: {rows[args.baseline]['rss_mb']:.1f} MB after episode {args.baseline}, "
           f"{rows[args.episodes]['rss_mb']:.1f} MB after episode {args.episodes} "
