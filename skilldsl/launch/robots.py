@@ -50,6 +50,12 @@ def _build_pybullet(scene, seed: int, arm, **options):
         raise UserError(f"invalid PyBullet scene: {error}") from None
 
 
+def _build_xarm(scene, seed: int, arm, **options):
+    from skilldsl.xarm.connect import make_xarm
+
+    return make_xarm(scene, seed, arm, **options)
+
+
 #: every robot kind by name, in the order ``--help`` shows them
 ROBOT_KINDS: dict[str, RobotKind] = {}
 
@@ -72,3 +78,5 @@ register_robot_kind(RobotKind("pybullet", "the simulated cell (an arm of a robot
                               scene_robot="pybullet"))
 register_robot_kind(RobotKind("kinematic", "a dry run without physics in the scene's marker poses (not scored)",
                               _build_kinematic, has_arm=False))
+register_robot_kind(RobotKind("xarm", "a real UFACTORY xArm through its SDK (--address, or --dry-run against the "
+                              "simulated cell; docs/real-cell.md)", _build_xarm, has_arm=True, scene_robot="pybullet"))
