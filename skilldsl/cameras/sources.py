@@ -83,7 +83,8 @@ class ImageFolder(CameraSource):
 
     def __init__(self, folder: str | Path, model: CameraModel) -> None:
         self.folder, self.model = Path(folder), model
-        self.files = sorted(p for p in self.folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
+        # anything named like an image but a folder is one: a FIFO or a device so named is refused when read
+        self.files = sorted(p for p in self.folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES and not p.is_dir())
         if not self.files:
             raise UserError(f"holds no images ({', '.join(IMAGE_SUFFIXES)})", str(self.folder))
         self.description = f"image folder {self.folder}"
@@ -99,13 +100,13 @@ class ImageFolder(CameraSource):
 
 def read_rgb(path: Path) -> np.ndarray:
     """An image file as RGB uint8 (H, W, 3); a file OpenCV cannot decode is a :class:`UserError`."""
-    from skilldsl.files.inputs import read_regular_file
+    from skilldsl.files.inputs import problem, read_regular_file
     from skilldsl.files.limits import MAX_IMAGE_BYTES
 
     try:
         data = np.frombuffer(read_regular_file(path, MAX_IMAGE_BYTES), np.uint8)
     except OSError as error:
-        raise UserError(f"cannot read image: {error.strerror or error}", str(path)) from None
+        raise UserError(problem(error, "image file"), str(path)) from None
     image = cv2.imdecode(data, cv2.IMREAD_COLOR)
     if image is None:
         raise UserError("not an image OpenCV can read", str(path))
@@ -116,8 +117,14 @@ class VideoFile(CameraSource):
     """The frames of a video file in order, each timed by its position in the video [s]."""
 
     def __init__(self, path: str | Path, model: CameraModel) -> None:
+        from skilldsl.files.inputs import problem, require_regular_file
+
         self.path, self.model = Path(path), model
         self.description = f"video {self.path}"
+        try:
+            require_regular_file(self.path)   # OpenCV would block on a FIFO
+        except OSError as error:
+            raise UserError(problem(error, "video file"), str(self.path)) from None
         self._capture = cv2.VideoCapture(str(self.path))
         if not self._capture.isOpened():
             raise UserError("not a video OpenCV can read", str(self.path))

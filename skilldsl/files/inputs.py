@@ -2,7 +2,8 @@
 
 Every file skilldsl reads on a user's behalf (task files and their includes, skill.yaml, demonstrations,
 models, scene and robot files, the URDFs and meshes they name, BLS data, traces and recordings) goes through
-:func:`read_regular_file`, or through :func:`check_regular_file` when another library (PyBullet) opens it:
+:func:`read_regular_file`, or through :func:`check_regular_file` when another library (PyBullet) opens it, or
+:func:`require_regular_file` when one streams it (a video):
 
 - a directory, FIFO, socket or device - also behind a symbolic link - is refused with
   :class:`NotARegularFile`, whose message says what the path is; each loader turns it into its own
@@ -130,6 +131,13 @@ def read_text_file(path, max_bytes: int) -> str:
     """The UTF-8 text (a BOM dropped) of the regular file ``path``: :func:`read_regular_file`, decoded
     (UnicodeDecodeError for other bytes)."""
     return read_regular_file(path, max_bytes).decode("utf-8-sig")
+
+
+def require_regular_file(path) -> Path:
+    """``path``, once it is known to be a regular file (opened without blocking and checked by ``fstat``, not
+    read), for a library that streams it itself (OpenCV's video reader); raises as :func:`read_regular_file`."""
+    os.close(_open_regular(Path(path)))
+    return Path(path)
 
 
 def check_regular_file(path, max_bytes: int) -> Path:

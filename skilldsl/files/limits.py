@@ -16,12 +16,13 @@ MAX_TASK_BYTES = 512_000
 #: largest CSV data file read (a demonstration, a policy's data set) [bytes]
 MAX_CSV_BYTES = 256 * 2**20
 #: largest files of a recorded run read back (``skilldsl view``, ``show --status``) [bytes]: the trace (a
-#: chatty run's blackboard events fill hundreds of MB in an hour), the manifest, the series, the video, an image
+#: chatty run's blackboard events fill hundreds of MB in an hour), the manifest, the series, the video
 MAX_TRACE_BYTES = 1024 * 2**20
 MAX_MANIFEST_BYTES = 64 * 2**20
 MAX_SERIES_BYTES = 256 * 2**20
 MAX_VIDEO_BYTES = 1024 * 2**20
-MAX_IMAGE_BYTES = 16 * 2**20
+#: one image file read (a camera source's, a calibration's, a recording's wrist image) [bytes]: a 40-megapixel PNG
+MAX_IMAGE_BYTES = 200_000_000
 #: sampling period of a generated or resampled motion [s], and its default
 MIN_DT, MAX_DT = 1e-4, 1.0
 DEFAULT_DT = 0.02
@@ -50,7 +51,3 @@ def check_sampling(duration: float | None, dt: float) -> None:
         if duration / dt > MAX_SAMPLES:
             raise ValueError(f"duration {duration:g} s at dt {dt:g} s is {duration / dt:.0f} samples "
                              f"(at most {MAX_SAMPLES})")
-
-
-#: one image file a camera source or a calibration reads [bytes]: a 40-megapixel PNG
-MAX_IMAGE_BYTES = 200_000_000

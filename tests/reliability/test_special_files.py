@@ -165,3 +165,25 @@ def test_a_mesh_s_material_and_texture_are_checked_and_names_are_followed_one_le
     make_special(tmp_path / "skin.png", "fifo")
     with bounded(10, 64), pytest.raises(NotARegularFile, match="skin.png is a FIFO"):
         check_mesh(tmp_path / "m.obj")
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("name", ["camera.yaml", "images/0001.png"])
+def test_a_special_camera_file_or_image_is_a_located_error_at_once(tmp_path, capsys, kind, name):
+    from skilldsl.cameras.model import CameraModel, write_camera
+
+    write_camera(CameraModel(640, 480, 600, 600, 320, 240, name="test"), tmp_path / "camera.yaml")
+    (tmp_path / "images").mkdir()
+    make_special(tmp_path / name, kind)
+    with bounded(30, 256):
+        outcome = cli(capsys, "perceive", tmp_path / "images", "--camera", tmp_path / "camera.yaml")
+    assert outcome.code == 2 and f"{name.split('/')[-1]}: error: " in outcome.err and KINDS[kind] in outcome.err
+
+
+def test_a_video_swapped_for_a_fifo_is_refused_without_blocking(tmp_path, monkeypatch):
+    from skilldsl.cameras.model import CameraModel
+    from skilldsl.cameras.sources import VideoFile
+
+    make_special(tmp_path / "run.mp4", "fifo")
+    with bounded(10, 64), pytest.raises(UserError, match="run.mp4: error: video file is a FIFO"):
+        VideoFile(tmp_path / "run.mp4", CameraModel(640, 480, 600, 600, 320, 240))
