@@ -79,6 +79,9 @@ def register(subparsers) -> None:
     seeds.add_argument("--seeds", type=_seed_list, default=(), metavar="LIST",
                        help="several base seeds, comma-separated (0,1,2,3,4): the campaign once per base seed, "
                             "reported per seed and across them, with intervals (peg_ring, peg_ring_wrench_only)")
+    parser.add_argument("--no-import", dest="trusted", action="store_false",
+                        help="for task files from elsewhere: refuse an `import MODULE` that is not an installed "
+                             "plugin or part of skilldsl (importing runs the module's code; docs/security.md)")
     parser.add_argument("--split", choices=SPLITS, default=DEFAULT_SPLIT,
                         help="random scenes to run on: dev (to look for failures and tune) or test (to report; "
                              f"never used in development; default {DEFAULT_SPLIT})")
@@ -137,6 +140,7 @@ def _workers(text: str) -> int:
 def resolve_target(path: str, task: str | None = None):
     """A :class:`~skilldsl.evaluation.Target` for a task file or a skill folder (UserError otherwise)."""
     from skilldsl.evaluation import Target
+    from skilldsl.files.inputs import exists
 
     target = Path(path)
     if target.is_dir() or target.name == "skill.yaml":
@@ -150,7 +154,7 @@ def resolve_target(path: str, task: str | None = None):
             raise UserError(f"no reference task for skill {skill.name!r} (looked for "
                             f"{', '.join(map(str, candidates))}); pass --task FILE")
         return Target(str(reference), skill.name, str(folder.resolve()))
-    if not target.is_file():
+    if not exists(target):   # anything else there is read, and refused, as a task file
         raise UserError("no such task file or skill folder", str(target))
     return Target(str(target))
 
@@ -206,9 +210,9 @@ def _run(args, live) -> int:
         raise UserError("--address names a Ray cluster: use it with --backend ray")
     published = _published(args.compare)
     target = resolve_target(args.target, args.task)
-    if target.skill is not None and load_task(target.task).skill(target.skill) is None:
+    task = load_task(target.task, trusted=args.trusted)   # a TaskError with every diagnostic, before any episode
+    if target.skill is not None and task.skill(target.skill) is None:
         raise UserError(f"task {target.task} declares no skill {target.skill!r}", target.task)
-    load_task(target.task)   # a TaskError (a UserError) with every diagnostic, before any episode
     chosen = _chosen(args.campaign, target)
     arm = _arm(args.arm)
     # experiment-specific campaigns run the task with the encoders it declares, unless told otherwise

@@ -18,7 +18,6 @@ from typing import TYPE_CHECKING
 from skilldsl.cli import live_options
 from skilldsl.cli.console import paint_status
 from skilldsl.errors import UserError
-from skilldsl.files.outputs import check_output
 from skilldsl.launch.robots import ROBOT_KINDS
 from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, TICK_HZ_RANGE
 from skilldsl.xarm import options as xarm_options
@@ -56,6 +55,12 @@ def register(subparsers) -> None:
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="override a task parameter (repeatable)")
     parser.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")
+    parser.add_argument("--no-import", dest="trusted", action="store_false",
+                        help="for task files from elsewhere: refuse an `import MODULE` that is not an installed "
+                             "plugin or part of skilldsl (importing runs the module's code; docs/security.md)")
+    parser.add_argument("--no-train", action="store_true",
+                        help="refuse to run when a skill's model is missing, out of date or damaged, instead of "
+                             "training it (`skilldsl train` trains it)")
     parser.add_argument("--trace", metavar="PATH", help="write a JSON-lines trace of the run here")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--max-time", type=_positive, default=DEFAULT_MAX_TIME, metavar="S",
@@ -106,17 +111,20 @@ def _print_outcome(outcome: NodeOutcome) -> None:
 
 
 def run(args) -> int:
+    from skilldsl.api import load_task
     from skilldsl.launch.run import Episode, prepare
+    from skilldsl.runtime.trace import check_trace_output
 
     if args.record and args.trace:
         raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
-    prepared = prepare(Episode(args.file, scene=args.scene, robot=args.robot, arm=args.arm, params=args.param,
+    task = load_task(args.file, trusted=args.trusted)   # --no-import: before anything of it runs
+    prepared = prepare(Episode(task, scene=args.scene, robot=args.robot, arm=args.arm, params=args.param,
                                disturbances=args.disturb, seed=args.seed,
                                robot_options=xarm_options.robot_options(args)))
     task = prepared.task
     if args.trace:
-        check_output(args.trace, _inputs(prepared, args), make_parents=True)
-    _announce_training(prepared.compiled)
+        check_trace_output(args.trace, _inputs(prepared, args), make_parents=True)
+    _announce_training(prepared.compiled, args.no_train)
     if not args.json:
         print(f"task {task.name} on the {args.robot} robot in scene {prepared.scene.name}", flush=True)
     recorder = _recorder(args)
@@ -151,15 +159,6 @@ def _inputs(prepared, args) -> list:
     return [*source_files(prepared.task), args.scene, args.arm, *skills]
 
 
-def _announce_training(compiled) -> None:
-    announced = set()
-    for name, binding in compiled.skills.items():
-        model = (binding.folder.resolve(), binding.encoder_name)
-        if model not in announced and binding.needs_training():
-            announced.add(model)
-            log.info(f"skill {name}: training {binding.encoder_name} on first use (cached in {binding.folder})")
-
-
 def _print_result(task, result, trace, recorder) -> None:
     """The run's last lines: the tree's status, the scorer's verdict where the scene has one, the files."""
     reason = f" ({result.reason})" if result.reason else ""
@@ -174,6 +173,22 @@ def _print_result(task, result, trace, recorder) -> None:
         print(f"trace: {trace}")
     if recorder is not None:
         print(f"recording: {recorder.folder} (replay it with `skilldsl view {recorder.folder}`)")
+
+
+def _announce_training(compiled, refuse: bool) -> None:
+    """Say which models the run will train (a damaged one is said where it is retrained); with ``refuse``
+    (``--no-train``) raise the first model's problem instead."""
+    from skilldsl.errors import ModelError
+
+    announced = set()
+    for name, binding in compiled.skills.items():
+        model = (binding.folder.resolve(), binding.encoder_name)
+        problem = binding.model_problem() if model not in announced else None
+        announced.add(model)
+        if problem is not None and refuse:
+            raise problem
+        if problem is not None and not isinstance(problem, ModelError):
+            log.info(f"skill {name}: training {binding.encoder_name} on first use (cached in {binding.folder})")
 
 
 def _recorder(args):

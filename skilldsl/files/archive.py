@@ -6,11 +6,13 @@ from __future__ import annotations
 import io
 import json
 import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
 
 from skilldsl.errors import ModelError
+from skilldsl.files.inputs import problem, read_regular_file
 from skilldsl.files.outputs import write_atomic
 
 #: the date of every member (the zip format's earliest): retraining on the same data gives the same file
@@ -50,23 +52,37 @@ def read_archive(path, fmt: str, version: int, what: str = "model") -> tuple[dic
     (a zip bomb or an ``.npy`` header claiming billions of values is refused); arrays must be numeric.
     """
     path = Path(path)
-    if not path.is_file():
-        raise ModelError(f"{what} file not found" if not path.exists() else f"{what} file is not a regular file",
-                         str(path))
     try:
-        with zipfile.ZipFile(path) as archive:
+        content = read_regular_file(path, MAX_TOTAL_BYTES)
+    except OSError as error:
+        raise ModelError(problem(error, f"{what} file"), str(path)) from None
+    try:
+        with zipfile.ZipFile(io.BytesIO(content)) as archive:
             members = _checked_members(archive, path, what)
             meta = json.loads(_read_member(archive, members["meta.json"]))
             arrays = {name[:-4]: _load_array(archive, info, path)
                       for name, info in members.items() if name.endswith(".npy")}
-    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError, RecursionError) as exc:
-        raise ModelError(f"not a skilldsl {what} file or corrupted ({exc})", str(path)) from None
+    except (zipfile.BadZipFile, KeyError, ValueError, OSError, EOFError, RecursionError, zlib.error) as exc:
+        reason = _damage(exc, content)
+        raise ModelError(f"not a skilldsl {what} file or corrupted ({reason})", str(path), reason) from None
     if not isinstance(meta, dict) or meta.get("format") != fmt:
         raise ModelError(f"not a skilldsl {what} file", str(path))
     if meta.get("format_version") != version:
         raise ModelError(f"{what} format version {meta.get('format_version')!r} is not supported "
                          f"(this skilldsl reads version {version}); retrain it", str(path))
     return meta, arrays
+
+
+def _damage(error: Exception, content: bytes) -> str:
+    """What an exception of reading the archive ``content`` says about the file, in a few words."""
+    if isinstance(error, zipfile.BadZipFile) and "not a zip file" in str(error):
+        # a zip's directory is at its end: a file cut short begins like a zip and has none
+        return "truncated zip file" if content.startswith(b"PK\x03\x04") else "not a zip file"
+    if isinstance(error, KeyError):
+        return f"member {error.args[0]} missing"
+    if isinstance(error, (zipfile.BadZipFile, zlib.error, EOFError)):
+        return f"truncated or damaged zip data: {error}"
+    return str(error)
 
 
 #: Largest member of an archive [bytes, uncompressed] and largest archive in total.

@@ -13,9 +13,10 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
-from pathlib import Path
 
 from skilldsl.errors import UserError
+from skilldsl.files.inputs import read_regular_file
+from skilldsl.files.limits import MAX_TASK_BYTES
 from skilldsl.lang.ast import Span
 
 #: Most diagnostics reported for one task; later ones are summarised (protects against garbage input).
@@ -88,7 +89,7 @@ class TaskError(UserError):
     def _source(self, path: str) -> str | None:
         if path not in self.sources:
             try:
-                text = Path(path).read_text(encoding="utf-8", errors="replace")
+                text = read_regular_file(path, MAX_TASK_BYTES).decode("utf-8", errors="replace")
                 self.sources[path] = None if "\0" in text else text
             except OSError:
                 self.sources[path] = None
@@ -143,6 +144,12 @@ class Reporter:
             self.diagnostics.append(Diagnostic(message, span, "error", hint))
         elif len(self.diagnostics) == MAX_DIAGNOSTICS:
             self.diagnostics.append(Diagnostic("too many errors; stopping here", span))
+
+    def warning(self, message: str, span: Span | None = None, hint: str | None = None) -> None:
+        """A problem that does not stop the file from loading (shown, never raised)."""
+        if (message, span) not in self._seen and len(self.diagnostics) < MAX_DIAGNOSTICS:
+            self._seen.add((message, span))
+            self.diagnostics.append(Diagnostic(message, span, "warning", hint))
 
     def unknown(self, what: str, name: str, span: Span | None, candidates: Iterable[str]) -> None:
         """``unknown <what> '<name>'`` with a did-you-mean hint, or the list of valid names if short."""

@@ -8,10 +8,12 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 from skilldsl.errors import UserError
-from skilldsl.files.inputs import NotARegularFile, is_file, read_regular_file
+from skilldsl.files.inputs import exists, problem, read_regular_file
+from skilldsl.files.limits import MAX_TASK_BYTES
 from skilldsl.lang import ast
 from skilldsl.lang.build import build_task
 from skilldsl.lang.errors import Reporter, TaskError
@@ -20,9 +22,8 @@ from skilldsl.lang.validate import validate
 from skilldsl.lang.yaml_front import parse_yaml_text
 
 SUFFIXES = {".task": "task", ".yaml": "yaml", ".yml": "yaml"}
-#: Largest task file read [bytes]; larger ones are refused rather than parsed. The shipped tasks are 2-4 kB;
-#: parsing costs ~0.2 ms per tree node, so this bounds `check` to seconds (a 3.8 MB file took over a minute).
-MAX_BYTES = 512_000
+#: Largest task file read [bytes] (:data:`skilldsl.files.limits.MAX_TASK_BYTES`)
+MAX_BYTES = MAX_TASK_BYTES
 #: Deepest chain of includes.
 MAX_INCLUDE_DEPTH = 16
 
@@ -38,11 +39,9 @@ def _read(path: Path, reporter: Reporter, span: ast.Span | None = None) -> str |
     except FileNotFoundError:
         reporter.error(f"file not found: {path}", span)
         return None
-    except NotARegularFile as error:
-        reporter.error(str(error), span or ast.Span(str(path), 1, 1))
-        return None
     except OSError as error:
-        reporter.error(f"cannot read {path}: {error.strerror or error}", span)
+        reporter.error(problem(error, "task file" if span is None else f"included file {path}"),
+                       span or ast.Span(str(path), 1, 1))
         return None
     if b"\0" in data:
         reporter.error("not a text file (contains NUL bytes)", ast.Span(str(path), 1, 1))
@@ -114,19 +113,44 @@ def _parse_source(text: str, path: Path, reporter: Reporter) -> ast.Task | None:
     return parse_text(text, str(path), reporter, syntax_of(path) or "task")
 
 
-def load_task(path: str | Path, text: str | None = None, trusted: bool = True) -> ast.Task:
+@dataclass(frozen=True)
+class ImportPolicy:
+    """Which of a task's ``import MODULE`` lines a load runs, and what it says about the others.
+
+    ``import MODULE`` runs the module's code. A trusted file's imports all run (an installed plugin, else a
+    module on the Python path or beside the file). An untrusted file's run only when the module is an
+    installed plugin (:func:`skilldsl.plugins.is_plugin`) or part of skilldsl: code its user installed; any
+    other is not imported, and reported (``severity``) with ``why`` and ``hint``. Its actions and conditions
+    are then unknown, and not checked.
+    """
+
+    trusted: bool = True
+    severity: str = "error"
+    why: str = "--no-import"
+    hint: str = "without it the conditions and actions it registers cannot be checked"
+
+
+#: ``check``, ``run`` and ``eval`` with ``--no-import``: a module not imported is an error
+NO_IMPORT = ImportPolicy(trusted=False)
+
+
+def load_task(path: str | Path, text: str | None = None, trusted: bool | ImportPolicy = True,
+              reporter: Reporter | None = None) -> ast.Task:
     """Parse, merge includes, validate; the Task, or TaskError carrying every diagnostic of the files.
 
     ``text`` is the source of ``path`` when it is not read from disk (an editor's unsaved buffer).
-    ``import MODULE`` runs the module's code. For an untrusted file (``trusted=False``, ``check
-    --no-import``) only skilldsl's own modules are imported; any other import is an error.
+    ``trusted``: which ``import MODULE`` lines run (:class:`ImportPolicy`; False is :data:`NO_IMPORT`, ``check
+    --no-import``: only installed plugins and skilldsl's own modules are imported, any other import is an
+    error). ``reporter`` collects the diagnostics, warnings included (those of a task that loads are
+    otherwise not seen).
     """
-    reporter = Reporter()
+    policy = trusted if isinstance(trusted, ImportPolicy) else ImportPolicy() if trusted else NO_IMPORT
+    reporter = reporter if reporter is not None else Reporter()
     path = Path(path)
     task = _parse_path(path, reporter) if text is None else _parse_source(text, path, reporter)
     if task is not None:
         task = _merge_includes(task, path, reporter, [path.resolve()])
-        imported = import_modules(task, reporter, trusted)
+        imported = import_modules(task, reporter, policy)
         validate(task, reporter, path.parent, registry_complete=imported)
     reporter.raise_if_errors()
     if task is None:
@@ -156,7 +180,7 @@ def _merge_includes(task: ast.Task, path: Path, reporter: Reporter, stack: list[
         if outside:
             reporter.error(outside, include.span)
             continue
-        if not is_file(target):
+        if not exists(target):
             reporter.error(f"included file not found: {include.path}", include.span)
             continue
         included = _parse_path(target, reporter, include.span)
@@ -181,22 +205,24 @@ def _outside_project(written: str, resolved: Path, project: Path) -> str | None:
     return None
 
 
-def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> bool:
+def import_modules(task: ast.Task, reporter: Reporter, policy: ImportPolicy = ImportPolicy()) -> bool:
     """Activate the task's ``import`` plugins (:func:`skilldsl.plugins.import_plugin`: an installed plugin, else
     a module on ``sys.path`` or beside the file that declares the import); failures are diagnostics. Unless
-    ``trusted``, only skilldsl's own are imported and nothing beside the file; any other import is reported.
-    Whether every import succeeded."""
+    the ``policy`` trusts the file, only installed plugins and skilldsl's own modules are imported; any other
+    import is reported (:class:`ImportPolicy`). Whether every import ran and succeeded."""
     from skilldsl.lang.registry import adopt
-    from skilldsl.plugins import PluginError, import_plugin
+    from skilldsl.plugins import PluginError, import_plugin, is_plugin
 
-    failures = len(reporter.diagnostics)
+    failures, skipped = len(reporter.diagnostics), False
     for item in task.imports:
-        if not trusted and item.module.split(".")[0] != "skilldsl":
-            reporter.error(f"module '{item.module}' not imported (--no-import): importing runs its code; without "
-                           "it the conditions and actions it registers cannot be checked", item.span)
+        if not policy.trusted and not (is_plugin(item.module) or item.module.split(".")[0] == "skilldsl"):
+            report = reporter.error if policy.severity == "error" else reporter.warning
+            report(f"module '{item.module}' not imported ({policy.why}): it is not an installed plugin, and "
+                   "importing it would run its code", item.span, policy.hint)
+            skipped = True
             continue
         declared_in = item.span.path if item.span is not None and item.span.path else task.path
-        folder = Path(declared_in).parent if trusted and declared_in else None
+        folder = Path(declared_in).parent if policy.trusted and declared_in else None
         try:
             import_plugin(item.module, folder)
             adopt(item.module)
@@ -212,7 +238,7 @@ def import_modules(task: ast.Task, reporter: Reporter, trusted: bool = True) -> 
             reporter.error(f"importing module '{item.module}' failed: {type(error).__name__}: {error}", item.span)
     if len(reporter.diagnostics) == failures:
         _report_shared_names(task, reporter)
-    return len(reporter.diagnostics) == failures
+    return len(reporter.diagnostics) == failures and not skipped
 
 
 def _report_shared_names(task: ast.Task, reporter: Reporter) -> None:

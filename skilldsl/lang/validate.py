@@ -9,7 +9,7 @@ from pathlib import Path
 
 from skilldsl.encoders.params import check_hyperparameter, encoder_names, encoder_spec, known_encoder
 from skilldsl.errors import UserError
-from skilldsl.files.inputs import is_dir, is_file
+from skilldsl.files.inputs import exists, is_dir, is_file
 from skilldsl.hyperparameters import check
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Reporter
@@ -131,8 +131,12 @@ def _skill_folder(skill: ast.Skill, reporter: Reporter, base_dir: Path) -> Skill
     try:
         return SkillSettings.load(folder)
     except UserError as error:
-        span = ast.Span(error.path, error.line, error.column or 1) if error.path and error.line else skill.span
-        reporter.error(f"skill '{skill.name}': {error.message}", span)
+        if error.path and error.line:
+            span = ast.Span(error.path, error.line, error.column or 1)
+            reporter.error(f"skill '{skill.name}': {error.message}", span)
+        else:   # at the declaration, naming the file when it is one in the folder
+            named = f"{error.path}: " if error.path and Path(error.path) != folder else ""
+            reporter.error(f"skill '{skill.name}': {named}{error.message}", skill.span)
     return None
 
 
@@ -202,5 +206,6 @@ def _policy(policy: ast.Policy, checker: TypeChecker, reporter: Reporter, base_d
         elif checker.infer(option.value) is not None:
             _bls_hyperparameter_value(policy.name, option, checker, reporter)
     if policy.data is not None and not is_file(base_dir / policy.data):
-        reporter.error(f"data file '{policy.data}' of policy '{policy.name}' not found (relative to {base_dir})",
+        state = "is not a regular file" if exists(base_dir / policy.data) else "not found"
+        reporter.error(f"data file '{policy.data}' of policy '{policy.name}' {state} (relative to {base_dir})",
                        policy.span)

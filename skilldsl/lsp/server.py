@@ -13,6 +13,8 @@ from pygls.lsp.server import LanguageServer
 from pygls.uris import from_fs_path, to_fs_path
 
 from skilldsl import __version__
+from skilldsl.files.inputs import read_regular_file
+from skilldsl.files.limits import MAX_TASK_BYTES
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Diagnostic
 from skilldsl.lsp.analysis import Analysis, analyse
@@ -32,16 +34,20 @@ _SEVERITIES = {"error": lsp.DiagnosticSeverity.Error, "warning": lsp.DiagnosticS
 
 class TaskLanguageServer(LanguageServer):
     """pygls' server with the latest analysis of each open document (the last one that parsed is kept for
-    completion while the text is broken)."""
+    completion while the text is broken).
+
+    ``trusted``: whether the task files' imports may run their modules; off unless the client's
+    initialization options say ``{"trust": true}`` (see :mod:`skilldsl.lsp.analysis`)."""
 
     def __init__(self):
         super().__init__("skilldsl", __version__, text_document_sync_kind=lsp.TextDocumentSyncKind.Full)
         self.analyses: dict[str, Analysis] = {}
         self.published: dict[str, set[str]] = {}
+        self.trusted = False
 
     def refresh(self, uri: str) -> Analysis:
         document = self.workspace.get_text_document(uri)
-        analysis = analyse(Path(to_fs_path(uri)), document.source)
+        analysis = analyse(Path(to_fs_path(uri)), document.source, self.trusted)
         previous = self.analyses.get(uri)
         if analysis.task is None and previous is not None:
             analysis.task = previous.task
@@ -69,10 +75,7 @@ class TaskLanguageServer(LanguageServer):
     def _source(self, uri: str, analysis: Analysis) -> str:
         if Path(to_fs_path(uri)) == analysis.path:
             return analysis.text
-        try:
-            return Path(to_fs_path(uri)).read_text(encoding="utf-8", errors="replace")
-        except OSError:
-            return ""
+        return _file_text(Path(to_fs_path(uri)))
 
 
 def to_range(span: ast.Span | None, source: str) -> lsp.Range:
@@ -101,15 +104,35 @@ def _completion_item(symbol: Symbol) -> lsp.CompletionItem:
                               detail=symbol.detail, documentation=documentation)
 
 
+def _file_text(path: Path) -> str:
+    """The text of a file the server quotes (an include, a skill.yaml), read like any input; "" if it cannot be."""
+    try:
+        return read_regular_file(path, MAX_TASK_BYTES).decode("utf-8", errors="replace")
+    except OSError:
+        return ""
+
+
 def _location(target) -> lsp.Location:
-    source = target.path.read_text(encoding="utf-8", errors="replace") if target.path.is_file() else ""
+    source = _file_text(target.path)
     span_range = to_range(target.span, source) if target.span else lsp.Range(lsp.Position(0, 0), lsp.Position(0, 0))
     return lsp.Location(uri=from_fs_path(str(target.path.resolve())), range=span_range)
+
+
+def trusted_by(options) -> bool:
+    """Whether initialization options trust the workspace: ``{"trust": true}`` (or ``{"skilldsl": {"trust":
+    true}}``, as clients that pass their settings section send it); only the JSON value true does."""
+    if isinstance(options, dict) and isinstance(options.get("skilldsl"), dict):
+        options = options["skilldsl"]
+    return isinstance(options, dict) and options.get("trust") is True
 
 
 def build_server() -> TaskLanguageServer:
     """The server with every feature registered (started by ``skilldsl lsp`` with ``start_io()``)."""
     server = TaskLanguageServer()
+
+    @server.feature(lsp.INITIALIZE)
+    def initialize(params: lsp.InitializeParams):
+        server.trusted = trusted_by(params.initialization_options)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(params: lsp.DidOpenTextDocumentParams):

@@ -22,6 +22,7 @@ from skilldsl.plugins.loading import (
     encoders,
     import_plugin,
     installed,
+    is_plugin,
     load_all,
     load_plugin,
     loaded,
@@ -33,5 +34,5 @@ from skilldsl.plugins.loading import (
 from skilldsl.plugins.registry import Plugin, PluginError, Reference, Registry, ScorerDeclaration
 
 __all__ = ["GROUP", "Plugin", "PluginError", "Reference", "Registry", "ScorerDeclaration", "add_plugin",
-           "campaigns", "encoders", "import_plugin", "installed", "load_all", "load_plugin", "loaded", "node_kinds",
-           "remove_plugin", "scorer", "scorers"]
+           "campaigns", "encoders", "import_plugin", "installed", "is_plugin", "load_all", "load_plugin", "loaded",
+           "node_kinds", "remove_plugin", "scorer", "scorers"]
