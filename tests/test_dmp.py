@@ -209,3 +209,23 @@ def test_clean_rollout_ends_within_a_tenth_of_a_millimetre_by_the_cap():
     traj = DMP().fit([d]).generate(d.start, d.goal, duration=d.duration, dt=0.02)
     assert traj.t[-1] <= 1.1 * d.duration + 1e-9
     assert np.linalg.norm(traj.position[-1] - d.goal.position) < 1e-4
+
+
+@pytest.mark.parametrize("encoder", ["dmp", "rdmp"])
+def test_noisy_demonstrations_of_8_to_12_s_reach_a_goal_moved_10_cm_within_a_millimetre(encoder):
+    # six recordings at 100 Hz with 0.5 mm of noise, lasting 8-12 s (no multiple of the encoders' 20 ms step:
+    # resampling leaves a short last step there, whose differentiated noise used to push rollouts 1-7 mm off)
+    rng = np.random.default_rng(3)
+    demos = []
+    for duration in rng.uniform(8.0, 12.0, 6):
+        d = demo(start=START + rng.normal(0.0, 0.01, 3), goal=GOAL + rng.normal(0.0, 0.01, 3), duration=duration)
+        demos.append(Trajectory(d.t, d.position + rng.normal(0.0, 5e-4, d.position.shape), d.quaternion,
+                                d.gripper))
+    enc = make_encoder(encoder).fit(demos)
+    start = np.mean([d.position[0] for d in demos], axis=0)
+    taught = np.mean([d.position[-1] for d in demos], axis=0)
+    for moved in ([0.0, 0.1, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 0.1]):
+        goal = Pose(taught + moved, demos[0].quaternion[-1])
+        traj = enc.generate(Pose(start, demos[0].quaternion[0]), goal, dt=0.02)
+        assert traj.t[-1] <= 1.1 * enc.mean_duration_ + 1e-9
+        assert np.linalg.norm(traj.position[-1] - goal.position) < 1e-3

@@ -221,3 +221,20 @@ def test_bad_generate_parameters_are_user_errors(d, fitted, params):
     rdmp, _ = fitted
     with pytest.raises(UserError):
         rdmp.generate(d.start, d.goal, **params)
+
+
+def test_demonstrations_taught_in_different_directions_each_reproduce_themselves(d):
+    # one shape (an S-wave across the motion, a lift) taught turned towards four horizontal directions and
+    # scaled to four lengths, as place_release's transfers go sideways every way: averaged in world axes the
+    # shapes cancel and the mean displacement shrinks; averaged in the shape's own frame each demonstration
+    # is reproduced as it was taught
+    taught = []
+    for k, (angle, length) in enumerate([(0, 1.0), (90, 0.5), (180, 0.8), (-90, 0.6)]):
+        matrix = length * Rotation.from_euler("z", angle, degrees=True).as_matrix()
+        position = mapped(d, X0 + [0.02 * k, 0.01 * k, 0.0], matrix)
+        taught.append(Trajectory(d.t, position, d.quaternion, d.gripper))
+    enc = RotationDMP().fit(taught)
+    for demonstration in taught:
+        reproduced = rollout(enc, demonstration, demonstration.position[0], demonstration.position[-1])
+        assert max_error(reproduced, demonstration.position) < 1e-3
+    assert np.linalg.norm(enc.goal_[:3] - enc.start_[:3]) == pytest.approx(0.3 * np.mean([1.0, 0.5, 0.8, 0.6]))

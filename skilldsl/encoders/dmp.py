@@ -52,6 +52,8 @@ class DMP(Encoder):
     """
 
     name = "dmp"
+    #: models fitted before the uniform fitting grid (revision 2) are retrained
+    fit_revision = 2
     _learned = ("weights_", "start_", "goal_")
 
     def __init__(self, n_basis: int = 100, alpha_z: float = 25.0, beta_z: float | None = None,
@@ -79,21 +81,26 @@ class DMP(Encoder):
 
     # --- fitting ------------------------------------------------------------------------------------------
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
-        centres, widths = self._basis()
-        # demonstrations on the same time grid are fitted together (one evaluation of the basis functions)
-        groups: dict[bytes, list[int]] = {}
-        for k, demo in enumerate(demos):
-            groups.setdefault(demo.t.tobytes(), []).append(k)
-        weights = np.zeros((self.n_basis, states[0].shape[1]))
-        for members in groups.values():
-            t = demos[members[0]].t
-            batch = np.stack([states[k] for k in members])
-            fitted = core.fit_weights(t, batch, float(t[-1] - t[0]), self.alpha_z, self._beta_z, self.alpha_s,
-                                      centres, widths)
-            weights += fitted.sum(axis=0)
-        self.weights_ = weights / len(demos)
+        self.weights_ = self._fit_each(states, demos).mean(axis=0)
         self.start_ = np.mean([x[0] for x in states], axis=0)
         self.goal_ = np.mean([x[-1] for x in states], axis=0)
+
+    def _fit_each(self, states: list[np.ndarray], demos: list[Trajectory]) -> np.ndarray:
+        """The forcing weights of each demonstration, (K, N, 6), each fitted on a uniform grid
+        (:func:`~skilldsl.encoders._dmp_core.uniform_grid`) with tau equal to its duration."""
+        centres, widths = self._basis()
+        grids = [core.uniform_grid(demo.t, x, self.dt) for demo, x in zip(demos, states, strict=True)]
+        # demonstrations on the same time grid are fitted together (one evaluation of the basis functions)
+        groups: dict[bytes, list[int]] = {}
+        for k, (t, _) in enumerate(grids):
+            groups.setdefault(t.tobytes(), []).append(k)
+        weights = np.empty((len(states), self.n_basis, states[0].shape[1]))
+        for members in groups.values():
+            t = grids[members[0]][0]
+            batch = np.stack([grids[k][1] for k in members])
+            weights[members] = core.fit_weights(t, batch, float(t[-1] - t[0]), self.alpha_z, self._beta_z,
+                                                self.alpha_s, centres, widths)
+        return weights
 
     # --- generation ---------------------------------------------------------------------------------------
     def _forcing_weights(self, start: np.ndarray, goal: np.ndarray, **params) -> np.ndarray:

@@ -20,6 +20,10 @@ demonstrated motion x_d(t) mapped by x0 + s_g L R_g (x_d(t) - x0_d): rotated and
 (the plain DMP, whose forcing acts per world axis, distorts a rotated motion). The orientation part (rotation
 vectors) is a plain DMP.
 
+Several demonstrations are averaged in the shape's own frame: each one's forcing weights are mapped back by the
+inverse of s_g L R_g from the learned displacement (the demonstrations' mean direction, their mean length) onto
+its own, so that a demonstration reproduces itself whatever direction it was taught in.
+
 Degenerate cases (all deterministic):
 
 * parallel directions: R_g = I; antiparallel: a half turn about the axis perpendicular to n_d closest to
@@ -36,7 +40,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from skilldsl.demos import DEFAULT_DT
+from skilldsl.demos import DEFAULT_DT, Trajectory
 from skilldsl.encoders.base import register_encoder
 from skilldsl.encoders.dmp import DMP
 from skilldsl.errors import UserError
@@ -128,12 +132,42 @@ class RotationDMP(DMP):
                          dt=dt, smoothing_s=smoothing_s)
         self.min_span = min_span
 
+    def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
+        """Average the demonstrations' shapes in one frame: each demonstration's position weights are mapped
+        back through the transform that takes the learned displacement onto its own (the inverse of what
+        generation applies), then averaged. Averaged in world axes as the plain DMP does, shapes demonstrated
+        along different directions cancel, and the mean displacement they are scaled by shrinks with them
+        (place_release's transfers, sideways in every direction, were reproduced 0.41 m off that way)."""
+        weights = self._fit_each(states, demos)
+        self.start_ = np.mean([x[0] for x in states], axis=0)
+        self.goal_ = np.mean([x[-1] for x in states], axis=0)
+        self.goal_[:3] = self.start_[:3] + learned_displacement([x[-1, :3] - x[0, :3] for x in states], self.min_span)
+        for k, x in enumerate(states):
+            transform = shape_transform(self.start_[:3], self.goal_[:3], x[0, :3], x[-1, :3], min_span=self.min_span)
+            if np.linalg.matrix_rank(transform) == 3:  # a demonstration without a displacement is taken as it is
+                weights[k, :, :3] = weights[k, :, :3] @ np.linalg.inv(transform).T
+        self.weights_ = weights.mean(axis=0)
+
     def _forcing_weights(self, start: np.ndarray, goal: np.ndarray, shape_scale=(1.0, 1.0)) -> np.ndarray:
         b, c = _parse_shape_scale(shape_scale)
         transform = shape_transform(self.start_[:3], self.goal_[:3], start[:3], goal[:3], b, c, self.min_span)
         weights = self.weights_.copy()
         weights[:, :3] = self.weights_[:, :3] @ transform.T
         return weights
+
+
+def learned_displacement(displacements: list[np.ndarray], min_span: float) -> np.ndarray:
+    """The start -> goal displacement [m] the averaged shape is learned for: the demonstrations' mean
+    direction with their mean length (the first demonstration's direction when the mean one cancels out;
+    zero when no demonstration has a displacement longer than ``min_span``)."""
+    displacements = np.asarray(displacements, dtype=float)
+    lengths = np.linalg.norm(displacements, axis=1)
+    moving = lengths >= min_span
+    if not moving.any():
+        return np.mean(displacements, axis=0)
+    mean = displacements[moving].mean(axis=0)
+    direction = mean if np.linalg.norm(mean) >= min_span else displacements[np.argmax(moving)]
+    return float(lengths[moving].mean()) * direction / np.linalg.norm(direction)
 
 
 def _parse_shape_scale(shape_scale) -> tuple[float, float]:

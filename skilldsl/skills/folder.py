@@ -27,7 +27,8 @@ Use::
     trajectory = skill.generate(start, goal)
 
 A model is retrained when its fingerprint (hash of the demonstration files, the encoder name, its
-hyperparameters and the gripper scale) no longer matches the one recorded when it was trained.
+hyperparameters, the gripper scale and, for an encoder that declares one, its ``fit_revision``) no longer
+matches the one recorded when it was trained.
 """
 
 from __future__ import annotations
@@ -105,6 +106,9 @@ class Skill(SkillSettings):
                   if k not in NON_LEARNING_PARAMS}
         digest = hashlib.sha256()
         header = {"encoder": name, "params": params, "gripper_scale": self.gripper_scale}
+        revision = getattr(encoder_class(name), "fit_revision", None)
+        if revision is not None:  # an encoder whose fitting changed: models of the older fitting are stale
+            header["fit_revision"] = revision
         digest.update(json.dumps(header, sort_keys=True, default=str).encode())
         files = self.demo_files()
         if not files:
