@@ -30,7 +30,8 @@ _TYPE_NAMES = {"bool": "true or false", "int": "an integer", "float": "a number"
 @dataclass(frozen=True)
 class Param:
     """One parameter: ``kinds`` it accepts (type names above), ``default``, and the closed range
-    [``low``, ``high``] (``open_low``/``open_high`` exclude an end) or the string ``choices``."""
+    [``low``, ``high``] (``open_low``/``open_high`` exclude an end) or the string ``choices``; ``size``: how
+    many items a list must have (any number when None)."""
 
     name: str
     kinds: tuple[str, ...]
@@ -40,6 +41,7 @@ class Param:
     open_low: bool = False
     open_high: bool = False
     choices: tuple[str, ...] = ()
+    size: int | None = None
 
     def describe(self) -> str:
         """What a valid value is, in words ("an integer between 1 and 200", "'phase' or 'kmeans'")."""
@@ -52,9 +54,12 @@ class Param:
         return " or ".join(words)
 
     def _describe_kind(self, kind: str) -> str:
+        if kind == "list" and self.size and self.low is None and self.high is None:
+            return f"a list of {self.size} numbers"
         if kind not in ("int", "float", "list") or (self.low is None and self.high is None):
             return _TYPE_NAMES[kind]
-        noun = {"int": "integer", "float": "number", "list": "list of numbers"}[kind]
+        noun = {"int": "integer", "float": "number",
+                "list": f"list of {self.size} numbers" if self.size else "list of numbers"}[kind]
         if self.low == 0 and self.open_low and self.high is None and kind != "list":
             return f"a positive {noun}"
         return f"{'an' if kind == 'int' else 'a'} {noun} {self._range()}"
@@ -91,6 +96,7 @@ def check(owner: str, param: Param, value: Any, what: str = "encoder") -> None:
     numbers_ = list(value) if kind == "list" else [value] if kind in ("int", "float") else []
     bounded = param.low is not None or param.high is not None
     if (kind == "str" and param.choices and value not in param.choices) or \
+            (kind == "list" and param.size is not None and len(value) != param.size) or \
             (bounded and not all(is_kind(n, "float") and param.within(n) for n in numbers_)):
         subject = f"{what} {owner!r}: {param.name}" if owner else param.name
         raise UserError(f"{subject} must be {param.describe()}, got {value!r}")

@@ -29,9 +29,14 @@ from skilldsl.files.limits import (
 from skilldsl.hyperparameters import Param, by_name, check
 
 TEMPORAL_SCALE = Param("temporal_scale", ("float",), 1.0, low=0.5, high=2.0)
+#: how far the motion may end from its goal: (position [m], angle [rad]) as ``(5 mm, 3 deg)``; false: anywhere
+GOAL_TOLERANCE = Param("tolerance", ("list", "bool"), None, low=0.0, open_low=True, size=2)
+#: the unexpected wrist force [N] that fails the motion (:mod:`skilldsl.perception.contact`); false: none
+CONTACT_FORCE = Param("contact", ("float", "bool"), None, low=0.0, open_low=True)
 #: per-call parameters of every skill, whatever its encoder
 SKILL_CALL_PARAMS = (Param("duration", ("float", "None"), None, low=0.0, high=MAX_DURATION, open_low=True),
-                     Param("dt", ("float",), DEFAULT_DT, low=MIN_DT, high=MAX_DT), TEMPORAL_SCALE)
+                     Param("dt", ("float",), DEFAULT_DT, low=MIN_DT, high=MAX_DT), TEMPORAL_SCALE,
+                     GOAL_TOLERANCE, CONTACT_FORCE)
 
 _SHARED = (Param("dt", ("float",), DEFAULT_DT, low=MIN_DT, high=MAX_DT),
            Param("smoothing_s", ("float",), 0.0, low=0.0, high=MAX_DURATION))

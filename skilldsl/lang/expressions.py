@@ -91,9 +91,12 @@ FUNCTIONS: dict[str, tuple[Signature, ...]] = {
     "particles_in": (Signature(("pose", "vector"), "number"),),
     "tilt": (Signature(("marker",), "number"),),
     "held_tilt": (Signature((), "number"),),
+    "held_offset": (Signature((), "number"),),
+    "contact": (Signature(("number",), "bool"),),
 }
 #: Functions that read the world (they need a robot) rather than computing a value.
-PREDICATES = ("marker_visible", "holding", "near", "force_above", "particles_in", "tilt", "held_tilt")
+PREDICATES = ("marker_visible", "holding", "near", "force_above", "particles_in", "tilt", "held_tilt", "held_offset",
+              "contact")
 
 METHODS: dict[tuple[str, str], tuple[Signature, ...]] = {
     ("pose", "offset"): (Signature(("number", "number", "number"), "pose"), Signature(("vector",), "pose")),
@@ -116,6 +119,7 @@ _LENGTH, _ANGLE = ("m", "cm", "mm"), ("deg", "rad")
 LITERAL_UNITS: dict[tuple[str, int], tuple[tuple[str, ...], bool]] = {
     ("near", 2): (_LENGTH, False),
     ("near", 3): (_ANGLE, True),
+    ("contact", 0): (("N",), False),
     (".rotate", 1): (_ANGLE, True),
     (".rotate_world", 1): (_ANGLE, True),
     **{(f".{m}", i): (_LENGTH, False) for m in ("offset", "offset_world") for i in range(3)},

@@ -17,7 +17,7 @@ from skilldsl.lang.expressions import Scope, TypeChecker
 from skilldsl.lang.registry import actions, conditions, plugins_of
 from skilldsl.lang.units import parameter_dimensions
 from skilldsl.lang.validate_blackboard import BlackboardChecker
-from skilldsl.lang.validate_tree import TreeValidator
+from skilldsl.lang.validate_tree import TreeValidator, check_call_range, check_call_value
 from skilldsl.learning.params import bls_param_names
 from skilldsl.skills.settings import SkillSettings
 
@@ -154,7 +154,9 @@ def _skill(skill: ast.Skill, checker: TypeChecker, reporter: Reporter, base_dir:
     for option in skill.params:
         if accepted is not None and option.name not in accepted:
             reporter.unknown(f"parameter of skill '{skill.name}'", option.name, option.span, accepted)
-        checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
+        elif accepted is not None:
+            check_call_range(accepted[option.name], option, reporter)
+        check_call_value(option, checker, reporter)
     return encoder
 
 

@@ -16,6 +16,56 @@ from skilldsl.lang.units import parameter_dimensions
 
 #: per-call timing parameters of skills: (low, high) [s]
 _TIMING_BOUNDS = {"duration": (0.0, MAX_DURATION), "dt": (MIN_DT, MAX_DT)}
+#: the types of the per-call parameters that take more than a number, a vector or a list
+_CALL_TYPES = {"tolerance": "vector|list|bool", "contact": "number|bool"}
+#: units of a constant per-call parameter, and whether it needs one
+_CALL_UNITS = {"contact": (("N",), False)}
+
+
+def check_call_value(option: ast.Option, checker: TypeChecker, reporter: Reporter) -> None:
+    """The type of a skill's per-call parameter (a call's or a declaration's ``params``), and its units:
+    ``tolerance = (5 mm, 3 deg)`` is a length and an angle, ``contact = 10 N`` a force."""
+    if option.name == "tolerance" and isinstance(option.value, ast.Vector | ast.ListExpr):
+        _tolerance(option.value, checker, reporter)
+        return
+    checker.check(option.value, _CALL_TYPES.get(option.name, "number|vector|list"), f"skill parameter '{option.name}'")
+    units = _CALL_UNITS.get(option.name)
+    value = option.value
+    if units is not None and isinstance(value, ast.Number) and value.unit is not None and value.unit not in units[0]:
+        reporter.error(f"skill parameter '{option.name}' takes {' or '.join(units[0])}, not {value.unit}", value.span)
+
+
+def _tolerance(value: ast.Vector | ast.ListExpr, checker: TypeChecker, reporter: Reporter) -> None:
+    if len(value.items) != 2:
+        reporter.error(f"skill parameter 'tolerance' is (position, angle), such as (5 mm, 3 deg), not "
+                       f"{len(value.items)} values", value.span)
+        return
+    position, angle = value.items
+    for item, units, what in ((position, ("m", "cm", "mm"), "position"), (angle, ("deg", "rad"), "angle")):
+        checker.check(item, "number", f"the {what} of 'tolerance'")
+        if not isinstance(item, ast.Number):
+            continue
+        if what == "angle" and item.unit is None:
+            reporter.error("the angle of 'tolerance' needs a unit", item.span, f"write {item.value} deg (or rad)")
+        elif item.unit is not None and item.unit not in units:
+            reporter.error(f"the {what} of 'tolerance' takes {' or '.join(units)}, not {item.unit}", item.span)
+        elif not item.si > 0:
+            reporter.error(f"the {what} of 'tolerance' must be positive, got {format_expr(item)}", item.span)
+
+
+def check_call_range(param: Param, option: ast.Option, reporter: Reporter) -> None:
+    """A constant per-call parameter outside its declared range (``temporal_scale = 3``)."""
+    value = option.value
+    if isinstance(value, ast.Number) and {"int", "float"} & set(param.kinds):
+        constant = value.value if value.unit is None else value.si
+    elif isinstance(value, ast.Bool):
+        constant = value.value
+    else:
+        return
+    try:
+        check("", param, constant)
+    except UserError as error:
+        reporter.error(f"skill parameter {error.message}", option.value.span)
 
 
 class TreeValidator:
@@ -261,7 +311,7 @@ class TreeValidator:
             if option.name == "duration":
                 self._seconds(option.value, checker, "the duration of a skill")
             else:
-                checker.check(option.value, "number|vector|list", f"skill parameter '{option.name}'")
+                check_call_value(option, checker, self.r)
             if option.name in _TIMING_BOUNDS and isinstance(option.value, ast.Number):
                 self._timing(option)
         encoder = self.encoders.get(node.skill) or (skill.encoder if skill is not None else None)
@@ -270,16 +320,8 @@ class TreeValidator:
             for option in node.params:
                 if option.name not in accepted:
                     self.r.unknown(f"parameter of skill '{node.skill}'", option.name, option.span, accepted)
-                elif option.name not in _TIMING_BOUNDS and isinstance(option.value, ast.Number):
-                    self._call_param(accepted[option.name], option)
-
-    def _call_param(self, param: Param, option: ast.Option) -> None:
-        """A constant per-call parameter outside its declared range (``temporal_scale = 3``)."""
-        number = option.value
-        try:
-            check("", param, number.value if number.unit is None else number.si)
-        except UserError as error:
-            self.r.error(f"skill parameter {error.message}", option.value.span)
+                elif option.name not in _TIMING_BOUNDS:
+                    check_call_range(accepted[option.name], option, self.r)
 
     def _timing(self, option: ast.Option) -> None:
         """A constant per-call ``duration`` or ``dt`` outside what a motion may be (skilldsl.files.limits)."""

@@ -94,6 +94,7 @@ class RunContext:
     services: dict[str, Any] = field(default_factory=dict)
     #: blackboard key -> the value its declared entry starts with (written by :meth:`start_blackboard`)
     entries: dict[str, Any] = field(default_factory=dict)
+    _contact: Any = field(default=None, repr=False)
 
     # perception ---------------------------------------------------------------------------------------
     def look(self) -> dict[int, MarkerObservation]:
@@ -101,6 +102,15 @@ class RunContext:
         seen = self.robot.observe_markers()
         self.markers.update(seen)
         return seen
+
+    def contact(self):
+        """The run's contact percept (:class:`~skilldsl.perception.contact.ContactMonitor`), made on first use;
+        every motion leaf restarts it."""
+        if self._contact is None:
+            from skilldsl.perception.contact import ContactMonitor
+
+            self._contact = ContactMonitor(self.robot)
+        return self._contact
 
     def marker_id(self, name: str | int) -> int:
         """The ArUco id of a marker name (a declared marker, a marker parameter or a literal id)."""
@@ -244,6 +254,13 @@ class Environment:
             return float(np.radians(held_tilt_deg(self.camera_frame())))
         except (NoContainerInView, LookupError) as missing:
             raise NotInView(str(missing)) from None
+
+    def contact(self) -> float:
+        """The largest unexpected wrist force [N] since the current motion began (the last one, between
+        motions): :mod:`skilldsl.perception.contact`."""
+        monitor = self.context.contact()
+        monitor.read()
+        return monitor.peak
 
     def force(self) -> np.ndarray:
         """Wrist force [N] (3,)."""

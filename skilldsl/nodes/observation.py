@@ -27,7 +27,8 @@ class LookFrom(MotionLeaf):
         # holding: keep the fingers commanded closed, as a skill carrying the object does (the opening measured
         # now, commanded for the whole motion, lets go when the grip settles a little tighter on the way)
         gripper = 0.0 if robot.holding() else robot.gripper_opening()
-        robot.execute(min_jerk_line(robot.tcp_pose(), goal, None, robot.control_period, gripper))
+        self.trajectory = min_jerk_line(robot.tcp_pose(), goal, None, robot.control_period, gripper)
+        robot.execute(self.trajectory)
 
     def success_message(self) -> str:
         seen = self.context.look()

@@ -52,7 +52,16 @@ def min_jerk_line(start: Pose, goal: Pose, duration: float | None = None, dt: fl
 
 
 class MotionLeaf(Leaf):
-    """Base of leaves that start one robot motion in ``initialise`` and follow it in ``update``."""
+    """Base of leaves that start one robot motion in ``initialise`` and follow it in ``update``.
+
+    A subclass starts its motion in ``start_motion`` and keeps the trajectory it sent in ``trajectory`` (None
+    for a gripper command); the run's contact percept (:mod:`skilldsl.perception.contact`) starts anew with
+    every motion. ``while_moving`` and ``on_arrival`` may fail the motion with a reason.
+    """
+
+    #: the motion is the fingers' (a grasp or a release): the wrist load changes by design
+    moves_fingers = False
+    trajectory: Trajectory | None = None
 
     def initialise(self) -> None:
         self.feedback_message = ""
@@ -61,6 +70,7 @@ class MotionLeaf(Leaf):
         try:
             self.start_motion(self.context.environment())
             self._started = True
+            self.context.contact().start(self.trajectory, gripper_moves=self.moves_fingers)
         except MotionRefused as refused:
             reason = str(refused)
             self._error = reason if reason.startswith("refused") else f"motion refused: {reason}"
@@ -75,13 +85,29 @@ class MotionLeaf(Leaf):
     def success_message(self) -> str:
         return "done"
 
+    def while_moving(self) -> str | None:
+        """Why to stop the running motion now (it then fails), or None to go on."""
+        return None
+
+    def on_arrival(self) -> str | None:
+        """Why a motion the robot finished is a failure after all, or None."""
+        return None
+
     def update(self) -> Status:
         if self._error is not None:
             return self.fail(self._error)
         state = self.robot.motion()
         if state.status is MotionStatus.RUNNING:
-            return Status.RUNNING
+            problem = self.while_moving()
+            if problem is None:
+                return Status.RUNNING
+            self.robot.stop()
+            self._started = False
+            return self.fail(problem)
         if state.status is MotionStatus.SUCCEEDED:
+            problem = self.on_arrival()
+            if problem is not None:
+                return self.fail(problem)
             self.feedback_message = self.success_message()
             return Status.SUCCESS
         return self.fail(state.message or f"motion {state.status.value}")
@@ -94,6 +120,8 @@ class MotionLeaf(Leaf):
 
 class Gripper(MotionLeaf):
     """Open (opening 1), close (0) or set the gripper to an opening in [0, 1]."""
+
+    moves_fingers = True
 
     def __init__(self, name: str, opening: Value | float, source: str | None = None):
         super().__init__(name, source)
@@ -114,9 +142,9 @@ class MoveHome(MotionLeaf):
     def start_motion(self, env) -> None:
         duration = self.duration(env) if callable(self.duration) else self.duration
         robot = self.robot
-        trajectory = min_jerk_line(robot.tcp_pose(), robot.home_pose, duration, robot.control_period,
-                                   robot.gripper_opening())
-        robot.execute(trajectory)
+        self.trajectory = min_jerk_line(robot.tcp_pose(), robot.home_pose, duration, robot.control_period,
+                                        robot.gripper_opening())
+        robot.execute(self.trajectory)
 
 
 class Wait(Leaf):

@@ -5,19 +5,27 @@ blackboard and the task parameters, generates a trajectory with the skill's enco
 pose, and starts it; ``update`` is RUNNING while the robot moves and SUCCESS/FAILURE from the robot's motion
 state; halting it (``terminate(INVALID)``) stops the robot. A refused motion or an unresolved goal ("marker
 'box' not visible") is a FAILURE with the reason in ``feedback_message``.
+
+What the robot reports decides the outcome, not where the motion was sent: a motion that ends farther from the
+goal than the skill's ``tolerance`` (skill.yaml, or per call ``tolerance = (5 mm, 3 deg)``) fails ("ended 32.0
+mm / 4.1 deg from the goal, tolerance 5 mm / 3 deg"), and an unexpected contact above the skill's ``contact``
+force (:mod:`skilldsl.perception.contact`) stops it and fails it.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from skilldsl.encoders.params import TEMPORAL_SCALE, scales_duration
+import numpy as np
+
+from skilldsl.encoders.params import CONTACT_FORCE, GOAL_TOLERANCE, TEMPORAL_SCALE, scales_duration
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
 from skilldsl.hyperparameters import check
 from skilldsl.nodes.context import Environment, Value
 from skilldsl.nodes.primitives import MotionLeaf
 from skilldsl.skills.binding import SkillBinding
+from skilldsl.skills.settings import GoalTolerance
 
 #: how far [m, deg] an explicit ``start`` may be from the TCP: a skill never jumps to its start
 START_TOLERANCE = (0.02, 10.0)
@@ -37,6 +45,8 @@ class SkillAction(MotionLeaf):
         self.params = dict(params or {})
         self.trajectory = None
         self.goal_pose: Pose | None = None
+        self.tolerance: GoalTolerance | None = None
+        self.contact_limit: float | None = None
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
@@ -66,6 +76,8 @@ class SkillAction(MotionLeaf):
             scale = params.pop("temporal_scale")
             check("", TEMPORAL_SCALE, scale)
             duration = (duration or encoder.mean_duration_) * float(scale)
+        self.tolerance = goal_tolerance(params.pop("tolerance", True), skill.tolerance)
+        self.contact_limit = contact_force(params.pop("contact", True), skill.contact)
         self.goal_pose = goal
         self.trajectory = encoder.generate(start, goal, duration, dt, **params)
         robot.execute(self.trajectory)
@@ -73,6 +85,48 @@ class SkillAction(MotionLeaf):
         self.feedback_message = (f"{self.binding.name} to goal {distance * 1000:.0f} mm / {angle:.0f} deg away, "
                                  f"{self.trajectory.duration:.2f} s")
 
+    def while_moving(self) -> str | None:
+        """An unexpected contact above the skill's limit stops the motion."""
+        if self.contact_limit is None:
+            return None
+        monitor = self.context.contact()
+        force = monitor.read()
+        if force <= self.contact_limit:
+            return None
+        return (f"unexpected contact: {force:.1f} N at the wrist {monitor.peak_time:.1f} s in "
+                f"(limit {self.contact_limit:g} N)")
+
+    def on_arrival(self) -> str | None:
+        """The motion ended, but farther from the goal than the tolerance: the skill did not do its job."""
+        if self.tolerance is None:
+            return None
+        distance, angle = self.robot.tcp_pose().distance_to(self.goal_pose)
+        if distance <= self.tolerance.position and angle <= self.tolerance.angle_deg:
+            return None
+        return (f"ended {distance * 1000:.1f} mm / {angle:.1f} deg from the goal, tolerance "
+                f"{self.tolerance.describe()}")
+
     def success_message(self) -> str:
         distance, angle = self.robot.tcp_pose().distance_to(self.goal_pose)
         return f"reached the goal to {distance * 1000:.1f} mm / {angle:.1f} deg in {self.trajectory.duration:.2f} s"
+
+
+def goal_tolerance(value, default: GoalTolerance | None) -> GoalTolerance | None:
+    """A call's ``tolerance``: (position [m], angle [rad]), false (none) or true (the skill's ``default``)."""
+    if value is True:
+        return default
+    if value is False:
+        return None
+    value = tuple(np.asarray(value, dtype=float).ravel()) if isinstance(value, np.ndarray | list | tuple) else value
+    check("", GOAL_TOLERANCE, value)
+    return GoalTolerance(float(value[0]), float(np.degrees(value[1])))
+
+
+def contact_force(value, default: float | None) -> float | None:
+    """A call's ``contact``: a force [N], false (no contact check) or true (the skill's ``default``)."""
+    if value is True:
+        return default
+    if value is False:
+        return None
+    check("", CONTACT_FORCE, value)
+    return float(value)

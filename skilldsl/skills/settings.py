@@ -39,12 +39,33 @@ def yaml_value(text: str) -> Any:
     return yaml.load(text, Loader=SkillYamlLoader)
 
 
-_KEYS = ("name", "description", "encoder", "encoders", "gripper_scale", "demos", "duration", "dt")
+_KEYS = ("name", "description", "encoder", "encoders", "gripper_scale", "demos", "duration", "dt", "tolerance",
+         "contact")
+
+
+@dataclass(frozen=True)
+class GoalTolerance:
+    """How far from its goal a skill's motion may end: ``position`` [m] and ``angle_deg`` [deg] (the TCP the
+    robot measures against the goal the skill was given)."""
+
+    position: float
+    angle_deg: float
+
+    def describe(self) -> str:
+        return f"{self.position * 1000:g} mm / {self.angle_deg:g} deg"
+
+
+#: a skill.yaml without ``tolerance``: a motion ending farther than this from its goal fails
+DEFAULT_TOLERANCE = GoalTolerance(0.01, 5.0)
+#: a skill.yaml without ``contact``: an unexpected wrist force above this [N] fails the motion
+#: (:mod:`skilldsl.perception.contact`; calibrated in docs/language.md, "Contact")
+DEFAULT_CONTACT_FORCE = 5.0
 
 
 @dataclass
 class SkillSettings:
-    """What a skill.yaml says, and the folder it is in."""
+    """What a skill.yaml says, and the folder it is in. ``tolerance`` and ``contact`` are None when off (a
+    skill that ends wherever its motion does, or one meant to touch)."""
 
     folder: Path
     name: str
@@ -55,6 +76,8 @@ class SkillSettings:
     demos_folder: str = "demos"
     duration: float | None = None
     dt: float = DEFAULT_DT
+    tolerance: GoalTolerance | None = DEFAULT_TOLERANCE
+    contact: float | None = DEFAULT_CONTACT_FORCE
 
     @classmethod
     def load(cls, path):
@@ -119,6 +142,10 @@ class _SkillReader:
         for key in ("duration", "dt"):
             if key in data and data[key] is not None:
                 kwargs[key] = self.positive(data[key], nodes[key][1], key)
+        if "tolerance" in data:
+            kwargs["tolerance"] = self.tolerance(data["tolerance"], nodes["tolerance"][1])
+        if "contact" in data:
+            kwargs["contact"] = self.contact(data["contact"], nodes["contact"][1])
         if "encoder" in data:
             kwargs["default_encoder"] = self.encoder_name(data["encoder"], nodes["encoder"][1])
         if "encoders" in data:
@@ -133,6 +160,22 @@ class _SkillReader:
     def positive(self, value: Any, node: yaml.Node, key: str) -> float:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
             raise self.error(f"{key} must be a positive number of seconds, got {value!r}", node)
+        return float(value)
+
+    def tolerance(self, value: Any, node: yaml.Node) -> GoalTolerance | None:
+        if value is False or value is None:
+            return None
+        if not isinstance(value, dict) or set(value) != {"position", "angle_deg"} or not all(
+                _positive(v) for v in value.values()):
+            raise self.error("tolerance must be {position: METRES, angle_deg: DEGREES} with two positive numbers "
+                             f"(or off), got {value!r}", node)
+        return GoalTolerance(float(value["position"]), float(value["angle_deg"]))
+
+    def contact(self, value: Any, node: yaml.Node) -> float | None:
+        if value is False or value is None:
+            return None
+        if not _positive(value):
+            raise self.error(f"contact must be a positive force in N (or off), got {value!r}", node)
         return float(value)
 
     def encoder_name(self, value: Any, node: yaml.Node) -> str:
@@ -163,3 +206,7 @@ class _SkillReader:
                     raise self.error(exc.message, param_node if known else key_node) from None
             result[name] = params
         return result
+
+
+def _positive(value: Any) -> bool:
+    return not isinstance(value, bool) and isinstance(value, int | float) and value > 0 and value != float("inf")
