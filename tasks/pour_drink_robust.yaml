@@ -2,7 +2,7 @@
 # POUR_DRINK with behaviour-tree fallbacks and retries:
 #   - look again after a second (then from the home pose, then from two side poses) when a tag is not seen,
 #   - re-grasp, from the home pose and a fresh look, when a grasp missed, the container slipped, or it hangs
-#     tilted in the fingers (put down where it stood first),
+#     tilted or off its centre in the fingers (put down where it stood first, until it touches the table),
 #   - re-align above the drop box before pouring when the TCP is not where PLACE_TO_ALIGN put it,
 #   - and know when it failed: after the pour, look at the box and fail unless the particles are seen in it.
 task: pour_drink_robust
@@ -52,6 +52,14 @@ params:
   max_tilt:
     type: number
     default: 10 deg
+  # the held container's axis may pass this far from the TCP (caught off its centre, it pours beside the box)
+  max_offset:
+    type: number
+    default: 1 cm
+  # the unexpected wrist force that says the container being put down stands on the table
+  touch_force:
+    type: number
+    default: 3 N
   # the second observation poses, for tags at the table's sides (|y| >= 0.2 m) that the home pose loses:
   # the home pose's height and orientation, 18 cm to either side
   look_left:
@@ -139,6 +147,10 @@ subtrees:
           - home: null
           - subtree: see
             m: obj
+          # where it stands: a put-down sets it back there (a held container's tag, seen in the hand,
+          # is no longer where it stood)
+          - set: stood
+            value: pose(obj)
           - skill: pick
             goal: pose(obj).offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg)
           - condition: holding()
@@ -157,24 +169,32 @@ subtrees:
       # home here would carry the container home and back
       - skill: place
         goal: pose(pose(target).offset(box_centre).offset_world(align_above).position, down)
-  # SUCCESS when the held container stands upright in the fingers (its walls seen by the wrist camera);
-  # otherwise it is put down where it stood (PLACE to the grasp pose 1 cm up, open) and this FAILS, so that
-  # the retry around it grasps it again.
-  upright:
-    params:
-      obj:
-        type: marker
+  # SUCCESS when the held container stands upright and centred in the fingers (its walls seen by the wrist
+  # camera); otherwise it is put down where it stood (PLACE to the grasp pose 1 cm up, less how far off its
+  # centre it hangs, stopped where it touches the table first: a tilted container reaches lower), let go, and
+  # this FAILS, so that the retry around it grasps it again.
+  held_well:
+    params: {}
     tree:
       fallback: memory
-      name: upright
+      name: held well
       children:
-      - condition: held_tilt() < max_tilt
+      - condition: held_tilt() < max_tilt and norm(held_offset()) < max_offset
       - force_failure:
           sequence: memory
           name: put down
           children:
-          - skill: place
-            goal: pose(obj).offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg).offset_world(0, 0, 0.01)
+          - fallback: memory
+            name: down until it stands
+            children:
+            - guard: not contact(touch_force)
+              child:
+                # the guard watches the contact: the skill's own limit is off
+                skill: place
+                goal: bb.stood.offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg).offset_world(-held_offset()).offset_world(0,
+                  0, 0.01)
+                contact: false
+            - condition: contact(touch_force)
           - gripper: open
           - home: null
 tree:
@@ -195,8 +215,7 @@ tree:
         target: drop_box
       # slipped during the transfer: fail this attempt, the retry re-grasps
       - condition: holding()
-      - subtree: upright
-        obj: container
+      - subtree: held_well
       - subtree: align
         target: drop_box
       - guard: holding()

@@ -11,6 +11,9 @@ robust task's fallbacks are for (the study's plain sequence failed on exactly su
 - ``slip``: at robot time ``at``, or as soon after as the container is held, it turns ``angle`` degrees
   between the finger pads, about the line through them (a bump against the hand). Not drawn for the
   campaigns' disturbed scenes; tests use it for the robust task's re-grasp of a container held tilted.
+- ``shift``: at robot time ``at``, or as soon after as the container is held, it slides ``offset`` [m] (x, y in
+  the table plane, less its part along the line through the pads) along the finger pads: held off its centre.
+  Not drawn either; tests use it for the robust task's re-grasp of an off-centre container.
 
 A disturbance acts on the simulated world and the camera, never on the control code: the robot learns of
 it only through its sensors. Each is drawn from a seed, so an episode stays a pure function of its spec.
@@ -22,10 +25,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from skilldsl.sim.cell import move_object, turn_held
+from skilldsl.sim.cell import move_object, shift_held, turn_held
 from skilldsl.sim.scene import SceneSpec
 
-KINDS = ("occlusion", "move", "slip")
+KINDS = ("occlusion", "move", "slip", "shift")
 #: a move happens while PICK approaches the container, before the fingers reach it [s of robot time]
 MOVE_TIME_RANGE = (1.0, 3.0)
 MOVE_DISTANCE_RANGE = (0.08, 0.15)
@@ -68,6 +71,8 @@ class Disturbance:
             return f"camera covered {self.at:.1f}-{self.at + self.duration:.1f} s"
         if self.kind == "slip":
             return f"held container turned {self.angle:g} deg in the fingers at {self.at:.1f} s"
+        if self.kind == "shift":
+            return f"held container slid {np.hypot(*self.offset) * 100:.1f} cm along the fingers at {self.at:.1f} s"
         return (f"container moved by {np.hypot(*self.offset) * 100:.1f} cm at {self.at:.1f} s "
                 f"(dx {self.offset[0] * 100:+.1f}, dy {self.offset[1] * 100:+.1f} cm)")
 
@@ -75,7 +80,7 @@ class Disturbance:
         """Make the disturbance happen during the coming run of ``robot`` (a PyBulletRobot)."""
         if self.kind == "occlusion":
             robot.camera.occlude(self.at, self.at + self.duration)
-        elif self.kind == "slip":
+        elif self.kind in ("slip", "shift"):
             robot.add_step_callback(_Slip(self))
         else:
             robot.add_step_callback(_Move(self))
@@ -95,14 +100,19 @@ class _Move:
 
 
 class _Slip:
-    """Control-rate callback that turns the held container once, at or after the disturbance's time."""
+    """Control-rate callback that turns (``slip``) or slides (``shift``) the held container once, at or after
+    the disturbance's time."""
 
     def __init__(self, disturbance: Disturbance) -> None:
         self.disturbance, self.done = disturbance, False
 
     def __call__(self, robot) -> None:
-        if not self.done and robot.time >= self.disturbance.at:
+        if self.done or robot.time < self.disturbance.at:
+            return
+        if self.disturbance.kind == "slip":
             self.done = turn_held(robot, self.disturbance.angle)
+        else:
+            self.done = shift_held(robot, self.disturbance.offset)
 
 
 def random_disturbance(scene: SceneSpec, seed: int) -> Disturbance:

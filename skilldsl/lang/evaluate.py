@@ -6,7 +6,7 @@
 - ``marker_pose(name)`` -> :class:`~skilldsl.geometry.Pose`; ``blackboard(name)`` -> value;
 - optional: ``marker_visible(name)``, ``holding()``, ``force()``/``torque()`` (3,) arrays [N, N m],
   ``particles_in(pose, half_extents)`` (a count), ``tilt(name)`` and ``held_tilt()`` [rad], ``held_offset()``
-  [m], ``contact()`` (the unexpected wrist force since the current motion began [N]),
+  (3,) [m], ``contact()`` (the unexpected wrist force since the current motion began [N]),
   ``tcp_pose()``, ``predicate(name, args)`` for user-registered predicates.
 
 Values: numbers are floats in SI units, vectors (3,) float arrays, poses ``Pose``, markers their names
@@ -147,7 +147,7 @@ def _call(e: ast.Call, env):
     if f == "held_tilt":
         return float(env.held_tilt())
     if f == "held_offset":
-        return float(env.held_offset())
+        return np.asarray(env.held_offset(), dtype=float)
     if f == "contact":
         return bool(env.contact() > _as_float(args[0], e))
     return bool(env.predicate(f, args))

@@ -91,7 +91,7 @@ FUNCTIONS: dict[str, tuple[Signature, ...]] = {
     "particles_in": (Signature(("pose", "vector"), "number"),),
     "tilt": (Signature(("marker",), "number"),),
     "held_tilt": (Signature((), "number"),),
-    "held_offset": (Signature((), "number"),),
+    "held_offset": (Signature((), "vector"),),
     "contact": (Signature(("number",), "bool"),),
 }
 #: Functions that read the world (they need a robot) rather than computing a value.

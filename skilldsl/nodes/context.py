@@ -255,6 +255,20 @@ class Environment:
         except (NoContainerInView, LookupError) as missing:
             raise NotInView(str(missing)) from None
 
+    def held_offset(self) -> np.ndarray:
+        """The vector [m] (3,) from the TCP to the held container's axis, across it, from the wrist depth image
+        of its walls (:mod:`skilldsl.perception.held_offset`)."""
+        from skilldsl.perception.held_offset import held_offset
+        from skilldsl.perception.held_tilt import NoContainerInView
+
+        robot = self.context.robot
+        try:
+            if hasattr(robot, "held_offset"):  # a robot that knows without a camera (the kinematic dry run)
+                return np.asarray(robot.held_offset(), dtype=float)
+            return held_offset(self.camera_frame(), self.tcp_pose())
+        except (NoContainerInView, LookupError) as missing:
+            raise NotInView(str(missing)) from None
+
     def contact(self) -> float:
         """The largest unexpected wrist force [N] since the current motion began (the last one, between
         motions): :mod:`skilldsl.perception.contact`."""

@@ -108,6 +108,7 @@ class MotionLeaf(Leaf):
             problem = self.on_arrival()
             if problem is not None:
                 return self.fail(problem)
+            self.context.contact().arrived()
             self.feedback_message = self.success_message()
             return Status.SUCCESS
         return self.fail(state.message or f"motion {state.status.value}")

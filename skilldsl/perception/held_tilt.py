@@ -47,6 +47,12 @@ def container_mask(frame: CameraFrame, max_depth: float = 0.25, min_saturation: 
 def surface_normals(frame: CameraFrame, mask: np.ndarray, step: int = 4,
                     edge_m: float = 0.004) -> np.ndarray:
     """Unit normals (N, 3) in the base frame at the ``mask`` pixels away from depth edges."""
+    return surface_points(frame, mask, step, edge_m)[1]
+
+
+def surface_points(frame: CameraFrame, mask: np.ndarray, step: int = 4,
+                   edge_m: float = 0.004) -> tuple[np.ndarray, np.ndarray]:
+    """The points (N, 3) and unit normals (N, 3), base frame, at the ``mask`` pixels away from depth edges."""
     depth = cv2.blur(frame.depth.astype(np.float32), (5, 5))
     height, width = depth.shape
     cols, rows = np.meshgrid(np.arange(width, dtype=float), np.arange(height, dtype=float))
@@ -61,10 +67,11 @@ def surface_normals(frame: CameraFrame, mask: np.ndarray, step: int = 4,
     # a neighbour off the container (another depth) bends the difference: both ends must be on it too
     keep &= mask[:-2 * step, step:width - step] & mask[2 * step:, step:width - step]
     keep &= mask[step:height - step, :-2 * step] & mask[step:height - step, 2 * step:]
-    found = normals[keep]
+    found, where = normals[keep], points[inner][keep]
     lengths = np.linalg.norm(found, axis=1)
-    found = found[lengths > 0] / lengths[lengths > 0, None]
-    return frame.camera_pose.rotation.apply(found)
+    found, where = found[lengths > 0] / lengths[lengths > 0, None], where[lengths > 0]
+    camera = frame.camera_pose
+    return camera.rotation.apply(where) + camera.position, camera.rotation.apply(found)
 
 
 def axis_from_normals(normals: np.ndarray, start=(0.0, 0.0, 1.0), rounds: int = 4) -> np.ndarray:

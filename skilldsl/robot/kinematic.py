@@ -243,6 +243,13 @@ class KinematicRobot(Robot):
         z_axis = self.markers[self._held[0]].pose.rotation.apply([0.0, 0.0, 1.0])
         return float(np.arccos(np.clip(z_axis[2], -1.0, 1.0)))
 
+    def held_offset(self) -> np.ndarray:
+        """No offset (3 zeros [m]) while a marker is held: the kinematic answer to where a held container sits
+        between the fingers (a marker has no walls to be caught beside; its grasp is rigid where it closed)."""
+        if self._held is None:
+            raise LookupError("no container is held")
+        return np.zeros(3)
+
     def set_marker_visible(self, marker_id: int, visible: bool) -> None:
         self._marker(marker_id).visible = bool(visible)
 

@@ -8,7 +8,8 @@ build (:mod:`skilldsl.replay.mirror`). The experiments' cells are :class:`skilld
 :class:`skilldsl.assembly.cell.PegRingCell` and :class:`skilldsl.wiping.cell.WipingCell`.
 
 Disturbances act on the world, never on the control code: :func:`move_object` (a person puts an object
-elsewhere) and :class:`Pull` (a hand pulls a body with a given force).
+elsewhere), :func:`turn_held` and :func:`shift_held` (a held object slips in the fingers) and :class:`Pull`
+(a hand pulls a body with a given force).
 """
 
 from __future__ import annotations
@@ -54,6 +55,19 @@ def turn_held(robot, angle_deg: float) -> bool:
         return False
     left, right = robot.arm.link_coms(list(robot.arm.joints.finger_links))
     robot.grasp.turn(left - right, np.radians(angle_deg), (left + right) / 2)
+    return True
+
+
+def shift_held(robot, offset) -> bool:
+    """Slide the object welded in ``robot``'s gripper by ``offset`` (x, y) [m] in the table plane, less its
+    part along the line through the finger pads (the pads hold it there): caught off its centre, as a
+    container moved while the fingers closed is; False (nothing done) when nothing is held."""
+    if robot.grasp.constraint is None:
+        return False
+    left, right = robot.arm.link_coms(list(robot.arm.joints.finger_links))
+    across = (left - right) / np.linalg.norm(left - right)
+    move = np.array([*offset, 0.0])
+    robot.grasp.shift(move - (move @ across) * across)
     return True
 
 

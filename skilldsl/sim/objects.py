@@ -226,10 +226,17 @@ class GraspAssist:
     def turn(self, axis, angle_rad: float, pivot) -> None:
         """Turn the held body by ``angle_rad`` about ``axis`` through ``pivot`` (world frame): the weld is made
         again there and the body swings to it, as a container slipping between the finger pads does."""
-        body = self.held_body
         pivot = np.asarray(pivot, dtype=float)
-        turn = Pose(pivot).rotated(axis, angle_rad, frame="world") * Pose(-pivot)
-        target = turn * Pose(*self.world.base_pose(body))
+        self._move_held(Pose(pivot).rotated(axis, angle_rad, frame="world") * Pose(-pivot))
+
+    def shift(self, offset) -> None:
+        """Move the held body by ``offset`` (3,) [m] (world frame): the weld is made again there and the body
+        slides to it, as a container sliding along the finger pads does."""
+        self._move_held(Pose(np.asarray(offset, dtype=float)))
+
+    def _move_held(self, motion: Pose) -> None:
+        body = self.held_body
+        target = motion * Pose(*self.world.base_pose(body))
         p.removeConstraint(self.constraint, physicsClientId=self.world.client)
         self._weld(body, target)
 

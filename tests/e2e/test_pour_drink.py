@@ -128,6 +128,29 @@ def test_the_robust_task_puts_down_and_grasps_again_a_container_that_slipped_til
     assert robust["tree_status"] == "SUCCESS"
 
 
+def test_the_robust_task_puts_down_and_grasps_again_a_container_caught_off_its_centre():
+    """The fingers close on the container 8 cm off its centre (as on a container moved while PICK approached):
+    the plain tree carries it so, pours 21% of the particles into the box and says SUCCESS; the robust tree
+    sees in its depth image how far the container's axis passes from the TCP (held_offset), puts it down
+    where it stood (the offset taken off), grasps it again and pours it all."""
+    from skilldsl.api import load_task
+    from skilldsl.evaluation.disturbances import Disturbance
+    from skilldsl.evaluation.episode import run_scored
+    from skilldsl.sim.scene import study_scenarios
+
+    shift = Disturbance("shift", 12.0, offset=(0.08, 0.0)).to_dict()     # at the grasp, while PICK closes
+    scene = study_scenarios()[0].to_dict()
+    plain = run_scored(load_task(TASK), scene, 0, disturbances=[shift])
+    pour = next(r for r in plain["runs"] if r["kind"] == "pour")
+    assert plain["tree_status"] == "SUCCESS" and pour["details"]["fraction_in_box"] < 0.5
+    robust = run_scored(load_task(ROOT / "tasks" / "pour_drink_robust.task"), scene, 0, disturbances=[shift])
+    picks = [r for r in robust["runs"] if r["kind"] == "pick"]
+    assert len(picks) == 2 and all(r["success"] for r in picks)              # grasped again after the put-down
+    assert robust["skill_success"] == {"pick": True, "place": True, "pour": True} and robust["collisions"] == 0
+    pour = next(r for r in robust["runs"] if r["kind"] == "pour")
+    assert robust["tree_status"] == "SUCCESS" and pour["details"]["fraction_in_box"] >= 0.8
+
+
 def test_the_robust_task_finds_a_container_at_the_table_side_from_a_side_pose():
     """A container at y = 0.24 m is out of view from the observation pose: the plain tree's PICK stops at once;
     the robust tree looks again, from home, then from the left side pose, and completes the task."""

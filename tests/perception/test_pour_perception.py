@@ -1,5 +1,6 @@
 """The pour's perception on rendered wrist images with known answers: particles put in the receiving box
-(and none, and beside it), and a container held in front of the camera tilted by known angles."""
+(and none, and beside it), and a container held in front of the camera tilted by known angles and caught
+known distances off its centre."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from skilldsl.geometry import Pose
+from skilldsl.perception.held_offset import held_offset
 from skilldsl.perception.held_tilt import NoContainerInView, held_tilt_deg
 from skilldsl.perception.particles import PARTICLE_RADIUS_M, PARTICLE_RGB, particles_in_region
 from skilldsl.scenes.shapes import BoxShape
@@ -77,13 +79,18 @@ def test_particles_beside_the_box_or_above_it_do_not_count(world):
     assert _count(world, ABOVE_BOX) < 0.5
 
 
-def _held_cup_frame(world: World, tilt_deg: float, axis) -> object:
+#: where the TCP is when the cup hangs centred: on its axis, 5.5 cm above its bottom (the grasp point)
+TCP = Pose((HAND_CAMERA * CUP_IN_CAMERA).position + (HAND_CAMERA * CUP_IN_CAMERA).rotation.apply([0, 0, 0.055]))
+
+
+def _held_cup_frame(world: World, tilt_deg: float, axis, shift=(0.0, 0.0)) -> object:
     """The hand camera's image of a cup hanging where the cell's gripper holds it, turned ``tilt_deg``
-    about ``axis`` (base frame) through the grasp point 5.5 cm above its bottom."""
+    about ``axis`` (base frame) through the grasp point 5.5 cm above its bottom, then moved by ``shift`` [m]
+    (base x, y)."""
     upright = HAND_CAMERA * CUP_IN_CAMERA
-    grasp = upright.position + upright.rotation.apply([0.0, 0.0, 0.055])
+    grasp = TCP.position
     turn = Rotation.from_rotvec(np.radians(tilt_deg) * np.asarray(axis, float) / np.linalg.norm(axis))
-    cup = Pose(grasp + turn.apply(upright.position - grasp), (turn * upright.rotation).as_quat())
+    cup = Pose(grasp + turn.apply(upright.position - grasp) + [*shift, 0.0], (turn * upright.rotation).as_quat())
     make_container(world, "cup", "cup", cup)
     return WristCamera(world.client, rgb_noise_std=2.0, depth_noise_std_m=0.0005).render(HAND_CAMERA)
 
@@ -94,7 +101,19 @@ def test_the_tilt_of_a_held_cup_is_measured_from_its_walls(world, tilt, axis):
     assert held_tilt_deg(_held_cup_frame(world, tilt, axis)) == pytest.approx(tilt, abs=3.0)
 
 
+@pytest.mark.parametrize("shift, tilt", [((0.0, 0.0), 0.0), ((0.0, 0.012), 0.0), ((-0.02, 0.01), 0.0),
+                                         ((0.015, 0.0), 15.0)])
+def test_how_far_off_its_centre_a_held_cup_hangs_is_measured_from_its_walls(world, shift, tilt):
+    # from the TCP to the cup's axis, across it (a tilt about the grasp point keeps the TCP on the axis)
+    frame = _held_cup_frame(world, tilt, (1, 0, 0), shift)
+    offset = held_offset(frame, TCP)
+    assert np.linalg.norm(offset) == pytest.approx(np.hypot(*shift), abs=1.5e-3)
+    assert np.linalg.norm(offset - [*shift, 0.0]) < 3e-3     # and its direction (the axis is within 1 deg)
+
+
 def test_no_held_container_no_tilt(world):
     frame = WristCamera(world.client).render(HAND_CAMERA)
     with pytest.raises(NoContainerInView):
         held_tilt_deg(frame)
+    with pytest.raises(NoContainerInView):
+        held_offset(frame, TCP)
