@@ -3,6 +3,11 @@
 Prints ``path: ok`` for each valid file and every diagnostic (with source line and caret) for the others;
 exit code 0 when all are valid, 2 otherwise. ``import MODULE`` in a task runs that module's code during the
 check; ``--no-import`` (for files from elsewhere) imports only skilldsl's own modules and reports the others.
+
+``--plan`` also plans every motion of each valid task on a scene before anything moves
+(:mod:`skilldsl.planning`): goals on the scene's tag poses, each encoder's motion from where the robot is, the
+cell's reach, joint-limit, speed and workspace checks and collisions with the table and the objects; what would
+be refused or collide is a located warning (the exit code stays 0 for warnings).
 """
 
 from __future__ import annotations
@@ -18,6 +23,8 @@ EXAMPLES = """
 skilldsl check tasks/pour_drink.task                 # path: ok, or every error as path:line:col
 skilldsl check tasks/*.task tasks/*.yaml             # several files; exit 2 if any is invalid
 skilldsl check --format json tasks/pour_drink.task   # a JSON list of diagnostics (for editors, CI)
+skilldsl check --plan tasks/pour_drink.task          # and plan every motion on the task's scene
+skilldsl check --plan --scene random12 --arm panda tasks/pour_drink_robust.task
 """
 
 
@@ -30,16 +37,24 @@ def register(subparsers) -> None:
     parser.add_argument("--format", choices=("text", "json"), default="text",
                         help="text (default: path: ok, or each diagnostic with its line) or json (one list "
                              "of diagnostics with path, line, column, end_line, end_column, severity, message)")
+    parser.add_argument("--plan", action="store_true",
+                        help="also plan every motion on a scene before anything moves (reach, joint limits and "
+                             "speeds, workspace, collisions): warnings at the calls (slow: seconds a task)")
+    parser.add_argument("--scene", metavar="SCENE", help="with --plan: the scene to plan on (a scene file or "
+                        "name, as run --scene; default: the task's own)")
+    parser.add_argument("--arm", metavar="NAME|FILE", help="with --plan: the arm (a shipped robot or a robot "
+                        "file; default: xarm6)")
     parser.set_defaults(handler=run)
 
 
-def check_one(path: str, trusted: bool = True) -> bool:
-    """Check one file, printing its outcome; True when it is valid."""
+def check_one(path: str, trusted: bool = True, plan: dict | None = None) -> bool:
+    """Check one file, printing its outcome; True when it is valid. ``plan``: the scene and arm to plan its
+    motions on (None: no planning)."""
     from skilldsl.lang.errors import TaskError
     from skilldsl.lang.loader import load_task
 
     try:
-        load_task(path, trusted=trusted)
+        task = load_task(path, trusted=trusted)
     except TaskError as error:
         print(paint_diagnostics(error.render(), sys.stderr), file=sys.stderr)
         return False
@@ -47,28 +62,52 @@ def check_one(path: str, trusted: bool = True) -> bool:
         print(f"{path}: error: input too large or too deeply nested", file=sys.stderr)
         return False
     print(f"{path}: {paint('ok', 'green', sys.stdout)}")
+    if plan is not None:
+        print_plan(task, **plan)
     return True
 
 
-def diagnostics_json(path: str, trusted: bool = True) -> list[dict]:
-    """Every diagnostic of one file as a JSON record (see :mod:`skilldsl.cli.diagnostics_json`)."""
+def print_plan(task, scene=None, arm=None) -> None:
+    """Plan ``task``'s motions and print the warnings (with their source lines) and a summary."""
+    from skilldsl.lang.errors import TaskError
+    from skilldsl.planning import plan_task
+
+    report = plan_task(task, scene=scene, arm=arm)
+    found = report.warnings + report.skipped
+    if found:
+        rendered = TaskError(found).render().rsplit("\n", 1)[0]    # without the count of errors
+        print(paint_diagnostics(rendered, sys.stderr), file=sys.stderr)
+    print(f"{task.path or task.name}: {report.summary()}")
+
+
+def diagnostics_json(path: str, trusted: bool = True, plan: dict | None = None) -> list[dict]:
+    """Every diagnostic of one file as a JSON record (see :mod:`skilldsl.cli.diagnostics_json`), with the
+    plan's warnings when ``plan`` gives its scene and arm."""
     from skilldsl.cli.diagnostics_json import diagnostic_record, user_error_record
     from skilldsl.lang.errors import TaskError
     from skilldsl.lang.loader import load_task
 
     try:
-        load_task(path, trusted=trusted)
+        task = load_task(path, trusted=trusted)
     except TaskError as error:
         return [diagnostic_record(d, path) for d in error.diagnostics]
     except (RecursionError, MemoryError):
         return [user_error_record(UserError("input too large or too deeply nested", path), path)]
-    return []
+    if plan is None:
+        return []
+    from skilldsl.planning import plan_task
+
+    report = plan_task(task, **plan)
+    return [diagnostic_record(d, path) for d in report.warnings + report.skipped]
 
 
 def run(args) -> int:
+    if not args.plan and (args.scene or args.arm):
+        raise UserError("--scene and --arm choose where --plan plans: give --plan too")
+    plan = {"scene": args.scene, "arm": args.arm} if args.plan else None
     if args.format == "json":
-        records = [record for path in args.files for record in diagnostics_json(path, args.trusted)]
+        records = [record for path in args.files for record in diagnostics_json(path, args.trusted, plan)]
         print(json.dumps(records, indent=1))
         return EXIT_INVALID if any(r["severity"] == "error" for r in records) else 0
-    results = [check_one(path, args.trusted) for path in args.files]
+    results = [check_one(path, args.trusted, plan) for path in args.files]
     return 0 if all(results) else EXIT_INVALID

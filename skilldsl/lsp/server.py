@@ -19,6 +19,7 @@ from skilldsl.lsp.analysis import Analysis, analyse
 from skilldsl.lsp.completion import complete
 from skilldsl.lsp.formatting import formatted
 from skilldsl.lsp.navigation import definition
+from skilldsl.lsp.planning import PLAN_COMMAND, PlanSettings, plan_document
 from skilldsl.lsp.symbols import Symbol, lookup
 
 _KINDS = {"node kind": lsp.CompletionItemKind.Keyword, "function": lsp.CompletionItemKind.Function,
@@ -38,21 +39,30 @@ class TaskLanguageServer(LanguageServer):
         super().__init__("skilldsl", __version__, text_document_sync_kind=lsp.TextDocumentSyncKind.Full)
         self.analyses: dict[str, Analysis] = {}
         self.published: dict[str, set[str]] = {}
+        #: the plan's warnings of each document, until its text changes (:mod:`skilldsl.lsp.planning`)
+        self.plans: dict[str, list[Diagnostic]] = {}
+        self.plan_settings = PlanSettings()
 
-    def refresh(self, uri: str) -> Analysis:
+    def refresh(self, uri: str, plan: bool = False) -> Analysis:
+        """Analyse the document again (its plan's warnings go: the text they were found in may have changed);
+        ``plan``: plan it too."""
         document = self.workspace.get_text_document(uri)
         analysis = analyse(Path(to_fs_path(uri)), document.source)
         previous = self.analyses.get(uri)
         if analysis.task is None and previous is not None:
             analysis.task = previous.task
         self.analyses[uri] = analysis
+        self.plans.pop(uri, None)
+        if plan:
+            self.plans[uri], summary = plan_document(analysis, self.plan_settings)
+            self.window_log_message(lsp.LogMessageParams(lsp.MessageType.Info, f"{analysis.path.name}: {summary}"))
         self.publish(uri, analysis)
         return analysis
 
     def publish(self, uri: str, analysis: Analysis) -> None:
         """Diagnostics per file (an included file's own problems go to that file); stale files cleared."""
         by_uri: dict[str, list[lsp.Diagnostic]] = {uri: []}
-        for diagnostic in analysis.diagnostics:
+        for diagnostic in [*analysis.diagnostics, *self.plans.get(uri, [])]:
             span = diagnostic.span
             own = span is None or Path(span.path) == analysis.path
             target = uri if own else from_fs_path(str(Path(span.path).resolve()))
@@ -111,6 +121,19 @@ def build_server() -> TaskLanguageServer:
     """The server with every feature registered (started by ``skilldsl lsp`` with ``start_io()``)."""
     server = TaskLanguageServer()
 
+    @server.feature(lsp.INITIALIZE)
+    def initialize(params: lsp.InitializeParams):
+        server.plan_settings = PlanSettings.from_options(params.initialization_options)
+
+    @server.command(PLAN_COMMAND)
+    def plan(*arguments):
+        """Plan the document whose URI is the first argument; returns how many warnings it has."""
+        uri = arguments[0] if arguments and isinstance(arguments[0], str) else None
+        if uri is None:
+            return "skilldsl.plan takes the document's URI"
+        analysis = server.refresh(uri, plan=True)
+        return f"{analysis.path.name}: {len(server.plans.get(uri, []))} plan warning(s)"
+
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(params: lsp.DidOpenTextDocumentParams):
         server.refresh(params.text_document.uri)
@@ -121,7 +144,7 @@ def build_server() -> TaskLanguageServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE)
     def did_save(params: lsp.DidSaveTextDocumentParams):
-        server.refresh(params.text_document.uri)
+        server.refresh(params.text_document.uri, plan=server.plan_settings.on_save)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(params: lsp.DidCloseTextDocumentParams):
@@ -129,6 +152,7 @@ def build_server() -> TaskLanguageServer:
         for target in server.published.pop(uri, {uri}):
             server.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(uri=target, diagnostics=[]))
         server.analyses.pop(uri, None)
+        server.plans.pop(uri, None)
 
     @server.feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[".", " ", "("]))
     def completion(params: lsp.CompletionParams):

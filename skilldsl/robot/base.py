@@ -34,7 +34,16 @@ class MotionState:
 
 
 class MotionRefused(Exception):
-    """A trajectory failed the safety check (workspace, joint limits, velocity) and was not executed."""
+    """A trajectory failed the safety check (workspace, joint limits, velocity) and was not executed.
+
+    Besides its message, a refusal may say ``problem`` (what is wrong with the path, in a few words: "the
+    path leaves the arm's reach"), ``at`` (when, in seconds from the trajectory's start) and ``detail`` (the
+    figures), for those who report it in their own words (``skilldsl check --plan``)."""
+
+    def __init__(self, message: str, problem: str | None = None, at: float | None = None,
+                 detail: str | None = None):
+        super().__init__(message)
+        self.problem, self.at, self.detail = problem, at, detail
 
 
 def check_trajectory_shape(trajectory: Trajectory) -> None:

@@ -68,6 +68,17 @@ class SceneMarker:
         return self.pose.position + self.pose.rotation.apply(self.grasp_point)
 
 
+@dataclass(frozen=True)
+class KinematicState:
+    """A :class:`KinematicRobot` at rest: its TCP, finger opening, held marker (id, pose in the TCP frame)
+    and every marker's pose and visibility."""
+
+    tcp: Pose
+    opening: float
+    held: tuple[int, Pose] | None
+    markers: dict[int, tuple[Pose, bool]]
+
+
 class KinematicRobot(Robot):
     """Perfect-tracking robot in a scene of markers (see the module docstring for the scene format).
 
@@ -249,6 +260,20 @@ class KinematicRobot(Robot):
         if self._held is None:
             raise LookupError("no container is held")
         return np.zeros(3)
+
+    def state(self) -> KinematicState:
+        """Where the robot is (TCP, fingers, what it holds, where every marker is), to come back to with
+        :meth:`restore` (a planner trying a branch the run did not take)."""
+        return KinematicState(self._pose, self._opening, self._held,
+                              {k: (m.pose, m.visible) for k, m in self.markers.items()})
+
+    def restore(self, state: KinematicState) -> None:
+        """Put the robot back in ``state`` (from :meth:`state`), at rest; the clock goes on."""
+        self.stop()
+        self._pose, self._opening, self._held = state.tcp, state.opening, state.held
+        self._gripper_target = state.opening
+        for marker_id, (pose, visible) in state.markers.items():
+            self.markers[marker_id].pose, self.markers[marker_id].visible = pose, visible
 
     def set_marker_visible(self, marker_id: int, visible: bool) -> None:
         self._marker(marker_id).visible = bool(visible)

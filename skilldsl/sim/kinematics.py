@@ -81,6 +81,12 @@ class JointInfo:
         )
 
 
+def link_names(body: int, client: int) -> dict[int, str]:
+    """Link index -> link name of every link of ``body`` (the base, -1, is not among them)."""
+    return {j: p.getJointInfo(body, j, physicsClientId=client)[12].decode()
+            for j in range(p.getNumJoints(body, physicsClientId=client))}
+
+
 def _descendants(link: int, parents: dict[int, int]) -> tuple[int, ...]:
     """``link`` and every link below it, in index order after it (a link's index is its parent joint's)."""
     below = [link]

@@ -139,15 +139,19 @@ def _check_shape(trajectory: Trajectory) -> None:
     try:
         check_trajectory_shape(trajectory)
     except MotionRefused as refusal:
-        raise MotionRefused(f"refused: {refusal}") from None
+        raise MotionRefused(f"refused: {refusal}", "the trajectory is not one a robot can run",
+                            detail=str(refusal)) from None
 
 
 def _check_start(trajectory: Trajectory, tcp_now: Pose, limits: SafetyLimits) -> None:
     distance, angle = trajectory.start.distance_to(tcp_now)
     if distance > limits.max_start_offset or angle > limits.max_start_angle_deg:
+        detail = (f"{distance * 100:.1f} cm / {angle:.1f} deg away; limit {limits.max_start_offset * 100:.1f} cm / "
+                  f"{limits.max_start_angle_deg:.0f} deg")
         raise MotionRefused(
             f"refused: the trajectory starts {distance * 100:.1f} cm / {angle:.1f} deg away from the current "
-            f"TCP pose (limit {limits.max_start_offset * 100:.1f} cm / {limits.max_start_angle_deg:.0f} deg)")
+            f"TCP pose (limit {limits.max_start_offset * 100:.1f} cm / {limits.max_start_angle_deg:.0f} deg)",
+            "the path starts away from the TCP", 0.0, detail)
 
 
 def _check_workspace(trajectory: Trajectory, limits: SafetyLimits) -> None:
@@ -183,7 +187,8 @@ def _refuse_outside(when: float, point: np.ndarray, limits: SafetyLimits) -> Non
     raise MotionRefused(
         f"refused: the trajectory leaves the workspace at t={when:.2f} s "
         f"(TCP at [{where}] m; box {list(limits.workspace_min)} .. {list(limits.workspace_max)} m, "
-        f"at least {limits.min_radius:.2f} m from the base axis)")
+        f"at least {limits.min_radius:.2f} m from the base axis)", "the path leaves the workspace", float(when),
+        f"TCP at [{where}] m")
 
 
 def _check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None:
@@ -199,7 +204,8 @@ def _check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None
             i = int(np.argmax(speed))
             when = trajectory.t[i] - trajectory.t[0]
             raise MotionRefused(f"refused: too fast: {name} TCP speed {speed[i]:.2f} {unit} at t={when:.2f} s "
-                                f"(limit {limit:.2f} {unit})")
+                                f"(limit {limit:.2f} {unit})", f"the path is too fast for the TCP ({name} speed)",
+                                float(when), f"{speed[i]:.2f} {unit}, limit {limit:.2f} {unit}")
 
 
 def _plan_times(duration: float, period: float) -> np.ndarray:
@@ -219,7 +225,10 @@ def _solve_joints(path: CartesianPath, times: np.ndarray, kin: ArmKinematics, q_
             where = ", ".join(f"{v:.3f}" for v in positions[k])
             raise MotionRefused(
                 f"refused: unreachable pose at t={times[k]:.2f} s (TCP [{where}] m): within the joint limits "
-                f"the arm gets no closer than {pos_err * 1000:.1f} mm / {np.degrees(ang_err):.1f} deg")
+                f"the arm gets no closer than {pos_err * 1000:.1f} mm / {np.degrees(ang_err):.1f} deg",
+                "the path leaves the arm's reach", float(times[k]),
+                f"TCP [{where}] m: within the joint limits no closer than {pos_err * 1000:.1f} mm / "
+                f"{np.degrees(ang_err):.1f} deg")
         q[k] = seed
         worst_pos, worst_ang = max(worst_pos, pos_err), max(worst_ang, ang_err)
     return q, worst_pos, worst_ang
@@ -234,10 +243,13 @@ def _check_joint_speed(times: np.ndarray, q: np.ndarray, q_now: np.ndarray, kin:
     ratio = speed / allowed
     if np.max(ratio) > 1.0:
         k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+        when = max(full_t[k + 1], 0.0)
         raise MotionRefused(
             f"refused: too fast for the joints: {kin.description.arm_joints[j]} would turn at {speed[k, j]:.2f} "
             f"rad/s at "
-            f"t={max(full_t[k + 1], 0.0):.2f} s (limit {allowed[j]:.2f} rad/s)")
+            f"t={when:.2f} s (limit {allowed[j]:.2f} rad/s)",
+            f"the path turns {kin.description.arm_joints[j]} too fast", float(when),
+            f"{speed[k, j]:.2f} rad/s, limit {allowed[j]:.2f} rad/s")
 
 
 def plan_motion(trajectory: Trajectory, kin: ArmKinematics, q_now: np.ndarray, tcp_now: Pose,

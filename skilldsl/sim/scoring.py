@@ -24,6 +24,7 @@ import pybullet as p
 
 from skilldsl.geometry import Pose
 from skilldsl.robot.base import MarkerObservation
+from skilldsl.sim.kinematics import link_names
 from skilldsl.sim.markers import marker_pose_ground_truth
 from skilldsl.sim.objects import CONTAINER_SHAPES, BoxShape
 
@@ -175,8 +176,7 @@ class CollisionMonitor:
         graspable = {o.body for o in robot.scene.objects.values() if o.graspable}
         fingers = set(robot.arm.joints.finger_links) | set(robot.arm.joints.gripper)
         base_links = {-1, 0}
-        link_names = {j: p.getJointInfo(robot.arm.body, j, physicsClientId=robot.world.client)[12].decode()
-                      for j in range(p.getNumJoints(robot.arm.body, physicsClientId=robot.world.client))}
+        names_of_links = link_names(robot.arm.body, robot.world.client)
 
         def check(r) -> None:
             for body, link in r.arm.contact_bodies():
@@ -189,7 +189,7 @@ class CollisionMonitor:
                 key = (link, body)
                 if key not in monitor._seen:
                     monitor._seen.add(key)
-                    monitor.collisions.append(Collision(r.time, link_names.get(link, str(link)), names[body]))
+                    monitor.collisions.append(Collision(r.time, names_of_links.get(link, str(link)), names[body]))
 
         robot.add_step_callback(check)
         return monitor

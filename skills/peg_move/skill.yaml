@@ -8,3 +8,5 @@ gripper_scale: unit
 demos: demos
 duration: 1.0
 dt: 0.02
+# meant to touch: the insertion presses the peg into the ring (the task watches the force itself)
+contact: off

@@ -10,4 +10,7 @@ encoders:
   # hold while the gripper closes); with EM started per phase slice (init: phase, the default) the mixture
   # keeps the hold at the grasp pose.
   gmr: {n_components: 6}
-  tpgmm: {n_components: 6}
+  # reg_covar 1e-4 (a 1 cm floor under every variance) rather than 1e-6: with near-singular covariances the
+  # product of the two frames' Gaussians bent the path up to 1.3 cm above a high start, out of the arm's reach
+  # (dev split, 50 PICK trials: 3 refused before they moved at 1e-6, none at 1e-4; docs/encoders.md)
+  tpgmm: {n_components: 6, reg_covar: 1.0e-4}

@@ -11,7 +11,7 @@ EDGES = graph(MODULES)
 #: stages in pipeline order: a stage imports only stages before it (and itself)
 STAGES = ["errors", "lazy", "geometry", "files", "hyperparameters", "plugins", "shipped", "demos", "estimator",
           "encoders", "learning", "skills", "lang", "scenes", "robot", "perception", "nodes", "compiler", "runtime",
-          "sim", "replay", "api", "teaching", "evaluation", "wiping", "assembly", "lsp", "cli"]
+          "sim", "replay", "api", "planning", "teaching", "evaluation", "wiping", "assembly", "lsp", "cli"]
 
 
 def _stage(module: str) -> str:

@@ -1,0 +1,138 @@
+"""The planner's robot: a kinematic dry run whose every motion is checked as the simulated cell would.
+
+:class:`PlanningRobot` is a :class:`~skilldsl.robot.kinematic.KinematicRobot` in the scene's tags that also
+keeps the arm's joints: each trajectory it is given goes first through the cell's own safety check
+(:func:`skilldsl.sim.safety.plan_motion`: shape, start, workspace, Cartesian speed, reach within the joint
+limits by the cell's inverse kinematics, joint speeds; with a margin, :func:`planning_limits`) from the joints
+the arm would have, then through the
+collision world (:class:`skilldsl.sim.collision.CollisionWorld`: the table and the scene's objects, a held
+object moving with the hand). A motion the cell would refuse is reported and then run anyway, kinematically,
+so that what comes after it is planned too (as if it had worked).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from skilldsl.demos import Trajectory
+from skilldsl.robot.base import MotionRefused
+from skilldsl.robot.kinematic import KinematicRobot, KinematicState
+from skilldsl.scenes.kinematic import kinematic_scene
+from skilldsl.scenes.spec import SceneSpec
+from skilldsl.sim.collision import CollisionWorld
+from skilldsl.sim.description import RobotDescription
+from skilldsl.sim.kinematics import ArmKinematics
+from skilldsl.sim.safety import SafetyLimits, plan_motion
+
+#: the dry run's control period [s]: coarser than a robot's (the motions are checked sample by sample on their
+#: own grids; the tree only needs to see them end)
+DRY_RUN_PERIOD = 0.1
+#: how much of each cell limit the plan keeps in reserve: at run time the cell's tracking and perception move a
+#: motion's start and goal by a millimetre or two (a tpgmm PICK that grazes the arm's reach passes or not with
+#: them), so the plan warns of a motion that comes this close to a limit
+IK_MARGIN = 0.5          # of the cell's IK tolerance
+SPEED_MARGIN = 0.9       # of its TCP and joint speed limits
+WORKSPACE_MARGIN = 0.005  # [m] inside its workspace box and outside its column around the base
+
+
+def planning_limits(limits: SafetyLimits) -> SafetyLimits:
+    """``limits`` with the plan's margins taken off (see :data:`IK_MARGIN`)."""
+    inset = np.full(3, WORKSPACE_MARGIN)
+    return dataclasses.replace(
+        limits, ik_position_tol=limits.ik_position_tol * IK_MARGIN,
+        ik_angle_tol_deg=limits.ik_angle_tol_deg * IK_MARGIN,
+        max_linear_speed=limits.max_linear_speed * SPEED_MARGIN,
+        max_angular_speed=limits.max_angular_speed * SPEED_MARGIN,
+        joint_speed_fraction=limits.joint_speed_fraction * SPEED_MARGIN,
+        workspace_min=tuple(np.add(limits.workspace_min, inset)),
+        workspace_max=tuple(np.subtract(limits.workspace_max, inset)),
+        min_radius=limits.min_radius + WORKSPACE_MARGIN)
+
+
+@dataclass(frozen=True)
+class Finding:
+    """What one motion would meet: ``problem`` in a few words, ``at`` [s] from its start, ``detail``."""
+
+    problem: str
+    at: float | None = None
+    detail: str | None = None
+
+    def describe(self) -> str:
+        when = f" {self.at:.1f} s in" if self.at is not None else ""
+        return f"{self.problem}{when}" + (f" ({self.detail})" if self.detail else "")
+
+
+@dataclass(frozen=True)
+class PlannerState:
+    """The dry run's robot (:class:`~skilldsl.robot.kinematic.KinematicState`) and the arm's joints [rad]."""
+
+    robot: KinematicState
+    q: np.ndarray
+
+
+class PlanningRobot(KinematicRobot):
+    """A dry run of ``description``'s arm in ``scene``; :attr:`findings` lists ``(who, Finding)`` per motion,
+    ``who`` being whatever :attr:`mover` was when the motion was sent (the planner sets it to the leaf)."""
+
+    def __init__(self, scene: SceneSpec, description: RobotDescription, limits: SafetyLimits | None = None):
+        self.kinematics = ArmKinematics(description=description)
+        home = self.kinematics.fk(description.home_q)
+        markers = kinematic_scene(scene)
+        super().__init__({**markers, "home": _pose_entry(home)}, control_period=DRY_RUN_PERIOD)
+        self.description = description
+        self.limits = planning_limits(limits or SafetyLimits())
+        self.collisions = CollisionWorld(scene, description)
+        self.q = np.asarray(description.home_q, dtype=float)
+        self.mover = None
+        self.findings: list[tuple[object, Finding]] = []
+        self._marker_objects = {o.marker_id: o.name for o in scene.objects if o.marker_id is not None}
+        self._holding: int | None = None
+        self.motions_checked = 0
+
+    def state(self) -> PlannerState:
+        """The dry run's state and the arm's joints, to plan a branch from (:meth:`restore`)."""
+        return PlannerState(super().state(), self.q.copy())
+
+    def restore(self, state: PlannerState) -> None:
+        super().restore(state.robot)
+        self.q = state.q.copy()
+
+    def execute(self, trajectory: Trajectory) -> None:
+        self._follow_grasp()
+        self.motions_checked += 1
+        try:
+            plan = plan_motion(trajectory, self.kinematics, self.q, self.tcp_pose(), self.limits)
+        except MotionRefused as refusal:
+            self.findings.append((self.mover, Finding(refusal.problem or str(refusal), refusal.at, refusal.detail)))
+            self.q = self._joints_at(trajectory.goal)
+        else:
+            collision = self.collisions.first_collision(plan, self.kinematics)
+            if collision is not None:
+                self.findings.append((self.mover, Finding(f"{collision.part} hits {collision.other}", collision.at)))
+            self.q = plan.q[-1]
+        super().execute(trajectory)
+
+    def _joints_at(self, pose) -> np.ndarray:
+        """The joints nearest ``pose`` from the current ones (after a refused motion: where it would end)."""
+        q, _, _ = self.kinematics.ik(pose, self.q)
+        return q
+
+    def _follow_grasp(self) -> None:
+        """Keep the collision world's held object the dry run's (grasped or released since the last motion)."""
+        held = self.held_marker()
+        if held == self._holding:
+            return
+        self._holding = held
+        name = self._marker_objects.get(held) if held is not None else None
+        self.collisions.hold(name, self.kinematics.fk(self.q) if name is not None else None)
+
+    def close(self) -> None:
+        self.collisions.close()
+        self.kinematics.close()
+
+
+def _pose_entry(pose) -> dict:
+    return {"position": pose.position.tolist(), "quaternion": pose.quaternion.tolist()}
