@@ -1,6 +1,8 @@
-"""``skilldsl check FILE...``: validate task files without running them.
+"""``skilldsl check FILE...``: validate task, scene, robot and skill files without running them.
 
-Prints ``path: ok`` for each valid file and every diagnostic (with source line and caret) for the others;
+Each file is recognised (:mod:`skilldsl.cli.file_kinds`: a ``.task`` file, ``skill.yaml``, a YAML file's
+``$schema`` modeline, else its top-level keys) and checked against its own format. Prints ``path: ok`` for
+each valid file (``path: ok (scene file)`` for the other kinds) and every diagnostic, located, for the others;
 exit code 0 when all are valid, 2 otherwise. ``import MODULE`` in a task runs that module's code during the
 check; ``--no-import`` (for files from elsewhere) imports only skilldsl's own modules and reports the others.
 
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 from skilldsl.cli.console import paint, paint_diagnostics
 from skilldsl.errors import UserError
@@ -22,6 +25,7 @@ EXIT_INVALID = 2
 EXAMPLES = """
 skilldsl check tasks/pour_drink.task                 # path: ok, or every error as path:line:col
 skilldsl check tasks/*.task tasks/*.yaml             # several files; exit 2 if any is invalid
+skilldsl check tasks/scenes/*.yaml skills/pick/skill.yaml   # scene, robot and skill files too
 skilldsl check --format json tasks/pour_drink.task   # a JSON list of diagnostics (for editors, CI)
 skilldsl check --plan tasks/pour_drink.task          # and plan every motion on the task's scene
 skilldsl check --plan --scene random12 --arm panda tasks/pour_drink_robust.task
@@ -29,17 +33,18 @@ skilldsl check --plan --scene random12 --arm panda tasks/pour_drink_robust.task
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser("check", help="validate task files (.task, .yaml)",
-                                   description="Validate task files: every error as path:line:col.")
-    parser.add_argument("files", nargs="+", metavar="FILE", help="task files to check")
+    parser = subparsers.add_parser("check", help="validate task, scene, robot and skill files",
+                                   description="Validate task, scene, robot and skill files: every error as "
+                                               "path:line:col.")
+    parser.add_argument("files", nargs="+", metavar="FILE", help="files to check (each recognised by its kind)")
     parser.add_argument("--no-import", dest="trusted", action="store_false",
                         help="untrusted files: do not import modules outside skilldsl (`import MODULE` runs code)")
     parser.add_argument("--format", choices=("text", "json"), default="text",
                         help="text (default: path: ok, or each diagnostic with its line) or json (one list "
                              "of diagnostics with path, line, column, end_line, end_column, severity, message)")
     parser.add_argument("--plan", action="store_true",
-                        help="also plan every motion on a scene before anything moves (reach, joint limits and "
-                             "speeds, workspace, collisions): warnings at the calls (slow: seconds a task)")
+                        help="also plan every motion of a task on a scene before anything moves (reach, joint "
+                             "limits and speeds, workspace, collisions): warnings at the calls (seconds a task)")
     parser.add_argument("--scene", metavar="SCENE", help="with --plan: the scene to plan on (a scene file or "
                         "name, as run --scene; default: the task's own)")
     parser.add_argument("--arm", metavar="NAME|FILE", help="with --plan: the arm (a shipped robot or a robot "
@@ -47,57 +52,72 @@ def register(subparsers) -> None:
     parser.set_defaults(handler=run)
 
 
+def _check(path: str, trusted: bool) -> str:
+    """Check one file of any kind; returns the kind's name. Raises what is wrong with it."""
+    from skilldsl.cli.file_kinds import kind_of
+
+    kind = kind_of(path)
+    kind.check(Path(path), trusted)
+    return kind.name
+
+
 def check_one(path: str, trusted: bool = True, plan: dict | None = None) -> bool:
-    """Check one file, printing its outcome; True when it is valid. ``plan``: the scene and arm to plan its
+    """Check one file, printing its outcome; True when it is valid. ``plan``: the scene and arm to plan a task's
     motions on (None: no planning)."""
     from skilldsl.lang.errors import TaskError
-    from skilldsl.lang.loader import load_task
 
     try:
-        task = load_task(path, trusted=trusted)
+        kind = _check(path, trusted)
     except TaskError as error:
         print(paint_diagnostics(error.render(), sys.stderr), file=sys.stderr)
+        return False
+    except UserError as error:
+        print(paint_diagnostics(str(error), sys.stderr), file=sys.stderr)
         return False
     except (RecursionError, MemoryError):
         print(f"{path}: error: input too large or too deeply nested", file=sys.stderr)
         return False
-    print(f"{path}: {paint('ok', 'green', sys.stdout)}")
-    if plan is not None:
-        print_plan(task, **plan)
+    what = "" if kind == "task" else f" ({kind} file)"
+    print(f"{path}: {paint('ok', 'green', sys.stdout)}{what}")
+    if plan is not None and kind == "task":
+        print_plan(path, trusted, **plan)
     return True
 
 
-def print_plan(task, scene=None, arm=None) -> None:
-    """Plan ``task``'s motions and print the warnings (with their source lines) and a summary."""
+def print_plan(path: str, trusted: bool, scene=None, arm=None) -> None:
+    """Plan the motions of the (valid) task file ``path``; print the warnings, with their lines, and a summary."""
     from skilldsl.lang.errors import TaskError
+    from skilldsl.lang.loader import load_task
     from skilldsl.planning import plan_task
 
-    report = plan_task(task, scene=scene, arm=arm)
+    report = plan_task(load_task(path, trusted=trusted), scene=scene, arm=arm)
     found = report.warnings + report.skipped
     if found:
         rendered = TaskError(found).render().rsplit("\n", 1)[0]    # without the count of errors
         print(paint_diagnostics(rendered, sys.stderr), file=sys.stderr)
-    print(f"{task.path or task.name}: {report.summary()}")
+    print(f"{path}: {report.summary()}")
 
 
 def diagnostics_json(path: str, trusted: bool = True, plan: dict | None = None) -> list[dict]:
-    """Every diagnostic of one file as a JSON record (see :mod:`skilldsl.cli.diagnostics_json`), with the
-    plan's warnings when ``plan`` gives its scene and arm."""
+    """Every diagnostic of one file as a JSON record (see :mod:`skilldsl.cli.diagnostics_json`), with the plan's
+    warnings of a task when ``plan`` gives its scene and arm."""
     from skilldsl.cli.diagnostics_json import diagnostic_record, user_error_record
     from skilldsl.lang.errors import TaskError
-    from skilldsl.lang.loader import load_task
 
     try:
-        task = load_task(path, trusted=trusted)
+        kind = _check(path, trusted)
     except TaskError as error:
         return [diagnostic_record(d, path) for d in error.diagnostics]
+    except UserError as error:
+        return [user_error_record(error, path)]
     except (RecursionError, MemoryError):
         return [user_error_record(UserError("input too large or too deeply nested", path), path)]
-    if plan is None:
+    if plan is None or kind != "task":
         return []
+    from skilldsl.lang.loader import load_task
     from skilldsl.planning import plan_task
 
-    report = plan_task(task, **plan)
+    report = plan_task(load_task(path, trusted=trusted), **plan)
     return [diagnostic_record(d, path) for d in report.warnings + report.skipped]
 
 
