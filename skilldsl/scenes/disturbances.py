@@ -17,11 +17,14 @@ occlusion something covers the wrist camera: its images are black, no tag is    
          seen
 slip     the held object turns between the finger pads (a bump against the      ``at``, ``angle``
          hand), at ``at`` or as soon after as something is held
+shift    the held object slides along the finger pads (held off its centre), at  ``at``, ``offset``
+         ``at`` or as soon after as something is held
 ======== ====================================================================== ===========================
 
 ``force`` is three numbers (fx, fy, fz) [N] in the base frame, or one number: a horizontal push of that size
-at ``direction`` degrees from +x (default 90: along +y). ``offset`` is (dx, dy) [m] in the table plane,
-``angle`` degrees. A disturbance without a ``kind`` is a push.
+at ``direction`` degrees from +x (default 90: along +y). ``offset`` is (dx, dy) [m] in the table plane (a
+shift's, less its part along the line through the pads), ``angle`` degrees. A disturbance without a ``kind``
+is a push.
 
 The text form of the command line is ``[KIND:]key=value,...`` with lists continued after commas::
 
@@ -30,6 +33,7 @@ The text form of the command line is ``[KIND:]key=value,...`` with lists continu
     move:at=2,object=container,offset=0.1,0
     occlusion:at=0,duration=2
     slip:at=9,angle=25
+    shift:at=12,offset=0.08,0
 
 Every problem is a :class:`DisturbanceError` naming the field; the callers say where the disturbance was
 written (``--disturb 'at=x': at: ...``, ``scene.yaml:12:9: error: disturbances[0].at: ...``).
@@ -134,6 +138,18 @@ class Slip(Disturbance):
 
 
 @dataclass(frozen=True)
+class Shift(Disturbance):
+    """The held object slid ``offset`` (dx, dy) [m] along the finger pads at ``at`` (or when next held)."""
+
+    offset: tuple[float, float]
+
+    kind = "shift"
+
+    def describe(self) -> str:
+        return f"held object slid {math.hypot(*self.offset) * 100:.1f} cm along the fingers at {self.at:.1f} s"
+
+
+@dataclass(frozen=True)
 class DisturbanceKind:
     """A kind of disturbance: its record and the fields it is written with (:class:`Param` each; a field
     without a default is required)."""
@@ -156,6 +172,7 @@ KINDS: dict[str, DisturbanceKind] = {kind.name: kind for kind in (
                     "an object is put elsewhere"),
     DisturbanceKind("occlusion", Occlusion, (_AT, _DURATION), "the wrist camera is covered"),
     DisturbanceKind("slip", Slip, (_AT, Param("angle", ("float",))), "the held object turns in the fingers"),
+    DisturbanceKind("shift", Shift, (_AT, Param("offset", ("list",))), "the held object slides along the fingers"),
 )}
 
 
@@ -215,7 +232,7 @@ def _record(kind: DisturbanceKind, values: dict[str, Any]) -> Disturbance:
         elif len(force) != 3:
             raise DisturbanceError("force", f"one number (with a direction) or three (fx, fy, fz), got {list(force)}")
         values["force"] = tuple(force)
-    if kind.record is Move and len(values["offset"]) != 2:
+    if kind.record in (Move, Shift) and len(values["offset"]) != 2:
         raise DisturbanceError("offset", f"two numbers (dx, dy) [m], got {list(values['offset'])}")
     return kind.record(**values)
 

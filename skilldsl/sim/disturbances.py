@@ -2,7 +2,8 @@
 :mod:`skilldsl.scenes.disturbances`).
 
 They act on the world and the camera, never on the control code: :func:`move_object` (an object put
-elsewhere), :func:`turn_held` (the held object slipping), :class:`Pull` (a hand pulling a body with a given
+elsewhere), :func:`turn_held` and :func:`shift_held` (the held object slipping), :class:`Pull` (a hand pulling
+a body with a given
 force), the camera covered (:meth:`skilldsl.sim.camera.WristCamera.occlude`). :func:`apply_disturbances`
 installs a run's list on a :class:`~skilldsl.sim.robot.PyBulletRobot`, each timed from the start of the run;
 each :class:`Applied` keeps what actually happened (``log``: (start, end) of each occurrence, run time [s]).
@@ -15,7 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 import pybullet as p
 
-from skilldsl.scenes.disturbances import Disturbance, Move, Occlusion, Push, Slip
+from skilldsl.scenes.disturbances import Disturbance, Move, Occlusion, Push, Shift, Slip
 
 #: how far [m] ahead of the pushed body the pulling point is kept (the constraint then always saturates)
 PULL_REACH = 0.5
@@ -38,6 +39,19 @@ def turn_held(robot, angle_deg: float) -> bool:
         return False
     left, right = robot.arm.link_coms(list(robot.arm.joints.finger_links))
     robot.grasp.turn(left - right, np.radians(angle_deg), (left + right) / 2)
+    return True
+
+
+def shift_held(robot, offset) -> bool:
+    """Slide the object welded in ``robot``'s gripper by ``offset`` (x, y) [m] in the table plane, less its part
+    along the line through the finger pads (the pads hold it there): held off its centre, as a container moved
+    while the fingers closed on it is; False (nothing done) when nothing is held."""
+    if robot.grasp.constraint is None:
+        return False
+    left, right = robot.arm.link_coms(list(robot.arm.joints.finger_links))
+    across = (left - right) / np.linalg.norm(left - right)
+    move = np.array([*offset, 0.0])
+    robot.grasp.shift(move - (move @ across) * across)
     return True
 
 
@@ -109,8 +123,8 @@ class _Pushes:
 
 
 class _Once:
-    """A control-rate callback that makes a move or a slip happen once, at its time (a slip: once something
-    is held)."""
+    """A control-rate callback that makes a move, a slip or a shift happen once, at its time (a slip or a
+    shift: once something is held)."""
 
     def __init__(self, applied: Applied) -> None:
         self.applied, self.done = applied, False
@@ -124,7 +138,7 @@ class _Once:
             self.done = True
             if move_object(robot, d.object, d.offset):
                 self.applied.log.append((now, now))
-        elif turn_held(robot, d.angle):
+        elif turn_held(robot, d.angle) if isinstance(d, Slip) else shift_held(robot, d.offset):
             self.done = True
             self.applied.log.append((now, now))
 
@@ -141,7 +155,7 @@ def apply_disturbances(robot, disturbances: Sequence[Disturbance]) -> list[Appli
         if isinstance(d, Occlusion):
             robot.camera.occlude(t0 + d.at, t0 + d.at + d.duration)
             item.log.append((d.at, d.at + d.duration))
-        elif isinstance(d, (Move, Slip)):
+        elif isinstance(d, (Move, Slip, Shift)):
             robot.add_step_callback(_Once(item))
     pushes = [item for item in applied if isinstance(item.disturbance, Push)]
     if pushes:

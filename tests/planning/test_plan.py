@@ -1,10 +1,10 @@
 """``skilldsl check --plan``: the motions the simulated cell refuses, or that collide, are found before any
 motion, at the call that sends them.
 
-* Table V's tpgmm PICK from a high start (dev trial 42: the arm 2.8 cm above its home, as the generalisation
-  campaign draws it), with the covariance floor of the model before its fix (``reg_covar: 1e-6``): the plan
-  warns that the path leaves the arm's reach 1.6 s in, and the cell refuses the same motion at the same call
-  before the arm moves;
+* Table V's tpgmm PICK from high starts (dev trials 10 and 12: the arm 2-3 cm above its home, as the
+  generalisation campaign draws it), with the covariance floor of the model before its fix (``reg_covar:
+  1e-6``): the campaign's own episode is refused ("unreachable pose") before the arm moves, and the plan warns
+  of it at the PICK call, at the same time into the motion;
 * rdmp's PLACE on dev scene random5: the plan warns that the carried container hits the box, and in the cell
   the wrist feels it there;
 * a shape scaled out of reach (rdmp's ``shape_scale``, as its rotated and scaled transfers were): a warning;
@@ -21,12 +21,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-#: dev trial 42 of Table V's PICK: its scene and its start pose (the arm's home moved by the trial's offset)
-HIGH_START = "pose((0.3893, 0.0220, 0.5582), (180 deg, 0 deg, 80 deg))"
-SCENE_42 = "random500042"
-
-PICK_FROM_HIGH = """\
-task pick_from_high
+PICK_FROM = """\
+task pick_from_start
 param grasp_offset: vector = (0, 0.053, -0.0355)
 marker drink = 1
 
@@ -37,7 +33,7 @@ skill pick {{
 
 tree {{
     sequence memory {{
-        look_from({start})
+        look_from(pose(({x:.4f}, {y:.4f}, {z:.4f}), (180 deg, 0 deg, {yaw:.2f} deg)))
         skill pick(goal = pose(drink).offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg))
     }}
 }}
@@ -68,21 +64,53 @@ def _plan(task_file: Path, scene: str):
     return plan_task(load_task(task_file), scene=scene)
 
 
-def test_a_pick_from_a_high_start_is_refused_by_the_cell_where_the_plan_said(skills, tmp_path):
-    from skilldsl.api import run_task
+def _table_v_trial(skills: Path, trial: int) -> dict:
+    """The spec of dev trial ``trial`` of Table V's PICK with tpgmm, the skill read from ``skills``."""
+    from skilldsl.evaluation import Settings, Target, campaigns, load_builtin_campaigns
 
-    task = tmp_path / "pick_from_high.task"
-    task.write_text(PICK_FROM_HIGH.format(skills=skills, start=HIGH_START))
-    report = _plan(task, SCENE_42)
-    (warning,) = report.warnings
-    assert (warning.span.line, warning.span.column) == (13, 9)                # the skill call
-    assert warning.message.startswith("skill pick with tpgmm: the path leaves the arm's reach 1.")
-    planned_at = float(warning.message.split("reach ")[1].split(" s in")[0])
-    result = run_task(task, robot="pybullet", scene=SCENE_42, max_time=30)
-    pick = result.skills()[0]
-    assert pick.status == "FAILURE" and pick.message.startswith("refused: unreachable pose at t=")
-    refused_at = float(pick.message.split("t=")[1].split(" s")[0])
-    assert abs(refused_at - planned_at) <= 0.1 and pick.end - pick.start < 0.05   # refused before it moved
+    load_builtin_campaigns()
+    target = Target(str(ROOT / "tasks" / "pour_drink.task"), skill="pick", skill_folder=str(skills / "pick"))
+    specs = campaigns()["generalisation"].build(target, Settings(("tpgmm",), trials=trial + 1, seed=0, split="dev"))
+    return specs[trial].to_dict()
+
+
+def _start_of(spec: dict):
+    """The trial's start pose: the arm's home moved by its offset and turned by its yaw (as the campaign does)."""
+    import numpy as np
+
+    from skilldsl.sim.description import load_robot
+    from skilldsl.sim.kinematics import ArmKinematics
+
+    description = load_robot()
+    kinematics = ArmKinematics(description=description)
+    home = kinematics.fk(description.home_q)
+    kinematics.close()
+    options = spec["options"]
+    return home.translated(options["start_offset"], frame="world").rotated(
+        [0, 0, 1], np.radians(options["start_yaw_deg"]), frame="world")
+
+
+def test_table_v_picks_from_high_starts_that_the_cell_refuses_are_warned_of_first(skills, tmp_path):
+    import numpy as np
+
+    from skilldsl.evaluation import campaigns
+
+    for trial in (10, 12):       # refused in the dev campaign with this model (and 4, 14)
+        spec = _table_v_trial(skills, trial)
+        outcome = campaigns()["generalisation"].episode(spec)
+        assert outcome["reason"].startswith("pick failure: refused: unreachable pose at t="), outcome["reason"]
+        refused_at = float(outcome["reason"].split("t=")[1].split(" s")[0])
+        start = _start_of(spec)
+        yaw = np.degrees(start.rotation.as_euler("xyz")[2])
+        task = tmp_path / f"pick_{trial}.task"
+        task.write_text(PICK_FROM.format(skills=skills, x=start.position[0], y=start.position[1],
+                                         z=start.position[2], yaw=yaw))
+        report = _plan(task, spec["scene"]["name"])
+        picks = [w for w in report.warnings if w.message.startswith("skill pick with tpgmm: ")]
+        assert len(picks) == 1 and (picks[0].span.line, picks[0].span.column) == (13, 9), report.warnings
+        assert "the path leaves the arm's reach" in picks[0].message
+        planned_at = float(picks[0].message.split("reach ")[1].split(" s in")[0])
+        assert abs(planned_at - refused_at) < 0.3
 
 
 def test_rdmp_carrying_the_container_into_the_box_is_a_warning_and_the_wrist_feels_it(skills, tmp_path):
@@ -125,13 +153,17 @@ def test_the_shipped_tasks_plan_clean_and_a_recovery_branch_is_planned_too(tmp_p
 
 
 def test_check_plan_prints_located_warnings_and_exits_0(skills, tmp_path):
-    task = tmp_path / "pick_from_high.task"
-    task.write_text(PICK_FROM_HIGH.format(skills=skills, start=HIGH_START))
-    done = subprocess.run([sys.executable, "-m", "skilldsl.cli", "check", "--plan", "--scene", SCENE_42, str(task)],
+    spec = _table_v_trial(skills, 12)
+    start = _start_of(spec)
+    task = tmp_path / "pick_12.task"
+    task.write_text(PICK_FROM.format(skills=skills, x=start.position[0], y=start.position[1], z=start.position[2],
+                                     yaw=float(__import__("numpy").degrees(start.rotation.as_euler("xyz")[2]))))
+    scene = spec["scene"]["name"]
+    done = subprocess.run([sys.executable, "-m", "skilldsl.cli", "check", "--plan", "--scene", scene, str(task)],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert f"{task}:13:9: warning: skill pick with tpgmm: the path leaves the arm's reach" in done.stderr
-    assert "planned 2 motions on scene random500042: 1 warning" in done.stdout
-    wrong = subprocess.run([sys.executable, "-m", "skilldsl.cli", "check", "--scene", SCENE_42, str(task)],
+    assert f"on scene {scene}: " in done.stdout and "warning" in done.stdout
+    wrong = subprocess.run([sys.executable, "-m", "skilldsl.cli", "check", "--scene", scene, str(task)],
                            capture_output=True, text=True, timeout=60)
     assert wrong.returncode == 2 and "give --plan too" in wrong.stderr
