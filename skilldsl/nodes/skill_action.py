@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from skilldsl.demos import Trajectory
 from skilldsl.encoders.params import CONTACT_FORCE, GOAL_TOLERANCE, TEMPORAL_SCALE, scales_duration
 from skilldsl.errors import UserError
 from skilldsl.geometry import Pose
@@ -47,6 +48,7 @@ class SkillAction(MotionLeaf):
         self.goal_pose: Pose | None = None
         self.tolerance: GoalTolerance | None = None
         self.contact_limit: float | None = None
+        self._generation: tuple = (None, None, {})
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
@@ -79,11 +81,18 @@ class SkillAction(MotionLeaf):
         self.tolerance = goal_tolerance(params.pop("tolerance", True), skill.tolerance)
         self.contact_limit = contact_force(params.pop("contact", True), skill.contact)
         self.goal_pose = goal
-        self.trajectory = encoder.generate(start, goal, duration, dt, **params)
+        self._generation = (duration, dt, params)
+        self.trajectory = self.generate_from(start)
         robot.execute(self.trajectory)
         distance, angle = tcp.distance_to(goal)
         self.feedback_message = (f"{self.binding.name} to goal {distance * 1000:.0f} mm / {angle:.0f} deg away, "
                                  f"{self.trajectory.duration:.2f} s")
+
+    def generate_from(self, start: Pose) -> Trajectory:
+        """This call's motion from ``start``: its goal, duration, dt and per-call parameters as resolved when
+        it started (a planner tries starts near the real one)."""
+        duration, dt, params = self._generation
+        return self.binding.encoder().generate(start, self.goal_pose, duration, dt, **params)
 
     def while_moving(self) -> str | None:
         """An unexpected contact above the skill's limit stops the motion."""

@@ -36,6 +36,9 @@ DRY_RUN_PERIOD = 0.1
 IK_MARGIN = 0.5          # of the cell's IK tolerance
 SPEED_MARGIN = 0.9       # of its TCP and joint speed limits
 WORKSPACE_MARGIN = 0.005  # [m] inside its workspace box and outside its column around the base
+#: where a finished motion may leave the arm (the simulated cell's settle tolerance): a skill's motion is also
+#: planned from starts this far off
+SETTLE_POSITION, SETTLE_ANGLE_DEG = 0.0015, 0.5
 
 
 def planning_limits(limits: SafetyLimits) -> SafetyLimits:
@@ -59,10 +62,12 @@ class Finding:
     problem: str
     at: float | None = None
     detail: str | None = None
+    note: str | None = None
 
     def describe(self) -> str:
         when = f" {self.at:.1f} s in" if self.at is not None else ""
-        return f"{self.problem}{when}" + (f" ({self.detail})" if self.detail else "")
+        return f"{self.problem}{when}" + (f" ({self.detail})" if self.detail else "") + (
+            f", {self.note}" if self.note else "")
 
 
 @dataclass(frozen=True)
@@ -103,17 +108,53 @@ class PlanningRobot(KinematicRobot):
     def execute(self, trajectory: Trajectory) -> None:
         self._follow_grasp()
         self.motions_checked += 1
-        try:
-            plan = plan_motion(trajectory, self.kinematics, self.q, self.tcp_pose(), self.limits)
-        except MotionRefused as refusal:
-            self.findings.append((self.mover, Finding(refusal.problem or str(refusal), refusal.at, refusal.detail)))
-            self.q = self._joints_at(trajectory.goal)
-        else:
-            collision = self.collisions.first_collision(plan, self.kinematics)
-            if collision is not None:
-                self.findings.append((self.mover, Finding(f"{collision.part} hits {collision.other}", collision.at)))
-            self.q = plan.q[-1]
+        finding, plan = self._inspect(trajectory, self.q, self.tcp_pose())
+        if finding is None and hasattr(self.mover, "generate_from"):
+            finding = self._check_nearby_starts(trajectory)
+        if finding is not None:
+            self.findings.append((self.mover, finding))
+        self.q = plan.q[-1] if plan is not None else self._joints_at(trajectory.goal)
         super().execute(trajectory)
+
+    def _inspect(self, trajectory: Trajectory, q, tcp) -> tuple[Finding | None, object]:
+        """What the cell would refuse of ``trajectory`` from joints ``q`` at ``tcp``, else what it would hit;
+        and the joint plan when it is not refused."""
+        try:
+            plan = plan_motion(trajectory, self.kinematics, q, tcp, self.limits)
+        except MotionRefused as refusal:
+            return Finding(refusal.problem or str(refusal), refusal.at, refusal.detail), None
+        collision = self.collisions.first_collision(plan, self.kinematics)
+        if collision is not None:
+            return Finding(f"{collision.part} hits {collision.other}", collision.at), plan
+        return None, plan
+
+    def _check_nearby_starts(self, trajectory: Trajectory) -> Finding | None:
+        """The skill's motion from the starts the cell's tracking may leave it at (the settle tolerance off,
+        along and about each axis): the one farthest from the planned motion goes through the cell's checks
+        too (what it would refuse; collisions are the nominal motion's). A learned
+        model can be far more sensitive to its start than the tracking error (a tpgmm PICK with near-singular
+        covariances: 1 mm and 0.5 deg moved its path 1 cm up, out of reach)."""
+        start = trajectory.start
+        worst, worst_gap = None, 0.0
+        for axis in np.vstack([np.eye(3), -np.eye(3)]):
+            nearby = start.translated(SETTLE_POSITION * axis, frame="world").rotated(
+                axis, np.radians(SETTLE_ANGLE_DEG), frame="world")
+            moved = self.mover.generate_from(nearby)
+            count = min(len(moved), len(trajectory))
+            gap = float(np.max(np.linalg.norm(moved.position[:count] - trajectory.position[:count], axis=1)))
+            if gap > worst_gap:
+                worst, worst_gap = (nearby, moved), gap
+        if worst is None:
+            return None
+        nearby, moved = worst
+        try:       # what the cell would refuse (a collision is the nominal motion's to find: it has the clearance)
+            plan_motion(moved, self.kinematics, self._joints_at(nearby), nearby, self.limits)
+            return None
+        except MotionRefused as refusal:
+            finding = Finding(refusal.problem or str(refusal), refusal.at, refusal.detail)
+        return dataclasses.replace(finding, note=(
+            f"from a start {SETTLE_POSITION * 1000:g} mm / {SETTLE_ANGLE_DEG:g} deg off, where tracking may leave "
+            f"the arm (which moves this path {worst_gap * 1000:.0f} mm)"))
 
     def _joints_at(self, pose) -> np.ndarray:
         """The joints nearest ``pose`` from the current ones (after a refused motion: where it would end)."""

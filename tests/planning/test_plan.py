@@ -4,7 +4,8 @@ motion, at the call that sends them.
 * Table V's tpgmm PICK from high starts (dev trials 10 and 12: the arm 2-3 cm above its home, as the
   generalisation campaign draws it), with the covariance floor of the model before its fix (``reg_covar:
   1e-6``): the campaign's own episode is refused ("unreachable pose") before the arm moves, and the plan warns
-  of it at the PICK call, at the same time into the motion;
+  of it at the PICK call, at the same time into the motion (trial 12 only from a start where tracking may
+  leave the arm: the model's path moves 6 cm for 1.5 mm and 0.5 deg of start);
 * rdmp's PLACE on dev scene random5: the plan warns that the carried container hits the box, and in the cell
   the wrist feels it there;
 * a shape scaled out of reach (rdmp's ``shape_scale``, as its rotated and scaled transfers were): a warning;
