@@ -56,10 +56,14 @@ params:
   max_offset:
     type: number
     default: 1 cm
-  # the unexpected wrist force that says the container being put down stands on the table
+  # the unexpected wrist force that says the container being put down stands on the table, if the TCP is this
+  # close to where it puts the container down (a tilted container touches first; a touch higher up is not the table)
   touch_force:
     type: number
     default: 3 N
+  touch_range:
+    type: number
+    default: 5 cm
   # the second observation poses, for tags at the table's sides (|y| >= 0.2 m) that the home pose loses:
   # the home pose's height and orientation, 18 cm to either side
   look_left:
@@ -184,6 +188,9 @@ subtrees:
           sequence: memory
           name: put down
           children:
+          - set: down
+            value: bb.stood.offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg).offset_world(-held_offset()).offset_world(0,
+              0, 0.01)
           - fallback: memory
             name: down until it stands
             children:
@@ -191,10 +198,9 @@ subtrees:
               child:
                 # the guard watches the contact: the skill's own limit is off
                 skill: place
-                goal: bb.stood.offset(grasp_offset).rotate(z, 90 deg).rotate(x, 180 deg).offset_world(-held_offset()).offset_world(0,
-                  0, 0.01)
+                goal: bb.down
                 contact: false
-            - condition: contact(touch_force)
+            - condition: contact(touch_force) and distance(tcp(), bb.down) < touch_range
           - gripper: open
           - home: null
 tree:

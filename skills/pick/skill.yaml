@@ -14,3 +14,9 @@ encoders:
   # product of the two frames' Gaussians bent the path up to 1.3 cm above a high start, out of the arm's reach
   # (dev split, 50 PICK trials: 3 refused before they moved at 1e-6, none at 1e-4; docs/encoders.md)
   tpgmm: {n_components: 6, reg_covar: 1.0e-4}
+# ends within this of its goal or fails: every run of a successful dev episode (task campaign, all encoders)
+# ended within 2.4 mm / 1 deg (docs/language.md, "Where a skill's motion ended")
+tolerance: {position: 0.005, angle_deg: 3}
+# the fingers may brush the container on their way down to it (up to 13 N in successful dev episodes): a
+# harder touch before they close fails the grasp
+contact: 15
