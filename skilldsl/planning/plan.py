@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Diagnostic
 from skilldsl.nodes import MotionLeaf, SkillAction
@@ -75,7 +76,10 @@ def plan_task(task: ast.Task, scene: Any = None, arm: Any = None, params: dict |
     for leaf in leaves:
         if isinstance(leaf, SkillAction) and leaf.binding.name in untrained:
             leaf.start_motion = _refuse_untrained(leaf)
-    robot = PlanningRobot(spec, description)
+    try:
+        robot = PlanningRobot(spec, description)
+    except ValueError as error:     # a scene the simulated cell cannot build (kinematic-only keys, a bare tag)
+        raise UserError(f"cannot plan on scene {report.scene!r}: {error}") from None
     try:
         first_seen = _watch_first_ticks(compiled.root, robot)
         for leaf in leaves:
@@ -98,8 +102,6 @@ def _untrained(leaf, untrained: set[str]) -> bool:
 
 def _refuse_untrained(leaf):
     def start_motion(env) -> None:
-        from skilldsl.errors import UserError
-
         raise UserError(f"skill {leaf.binding.name} is not trained")
 
     return start_motion

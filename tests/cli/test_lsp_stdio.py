@@ -164,3 +164,35 @@ def test_skill_folder_definition_blackboard_completion_and_formatting(client, pr
     (edit,) = client.request("textDocument/formatting", {"textDocument": {"uri": commented},
                                                          "options": {"tabSize": 4, "insertSpaces": True}})
     assert edit["newText"] == "# keep me\n" + formatted  # formatted, the comment kept
+
+
+TOO_HIGH = """\
+task too_high
+marker box = 2
+
+skill reach {
+    path: "skills/reach"
+    encoder: dmp
+    params: { duration: 2 s }
+}
+
+tree {
+    skill reach(goal = pose(box).offset_world(0, 0, 0.8))
+}
+"""
+
+
+def test_the_plan_is_published_when_asked_and_goes_with_the_next_edit(client, project):
+    from skilldsl.skills.folder import Skill
+
+    Skill.load(project / "skills" / "reach").encoder("dmp")     # planning never trains
+    uri = open_document(client, project / "too_high.task", TOO_HIGH)
+    assert client.notification("textDocument/publishDiagnostics", lambda p: p["uri"] == uri)["diagnostics"] == []
+    answer = client.request("workspace/executeCommand", {"command": "skilldsl.plan", "arguments": [uri]})
+    assert answer == "too_high.task: 1 plan warning(s)"
+    (warning,) = client.notification("textDocument/publishDiagnostics", lambda p: p["uri"] == uri)["diagnostics"]
+    assert warning["severity"] == 2 and warning["message"].startswith("skill reach with dmp: the path leaves the")
+    assert warning["range"]["start"] == position(TOO_HIGH, "skill reach(goal")
+    client.notify("textDocument/didChange", {"textDocument": {"uri": uri, "version": 2},
+                                             "contentChanges": [{"text": TOO_HIGH + "\n"}]})
+    assert client.notification("textDocument/publishDiagnostics", lambda p: p["uri"] == uri)["diagnostics"] == []
