@@ -14,6 +14,7 @@ from skilldsl.scenes.disturbances import (
     Move,
     Occlusion,
     Push,
+    Shift,
     Slip,
     disturbances_from_cli,
     parse_disturbance,
@@ -33,14 +34,15 @@ def test_text_and_mapping_forms_give_the_same_records():
                                                               "offset": [0.1, -0.05]}),
              ("occlusion:at=0,duration=2", {"kind": "occlusion", "at": 0, "duration": 2}),
              ("slip:at=9,angle=25", {"kind": "slip", "at": 9, "angle": 25}),
+             ("shift:at=12,offset=0.08,0", {"kind": "shift", "at": 12, "offset": [0.08, 0]}),
              ("at=3,duration=1,force=0,40,0", {"at": 3, "duration": 1, "force": [0, 40, 0]})]
     for text, mapping in pairs:
         assert parse_disturbance(text) == parse_disturbance(mapping)
-    assert [type(parse_disturbance(text)) for text, _ in pairs] == [Move, Occlusion, Slip, Push]
+    assert [type(parse_disturbance(text)) for text, _ in pairs] == [Move, Occlusion, Slip, Shift, Push]
 
 
 @pytest.mark.parametrize("record", [Push(1.0, 2.0, (0.0, 3.0, 0.0)), Move(2.0, "cup", (0.1, 0.0)),
-                                    Occlusion(0.5, 1.0), Slip(3.0, 20.0)])
+                                    Occlusion(0.5, 1.0), Slip(3.0, 20.0), Shift(12.0, (0.08, 0.0))])
 def test_every_record_round_trips_through_its_mapping(record):
     assert parse_disturbance(record.to_dict()) == record
     assert record.to_dict()["kind"] == record.kind and record.describe()
@@ -82,6 +84,6 @@ def test_a_scene_file_s_disturbance_is_checked_at_its_line(tmp_path):
 
 
 def test_the_table_declares_every_kind_with_at():
-    assert set(KINDS) == {"push", "move", "occlusion", "slip"}
+    assert set(KINDS) == {"push", "move", "occlusion", "slip", "shift"}
     assert all(kind.fields[0].name == "at" and kind.record.kind == name for name, kind in KINDS.items())
     assert math.isclose(parse_disturbance({"at": 1, "duration": 1, "force": 2, "direction": 0}).force[0], 2.0)
