@@ -52,10 +52,11 @@ params:
   max_tilt:
     type: number
     default: 10 deg
-  # the held container's axis may pass this far from the TCP (caught off its centre, it pours beside the box)
+  # the held container's axis may pass this far from the TCP (caught 6-10 cm off its centre, it pours beside the
+  # box; the dev split's centred grasps hang within 3 mm, and up to 5 cm along the pads still pours into the box)
   max_offset:
     type: number
-    default: 1 cm
+    default: 2 cm
   # the unexpected wrist force that says the container being put down stands on the table, if the TCP is this
   # close to where it puts the container down (a tilted container touches first; a touch higher up is not the table)
   touch_force:

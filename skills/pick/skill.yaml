@@ -17,6 +17,6 @@ encoders:
 # ends within this of its goal or fails: every run of a successful dev episode (task campaign, all encoders)
 # ended within 2.4 mm / 1 deg (docs/language.md, "Where a skill's motion ended")
 tolerance: {position: 0.005, angle_deg: 3}
-# the fingers may brush the container on their way down to it (up to 13 N in successful dev episodes): a
-# harder touch before they close fails the grasp
-contact: 15
+# the fingers may brush the container on their way down to it (up to 13.3 N in successful dev episodes, rdmp):
+# a harder touch before they close fails the grasp
+contact: 20
