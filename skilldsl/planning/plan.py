@@ -108,12 +108,18 @@ def _refuse_untrained(leaf):
 
 
 def _note_mover(leaf: MotionLeaf, robot: PlanningRobot) -> None:
-    """The robot learns which leaf sends the motions it checks."""
+    """The robot learns which leaf sends the motions it checks, and why a leaf could not start one (its goal
+    needs a tag the scene does not have, a value of the wrong type)."""
     start_motion = leaf.start_motion
 
     def noted(env) -> None:
         robot.mover = leaf
-        start_motion(env)
+        try:
+            start_motion(env)
+        except Exception as error:      # the leaf fails with it, as on the robot; the plan says so
+            reason = error.message if isinstance(error, UserError) else str(error)
+            robot.findings.append((leaf, Finding(f"cannot start: {reason}")))
+            raise
 
     leaf.start_motion = noted
 
@@ -143,9 +149,7 @@ def _plan_unreached(leaf: MotionLeaf, robot: PlanningRobot, first_seen: dict) ->
     if ancestor is None:
         return
     robot.restore(first_seen[ancestor.id])
-    leaf.initialise()
-    if leaf._error is not None:     # noqa: SLF001 - the leaf's own record of why it could not start
-        robot.findings.append((leaf, Finding(f"cannot start: {leaf._error}")))  # noqa: SLF001
+    leaf.initialise()         # a leaf that cannot start reports it (see _note_mover)
     robot.stop()
 
 

@@ -168,3 +168,18 @@ def test_check_plan_prints_located_warnings_and_exits_0(skills, tmp_path):
     wrong = subprocess.run([sys.executable, "-m", "skilldsl.cli", "check", "--scene", scene, str(task)],
                            capture_output=True, text=True, timeout=60)
     assert wrong.returncode == 2 and "give --plan too" in wrong.stderr
+
+
+def test_a_call_whose_goal_the_scene_cannot_give_is_a_warning_and_the_rest_is_planned(tmp_path):
+    from skilldsl.skills.folder import Skill
+
+    shutil.copytree(ROOT / "tasks" / "examples", tmp_path / "examples", ignore=shutil.ignore_patterns("models"))
+    Skill.load(tmp_path / "examples" / "skills" / "reach").encoder("dmp")
+    text = (tmp_path / "examples" / "sequence.task").read_text()
+    task = tmp_path / "examples" / "unseen.task"
+    text = text.replace("marker box = 2", "marker box = 2\nmarker glass = 9").replace("pose(box)", "pose(glass)")
+    task.write_text(text)
+    report = _plan(task, None)                 # the examples' own scene: a cup (tag 1) and the box (tag 2)
+    (warning,) = report.warnings
+    assert warning.message == "skill reach with dmp: cannot start: marker 'glass' not visible"
+    assert report.motions == 1                 # home, planned from where its sequence began
