@@ -20,6 +20,7 @@ from skilldsl.errors import UserError
 from skilldsl.files.outputs import check_output
 from skilldsl.launch.robots import ROBOT_KINDS
 from skilldsl.runtime.defaults import DEFAULT_MAX_TIME, DEFAULT_TICK_HZ, TICK_HZ_RANGE
+from skilldsl.xarm import options as xarm_options
 
 if TYPE_CHECKING:
     from skilldsl.runtime.result import NodeOutcome
@@ -47,8 +48,8 @@ def register(subparsers) -> None:
                         help="scene file of the robot's world, for every robot (docs/scenes.md; default: "
                              "scenes/<task>.yaml or scenes/default.yaml beside the task, else the task's cell)")
     parser.add_argument("--arm", metavar="NAME|FILE",
-                        help="the simulated arm: a shipped robot (xarm6, the default) "
-                             "or a robot file (docs/robots.md)")
+                        help="the arm: a shipped robot (xarm6, the default) or a robot file (docs/robots.md; "
+                             "for --robot xarm one with the calibrated camera mount)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="override a task parameter (repeatable)")
     parser.add_argument("--seed", type=int, default=0, help="random seed of the simulation (default 0)")
@@ -69,6 +70,7 @@ def register(subparsers) -> None:
                              "tags found (replay it with `skilldsl view DIR`)")
     parser.add_argument("--record-fps", type=_positive, default=5.0, metavar="FPS",
                         help="overview video frames per second of robot time (default 5)")
+    xarm_options.add_arguments(parser)
     parser.set_defaults(handler=run)
 
 
@@ -105,7 +107,8 @@ def run(args) -> int:
     if args.record and args.trace:
         raise UserError("--record writes the trace into DIR/trace.jsonl; drop --trace")
     prepared = prepare(Episode(args.file, scene=args.scene, robot=args.robot, arm=args.arm, params=args.param,
-                               disturbances=args.disturb, seed=args.seed))
+                               disturbances=args.disturb, seed=args.seed,
+                               robot_options=xarm_options.robot_options(args)))
     task = prepared.task
     if args.trace:
         check_output(args.trace, _inputs(prepared, args), make_parents=True)
