@@ -57,14 +57,15 @@ params:
   max_offset:
     type: number
     default: 2 cm
-  # the unexpected wrist force that says the container being put down stands on the table, if the TCP is this
-  # close to where it puts the container down (a tilted container touches first; a touch higher up is not the table)
+  # the unexpected wrist force that says the container being put down stands on the table, if the TCP is at most
+  # this much higher than where it puts the container down (a tilted container touches first, and PLACE's path
+  # comes down before it has gone all the way across; a touch higher up is not the table)
   touch_force:
     type: number
     default: 3 N
-  touch_range:
+  touch_height:
     type: number
-    default: 5 cm
+    default: 4 cm
   # the second observation poses, for tags at the table's sides (|y| >= 0.2 m) that the home pose loses:
   # the home pose's height and orientation, 18 cm to either side
   look_left:
@@ -201,7 +202,7 @@ subtrees:
                 skill: place
                 goal: bb.down
                 contact: false
-            - condition: contact(touch_force) and distance(tcp(), bb.down) < touch_range
+            - condition: contact(touch_force) and tcp().z < bb.down.z + touch_height
           - gripper: open
           - home: null
 tree:
