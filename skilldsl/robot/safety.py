@@ -55,15 +55,19 @@ def check_shape(trajectory: Trajectory) -> None:
     try:
         check_trajectory_shape(trajectory)
     except MotionRefused as refusal:
-        raise MotionRefused(f"refused: {refusal}") from None
+        raise MotionRefused(f"refused: {refusal}", "the trajectory is not one a robot can run",
+                            detail=str(refusal)) from None
 
 
 def check_start(trajectory: Trajectory, tcp_now: Pose, limits: SafetyLimits) -> None:
     distance, angle = trajectory.start.distance_to(tcp_now)
     if distance > limits.max_start_offset or angle > limits.max_start_angle_deg:
+        detail = (f"{distance * 100:.1f} cm / {angle:.1f} deg away; limit {limits.max_start_offset * 100:.1f} cm / "
+                  f"{limits.max_start_angle_deg:.0f} deg")
         raise MotionRefused(
             f"refused: the trajectory starts {distance * 100:.1f} cm / {angle:.1f} deg away from the current "
-            f"TCP pose (limit {limits.max_start_offset * 100:.1f} cm / {limits.max_start_angle_deg:.0f} deg)")
+            f"TCP pose (limit {limits.max_start_offset * 100:.1f} cm / {limits.max_start_angle_deg:.0f} deg)",
+            "the path starts away from the TCP", 0.0, detail)
 
 
 def check_workspace(trajectory: Trajectory, limits: SafetyLimits) -> None:
@@ -99,7 +103,8 @@ def _refuse_outside(when: float, point: np.ndarray, limits: SafetyLimits) -> Non
     raise MotionRefused(
         f"refused: the trajectory leaves the workspace at t={when:.2f} s "
         f"(TCP at [{where}] m; box {list(limits.workspace_min)} .. {list(limits.workspace_max)} m, "
-        f"at least {limits.min_radius:.2f} m from the base axis)")
+        f"at least {limits.min_radius:.2f} m from the base axis)", "the path leaves the workspace", float(when),
+        f"TCP at [{where}] m")
 
 
 def check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None:
@@ -115,4 +120,5 @@ def check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None:
             i = int(np.argmax(speed))
             when = trajectory.t[i] - trajectory.t[0]
             raise MotionRefused(f"refused: too fast: {name} TCP speed {speed[i]:.2f} {unit} at t={when:.2f} s "
-                                f"(limit {limit:.2f} {unit})")
+                                f"(limit {limit:.2f} {unit})", f"the path is too fast for the TCP ({name} speed)",
+                                float(when), f"{speed[i]:.2f} {unit}, limit {limit:.2f} {unit}")

@@ -138,7 +138,10 @@ def _solve_joints(path: CartesianPath, times: np.ndarray, kin: ArmKinematics, q_
             where = ", ".join(f"{v:.3f}" for v in positions[k])
             raise MotionRefused(
                 f"refused: unreachable pose at t={times[k]:.2f} s (TCP [{where}] m): within the joint limits "
-                f"the arm gets no closer than {pos_err * 1000:.1f} mm / {np.degrees(ang_err):.1f} deg")
+                f"the arm gets no closer than {pos_err * 1000:.1f} mm / {np.degrees(ang_err):.1f} deg",
+                "the path leaves the arm's reach", float(times[k]),
+                f"TCP [{where}] m: within the joint limits no closer than {pos_err * 1000:.1f} mm / "
+                f"{np.degrees(ang_err):.1f} deg")
         q[k] = seed
         worst_pos, worst_ang = max(worst_pos, pos_err), max(worst_ang, ang_err)
     return q, worst_pos, worst_ang
@@ -153,10 +156,13 @@ def _check_joint_speed(times: np.ndarray, q: np.ndarray, q_now: np.ndarray, kin:
     ratio = speed / allowed
     if np.max(ratio) > 1.0:
         k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+        when = max(full_t[k + 1], 0.0)
         raise MotionRefused(
             f"refused: too fast for the joints: {kin.description.arm_joints[j]} would turn at {speed[k, j]:.2f} "
             f"rad/s at "
-            f"t={max(full_t[k + 1], 0.0):.2f} s (limit {allowed[j]:.2f} rad/s)")
+            f"t={when:.2f} s (limit {allowed[j]:.2f} rad/s)",
+            f"the path turns {kin.description.arm_joints[j]} too fast", float(when),
+            f"{speed[k, j]:.2f} rad/s, limit {allowed[j]:.2f} rad/s")
 
 
 def plan_motion(trajectory: Trajectory, kin: ArmKinematics, q_now: np.ndarray, tcp_now: Pose,
