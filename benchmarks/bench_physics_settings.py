@@ -127,6 +127,24 @@ def filter_gripper(links, particles: bool = True, objects: bool = False):
     return after_scene(extra)
 
 
+def particle_dynamics(**settings):
+    """``changeDynamics(settings)`` on every particle once the scene is built."""
+    def extra(calls):
+        client = calls[0][2].get("physicsClientId", 0)
+        return [("changeDynamics", (b, -1), {**settings, "physicsClientId": client}, None) for b in particle_ids(calls)]
+    return after_scene(extra)
+
+
+def container_dynamics(**settings):
+    """``changeDynamics(settings)`` on the movable objects (the cup) once the scene is built."""
+    def extra(calls):
+        client = calls[0][2].get("physicsClientId", 0)
+        movable = [r for n, a, k, r in calls if n == "createMultiBody" and "batchPositions" not in k
+                   and len(a) >= 1 and a[0] > 0.0]
+        return [("changeDynamics", (b, -1), {**settings, "physicsClientId": client}, None) for b in movable]
+    return after_scene(extra)
+
+
 def filter_particle_pairs(calls):
     """No collisions between particles (a bound: what particle-particle contacts cost)."""
     particles = particle_ids(calls)
@@ -229,6 +247,10 @@ SETTINGS = {
     "no particles": fewer_particles(0),
     "arm without collision shapes (bound)": arm_flags(pybullet.URDF_IGNORE_COLLISION_SHAPES),
     "50 Hz, same targets": time_step(0.02, 2),
+    "particles without rolling friction": particle_dynamics(rollingFriction=0.0),
+    "cup without rolling and spinning friction": container_dynamics(rollingFriction=0.0, spinningFriction=0.0),
+    "no rolling friction anywhere": combined(particle_dynamics(rollingFriction=0.0),
+                                             container_dynamics(rollingFriction=0.0, spinningFriction=0.0)),
     "7 iterations, sleeping": combined(engine_parameters(numSolverIterations=7), after_scene(sleeping)),
 }
 
@@ -336,10 +358,19 @@ def _fewer_particles_scene(spec, count: int):
 
 
 #: settings a real episode can run with: (robot configuration changes, scene change)
+#: the cell's physics before issue 29 (what each of its changes undoes)
+BEFORE_ISSUE_29 = {"solver_iterations": 10, "joint_iterations": 1, "rolling_friction": True,
+                   "welded_finger_contacts": True, "camera_width": 640, "camera_height": 480}
 EPISODE_SETTINGS = {
     "as shipped": ({}, None),
+    "before issue 29": (BEFORE_ISSUE_29, None),
+    "10 solver iterations": ({"solver_iterations": 10}, None),
     "7 solver iterations": ({"solver_iterations": 7}, None),
     "5 solver iterations": ({"solver_iterations": 5}, None),
+    "1 joint iteration": ({"joint_iterations": 1}, None),
+    "rolling friction": ({"rolling_friction": True}, None),
+    "welded finger contacts": ({"welded_finger_contacts": True}, None),
+    "640x480 camera": ({"camera_width": 640, "camera_height": 480}, None),
     "50 Hz": ({"time_step": 0.02}, None),
     "12 particles": ({}, lambda spec: _fewer_particles_scene(spec, 12)),
 }
@@ -355,7 +386,7 @@ def run_episodes(names, scenarios) -> None:
 
     compiled = compiled_with_models(ROOT / "tasks" / "pour_drink.task")
     print("| setting | scenario | status | duration [s] | particles in box | cup after PLACE, x y from the box "
-          "centre [mm] | wall [s] |\n|---|---|---|---|---|---|---|")
+          "centre [mm] | wall [s] | CPU [s] | physics CPU [s] |\n|---|---|---|---|---|---|---|---|---|")
     for scenario in scenarios:
         for name in names:
             config, scene_change = EPISODE_SETTINGS[name]
@@ -370,17 +401,32 @@ def run_episodes(names, scenarios) -> None:
                     box = object_pose(robot, "drop_box").position
                     after_place["xy"] = 1000 * (cup[:2] - box[:2])
 
+            physics = _cpu_timed(robot.world)
             try:
-                start = time.perf_counter()
+                start, cpu = time.perf_counter(), time.process_time()
                 result = run_task(compiled, robot=robot, seed=scenario, listener=listener)
-                wall = time.perf_counter() - start
+                wall, cpu = time.perf_counter() - start, time.process_time() - cpu
                 poured = fraction_in_box(robot, "drop_box") * len(robot.scene.particles())
             finally:
                 robot.close()
             xy = after_place.get("xy")
             where = f"{xy[0]:.1f} {xy[1]:.1f}" if xy is not None else "-"
             print(f"| {name} | {scenario} | {result.status} | {result.duration:.2f} | {poured:.0f} | {where} | "
-                  f"{wall:.1f} |", flush=True)
+                  f"{wall:.1f} | {cpu:.2f} | {physics[0]:.2f} |", flush=True)
+
+
+def _cpu_timed(world) -> list[float]:
+    """Process CPU seconds spent in ``world``'s physics steps from now on (the steadier figure on a loaded
+    machine), accumulated in the returned one-element list."""
+    spent, step = [0.0], world.step
+
+    def timed(n: int = 1) -> None:
+        start = time.process_time()
+        step(n)
+        spent[0] += time.process_time() - start
+
+    world.step = timed
+    return spent
 
 
 def main() -> None:

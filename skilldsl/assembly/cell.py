@@ -8,7 +8,9 @@ experimenter's start position of the paper's experiment B). Its wrench is tared 
 (the peg's own weight is not a contact), as one zeroes a real F/T sensor after mounting a tool.
 
 The physics engine runs :data:`SOLVER_ITERATIONS` constraint iterations per step in this cell (the default
-20 leave the welded peg and the arm millimetres of give under contact, as large as the clearance itself).
+20 leave the welded peg and the arm millimetres of give under contact, as large as the clearance itself),
+each with one pass over the joints, motors and welds: the POUR cell's four inner passes
+(:class:`~skilldsl.sim.robot.RobotConfig`) make the arm stiffer than the insertion search was tuned on.
 
 :class:`PegRingCell` is the episode's :class:`~skilldsl.sim.cell.Cell`: it builds the robot and the scorer
 (:class:`PegInRing`), which alone knows the true ring centre (ground truth for scoring; the tree never sees it).

@@ -31,6 +31,8 @@ from skilldsl.sim.world import quiet_stderr
 
 #: Damping of the IK's Gauss-Newton polish steps (J^T (J J^T + D)^-1 e).
 _POLISH_DAMPING = 1e-4 * np.eye(6)
+#: the last answer is the answer again for the same target when it lies this close to the seed [rad, every joint]
+_REUSE_WITHIN_RAD = 0.05
 
 
 @dataclass(frozen=True)
@@ -135,6 +137,7 @@ class ArmKinematics:
         inertial = Pose(dyn[3], dyn[4])    # link inertial frame in the link frame
         self._tcp_in_com = (inertial.inverse() * tcp_offset).position.tolist()
         self._tcp_position, self._tcp_quaternion = tcp_offset.position, tcp_offset.quaternion
+        self._last: tuple[np.ndarray, np.ndarray, np.ndarray, float, float] | None = None
 
     def fk(self, q: np.ndarray) -> Pose:
         """TCP pose in the base frame for arm joint angles ``q`` (one per arm joint) [rad]."""
@@ -157,7 +160,20 @@ class ArmKinematics:
         ``seed``. Its answer carries a bias from the null-space term and PyBullet's fixed damping converges
         slowly near stretched postures, so damped Gauss-Newton steps on the TCP Jacobian, clipped to the
         joint limits, polish it until forward kinematics agree with the target.
+
+        The same target as the last solve's, from a seed near its answer, gets that answer without solving
+        again: a streamed trajectory's first sample is the previous segment's last (the wiping task plans a
+        two-sample segment every control step).
         """
+        last = self._last
+        if (last is not None and np.array_equal(last[0], target.position) and np.array_equal(last[1], target.quaternion)
+                and np.max(np.abs(last[2] - seed)) < _REUSE_WITHIN_RAD):
+            return last[2].copy(), last[3], last[4]
+        q, pos_err, ang_err = self._solve(target, seed)
+        self._last = (target.position.copy(), target.quaternion.copy(), q.copy(), pos_err, ang_err)
+        return q, pos_err, ang_err
+
+    def _solve(self, target: Pose, seed: np.ndarray) -> tuple[np.ndarray, float, float]:
         flange_q = quaternion_multiply(target.quaternion, quaternion_conjugate(self._tcp_quaternion))
         flange_p = target.position - quaternion_rotate(flange_q, self._tcp_position)
         current = self._rest.copy()

@@ -113,8 +113,8 @@ def make_container(world: World, name: str, kind: str, pose: Pose, tab_yaw: floa
     body = p.createMultiBody(shape.mass, collision, visual, pose.position.tolist(), pose.quaternion.tolist(),
                              useMaximalCoordinates=True, physicsClientId=world.client)
     _paint(world, body, shape.color)
-    p.changeDynamics(body, -1, lateralFriction=0.9, spinningFriction=0.003, rollingFriction=0.0005,
-                     physicsClientId=world.client)
+    rolling = {"spinningFriction": 0.003, "rollingFriction": 0.0005} if world.config.rolling_friction else {}
+    p.changeDynamics(body, -1, lateralFriction=0.9, physicsClientId=world.client, **rolling)
     d = 2 * shape.outer_radius
     return SimObject(name, kind, body, tag_pose, graspable=True, assist_grasp=True, size=(d, d, shape.height))
 
@@ -152,9 +152,9 @@ def fill_particles(world: World, container: SimObject, count: int, spec: Particl
     # ccdMotionThreshold in a step, and PyBullet's changeDynamics cannot set that threshold (it stays 0, off),
     # so the swept-sphere radius once given here did nothing: episodes are bit-identical without it. The
     # table is thick enough without CCD (sim.world).
+    rolling = {"rollingFriction": 0.0002} if world.config.rolling_friction else {}
     for body in bodies:
-        p.changeDynamics(body, -1, lateralFriction=spec.friction, rollingFriction=0.0002,
-                         physicsClientId=world.client)
+        p.changeDynamics(body, -1, lateralFriction=spec.friction, physicsClientId=world.client, **rolling)
     return bodies
 
 
@@ -189,9 +189,14 @@ class GraspAssist:
     to close and the bodies each finger pad touches (the arm's own contact sensing).
     """
 
-    def __init__(self, world: World, robot_body: int, flange_link: int, max_force: float = 300.0) -> None:
+    def __init__(self, world: World, robot_body: int, flange_link: int, max_force: float = 300.0,
+                 contactless_links: tuple[int, ...] = ()) -> None:
         self.world, self.robot_body, self.flange_link = world, robot_body, flange_link
         self.max_force = max_force
+        # The weld holds the object; the finger links' contacts with it would only fight the weld (and are the
+        # most expensive contacts of a pour: ~100-vertex hulls against the container's wall slabs), so these
+        # links do not collide with a welded object until it is released.
+        self.contactless_links = tuple(contactless_links)
         self.assisted: set[int] = set()
         self.constraint: int | None = None
         self.held_body: int | None = None
@@ -222,6 +227,11 @@ class GraspAssist:
             physicsClientId=c)
         p.changeConstraint(self.constraint, maxForce=self.max_force, physicsClientId=c)
         self.held_body = body
+        self._collide_links(body, False)
+
+    def _collide_links(self, body: int, enable: bool) -> None:
+        for link in self.contactless_links:
+            p.setCollisionFilterPair(self.robot_body, body, link, -1, int(enable), physicsClientId=self.world.client)
 
     def turn(self, axis, angle_rad: float, pivot) -> None:
         """Turn the held body by ``angle_rad`` about ``axis`` through ``pivot`` (world frame): the weld is made
@@ -236,6 +246,7 @@ class GraspAssist:
     def release(self) -> None:
         if self.constraint is not None:
             p.removeConstraint(self.constraint, physicsClientId=self.world.client)
+            self._collide_links(self.held_body, True)
         self.constraint, self.held_body = None, None
 
 

@@ -4,7 +4,7 @@ Clock: the robot's time is simulation time (physics steps of ``time_step``, 10 m
 steps the physics. A trajectory is checked and solved into a joint plan before it runs (IK every
 ``SafetyLimits.plan_period``, 40 ms); the joint targets are interpolated at every physics step (the servo
 loop); monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period`` (20 ms).
-Defaults were chosen for speed with fidelity: 100 Hz physics with 10 solver iterations keeps grasps and
+Defaults were chosen for speed with fidelity: 100 Hz physics with 5 solver iterations keeps grasps and
 pours intact, tracks 10 s lines and circles within about 2 mm / 0.6 deg (1 mm RMS), and runs a POUR_DRINK
 episode, camera included, over 10x faster than real time (see benchmarks/bench_sim.py).
 
@@ -52,10 +52,18 @@ class RobotConfig:
     falls this far behind the plan; ``settle_*`` decide when a finished trajectory has arrived;
     ``camera_width``/``camera_height`` [px] and ``observation_frames`` set perception's images;
     ``force_noise``/``torque_noise`` are the F/T sensor's noise standard deviations [N, N m].
+
+    The physics of the cell: ``time_step`` [s], ``solver_iterations``, ``joint_iterations`` and
+    ``rolling_friction`` (of particles and containers; see :class:`~skilldsl.sim.world.WorldConfig`), and
+    ``welded_finger_contacts`` (whether the gripper's links still collide with an object the grasp assist
+    holds). The defaults are the cheapest settings measured to give the campaigns the same rates
+    (docs/performance.md, issue 29).
     """
 
     time_step: float = 0.01
-    solver_iterations: int = 10
+    solver_iterations: int = 5
+    joint_iterations: int = 4
+    rolling_friction: bool = False
     control_period: float = 0.02
     tracking_abort_m: float = 0.04
     settle_position_m: float = 0.0015
@@ -63,8 +71,8 @@ class RobotConfig:
     settle_timeout_s: float = 1.0
     arrive_tolerance_m: float = 0.01
     gripper_timeout_s: float = 3.0
-    camera_width: int = 640
-    camera_height: int = 480
+    camera_width: int = 480
+    camera_height: int = 360
     observation_frames: int = 2
     camera_rgb_noise: float = 2.0        # std of pixel noise [intensity levels]
     camera_depth_noise: float = 0.0005   # std of depth noise [m]
@@ -76,6 +84,7 @@ class RobotConfig:
     closed_gap: float = 0.03 * _XARM6_M_PER_RAD       # fingers closer than this hold nothing between them
     reached_gap: float = 0.01 * _XARM6_M_PER_RAD      # fingers this close to the target have reached it
     still_speed: float = 0.02 * _XARM6_M_PER_RAD      # [m/s] fingers slower than this have stopped
+    welded_finger_contacts: bool = False   # do the gripper's links keep colliding with an object welded to it?
     force_noise: float = 0.05
     torque_noise: float = 0.003
     hand_eye: Pose = load_robot().camera_mount
@@ -117,11 +126,14 @@ class PyBulletRobot(Robot):
         self.seed = int(seed)
         spec = load_scene(scene, "pybullet")
         self.world = World(WorldConfig(time_step=self.config.time_step, solver_iterations=self.config.solver_iterations,
-                                       seed=self.seed, gui=gui, **world_table(spec)))
+                                       joint_iterations=self.config.joint_iterations,
+                                       rolling_friction=self.config.rolling_friction, seed=self.seed, gui=gui,
+                                       **world_table(spec)))
         self.arm = Arm(self.world, q0, self.config.gains, description=self.description)
         self.kinematics = ArmKinematics(description=self.description)
         self._home = self.kinematics.fk(self.description.home_q)
-        self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link)
+        held_apart = () if self.config.welded_finger_contacts else self.arm.joints.gripper
+        self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link, contactless_links=held_apart)
         self.scene: Scene = build_scene(self.world, spec, self.world.rng)
         self.grasp.assisted = {o.body for o in self.scene.objects.values() if o.assist_grasp}
         self.wrench_sensor = WrenchSensor(self.arm, self.config.force_noise, self.config.torque_noise,

@@ -26,9 +26,19 @@ import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
 from skilldsl.demos import Trajectory
-from skilldsl.geometry import Pose, quaternion_conjugate, quaternion_multiply, rotation_vector, slerp_rotation
+from skilldsl.geometry import (
+    Pose,
+    angle_between_deg,
+    quaternion_conjugate,
+    quaternion_multiply,
+    rotation_vector,
+    slerp_rotation,
+)
 from skilldsl.robot.base import MotionRefused, check_trajectory_shape
 from skilldsl.sim.kinematics import ArmKinematics
+
+#: up to this many query times, :meth:`CartesianPath.quaternions` interpolates pose by pose
+_FEW_TIMES = 8
 
 
 @dataclass(frozen=True)
@@ -103,6 +113,8 @@ class CartesianPath:
     def quaternions(self, times: np.ndarray) -> np.ndarray:
         if len(self.t) == 1:
             return np.tile(self._q0, (len(times), 1))
+        if len(times) <= _FEW_TIMES:     # a streamed segment: scipy's set-up costs more than the few SLERPs
+            return np.array([self.pose(time).quaternion for time in times])
         return self._slerp(np.clip(times, 0.0, self.t[-1])).as_quat()
 
     @cached_property
@@ -119,6 +131,9 @@ class CartesianPath:
             return Pose(self.position[0], self._q0)
         k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
         fraction = (time - times[k]) / (times[k + 1] - times[k])
+        if fraction in (0.0, 1.0):   # on a sample: the sample itself, to the bit
+            k += int(fraction)
+            return Pose(self.position[k], self._quaternion[k])
         position = self.position[k] + fraction * (self.position[k + 1] - self.position[k])
         return Pose(position, slerp_rotation(self._quaternion[k], self._segment_rotation(k), fraction))
 
@@ -191,8 +206,8 @@ def _check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None
         return
     dt = np.diff(trajectory.t)
     linear = np.linalg.norm(np.diff(trajectory.position, axis=0), axis=1) / dt
-    rotations = Rotation.from_quat(trajectory.quaternion)
-    angular = (rotations[:-1].inv() * rotations[1:]).magnitude() / dt
+    quaternion = trajectory.quaternion
+    angular = np.radians(angle_between_deg(quaternion[:-1], quaternion[1:])) / dt
     for name, speed, limit, unit in (("linear", linear, limits.max_linear_speed, "m/s"),
                                      ("angular", angular, limits.max_angular_speed, "rad/s")):
         if np.max(speed) > limit:

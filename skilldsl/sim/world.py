@@ -37,17 +37,24 @@ class WorldConfig:
     """Settings of the physics world.
 
     ``time_step`` [s] is the fixed physics step; ``solver_iterations`` the constraint solver iterations per
-    step; ``seed`` drives every random choice made by the world and what is built in it.
+    step, in each of which the joints, joint motors and welds are solved ``joint_iterations`` times (PyBullet's
+    ``numNonContactInnerIterations``: few contact iterations with stiff welds and motors); ``seed`` drives
+    every random choice made by the world and what is built in it. ``rolling_friction`` gives the particles
+    and containers built in the world rolling and spinning friction: each of their contacts then carries
+    three more solver rows, a quarter of a pour's step time, and a pour ends the same without
+    (docs/performance.md, issue 29), so it is off by default.
     """
 
     time_step: float = 1.0 / 240.0
     gravity: float = 9.81
     solver_iterations: int = 20
+    joint_iterations: int = 1
     seed: int = 0
     gui: bool = False
     table_friction: float = 0.8
     table_half_extents: tuple[float, float, float] = TABLE_HALF_EXTENTS
     table_center_xy: tuple[float, float] = TABLE_CENTER_XY
+    rolling_friction: bool = False
 
 
 @dataclass(frozen=True)
@@ -92,6 +99,7 @@ class World:
         p.setTimeStep(self.config.time_step, physicsClientId=self.client)
         p.setPhysicsEngineParameter(
             numSolverIterations=self.config.solver_iterations,
+            numNonContactInnerIterations=self.config.joint_iterations,
             deterministicOverlappingPairs=1,
             physicsClientId=self.client,
         )
@@ -137,9 +145,11 @@ class World:
         with quiet_stderr():
             return p.loadURDF(path, position, quaternion, physicsClientId=self.client, **kwargs)
 
-    def set_solver_iterations(self, iterations: int) -> None:
-        """Constraint solver iterations per physics step (stiffer welds and contacts, slower steps)."""
-        p.setPhysicsEngineParameter(numSolverIterations=iterations, physicsClientId=self.client)
+    def set_solver_iterations(self, iterations: int, joint_iterations: int = 1) -> None:
+        """Constraint solver iterations per physics step (stiffer welds and contacts, slower steps), and the
+        joints', motors' and welds' inner iterations in each (see :class:`WorldConfig`)."""
+        p.setPhysicsEngineParameter(numSolverIterations=iterations, numNonContactInnerIterations=joint_iterations,
+                                    physicsClientId=self.client)
 
     def remove(self, body: int) -> None:
         p.removeBody(body, physicsClientId=self.client)

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from skilldsl.geometry import quaternion_rotate
 from skilldsl.sim.arm import Arm
 
 
@@ -50,11 +51,12 @@ class WrenchSensor:
     def read_noiseless(self) -> np.ndarray:
         """Compensated external wrench [N, N m] without noise."""
         flange = self.arm.flange_pose()
-        rotation = flange.rotation.as_matrix()
         reaction = self.arm.flange_reaction()
-        support = rotation @ reaction[:3]
+        # the flange's rotation applied to the reaction by quaternion (scipy's Rotation costs more per call than
+        # the arithmetic of the two vectors; the sensor is read every control step by the contact tasks)
+        support = quaternion_rotate(flange.quaternion, reaction[:3])
         coms = self.arm.link_coms(self._links)
-        support_torque = rotation @ reaction[3:] + _cross(coms[0] - flange.position, support)
+        support_torque = quaternion_rotate(flange.quaternion, reaction[3:]) + _cross(coms[0] - flange.position, support)
         weight, weight_torque = self._load(coms, flange.position)
         force = -support - weight
         torque = -support_torque - weight_torque

@@ -53,7 +53,7 @@ def test_pybullet_recording_has_the_video_and_the_wrist_images(pybullet_recordin
     looks = [e for e in trace.events if e["event"] == "status" and e["node"] == "main/look" and e["to"] == "SUCCESS"]
     assert len(recording.wrist) == len(looks) == 1
     image = cv2.imread(str(recording.folder / recording.wrist[0]["file"]))
-    assert image.shape == (480, 640, 3)
+    assert image.shape == (360, 480, 3)
     assert 2 in recording.wrist[0]["markers"]  # scenario 1's box tag, seen from the home pose
     assert recording.wrist[0]["t"] == pytest.approx(0.0)
 

@@ -77,7 +77,7 @@ def test_pressing_down_on_the_table_reads_the_contact_force():
         assert move_to(robot, above(0.35, 0.0, 0.06), 2.0, gripper=0.0).status is MotionStatus.SUCCEEDED
         tip = min(p.getAABB(robot.arm.body, link, physicsClientId=robot.world.client)[0][2]
                   for link in robot.arm.joints.finger_links)
-        press = above(0.35, 0.0, 0.06 - tip - 0.004)     # fingertips (AABB with ~1 mm margin) 3 mm into the table
+        press = above(0.35, 0.0, 0.06 - tip - 0.006)     # fingertips (AABB with ~1 mm margin) 5 mm into the table
         move_to(robot, press, 2.0, gripper=0.0)
         robot.advance(0.3)
         expected = _contact_force_on_robot(robot)        # ground truth from the contact solver
