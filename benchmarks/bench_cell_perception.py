@@ -46,7 +46,7 @@ def main() -> None:
     from skilldsl.sim.scene import random_scene, study_scenarios
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", nargs="+", default=["640x480", "320x240"])
+    parser.add_argument("--sizes", nargs="+", default=["640x480", "480x360", "320x240"])
     parser.add_argument("--random", type=int, default=12, help="random scenes 0..N-1 besides the study's four")
     args = parser.parse_args()
     scenes = [(f"scenario {i + 1}", spec, i + 1) for i, spec in enumerate(study_scenarios())]
