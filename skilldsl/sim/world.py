@@ -145,11 +145,9 @@ class World:
         with quiet_stderr():
             return p.loadURDF(path, position, quaternion, physicsClientId=self.client, **kwargs)
 
-    def set_solver_iterations(self, iterations: int, joint_iterations: int = 1) -> None:
-        """Constraint solver iterations per physics step (stiffer welds and contacts, slower steps), and the
-        joints', motors' and welds' inner iterations in each (see :class:`WorldConfig`)."""
-        p.setPhysicsEngineParameter(numSolverIterations=iterations, numNonContactInnerIterations=joint_iterations,
-                                    physicsClientId=self.client)
+    def set_solver_iterations(self, iterations: int) -> None:
+        """Constraint solver iterations per physics step (stiffer welds and contacts, slower steps)."""
+        p.setPhysicsEngineParameter(numSolverIterations=iterations, physicsClientId=self.client)
 
     def remove(self, body: int) -> None:
         p.removeBody(body, physicsClientId=self.client)
