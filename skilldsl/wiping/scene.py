@@ -19,6 +19,7 @@ from skilldsl.scenes.fixtures import (
     ComponentSpec,
     ContactSpec,
     PatchSpec,
+    PhysicsSpec,
     RegionSpec,
     ScatterSpec,
     StartSpec,
@@ -40,6 +41,11 @@ START = StartSpec((0.3133, 0.0, 0.1942), quaternion=(1.0, 0.0, 0.0, 0.0), postur
 WIPER = ToolSpec("wiper", "block", mount=PAD_OFFSET - 0.025, size=(0.03, 0.12, 0.025), mass=0.1, friction=0.3,
                  color=(0.2, 0.6, 0.9, 1.0), contact=ContactSpec(3000.0, 150.0), weld=WeldSpec(2000.0))
 ZONE_DEPTH = 0.12
+#: The force loop was tuned on 10 solver iterations with one pass over the joints and motors a step: the pour
+#: cell's cheaper 5 with 4 passes make the arm stiffer against the table (a pushed dev episode's force RMS error
+#: 0.65 -> 2.95 N, its largest error 6 -> 32 N; docs/performance.md, issue 29). Physics is a quarter of a
+#: wiping episode's time, so the cell keeps them.
+PHYSICS = PhysicsSpec(solver_iterations=10, joint_iterations=1)
 PARTS = "part"
 
 
@@ -58,7 +64,7 @@ def wiping_scene(plan: WipePlan, parts: int = 12, name: str = "wipe_table") -> S
                                              "margin": plan.zone_margin})
     return SceneSpec(name, start=START, tool=WIPER, patches=(zone,),
                      scatter=(ScatterSpec(PARTS, parts, region, size=CUBE_SIZE, min_gap=0.03),),
-                     settle_s=0.2, scorer=scorer)
+                     physics=PHYSICS, settle_s=0.2, scorer=scorer)
 
 
 def _rounded(values) -> tuple[float, ...]:

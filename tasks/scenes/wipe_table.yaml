@@ -30,5 +30,6 @@ scatter:
     spinning_friction: 0.001
     color: [0.9, 0.08, 0.08, 1.0]
     region: {start: [0.32, -0.08], end: [0.52, -0.08], along: [0.06, 0.15], across: [-0.03, 0.19]}
+physics: {solver_iterations: 10, joint_iterations: 1}   # what the force loop was tuned on
 settle_s: 0.2               # the cubes come to rest
 scorer: {kind: parts_in_zone, parts: part, end: [0.52, -0.08], direction: [1.0, 0.0]}
