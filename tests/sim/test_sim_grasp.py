@@ -47,6 +47,7 @@ def test_grasp_lifts_the_cup_and_release_leaves_it_upright(cup_robot):
     assert scoring.lifted_between_fingers(robot, "cup")
     assert scoring.object_pose(robot, "cup").position[2] > 0.12
     assert robot.holding()
+    assert not any(scoring.fingers_touching(robot, "cup")), "the weld holds the cup, the fingers do not touch it"
     robot.advance(0.3)
     # the wrist sensor feels the cup's weight (0.15 kg), and only that
     weight = np.mean([robot.wrench() for _ in range(20)], axis=0)
@@ -65,6 +66,21 @@ def test_grasp_lifts_the_cup_and_release_leaves_it_upright(cup_robot):
     ok, why = scoring.placed(robot, "cup", target)
     assert ok, why
     assert scoring.tilt_deg(scoring.object_pose(robot, "cup")) < 3.0
+
+
+def test_a_released_object_collides_with_the_fingers_again():
+    robot = _cup_robot(particles=0)
+    try:
+        _grasp_and_lift(robot, lift_z=0.08)
+        assert move_to(robot, above(*CUP_XY, GRASP_Z + 0.002), 2.0, gripper=0.0).status is MotionStatus.SUCCEEDED
+        robot.set_gripper(1.0)
+        run(robot)
+        assert robot.grasp.constraint is None and not robot.holding()
+        robot.set_gripper(0.0)                           # closing again: the pads must meet the cup's wall
+        run(robot)
+        assert robot.holding() and robot.gripper_opening() > 0.3
+    finally:
+        robot.close()
 
 
 def test_closing_beside_an_object_does_not_move_it(cup_robot):

@@ -5,6 +5,7 @@ import pytest
 from sim_helpers import above, line
 
 from skilldsl.demos import Trajectory
+from skilldsl.geometry import Pose
 from skilldsl.robot import MotionRefused, MotionStatus
 
 
@@ -126,3 +127,44 @@ def test_the_joint_plans_servo_query_is_linear_interpolation_with_its_segments_s
         np.testing.assert_allclose(speeds, (q[k + 1] - q[k]) / 0.04, rtol=1e-9)
     angles, speeds = plan.joints_at(0.2)
     assert np.array_equal(angles, q[-1]) and not speeds.any()
+
+
+def test_a_few_sample_query_is_scipys_slerp_and_a_sample_time_gives_the_sample_itself():
+    from scipy.spatial.transform import Rotation, Slerp
+
+    from skilldsl.sim.safety import CartesianPath
+
+    t = np.array([0.0, 0.02, 0.05])
+    rotations = Rotation.from_rotvec([[0.1, 0.2, -0.3], [0.4, -0.2, 0.1], [1.0, 0.5, 0.2]])
+    trajectory = Trajectory(t, np.random.default_rng(3).normal(size=(3, 3)), rotations.as_quat(), np.ones(3))
+    path = CartesianPath(trajectory)
+    times = np.array([0.0, 0.013, 0.02, 0.05])             # fewer than the batch threshold: pose by pose
+    expected = Slerp(t, rotations)(times).as_quat()
+    signs = np.sign(np.sum(expected * path.quaternions(times), axis=1))[:, None]
+    np.testing.assert_allclose(path.quaternions(times), signs * expected, atol=1e-12)
+    for k, time in enumerate(t):                           # on a sample: exactly the sample (IK reuse needs it)
+        pose = path.pose(float(time))
+        assert np.array_equal(pose.position, trajectory.position[k])
+        assert np.array_equal(pose.quaternion, Pose(trajectory.position[k], trajectory.quaternion[k]).quaternion)
+
+
+def test_the_ik_answers_the_same_target_near_its_last_answer_without_solving_again():
+    from skilldsl.sim.kinematics import ArmKinematics
+
+    kinematics = ArmKinematics()
+    try:
+        solves = []
+        solve = kinematics._solve
+        kinematics._solve = lambda target, seed: solves.append(1) or solve(target, seed)
+        home = kinematics.description.home_q
+        sample = kinematics.fk(home + 0.05)
+        target = Pose(sample.position, sample.quaternion)  # a plan makes its poses from its samples
+        q, position_error, angle_error = kinematics.ik(target, home)
+        assert len(solves) == 1 and position_error < 1e-4
+        again = kinematics.ik(Pose(sample.position, sample.quaternion), q + 0.01)
+        assert len(solves) == 1 and np.array_equal(again[0], q) and again[1:] == (position_error, angle_error)
+        kinematics.ik(target, q + 0.2)                     # a seed far from the answer: solved again
+        kinematics.ik(Pose(target.position + [0.001, 0.0, 0.0], target.quaternion), q)   # another target
+        assert len(solves) == 3
+    finally:
+        kinematics.close()

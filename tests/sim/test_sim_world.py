@@ -80,3 +80,40 @@ def test_the_fixed_camera_sees_the_table():
     table = np.array([0.62, 0.55, 0.45]) * 255
     centre = image[20:28, 28:36].reshape(-1, 3).mean(axis=0)
     assert np.all(np.abs(centre - table) < 60)      # lit table colour in the middle of the picture
+
+
+def test_the_worlds_solver_settings_and_rolling_friction_are_its_configs():
+    import pybullet as p
+
+    from skilldsl.sim.objects import fill_particles, make_container
+
+    for rolling in (False, True):
+        with World(WorldConfig(solver_iterations=7, joint_iterations=3, rolling_friction=rolling)) as w:
+            engine = p.getPhysicsEngineParameters(physicsClientId=w.client)
+            assert (engine["numSolverIterations"], engine["numNonContactInnerIterations"]) == (7, 3)
+            cup = make_container(w, "cup", "cup", Pose([0.4, 0.0, 0.0]))
+            particle = fill_particles(w, cup, 3)[0]
+            rolling_of = [p.getDynamicsInfo(b, -1, physicsClientId=w.client)[6] for b in (cup.body, particle)]
+            spinning_of_cup = p.getDynamicsInfo(cup.body, -1, physicsClientId=w.client)[7]
+            if rolling:
+                assert rolling_of == pytest.approx([0.0005, 0.0002]) and spinning_of_cup == pytest.approx(0.003)
+            else:
+                assert rolling_of == [0.0, 0.0] and spinning_of_cup == 0.0
+
+
+def test_a_scenes_physics_wins_over_the_robots():
+    import pybullet as p
+
+    from skilldsl.scenes.fixtures import PhysicsSpec
+    from skilldsl.sim.robot import PyBulletRobot, RobotConfig
+    from skilldsl.sim.scene import SceneSpec
+
+    def engine(scene):
+        with PyBulletRobot(scene, seed=0) as robot:
+            parameters = p.getPhysicsEngineParameters(physicsClientId=robot.world.client)
+            return parameters["numSolverIterations"], parameters["numNonContactInnerIterations"]
+
+    defaults = RobotConfig()
+    assert engine(SceneSpec("plain")) == (defaults.solver_iterations, defaults.joint_iterations)
+    assert engine(SceneSpec("stiff", physics=PhysicsSpec(solver_iterations=12, joint_iterations=1))) == (12, 1)
+    assert engine(SceneSpec("half", physics=PhysicsSpec(joint_iterations=2))) == (defaults.solver_iterations, 2)
