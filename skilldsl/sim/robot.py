@@ -4,8 +4,8 @@ Clock: the robot's time is simulation time (physics steps of ``time_step``, 10 m
 steps the physics. A trajectory is checked and solved into a joint plan before it runs (IK every
 ``SafetyLimits.plan_period``, 40 ms); the joint targets are interpolated at every physics step (the servo
 loop); monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period`` (20 ms).
-Defaults were chosen for speed with fidelity: 100 Hz physics with 5 solver iterations keeps grasps and
-pours intact, tracks 10 s lines and circles within about 2 mm / 0.6 deg (1 mm RMS), and runs a POUR_DRINK
+Defaults were chosen for speed with fidelity: 100 Hz physics with 5 solver iterations (4 passes over the
+joints and motors in each) keeps grasps and pours intact, tracks 10 s lines and circles within about 2 mm / 0.6 deg (1 mm RMS), and runs a POUR_DRINK
 episode, camera included, over 10x faster than real time (see benchmarks/bench_sim.py).
 
 Sensing is the robot's own: joint encoders (TCP by forward kinematics), finger joint angles and finger pad
@@ -65,6 +65,7 @@ class RobotConfig:
     solver_iterations: int = 5
     joint_iterations: int = 4
     rolling_friction: bool = False
+    welded_finger_contacts: bool = False
     control_period: float = 0.02
     tracking_abort_m: float = 0.04
     settle_position_m: float = 0.0015
@@ -85,7 +86,6 @@ class RobotConfig:
     closed_gap: float = 0.03 * _XARM6_M_PER_RAD       # fingers closer than this hold nothing between them
     reached_gap: float = 0.01 * _XARM6_M_PER_RAD      # fingers this close to the target have reached it
     still_speed: float = 0.02 * _XARM6_M_PER_RAD      # [m/s] fingers slower than this have stopped
-    welded_finger_contacts: bool = False   # do the gripper's links keep colliding with an object welded to it?
     force_noise: float = 0.05
     torque_noise: float = 0.003
     hand_eye: Pose = load_robot().camera_mount

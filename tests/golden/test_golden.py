@@ -66,7 +66,8 @@ def test_a_moved_pour_threshold_fails_the_golden_test(monkeypatch):
     episode = _golden("generalisation", skill="pour", encoder="gmr")
     share = episode["facts"]["runs"][-1]["details"]["fraction_in_box"]
     assert share >= scoring.POUR_SUCCESS_FRACTION
-    monkeypatch.setattr(scoring, "POUR_SUCCESS_FRACTION", min(1.0, share + 0.05))
+    # above the episode's share, even when it poured everything (a threshold over 1 fails every pour)
+    monkeypatch.setattr(scoring, "POUR_SUCCESS_FRACTION", share + 0.05)
     found = differences(episode["facts"], run_golden(episode["campaign"], episode["spec"]), episode["tolerances"])
     assert ".success: False, expected True" in found, found
 
