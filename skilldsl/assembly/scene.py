@@ -20,6 +20,9 @@ from skilldsl.scenes.fixtures import ComponentSpec, PhysicsSpec, StartSpec, Tool
 from skilldsl.scenes.spec import ObjectSpec, SceneSpec
 
 SOLVER_ITERATIONS = 150
+#: one pass over the joints, motors and welds per iteration: the pour cell's four make the arm stiffer than the
+#: insertion search was tuned on (a dev trial needed 30 attempts instead of 2)
+JOINT_ITERATIONS = 1
 RING = "ring"
 
 
@@ -39,7 +42,7 @@ def peg_ring_scene(start_xy=RING_XY, ring_xy=RING_XY, geometry: PegRingGeometry 
                         ik_seed=IK_SEED_POSTURE, settle_s=0.2),
         tool=ToolSpec("peg", "peg", mount=peg.top_in_tcp, radius=peg.radius, length=peg.length, chamfer=peg.chamfer,
                       mass=peg.mass, friction=peg.friction, weld=WeldSpec(1e5, erp=1.0), tare=True),
-        physics=PhysicsSpec(SOLVER_ITERATIONS),
+        physics=PhysicsSpec(SOLVER_ITERATIONS, JOINT_ITERATIONS),
         scorer=ComponentSpec("peg_in_ring", {"ring": RING, "inserted_depth": geometry.inserted_depth}))
 
 

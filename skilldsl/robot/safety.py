@@ -19,10 +19,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from skilldsl.demos import Trajectory
-from skilldsl.geometry import Pose
+from skilldsl.geometry import Pose, angle_between_deg
 from skilldsl.robot.base import MotionRefused, check_trajectory_shape
 
 
@@ -112,8 +111,10 @@ def check_cartesian_speed(trajectory: Trajectory, limits: SafetyLimits) -> None:
         return
     dt = np.diff(trajectory.t)
     linear = np.linalg.norm(np.diff(trajectory.position, axis=0), axis=1) / dt
-    rotations = Rotation.from_quat(trajectory.quaternion)
-    angular = (rotations[:-1].inv() * rotations[1:]).magnitude() / dt
+    # the relative angles in numpy (scipy's Rotation costs more per call than the arithmetic: a streamed
+    # two-sample segment is checked every control step)
+    quaternion = trajectory.quaternion
+    angular = np.radians(angle_between_deg(quaternion[:-1], quaternion[1:])) / dt
     for name, speed, limit, unit in (("linear", linear, limits.max_linear_speed, "m/s"),
                                      ("angular", angular, limits.max_angular_speed, "rad/s")):
         if np.max(speed) > limit:

@@ -143,9 +143,11 @@ class ScatterSpec:
 @dataclass(frozen=True)
 class PhysicsSpec:
     """Physics settings of the simulated cell: constraint ``solver_iterations`` per step (stiffer welds and
-    contacts, slower steps)."""
+    contacts, slower steps) and the ``joint_iterations`` (passes over the joints, motors and welds) in each;
+    None: the robot's (:class:`~skilldsl.sim.robot.RobotConfig`)."""
 
     solver_iterations: int | None = None
+    joint_iterations: int | None = None
 
 
 @dataclass(frozen=True)

@@ -4,8 +4,8 @@ Clock: the robot's time is simulation time (physics steps of ``time_step``, 10 m
 steps the physics. A trajectory is checked and solved into a joint plan before it runs (IK every
 ``SafetyLimits.plan_period``, 40 ms); the joint targets are interpolated at every physics step (the servo
 loop); monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period`` (20 ms).
-Defaults were chosen for speed with fidelity: 100 Hz physics with 10 solver iterations keeps grasps and
-pours intact, tracks 10 s lines and circles within about 2 mm / 0.6 deg (1 mm RMS), and runs a POUR_DRINK
+Defaults were chosen for speed with fidelity: 100 Hz physics with 5 solver iterations (4 passes over the
+joints and motors in each) keeps grasps and pours intact, tracks 10 s lines and circles within about 2 mm / 0.6 deg (1 mm RMS), and runs a POUR_DRINK
 episode, camera included, over 10x faster than real time (see benchmarks/bench_sim.py).
 
 Sensing is the robot's own: joint encoders (TCP by forward kinematics), finger joint angles and finger pad
@@ -29,6 +29,7 @@ import numpy as np
 from skilldsl.demos import Trajectory
 from skilldsl.geometry import Pose
 from skilldsl.robot.base import CameraFrame, MarkerObservation, MotionRefused, MotionState, MotionStatus, Robot
+from skilldsl.scenes.fixtures import PhysicsSpec
 from skilldsl.sim.arm import Arm, ArmGains
 from skilldsl.sim.description import RobotDescription, load_robot
 from skilldsl.sim.kinematics import ArmKinematics
@@ -53,10 +54,19 @@ class RobotConfig:
     falls this far behind the plan; ``settle_*`` decide when a finished trajectory has arrived;
     ``camera_width``/``camera_height`` [px] and ``observation_frames`` set perception's images;
     ``force_noise``/``torque_noise`` are the F/T sensor's noise standard deviations [N, N m].
+
+    The physics of the cell: ``time_step`` [s], ``solver_iterations``, ``joint_iterations`` and
+    ``rolling_friction`` (of particles and containers; see :class:`~skilldsl.sim.world.WorldConfig`), and
+    ``welded_finger_contacts`` (whether the gripper's links still collide with an object the grasp assist
+    holds). The defaults are the cheapest settings measured to give the campaigns the same rates
+    (docs/performance.md, issue 29).
     """
 
     time_step: float = 0.01
-    solver_iterations: int = 10
+    solver_iterations: int = 5
+    joint_iterations: int = 4
+    rolling_friction: bool = False
+    welded_finger_contacts: bool = False
     control_period: float = 0.02
     tracking_abort_m: float = 0.04
     settle_position_m: float = 0.0015
@@ -64,8 +74,8 @@ class RobotConfig:
     settle_timeout_s: float = 1.0
     arrive_tolerance_m: float = 0.01
     gripper_timeout_s: float = 3.0
-    camera_width: int = 640
-    camera_height: int = 480
+    camera_width: int = 480
+    camera_height: int = 360
     observation_frames: int = 2
     camera_rgb_noise: float = 2.0        # std of pixel noise [intensity levels]
     camera_depth_noise: float = 0.0005   # std of depth noise [m]
@@ -122,13 +132,16 @@ class PyBulletRobot(Robot):
         except ValueError:
             self.kinematics.close()
             raise
-        solver = spec.physics.solver_iterations if spec.physics and spec.physics.solver_iterations else None
+        physics = spec.physics or PhysicsSpec()
         self.world = World(WorldConfig(time_step=self.config.time_step,
-                                       solver_iterations=solver or self.config.solver_iterations,
-                                       seed=self.seed, gui=gui, **world_table(spec)))
+                                       solver_iterations=physics.solver_iterations or self.config.solver_iterations,
+                                       joint_iterations=physics.joint_iterations or self.config.joint_iterations,
+                                       rolling_friction=self.config.rolling_friction, seed=self.seed, gui=gui,
+                                       **world_table(spec)))
         self.arm = Arm(self.world, q0, self.config.gains, description=self.description)
         self._home = self.kinematics.fk(self.description.home_q)
-        self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link)
+        held_apart = () if self.config.welded_finger_contacts else self.arm.joints.gripper
+        self.grasp = GraspAssist(self.world, self.arm.body, self.arm.joints.flange_link, contactless_links=held_apart)
         self.scene: Scene = build_scene(self.world, spec, self.world.rng)
         self.grasp.assisted = {o.body for o in self.scene.objects.values() if o.assist_grasp}
         self.wrench_sensor = WrenchSensor(self.arm, self.config.force_noise, self.config.torque_noise,

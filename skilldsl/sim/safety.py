@@ -33,6 +33,9 @@ from skilldsl.robot.base import MotionRefused
 from skilldsl.robot.safety import SafetyLimits, check_cartesian
 from skilldsl.sim.kinematics import ArmKinematics
 
+#: up to this many query times, :meth:`CartesianPath.quaternions` interpolates pose by pose
+_FEW_TIMES = 8
+
 
 @dataclass(frozen=True)
 class JointPlan:
@@ -89,6 +92,8 @@ class CartesianPath:
     def quaternions(self, times: np.ndarray) -> np.ndarray:
         if len(self.t) == 1:
             return np.tile(self._q0, (len(times), 1))
+        if len(times) <= _FEW_TIMES:     # a streamed segment: scipy's set-up costs more than the few SLERPs
+            return np.array([self.pose(time).quaternion for time in times])
         return self._slerp(np.clip(times, 0.0, self.t[-1])).as_quat()
 
     @cached_property
@@ -105,6 +110,9 @@ class CartesianPath:
             return Pose(self.position[0], self._q0)
         k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
         fraction = (time - times[k]) / (times[k + 1] - times[k])
+        if fraction in (0.0, 1.0):   # on a sample: the sample itself, to the bit
+            k += int(fraction)
+            return Pose(self.position[k], self._quaternion[k])
         position = self.position[k] + fraction * (self.position[k + 1] - self.position[k])
         return Pose(position, slerp_rotation(self._quaternion[k], self._segment_rotation(k), fraction))
 

@@ -22,5 +22,6 @@ tool:                       # the peg; the F/T sensor zeroed once it is mounted
   friction: 0.3
   weld: {max_force: 100000.0, erp: 1.0}
   tare: true
-physics: {solver_iterations: 150}   # fewer leave the welded peg millimetres of give under contact
+physics: {solver_iterations: 150, joint_iterations: 1}   # fewer iterations leave the welded peg millimetres of
+#                        give under contact; more joint passes make the arm stiffer than the search was tuned on
 scorer: {kind: peg_in_ring, ring: ring}
