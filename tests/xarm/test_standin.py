@@ -77,6 +77,8 @@ def test_a_servo_jump_is_a_controller_error_and_the_sdk_keeps_joints_in_range(st
     api = connect(standin.address)
     try:
         api.motion_enable(True), api.set_mode(1), api.set_state(0)
+        # the SDK's angles are its last report: wait for the first one rather than read its initial zeros
+        assert _wait(lambda: np.allclose(api.angles[:6], standin.controller.joints(), atol=1e-6))
         q = np.array(api.angles[:6])
         assert api.set_servo_angle_j((q + [0.5, 0, 0, 0, 0, 0]).tolist(), is_radian=True) != 0
         assert api.get_err_warn_code() == (0, [24, 0])          # "Speed Exceeds Limit"
