@@ -9,7 +9,9 @@ import cv2
 import numpy as np
 
 from skilldsl.perception.aruco import MarkerDetector
+from skilldsl.sim.description import load_robot
 from skilldsl.sim import PyBulletRobot
+from skilldsl.sim.robot import RobotConfig
 
 DISTORTION = np.array([-0.28, 0.09, 0.0008, -0.0005, 0.0])     # a webcam's barrel distortion
 
@@ -25,7 +27,9 @@ def _distort(rgb: np.ndarray, K: np.ndarray) -> np.ndarray:
 
 
 def test_tags_in_a_distorted_image_are_found_where_the_ideal_image_puts_them():
-    with PyBulletRobot("scenario1", seed=0) as robot:
+    # a webcam's 640x480 (the cell's own 480x360 loses tag 11 to the barrel's shrinking of the border)
+    config = RobotConfig.for_arm(load_robot(None), camera_width=640, camera_height=480)
+    with PyBulletRobot("scenario1", seed=0, config=config) as robot:
         frame = replace(robot.camera_frame(), depth=None)
     detector = MarkerDetector()
     ideal = {d.marker_id: d for d in detector.detect(frame)}

@@ -60,6 +60,14 @@ def _tcp_at(series: dict, t: float) -> Pose:
     return Pose([series[a][k] for a in "xyz"], [series[a][k] for a in ("qx", "qy", "qz", "qw")])
 
 
+def _normal_error_deg(seen: Pose, true: Pose, eye: np.ndarray) -> float:
+    """The angle between the seen tag's normal and the true one or its mirror about the line of sight."""
+    normal = lambda pose: pose.as_matrix()[:3, 2]                           # noqa: E731
+    sight = (true.position - eye) / np.linalg.norm(true.position - eye)
+    mirror = 2 * np.dot(normal(true), sight) * sight - normal(true)
+    return min(np.degrees(np.arccos(np.clip(np.dot(normal(seen), n), -1, 1))) for n in (normal(true), mirror))
+
+
 def test_a_recordings_wrist_images_show_the_tags_the_robot_saw_where_the_scene_put_them(recording, wrist_camera,
                                                                                          capsys):
     assert main(["perceive", str(recording), "--camera", str(wrist_camera), "--json"]) == 0
@@ -76,12 +84,14 @@ def test_a_recordings_wrist_images_show_the_tags_the_robot_saw_where_the_scene_p
         for tag in image["markers"]:
             seen = camera * Pose(tag["position"], tag["quaternion"])
             true = Pose(truth[tag["id"]]["position"], truth[tag["id"]]["quaternion"])
-            distance, angle = seen.distance_to(true)
-            # colour only (no depth), a JPEG: measured at most 0.9 % of the distance (6.5 mm for the table's
-            # corner tags 0.71 m away at the image's border, 0.7 mm for the objects' at 0.55-0.63 m) and 4.2 deg
-            # (a 30 mm tag's tilt from one image is weakly determined: IPPE's two solutions lie close)
-            assert distance < 0.001 + 0.012 * np.linalg.norm(tag["position"]), (tag["id"], distance)
-            assert angle < 6.0, (tag["id"], angle)
+            distance = np.linalg.norm(seen.position - true.position)
+            # colour only (no depth), a 480x360 JPEG: measured at most 1.5 % of the distance (9.5 mm for the
+            # box's tag 0.63 m away, 5.9 mm for a table corner's; 640x480 gave at most 0.9 %)
+            assert distance < 0.001 + 0.02 * np.linalg.norm(tag["position"]), (tag["id"], distance)
+            # a 30 mm tag's tilt from one image is ambiguous: IPPE's two solutions mirror its normal about the
+            # line of sight, and with the camera square above the table (the home pose) either may win
+            # (measured: within 4.7 deg of the true normal or of its mirror, up to 68 deg from the true one)
+            assert _normal_error_deg(seen, true, camera.position) < 6.0, tag["id"]
 
 
 def test_markers_option_keeps_the_named_tags(recording, wrist_camera, capsys):
