@@ -24,10 +24,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import py_trees
+
 from skilldsl.errors import UserError
 from skilldsl.lang import ast
 from skilldsl.lang.errors import Diagnostic
 from skilldsl.nodes import MotionLeaf, SkillAction
+from skilldsl.nodes.primitives import SetBlackboard
 from skilldsl.planning.dry_run import DRY_RUN_PERIOD, Finding, PlanningRobot
 
 #: robot-time limit of the dry run [s]
@@ -149,8 +152,23 @@ def _plan_unreached(leaf: MotionLeaf, robot: PlanningRobot, first_seen: dict) ->
     if ancestor is None:
         return
     robot.restore(first_seen[ancestor.id])
+    _write_before(leaf, ancestor)
     leaf.initialise()         # a leaf that cannot start reports it (see _note_mover)
     robot.stop()
+
+
+def _write_before(leaf, ancestor) -> None:
+    """Run the blackboard writes (``set``) that come before ``leaf`` in the sequences between it and its
+    reached ``ancestor``, outermost first, so that a goal read from them is planned with their values."""
+    chain, node = [], leaf
+    while node is not ancestor:
+        chain.append(node)
+        node = node.parent
+    for child in reversed(chain):
+        siblings = child.parent.children if isinstance(child.parent, py_trees.composites.Sequence) else []
+        for earlier in siblings[:siblings.index(child)] if siblings else []:
+            if isinstance(earlier, SetBlackboard):
+                earlier.update()
 
 
 def _calls(task: ast.Task) -> dict[str, ast.SkillCall]:

@@ -71,7 +71,8 @@ def test_the_command_writes_a_robot_file_with_the_mount_and_views_it_can_read_ba
 
     K = intrinsics_from_fov(camera.camera_width, camera.camera_height, camera.camera_fov_deg,
                             TINY_RENDERER_PIXEL_OFFSET)
-    camera_file = write_camera(CameraModel.from_matrix(640, 480, K), tmp_path / "camera.yaml")
+    camera_file = write_camera(CameraModel.from_matrix(camera.camera_width, camera.camera_height, K),
+                               tmp_path / "camera.yaml")
     again = tmp_path / "from_files.yaml"
     assert main(["calibrate", "hand-eye", "--views", str(views / "views.yaml"), "--camera", str(camera_file),
                  "--board", str(SPEC), "-o", str(again)]) == 0
