@@ -171,7 +171,7 @@ def write_dataset(folder, episodes: list[tuple[str, Trajectory]], fps: int = 50,
         for start, stop in spans:                       # one row group per episode, as LeRobot's writer does
             writer.write_table(table.slice(start, stop - start))
     features = _features()
-    stats = {name: _stats(np.asarray(frames[name], dtype=float).reshape(len(frames["index"]), -1))
+    stats = {name: _stats(np.asarray(frames[name]).reshape(len(frames["index"]), -1))
              for name in features}
     _write_episodes(pa, pq, folder, episodes, tasks, frames, spans)
     _write_tasks(pa, pq, folder, tasks)
@@ -219,7 +219,8 @@ def _features() -> dict:
 
 
 def _stats(values: np.ndarray) -> dict:
-    """LeRobot's per-feature statistics of (N, k) ``values``."""
+    """LeRobot's per-feature statistics of (N, k) ``values`` (an index's min and max stay integers, as LeRobot
+    writes them)."""
     out = {"min": values.min(axis=0), "max": values.max(axis=0), "mean": values.mean(axis=0),
            "std": values.std(axis=0), **{k: np.quantile(values, q, axis=0) for k, q in QUANTILES.items()}}
     return {**{k: v.tolist() for k, v in out.items()}, "count": [int(len(values))]}
@@ -236,7 +237,7 @@ def _write_episodes(pa, pq, folder: Path, episodes, tasks, frames, spans) -> Non
                            ("meta/episodes/file_index", 0)):
             columns[key].append(value)
         for name in ("observation.state", "action", *INDEX_FEATURES):
-            values = np.asarray(frames[name][start:stop], dtype=float).reshape(stop - start, -1)
+            values = np.asarray(frames[name][start:stop]).reshape(stop - start, -1)
             for stat, value in _stats(values).items():
                 columns.setdefault(f"stats/{name}/{stat}", []).append(value)
     path = folder / EPISODES_PATH.format(chunk_index=0, file_index=0)
