@@ -18,8 +18,8 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 import skilldsl
-from skilldsl.assembly.geometry import RING_XY
 from skilldsl.assembly.dataset import insertion_sample
+from skilldsl.assembly.geometry import RING_XY
 from skilldsl.assembly.trial import run_tree_trial
 from skilldsl.compiler.tree import compile_task
 from skilldsl.learning.bls import BroadLearningSystem

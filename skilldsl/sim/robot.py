@@ -5,8 +5,9 @@ steps the physics. A trajectory is checked and solved into a joint plan before i
 ``SafetyLimits.plan_period``, 40 ms); the joint targets are interpolated at every physics step (the servo
 loop); monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period`` (20 ms).
 Defaults were chosen for speed with fidelity: 100 Hz physics with 5 solver iterations (4 passes over the
-joints and motors in each) keeps grasps and pours intact, tracks 10 s lines and circles within about 2 mm / 0.6 deg (1 mm RMS), and runs a POUR_DRINK
-episode, camera included, over 10x faster than real time (see benchmarks/bench_sim.py).
+joints and motors in each) keeps grasps and pours intact, tracks 10 s lines and circles within about 2 mm /
+0.6 deg (1 mm RMS), and runs a POUR_DRINK episode, camera included, over 10x faster than real time (see
+benchmarks/bench_sim.py).
 
 Sensing is the robot's own: joint encoders (TCP by forward kinematics), finger joint angles and finger pad
 contacts (``holding``), the wrist F/T sensor (``wrench``), and the wrist RGB-D camera whose images

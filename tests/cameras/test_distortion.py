@@ -9,8 +9,8 @@ import cv2
 import numpy as np
 
 from skilldsl.perception.aruco import MarkerDetector
-from skilldsl.sim.description import load_robot
 from skilldsl.sim import PyBulletRobot
+from skilldsl.sim.description import load_robot
 from skilldsl.sim.robot import RobotConfig
 
 DISTORTION = np.array([-0.28, 0.09, 0.0008, -0.0005, 0.0])     # a webcam's barrel distortion

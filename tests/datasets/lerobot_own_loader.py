@@ -42,7 +42,7 @@ os.environ["HF_HUB_OFFLINE"] = "1"
 os.environ["HF_HOME"] = CACHE                     # datasets' arrow cache of from_parquet goes here, not ~/.cache
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import numpy as np
+import numpy as np  # noqa: E402  (after the environment above, which the imports read)
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -114,7 +114,8 @@ def check_metadata(root: Path, demos: list[np.ndarray], task: str | None):
     meta = LeRobotDatasetMetadata("local/skilldsl_export", root=root)
     rows = [len(d) for d in demos]
     check(str(meta._version) == "3.0", "codebase_version", str(meta._version))
-    check(meta.total_episodes == len(demos), "total_episodes == number of CSVs", f"{meta.total_episodes} vs {len(demos)}")
+    check(meta.total_episodes == len(demos), "total_episodes == number of CSVs",
+          f"{meta.total_episodes} vs {len(demos)}")
     check(meta.total_frames == sum(rows), "total_frames == rows of the CSVs", f"{meta.total_frames} vs {sum(rows)}")
     fps = meta.fps
     csv_dt = {round(float(np.median(np.diff(d[:, 0]))), 6) for d in demos}
@@ -146,14 +147,16 @@ def check_frames(root: Path, demos: list[np.ndarray], task: str | None):
     ds = LeRobotDataset("local/skilldsl_export", root=root)
     print("  " + repr(ds).replace("\n", "\n  "))
     rows = [len(d) for d in demos]
-    check(len(ds) == sum(rows) and ds.num_episodes == len(demos), "len / num_episodes", f"{len(ds)} / {ds.num_episodes}")
+    check(len(ds) == sum(rows) and ds.num_episodes == len(demos), "len / num_episodes",
+          f"{len(ds)} / {ds.num_episodes}")
     item = ds[0]
     check(item["task"] == task, "item['task'] is the skill's description")
     check(tuple(item["observation.state"].shape) == (8,) and item["observation.state"].dtype == torch.float32,
-          "item['observation.state'] shape/dtype", f"{tuple(item['observation.state'].shape)} {item['observation.state'].dtype}")
+          "item['observation.state'] shape/dtype",
+          f"{tuple(item['observation.state'].shape)} {item['observation.state'].dtype}")
     batches = list(torch.utils.data.DataLoader(ds, batch_size=512, shuffle=False, num_workers=0))
-    cat = {k: torch.cat([b[k] for b in batches]).numpy() for k in ("observation.state", "action", "timestamp",
-                                                                    "frame_index", "episode_index", "index", "task_index")}
+    names = ("observation.state", "action", "timestamp", "frame_index", "episode_index", "index", "task_index")
+    cat = {k: torch.cat([b[k] for b in batches]).numpy() for k in names}
     tasks = {t for b in batches for t in b["task"]}
     check(tasks == {task}, "every item's task text")
     check(np.array_equal(cat["index"], np.arange(sum(rows))), "index runs 0 .. total_frames-1")
@@ -197,7 +200,8 @@ def check_windows_and_subsets(root: Path, demos: list[np.ndarray]):
     first_of_1 = len(demos[0])
     item = ds[first_of_1]                                   # first frame of episode 1
     check(item["observation.state_is_pad"].tolist() == [True, False], "state window padded before an episode start")
-    check(bool((item["observation.state"][0] == item["observation.state"][1]).all()), "padded frame is the episode's first")
+    check(bool((item["observation.state"][0] == item["observation.state"][1]).all()),
+          "padded frame is the episode's first")
     last_of_0 = first_of_1 - 1
     item = ds[last_of_0]
     check(item["action_is_pad"].tolist() == [False, True, True, True], "action chunk padded past an episode end")
