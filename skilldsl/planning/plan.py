@@ -165,8 +165,10 @@ def _write_before(leaf, ancestor) -> None:
         chain.append(node)
         node = node.parent
     for child in reversed(chain):
-        siblings = child.parent.children if isinstance(child.parent, py_trees.composites.Sequence) else []
-        for earlier in siblings[:siblings.index(child)] if siblings else []:
+        parent = child.parent
+        if not isinstance(parent, py_trees.composites.Sequence):
+            continue
+        for earlier in parent.children[:parent.children.index(child)]:
             if isinstance(earlier, SetBlackboard):
                 earlier.update()
 

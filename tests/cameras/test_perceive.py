@@ -62,10 +62,10 @@ def _tcp_at(series: dict, t: float) -> Pose:
 
 def _normal_error_deg(seen: Pose, true: Pose, eye: np.ndarray) -> float:
     """The angle between the seen tag's normal and the true one or its mirror about the line of sight."""
-    normal = lambda pose: pose.as_matrix()[:3, 2]                           # noqa: E731
+    seen_normal, true_normal = seen.as_matrix()[:3, 2], true.as_matrix()[:3, 2]
     sight = (true.position - eye) / np.linalg.norm(true.position - eye)
-    mirror = 2 * np.dot(normal(true), sight) * sight - normal(true)
-    return min(np.degrees(np.arccos(np.clip(np.dot(normal(seen), n), -1, 1))) for n in (normal(true), mirror))
+    mirror = 2 * np.dot(true_normal, sight) * sight - true_normal
+    return min(np.degrees(np.arccos(np.clip(np.dot(seen_normal, n), -1, 1))) for n in (true_normal, mirror))
 
 
 def test_a_recordings_wrist_images_show_the_tags_the_robot_saw_where_the_scene_put_them(recording, wrist_camera,

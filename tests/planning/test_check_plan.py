@@ -141,9 +141,13 @@ def test_a_shape_scaled_out_of_reach_is_a_warning(skills, tmp_path):
 
 
 def test_the_shipped_tasks_plan_clean_and_a_recovery_branch_is_planned_too(tmp_path):
+    from skilldsl.api import compile as compile_task
     from skilldsl.api import load_task
     from skilldsl.planning import plan_task
 
+    for name in ("pour_drink.task", "pour_drink_robust.task"):     # planning never trains: train them here
+        for binding in compile_task(load_task(ROOT / "tasks" / name)).skills.values():
+            binding.encoder()
     plain = plan_task(load_task(ROOT / "tasks" / "pour_drink.task"), scene="scenario1")
     assert plain.warnings == [] and plain.motions == 3
     robust = plan_task(load_task(ROOT / "tasks" / "pour_drink_robust.task"), scene="scenario1")
