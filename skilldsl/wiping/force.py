@@ -61,15 +61,24 @@ class InPlaneCompliance:
     max_speed: float = 0.15     # m/s
     offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
+    def yields(self, force: np.ndarray, normal: np.ndarray) -> bool:
+        """Whether ``force`` (3,) [N] is beyond the deadband in the plane of ``normal``: someone is pushing."""
+        return float(np.linalg.norm(_planar(force, normal))) > self.deadband
+
     def update(self, force: np.ndarray, normal: np.ndarray, dt: float) -> np.ndarray:
         """New offset (3,) after the external force ``force`` (3,) [N]; ``normal`` is the table normal."""
-        normal = np.asarray(normal, dtype=float)
-        planar = np.asarray(force, dtype=float) - np.dot(force, normal) * normal
+        planar = _planar(force, normal)
         size = float(np.linalg.norm(planar))
         if size > self.deadband:
             speed = min((size - self.deadband) / self.damping, self.max_speed)
             self.offset = self.offset + planar / size * speed * dt
         return self.offset
+
+
+def _planar(force: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    normal = np.asarray(normal, dtype=float)
+    force = np.asarray(force, dtype=float)
+    return force - np.dot(force, normal) * normal
 
 
 class Tare:

@@ -4,7 +4,9 @@
 rotated to the row's direction) and streams it to the robot one control step at a time: the in-plane
 position follows the taught path (plus the compliance offset a push causes), the normal position follows
 :class:`~skilldsl.wiping.force.ContactForceController` on the wrist F/T sensor's normal force (tared out of
-contact). It first lowers the pad until contact (the path waits), then wipes. It FAILS when the tool leaves
+contact). It first lowers the pad until contact (the path waits), then wipes; someone pushing the tool before
+the pad touches the table (beyond the compliance's deadband) makes it wait, taking neither a tare nor a
+contact from the push. It FAILS when the tool leaves
 its track (pad farther than the tolerance, in the table plane, from where the path has it now: pushed
 sideways, ahead or back) or loses contact, keeping where it was so that the
 next run continues from there (``bb.wipe_resume``, skill 1's goal); it SUCCEEDS at the end of the row.
@@ -101,7 +103,8 @@ class WipeRow(Leaf):
             return Status.RUNNING
         self._last_time = now
         wrench = np.asarray(robot.wrench(), dtype=float)
-        if self.tare.count < TARE_STEPS and not self.contact.made:
+        pushed_before_contact = not self.contact.made and self.compliance.yields(wrench[:3], NORMAL)
+        if self.tare.count < TARE_STEPS and not self.contact.made and not pushed_before_contact:
             self.tare.add(wrench[:3])
             state.bias = self.tare.bias
         force = wrench[:3] - (state.bias if state.bias is not None else 0.0)
@@ -115,6 +118,11 @@ class WipeRow(Leaf):
         if deviation > self.tolerance:
             return self._leave(f"off track: the tool is {deviation * 100:.1f} cm from the wiping path "
                                f"(tolerance {self.tolerance * 100:.1f} cm)")
+        if pushed_before_contact and now - self.started <= CONTACT_TIMEOUT:
+            # while someone pushes the tool, neither a tare nor a contact reading means anything: the pad
+            # yields and waits for the push to end
+            self.compliance.update(force, NORMAL, dt)
+            return self._stream(dt)
         if self.contact.update(normal, now):
             return self._leave(f"contact lost: {normal:.1f} N for {self.contact.timeout:.2f} s "
                                f"(setpoint {self.setpoint:.1f} N)")

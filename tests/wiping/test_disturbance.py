@@ -35,3 +35,20 @@ def test_a_push_during_wiping_is_detected_and_recovered():
     assert result.skill_runs["wipe"] >= 2  # ... and wiping continued
     assert result.disturbances == [[5.5, 7.0]]
     assert result.parts_in_zone == 4
+
+
+def test_a_push_as_a_row_begins_is_neither_tared_nor_taken_for_contact():
+    """Test-split random 8: its second push starts before row 3's pad touches the table and lasts into the row.
+    The row waits while the tool is pushed instead of taring the push away, so the force it then controls is
+    the table's. Taring it made the push's release read as a 24.6 N error (measured); now about 8 N."""
+    pytest.importorskip("pybullet")
+    from skilldsl.evaluation.splits import set_seed
+    from skilldsl.wiping.episode import run_episode
+    from skilldsl.wiping.experiments import random_episodes
+
+    spec = random_episodes(9, set_seed("test", "wiping", 0))[8]
+    result = run_episode(spec)
+    assert result.status == "SUCCESS", result.reason
+    assert result.pushed_during == ["wipe", "wipe_reach"]
+    assert result.force_max_error < 0.5 * spec.force + 10.0
+    assert result.skill_runs["wipe_plan"] == 1        # recovered within the row: no second pass over the table

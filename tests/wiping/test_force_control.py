@@ -56,3 +56,12 @@ def test_wipe_row_holds_the_force_on_a_flat_table(setpoint):
         assert -0.015 < pad[2] < 0.0
     finally:
         robot.close()
+
+
+def test_compliance_yields_to_a_push_in_the_table_plane_only():
+    from skilldsl.wiping.force import InPlaneCompliance
+
+    compliance, normal = InPlaneCompliance(deadband=15.0), np.array([0.0, 0.0, 1.0])
+    assert not compliance.yields(np.array([0.0, 0.0, 80.0]), normal)    # pressing on the table is not a push
+    assert not compliance.yields(np.array([9.0, 12.0, 30.0]), normal)   # 15 N in the plane: inside the deadband
+    assert compliance.yields(np.array([9.0, 12.1, 0.0]), normal)

@@ -5,6 +5,7 @@ from pathlib import Path
 import py_trees
 
 import skilldsl
+import skilldsl.api  # noqa: F401 - skilldsl.api.compile (the package does not import it)
 import skilldsl.wiping  # noqa: F401 - registers wipe_plan, wipe_row, off_track, table_clear
 from skilldsl.wiping.wipe_row import WipeRow
 
