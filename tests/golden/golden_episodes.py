@@ -377,12 +377,16 @@ def main(argv: list[str] | None = None) -> int:
                             text=True).stdout.strip()
     slots = golden_candidates()
     kept: dict[int, dict] = {}
+    kept_report: list[str] = []
     if args.campaigns:
         wanted = set(args.campaigns.split(","))
-        previous = json.loads(OUTCOMES.read_text())["episodes"]
-        kept = {i: previous[i] for i, slot in enumerate(slots) if slot[0][0] not in wanted}
+        previous = json.loads(OUTCOMES.read_text())
+        kept = {i: previous["episodes"][i] for i, slot in enumerate(slots) if slot[0][0] not in wanted}
         slots = [slot for i, slot in enumerate(slots) if i not in kept]
+        # the lines of the episodes not measured again stay (a line starts with its episode's campaign)
+        kept_report = [line for line in previous["report"] if line.split("-", 1)[0] not in wanted]
     measured, report = _measure(slots, args.jobs)
+    report = kept_report + report
     episodes = [kept[i] if i in kept else measured.pop(0) for i in range(len(kept) + len(measured))]
     print("\n".join(report), file=sys.stderr)
     from perturbations import PERTURBATIONS
