@@ -107,3 +107,23 @@ def test_corrupted_and_foreign_model_files(tmp_path):
         load_encoder(tmp_path / "missing.npz")
     error = pytest.raises(ModelError, load_encoder, garbage).value
     assert str(error).startswith(f"{garbage}: error: ")
+
+
+@pytest.mark.parametrize("name", ["dmp", "rdmp", "gmr", "tpgmm"])
+def test_a_model_is_the_same_whatever_the_blas_thread_count_it_was_trained_with(name):
+    """Trained with one BLAS thread and with two, the learned arrays are bit-identical: a threaded reduction
+    would sum in another order (dmp and rdmp on the shipped PLACE differed by 1.4e-14 before training was
+    pinned to one thread), and every run using the model would then depend on who trained it."""
+    from threadpoolctl import threadpool_limits
+
+    from skilldsl.shipped import SKILLS
+    from skilldsl.skills.folder import Skill
+
+    demos = Skill.find("place", [SKILLS]).demos()
+    fitted = []
+    for threads in (1, 2):
+        with threadpool_limits(limits=threads):
+            fitted.append(make_encoder(name).fit(demos)._learned_state())
+    assert fitted[0].keys() == fitted[1].keys()
+    for key in fitted[0]:
+        assert np.array_equal(fitted[0][key], fitted[1][key]), key

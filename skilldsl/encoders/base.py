@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
+from threadpoolctl import threadpool_limits  # a dependency of scikit-learn
 
 from skilldsl.demos import DEFAULT_DT, Trajectory, from_state, mean_quaternion, preprocess, to_state
 from skilldsl.encoders.params import (
@@ -121,12 +122,16 @@ class Encoder(Estimator):
             if demo.duration / self.dt > MAX_SAMPLES:
                 raise UserError(f"encoder {self.name!r}: demonstration {index + 1} lasts {demo.duration:g} s, "
                                 f"more than {MAX_SAMPLES} steps of dt = {self.dt:g} s")
-        processed = [preprocess(d, self.dt, self.smoothing_s) for d in demos]
-        self.reference_quaternion_ = mean_quaternion(np.vstack([d.quaternion for d in processed]))
-        self.gripper_profile_ = mean_gripper_profile(processed)
-        self.mean_duration_ = float(np.mean([d.duration for d in processed]))
-        states = [to_state(d, self.reference_quaternion_) for d in processed]
-        self._fit(states, processed)
+        # one BLAS thread: a threaded reduction sums in another order, and a model whose last bits depend on
+        # the thread count it was trained with makes the runs that use it depend on it too (the arrays here
+        # are small: threads gain nothing)
+        with threadpool_limits(limits=1):
+            processed = [preprocess(d, self.dt, self.smoothing_s) for d in demos]
+            self.reference_quaternion_ = mean_quaternion(np.vstack([d.quaternion for d in processed]))
+            self.gripper_profile_ = mean_gripper_profile(processed)
+            self.mean_duration_ = float(np.mean([d.duration for d in processed]))
+            states = [to_state(d, self.reference_quaternion_) for d in processed]
+            self._fit(states, processed)
         return self
 
     def _fit(self, states: list[np.ndarray], demos: list[Trajectory]) -> None:
