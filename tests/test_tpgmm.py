@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation, Slerp
@@ -99,6 +101,49 @@ def test_start_frame_is_confident_early_and_goal_frame_late(fitted, demos):
     _, covs = fitted.frame_gaussians(np.array([0.0, 1.0]), frames)
     spread = np.trace(covs[:, :, :3, :3], axis1=2, axis2=3)          # (frame, phase) positional variance
     assert spread[0, 0] < spread[1, 0] and spread[1, 1] < spread[0, 1]
+
+
+def test_positions_are_the_product_of_the_frames_position_only_gaussians(fitted, demos):
+    """The product is taken per block: the positions equal the product of each frame's GMR of the positions
+    alone (the marginal over [phase, position in frame j], mapped by the frame's rotation and origin)."""
+    ref = fitted.reference_quaternion_
+    start, goal = demos[1].start.as_vector(ref), demos[4].goal.as_vector(ref)
+    phase = np.linspace(0.0, 1.0, 41)
+    means, covs = [], []
+    for j, pose in enumerate((start, goal)):
+        rotation = (Rotation.from_quat(ref) * Rotation.from_rotvec(pose[3:])).as_matrix()
+        mu, cov = _gaussian.marginal(fitted.means_, fitted.covariances_, [0, 1 + 6 * j, 2 + 6 * j, 3 + 6 * j])
+        local_mean, local_cov = _gaussian.condition(fitted.weights_, mu, cov, phase.reshape(-1, 1))
+        means.append(local_mean @ rotation.T + pose[:3])
+        covs.append(rotation @ local_cov @ rotation.T)
+    expected, _ = _gaussian.gaussian_product(np.stack(means), np.stack(covs))
+    mean, cov = fitted.regress(phase, start, goal)
+    np.testing.assert_allclose(mean[:, :3], expected, atol=1e-9)
+    assert np.all(cov[:, :3, 3:] == 0) and np.all(cov[:, 3:, :3] == 0)
+
+
+@pytest.fixture(scope="module")
+def shipped_pick():
+    """tpgmm trained on the shipped PICK's demonstrations with its settings (skills/pick/skill.yaml)."""
+    from skilldsl.skills.folder import Skill
+
+    skill = Skill.load(Path(__file__).resolve().parents[1] / "skills" / "pick")
+    return skill, make_encoder("tpgmm", n_components=6, reg_covar=1e-4).fit(skill.demos())
+
+
+@pytest.mark.parametrize("axis", [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 1.0, 0.0]])
+def test_a_goal_tilted_as_perception_may_see_it_moves_the_path_no_more_than_its_lever_arm(shipped_pick, axis):
+    """The shipped PICK's demonstrations never tilt the gripper. A goal seen 1 degree tilted turns the goal
+    frame's positions by 1 degree about the goal, so the path may move by up to 1 degree times its distance
+    from the goal. (With the frames' position-rotation covariances in the product it moved 6-11 cm for 1
+    degree from the campaign's starts, 10-20 times that.)"""
+    skill, encoder = shipped_pick
+    demo = skill.demos()[0]
+    tilted = demo.goal.rotated(axis, np.radians(1.0), frame="world")
+    path, moved = (encoder.generate(demo.start, goal, skill.duration, skill.dt).position
+                   for goal in (demo.goal, tilted))
+    lever = np.linalg.norm(path - demo.goal.position, axis=1)
+    assert np.all(np.linalg.norm(moved - path, axis=1) <= np.radians(1.0) * lever + 1e-4)
 
 
 # --- encoder --------------------------------------------------------------------------------------------

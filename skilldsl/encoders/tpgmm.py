@@ -22,6 +22,13 @@ It is consistent to first order under rotations of the whole scene, but its erro
 between the pose and its frame and with the distance of both from the reference orientation; keep the
 demonstrated rotations within a few tens of degrees of their frames.
 
+The product is taken per block: positions with positions, rotations with rotations. Each frame's GMR keeps
+its position-rotation covariance, but the product does not: with it, a goal tilted by a fraction of a degree
+(what perception gets wrong; the demonstrations never tilted) made the frames disagree in rotation, and the
+product settled the disagreement through those cross terms by moving the path: the shipped PICK's path moved
+1-2 cm for a goal tilted 0.2 deg and 6-11 cm for 1 deg, out of the arm's reach from a high start. Per block,
+a tilt moves it by what the tilt moves the goal frame's own positions (2-5 mm for 1 deg; docs/encoders.md).
+
 With ``exact_endpoints`` (default) the small residual between the product and the requested start and goal
 is removed with the minimum-jerk offset blend of the ``gmr`` encoder, so the trajectory starts exactly at the
 start pose and ends exactly at the goal pose.
@@ -102,10 +109,16 @@ class TPGMMEncoder(MixtureEncoder):
 
     def regress(self, phase, start: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Mean (M, 6) and covariance (M, 6, 6) of the product of the frame Gaussians at ``phase`` (M,) for
-        the frames of the 6-D poses ``start`` and ``goal``."""
+        the frames of the 6-D poses ``start`` and ``goal``, position and rotation blocks apart (the
+        covariance's cross blocks are 0)."""
         self._check_fitted()
         frames = [frame_transform(np.asarray(p, dtype=float), self.reference_quaternion_) for p in (start, goal)]
-        return _gaussian.gaussian_product(*self.frame_gaussians(phase, frames))
+        means, covs = self.frame_gaussians(phase, frames)
+        mean, cov = np.zeros(means.shape[1:]), np.zeros(covs.shape[1:])
+        for block in (slice(0, 3), slice(3, STATE_DIM)):       # per block: see the module docstring
+            mean[:, block], cov[:, block, block] = _gaussian.gaussian_product(means[..., block],
+                                                                              covs[..., block, block])
+        return mean, cov
 
     def _generate(self, start: np.ndarray, goal: np.ndarray, duration: float | None, dt: float,
                   temporal_scale: float = 1.0) -> Rollout:

@@ -88,11 +88,12 @@ class SkillAction(MotionLeaf):
         self.feedback_message = (f"{self.binding.name} to goal {distance * 1000:.0f} mm / {angle:.0f} deg away, "
                                  f"{self.trajectory.duration:.2f} s")
 
-    def generate_from(self, start: Pose) -> Trajectory:
-        """This call's motion from ``start``: its goal, duration, dt and per-call parameters as resolved when
-        it started (a planner tries starts near the real one)."""
+    def generate_from(self, start: Pose, goal: Pose | None = None) -> Trajectory:
+        """This call's motion from ``start`` to ``goal`` (default its own): the duration, dt and per-call
+        parameters as resolved when it started (a planner tries starts and goals near the real ones)."""
         duration, dt, params = self._generation
-        return self.binding.encoder().generate(start, self.goal_pose, duration, dt, **params)
+        goal = self.goal_pose if goal is None else goal
+        return self.binding.encoder().generate(start, goal, duration, dt, **params)
 
     def while_moving(self) -> str | None:
         """An unexpected contact above the skill's limit stops the motion."""

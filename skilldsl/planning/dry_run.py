@@ -39,6 +39,10 @@ WORKSPACE_MARGIN = 0.005  # [m] inside its workspace box and outside its column 
 #: where a finished motion may leave the arm (the simulated cell's settle tolerance): a skill's motion is also
 #: planned from starts this far off
 SETTLE_POSITION, SETTLE_ANGLE_DEG = 0.0015, 0.5
+#: how far the cell's perception may see a tag from where it is (benchmarks/bench_cell_perception.py at its
+#: 480x360 wrist images: at most 0.51 mm / 0.88 deg over 32 tags): a skill's motion is also planned to goals
+#: this far off
+PERCEPTION_POSITION, PERCEPTION_ANGLE_DEG = 0.0005, 1.0
 
 
 def planning_limits(limits: SafetyLimits) -> SafetyLimits:
@@ -110,7 +114,7 @@ class PlanningRobot(KinematicRobot):
         self.motions_checked += 1
         finding, plan = self._inspect(trajectory, self.q, self.tcp_pose())
         if finding is None and hasattr(self.mover, "generate_from"):
-            finding = self._check_nearby_starts(trajectory)
+            finding = self._check_nearby_calls(trajectory)
         if finding is not None:
             self.findings.append((self.mover, finding))
         self.q = plan.q[-1] if plan is not None else self._joints_at(trajectory.goal)
@@ -128,33 +132,46 @@ class PlanningRobot(KinematicRobot):
             return Finding(f"{collision.part} hits {collision.other}", collision.at), plan
         return None, plan
 
-    def _check_nearby_starts(self, trajectory: Trajectory) -> Finding | None:
+    def _check_nearby_calls(self, trajectory: Trajectory) -> Finding | None:
         """The skill's motion from the starts the cell's tracking may leave it at (the settle tolerance off,
-        along and about each axis): the one farthest from the planned motion goes through the cell's checks
-        too (what it would refuse; collisions are the nominal motion's). A learned
-        model can be far more sensitive to its start than the tracking error (a tpgmm PICK with near-singular
-        covariances: 1 mm and 0.5 deg moved its path 1 cm up, out of reach)."""
-        start = trajectory.start
+        along and about each axis) and to the goals its perception may see (:data:`PERCEPTION_POSITION` off):
+        of each kind, the motion farthest from the planned one goes through the cell's checks too (what it
+        would refuse; collisions are the nominal motion's). A learned model can be far more sensitive to its
+        start and goal than tracking and perception are wrong (a tpgmm PICK with near-singular covariances:
+        1 mm and 0.5 deg of start moved its path 1 cm up, out of reach; one grazing the reach was refused for
+        a goal 0.1 mm and 0.2 deg off the true one)."""
+        start, goal = trajectory.start, self.mover.goal_pose
+        starts = [(nearby, goal) for nearby in _nearby(start, SETTLE_POSITION, SETTLE_ANGLE_DEG)]
+        goals = [(start, nearby) for nearby in _nearby(goal, PERCEPTION_POSITION, PERCEPTION_ANGLE_DEG)]
+        for calls, where in ((starts, f"from a start {SETTLE_POSITION * 1000:g} mm / {SETTLE_ANGLE_DEG:g} deg "
+                                      "off, where tracking may leave the arm"),
+                             (goals, f"to a goal {PERCEPTION_POSITION * 1000:g} mm / {PERCEPTION_ANGLE_DEG:g} deg "
+                                     "off, where perception may see it")):
+            finding = self._check_farthest(trajectory, calls, where)
+            if finding is not None:
+                return finding
+        return None
+
+    def _check_farthest(self, trajectory: Trajectory, calls: list[tuple], where: str) -> Finding | None:
+        """What the cell would refuse of the motion of ``calls`` (``(start, goal)`` pairs) farthest from
+        ``trajectory``, with ``where`` and that distance said."""
+        count = len(trajectory)
         worst, worst_gap = None, 0.0
-        for axis in np.vstack([np.eye(3), -np.eye(3)]):
-            nearby = start.translated(SETTLE_POSITION * axis, frame="world").rotated(
-                axis, np.radians(SETTLE_ANGLE_DEG), frame="world")
-            moved = self.mover.generate_from(nearby)
-            count = min(len(moved), len(trajectory))
-            gap = float(np.max(np.linalg.norm(moved.position[:count] - trajectory.position[:count], axis=1)))
+        for start, goal in calls:
+            moved = self.mover.generate_from(start, goal)
+            n = min(len(moved), count)
+            gap = float(np.max(np.linalg.norm(moved.position[:n] - trajectory.position[:n], axis=1)))
             if gap > worst_gap:
-                worst, worst_gap = (nearby, moved), gap
+                worst, worst_gap = (start, moved), gap
         if worst is None:
             return None
-        nearby, moved = worst
+        start, moved = worst
         try:       # what the cell would refuse (a collision is the nominal motion's to find: it has the clearance)
-            plan_motion(moved, self.kinematics, self._joints_at(nearby), nearby, self.limits)
+            plan_motion(moved, self.kinematics, self._joints_at(start), start, self.limits)
             return None
         except MotionRefused as refusal:
             finding = Finding(refusal.problem or str(refusal), refusal.at, refusal.detail)
-        return dataclasses.replace(finding, note=(
-            f"from a start {SETTLE_POSITION * 1000:g} mm / {SETTLE_ANGLE_DEG:g} deg off, where tracking may leave "
-            f"the arm (which moves this path {worst_gap * 1000:.0f} mm)"))
+        return dataclasses.replace(finding, note=f"{where} (which moves this path {worst_gap * 1000:.0f} mm)")
 
     def _joints_at(self, pose) -> np.ndarray:
         """The joints nearest ``pose`` from the current ones (after a refused motion: where it would end)."""
@@ -173,6 +190,12 @@ class PlanningRobot(KinematicRobot):
     def close(self) -> None:
         self.collisions.close()
         self.kinematics.close()
+
+
+def _nearby(pose, position: float, angle_deg: float) -> list:
+    """``pose`` moved ``position`` [m] along and turned ``angle_deg`` about each world axis, both ways (6)."""
+    return [pose.translated(position * axis, frame="world").rotated(axis, np.radians(angle_deg), frame="world")
+            for axis in np.vstack([np.eye(3), -np.eye(3)])]
 
 
 def _pose_entry(pose) -> dict:
