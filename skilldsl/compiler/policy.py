@@ -19,7 +19,7 @@ def _spec(compiler, name: str, span) -> PolicySpec | None:
     hyperparameters = tuple((o.name, compiler.static(o.value, f"hyperparameter '{o.name}'"))
                             for o in declaration.hyperparameters)
     data = None if declaration.data is None else (compiler.base / declaration.data).resolve()
-    return PolicySpec(name, tuple(declaration.outputs), hyperparameters, data)
+    return PolicySpec(name, tuple(declaration.outputs), hyperparameters, data, declaration.predict_with)
 
 
 def _learn_stack(compiler) -> list[BLSLearnOnSuccess]:

@@ -487,16 +487,23 @@ class Subtree(Node):
         return self.scope is not None or bool(self.ports)
 
 
+#: which model a learning policy predicts with (:class:`skilldsl.nodes.bls.PolicyStore`)
+PREDICT_WITH = ("learnt", "better")
+
+
 class Policy(Node):
     """A Broad Learning System policy: ``inputs`` are expressions (numbers or vectors, concatenated),
     ``outputs`` the blackboard variables a :class:`Predict` writes, ``hyperparameters`` those of
-    :class:`skilldsl.learning.bls.BroadLearningSystem`, ``data`` an initial data set file (relative)."""
+    :class:`skilldsl.learning.bls.BroadLearningSystem`, ``data`` an initial data set file (relative),
+    ``predict_with`` one of :data:`PREDICT_WITH`: the learnt model, or the better of it and the model of the
+    initial data alone."""
 
     name: str
     inputs: tuple[Expr, ...] = ()
     outputs: tuple[str, ...] = ()
     hyperparameters: tuple[Option, ...] = ()
     data: str | None = None
+    predict_with: str = "learnt"
 
 
 class Include(Node):

@@ -20,7 +20,7 @@ from skilldsl.lang.raw import RawList, RawMap, RawScalar, span_of
 SECTIONS = ("task", "include", "import", "params", "markers", "blackboard", "skills", "subtrees", "policies",
             "tree")
 SKILL_KEYS = ("path", "encoder", "hyperparameters", "params")
-POLICY_KEYS = ("inputs", "outputs", "hyperparameters", "data")
+POLICY_KEYS = ("inputs", "outputs", "hyperparameters", "data", "predict_with")
 #: Deepest tree nesting accepted.
 MAX_DEPTH = 100
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -285,7 +285,17 @@ class Builder:
         data = self.text(fields["data"], "a data file") if "data" in fields else None
         hyper = self.options(fields["hyperparameters"], "hyperparameter") if "hyperparameters" in fields else ()
         return ast.Policy(name, tuple(i for i in inputs if i is not None),
-                          tuple(o for o in outputs if o is not None), hyper, data, span=span)
+                          tuple(o for o in outputs if o is not None), hyper, data,
+                          self._predict_with(fields.get("predict_with")), span=span)
+
+    def _predict_with(self, raw) -> str:
+        if raw is None:
+            return "learnt"
+        mode = self.name(raw, "predict_with") or "learnt"
+        if mode not in ast.PREDICT_WITH:
+            self.r.unknown("predict_with mode", mode, span_of(raw), ast.PREDICT_WITH)
+            return "learnt"
+        return mode
 
     # ---------------------------------------------------------------------------------- nodes
     def node(self, raw, depth: int) -> ast.TreeNode | None:

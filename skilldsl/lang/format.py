@@ -88,6 +88,8 @@ def _policy(p: ast.Policy) -> list[str]:
         lines.append(f"{INDENT}hyperparameters: {_options(p.hyperparameters)}")
     if p.data is not None:
         lines.append(f"{INDENT}data: {quote(p.data)}")
+    if p.predict_with != "learnt":
+        lines.append(f"{INDENT}predict_with: {p.predict_with}")
     return [*lines, "}"]
 
 
@@ -246,4 +248,6 @@ def _yaml_policy(p: ast.Policy) -> dict:
         out["hyperparameters"] = _yaml_options(p.hyperparameters)
     if p.data is not None:
         out["data"] = p.data
+    if p.predict_with != "learnt":
+        out["predict_with"] = p.predict_with
     return out

@@ -129,7 +129,8 @@ def task_schema() -> dict:
                               "properties": {
                                   "inputs": {"type": "array", "items": {"$ref": "#/$defs/expr"}},
                                   "outputs": {"type": "array", "items": _name("a blackboard variable")},
-                                  "hyperparameters": options, "data": {"type": "string"}}}),
+                                  "hyperparameters": options, "data": {"type": "string"},
+                                  "predict_with": {"enum": list(ast.PREDICT_WITH)}}}),
             "tree": {"$ref": "#/$defs/node"},
         },
         "$defs": {

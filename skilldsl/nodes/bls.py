@@ -28,6 +28,7 @@ The nodes are compiled by :mod:`skilldsl.compiler.policy`.
 
 from __future__ import annotations
 
+import copy
 import csv
 import io
 from dataclasses import dataclass, field
@@ -107,13 +108,15 @@ def load_policy_data(path: str | Path, outputs: list[str]) -> tuple[np.ndarray, 
 
 @dataclass(frozen=True)
 class PolicySpec:
-    """What a node needs to find or create its policy's model: name, outputs, BLS hyperparameters, and the
-    initial data set file (absolute path or None)."""
+    """What a node needs to find or create its policy's model: name, outputs, BLS hyperparameters, the
+    initial data set file (absolute path or None), and which model predicts (``"learnt"`` or ``"better"``,
+    :class:`PriorCheck`)."""
 
     name: str
     outputs: tuple[str, ...]
     hyperparameters: tuple[tuple[str, Any], ...] = ()
     data: Path | None = None
+    predict_with: str = "learnt"
 
 
 @dataclass
@@ -129,21 +132,69 @@ class PolicyUpdate:
 
 
 @dataclass
+class PriorCheck:
+    """``predict_with: better``: the model of the policy's initial data alone (None: it has none, and predicts
+    zeros) kept beside the learnt one, and the squared error of each on the samples of every success, each
+    update scored before the learnt model learns it (a prequential score: what each would have predicted).
+    The learnt model predicts once its error is the smaller; until then the initial one does. A first update
+    cannot tell them apart (the learnt model is still the initial one), so neither can a learnt model that
+    has not yet predicted anything it was not trained on."""
+
+    prior: BroadLearningSystem | None
+    prior_error: float = 0.0
+    learnt_error: float = 0.0
+
+    def score(self, learnt: BroadLearningSystem, update: PolicyUpdate) -> None:
+        self.prior_error += _squared_error(self.prior, update)
+        self.learnt_error += _squared_error(learnt, update)
+
+    def learnt_predicts(self) -> bool:
+        return self.learnt_error < self.prior_error
+
+    def describe(self) -> str:
+        return (f"the initial data's model: its squared error on the successes so far {self.prior_error:.3g}, "
+                f"the learnt one's {self.learnt_error:.3g}")
+
+
+def _squared_error(model: BroadLearningSystem | None, update: PolicyUpdate) -> float:
+    """Sum of squared differences between ``model``'s (bounded) predictions of ``update``'s inputs and its
+    labels; a model that is None or not fitted predicts zeros."""
+    if model is None or not model.is_fitted:
+        predicted = np.zeros_like(update.Y)
+    else:
+        predicted = model.bound(model.predict(update.X, out_of_range="allow").reshape(len(update.X), -1))
+    return float(np.sum((predicted - update.Y) ** 2))
+
+
+@dataclass
 class PolicyStore:
     """The BLS models of a run (or of many runs: share one store), by policy name, and their updates."""
 
     models: dict[str, BroadLearningSystem] = field(default_factory=dict)
     updates: list[PolicyUpdate] = field(default_factory=list)
+    #: per policy with ``predict_with: better``: its initial model and the two models' scores
+    checks: dict[str, PriorCheck] = field(default_factory=dict)
 
     def model(self, spec: PolicySpec) -> BroadLearningSystem:
-        """The model of ``spec`` (created on first use, and fitted on its initial data set if it has one)."""
+        """The learnt model of ``spec`` (created on first use, and fitted on its initial data set if it has
+        one)."""
         if spec.name not in self.models:
             model = BroadLearningSystem(**dict(spec.hyperparameters))
             if spec.data is not None:
                 X, Y = load_policy_data(spec.data, list(spec.outputs))
                 model.fit(X, Y)
             self.models[spec.name] = model
+            if spec.predict_with == "better":
+                self.checks[spec.name] = PriorCheck(copy.deepcopy(model) if model.is_fitted else None)
         return self.models[spec.name]
+
+    def predicting(self, spec: PolicySpec) -> tuple[BroadLearningSystem | None, str]:
+        """The model that predicts for ``spec`` now (None: zeros), and why, in words ("" for the learnt one)."""
+        learnt = self.model(spec)
+        check = self.checks.get(spec.name)
+        if check is None or check.learnt_predicts():
+            return learnt, ""
+        return check.prior, check.describe()
 
     def predict(self, spec: PolicySpec, x: np.ndarray) -> np.ndarray:
         """Outputs (n_outputs,) for one input row; zeros while the model has no data. The model's
@@ -152,19 +203,23 @@ class PolicyStore:
         return self.prediction(spec, x)[0]
 
     def prediction(self, spec: PolicySpec, x: np.ndarray) -> tuple[np.ndarray, str]:
-        """:meth:`predict` and what its ``out_of_range`` did, in words ("" when nothing was outside)."""
-        model = self.model(spec)
-        if not model.is_fitted:
-            return np.zeros(len(spec.outputs)), ""
+        """:meth:`predict` and what it did, in words: which model predicted when it is not the learnt one, what
+        ``out_of_range`` did ("" when neither applies)."""
+        model, which = self.predicting(spec)
+        if model is None or not model.is_fitted:
+            return np.zeros(len(spec.outputs)), which
         raw = model.predict(np.atleast_2d(x), out_of_range="allow").reshape(1, -1)
         y = model.bound(raw).reshape(-1)
         clipped = [f"{name} from {r:.4g}" for name, r, v in zip(spec.outputs, raw[0], y, strict=True) if r != v]
-        note = f"clipped to the training range: {', '.join(clipped)}" if clipped else ""
-        return y, note
+        notes = [which] + ([f"clipped to the training range: {', '.join(clipped)}"] if clipped else [])
+        return y, "; ".join(note for note in notes if note)
 
     def learn(self, spec: PolicySpec, update: PolicyUpdate) -> None:
-        """Learn ``update``'s samples: incrementally (eqs. 17-20), or a first fit for a model with no data."""
+        """Learn ``update``'s samples: incrementally (eqs. 17-20), or a first fit for a model with no data;
+        with ``predict_with: better`` both models are scored on them first (:class:`PriorCheck`)."""
         model = self.model(spec)
+        if spec.name in self.checks:
+            self.checks[spec.name].score(model, update)
         if model.is_fitted:
             model.partial_fit(update.X, update.Y)
         else:

@@ -133,3 +133,74 @@ def test_a_failed_episode_learns_nothing(tmp_path):
     # without data a policy predicts no correction, then learns its first samples by a plain fit
     assert _episode(robot, store, spec, failures=1, step=(0.001, 0.0, 0.0)) == py_trees.common.Status.SUCCESS
     assert store.models["p"].is_fitted and store.models["p"].n_samples_seen_ == 2
+
+
+def _updates(rng, truth, sizes) -> list:
+    """PolicyUpdates of ``sizes`` samples each, labelled by ``truth`` (inputs (k, 6) -> labels (k, 2))."""
+    from skilldsl.nodes.bls import PolicyUpdate
+
+    updates = []
+    for k in sizes:
+        X = rng.normal(size=(k, 6))
+        updates.append(PolicyUpdate("p", X, truth(X), None, None))
+    return updates
+
+
+def _squared(model, update) -> float:
+    return float(np.sum((model.predict(update.X) - update.Y) ** 2))
+
+
+@pytest.mark.parametrize("world", ["noisy successes", "changed"])
+def test_predict_with_better_keeps_the_initial_model_until_the_learnt_one_predicts_the_successes_better(
+        tmp_path, world):
+    """Each update is scored by both models before it is learnt; the learnt model predicts from the first
+    update after which its summed error is the smaller. Expected choices from models fitted here in batch:
+    the initial data alone against the initial data plus the updates before each one."""
+    from skilldsl.learning.bls import BroadLearningSystem
+
+    rng = np.random.default_rng(7)
+    weights = rng.normal(scale=1e-3, size=(6, 2))
+    calibrated = lambda X: X @ weights                           # noqa: E731
+    noise = np.random.default_rng(9)
+    if world == "noisy successes":     # the initial model's function with noise twice its size: nothing to learn
+        truth = lambda X: X @ weights + noise.normal(scale=5e-3, size=(len(X), 2))   # noqa: E731
+    else:                              # the ring moved 4 mm: the learnt model has something to learn
+        truth = lambda X: X @ weights + 0.004                                         # noqa: E731
+    X0 = rng.normal(size=(12, 6))
+    save_policy_data(tmp_path / "init.csv", X0, calibrated(X0), ["dx", "dy"])
+    spec = PolicySpec("p", ("dx", "dy"), HYPER, tmp_path / "init.csv", predict_with="better")
+    store = PolicyStore()
+    store.model(spec)
+    updates = _updates(rng, truth, [3, 1, 4, 2, 3, 2])
+    prior = BroadLearningSystem(**dict(HYPER)).fit(X0, calibrated(X0))
+    prior_error = learnt_error = 0.0
+    X, Y = X0, calibrated(X0)
+    probe = rng.normal(size=(1, 6))
+    for update in updates:
+        learnt = BroadLearningSystem(**dict(HYPER)).fit(X0, calibrated(X0))
+        if len(X) > len(X0):
+            learnt.partial_fit(X[len(X0):], Y[len(X0):])
+        prior_error += _squared(prior, update)
+        learnt_error += _squared(learnt, update)
+        store.learn(spec, update)
+        X, Y = np.vstack([X, update.X]), np.vstack([Y, update.Y])
+        expected = store.models["p"] if learnt_error < prior_error else prior
+        predicted, note = store.prediction(spec, probe[0])
+        np.testing.assert_allclose(predicted, expected.predict(probe)[0], atol=1e-12)
+        assert ("initial data's model" in note) == (expected is prior)
+    uses_learnt = store.checks["p"].learnt_predicts()
+    assert uses_learnt == (world == "changed")
+
+
+def test_predict_with_learnt_predicts_with_the_learnt_model_from_the_first_update(tmp_path):
+    rng = np.random.default_rng(8)
+    X0 = rng.normal(size=(12, 6))
+    save_policy_data(tmp_path / "init.csv", X0, X0[:, :2] * 1e-3, ["dx", "dy"])
+    spec = PolicySpec("p", ("dx", "dy"), HYPER, tmp_path / "init.csv")
+    store = PolicyStore()
+    (update,) = _updates(rng, lambda X: X[:, :2] * 1e-3 + 0.004, [3])
+    store.learn(spec, update)
+    probe = rng.normal(size=(1, 6))
+    predicted, note = store.prediction(spec, probe[0])
+    np.testing.assert_array_equal(predicted, store.models["p"].predict(probe)[0])
+    assert store.checks == {} and note == ""

@@ -101,6 +101,8 @@ DECLARATION_CASES = [
      8, 72, "BLS policy 'p': ridge must be a positive number, got 0"),
     ("policy p { inputs: [holding()], outputs: [dx] }\ntree { predict p }", 8, 21,
      "a policy input must be a number or vector, not a bool"),
+    ("policy p { inputs: [force()], outputs: [dx], predict_with: best }\ntree { predict p }", 8, 60,
+     "unknown predict_with mode 'best'"),
     ("policy p { inputs: [force()], outputs: [dx], data: \"missing.csv\" }\ntree { predict p }", 8, 8,
      "data file 'missing.csv' of policy 'p' not found"),
     ("subtree a() { subtree b() }\nsubtree b() { subtree a() }\ntree { subtree a() }", 9, 15,
