@@ -5,6 +5,8 @@ motion, at the call that sends them.
   plan warns of it at the PICK call, at the same time into the motion and at the same TCP;
 * rdmp's PLACE on dev scene random5: the plan warns that the carried container hits the box, and in the cell
   the wrist feels it there;
+* Table V's releasing PLACE with rdmp, a trial the test campaign refuses as leaving the workspace: the plan
+  warns of it at the PLACE, at the same time;
 * a shape scaled out of reach (rdmp's ``shape_scale``, as its rotated and scaled transfers were): a warning;
 * the shipped tasks plan clean on the study's scenario 1, and an unreached recovery branch is planned too.
 
@@ -162,3 +164,29 @@ def test_a_call_whose_goal_the_scene_cannot_give_is_a_warning_and_the_rest_is_pl
     (warning,) = report.warnings
     assert warning.message == "skill reach with dmp: cannot start: marker 'glass' not visible"
     assert report.motions == 1                 # home, planned from where its sequence began
+
+
+def test_a_releasing_place_the_campaign_refuses_is_warned_of_at_its_call():
+    """Table V's releasing PLACE with rdmp, test trial 8 (one of its seven refusals): the campaign's episode is
+    refused as leaving the workspace, and the plan of the same trial (its PICK, then the PLACE) warns of it at
+    the PLACE, at the same time into the motion."""
+    from skilldsl.evaluation import Settings, Target, campaigns, load_builtin_campaigns
+    from skilldsl.evaluation.episode import skill_sequence, with_encoders
+    from skilldsl.planning import plan_task
+
+    load_builtin_campaigns()
+    target = Target(str(ROOT / "tasks" / "pick_place.task"), skill="place_release",
+                    skill_folder=str(ROOT / "skills" / "place_release"))
+    spec = campaigns()["generalisation"].build(target, Settings(("rdmp",), trials=9, seed=0, split="test"))[8]
+    spec = spec.to_dict()
+    outcome = campaigns()["generalisation"].episode(spec)
+    assert outcome["reason"].startswith("place_release failure: refused: the trajectory leaves the workspace at t=")
+    refused_at = float(outcome["reason"].split("t=")[1].split(" s")[0])
+    options = spec["options"]
+    encoders = {k: v for k, v in options["encoders"].items() if v is not None}
+    task = skill_sequence(with_encoders(Target.from_spec(spec).load(), encoders),
+                          [*options["setup"], options["skill"]], name="plan")
+    (warning,) = plan_task(task, scene=spec["scene"]).warnings
+    assert warning.message.startswith("skill place_release with rdmp: the path leaves the workspace")
+    planned_at = float(warning.message.split("workspace ")[1].split(" s in")[0])
+    assert abs(planned_at - refused_at) < 0.3
