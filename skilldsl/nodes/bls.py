@@ -137,8 +137,8 @@ class PriorCheck:
     zeros) kept beside the learnt one, and the squared error of each on the samples of every success, each
     update scored before the learnt model learns it (a prequential score: what each would have predicted).
     The learnt model predicts once its error is the smaller; until then the initial one does. A first update
-    cannot tell them apart (the learnt model is still the initial one), so neither can a learnt model that
-    has not yet predicted anything it was not trained on."""
+    cannot tell them apart (the learnt model is still the initial one then), so the initial model predicts
+    at least until the second success."""
 
     prior: BroadLearningSystem | None
     prior_error: float = 0.0

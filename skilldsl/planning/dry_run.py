@@ -137,9 +137,9 @@ class PlanningRobot(KinematicRobot):
         along and about each axis) and to the goals its perception may see (:data:`PERCEPTION_POSITION` off):
         of each kind, the motion farthest from the planned one goes through the cell's checks too (what it
         would refuse; collisions are the nominal motion's). A learned model can be far more sensitive to its
-        start and goal than tracking and perception are wrong (a tpgmm PICK with near-singular covariances:
-        1 mm and 0.5 deg of start moved its path 1 cm up, out of reach; one grazing the reach was refused for
-        a goal 0.1 mm and 0.2 deg off the true one)."""
+        start and goal than tracking and perception are wrong (tpgmm's PICK, before its frames were multiplied
+        per block: 1 mm and 0.5 deg of start moved its path 1 cm up, out of reach, and a goal 0.1 mm and 0.2
+        deg off the true one was refused)."""
         start, goal = trajectory.start, self.mover.goal_pose
         starts = [(nearby, goal) for nearby in _nearby(start, SETTLE_POSITION, SETTLE_ANGLE_DEG)]
         goals = [(start, nearby) for nearby in _nearby(goal, PERCEPTION_POSITION, PERCEPTION_ANGLE_DEG)]
