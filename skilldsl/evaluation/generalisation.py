@@ -75,13 +75,11 @@ def build(target: Target, settings: Settings) -> list[EpisodeSpec]:
 
 def episode(spec: dict[str, Any]) -> dict[str, Any]:
     """One generalisation trial (see the module docstring) -> outcome dict."""
-    from skilldsl.evaluation.episode import move_to, run_scored, skill_sequence, with_encoders
+    from skilldsl.evaluation.episode import move_to, run_scored
 
     options = spec["options"]
     skill, setup = options["skill"], list(options["setup"])
-    encoders = {k: v for k, v in options["encoders"].items() if v is not None}
-    task = skill_sequence(with_encoders(Target.from_spec(spec).load(), encoders), setup + [skill],
-                          name=f"generalise {skill}")
+    task = trial_task(spec)
     kind = skill_kind(skill)
     start = None
     if not setup:
@@ -111,6 +109,16 @@ def episode(spec: dict[str, Any]) -> dict[str, Any]:
             f"{skill} did not run"
     return {"campaign": "generalisation", "skill": skill, "encoder": spec["encoder"], "trial": options["trial"],
             "valid": valid, "success": success, "reason": reason, **result}
+
+
+def trial_task(spec: dict[str, Any]):
+    """The task a trial runs: its setup skills, then the skill it tests, each with the trial's encoder."""
+    from skilldsl.evaluation.episode import skill_sequence, with_encoders
+
+    options = spec["options"]
+    encoders = {k: v for k, v in options["encoders"].items() if v is not None}
+    return skill_sequence(with_encoders(Target.from_spec(spec).load(), encoders),
+                          [*options["setup"], options["skill"]], name=f"generalise {options['skill']}")
 
 
 def _goal_not_seen(runs: list[dict]) -> str:

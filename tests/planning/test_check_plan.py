@@ -171,7 +171,7 @@ def test_a_releasing_place_the_campaign_refuses_is_warned_of_at_its_call():
     refused as leaving the workspace, and the plan of the same trial (its PICK, then the PLACE) warns of it at
     the PLACE, at the same time into the motion."""
     from skilldsl.evaluation import Settings, Target, campaigns, load_builtin_campaigns
-    from skilldsl.evaluation.episode import skill_sequence, with_encoders
+    from skilldsl.evaluation.generalisation import trial_task
     from skilldsl.planning import plan_task
 
     load_builtin_campaigns()
@@ -182,11 +182,7 @@ def test_a_releasing_place_the_campaign_refuses_is_warned_of_at_its_call():
     outcome = campaigns()["generalisation"].episode(spec)
     assert outcome["reason"].startswith("place_release failure: refused: the trajectory leaves the workspace at t=")
     refused_at = float(outcome["reason"].split("t=")[1].split(" s")[0])
-    options = spec["options"]
-    encoders = {k: v for k, v in options["encoders"].items() if v is not None}
-    task = skill_sequence(with_encoders(Target.from_spec(spec).load(), encoders),
-                          [*options["setup"], options["skill"]], name="plan")
-    (warning,) = plan_task(task, scene=spec["scene"]).warnings
+    (warning,) = plan_task(trial_task(spec), scene=spec["scene"]).warnings
     assert warning.message.startswith("skill place_release with rdmp: the path leaves the workspace")
     planned_at = float(warning.message.split("workspace ")[1].split(" s in")[0])
     assert abs(planned_at - refused_at) < 0.3
