@@ -157,12 +157,14 @@ class PriorCheck:
 
 
 def _squared_error(model: BroadLearningSystem | None, update: PolicyUpdate) -> float:
-    """Sum of squared differences between ``model``'s (bounded) predictions of ``update``'s inputs and its
-    labels; a model that is None or not fitted predicts zeros."""
+    """Sum of squared differences between ``model``'s bounded predictions of ``update``'s inputs and its
+    labels (a model that refuses outputs out of range scores them clipped); a model that is None or not fitted
+    predicts zeros."""
     if model is None or not model.is_fitted:
         predicted = np.zeros_like(update.Y)
     else:
-        predicted = model.bound(model.predict(update.X, out_of_range="allow").reshape(len(update.X), -1))
+        mode = "clip" if model.out_of_range == "raise" else None
+        predicted = model.predict(update.X, out_of_range=mode).reshape(len(update.X), -1)
     return float(np.sum((predicted - update.Y) ** 2))
 
 

@@ -204,3 +204,26 @@ def test_predict_with_learnt_predicts_with_the_learnt_model_from_the_first_updat
     predicted, note = store.prediction(spec, probe[0])
     np.testing.assert_array_equal(predicted, store.models["p"].predict(probe)[0])
     assert store.checks == {} and note == ""
+
+
+def test_predict_with_better_scores_a_refusing_policy_with_its_outputs_clipped(tmp_path):
+    """A policy with out_of_range "raise" refuses to predict outside its range, but learning from a success
+    whose samples lie outside it must not: both models are scored with their outputs clipped."""
+    from skilldsl.learning.bls import OutOfRangeError
+
+    rng = np.random.default_rng(10)
+    X0 = rng.normal(size=(12, 6))
+    save_policy_data(tmp_path / "init.csv", X0, X0[:, :2] * 1e-3, ["dx", "dy"])
+    spec = PolicySpec("p", ("dx", "dy"), (*HYPER, ("out_of_range", "raise")), tmp_path / "init.csv",
+                      predict_with="better")
+    store = PolicyStore()
+    far = 50 * rng.normal(size=(3, 6))           # inputs far outside the initial data: outputs out of range
+    with pytest.raises(OutOfRangeError):
+        store.model(spec).predict(far)
+    (update,) = _updates(rng, lambda X: X[:, :2] * 1e-3, [3])
+    update.X[:] = far
+    store.learn(spec, update)
+    check = store.checks["p"]
+    clipped = check.prior.predict(far, out_of_range="clip")
+    assert check.prior_error == pytest.approx(float(np.sum((clipped - update.Y) ** 2)), rel=1e-12)
+    assert check.prior_error == check.learnt_error    # the first update: the learnt model was the initial one
