@@ -26,6 +26,7 @@ import pybullet as p
 
 from skilldsl.geometry import Pose
 from skilldsl.robot.base import CameraFrame
+from skilldsl.sim.culling import FrustumCulling, frustum_tangents
 from skilldsl.sim.markers import MarkerHandle, sync_markers
 
 #: OpenCV camera frame -> OpenGL eye frame (flip y and z).
@@ -100,6 +101,8 @@ class WristCamera:
     rgb_noise_std : standard deviation of Gaussian pixel noise [intensity levels, 0..255]; 0 = none.
     depth_noise_std_m : standard deviation of Gaussian depth noise [m] (a D435 at 0.4 m: about 1 mm).
     seed : seed of the noise generator (the image sequence is deterministic per seed).
+    culled_bodies : bodies whose links out of view are left out of the render (the arm carrying the camera;
+        the image is the same, see :mod:`skilldsl.sim.culling`).
     """
 
     def __init__(self, client: int, width: int = 640, height: int = 480, fov_deg: float = 42.0,
@@ -107,7 +110,7 @@ class WristCamera:
                  base_pose: Pose | None = None,
                  markers: list[MarkerHandle] | None = None,
                  light_direction: tuple[float, float, float] = (0.3, 0.2, 1.0), rgb_noise_std: float = 0.0,
-                 depth_noise_std_m: float = 0.0, seed: int = 0) -> None:
+                 depth_noise_std_m: float = 0.0, seed: int = 0, culled_bodies: list[int] | None = None) -> None:
         if width <= 0 or height <= 0:
             raise ValueError(f"image size must be positive, got {width}x{height}")
         if not 0.0 < near < far:
@@ -127,6 +130,8 @@ class WristCamera:
         self._rng = np.random.default_rng(seed)
         self._projection = projection_matrix(self.width, self.height, self.fov_deg, self.near, self.far)
         self._occlusions: list[tuple[float, float]] = []
+        self._culling = FrustumCulling(client, list(culled_bodies)) if culled_bodies else None
+        self._tangents = frustum_tangents(self.intrinsics, self.width, self.height)
 
     def occlude(self, start: float, end: float) -> None:
         """Cover the lens from ``start`` to ``end`` (times [s] as given to :meth:`capture`): the images taken
@@ -172,12 +177,20 @@ class WristCamera:
 
     def _render_clean(self, camera_pose: Pose) -> tuple[np.ndarray, np.ndarray]:
         sync_markers(self.markers)
-        _, _, rgba, zbuffer, _ = p.getCameraImage(
-            self.width, self.height,
-            viewMatrix=view_matrix(self.base_pose * camera_pose).flatten(order="F").tolist(),
-            projectionMatrix=self._projection.flatten(order="F").tolist(),
-            renderer=p.ER_TINY_RENDERER, shadow=0, lightDirection=self.light_direction,
-            flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+        in_world = self.base_pose * camera_pose
+        hidden = self._culling.hidden(in_world, self._tangents, self.near, self.far) if self._culling else []
+        if hidden:
+            self._culling.hide(hidden)
+        try:
+            _, _, rgba, zbuffer, _ = p.getCameraImage(
+                self.width, self.height,
+                viewMatrix=view_matrix(in_world).flatten(order="F").tolist(),
+                projectionMatrix=self._projection.flatten(order="F").tolist(),
+                renderer=p.ER_TINY_RENDERER, shadow=0, lightDirection=self.light_direction,
+                flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+        finally:
+            if hidden:
+                self._culling.show(hidden)
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
         depth = linearize_depth(np.asarray(zbuffer).reshape(self.height, self.width), self.near, self.far)
         return rgb, depth

@@ -428,7 +428,8 @@ class PyBulletRobot(Robot):
                                        fov_deg=self.description.camera_fov_deg,
                                        hand_eye=self.config.hand_eye, markers=list(self.scene.markers.values()),
                                        rgb_noise_std=self.config.camera_rgb_noise,
-                                       depth_noise_std_m=self.config.camera_depth_noise, seed=self.seed)
+                                       depth_noise_std_m=self.config.camera_depth_noise, seed=self.seed,
+                                       culled_bodies=[self.arm.body])
         return self._camera
 
     def camera_frame(self) -> CameraFrame:

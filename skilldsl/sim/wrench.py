@@ -21,8 +21,9 @@ a real sensor without a model of motion).
 from __future__ import annotations
 
 import numpy as np
+import pybullet as p
 
-from skilldsl.geometry import quaternion_rotate
+from skilldsl.geometry import Pose, quaternion_rotate
 from skilldsl.sim.arm import Arm
 
 
@@ -40,30 +41,49 @@ class WrenchSensor:
         # The arm's links keep their masses: the tool's weight is a constant.
         self._weights = arm.link_masses(self._links)[:, None] * np.array([0.0, 0.0, -arm.world.config.gravity])
         self._weight = self._weights.sum(axis=0)
+        self._weight_rows, self._weight_list = self._weights.tolist(), self._weight.tolist()
 
     def tool_load(self) -> tuple[np.ndarray, np.ndarray]:
         """Weight of the tool [N] and its torque about the flange origin [N m], base frame."""
-        return self._load(self.arm.link_coms(self._links), self.arm.flange_pose().position)
+        flange, coms = self._flange_and_coms()
+        return self._weight, np.array(self._weight_torque(coms, flange.position.tolist()))
 
-    def _load(self, coms: np.ndarray, origin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return self._weight, _cross(coms - origin, self._weights).sum(axis=0)
+    def _flange_and_coms(self) -> tuple[Pose, list[tuple[float, float, float]]]:
+        """The flange pose and the tool links' centres of mass [m] (base frame), from one query (the flange link
+        is the first tool link)."""
+        states = p.getLinkStates(self.arm.body, self._links, computeForwardKinematics=True,
+                                 physicsClientId=self.arm.client)
+        return Pose(states[0][4], states[0][5]), [s[0] for s in states]
+
+    def _weight_torque(self, coms: list[tuple[float, float, float]], origin: list[float]) -> list[float]:
+        """sum_i (c_i - o) x m_i g: the rows added in order, as ``np.sum(axis=0)`` adds them."""
+        total = None
+        for com, weight in zip(coms, self._weight_rows, strict=True):
+            arm = [c - o for c, o in zip(com, origin, strict=True)]
+            torque = _cross(arm, weight)
+            total = torque if total is None else [t + u for t, u in zip(total, torque, strict=True)]
+        return total
 
     def read_noiseless(self) -> np.ndarray:
         """Compensated external wrench [N, N m] without noise."""
-        flange = self.arm.flange_pose()
+        # Plain floats on the few 3-vectors (each operation the one numpy would do on them, so the reading is
+        # the same to the bit): the sensor is read every control step by the contact tasks, and numpy's
+        # per-call overhead was most of its cost.
+        flange, coms = self._flange_and_coms()
+        origin = flange.position.tolist()
         reaction = self.arm.flange_reaction()
-        # the flange's rotation applied to the reaction by quaternion (scipy's Rotation costs more per call than
-        # the arithmetic of the two vectors; the sensor is read every control step by the contact tasks)
-        support = quaternion_rotate(flange.quaternion, reaction[:3])
-        coms = self.arm.link_coms(self._links)
-        support_torque = quaternion_rotate(flange.quaternion, reaction[3:]) + _cross(coms[0] - flange.position, support)
-        weight, weight_torque = self._load(coms, flange.position)
-        force = -support - weight
-        torque = -support_torque - weight_torque
+        support = quaternion_rotate(flange.quaternion, reaction[:3]).tolist()
+        lever = [c - o for c, o in zip(coms[0], origin, strict=True)]
+        support_torque = [r + t for r, t in zip(quaternion_rotate(flange.quaternion, reaction[3:]).tolist(),
+                                                 _cross(lever, support), strict=True)]
+        weight_torque = self._weight_torque(coms, origin)
+        force = [-s - w for s, w in zip(support, self._weight_list, strict=True)]
+        torque = [-s - w for s, w in zip(support_torque, weight_torque, strict=True)]
         point = self.arm.description.torque_point
         if point is not None:      # the robot file's torque point instead of the flange origin
-            torque = torque + _cross(flange.position - (flange * self.arm.tcp_offset * point).position, force)
-        return np.concatenate([force, torque])
+            offset = (flange.position - (flange * self.arm.tcp_offset * point).position).tolist()
+            torque = [t + c for t, c in zip(torque, _cross(offset, force), strict=True)]
+        return np.array(force + torque)
 
     def read(self) -> np.ndarray:
         """Compensated external wrench [Fx, Fy, Fz, Tx, Ty, Tz] with the sensor noise."""
@@ -72,9 +92,8 @@ class WrenchSensor:
         return self.read_noiseless() + noise
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``np.cross`` of 3-vectors (broadcasting over leading axes) with the same products and differences,
-    without its axis handling, which costs more than the arithmetic on the sensor's few vectors."""
-    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+def _cross(a: list[float], b: list[float]) -> list[float]:
+    """The cross product of two 3-vectors, with ``np.cross``'s products and differences."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return [a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]

@@ -1,0 +1,173 @@
+"""Links the wrist camera cannot see, left out of its image: view-frustum culling for TinyRenderer.
+
+TinyRenderer transforms and clips every triangle of every visual shape whatever the camera looks at. From the
+wrist only the gripper is in view, so the xArm6's other links are work for nothing (about 10% of a wrist image's
+render time; the gripper's own meshes are most of the rest). :class:`FrustumCulling` gives each link of a body
+the corners of its visual shapes' bounding boxes (from the mesh files' vertices, once) and hides the links
+whose corners all lie beyond one plane of the view frustum while an image is rendered (PyBullet skips a visual
+shape whose colour has alpha 0), then shows them again. A hidden link has no pixel in the image, so the image
+is the same to the bit (tests/sim/test_sim_culling.py renders both ways).
+
+The test is conservative: the corners are placed both at the link's frame and at its centre-of-mass frame
+(PyBullet reports visual offsets against one of them) and a link counts as out of view only if it is both
+ways; a link with a visual shape whose extent is unknown (a mesh format other than STL and OBJ, or a file
+that cannot be read) is never hidden, nor is one whose visual shapes differ in colour (one colour is
+restored per link).
+"""
+
+from __future__ import annotations
+
+import struct
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+import pybullet as p
+
+from skilldsl.geometry import Pose, quaternion_rotate
+
+#: pixels added around the image's edges to the frustum (rasterisation reaches half a pixel beyond them)
+_EDGE_PX = 2.0
+
+
+def mesh_vertices(path: str) -> np.ndarray | None:
+    """Vertices (N, 3) of an STL (binary or ASCII) or OBJ mesh file in its own units; None for another format."""
+    suffix = Path(path).suffix.lower()
+    if suffix == ".stl":
+        return _stl_vertices(path)
+    if suffix == ".obj":
+        return _obj_vertices(path)
+    return None
+
+
+def _stl_vertices(path: str) -> np.ndarray:
+    data = Path(path).read_bytes()
+    if len(data) >= 84:
+        count = struct.unpack("<I", data[80:84])[0]
+        if len(data) == 84 + 50 * count:
+            records = np.frombuffer(data, dtype=[("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("pad", "<u2")],
+                                    count=count, offset=84)
+            return records["corners"].reshape(-1, 3).astype(float)
+    words = [line.split() for line in data.decode("ascii", errors="replace").splitlines()]
+    return np.array([[float(v) for v in w[1:4]] for w in words if len(w) == 4 and w[0] == "vertex"], dtype=float)
+
+
+def _obj_vertices(path: str) -> np.ndarray:
+    lines = Path(path).read_text(errors="replace").splitlines()
+    return np.array([[float(v) for v in line.split()[1:4]] for line in lines if line.startswith("v ")], dtype=float)
+
+
+@cache
+def _mesh_box(path: str, scale: tuple[float, float, float]) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
+    """(low, high) corners of the scaled mesh's bounding box in its own frame; None when it cannot be read."""
+    try:
+        vertices = mesh_vertices(path)
+    except (OSError, ValueError):
+        return None
+    if vertices is None or len(vertices) == 0:
+        return None
+    low, high = vertices.min(axis=0) * scale, vertices.max(axis=0) * scale
+    return tuple(np.minimum(low, high).tolist()), tuple(np.maximum(low, high).tolist())
+
+
+def _shape_box(shape) -> tuple[np.ndarray, np.ndarray] | None:
+    """(low, high) of one ``getVisualShapeData`` entry's bounding box in its visual frame, or None if unknown."""
+    geometry, dimensions, filename = shape[2], shape[3], shape[4]
+    if geometry == p.GEOM_MESH and filename:
+        name = filename.decode() if isinstance(filename, bytes) else str(filename)
+        box = _mesh_box(name, tuple(float(v) for v in dimensions))
+        return None if box is None else (np.array(box[0]), np.array(box[1]))
+    if geometry == p.GEOM_BOX:
+        half = np.asarray(dimensions[:3], dtype=float) / 2.0
+    elif geometry == p.GEOM_SPHERE:
+        half = np.full(3, float(dimensions[0]))
+    elif geometry in (p.GEOM_CYLINDER, p.GEOM_CAPSULE):
+        length, radius = float(dimensions[0]), float(dimensions[1])
+        half = np.array([radius, radius, length / 2.0 + (radius if geometry == p.GEOM_CAPSULE else 0.0)])
+    else:
+        return None
+    return -half, half
+
+
+def _corners(shape, box: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """The 8 corners (8, 3) of ``box`` placed at the shape's visual frame."""
+    low, high = box
+    offset = Pose(shape[5], shape[6])
+    return np.array([offset.position + quaternion_rotate(offset.quaternion, [x, y, z])
+                     for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])])
+
+
+class FrustumCulling:
+    """Hides the links of ``bodies`` (PyBullet ids in ``client``) that a camera cannot see, for one render."""
+
+    def __init__(self, client: int, bodies: list[int]) -> None:
+        self.client = client
+        self._links: list[tuple[int, int, np.ndarray, list[float]]] = []      # (body, link, corners, rgba)
+        for body in bodies:
+            self._links += self._cullable_links(body)
+
+    def _cullable_links(self, body: int) -> list[tuple[int, int, np.ndarray, list[float]]]:
+        by_link: dict[int, list] = {}
+        for shape in p.getVisualShapeData(body, physicsClientId=self.client):
+            by_link.setdefault(shape[1], []).append(shape)
+        links = []
+        for link, shapes in sorted(by_link.items()):
+            boxes = [_shape_box(shape) for shape in shapes]
+            colours = {tuple(shape[7]) for shape in shapes}
+            if any(box is None for box in boxes) or len(colours) != 1:
+                continue
+            corners = np.vstack([_corners(shape, box) for shape, box in zip(shapes, boxes, strict=True)])
+            links.append((body, link, corners, list(colours.pop())))
+        return links
+
+    def hidden(self, camera_in_world: Pose, tangents: tuple[float, float], near: float, far: float
+               ) -> list[tuple[int, int, list[float]]]:
+        """(body, link, colour) of every link wholly outside the frustum of a camera at ``camera_in_world``
+        (OpenCV frame) with half-angle tangents ``tangents`` (horizontal, vertical) and clipping planes
+        ``near``, ``far``."""
+        world_to_camera = camera_in_world.inverse()
+        hidden = []
+        for body, link, corners, colour in self._links:
+            if all(_outside(_transformed(world_to_camera * frame, corners), tangents, near, far)
+                   for frame in self._frames(body, link)):
+                hidden.append((body, link, colour))
+        return hidden
+
+    def _frames(self, body: int, link: int) -> tuple[Pose, Pose]:
+        """The link's frame and its centre-of-mass frame in the world (the visual offsets are given in one of
+        them; a link counts as out of view only if it is out of view both ways)."""
+        if link < 0:
+            com = Pose(*p.getBasePositionAndOrientation(body, physicsClientId=self.client))
+            inertial = p.getDynamicsInfo(body, -1, physicsClientId=self.client)
+            return com * Pose(inertial[3], inertial[4]).inverse(), com
+        state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=self.client)
+        return Pose(state[4], state[5]), Pose(state[0], state[1])
+
+    def hide(self, links: list[tuple[int, int, list[float]]]) -> None:
+        for body, link, colour in links:
+            p.changeVisualShape(body, link, rgbaColor=[*colour[:3], 0.0], physicsClientId=self.client)
+
+    def show(self, links: list[tuple[int, int, list[float]]]) -> None:
+        for body, link, colour in links:
+            p.changeVisualShape(body, link, rgbaColor=colour, physicsClientId=self.client)
+
+
+def frustum_tangents(intrinsics: np.ndarray, width: int, height: int) -> tuple[float, float]:
+    """Tangents of the largest horizontal and vertical angles off the optical axis an image pixel sees
+    (with :data:`_EDGE_PX` of margin)."""
+    fx, fy, cx, cy = intrinsics[0, 0], intrinsics[1, 1], intrinsics[0, 2], intrinsics[1, 2]
+    return (max(cx, width - cx) + _EDGE_PX) / fx, (max(cy, height - cy) + _EDGE_PX) / fy
+
+
+def _transformed(pose: Pose, points: np.ndarray) -> np.ndarray:
+    matrix = pose.as_matrix()
+    return points @ matrix[:3, :3].T + matrix[:3, 3]
+
+
+def _outside(points: np.ndarray, tangents: tuple[float, float], near: float, far: float) -> bool:
+    """All ``points`` (N, 3; camera frame, z forward) lie beyond one plane of the frustum: their convex hull,
+    and so the box they span, is out of view."""
+    x, y, z = points[:, 0], points[:, 1], points[:, 2]
+    tx, ty = tangents
+    return bool((z < near).all() or (z > far).all() or (x > tx * z).all() or (x < -tx * z).all()
+                or (y > ty * z).all() or (y < -ty * z).all())
