@@ -2,17 +2,17 @@
 
 TinyRenderer transforms and clips every triangle of every visual shape whatever the camera looks at. From the
 wrist only the gripper is in view, so the xArm6's other links are work for nothing (about 10% of a wrist image's
-render time; the gripper's own meshes are most of the rest). :class:`FrustumCulling` gives each link of a body
-the corners of its visual shapes' bounding boxes (from the mesh files' vertices, once) and hides the links
-whose corners all lie beyond one plane of the view frustum while an image is rendered (PyBullet skips a visual
+render time; the gripper's own meshes, in view, are most of the rest). :class:`FrustumCulling` gives each link of a body
+the vertices of its visual shapes' convex hulls (from the mesh files, once) and hides the links whose hull
+vertices all lie beyond one plane of the view frustum while an image is rendered (PyBullet skips a visual
 shape whose colour has alpha 0), then shows them again. A hidden link has no pixel in the image, so the image
 is the same to the bit (tests/sim/test_sim_culling.py renders both ways).
 
-The test is conservative: the corners are placed both at the link's frame and at its centre-of-mass frame
-(PyBullet reports visual offsets against one of them) and a link counts as out of view only if it is both
-ways; a link with a visual shape whose extent is unknown (a mesh format other than STL and OBJ, or a file
-that cannot be read) is never hidden, nor is one whose visual shapes differ in colour (one colour is
-restored per link).
+The test is exact for the hull, and so conservative for the mesh inside it. The points are placed both at
+the link's frame and at its centre-of-mass frame (PyBullet reports visual offsets against one of them) and a
+link counts as out of view only if it is both ways. A link with a visual shape whose extent is unknown (a mesh
+format other than STL and OBJ, or a file that cannot be read) is never hidden, nor is one whose visual shapes
+differ in colour (one colour is restored per link).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pybullet as p
 
-from skilldsl.geometry import Pose, quaternion_rotate
+from skilldsl.geometry import Pose
 
 #: pixels added around the image's edges to the frustum (rasterisation reaches half a pixel beyond them)
 _EDGE_PX = 2.0
@@ -58,25 +58,31 @@ def _obj_vertices(path: str) -> np.ndarray:
 
 
 @cache
-def _mesh_box(path: str, scale: tuple[float, float, float]) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
-    """(low, high) corners of the scaled mesh's bounding box in its own frame; None when it cannot be read."""
+def _mesh_hull(path: str, scale: tuple[float, float, float]) -> np.ndarray | None:
+    """The scaled mesh's convex-hull vertices (K, 3) in its own frame (every triangle lies inside their hull);
+    None when the mesh cannot be read."""
+    from scipy.spatial import ConvexHull, QhullError
+
     try:
         vertices = mesh_vertices(path)
     except (OSError, ValueError):
         return None
     if vertices is None or len(vertices) == 0:
         return None
-    low, high = vertices.min(axis=0) * scale, vertices.max(axis=0) * scale
-    return tuple(np.minimum(low, high).tolist()), tuple(np.maximum(low, high).tolist())
+    vertices = np.unique(vertices, axis=0) * scale
+    try:
+        return vertices[ConvexHull(vertices).vertices]
+    except (QhullError, ValueError):     # flat or degenerate: every vertex is an extreme point candidate
+        return vertices
 
 
-def _shape_box(shape) -> tuple[np.ndarray, np.ndarray] | None:
-    """(low, high) of one ``getVisualShapeData`` entry's bounding box in its visual frame, or None if unknown."""
+def _shape_points(shape) -> np.ndarray | None:
+    """Points (K, 3) in the shape's visual frame whose convex hull holds one ``getVisualShapeData`` entry, or
+    None if its extent is unknown."""
     geometry, dimensions, filename = shape[2], shape[3], shape[4]
     if geometry == p.GEOM_MESH and filename:
         name = filename.decode() if isinstance(filename, bytes) else str(filename)
-        box = _mesh_box(name, tuple(float(v) for v in dimensions))
-        return None if box is None else (np.array(box[0]), np.array(box[1]))
+        return _mesh_hull(name, tuple(float(v) for v in dimensions))
     if geometry == p.GEOM_BOX:
         half = np.asarray(dimensions[:3], dtype=float) / 2.0
     elif geometry == p.GEOM_SPHERE:
@@ -86,15 +92,13 @@ def _shape_box(shape) -> tuple[np.ndarray, np.ndarray] | None:
         half = np.array([radius, radius, length / 2.0 + (radius if geometry == p.GEOM_CAPSULE else 0.0)])
     else:
         return None
-    return -half, half
+    return np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * half
 
 
-def _corners(shape, box: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
-    """The 8 corners (8, 3) of ``box`` placed at the shape's visual frame."""
-    low, high = box
+def _placed(shape, points: np.ndarray) -> np.ndarray:
+    """``points`` of a shape moved to its visual frame's place in the link."""
     offset = Pose(shape[5], shape[6])
-    return np.array([offset.position + quaternion_rotate(offset.quaternion, [x, y, z])
-                     for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])])
+    return _transformed(offset, points)
 
 
 class FrustumCulling:
@@ -102,7 +106,7 @@ class FrustumCulling:
 
     def __init__(self, client: int, bodies: list[int]) -> None:
         self.client = client
-        self._links: list[tuple[int, int, np.ndarray, list[float]]] = []      # (body, link, corners, rgba)
+        self._links: list[tuple[int, int, np.ndarray, list[float]]] = []      # (body, link, points, rgba)
         for body in bodies:
             self._links += self._cullable_links(body)
 
@@ -112,12 +116,12 @@ class FrustumCulling:
             by_link.setdefault(shape[1], []).append(shape)
         links = []
         for link, shapes in sorted(by_link.items()):
-            boxes = [_shape_box(shape) for shape in shapes]
+            points = [_shape_points(shape) for shape in shapes]
             colours = {tuple(shape[7]) for shape in shapes}
-            if any(box is None for box in boxes) or len(colours) != 1:
+            if any(x is None for x in points) or len(colours) != 1:
                 continue
-            corners = np.vstack([_corners(shape, box) for shape, box in zip(shapes, boxes, strict=True)])
-            links.append((body, link, corners, list(colours.pop())))
+            placed = np.vstack([_placed(shape, x) for shape, x in zip(shapes, points, strict=True)])
+            links.append((body, link, placed, list(colours.pop())))
         return links
 
     def hidden(self, camera_in_world: Pose, tangents: tuple[float, float], near: float, far: float
@@ -127,8 +131,8 @@ class FrustumCulling:
         ``near``, ``far``."""
         world_to_camera = camera_in_world.inverse()
         hidden = []
-        for body, link, corners, colour in self._links:
-            if all(_outside(_transformed(world_to_camera * frame, corners), tangents, near, far)
+        for body, link, points, colour in self._links:
+            if all(_outside(_transformed(world_to_camera * frame, points), tangents, near, far)
                    for frame in self._frames(body, link)):
                 hidden.append((body, link, colour))
         return hidden

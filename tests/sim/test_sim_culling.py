@@ -8,7 +8,7 @@ import pybullet as p
 import pytest
 
 from skilldsl.geometry import Pose
-from skilldsl.sim.culling import FrustumCulling, _outside, _shape_box, frustum_tangents, mesh_vertices
+from skilldsl.sim.culling import FrustumCulling, _outside, _shape_points, frustum_tangents, mesh_vertices
 
 TANGENTS = (0.5, 0.4)
 
@@ -50,9 +50,9 @@ def test_mesh_vertices_of_binary_and_ascii_stl_and_obj(tmp_path):
 def test_a_shape_of_unknown_extent_is_never_culled():
     unknown = (0, 0, p.GEOM_MESH, (1.0, 1.0, 1.0), b"/nowhere/mesh.dae", (0, 0, 0), (0, 0, 0, 1), (1, 1, 1, 1))
     missing = (0, 0, p.GEOM_MESH, (1.0, 1.0, 1.0), b"/nowhere/mesh.stl", (0, 0, 0), (0, 0, 0, 1), (1, 1, 1, 1))
-    assert _shape_box(unknown) is None and _shape_box(missing) is None
+    assert _shape_points(unknown) is None and _shape_points(missing) is None
     box = (0, 0, p.GEOM_BOX, (0.2, 0.4, 0.6), b"", (0, 0, 0), (0, 0, 0, 1), (1, 1, 1, 1))
-    np.testing.assert_allclose(_shape_box(box)[1], [0.1, 0.2, 0.3])
+    np.testing.assert_allclose(_shape_points(box).max(axis=0), [0.1, 0.2, 0.3])
 
 
 @pytest.fixture(scope="module")
