@@ -429,7 +429,8 @@ class PyBulletRobot(Robot):
                                        hand_eye=self.config.hand_eye, markers=list(self.scene.markers.values()),
                                        rgb_noise_std=self.config.camera_rgb_noise,
                                        depth_noise_std_m=self.config.camera_depth_noise, seed=self.seed,
-                                       culled_bodies=[self.arm.body])
+                                       # a GUI window would show the culled links flicker
+                                       culled_bodies=None if self.world.config.gui else [self.arm.body])
         return self._camera
 
     def camera_frame(self) -> CameraFrame:
