@@ -15,7 +15,8 @@ simulated time / wall time; the last line is the median ratio over the POUR_DRIN
 
     python benchmarks/bench_physics_floor.py [--cells pour wipe peg] [--scenarios 1 2 3 4] [--repeat 1]
 
-With ``--repeat N`` each episode runs N times and the medians are printed.
+With ``--repeat N`` each episode runs N times and the medians are printed. Episodes run with the native thread
+pools at one thread, as the campaigns run them (``skilldsl.evaluation.threads.one_thread``).
 """
 
 from __future__ import annotations
@@ -299,9 +300,12 @@ def main() -> None:
           "other = the tree, the control loop, sensing and set-up other than physics steps and URDF loading\n")
     print("| " + " | ".join(COLUMNS) + " |\n|" + "---|" * len(COLUMNS))
     rows = {}
-    for name, episode in episodes:
-        rows[name] = median_row([measure(episode) for _ in range(args.repeat)])
-        print_row(name, rows[name])
+    from skilldsl.evaluation.threads import one_thread
+
+    with one_thread():      # as every campaign episode runs (BLAS, OpenCV and torch at one thread each)
+        for name, episode in episodes:
+            rows[name] = median_row([measure(episode) for _ in range(args.repeat)])
+            print_row(name, rows[name])
     pour = [r for name, r in rows.items() if name.startswith("pour")]
     for label, chosen in (("wiping", "wipe"), ("peg-in-ring", "peg")):
         for name, row in rows.items():

@@ -68,7 +68,10 @@ def main() -> None:
     parser.add_argument("--task", default=str(ROOT / "tasks" / "pour_drink.task"))
     args = parser.parse_args()
     scenarios = [args.scenario] if args.scenario else [1, 2, 3, 4]
-    rows = [episode(Path(args.task), s) for s in scenarios]
+    from skilldsl.evaluation.threads import one_thread
+
+    with one_thread():      # as every campaign episode runs (BLAS, OpenCV and torch at one thread each)
+        rows = [episode(Path(args.task), s) for s in scenarios]
     keys = ["scenario", "status", "sim_s", "wall_s", "cpu_s", "physics_s", "planning_s", "render_s", "detect_s",
             "generate_s"]
     print("| " + " | ".join(keys) + " | x real time (wall) | x real time (cpu) |")
