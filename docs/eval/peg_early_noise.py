@@ -5,8 +5,9 @@ Trials 1-20 of the test campaign's learning and frozen BLS runs (`skilldsl eval 
 peg_ring --trials 100 --split test --seeds 0,1,2,3,4`: the same run seeds and the first 20 of its 100 start
 offsets, one thread per native pool), as run and with every arm joint's initial angle 1e-9 rad higher or
 lower (tests/golden/perturbations.py's "joints+1e-9" and "joints-1e-9", the stand-ins for another machine's last
-bits). Prints per base seed and shift the mean attempts of each variant and how many of the 20 trials took as
-many attempts as unshifted, then learning minus frozen::
+bits). Prints per base seed and shift the mean attempts of each variant, learning minus frozen with a 95%
+interval (Student's t over the paired trials: both variants see the same start offsets), and how many of the
+20 trials took as many attempts as unshifted::
 
     python docs/eval/peg_early_noise.py            (from the repository's root; about 15 min on 2 cores)
 """
@@ -17,6 +18,7 @@ import argparse
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+from scipy import stats
 
 TASK = "tasks/peg_ring.task"
 CAMPAIGN_TRIALS = 100
