@@ -55,15 +55,22 @@ def main() -> None:
     jobs = [(v, b, s, args.first) for s in SHIFTS for b in seeds for v in VARIANTS]
     with ProcessPoolExecutor(args.workers) as pool:
         attempts = dict(zip([job[:3] for job in jobs], pool.map(first_trials, jobs), strict=True))
-    print("| base seed | joint shift [rad] | learning | frozen | learning - frozen | trials as unshifted "
+    print("| base seed | joint shift [rad] | learning | frozen | learning - frozen [95% CI] | trials as unshifted "
           "(learning, frozen) |\n|---|---|---|---|---|---|")
     for b in seeds:
         for s in SHIFTS:
             learning, frozen = (np.array(attempts[(v, b, s)]) for v in VARIANTS)
             same = [int(np.sum(np.array(attempts[(v, b, s)]) == np.array(attempts[(v, b, 0.0)]))) for v in VARIANTS]
+            low, high = paired_interval(learning - frozen)
             print(f"| {b} | {s:+.0e} | {learning.mean():.2f} | {frozen.mean():.2f} | "
-                  f"{learning.mean() - frozen.mean():+.2f} | {same[0]}/{args.first}, {same[1]}/{args.first} |")
+                  f"{(learning - frozen).mean():+.2f} [{low:+.2f}, {high:+.2f}] | {same[0]}/{args.first}, "
+                  f"{same[1]}/{args.first} |")
 
+
+def paired_interval(differences: np.ndarray, level: float = 0.95) -> tuple[float, float]:
+    """Student's t interval of the mean of paired differences."""
+    half = stats.t.ppf((1 + level) / 2, len(differences) - 1) * differences.std(ddof=1) / np.sqrt(len(differences))
+    return differences.mean() - half, differences.mean() + half
 
 if __name__ == "__main__":
     main()
