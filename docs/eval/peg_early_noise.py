@@ -53,7 +53,8 @@ def main() -> None:
     args = parser.parse_args()
     seeds = [int(s) for s in args.seeds.split(",")]
     jobs = [(v, b, s, args.first) for s in SHIFTS for b in seeds for v in VARIANTS]
-    with ProcessPoolExecutor(args.workers) as pool:
+    # a fresh process per run: the patches of first_trials must not pile up in a worker
+    with ProcessPoolExecutor(args.workers, max_tasks_per_child=1) as pool:
         attempts = dict(zip([job[:3] for job in jobs], pool.map(first_trials, jobs), strict=True))
     print("| base seed | joint shift [rad] | learning | frozen | learning - frozen [95% CI] | trials as unshifted "
           "(learning, frozen) |\n|---|---|---|---|---|---|")

@@ -21,6 +21,8 @@ non-linear OpenGL z-buffer: z = f n / (f - (f - n) d). Pixels that see nothing r
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 import pybullet as p
 
@@ -178,19 +180,14 @@ class WristCamera:
     def _render_clean(self, camera_pose: Pose) -> tuple[np.ndarray, np.ndarray]:
         sync_markers(self.markers)
         in_world = self.base_pose * camera_pose
-        hidden = self._culling.hidden(in_world, self._tangents, self.near, self.far) if self._culling else []
-        if hidden:
-            self._culling.hide(hidden)
-        try:
+        culled = (self._culling.out_of_view_hidden(in_world, self._tangents, self.near, self.far)
+                  if self._culling is not None else contextlib.nullcontext())
+        with culled:
             _, _, rgba, zbuffer, _ = p.getCameraImage(
-                self.width, self.height,
-                viewMatrix=view_matrix(in_world).flatten(order="F").tolist(),
+                self.width, self.height, viewMatrix=view_matrix(in_world).flatten(order="F").tolist(),
                 projectionMatrix=self._projection.flatten(order="F").tolist(),
                 renderer=p.ER_TINY_RENDERER, shadow=0, lightDirection=self.light_direction,
                 flags=p.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
-        finally:
-            if hidden:
-                self._culling.show(hidden)
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
         depth = linearize_depth(np.asarray(zbuffer).reshape(self.height, self.width), self.near, self.far)
         return rgb, depth

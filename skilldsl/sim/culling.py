@@ -12,11 +12,12 @@ The test is exact for the hull, and so conservative for the mesh inside it. The 
 the link's frame and at its centre-of-mass frame (PyBullet reports visual offsets against one of them) and a
 link counts as out of view only if it is both ways. A link with a visual shape whose extent is unknown (a mesh
 format other than STL and OBJ, or a file that cannot be read) is never hidden, nor is one whose visual shapes
-differ in colour (one colour is restored per link).
+differ in colour (one colour is set per link); a hidden link gets back the colour it had just before.
 """
 
 from __future__ import annotations
 
+import contextlib
 import struct
 from functools import cache
 from pathlib import Path
@@ -106,36 +107,35 @@ class FrustumCulling:
 
     def __init__(self, client: int, bodies: list[int]) -> None:
         self.client = client
-        self._links: list[tuple[int, int, np.ndarray, list[float]]] = []      # (body, link, points, rgba)
+        self._links: list[tuple[int, int, np.ndarray]] = []      # (body, link, hull points in the link)
         for body in bodies:
             self._links += self._cullable_links(body)
 
-    def _cullable_links(self, body: int) -> list[tuple[int, int, np.ndarray, list[float]]]:
+    def _cullable_links(self, body: int) -> list[tuple[int, int, np.ndarray]]:
+        links = []
+        for link, shapes in sorted(self._shapes(body).items()):
+            points = [_shape_points(shape) for shape in shapes]
+            if any(x is None for x in points):
+                continue
+            links.append((body, link, np.vstack([_placed(shape, x) for shape, x in zip(shapes, points, strict=True)])))
+        return links
+
+    def _shapes(self, body: int) -> dict[int, list]:
+        """``getVisualShapeData`` of ``body``, by link."""
         by_link: dict[int, list] = {}
         for shape in p.getVisualShapeData(body, physicsClientId=self.client):
             by_link.setdefault(shape[1], []).append(shape)
-        links = []
-        for link, shapes in sorted(by_link.items()):
-            points = [_shape_points(shape) for shape in shapes]
-            colours = {tuple(shape[7]) for shape in shapes}
-            if any(x is None for x in points) or len(colours) != 1:
-                continue
-            placed = np.vstack([_placed(shape, x) for shape, x in zip(shapes, points, strict=True)])
-            links.append((body, link, placed, list(colours.pop())))
-        return links
+        return by_link
 
     def hidden(self, camera_in_world: Pose, tangents: tuple[float, float], near: float, far: float
-               ) -> list[tuple[int, int, list[float]]]:
-        """(body, link, colour) of every link wholly outside the frustum of a camera at ``camera_in_world``
-        (OpenCV frame) with half-angle tangents ``tangents`` (horizontal, vertical) and clipping planes
-        ``near``, ``far``."""
+               ) -> list[tuple[int, int]]:
+        """(body, link) of every link wholly outside the frustum of a camera at ``camera_in_world`` (OpenCV
+        frame) with half-angle tangents ``tangents`` (horizontal, vertical) and clipping planes ``near``,
+        ``far``."""
         world_to_camera = camera_in_world.inverse()
-        hidden = []
-        for body, link, points, colour in self._links:
-            if all(_outside(_transformed(world_to_camera * frame, points), tangents, near, far)
-                   for frame in self._frames(body, link)):
-                hidden.append((body, link, colour))
-        return hidden
+        return [(body, link) for body, link, points in self._links
+                if all(_outside(_transformed(world_to_camera * frame, points), tangents, near, far)
+                       for frame in self._frames(body, link))]
 
     def _frames(self, body: int, link: int) -> tuple[Pose, Pose]:
         """The link's frame and its centre-of-mass frame in the world (the visual offsets are given in one of
@@ -147,13 +147,26 @@ class FrustumCulling:
         state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=self.client)
         return Pose(state[4], state[5]), Pose(state[0], state[1])
 
-    def hide(self, links: list[tuple[int, int, list[float]]]) -> None:
-        for body, link, colour in links:
-            p.changeVisualShape(body, link, rgbaColor=[*colour[:3], 0.0], physicsClientId=self.client)
-
-    def show(self, links: list[tuple[int, int, list[float]]]) -> None:
-        for body, link, colour in links:
-            p.changeVisualShape(body, link, rgbaColor=colour, physicsClientId=self.client)
+    @contextlib.contextmanager
+    def out_of_view_hidden(self, camera_in_world: Pose, tangents: tuple[float, float], near: float, far: float):
+        """Hide the links out of view (see :meth:`hidden`) for the body of the ``with``, then show them in the
+        colours they had. A link whose visual shapes differ in colour stays shown (one colour is set per
+        link)."""
+        restore = []
+        links = self.hidden(camera_in_world, tangents, near, far)
+        for body in {body for body, _ in links}:
+            shapes = self._shapes(body)
+            for link in (link for b, link in links if b == body):
+                colours = {tuple(shape[7]) for shape in shapes[link]}
+                if len(colours) == 1:
+                    restore.append((body, link, list(colours.pop())))
+        try:
+            for body, link, colour in restore:
+                p.changeVisualShape(body, link, rgbaColor=[*colour[:3], 0.0], physicsClientId=self.client)
+            yield
+        finally:
+            for body, link, colour in restore:
+                p.changeVisualShape(body, link, rgbaColor=colour, physicsClientId=self.client)
 
 
 def frustum_tangents(intrinsics: np.ndarray, width: int, height: int) -> tuple[float, float]:
@@ -170,7 +183,7 @@ def _transformed(pose: Pose, points: np.ndarray) -> np.ndarray:
 
 def _outside(points: np.ndarray, tangents: tuple[float, float], near: float, far: float) -> bool:
     """All ``points`` (N, 3; camera frame, z forward) lie beyond one plane of the frustum: their convex hull,
-    and so the box they span, is out of view."""
+    and so any mesh inside it, is out of view."""
     x, y, z = points[:, 0], points[:, 1], points[:, 2]
     tx, ty = tangents
     return bool((z < near).all() or (z > far).all() or (x > tx * z).all() or (x < -tx * z).all()

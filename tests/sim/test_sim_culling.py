@@ -86,7 +86,7 @@ def test_the_culled_image_is_the_full_image_to_the_bit(cell, offset):
     colours = p.getVisualShapeData(cell.arm.body, physicsClientId=client)
     hidden = camera._culling.hidden(camera.base_pose * camera_pose, camera._tangents, camera.near, camera.far)
     assert len(hidden) >= 3, "the arm's upper links are behind the wrist camera"
-    assert cell.arm.joints.finger_links[0] not in {link for _, link, _ in hidden}, "the fingers are in view"
+    assert cell.arm.joints.finger_links[0] not in {link for _, link in hidden}, "the fingers are in view"
     (rgb, depth), (rgb_full, depth_full) = _render_both_ways(camera, camera_pose)
     np.testing.assert_array_equal(rgb, rgb_full)
     np.testing.assert_array_equal(depth, depth_full)
@@ -99,7 +99,19 @@ def test_a_camera_looking_at_the_arm_culls_nothing_it_sees(cell):
     looking_back = Pose([0.9, 0.0, 0.4]).rotated([0.0, 1.0, 0.0], -np.pi / 2).rotated([0.0, 0.0, 1.0], np.pi / 2)
     culling = FrustumCulling(cell.world.client, [cell.arm.body])
     hidden = culling.hidden(camera.base_pose * looking_back, camera._tangents, camera.near, camera.far)
-    assert 0 not in {link for _, link, _ in hidden}
+    assert 0 not in {link for _, link in hidden}
     (rgb, depth), (rgb_full, depth_full) = _render_both_ways(camera, looking_back)
     np.testing.assert_array_equal(rgb, rgb_full)
     np.testing.assert_array_equal(depth, depth_full)
+
+
+def test_a_hidden_link_gets_back_the_colour_it_had_when_the_image_was_taken(cell):
+    camera, client, body = cell.camera, cell.world.client, cell.arm.body
+    camera_pose = camera.camera_pose(cell.tcp_pose())
+    (hidden_body, link), *_ = camera._culling.hidden(camera.base_pose * camera_pose, camera._tangents,
+                                                      camera.near, camera.far)
+    assert hidden_body == body
+    p.changeVisualShape(body, link, rgbaColor=[0.2, 0.4, 0.6, 1.0], physicsClientId=client)
+    colours = p.getVisualShapeData(body, physicsClientId=client)
+    camera._render_clean(camera_pose)
+    assert p.getVisualShapeData(body, physicsClientId=client) == colours
