@@ -152,6 +152,14 @@ class Arm:
         """Masses [kg] of ``links``."""
         return np.array([p.getDynamicsInfo(self.body, j, physicsClientId=self.client)[0] for j in links])
 
+    def flange_pose_and_coms(self, links: list[int]) -> tuple[Pose, list[tuple[float, float, float]]]:
+        """The flange pose and the world-frame centres of mass [m] of ``links``, the flange link first, from one
+        query (the F/T sensor reads both every control step)."""
+        if links[0] != self.joints.flange_link:
+            raise ValueError("the first link must be the flange link")
+        states = p.getLinkStates(self.body, links, computeForwardKinematics=True, physicsClientId=self.client)
+        return Pose(states[0][4], states[0][5]), [s[0] for s in states]
+
     def link_coms(self, links: list[int]) -> np.ndarray:
         """World-frame centres of mass [m] (N, 3) of ``links``."""
         states = p.getLinkStates(self.body, links, computeForwardKinematics=True, physicsClientId=self.client)

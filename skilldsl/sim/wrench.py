@@ -21,9 +21,8 @@ a real sensor without a model of motion).
 from __future__ import annotations
 
 import numpy as np
-import pybullet as p
 
-from skilldsl.geometry import Pose, quaternion_rotate
+from skilldsl.geometry import quaternion_rotate
 from skilldsl.sim.arm import Arm
 
 
@@ -45,22 +44,15 @@ class WrenchSensor:
 
     def tool_load(self) -> tuple[np.ndarray, np.ndarray]:
         """Weight of the tool [N] and its torque about the flange origin [N m], base frame."""
-        flange, coms = self._flange_and_coms()
+        flange, coms = self.arm.flange_pose_and_coms(self._links)
         return self._weight, np.array(self._weight_torque(coms, flange.position.tolist()))
-
-    def _flange_and_coms(self) -> tuple[Pose, list[tuple[float, float, float]]]:
-        """The flange pose and the tool links' centres of mass [m] (base frame), from one query (the flange link
-        is the first tool link)."""
-        states = p.getLinkStates(self.arm.body, self._links, computeForwardKinematics=True,
-                                 physicsClientId=self.arm.client)
-        return Pose(states[0][4], states[0][5]), [s[0] for s in states]
 
     def _weight_torque(self, coms: list[tuple[float, float, float]], origin: list[float]) -> list[float]:
         """sum_i (c_i - o) x m_i g: the rows added in order, as ``np.sum(axis=0)`` adds them."""
         total = None
         for com, weight in zip(coms, self._weight_rows, strict=True):
-            arm = [c - o for c, o in zip(com, origin, strict=True)]
-            torque = _cross(arm, weight)
+            lever = [c - o for c, o in zip(com, origin, strict=True)]
+            torque = _cross(lever, weight)
             total = torque if total is None else [t + u for t, u in zip(total, torque, strict=True)]
         return total
 
@@ -69,7 +61,7 @@ class WrenchSensor:
         # Plain floats on the few 3-vectors (each operation the one numpy would do on them, so the reading is
         # the same to the bit): the sensor is read every control step by the contact tasks, and numpy's
         # per-call overhead was most of its cost.
-        flange, coms = self._flange_and_coms()
+        flange, coms = self.arm.flange_pose_and_coms(self._links)
         origin = flange.position.tolist()
         reaction = self.arm.flange_reaction()
         support = quaternion_rotate(flange.quaternion, reaction[:3]).tolist()
