@@ -1,15 +1,16 @@
-"""Campaign episodes under the cell's physics and under the physics before issue 29, side by side in one process.
+"""Campaign episodes under the cell's physics and under other physics, side by side in one process.
 
 Table V's trials (the generalisation campaign: PICK, PLACE, POUR) and Table VI's episodes (the task campaign:
 study, random and disturbed scenes, both task variants), built by the campaigns' own ``build`` on the dev split
 and run through their own episode functions, each episode once with the robots built as shipped and once with
-:data:`bench_physics_settings.BEFORE_ISSUE_29` (10 solver iterations, one joint pass, rolling friction,
-finger contacts with a welded object, 640x480 wrist images), alternately. Prints per episode the process CPU
+the ``RobotConfig`` settings of ``--against`` (by default :data:`bench_physics_settings.BEFORE_ISSUE_29`: 10
+solver iterations, one joint pass, rolling friction, finger contacts with a welded object, 640x480 wrist
+images), alternately, with one thread per native pool as campaigns run. Prints per episode the process CPU
 time of each (the steadier figure on a loaded machine) and both outcomes, then per campaign the ratio of the
-summed CPU times: what the campaign's episodes cost now against before, whatever else the machine runs::
+summed CPU times: what the campaign's episodes cost as shipped against the other settings::
 
     python benchmarks/bench_physics_campaigns.py [--encoders dmp gmr] [--trials 2] [--scenes 2] [--disturbed 1]
-        [--every N]
+        [--every N] [--against objects_sleep=true ...]
 """
 
 from __future__ import annotations
@@ -28,14 +29,15 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 @contextlib.contextmanager
-def physics_before_issue_29():
-    """Every robot built meanwhile (campaign cells build theirs with ``RobotConfig.for_arm``) gets the old physics."""
+def physics_with(other: dict):
+    """Every robot built meanwhile (campaign cells build theirs with ``RobotConfig.for_arm``) gets the settings
+    ``other`` on top of its own."""
     from skilldsl.sim.robot import RobotConfig
 
     original = RobotConfig.__dict__["for_arm"]
 
     def for_arm(cls, description, **settings):
-        return original.__func__(cls, description, **{**BEFORE_ISSUE_29, **settings})
+        return original.__func__(cls, description, **{**other, **settings})
 
     RobotConfig.for_arm = classmethod(for_arm)
     try:
@@ -78,29 +80,52 @@ def main() -> None:
     parser.add_argument("--scenes", type=int, default=2, help="random scenes of the task campaign")
     parser.add_argument("--disturbed", type=int, default=1, help="disturbed scenes of the task campaign")
     parser.add_argument("--every", type=int, default=1, help="run every N-th of those episodes")
+    parser.add_argument("--against", nargs="+", metavar="NAME=VALUE",
+                        help="RobotConfig settings of the other robots (default: the physics before issue 29)")
     args = parser.parse_args()
+    other, label = (settings_of(args.against), " ".join(args.against)) if args.against else (BEFORE_ISSUE_29,
+                                                                                              "before issue 29")
     specs = episode_specs(tuple(args.encoders), args.trials, args.scenes, args.disturbed)[::args.every]
+    from skilldsl.evaluation.threads import one_thread
+
+    with one_thread():
+        compare(specs, other, label)
+
+
+def settings_of(pairs: list[str]) -> dict:
+    """``NAME=VALUE`` pairs as RobotConfig settings (values read as YAML: true, 10, 0.005)."""
+    import yaml
+
+    settings = {}
+    for pair in pairs:
+        name, separator, value = pair.partition("=")
+        if not separator:
+            raise SystemExit(f"--against: expected NAME=VALUE, got {pair!r}")
+        settings[name] = yaml.safe_load(value)
+    return settings
+
+
+def compare(specs: list[tuple[str, dict]], other: dict, label: str) -> None:
     run(*specs[0])                                       # warm-up: imports, models, mesh files
     print(f"load average {' '.join(f'{v:.1f}' for v in os.getloadavg())}, {os.cpu_count()} CPUs; "
-          f"{len(specs)} episodes, each as shipped and before issue 29, alternately\n")
-    print("| campaign | episode | CPU as shipped [s] | CPU before [s] | ratio | as shipped | before |\n"
+          f"{len(specs)} episodes, each as shipped and with {label}, alternately\n")
+    print(f"| campaign | episode | CPU as shipped [s] | CPU with {label} [s] | ratio | as shipped | with {label} |\n"
           "|---|---|---:|---:|---:|---|---|")
     totals: dict[str, list[float]] = {}
     for index, (campaign, spec) in enumerate(specs):
         now, now_cpu = run(campaign, spec)
-        with physics_before_issue_29():
-            before, before_cpu = run(campaign, spec)
+        with physics_with(other):
+            then, then_cpu = run(campaign, spec)
         options = spec.get("options", {})
         name = " ".join(str(v) for v in (options.get("skill") or options.get("variant"), spec.get("encoder"),
                                          options.get("scene_name") or options.get("trial")) if v is not None)
-        print(f"| {campaign} | {name or index} | {now_cpu:.2f} | {before_cpu:.2f} | {now_cpu / before_cpu:.2f} | "
-              f"{verdict(now)} | {verdict(before)} |", flush=True)
+        print(f"| {campaign} | {name or index} | {now_cpu:.2f} | {then_cpu:.2f} | {now_cpu / then_cpu:.2f} | "
+              f"{verdict(now)} | {verdict(then)} |", flush=True)
         sums = totals.setdefault(campaign, [0.0, 0.0])
-        sums[0], sums[1] = sums[0] + now_cpu, sums[1] + before_cpu
-    for campaign, (now_cpu, before_cpu) in totals.items():
-        print(f"{campaign}: {now_cpu:.1f} s CPU as shipped, {before_cpu:.1f} s before issue 29: ratio "
-              f"{now_cpu / before_cpu:.2f} ({before_cpu / now_cpu:.2f}x faster)")
-
+        sums[0], sums[1] = sums[0] + now_cpu, sums[1] + then_cpu
+    for campaign, (now_cpu, then_cpu) in totals.items():
+        print(f"{campaign}: {now_cpu:.1f} s CPU as shipped, {then_cpu:.1f} s with {label}: ratio "
+              f"{now_cpu / then_cpu:.2f} (with {label}: {now_cpu / then_cpu:.2f}x as fast)")
 
 if __name__ == "__main__":
     main()

@@ -373,6 +373,7 @@ EPISODE_SETTINGS = {
     "640x480 camera": ({"camera_width": 640, "camera_height": 480}, None),
     "50 Hz": ({"time_step": 0.02}, None),
     "12 particles": ({}, lambda spec: _fewer_particles_scene(spec, 12)),
+    "objects asleep": ({"objects_sleep": True}, None),
 }
 
 

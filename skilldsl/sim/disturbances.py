@@ -29,6 +29,8 @@ def move_object(robot, name: str, offset) -> bool:
         return False
     item = robot.scene.objects[name]
     robot.world.shift(item.bodies(), np.array([*offset, 0.0]))
+    if robot.config.objects_sleep:     # put down elsewhere: it settles there (nothing may touch it)
+        robot.world.wake(item.bodies())
     return True
 
 

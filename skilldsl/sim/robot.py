@@ -60,7 +60,9 @@ class RobotConfig:
     ``rolling_friction`` (of particles and containers; see :class:`~skilldsl.sim.world.WorldConfig`), and
     ``welded_finger_contacts`` (whether the gripper's links still collide with an object the grasp assist
     holds). The defaults are the cheapest settings measured to give the campaigns the same rates
-    (docs/performance.md, issue 29).
+    (docs/performance.md, issue 29). ``objects_sleep`` puts the scene's objects and particles to sleep once
+    the scene is set up: at rest they cost no physics until an awake body touches them (Bullet wakes the
+    island) or a disturbance moves them; off until the campaigns have been judged and run with it.
     """
 
     time_step: float = 0.01
@@ -68,6 +70,7 @@ class RobotConfig:
     joint_iterations: int = 4
     rolling_friction: bool = False
     welded_finger_contacts: bool = False
+    objects_sleep: bool = False
     control_period: float = 0.02
     tracking_abort_m: float = 0.04
     settle_position_m: float = 0.0015
@@ -161,6 +164,8 @@ class PyBulletRobot(Robot):
         self._settle()
         self._reset_motion_state()
         self._add_fixtures(spec)
+        if self.config.objects_sleep:
+            self.world.sleep([body for item in self.scene.objects.values() for body in item.bodies()])
 
     # -- setup ----------------------------------------------------------------------------------------------
     def _add_fixtures(self, spec: SceneSpec) -> None:

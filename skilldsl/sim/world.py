@@ -220,6 +220,19 @@ class World:
                                               physicsClientId=self.client)
             p.resetBaseVelocity(body, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=self.client)
 
+    def sleep(self, bodies) -> None:
+        """Put ``bodies`` (rigid bodies: base only) to sleep: they stay as they are and cost no physics until an
+        awake body touches them (Bullet wakes their island) or :meth:`wake` wakes them; once awake they may fall
+        asleep again by Bullet's own rule (slow for 2 s)."""
+        for body in bodies:
+            p.changeDynamics(body, -1, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING | p.ACTIVATION_STATE_SLEEP,
+                             physicsClientId=self.client)
+
+    def wake(self, bodies) -> None:
+        """Wake ``bodies`` put to sleep with :meth:`sleep` (nothing touched them, but they must move)."""
+        for body in bodies:
+            p.changeDynamics(body, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=self.client)
+
     def copy_state_from(self, source: World) -> None:
         """Every body's base pose and joint angles from ``source`` (bodies matched by id), read with queries
         that compute nothing there."""
