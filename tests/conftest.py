@@ -1,7 +1,9 @@
-"""Shared fixtures: analytic demonstrations (see analytic_demos.py) and skill folders built from them."""
+"""Shared fixtures: analytic demonstrations (see analytic_demos.py) and skill folders built from them, and Ctrl-C
+delivered as a terminal delivers it."""
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 
 import pytest
@@ -36,3 +38,14 @@ def skill_writer(tmp_path):
         return write_skill(tmp_path / name, make_demos(3) if demos is None else demos, yaml_text)
 
     return write
+
+
+@pytest.fixture
+def ctrl_c_delivered():
+    """SIGINT raises KeyboardInterrupt in this process and has its default action in the processes it starts,
+    for the test's duration, as under a terminal. A test run started in the background of a shell without job
+    control inherits SIGINT ignored, and so would every ``skilldsl`` it starts (Python keeps an ignored SIGINT
+    ignored), so a test of Ctrl-C would test nothing there."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)

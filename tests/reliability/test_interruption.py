@@ -32,7 +32,7 @@ def _interrupt_run(folder, robot: str, signum: int) -> subprocess.CompletedProce
 @pytest.mark.parametrize("robot", ["kinematic", "pybullet"])
 @pytest.mark.parametrize("signum, code, name", [(signal.SIGTERM, 143, "SIGTERM"), (signal.SIGINT, 130, "Ctrl-C")],
                          ids=["SIGTERM", "SIGINT"])
-def test_interrupted_run_halts_and_completes_its_trace(tmp_path, robot, signum, code, name):
+def test_interrupted_run_halts_and_completes_its_trace(tmp_path, robot, signum, code, name, ctrl_c_delivered):
     result = _interrupt_run(tmp_path, robot, signum)
     assert result.returncode == code, result.stderr
     assert "Traceback" not in result.stderr

@@ -110,7 +110,7 @@ def test_a_fault_mid_motion_fails_the_running_skill_with_the_controllers_words(s
 
 
 @pytest.mark.parametrize(("sig", "exit_code"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
-def test_ctrl_c_and_sigterm_stop_the_arm_before_exiting(standin, moves, sig, exit_code):
+def test_ctrl_c_and_sigterm_stop_the_arm_before_exiting(standin, moves, sig, exit_code, ctrl_c_delivered):
     process = subprocess.Popen([sys.executable, "-m", "skilldsl.cli", "run", str(moves), "--robot", "xarm",
                                 "--address", standin.address, "--speed-scale", "0.04"], cwd=REPO,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -247,7 +247,7 @@ def test_the_ft_sensors_reading_is_turned_from_the_flange_into_the_base_frame(mo
         robot.close()
 
 
-def test_a_signal_during_an_sdk_call_is_not_swallowed_by_the_sdks_bare_excepts():
+def test_a_signal_during_an_sdk_call_is_not_swallowed_by_the_sdks_bare_excepts(ctrl_c_delivered):
     from skilldsl.xarm.sdk import SignalSafe
 
     class SwallowingSDK:              # the SDK waits for replies like this
