@@ -8,7 +8,14 @@ import pybullet as p
 import pytest
 
 from skilldsl.geometry import Pose
-from skilldsl.sim.culling import FrustumCulling, _outside, _shape_points, frustum_tangents, mesh_vertices
+from skilldsl.sim.culling import (
+    FrustumCulling,
+    _distinct_rows,
+    _outside,
+    _shape_points,
+    frustum_tangents,
+    mesh_vertices,
+)
 
 TANGENTS = (0.5, 0.4)
 
@@ -31,6 +38,13 @@ def test_the_frustum_covers_every_pixel_with_a_margin():
     tangent_x, tangent_y = frustum_tangents(np.array([[fx, 0, cx], [0, fx, cy], [0, 0, 1]]), 480, 360)
     assert tangent_x > 240.0 / fx and tangent_y > 180.0 / fx
     assert tangent_x == pytest.approx(242.5 / fx)
+
+
+def test_distinct_rows_are_numpys_unique_rows():
+    rng = np.random.default_rng(3)
+    points = rng.integers(-3, 4, size=(2000, 3)).astype(float) * 0.25      # many repeats, ties in every column
+    assert np.array_equal(_distinct_rows(points), np.unique(points, axis=0))
+    assert np.array_equal(_distinct_rows(points[:1]), points[:1])
 
 
 def test_mesh_vertices_of_binary_and_ascii_stl_and_obj(tmp_path):
