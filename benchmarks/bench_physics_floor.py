@@ -13,7 +13,7 @@ outside the timed episode), the wiping task (tasks/wipe_table.task, one seed) an
 (tasks/peg_ring.task). Prints per episode where the wall time of (a) goes, (b), the ratio (a)/(b) and
 simulated time / wall time; the last line is the median ratio over the POUR_DRINK scenarios::
 
-    python benchmarks/bench_physics_floor.py [--cells pour wipe peg] [--scenarios 1 2 3 4] [--repeat 1]
+    python benchmarks/bench_physics_floor.py [--cells pour wipe peg] [--scenarios 1 2 3 4] [--repeat 1] [--tick-hz 50]
 
 With ``--repeat N`` each episode runs N times and the medians are printed. Episodes run with the native thread
 pools at one thread, as the campaigns run them (``skilldsl.evaluation.threads.one_thread``).
@@ -29,6 +29,8 @@ from collections import defaultdict
 from pathlib import Path
 
 import pybullet
+
+from skilldsl.runtime.loop import DEFAULT_TICK_HZ
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -147,9 +149,10 @@ def replay(log: PhysicsLog) -> dict:
 
 
 # -- the cells --------------------------------------------------------------------------------------------------
-def pour_episode(scenario: int):
+def pour_episode(scenario: int, tick_hz: float = DEFAULT_TICK_HZ):
     """A function running POUR_DRINK on study scenario ``scenario`` as ``skilldsl run --robot pybullet`` does
-    (the models loaded beforehand); returns (status, simulated seconds)."""
+    (the models loaded beforehand), the tree ticked at ``tick_hz`` of robot time; returns (status, simulated
+    seconds)."""
     from skilldsl.api import run_task
     from skilldsl.sim.scene import study_scenarios
 
@@ -160,7 +163,7 @@ def pour_episode(scenario: int):
 
         robot = PyBulletRobot(study_scenarios()[scenario - 1], seed=scenario)
         try:
-            result = run_task(compiled, robot=robot, seed=scenario)
+            result = run_task(compiled, robot=robot, seed=scenario, tick_hz=tick_hz)
             return result.status, robot.time
         finally:
             robot.close()
@@ -287,10 +290,13 @@ def main() -> None:
     parser.add_argument("--cells", nargs="+", choices=("pour", "wipe", "peg"), default=["pour", "wipe", "peg"])
     parser.add_argument("--scenarios", nargs="+", type=int, choices=(1, 2, 3, 4), default=[1, 2, 3, 4])
     parser.add_argument("--repeat", type=int, default=1, help="runs of each episode (medians are printed)")
+    parser.add_argument("--tick-hz", type=float, default=DEFAULT_TICK_HZ,
+                        help="the rate the POUR_DRINK tree is ticked at, in robot time (the robot's own monitors "
+                             "keep their rate)")
     args = parser.parse_args()
     episodes = []
     if "pour" in args.cells:
-        episodes += [(f"pour scenario {s}", pour_episode(s)) for s in args.scenarios]
+        episodes += [(f"pour scenario {s}", pour_episode(s, args.tick_hz)) for s in args.scenarios]
     if "wipe" in args.cells:
         episodes.append(("wipe seed 0", wipe_episode(0)))
     if "peg" in args.cells:
