@@ -92,6 +92,12 @@ def main() -> None:
         compare(specs, other, label)
 
 
+def usage_error(message: str) -> None:
+    """Exit with status 2 and ``message``, as argparse does for a bad argument."""
+    print(f"{Path(sys.argv[0]).name}: error: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
 def settings_of(pairs: list[str]) -> dict:
     """``NAME=VALUE`` pairs as RobotConfig settings (values read as YAML: true, 10, 0.005)."""
     import yaml
@@ -100,7 +106,7 @@ def settings_of(pairs: list[str]) -> dict:
     for pair in pairs:
         name, separator, value = pair.partition("=")
         if not separator:
-            raise SystemExit(f"--against: expected NAME=VALUE, got {pair!r}")
+            usage_error(f"expected NAME=VALUE, got {pair!r}")
         settings[name] = yaml.safe_load(value)
     return settings
 

@@ -16,17 +16,17 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_physics_campaigns import physics_with, settings_of  # noqa: E402
+from bench_physics_campaigns import physics_with, settings_of, usage_error  # noqa: E402
 
 
 def main(argv: list[str]) -> int:
     if "--" not in argv:
-        raise SystemExit(f"usage: {Path(__file__).name} NAME=VALUE ... -- EVAL ARGUMENTS")
+        usage_error("expected NAME=VALUE ... -- EVAL ARGUMENTS")
     split = argv.index("--")
     pairs, eval_args = argv[:split], argv[split + 1:]
     workers = [eval_args[i + 1] for i, arg in enumerate(eval_args[:-1]) if arg == "--workers"]
     if workers != ["1"]:
-        raise SystemExit("eval_against: pass --workers 1 (other processes would build the shipped cell)")
+        usage_error("pass --workers 1 (other processes would build the shipped cell)")
     from skilldsl.cli import main as skilldsl
 
     with physics_with(settings_of(pairs)):

@@ -38,9 +38,9 @@ class WrenchSensor:
         self.rng = rng or np.random.default_rng(0)
         self._links = arm.tool_links()          # the flange link first
         # The arm's links keep their masses: the tool's weight is a constant.
-        self._weights = arm.link_masses(self._links)[:, None] * np.array([0.0, 0.0, -arm.world.config.gravity])
-        self._weight = self._weights.sum(axis=0)
-        self._weight_rows, self._weight_list = self._weights.tolist(), self._weight.tolist()
+        weights = arm.link_masses(self._links)[:, None] * np.array([0.0, 0.0, -arm.world.config.gravity])
+        self._weight = weights.sum(axis=0)
+        self._weight_rows, self._weight_list = weights.tolist(), self._weight.tolist()
 
     def tool_load(self) -> tuple[np.ndarray, np.ndarray]:
         """Weight of the tool [N] and its torque about the flange origin [N m], base frame."""
