@@ -1,5 +1,8 @@
 """The model file format shared by encoders and the Broad Learning System: a zip of ``meta.json`` and one
-``.npy`` per learned array. No pickle anywhere, so a model file from elsewhere cannot run code on load."""
+``.npy`` per learned array. No pickle anywhere, so a model file from elsewhere cannot run code on load.
+
+An archive is built and read in memory with Ctrl-C and SIGTERM held back (milliseconds): an interruption
+inside ``zipfile.ZipFile`` would leave an object that prints a traceback when it is collected."""
 
 from __future__ import annotations
 
@@ -14,6 +17,7 @@ import numpy as np
 from skilldsl.errors import ModelError
 from skilldsl.files.inputs import problem, read_regular_file
 from skilldsl.files.outputs import write_atomic
+from skilldsl.interrupts import signals_deferred
 
 #: the date of every member (the zip format's earliest): retraining on the same data gives the same file
 FIXED_TIMESTAMP = (1980, 1, 1, 0, 0, 0)
@@ -28,7 +32,7 @@ def write_archive(path, meta: dict, arrays: dict[str, np.ndarray]) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     content = io.BytesIO()
-    with zipfile.ZipFile(content, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+    with signals_deferred(), zipfile.ZipFile(content, "w", compression=zipfile.ZIP_DEFLATED) as archive:
         _add_member(archive, "meta.json", json.dumps(meta, indent=1).encode())
         for key, value in arrays.items():
             buffer = io.BytesIO()
@@ -57,7 +61,7 @@ def read_archive(path, fmt: str, version: int, what: str = "model") -> tuple[dic
     except OSError as error:
         raise ModelError(problem(error, f"{what} file"), str(path)) from None
     try:
-        with zipfile.ZipFile(io.BytesIO(content)) as archive:
+        with signals_deferred(), zipfile.ZipFile(io.BytesIO(content)) as archive:
             members = _checked_members(archive, path, what)
             meta = json.loads(_read_member(archive, members["meta.json"]))
             arrays = {name[:-4]: _load_array(archive, info, path)

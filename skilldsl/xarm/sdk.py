@@ -5,20 +5,18 @@ controller error as the SDK's own table does (``ControllerError``: "Collision Ca
 
 The SDK waits for replies inside bare ``except:`` blocks, which would swallow the KeyboardInterrupt that
 Ctrl-C or SIGTERM raise while a call is waiting: the run would go on. :class:`SignalSafe` defers those two
-signals while an SDK call runs and raises them as soon as it returns, so that the tree is halted and the arm
-stopped as anywhere else.
+signals while an SDK call runs (:func:`~skilldsl.interrupts.signals_deferred`) and raises them as soon as it
+returns, so that the tree is halted and the arm stopped as anywhere else.
 """
 
 from __future__ import annotations
 
 import contextlib
 import importlib
-import os
-import signal
 import sys
-import threading
 
 from skilldsl.errors import UserError
+from skilldsl.interrupts import signals_deferred
 
 INSTALL = "the xArm driver needs the xArm SDK: pip install 'skilldsl[xarm]'"
 
@@ -61,33 +59,6 @@ def connect(address: str):
     if not api.connected:
         raise UserError(f"cannot connect to the xArm controller at {address}")
     return SignalSafe(api)
-
-
-_DEFERRED = (signal.SIGINT, signal.SIGTERM)
-
-
-@contextlib.contextmanager
-def signals_deferred():
-    """Hold SIGINT and SIGTERM while the block runs (in the main thread), then act on the first that came."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    pending = []
-    previous = {signum: signal.getsignal(signum) for signum in _DEFERRED}
-    for signum in _DEFERRED:
-        signal.signal(signum, lambda signum, frame: pending.append((signum, frame)))
-    try:
-        yield
-    finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler)
-        if pending:
-            signum, frame = pending[0]
-            handler = previous[signum]
-            if callable(handler):
-                handler(signum, frame)
-            elif handler == signal.SIG_DFL:
-                os.kill(os.getpid(), signum)
 
 
 class SignalSafe:

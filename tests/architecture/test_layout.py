@@ -9,7 +9,7 @@ MODULES = module_files()
 EDGES = graph(MODULES)
 
 #: stages in pipeline order: a stage imports only stages before it (and itself)
-STAGES = ["errors", "lazy", "geometry", "files", "hyperparameters", "plugins", "shipped", "demos", "estimator",
+STAGES = ["errors", "lazy", "interrupts", "geometry", "files", "hyperparameters", "plugins", "shipped", "demos", "estimator",
           "encoders", "learning", "skills", "lang", "scenes", "robot", "cameras", "perception", "nodes", "compiler",
           "runtime", "sim", "calibration", "replay", "live", "xarm", "launch", "datasets", "api", "planning",
           "teaching",
