@@ -285,7 +285,7 @@ class Environment:
 
     def force(self) -> np.ndarray:
         """Wrist force [N] (3,)."""
-        return np.asarray(self.context.robot.wrench(), dtype=float)[:3]
+        return np.asarray(self.context.robot.force(), dtype=float)
 
     def torque(self) -> np.ndarray:
         """Wrist torque [N m] (3,)."""

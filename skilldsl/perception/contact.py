@@ -57,6 +57,7 @@ class ContactMonitor:
         command (``gripper_moves``: the fingers grasp or release; no contact is read)."""
         self._began = self.robot.time
         self._trajectory = trajectory
+        self._gripper_times = None if trajectory is None else trajectory.t - trajectory.t[0]
         self._gripper_moves = gripper_moves
         self._load: np.ndarray | None = None
         self._settling: list[np.ndarray] = []
@@ -81,7 +82,7 @@ class ContactMonitor:
         if self._gripper_moves or self._fingers_moving(now - self._began):
             self._gripper_moves = True    # a grasp or release has begun: the load is no longer known
             return 0.0
-        force = np.asarray(self.robot.wrench(), dtype=float)[:3]
+        force = np.asarray(self.robot.force(), dtype=float)
         if self._load is None:
             self._load = self._steady_load(force)
             if self._load is None:
@@ -101,10 +102,9 @@ class ContactMonitor:
         return mean if np.linalg.norm(readings - mean, axis=1).max() <= STEADY_FORCE else None
 
     def _fingers_moving(self, elapsed: float) -> bool:
-        trajectory = self._trajectory
+        trajectory, t = self._trajectory, self._gripper_times
         if trajectory is None:
             return False
-        t = trajectory.t - trajectory.t[0]
         commanded = float(np.interp(min(elapsed, t[-1]), t, trajectory.gripper))
         return abs(commanded - float(trajectory.gripper[0])) > GRIPPER_MOVE
 

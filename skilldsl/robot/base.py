@@ -138,6 +138,11 @@ class Robot(abc.ABC):
         """Wrist force/torque [Fx, Fy, Fz, Tx, Ty, Tz] in N and N m (zero where there is no sensor)."""
         return np.zeros(6)
 
+    def force(self) -> np.ndarray:
+        """The force part [Fx, Fy, Fz] (N) of :meth:`wrench`: the same reading (robots whose sensor can skip the
+        torques, such as the simulated cell, return it cheaper)."""
+        return np.asarray(self.wrench(), dtype=float)[:3]
+
     @property
     @abc.abstractmethod
     def home_pose(self) -> Pose:

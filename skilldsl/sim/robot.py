@@ -423,6 +423,10 @@ class PyBulletRobot(Robot):
         tool when the scene's tool says ``tare``."""
         return self.wrench_sensor.read() - self.tare
 
+    def force(self) -> np.ndarray:
+        """``wrench()[:3]``, the same reading without computing its torques."""
+        return self.wrench_sensor.read_force() - self.tare[:3]
+
     @property
     def camera(self):
         """The wrist :class:`~skilldsl.sim.camera.WristCamera` (created on first use)."""

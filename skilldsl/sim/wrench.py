@@ -79,9 +79,19 @@ class WrenchSensor:
 
     def read(self) -> np.ndarray:
         """Compensated external wrench [Fx, Fy, Fz, Tx, Ty, Tz] with the sensor noise."""
-        noise = np.concatenate([self.rng.normal(0.0, self.force_noise, 3),
-                                self.rng.normal(0.0, self.torque_noise, 3)])
-        return self.read_noiseless() + noise
+        return self.read_noiseless() + self._noise()
+
+    def read_force(self) -> np.ndarray:
+        """``read()[:3]`` to the bit, the noise stream included (the torque noise is drawn and dropped), without
+        the torques: one flange query instead of every tool link's (the contact percept reads the force every
+        control step)."""
+        flange = self.arm.flange_pose()
+        support = quaternion_rotate(flange.quaternion, self.arm.flange_reaction()[:3]).tolist()
+        force = np.array([-s - w for s, w in zip(support, self._weight_list, strict=True)])
+        return force + self._noise()[:3]
+
+    def _noise(self) -> np.ndarray:
+        return np.concatenate([self.rng.normal(0.0, self.force_noise, 3), self.rng.normal(0.0, self.torque_noise, 3)])
 
 
 def _cross(a: list[float], b: list[float]) -> list[float]:

@@ -132,7 +132,7 @@ class TeachingEnvironment:
         return bool(self.robot.holding())
 
     def force(self) -> np.ndarray:
-        return self.robot.wrench()[:3]
+        return np.asarray(self.robot.force(), dtype=float)
 
     def torque(self) -> np.ndarray:
         return self.robot.wrench()[3:]

@@ -83,7 +83,7 @@ def off_track(env) -> bool:
     if np.linalg.norm((pad - state.expected)[:2]) > state.tolerance:
         return True
     bias = state.bias if state.bias is not None else np.zeros(3)
-    normal = float((np.asarray(env.robot.wrench(), dtype=float)[:3] - bias)[2])
+    normal = float((np.asarray(env.robot.force(), dtype=float) - bias)[2])
     return normal < 0.25 * state.setpoint
 
 

@@ -51,7 +51,7 @@ def test_policy_data_round_trip(tmp_path):
 
 
 class _Probe:
-    """The two robot readings the expressions here use: a TCP that the script moves and a changing wrench."""
+    """The robot readings the expressions here use: a TCP that the script moves and a changing wrench."""
 
     def __init__(self):
         self.position = np.array([0.40, 0.0, 0.05])
@@ -62,6 +62,9 @@ class _Probe:
 
     def wrench(self) -> np.ndarray:
         return self.rng.normal(size=6)
+
+    def force(self) -> np.ndarray:
+        return self.wrench()[:3]
 
 
 class _Scripted(py_trees.behaviour.Behaviour):

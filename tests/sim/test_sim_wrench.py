@@ -87,3 +87,25 @@ def test_pressing_down_on_the_table_reads_the_contact_force():
         np.testing.assert_allclose(wrench[:3], expected, atol=0.05 * np.linalg.norm(expected) + 0.3)
     finally:
         robot.close()
+
+
+def test_the_force_alone_is_the_wrenchs_force_to_the_bit_noise_stream_included():
+    """``force()`` skips the torques; it must give what ``wrench()[:3]`` gives and leave the sensor's noise
+    stream where ``wrench()`` leaves it, so a task's runs do not depend on which of the two it reads."""
+    pairs = []
+    for read_force_first in (True, False):
+        with PyBulletRobot(seed=3, q0=WORK_Q) as robot:
+            robot.advance(0.2)
+            robot.tare = np.array([0.1, -0.2, 0.3, 0.0, 0.0, 0.0])
+            readings = []
+            for _ in range(5):
+                robot.advance(0.02)
+                readings.append(robot.force() if read_force_first else robot.wrench()[:3])
+                readings.append(robot.wrench())
+            pairs.append(readings)
+    by_force, by_wrench = pairs
+    for a, b in zip(by_force[0::2], by_wrench[0::2], strict=True):
+        assert np.array_equal(a, b)
+    for a, b in zip(by_force[1::2], by_wrench[1::2], strict=True):
+        assert np.array_equal(a, b)       # the wrench read after it drew the same noise
+    assert len({tuple(r) for r in by_force[0::2]}) == 5        # noisy readings, not one value
