@@ -35,8 +35,8 @@ camera:
   # the wrist camera (OpenCV axes) in the TCP frame: on the side of the gripper base, 7.5 cm off the
   # gripper axis across the finger plane, 13 cm behind the TCP, tilted 10 deg towards the fingertips
   mount: {position: [0.075, 0, -0.13], rpy_deg: [0, -10, 0]}
-  # 480x360 finds every tag of the study's and random scenes from the home pose, within 0.5 mm (640x480:
-  # 0.3 mm) at 0.6x the render time (benchmarks/bench_cell_perception.py, docs/performance.md)
-  width: 480
-  height: 360
+  # 400x300 finds every tag of the study's and random scenes from the home pose, within 0.6 mm (480x360:
+  # 0.5 mm) at 0.7x the observation time (benchmarks/bench_cell_perception.py, docs/performance.md)
+  width: 400
+  height: 300
   fov_deg: 42                               # vertical field of view (an Intel RealSense D435's colour camera)

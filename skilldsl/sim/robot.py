@@ -2,7 +2,7 @@
 
 Clock: the robot's time is simulation time (physics steps of ``time_step``, 10 ms by default). ``advance``
 steps the physics. A trajectory is checked and solved into a joint plan before it runs (IK every
-``SafetyLimits.plan_period``, 40 ms); the joint targets are interpolated at every physics step (the servo
+``SafetyLimits.plan_period``, 80 ms); the joint targets are interpolated at every physics step (the servo
 loop); monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period`` (20 ms).
 Defaults were chosen for speed with fidelity: 100 Hz physics with 5 solver iterations (4 passes over the
 joints and motors in each) keeps grasps and pours intact, tracks 10 s lines and circles within about 2 mm /
@@ -62,7 +62,7 @@ class RobotConfig:
     holds). The defaults are the cheapest settings measured to give the campaigns the same rates
     (docs/performance.md, issue 29). ``objects_sleep`` puts the scene's objects and particles to sleep once
     the scene is set up: at rest they cost no physics until an awake body touches them (Bullet wakes the
-    island) or a disturbance moves them; off until the campaigns have been judged and run with it.
+    island) or a disturbance moves them (judged on the dev split's campaigns, docs/performance.md).
     """
 
     time_step: float = 0.01
@@ -70,7 +70,7 @@ class RobotConfig:
     joint_iterations: int = 4
     rolling_friction: bool = False
     welded_finger_contacts: bool = False
-    objects_sleep: bool = False
+    objects_sleep: bool = True
     control_period: float = 0.02
     tracking_abort_m: float = 0.04
     settle_position_m: float = 0.0015
@@ -78,8 +78,8 @@ class RobotConfig:
     settle_timeout_s: float = 1.0
     arrive_tolerance_m: float = 0.01
     gripper_timeout_s: float = 3.0
-    camera_width: int = 480
-    camera_height: int = 360
+    camera_width: int = 400
+    camera_height: int = 300
     observation_frames: int = 2
     camera_rgb_noise: float = 2.0        # std of pixel noise [intensity levels]
     camera_depth_noise: float = 0.0005   # std of depth noise [m]

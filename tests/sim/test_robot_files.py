@@ -41,7 +41,7 @@ def test_the_xarm6_file_holds_what_the_cell_was_wired_with():
     assert (xarm.gripper_open, xarm.gripper_closed, xarm.gripper_max_gap) == (0.0, 0.85, 0.083)
     assert xarm.camera_mount == Pose([0.075, 0.0, -0.13]).rotated([0.0, 1.0, 0.0], np.radians(-10.0))
     assert np.array_equal(xarm.home_q, [0.0, -0.0803, -1.9901, 0.0, 2.0704, -1.5708])
-    assert (xarm.camera_width, xarm.camera_height, xarm.camera_fov_deg) == (480, 360, 42.0)
+    assert (xarm.camera_width, xarm.camera_height, xarm.camera_fov_deg) == (400, 300, 42.0)
     assert RobotConfig.for_arm(xarm) == RobotConfig()
     jsonschema.Draft202012Validator.check_schema(schema("robot"))
     assert load_robot() is xarm and load_robot(str(XARM6_FILE)) is xarm

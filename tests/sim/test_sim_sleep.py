@@ -1,5 +1,5 @@
-"""Objects asleep until touched (``RobotConfig.objects_sleep``): at rest they do not move to the bit, the arm
-touching one wakes it, and a disturbance that moves one leaves it awake."""
+"""Objects asleep until touched (``RobotConfig.objects_sleep``, on by default): at rest they do not move to the
+bit, the arm touching one wakes it, and a disturbance that moves one leaves it awake."""
 
 import numpy as np
 import pybullet as p
@@ -40,7 +40,8 @@ def test_asleep_nothing_moves_to_the_bit_and_awake_the_particles_do(sleeping_cel
     before = _state(sleeping_cell, bodies)
     sleeping_cell.advance(1.0)
     assert _state(sleeping_cell, bodies) == before
-    with PyBulletRobot(study_scenarios()[0], seed=0) as awake:
+    assert RobotConfig().objects_sleep
+    with PyBulletRobot(study_scenarios()[0], seed=0, config=RobotConfig(objects_sleep=False)) as awake:
         particles = awake.scene.objects["container"].particles
         before = _state(awake, particles)
         awake.advance(1.0)
