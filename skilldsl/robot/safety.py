@@ -39,7 +39,7 @@ class SafetyLimits:
     max_start_angle_deg: float = 10.0
     ik_position_tol: float = 0.002        # [m]
     ik_angle_tol_deg: float = 1.0
-    plan_period: float = 0.08             # joint plan sample period [s]
+    plan_period: float = 0.04             # joint plan sample period [s]
 
 
 def check_cartesian(trajectory: Trajectory, tcp_now: Pose, limits: SafetyLimits) -> None:

@@ -2,7 +2,7 @@
 
 Clock: the robot's time is simulation time (physics steps of ``time_step``, 10 ms by default). ``advance``
 steps the physics. A trajectory is checked and solved into a joint plan before it runs (IK every
-``SafetyLimits.plan_period``, 80 ms); the joint targets are interpolated at every physics step (the servo
+``SafetyLimits.plan_period``, 40 ms); the joint targets are interpolated at every physics step (the servo
 loop); monitors (tracking error, gripper, grasp, step callbacks) run every ``control_period`` (20 ms).
 Defaults were chosen for speed with fidelity: 100 Hz physics with 5 solver iterations (4 passes over the
 joints and motors in each) keeps grasps and pours intact, tracks 10 s lines and circles within about 2 mm /
