@@ -79,10 +79,7 @@ def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product ``a * b`` of xyzw quaternions (broadcasting over leading axes)."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if a.ndim == 1 and b.ndim == 1:             # the control loop's case: Python floats beat array ops
-        ax, ay, az, aw = a.tolist()
-        bx, by, bz, bw = b.tolist()
-        return np.array([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
-                         aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz])
+        return np.array(product_of_quaternions(a.tolist(), b.tolist()))
     ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
     bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
     return np.stack([aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
@@ -96,10 +93,39 @@ def quaternion_conjugate(q: np.ndarray) -> np.ndarray:
 
 def quaternion_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Vector ``v`` (3,) rotated by the unit xyzw quaternion ``q`` (4,): v + w t + u x t with t = 2 u x v."""
-    x, y, z, w = np.asarray(q, dtype=float).tolist()
-    vx, vy, vz = np.asarray(v, dtype=float).tolist()
+    return np.array(rotated_vector(np.asarray(q, dtype=float).tolist(), np.asarray(v, dtype=float).tolist()))
+
+
+# -- the control loop's pose arithmetic on plain floats (a 3- or 4-sequence of Python floats each) ------------
+def product_of_quaternions(a, b) -> tuple[float, float, float, float]:
+    """The Hamilton product ``a * b`` of two xyzw quaternions given as float sequences."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+
+
+def rotated_vector(q, v) -> tuple[float, float, float]:
+    """``v`` rotated by the unit quaternion ``q`` (float sequences): v + w t + u x t with t = 2 u x v."""
+    x, y, z, w = q
+    vx, vy, vz = v
     tx, ty, tz = 2.0 * (y * vz - z * vy), 2.0 * (z * vx - x * vz), 2.0 * (x * vy - y * vx)
-    return np.array([vx + w * tx + y * tz - z * ty, vy + w * ty + z * tx - x * tz, vz + w * tz + x * ty - y * tx])
+    return (vx + w * tx + y * tz - z * ty, vy + w * ty + z * tx - x * tz, vz + w * tz + x * ty - y * tx)
+
+
+def pose_distance(position_a, quaternion_a, position_b, quaternion_b) -> tuple[float, float]:
+    """:meth:`Pose.distance_to` on float sequences: (position distance [m], geodesic angle [deg])."""
+    distance = math.sqrt(sum((a - b) ** 2 for a, b in zip(position_a, position_b, strict=True)))
+    return distance, quaternion_angle_deg(quaternion_a, quaternion_b)
+
+
+def quaternion_angle_deg(a, b) -> float:
+    """:func:`angle_between_deg` of two quaternions given as float sequences (normalised first), to the bit:
+    numpy's arctan2, which is not always libm's."""
+    norm_a, norm_b = math.sqrt(sum(c * c for c in a)), math.sqrt(sum(c * c for c in b))
+    ax, ay, az, aw = (c / norm_a for c in a)
+    x, y, z, w = product_of_quaternions((-ax, -ay, -az, aw), [c / norm_b for c in b])
+    return math.degrees(2.0 * float(np.arctan2(math.sqrt(x * x + y * y + z * z), abs(w))))
 
 
 def rotation_vector(q: np.ndarray) -> np.ndarray:
@@ -137,22 +163,11 @@ def angle_between_deg(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
     """
     q1, q2 = np.asarray(q1, dtype=float), np.asarray(q2, dtype=float)
     if q1.ndim == 1 and q2.ndim == 1:
-        return _angle_between_pair_deg(q1, q2)
+        return np.float64(quaternion_angle_deg(q1.tolist(), q2.tolist()))
     q1 = q1 / np.linalg.norm(q1, axis=-1, keepdims=True)
     q2 = q2 / np.linalg.norm(q2, axis=-1, keepdims=True)
     relative = quaternion_multiply(quaternion_conjugate(q1), q2)
     return np.degrees(2.0 * np.arctan2(np.linalg.norm(relative[..., :3], axis=-1), np.abs(relative[..., 3])))
-
-
-def _angle_between_pair_deg(q1: np.ndarray, q2: np.ndarray) -> np.float64:
-    """:func:`angle_between_deg` of one pair (the control loop's tracking check, every 20 ms), with the same
-    reductions (``add.reduce`` of the squares, as ``np.linalg.norm`` along an axis does) without the
-    broadcasting machinery."""
-    q1 = q1 / math.sqrt(np.add.reduce(q1 * q1))
-    q2 = q2 / math.sqrt(np.add.reduce(q2 * q2))
-    relative = quaternion_multiply(quaternion_conjugate(q1), q2)
-    vector = relative[:3]
-    return np.degrees(2.0 * np.arctan2(math.sqrt(np.add.reduce(vector * vector)), abs(relative[3])))
 
 
 @dataclass(frozen=True)
@@ -228,10 +243,8 @@ class Pose:
 
     def distance_to(self, other: Pose) -> tuple[float, float]:
         """(position distance [m], geodesic angle [deg]) to ``other``."""
-        return (
-            vector_norm(self.position - other.position),
-            float(angle_between_deg(self.quaternion, other.quaternion)),
-        )
+        return pose_distance(self.position.tolist(), self.quaternion.tolist(), other.position.tolist(),
+                             other.quaternion.tolist())
 
     def as_vector(self, reference: np.ndarray | None = None) -> np.ndarray:
         """6-vector [x, y, z, rx, ry, rz] with the rotation vector relative to ``reference``."""

@@ -6,11 +6,14 @@ from skilldsl.geometry import (
     Pose,
     angle_between_deg,
     enforce_hemisphere,
+    pose_distance,
+    product_of_quaternions,
     quaternion_conjugate,
     quaternion_exp,
     quaternion_log,
     quaternion_multiply,
     quaternion_rotate,
+    rotated_vector,
     rotation_vector,
     slerp,
     vector_norm,
@@ -135,3 +138,21 @@ def test_the_angle_of_one_pair_is_the_batch_angle_to_the_last_bit():
     for a, b in ((first, second), (first, near)):
         batch = angle_between_deg(a, b)
         assert [float(angle_between_deg(x, y)) for x, y in zip(a, b, strict=True)] == batch.tolist()
+
+
+def test_the_float_pose_arithmetic_is_scipys_rotation_algebra():
+    a, b = Rotation.random(200, random_state=5), Rotation.random(200, random_state=6)
+    vectors = RNG.standard_normal((200, 3))
+    for qa, qb, v, ra, rb in zip(a.as_quat(), b.as_quat(), vectors, a, b, strict=True):
+        product = Rotation.from_quat(product_of_quaternions(qa.tolist(), qb.tolist()))
+        assert (product * (ra * rb).inv()).magnitude() < 1e-12
+        np.testing.assert_allclose(rotated_vector(qa.tolist(), v.tolist()), ra.apply(v), atol=1e-12)
+
+
+def test_pose_distance_is_the_distance_and_the_relative_rotations_angle():
+    a, b = Rotation.random(200, random_state=7), Rotation.random(200, random_state=8)
+    positions = RNG.standard_normal((200, 2, 3))
+    for ra, rb, (pa, pb) in zip(a, b, positions, strict=True):
+        distance, angle = pose_distance(pa.tolist(), (ra.as_quat() * 3.0).tolist(), pb.tolist(), rb.as_quat().tolist())
+        assert distance == pytest.approx(np.linalg.norm(pa - pb), rel=1e-12)
+        assert angle == pytest.approx(np.degrees((ra.inv() * rb).magnitude()), abs=1e-9)

@@ -7,12 +7,13 @@ gives (:class:`~skilldsl.sim.kinematics.JointInfo`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import pybullet as p
 
-from skilldsl.geometry import Pose
+from skilldsl.geometry import Pose, product_of_quaternions, rotated_vector
 from skilldsl.sim.description import RobotDescription, load_robot
 from skilldsl.sim.kinematics import JointInfo
 from skilldsl.sim.world import World
@@ -39,6 +40,7 @@ class Arm:
         self.description = description = description or load_robot()
         self.gains = gains or ArmGains()
         self.tcp_offset = description.tcp_offset if tcp_offset is None else tcp_offset
+        self._tcp_position, self._tcp_quaternion = self.tcp_offset.position.tolist(), self.tcp_offset.quaternion.tolist()
         q0 = description.home_q if q0 is None else q0
         self.body = world.load_urdf(description.urdf, description.base.position.tolist(),
                                     description.base.quaternion.tolist(), useFixedBase=True)
@@ -91,6 +93,17 @@ class Arm:
     def tcp_pose(self) -> Pose:
         """TCP pose from the joint encoders (forward kinematics of the measured joints)."""
         return self.flange_pose() * self.tcp_offset
+
+    def tcp_state(self) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        """:meth:`tcp_pose` to rounding, as plain floats (position, unit xyzw quaternion): the control loop's
+        tracking check, every 20 ms, without building poses."""
+        state = p.getLinkState(self.body, self.joints.flange_link, computeForwardKinematics=True,
+                               physicsClientId=self.client)
+        position, norm = state[4], math.sqrt(sum(c * c for c in state[5]))
+        quaternion = [c / norm for c in state[5]]      # PyBullet's is unit to about 1e-7
+        offset = rotated_vector(quaternion, self._tcp_position)
+        return (tuple(a + b for a, b in zip(position, offset, strict=True)),
+                product_of_quaternions(quaternion, self._tcp_quaternion))
 
     # -- commands ------------------------------------------------------------------------------------------
     def command_arm(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:

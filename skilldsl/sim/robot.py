@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skilldsl.demos import Trajectory
-from skilldsl.geometry import Pose
+from skilldsl.geometry import Pose, pose_distance
 from skilldsl.robot.base import CameraFrame, MarkerObservation, MotionRefused, MotionState, MotionStatus, Robot
 from skilldsl.scenes.fixtures import PhysicsSpec
 from skilldsl.sim.arm import Arm, ArmGains
@@ -308,8 +308,8 @@ class PyBulletRobot(Robot):
 
     def _track(self, grip: float) -> None:
         elapsed = self.time - self._plan_start
-        target = self._path.pose(min(elapsed, self._plan.duration))
-        pos_err, ang_err = self.tcp_pose().distance_to(target)
+        position, quaternion = self._path.state_at(min(elapsed, self._plan.duration))
+        pos_err, ang_err = pose_distance(*self.arm.tcp_state(), position.tolist(), quaternion.tolist())
         self.tracking_error = (pos_err, ang_err)
         self.max_tracking_error = (max(self.max_tracking_error[0], pos_err), max(self.max_tracking_error[1], ang_err))
         self._follow_gripper_channel(elapsed, grip)

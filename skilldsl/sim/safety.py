@@ -104,17 +104,21 @@ class CartesianPath:
     def pose(self, time: float) -> Pose:
         """The pose at one ``time`` (the control loop's query: numpy on the two neighbouring samples, the
         same interpolation as :meth:`positions` and :meth:`quaternions` without scipy's per-call cost)."""
+        return Pose(*self.state_at(time))
+
+    def state_at(self, time: float) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`pose` as (position, quaternion) arrays, the quaternion as interpolated (not renormalised)."""
         times = self._times
         time = min(max(float(time), 0.0), times[-1])
         if len(times) == 1:
-            return Pose(self.position[0], self._q0)
+            return self.position[0], self._q0
         k = min(max(bisect_right(times, time) - 1, 0), len(times) - 2)
         fraction = (time - times[k]) / (times[k + 1] - times[k])
         if fraction in (0.0, 1.0):   # on a sample: the sample itself, to the bit
             k += int(fraction)
-            return Pose(self.position[k], self._quaternion[k])
+            return self.position[k], self._quaternion[k]
         position = self.position[k] + fraction * (self.position[k + 1] - self.position[k])
-        return Pose(position, slerp_rotation(self._quaternion[k], self._segment_rotation(k), fraction))
+        return position, slerp_rotation(self._quaternion[k], self._segment_rotation(k), fraction)
 
     def _segment_rotation(self, k: int) -> np.ndarray:
         """Rotation vector from sample ``k`` to ``k + 1`` in sample ``k``'s frame (cached: the control loop

@@ -45,3 +45,15 @@ def test_ten_second_circle_is_tracked_within_5_mm(empty_robot):
 
 def test_pybullet_robot_satisfies_the_robot_contract(empty_robot):
     check_robot_contract(empty_robot, position_tol=2e-3, angle_tol_deg=0.5)
+
+
+def test_the_tracking_checks_tcp_state_is_the_tcp_pose_to_rounding(empty_robot):
+    arm, rng = empty_robot.arm, np.random.default_rng(2)
+    q0 = arm.joint_state()[0]
+    for _ in range(20):
+        arm.reset(q0 + rng.uniform(-0.4, 0.4, q0.shape))
+        position, quaternion = arm.tcp_state()
+        pose = arm.tcp_pose()
+        np.testing.assert_allclose(position, pose.position, atol=1e-12)
+        np.testing.assert_allclose(np.asarray(quaternion) / np.linalg.norm(quaternion), pose.quaternion, atol=1e-12)
+    arm.reset(q0)
