@@ -40,9 +40,9 @@ WORKSPACE_MARGIN = 0.005  # [m] inside its workspace box and outside its column 
 #: planned from starts this far off
 SETTLE_POSITION, SETTLE_ANGLE_DEG = 0.0015, 0.5
 #: how far the cell's perception may see a tag from where it is (benchmarks/bench_cell_perception.py at its
-#: 480x360 wrist images: at most 0.51 mm / 0.88 deg over 32 tags): a skill's motion is also planned to goals
-#: this far off
-PERCEPTION_POSITION, PERCEPTION_ANGLE_DEG = 0.0005, 1.0
+#: 400x300 wrist images: at most 0.60 mm / 0.95 deg over the 32 tags of the study's and random scenes 0-11):
+#: a skill's motion is also planned to goals this far off
+PERCEPTION_POSITION, PERCEPTION_ANGLE_DEG = 0.0006, 1.0
 
 
 def planning_limits(limits: SafetyLimits) -> SafetyLimits:

@@ -81,7 +81,7 @@ def test_a_path_that_jumps_for_a_goal_as_far_off_as_perception_sees_it_is_a_warn
     assert finding.problem.startswith("the path leaves the workspace")
     assert finding.note.startswith(f"to a goal {PERCEPTION_POSITION * 1000:g} mm / {PERCEPTION_ANGLE_DEG:g} deg "
                                    "off, where perception may see it")
-    assert 300 <= _moved_mm(finding) <= 301      # 0.3 m per degree, tilted 1 degree (and 0.5 mm along)
+    assert 300 <= _moved_mm(finding) <= 301      # 0.3 m per degree, tilted 1 degree (and 0.6 mm along)
 
 
 def test_a_path_that_jumps_for_a_start_as_far_off_as_tracking_leaves_it_is_a_warning(robot):
