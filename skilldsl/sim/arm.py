@@ -40,7 +40,8 @@ class Arm:
         self.description = description = description or load_robot()
         self.gains = gains or ArmGains()
         self.tcp_offset = description.tcp_offset if tcp_offset is None else tcp_offset
-        self._tcp_position, self._tcp_quaternion = self.tcp_offset.position.tolist(), self.tcp_offset.quaternion.tolist()
+        self._tcp_position = self.tcp_offset.position.tolist()
+        self._tcp_quaternion = self.tcp_offset.quaternion.tolist()
         q0 = description.home_q if q0 is None else q0
         self.body = world.load_urdf(description.urdf, description.base.position.tolist(),
                                     description.base.quaternion.tolist(), useFixedBase=True)

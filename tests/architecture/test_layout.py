@@ -9,11 +9,10 @@ MODULES = module_files()
 EDGES = graph(MODULES)
 
 #: stages in pipeline order: a stage imports only stages before it (and itself)
-STAGES = ["errors", "lazy", "interrupts", "geometry", "files", "hyperparameters", "plugins", "shipped", "demos", "estimator",
-          "encoders", "learning", "skills", "lang", "scenes", "robot", "cameras", "perception", "nodes", "compiler",
-          "runtime", "sim", "calibration", "replay", "live", "xarm", "launch", "datasets", "api", "planning",
-          "teaching",
-          "evaluation", "wiping", "assembly", "lsp", "cli"]
+STAGES = ["errors", "lazy", "interrupts", "geometry", "files", "hyperparameters", "plugins", "shipped", "demos",
+          "estimator", "encoders", "learning", "skills", "lang", "scenes", "robot", "cameras", "perception",
+          "nodes", "compiler", "runtime", "sim", "calibration", "replay", "live", "xarm", "launch", "datasets",
+          "api", "planning", "teaching", "evaluation", "wiping", "assembly", "lsp", "cli"]
 
 
 def _stage(module: str) -> str:

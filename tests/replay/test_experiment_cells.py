@@ -18,6 +18,7 @@ import pytest
 from skilldsl.cli import main
 from skilldsl.replay import Recording, RunRecorder, read_trace
 from skilldsl.replay.series import load_series
+from skilldsl.sim.description import load_robot
 from skilldsl.wiping.episode import TASK
 
 #: robot time [s]: the reach (about 3 s), then 5 s of wiping in contact
@@ -92,7 +93,8 @@ def test_run_record_films_the_wiping_cell(plain_wipe, tmp_path, capsys):
     assert np.abs(frames[-1].astype(int) - frames[0].astype(int)).max() > 100
     # the wrist camera's image at the start of the pass, and the series up to the time limit
     assert recording.wrist and recording.wrist[0]["t"] == 0.0
-    assert cv2.imread(str(folder / recording.wrist[0]["file"])).shape == (360, 480, 3)
+    xarm = load_robot("xarm6")
+    assert cv2.imread(str(folder / recording.wrist[0]["file"])).shape == (xarm.camera_height, xarm.camera_width, 3)
     series = load_series(recording.series)
     assert series["t"][-1] == pytest.approx(WIPE_TIME, abs=0.05)
     assert max(abs(f) for f in series["fz"]) > 5            # the contact force of the wiping

@@ -11,6 +11,7 @@ import skilldsl
 from skilldsl.replay import Recording, RecordingError, RunRecorder, read_trace
 from skilldsl.replay.series import COLUMNS, load_series
 from skilldsl.robot.kinematic import GRIPPER_SPEED, KinematicRobot
+from skilldsl.sim.description import load_robot
 
 
 def test_kinematic_recording_samples_at_25_hz_without_video(kinematic_recording):
@@ -53,7 +54,8 @@ def test_pybullet_recording_has_the_video_and_the_wrist_images(pybullet_recordin
     looks = [e for e in trace.events if e["event"] == "status" and e["node"] == "main/look" and e["to"] == "SUCCESS"]
     assert len(recording.wrist) == len(looks) == 1
     image = cv2.imread(str(recording.folder / recording.wrist[0]["file"]))
-    assert image.shape == (360, 480, 3)
+    xarm = load_robot("xarm6")
+    assert image.shape == (xarm.camera_height, xarm.camera_width, 3)   # the wrist camera's own size
     assert 2 in recording.wrist[0]["markers"]  # scenario 1's box tag, seen from the home pose
     assert recording.wrist[0]["t"] == pytest.approx(0.0)
 
