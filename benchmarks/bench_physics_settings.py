@@ -360,7 +360,7 @@ def _fewer_particles_scene(spec, count: int):
 #: settings a real episode can run with: (robot configuration changes, scene change)
 #: the cell's physics before issue 29 (what each of its changes undoes)
 BEFORE_ISSUE_29 = {"solver_iterations": 10, "joint_iterations": 1, "rolling_friction": True,
-                   "welded_finger_contacts": True, "camera_width": 640, "camera_height": 480}
+                   "welded_finger_contacts": True, "camera_width": 640, "camera_height": 480, "objects_sleep": False}
 EPISODE_SETTINGS = {
     "as shipped": ({}, None),
     "before issue 29": (BEFORE_ISSUE_29, None),
@@ -371,9 +371,11 @@ EPISODE_SETTINGS = {
     "rolling friction": ({"rolling_friction": True}, None),
     "welded finger contacts": ({"welded_finger_contacts": True}, None),
     "640x480 camera": ({"camera_width": 640, "camera_height": 480}, None),
+    "480x360 camera": ({"camera_width": 480, "camera_height": 360}, None),
+    "objects awake, 480x360 camera": ({"objects_sleep": False, "camera_width": 480, "camera_height": 360}, None),
     "50 Hz": ({"time_step": 0.02}, None),
     "12 particles": ({}, lambda spec: _fewer_particles_scene(spec, 12)),
-    "objects asleep": ({"objects_sleep": True}, None),
+    "objects awake": ({"objects_sleep": False}, None),
 }
 
 
