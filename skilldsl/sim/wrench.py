@@ -64,12 +64,11 @@ class WrenchSensor:
         flange, coms = self.arm.flange_pose_and_coms(self._links)
         origin = flange.position.tolist()
         reaction = self.arm.flange_reaction()
-        support = quaternion_rotate(flange.quaternion, reaction[:3]).tolist()
+        support, force = self._support_and_force(flange.quaternion, reaction)
         lever = [c - o for c, o in zip(coms[0], origin, strict=True)]
         support_torque = [r + t for r, t in zip(quaternion_rotate(flange.quaternion, reaction[3:]).tolist(),
                                                  _cross(lever, support), strict=True)]
         weight_torque = self._weight_torque(coms, origin)
-        force = [-s - w for s, w in zip(support, self._weight_list, strict=True)]
         torque = [-s - w for s, w in zip(support_torque, weight_torque, strict=True)]
         point = self.arm.description.torque_point
         if point is not None:      # the robot file's torque point instead of the flange origin
@@ -85,10 +84,14 @@ class WrenchSensor:
         """``read()[:3]`` to the bit, the noise stream included (the torque noise is drawn and dropped), without
         the torques: one flange query instead of every tool link's (the contact percept reads the force every
         control step)."""
-        flange = self.arm.flange_pose()
-        support = quaternion_rotate(flange.quaternion, self.arm.flange_reaction()[:3]).tolist()
-        force = np.array([-s - w for s, w in zip(support, self._weight_list, strict=True)])
-        return force + self._noise()[:3]
+        _, force = self._support_and_force(self.arm.flange_pose().quaternion, self.arm.flange_reaction())
+        return np.array(force) + self._noise()[:3]
+
+    def _support_and_force(self, flange_quaternion: np.ndarray, reaction: np.ndarray) -> tuple[list, list]:
+        """(the force the arm applies to the tool, the external force on it) [N], base frame: R F_reaction and
+        -R F_reaction - the tool's weight."""
+        support = quaternion_rotate(flange_quaternion, reaction[:3]).tolist()
+        return support, [-s - w for s, w in zip(support, self._weight_list, strict=True)]
 
     def _noise(self) -> np.ndarray:
         return np.concatenate([self.rng.normal(0.0, self.force_noise, 3), self.rng.normal(0.0, self.torque_noise, 3)])
